@@ -1,0 +1,45 @@
+# mfrod front door. CMake does the building; this file names the user's commands.
+#   make        build the library and build/mfrod
+#   make run    install what is missing, build, solve examples/catenary.yaml into results/
+#   make test   install what is missing, build, run the whole suite (plain and ASan+UBSan builds)
+JOBS    ?= 2
+WERROR  ?= $(or $(MFROD_WERROR),OFF)
+CMAKE_FLAGS ?=
+
+.PHONY: all deps build run test test-plain test-sanitize bench clean format
+
+all: build
+
+deps:
+	@./scripts/install-deps.sh
+
+build: deps
+	@cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMFROD_WERROR=$(WERROR) $(CMAKE_FLAGS) >/dev/null
+	@cmake --build build -j $(JOBS)
+
+build-sanitize: deps
+	@cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DMFROD_SANITIZE=ON -DMFROD_WERROR=$(WERROR) >/dev/null
+	@cmake --build build-sanitize -j $(JOBS)
+
+run: build
+	@mkdir -p results
+	./build/mfrod solve examples/catenary.yaml -o results
+	@./build/mfrod plot results/result.json -o results >/dev/null && echo "plot: results/catenary.png" || true
+
+test-plain: build
+	@cd build && ctest --output-on-failure -j $(JOBS)
+
+test-sanitize: build-sanitize
+	@cd build-sanitize && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --output-on-failure -j $(JOBS) -LE slow
+
+test: test-plain test-sanitize
+
+bench: build
+	@./bench/run.sh
+
+format:
+	@clang-format -i $$(git ls-files '*.c' '*.h')
+
+clean:
+	rm -rf build build-sanitize

@@ -1,0 +1,147 @@
+/* The resolved model: every key of ../shared/CONTRACT.md with its default filled in.
+ * Reading (YAML with source locations), validation and dotted-path overrides live in this folder;
+ * everything downstream reads this struct and nothing else of the input. */
+#ifndef MF_MODEL_H
+#define MF_MODEL_H
+
+#include "mfrod.h"
+
+#include <stdio.h>
+
+typedef enum { MF_LAW_HOOKE = 0, MF_LAW_GARRETT } mf_law;
+typedef enum { MF_METHOD_LRPIM = 0, MF_METHOD_FEM, MF_METHOD_RPIM } mf_method;
+typedef enum { MF_RBF_MQ = 0, MF_RBF_GAUSSIAN, MF_RBF_TPS, MF_RBF_LOG } mf_rbf_kind;
+/* auto: catenary when both ends hold their position, straight otherwise (README). */
+typedef enum { MF_INITIAL_AUTO = 0, MF_INITIAL_STRAIGHT, MF_INITIAL_CATENARY } mf_initial;
+/* LRPIM local test functions: hermite (default; cubic Hermite on the two neighbouring
+ * intervals, a partition of unity so that the discrete equations balance forces exactly) or
+ * quartic (the weight function W of FORMULATION §8). */
+typedef enum { MF_TEST_HERMITE = 0, MF_TEST_QUARTIC } mf_test_kind;
+
+/* Held translations of an end, as bits. */
+enum { MF_FIX_X = 1, MF_FIX_Y = 2, MF_FIX_Z = 4 };
+
+/* A source location of a key in the model file, for diagnostics after reading. */
+typedef struct {
+    int line, col; /* 0 when the key came from a default */
+} mf_loc;
+
+typedef struct {
+    int has_position;
+    double position[3]; /* where the end is held */
+    unsigned fixed;     /* MF_FIX_* bits; default xyz with a position, else none */
+    int has_tangent;
+    double tangent[3];  /* clamped tangent direction (unit vector after validation) */
+    double force[3];    /* force applied on the rod at the end, in its free directions */
+    mf_loc loc;         /* of the end's mapping */
+} mf_end;
+
+typedef struct {
+    double s;        /* unstretched arc length of the point, in [0, L] */
+    double force[3]; /* dead force */
+} mf_point_load;
+
+/* A distributed load per unit unstretched length: uniform (n == 0) or a table linear in s. */
+typedef struct {
+    double uniform[3];
+    int n;               /* rows of the table, 0 when uniform */
+    double *s;           /* [n], strictly increasing, within [0, L] */
+    double (*value)[3];  /* [n] */
+} mf_dist_load;
+
+typedef struct {
+    int present;
+    double z;         /* level of the seabed */
+    double stiffness; /* normal reaction per unit length per unit penetration, > 0 */
+    double friction;  /* Coulomb coefficient, >= 0 */
+} mf_seabed;
+
+typedef struct {
+    mf_method method;
+    int nodes;          /* number of field nodes, >= 2 */
+    double *positions;  /* [nodes] strictly increasing from 0 to L, or NULL for even spacing */
+    double support;     /* support radius in nodal spacings (lrpim, rpim) */
+    mf_rbf_kind rbf;
+    double alpha_c, q;  /* RBF shape parameters (mq: (d^2 + alpha_c^2)^q; gaussian: exp(-alpha_c d^2);
+                           tps: |d|^q; log: |d|^q log|d|), d in nodal spacings */
+    int polynomial;     /* degree of the polynomial terms of the RBF interpolant */
+    int gauss;          /* Gauss points per quadrature piece */
+    mf_test_kind test;  /* lrpim only */
+} mf_discretization;
+
+typedef struct {
+    int steps;          /* load increments, >= 1 */
+    double tolerance;   /* Newton: relative residual norm */
+    int max_iterations;
+    mf_initial initial;
+} mf_analysis;
+
+/* One key moved by a stage: the numeric key at `path` goes linearly to `target`. */
+typedef struct {
+    char *path;      /* dotted path, as in --set: "ends.end.position", "rod.length" */
+    int n;           /* number of doubles at that key (1 for a scalar, 3 for a vector) */
+    double *target;  /* [n] */
+    mf_loc loc;
+} mf_stage_set;
+
+typedef struct {
+    int steps;
+    int nset;
+    mf_stage_set *set;
+    mf_loc loc;
+} mf_stage;
+
+typedef struct {
+    char *directory; /* NULL: the current directory's "results" unless -o is given */
+    int samples;     /* 0: none */
+} mf_output;
+
+typedef struct {
+    char *source;    /* the model file's name, for diagnostics */
+    char *title;     /* may be NULL */
+    struct {
+        double length;   /* L > 0 */
+        double EI;       /* >= 0 */
+        double EA;       /* > 0, INFINITY for an inextensible rod */
+        mf_law law;
+        double weight;   /* submerged weight per unit unstretched length, along -z */
+        mf_dist_load load;
+        mf_loc loc;
+    } rod;
+    mf_end start, end;
+    int npoint;
+    mf_point_load *point; /* [npoint] */
+    mf_seabed seabed;
+    mf_discretization disc;
+    mf_analysis analysis;
+    int nstage;
+    mf_stage *stage;
+    mf_output output;
+} mf_model;
+
+/* A model with every default filled in and no loads: what a file with `rod: {length, EA}` gives. */
+void mf_model_defaults(mf_model *m);
+
+/* Reads, overrides (`--set`, in order) and validates a model file. On failure returns NULL and
+ * fills err with file:line:col and the rule that was broken. */
+mf_model *mf_model_read(const char *path, int nset, const char *const *sets, mf_error *err);
+
+/* The same from text in memory; `name` is used in diagnostics. */
+mf_model *mf_model_parse(const char *text, size_t len, const char *name, int nset,
+                         const char *const *sets, mf_error *err);
+
+/* Writes the resolved model as YAML (what `mfrod check` prints). Returns 0 or -1 on I/O error. */
+int mf_model_write_yaml(const mf_model *m, FILE *out);
+
+/* The doubles behind a numeric key of the model ("rod.length", "ends.end.position",
+ * "point_loads.0.force", "seabed.z", ...): their address and count, or NULL if the path is not a
+ * numeric key. Stages use it to move keys; the same paths as --set. */
+double *mf_model_numeric(mf_model *m, const char *path, int *count);
+
+/* Validates a model after a change (stage step): the same rules as reading, without locations. */
+int mf_model_validate(const mf_model *m, mf_error *err);
+
+mf_model *mf_model_copy(const mf_model *m);
+void mf_model_free(mf_model *m);
+
+#endif

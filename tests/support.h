@@ -1,0 +1,18 @@
+/* Shared helpers for the cmocka tests: numeric comparisons that print what they compare. */
+#ifndef MF_TEST_SUPPORT_H
+#define MF_TEST_SUPPORT_H
+
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+/* Fails the test unless |got - want| <= tol; prints both with what. */
+void mf_assert_close(double got, double want, double tol, const char *what);
+/* Fails the test unless |got - want| <= tol * max(|want|, floor). */
+void mf_assert_rel(double got, double want, double tol, double floor, const char *what);
+/* A path inside the source tree (examples/, tests/data/): static buffer, valid until next call. */
+const char *mf_test_path(const char *relative);
+
+#endif
