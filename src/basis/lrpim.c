@@ -1,0 +1,231 @@
+/* The paper's method: Hermite RPIM trial functions (FORMULATION §6) on a support of radius
+ * `support` nodal spacings, quadratic PIM tension (§7), and local Petrov-Galerkin test functions
+ * per node (§8): cubic Hermite functions on the node's two neighbouring intervals (default; a
+ * partition of unity, so the force equations sum to exact global equilibrium) or the quartic
+ * weight W of §8 with its first moment. */
+#include "basis/hrpim.h"
+#include "basis/pim.h"
+#include "basis/table.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#define TENSION_NODES 3
+
+typedef struct {
+    mf_hrpim_params hp;
+    mf_hrpim_work work;
+    double support;   /* radius in spacings of the interval holding the point */
+    mf_test_kind test;
+    int nmin;         /* fewest support nodes: enough for the polynomial terms */
+    double *rho;      /* [n] quartic test domain radius of each node */
+    double N[4 * MF_EVAL_MAX / 2], H[4 * MF_EVAL_MAX / 2];
+} lrpim_impl;
+
+/* The support of a point in interval I: nodes within support*h of s_ref, at least nmin of them
+ * (extended toward the interval's centre side that has room). */
+static void support_range(const mf_basis *b, const lrpim_impl *p, int I, double s_ref, int *j0,
+                          int *j1)
+{
+    const double *s = b->node_s;
+    int n = b->nnodes;
+    double h = s[I + 1] - s[I], ds = p->support * h, eps = 1e-12 * h;
+    int lo = I, hi = I + 1;
+    while (lo > 0 && s_ref - s[lo - 1] <= ds + eps) lo--;
+    while (hi < n - 1 && s[hi + 1] - s_ref <= ds + eps) hi++;
+    double centre = 0.5 * (s[I] + s[I + 1]);
+    while (hi - lo + 1 < p->nmin && (lo > 0 || hi < n - 1)) {
+        if (lo == 0)
+            hi++;
+        else if (hi == n - 1)
+            lo--;
+        else if (centre - s[lo - 1] <= s[hi + 1] - centre)
+            lo--;
+        else
+            hi++;
+    }
+    int cap = MF_EVAL_MAX / 2;
+    while (hi - lo + 1 > cap) {
+        if (s_ref - s[lo] > s[hi] - s_ref)
+            lo++;
+        else
+            hi--;
+    }
+    *j0 = lo;
+    *j1 = hi;
+}
+
+/* Cubic Hermite functions on [s_I, s_I + l] (FORMULATION §5): value and slope of both ends. */
+static void hermite_cubics(double xi, double l, double A[4][3])
+{
+    double x2 = xi * xi, x3 = x2 * xi;
+    A[0][0] = 1 - 3 * x2 + 2 * x3;
+    A[0][1] = (-6 * xi + 6 * x2) / l;
+    A[0][2] = (-6 + 12 * xi) / (l * l);
+    A[1][0] = l * (xi - 2 * x2 + x3);
+    A[1][1] = 1 - 4 * xi + 3 * x2;
+    A[1][2] = (-4 + 6 * xi) / l;
+    A[2][0] = 3 * x2 - 2 * x3;
+    A[2][1] = (6 * xi - 6 * x2) / l;
+    A[2][2] = (6 - 12 * xi) / (l * l);
+    A[3][0] = l * (-x2 + x3);
+    A[3][1] = -2 * xi + 3 * x2;
+    A[3][2] = (-2 + 6 * xi) / l;
+}
+
+static int lrpim_eval(mf_basis *b, double s, double s_ref, mf_eval *e)
+{
+    lrpim_impl *p = b->impl;
+    const double *sn = b->node_s;
+    int n = b->nnodes;
+    int I = mf_interval(n, sn, s_ref);
+    double h = sn[I + 1] - sn[I];
+
+    /* Trial functions: Hermite RPIM on the support. */
+    int j0, j1;
+    support_range(b, p, I, s_ref, &j0, &j1);
+    int ns = j1 - j0 + 1;
+    int rc = mf_hrpim_eval(&p->hp, &p->work, s, ns, sn + j0, h, p->N, p->H);
+    if (rc != MF_OK) return rc;
+    e->ntrial = 2 * ns;
+    for (int i = 0; i < ns; i++) {
+        e->trial_slot[2 * i] = 2 * (j0 + i);
+        e->trial_slot[2 * i + 1] = 2 * (j0 + i) + 1;
+        for (int a = 0; a < 4; a++) {
+            e->trial[2 * i][a] = p->N[a * ns + i];
+            e->trial[2 * i + 1][a] = p->H[a * ns + i];
+        }
+    }
+
+    /* Tension: quadratic through the three nodes nearest to the piece. */
+    int k0 = mf_pim_nearest(n, sn, s_ref, n < TENSION_NODES ? n : TENSION_NODES);
+    int nk = n < TENSION_NODES ? n : TENSION_NODES;
+    e->nlam = nk;
+    mf_pim_lagrange(nk, sn + k0, s, e->lam);
+    for (int k = 0; k < nk; k++) e->lam_slot[k] = k0 + k;
+
+    /* Test functions of the nodes whose local domain holds the piece. */
+    e->ntest = e->ncon = 0;
+    if (p->test == MF_TEST_HERMITE) {
+        double A[4][3];
+        hermite_cubics((s - sn[I]) / h, h, A);
+        for (int k = 0; k < 4; k++) {
+            e->test_slot[k] = 2 * I + k; /* 2I, 2I+1, 2(I+1), 2(I+1)+1 */
+            for (int a = 0; a < 3; a++) e->test[k][a] = A[k][a];
+        }
+        e->ntest = 4;
+        e->con_slot[0] = I;
+        e->con[0] = A[0][0];
+        e->con_slot[1] = I + 1;
+        e->con[1] = A[2][0];
+        e->ncon = 2;
+    } else {
+        for (int J = I; J <= I + 1; J++) {
+            double rho = p->rho[J], x = s - sn[J];
+            if (fabs(s_ref - sn[J]) >= rho) continue;
+            double t = x / rho, W = (1 - t * t) * (1 - t * t);
+            double W1 = -4 * x * (1 - t * t) / (rho * rho);
+            double W2 = (-4 + 12 * t * t) / (rho * rho);
+            int k = e->ntest;
+            e->test_slot[k] = 2 * J;
+            e->test[k][0] = W;
+            e->test[k][1] = W1;
+            e->test[k][2] = W2;
+            e->test_slot[k + 1] = 2 * J + 1;
+            e->test[k + 1][0] = x * W;
+            e->test[k + 1][1] = W + x * W1;
+            e->test[k + 1][2] = 2 * W1 + x * W2;
+            e->ntest += 2;
+            e->con_slot[e->ncon] = J;
+            e->con[e->ncon++] = W;
+        }
+    }
+    return MF_OK;
+}
+
+static int lrpim_breakpoints(const mf_basis *b, double **out, int *nout)
+{
+    const lrpim_impl *p = b->impl;
+    const double *s = b->node_s;
+    int n = b->nnodes;
+    /* Per interval: its ends, the support switches s_j +- support*h, the tension switch, the
+     * quartic domain ends. Bounded by a few per node within the support. */
+    int reach = (int)ceil(p->support) + 2;
+    size_t cap = (size_t)n * (size_t)(4 * reach + 8) + 8;
+    double *bp = malloc(sizeof(double) * cap);
+    if (!bp) return -1;
+    int k = 0;
+    for (int I = 0; I + 1 < n; I++) {
+        double a = s[I], c = s[I + 1], h = c - a, ds = p->support * h;
+        bp[k++] = a;
+        int lo = I - reach < 0 ? 0 : I - reach, hi = I + 1 + reach > n - 1 ? n - 1 : I + 1 + reach;
+        for (int j = lo; j <= hi; j++) {
+            double x1 = s[j] - ds, x2 = s[j] + ds;
+            if (x1 > a && x1 < c) bp[k++] = x1;
+            if (x2 > a && x2 < c) bp[k++] = x2;
+        }
+        if (I >= 1 && I + 2 <= n - 1) {
+            double m = 0.5 * (s[I - 1] + s[I + 2]);
+            if (m > a && m < c) bp[k++] = m;
+        }
+        if (p->test == MF_TEST_QUARTIC) {
+            if (a + p->rho[I] < c) bp[k++] = a + p->rho[I];
+            if (c - p->rho[I + 1] > a) bp[k++] = c - p->rho[I + 1];
+        }
+    }
+    bp[k++] = s[n - 1];
+    *out = bp;
+    *nout = k;
+    return 0;
+}
+
+static void lrpim_destroy(mf_basis *b)
+{
+    lrpim_impl *p = b->impl;
+    if (!p) return;
+    mf_hrpim_work_free(&p->work);
+    free(p->rho);
+    free(p);
+    b->impl = NULL;
+}
+
+mf_basis *mf_basis_lrpim(const mf_model *m, int n, const double *node_s, mf_error *err)
+{
+    mf_basis *b = mf_basis_alloc(n, node_s, n);
+    lrpim_impl *p = b ? calloc(1, sizeof *p) : NULL;
+    if (!p) {
+        mf_basis_free(b);
+        mf_error_set(err, MF_ENOMEM, "out of memory");
+        return NULL;
+    }
+    b->name = "lrpim";
+    b->impl = p;
+    b->eval = lrpim_eval;
+    b->breakpoints = lrpim_breakpoints;
+    b->destroy = lrpim_destroy;
+    b->gauss = m->disc.gauss;
+    for (int j = 0; j < n; j++) {
+        b->scal_block[j] = j;
+        b->scal_s[j] = node_s[j];
+    }
+    p->hp.rbf = mf_rbf_get(m->disc.rbf);
+    p->hp.alpha_c = m->disc.alpha_c;
+    p->hp.q = m->disc.q;
+    p->hp.m = m->disc.polynomial + 1;
+    p->support = m->disc.support;
+    p->test = m->disc.test;
+    p->nmin = (p->hp.m + 1) / 2 + 1;
+    if (p->nmin < 3) p->nmin = 3;
+    p->rho = malloc(sizeof(double) * (size_t)n);
+    if (!p->rho || mf_hrpim_work_init(&p->work, MF_EVAL_MAX / 2, p->hp.m) != MF_OK) {
+        mf_basis_free(b);
+        mf_error_set(err, MF_ENOMEM, "out of memory");
+        return NULL;
+    }
+    for (int j = 0; j < n; j++) {
+        double left = j > 0 ? node_s[j] - node_s[j - 1] : INFINITY;
+        double right = j < n - 1 ? node_s[j + 1] - node_s[j] : INFINITY;
+        p->rho[j] = left < right ? left : right;
+    }
+    return b;
+}

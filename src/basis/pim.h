@@ -1,0 +1,15 @@
+/* Polynomial point interpolation for the tension and tabulated loads (FORMULATION §7): Lagrange
+ * polynomials through the nodes nearest to a point, with the Kronecker delta property. */
+#ifndef MF_PIM_H
+#define MF_PIM_H
+
+/* Lagrange basis through sn[0..n) evaluated at s: L[i]. */
+void mf_pim_lagrange(int n, const double *sn, double s, double *L);
+
+/* First index of the k nodes of s[0..n) nearest to x (a contiguous run), k <= n. */
+int mf_pim_nearest(int n, const double *s, double x, int k);
+
+/* Index I of the interval [s_I, s_I+1] that contains x (clamped to 0..n-2). */
+int mf_interval(int n, const double *s, double x);
+
+#endif

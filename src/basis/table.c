@@ -1,0 +1,218 @@
+/* The quadrature table all discretizations fill (DESIGN.md), Gauss-Legendre on pieces between
+ * breakpoints, and the unknown numbering shared by every method. */
+#include "basis/table.h"
+
+#include <gsl/gsl_integration.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+mf_basis *mf_basis_alloc(int n, const double *node_s, int nscal)
+{
+    mf_basis *b = calloc(1, sizeof *b);
+    if (!b) return NULL;
+    b->nnodes = n;
+    b->nscal = nscal;
+    b->node_s = malloc(sizeof(double) * (size_t)n);
+    b->scal_block = malloc(sizeof(int) * (size_t)nscal);
+    b->scal_s = malloc(sizeof(double) * (size_t)nscal);
+    if (!b->node_s || !b->scal_block || !b->scal_s) {
+        mf_basis_free(b);
+        return NULL;
+    }
+    memcpy(b->node_s, node_s, sizeof(double) * (size_t)n);
+    return b;
+}
+
+void mf_basis_free(mf_basis *b)
+{
+    if (!b) return;
+    if (b->destroy) b->destroy(b);
+    free(b->node_s);
+    free(b->scal_block);
+    free(b->scal_s);
+    free(b);
+}
+
+mf_basis *mf_basis_create(const mf_model *m, int n, const double *node_s, mf_error *err)
+{
+    switch (m->disc.method) {
+    case MF_METHOD_LRPIM:
+        return mf_basis_lrpim(m, n, node_s, err);
+    default:
+        mf_error_set(err, MF_EINPUT, "discretization.method: this method is not available yet");
+        return NULL;
+    }
+}
+
+static int grow(void **p, size_t *cap, size_t need, size_t elem)
+{
+    if (need <= *cap) return 0;
+    size_t c = *cap ? *cap : 256;
+    while (c < need) c *= 2;
+    void *q = realloc(*p, c * elem);
+    if (!q) return -1;
+    *p = q;
+    *cap = c;
+    return 0;
+}
+
+static int table_append(mf_table *t, double s, double w, const mf_eval *e)
+{
+    if (t->nq >= t->cq) {
+        int c = t->cq ? 2 * t->cq : 256;
+        mf_qpoint *q = realloc(t->q, sizeof *q * (size_t)c);
+        if (!q) return -1;
+        t->q = q;
+        t->cq = c;
+    }
+    size_t cap;
+    cap = t->ctrial;
+    if (grow((void **)&t->trial_slot, &cap, t->ntrial + e->ntrial, sizeof(int))) return -1;
+    cap = t->ctrial;
+    if (grow((void **)&t->trial, &cap, t->ntrial + e->ntrial, sizeof(double[4]))) return -1;
+    t->ctrial = cap;
+    cap = t->ctest;
+    if (grow((void **)&t->test_slot, &cap, t->ntest + e->ntest, sizeof(int))) return -1;
+    cap = t->ctest;
+    if (grow((void **)&t->test, &cap, t->ntest + e->ntest, sizeof(double[3]))) return -1;
+    t->ctest = cap;
+    cap = t->clam;
+    if (grow((void **)&t->lam_slot, &cap, t->nlam + e->nlam, sizeof(int))) return -1;
+    cap = t->clam;
+    if (grow((void **)&t->lam, &cap, t->nlam + e->nlam, sizeof(double))) return -1;
+    t->clam = cap;
+    cap = t->ccon;
+    if (grow((void **)&t->con_slot, &cap, t->ncon + e->ncon, sizeof(int))) return -1;
+    cap = t->ccon;
+    if (grow((void **)&t->con, &cap, t->ncon + e->ncon, sizeof(double))) return -1;
+    t->ccon = cap;
+
+    mf_qpoint *q = &t->q[t->nq++];
+    q->s = s;
+    q->w = w;
+    q->trial = (int)t->ntrial;
+    q->ntrial = e->ntrial;
+    q->test = (int)t->ntest;
+    q->ntest = e->ntest;
+    q->lam = (int)t->nlam;
+    q->nlam = e->nlam;
+    q->con = (int)t->ncon;
+    q->ncon = e->ncon;
+    memcpy(t->trial_slot + t->ntrial, e->trial_slot, sizeof(int) * (size_t)e->ntrial);
+    memcpy(t->trial + t->ntrial, e->trial, sizeof(double[4]) * (size_t)e->ntrial);
+    memcpy(t->test_slot + t->ntest, e->test_slot, sizeof(int) * (size_t)e->ntest);
+    memcpy(t->test + t->ntest, e->test, sizeof(double[3]) * (size_t)e->ntest);
+    memcpy(t->lam_slot + t->nlam, e->lam_slot, sizeof(int) * (size_t)e->nlam);
+    memcpy(t->lam + t->nlam, e->lam, sizeof(double) * (size_t)e->nlam);
+    memcpy(t->con_slot + t->ncon, e->con_slot, sizeof(int) * (size_t)e->ncon);
+    memcpy(t->con + t->ncon, e->con, sizeof(double) * (size_t)e->ncon);
+    t->ntrial += (size_t)e->ntrial;
+    t->ntest += (size_t)e->ntest;
+    t->nlam += (size_t)e->nlam;
+    t->ncon += (size_t)e->ncon;
+    return 0;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+int mf_table_build(mf_basis *b, const double *extra, int nextra, mf_table *t, mf_error *err)
+{
+    memset(t, 0, sizeof *t);
+    double *bp = NULL;
+    int nbp = 0;
+    if (b->breakpoints(b, &bp, &nbp)) return mf_error_set(err, MF_ENOMEM, "out of memory");
+    double L = b->node_s[b->nnodes - 1];
+    double *all = malloc(sizeof(double) * (size_t)(nbp + nextra));
+    if (!all) {
+        free(bp);
+        return mf_error_set(err, MF_ENOMEM, "out of memory");
+    }
+    int n = 0;
+    for (int i = 0; i < nbp; i++) all[n++] = bp[i];
+    for (int i = 0; i < nextra; i++)
+        if (extra[i] > 0.0 && extra[i] < L) all[n++] = extra[i];
+    free(bp);
+    qsort(all, (size_t)n, sizeof(double), cmp_double);
+    /* Merge points closer than a rounding-level fraction of the local spacing. */
+    int u = 0;
+    double tiny = 1e-12 * L;
+    for (int i = 0; i < n; i++)
+        if (u == 0 || all[i] - all[u - 1] > tiny) all[u++] = all[i];
+    gsl_integration_glfixed_table *gl = gsl_integration_glfixed_table_alloc((size_t)b->gauss);
+    mf_eval *e = malloc(sizeof *e);
+    int status = MF_OK;
+    if (!gl || !e) status = mf_error_set(err, MF_ENOMEM, "out of memory");
+    for (int i = 0; status == MF_OK && i + 1 < u; i++) {
+        double a = all[i], c = all[i + 1], mid = 0.5 * (a + c);
+        for (int g = 0; g < b->gauss; g++) {
+            double s, w;
+            gsl_integration_glfixed_point(a, c, (size_t)g, &s, &w, gl);
+            int rc = b->eval(b, s, mid, e);
+            if (rc != MF_OK) {
+                status = mf_error_set(err, MF_EINPUT,
+                                      "the %s shape functions are singular at s = %g: too few "
+                                      "nodes in the support for the polynomial degree (raise "
+                                      "discretization.support or lower discretization.polynomial)",
+                                      b->name, s);
+                break;
+            }
+            if (table_append(t, s, w, e)) {
+                status = mf_error_set(err, MF_ENOMEM, "out of memory");
+                break;
+            }
+        }
+    }
+    free(e);
+    free(all);
+    if (gl) gsl_integration_glfixed_table_free(gl);
+    if (status != MF_OK) mf_table_free(t);
+    return status;
+}
+
+void mf_table_free(mf_table *t)
+{
+    free(t->q);
+    free(t->trial_slot);
+    free(t->test_slot);
+    free(t->lam_slot);
+    free(t->con_slot);
+    free(t->trial);
+    free(t->test);
+    free(t->lam);
+    free(t->con);
+    memset(t, 0, sizeof *t);
+}
+
+int mf_layout_build(const mf_basis *b, int d, mf_layout *l)
+{
+    int n = b->nnodes;
+    l->d = d;
+    l->vec_dof = malloc(sizeof(int) * 2 * (size_t)n);
+    l->scal_dof = malloc(sizeof(int) * (size_t)b->nscal);
+    if (!l->vec_dof || !l->scal_dof) {
+        mf_layout_free(l);
+        return MF_ENOMEM;
+    }
+    /* Scalar slots are listed in block order by every basis. */
+    int dof = 0, k = 0;
+    for (int j = 0; j < n; j++) {
+        l->vec_dof[2 * j] = dof;
+        l->vec_dof[2 * j + 1] = dof + d;
+        dof += 2 * d;
+        while (k < b->nscal && b->scal_block[k] == j) l->scal_dof[k++] = dof++;
+    }
+    l->ndof = dof;
+    return k == b->nscal ? MF_OK : MF_EINTERNAL;
+}
+
+void mf_layout_free(mf_layout *l)
+{
+    free(l->vec_dof);
+    free(l->scal_dof);
+    l->vec_dof = l->scal_dof = NULL;
+}

@@ -1,0 +1,86 @@
+/* The basis table (DESIGN.md): every discretization is turned, once per node set, into a list of
+ * quadrature points, each with its weight, the test functions of the equations it contributes to
+ * and the trial functions of the unknowns it touches. The assembler reads only this. */
+#ifndef MF_TABLE_H
+#define MF_TABLE_H
+
+#include "model/model.h"
+
+#define MF_EVAL_MAX 64
+
+/* Slots: vector slot 2j is node j's position r_j, 2j+1 its slope r'_j (each d components);
+ * scalar slots are tension unknowns (one per node for lrpim; fem adds mid-cell ones). Equations
+ * are numbered like unknowns: the vector equation of slot k, the constraint of scalar slot m. */
+typedef struct {
+    int ntrial;                        /* position trial functions: N, N', N'', N''' */
+    int trial_slot[MF_EVAL_MAX];
+    double trial[MF_EVAL_MAX][4];
+    int ntest;                         /* vector test functions: v, v', v'' */
+    int test_slot[MF_EVAL_MAX];
+    double test[MF_EVAL_MAX][3];
+    int nlam;                          /* tension trial functions Λ_K */
+    int lam_slot[MF_EVAL_MAX];
+    double lam[MF_EVAL_MAX];
+    int ncon;                          /* constraint test functions μ */
+    int con_slot[MF_EVAL_MAX];
+    double con[MF_EVAL_MAX];
+} mf_eval;
+
+typedef struct mf_basis mf_basis;
+struct mf_basis {
+    const char *name;
+    int nnodes;
+    double *node_s;   /* [nnodes] unstretched arc length of the nodes */
+    int nscal;        /* scalar (tension) slots */
+    int *scal_block;  /* [nscal] the node block an unknown belongs to (for the unknown order) */
+    double *scal_s;   /* [nscal] where the tension unknown sits */
+    int gauss;        /* Gauss points per quadrature piece */
+    /* Trial and test functions at s; s_ref (inside the same quadrature piece) picks the support
+     * and test sets where they change at a piece's ends. Returns 0, MF_RETRY when singular. */
+    int (*eval)(mf_basis *b, double s, double s_ref, mf_eval *out);
+    /* Points where the functions change form, sorted, from 0 to L: the quadrature splits there. */
+    int (*breakpoints)(const mf_basis *b, double **bp, int *nbp);
+    void (*destroy)(mf_basis *b);
+    void *impl;
+};
+
+/* The discretization of the model's method on the nodes node_s[0..n) (copied). */
+mf_basis *mf_basis_create(const mf_model *m, int n, const double *node_s, mf_error *err);
+void mf_basis_free(mf_basis *b);
+
+/* Backends. */
+mf_basis *mf_basis_lrpim(const mf_model *m, int n, const double *node_s, mf_error *err);
+
+/* Allocates the common part of a basis (node positions copied, nscal slots). */
+mf_basis *mf_basis_alloc(int n, const double *node_s, int nscal);
+
+typedef struct {
+    double s, w;
+    int trial, ntrial, test, ntest, lam, nlam, con, ncon; /* offsets into the arrays below */
+} mf_qpoint;
+
+typedef struct {
+    int nq;
+    mf_qpoint *q;
+    int *trial_slot, *test_slot, *lam_slot, *con_slot;
+    double (*trial)[4], (*test)[3], *lam, *con;
+    size_t ntrial, ntest, nlam, ncon; /* used lengths */
+    size_t ctrial, ctest, clam, ccon; /* capacities */
+    int cq;
+} mf_table;
+
+/* Quadrature over [0, L] split at the basis's breakpoints and at extra[0..nextra) (load tables). */
+int mf_table_build(mf_basis *b, const double *extra, int nextra, mf_table *t, mf_error *err);
+void mf_table_free(mf_table *t);
+
+/* Unknown numbering: node by node, r_j (d), r'_j (d), then the scalar slots of block j. */
+typedef struct {
+    int d, ndof;
+    int *vec_dof;  /* [2 nnodes] first unknown of a vector slot */
+    int *scal_dof; /* [nscal] */
+} mf_layout;
+
+int mf_layout_build(const mf_basis *b, int d, mf_layout *l);
+void mf_layout_free(mf_layout *l);
+
+#endif

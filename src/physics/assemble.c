@@ -1,0 +1,152 @@
+/* The one assembler of every discretization (DESIGN.md). Terms and their tangents follow
+ * FORMULATION §8: bending EI r''·v'', tension λ r'·v', loads q·v, the seabed's penalty reaction
+ * k max(0, z_b - z) (§2.1), and the constraint ½(r'·r' - g(λ)) weighted by μ. */
+#include "physics/assemble.h"
+
+#include <math.h>
+#include <string.h>
+
+void mf_field_at(const mf_problem *p, const mf_eval *e, const double *U, mf_field *f)
+{
+    int d = p->d;
+    memset(f, 0, sizeof *f);
+    for (int j = 0; j < e->ntrial; j++) {
+        const double *u = U + p->lay.vec_dof[e->trial_slot[j]];
+        for (int a = 0; a < 4; a++)
+            for (int c = 0; c < d; c++) f->r[a][c] += e->trial[j][a] * u[c];
+    }
+    for (int k = 0; k < e->nlam; k++) f->lambda += e->lam[k] * U[p->lay.scal_dof[e->lam_slot[k]]];
+}
+
+/* The table's point q as an mf_eval view is not needed: the loops read the arrays directly. */
+int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_band *J)
+{
+    const mf_table *t = &p->table;
+    const mf_model *m = p->m;
+    int d = p->d, zc = d - 1;
+    double EI = p->EI;
+    int seabed = m->seabed.present;
+    double zb = m->seabed.z, kb = m->seabed.stiffness;
+    memset(R, 0, sizeof(double) * (size_t)p->lay.ndof);
+    if (J) mf_band_zero(J);
+
+    for (int iq = 0; iq < t->nq; iq++) {
+        const mf_qpoint *q = &t->q[iq];
+        const int *tslot = t->trial_slot + q->trial;
+        double(*tr)[4] = t->trial + q->trial;
+        /* Fields at the point. */
+        double r[3] = {0, 0, 0}, r1[3] = {0, 0, 0}, r2[3] = {0, 0, 0}, lam = 0.0;
+        for (int j = 0; j < q->ntrial; j++) {
+            const double *u = U + p->lay.vec_dof[tslot[j]];
+            for (int c = 0; c < d; c++) {
+                r[c] += tr[j][0] * u[c];
+                r1[c] += tr[j][1] * u[c];
+                r2[c] += tr[j][2] * u[c];
+            }
+        }
+        for (int k = 0; k < q->nlam; k++)
+            lam += t->lam[q->lam + k] * U[p->lay.scal_dof[t->lam_slot[q->lam + k]]];
+        double g, dg;
+        if (mf_stretch_law(p->law, p->EA, lam, &g, &dg) != MF_OK) return MF_RETRY;
+        double qv[3];
+        for (int c = 0; c < d; c++) qv[c] = lf * p->qload[iq][c];
+        double contact = 0.0; /* dq_z/dz = -k in contact */
+        if (seabed && r[zc] < zb) {
+            qv[zc] += kb * (zb - r[zc]);
+            contact = kb;
+        }
+        double w = q->w, rr = 0.0;
+        for (int c = 0; c < d; c++) rr += r1[c] * r1[c];
+
+        for (int e = 0; e < q->ntest; e++) {
+            int row = p->lay.vec_dof[t->test_slot[q->test + e]];
+            const double *v = t->test[q->test + e];
+            for (int c = 0; c < d; c++)
+                R[row + c] += w * (EI * r2[c] * v[2] + lam * r1[c] * v[1] - qv[c] * v[0]);
+            if (!J) continue;
+            for (int j = 0; j < q->ntrial; j++) {
+                int col = p->lay.vec_dof[tslot[j]];
+                double k = w * (EI * tr[j][2] * v[2] + lam * tr[j][1] * v[1]);
+                for (int c = 0; c < d; c++) mf_band_add(J, row + c, col + c, k);
+                if (contact != 0.0) mf_band_add(J, row + zc, col + zc, w * contact * tr[j][0] * v[0]);
+            }
+            for (int k = 0; k < q->nlam; k++) {
+                int col = p->lay.scal_dof[t->lam_slot[q->lam + k]];
+                double a = w * t->lam[q->lam + k] * v[1];
+                for (int c = 0; c < d; c++) mf_band_add(J, row + c, col, a * r1[c]);
+            }
+        }
+        for (int e = 0; e < q->ncon; e++) {
+            int row = p->lay.scal_dof[t->con_slot[q->con + e]];
+            double mu = w * t->con[q->con + e];
+            R[row] += mu * 0.5 * (rr - g);
+            if (!J) continue;
+            for (int j = 0; j < q->ntrial; j++) {
+                int col = p->lay.vec_dof[tslot[j]];
+                for (int c = 0; c < d; c++) mf_band_add(J, row, col + c, mu * r1[c] * tr[j][1]);
+            }
+            for (int k = 0; k < q->nlam; k++) {
+                int col = p->lay.scal_dof[t->lam_slot[q->lam + k]];
+                mf_band_add(J, row, col, -0.5 * mu * dg * t->lam[q->lam + k]);
+            }
+        }
+    }
+    /* Point loads and end forces: dead, so no tangent. */
+    for (int i = 0; i < p->npoint; i++) {
+        const mf_eval *e = &p->point_eval[i];
+        for (int k = 0; k < e->ntest; k++) {
+            int row = p->lay.vec_dof[e->test_slot[k]];
+            for (int c = 0; c < d; c++) R[row + c] -= lf * p->point_force[i][c] * e->test[k][0];
+        }
+    }
+    for (int i = 0; i < p->lay.ndof; i++)
+        if (!isfinite(R[i])) return MF_RETRY;
+    return MF_OK;
+}
+
+void mf_apply_ends(const mf_problem *p, const double *U, double *R, mf_band *J,
+                   double reaction[2][3])
+{
+    int d = p->d;
+    for (int e = 0; e < 2; e++) {
+        const mf_end_bc *b = &p->end[e];
+        int vrow = p->lay.vec_dof[2 * b->node], srow = p->lay.vec_dof[2 * b->node + 1];
+        if (reaction)
+            for (int c = 0; c < 3; c++)
+                reaction[e][c] = c < d && (b->fixed & (1u << c)) ? R[vrow + c] : 0.0;
+        for (int c = 0; c < d; c++) {
+            if (!(b->fixed & (1u << c))) continue;
+            R[vrow + c] = U[vrow + c] - b->target[c];
+            if (J) {
+                mf_band_zero_row(J, vrow + c);
+                *mf_band_at(J, vrow + c, vrow + c) = 1.0;
+            }
+        }
+        if (!b->clamp) continue;
+        /* Slope rows: t·R (the stretch stays free), then n_k·r' = 0. */
+        double rt = 0.0;
+        for (int c = 0; c < d; c++) rt += b->t[c] * R[srow + c];
+        if (J) {
+            int j0 = srow - p->kl < 0 ? 0 : srow - p->kl;
+            int j1 = srow + d - 1 + p->ku > p->lay.ndof - 1 ? p->lay.ndof - 1
+                                                             : srow + d - 1 + p->ku;
+            for (int col = j0; col <= j1; col++) {
+                double v = 0.0;
+                for (int c = 0; c < d; c++) {
+                    int row = srow + c;
+                    if (col >= row - J->kl && col <= row + J->ku) v += b->t[c] * *mf_band_at(J, row, col);
+                }
+                if (col >= srow - J->kl && col <= srow + J->ku) *mf_band_at(J, srow, col) = v;
+            }
+            for (int k = 1; k < d; k++) mf_band_zero_row(J, srow + k);
+            for (int k = 1; k < d; k++)
+                for (int c = 0; c < d; c++) *mf_band_at(J, srow + k, srow + c) = b->n[k - 1][c];
+        }
+        R[srow] = rt;
+        for (int k = 1; k < d; k++) {
+            double v = 0.0;
+            for (int c = 0; c < d; c++) v += b->n[k - 1][c] * U[srow + c];
+            R[srow + k] = v;
+        }
+    }
+}

@@ -1,0 +1,282 @@
+/* Building the discretized problem (problem.h): component space, node set, basis table, loads at
+ * the quadrature points, point-load test functions, end conditions and the tangent's band. */
+#include "physics/problem.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+int mf_stretch_law(mf_law law, double EA, double lambda, double *g, double *dg)
+{
+    if (isinf(EA)) {
+        *g = 1.0;
+        *dg = 0.0;
+        return MF_OK;
+    }
+    if (law == MF_LAW_GARRETT) {
+        *g = 1.0 + 2.0 * lambda / EA; /* ½(r'·r' - 1) = λ/EA */
+        *dg = 2.0 / EA;
+        return MF_OK;
+    }
+    /* hooke: ν = 1/(1 - λ/EA), so T = λν = EA(ν - 1) for a cable. */
+    double a = 1.0 - lambda / EA;
+    if (!(a > 1e-3)) return MF_RETRY;
+    *g = 1.0 / (a * a);
+    *dg = 2.0 / (EA * a * a * a);
+    return MF_OK;
+}
+
+double mf_lambda_of_stretch(mf_law law, double EA, double nu)
+{
+    if (isinf(EA)) return 0.0;
+    if (law == MF_LAW_GARRETT) return 0.5 * EA * (nu * nu - 1.0);
+    return EA * (1.0 - 1.0 / nu);
+}
+
+static int vec_has_y(const double v[3]) { return v[1] != 0.0; }
+
+int mf_model_is_planar(const mf_model *m)
+{
+    const mf_end *ends[2] = {&m->start, &m->end};
+    for (int e = 0; e < 2; e++) {
+        if (ends[e]->has_position && vec_has_y(ends[e]->position)) return 0;
+        if (ends[e]->has_tangent && vec_has_y(ends[e]->tangent)) return 0;
+        if (vec_has_y(ends[e]->force)) return 0;
+    }
+    if (vec_has_y(m->rod.load.uniform)) return 0;
+    for (int i = 0; i < m->rod.load.n; i++)
+        if (vec_has_y(m->rod.load.value[i])) return 0;
+    for (int i = 0; i < m->npoint; i++)
+        if (vec_has_y(m->point[i].force)) return 0;
+    return 1;
+}
+
+double *mf_model_nodes(const mf_model *m)
+{
+    int n = m->disc.nodes;
+    double *s = malloc(sizeof(double) * (size_t)n);
+    if (!s) return NULL;
+    if (m->disc.positions) {
+        memcpy(s, m->disc.positions, sizeof(double) * (size_t)n);
+    } else {
+        for (int i = 0; i < n; i++) s[i] = m->rod.length * (double)i / (double)(n - 1);
+        s[n - 1] = m->rod.length;
+    }
+    return s;
+}
+
+/* Model vector -> component space. */
+static void to_comp(const mf_problem *p, const double v[3], double out[3])
+{
+    for (int c = 0; c < 3; c++) out[c] = c < p->d ? v[p->axis[c]] : 0.0;
+}
+
+static void dist_load_at(const mf_model *m, double s, double q[3])
+{
+    const mf_dist_load *ld = &m->rod.load;
+    for (int a = 0; a < 3; a++) q[a] = ld->uniform[a];
+    if (ld->n > 0) {
+        int k = 0;
+        if (s <= ld->s[0]) {
+            for (int a = 0; a < 3; a++) q[a] = ld->value[0][a];
+        } else if (s >= ld->s[ld->n - 1]) {
+            for (int a = 0; a < 3; a++) q[a] = ld->value[ld->n - 1][a];
+        } else {
+            while (k + 1 < ld->n - 1 && ld->s[k + 1] <= s) k++;
+            double t = (s - ld->s[k]) / (ld->s[k + 1] - ld->s[k]);
+            for (int a = 0; a < 3; a++)
+                q[a] = (1 - t) * ld->value[k][a] + t * ld->value[k + 1][a];
+        }
+    }
+    q[2] -= m->rod.weight;
+}
+
+/* Orthonormal normals to a unit vector t in d dimensions. */
+static void normals(int d, const double t[3], double n[2][3])
+{
+    if (d == 2) {
+        n[0][0] = -t[1];
+        n[0][1] = t[0];
+        n[0][2] = 0.0;
+        return;
+    }
+    /* Pick the axis least aligned with t, Gram-Schmidt, then the cross product. */
+    int k = 0;
+    for (int a = 1; a < 3; a++)
+        if (fabs(t[a]) < fabs(t[k])) k = a;
+    double e[3] = {0, 0, 0};
+    e[k] = 1.0;
+    double dot = t[k];
+    double len = 0.0;
+    for (int a = 0; a < 3; a++) {
+        n[0][a] = e[a] - dot * t[a];
+        len += n[0][a] * n[0][a];
+    }
+    len = sqrt(len);
+    for (int a = 0; a < 3; a++) n[0][a] /= len;
+    n[1][0] = t[1] * n[0][2] - t[2] * n[0][1];
+    n[1][1] = t[2] * n[0][0] - t[0] * n[0][2];
+    n[1][2] = t[0] * n[0][1] - t[1] * n[0][0];
+}
+
+static void build_end(mf_problem *p, const mf_end *e, int node)
+{
+    mf_end_bc *b = &p->end[node == 0 ? 0 : 1];
+    memset(b, 0, sizeof *b);
+    b->node = node;
+    for (int c = 0; c < p->d; c++) {
+        unsigned bit = p->axis[c] == 0 ? MF_FIX_X : p->axis[c] == 1 ? MF_FIX_Y : MF_FIX_Z;
+        if (e->fixed & bit) b->fixed |= 1u << c;
+    }
+    if (e->has_position) to_comp(p, e->position, b->target);
+    to_comp(p, e->force, b->force);
+    if (e->has_tangent) {
+        b->clamp = 1;
+        to_comp(p, e->tangent, b->t);
+        double len = 0.0;
+        for (int c = 0; c < p->d; c++) len += b->t[c] * b->t[c];
+        len = sqrt(len);
+        for (int c = 0; c < p->d; c++) b->t[c] /= len;
+        normals(p->d, b->t, b->n);
+    }
+}
+
+static void band_of(mf_problem *p)
+{
+    const mf_table *t = &p->table;
+    int d = p->d, kl = 0, ku = 0;
+    for (int q = 0; q < t->nq; q++) {
+        const mf_qpoint *qp = &t->q[q];
+        int rmin = 1 << 30, rmax = -1, cmin = 1 << 30, cmax = -1;
+        for (int e = 0; e < qp->ntest; e++) {
+            int r = p->lay.vec_dof[t->test_slot[qp->test + e]];
+            if (r < rmin) rmin = r;
+            if (r + d - 1 > rmax) rmax = r + d - 1;
+        }
+        for (int e = 0; e < qp->ncon; e++) {
+            int r = p->lay.scal_dof[t->con_slot[qp->con + e]];
+            if (r < rmin) rmin = r;
+            if (r > rmax) rmax = r;
+        }
+        for (int j = 0; j < qp->ntrial; j++) {
+            int c = p->lay.vec_dof[t->trial_slot[qp->trial + j]];
+            if (c < cmin) cmin = c;
+            if (c + d - 1 > cmax) cmax = c + d - 1;
+        }
+        for (int j = 0; j < qp->nlam; j++) {
+            int c = p->lay.scal_dof[t->lam_slot[qp->lam + j]];
+            if (c < cmin) cmin = c;
+            if (c > cmax) cmax = c;
+        }
+        if (rmax < 0 || cmax < 0) continue;
+        if (rmax - cmin > kl) kl = rmax - cmin;
+        if (cmax - rmin > ku) ku = cmax - rmin;
+    }
+    /* A clamp combines the d slope rows of its node into one: allow for it. */
+    p->kl = kl + d;
+    p->ku = ku + d;
+}
+
+int mf_problem_refresh(mf_problem *p, mf_error *err)
+{
+    const mf_model *m = p->m;
+    int rc;
+    p->EI = m->rod.EI;
+    p->EA = m->rod.EA;
+    p->law = m->rod.law;
+    double total[3] = {0, 0, 0};
+    for (int q = 0; q < p->table.nq; q++) {
+        double v[3];
+        dist_load_at(m, p->table.q[q].s, v);
+        to_comp(p, v, p->qload[q]);
+        for (int a = 0; a < 3; a++) total[a] += fabs(v[a]) * p->table.q[q].w;
+    }
+    build_end(p, &m->start, 0);
+    build_end(p, &m->end, p->basis->nnodes - 1);
+    /* Point loads, then the two end forces, all as -f·v(s_p) on the equations. */
+    for (int i = 0; i < p->npoint; i++) {
+        double s, f[3];
+        if (i < m->npoint) {
+            s = m->point[i].s;
+            memcpy(f, m->point[i].force, sizeof f);
+        } else {
+            const mf_end *e = i == m->npoint ? &m->start : &m->end;
+            s = i == m->npoint ? 0.0 : p->L;
+            memcpy(f, e->force, sizeof f);
+        }
+        for (int a = 0; a < 3; a++) total[a] += fabs(f[a]);
+        to_comp(p, f, p->point_force[i]);
+        /* The piece on the inner side of an end, else the point itself picks the support. */
+        double ref = s;
+        if (s <= 0.0) ref = 0.25 * (p->basis->node_s[1] - p->basis->node_s[0]);
+        if (s >= p->L) ref = p->L - 0.25 * (p->L - p->basis->node_s[p->basis->nnodes - 2]);
+        rc = p->basis->eval(p->basis, s, ref, &p->point_eval[i]);
+        if (rc != MF_OK) return mf_error_set(err, MF_EINPUT, "shape functions singular at s = %g", s);
+    }
+    double scale = sqrt(total[0] * total[0] + total[1] * total[1] + total[2] * total[2]);
+    double bend = p->EI / (p->L * p->L);
+    p->load_scale = scale > bend ? scale : bend;
+    if (!(p->load_scale > 0.0)) p->load_scale = isfinite(p->EA) ? p->EA : 1.0; /* displacement only */
+    return MF_OK;
+}
+
+int mf_problem_build(mf_problem *p, const mf_model *m, mf_error *err)
+{
+    memset(p, 0, sizeof *p);
+    p->m = m;
+    p->d = mf_model_is_planar(m) ? 2 : 3;
+    if (p->d == 2) {
+        p->axis[0] = 0;
+        p->axis[1] = 2;
+    } else {
+        p->axis[0] = 0;
+        p->axis[1] = 1;
+        p->axis[2] = 2;
+    }
+    p->L = m->rod.length;
+
+    double *nodes = mf_model_nodes(m);
+    if (!nodes) return mf_error_set(err, MF_ENOMEM, "out of memory");
+    p->basis = mf_basis_create(m, m->disc.nodes, nodes, err);
+    free(nodes);
+    if (!p->basis) return err ? err->code : MF_EINPUT;
+    int rc = mf_table_build(p->basis, m->rod.load.s, m->rod.load.n, &p->table, err);
+    if (rc != MF_OK) {
+        mf_problem_free(p);
+        return rc;
+    }
+    if (mf_layout_build(p->basis, p->d, &p->lay) != MF_OK) {
+        mf_problem_free(p);
+        return mf_error_set(err, MF_ENOMEM, "out of memory");
+    }
+
+    p->qload = malloc(sizeof(double[3]) * (size_t)(p->table.nq > 0 ? p->table.nq : 1));
+    p->npoint = m->npoint + 2;
+    p->point_eval = malloc(sizeof(mf_eval) * (size_t)p->npoint);
+    p->point_force = malloc(sizeof(double[3]) * (size_t)p->npoint);
+    if (!p->qload || !p->point_eval || !p->point_force) {
+        mf_problem_free(p);
+        return mf_error_set(err, MF_ENOMEM, "out of memory");
+    }
+    rc = mf_problem_refresh(p, err);
+    if (rc != MF_OK) {
+        mf_problem_free(p);
+        return rc;
+    }
+    band_of(p);
+    return MF_OK;
+}
+
+void mf_problem_free(mf_problem *p)
+{
+    mf_basis_free(p->basis);
+    mf_table_free(&p->table);
+    mf_layout_free(&p->lay);
+    free(p->qload);
+    free(p->point_eval);
+    free(p->point_force);
+    p->basis = NULL;
+    p->qload = NULL;
+    p->point_eval = NULL;
+    p->point_force = NULL;
+}

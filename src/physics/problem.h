@@ -1,0 +1,58 @@
+/* The discretized problem: the model's physics in component space (planar x-z or 3D), the basis
+ * table, the unknown numbering, loads sampled at the quadrature points and point-load test
+ * functions, and the end conditions. Built once per node set (src/physics/problem.c). */
+#ifndef MF_PROBLEM_H
+#define MF_PROBLEM_H
+
+#include "basis/table.h"
+#include "model/model.h"
+
+typedef struct {
+    int node;        /* 0 or nnodes-1 */
+    unsigned fixed;  /* held components, bits in component space */
+    double target[3];/* held position, component space */
+    int clamp;
+    double t[3], n[2][3]; /* clamp frame: tangent direction and its normals (d-1 of them) */
+    double force[3]; /* applied end force, component space, full value */
+} mf_end_bc;
+
+typedef struct {
+    const mf_model *m; /* borrowed: the model in force for this node set */
+    int d;             /* 2: planar (x, z); 3: (x, y, z) */
+    int axis[3];       /* model axis of each component */
+    double L, EI, EA;
+    mf_law law;
+    mf_basis *basis;
+    mf_table table;
+    mf_layout lay;
+    int kl, ku;        /* band of the tangent */
+    double (*qload)[3];/* [nq] distributed load at each quadrature point, full value */
+    int npoint;        /* point loads (their test functions at s_p) */
+    mf_eval *point_eval;
+    double (*point_force)[3];
+    mf_end_bc end[2];
+    double load_scale; /* the force scale of the residual norm */
+} mf_problem;
+
+/* Builds the problem of model m (borrowed until mf_problem_free) on its node set. */
+int mf_problem_build(mf_problem *p, const mf_model *m, mf_error *err);
+void mf_problem_free(mf_problem *p);
+
+/* Re-reads what may change without a new node set (stiffnesses, loads, point loads, end
+ * conditions) from the model. */
+int mf_problem_refresh(mf_problem *p, mf_error *err);
+
+/* Whether the model is planar: every position, tangent, force and load has y = 0. */
+int mf_model_is_planar(const mf_model *m);
+
+/* Node positions of the model's discretization: evenly spaced or the given ones. Caller frees. */
+double *mf_model_nodes(const mf_model *m);
+
+/* Stretch law g(λ) of the constraint ½(r'·r' - g(λ)) = 0 and g'(λ) (FORMULATION §2.1).
+ * Returns MF_RETRY where the law is undefined (hooke: λ >= EA). */
+int mf_stretch_law(mf_law law, double EA, double lambda, double *g, double *dg);
+
+/* λ of a straight rod uniformly stretched to ν: g(λ) = ν² (initial states). */
+double mf_lambda_of_stretch(mf_law law, double EA, double nu);
+
+#endif

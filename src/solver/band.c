@@ -1,0 +1,107 @@
+/* Banded LU through LAPACK (dgbtrf, dgbtrs, dgbcon): cost O(n (kl + ku) kl) per factorization. */
+#include "solver/band.h"
+
+#include <lapacke.h>
+#include <stdlib.h>
+#include <string.h>
+
+size_t mf_band_bytes(int n, int kl, int ku)
+{
+    return sizeof(double) * (size_t)(2 * kl + ku + 1) * (size_t)n +
+           (sizeof(int) * 2 + sizeof(double) * 3) * (size_t)n;
+}
+
+int mf_band_init(mf_band *A, int n, int kl, int ku)
+{
+    memset(A, 0, sizeof *A);
+    A->n = n;
+    A->kl = kl;
+    A->ku = ku;
+    A->ldab = 2 * kl + ku + 1;
+    A->ab = calloc((size_t)A->ldab * (size_t)n, sizeof(double));
+    A->ipiv = malloc(sizeof(int) * (size_t)n);
+    A->work = malloc(sizeof(double) * 3 * (size_t)n);
+    A->iwork = malloc(sizeof(int) * (size_t)n);
+    A->r = malloc(sizeof(double) * (size_t)n);
+    A->c = malloc(sizeof(double) * (size_t)n);
+    if (!A->ab || !A->ipiv || !A->work || !A->iwork || !A->r || !A->c) {
+        mf_band_free(A);
+        return -1;
+    }
+    return 0;
+}
+
+void mf_band_free(mf_band *A)
+{
+    free(A->ab);
+    free(A->ipiv);
+    free(A->work);
+    free(A->iwork);
+    free(A->r);
+    free(A->c);
+    memset(A, 0, sizeof *A);
+}
+
+void mf_band_zero(mf_band *A)
+{
+    memset(A->ab, 0, sizeof(double) * (size_t)A->ldab * (size_t)A->n);
+}
+
+void mf_band_zero_row(mf_band *A, int i)
+{
+    int j0 = i - A->kl < 0 ? 0 : i - A->kl;
+    int j1 = i + A->ku > A->n - 1 ? A->n - 1 : i + A->ku;
+    for (int j = j0; j <= j1; j++) *mf_band_at(A, i, j) = 0.0;
+}
+
+int mf_band_factor(mf_band *A, double *rcond)
+{
+    double rowcnd, colcnd, amax, anorm = 0.0;
+    /* dgbequ reads the band at row offset ku of the factor storage: the matrix starts at kl. */
+    lapack_int info = LAPACKE_dgbequ_work(LAPACK_COL_MAJOR, A->n, A->n, A->kl, A->ku,
+                                          A->ab + A->kl, A->ldab, A->r, A->c, &rowcnd, &colcnd,
+                                          &amax);
+    if (info != 0) {
+        if (rcond) *rcond = 0.0;
+        return (int)info;
+    }
+    for (int j = 0; j < A->n; j++) {
+        int i0 = j - A->ku < 0 ? 0 : j - A->ku;
+        int i1 = j + A->kl > A->n - 1 ? A->n - 1 : j + A->kl;
+        for (int i = i0; i <= i1; i++) *mf_band_at(A, i, j) *= A->r[i] * A->c[j];
+    }
+    if (rcond) {
+        /* 1-norm: the largest column sum of |A| within the band. */
+        for (int j = 0; j < A->n; j++) {
+            int i0 = j - A->ku < 0 ? 0 : j - A->ku;
+            int i1 = j + A->kl > A->n - 1 ? A->n - 1 : j + A->kl;
+            double c = 0.0;
+            for (int i = i0; i <= i1; i++) {
+                double v = *mf_band_at(A, i, j);
+                c += v < 0 ? -v : v;
+            }
+            if (c > anorm) anorm = c;
+        }
+    }
+    info = LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, A->n, A->n, A->kl, A->ku, A->ab, A->ldab,
+                               A->ipiv);
+    if (info != 0) {
+        if (rcond) *rcond = 0.0;
+        return (int)info;
+    }
+    if (rcond) {
+        info = LAPACKE_dgbcon_work(LAPACK_COL_MAJOR, '1', A->n, A->kl, A->ku, A->ab, A->ldab,
+                                   A->ipiv, anorm, rcond, A->work, A->iwork);
+        if (info != 0) *rcond = 0.0;
+    }
+    return 0;
+}
+
+int mf_band_solve(mf_band *A, double *b)
+{
+    for (int i = 0; i < A->n; i++) b[i] *= A->r[i];
+    lapack_int info = LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', A->n, A->kl, A->ku, 1, A->ab,
+                                          A->ldab, A->ipiv, b, A->n);
+    for (int i = 0; i < A->n; i++) b[i] *= A->c[i];
+    return (int)info;
+}

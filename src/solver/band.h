@@ -1,0 +1,42 @@
+/* Banded matrices in LAPACK's general band storage and their LU solve (dgbtrf/dgbtrs), with a
+ * reciprocal condition estimate (dgbcon) so that a singular tangent becomes a clear message. */
+#ifndef MF_BAND_H
+#define MF_BAND_H
+
+#include <stddef.h>
+
+typedef struct {
+    int n, kl, ku, ldab;
+    double *ab;  /* ldab x n, column-major; A(i,j) at ab[(kl+ku+i-j) + j*ldab] */
+    int *ipiv;
+    double *work;
+    int *iwork;
+    double *r, *c; /* row and column equilibration of the last factorization (dgbequ) */
+} mf_band;
+
+int mf_band_init(mf_band *A, int n, int kl, int ku);
+void mf_band_free(mf_band *A);
+void mf_band_zero(mf_band *A);
+size_t mf_band_bytes(int n, int kl, int ku);
+
+static inline double *mf_band_at(mf_band *A, int i, int j)
+{
+    return &A->ab[(size_t)(A->kl + A->ku + i - j) + (size_t)j * (size_t)A->ldab];
+}
+static inline void mf_band_add(mf_band *A, int i, int j, double v)
+{
+    *mf_band_at(A, i, j) += v;
+}
+
+/* Zeroes row i within the band. */
+void mf_band_zero_row(mf_band *A, int i);
+
+/* Equilibrates rows and columns (dgbequ) and factors in place. Returns 0, or k > 0 when row or
+ * column k-1 is zero or U(k-1,k-1) is exactly zero. rcond gets the reciprocal condition number
+ * of the equilibrated matrix in the 1-norm (if not NULL). */
+int mf_band_factor(mf_band *A, double *rcond);
+
+/* Solves with the factors, b overwritten by the solution. */
+int mf_band_solve(mf_band *A, double *b);
+
+#endif

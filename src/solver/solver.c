@@ -1,0 +1,538 @@
+/* Newton with a backtracking line search, load stepping with cut-back, stages, and the record of
+ * converged steps (FORMULATION §9). The linear solve is the banded LU of band.c. */
+#include "solver/solver.h"
+#include "solver/initial.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define RCOND_MIN 1e-15
+#define FLOOR_STEP 1e-8
+
+static int realloc_state(mf_solver *s)
+{
+    int n = s->p.lay.ndof;
+    double *U = realloc(s->U, sizeof(double) * (size_t)n);
+    if (U) s->U = U;
+    double *R = realloc(s->R, sizeof(double) * (size_t)n);
+    if (R) s->R = R;
+    double *dU = realloc(s->dU, sizeof(double) * (size_t)n);
+    if (dU) s->dU = dU;
+    double *Ut = realloc(s->Ut, sizeof(double) * (size_t)n);
+    if (Ut) s->Ut = Ut;
+    double *rs = realloc(s->rowscale, sizeof(double) * (size_t)n);
+    if (rs) s->rowscale = rs;
+    double *cs = realloc(s->colscale, sizeof(double) * (size_t)n);
+    if (cs) s->colscale = cs;
+    double *Ut2 = realloc(s->Ut2, sizeof(double) * (size_t)n);
+    if (Ut2) s->Ut2 = Ut2;
+    if (!U || !R || !dU || !Ut || !rs || !cs || !Ut2) return MF_ENOMEM;
+    mf_band_free(&s->J);
+    if (mf_band_init(&s->J, n, s->p.kl, s->p.ku)) return MF_ENOMEM;
+    return MF_OK;
+}
+
+/* Row scales of the residual norm (see mf_solver_residual_norm). */
+static void row_scales(mf_solver *s)
+{
+    const mf_problem *p = &s->p;
+    int d = p->d, n = p->basis->nnodes;
+    double F = p->load_scale > 0 ? p->load_scale : 1.0;
+    double h = p->L / (double)(n - 1);
+    double K = isinf(p->EA) ? 1e4 : fmin(p->EA / F, 1e4);
+    for (int j = 0; j < n; j++) {
+        for (int c = 0; c < d; c++) {
+            s->rowscale[p->lay.vec_dof[2 * j] + c] = 1.0 / F;
+            s->rowscale[p->lay.vec_dof[2 * j + 1] + c] = 1.0 / (F * h);
+        }
+    }
+    for (int k = 0; k < p->basis->nscal; k++) s->rowscale[p->lay.scal_dof[k]] = K / h;
+    for (int j = 0; j < n; j++)
+        for (int c = 0; c < d; c++) {
+            s->colscale[p->lay.vec_dof[2 * j] + c] = 1.0 / p->L;
+            s->colscale[p->lay.vec_dof[2 * j + 1] + c] = 1.0;
+        }
+    for (int k = 0; k < p->basis->nscal; k++) s->colscale[p->lay.scal_dof[k]] = 1.0 / F;
+    /* End-condition rows: positions over L, clamp normals as they are. */
+    for (int e = 0; e < 2; e++) {
+        const mf_end_bc *b = &p->end[e];
+        for (int c = 0; c < d; c++)
+            if (b->fixed & (1u << c)) s->rowscale[p->lay.vec_dof[2 * b->node] + c] = 1.0 / p->L;
+        if (b->clamp)
+            for (int k = 1; k < d; k++) s->rowscale[p->lay.vec_dof[2 * b->node + 1] + k] = 1.0;
+    }
+}
+
+double mf_solver_residual_norm(const mf_solver *s, const double *R)
+{
+    double m = 0.0;
+    for (int i = 0; i < s->p.lay.ndof; i++) {
+        double v = fabs(R[i] * s->rowscale[i]);
+        if (!(v <= m)) m = v; /* NaN propagates */
+    }
+    return m;
+}
+
+/* Largest component of a correction in unknown units: positions over L, slopes as they are,
+ * tensions over the load scale. */
+static double step_norm(const mf_solver *s, const double *dU)
+{
+    double m = 0.0;
+    for (int i = 0; i < s->p.lay.ndof; i++) {
+        double v = fabs(dU[i] * s->colscale[i]);
+        if (!(v <= m)) m = v;
+    }
+    return m;
+}
+
+/* Residual with end conditions at state U, load factor lf; J too when asked. */
+static int evaluate(mf_solver *s, const double *U, double lf, double *R, mf_band *J,
+                    double reaction[2][3])
+{
+    int rc = mf_assemble(&s->p, U, lf, R, J);
+    if (rc != MF_OK) return rc;
+    mf_apply_ends(&s->p, U, R, J, reaction);
+    return MF_OK;
+}
+
+int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual, char *why,
+                     size_t whylen)
+{
+    int n = s->p.lay.ndof, maxit = s->m->analysis.max_iterations;
+    double tol = s->m->analysis.tolerance;
+    *iterations = 0;
+    int rc = evaluate(s, s->U, lf, s->R, &s->J, NULL);
+    if (rc != MF_OK) {
+        snprintf(why, whylen, "non-finite residual or stretch out of the law's range");
+        return MF_RETRY;
+    }
+    double norm = mf_solver_residual_norm(s, s->R);
+    for (int it = 1;; it++) {
+        *residual = norm;
+        if (norm <= tol) return MF_OK;
+        if (getenv("MF_DEBUG") && it > maxit) {
+            int im = 0;
+            for (int i = 0; i < n; i++)
+                if (fabs(s->R[i] * s->rowscale[i]) > fabs(s->R[im] * s->rowscale[im])) im = i;
+            fprintf(stderr, "max row %d of %d: R %.3e scale %.3e\n", im, n, s->R[im], s->rowscale[im]);
+        }
+        if (it > maxit) {
+            snprintf(why, whylen, "Newton did not converge in %d iterations (residual %.3g)",
+                     maxit, norm);
+            return MF_RETRY;
+        }
+        double rcond;
+        int info = mf_band_factor(&s->J, &rcond);
+        if (info != 0 || !(rcond > RCOND_MIN)) {
+            snprintf(why, whylen,
+                     "singular tangent (reciprocal condition %.2g) near unknown %d: the rod "
+                     "is not held against a rigid motion, or is at a bifurcation",
+                     rcond, info > 0 ? info - 1 : -1);
+            return MF_ESINGULAR;
+        }
+        for (int i = 0; i < n; i++) s->dU[i] = -s->R[i];
+        mf_band_solve(&s->J, s->dU);
+        /* Deuflhard's restricted monotonicity test, invariant under the scaling of the
+         * equations: the simplified Newton correction J^-1 R(U + alpha dU), with the factors
+         * already at hand, must be shorter than the Newton step (in unknown units). */
+        double n0 = step_norm(s, s->dU), alpha = 1.0, n1 = INFINITY;
+        int accepted = 0;
+        for (int ls = 0; ls < 12; ls++) {
+            for (int i = 0; i < n; i++) s->Ut[i] = s->U[i] + alpha * s->dU[i];
+            rc = evaluate(s, s->Ut, lf, s->R, NULL, NULL);
+            if (rc == MF_OK) {
+                double rn = mf_solver_residual_norm(s, s->R);
+                for (int i = 0; i < n; i++) s->Ut2[i] = -s->R[i];
+                mf_band_solve(&s->J, s->Ut2);
+                n1 = step_norm(s, s->Ut2);
+                if (getenv("MF_DEBUG"))
+                    fprintf(stderr, "it %d alpha %g |dU| %.3e |dUbar| %.3e res %.3e\n", it, alpha,
+                            n0, n1, rn);
+                if (isfinite(n1) && (n1 <= (1.0 - 0.25 * alpha) * n0 || rn <= tol)) {
+                    accepted = 1;
+                    break;
+                }
+            }
+            alpha *= 0.5;
+        }
+        *iterations = it;
+        if (!accepted) {
+            /* Take the full step anyway when the residual is already near rounding. */
+            snprintf(why, whylen, "line search failed at iteration %d (residual %.3g)", it, norm);
+            return MF_RETRY;
+        }
+        memcpy(s->U, s->Ut, sizeof(double) * (size_t)n);
+        rc = evaluate(s, s->U, lf, s->R, &s->J, NULL);
+        if (rc != MF_OK) {
+            snprintf(why, whylen, "non-finite residual");
+            return MF_RETRY;
+        }
+        norm = mf_solver_residual_norm(s, s->R);
+        if (s->progress) s->progress(s->progress_ctx, -1, -1, 0, it, norm, 0);
+        /* At the arithmetic floor: rounding keeps the residual of a fine 4th-order operator
+         * (about eps EI/h^3) above tol, and Newton's corrections have stopped shrinking while
+         * they change no unknown by more than FLOOR_STEP (relative). */
+        if ((alpha == 1.0 && n1 <= tol && n0 <= 1e3 * tol) ||
+            (n0 <= FLOOR_STEP && n1 > 0.25 * n0)) {
+            *residual = norm;
+            return MF_OK;
+        }
+    }
+}
+
+void mf_fields_free(mf_fields *f)
+{
+    free(f->s);
+    memset(f, 0, sizeof *f);
+}
+
+int mf_solver_fields(mf_solver *s, int n, const double *at, mf_fields *f)
+{
+    const mf_problem *p = &s->p;
+    memset(f, 0, sizeof *f);
+    f->n = n;
+    f->s = calloc((size_t)n * 9 + 1, sizeof(double));
+    if (!f->s) return MF_ENOMEM;
+    f->x = f->s + n;
+    f->y = f->x + n;
+    f->z = f->y + n;
+    f->tension = f->z + n;
+    f->curvature = f->tension + n;
+    f->lambda = f->curvature + n;
+    f->stretch = f->lambda + n;
+    f->moment = f->stretch + n;
+    mf_eval *e = malloc(sizeof *e);
+    if (!e) {
+        mf_fields_free(f);
+        return MF_ENOMEM;
+    }
+    const double *sn = p->basis->node_s;
+    int nn = p->basis->nnodes;
+    for (int i = 0; i < n; i++) {
+        double si = at[i];
+        /* The piece on the right of the point (on the left at s = L). */
+        int I = 0;
+        while (I + 2 < nn && sn[I + 1] <= si) I++;
+        double ref = si;
+        if (si <= sn[I]) ref = sn[I] + 1e-9 * (sn[I + 1] - sn[I]);
+        if (si >= sn[I + 1]) ref = sn[I + 1] - 1e-9 * (sn[I + 1] - sn[I]);
+        if (p->basis->eval(p->basis, si, ref, e) != MF_OK) {
+            free(e);
+            mf_fields_free(f);
+            return MF_EINTERNAL;
+        }
+        mf_field fd;
+        mf_field_at(p, e, s->U, &fd);
+        double r[3] = {0, 0, 0}, r1[3] = {0, 0, 0}, r2[3] = {0, 0, 0}, r3[3] = {0, 0, 0};
+        for (int c = 0; c < p->d; c++) {
+            r[p->axis[c]] = fd.r[0][c];
+            r1[p->axis[c]] = fd.r[1][c];
+            r2[p->axis[c]] = fd.r[2][c];
+            r3[p->axis[c]] = fd.r[3][c];
+        }
+        double nu = sqrt(r1[0] * r1[0] + r1[1] * r1[1] + r1[2] * r1[2]);
+        double cx = r1[1] * r2[2] - r1[2] * r2[1], cy = r1[2] * r2[0] - r1[0] * r2[2],
+               cz = r1[0] * r2[1] - r1[1] * r2[0];
+        double kappa = nu > 0 ? sqrt(cx * cx + cy * cy + cz * cz) / (nu * nu * nu) : 0.0;
+        double r13 = r1[0] * r3[0] + r1[1] * r3[1] + r1[2] * r3[2];
+        f->s[i] = si;
+        f->x[i] = r[0];
+        f->y[i] = r[1];
+        f->z[i] = r[2];
+        f->lambda[i] = fd.lambda;
+        f->stretch[i] = nu;
+        /* T = F·t = λν - EI (r'''·r')/ν (FORMULATION §2.1). */
+        f->tension[i] = nu > 0 ? fd.lambda * nu - p->EI * r13 / nu : 0.0;
+        f->curvature[i] = kappa;
+        f->moment[i] = p->EI * kappa;
+    }
+    free(e);
+    return MF_OK;
+}
+
+static int grow_steps(mf_solver *s)
+{
+    if (s->nstep < s->cstep) return MF_OK;
+    int c = s->cstep ? 2 * s->cstep : 16;
+    mf_step *st = realloc(s->steps, sizeof *st * (size_t)c);
+    if (!st) return MF_ENOMEM;
+    s->steps = st;
+    s->cstep = c;
+    return MF_OK;
+}
+
+/* Records the converged state as step (stage, step). */
+static int record(mf_solver *s, int stage, int step, double lf, int iterations, int cutbacks,
+                  double residual)
+{
+    if (grow_steps(s)) return MF_ENOMEM;
+    mf_step *st = &s->steps[s->nstep];
+    memset(st, 0, sizeof *st);
+    st->stage = stage;
+    st->step = step;
+    st->load_factor = lf;
+    st->iterations = iterations;
+    st->cutbacks = cutbacks;
+    st->residual = residual;
+    double reaction[2][3];
+    int rc = evaluate(s, s->U, lf, s->R, NULL, reaction);
+    if (rc != MF_OK) return MF_EINTERNAL;
+    for (int e = 0; e < 2; e++)
+        for (int c = 0; c < 3; c++) st->reaction[e][c] = 0.0;
+    for (int e = 0; e < 2; e++)
+        for (int c = 0; c < s->p.d; c++) st->reaction[e][s->p.axis[c]] = reaction[e][c];
+    rc = mf_solver_fields(s, s->p.basis->nnodes, s->p.basis->node_s, &st->nodes);
+    if (rc != MF_OK) return rc;
+    int ns = s->m->output.samples;
+    if (ns >= 2) {
+        double *at = malloc(sizeof(double) * (size_t)ns);
+        if (!at) return MF_ENOMEM;
+        for (int i = 0; i < ns; i++) at[i] = s->p.L * (double)i / (double)(ns - 1);
+        rc = mf_solver_fields(s, ns, at, &st->samples);
+        free(at);
+        if (rc != MF_OK) return rc;
+    }
+    s->nstep++;
+    return MF_OK;
+}
+
+/* A path parameter tau in [0, 1] within a stage: the static stage raises the load factor and
+ * moves held components from the initial shape to their targets; a later stage moves its keys
+ * linearly from their values at the stage's start. */
+typedef struct {
+    int stage;
+    double start_target[2][3], final_target[2][3]; /* stage 0 */
+    const mf_stage *st;                            /* stage > 0 */
+    double *start_values;                          /* the stage's keys at its start, flat */
+} mf_path;
+
+static int apply_path(mf_solver *s, const mf_path *pa, double tau, double *lf, mf_error *err)
+{
+    if (pa->stage == 0) {
+        *lf = tau;
+        for (int e = 0; e < 2; e++)
+            for (int c = 0; c < 3; c++)
+                s->p.end[e].target[c] =
+                    pa->start_target[e][c] + tau * (pa->final_target[e][c] - pa->start_target[e][c]);
+        return MF_OK;
+    }
+    *lf = 1.0;
+    double L_old = s->m->rod.length;
+    const double *v0 = pa->start_values;
+    for (int k = 0; k < pa->st->nset; k++) {
+        const mf_stage_set *set = &pa->st->set[k];
+        int cnt = 0;
+        double *x = mf_model_numeric(s->m, set->path, &cnt);
+        if (!x || cnt != set->n) return mf_error_set(err, MF_EINTERNAL, "stage key %s", set->path);
+        for (int i = 0; i < cnt; i++) x[i] = v0[i] + tau * (set->target[i] - v0[i]);
+        v0 += cnt;
+    }
+    if (s->m->rod.length != L_old && s->m->disc.positions)
+        for (int j = 0; j < s->m->disc.nodes; j++)
+            s->m->disc.positions[j] *= s->m->rod.length / L_old;
+    int rc = mf_model_validate(s->m, err);
+    if (rc != MF_OK) return rc;
+    if (s->m->rod.length != L_old) {
+        rc = mf_solver_remap(s, L_old, err);
+        if (rc != MF_OK) return rc;
+    }
+    rc = mf_problem_refresh(&s->p, err);
+    if (rc != MF_OK) return rc;
+    row_scales(s);
+    return MF_OK;
+}
+
+/* One recorded step: Newton from the last converged state at tau0 to tau1, cut back on failure
+ * down to min_increment of the step. */
+static int advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double tau0,
+                   double tau1, mf_error *err)
+{
+    int n = s->p.lay.ndof;
+    double *Usave = malloc(sizeof(double) * (size_t)n);
+    if (!Usave) return MF_ENOMEM;
+    double full = tau1 - tau0, done = tau0, inc = full, resid = 0.0, lf = 1.0;
+    int total_it = 0, cutbacks = 0, rc = MF_OK;
+    char why[384] = "";
+    while (done < tau1 - 1e-14) {
+        double tau = done + inc > tau1 ? tau1 : done + inc;
+        memcpy(Usave, s->U, sizeof(double) * (size_t)n);
+        rc = apply_path(s, pa, tau, &lf, err);
+        if (rc != MF_OK) break;
+        int it = 0;
+        rc = mf_solver_newton(s, lf, &it, &resid, why, sizeof why);
+        total_it += it;
+        s->total_iterations += it;
+        if (rc == MF_OK) {
+            done = tau;
+            if (s->progress) s->progress(s->progress_ctx, pa->stage, step, nsteps, it, resid, 1);
+            continue;
+        }
+        memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+        cutbacks++;
+        inc *= 0.5;
+        if (inc < s->min_increment * full) {
+            s->failure.stage = pa->stage;
+            s->failure.step = step;
+            s->failure.load_factor = lf;
+            snprintf(s->failure.reason, sizeof s->failure.reason,
+                     "%s; the increment was cut %d times, down to %.3g of a step", why,
+                     cutbacks - 1, 2 * inc / full);
+            rc = MF_ENOCONVERGE;
+            break;
+        }
+        rc = MF_OK;
+    }
+    free(Usave);
+    if (rc != MF_OK) {
+        /* Leave the model as the last converged state had it. */
+        double lf_done;
+        mf_error ignore;
+        if (done > tau0 || pa->stage == 0) apply_path(s, pa, done, &lf_done, &ignore);
+        return rc;
+    }
+    return record(s, pa->stage, step, lf, total_it, cutbacks, resid);
+}
+
+mf_solver *mf_solver_alloc(const mf_model *m, mf_error *err)
+{
+    mf_solver *s = calloc(1, sizeof *s);
+    if (!s) {
+        mf_error_set(err, MF_ENOMEM, "out of memory");
+        return NULL;
+    }
+    s->min_increment = 1.0 / 1024.0;
+    s->converged = 1;
+    s->m = mf_model_copy(m);
+    if (!s->m) {
+        free(s);
+        mf_error_set(err, MF_ENOMEM, "out of memory");
+        return NULL;
+    }
+    int rc = mf_problem_build(&s->p, s->m, err);
+    if (rc == MF_OK) rc = realloc_state(s);
+    if (rc == MF_OK) {
+        row_scales(s);
+        rc = mf_initial_state(&s->p, s->m, 1.0 / s->m->analysis.steps, s->U, err);
+    }
+    if (rc != MF_OK) {
+        if (rc == MF_ENOMEM) mf_error_set(err, MF_ENOMEM, "out of memory");
+        mf_solver_free(s);
+        return NULL;
+    }
+    return s;
+}
+
+void mf_solver_free(mf_solver *s)
+{
+    if (!s) return;
+    for (int i = 0; i < s->nstep; i++) {
+        mf_fields_free(&s->steps[i].nodes);
+        mf_fields_free(&s->steps[i].samples);
+    }
+    free(s->steps);
+    mf_problem_free(&s->p);
+    free(s->U);
+    free(s->R);
+    free(s->dU);
+    free(s->Ut);
+    free(s->rowscale);
+    free(s->colscale);
+    free(s->Ut2);
+    mf_band_free(&s->J);
+    mf_model_free(s->m);
+    free(s);
+}
+
+int mf_solver_run(mf_solver *s, mf_error *err)
+{
+    mf_path pa;
+    memset(&pa, 0, sizeof pa);
+    /* The held components move from where the initial shape has them to their targets. */
+    for (int e = 0; e < 2; e++) {
+        const mf_end_bc *b = &s->p.end[e];
+        int row = s->p.lay.vec_dof[2 * b->node];
+        for (int c = 0; c < 3; c++) {
+            pa.final_target[e][c] = b->target[c];
+            pa.start_target[e][c] = c < s->p.d && (b->fixed & (1u << c)) ? s->U[row + c] : b->target[c];
+        }
+    }
+    int nsteps = s->m->analysis.steps, rc = MF_OK;
+    for (int k = 1; k <= nsteps && rc == MF_OK; k++)
+        rc = advance(s, &pa, k, nsteps, (double)(k - 1) / nsteps, (double)k / nsteps, err);
+    for (int g = 0; g < s->m->nstage && rc == MF_OK; g++) {
+        const mf_stage *st = &s->m->stage[g];
+        int total = 0;
+        for (int k = 0; k < st->nset; k++) total += st->set[k].n;
+        double *v0 = malloc(sizeof(double) * (size_t)(total > 0 ? total : 1));
+        if (!v0) return MF_ENOMEM;
+        double *p = v0;
+        for (int k = 0; k < st->nset; k++) {
+            int cnt = 0;
+            double *x = mf_model_numeric(s->m, st->set[k].path, &cnt);
+            for (int i = 0; i < cnt && x; i++) *p++ = x[i];
+        }
+        mf_path ps = {.stage = g + 1, .st = st, .start_values = v0};
+        for (int k = 1; k <= st->steps && rc == MF_OK; k++)
+            rc = advance(s, &ps, k, st->steps, (double)(k - 1) / st->steps,
+                         (double)k / st->steps, err);
+        free(v0);
+    }
+    if (rc != MF_OK) s->converged = 0;
+    return rc;
+}
+
+int mf_solver_remap(mf_solver *s, double L_old, mf_error *err)
+{
+    double L_new = s->m->rod.length, ratio = L_old / L_new;
+    mf_problem old = s->p;
+    double *U_old = s->U;
+    s->U = NULL;
+    int rc = mf_problem_build(&s->p, s->m, err);
+    if (rc != MF_OK) {
+        s->p = old;
+        s->U = U_old;
+        return rc;
+    }
+    rc = realloc_state(s);
+    mf_eval *e = malloc(sizeof *e);
+    if (rc != MF_OK || !e) {
+        free(e);
+        mf_problem_free(&old);
+        free(U_old);
+        return mf_error_set(err, MF_ENOMEM, "out of memory");
+    }
+    /* Material point s of the new node set sits where s * L_old/L_new sat: the old trial
+     * functions give its r, r' and λ (FORMULATION §9). */
+    const mf_basis *nb = s->p.basis;
+    const double *so = old.basis->node_s;
+    int no = old.basis->nnodes;
+    for (int j = 0; j < nb->nnodes; j++) {
+        double x = nb->node_s[j] * ratio;
+        int I = 0;
+        while (I + 2 < no && so[I + 1] <= x) I++;
+        double ref = fmin(fmax(x, so[I] + 1e-9 * (so[I + 1] - so[I])), so[I + 1] - 1e-9 * (so[I + 1] - so[I]));
+        old.basis->eval(old.basis, x, ref, e);
+        mf_field f;
+        mf_field_at(&old, e, U_old, &f);
+        for (int c = 0; c < s->p.d; c++) {
+            s->U[s->p.lay.vec_dof[2 * j] + c] = f.r[0][c];
+            s->U[s->p.lay.vec_dof[2 * j + 1] + c] = f.r[1][c] * ratio;
+        }
+    }
+    for (int k = 0; k < nb->nscal; k++) {
+        double x = nb->scal_s[k] * ratio;
+        int I = 0;
+        while (I + 2 < no && so[I + 1] <= x) I++;
+        double ref = fmin(fmax(x, so[I] + 1e-9 * (so[I + 1] - so[I])), so[I + 1] - 1e-9 * (so[I + 1] - so[I]));
+        old.basis->eval(old.basis, x, ref, e);
+        mf_field f;
+        mf_field_at(&old, e, U_old, &f);
+        s->U[s->p.lay.scal_dof[k]] = f.lambda;
+    }
+    free(e);
+    mf_problem_free(&old);
+    free(U_old);
+    return MF_OK;
+}

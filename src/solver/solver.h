@@ -1,0 +1,79 @@
+/* The nonlinear solver: initial shapes, Newton with a line search on the scaled residual, load
+ * steps with automatic cut-back, and the record of every converged step (FORMULATION §9). */
+#ifndef MF_SOLVER_H
+#define MF_SOLVER_H
+
+#include "physics/assemble.h"
+#include "solver/band.h"
+
+/* Fields along the rod at a set of points (nodes or samples), model axes. */
+typedef struct {
+    int n;
+    double *s, *x, *y, *z, *tension, *curvature;
+    double *lambda, *stretch, *moment; /* λ, ν = |r'|, bending moment EI κ */
+} mf_fields;
+
+typedef struct {
+    int stage, step;       /* stage 0: the static load steps */
+    double load_factor;
+    int iterations;        /* Newton iterations, all sub-steps included */
+    int cutbacks;          /* sub-steps that failed and were retried smaller */
+    double residual;       /* final scaled residual norm */
+    double reaction[2][3]; /* force of each support on the rod, model axes */
+    mf_fields nodes, samples;
+} mf_step;
+
+typedef struct {
+    int stage, step;
+    double load_factor;
+    char reason[512];
+} mf_failure;
+
+/* Progress report: called after every Newton iteration and every step (may be NULL). */
+typedef void (*mf_progress_fn)(void *ctx, int stage, int step, int nsteps, int iteration,
+                               double residual, int done);
+
+typedef struct mf_solver {
+    mf_model *m;           /* own copy: the values in force now */
+    mf_problem p;
+    double *U, *R, *dU, *Ut;
+    double *rowscale;      /* residual norm scale of each row */
+    double *colscale;      /* unknown scale of each column (step norms) */
+    double *Ut2;
+    mf_band J;
+    int nstep, cstep;
+    mf_step *steps;
+    int converged;         /* every step so far converged */
+    mf_failure failure;
+    mf_progress_fn progress;
+    void *progress_ctx;
+    double min_increment;  /* smallest load-factor sub-step, as a fraction of a step */
+    int total_iterations;
+} mf_solver;
+
+/* Discretizes the model (copied) and sets the initial state. */
+mf_solver *mf_solver_alloc(const mf_model *m, mf_error *err);
+void mf_solver_free(mf_solver *s);
+
+/* Runs the static load steps and every stage. Returns MF_OK when every step converged,
+ * MF_ENOCONVERGE when one failed after every retry (s->failure says where and why; the converged
+ * steps are kept), or another negative code with err filled. */
+int mf_solver_run(mf_solver *s, mf_error *err);
+
+/* Newton at a fixed load factor from the current state. iterations and residual are returned. */
+int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual, char *why,
+                     size_t whylen);
+
+/* The scaled residual norm of R (after end conditions): force rows over the load scale, slope
+ * rows over load scale times spacing, constraint rows as strain times min(EA/F, 1e4). */
+double mf_solver_residual_norm(const mf_solver *s, const double *R);
+
+/* After rod.length changed from L_old: a new node set over the new length, the state carried
+ * over through the old shape functions, the problem rebuilt. */
+int mf_solver_remap(mf_solver *s, double L_old, mf_error *err);
+
+/* Post-processing of the current state at arbitrary points. */
+int mf_solver_fields(mf_solver *s, int n, const double *at, mf_fields *out);
+void mf_fields_free(mf_fields *f);
+
+#endif
