@@ -15,6 +15,7 @@ pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
 pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes)
 if(MFROD_WERROR)
@@ -32,7 +33,7 @@ file(GLOB MFROD_SOURCES CONFIGURE_DEPENDS
 add_library(mfrod_core STATIC ${MFROD_SOURCES})
 target_include_directories(mfrod_core PUBLIC include src)
 # GSL's CBLAS symbols come from OpenBLAS; GSL's own libgslcblas is not linked.
-target_link_libraries(mfrod_core PUBLIC PkgConfig::FYAML PkgConfig::LAPACKE PkgConfig::OPENBLAS m)
+target_link_libraries(mfrod_core PUBLIC PkgConfig::FYAML PkgConfig::LAPACKE PkgConfig::OPENBLAS PkgConfig::CJSON m)
 target_include_directories(mfrod_core PUBLIC ${GSL_INCLUDE_DIRS})
 target_link_libraries(mfrod_core PUBLIC gsl)
 

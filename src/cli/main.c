@@ -1,0 +1,287 @@
+/* mfrod: the command line (../shared/CONTRACT.md "Command line"). The only place that prints and
+ * chooses the exit status: 0 every step converged, 1 invalid model or command line (nothing is
+ * solved, no file written), 2 a step failed after every retry (converged steps kept). */
+#include "io/plot.h"
+#include "io/result.h"
+#include "model/model.h"
+#include "solver/solver.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+static const char usage[] =
+    "usage: mfrod solve MODEL.yaml [-o DIR] [--json] [--set KEY=VALUE]... [--quiet]\n"
+    "       mfrod check MODEL.yaml [--set KEY=VALUE]...\n"
+    "       mfrod plot RESULT.json [-o DIR] [--format png|svg]\n"
+    "       mfrod --version | --help | solve --help\n";
+
+static const char solve_help[] =
+    "mfrod solve MODEL.yaml [options]\n"
+    "  Solves the static equilibrium of the rod in MODEL.yaml by load steps, then every stage,\n"
+    "  and writes result.json and step_NNNN.csv (one per converged step) into the output\n"
+    "  directory.\n"
+    "options:\n"
+    "  -o DIR            output directory (default: output.directory of the model, else results)\n"
+    "  --json            print the result document on standard output, and nothing else there\n"
+    "  --set KEY=VALUE   override a model key by its dotted path before solving; VALUE is YAML:\n"
+    "                    --set discretization.nodes=41 --set ends.end.position=[90,0,20]\n"
+    "                    list items by index: --set point_loads.0.force=[0,0,-500]\n"
+    "  --quiet           no progress on standard error\n"
+    "exit status: 0 converged, 1 invalid model or command line, 2 a step did not converge\n"
+    "(the converged steps are written and the result says where and why it stopped).\n";
+
+static void print_error(const mf_error *err)
+{
+    if (err->where[0])
+        fprintf(stderr, "%s: error: %s\n", err->where, err->message);
+    else
+        fprintf(stderr, "mfrod: error: %s\n", err->message);
+}
+
+typedef struct {
+    int on;
+    struct timespec t0;
+    int stage, step, nsteps;
+    int nstage_total;
+} progress_state;
+
+static double elapsed(const progress_state *p)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)(t.tv_sec - p->t0.tv_sec) + 1e-9 * (double)(t.tv_nsec - p->t0.tv_nsec);
+}
+
+static void progress(void *ctx, int stage, int step, int nsteps, int iteration, double residual,
+                     int done)
+{
+    progress_state *p = ctx;
+    if (!p->on) return;
+    if (stage >= 0) {
+        p->stage = stage;
+        p->step = step;
+        p->nsteps = nsteps;
+    }
+    double t = elapsed(p);
+    fprintf(stderr, "\r\033[Kstage %d step %d/%d  Newton %d  residual %.2e  %.1f s%s",
+            p->stage, done ? p->step : p->step + 1, p->nsteps ? p->nsteps : 1, iteration,
+            residual, t, done ? "" : " ...");
+    fflush(stderr);
+}
+
+static void vec_print(FILE *f, const double v[3])
+{
+    fprintf(f, "[%.6g, %.6g, %.6g]", v[0], v[1], v[2]);
+}
+
+static void print_summary(const mf_solver *s, const char *dir)
+{
+    const mf_model *m = s->m;
+    printf("mfrod %s%s%s\n", MF_VERSION, m->title ? ": " : "", m->title ? m->title : "");
+    const char *method = m->disc.method == MF_METHOD_FEM    ? "fem"
+                         : m->disc.method == MF_METHOD_RPIM ? "rpim"
+                                                            : "lrpim";
+    printf("  %s, %d nodes, %d equations (%s), %d steps, %d Newton iterations: %s\n", method,
+           s->p.basis->nnodes, s->p.lay.ndof, s->p.d == 2 ? "planar x-z" : "3D", s->nstep,
+           s->total_iterations, s->converged ? "converged" : "NOT CONVERGED");
+    if (s->nstep > 0) {
+        const mf_step *st = &s->steps[s->nstep - 1];
+        printf("  at stage %d step %d (load factor %g), residual %.2e:\n", st->stage, st->step,
+               st->load_factor, st->residual);
+        printf("    reaction at start  ");
+        vec_print(stdout, st->reaction[0]);
+        printf("\n    reaction at end    ");
+        vec_print(stdout, st->reaction[1]);
+        printf("\n");
+        mf_summary sum;
+        mf_result_summary(s, &sum);
+        printf("    maximum tension    %.6g at s = %.6g (stage %d step %d)\n", sum.max_tension,
+               sum.max_tension_s, s->steps[sum.max_tension_step].stage,
+               s->steps[sum.max_tension_step].step);
+        if (isfinite(sum.min_bend_radius))
+            printf("    minimum bend radius %.6g at s = %.6g (stage %d step %d)\n",
+                   sum.min_bend_radius, sum.min_bend_radius_s,
+                   s->steps[sum.min_bend_radius_step].stage,
+                   s->steps[sum.min_bend_radius_step].step);
+        else
+            printf("    minimum bend radius: straight (no curvature)\n");
+        if (m->seabed.present) {
+            double td[16];
+            int ntd = mf_touchdowns(st->samples.n ? &st->samples : &st->nodes, m->seabed.z, td, 16);
+            if (ntd == 0)
+                printf("    touchdown          none\n");
+            for (int i = 0; i < ntd; i++) printf("    touchdown          s = %.6g\n", td[i]);
+        }
+    }
+    if (!s->converged)
+        printf("  stopped at stage %d step %d (load factor %g): %s\n", s->failure.stage,
+               s->failure.step, s->failure.load_factor, s->failure.reason);
+    printf("  results in %s/ (result.json, step_0001.csv ... step_%04d.csv)\n", dir, s->nstep);
+}
+
+static int cmd_solve(int argc, char **argv)
+{
+    const char *model_path = NULL, *outdir = NULL;
+    int json = 0, quiet = 0, nset = 0;
+    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+    if (!sets) return 1;
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            fputs(solve_help, stdout);
+            free(sets);
+            return 0;
+        } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
+            if (i + 1 >= argc) {
+                fprintf(stderr, "mfrod: error: %s needs a directory\n%s", a, usage);
+                free(sets);
+                return 1;
+            }
+            outdir = argv[++i];
+        } else if (!strcmp(a, "--json")) {
+            json = 1;
+        } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
+            quiet = 1;
+        } else if (!strcmp(a, "--set")) {
+            if (i + 1 >= argc) {
+                fprintf(stderr, "mfrod: error: --set needs KEY=VALUE\n%s", usage);
+                free(sets);
+                return 1;
+            }
+            sets[nset++] = argv[++i];
+        } else if (!strncmp(a, "--set=", 6)) {
+            sets[nset++] = a + 6;
+        } else if (a[0] == '-' && a[1] != '\0') {
+            fprintf(stderr, "mfrod: error: unknown option '%s'\n%s", a, usage);
+            free(sets);
+            return 1;
+        } else if (!model_path) {
+            model_path = a;
+        } else {
+            fprintf(stderr, "mfrod: error: one model file only (got '%s' too)\n%s", a, usage);
+            free(sets);
+            return 1;
+        }
+    }
+    if (!model_path) {
+        fprintf(stderr, "mfrod: error: solve needs a model file\n%s", usage);
+        free(sets);
+        return 1;
+    }
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    mf_model *m = mf_model_read(model_path, nset, sets, &err);
+    free(sets);
+    if (!m) {
+        print_error(&err);
+        return 1;
+    }
+    if (!outdir) outdir = m->output.directory ? m->output.directory : "results";
+    char *dir = strdup(outdir);
+    mf_solver *s = NULL;
+    int status = 1;
+    if (!dir) goto done;
+    if (mf_output_prepare(dir, &err) != MF_OK) {
+        print_error(&err);
+        goto done;
+    }
+    s = mf_solver_alloc(m, &err);
+    if (!s) {
+        if (!err.where[0]) snprintf(err.where, sizeof err.where, "%s", model_path);
+        print_error(&err);
+        goto done;
+    }
+    progress_state ps = {.on = !quiet && isatty(2)};
+    clock_gettime(CLOCK_MONOTONIC, &ps.t0);
+    s->progress = progress;
+    s->progress_ctx = &ps;
+    int rc = mf_solver_run(s, &err);
+    if (ps.on) fprintf(stderr, "\r\033[K");
+    if (rc != MF_OK && rc != MF_ENOCONVERGE) {
+        if (!err.where[0]) snprintf(err.where, sizeof err.where, "%s", model_path);
+        print_error(&err);
+        goto done;
+    }
+    if (mf_result_write_files(s, dir, &err) != MF_OK) {
+        print_error(&err);
+        goto done;
+    }
+    if (json)
+        mf_result_write_json(s, stdout);
+    else
+        print_summary(s, dir);
+    if (rc == MF_ENOCONVERGE)
+        fprintf(stderr, "%s: error: stage %d step %d did not converge: %s\n", model_path,
+                s->failure.stage, s->failure.step, s->failure.reason);
+    status = rc == MF_OK ? 0 : 2;
+done:
+    mf_solver_free(s);
+    mf_model_free(m);
+    free(dir);
+    return status;
+}
+
+static int cmd_check(int argc, char **argv)
+{
+    const char *model_path = NULL;
+    int nset = 0;
+    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+    if (!sets) return 1;
+    for (int i = 0; i < argc; i++) {
+        if (!strcmp(argv[i], "--set") && i + 1 < argc)
+            sets[nset++] = argv[++i];
+        else if (!strncmp(argv[i], "--set=", 6))
+            sets[nset++] = argv[i] + 6;
+        else if (argv[i][0] == '-') {
+            fprintf(stderr, "mfrod: error: unknown option '%s'\n%s", argv[i], usage);
+            free(sets);
+            return 1;
+        } else if (!model_path)
+            model_path = argv[i];
+    }
+    if (!model_path) {
+        fprintf(stderr, "mfrod: error: check needs a model file\n%s", usage);
+        free(sets);
+        return 1;
+    }
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    mf_model *m = mf_model_read(model_path, nset, sets, &err);
+    free(sets);
+    if (!m) {
+        print_error(&err);
+        return 1;
+    }
+    int rc = mf_model_write_yaml(m, stdout);
+    mf_model_free(m);
+    return rc == 0 ? 0 : 1;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        fputs(usage, stderr);
+        return 1;
+    }
+    const char *cmd = argv[1];
+    if (!strcmp(cmd, "--version") || !strcmp(cmd, "-V")) {
+        printf("mfrod %s\n", MF_VERSION);
+        return 0;
+    }
+    if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
+        fputs(usage, stdout);
+        fputs("\nRun 'mfrod solve --help' for the options of solve. The model format is in the "
+              "README and docs/model-format.md.\n",
+              stdout);
+        return 0;
+    }
+    if (!strcmp(cmd, "solve")) return cmd_solve(argc - 2, argv + 2);
+    if (!strcmp(cmd, "check")) return cmd_check(argc - 2, argv + 2);
+    if (!strcmp(cmd, "plot")) return mf_plot_main(argc - 2, argv + 2);
+    fprintf(stderr, "mfrod: error: unknown command '%s'\n%s", cmd, usage);
+    return 1;
+}

@@ -1,0 +1,286 @@
+/* Writers of the result document and the per-step CSV files (CONTRACT.md "Result document").
+ * Numbers are printed with 17 significant digits, so they read back exactly; a non-finite number
+ * is never printed (the solver refuses to record one). */
+#include "io/result.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static const char *method_name(mf_method m)
+{
+    return m == MF_METHOD_FEM ? "fem" : m == MF_METHOD_RPIM ? "rpim" : "lrpim";
+}
+
+static void json_string(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (const unsigned char *p = (const unsigned char *)s; p && *p; p++) {
+        switch (*p) {
+        case '"': fputs("\\\"", f); break;
+        case '\\': fputs("\\\\", f); break;
+        case '\n': fputs("\\n", f); break;
+        case '\r': fputs("\\r", f); break;
+        case '\t': fputs("\\t", f); break;
+        default:
+            if (*p < 0x20)
+                fprintf(f, "\\u%04x", *p);
+            else
+                fputc(*p, f);
+        }
+    }
+    fputc('"', f);
+}
+
+static void json_number(FILE *f, double v)
+{
+    if (!isfinite(v)) v = 0.0; /* unreachable: recorded states are finite */
+    if (v == 0.0) v = 0.0;     /* no "-0" */
+    fprintf(f, "%.17g", v);
+}
+
+static void json_array(FILE *f, const double *v, int n)
+{
+    fputc('[', f);
+    for (int i = 0; i < n; i++) {
+        if (i) fputc(',', f);
+        json_number(f, v[i]);
+    }
+    fputc(']', f);
+}
+
+static void json_fields(FILE *f, const mf_fields *fd)
+{
+    const char *names[] = {"s", "x", "y", "z", "tension", "curvature", "lambda", "stretch", "moment"};
+    const double *cols[] = {fd->s, fd->x, fd->y, fd->z, fd->tension, fd->curvature,
+                            fd->lambda, fd->stretch, fd->moment};
+    fputc('{', f);
+    for (int k = 0; k < 9; k++) {
+        if (k) fputs(", ", f);
+        fprintf(f, "\"%s\": ", names[k]);
+        json_array(f, cols[k], fd->n);
+    }
+    fputc('}', f);
+}
+
+void mf_result_summary(const mf_solver *s, mf_summary *sum)
+{
+    sum->max_tension = -INFINITY;
+    sum->max_tension_s = 0.0;
+    sum->max_tension_step = -1;
+    sum->min_bend_radius = INFINITY;
+    sum->min_bend_radius_s = 0.0;
+    sum->min_bend_radius_step = -1;
+    for (int k = 0; k < s->nstep; k++) {
+        /* Samples are denser than nodes when given; use both. */
+        const mf_fields *sets[2] = {&s->steps[k].nodes, &s->steps[k].samples};
+        for (int g = 0; g < 2; g++) {
+            const mf_fields *fd = sets[g];
+            for (int i = 0; i < fd->n; i++) {
+                if (fd->tension[i] > sum->max_tension) {
+                    sum->max_tension = fd->tension[i];
+                    sum->max_tension_s = fd->s[i];
+                    sum->max_tension_step = k;
+                }
+                if (fd->curvature[i] > 0 && 1.0 / fd->curvature[i] < sum->min_bend_radius) {
+                    sum->min_bend_radius = 1.0 / fd->curvature[i];
+                    sum->min_bend_radius_s = fd->s[i];
+                    sum->min_bend_radius_step = k;
+                }
+            }
+        }
+    }
+}
+
+int mf_result_write_json(const mf_solver *s, FILE *f)
+{
+    const mf_model *m = s->m;
+    fprintf(f, "{\"mfrod\": \"%s\", \"title\": ", MF_VERSION);
+    json_string(f, m->title ? m->title : "");
+    fputs(", \"model\": ", f);
+    json_string(f, m->source ? m->source : "");
+    fprintf(f, ", \"converged\": %s, \"method\": \"%s\",\n", s->converged ? "true" : "false",
+            method_name(m->disc.method));
+    if (m->seabed.present) {
+        fputs(" \"seabed_z\": ", f);
+        json_number(f, m->seabed.z);
+        fputs(",\n", f);
+    }
+    fprintf(f, " \"nodes\": %d, \"equations\": %d, \"dimension\": %d, \"newton_iterations\": %d",
+            s->p.basis->nnodes, s->p.lay.ndof, s->p.d, s->total_iterations);
+    if (!s->converged) {
+        fprintf(f, ",\n \"failure\": {\"stage\": %d, \"step\": %d, \"load_factor\": ",
+                s->failure.stage, s->failure.step);
+        json_number(f, s->failure.load_factor);
+        fputs(", \"reason\": ", f);
+        json_string(f, s->failure.reason);
+        fputc('}', f);
+    }
+    if (s->nstep > 0) {
+        mf_summary sum;
+        mf_result_summary(s, &sum);
+        fputs(",\n \"summary\": {\"max_tension\": ", f);
+        json_number(f, sum.max_tension);
+        fputs(", \"max_tension_s\": ", f);
+        json_number(f, sum.max_tension_s);
+        fprintf(f, ", \"max_tension_step\": %d", sum.max_tension_step);
+        if (isfinite(sum.min_bend_radius)) {
+            fputs(", \"min_bend_radius\": ", f);
+            json_number(f, sum.min_bend_radius);
+            fputs(", \"min_bend_radius_s\": ", f);
+            json_number(f, sum.min_bend_radius_s);
+            fprintf(f, ", \"min_bend_radius_step\": %d", sum.min_bend_radius_step);
+        } else {
+            fputs(", \"min_bend_radius\": null", f);
+        }
+        fputc('}', f);
+    }
+    fputs(",\n \"steps\": [", f);
+    for (int k = 0; k < s->nstep; k++) {
+        const mf_step *st = &s->steps[k];
+        fprintf(f, "%s\n  {\"stage\": %d, \"step\": %d, \"load_factor\": ", k ? "," : "",
+                st->stage, st->step);
+        json_number(f, st->load_factor);
+        fprintf(f, ", \"iterations\": %d, \"cutbacks\": %d, \"residual\": ", st->iterations,
+                st->cutbacks);
+        json_number(f, st->residual);
+        fputs(",\n   \"reactions\": {\"start\": ", f);
+        json_array(f, st->reaction[0], 3);
+        fputs(", \"end\": ", f);
+        json_array(f, st->reaction[1], 3);
+        fputs("},\n   \"nodes\": ", f);
+        json_fields(f, &st->nodes);
+        if (st->samples.n > 0) {
+            fputs(",\n   \"samples\": ", f);
+            json_fields(f, &st->samples);
+        }
+        fputc('}', f);
+    }
+    fputs("]}\n", f);
+    return ferror(f) ? -1 : 0;
+}
+
+int mf_write_atomic(const char *path, int (*write)(void *ctx, FILE *f), void *ctx, mf_error *err)
+{
+    size_t n = strlen(path) + 16;
+    char *tmp = malloc(n);
+    if (!tmp) return mf_error_set(err, MF_ENOMEM, "out of memory");
+    snprintf(tmp, n, "%s.tmp%ld", path, (long)getpid());
+    FILE *f = fopen(tmp, "w");
+    if (!f) {
+        int e = errno;
+        free(tmp);
+        return mf_error_at(err, MF_EIO, path, 0, 0, "cannot write: %s", strerror(e));
+    }
+    int rc = write(ctx, f);
+    if (fflush(f) != 0 || ferror(f)) rc = -1;
+    int e = errno;
+    if (fclose(f) != 0 && rc == 0) {
+        rc = -1;
+        e = errno;
+    }
+    if (rc == 0 && rename(tmp, path) != 0) {
+        rc = -1;
+        e = errno;
+    }
+    if (rc != 0) {
+        remove(tmp);
+        free(tmp);
+        return mf_error_at(err, MF_EIO, path, 0, 0, "cannot write: %s", strerror(e ? e : EIO));
+    }
+    free(tmp);
+    return MF_OK;
+}
+
+static int write_json_cb(void *ctx, FILE *f) { return mf_result_write_json(ctx, f); }
+
+typedef struct {
+    const mf_fields *fd;
+} csv_ctx;
+
+static int write_csv_cb(void *ctx, FILE *f)
+{
+    const mf_fields *fd = ((csv_ctx *)ctx)->fd;
+    fputs("s,x,y,z,tension,curvature,lambda,stretch,moment\n", f);
+    for (int i = 0; i < fd->n; i++)
+        fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", fd->s[i],
+                fd->x[i], fd->y[i], fd->z[i], fd->tension[i], fd->curvature[i], fd->lambda[i],
+                fd->stretch[i], fd->moment[i]);
+    return ferror(f) ? -1 : 0;
+}
+
+int mf_result_write_files(const mf_solver *s, const char *dir, mf_error *err)
+{
+    size_t n = strlen(dir) + 32;
+    char *path = malloc(n);
+    if (!path) return mf_error_set(err, MF_ENOMEM, "out of memory");
+    int rc = MF_OK;
+    for (int k = 0; k < s->nstep && rc == MF_OK; k++) {
+        snprintf(path, n, "%s/step_%04d.csv", dir, k + 1);
+        csv_ctx c = {&s->steps[k].nodes};
+        rc = mf_write_atomic(path, write_csv_cb, &c, err);
+    }
+    if (rc == MF_OK) {
+        snprintf(path, n, "%s/result.json", dir);
+        rc = mf_write_atomic(path, write_json_cb, (void *)s, err);
+    }
+    free(path);
+    return rc;
+}
+
+int mf_output_prepare(const char *dir, mf_error *err)
+{
+    size_t n = strlen(dir);
+    char *p = malloc(n + 32);
+    if (!p) return mf_error_set(err, MF_ENOMEM, "out of memory");
+    memcpy(p, dir, n + 1);
+    /* mkdir -p */
+    for (size_t i = 1; i <= n; i++) {
+        if (p[i] == '/' || p[i] == '\0') {
+            char c = p[i];
+            p[i] = '\0';
+            if (mkdir(p, 0777) != 0 && errno != EEXIST) {
+                int e = errno;
+                int rc = mf_error_at(err, MF_EINPUT, dir, 0, 0,
+                                     "output directory cannot be created: %s", strerror(e));
+                free(p);
+                return rc;
+            }
+            p[i] = c;
+        }
+    }
+    struct stat st;
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        free(p);
+        return mf_error_at(err, MF_EINPUT, dir, 0, 0, "output path exists and is not a directory");
+    }
+    snprintf(p, n + 32, "%s/.mfrod-write-test", dir);
+    FILE *f = fopen(p, "w");
+    if (!f) {
+        int e = errno;
+        free(p);
+        return mf_error_at(err, MF_EINPUT, dir, 0, 0,
+                           "output directory is not writable: %s", strerror(e));
+    }
+    fclose(f);
+    remove(p);
+    free(p);
+    return MF_OK;
+}
+
+int mf_touchdowns(const mf_fields *f, double zb, double *td, int max)
+{
+    int n = 0;
+    for (int i = 0; i + 1 < f->n && n < max; i++) {
+        double a = f->z[i] - zb, b = f->z[i + 1] - zb;
+        /* Contact is z <= zb; a touchdown is where that changes. */
+        if ((a <= 0) != (b <= 0)) {
+            double t = a / (a - b);
+            td[n++] = f->s[i] + t * (f->s[i + 1] - f->s[i]);
+        }
+    }
+    return n;
+}

@@ -1,0 +1,37 @@
+/* Result files (../shared/CONTRACT.md): the result document result.json and one step_NNNN.csv per
+ * converged step. Every file is written to a temporary name in its directory and renamed, so a
+ * crash, a full disk or a kill leaves the previous file or the new one, never half of one. */
+#ifndef MF_RESULT_H
+#define MF_RESULT_H
+
+#include "solver/solver.h"
+
+#include <stdio.h>
+
+/* The result document to a stream. */
+int mf_result_write_json(const mf_solver *s, FILE *out);
+
+/* result.json and step_NNNN.csv into dir (which must exist). */
+int mf_result_write_files(const mf_solver *s, const char *dir, mf_error *err);
+
+/* Creates dir (and its parents) if missing and checks that a file can be written there. */
+int mf_output_prepare(const char *dir, mf_error *err);
+
+/* Summary figures of a solution, for the printed summary and the result document. */
+typedef struct {
+    double max_tension, max_tension_s;
+    int max_tension_step;          /* index into s->steps */
+    double min_bend_radius, min_bend_radius_s; /* INFINITY when straight */
+    int min_bend_radius_step;
+} mf_summary;
+
+void mf_result_summary(const mf_solver *s, mf_summary *sum);
+
+/* Writes text through a temporary file and a rename: the callback writes to the stream. */
+int mf_write_atomic(const char *path, int (*write)(void *ctx, FILE *f), void *ctx, mf_error *err);
+
+#endif
+
+/* Where the rod meets the seabed level zb along fields (linear between points): up to max
+ * arc lengths into td; returns the count. */
+int mf_touchdowns(const mf_fields *f, double zb, double *td, int max);
