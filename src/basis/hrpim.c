@@ -48,6 +48,9 @@ int mf_hrpim_eval(const mf_hrpim_params *p, mf_hrpim_work *w, double s, int n, c
 {
     int m = p->m, dim = 2 * n + m;
     if (n > w->nmax || m != w->m) return MF_EINTERNAL;
+    /* 2n Hermite conditions cannot fix m > 2n polynomial terms: the moment matrix is singular,
+     * though rounding may hide its zero pivot from dgesv. */
+    if (2 * n < m) return MF_RETRY;
     double *G = w->G, *X = w->X;
 #define GA(r, c) G[(size_t)(c) * (size_t)dim + (size_t)(r)]
     /* Step 6: G = [F(D) -F'(D) P; F'(D) -F''(D) P'; P' P'' 0], D_ki = xi_k - xi_i. */

@@ -143,6 +143,12 @@ static int lrpim_eval(mf_basis *b, double s, double s_ref, mf_eval *e)
     return MF_OK;
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
 static int lrpim_breakpoints(const mf_basis *b, double **out, int *nout)
 {
     const lrpim_impl *p = b->impl;
@@ -174,6 +180,7 @@ static int lrpim_breakpoints(const mf_basis *b, double **out, int *nout)
         }
     }
     bp[k++] = s[n - 1];
+    qsort(bp, (size_t)k, sizeof(double), cmp_double);
     *out = bp;
     *nout = k;
     return 0;

@@ -6,7 +6,9 @@
 /* Lagrange basis through sn[0..n) evaluated at s: L[i]. */
 void mf_pim_lagrange(int n, const double *sn, double s, double *L);
 
-/* First index of the k nodes of s[0..n) nearest to x (a contiguous run), k <= n. */
+/* First index of a run of k nodes around x, k <= n: the interval holding x, grown one node at a
+ * time toward the nearer neighbour (the k nearest nodes, except that the interval's two ends are
+ * always in). */
 int mf_pim_nearest(int n, const double *s, double x, int k);
 
 /* Index I of the interval [s_I, s_I+1] that contains x (clamped to 0..n-2). */

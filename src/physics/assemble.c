@@ -48,7 +48,7 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
             lam += t->lam[q->lam + k] * U[p->lay.scal_dof[t->lam_slot[q->lam + k]]];
         double g, dg;
         if (mf_stretch_law(p->law, p->EA, lam, &g, &dg) != MF_OK) return MF_RETRY;
-        double qv[3];
+        double qv[3] = {0, 0, 0};
         for (int c = 0; c < d; c++) qv[c] = lf * p->qload[iq][c];
         double contact = 0.0; /* dq_z/dz = -k in contact */
         if (seabed && r[zc] < zb) {

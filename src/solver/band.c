@@ -2,6 +2,7 @@
 #include "solver/band.h"
 
 #include <lapacke.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -56,7 +57,7 @@ void mf_band_zero_row(mf_band *A, int i)
 
 int mf_band_factor(mf_band *A, double *rcond)
 {
-    double rowcnd, colcnd, amax, anorm = 0.0;
+    double rowcnd, colcnd, amax;
     /* dgbequ reads the band at row offset ku of the factor storage: the matrix starts at kl. */
     lapack_int info = LAPACKE_dgbequ_work(LAPACK_COL_MAJOR, A->n, A->n, A->kl, A->ku,
                                           A->ab + A->kl, A->ldab, A->r, A->c, &rowcnd, &colcnd,
@@ -70,19 +71,6 @@ int mf_band_factor(mf_band *A, double *rcond)
         int i1 = j + A->kl > A->n - 1 ? A->n - 1 : j + A->kl;
         for (int i = i0; i <= i1; i++) *mf_band_at(A, i, j) *= A->r[i] * A->c[j];
     }
-    if (rcond) {
-        /* 1-norm: the largest column sum of |A| within the band. */
-        for (int j = 0; j < A->n; j++) {
-            int i0 = j - A->ku < 0 ? 0 : j - A->ku;
-            int i1 = j + A->kl > A->n - 1 ? A->n - 1 : j + A->kl;
-            double c = 0.0;
-            for (int i = i0; i <= i1; i++) {
-                double v = *mf_band_at(A, i, j);
-                c += v < 0 ? -v : v;
-            }
-            if (c > anorm) anorm = c;
-        }
-    }
     info = LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, A->n, A->n, A->kl, A->ku, A->ab, A->ldab,
                                A->ipiv);
     if (info != 0) {
@@ -90,9 +78,18 @@ int mf_band_factor(mf_band *A, double *rcond)
         return (int)info;
     }
     if (rcond) {
-        info = LAPACKE_dgbcon_work(LAPACK_COL_MAJOR, '1', A->n, A->kl, A->ku, A->ab, A->ldab,
-                                   A->ipiv, anorm, rcond, A->work, A->iwork);
-        if (info != 0) *rcond = 0.0;
+        /* The spread of U's pivots in the equilibrated matrix: O(n), where dgbcon's careful
+         * triangular solves (dlatbs) cost O(n^2) on ill-conditioned systems. */
+        double umin = INFINITY, umax = 0.0;
+        for (int i = 0; i < A->n; i++) {
+            double u = fabs(A->ab[(size_t)(A->kl + A->ku) + (size_t)i * (size_t)A->ldab]);
+            if (u < umin) {
+                umin = u;
+                A->min_pivot = i;
+            }
+            if (u > umax) umax = u;
+        }
+        *rcond = umax > 0.0 ? umin / umax : 0.0;
     }
     return 0;
 }

@@ -12,6 +12,7 @@ typedef struct {
     double *work;
     int *iwork;
     double *r, *c; /* row and column equilibration of the last factorization (dgbequ) */
+    int min_pivot; /* where the smallest pivot of the last factorization is */
 } mf_band;
 
 int mf_band_init(mf_band *A, int n, int kl, int ku);
@@ -32,8 +33,8 @@ static inline void mf_band_add(mf_band *A, int i, int j, double v)
 void mf_band_zero_row(mf_band *A, int i);
 
 /* Equilibrates rows and columns (dgbequ) and factors in place. Returns 0, or k > 0 when row or
- * column k-1 is zero or U(k-1,k-1) is exactly zero. rcond gets the reciprocal condition number
- * of the equilibrated matrix in the 1-norm (if not NULL). */
+ * column k-1 is zero or U(k-1,k-1) is exactly zero. rcond (if not NULL) gets the ratio of the
+ * smallest to the largest pivot of the equilibrated matrix, a cheap singularity indicator. */
 int mf_band_factor(mf_band *A, double *rcond);
 
 /* Solves with the factors, b overwritten by the solution. */

@@ -2,13 +2,14 @@
  * converged steps (FORMULATION §9). The linear solve is the banded LU of band.c. */
 #include "solver/solver.h"
 #include "solver/initial.h"
+#include "basis/pim.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#define RCOND_MIN 1e-15
+#define RCOND_MIN 1e-14 /* smallest pivot ratio of the equilibrated tangent */
 #define FLOOR_STEP 1e-8
 
 static int realloc_state(mf_solver *s)
@@ -97,6 +98,28 @@ static int evaluate(mf_solver *s, const double *U, double lf, double *R, mf_band
     return MF_OK;
 }
 
+/* "node 3 (s = 1.5), slope z" for an unknown's index. */
+static void describe_unknown(const mf_solver *s, int dof, char *buf, size_t len)
+{
+    const mf_problem *p = &s->p;
+    const char *axis = "xyz";
+    for (int j = 0; j < p->basis->nnodes; j++) {
+        int v = p->lay.vec_dof[2 * j], t = p->lay.vec_dof[2 * j + 1];
+        if (dof >= v && dof < v + 2 * p->d) {
+            int c = dof < t ? dof - v : dof - t;
+            snprintf(buf, len, "node %d (s = %g), %s %c", j, p->basis->node_s[j],
+                     dof < t ? "position" : "slope", axis[p->axis[c]]);
+            return;
+        }
+    }
+    for (int k = 0; k < p->basis->nscal; k++)
+        if (p->lay.scal_dof[k] == dof) {
+            snprintf(buf, len, "the tension unknown at s = %g", p->basis->scal_s[k]);
+            return;
+        }
+    snprintf(buf, len, "unknown %d", dof);
+}
+
 int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual, char *why,
                      size_t whylen)
 {
@@ -124,12 +147,14 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
             return MF_RETRY;
         }
         double rcond;
+        char where[128];
         int info = mf_band_factor(&s->J, &rcond);
         if (info != 0 || !(rcond > RCOND_MIN)) {
+            describe_unknown(s, info > 0 ? info - 1 : s->J.min_pivot, where, sizeof where);
             snprintf(why, whylen,
-                     "singular tangent (reciprocal condition %.2g) near unknown %d: the rod "
-                     "is not held against a rigid motion, or is at a bifurcation",
-                     rcond, info > 0 ? info - 1 : -1);
+                     "singular tangent (pivot ratio %.2g) at %s: the rod is not held against "
+                     "a rigid motion there, or is at a bifurcation",
+                     rcond, where);
             return MF_ESINGULAR;
         }
         for (int i = 0; i < n; i++) s->dU[i] = -s->R[i];
@@ -213,8 +238,7 @@ int mf_solver_fields(mf_solver *s, int n, const double *at, mf_fields *f)
     for (int i = 0; i < n; i++) {
         double si = at[i];
         /* The piece on the right of the point (on the left at s = L). */
-        int I = 0;
-        while (I + 2 < nn && sn[I + 1] <= si) I++;
+        int I = mf_interval(nn, sn, si);
         double ref = si;
         if (si <= sn[I]) ref = sn[I] + 1e-9 * (sn[I + 1] - sn[I]);
         if (si >= sn[I + 1]) ref = sn[I + 1] - 1e-9 * (sn[I + 1] - sn[I]);
@@ -395,8 +419,12 @@ static int advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double
     return record(s, pa->stage, step, lf, total_it, cutbacks, resid);
 }
 
+/* OpenBLAS's threads cost more than they bring on the small dense and banded systems here. */
+void openblas_set_num_threads(int num_threads);
+
 mf_solver *mf_solver_alloc(const mf_model *m, mf_error *err)
 {
+    openblas_set_num_threads(1);
     mf_solver *s = calloc(1, sizeof *s);
     if (!s) {
         mf_error_set(err, MF_ENOMEM, "out of memory");
@@ -510,8 +538,7 @@ int mf_solver_remap(mf_solver *s, double L_old, mf_error *err)
     int no = old.basis->nnodes;
     for (int j = 0; j < nb->nnodes; j++) {
         double x = nb->node_s[j] * ratio;
-        int I = 0;
-        while (I + 2 < no && so[I + 1] <= x) I++;
+        int I = mf_interval(no, so, x);
         double ref = fmin(fmax(x, so[I] + 1e-9 * (so[I + 1] - so[I])), so[I + 1] - 1e-9 * (so[I + 1] - so[I]));
         old.basis->eval(old.basis, x, ref, e);
         mf_field f;
@@ -523,8 +550,7 @@ int mf_solver_remap(mf_solver *s, double L_old, mf_error *err)
     }
     for (int k = 0; k < nb->nscal; k++) {
         double x = nb->scal_s[k] * ratio;
-        int I = 0;
-        while (I + 2 < no && so[I + 1] <= x) I++;
+        int I = mf_interval(no, so, x);
         double ref = fmin(fmax(x, so[I] + 1e-9 * (so[I + 1] - so[I])), so[I + 1] - 1e-9 * (so[I + 1] - so[I]));
         old.basis->eval(old.basis, x, ref, e);
         mf_field f;

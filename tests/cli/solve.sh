@@ -1,0 +1,81 @@
+# The default example through the command line: exit codes, files, --json, --set, check, plot.
+source "$(dirname "$0")/lib.sh"
+
+expect_exit 0 "$MFROD" --version
+expect_grep '^mfrod [0-9]+\.[0-9]+\.[0-9]+$' "$TMP/out" "version"
+expect_exit 0 "$MFROD" --help
+expect_grep 'mfrod solve' "$TMP/out" "help"
+expect_exit 0 "$MFROD" solve --help
+expect_grep '--set KEY=VALUE' "$TMP/out" "solve help"
+
+expect_exit 0 "$MFROD" solve "$SRC/examples/catenary.yaml" -o "$TMP/r" --quiet
+expect_grep 'reaction at start' "$TMP/out" "summary reactions"
+expect_grep 'maximum tension' "$TMP/out" "summary tension"
+[ -s "$TMP/r/result.json" ] && ok || bad "no result.json"
+[ -s "$TMP/r/step_0001.csv" ] && ok || bad "no step_0001.csv"
+expect_grep '^s,x,y,z,tension,curvature' "$TMP/r/step_0001.csv" "csv header"
+ls "$TMP/r" | grep -q tmp && bad "temporary files left" || ok
+
+# --json: the document alone on stdout, valid JSON, the contract's fields.
+expect_exit 0 "$MFROD" solve "$SRC/examples/catenary.yaml" -o "$TMP/r" --json --quiet
+if python3 - "$TMP/out" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["converged"] is True and d["method"] == "lrpim"
+assert d["nodes"] == 41 and d["equations"] == 5 * 41
+st = d["steps"][-1]
+for k in ("stage", "step", "load_factor", "iterations", "residual", "reactions", "nodes", "samples"):
+    assert k in st, k
+for k in ("s", "x", "y", "z", "tension", "curvature"):
+    assert len(st["nodes"][k]) == 41 and len(st["samples"][k]) == 101, k
+H = -st["reactions"]["start"][0]
+assert abs(H - 3377.2596) < 5e-3, H   # FORMULATION 13.2, EI = 0
+PY
+then ok; else bad "--json document"; fi
+
+# --set: a key absent from the file, and a list-free override.
+expect_exit 0 "$MFROD" solve "$SRC/examples/catenary.yaml" -o "$TMP/r2" --json --quiet \
+  --set discretization.nodes=21 --set output.samples=11 --set ends.end.position=[70,0,5]
+if python3 - "$TMP/out" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+st = d["steps"][-1]
+assert d["nodes"] == 21 and len(st["samples"]["s"]) == 11
+assert abs(st["nodes"]["x"][-1] - 70) < 1e-9 and abs(st["nodes"]["z"][-1] - 5) < 1e-9
+PY
+then ok; else bad "--set overrides"; fi
+
+# check prints the resolved model, which reads back.
+expect_exit 0 "$MFROD" check "$SRC/examples/catenary.yaml"
+expect_grep 'method: lrpim' "$TMP/out" "check shows defaults"
+cp "$TMP/out" "$TMP/resolved.yaml"
+expect_exit 0 "$MFROD" check "$TMP/resolved.yaml"
+
+# A step that cannot converge: exit 2, converged steps kept, failure named.
+cat >"$TMP/stiff.yaml" <<'Y'
+rod: {length: 1, EI: 1, EA: .inf}
+ends:
+  start: {position: [0, 0, 0], tangent: [1, 0, 0]}
+  end: {force: [0, 0, -10]}
+analysis: {steps: 4, max_iterations: 1}
+Y
+expect_exit 2 "$MFROD" solve "$TMP/stiff.yaml" -o "$TMP/r3" --quiet
+expect_grep 'did not converge' "$TMP/err" "failure message"
+if python3 - "$TMP/r3/result.json" <<'PY'
+import json, math, sys
+d = json.load(open(sys.argv[1]))
+assert d["converged"] is False
+f = d["failure"]
+assert f["stage"] == 0 and f["step"] >= 1 and f["reason"]
+for st in d["steps"]:
+    for v in st["nodes"]["x"] + st["nodes"]["tension"]:
+        assert math.isfinite(v)
+PY
+then ok; else bad "failure document"; fi
+
+# plot
+if command -v gnuplot >/dev/null; then
+  expect_exit 0 "$MFROD" plot "$TMP/r/result.json"
+  [ -s "$TMP/r/catenary.png" ] && ok || bad "no plot"
+fi
+finish

@@ -1,0 +1,307 @@
+/* Validation of the whole solver against independent references (src/analytic, themselves checked
+ * by ODE shooting in test_analytic.c): the pinned elastica, the cantilever under a transverse tip
+ * load (planar and 3D), the elastic catenary (hooke and garrett laws), global equilibrium of the
+ * reactions in every case, and the observed order of convergence under refinement.
+ * Models are written as YAML, as a user would, and read through the real reader. */
+#include "support.h"
+
+#include "analytic/analytic.h"
+#include "model/model.h"
+#include "solver/solver.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+
+/* Solves a model given as YAML text; the test fails unless every step converged. */
+static mf_solver *solve_text(const char *yaml)
+{
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    mf_model *m = mf_model_parse(yaml, strlen(yaml), "test.yaml", 0, NULL, &err);
+    if (!m) {
+        print_error("model: %s: %s\n", err.where, err.message);
+        fail();
+    }
+    mf_solver *s = mf_solver_alloc(m, &err);
+    mf_model_free(m);
+    if (!s) {
+        print_error("solver: %s\n", err.message);
+        fail();
+    }
+    int rc = mf_solver_run(s, &err);
+    if (rc != MF_OK) {
+        print_error("run: rc %d: %s %s\n", rc, err.message, s->failure.reason);
+        fail();
+    }
+    return s;
+}
+
+static const mf_step *last_step(const mf_solver *s) { return &s->steps[s->nstep - 1]; }
+
+/* Sum of the applied loads in model axes: weight, distributed load, point loads and end forces. */
+static void applied_total(const mf_model *m, double total[3])
+{
+    double L = m->rod.length;
+    for (int a = 0; a < 3; a++) total[a] = m->rod.load.uniform[a] * L;
+    total[2] -= m->rod.weight * L;
+    for (int i = 0; i < m->npoint; i++)
+        for (int a = 0; a < 3; a++) total[a] += m->point[i].force[a];
+    for (int a = 0; a < 3; a++) total[a] += m->start.force[a] + m->end.force[a];
+}
+
+/* The reactions balance every applied load: |Σ R + Σ F| <= tol * (load magnitude). */
+static void assert_balance(const mf_solver *s, double tol)
+{
+    double total[3], scale = 0.0;
+    applied_total(s->m, total);
+    const mf_step *st = last_step(s);
+    for (int a = 0; a < 3; a++) scale = fmax(scale, fabs(total[a]));
+    for (int e = 0; e < 2; e++)
+        for (int a = 0; a < 3; a++) scale = fmax(scale, fabs(st->reaction[e][a]));
+    for (int a = 0; a < 3; a++) {
+        double r = st->reaction[0][a] + st->reaction[1][a] + total[a];
+        char what[64];
+        snprintf(what, sizeof what, "force balance, axis %d", a);
+        mf_assert_close(r, 0.0, tol * scale, what);
+    }
+}
+
+/* ---- pinned-pinned elastica (FORMULATION §13.1) --------------------------------------------- */
+
+typedef struct {
+    double deflection, shortening, rotation;
+} pinned_result;
+
+/* L = EI = 1, inextensible; a small lateral force at mid-span breaks the symmetry while the axial
+ * load rises, then a stage removes it and the column re-converges on the post-buckled branch. */
+static pinned_result solve_pinned(double p_over_pcr, int nodes, mf_solver **keep)
+{
+    char yaml[2048];
+    double P = p_over_pcr * PI * PI, imperfection = 0.01 * PI * PI;
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: 1, EI: 1, EA: .inf}\n"
+             "ends:\n"
+             "  start: {position: [0, 0, 0], fixed: xz}\n"
+             "  end: {position: [1, 0, 0], fixed: z, force: [%.17g, 0, 0]}\n"
+             "point_loads: [{s: 0.5, force: [0, 0, %.17g]}]\n"
+             "discretization: {nodes: %d}\n"
+             "analysis: {steps: 20}\n"
+             "stages: [{steps: 1, set: {point_loads.0.force: [0, 0, 0]}}]\n",
+             -P, imperfection, nodes);
+    mf_solver *s = solve_text(yaml);
+    const mf_fields *f = &last_step(s)->nodes;
+    int n = f->n - 1;
+    pinned_result r;
+    r.deflection = f->z[n / 2];
+    r.shortening = 1.0 - (f->x[n] - f->x[0]);
+    /* End rotation from the slope unknowns of node 0 (planar: x', z'). */
+    const double *t = s->U + s->p.lay.vec_dof[1];
+    r.rotation = atan2(t[1], t[0]);
+    assert_balance(s, 1e-9);
+    if (keep)
+        *keep = s;
+    else
+        mf_solver_free(s);
+    return r;
+}
+
+static void pinned_case(double ratio)
+{
+    mf_elastica_pinned ref;
+    assert_int_equal(mf_elastica_pinned_solve(ratio, &ref), 0);
+    pinned_result r = solve_pinned(ratio, 21, NULL);
+    print_message("pinned P/Pcr = %.3f, 21 nodes: deflection %.3e, shortening %.3e, rotation "
+                  "%.3e\n",
+                  ratio, r.deflection - ref.deflection, r.shortening - ref.shortening,
+                  r.rotation - ref.alpha);
+    mf_assert_close(r.deflection, ref.deflection, 1e-5, "mid-span deflection / L");
+    mf_assert_close(r.shortening, ref.shortening, 1e-5, "end shortening / L");
+    mf_assert_close(r.rotation, ref.alpha, 1e-5, "end rotation (rad)");
+}
+
+static void pinned_elastica_should_match_elliptic_integrals_at_1_152(void **state)
+{
+    (void)state;
+    pinned_case(1.152);
+}
+
+static void pinned_elastica_should_match_elliptic_integrals_at_1_518(void **state)
+{
+    (void)state;
+    pinned_case(1.518);
+}
+
+static void pinned_elastica_should_match_elliptic_integrals_past_crossing_at_2_541(void **state)
+{
+    (void)state;
+    pinned_case(2.541);
+    /* The pins have passed each other: the chord is negative. */
+    mf_elastica_pinned ref;
+    mf_elastica_pinned_solve(2.541, &ref);
+    assert_true(ref.shortening > 1.0);
+}
+
+/* ---- cantilever under a dead transverse tip load -------------------------------------------- */
+
+/* Clamped at s = 0 along +x; the tip load P = a EI/L^2 acts at angle beta from -z toward +y
+ * (beta = 0: planar). Returns the tip displacement along the load and the tip x. */
+static void solve_cantilever(double a, double beta, int nodes, double *along, double *x,
+                             double *across)
+{
+    char yaml[2048];
+    double fy = a * sin(beta), fz = -a * cos(beta);
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: 1, EI: 1, EA: .inf}\n"
+             "ends:\n"
+             "  start: {position: [0, 0, 0], tangent: [1, 0, 0]}\n"
+             "  end: {force: [0, %.17g, %.17g]}\n"
+             "discretization: {nodes: %d}\n"
+             "analysis: {steps: 10}\n",
+             fy, fz, nodes);
+    mf_solver *s = solve_text(yaml);
+    assert_int_equal(s->p.d, beta == 0.0 ? 2 : 3);
+    const mf_fields *f = &last_step(s)->nodes;
+    int n = f->n - 1;
+    double dy = f->y[n], dz = f->z[n];
+    /* Components along the load direction (sin b, -cos b) and across it in the y-z plane. */
+    *along = dy * sin(beta) - dz * cos(beta);
+    *across = dy * cos(beta) + dz * sin(beta);
+    *x = f->x[n];
+    assert_balance(s, 1e-9);
+    mf_solver_free(s);
+}
+
+static void cantilever_case(double a, double beta)
+{
+    mf_elastica_cantilever ref;
+    assert_int_equal(mf_elastica_cantilever_solve(a, &ref), 0);
+    double along, x, across;
+    solve_cantilever(a, beta, 21, &along, &x, &across);
+    print_message("cantilever PL^2/EI = %g, beta = %g: deflection %.3e, tip x %.3e\n", a, beta,
+                  along - ref.deflection, x - ref.x);
+    mf_assert_close(along, ref.deflection, 1e-5, "tip deflection along the load / L");
+    mf_assert_close(x, ref.x, 1e-5, "tip position along the undeformed axis / L");
+    mf_assert_close(across, 0.0, 1e-9, "tip displacement across the load plane / L");
+}
+
+static void cantilever_should_match_elliptic_integrals_for_tip_loads_1_2_5_10(void **state)
+{
+    (void)state;
+    const double loads[] = {1, 2, 5, 10};
+    for (int i = 0; i < 4; i++) cantilever_case(loads[i], 0.0);
+}
+
+static void cantilever_loaded_out_of_plane_should_solve_in_3d_and_match(void **state)
+{
+    (void)state;
+    const double loads[] = {1, 10};
+    for (int i = 0; i < 2; i++) cantilever_case(loads[i], PI / 6);
+}
+
+/* ---- elastic catenary (FORMULATION §13.2) --------------------------------------------------- */
+
+static void catenary_case(double EA, const char *law, int nodes, double tol, double *H_error)
+{
+    char yaml[2048];
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: 100, EI: 0, EA: %.17g, weight: 100, stretch_law: %s}\n"
+             "ends:\n"
+             "  start: {position: [0, 0, 0]}\n"
+             "  end: {position: [80, 0, 0]}\n"
+             "discretization: {nodes: %d}\n"
+             "analysis: {steps: 2}\n",
+             EA, law, nodes);
+    mf_solver *s = solve_text(yaml);
+    mf_catenary ref;
+    assert_int_equal(mf_catenary_solve(100, 100, EA, !strcmp(law, "garrett") ? MF_LAW_GARRETT
+                                                                           : MF_LAW_HOOKE,
+                                       80, 0, &ref),
+                     0);
+    const mf_step *st = last_step(s);
+    double Tmax = sqrt(ref.H * ref.H + ref.Va * ref.Va);
+    /* Support forces on the rod: start (-H, -Va), end (H, Va + wL). */
+    double want[2][3] = {{-ref.H, 0, -ref.Va}, {ref.H, 0, ref.Va + 100 * 100}};
+    for (int e = 0; e < 2; e++)
+        for (int a = 0; a < 3; a++) {
+            char what[64];
+            snprintf(what, sizeof what, "catenary reaction, end %d axis %d", e, a);
+            mf_assert_close(st->reaction[e][a], want[e][a], tol * Tmax, what);
+        }
+    if (H_error) *H_error = fabs(-st->reaction[0][0] - ref.H) / ref.H;
+    assert_balance(s, 1e-9);
+    mf_solver_free(s);
+}
+
+static void catenary_should_match_irvine_at_small_stretch(void **state)
+{
+    (void)state;
+    catenary_case(1e7, "hooke", 41, 1e-6, NULL); /* stretch about 0.06 % */
+}
+
+static void catenary_should_match_irvine_at_five_percent_stretch(void **state)
+{
+    (void)state;
+    catenary_case(1.2e5, "hooke", 41, 1e-6, NULL); /* stretch up to 5 % */
+}
+
+static void catenary_with_garrett_law_should_match_its_own_reference(void **state)
+{
+    (void)state;
+    catenary_case(1e5, "garrett", 41, 1e-6, NULL);
+    catenary_case(1e7, "garrett", 41, 1e-6, NULL);
+}
+
+/* ---- convergence order ---------------------------------------------------------------------- */
+
+static double order(double e1, double e2, int n1, int n2)
+{
+    return log(e1 / e2) / log((double)(n2 - 1) / (double)(n1 - 1));
+}
+
+/* Hermite RPIM with degree-4 completeness: the trial field is accurate to O(h^5) in values and
+ * the local weak form loses one order; the elastica and catenary observe about 4. */
+static void errors_should_fall_at_fourth_order_under_refinement(void **state)
+{
+    (void)state;
+    const int N[4] = {11, 21, 41, 81};
+    double ep[4], ec[4];
+    mf_elastica_pinned ref;
+    mf_elastica_pinned_solve(2.541, &ref);
+    for (int k = 0; k < 4; k++) {
+        pinned_result r = solve_pinned(2.541, N[k], NULL);
+        ep[k] = fabs(r.shortening - ref.shortening);
+        catenary_case(1e7, "hooke", N[k], 1.0, &ec[k]);
+    }
+    print_message("nodes   pinned 2.541 shortening   order   catenary H (relative)   order\n");
+    for (int k = 0; k < 4; k++)
+        print_message("%5d   %.3e               %5.2f   %.3e               %5.2f\n", N[k], ep[k],
+                      k ? order(ep[k - 1], ep[k], N[k - 1], N[k]) : 0.0, ec[k],
+                      k ? order(ec[k - 1], ec[k], N[k - 1], N[k]) : 0.0);
+    /* Over the whole range, and at every refinement for the catenary, whose error keeps its
+     * sign; the elastica's error changes sign near 21 nodes, so its local orders scatter. */
+    double op = order(ep[0], ep[3], N[0], N[3]), oc = order(ec[0], ec[3], N[0], N[3]);
+    print_message("observed order 11 -> 81: pinned %.2f, catenary %.2f\n", op, oc);
+    assert_true(op > 3.5);
+    assert_true(oc > 3.5);
+    for (int k = 1; k < 4; k++) assert_true(order(ec[k - 1], ec[k], N[k - 1], N[k]) > 3.5);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(pinned_elastica_should_match_elliptic_integrals_at_1_152),
+        cmocka_unit_test(pinned_elastica_should_match_elliptic_integrals_at_1_518),
+        cmocka_unit_test(pinned_elastica_should_match_elliptic_integrals_past_crossing_at_2_541),
+        cmocka_unit_test(cantilever_should_match_elliptic_integrals_for_tip_loads_1_2_5_10),
+        cmocka_unit_test(cantilever_loaded_out_of_plane_should_solve_in_3d_and_match),
+        cmocka_unit_test(catenary_should_match_irvine_at_small_stretch),
+        cmocka_unit_test(catenary_should_match_irvine_at_five_percent_stretch),
+        cmocka_unit_test(catenary_with_garrett_law_should_match_its_own_reference),
+        cmocka_unit_test(errors_should_fall_at_fourth_order_under_refinement),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
