@@ -70,7 +70,7 @@ static int table_append(mf_table *t, double s, double w, const mf_eval *e)
     cap = t->ctrial;
     if (grow((void **)&t->trial_slot, &cap, t->ntrial + e->ntrial, sizeof(int))) return -1;
     cap = t->ctrial;
-    if (grow((void **)&t->trial, &cap, t->ntrial + e->ntrial, sizeof(double[4]))) return -1;
+    if (grow((void **)&t->trial, &cap, t->ntrial + e->ntrial, sizeof(double[3]))) return -1;
     t->ctrial = cap;
     cap = t->ctest;
     if (grow((void **)&t->test_slot, &cap, t->ntest + e->ntest, sizeof(int))) return -1;
@@ -100,7 +100,9 @@ static int table_append(mf_table *t, double s, double w, const mf_eval *e)
     q->con = (int)t->ncon;
     q->ncon = e->ncon;
     memcpy(t->trial_slot + t->ntrial, e->trial_slot, sizeof(int) * (size_t)e->ntrial);
-    memcpy(t->trial + t->ntrial, e->trial, sizeof(double[4]) * (size_t)e->ntrial);
+    /* The third derivative serves only the output (mf_eval): the weak form needs N, N', N''. */
+    for (int j = 0; j < e->ntrial; j++)
+        for (int a = 0; a < 3; a++) t->trial[t->ntrial + (size_t)j][a] = e->trial[j][a];
     memcpy(t->test_slot + t->ntest, e->test_slot, sizeof(int) * (size_t)e->ntest);
     memcpy(t->test + t->ntest, e->test, sizeof(double[3]) * (size_t)e->ntest);
     memcpy(t->lam_slot + t->nlam, e->lam_slot, sizeof(int) * (size_t)e->nlam);

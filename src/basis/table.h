@@ -63,7 +63,7 @@ typedef struct {
     int nq;
     mf_qpoint *q;
     int *trial_slot, *test_slot, *lam_slot, *con_slot;
-    double (*trial)[4], (*test)[3], *lam, *con;
+    double (*trial)[3], (*test)[3], *lam, *con; /* trial: N, N', N'' (no N''') */
     size_t ntrial, ntest, nlam, ncon; /* used lengths */
     size_t ctrial, ctest, clam, ccon; /* capacities */
     int cq;

@@ -6,15 +6,30 @@
 #include <math.h>
 #include <string.h>
 
+/* Positions enter the fields relative to the first position unknown of the support: the value
+ * shape functions sum to 1 and their derivatives to 0, so r' = Σ N_j' (r_j - r_ref) + Σ H_j' r'_j
+ * exactly, while the rounding of N_j' r_j (N_j' ~ 1/h, r_j ~ the rod's size) would otherwise
+ * swamp the stretch of a finely discretized long rod. */
+static const double *reference_of(const mf_problem *p, const int *slot, int n, const double *U)
+{
+    static const double zero[3] = {0, 0, 0};
+    for (int j = 0; j < n; j++)
+        if (slot[j] % 2 == 0) return U + p->lay.vec_dof[slot[j]];
+    return zero;
+}
+
 void mf_field_at(const mf_problem *p, const mf_eval *e, const double *U, mf_field *f)
 {
     int d = p->d;
     memset(f, 0, sizeof *f);
+    const double *ref = reference_of(p, e->trial_slot, e->ntrial, U);
     for (int j = 0; j < e->ntrial; j++) {
         const double *u = U + p->lay.vec_dof[e->trial_slot[j]];
+        int value = e->trial_slot[j] % 2 == 0;
         for (int a = 0; a < 4; a++)
-            for (int c = 0; c < d; c++) f->r[a][c] += e->trial[j][a] * u[c];
+            for (int c = 0; c < d; c++) f->r[a][c] += e->trial[j][a] * (value ? u[c] - ref[c] : u[c]);
     }
+    for (int c = 0; c < d; c++) f->r[0][c] += ref[c];
     for (int k = 0; k < e->nlam; k++) f->lambda += e->lam[k] * U[p->lay.scal_dof[e->lam_slot[k]]];
 }
 
@@ -33,23 +48,28 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
     for (int iq = 0; iq < t->nq; iq++) {
         const mf_qpoint *q = &t->q[iq];
         const int *tslot = t->trial_slot + q->trial;
-        double(*tr)[4] = t->trial + q->trial;
-        /* Fields at the point. */
+        double(*tr)[3] = t->trial + q->trial;
+        /* Fields at the point, positions relative to a support node (see reference_of). */
+        const double *ref = reference_of(p, tslot, q->ntrial, U);
         double r[3] = {0, 0, 0}, r1[3] = {0, 0, 0}, r2[3] = {0, 0, 0}, lam = 0.0;
         for (int j = 0; j < q->ntrial; j++) {
             const double *u = U + p->lay.vec_dof[tslot[j]];
+            int value = tslot[j] % 2 == 0;
             for (int c = 0; c < d; c++) {
-                r[c] += tr[j][0] * u[c];
-                r1[c] += tr[j][1] * u[c];
-                r2[c] += tr[j][2] * u[c];
+                double x = value ? u[c] - ref[c] : u[c];
+                r[c] += tr[j][0] * x;
+                r1[c] += tr[j][1] * x;
+                r2[c] += tr[j][2] * x;
             }
         }
+        for (int c = 0; c < d; c++) r[c] += ref[c];
         for (int k = 0; k < q->nlam; k++)
             lam += t->lam[q->lam + k] * U[p->lay.scal_dof[t->lam_slot[q->lam + k]]];
         double g, dg;
         if (mf_stretch_law(p->law, p->EA, lam, &g, &dg) != MF_OK) return MF_RETRY;
         double qv[3] = {0, 0, 0};
-        for (int c = 0; c < d; c++) qv[c] = lf * p->qload[iq][c];
+        const double *ql = p->qload ? p->qload[iq] : p->qconst;
+        for (int c = 0; c < d; c++) qv[c] = lf * ql[c];
         double contact = 0.0; /* dq_z/dz = -k in contact */
         if (seabed && r[zc] < zb) {
             qv[zc] += kb * (zb - r[zc]);

@@ -173,8 +173,9 @@ static void band_of(mf_problem *p)
         if (cmax - rmin > ku) ku = cmax - rmin;
     }
     /* A clamp combines the d slope rows of its node into one: allow for it. */
-    p->kl = kl + d;
-    p->ku = ku + d;
+    int margin = p->m->start.has_tangent || p->m->end.has_tangent ? d : 0;
+    p->kl = kl + margin;
+    p->ku = ku + margin;
 }
 
 int mf_problem_refresh(mf_problem *p, mf_error *err)
@@ -185,11 +186,22 @@ int mf_problem_refresh(mf_problem *p, mf_error *err)
     p->EA = m->rod.EA;
     p->law = m->rod.law;
     double total[3] = {0, 0, 0};
-    for (int q = 0; q < p->table.nq; q++) {
+    if (m->rod.load.n > 0) {
+        if (!p->qload) p->qload = malloc(sizeof(double[3]) * (size_t)(p->table.nq > 0 ? p->table.nq : 1));
+        if (!p->qload) return mf_error_set(err, MF_ENOMEM, "out of memory");
+        for (int q = 0; q < p->table.nq; q++) {
+            double v[3];
+            dist_load_at(m, p->table.q[q].s, v);
+            to_comp(p, v, p->qload[q]);
+            for (int a = 0; a < 3; a++) total[a] += fabs(v[a]) * p->table.q[q].w;
+        }
+    } else {
         double v[3];
-        dist_load_at(m, p->table.q[q].s, v);
-        to_comp(p, v, p->qload[q]);
-        for (int a = 0; a < 3; a++) total[a] += fabs(v[a]) * p->table.q[q].w;
+        free(p->qload);
+        p->qload = NULL;
+        dist_load_at(m, 0.0, v);
+        to_comp(p, v, p->qconst);
+        for (int a = 0; a < 3; a++) total[a] += fabs(v[a]) * p->L;
     }
     build_end(p, &m->start, 0);
     build_end(p, &m->end, p->basis->nnodes - 1);
@@ -250,11 +262,11 @@ int mf_problem_build(mf_problem *p, const mf_model *m, mf_error *err)
         return mf_error_set(err, MF_ENOMEM, "out of memory");
     }
 
-    p->qload = malloc(sizeof(double[3]) * (size_t)(p->table.nq > 0 ? p->table.nq : 1));
+    p->qload = NULL;
     p->npoint = m->npoint + 2;
     p->point_eval = malloc(sizeof(mf_eval) * (size_t)p->npoint);
     p->point_force = malloc(sizeof(double[3]) * (size_t)p->npoint);
-    if (!p->qload || !p->point_eval || !p->point_force) {
+    if (!p->point_eval || !p->point_force) {
         mf_problem_free(p);
         return mf_error_set(err, MF_ENOMEM, "out of memory");
     }

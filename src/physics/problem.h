@@ -26,7 +26,9 @@ typedef struct {
     mf_table table;
     mf_layout lay;
     int kl, ku;        /* band of the tangent */
-    double (*qload)[3];/* [nq] distributed load at each quadrature point, full value */
+    double (*qload)[3];/* [nq] distributed load at each quadrature point, full value; NULL when
+                          it is uniform: qconst */
+    double qconst[3];
     int npoint;        /* point loads (their test functions at s_p) */
     mf_eval *point_eval;
     double (*point_force)[3];
