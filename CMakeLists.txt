@@ -41,6 +41,14 @@ file(GLOB MFROD_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.c)
 add_executable(mfrod ${MFROD_CLI_SOURCES})
 target_link_libraries(mfrod PRIVATE mfrod_core)
 
+# Benchmarks (run by `make bench`, never by the tests).
+file(GLOB MFROD_BENCH CONFIGURE_DEPENDS bench/bench_*.c)
+foreach(b ${MFROD_BENCH})
+  get_filename_component(name ${b} NAME_WE)
+  add_executable(${name} ${b})
+  target_link_libraries(${name} PRIVATE mfrod_core)
+endforeach()
+
 enable_testing()
 if(CMOCKA_FOUND)
   file(GLOB MFROD_TESTS CONFIGURE_DEPENDS tests/test_*.c)

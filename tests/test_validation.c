@@ -255,6 +255,53 @@ static void catenary_with_garrett_law_should_match_its_own_reference(void **stat
     catenary_case(1e7, "garrett", 41, 1e-6, NULL);
 }
 
+/* ---- a clamp on an extensible rod fixes the direction, not the stretch ----------------------- */
+
+/* A riser hanging from a clamped hang-off: straight down with tension T(s) = w (L - s) and
+ * stretch 1 + T/EA (hooke). Fixing the whole slope vector would force zero strain at the clamp,
+ * where the tension is largest (FORMULATION §15). The weak form's bending term EI r''·r'' also
+ * carries the stretch gradient (r'' = ν' t on a straight rod), which the natural conditions at
+ * the ends set to zero within a layer of width √(EI/EA): the end tension and stretch differ from
+ * the string values by O(strain) there, 1.5e-4 of T at 5 % strain, 1.5e-6 at 0.05 %. The test
+ * asserts both levels and that the difference scales with the strain (a model property, not a
+ * discretization error: it does not shrink with more nodes). */
+static void hanging_riser(double EA, double *tension_error, double *stretch_error)
+{
+    char yaml[512];
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: 100, EI: 1.0e4, EA: %.17g, weight: 500}\n"
+             "ends:\n"
+             "  start: {position: [0, 0, 0], tangent: [0, 0, -1]}\n"
+             "discretization: {nodes: 21}\n"
+             "analysis: {steps: 4}\n",
+             EA);
+    mf_solver *s = solve_text(yaml);
+    const mf_step *st = last_step(s);
+    double W = 500 * 100;
+    mf_assert_rel(st->reaction[0][2], W, 1e-9, 1.0, "hang-off vertical reaction");
+    const mf_fields *f = &st->nodes;
+    /* Bottom position: -∫(1 + w(L-s)/EA) ds = -(L + w L^2 / (2 EA)), a global quantity. */
+    mf_assert_rel(f->z[f->n - 1], -(100 + 500 * 100.0 * 100 / (2 * EA)), 1e-7, 1.0,
+                  "bottom end's depth");
+    mf_assert_close(f->x[f->n - 1], 0.0, 1e-9, "bottom end stays under the hang-off");
+    *tension_error = fabs(f->tension[0] - W) / W;
+    *stretch_error = fabs(f->stretch[0] - (1 + W / EA));
+    assert_balance(s, 1e-9);
+    mf_solver_free(s);
+}
+
+static void clamp_should_leave_the_stretch_free_on_a_hanging_riser(void **state)
+{
+    (void)state;
+    double t6, s6, t8, s8;
+    hanging_riser(1e6, &t6, &s6);
+    hanging_riser(1e8, &t8, &s8);
+    print_message("hang-off tension error %.2e (5 %% strain), %.2e (0.05 %%)\n", t6, t8);
+    assert_true(t6 < 2e-4 && s6 < 2e-4);
+    assert_true(t8 < 2e-6 && s8 < 2e-6);
+    assert_true(t6 / t8 > 50 && t6 / t8 < 200); /* O(strain) */
+}
+
 /* ---- convergence order ---------------------------------------------------------------------- */
 
 static double order(double e1, double e2, int n1, int n2)
@@ -301,6 +348,7 @@ int main(void)
         cmocka_unit_test(catenary_should_match_irvine_at_small_stretch),
         cmocka_unit_test(catenary_should_match_irvine_at_five_percent_stretch),
         cmocka_unit_test(catenary_with_garrett_law_should_match_its_own_reference),
+        cmocka_unit_test(clamp_should_leave_the_stretch_free_on_a_hanging_riser),
         cmocka_unit_test(errors_should_fall_at_fourth_order_under_refinement),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
