@@ -309,9 +309,11 @@ static double order(double e1, double e2, int n1, int n2)
     return log(e1 / e2) / log((double)(n2 - 1) / (double)(n1 - 1));
 }
 
-/* Hermite RPIM with degree-4 completeness: the trial field is accurate to O(h^5) in values and
- * the local weak form loses one order; the elastica and catenary observe about 4. */
-static void errors_should_fall_at_fourth_order_under_refinement(void **state)
+/* Hermite RPIM with degree-4 completeness on the default support (1.5 spacings: the same four
+ * nodes for every point of an interval, so the trial field is C1 across nodes): the study of
+ * docs/defaults.md observes order 6 on the elastica and the catenary. Orders are asserted on
+ * errors above the arithmetic floor (1e-9 relative), below which they mean nothing. */
+static void errors_should_fall_at_sixth_order_under_refinement(void **state)
 {
     (void)state;
     const int N[4] = {11, 21, 41, 81};
@@ -328,13 +330,11 @@ static void errors_should_fall_at_fourth_order_under_refinement(void **state)
         print_message("%5d   %.3e               %5.2f   %.3e               %5.2f\n", N[k], ep[k],
                       k ? order(ep[k - 1], ep[k], N[k - 1], N[k]) : 0.0, ec[k],
                       k ? order(ec[k - 1], ec[k], N[k - 1], N[k]) : 0.0);
-    /* Over the whole range, and at every refinement for the catenary, whose error keeps its
-     * sign; the elastica's error changes sign near 21 nodes, so its local orders scatter. */
-    double op = order(ep[0], ep[3], N[0], N[3]), oc = order(ec[0], ec[3], N[0], N[3]);
-    print_message("observed order 11 -> 81: pinned %.2f, catenary %.2f\n", op, oc);
-    assert_true(op > 3.5);
-    assert_true(oc > 3.5);
-    for (int k = 1; k < 4; k++) assert_true(order(ec[k - 1], ec[k], N[k - 1], N[k]) > 3.5);
+    for (int k = 1; k < 4; k++) {
+        if (ep[k] > 1e-9) assert_true(order(ep[k - 1], ep[k], N[k - 1], N[k]) > 4.5);
+        if (ec[k] > 1e-9) assert_true(order(ec[k - 1], ec[k], N[k - 1], N[k]) > 4.5);
+    }
+    assert_true(ep[3] < 1e-8 && ec[3] < 1e-9);
 }
 
 int main(void)
@@ -349,7 +349,7 @@ int main(void)
         cmocka_unit_test(catenary_should_match_irvine_at_five_percent_stretch),
         cmocka_unit_test(catenary_with_garrett_law_should_match_its_own_reference),
         cmocka_unit_test(clamp_should_leave_the_stretch_free_on_a_hanging_riser),
-        cmocka_unit_test(errors_should_fall_at_fourth_order_under_refinement),
+        cmocka_unit_test(errors_should_fall_at_sixth_order_under_refinement),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,5 +1,7 @@
 /* The paper's method: Hermite RPIM trial functions (FORMULATION §6) on a support of radius
- * `support` nodal spacings, quadratic PIM tension (§7), and local Petrov-Galerkin test functions
+ * `support` nodal spacings, cubic PIM tension through the four nearest nodes (§7 uses three; four
+ * match the default trial stencil and make the tension field 10-150 times more accurate at 41
+ * nodes, docs/defaults.md), and local Petrov-Galerkin test functions
  * per node (§8): cubic Hermite functions on the node's two neighbouring intervals (default; a
  * partition of unity, so the force equations sum to exact global equilibrium) or the quartic
  * weight W of §8 with its first moment. */
@@ -10,7 +12,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#define TENSION_NODES 3
+#define TENSION_NODES 4
 
 typedef struct {
     mf_hrpim_params hp;
@@ -97,7 +99,7 @@ static int lrpim_eval(mf_basis *b, double s, double s_ref, mf_eval *e)
         }
     }
 
-    /* Tension: quadratic through the three nodes nearest to the piece. */
+    /* Tension: Lagrange through the TENSION_NODES nodes nearest to the piece. */
     int k0 = mf_pim_nearest(n, sn, s_ref, n < TENSION_NODES ? n : TENSION_NODES);
     int nk = n < TENSION_NODES ? n : TENSION_NODES;
     e->nlam = nk;
@@ -157,7 +159,7 @@ static int lrpim_breakpoints(const mf_basis *b, double **out, int *nout)
     /* Per interval: its ends, the support switches s_j +- support*h, the tension switch, the
      * quartic domain ends. Bounded by a few per node within the support. */
     int reach = (int)ceil(p->support) + 2;
-    size_t cap = (size_t)n * (size_t)(4 * reach + 8) + 8;
+    size_t cap = (size_t)n * (size_t)(4 * reach + 8 + TENSION_NODES * TENSION_NODES) + 8;
     double *bp = malloc(sizeof(double) * cap);
     if (!bp) return -1;
     int k = 0;
@@ -170,10 +172,14 @@ static int lrpim_breakpoints(const mf_basis *b, double **out, int *nout)
             if (x1 > a && x1 < c) bp[k++] = x1;
             if (x2 > a && x2 < c) bp[k++] = x2;
         }
-        if (I >= 1 && I + 2 <= n - 1) {
-            double m = 0.5 * (s[I - 1] + s[I + 2]);
-            if (m > a && m < c) bp[k++] = m;
-        }
+        /* The tension's run of nearest nodes can change where two candidates a < I, b > I + 1
+         * are equally far: at (s_a + s_b)/2, for runs of up to TENSION_NODES + 1 nodes. */
+        for (int ra = I - TENSION_NODES; ra <= I; ra++)
+            for (int rb = I + 1; rb - ra <= TENSION_NODES; rb++) {
+                if (ra < 0 || rb > n - 1) continue;
+                double m = 0.5 * (s[ra] + s[rb]);
+                if (m > a && m < c) bp[k++] = m;
+            }
         if (p->test == MF_TEST_QUARTIC) {
             if (a + p->rho[I] < c) bp[k++] = a + p->rho[I];
             if (c - p->rho[I + 1] > a) bp[k++] = c - p->rho[I + 1];
