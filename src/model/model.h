@@ -6,6 +6,7 @@
 
 #include "mfrod.h"
 
+#include <stdint.h>
 #include <stdio.h>
 
 typedef enum { MF_LAW_HOOKE = 0, MF_LAW_GARRETT } mf_law;
@@ -143,5 +144,27 @@ int mf_model_validate(const mf_model *m, mf_error *err);
 
 mf_model *mf_model_copy(const mf_model *m);
 void mf_model_free(mf_model *m);
+
+/* Limits of the model file (the rules name them in their messages). */
+#define MF_MAX_NODES 10000000       /* field nodes: the memory of a larger model is not available */
+#define MF_MAX_STEPS 1000000        /* analysis.steps, analysis.max_iterations, a stage's steps */
+#define MF_MAX_SAMPLES 10000000     /* output.samples */
+#define MF_MAX_POLYNOMIAL 8         /* discretization.polynomial: 1 .. 8 */
+#define MF_MAX_GAUSS 20             /* discretization.gauss: 1 .. 20 */
+#define MF_NODE_BYTES 2048.0        /* rough solver memory per field node, for the nodes limit */
+
+/* The default of discretization.shape.q for an RBF (mq 1.03, tps 5, log 6; gaussian has no q and
+ * keeps mq's). The rest of the defaults are in mf_model_defaults. */
+double mf_model_default_q(mf_rbf_kind rbf);
+
+/* For the reader (read.c): the rules of mf_model_validate, each reported with the dotted path of
+ * the value that breaks it ("point_loads.2.s"); `locate` (may be NULL) turns that path into
+ * err->where, which is otherwise the model's source name. */
+typedef void (*mf_model_locate_fn)(void *ctx, const char *path, mf_error *err);
+int mf_model_check(const mf_model *m, mf_error *err, mf_model_locate_fn locate, void *ctx);
+
+/* One fuzzing input: parses data as a model file (and, when it is valid, checks that the written
+ * model reads back); never crashes on any input. Returns 0 (the libFuzzer convention). */
+int mf_model_fuzz_one(const uint8_t *data, size_t size);
 
 #endif
