@@ -123,63 +123,85 @@ static void print_summary(const mf_solver *s, const char *dir)
     printf("  results in %s/ (result.json, step_0001.csv ... step_%04d.csv)\n", dir, s->nstep);
 }
 
-static int cmd_solve(int argc, char **argv)
+/* The options of solve and check; check takes --set only. */
+typedef struct {
+    const char *model_path, *outdir;
+    int json, quiet, nset, help;
+    const char **sets; /* [argc] */
+} options;
+
+/* Parses argv into o; returns 0, or 1 after printing the fault. */
+static int parse_options(const char *cmd, int solve, int argc, char **argv, options *o)
 {
-    const char *model_path = NULL, *outdir = NULL;
-    int json = 0, quiet = 0, nset = 0;
-    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    if (!sets) return 1;
+    memset(o, 0, sizeof *o);
+    o->sets = calloc((size_t)argc + 1, sizeof *o->sets);
+    if (!o->sets) return 1;
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            fputs(solve_help, stdout);
-            free(sets);
-            return 0;
-        } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
-            if (i + 1 >= argc) {
-                fprintf(stderr, "mfrod: error: %s needs a directory\n%s", a, usage);
-                free(sets);
-                return 1;
-            }
-            outdir = argv[++i];
-        } else if (!strcmp(a, "--json")) {
-            json = 1;
-        } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
-            quiet = 1;
-        } else if (!strcmp(a, "--set")) {
-            if (i + 1 >= argc) {
-                fprintf(stderr, "mfrod: error: --set needs KEY=VALUE\n%s", usage);
-                free(sets);
-                return 1;
-            }
-            sets[nset++] = argv[++i];
-        } else if (!strncmp(a, "--set=", 6)) {
-            sets[nset++] = a + 6;
-        } else if (a[0] == '-' && a[1] != '\0') {
-            fprintf(stderr, "mfrod: error: unknown option '%s'\n%s", a, usage);
-            free(sets);
+        int takes_value = !strcmp(a, "--set") || (solve && (!strcmp(a, "-o") || !strcmp(a, "--output")));
+        if (takes_value && i + 1 >= argc) {
+            fprintf(stderr, "mfrod: error: %s needs %s\n%s", a,
+                    strcmp(a, "--set") ? "a directory" : "KEY=VALUE", usage);
             return 1;
-        } else if (!model_path) {
-            model_path = a;
-        } else {
+        }
+        if (solve && (!strcmp(a, "--help") || !strcmp(a, "-h")))
+            o->help = 1;
+        else if (takes_value && strcmp(a, "--set"))
+            o->outdir = argv[++i];
+        else if (solve && !strcmp(a, "--json"))
+            o->json = 1;
+        else if (solve && (!strcmp(a, "--quiet") || !strcmp(a, "-q")))
+            o->quiet = 1;
+        else if (!strcmp(a, "--set"))
+            o->sets[o->nset++] = argv[++i];
+        else if (!strncmp(a, "--set=", 6))
+            o->sets[o->nset++] = a + 6;
+        else if (a[0] == '-' && a[1] != '\0') {
+            fprintf(stderr, "mfrod: error: unknown option '%s'\n%s", a, usage);
+            return 1;
+        } else if (!o->model_path)
+            o->model_path = a;
+        else {
             fprintf(stderr, "mfrod: error: one model file only (got '%s' too)\n%s", a, usage);
-            free(sets);
             return 1;
         }
     }
-    if (!model_path) {
-        fprintf(stderr, "mfrod: error: solve needs a model file\n%s", usage);
-        free(sets);
+    if (!o->help && !o->model_path) {
+        fprintf(stderr, "mfrod: error: %s needs a model file\n%s", cmd, usage);
         return 1;
     }
+    return 0;
+}
+
+/* The model of the options, or NULL after printing the fault. */
+static mf_model *read_model(const options *o)
+{
     mf_error err;
     memset(&err, 0, sizeof err);
-    mf_model *m = mf_model_read(model_path, nset, sets, &err);
-    free(sets);
-    if (!m) {
-        print_error(&err);
+    mf_model *m = mf_model_read(o->model_path, o->nset, o->sets, &err);
+    if (!m) print_error(&err);
+    return m;
+}
+
+static int cmd_solve(int argc, char **argv)
+{
+    options o;
+    if (parse_options("solve", 1, argc, argv, &o)) {
+        free(o.sets);
         return 1;
     }
+    if (o.help) {
+        fputs(solve_help, stdout);
+        free(o.sets);
+        return 0;
+    }
+    mf_model *m = read_model(&o);
+    free(o.sets);
+    if (!m) return 1;
+    const char *model_path = o.model_path, *outdir = o.outdir;
+    int json = o.json, quiet = o.quiet;
+    mf_error err;
+    memset(&err, 0, sizeof err);
     if (!outdir) outdir = m->output.directory ? m->output.directory : "results";
     char *dir = strdup(outdir);
     mf_solver *s = NULL;
@@ -227,35 +249,14 @@ done:
 
 static int cmd_check(int argc, char **argv)
 {
-    const char *model_path = NULL;
-    int nset = 0;
-    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    if (!sets) return 1;
-    for (int i = 0; i < argc; i++) {
-        if (!strcmp(argv[i], "--set") && i + 1 < argc)
-            sets[nset++] = argv[++i];
-        else if (!strncmp(argv[i], "--set=", 6))
-            sets[nset++] = argv[i] + 6;
-        else if (argv[i][0] == '-') {
-            fprintf(stderr, "mfrod: error: unknown option '%s'\n%s", argv[i], usage);
-            free(sets);
-            return 1;
-        } else if (!model_path)
-            model_path = argv[i];
-    }
-    if (!model_path) {
-        fprintf(stderr, "mfrod: error: check needs a model file\n%s", usage);
-        free(sets);
+    options o;
+    if (parse_options("check", 0, argc, argv, &o)) {
+        free(o.sets);
         return 1;
     }
-    mf_error err;
-    memset(&err, 0, sizeof err);
-    mf_model *m = mf_model_read(model_path, nset, sets, &err);
-    free(sets);
-    if (!m) {
-        print_error(&err);
-        return 1;
-    }
+    mf_model *m = read_model(&o);
+    free(o.sets);
+    if (!m) return 1;
     int rc = mf_model_write_yaml(m, stdout);
     mf_model_free(m);
     return rc == 0 ? 0 : 1;

@@ -207,6 +207,17 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
     }
 }
 
+/* The functions at s, with the support of the interval that holds s (the one to the right at a
+ * node, to the left at s = L). */
+static int eval_inside(mf_basis *b, double s, mf_eval *e)
+{
+    const double *sn = b->node_s;
+    int I = mf_interval(b->nnodes, sn, s);
+    double h = sn[I + 1] - sn[I];
+    double ref = fmin(fmax(s, sn[I] + 1e-9 * h), sn[I + 1] - 1e-9 * h);
+    return b->eval(b, s, ref, e);
+}
+
 void mf_fields_free(mf_fields *f)
 {
     free(f->s);
@@ -233,16 +244,10 @@ int mf_solver_fields(mf_solver *s, int n, const double *at, mf_fields *f)
         mf_fields_free(f);
         return MF_ENOMEM;
     }
-    const double *sn = p->basis->node_s;
-    int nn = p->basis->nnodes;
     for (int i = 0; i < n; i++) {
         double si = at[i];
         /* The piece on the right of the point (on the left at s = L). */
-        int I = mf_interval(nn, sn, si);
-        double ref = si;
-        if (si <= sn[I]) ref = sn[I] + 1e-9 * (sn[I + 1] - sn[I]);
-        if (si >= sn[I + 1]) ref = sn[I + 1] - 1e-9 * (sn[I + 1] - sn[I]);
-        if (p->basis->eval(p->basis, si, ref, e) != MF_OK) {
+        if (eval_inside(p->basis, si, e) != MF_OK) {
             free(e);
             mf_fields_free(f);
             return MF_EINTERNAL;
@@ -534,13 +539,9 @@ int mf_solver_remap(mf_solver *s, double L_old, mf_error *err)
     /* Material point s of the new node set sits where s * L_old/L_new sat: the old trial
      * functions give its r, r' and λ (FORMULATION §9). */
     const mf_basis *nb = s->p.basis;
-    const double *so = old.basis->node_s;
-    int no = old.basis->nnodes;
     for (int j = 0; j < nb->nnodes; j++) {
         double x = nb->node_s[j] * ratio;
-        int I = mf_interval(no, so, x);
-        double ref = fmin(fmax(x, so[I] + 1e-9 * (so[I + 1] - so[I])), so[I + 1] - 1e-9 * (so[I + 1] - so[I]));
-        old.basis->eval(old.basis, x, ref, e);
+        eval_inside(old.basis, x, e);
         mf_field f;
         mf_field_at(&old, e, U_old, &f);
         for (int c = 0; c < s->p.d; c++) {
@@ -550,9 +551,7 @@ int mf_solver_remap(mf_solver *s, double L_old, mf_error *err)
     }
     for (int k = 0; k < nb->nscal; k++) {
         double x = nb->scal_s[k] * ratio;
-        int I = mf_interval(no, so, x);
-        double ref = fmin(fmax(x, so[I] + 1e-9 * (so[I + 1] - so[I])), so[I + 1] - 1e-9 * (so[I + 1] - so[I]));
-        old.basis->eval(old.basis, x, ref, e);
+        eval_inside(old.basis, x, e);
         mf_field f;
         mf_field_at(&old, e, U_old, &f);
         s->U[s->p.lay.scal_dof[k]] = f.lambda;
