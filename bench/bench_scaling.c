@@ -41,7 +41,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "%s\n", err.message);
         return 1;
     }
-    double t_alloc = 0, t_run = 0, t_factor = 0, t_assemble = 0;
+    double t_alloc = 0, t_run = 0, t_factor = 0, t_assemble = 0, t_newton = 0;
     int iterations = 0, equations = 0, bandwidth = 0;
     for (int r = 0; r < repeat; r++) {
         double t0 = now();
@@ -55,6 +55,7 @@ int main(int argc, char **argv)
         t_alloc += t1 - t0;
         t_run += t2 - t1;
         iterations = s->total_iterations;
+        t_newton += s->newton_seconds;
         equations = s->p.lay.ndof;
         bandwidth = s->p.kl + s->p.ku + 1;
         /* The factorization alone, and one assembly of residual and tangent, at the solution. */
@@ -72,9 +73,10 @@ int main(int argc, char **argv)
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
     /* nodes equations bandwidth iterations setup_ms solve_ms per_iteration_ms factor_ms
-     * assemble_ms peak_MB */
+     * assemble_ms peak_MB; solve includes the post-processing of the converged state, an
+     * iteration is the time inside Newton divided by the iterations. */
     printf("%d %d %d %d %.6g %.6g %.6g %.6g %.6g %.1f\n", nodes, equations, bandwidth, iterations,
-           1e3 * t_alloc / repeat, 1e3 * t_run / repeat, 1e3 * t_run / repeat / iterations,
+           1e3 * t_alloc / repeat, 1e3 * t_run / repeat, 1e3 * t_newton / repeat / iterations,
            1e3 * t_factor / repeat, 1e3 * t_assemble / repeat, (double)ru.ru_maxrss / 1024.0);
     mf_model_free(m);
     return 0;

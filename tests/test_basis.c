@@ -154,7 +154,7 @@ static void hrpim_should_have_the_kronecker_property_in_values_and_slopes(void *
         const rbf_case *c = &shape_cases[ic].rbf;
         mf_hrpim_params p = {mf_rbf_get(c->kind), c->alpha_c, c->q, 5};
         mf_hrpim_work w;
-        assert_int_equal(mf_hrpim_work_init(&w, 8, p.m), MF_OK);
+        assert_int_equal(mf_hrpim_work_init(&w, 8, p.m, 1), MF_OK);
         for (int n = 3; n <= 7; n++) {
             for (int irregular = 0; irregular <= 1; irregular++) {
                 double sn[8], N[4 * 8], H[4 * 8], tol = shape_cases[ic].kronecker_tol[irregular];
@@ -229,7 +229,7 @@ static void hrpim_should_reproduce_polynomials_up_to_its_degree(void **state)
         for (int m = 4; m <= 6; m++) {
             mf_hrpim_params p = {mf_rbf_get(c->kind), c->alpha_c, c->q, m};
             mf_hrpim_work w;
-            assert_int_equal(mf_hrpim_work_init(&w, 16, m), MF_OK);
+            assert_int_equal(mf_hrpim_work_init(&w, 16, m, 1), MF_OK);
             for (int irregular = 0; irregular <= 1; irregular++) {
                 int n = 6;
                 double sn[6], err[4];
@@ -270,7 +270,7 @@ static void hrpim_should_report_a_singular_support(void **state)
         for (int n = 1; 2 * n < m; n++) {
             mf_hrpim_params p = {mf_rbf_get(MF_RBF_MQ), 1.0, 1.03, m};
             mf_hrpim_work w;
-            assert_int_equal(mf_hrpim_work_init(&w, 3, m), MF_OK);
+            assert_int_equal(mf_hrpim_work_init(&w, 3, m, 1), MF_OK);
             int rc = mf_hrpim_eval(&p, &w, 0.4, n, sn, 1.0, N, H);
             mf_hrpim_work_free(&w);
             if (rc != MF_RETRY) {

@@ -1,5 +1,5 @@
 /* The paper's method: Hermite RPIM trial functions (FORMULATION §6) on a support of radius
- * `support` nodal spacings, cubic PIM tension through the four nearest nodes (§7 uses three; four
+ * `support` nodal spacings around each interval, cubic PIM tension through the four nearest nodes (§7 uses three; four
  * match the default trial stencil and make the tension field 10-150 times more accurate at 41
  * nodes, docs/defaults.md), and local Petrov-Galerkin test functions
  * per node (§8): cubic Hermite functions on the node's two neighbouring intervals (default; a
@@ -21,21 +21,23 @@ typedef struct {
     mf_test_kind test;
     int nmin;         /* fewest support nodes: enough for the polynomial terms */
     double *rho;      /* [n] quartic test domain radius of each node */
-    double N[4 * MF_EVAL_MAX / 2], H[4 * MF_EVAL_MAX / 2];
+    double *N, *H;    /* [MF_MAX_GAUSS][4][MF_EVAL_MAX / 2] shape functions of one piece */
 } lrpim_impl;
 
-/* The support of a point in interval I: nodes within support*h of s_ref, at least nmin of them
- * (extended toward the interval's centre side that has room). */
-static void support_range(const mf_basis *b, const lrpim_impl *p, int I, double s_ref, int *j0,
-                          int *j1)
+/* The support of every point of interval I: the nodes within support*h of the interval's centre
+ * (h its length), at least nmin of them (padded with the nodes nearest the centre). One support
+ * per interval makes the trial field smooth inside it and, by the Kronecker property, C1 across
+ * nodes; on uniform nodes it is the support of radius `support` around any point of the interval
+ * for support <= 2 (docs/defaults.md). */
+static void support_range(const mf_basis *b, const lrpim_impl *p, int I, int *j0, int *j1)
 {
     const double *s = b->node_s;
     int n = b->nnodes;
-    double h = s[I + 1] - s[I], ds = p->support * h, eps = 1e-12 * h;
-    int lo = I, hi = I + 1;
-    while (lo > 0 && s_ref - s[lo - 1] <= ds + eps) lo--;
-    while (hi < n - 1 && s[hi + 1] - s_ref <= ds + eps) hi++;
+    double h = s[I + 1] - s[I], ds = p->support * h, eps = 1e-9 * h;
     double centre = 0.5 * (s[I] + s[I + 1]);
+    int lo = I, hi = I + 1;
+    while (lo > 0 && centre - s[lo - 1] <= ds + eps) lo--;
+    while (hi < n - 1 && s[hi + 1] - centre <= ds + eps) hi++;
     while (hi - lo + 1 < p->nmin && (lo > 0 || hi < n - 1)) {
         if (lo == 0)
             hi++;
@@ -48,7 +50,7 @@ static void support_range(const mf_basis *b, const lrpim_impl *p, int I, double 
     }
     int cap = MF_EVAL_MAX / 2;
     while (hi - lo + 1 > cap) {
-        if (s_ref - s[lo] > s[hi] - s_ref)
+        if (centre - s[lo] > s[hi] - centre)
             lo++;
         else
             hi--;
@@ -75,38 +77,11 @@ static void hermite_cubics(double xi, double l, double A[4][3])
     A[3][2] = (-2 + 6 * xi) / l;
 }
 
-static int lrpim_eval(mf_basis *b, double s, double s_ref, mf_eval *e)
+/* Test functions of the nodes whose local domain holds the piece of interval I. */
+static void test_functions(const lrpim_impl *p, const double *sn, int I, double s, double s_ref,
+                           mf_eval *e)
 {
-    lrpim_impl *p = b->impl;
-    const double *sn = b->node_s;
-    int n = b->nnodes;
-    int I = mf_interval(n, sn, s_ref);
     double h = sn[I + 1] - sn[I];
-
-    /* Trial functions: Hermite RPIM on the support. */
-    int j0, j1;
-    support_range(b, p, I, s_ref, &j0, &j1);
-    int ns = j1 - j0 + 1;
-    int rc = mf_hrpim_eval(&p->hp, &p->work, s, ns, sn + j0, h, p->N, p->H);
-    if (rc != MF_OK) return rc;
-    e->ntrial = 2 * ns;
-    for (int i = 0; i < ns; i++) {
-        e->trial_slot[2 * i] = 2 * (j0 + i);
-        e->trial_slot[2 * i + 1] = 2 * (j0 + i) + 1;
-        for (int a = 0; a < 4; a++) {
-            e->trial[2 * i][a] = p->N[a * ns + i];
-            e->trial[2 * i + 1][a] = p->H[a * ns + i];
-        }
-    }
-
-    /* Tension: Lagrange through the TENSION_NODES nodes nearest to the piece. */
-    int k0 = mf_pim_nearest(n, sn, s_ref, n < TENSION_NODES ? n : TENSION_NODES);
-    int nk = n < TENSION_NODES ? n : TENSION_NODES;
-    e->nlam = nk;
-    mf_pim_lagrange(nk, sn + k0, s, e->lam);
-    for (int k = 0; k < nk; k++) e->lam_slot[k] = k0 + k;
-
-    /* Test functions of the nodes whose local domain holds the piece. */
     e->ntest = e->ncon = 0;
     if (p->test == MF_TEST_HERMITE) {
         double A[4][3];
@@ -142,7 +117,51 @@ static int lrpim_eval(mf_basis *b, double s, double s_ref, mf_eval *e)
             e->con[e->ncon++] = W;
         }
     }
+}
+
+/* The functions at the npts points s[] of one quadrature piece; s_ref inside it picks the
+ * interval. One support, one moment matrix factorization for the whole piece. */
+static int lrpim_eval_piece(mf_basis *b, int npts, const double *s, double s_ref, mf_eval *out)
+{
+    lrpim_impl *p = b->impl;
+    const double *sn = b->node_s;
+    int n = b->nnodes;
+    int I = mf_interval(n, sn, s_ref);
+    double h = sn[I + 1] - sn[I];
+
+    /* Trial functions: Hermite RPIM on the interval's support. */
+    int j0, j1;
+    support_range(b, p, I, &j0, &j1);
+    int ns = j1 - j0 + 1;
+    int rc = mf_hrpim_eval_many(&p->hp, &p->work, npts, s, 0.5 * (sn[I] + sn[I + 1]), ns, sn + j0,
+                                h, p->N, p->H);
+    if (rc != MF_OK) return rc;
+    /* Tension: Lagrange through the TENSION_NODES nodes nearest to the piece. */
+    int nk = n < TENSION_NODES ? n : TENSION_NODES;
+    int k0 = mf_pim_nearest(n, sn, s_ref, nk);
+    for (int q = 0; q < npts; q++) {
+        mf_eval *e = &out[q];
+        const double *N = p->N + (size_t)q * 4 * (size_t)ns, *H = p->H + (size_t)q * 4 * (size_t)ns;
+        e->ntrial = 2 * ns;
+        for (int i = 0; i < ns; i++) {
+            e->trial_slot[2 * i] = 2 * (j0 + i);
+            e->trial_slot[2 * i + 1] = 2 * (j0 + i) + 1;
+            for (int a = 0; a < 4; a++) {
+                e->trial[2 * i][a] = N[a * ns + i];
+                e->trial[2 * i + 1][a] = H[a * ns + i];
+            }
+        }
+        e->nlam = nk;
+        mf_pim_lagrange(nk, sn + k0, s[q], e->lam);
+        for (int k = 0; k < nk; k++) e->lam_slot[k] = k0 + k;
+        test_functions(p, sn, I, s[q], s_ref, e);
+    }
     return MF_OK;
+}
+
+static int lrpim_eval(mf_basis *b, double s, double s_ref, mf_eval *e)
+{
+    return lrpim_eval_piece(b, 1, &s, s_ref, e);
 }
 
 static int cmp_double(const void *a, const void *b)
@@ -156,30 +175,24 @@ static int lrpim_breakpoints(const mf_basis *b, double **out, int *nout)
     const lrpim_impl *p = b->impl;
     const double *s = b->node_s;
     int n = b->nnodes;
-    /* Per interval: its ends, the support switches s_j +- support*h, the tension switch, the
-     * quartic domain ends. Bounded by a few per node within the support. */
-    int reach = (int)ceil(p->support) + 2;
-    size_t cap = (size_t)n * (size_t)(4 * reach + 8 + TENSION_NODES * TENSION_NODES) + 8;
+    /* Per interval: its ends, the tension's switches and the quartic domain ends (the trial
+     * support is fixed per interval). */
+    size_t cap = (size_t)n * (size_t)(4 + TENSION_NODES * TENSION_NODES) + 8;
     double *bp = malloc(sizeof(double) * cap);
     if (!bp) return -1;
     int k = 0;
     for (int I = 0; I + 1 < n; I++) {
-        double a = s[I], c = s[I + 1], h = c - a, ds = p->support * h;
+        double a = s[I], c = s[I + 1];
         bp[k++] = a;
-        int lo = I - reach < 0 ? 0 : I - reach, hi = I + 1 + reach > n - 1 ? n - 1 : I + 1 + reach;
-        for (int j = lo; j <= hi; j++) {
-            double x1 = s[j] - ds, x2 = s[j] + ds;
-            if (x1 > a && x1 < c) bp[k++] = x1;
-            if (x2 > a && x2 < c) bp[k++] = x2;
+        /* The tension's run of nearest nodes {r, ..., r + k - 1} gives way to {r + 1, ..., r + k}
+         * where s_r and s_(r+k) are equally far: at their midpoint (none inside an interval of
+         * uniform nodes for even k). */
+        for (int ra = I + 1 - TENSION_NODES; ra <= I; ra++) {
+            int rb = ra + TENSION_NODES;
+            if (ra < 0 || rb > n - 1) continue;
+            double m = 0.5 * (s[ra] + s[rb]);
+            if (m > a && m < c) bp[k++] = m;
         }
-        /* The tension's run of nearest nodes can change where two candidates a < I, b > I + 1
-         * are equally far: at (s_a + s_b)/2, for runs of up to TENSION_NODES + 1 nodes. */
-        for (int ra = I - TENSION_NODES; ra <= I; ra++)
-            for (int rb = I + 1; rb - ra <= TENSION_NODES; rb++) {
-                if (ra < 0 || rb > n - 1) continue;
-                double m = 0.5 * (s[ra] + s[rb]);
-                if (m > a && m < c) bp[k++] = m;
-            }
         if (p->test == MF_TEST_QUARTIC) {
             if (a + p->rho[I] < c) bp[k++] = a + p->rho[I];
             if (c - p->rho[I + 1] > a) bp[k++] = c - p->rho[I + 1];
@@ -198,6 +211,8 @@ static void lrpim_destroy(mf_basis *b)
     if (!p) return;
     mf_hrpim_work_free(&p->work);
     free(p->rho);
+    free(p->N);
+    free(p->H);
     free(p);
     b->impl = NULL;
 }
@@ -214,6 +229,7 @@ mf_basis *mf_basis_lrpim(const mf_model *m, int n, const double *node_s, mf_erro
     b->name = "lrpim";
     b->impl = p;
     b->eval = lrpim_eval;
+    b->eval_piece = lrpim_eval_piece;
     b->breakpoints = lrpim_breakpoints;
     b->destroy = lrpim_destroy;
     b->gauss = m->disc.gauss;
@@ -230,7 +246,11 @@ mf_basis *mf_basis_lrpim(const mf_model *m, int n, const double *node_s, mf_erro
     p->nmin = (p->hp.m + 1) / 2 + 1;
     if (p->nmin < 3) p->nmin = 3;
     p->rho = malloc(sizeof(double) * (size_t)n);
-    if (!p->rho || mf_hrpim_work_init(&p->work, MF_EVAL_MAX / 2, p->hp.m) != MF_OK) {
+    size_t per_piece = (size_t)MF_MAX_GAUSS * 4 * (MF_EVAL_MAX / 2);
+    p->N = malloc(sizeof(double) * per_piece);
+    p->H = malloc(sizeof(double) * per_piece);
+    if (!p->rho || !p->N || !p->H ||
+        mf_hrpim_work_init(&p->work, MF_EVAL_MAX / 2, p->hp.m, MF_MAX_GAUSS) != MF_OK) {
         mf_basis_free(b);
         mf_error_set(err, MF_ENOMEM, "out of memory");
         return NULL;

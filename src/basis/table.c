@@ -146,15 +146,20 @@ int mf_table_build(mf_basis *b, const double *extra, int nextra, mf_table *t, mf
     for (int i = 0; i < n; i++)
         if (u == 0 || all[i] - all[u - 1] > tiny) all[u++] = all[i];
     gsl_integration_glfixed_table *gl = gsl_integration_glfixed_table_alloc((size_t)b->gauss);
-    mf_eval *e = malloc(sizeof *e);
+    mf_eval *e = malloc(sizeof *e * (size_t)b->gauss);
+    double *gs = malloc(sizeof(double) * (size_t)b->gauss), *gw = malloc(sizeof(double) * (size_t)b->gauss);
     int status = MF_OK;
-    if (!gl || !e) status = mf_error_set(err, MF_ENOMEM, "out of memory");
+    if (!gl || !e || !gs || !gw) status = mf_error_set(err, MF_ENOMEM, "out of memory");
     for (int i = 0; status == MF_OK && i + 1 < u; i++) {
         double a = all[i], c = all[i + 1], mid = 0.5 * (a + c);
+        for (int g = 0; g < b->gauss; g++) gsl_integration_glfixed_point(a, c, (size_t)g, &gs[g], &gw[g], gl);
+        int rc = MF_OK;
+        if (b->eval_piece)
+            rc = b->eval_piece(b, b->gauss, gs, mid, e);
+        else
+            for (int g = 0; g < b->gauss && rc == MF_OK; g++) rc = b->eval(b, gs[g], mid, &e[g]);
         for (int g = 0; g < b->gauss; g++) {
-            double s, w;
-            gsl_integration_glfixed_point(a, c, (size_t)g, &s, &w, gl);
-            int rc = b->eval(b, s, mid, e);
+            double s = gs[g], w = gw[g];
             if (rc != MF_OK) {
                 status = mf_error_set(err, MF_EINPUT,
                                       "the %s shape functions are singular at s = %g: too few "
@@ -163,13 +168,15 @@ int mf_table_build(mf_basis *b, const double *extra, int nextra, mf_table *t, mf
                                       b->name, s);
                 break;
             }
-            if (table_append(t, s, w, e)) {
+            if (table_append(t, s, w, &e[g])) {
                 status = mf_error_set(err, MF_ENOMEM, "out of memory");
                 break;
             }
         }
     }
     free(e);
+    free(gs);
+    free(gw);
     free(all);
     if (gl) gsl_integration_glfixed_table_free(gl);
     if (status != MF_OK) mf_table_free(t);

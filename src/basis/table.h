@@ -38,6 +38,9 @@ struct mf_basis {
     /* Trial and test functions at s; s_ref (inside the same quadrature piece) picks the support
      * and test sets where they change at a piece's ends. Returns 0, MF_RETRY when singular. */
     int (*eval)(mf_basis *b, double s, double s_ref, mf_eval *out);
+    /* Optional, the same at the npts points of one piece at once (faster where the support is
+     * fixed per piece); NULL: eval at each. */
+    int (*eval_piece)(mf_basis *b, int npts, const double *s, double s_ref, mf_eval *out);
     /* Points where the functions change form, sorted, from 0 to L: the quadrature splits there. */
     int (*breakpoints)(const mf_basis *b, double **bp, int *nbp);
     void (*destroy)(mf_basis *b);

@@ -19,7 +19,7 @@ int mf_band_init(mf_band *A, int n, int kl, int ku)
     A->kl = kl;
     A->ku = ku;
     A->ldab = 2 * kl + ku + 1;
-    A->ab = calloc((size_t)A->ldab * (size_t)n, sizeof(double));
+    A->ab = malloc(sizeof(double) * (size_t)A->ldab * (size_t)n); /* set by mf_band_zero */
     A->ipiv = malloc(sizeof(int) * (size_t)n);
     A->work = malloc(sizeof(double) * 3 * (size_t)n);
     A->iwork = malloc(sizeof(int) * (size_t)n);
@@ -45,7 +45,10 @@ void mf_band_free(mf_band *A)
 
 void mf_band_zero(mf_band *A)
 {
-    memset(A->ab, 0, sizeof(double) * (size_t)A->ldab * (size_t)A->n);
+    /* The first kl rows of each column are dgbtrf's room for fill-in: it sets them itself. */
+    size_t rows = (size_t)(A->kl + A->ku + 1);
+    for (int j = 0; j < A->n; j++)
+        memset(A->ab + (size_t)j * (size_t)A->ldab + (size_t)A->kl, 0, sizeof(double) * rows);
 }
 
 void mf_band_zero_row(mf_band *A, int i)

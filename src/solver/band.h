@@ -15,6 +15,7 @@ typedef struct {
     int min_pivot; /* where the smallest pivot of the last factorization is */
 } mf_band;
 
+/* Allocates an n x n band; its entries are set by mf_band_zero. */
 int mf_band_init(mf_band *A, int n, int kl, int ku);
 void mf_band_free(mf_band *A);
 void mf_band_zero(mf_band *A);

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #define RCOND_MIN 1e-14 /* smallest pivot ratio of the equilibrated tangent */
 #define FLOOR_STEP 1e-8
@@ -135,12 +136,6 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
     for (int it = 1;; it++) {
         *residual = norm;
         if (norm <= tol) return MF_OK;
-        if (getenv("MF_DEBUG") && it > maxit) {
-            int im = 0;
-            for (int i = 0; i < n; i++)
-                if (fabs(s->R[i] * s->rowscale[i]) > fabs(s->R[im] * s->rowscale[im])) im = i;
-            fprintf(stderr, "max row %d of %d: R %.3e scale %.3e\n", im, n, s->R[im], s->rowscale[im]);
-        }
         if (it > maxit) {
             snprintf(why, whylen, "Newton did not converge in %d iterations (residual %.3g)",
                      maxit, norm);
@@ -172,9 +167,6 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
                 for (int i = 0; i < n; i++) s->Ut2[i] = -s->R[i];
                 mf_band_solve(&s->J, s->Ut2);
                 n1 = step_norm(s, s->Ut2);
-                if (getenv("MF_DEBUG"))
-                    fprintf(stderr, "it %d alpha %g |dU| %.3e |dUbar| %.3e res %.3e\n", it, alpha,
-                            n0, n1, rn);
                 if (isfinite(n1) && (n1 <= (1.0 - 0.25 * alpha) * n0 || rn <= tol)) {
                     accepted = 1;
                     break;
@@ -239,19 +231,38 @@ int mf_solver_fields(mf_solver *s, int n, const double *at, mf_fields *f)
     f->lambda = f->curvature + n;
     f->stretch = f->lambda + n;
     f->moment = f->stretch + n;
-    mf_eval *e = malloc(sizeof *e);
-    if (!e) {
+    enum { CHUNK = 16 };
+    mf_eval *ev = malloc(sizeof *ev * CHUNK);
+    if (!ev) {
         mf_fields_free(f);
         return MF_ENOMEM;
     }
+    const double *sn = p->basis->node_s;
+    int nn = p->basis->nnodes, first = 0, count = 0;
     for (int i = 0; i < n; i++) {
         double si = at[i];
-        /* The piece on the right of the point (on the left at s = L). */
-        if (eval_inside(p->basis, si, e) != MF_OK) {
-            free(e);
-            mf_fields_free(f);
-            return MF_EINTERNAL;
+        /* Points of one interval (the one to the right of a node, to the left at s = L) share
+         * their support: evaluate them together. */
+        if (i >= first + count) {
+            int I = mf_interval(nn, sn, si);
+            first = i;
+            count = 1;
+            while (count < CHUNK && i + count < n && mf_interval(nn, sn, at[i + count]) == I) count++;
+            int rc;
+            double ref = 0.5 * (sn[I] + sn[I + 1]);
+            if (p->basis->eval_piece) {
+                rc = p->basis->eval_piece(p->basis, count, at + first, ref, ev);
+            } else {
+                rc = MF_OK;
+                for (int k = 0; k < count && rc == MF_OK; k++) rc = eval_inside(p->basis, at[first + k], &ev[k]);
+            }
+            if (rc != MF_OK) {
+                free(ev);
+                mf_fields_free(f);
+                return MF_EINTERNAL;
+            }
         }
+        const mf_eval *e = &ev[i - first];
         mf_field fd;
         mf_field_at(p, e, s->U, &fd);
         double r[3] = {0, 0, 0}, r1[3] = {0, 0, 0}, r2[3] = {0, 0, 0}, r3[3] = {0, 0, 0};
@@ -277,7 +288,7 @@ int mf_solver_fields(mf_solver *s, int n, const double *at, mf_fields *f)
         f->curvature[i] = kappa;
         f->moment[i] = p->EI * kappa;
     }
-    free(e);
+    free(ev);
     return MF_OK;
 }
 
@@ -325,6 +336,13 @@ static int record(mf_solver *s, int stage, int step, double lf, int iterations, 
     }
     s->nstep++;
     return MF_OK;
+}
+
+static double wall_seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 /* A path parameter tau in [0, 1] within a stage: the static stage raises the load factor and
@@ -390,7 +408,9 @@ static int advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double
         rc = apply_path(s, pa, tau, &lf, err);
         if (rc != MF_OK) break;
         int it = 0;
+        double t0 = wall_seconds();
         rc = mf_solver_newton(s, lf, &it, &resid, why, sizeof why);
+        s->newton_seconds += wall_seconds() - t0;
         total_it += it;
         s->total_iterations += it;
         if (rc == MF_OK) {

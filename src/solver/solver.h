@@ -49,6 +49,7 @@ typedef struct mf_solver {
     void *progress_ctx;
     double min_increment;  /* smallest load-factor sub-step, as a fraction of a step */
     int total_iterations;
+    double newton_seconds; /* wall time spent in Newton iterations (benchmarks) */
 } mf_solver;
 
 /* Discretizes the model (copied) and sets the initial state. */
