@@ -302,6 +302,44 @@ static void clamp_should_leave_the_stretch_free_on_a_hanging_riser(void **state)
     assert_true(t6 / t8 > 50 && t6 / t8 < 200); /* O(strain) */
 }
 
+/* ---- stages: a moving support and pay-out ---------------------------------------------------- */
+
+/* The catenary's far support moves, then line is paid out (rod.length grows, the node set is
+ * redistributed and the state carried over through the shape functions): every stage's final
+ * state must be the elastic catenary of its geometry. */
+static void stages_should_move_the_support_and_pay_out_line_onto_the_catenary(void **state)
+{
+    (void)state;
+    const char *yaml = "rod: {length: 100, EI: 0, EA: 1.0e7, weight: 100}\n"
+                       "ends:\n"
+                       "  start: {position: [0, 0, 0]}\n"
+                       "  end: {position: [80, 0, 0]}\n"
+                       "discretization: {nodes: 41}\n"
+                       "analysis: {steps: 1}\n"
+                       "stages:\n"
+                       "  - {steps: 5, set: {ends.end.position: [70, 0, 10]}}\n"
+                       "  - {steps: 4, set: {rod.length: 110}}\n";
+    mf_solver *s = solve_text(yaml);
+    assert_int_equal(s->nstep, 1 + 5 + 4);
+    const double geometry[2][3] = {{100, 70, 10}, {110, 70, 10}}; /* L0, X, Z */
+    const int at[2] = {5, 9};                                      /* step index */
+    for (int g = 0; g < 2; g++) {
+        const mf_step *st = &s->steps[at[g]];
+        assert_int_equal(st->stage, g + 1);
+        mf_catenary ref;
+        assert_int_equal(mf_catenary_solve(geometry[g][0], 100, 1e7, MF_LAW_HOOKE, geometry[g][1],
+                                           geometry[g][2], &ref),
+                         0);
+        double Tmax = hypot(ref.H, ref.Va + 100 * geometry[g][0]);
+        mf_assert_close(-st->reaction[0][0], ref.H, 1e-6 * Tmax, "stage H");
+        mf_assert_close(-st->reaction[0][2], ref.Va, 1e-6 * Tmax, "stage anchor V");
+        mf_assert_close(st->reaction[1][2], ref.Va + 100 * geometry[g][0], 1e-6 * Tmax,
+                        "stage end V");
+        mf_assert_close(st->nodes.s[st->nodes.n - 1], geometry[g][0], 1e-12, "nodes span L");
+    }
+    mf_solver_free(s);
+}
+
 /* ---- convergence order ---------------------------------------------------------------------- */
 
 static double order(double e1, double e2, int n1, int n2)
@@ -349,6 +387,7 @@ int main(void)
         cmocka_unit_test(catenary_should_match_irvine_at_five_percent_stretch),
         cmocka_unit_test(catenary_with_garrett_law_should_match_its_own_reference),
         cmocka_unit_test(clamp_should_leave_the_stretch_free_on_a_hanging_riser),
+        cmocka_unit_test(stages_should_move_the_support_and_pay_out_line_onto_the_catenary),
         cmocka_unit_test(errors_should_fall_at_sixth_order_under_refinement),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
