@@ -26,3 +26,16 @@ const char *mf_test_path(const char *relative)
     snprintf(buf, sizeof buf, "%s/%s", MFROD_SOURCE_DIR, relative);
     return buf;
 }
+
+static uint64_t rng_state = 88172645463325252ull;
+
+void mf_test_seed(uint64_t state) { rng_state = state ? state : 88172645463325252ull; }
+
+double mf_test_uniform(double a, double b)
+{
+    rng_state ^= rng_state >> 12;
+    rng_state ^= rng_state << 25;
+    rng_state ^= rng_state >> 27;
+    double u = (double)((rng_state * 2685821657736338717ull) >> 11) * 0x1.0p-53;
+    return a + (b - a) * u;
+}

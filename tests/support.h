@@ -15,4 +15,9 @@ void mf_assert_rel(double got, double want, double tol, double floor, const char
 /* A path inside the source tree (examples/, tests/data/): static buffer, valid until next call. */
 const char *mf_test_path(const char *relative);
 
+/* A small deterministic generator (xorshift64*): tests reseed it so their numbers do not depend on
+ * which tests ran before. */
+void mf_test_seed(uint64_t state);
+double mf_test_uniform(double a, double b);
+
 #endif

@@ -19,18 +19,10 @@
  * Helpers: a reproducible random stream (xorshift64*), reseeded by every test so that a test's
  * numbers do not depend on which tests ran (or failed) before it; labels for the messages. */
 
-static uint64_t rng = 88172645463325252ull;
+/* The suite's generator (tests/support.c), reseeded per test. */
+static void seed(uint64_t s) { mf_test_seed(88172645463325252ull ^ (s * 0x9E3779B97F4A7C15ull)); }
 
-static void seed(uint64_t s) { rng = 88172645463325252ull ^ (s * 0x9E3779B97F4A7C15ull); }
-
-static double uniform(double a, double b)
-{
-    rng ^= rng >> 12;
-    rng ^= rng << 25;
-    rng ^= rng >> 27;
-    double u = (double)((rng * 2685821657736338717ull) >> 11) * 0x1.0p-53;
-    return a + (b - a) * u;
-}
+static double uniform(double a, double b) { return mf_test_uniform(a, b); }
 
 static char what[256];
 #define LABEL(...) (snprintf(what, sizeof what, __VA_ARGS__), what)

@@ -24,18 +24,10 @@
  * Helpers: a reproducible random stream (xorshift64*), reseeded by every test so that its states
  * do not depend on the tests before it; the models and states of the tests. */
 
-static uint64_t rng = 0x9E3779B97F4A7C15ull;
+/* The suite's generator (tests/support.c), reseeded per test. */
+static void seed(uint64_t s) { mf_test_seed(0x9E3779B97F4A7C15ull ^ (s * 0xBF58476D1CE4E5B9ull)); }
 
-static void seed(uint64_t s) { rng = 0x9E3779B97F4A7C15ull ^ (s * 0xBF58476D1CE4E5B9ull); }
-
-static double uniform(double a, double b)
-{
-    rng ^= rng >> 12;
-    rng ^= rng << 25;
-    rng ^= rng >> 27;
-    double u = (double)((rng * 2685821657736338717ull) >> 11) * 0x1.0p-53;
-    return a + (b - a) * u;
-}
+static double uniform(double a, double b) { return mf_test_uniform(a, b); }
 
 static double max2(double a, double b) { return a > b ? a : b; }
 
