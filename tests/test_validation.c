@@ -225,6 +225,11 @@ static void catenary_case(double EA, const char *law, int nodes, double tol, dou
     double Tmax = sqrt(ref.H * ref.H + ref.Va * ref.Va);
     /* Support forces on the rod: start (-H, -Va), end (H, Va + wL). */
     double want[2][3] = {{-ref.H, 0, -ref.Va}, {ref.H, 0, ref.Va + 100 * 100}};
+    double worst = 0.0;
+    for (int e = 0; e < 2; e++)
+        for (int a = 0; a < 3; a++) worst = fmax(worst, fabs(st->reaction[e][a] - want[e][a]) / Tmax);
+    print_message("catenary EA = %g, %s, %d nodes: reactions within %.2e of T_max\n", EA, law,
+                  nodes, worst);
     for (int e = 0; e < 2; e++)
         for (int a = 0; a < 3; a++) {
             char what[64];
