@@ -120,7 +120,12 @@ static void print_summary(const mf_solver *s, const char *dir)
     if (!s->converged)
         printf("  stopped at stage %d step %d (load factor %g): %s\n", s->failure.stage,
                s->failure.step, s->failure.load_factor, s->failure.reason);
-    printf("  results in %s/ (result.json, step_0001.csv ... step_%04d.csv)\n", dir, s->nstep);
+    if (s->nstep > 1)
+        printf("  results in %s/ (result.json, step_0001.csv ... step_%04d.csv)\n", dir, s->nstep);
+    else if (s->nstep == 1)
+        printf("  results in %s/ (result.json, step_0001.csv)\n", dir);
+    else
+        printf("  no step converged: %s/result.json records the failure\n", dir);
 }
 
 /* The options of solve and check; check takes --set only. */

@@ -73,6 +73,18 @@ for st in d["steps"]:
 PY
 then ok; else bad "failure document"; fi
 
+# A rod held at one pin, loaded across: its rigid rotation is free, the tangent singular. Exit 2
+# with the unknown named, never a NaN.
+cat >"$TMP/pendulum.yaml" <<'Y'
+rod: {length: 10, EI: 100, EA: 1.0e6}
+ends:
+  start: {position: [0, 0, 0]}
+  end: {force: [0, 0, -10]}
+Y
+expect_exit 2 "$MFROD" solve "$TMP/pendulum.yaml" -o "$TMP/r4" --quiet
+expect_grep 'singular tangent .* at node [0-9]+ \(s = ' "$TMP/err" "singular tangent named"
+grep -qi nan "$TMP/r4/result.json" && bad "NaN in a failed result" || ok
+
 # plot
 if command -v gnuplot >/dev/null; then
   expect_exit 0 "$MFROD" plot "$TMP/r/result.json"
