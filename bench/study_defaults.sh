@@ -92,23 +92,25 @@ The tables below are rewritten by every run; the text around them quotes the run
 
 ## Recommendation
 
-| parameter | recommended | reason (numbers from the tables below) |
+| parameter | default | reason (numbers from the tables below) |
 |---|---|---|
-| `support` | **1.5** (was 2.5) | Every point of an interval then uses the same 4 nodes, on uniform and on smoothly graded nodes. The trial field is conforming and the error falls at order ≈ 6. Mean error at 41 nodes: 8.9e-10, against 2.2e-8 at 2.5 (same q). On graded nodes: 2.7e-9, against 6.9e-7 at 2.5 and 4.3e-7 at 2. The cost is the same as at 2.5. |
+| `support` | **1.5** | The decisive property is that every point of an interval uses the same support nodes: the trial field is then smooth inside each interval and, by the Kronecker property, C1 across nodes, and the error falls at order ≈ 6. `src/basis/lrpim.c` now picks the support per interval (the nodes within `support` spacings of the interval's centre, at least four), so every radius keeps a constant stencil on any node set: means at 41 nodes 2.4e-9 (1.5), 2.9e-9 (2.5), 5.3e-9 (4.5). 1.5 is the smallest stencil (four nodes, the narrowest band) and the best-conditioned (cond(G) 4e6 against 2e7 at 2.5). An earlier run with the support chosen per quadrature point, as in the literature, gave 2.2e-8 and order 2.5–4 at 2.5, where the stencil switches in mid-interval. |
 | `rbf` | mq | With support 1.5, mq, gaussian (alpha_c 0.03–0.3), tps and log all reach the same accuracy. mq stays flat over alpha_c 2.5–8 and q 0.98–2.5. The gaussian's flat end is numerically singular (alpha_c 0.01). |
-| `shape.alpha_c` | 2.5 | With support 1.5, the mean error at 41 nodes lies between 4e-10 and 1.6e-9 for every alpha_c from 2.5 to 8. cond(G) grows 10–20× per unit of alpha_c, so 2.5 is the best-conditioned value in the flat range. |
-| `shape.q` | **1.5** (was 1.03) | The error is the same at q = 0.98, 1.03, 1.5 and 2.5. cond(G) is 10× lower at 1.5 (4e6 against 5e7), and 1.5 is as far as possible from the singular integer values q = 1 and 2. |
-| `polynomial` | 4 | Degree 4 is the lowest degree with the full order. Degree 3 converges at order 2 only: 60× worse at 41 nodes with support 2.5, 10^4× worse with 1.5. Degrees 5 and 6 gain nothing with support 1.5, and degree 6 raises cond(G) 75×. |
-| `gauss` | 4 | 3 points already match 4 with supports 1.5 and 2.5. 4 points keep a margin: pieces that span a whole interval lose accuracy at 3 points. 6 and 8 points agree with 4 to two digits, at up to twice the quadrature cost. |
-| `test` | hermite | The quartic weight of FORMULATION §8 converges at order 2, and is 500–30000× worse at 41 nodes. |
+| `shape.alpha_c` | 2.5 | The error falls slowly as the kernel flattens (2.4e-9 at 2.5, 8e-10 at 4, 4e-10 at 8) while cond(G) grows 10–20× per unit of alpha_c (4e6 at 2.5, 4e8 at 4, 2e12 at 8). 2.5 keeps the Kronecker property to 1e-7 on uniform and 1e-5 on rough random node sets (`tests/test_basis.c`); mq(4, 1.03) loses it on irregular nodes (4e-3). |
+| `shape.q` | **1.5** | The error is the same at q = 0.98, 1.03, 1.5 and 2.5. cond(G) is 10× lower at 1.5 than at Liu's 1.03, and 1.5 is as far as possible from the whole numbers, which make the kernel a polynomial and the moment matrix singular (see "Integer q"): the reader now refuses a whole-number q for mq. |
+| `polynomial` | 4 | Degree 4 is the lowest degree with the full order. Degree 3 converges at order 2 only (FORMULATION §12). Degrees 5 and 6 gain nothing, and degree 6 raises cond(G) about 75×. |
+| `gauss` | 4 | 3 points already match 4; 4 keep a margin. 6 and 8 points agree with 4 to two digits, at up to twice the quadrature cost. |
+| `test` | hermite | The quartic weight of FORMULATION §8 converges at order 2, and is hundreds to tens of thousands of times worse at 41 nodes. |
 
-The "was" values and the comparisons quote the run committed here. The library's defaults at the time of each run, read from `mf_model_defaults` through the reader, were:
+The library's defaults at the time of this run, read from `mf_model_defaults` through the reader, were:
 
 @@TABLE cur-defaults@@
 
-Two changes to `src/basis/lrpim.c` would make the support choice robust. Neither is made here.
-- **Choose the support per interval, not per quadrature piece.** Take the nodes nearest the interval's centre, as the padding to the minimum node count already does, and drop the breakpoints `s_j ± support·h`. Every support ≤ 2 would then give a constant stencil on any node set. The measured optimum relies on that constant stencil (see "Non-uniform nodes" below). No setting would need extra quadrature pieces either.
-- **Reject or warn on mq with an integer q ≤ degree/2.** Such a q makes the moment matrix singular (see "Integer q"). `dgesv` does not detect this, because rounding hides the zero pivot. A `dgecon` check after the solve would catch it.
+Not a parameter, but measured by hand with the same cases: the tension λ is interpolated through
+the four nodes nearest to an interval (cubic PIM) rather than three (FORMULATION §7). Four match
+the trial stencil; on the 41-node catenary they make the tension at the supports 150 times and at
+mid-span 10 times more accurate (errors 1.2e-4 and 8.9e-4 N against 1.8e-2 and 8.6e-3 N on
+6034 N), with the reactions unchanged in accuracy.
 
 ## How the study is posed
 
