@@ -126,7 +126,8 @@ static void add_row(study *st, const char *label, int nset, ...)
     r->nset = nset;
     va_list ap;
     va_start(ap, nset);
-    for (int i = 0; i < nset; i++) snprintf(r->set[i], sizeof r->set[i], "%s", va_arg(ap, const char *));
+    for (int i = 0; i < nset; i++)
+        snprintf(r->set[i], sizeof r->set[i], "%s", va_arg(ap, const char *));
     va_end(ap);
 }
 
@@ -182,7 +183,8 @@ static void build_studies(const mf_discretization *d)
     const double qi_a[] = {1, 4}, qi_q[] = {1, 2};
     for (int j = 0; j < 2; j++)
         for (int i = 0; i < 2; i++) {
-            snprintf(a, sizeof a, "discretization.shape.alpha_c=%s", fmt_num(n1, sizeof n1, qi_a[i]));
+            snprintf(a, sizeof a, "discretization.shape.alpha_c=%s",
+                     fmt_num(n1, sizeof n1, qi_a[i]));
             snprintf(b, sizeof b, "discretization.shape.q=%s", fmt_num(n2, sizeof n2, qi_q[j]));
             snprintf(lab, sizeof lab, "alpha_c %s, q %s", n1, n2);
             add_row(st, lab, 3, "discretization.rbf=mq", a, b);
@@ -241,7 +243,8 @@ static void build_studies(const mf_discretization *d)
     for (int g = GRID_GRADED; g <= GRID_JITTER; g++)
         for (int i = 0; i < k1; i++) {
             snprintf(a, sizeof a, "discretization.support=%s", fmt_num(n1, sizeof n1, v1[i]));
-            snprintf(lab, sizeof lab, "%s, support %s", g == GRID_GRADED ? "graded" : "jittered", n1);
+            snprintf(lab, sizeof lab, "%s, support %s", g == GRID_GRADED ? "graded" : "jittered",
+                     n1);
             add_row(st, lab, 1, a);
             st->row[st->nrow - 1].grid = g;
         }
@@ -267,7 +270,8 @@ static void grid_positions(int grid, int nodes, double L, char *buf, size_t len)
     unsigned long long state = 0x9E3779B97F4A7C15ull;
     for (int i = 0; i < nodes && k < len; i++) {
         double x = (double)i / (double)(nodes - 1), v = x;
-        if (grid == GRID_GRADED) v = x + 0.5 * sin(2 * PI * x) / (2 * PI);
+        if (grid == GRID_GRADED)
+            v = x + 0.5 * sin(2 * PI * x) / (2 * PI);
         else if (i > 0 && i < nodes - 1) {
             state = state * 6364136223846793005ull + 1442695040888963407ull;
             double u = (double)(state >> 11) / 9007199254740992.0; /* [0, 1) */
@@ -286,8 +290,10 @@ static mf_model *setting_model(const setting *r, int c, int nodes, mf_error *err
     const char *sets[MAXBASE + MAXSET + 2];
     int n = 0;
     case_yaml(c, yaml, sizeof yaml);
-    for (int i = 0; i < nbase; i++) sets[n++] = base_set[i];
-    for (int i = 0; i < r->nset; i++) sets[n++] = r->set[i];
+    for (int i = 0; i < nbase; i++)
+        sets[n++] = base_set[i];
+    for (int i = 0; i < r->nset; i++)
+        sets[n++] = r->set[i];
     snprintf(nodeset, sizeof nodeset, "discretization.nodes=%d", nodes);
     sets[n++] = nodeset;
     if (r->grid != GRID_UNIFORM) {
@@ -311,11 +317,11 @@ static void disc_key(const mf_discretization *d, int grid, char *key, size_t len
 /* ---- one solve, in a child ------------------------------------------------------------------- */
 
 typedef struct {
-    int ok;             /* 1: converged and measured */
+    int ok; /* 1: converged and measured */
     double error;
     int iterations, cutbacks;
-    double seconds;     /* CPU time of the solve (model, table, every step) */
-    int nq, band;       /* quadrature points; width kl + ku + 1 of the banded tangent */
+    double seconds; /* CPU time of the solve (model, table, every step) */
+    int nq, band;   /* quadrature points; width kl + ku + 1 of the banded tangent */
     char reason[320];
 } outcome;
 
@@ -354,7 +360,8 @@ static void solve_one(const setting *r, int c, int nodes, outcome *o)
     o->band = s->p.kl + s->p.ku + 1;
     int rc = mf_solver_run(s, &err);
     o->iterations = s->total_iterations;
-    for (int k = 0; k < s->nstep; k++) o->cutbacks += s->steps[k].cutbacks;
+    for (int k = 0; k < s->nstep; k++)
+        o->cutbacks += s->steps[k].cutbacks;
     if (rc != MF_OK) {
         snprintf(o->reason, sizeof o->reason, "%.300s",
                  rc == MF_ENOCONVERGE ? s->failure.reason : err.message);
@@ -402,13 +409,19 @@ static double moment_condition(const mf_discretization *d)
         for (int k = 0; k < 4; k++) {
             double s = iv + (k + 0.5) / 4.0, centre = iv + 0.5, eps = 1e-12;
             int lo = iv, hi = iv + 1;
-            while (lo > 0 && s - (lo - 1) <= d->support + eps) lo--;
-            while (hi < n - 1 && (hi + 1) - s <= d->support + eps) hi++;
+            while (lo > 0 && s - (lo - 1) <= d->support + eps)
+                lo--;
+            while (hi < n - 1 && (hi + 1) - s <= d->support + eps)
+                hi++;
             while (hi - lo + 1 < nmin && (lo > 0 || hi < n - 1)) {
-                if (lo == 0) hi++;
-                else if (hi == n - 1) lo--;
-                else if (centre - (lo - 1) <= (hi + 1) - centre) lo--;
-                else hi++;
+                if (lo == 0)
+                    hi++;
+                else if (hi == n - 1)
+                    lo--;
+                else if (centre - (lo - 1) <= (hi + 1) - centre)
+                    lo--;
+                else
+                    hi++;
             }
             int ns = hi - lo + 1, dim = 2 * ns + m;
             if (2 * ns < m) return INFINITY;
@@ -450,7 +463,7 @@ static double moment_condition(const mf_discretization *d)
 /* ---- the job pool ---------------------------------------------------------------------------- */
 
 typedef struct {
-    setting rep;   /* the first setting with this resolved discretization */
+    setting rep; /* the first setting with this resolved discretization */
     char key[1200];
     double cond;
     char model_error[1100];
@@ -470,7 +483,8 @@ static void run_jobs(int njobs, double timeout)
 {
     int total = nuniq * NCASE * NN, next = 0, running = 0, done = 0;
     job *pool = calloc((size_t)(njobs ? njobs : 1), sizeof *pool);
-    for (int i = 0; i < njobs; i++) pool[i].pid = 0;
+    for (int i = 0; i < njobs; i++)
+        pool[i].pid = 0;
     while (done < total) {
         while ((running < njobs || njobs == 0) && next < total) {
             int u = next / (NCASE * NN), c = (next / NN) % NCASE, k = next % NN;
@@ -601,8 +615,10 @@ static void simplify_reason(const char *in, char *out, size_t len)
 
 static void cell_error(char *buf, size_t len, double e)
 {
-    if (e == 0.0) snprintf(buf, len, "0");
-    else snprintf(buf, len, "%.1e", e);
+    if (e == 0.0)
+        snprintf(buf, len, "0");
+    else
+        snprintf(buf, len, "%.1e", e);
 }
 
 /* --only takes a comma-separated list of study ids. */
@@ -615,7 +631,10 @@ static int wanted(const char *only, const char *id)
     return 0;
 }
 
-static int is_default(const unique *u, const char *defkey) { return !strcmp(u->key, defkey); }
+static int is_default(const unique *u, const char *defkey)
+{
+    return !strcmp(u->key, defkey);
+}
 
 static void print_table(FILE *out, const study *st, const char *defkey)
 {
@@ -623,9 +642,11 @@ static void print_table(FILE *out, const study *st, const char *defkey)
     nt.n = 0;
     fprintf(out, "<!-- table:%s%s -->\n", prefix, st->id);
     fprintf(out, "| %s |", st->title);
-    for (int c = 0; c < NCASE; c++) fprintf(out, " %s |", case_name[c]);
+    for (int c = 0; c < NCASE; c++)
+        fprintf(out, " %s |", case_name[c]);
     fprintf(out, " mean at 41 | Newton its | cond(G) | cost at 41 |\n|---|");
-    for (int c = 0; c < NCASE; c++) fprintf(out, "---|");
+    for (int c = 0; c < NCASE; c++)
+        fprintf(out, "---|");
     fprintf(out, "---|---|---|---|\n");
     for (int i = 0; i < st->nrow; i++) {
         const unique *u = &uniq[st->row[i].result];
@@ -636,7 +657,8 @@ static void print_table(FILE *out, const study *st, const char *defkey)
             char cell[256] = "", part[64];
             for (int k = 0; k < NN; k++) {
                 const outcome *o = &u->out[c][k];
-                if (o->ok) cell_error(part, sizeof part, o->error);
+                if (o->ok)
+                    cell_error(part, sizeof part, o->error);
                 else {
                     char r[320];
                     simplify_reason(o->reason, r, sizeof r);
@@ -646,8 +668,10 @@ static void print_table(FILE *out, const study *st, const char *defkey)
                 if (k < NN - 1) strcat(cell, " · ");
             }
             double p = order21_41(u->out[c]);
-            if (isfinite(p)) snprintf(part, sizeof part, " (%.1f)", p);
-            else snprintf(part, sizeof part, " (–)");
+            if (isfinite(p))
+                snprintf(part, sizeof part, " (%.1f)", p);
+            else
+                snprintf(part, sizeof part, " (–)");
             strcat(cell, part);
             fprintf(out, " %s |", cell);
         }
@@ -656,19 +680,27 @@ static void print_table(FILE *out, const study *st, const char *defkey)
         for (int c = PIN1; c <= PIN2; c++) {
             const outcome *o = &u->out[c][1];
             char part[48];
-            if (o->ok && o->cutbacks) snprintf(part, sizeof part, "%d (%d cut)", o->iterations, o->cutbacks);
-            else if (o->ok) snprintf(part, sizeof part, "%d", o->iterations);
-            else snprintf(part, sizeof part, "–");
+            if (o->ok && o->cutbacks)
+                snprintf(part, sizeof part, "%d (%d cut)", o->iterations, o->cutbacks);
+            else if (o->ok)
+                snprintf(part, sizeof part, "%d", o->iterations);
+            else
+                snprintf(part, sizeof part, "–");
             strcat(its, part);
             if (c == PIN1) strcat(its, " / ");
         }
         char cond[32], gm[32];
-        if (st->row[i].grid != GRID_UNIFORM) snprintf(cond, sizeof cond, "–");
-        else if (isfinite(u->cond)) snprintf(cond, sizeof cond, "%.0e", u->cond);
-        else snprintf(cond, sizeof cond, "singular");
+        if (st->row[i].grid != GRID_UNIFORM)
+            snprintf(cond, sizeof cond, "–");
+        else if (isfinite(u->cond))
+            snprintf(cond, sizeof cond, "%.0e", u->cond);
+        else
+            snprintf(cond, sizeof cond, "singular");
         double g = geomean41(u);
-        if (isfinite(g)) snprintf(gm, sizeof gm, "%.1e", g);
-        else snprintf(gm, sizeof gm, "–");
+        if (isfinite(g))
+            snprintf(gm, sizeof gm, "%.1e", g);
+        else
+            snprintf(gm, sizeof gm, "–");
         double ms = 0.0;
         int all = 1;
         for (int c = 0; c < NCASE; c++) {
@@ -677,8 +709,10 @@ static void print_table(FILE *out, const study *st, const char *defkey)
         }
         char tm[64];
         const outcome *oc = &u->out[CANT][2];
-        if (all) snprintf(tm, sizeof tm, "%d · %d · %.0f", oc->nq, oc->band, ms);
-        else snprintf(tm, sizeof tm, "–");
+        if (all)
+            snprintf(tm, sizeof tm, "%d · %d · %.0f", oc->nq, oc->band, ms);
+        else
+            snprintf(tm, sizeof tm, "–");
         fprintf(out, " %s | %s | %s | %s |\n", gm, its, cond, tm);
     }
     /* The best row by the mean error at 41 nodes, and the rows within a factor 3 of it. */
@@ -706,7 +740,8 @@ static void print_table(FILE *out, const study *st, const char *defkey)
     }
     if (nt.n) {
         fprintf(out, "\n");
-        for (int i = 0; i < nt.n; i++) fprintf(out, "<sup>%d</sup> %s  \n", i + 1, nt.text[i]);
+        for (int i = 0; i < nt.n; i++)
+            fprintf(out, "<sup>%d</sup> %s  \n", i + 1, nt.text[i]);
     }
     fprintf(out, "<!-- end:%s%s -->\n\n", prefix, st->id);
 }
@@ -731,16 +766,25 @@ int main(int argc, char **argv)
     const char *outpath = NULL, *csvpath = NULL, *only = NULL;
     prefix = "";
     for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "-j") && i + 1 < argc) njobs = atoi(argv[++i]);
-        else if (!strcmp(argv[i], "-t") && i + 1 < argc) timeout = atof(argv[++i]);
-        else if (!strcmp(argv[i], "-o") && i + 1 < argc) outpath = argv[++i];
-        else if (!strcmp(argv[i], "-c") && i + 1 < argc) csvpath = argv[++i];
-        else if (!strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
-        else if (!strcmp(argv[i], "--base") && i + 1 < argc && nbase < MAXBASE) base_set[nbase++] = argv[++i];
-        else if (!strcmp(argv[i], "--serial")) serial = 1;
-        else if (!strcmp(argv[i], "--prefix") && i + 1 < argc) prefix = argv[++i];
+        if (!strcmp(argv[i], "-j") && i + 1 < argc)
+            njobs = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "-t") && i + 1 < argc)
+            timeout = atof(argv[++i]);
+        else if (!strcmp(argv[i], "-o") && i + 1 < argc)
+            outpath = argv[++i];
+        else if (!strcmp(argv[i], "-c") && i + 1 < argc)
+            csvpath = argv[++i];
+        else if (!strcmp(argv[i], "--only") && i + 1 < argc)
+            only = argv[++i];
+        else if (!strcmp(argv[i], "--base") && i + 1 < argc && nbase < MAXBASE)
+            base_set[nbase++] = argv[++i];
+        else if (!strcmp(argv[i], "--serial"))
+            serial = 1;
+        else if (!strcmp(argv[i], "--prefix") && i + 1 < argc)
+            prefix = argv[++i];
         else {
-            fprintf(stderr, "usage: %s [-j JOBS] [-t SECONDS] [-o FILE.md] [-c FILE.csv] [--only ID]\n",
+            fprintf(stderr,
+                    "usage: %s [-j JOBS] [-t SECONDS] [-o FILE.md] [-c FILE.csv] [--only ID]\n",
                     argv[0]);
             return 1;
         }
@@ -768,7 +812,8 @@ int main(int argc, char **argv)
 
     /* Unique resolved discretizations (the default appears in several studies). */
     int maxu = 1;
-    for (int s = 0; s < nstudy; s++) maxu += studies[s].nrow;
+    for (int s = 0; s < nstudy; s++)
+        maxu += studies[s].nrow;
     uniq = calloc((size_t)maxu, sizeof *uniq);
     for (int s = 0; s < nstudy; s++) {
         if (!wanted(only, studies[s].id)) continue;
@@ -776,8 +821,10 @@ int main(int argc, char **argv)
             setting *r = &studies[s].row[i];
             char key[1200];
             mf_model *m = setting_model(r, PIN1, 21, &err);
-            if (m) disc_key(&m->disc, r->grid, key, sizeof key);
-            else snprintf(key, sizeof key, "invalid:%s:%s", r->label, err.message);
+            if (m)
+                disc_key(&m->disc, r->grid, key, sizeof key);
+            else
+                snprintf(key, sizeof key, "invalid:%s:%s", r->label, err.message);
             int u;
             for (u = 0; u < nuniq; u++)
                 if (!strcmp(uniq[u].key, key)) break;
@@ -785,7 +832,8 @@ int main(int argc, char **argv)
                 unique *q = &uniq[nuniq++];
                 q->rep = *r;
                 snprintf(q->key, sizeof q->key, "%s", key);
-                if (m) q->cond = moment_condition(&m->disc);
+                if (m)
+                    q->cond = moment_condition(&m->disc);
                 else {
                     q->cond = NAN;
                     snprintf(q->model_error, sizeof q->model_error, "model: %.300s", err.message);
@@ -807,15 +855,17 @@ int main(int argc, char **argv)
     }
     fprintf(out, "<!-- table:%sdefaults -->\n", prefix);
     fprintf(out, "| parameter | default |\n|---|---|\n");
-    fprintf(out, "| rbf | %s |\n| shape.alpha_c | %g |\n| shape.q | %g |\n| support | %g |\n"
-                 "| polynomial | %d |\n| gauss | %d |\n| test | %s |\n",
+    fprintf(out,
+            "| rbf | %s |\n| shape.alpha_c | %g |\n| shape.q | %g |\n| support | %g |\n"
+            "| polynomial | %d |\n| gauss | %d |\n| test | %s |\n",
             rbf_name[d0.rbf], d0.alpha_c, d0.q, d0.support, d0.polynomial, d0.gauss,
             d0.test == MF_TEST_HERMITE ? "hermite" : "quartic");
     fprintf(out, "<!-- end:%sdefaults -->\n\n", prefix);
     for (int s = 0; s < nstudy; s++)
         if (wanted(only, studies[s].id)) print_table(out, &studies[s], defkey);
-    fprintf(out, "<!-- table:%sruntime -->\n%d distinct settings, %d solves, %.0f s wall time with "
-                 "%d parallel solves.\n<!-- end:%sruntime -->\n",
+    fprintf(out,
+            "<!-- table:%sruntime -->\n%d distinct settings, %d solves, %.0f s wall time with "
+            "%d parallel solves.\n<!-- end:%sruntime -->\n",
             prefix, nuniq, nuniq * NCASE * NN, elapsed, njobs, prefix);
     if (outpath) fclose(out);
     if (csvpath) {

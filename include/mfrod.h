@@ -17,13 +17,13 @@ extern "C" {
  * the stepper cuts the increment and retries); negative codes are final. */
 enum {
     MF_OK = 0,
-    MF_RETRY = 1,           /* recoverable: non-finite value, stretch law out of range */
-    MF_EINPUT = -1,         /* the model or the command line is invalid */
-    MF_ENOMEM = -2,         /* out of memory */
-    MF_ESINGULAR = -3,      /* singular tangent */
-    MF_ENOCONVERGE = -4,    /* a step did not converge after every retry */
-    MF_EIO = -5,            /* a file could not be read or written */
-    MF_EINTERNAL = -6       /* a bug: please report it */
+    MF_RETRY = 1,        /* recoverable: non-finite value, stretch law out of range */
+    MF_EINPUT = -1,      /* the model or the command line is invalid */
+    MF_ENOMEM = -2,      /* out of memory */
+    MF_ESINGULAR = -3,   /* singular tangent */
+    MF_ENOCONVERGE = -4, /* a step did not converge after every retry */
+    MF_EIO = -5,         /* a file could not be read or written */
+    MF_EINTERNAL = -6    /* a bug: please report it */
 };
 
 /* An error record: where (file:line:col when the fault has a place) and what rule was broken. */
@@ -41,8 +41,7 @@ int mf_error_set(mf_error *err, int code, const char *fmt, ...)
     ;
 
 /* Fills err with a place: "file:line:col" (line, col > 0), "file" (line == 0). */
-int mf_error_at(mf_error *err, int code, const char *file, int line, int col, const char *fmt,
-                ...)
+int mf_error_at(mf_error *err, int code, const char *file, int line, int col, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 6, 7)))
 #endif

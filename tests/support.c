@@ -29,7 +29,10 @@ const char *mf_test_path(const char *relative)
 
 static uint64_t rng_state = 88172645463325252ull;
 
-void mf_test_seed(uint64_t state) { rng_state = state ? state : 88172645463325252ull; }
+void mf_test_seed(uint64_t state)
+{
+    rng_state = state ? state : 88172645463325252ull;
+}
 
 double mf_test_uniform(double a, double b)
 {

@@ -255,8 +255,8 @@ static void check_landing(const mf_catenary *c, double X, double Z)
 {
     double y[3] = {0.0, 0.0, 0.0}, xe, ze, Te;
     char what[8][200];
-    const char *label[8] = {"ODE x(L0) vs X",     "ODE z(L0) vs Z",   "eval x(L0) vs X",
-                            "eval z(L0) vs Z",    "eval T(L0)",       "stretched length vs ODE",
+    const char *label[8] = {"ODE x(L0) vs X",     "ODE z(L0) vs Z", "eval x(L0) vs X",
+                            "eval z(L0) vs Z",    "eval T(L0)",     "stretched length vs ODE",
                             "integration status", "H > 0"};
     int i;
     for (i = 0; i < 8; i++)
@@ -312,11 +312,11 @@ static void catenary_should_land_on_the_fairlead_by_ode_for_both_laws(void **sta
     static const struct {
         double L0, w, EA, X, Z;
     } cs[] = {
-        {100, 100, 1e7, 80, 0},      {100, 100, 1e5, 80, 30},    {100, 100, 1e5, 60, -50},
-        {100, 100, INFINITY, 80, 0}, {100, 100, INFINITY, 30, 60}, {100, 100, 1e7, 5, 0},
-        {100, 100, 1e7, 0.5, 40},    {100, 100, 1e5, 1.0, -90},  {100, 100, 1e5, 0.01, 99},
-        {100, 100, 1e6, 100.5, 0},   {100, 100, 1e5, 90, 70},    {100, 100, 1e4, 80, -80},
-        {100, 100, 1e9, 99.9999, 0.1}, {150, 100, 1e7, 120, 50}, {1000, 2.5, 3e8, 700, -600},
+        {100, 100, 1e7, 80, 0},        {100, 100, 1e5, 80, 30},      {100, 100, 1e5, 60, -50},
+        {100, 100, INFINITY, 80, 0},   {100, 100, INFINITY, 30, 60}, {100, 100, 1e7, 5, 0},
+        {100, 100, 1e7, 0.5, 40},      {100, 100, 1e5, 1.0, -90},    {100, 100, 1e5, 0.01, 99},
+        {100, 100, 1e6, 100.5, 0},     {100, 100, 1e5, 90, 70},      {100, 100, 1e4, 80, -80},
+        {100, 100, 1e9, 99.9999, 0.1}, {150, 100, 1e7, 120, 50},     {1000, 2.5, 3e8, 700, -600},
     };
     size_t i;
     int law;

@@ -20,14 +20,23 @@
  * numbers do not depend on which tests ran (or failed) before it; labels for the messages. */
 
 /* The suite's generator (tests/support.c), reseeded per test. */
-static void seed(uint64_t s) { mf_test_seed(88172645463325252ull ^ (s * 0x9E3779B97F4A7C15ull)); }
+static void seed(uint64_t s)
+{
+    mf_test_seed(88172645463325252ull ^ (s * 0x9E3779B97F4A7C15ull));
+}
 
-static double uniform(double a, double b) { return mf_test_uniform(a, b); }
+static double uniform(double a, double b)
+{
+    return mf_test_uniform(a, b);
+}
 
 static char what[256];
 #define LABEL(...) (snprintf(what, sizeof what, __VA_ARGS__), what)
 
-static double max2(double a, double b) { return a > b ? a : b; }
+static double max2(double a, double b)
+{
+    return a > b ? a : b;
+}
 
 /* ---------------------------------------------------------------------------------------------
  * RBF kernels. */
@@ -39,25 +48,33 @@ typedef struct {
 } rbf_case;
 
 static const rbf_case rbf_cases[] = {
-    {MF_RBF_MQ, 1.0, 1.03, "mq(1, 1.03)"},     {MF_RBF_MQ, 4.0, 1.03, "mq(4, 1.03)"},
-    {MF_RBF_MQ, 2.0, 0.98, "mq(2, 0.98)"},     {MF_RBF_GAUSSIAN, 0.1, 0.0, "gaussian(0.1)"},
-    {MF_RBF_GAUSSIAN, 0.5, 0.0, "gaussian(0.5)"}, {MF_RBF_TPS, 0.0, 5.0, "tps(5)"},
+    {MF_RBF_MQ, 1.0, 1.03, "mq(1, 1.03)"},
+    {MF_RBF_MQ, 4.0, 1.03, "mq(4, 1.03)"},
+    {MF_RBF_MQ, 2.0, 0.98, "mq(2, 0.98)"},
+    {MF_RBF_GAUSSIAN, 0.1, 0.0, "gaussian(0.1)"},
+    {MF_RBF_GAUSSIAN, 0.5, 0.0, "gaussian(0.5)"},
+    {MF_RBF_TPS, 0.0, 5.0, "tps(5)"},
     {MF_RBF_LOG, 0.0, 6.0, "log(6)"},
 };
 #define NRBF ((int)(sizeof rbf_cases / sizeof rbf_cases[0]))
 
 /* Negative, small, order one and beyond 3 spacings; never 0, where tps and log are not smooth. */
-static const double rbf_distances[] = {-4.6, -3.7, -1.2, -0.31, -0.02, 0.013, 0.27, 0.9, 1.6, 3.3, 5.2};
+static const double rbf_distances[] = {-4.6, -3.7, -1.2, -0.31, -0.02, 0.013,
+                                       0.27, 0.9,  1.6,  3.3,   5.2};
 #define NDIST ((int)(sizeof rbf_distances / sizeof rbf_distances[0]))
 
 static double rbf_closed_form(const rbf_case *c, double d)
 {
     double r = fabs(d);
     switch (c->kind) {
-    case MF_RBF_MQ: return pow(d * d + c->alpha_c * c->alpha_c, c->q);
-    case MF_RBF_GAUSSIAN: return exp(-c->alpha_c * d * d);
-    case MF_RBF_TPS: return pow(r, c->q);
-    case MF_RBF_LOG: return pow(r, c->q) * log(r);
+    case MF_RBF_MQ:
+        return pow(d * d + c->alpha_c * c->alpha_c, c->q);
+    case MF_RBF_GAUSSIAN:
+        return exp(-c->alpha_c * d * d);
+    case MF_RBF_TPS:
+        return pow(r, c->q);
+    case MF_RBF_LOG:
+        return pow(r, c->q) * log(r);
     }
     return NAN;
 }
@@ -112,7 +129,8 @@ static void rbf_derivatives_should_match_central_differences(void **state)
 /* n support nodes from origin with spacing h, uniform or each moved by up to 0.3 h. */
 static void support_nodes(int n, int irregular, double origin, double h, double *sn)
 {
-    for (int i = 0; i < n; i++) sn[i] = origin + h * (i + (irregular ? uniform(-0.3, 0.3) : 0.0));
+    for (int i = 0; i < n; i++)
+        sn[i] = origin + h * (i + (irregular ? uniform(-0.3, 0.3) : 0.0));
 }
 
 /* Shape parameters of the shape-function tests, with the Kronecker tolerances of each on uniform
@@ -160,8 +178,9 @@ static void hrpim_should_have_the_kronecker_property_in_values_and_slopes(void *
                                         LABEL("%s %s n=%d: N_%d(s_%d)", c->label, sup, n, i, k));
                         mf_assert_close(N[n + i] * h, 0.0, tol,
                                         LABEL("%s %s n=%d: N'_%d(s_%d) h", c->label, sup, n, i, k));
-                        mf_assert_close(H[i] / h, 0.0, tol,
-                                        LABEL("%s %s n=%d: H_%d(s_%d) / h", c->label, sup, n, i, k));
+                        mf_assert_close(
+                            H[i] / h, 0.0, tol,
+                            LABEL("%s %s n=%d: H_%d(s_%d) / h", c->label, sup, n, i, k));
                         mf_assert_close(H[n + i], delta, tol,
                                         LABEL("%s %s n=%d: H'_%d(s_%d)", c->label, sup, n, i, k));
                     }
@@ -195,13 +214,15 @@ static void reproduction_error(const mf_hrpim_params *p, mf_hrpim_work *w, int n
         t[i] = monomial_derivative(k, 1, sn[i], c, h);
         umax = max2(umax, fabs(u[i]));
     }
-    for (int a = 0; a < 4; a++) err[a] = 0.0;
+    for (int a = 0; a < 4; a++)
+        err[a] = 0.0;
     for (int ip = 0; ip < npts; ip++) {
         double s = uniform(sn[0], sn[n - 1]);
         assert_int_equal(mf_hrpim_eval(p, w, s, n, sn, h, N, H), MF_OK);
         for (int a = 0; a < 4; a++) {
             double v = 0.0;
-            for (int i = 0; i < n; i++) v += N[a * n + i] * u[i] + H[a * n + i] * t[i];
+            for (int i = 0; i < n; i++)
+                v += N[a * n + i] * u[i] + H[a * n + i] * t[i];
             double e = fabs(v - monomial_derivative(k, a, s, c, h)) / (umax / pow(h, a));
             err[a] = max2(err[a], e);
         }
@@ -267,7 +288,8 @@ static void hrpim_should_report_a_singular_support(void **state)
             mf_hrpim_work_free(&w);
             if (rc != MF_RETRY) {
                 print_error("%d nodes, m = %d: the singular moment matrix was not reported (rc %d, "
-                            "N_0 = %g)\n", n, m, rc, N[0]);
+                            "N_0 = %g)\n",
+                            n, m, rc, N[0]);
                 fail();
             }
         }
@@ -318,20 +340,23 @@ static void pim_nearest_should_return_the_k_nearest_nodes_as_a_run(void **state)
     assert_int_equal(mf_pim_nearest(n, s, 9.0, 1), n - 1);
     assert_int_equal(mf_pim_nearest(n, s, -1.0, 1), 0);
     assert_int_equal(mf_pim_nearest(n, s, 0.0, 2), 0);
-    assert_int_equal(mf_pim_nearest(2, s, 0.2, 2), 0);     /* two nodes only */
+    assert_int_equal(mf_pim_nearest(2, s, 0.2, 2), 0); /* two nodes only */
     /* Uniform nodes: the run is the k nearest nodes (brute force; ties either way are fine). */
     double u[7];
-    for (int i = 0; i < n; i++) u[i] = 0.5 * i;
+    for (int i = 0; i < n; i++)
+        u[i] = 0.5 * i;
     for (int ip = 0; ip < 400; ip++) {
         double x = ip < 7 ? u[ip] : uniform(-1.0, 4.0);
         for (int k = 1; k <= n; k++) {
             int lo = mf_pim_nearest(n, u, x, k);
             assert_true(lo >= 0 && lo + k <= n);
             double far = 0.0;
-            for (int i = lo; i < lo + k; i++) far = max2(far, fabs(u[i] - x));
+            for (int i = lo; i < lo + k; i++)
+                far = max2(far, fabs(u[i] - x));
             for (int i = 0; i < n; i++)
                 if ((i < lo || i >= lo + k) && !(fabs(u[i] - x) >= far - 1e-15)) {
-                    print_error("x = %g, k = %d: run from %d misses the nearer node %d\n", x, k, lo, i);
+                    print_error("x = %g, k = %d: run from %d misses the nearer node %d\n", x, k, lo,
+                                i);
                     fail();
                 }
         }
@@ -351,13 +376,15 @@ static void pim_nearest_should_return_the_k_nearest_nodes_as_a_run(void **state)
                 if (i != I && i != I + 1) far = max2(far, fabs(s[i] - x));
             for (int i = 0; i < n; i++)
                 if ((i < lo || i >= lo + k) && !(fabs(s[i] - x) >= far - 1e-15)) {
-                    print_error("x = %g, k = %d: run from %d misses the nearer node %d\n", x, k, lo, i);
+                    print_error("x = %g, k = %d: run from %d misses the nearer node %d\n", x, k, lo,
+                                i);
                     fail();
                 }
         }
         /* k = 1: the nearest node itself. */
         int j = mf_pim_nearest(n, s, x, 1);
-        for (int i = 0; i < n; i++) assert_true(fabs(s[j] - x) <= fabs(s[i] - x));
+        for (int i = 0; i < n; i++)
+            assert_true(fabs(s[j] - x) <= fabs(s[i] - x));
     }
 }
 
@@ -369,7 +396,8 @@ static void interval_should_clamp_to_the_first_and_last_interval(void **state)
     assert_int_equal(mf_interval(5, s, -2.0), 0);
     assert_int_equal(mf_interval(5, s, 0.0), 0);
     assert_int_equal(mf_interval(5, s, 0.5), 0);
-    assert_int_equal(mf_interval(5, s, 1.0), 1); /* an interior node opens the interval on its right */
+    assert_int_equal(mf_interval(5, s, 1.0),
+                     1); /* an interior node opens the interval on its right */
     assert_int_equal(mf_interval(5, s, 1.2), 1);
     assert_int_equal(mf_interval(5, s, 1.5), 2);
     assert_int_equal(mf_interval(5, s, 3.999), 3);
@@ -456,7 +484,8 @@ static void breakpoints_should_be_sorted_from_zero_to_the_length(void **state)
             assert_int_equal(c.b->breakpoints(c.b, &bp, &nbp), 0);
             assert_true(nbp >= NNODE);
             /* The ends are node positions: exact. */
-            mf_assert_close(bp[0], 0.0, 0.0, LABEL("%s: first breakpoint", case_name(irregular, test)));
+            mf_assert_close(bp[0], 0.0, 0.0,
+                            LABEL("%s: first breakpoint", case_name(irregular, test)));
             mf_assert_close(bp[nbp - 1], LEN, 0.0,
                             LABEL("%s: last breakpoint", case_name(irregular, test)));
             /* Sorted up to rounding (1e-12 L, the merge tolerance of mf_table_build): on uniform
@@ -470,7 +499,8 @@ static void breakpoints_should_be_sorted_from_zero_to_the_length(void **state)
             /* Every node is a breakpoint (the functions change form there). */
             for (int j = 0; j < NNODE; j++) {
                 int found = 0;
-                for (int i = 0; i < nbp; i++) found |= bp[i] == c.nodes[j];
+                for (int i = 0; i < nbp; i++)
+                    found |= bp[i] == c.nodes[j];
                 assert_true(found);
             }
             free(bp);
@@ -495,7 +525,8 @@ static void table_weights_should_sum_to_the_length(void **state)
             }
             assert_int_equal(c.t.nq % c.b->gauss, 0);
             /* Gauss weights of each piece sum to its length up to rounding: 1e-12 relative. */
-            mf_assert_rel(sum, LEN, 1e-12, 0.0, LABEL("%s: sum of the weights", case_name(irregular, test)));
+            mf_assert_rel(sum, LEN, 1e-12, 0.0,
+                          LABEL("%s: sum of the weights", case_name(irregular, test)));
             lrpim_teardown(&c);
         }
 }
@@ -510,7 +541,8 @@ static double quartic_at(const quartic *p, int der, double s)
     double v = 0.0;
     for (int k = der; k < 5; k++) {
         double coef = 1.0;
-        for (int j = 0; j < der; j++) coef *= (double)(k - j);
+        for (int j = 0; j < der; j++)
+            coef *= (double)(k - j);
         v += p->a[k] * coef * pow((s - p->c) / LEN, k - der) / pow(LEN, der);
     }
     return v;
@@ -609,9 +641,12 @@ static void hermite_test_functions_should_be_a_partition_of_unity(void **state)
             double h = c.nodes[I + 1] - c.nodes[I], sv[3] = {0, 0, 0}, scon = 0.0, slam = 0.0;
             for (int e = 0; e < q->ntest; e++)
                 if (c.t.test_slot[q->test + e] % 2 == 0)
-                    for (int a = 0; a < 3; a++) sv[a] += c.t.test[q->test + e][a] * pow(h, a);
-            for (int e = 0; e < q->ncon; e++) scon += c.t.con[q->con + e];
-            for (int k = 0; k < q->nlam; k++) slam += c.t.lam[q->lam + k];
+                    for (int a = 0; a < 3; a++)
+                        sv[a] += c.t.test[q->test + e][a] * pow(h, a);
+            for (int e = 0; e < q->ncon; e++)
+                scon += c.t.con[q->con + e];
+            for (int k = 0; k < q->nlam; k++)
+                slam += c.t.lam[q->lam + k];
             mf_assert_close(sv[0], 1.0, tol, LABEL("sum of the value tests at s = %g", q->s));
             mf_assert_close(sv[1], 0.0, tol, LABEL("sum of their slopes at s = %g", q->s));
             mf_assert_close(sv[2], 0.0, tol, LABEL("sum of their curvatures at s = %g", q->s));
@@ -639,17 +674,18 @@ static void check_kronecker_at_nodes(lrpim_case *c, double tol, const char *labe
                 seen += mine;
                 double want0 = value && mine ? 1.0 : 0.0, want1 = !value && mine ? 1.0 : 0.0;
                 double s0 = value ? 1.0 : 1.0 / h, s1 = value ? h : 1.0; /* dimensionless */
-                mf_assert_close(e.trial[j][0] * s0, want0, tol,
-                                LABEL("%s node %d side %d: trial function of slot %d", label, k, side,
-                                      slot));
-                mf_assert_close(e.trial[j][1] * s1, want1, tol,
-                                LABEL("%s node %d side %d: slope of slot %d", label, k, side, slot));
+                mf_assert_close(
+                    e.trial[j][0] * s0, want0, tol,
+                    LABEL("%s node %d side %d: trial function of slot %d", label, k, side, slot));
+                mf_assert_close(
+                    e.trial[j][1] * s1, want1, tol,
+                    LABEL("%s node %d side %d: slope of slot %d", label, k, side, slot));
             }
             assert_int_equal(seen, 2); /* the node is in its own support */
             for (int j = 0; j < e.nlam; j++)
-                mf_assert_close(e.lam[j], e.lam_slot[j] == k ? 1.0 : 0.0, 1e-14,
-                                LABEL("%s node %d: tension function of node %d", label, k,
-                                      e.lam_slot[j]));
+                mf_assert_close(
+                    e.lam[j], e.lam_slot[j] == k ? 1.0 : 0.0, 1e-14,
+                    LABEL("%s node %d: tension function of node %d", label, k, e.lam_slot[j]));
         }
 }
 
@@ -686,8 +722,8 @@ static void default_shape_parameters_should_keep_the_kronecker_property(void **s
         lrpim_case c;
         lrpim_build(&c, irregular, MF_TEST_HERMITE, 1);
         char label[96];
-        snprintf(label, sizeof label, "defaults (alpha_c %g, q %g) %s", c.m.disc.alpha_c, c.m.disc.q,
-                 irregular ? "irregular" : "uniform");
+        snprintf(label, sizeof label, "defaults (alpha_c %g, q %g) %s", c.m.disc.alpha_c,
+                 c.m.disc.q, irregular ? "irregular" : "uniform");
         check_kronecker_at_nodes(&c, irregular ? 1e-5 : 1e-7, label);
         lrpim_teardown(&c);
     }
@@ -758,9 +794,10 @@ static void basis_eval_derivatives_should_match_finite_differences(void **state)
                                      (p2.trial[j][a - 1] - m2.trial[j][a - 1])) /
                                     (12.0 * step);
                         double unit = pow(h, a) / (e.trial_slot[j] % 2 ? h : 1.0);
-                        mf_assert_close(e.trial[j][a] * unit, fd * unit, tol * scale,
-                                        LABEL("%s s=%g: derivative %d of the trial function of slot %d",
-                                              case_name(irregular, test), s, a, e.trial_slot[j]));
+                        mf_assert_close(
+                            e.trial[j][a] * unit, fd * unit, tol * scale,
+                            LABEL("%s s=%g: derivative %d of the trial function of slot %d",
+                                  case_name(irregular, test), s, a, e.trial_slot[j]));
                     }
                 }
                 for (int a = 1; a <= 2; a++) {
@@ -771,9 +808,10 @@ static void basis_eval_derivatives_should_match_finite_differences(void **state)
                     for (int k = 0; k < e.ntest; k++) {
                         double fd = (tp.test[k][a - 1] - tm.test[k][a - 1]) / (2.0 * tstep);
                         double unit = pow(h, a) / (e.test_slot[k] % 2 ? h : 1.0);
-                        mf_assert_close(e.test[k][a] * unit, fd * unit, tol * max2(scale, 1e-3),
-                                        LABEL("%s s=%g: derivative %d of the test function of slot %d",
-                                              case_name(irregular, test), s, a, e.test_slot[k]));
+                        mf_assert_close(
+                            e.test[k][a] * unit, fd * unit, tol * max2(scale, 1e-3),
+                            LABEL("%s s=%g: derivative %d of the test function of slot %d",
+                                  case_name(irregular, test), s, a, e.test_slot[k]));
                     }
                 }
             }

@@ -10,7 +10,8 @@
 #include <string.h>
 #include <unistd.h>
 
-/* ---- helpers ---------------------------------------------------------------------------------- */
+/* ---- helpers ----------------------------------------------------------------------------------
+ */
 
 static mf_model *parse_sets(const char *text, int nset, const char *const *sets, mf_error *err)
 {
@@ -81,8 +82,7 @@ static void assert_vector(const double got[3], double x, double y, double z)
 static void assert_models_equal(const mf_model *a, const mf_model *b)
 {
     assert_true((a->title == NULL) == (b->title == NULL));
-    if (a->title)
-        assert_string_equal(a->title, b->title);
+    if (a->title) assert_string_equal(a->title, b->title);
     assert_true(a->rod.length == b->rod.length && a->rod.EI == b->rod.EI &&
                 a->rod.EA == b->rod.EA && a->rod.weight == b->rod.weight);
     assert_int_equal(a->rod.law, b->rod.law);
@@ -140,8 +140,7 @@ static void assert_models_equal(const mf_model *a, const mf_model *b)
         }
     }
     assert_true((a->output.directory == NULL) == (b->output.directory == NULL));
-    if (a->output.directory)
-        assert_string_equal(a->output.directory, b->output.directory);
+    if (a->output.directory) assert_string_equal(a->output.directory, b->output.directory);
     assert_int_equal(a->output.samples, b->output.samples);
 }
 
@@ -157,7 +156,8 @@ static char *written(const mf_model *m)
     return text;
 }
 
-/* ---- defaults and every key ------------------------------------------------------------------- */
+/* ---- defaults and every key -------------------------------------------------------------------
+ */
 
 static void reader_should_fill_every_default_for_a_minimal_model(void **state)
 {
@@ -206,11 +206,11 @@ static void reader_should_read_the_contract_example(void **state)
     (void)state;
     mf_error err;
     mf_model *m = mf_model_read(mf_test_path("tests/data/model/contract.yaml"), 0, NULL, &err);
-    if (!m)
-        print_error("%s: error: %s\n", err.where, err.message);
+    if (!m) print_error("%s: error: %s\n", err.where, err.message);
     assert_non_null(m);
     assert_string_equal(m->title, "Catenary between two supports");
-    assert_true(m->rod.length == 100 && m->rod.EI == 10 && m->rod.EA == 1e7 && m->rod.weight == 100);
+    assert_true(m->rod.length == 100 && m->rod.EI == 10 && m->rod.EA == 1e7 &&
+                m->rod.weight == 100);
     assert_true(m->start.has_position && m->start.has_tangent && m->end.has_position);
     assert_int_equal(m->start.fixed, MF_FIX_X | MF_FIX_Y | MF_FIX_Z);
     assert_int_equal(m->end.fixed, MF_FIX_X | MF_FIX_Y | MF_FIX_Z);
@@ -239,12 +239,11 @@ static void reader_should_read_every_key(void **state)
     (void)state;
     mf_error err;
     mf_model *m = mf_model_read(mf_test_path("tests/data/model/every_key.yaml"), 0, NULL, &err);
-    if (!m)
-        print_error("%s: error: %s\n", err.where, err.message);
+    if (!m) print_error("%s: error: %s\n", err.where, err.message);
     assert_non_null(m);
     assert_string_equal(m->title, "Every key: \"quoted\", \xc3\xa9, tab\there");
-    assert_true(m->rod.length == 120.5 && m->rod.EI == 2500 && isinf(m->rod.EA) &&
-                m->rod.EA > 0 && m->rod.weight == -3.25);
+    assert_true(m->rod.length == 120.5 && m->rod.EI == 2500 && isinf(m->rod.EA) && m->rod.EA > 0 &&
+                m->rod.weight == -3.25);
     assert_int_equal(m->rod.law, MF_LAW_GARRETT);
     assert_int_equal(m->rod.load.n, 3);
     assert_true(m->rod.load.s[1] == 60 && m->rod.load.s[2] == 120.5);
@@ -326,7 +325,8 @@ static void reader_should_resolve_the_default_q_from_the_rbf(void **state)
 static void reader_should_take_a_quoted_number_and_a_null_as_absent(void **state)
 {
     (void)state;
-    mf_model *m = parse("rod: {length: \"5\", EA: '1e3', EI: ~, weight: null}\nseabed:\ntitle: 42\n");
+    mf_model *m =
+        parse("rod: {length: \"5\", EA: '1e3', EI: ~, weight: null}\nseabed:\ntitle: 42\n");
     assert_true(m->rod.length == 5 && m->rod.EA == 1000 && m->rod.EI == 0 && m->rod.weight == 0);
     assert_false(m->seabed.present);
     assert_string_equal(m->title, "42");
@@ -354,7 +354,8 @@ static void reader_should_follow_an_alias_to_its_anchor(void **state)
     mf_model_free(m);
 }
 
-/* ---- input errors with their places ----------------------------------------------------------- */
+/* ---- input errors with their places -----------------------------------------------------------
+ */
 
 static void reader_should_report_a_yaml_syntax_error_with_its_location(void **state)
 {
@@ -392,10 +393,13 @@ static void reader_should_refuse_scalar_forms_that_libfyaml_misreads(void **stat
     (void)state;
     expect_error(MINIMAL "title: |\n  two\n  lines\n", "model.yaml:3:1", "a block scalar (| or >)");
     expect_error(MINIMAL "title: >-\n  folded\n", "model.yaml:3:1", "a block scalar (| or >)");
-    expect_error(MINIMAL "title: \"two\n  lines\"\n", "model.yaml:2:8", "a text over several lines");
-    expect_error(MINIMAL "title: 'blank\r\n\r\n\r\n  lines'\n", "model.yaml:2:8", "a text over several lines");
+    expect_error(MINIMAL "title: \"two\n  lines\"\n", "model.yaml:2:8",
+                 "a text over several lines");
+    expect_error(MINIMAL "title: 'blank\r\n\r\n\r\n  lines'\n", "model.yaml:2:8",
+                 "a text over several lines");
     expect_error(MINIMAL "title: plain\n  folded\n", "model.yaml:2:8", "a text over several lines");
-    expect_error(MINIMAL "title: 'a''''b'\n", "model.yaml:2:8", "'' twice in a row in single quotes");
+    expect_error(MINIMAL "title: 'a''''b'\n", "model.yaml:2:8",
+                 "'' twice in a row in single quotes");
     mf_model *m = parse(MINIMAL "title: 'it''s ''one'' line'\n");
     assert_string_equal(m->title, "it's 'one' line");
     mf_model_free(m);
@@ -416,7 +420,8 @@ static void reader_should_reject_a_duplicate_key_at_its_second_occurrence(void *
 static void reader_should_reject_unknown_key_with_its_location(void **state)
 {
     (void)state;
-    expect_error("rod:\n  length: 1\n  EA: 2\n  foo: 3\n", "model.yaml:4:3", "unknown key 'foo' in rod");
+    expect_error("rod:\n  length: 1\n  EA: 2\n  foo: 3\n", "model.yaml:4:3",
+                 "unknown key 'foo' in rod");
     expect_error("rod:\n  lenght: 1\n  EA: 2\n", "model.yaml:2:3",
                  "unknown key 'lenght' in rod (did you mean 'length'?)");
     expect_error(MINIMAL "discretisation: {nodes: 3}\n", "model.yaml:2:1",
@@ -460,7 +465,8 @@ static void reader_should_reject_a_negative_or_zero_value_where_it_must_be_posit
     (void)state;
     expect_error("rod:\n  length: 10\n  EA: -5\n", "model.yaml:3:7", "rod.EA must be > 0 (got -5)");
     expect_error("rod: {length: 0, EA: 1}\n", "model.yaml:1:15", "rod.length must be > 0 (got 0)");
-    expect_error("rod: {length: 1, EA: 1, EI: -1}\n", "model.yaml:1:29", "rod.EI must be >= 0 (got -1)");
+    expect_error("rod: {length: 1, EA: 1, EI: -1}\n", "model.yaml:1:29",
+                 "rod.EI must be >= 0 (got -1)");
     expect_error(MINIMAL "seabed: {z: 0, stiffness: -1}\n", "model.yaml:2:27",
                  "seabed.stiffness must be > 0 (got -1)");
     expect_error(MINIMAL "seabed: {z: 0, friction: -0.5}\n", "model.yaml:2:26",
@@ -469,7 +475,8 @@ static void reader_should_reject_a_negative_or_zero_value_where_it_must_be_posit
                  "analysis.tolerance must be > 0 (got 0)");
     expect_error(MINIMAL "discretization: {support: 1}\n", "model.yaml:2:27",
                  "discretization.support must be > 1");
-    expect_error(MINIMAL "analysis: {steps: 0}\n", "model.yaml:2:19", "analysis.steps must be >= 1 (got 0)");
+    expect_error(MINIMAL "analysis: {steps: 0}\n", "model.yaml:2:19",
+                 "analysis.steps must be >= 1 (got 0)");
     expect_error(MINIMAL "discretization: {polynomial: 9}\n", "model.yaml:2:30",
                  "discretization.polynomial must be <= 8 (got 9)");
     expect_error(MINIMAL "output: {samples: 1}\n", "model.yaml:2:19",
@@ -479,21 +486,26 @@ static void reader_should_reject_a_negative_or_zero_value_where_it_must_be_posit
 static void reader_should_reject_nan(void **state)
 {
     (void)state;
-    expect_error("rod: {length: .nan, EA: 1}\n", "model.yaml:1:15", "rod.length must be finite (got .nan)");
-    expect_error("rod: {length: 1, EA: .NaN}\n", "model.yaml:1:22", "rod.EA must be a number or .inf (got .nan)");
+    expect_error("rod: {length: .nan, EA: 1}\n", "model.yaml:1:15",
+                 "rod.length must be finite (got .nan)");
+    expect_error("rod: {length: 1, EA: .NaN}\n", "model.yaml:1:22",
+                 "rod.EA must be a number or .inf (got .nan)");
 }
 
 static void reader_should_reject_infinity_where_only_EA_may_be_infinite(void **state)
 {
     (void)state;
-    expect_error("rod: {length: .inf, EA: 1}\n", "model.yaml:1:15", "rod.length must be finite (got .inf)");
-    expect_error(MINIMAL "seabed: {z: -.inf}\n", "model.yaml:2:13", "seabed.z must be finite (got -.inf)");
+    expect_error("rod: {length: .inf, EA: 1}\n", "model.yaml:1:15",
+                 "rod.length must be finite (got .inf)");
+    expect_error(MINIMAL "seabed: {z: -.inf}\n", "model.yaml:2:13",
+                 "seabed.z must be finite (got -.inf)");
 }
 
 static void reader_should_reject_an_overflowing_number(void **state)
 {
     (void)state;
-    expect_error("rod: {length: 1, EA: 1e999}\n", "model.yaml:1:22", "rod.EA is out of range (got 1e999)");
+    expect_error("rod: {length: 1, EA: 1e999}\n", "model.yaml:1:22",
+                 "rod.EA is out of range (got 1e999)");
     expect_error("rod: {length: -1e400, EA: 1}\n", "model.yaml:1:15", "rod.length is out of range");
 }
 
@@ -513,9 +525,11 @@ static void reader_should_reject_a_missing_required_key_at_its_parent(void **sta
 {
     (void)state;
     expect_error("title: x\n", "model.yaml:1:1", "missing required key 'rod' at the top level");
-    expect_error("title: x\nrod:\n  length: 1\n", "model.yaml:3:3", "missing required key 'EA' in rod");
+    expect_error("title: x\nrod:\n  length: 1\n", "model.yaml:3:3",
+                 "missing required key 'EA' in rod");
     expect_error("rod: {EA: 1}\n", "model.yaml:1:6", "missing required key 'length' in rod");
-    expect_error(MINIMAL "seabed: {stiffness: 5}\n", "model.yaml:2:9", "missing required key 'z' in seabed");
+    expect_error(MINIMAL "seabed: {stiffness: 5}\n", "model.yaml:2:9",
+                 "missing required key 'z' in seabed");
     expect_error(MINIMAL "point_loads:\n  - s: 1\n", "model.yaml:3:5",
                  "missing required key 'force' in point_loads.0");
     expect_error("rod:\n  length: 1\n  EA:\n", "model.yaml:3:3", "rod.EA has no value");
@@ -542,7 +556,8 @@ static void reader_should_reject_more_nodes_than_memory_allows(void **state)
 static void reader_should_reject_a_point_load_outside_the_rod(void **state)
 {
     (void)state;
-    expect_error(MINIMAL "point_loads:\n  - {s: 0, force: [0, 0, 1]}\n  - {s: 100.5, force: [0, 0, 1]}\n",
+    expect_error(MINIMAL
+                 "point_loads:\n  - {s: 0, force: [0, 0, 1]}\n  - {s: 100.5, force: [0, 0, 1]}\n",
                  "model.yaml:4:9", "point_loads.1.s = 100.5 is outside the rod [0, 100]");
     expect_error(MINIMAL "point_loads: [{s: -1, force: [0, 0, 1]}]\n", "model.yaml:2:19",
                  "point_loads.0.s = -1 is outside the rod [0, 100]");
@@ -560,9 +575,11 @@ static void reader_should_reject_a_held_translation_without_a_position(void **st
 static void reader_should_reject_a_force_in_a_held_direction(void **state)
 {
     (void)state;
-    expect_error(MINIMAL "ends:\n  end:\n    position: [1, 0, 0]\n    fixed: xy\n    force: [0, 5, 1]\n",
-                 "model.yaml:6:12", "ends.end.force has 5 along y, which ends.end holds (fixed: xy)");
-    mf_model *m = parse(MINIMAL "ends: {end: {position: [1, 0, 0], fixed: xy, force: [0, 0, 1]}}\n");
+    expect_error(
+        MINIMAL "ends:\n  end:\n    position: [1, 0, 0]\n    fixed: xy\n    force: [0, 5, 1]\n",
+        "model.yaml:6:12", "ends.end.force has 5 along y, which ends.end holds (fixed: xy)");
+    mf_model *m =
+        parse(MINIMAL "ends: {end: {position: [1, 0, 0], fixed: xy, force: [0, 0, 1]}}\n");
     mf_model_free(m);
 }
 
@@ -589,10 +606,11 @@ static void reader_should_reject_node_positions_that_do_not_span_the_rod(void **
 static void reader_should_reject_a_bad_load_table(void **state)
 {
     (void)state;
-    expect_error("rod: {length: 10, EA: 1, load: {s: [0, 10], value: [[0, 0, 1]]}}\n", "model.yaml:1:52",
-                 "rod.load.value has 1 row but rod.load.s has 2");
-    expect_error("rod: {length: 10, EA: 1, load: {s: [0, 5, 4], value: [[0,0,1], [0,0,1], [0,0,1]]}}\n",
-                 "model.yaml:1:43", "rod.load.s must be strictly increasing (4 after 5)");
+    expect_error("rod: {length: 10, EA: 1, load: {s: [0, 10], value: [[0, 0, 1]]}}\n",
+                 "model.yaml:1:52", "rod.load.value has 1 row but rod.load.s has 2");
+    expect_error(
+        "rod: {length: 10, EA: 1, load: {s: [0, 5, 4], value: [[0,0,1], [0,0,1], [0,0,1]]}}\n",
+        "model.yaml:1:43", "rod.load.s must be strictly increasing (4 after 5)");
     expect_error("rod: {length: 10, EA: 1, load: {s: [0, 11], value: [[0,0,1], [0,0,1]]}}\n",
                  "model.yaml:1:40", "rod.load.s.1 = 11 is outside the rod [0, 10]");
     expect_error("rod: {length: 10, EA: 1, load: {s: [0, 10]}}\n", "model.yaml:1:32",
@@ -620,7 +638,8 @@ static void reader_should_reject_a_top_level_that_is_not_a_mapping(void **state)
 {
     (void)state;
     expect_error("- rod\n- ends\n", "model.yaml:1:1", "the model must be a mapping");
-    expect_error("\n  just text\n", "model.yaml:2:3", "the model must be a mapping of keys such as rod: and ends: (got 'just text')");
+    expect_error("\n  just text\n", "model.yaml:2:3",
+                 "the model must be a mapping of keys such as rod: and ends: (got 'just text')");
 }
 
 static void reader_should_reject_a_second_document(void **state)
@@ -639,7 +658,8 @@ static void reader_should_reject_random_bytes(void **state)
         x = (x * 1103515245ul + 12345ul) & 0x7ffffffful;
         bytes[i] = (unsigned char)(x >> 16);
     }
-    expect_error_n((const char *)bytes, sizeof bytes, "model.yaml:1:1", "invalid UTF-8 (byte 0xdc)");
+    expect_error_n((const char *)bytes, sizeof bytes, "model.yaml:1:1",
+                   "invalid UTF-8 (byte 0xdc)");
     /* Random printable text with YAML's punctuation: any error, never a crash or a leak. */
     const char alphabet[] = "ab:-[]{},&*!|>'\"%@` #\n\t.0123456789e+rodEAlength";
     char text[512];
@@ -651,8 +671,7 @@ static void reader_should_reject_random_bytes(void **state)
         }
         mf_error err;
         mf_model *m = mf_model_parse(text, n, "model.yaml", 0, NULL, &err);
-        if (!m)
-            assert_true(err.message[0] && strncmp(err.where, "model.yaml", 10) == 0);
+        if (!m) assert_true(err.message[0] && strncmp(err.where, "model.yaml", 10) == 0);
         mf_model_free(m);
         assert_int_equal(mf_model_fuzz_one((const uint8_t *)text, n), 0);
     }
@@ -665,8 +684,9 @@ static void reader_should_reject_invalid_utf8_with_its_line_and_column(void **st
                  "invalid UTF-8 (byte 0xc3)");
     /* columns count characters: two 2-byte letters before the bad byte */
     expect_error("title: \xc3\xa9\xc3\xa9\xff\n", "model.yaml:1:10", "invalid UTF-8 (byte 0xff)");
-    expect_error("title: \xed\xa0\x80\n", "model.yaml:1:8", "invalid UTF-8 (byte 0xed)"); /* surrogate */
-    expect_error("title: \xc0\xaf\n", "model.yaml:1:8", "invalid UTF-8 (byte 0xc0)");     /* overlong */
+    expect_error("title: \xed\xa0\x80\n", "model.yaml:1:8",
+                 "invalid UTF-8 (byte 0xed)"); /* surrogate */
+    expect_error("title: \xc0\xaf\n", "model.yaml:1:8", "invalid UTF-8 (byte 0xc0)"); /* overlong */
 }
 
 static void reader_should_reject_invalid_utf8_in_a_yaml_directive_line(void **state)
@@ -683,7 +703,8 @@ static void reader_should_reject_a_nul_byte(void **state)
     (void)state;
     const char text[] = "rod: {length: 1,\n EA: 1}\0\n";
     expect_error_n(text, sizeof text - 1, "model.yaml:2:8", "a NUL byte");
-    expect_error("title: \"a\\0b\"\n" MINIMAL, "model.yaml:1:8", "title must not hold a NUL character");
+    expect_error("title: \"a\\0b\"\n" MINIMAL, "model.yaml:1:8",
+                 "title must not hold a NUL character");
 }
 
 static void reader_should_reject_deep_nesting(void **state)
@@ -708,12 +729,14 @@ static void reader_should_report_a_file_that_cannot_be_opened(void **state)
     assert_true(strstr(err.message, "Is a directory") != NULL);
 }
 
-/* ---- stages ----------------------------------------------------------------------------------- */
+/* ---- stages -----------------------------------------------------------------------------------
+ */
 
 static void reader_should_reject_a_stage_key_that_is_not_numeric(void **state)
 {
     (void)state;
-    expect_error(MINIMAL "stages:\n  - steps: 2\n    set: {discretization.nodes: 5}\n", "model.yaml:4:11",
+    expect_error(MINIMAL "stages:\n  - steps: 2\n    set: {discretization.nodes: 5}\n",
+                 "model.yaml:4:11",
                  "stages.0.set: 'discretization.nodes' is not a key that a stage can move");
     /* an end position is a numeric key only where the model holds the end */
     expect_error(MINIMAL "stages:\n  - steps: 2\n    set: {ends.end.position: [1, 2, 3]}\n",
@@ -727,30 +750,38 @@ static void reader_should_reject_a_stage_target_of_the_wrong_count(void **state)
     (void)state;
     expect_error(MINIMAL "ends: {end: {position: [0, 0, 0]}}\nstages:\n  - steps: 2\n    set: "
                          "{ends.end.position: 5}\n",
-                 "model.yaml:5:30", "stages.0.set.ends.end.position must be a list of 3 numbers (got '5')");
+                 "model.yaml:5:30",
+                 "stages.0.set.ends.end.position must be a list of 3 numbers (got '5')");
     expect_error(MINIMAL "stages: [{steps: 2, set: {rod.length: [1, 2, 3]}}]\n", "model.yaml:2:39",
                  "stages.0.set.rod.length must be a number (got a list of 3)");
-    expect_error(MINIMAL "stages: [{steps: 2, set: {rod.length: 5, rod.length: 6}}]\n", "model.yaml:2:42",
-                 "stages.0.set moves rod.length twice");
-    expect_error(MINIMAL "stages: [{steps: 0, set: {}}]\n", "model.yaml:2:18", "stages.0.steps must be >= 1");
+    expect_error(MINIMAL "stages: [{steps: 2, set: {rod.length: 5, rod.length: 6}}]\n",
+                 "model.yaml:2:42", "stages.0.set moves rod.length twice");
+    expect_error(MINIMAL "stages: [{steps: 0, set: {}}]\n", "model.yaml:2:18",
+                 "stages.0.steps must be >= 1");
 }
 
 static void reader_should_check_the_model_after_each_stage(void **state)
 {
     (void)state;
-    expect_error(MINIMAL "stages:\n  - {steps: 2, set: {rod.EI: 5}}\n  - {steps: 2, set: {rod.length: -1}}\n",
-                 "model.yaml:4:34", "after stages.1: rod.length must be > 0 (got -1)");
+    expect_error(
+        MINIMAL
+        "stages:\n  - {steps: 2, set: {rod.EI: 5}}\n  - {steps: 2, set: {rod.length: -1}}\n",
+        "model.yaml:4:34", "after stages.1: rod.length must be > 0 (got -1)");
     /* a key the stage does not move breaks the rule at the stage's set */
-    expect_error(MINIMAL "point_loads: [{s: 80, force: [0, 0, 1]}]\nstages:\n  - steps: 2\n    set:\n"
-                         "      rod.length: 50\n",
-                 "model.yaml:6:7", "after stages.0: point_loads.0.s = 80 is outside the rod [0, 50]");
-    expect_error("rod: {length: 1, EA: .inf}\nstages: [{steps: 1, set: {rod.EA: 5}}]\n", "model.yaml:2:35",
-                 "stages.0.set moves rod.EA from .inf");
-    expect_error(MINIMAL "discretization: {positions: [0, 100]}\nstages: [{steps: 1, set: {rod.length: 9}}]\n",
-                 "model.yaml:3:27", "stages.0.set moves rod.length, but discretization.positions fixes");
+    expect_error(
+        MINIMAL "point_loads: [{s: 80, force: [0, 0, 1]}]\nstages:\n  - steps: 2\n    set:\n"
+                "      rod.length: 50\n",
+        "model.yaml:6:7", "after stages.0: point_loads.0.s = 80 is outside the rod [0, 50]");
+    expect_error("rod: {length: 1, EA: .inf}\nstages: [{steps: 1, set: {rod.EA: 5}}]\n",
+                 "model.yaml:2:35", "stages.0.set moves rod.EA from .inf");
+    expect_error(
+        MINIMAL
+        "discretization: {positions: [0, 100]}\nstages: [{steps: 1, set: {rod.length: 9}}]\n",
+        "model.yaml:3:27", "stages.0.set moves rod.length, but discretization.positions fixes");
 }
 
-/* ---- --set ------------------------------------------------------------------------------------ */
+/* ---- --set ------------------------------------------------------------------------------------
+ */
 
 static void set_should_override_an_existing_key(void **state)
 {
@@ -784,12 +815,12 @@ static void set_should_address_a_list_item_by_index(void **state)
 {
     (void)state;
     mf_error err;
-    const char *text = MINIMAL "point_loads:\n  - {s: 10, force: [0, 0, -1]}\n  - {s: 20, force: [0, 0, -2]}\n";
+    const char *text =
+        MINIMAL "point_loads:\n  - {s: 10, force: [0, 0, -1]}\n  - {s: 20, force: [0, 0, -2]}\n";
     const char *sets[] = {"point_loads.1.force=[1, 2, 3]", "point_loads.0.s=15",
                           "point_loads.2={s: 30, force: [0, 0, -3]}", "point_loads.2.force.2=-4"};
     mf_model *m = parse_sets(text, 4, sets, &err);
-    if (!m)
-        print_error("%s: error: %s\n", err.where, err.message);
+    if (!m) print_error("%s: error: %s\n", err.where, err.message);
     assert_non_null(m);
     assert_int_equal(m->npoint, 3);
     assert_true(m->point[0].s == 15);
@@ -814,7 +845,8 @@ static void set_should_move_a_stage_target(void **state)
     (void)state;
     mf_error err;
     const char *sets[] = {"stages.0.set.rod.length=120"};
-    mf_model *m = parse_sets(MINIMAL "stages: [{steps: 3, set: {rod.length: 110}}]\n", 1, sets, &err);
+    mf_model *m =
+        parse_sets(MINIMAL "stages: [{steps: 3, set: {rod.length: 110}}]\n", 1, sets, &err);
     assert_non_null(m);
     assert_string_equal(m->stage[0].set[0].path, "rod.length");
     assert_true(m->stage[0].set[0].target[0] == 120);
@@ -824,8 +856,10 @@ static void set_should_move_a_stage_target(void **state)
 static void set_should_reject_an_unknown_key(void **state)
 {
     (void)state;
-    expect_set_error(MINIMAL, "rod.stiffness=5", "--set rod.stiffness=5", "unknown key 'stiffness' in rod");
-    expect_set_error(MINIMAL, "solver.steps=5", "--set solver.steps=5", "unknown key 'solver' at the top level");
+    expect_set_error(MINIMAL, "rod.stiffness=5", "--set rod.stiffness=5",
+                     "unknown key 'stiffness' in rod");
+    expect_set_error(MINIMAL, "solver.steps=5", "--set solver.steps=5",
+                     "unknown key 'solver' at the top level");
     expect_set_error(MINIMAL, "rod.length.x=1", "--set rod.length.x=1",
                      "rod.length is '100', not a mapping or a list: it has no key 'x'");
 }
@@ -834,12 +868,14 @@ static void set_should_reject_a_bad_value(void **state)
 {
     (void)state;
     expect_set_error(MINIMAL, "rod.EA=-5", "--set rod.EA=-5", "rod.EA must be > 0 (got -5)");
-    expect_set_error(MINIMAL, "rod.length=abc", "--set rod.length=abc", "rod.length must be a number (got 'abc')");
+    expect_set_error(MINIMAL, "rod.length=abc", "--set rod.length=abc",
+                     "rod.length must be a number (got 'abc')");
     expect_set_error(MINIMAL, "ends.end.position=[1, 2]", "--set ends.end.position=[1, 2]",
                      "ends.end.position must be a list of 3 numbers (got a list of 2)");
     expect_set_error(MINIMAL, "rod.EA=[1,", "--set rod.EA=[1,", "invalid YAML in the value");
     expect_set_error(MINIMAL, "rod.EA=", "--set rod.EA=", "the value after '=' is empty");
-    expect_set_error(MINIMAL, "title=\xff", "--set title=?", "the value is not valid UTF-8 (byte 0xff at column 1)");
+    expect_set_error(MINIMAL, "title=\xff", "--set title=?",
+                     "the value is not valid UTF-8 (byte 0xff at column 1)");
     expect_set_error(MINIMAL, "title=%YAML 1.2\xfe", "--set title=%YAML 1.2?", "not valid UTF-8");
 }
 
@@ -848,11 +884,13 @@ static void set_should_reject_a_malformed_key_value(void **state)
     (void)state;
     expect_set_error(MINIMAL, "rod.EA", "--set rod.EA", "--set takes KEY=VALUE");
     expect_set_error(MINIMAL, "=5", "--set =5", "--set takes KEY=VALUE");
-    expect_set_error(MINIMAL, "rod..EA=5", "--set rod..EA=5", "'rod..EA' is not a dotted key: it has an empty part");
+    expect_set_error(MINIMAL, "rod..EA=5", "--set rod..EA=5",
+                     "'rod..EA' is not a dotted key: it has an empty part");
     expect_set_error(MINIMAL, "rod.=5", "--set rod.=5", "is not a dotted key");
 }
 
-/* ---- writer, numeric keys, validate, copy ----------------------------------------------------- */
+/* ---- writer, numeric keys, validate, copy -----------------------------------------------------
+ */
 
 static void writer_should_write_a_model_that_reads_back_the_same(void **state)
 {
@@ -864,8 +902,7 @@ static void writer_should_write_a_model_that_reads_back_the_same(void **state)
         assert_non_null(m);
         char *text = written(m);
         mf_model *back = parse_sets(text, 0, NULL, &err);
-        if (!back)
-            print_error("%s\n%s: error: %s\n", text, err.where, err.message);
+        if (!back) print_error("%s\n%s: error: %s\n", text, err.where, err.message);
         assert_non_null(back);
         assert_models_equal(m, back);
         char *again = written(back);
@@ -880,19 +917,34 @@ static void writer_should_write_a_model_that_reads_back_the_same(void **state)
 static void writer_should_write_every_default_and_exact_numbers(void **state)
 {
     (void)state;
-    mf_model *m = parse("rod: {length: 0.1, EA: .inf, EI: 1e-300, weight: 2.2250738585072014e-308}\n"
-                        "title: \"tab\\t, quote\\\", line\\n, \\u0085, \\u2028 end\"\n"
-                        "ends: {start: {position: [0, 0, 0], tangent: [1, 1, 1]}}\n");
+    mf_model *m =
+        parse("rod: {length: 0.1, EA: .inf, EI: 1e-300, weight: 2.2250738585072014e-308}\n"
+              "title: \"tab\\t, quote\\\", line\\n, \\u0085, \\u2028 end\"\n"
+              "ends: {start: {position: [0, 0, 0], tangent: [1, 1, 1]}}\n");
     char *text = written(m);
     const char *expected[] = {"title: \"tab\\t, quote\\\", line\\n, \\u0085, \\u2028 end\"\n",
-                              "  length: 0.1\n", "  EA: .inf\n", "  EI: 1e-300\n",
-                              "  stretch_law: hooke\n", "  load: [0, 0, 0]\n", "    fixed: xyz\n",
-                              "    fixed: none\n", "point_loads: []\n", "  method: lrpim\n",
-                              "  nodes: 21\n", "  support: 1.5\n", "  rbf: mq\n",
-                              "  shape: {alpha_c: 2.5, q: 1.5}\n", "  polynomial: 4\n",
-                              "  gauss: 4\n", "  test: hermite\n", "  steps: 10\n",
-                              "  tolerance: 1e-10\n", "  max_iterations: 30\n",
-                              "  initial: auto\n", "stages: []\n", "  samples: 0\n"};
+                              "  length: 0.1\n",
+                              "  EA: .inf\n",
+                              "  EI: 1e-300\n",
+                              "  stretch_law: hooke\n",
+                              "  load: [0, 0, 0]\n",
+                              "    fixed: xyz\n",
+                              "    fixed: none\n",
+                              "point_loads: []\n",
+                              "  method: lrpim\n",
+                              "  nodes: 21\n",
+                              "  support: 1.5\n",
+                              "  rbf: mq\n",
+                              "  shape: {alpha_c: 2.5, q: 1.5}\n",
+                              "  polynomial: 4\n",
+                              "  gauss: 4\n",
+                              "  test: hermite\n",
+                              "  steps: 10\n",
+                              "  tolerance: 1e-10\n",
+                              "  max_iterations: 30\n",
+                              "  initial: auto\n",
+                              "stages: []\n",
+                              "  samples: 0\n"};
     for (size_t i = 0; i < sizeof expected / sizeof expected[0]; i++) {
         if (!strstr(text, expected[i])) {
             print_error("missing %s in\n%s\n", expected[i], text);
@@ -938,9 +990,16 @@ static void numeric_should_address_every_numeric_key(void **state)
         assert_ptr_equal(mf_model_numeric(m, keys[i].path, &count), keys[i].address);
         assert_int_equal(count, keys[i].count);
     }
-    const char *not_numeric[] = {"rod",         "rod.length.x",     "ends.end.tangent",
-                                 "point_loads.1.s", "point_loads.00.s", "point_loads.0",
-                                 "discretization.nodes", "analysis.tolerance", "title", ""};
+    const char *not_numeric[] = {"rod",
+                                 "rod.length.x",
+                                 "ends.end.tangent",
+                                 "point_loads.1.s",
+                                 "point_loads.00.s",
+                                 "point_loads.0",
+                                 "discretization.nodes",
+                                 "analysis.tolerance",
+                                 "title",
+                                 ""};
     for (size_t i = 0; i < sizeof not_numeric / sizeof not_numeric[0]; i++) {
         int count = -1;
         assert_null(mf_model_numeric(m, not_numeric[i], &count));
@@ -957,7 +1016,8 @@ static void validate_should_apply_the_rules_to_a_changed_model(void **state)
 {
     (void)state;
     mf_error err;
-    mf_model *m = parse(MINIMAL "point_loads: [{s: 60, force: [0, 0, 1]}]\nends: {start: {position: [0, 0, 0]}}\n");
+    mf_model *m = parse(
+        MINIMAL "point_loads: [{s: 60, force: [0, 0, 1]}]\nends: {start: {position: [0, 0, 0]}}\n");
     assert_int_equal(mf_model_validate(m, &err), MF_OK);
     *mf_model_numeric(m, "rod.length", NULL) = 50;
     assert_int_equal(mf_model_validate(m, &err), MF_EINPUT);
@@ -1002,8 +1062,10 @@ static void copy_should_be_deep(void **state)
 static void reader_should_refuse_kernels_that_make_the_moment_matrix_singular(void **state)
 {
     (void)state;
-    expect_error(MINIMAL "discretization: {shape: {q: 1}}\n", "model.yaml:2:29", "whole number for mq");
-    expect_error(MINIMAL "discretization: {shape: {q: 2.0}}\n", "model.yaml:2:29", "whole number for mq");
+    expect_error(MINIMAL "discretization: {shape: {q: 1}}\n", "model.yaml:2:29",
+                 "whole number for mq");
+    expect_error(MINIMAL "discretization: {shape: {q: 2.0}}\n", "model.yaml:2:29",
+                 "whole number for mq");
     expect_error(MINIMAL "discretization: {rbf: tps, shape: {q: 6}}\n", "model.yaml:2:39",
                  "even number for tps");
     expect_error(MINIMAL "discretization: {rbf: log, shape: {q: 3.5}}\n", "model.yaml:2:39",

@@ -25,11 +25,20 @@
  * do not depend on the tests before it; the models and states of the tests. */
 
 /* The suite's generator (tests/support.c), reseeded per test. */
-static void seed(uint64_t s) { mf_test_seed(0x9E3779B97F4A7C15ull ^ (s * 0xBF58476D1CE4E5B9ull)); }
+static void seed(uint64_t s)
+{
+    mf_test_seed(0x9E3779B97F4A7C15ull ^ (s * 0xBF58476D1CE4E5B9ull));
+}
 
-static double uniform(double a, double b) { return mf_test_uniform(a, b); }
+static double uniform(double a, double b)
+{
+    return mf_test_uniform(a, b);
+}
 
-static double max2(double a, double b) { return a > b ? a : b; }
+static double max2(double a, double b)
+{
+    return a > b ? a : b;
+}
 
 enum { ENDS_FREE, ENDS_PINNED, ENDS_CLAMPED, ENDS_CLAMPED_ROLLER };
 /* Distributed loads: a vector or a table (CONTRACT.md: rod.load is one or the other); either
@@ -37,15 +46,15 @@ enum { ENDS_FREE, ENDS_PINNED, ENDS_CLAMPED, ENDS_CLAMPED_ROLLER };
 enum { LOADS_NONE, LOADS_UNIFORM, LOADS_TABLE };
 
 typedef struct {
-    int three_d;     /* a y-component in the uniform load and the state */
+    int three_d; /* a y-component in the uniform load and the state */
     double EI, EA;
     mf_law law;
-    int loads;       /* LOADS_* */
-    int seabed;      /* a seabed the state's sag reaches into */
-    int ends;        /* ENDS_* */
+    int loads;  /* LOADS_* */
+    int seabed; /* a seabed the state's sag reaches into */
+    int ends;   /* ENDS_* */
     mf_test_kind test;
-    int irregular;   /* irregular node positions */
-    double lambda;   /* mean λ of the state (spread ±30 %) */
+    int irregular; /* irregular node positions */
+    double lambda; /* mean λ of the state (spread ±30 %) */
 } rod_options;
 
 /* A model with its arrays: mf_problem borrows the model, so it lives with the problem. */
@@ -156,7 +165,8 @@ static void rod_model(rod_case *rc, const rod_options *o)
             m->end.fixed = MF_FIX_X | MF_FIX_Y | MF_FIX_Z;
         }
         break;
-    default: break;
+    default:
+        break;
     }
 }
 
@@ -215,7 +225,8 @@ static double seabed_margin(const rod_case *rc, int *below)
         const mf_qpoint *q = &t->q[iq];
         double z = 0.0;
         for (int j = 0; j < q->ntrial; j++)
-            z += t->trial[q->trial + j][0] * rc->U[p->lay.vec_dof[t->trial_slot[q->trial + j]] + zc];
+            z +=
+                t->trial[q->trial + j][0] * rc->U[p->lay.vec_dof[t->trial_slot[q->trial + j]] + zc];
         margin = fmin(margin, fabs(z - rc->m.seabed.z));
         *below += z < rc->m.seabed.z;
     }
@@ -251,7 +262,8 @@ static void check_tangent(const rod_case *rc, double lf, const char *term)
     int *constraint = calloc((size_t)n, sizeof(int));
     double *scale = calloc((size_t)n, sizeof(double));
     assert_true(R && Rp && Rm && Ut && fd && constraint && scale);
-    for (int k = 0; k < p->basis->nscal; k++) constraint[p->lay.scal_dof[k]] = 1;
+    for (int k = 0; k < p->basis->nscal; k++)
+        constraint[p->lay.scal_dof[k]] = 1;
     for (int j = 0; j < p->basis->nnodes; j++)
         for (int c = 0; c < p->d; c++) {
             scale[p->lay.vec_dof[2 * j] + c] = LEN;   /* positions */
@@ -260,7 +272,8 @@ static void check_tangent(const rod_case *rc, double lf, const char *term)
     double lam_scale = 1.0;
     for (int k = 0; k < p->basis->nscal; k++)
         lam_scale = max2(lam_scale, fabs(rc->U[p->lay.scal_dof[k]]));
-    for (int k = 0; k < p->basis->nscal; k++) scale[p->lay.scal_dof[k]] = lam_scale;
+    for (int k = 0; k < p->basis->nscal; k++)
+        scale[p->lay.scal_dof[k]] = lam_scale;
 
     mf_band J;
     assert_int_equal(mf_band_init(&J, n, p->kl, p->ku), 0);
@@ -289,7 +302,8 @@ static void check_tangent(const rod_case *rc, double lf, const char *term)
                 print_error("%s: tangent entry (%d, %d)%s of %d unknowns: assembled %.12g, finite "
                             "difference %.12g, error %.3g > 1e-6 of %.3g (%s rows)\n",
                             term, row, col, inside ? "" : " outside the band", n, jv, fd[row],
-                            fabs(jv - fd[row]), ref, constraint[row] ? "constraint" : "force/slope");
+                            fabs(jv - fd[row]), ref,
+                            constraint[row] ? "constraint" : "force/slope");
                 fail();
             }
         }
@@ -326,8 +340,16 @@ static void tangent_case(const rod_options *o, double lf, const char *term)
 }
 
 static const rod_options base = {
-    .three_d = 0, .EI = 50.0, .EA = INFINITY, .law = MF_LAW_HOOKE, .loads = 0, .seabed = 0,
-    .ends = ENDS_FREE, .test = MF_TEST_HERMITE, .irregular = 0, .lambda = 0.0,
+    .three_d = 0,
+    .EI = 50.0,
+    .EA = INFINITY,
+    .law = MF_LAW_HOOKE,
+    .loads = 0,
+    .seabed = 0,
+    .ends = ENDS_FREE,
+    .test = MF_TEST_HERMITE,
+    .irregular = 0,
+    .lambda = 0.0,
 };
 
 /* ---------------------------------------------------------------------------------------------
@@ -346,8 +368,8 @@ static void bending_tangent_should_match_finite_differences(void **state)
         o.three_d = (variant >> 2) & 1;
         char term[128];
         snprintf(term, sizeof term, "bending (%s test, %s nodes, %s)",
-                 o.test == MF_TEST_QUARTIC ? "quartic" : "hermite", o.irregular ? "irregular" : "uniform",
-                 o.three_d ? "3D" : "planar");
+                 o.test == MF_TEST_QUARTIC ? "quartic" : "hermite",
+                 o.irregular ? "irregular" : "uniform", o.three_d ? "3D" : "planar");
         tangent_case(&o, 1.0, term);
     }
 }
@@ -380,7 +402,8 @@ static void constraint_tangent_should_match_finite_differences_for_every_stretch
         mf_law law;
         double EA;
         const char *name;
-    } laws[] = {{MF_LAW_HOOKE, 4e3, "hooke"}, {MF_LAW_GARRETT, 4e3, "garrett"},
+    } laws[] = {{MF_LAW_HOOKE, 4e3, "hooke"},
+                {MF_LAW_GARRETT, 4e3, "garrett"},
                 {MF_LAW_HOOKE, INFINITY, "EA = inf"}};
     for (int il = 0; il < 3; il++)
         for (int bend = 0; bend <= 1; bend++) {
@@ -451,7 +474,8 @@ static void end_conditions_tangent_should_match_finite_differences(void **state)
             o.EA = 4e3;
             o.loads = ie == 1 ? LOADS_TABLE : LOADS_UNIFORM;
             char term[96];
-            snprintf(term, sizeof term, "end conditions (%s, %s)", names[ie], three_d ? "3D" : "planar");
+            snprintf(term, sizeof term, "end conditions (%s, %s)", names[ie],
+                     three_d ? "3D" : "planar");
             tangent_case(&o, 1.0, term);
         }
 }
@@ -469,7 +493,8 @@ static void complete_model_tangent_should_match_finite_differences(void **state)
         mf_law law;
         double EA;
         const char *name;
-    } laws[] = {{MF_LAW_HOOKE, 5e3, "hooke"}, {MF_LAW_GARRETT, 5e3, "garrett"},
+    } laws[] = {{MF_LAW_HOOKE, 5e3, "hooke"},
+                {MF_LAW_GARRETT, 5e3, "garrett"},
                 {MF_LAW_HOOKE, INFINITY, "EA = inf"}};
     for (int three_d = 0; three_d <= 1; three_d++)
         for (int bend = 0; bend <= 1; bend++)
@@ -529,10 +554,11 @@ static void force_equations_should_balance_the_total_applied_load(void **state)
             if (o.loads == LOADS_TABLE) {
                 dist = rc.load_value[0][a] * s[0] + rc.load_value[2][a] * (LEN - s[2]);
                 for (int k = 0; k < 2; k++)
-                    dist += 0.5 * (rc.load_value[k][a] + rc.load_value[k + 1][a]) * (s[k + 1] - s[k]);
+                    dist +=
+                        0.5 * (rc.load_value[k][a] + rc.load_value[k + 1][a]) * (s[k + 1] - s[k]);
             }
-            total[a] = dist + m->point[0].force[a] +
-                       m->point[1].force[a] + m->start.force[a] + m->end.force[a];
+            total[a] = dist + m->point[0].force[a] + m->point[1].force[a] + m->start.force[a] +
+                       m->end.force[a];
         }
         total[2] -= m->rod.weight * LEN;
         for (int c = 0; c < p->d; c++) {
@@ -662,8 +688,8 @@ static void newton_should_converge_quadratically_on_a_cantilever(void **state)
         if (h.r[k] >= 1.0 || h.r[k + 1] < 1e-13) continue;
         double ratio = h.r[k + 1] / (h.r[k] * h.r[k]);
         if (!(ratio <= 10.0)) {
-            print_error("iteration %d: residual %.3e -> %.3e, ratio r_k+1/r_k^2 = %.3g > 10\n", k + 1,
-                        h.r[k], h.r[k + 1], ratio);
+            print_error("iteration %d: residual %.3e -> %.3e, ratio r_k+1/r_k^2 = %.3g > 10\n",
+                        k + 1, h.r[k], h.r[k + 1], ratio);
             fail();
         }
         quadratic++;

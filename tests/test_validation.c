@@ -40,17 +40,23 @@ static mf_solver *solve_text(const char *yaml)
     return s;
 }
 
-static const mf_step *last_step(const mf_solver *s) { return &s->steps[s->nstep - 1]; }
+static const mf_step *last_step(const mf_solver *s)
+{
+    return &s->steps[s->nstep - 1];
+}
 
 /* Sum of the applied loads in model axes: weight, distributed load, point loads and end forces. */
 static void applied_total(const mf_model *m, double total[3])
 {
     double L = m->rod.length;
-    for (int a = 0; a < 3; a++) total[a] = m->rod.load.uniform[a] * L;
+    for (int a = 0; a < 3; a++)
+        total[a] = m->rod.load.uniform[a] * L;
     total[2] -= m->rod.weight * L;
     for (int i = 0; i < m->npoint; i++)
-        for (int a = 0; a < 3; a++) total[a] += m->point[i].force[a];
-    for (int a = 0; a < 3; a++) total[a] += m->start.force[a] + m->end.force[a];
+        for (int a = 0; a < 3; a++)
+            total[a] += m->point[i].force[a];
+    for (int a = 0; a < 3; a++)
+        total[a] += m->start.force[a] + m->end.force[a];
 }
 
 /* The reactions balance every applied load: |Σ R + Σ F| <= tol * (load magnitude). */
@@ -59,9 +65,11 @@ static void assert_balance(const mf_solver *s, double tol)
     double total[3], scale = 0.0;
     applied_total(s->m, total);
     const mf_step *st = last_step(s);
-    for (int a = 0; a < 3; a++) scale = fmax(scale, fabs(total[a]));
+    for (int a = 0; a < 3; a++)
+        scale = fmax(scale, fabs(total[a]));
     for (int e = 0; e < 2; e++)
-        for (int a = 0; a < 3; a++) scale = fmax(scale, fabs(st->reaction[e][a]));
+        for (int a = 0; a < 3; a++)
+            scale = fmax(scale, fabs(st->reaction[e][a]));
     for (int a = 0; a < 3; a++) {
         double r = st->reaction[0][a] + st->reaction[1][a] + total[a];
         char what[64];
@@ -192,14 +200,16 @@ static void cantilever_should_match_elliptic_integrals_for_tip_loads_1_2_5_10(vo
 {
     (void)state;
     const double loads[] = {1, 2, 5, 10};
-    for (int i = 0; i < 4; i++) cantilever_case(loads[i], 0.0);
+    for (int i = 0; i < 4; i++)
+        cantilever_case(loads[i], 0.0);
 }
 
 static void cantilever_loaded_out_of_plane_should_solve_in_3d_and_match(void **state)
 {
     (void)state;
     const double loads[] = {1, 10};
-    for (int i = 0; i < 2; i++) cantilever_case(loads[i], PI / 6);
+    for (int i = 0; i < 2; i++)
+        cantilever_case(loads[i], PI / 6);
 }
 
 /* ---- elastic catenary (FORMULATION §13.2) --------------------------------------------------- */
@@ -217,9 +227,9 @@ static void catenary_case(double EA, const char *law, int nodes, double tol, dou
              EA, law, nodes);
     mf_solver *s = solve_text(yaml);
     mf_catenary ref;
-    assert_int_equal(mf_catenary_solve(100, 100, EA, !strcmp(law, "garrett") ? MF_LAW_GARRETT
-                                                                           : MF_LAW_HOOKE,
-                                       80, 0, &ref),
+    assert_int_equal(mf_catenary_solve(100, 100, EA,
+                                       !strcmp(law, "garrett") ? MF_LAW_GARRETT : MF_LAW_HOOKE, 80,
+                                       0, &ref),
                      0);
     const mf_step *st = last_step(s);
     double Tmax = sqrt(ref.H * ref.H + ref.Va * ref.Va);
@@ -227,7 +237,8 @@ static void catenary_case(double EA, const char *law, int nodes, double tol, dou
     double want[2][3] = {{-ref.H, 0, -ref.Va}, {ref.H, 0, ref.Va + 100 * 100}};
     double worst = 0.0;
     for (int e = 0; e < 2; e++)
-        for (int a = 0; a < 3; a++) worst = fmax(worst, fabs(st->reaction[e][a] - want[e][a]) / Tmax);
+        for (int a = 0; a < 3; a++)
+            worst = fmax(worst, fabs(st->reaction[e][a] - want[e][a]) / Tmax);
     print_message("catenary EA = %g, %s, %d nodes: reactions within %.2e of T_max\n", EA, law,
                   nodes, worst);
     for (int e = 0; e < 2; e++)
@@ -327,7 +338,7 @@ static void stages_should_move_the_support_and_pay_out_line_onto_the_catenary(vo
     mf_solver *s = solve_text(yaml);
     assert_int_equal(s->nstep, 1 + 5 + 4);
     const double geometry[2][3] = {{100, 70, 10}, {110, 70, 10}}; /* L0, X, Z */
-    const int at[2] = {5, 9};                                      /* step index */
+    const int at[2] = {5, 9};                                     /* step index */
     for (int g = 0; g < 2; g++) {
         const mf_step *st = &s->steps[at[g]];
         assert_int_equal(st->stage, g + 1);

@@ -53,9 +53,9 @@ double mf_catenary_length(const mf_catenary *c);
 /* Catenary resting on a flat frictionless seabed (hooke law, FORMULATION §13.3): anchor at the
  * origin on the seabed, fairlead at (X, Z), Z > 0. LB is the unstretched length on the seabed. */
 typedef struct {
-    double H;   /* horizontal tension (= anchor tension) */
-    double LB;  /* unstretched length lying on the seabed, 0 <= LB < L0 */
-    double VF;  /* vertical force at the fairlead = w (L0 - LB) */
+    double H;           /* horizontal tension (= anchor tension) */
+    double LB;          /* unstretched length lying on the seabed, 0 <= LB < L0 */
+    double VF;          /* vertical force at the fairlead = w (L0 - LB) */
     double x_touchdown; /* LB (1 + H/EA) */
 } mf_catenary_laid;
 

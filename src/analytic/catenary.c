@@ -1,6 +1,7 @@
-/* Elastic catenary (FORMULATION §13.2, Irvine): x(s), z(s) in closed form for the hooke law, and for
- * the garrett law T = EA nu (nu^2 - 1)/2 the same closed form plus a quadrature of the difference
- * nu/T - (1/T + 1/EA); the catenary on a flat frictionless seabed (§13.3) by one Brent solve. */
+/* Elastic catenary (FORMULATION §13.2, Irvine): x(s), z(s) in closed form for the hooke law, and
+ * for the garrett law T = EA nu (nu^2 - 1)/2 the same closed form plus a quadrature of the
+ * difference nu/T - (1/T + 1/EA); the catenary on a flat frictionless seabed (§13.3) by one Brent
+ * solve. */
 #include "analytic/analytic.h"
 
 #include <gsl/gsl_errno.h>
@@ -71,8 +72,10 @@ static void hooke_xz(double H, double Va, double w, double EA, double s, double 
         /* Vs/hs - Va/ha = H^2 (Vs^2 - Va^2)/(ha hs (Vs ha + Va hs)) when Va, Vs share a sign;
          * 1/hs - 1/ha = -(Vs^2 - Va^2)/(ha hs (ha + hs)); Vs^2 - Va^2 = w s (Va + Vs). */
         double d2 = w * s * (Va + Vs), dsin, dinv;
-        if (Va * Vs > 0.0) dsin = H * H * d2 / (ha * hs * (Vs * ha + Va * hs));
-        else dsin = Vs / hs - Va / ha;
+        if (Va * Vs > 0.0)
+            dsin = H * H * d2 / (ha * hs * (Vs * ha + Va * hs));
+        else
+            dsin = Vs / hs - Va / ha;
         dinv = -d2 / (ha * hs * (ha + hs));
         jac[0] = (D - dsin) / w + s / EA;
         jac[1] = H / w * dinv;
@@ -109,12 +112,24 @@ static double garrett_integrand(double u, void *vp)
     r = garrett_r(T, p->EA, p->which >= 2 ? &dr : NULL);
     if (T == 0.0) T = 1.0; /* H/T and V/T only multiply dr, bounded; avoid 0/0 */
     switch (p->which) {
-    case 0: f = p->H * r; break;
-    case 1: f = V * r; break;
-    case 2: f = r + p->H * dr * p->H / T; break; /* d(H r)/dH */
-    case 3: f = p->H * dr * V / T; break;        /* d(H r)/dVa */
-    case 4: f = V * dr * p->H / T; break;        /* d(V r)/dH */
-    default: f = r + V * dr * V / T; break;      /* d(V r)/dVa */
+    case 0:
+        f = p->H * r;
+        break;
+    case 1:
+        f = V * r;
+        break;
+    case 2:
+        f = r + p->H * dr * p->H / T;
+        break; /* d(H r)/dH */
+    case 3:
+        f = p->H * dr * V / T;
+        break; /* d(H r)/dVa */
+    case 4:
+        f = V * dr * p->H / T;
+        break; /* d(V r)/dH */
+    default:
+        f = r + V * dr * V / T;
+        break; /* d(V r)/dVa */
     }
     return f * jac;
 }
@@ -173,7 +188,8 @@ static int cat_xz(double H, double Va, double w, double EA, mf_law law, double s
         *x += dx;
         *z += dz;
         if (jac)
-            for (i = 0; i < 4; i++) jac[i] += dj[i];
+            for (i = 0; i < 4; i++)
+                jac[i] += dj[i];
     }
     return isfinite(*x) && isfinite(*z) ? 0 : -1;
 }
@@ -466,7 +482,8 @@ int mf_catenary_solve(double L0, double w, double EA, mf_law law, double X, doub
         if (!done && chord < L0 && !isinf(EA) && inextensible(L0, w, X, Z, &H0, &Va0) == 0)
             done = solve_from(&p, H0, Va0, &H, &Va) == 0; /* uncorrected */
     }
-    /* 2. Taut (or 1 failed): the straight chord at its elastic stretch, weight shared by the ends. */
+    /* 2. Taut (or 1 failed): the straight chord at its elastic stretch, weight shared by the ends.
+     */
     if (!done && !isinf(EA)) {
         double nu = chord / L0, T;
         if (nu < 1.0 + 1e-6) nu = 1.0 + 1e-6;
@@ -548,7 +565,8 @@ double mf_catenary_length(const mf_catenary *c)
         gsl_integration_cquad_workspace_free(ws);
         return status == GSL_SUCCESS ? c->L0 + r : NAN;
     }
-    return c->L0 + (Vb * hypot(H, Vb) - Va * hypot(H, Va) + H * H * asinh_diff(Va / H, Vb / H, c->w * c->L0 / H)) /
+    return c->L0 + (Vb * hypot(H, Vb) - Va * hypot(H, Va) +
+                    H * H * asinh_diff(Va / H, Vb / H, c->w * c->L0 / H)) /
                        (2.0 * c->w * c->EA);
 }
 
@@ -603,8 +621,10 @@ int mf_catenary_laid_solve(double L0, double w, double EA, double X, double Z,
     fhi = laid_residual(hi, &p);
     if (flo > 0.0) return -1; /* more line than the span: it would fold on the seabed */
     if (fhi < 0.0) return -1; /* fully suspended: no length on the seabed */
-    if (flo == 0.0) Ls = lo;
-    else if (fhi == 0.0) Ls = hi;
+    if (flo == 0.0)
+        Ls = lo;
+    else if (fhi == 0.0)
+        Ls = hi;
     else {
         s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
         if (!s) return -1;

@@ -99,11 +99,11 @@ int mf_elastica_pinned_solve(double p_over_pcr, mf_elastica_pinned *out)
  *   deflection: delta = int sin(theta) ds = 1 - 2 [E(k) - E(k, phi1)] / sqrt(a)
  *               (sin theta = 1 - 2 (1 - k^2 sin^2 psi))
  *   tip x:      x_tip = theta'(0) / a = sqrt(2 sin(phi0) / a)   (moment at the clamp).
- * Carlson forms with sin^2 phi1 = 1/(2k^2), cos^2 phi1 = (2k^2 - 1)/(2k^2), 1 - k^2 sin^2 phi1 = 1/2:
- *   F(k, phi1) = sin(phi1) RF(c2, 1/2, 1),
- *   E(k, phi1) = sin(phi1) RF(c2, 1/2, 1) - (k^2/3) sin^3(phi1) RD(c2, 1/2, 1).
- * Unknown: phi0 itself while phi0 <= 1 (small loads, where sin phi0 is small and 1 - 2 m1 would
- * cancel), else u = log(m1) with m1 = 1 - k^2 = (1 - sin phi0)/2 (large loads, m1 -> 0). */
+ * Carlson forms with sin^2 phi1 = 1/(2k^2), cos^2 phi1 = (2k^2 - 1)/(2k^2), 1 - k^2 sin^2 phi1 =
+ * 1/2: F(k, phi1) = sin(phi1) RF(c2, 1/2, 1), E(k, phi1) = sin(phi1) RF(c2, 1/2, 1) - (k^2/3)
+ * sin^3(phi1) RD(c2, 1/2, 1). Unknown: phi0 itself while phi0 <= 1 (small loads, where sin phi0 is
+ * small and 1 - 2 m1 would cancel), else u = log(m1) with m1 = 1 - k^2 = (1 - sin phi0)/2 (large
+ * loads, m1 -> 0). */
 
 typedef struct {
     double sqrt_a;
@@ -162,8 +162,10 @@ int mf_elastica_cantilever_solve(double a, mf_elastica_cantilever *out)
     if (!isfinite(r1)) return -1;
     if (r1 >= 0.0) { /* phi0 in (0, 1]: K - F vanishes at phi0 = 0 */
         double phi0;
-        if (r1 == 0.0) phi0 = 1.0;
-        else if (brent(residual_phi0, &p, 0.0, 1.0, &phi0)) return -1;
+        if (r1 == 0.0)
+            phi0 = 1.0;
+        else if (brent(residual_phi0, &p, 0.0, 1.0, &phi0))
+            return -1;
         sin_phi0 = sin(phi0);
         m1 = 0.5 * (1.0 - sin_phi0);
         out->angle = phi0;

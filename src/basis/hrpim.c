@@ -40,7 +40,8 @@ static double monomial(int j, int a, double xi)
         c *= j - k;
     }
     double v = c;
-    for (int k = 0; k < j - a; k++) v *= xi;
+    for (int k = 0; k < j - a; k++)
+        v *= xi;
     return v;
 }
 
@@ -78,7 +79,8 @@ int mf_hrpim_eval_many(const mf_hrpim_params *p, mf_hrpim_work *w, int npts, con
         }
     }
     for (int i = 0; i < m; i++)
-        for (int j = 0; j < m; j++) GA(2 * n + i, 2 * n + j) = 0.0;
+        for (int j = 0; j < m; j++)
+            GA(2 * n + i, 2 * n + j) = 0.0;
 #undef GA
     /* Step 7: right-hand sides of each point, d_i = (s - s_i)/dc. */
     for (int q = 0; q < npts; q++) {
@@ -92,7 +94,8 @@ int mf_hrpim_eval_many(const mf_hrpim_params *p, mf_hrpim_work *w, int npts, con
             }
         }
         for (int a = 0; a < 4; a++)
-            for (int j = 0; j < m; j++) X[(size_t)(q * 4 + a) * dim + 2 * n + j] = monomial(j, a, xq);
+            for (int j = 0; j < m; j++)
+                X[(size_t)(q * 4 + a) * dim + 2 * n + j] = monomial(j, a, xq);
     }
     lapack_int info = LAPACKE_dgesv_work(LAPACK_COL_MAJOR, dim, 4 * npts, G, dim, w->ipiv, X, dim);
     if (info != 0) return MF_RETRY;

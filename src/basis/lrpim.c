@@ -1,10 +1,10 @@
 /* The paper's method: Hermite RPIM trial functions (FORMULATION §6) on a support of radius
- * `support` nodal spacings around each interval, cubic PIM tension through the four nearest nodes (§7 uses three; four
- * match the default trial stencil and make the tension field 10-150 times more accurate at 41
- * nodes, docs/defaults.md), and local Petrov-Galerkin test functions
- * per node (§8): cubic Hermite functions on the node's two neighbouring intervals (default; a
- * partition of unity, so the force equations sum to exact global equilibrium) or the quartic
- * weight W of §8 with its first moment. */
+ * `support` nodal spacings around each interval, cubic PIM tension through the four nearest nodes
+ * (§7 uses three; four match the default trial stencil and make the tension field 10-150 times more
+ * accurate at 41 nodes, docs/defaults.md), and local Petrov-Galerkin test functions per node (§8):
+ * cubic Hermite functions on the node's two neighbouring intervals (default; a partition of unity,
+ * so the force equations sum to exact global equilibrium) or the quartic weight W of §8 with its
+ * first moment. */
 #include "basis/hrpim.h"
 #include "basis/pim.h"
 #include "basis/table.h"
@@ -17,11 +17,11 @@
 typedef struct {
     mf_hrpim_params hp;
     mf_hrpim_work work;
-    double support;   /* radius in spacings of the interval holding the point */
+    double support; /* radius in spacings of the interval holding the point */
     mf_test_kind test;
-    int nmin;         /* fewest support nodes: enough for the polynomial terms */
-    double *rho;      /* [n] quartic test domain radius of each node */
-    double *N, *H;    /* [MF_MAX_GAUSS][4][MF_EVAL_MAX / 2] shape functions of one piece */
+    int nmin;      /* fewest support nodes: enough for the polynomial terms */
+    double *rho;   /* [n] quartic test domain radius of each node */
+    double *N, *H; /* [MF_MAX_GAUSS][4][MF_EVAL_MAX / 2] shape functions of one piece */
 } lrpim_impl;
 
 /* The support of every point of interval I: the nodes within support*h of the interval's centre
@@ -36,8 +36,10 @@ static void support_range(const mf_basis *b, const lrpim_impl *p, int I, int *j0
     double h = s[I + 1] - s[I], ds = p->support * h, eps = 1e-9 * h;
     double centre = 0.5 * (s[I] + s[I + 1]);
     int lo = I, hi = I + 1;
-    while (lo > 0 && centre - s[lo - 1] <= ds + eps) lo--;
-    while (hi < n - 1 && s[hi + 1] - centre <= ds + eps) hi++;
+    while (lo > 0 && centre - s[lo - 1] <= ds + eps)
+        lo--;
+    while (hi < n - 1 && s[hi + 1] - centre <= ds + eps)
+        hi++;
     while (hi - lo + 1 < p->nmin && (lo > 0 || hi < n - 1)) {
         if (lo == 0)
             hi++;
@@ -88,7 +90,8 @@ static void test_functions(const lrpim_impl *p, const double *sn, int I, double 
         hermite_cubics((s - sn[I]) / h, h, A);
         for (int k = 0; k < 4; k++) {
             e->test_slot[k] = 2 * I + k; /* 2I, 2I+1, 2(I+1), 2(I+1)+1 */
-            for (int a = 0; a < 3; a++) e->test[k][a] = A[k][a];
+            for (int a = 0; a < 3; a++)
+                e->test[k][a] = A[k][a];
         }
         e->ntest = 4;
         e->con_slot[0] = I;
@@ -153,7 +156,8 @@ static int lrpim_eval_piece(mf_basis *b, int npts, const double *s, double s_ref
         }
         e->nlam = nk;
         mf_pim_lagrange(nk, sn + k0, s[q], e->lam);
-        for (int k = 0; k < nk; k++) e->lam_slot[k] = k0 + k;
+        for (int k = 0; k < nk; k++)
+            e->lam_slot[k] = k0 + k;
         test_functions(p, sn, I, s[q], s_ref, e);
     }
     return MF_OK;

@@ -49,7 +49,8 @@ static int grow(void **p, size_t *cap, size_t need, size_t elem)
 {
     if (need <= *cap) return 0;
     size_t c = *cap ? *cap : 256;
-    while (c < need) c *= 2;
+    while (c < need)
+        c *= 2;
     void *q = realloc(*p, c * elem);
     if (!q) return -1;
     *p = q;
@@ -102,7 +103,8 @@ static int table_append(mf_table *t, double s, double w, const mf_eval *e)
     memcpy(t->trial_slot + t->ntrial, e->trial_slot, sizeof(int) * (size_t)e->ntrial);
     /* The third derivative serves only the output (mf_eval): the weak form needs N, N', N''. */
     for (int j = 0; j < e->ntrial; j++)
-        for (int a = 0; a < 3; a++) t->trial[t->ntrial + (size_t)j][a] = e->trial[j][a];
+        for (int a = 0; a < 3; a++)
+            t->trial[t->ntrial + (size_t)j][a] = e->trial[j][a];
     memcpy(t->test_slot + t->ntest, e->test_slot, sizeof(int) * (size_t)e->ntest);
     memcpy(t->test + t->ntest, e->test, sizeof(double[3]) * (size_t)e->ntest);
     memcpy(t->lam_slot + t->nlam, e->lam_slot, sizeof(int) * (size_t)e->nlam);
@@ -135,7 +137,8 @@ int mf_table_build(mf_basis *b, const double *extra, int nextra, mf_table *t, mf
         return mf_error_set(err, MF_ENOMEM, "out of memory");
     }
     int n = 0;
-    for (int i = 0; i < nbp; i++) all[n++] = bp[i];
+    for (int i = 0; i < nbp; i++)
+        all[n++] = bp[i];
     for (int i = 0; i < nextra; i++)
         if (extra[i] > 0.0 && extra[i] < L) all[n++] = extra[i];
     free(bp);
@@ -147,17 +150,20 @@ int mf_table_build(mf_basis *b, const double *extra, int nextra, mf_table *t, mf
         if (u == 0 || all[i] - all[u - 1] > tiny) all[u++] = all[i];
     gsl_integration_glfixed_table *gl = gsl_integration_glfixed_table_alloc((size_t)b->gauss);
     mf_eval *e = malloc(sizeof *e * (size_t)b->gauss);
-    double *gs = malloc(sizeof(double) * (size_t)b->gauss), *gw = malloc(sizeof(double) * (size_t)b->gauss);
+    double *gs = malloc(sizeof(double) * (size_t)b->gauss),
+           *gw = malloc(sizeof(double) * (size_t)b->gauss);
     int status = MF_OK;
     if (!gl || !e || !gs || !gw) status = mf_error_set(err, MF_ENOMEM, "out of memory");
     for (int i = 0; status == MF_OK && i + 1 < u; i++) {
         double a = all[i], c = all[i + 1], mid = 0.5 * (a + c);
-        for (int g = 0; g < b->gauss; g++) gsl_integration_glfixed_point(a, c, (size_t)g, &gs[g], &gw[g], gl);
+        for (int g = 0; g < b->gauss; g++)
+            gsl_integration_glfixed_point(a, c, (size_t)g, &gs[g], &gw[g], gl);
         int rc = MF_OK;
         if (b->eval_piece)
             rc = b->eval_piece(b, b->gauss, gs, mid, e);
         else
-            for (int g = 0; g < b->gauss && rc == MF_OK; g++) rc = b->eval(b, gs[g], mid, &e[g]);
+            for (int g = 0; g < b->gauss && rc == MF_OK; g++)
+                rc = b->eval(b, gs[g], mid, &e[g]);
         for (int g = 0; g < b->gauss; g++) {
             double s = gs[g], w = gw[g];
             if (rc != MF_OK) {
@@ -213,7 +219,8 @@ int mf_layout_build(const mf_basis *b, int d, mf_layout *l)
         l->vec_dof[2 * j] = dof;
         l->vec_dof[2 * j + 1] = dof + d;
         dof += 2 * d;
-        while (k < b->nscal && b->scal_block[k] == j) l->scal_dof[k++] = dof++;
+        while (k < b->nscal && b->scal_block[k] == j)
+            l->scal_dof[k++] = dof++;
     }
     l->ndof = dof;
     return k == b->nscal ? MF_OK : MF_EINTERNAL;

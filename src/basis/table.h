@@ -12,16 +12,16 @@
  * scalar slots are tension unknowns (one per node for lrpim; fem adds mid-cell ones). Equations
  * are numbered like unknowns: the vector equation of slot k, the constraint of scalar slot m. */
 typedef struct {
-    int ntrial;                        /* position trial functions: N, N', N'', N''' */
+    int ntrial; /* position trial functions: N, N', N'', N''' */
     int trial_slot[MF_EVAL_MAX];
     double trial[MF_EVAL_MAX][4];
-    int ntest;                         /* vector test functions: v, v', v'' */
+    int ntest; /* vector test functions: v, v', v'' */
     int test_slot[MF_EVAL_MAX];
     double test[MF_EVAL_MAX][3];
-    int nlam;                          /* tension trial functions Λ_K */
+    int nlam; /* tension trial functions Λ_K */
     int lam_slot[MF_EVAL_MAX];
     double lam[MF_EVAL_MAX];
-    int ncon;                          /* constraint test functions μ */
+    int ncon; /* constraint test functions μ */
     int con_slot[MF_EVAL_MAX];
     double con[MF_EVAL_MAX];
 } mf_eval;
@@ -30,11 +30,11 @@ typedef struct mf_basis mf_basis;
 struct mf_basis {
     const char *name;
     int nnodes;
-    double *node_s;   /* [nnodes] unstretched arc length of the nodes */
-    int nscal;        /* scalar (tension) slots */
-    int *scal_block;  /* [nscal] the node block an unknown belongs to (for the unknown order) */
-    double *scal_s;   /* [nscal] where the tension unknown sits */
-    int gauss;        /* Gauss points per quadrature piece */
+    double *node_s;  /* [nnodes] unstretched arc length of the nodes */
+    int nscal;       /* scalar (tension) slots */
+    int *scal_block; /* [nscal] the node block an unknown belongs to (for the unknown order) */
+    double *scal_s;  /* [nscal] where the tension unknown sits */
+    int gauss;       /* Gauss points per quadrature piece */
     /* Trial and test functions at s; s_ref (inside the same quadrature piece) picks the support
      * and test sets where they change at a piece's ends. Returns 0, MF_RETRY when singular. */
     int (*eval)(mf_basis *b, double s, double s_ref, mf_eval *out);
@@ -67,8 +67,8 @@ typedef struct {
     mf_qpoint *q;
     int *trial_slot, *test_slot, *lam_slot, *con_slot;
     double (*trial)[3], (*test)[3], *lam, *con; /* trial: N, N', N'' (no N''') */
-    size_t ntrial, ntest, nlam, ncon; /* used lengths */
-    size_t ctrial, ctest, clam, ccon; /* capacities */
+    size_t ntrial, ntest, nlam, ncon;           /* used lengths */
+    size_t ctrial, ctest, clam, ccon;           /* capacities */
     int cq;
 } mf_table;
 

@@ -67,9 +67,9 @@ static void progress(void *ctx, int stage, int step, int nsteps, int iteration, 
         p->nsteps = nsteps;
     }
     double t = elapsed(p);
-    fprintf(stderr, "\r\033[Kstage %d step %d/%d  Newton %d  residual %.2e  %.1f s%s",
-            p->stage, done ? p->step : p->step + 1, p->nsteps ? p->nsteps : 1, iteration,
-            residual, t, done ? "" : " ...");
+    fprintf(stderr, "\r\033[Kstage %d step %d/%d  Newton %d  residual %.2e  %.1f s%s", p->stage,
+            done ? p->step : p->step + 1, p->nsteps ? p->nsteps : 1, iteration, residual, t,
+            done ? "" : " ...");
     fflush(stderr);
 }
 
@@ -112,9 +112,9 @@ static void print_summary(const mf_solver *s, const char *dir)
         if (m->seabed.present) {
             double td[16];
             int ntd = mf_touchdowns(st->samples.n ? &st->samples : &st->nodes, m->seabed.z, td, 16);
-            if (ntd == 0)
-                printf("    touchdown          none\n");
-            for (int i = 0; i < ntd; i++) printf("    touchdown          s = %.6g\n", td[i]);
+            if (ntd == 0) printf("    touchdown          none\n");
+            for (int i = 0; i < ntd; i++)
+                printf("    touchdown          s = %.6g\n", td[i]);
         }
     }
     if (!s->converged)
@@ -143,7 +143,8 @@ static int parse_options(const char *cmd, int solve, int argc, char **argv, opti
     if (!o->sets) return 1;
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
-        int takes_value = !strcmp(a, "--set") || (solve && (!strcmp(a, "-o") || !strcmp(a, "--output")));
+        int takes_value =
+            !strcmp(a, "--set") || (solve && (!strcmp(a, "-o") || !strcmp(a, "--output")));
         if (takes_value && i + 1 >= argc) {
             fprintf(stderr, "mfrod: error: %s needs %s\n%s", a,
                     strcmp(a, "--set") ? "a directory" : "KEY=VALUE", usage);

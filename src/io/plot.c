@@ -62,7 +62,8 @@ static int write_block(FILE *f, const cJSON *step)
         if (!(cols[k] = field(set, names[k]))) return -1;
     int n = cJSON_GetArraySize(cols[0]);
     const cJSON *it[7];
-    for (int k = 0; k < 7; k++) it[k] = cols[k]->child;
+    for (int k = 0; k < 7; k++)
+        it[k] = cols[k]->child;
     for (int i = 0; i < n; i++) {
         for (int k = 0; k < 7; k++) {
             fprintf(f, "%s%.12g", k ? " " : "", it[k] ? it[k]->valuedouble : 0.0);
@@ -173,22 +174,27 @@ int mf_plot_main(int argc, char **argv)
     fprintf(g, "set title 'shape (side view, true scale): final step in black'\n"
                "set xlabel 'x'\nset ylabel 'z'\nset size ratio -1\n");
     if (cJSON_IsNumber(seabed))
-        fprintf(g, "set arrow from graph 0, first %.12g to graph 1, first %.12g nohead lc "
-                   "rgb '#8B4513' lw 2\n",
+        fprintf(g,
+                "set arrow from graph 0, first %.12g to graph 1, first %.12g nohead lc "
+                "rgb '#8B4513' lw 2\n",
                 seabed->valuedouble, seabed->valuedouble);
-    fprintf(g, "plot for [b=1:%d] '%s' index b using 2:4 with lines lc rgb '#9ecae1', "
-               "'%s' index 0 using 2:4 with lines lw 2 lc rgb 'black'\n",
+    fprintf(g,
+            "plot for [b=1:%d] '%s' index b using 2:4 with lines lc rgb '#9ecae1', "
+            "'%s' index 0 using 2:4 with lines lw 2 lc rgb 'black'\n",
             nblocks - 1, data, data);
-    fprintf(g, "unset arrow\nset size noratio\n"
-               "set title 'tension along s'\nset xlabel 's'\nset ylabel 'T'\n"
-               "plot '%s' index 0 using 1:5 with lines lw 2 lc rgb '#d62728'\n",
+    fprintf(g,
+            "unset arrow\nset size noratio\n"
+            "set title 'tension along s'\nset xlabel 's'\nset ylabel 'T'\n"
+            "plot '%s' index 0 using 1:5 with lines lw 2 lc rgb '#d62728'\n",
             data);
-    fprintf(g, "set title 'curvature along s'\nset ylabel 'curvature'\n"
-               "plot '%s' index 0 using 1:6 with lines lw 2 lc rgb '#2ca02c'\n",
+    fprintf(g,
+            "set title 'curvature along s'\nset ylabel 'curvature'\n"
+            "plot '%s' index 0 using 1:6 with lines lw 2 lc rgb '#2ca02c'\n",
             data);
-    fprintf(g, "set title 'bending moment along s'\nset ylabel 'M = EI kappa'\n"
-               "plot '%s' index 0 using 1:7 with lines lw 2 lc rgb '#9467bd'\n"
-               "unset multiplot\n",
+    fprintf(g,
+            "set title 'bending moment along s'\nset ylabel 'M = EI kappa'\n"
+            "plot '%s' index 0 using 1:7 with lines lw 2 lc rgb '#9467bd'\n"
+            "unset multiplot\n",
             data);
     int st = pclose(g);
     remove(data);

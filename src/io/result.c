@@ -20,11 +20,21 @@ static void json_string(FILE *f, const char *s)
     fputc('"', f);
     for (const unsigned char *p = (const unsigned char *)s; p && *p; p++) {
         switch (*p) {
-        case '"': fputs("\\\"", f); break;
-        case '\\': fputs("\\\\", f); break;
-        case '\n': fputs("\\n", f); break;
-        case '\r': fputs("\\r", f); break;
-        case '\t': fputs("\\t", f); break;
+        case '"':
+            fputs("\\\"", f);
+            break;
+        case '\\':
+            fputs("\\\\", f);
+            break;
+        case '\n':
+            fputs("\\n", f);
+            break;
+        case '\r':
+            fputs("\\r", f);
+            break;
+        case '\t':
+            fputs("\\t", f);
+            break;
         default:
             if (*p < 0x20)
                 fprintf(f, "\\u%04x", *p);
@@ -54,9 +64,10 @@ static void json_array(FILE *f, const double *v, int n)
 
 static void json_fields(FILE *f, const mf_fields *fd)
 {
-    const char *names[] = {"s", "x", "y", "z", "tension", "curvature", "lambda", "stretch", "moment"};
-    const double *cols[] = {fd->s, fd->x, fd->y, fd->z, fd->tension, fd->curvature,
-                            fd->lambda, fd->stretch, fd->moment};
+    const char *names[] = {"s",         "x",      "y",       "z",     "tension",
+                           "curvature", "lambda", "stretch", "moment"};
+    const double *cols[] = {fd->s,         fd->x,      fd->y,       fd->z,     fd->tension,
+                            fd->curvature, fd->lambda, fd->stretch, fd->moment};
     fputc('{', f);
     for (int k = 0; k < 9; k++) {
         if (k) fputs(", ", f);
@@ -141,8 +152,8 @@ int mf_result_write_json(const mf_solver *s, FILE *f)
     fputs(",\n \"steps\": [", f);
     for (int k = 0; k < s->nstep; k++) {
         const mf_step *st = &s->steps[k];
-        fprintf(f, "%s\n  {\"stage\": %d, \"step\": %d, \"load_factor\": ", k ? "," : "",
-                st->stage, st->step);
+        fprintf(f, "%s\n  {\"stage\": %d, \"step\": %d, \"load_factor\": ", k ? "," : "", st->stage,
+                st->step);
         json_number(f, st->load_factor);
         fprintf(f, ", \"iterations\": %d, \"cutbacks\": %d, \"residual\": ", st->iterations,
                 st->cutbacks);
@@ -195,7 +206,10 @@ int mf_write_atomic(const char *path, int (*write)(void *ctx, FILE *f), void *ct
     return MF_OK;
 }
 
-static int write_json_cb(void *ctx, FILE *f) { return mf_result_write_json(ctx, f); }
+static int write_json_cb(void *ctx, FILE *f)
+{
+    return mf_result_write_json(ctx, f);
+}
 
 typedef struct {
     const mf_fields *fd;
@@ -206,9 +220,9 @@ static int write_csv_cb(void *ctx, FILE *f)
     const mf_fields *fd = ((csv_ctx *)ctx)->fd;
     fputs("s,x,y,z,tension,curvature,lambda,stretch,moment\n", f);
     for (int i = 0; i < fd->n; i++)
-        fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", fd->s[i],
-                fd->x[i], fd->y[i], fd->z[i], fd->tension[i], fd->curvature[i], fd->lambda[i],
-                fd->stretch[i], fd->moment[i]);
+        fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", fd->s[i], fd->x[i],
+                fd->y[i], fd->z[i], fd->tension[i], fd->curvature[i], fd->lambda[i], fd->stretch[i],
+                fd->moment[i]);
     return ferror(f) ? -1 : 0;
 }
 
@@ -262,8 +276,8 @@ int mf_output_prepare(const char *dir, mf_error *err)
     if (!f) {
         int e = errno;
         free(p);
-        return mf_error_at(err, MF_EINPUT, dir, 0, 0,
-                           "output directory is not writable: %s", strerror(e));
+        return mf_error_at(err, MF_EINPUT, dir, 0, 0, "output directory is not writable: %s",
+                           strerror(e));
     }
     fclose(f);
     remove(p);

@@ -20,7 +20,7 @@ int mf_output_prepare(const char *dir, mf_error *err);
 /* Summary figures of a solution, for the printed summary and the result document. */
 typedef struct {
     double max_tension, max_tension_s;
-    int max_tension_step;          /* index into s->steps */
+    int max_tension_step;                      /* index into s->steps */
     double min_bend_radius, min_bend_radius_s; /* INFINITY when straight */
     int min_bend_radius_step;
 } mf_summary;

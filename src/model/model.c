@@ -9,14 +9,15 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* ---- defaults --------------------------------------------------------------------------------- */
+/* ---- defaults ---------------------------------------------------------------------------------
+ */
 
 /* Every default of the model file, in one place (README and docs are checked against it). */
 void mf_model_defaults(mf_model *m)
 {
     memset(m, 0, sizeof *m);
     m->title = NULL;
-    m->rod.EI = 0.0;               /* a perfectly flexible cable */
+    m->rod.EI = 0.0; /* a perfectly flexible cable */
     m->rod.law = MF_LAW_HOOKE;
     m->rod.weight = 0.0;
     /* rod.load: uniform zero; rod.length and rod.EA are required (left 0 here) */
@@ -24,10 +25,10 @@ void mf_model_defaults(mf_model *m)
     m->npoint = 0;
     m->seabed.present = 0;
     m->seabed.stiffness = 1.0e6;
-    m->seabed.friction = 0.0;      /* seabed.z is required when a seabed is given */
+    m->seabed.friction = 0.0; /* seabed.z is required when a seabed is given */
     m->disc.method = MF_METHOD_LRPIM;
     m->disc.nodes = 21;
-    m->disc.positions = NULL;      /* evenly spaced */
+    m->disc.positions = NULL; /* evenly spaced */
     m->disc.support = 1.5;
     m->disc.rbf = MF_RBF_MQ;
     m->disc.alpha_c = 2.5;
@@ -47,20 +48,23 @@ void mf_model_defaults(mf_model *m)
 double mf_model_default_q(mf_rbf_kind rbf)
 {
     switch (rbf) {
-    case MF_RBF_TPS: return 5.0;
-    case MF_RBF_LOG: return 6.0;
+    case MF_RBF_TPS:
+        return 5.0;
+    case MF_RBF_LOG:
+        return 6.0;
     case MF_RBF_MQ:
     case MF_RBF_GAUSSIAN:
-    default: return 1.5;
+    default:
+        return 1.5;
     }
 }
 
-/* ---- copy and free ---------------------------------------------------------------------------- */
+/* ---- copy and free ----------------------------------------------------------------------------
+ */
 
 static char *copy_string(const char *s, int *failed)
 {
-    if (!s)
-        return NULL;
+    if (!s) return NULL;
     size_t n = strlen(s) + 1;
     char *c = malloc(n);
     if (!c)
@@ -72,8 +76,7 @@ static char *copy_string(const char *s, int *failed)
 
 static void *copy_array(const void *p, size_t count, size_t size, int *failed)
 {
-    if (!p || count == 0)
-        return NULL;
+    if (!p || count == 0) return NULL;
     void *c = malloc(count * size);
     if (!c)
         *failed = 1;
@@ -84,11 +87,9 @@ static void *copy_array(const void *p, size_t count, size_t size, int *failed)
 
 mf_model *mf_model_copy(const mf_model *m)
 {
-    if (!m)
-        return NULL;
+    if (!m) return NULL;
     mf_model *c = malloc(sizeof *c);
-    if (!c)
-        return NULL;
+    if (!c) return NULL;
     *c = *m;
     c->source = NULL;
     c->title = NULL;
@@ -103,7 +104,8 @@ mf_model *mf_model_copy(const mf_model *m)
     int failed = 0;
     c->source = copy_string(m->source, &failed);
     c->title = copy_string(m->title, &failed);
-    c->rod.load.s = copy_array(m->rod.load.s, (size_t)m->rod.load.n, sizeof *m->rod.load.s, &failed);
+    c->rod.load.s =
+        copy_array(m->rod.load.s, (size_t)m->rod.load.n, sizeof *m->rod.load.s, &failed);
     c->rod.load.value =
         copy_array(m->rod.load.value, (size_t)m->rod.load.n, sizeof *m->rod.load.value, &failed);
     c->point = copy_array(m->point, (size_t)m->npoint, sizeof *m->point, &failed);
@@ -122,8 +124,7 @@ mf_model *mf_model_copy(const mf_model *m)
             *to = *from;
             to->set = NULL;
             to->nset = 0;
-            if (from->nset == 0)
-                continue;
+            if (from->nset == 0) continue;
             to->set = calloc((size_t)from->nset, sizeof *to->set);
             if (!to->set) {
                 failed = 1;
@@ -147,8 +148,7 @@ mf_model *mf_model_copy(const mf_model *m)
 
 void mf_model_free(mf_model *m)
 {
-    if (!m)
-        return;
+    if (!m) return;
     free(m->source);
     free(m->title);
     free(m->rod.load.s);
@@ -167,17 +167,16 @@ void mf_model_free(mf_model *m)
     free(m);
 }
 
-/* ---- numeric keys ----------------------------------------------------------------------------- */
+/* ---- numeric keys -----------------------------------------------------------------------------
+ */
 
 /* A list index as written in a path: decimal digits, no sign, no leading zero. -1 otherwise. */
 static int path_index(const char *s, size_t len)
 {
-    if (len == 0 || len > 9 || (len > 1 && s[0] == '0'))
-        return -1;
+    if (len == 0 || len > 9 || (len > 1 && s[0] == '0')) return -1;
     int v = 0;
     for (size_t i = 0; i < len; i++) {
-        if (s[i] < '0' || s[i] > '9')
-            return -1;
+        if (s[i] < '0' || s[i] > '9') return -1;
         v = v * 10 + (s[i] - '0');
     }
     return v;
@@ -185,12 +184,9 @@ static int path_index(const char *s, size_t len)
 
 static double *end_numeric(mf_end *e, const char *key, int *count)
 {
-    if (strcmp(key, "position") == 0 && e->has_position)
-        return *count = 3, e->position;
-    if (strcmp(key, "tangent") == 0 && e->has_tangent)
-        return *count = 3, e->tangent;
-    if (strcmp(key, "force") == 0)
-        return *count = 3, e->force;
+    if (strcmp(key, "position") == 0 && e->has_position) return *count = 3, e->position;
+    if (strcmp(key, "tangent") == 0 && e->has_tangent) return *count = 3, e->tangent;
+    if (strcmp(key, "force") == 0) return *count = 3, e->force;
     return NULL;
 }
 
@@ -198,8 +194,7 @@ double *mf_model_numeric(mf_model *m, const char *path, int *count)
 {
     int n = 0;
     double *p = NULL;
-    if (!m || !path)
-        goto done;
+    if (!m || !path) goto done;
     if (strcmp(path, "rod.length") == 0)
         p = &m->rod.length, n = 1;
     else if (strcmp(path, "rod.EI") == 0)
@@ -234,14 +229,13 @@ double *mf_model_numeric(mf_model *m, const char *path, int *count)
         }
     }
 done:
-    if (!p)
-        n = 0;
-    if (count)
-        *count = n;
+    if (!p) n = 0;
+    if (count) *count = n;
     return p;
 }
 
-/* ---- numbers as text -------------------------------------------------------------------------- */
+/* ---- numbers as text --------------------------------------------------------------------------
+ */
 
 /* strtod and printf follow LC_NUMERIC; the model file's decimal point is always '.'. */
 static char locale_point(void)
@@ -256,8 +250,7 @@ static double read_back(const char *text)
     snprintf(buf, sizeof buf, "%s", text);
     char point = locale_point();
     for (char *c = buf; *c; c++)
-        if (*c == '.')
-            *c = point;
+        if (*c == '.') *c = point;
     return strtod(buf, NULL);
 }
 
@@ -277,14 +270,13 @@ static void format_number(char *buf, size_t size, double v)
         snprintf(buf, size, "%.*g", digits, v);
         if (point != '.')
             for (char *c = buf; *c; c++)
-                if (*c == point)
-                    *c = '.';
-        if (read_back(buf) == v)
-            break;
+                if (*c == point) *c = '.';
+        if (read_back(buf) == v) break;
     }
 }
 
-/* ---- the rules -------------------------------------------------------------------------------- */
+/* ---- the rules --------------------------------------------------------------------------------
+ */
 
 typedef struct {
     mf_error *err;
@@ -310,8 +302,7 @@ static int broken(const checker *c, const char *path, const char *fmt, ...)
     vsnprintf(message, sizeof message, fmt, ap);
     va_end(ap);
     mf_error_at(err, MF_EINPUT, c->source, 0, 0, "%s", message);
-    if (c->locate)
-        c->locate(c->ctx, path, err);
+    if (c->locate) c->locate(c->ctx, path, err);
     return MF_EINPUT;
 }
 
@@ -322,10 +313,8 @@ static int check_number(const checker *c, const char *path, double v, int sign)
 {
     char got[40];
     format_number(got, sizeof got, v);
-    if (!isfinite(v))
-        return broken(c, path, "%s must be finite (got %s)", path, got);
-    if (sign == POSITIVE && !(v > 0))
-        return broken(c, path, "%s must be > 0 (got %s)", path, got);
+    if (!isfinite(v)) return broken(c, path, "%s must be finite (got %s)", path, got);
+    if (sign == POSITIVE && !(v > 0)) return broken(c, path, "%s must be > 0 (got %s)", path, got);
     if (sign == NONNEGATIVE && !(v >= 0))
         return broken(c, path, "%s must be >= 0 (got %s)", path, got);
     return MF_OK;
@@ -337,30 +326,24 @@ static int check_vector(const checker *c, const char *path, const double v[3])
     for (int i = 0; i < 3; i++) {
         snprintf(item, sizeof item, "%s.%d", path, i);
         int rc = check_number(c, item, v[i], ANY);
-        if (rc)
-            return rc;
+        if (rc) return rc;
     }
     return MF_OK;
 }
 
 static int check_int(const checker *c, const char *path, int v, int lo, int hi)
 {
-    if (v < lo)
-        return broken(c, path, "%s must be >= %d (got %d)", path, lo, v);
-    if (v > hi)
-        return broken(c, path, "%s must be <= %d (got %d)", path, hi, v);
+    if (v < lo) return broken(c, path, "%s must be >= %d (got %d)", path, lo, v);
+    if (v > hi) return broken(c, path, "%s must be <= %d (got %d)", path, hi, v);
     return MF_OK;
 }
 
 static void fixed_letters(unsigned fixed, char out[4])
 {
     int k = 0;
-    if (fixed & MF_FIX_X)
-        out[k++] = 'x';
-    if (fixed & MF_FIX_Y)
-        out[k++] = 'y';
-    if (fixed & MF_FIX_Z)
-        out[k++] = 'z';
+    if (fixed & MF_FIX_X) out[k++] = 'x';
+    if (fixed & MF_FIX_Y) out[k++] = 'y';
+    if (fixed & MF_FIX_Z) out[k++] = 'z';
     out[k] = 0;
 }
 
@@ -370,8 +353,7 @@ static int check_end(const checker *c, const char *name, const mf_end *e)
     int rc;
     if (e->has_position) {
         snprintf(path, sizeof path, "ends.%s.position", name);
-        if ((rc = check_vector(c, path, e->position)))
-            return rc;
+        if ((rc = check_vector(c, path, e->position))) return rc;
     }
     snprintf(path, sizeof path, "ends.%s.fixed", name);
     if (e->fixed & ~(unsigned)(MF_FIX_X | MF_FIX_Y | MF_FIX_Z))
@@ -383,14 +365,12 @@ static int check_end(const checker *c, const char *name, const mf_end *e)
                       name);
     if (e->has_tangent) {
         snprintf(path, sizeof path, "ends.%s.tangent", name);
-        if ((rc = check_vector(c, path, e->tangent)))
-            return rc;
+        if ((rc = check_vector(c, path, e->tangent))) return rc;
         if (e->tangent[0] == 0 && e->tangent[1] == 0 && e->tangent[2] == 0)
             return broken(c, path, "%s must not be zero: it is a direction", path);
     }
     snprintf(path, sizeof path, "ends.%s.force", name);
-    if ((rc = check_vector(c, path, e->force)))
-        return rc;
+    if ((rc = check_vector(c, path, e->force))) return rc;
     static const unsigned bit[3] = {MF_FIX_X, MF_FIX_Y, MF_FIX_Z};
     for (int i = 0; i < 3; i++) {
         if ((e->fixed & bit[i]) && e->force[i] != 0) {
@@ -409,8 +389,7 @@ static int check_end(const checker *c, const char *name, const mf_end *e)
 static int check_on_rod(const checker *c, const char *path, double s, double L)
 {
     int rc = check_number(c, path, s, ANY);
-    if (rc)
-        return rc;
+    if (rc) return rc;
     if (s < 0 || s > L) {
         char got[40], len[40];
         format_number(got, sizeof got, s);
@@ -427,8 +406,7 @@ static int check_rod(const checker *c, const mf_model *m)
     if ((rc = check_number(c, "rod.length", m->rod.length, POSITIVE)) ||
         (rc = check_number(c, "rod.EI", m->rod.EI, NONNEGATIVE)))
         return rc;
-    if (isnan(m->rod.EA))
-        return broken(c, "rod.EA", "rod.EA must be > 0 or .inf (got .nan)");
+    if (isnan(m->rod.EA)) return broken(c, "rod.EA", "rod.EA must be > 0 or .inf (got .nan)");
     if (!(m->rod.EA > 0)) {
         char got[40];
         format_number(got, sizeof got, m->rod.EA);
@@ -436,17 +414,14 @@ static int check_rod(const checker *c, const mf_model *m)
     }
     if (m->rod.law != MF_LAW_HOOKE && m->rod.law != MF_LAW_GARRETT)
         return broken(c, "rod.stretch_law", "rod.stretch_law is not hooke or garrett");
-    if ((rc = check_number(c, "rod.weight", m->rod.weight, ANY)))
-        return rc;
+    if ((rc = check_number(c, "rod.weight", m->rod.weight, ANY))) return rc;
     const mf_dist_load *q = &m->rod.load;
-    if (q->n == 0)
-        return check_vector(c, "rod.load", q->uniform);
+    if (q->n == 0) return check_vector(c, "rod.load", q->uniform);
     if (q->n < 2 || !q->s || !q->value)
         return broken(c, "rod.load.s", "rod.load.s must have at least 2 rows (got %d)", q->n);
     for (int i = 0; i < q->n; i++) {
         snprintf(path, sizeof path, "rod.load.s.%d", i);
-        if ((rc = check_on_rod(c, path, q->s[i], m->rod.length)))
-            return rc;
+        if ((rc = check_on_rod(c, path, q->s[i], m->rod.length))) return rc;
         if (i > 0 && !(q->s[i] > q->s[i - 1])) {
             char got[40], before[40];
             format_number(got, sizeof got, q->s[i]);
@@ -455,8 +430,7 @@ static int check_rod(const checker *c, const mf_model *m)
                           before);
         }
         snprintf(path, sizeof path, "rod.load.value.%d", i);
-        if ((rc = check_vector(c, path, q->value[i])))
-            return rc;
+        if ((rc = check_vector(c, path, q->value[i]))) return rc;
     }
     return MF_OK;
 }
@@ -466,7 +440,8 @@ static int check_discretization(const checker *c, const mf_model *m)
     const mf_discretization *d = &m->disc;
     int rc;
     if (d->method != MF_METHOD_LRPIM && d->method != MF_METHOD_FEM && d->method != MF_METHOD_RPIM)
-        return broken(c, "discretization.method", "discretization.method is not lrpim, fem or rpim");
+        return broken(c, "discretization.method",
+                      "discretization.method is not lrpim, fem or rpim");
     if (d->nodes < 2)
         return broken(c, "discretization.nodes",
                       "discretization.nodes must be >= 2 (got %d): a rod needs two nodes at least",
@@ -479,8 +454,7 @@ static int check_discretization(const checker *c, const mf_model *m)
         char path[80], got[40], len[40];
         for (int i = 0; i < d->nodes; i++) {
             snprintf(path, sizeof path, "discretization.positions.%d", i);
-            if ((rc = check_number(c, path, d->positions[i], ANY)))
-                return rc;
+            if ((rc = check_number(c, path, d->positions[i], ANY))) return rc;
             if (i > 0 && !(d->positions[i] > d->positions[i - 1])) {
                 format_number(got, sizeof got, d->positions[i]);
                 format_number(len, sizeof len, d->positions[i - 1]);
@@ -504,8 +478,7 @@ static int check_discretization(const checker *c, const mf_model *m)
                           len, got);
         }
     }
-    if ((rc = check_number(c, "discretization.support", d->support, ANY)))
-        return rc;
+    if ((rc = check_number(c, "discretization.support", d->support, ANY))) return rc;
     if (!(d->support > 1.0)) {
         char got[40];
         format_number(got, sizeof got, d->support);
@@ -514,7 +487,8 @@ static int check_discretization(const checker *c, const mf_model *m)
     }
     if (d->rbf != MF_RBF_MQ && d->rbf != MF_RBF_GAUSSIAN && d->rbf != MF_RBF_TPS &&
         d->rbf != MF_RBF_LOG)
-        return broken(c, "discretization.rbf", "discretization.rbf is not mq, gaussian, tps or log");
+        return broken(c, "discretization.rbf",
+                      "discretization.rbf is not mq, gaussian, tps or log");
     if ((rc = check_number(c, "discretization.shape.alpha_c", d->alpha_c, POSITIVE)) ||
         (rc = check_number(c, "discretization.shape.q", d->q, ANY)) ||
         (rc = check_int(c, "discretization.polynomial", d->polynomial, 1, MF_MAX_POLYNOMIAL)) ||
@@ -552,8 +526,7 @@ static int check_stages(const checker *c, const mf_model *m)
     for (int k = 0; k < m->nstage; k++) {
         const mf_stage *st = &m->stage[k];
         snprintf(path, sizeof path, "stages.%d.steps", k);
-        if ((rc = check_int(c, path, st->steps, 1, MF_MAX_STEPS)))
-            return rc;
+        if ((rc = check_int(c, path, st->steps, 1, MF_MAX_STEPS))) return rc;
         snprintf(path, sizeof path, "stages.%d.set", k);
         for (int j = 0; j < st->nset; j++) {
             const mf_stage_set *s = &st->set[j];
@@ -578,8 +551,7 @@ int mf_model_check(const mf_model *m, mf_error *err, mf_model_locate_fn locate, 
     checker c = {err, locate, ctx, m && m->source ? m->source : "model"};
     int rc;
     char path[80];
-    if (!m)
-        return broken(&c, "", "no model");
+    if (!m) return broken(&c, "", "no model");
     if ((rc = check_rod(&c, m)) || (rc = check_end(&c, "start", &m->start)) ||
         (rc = check_end(&c, "end", &m->end)))
         return rc;
@@ -587,11 +559,9 @@ int mf_model_check(const mf_model *m, mf_error *err, mf_model_locate_fn locate, 
         return broken(&c, "point_loads", "point_loads: %d loads without values", m->npoint);
     for (int i = 0; i < m->npoint; i++) {
         snprintf(path, sizeof path, "point_loads.%d.s", i);
-        if ((rc = check_on_rod(&c, path, m->point[i].s, m->rod.length)))
-            return rc;
+        if ((rc = check_on_rod(&c, path, m->point[i].s, m->rod.length))) return rc;
         snprintf(path, sizeof path, "point_loads.%d.force", i);
-        if ((rc = check_vector(&c, path, m->point[i].force)))
-            return rc;
+        if ((rc = check_vector(&c, path, m->point[i].force))) return rc;
     }
     if (m->seabed.present &&
         ((rc = check_number(&c, "seabed.z", m->seabed.z, ANY)) ||
@@ -601,14 +571,13 @@ int mf_model_check(const mf_model *m, mf_error *err, mf_model_locate_fn locate, 
     if ((rc = check_discretization(&c, m)) ||
         (rc = check_int(&c, "analysis.steps", m->analysis.steps, 1, MF_MAX_STEPS)) ||
         (rc = check_number(&c, "analysis.tolerance", m->analysis.tolerance, POSITIVE)) ||
-        (rc = check_int(&c, "analysis.max_iterations", m->analysis.max_iterations, 1,
-                        MF_MAX_STEPS)))
+        (rc =
+             check_int(&c, "analysis.max_iterations", m->analysis.max_iterations, 1, MF_MAX_STEPS)))
         return rc;
     if (m->analysis.initial != MF_INITIAL_AUTO && m->analysis.initial != MF_INITIAL_STRAIGHT &&
         m->analysis.initial != MF_INITIAL_CATENARY)
         return broken(&c, "analysis.initial", "analysis.initial is not auto, straight or catenary");
-    if ((rc = check_stages(&c, m)))
-        return rc;
+    if ((rc = check_stages(&c, m))) return rc;
     if (m->output.directory && !m->output.directory[0])
         return broken(&c, "output.directory", "output.directory must not be empty");
     if (m->output.samples == 1 || m->output.samples < 0)
@@ -616,8 +585,8 @@ int mf_model_check(const mf_model *m, mf_error *err, mf_model_locate_fn locate, 
                       "output.samples must be 0 (none) or >= 2, the two ends at least (got %d)",
                       m->output.samples);
     if (m->output.samples > MF_MAX_SAMPLES)
-        return broken(&c, "output.samples", "output.samples must be <= %d (got %d)",
-                      MF_MAX_SAMPLES, m->output.samples);
+        return broken(&c, "output.samples", "output.samples must be <= %d (got %d)", MF_MAX_SAMPLES,
+                      m->output.samples);
     return MF_OK;
 }
 
@@ -626,7 +595,8 @@ int mf_model_validate(const mf_model *m, mf_error *err)
     return mf_model_check(m, err, NULL, NULL);
 }
 
-/* ---- YAML writer ------------------------------------------------------------------------------ */
+/* ---- YAML writer ------------------------------------------------------------------------------
+ */
 
 static void put_number(FILE *out, double v)
 {
@@ -639,8 +609,7 @@ static void put_vector(FILE *out, const double v[3])
 {
     fputc('[', out);
     for (int i = 0; i < 3; i++) {
-        if (i)
-            fputs(", ", out);
+        if (i) fputs(", ", out);
         put_number(out, v[i]);
     }
     fputc(']', out);
@@ -707,7 +676,8 @@ int mf_model_write_yaml(const mf_model *m, FILE *out)
     static const char *const test[] = {"hermite", "quartic"};
     static const char *const initial[] = {"auto", "straight", "catenary"};
     if (!m || !out || (unsigned)m->rod.law > 1 || (unsigned)m->disc.method > 2 ||
-        (unsigned)m->disc.rbf > 3 || (unsigned)m->disc.test > 1 || (unsigned)m->analysis.initial > 2)
+        (unsigned)m->disc.rbf > 3 || (unsigned)m->disc.test > 1 ||
+        (unsigned)m->analysis.initial > 2)
         return -1;
 
     if (m->title) {
@@ -730,14 +700,12 @@ int mf_model_write_yaml(const mf_model *m, FILE *out)
     } else {
         fputs("\n    s: [", out);
         for (int i = 0; i < m->rod.load.n; i++) {
-            if (i)
-                fputs(", ", out);
+            if (i) fputs(", ", out);
             put_number(out, m->rod.load.s[i]);
         }
         fputs("]\n    value: [", out);
         for (int i = 0; i < m->rod.load.n; i++) {
-            if (i)
-                fputs(", ", out);
+            if (i) fputs(", ", out);
             put_vector(out, m->rod.load.value[i]);
         }
         fputc(']', out);
@@ -747,8 +715,7 @@ int mf_model_write_yaml(const mf_model *m, FILE *out)
     put_end(out, "end", &m->end);
 
     fputs("point_loads:", out);
-    if (m->npoint == 0)
-        fputs(" []", out);
+    if (m->npoint == 0) fputs(" []", out);
     for (int i = 0; i < m->npoint; i++) {
         fputs("\n  - s: ", out);
         put_number(out, m->point[i].s);
@@ -772,8 +739,7 @@ int mf_model_write_yaml(const mf_model *m, FILE *out)
     if (d->positions) {
         fputs("  positions: [", out);
         for (int i = 0; i < d->nodes; i++) {
-            if (i)
-                fputs(", ", out);
+            if (i) fputs(", ", out);
             put_number(out, d->positions[i]);
         }
         fputs("]\n", out);
@@ -793,13 +759,11 @@ int mf_model_write_yaml(const mf_model *m, FILE *out)
             initial[m->analysis.initial]);
 
     fputs("stages:", out);
-    if (m->nstage == 0)
-        fputs(" []", out);
+    if (m->nstage == 0) fputs(" []", out);
     for (int k = 0; k < m->nstage; k++) {
         const mf_stage *st = &m->stage[k];
         fprintf(out, "\n  - steps: %d\n    set:", st->steps);
-        if (st->nset == 0)
-            fputs(" {}", out);
+        if (st->nset == 0) fputs(" {}", out);
         for (int j = 0; j < st->nset; j++) {
             fputs("\n      ", out);
             put_string(out, st->set[j].path ? st->set[j].path : "");
@@ -809,8 +773,7 @@ int mf_model_write_yaml(const mf_model *m, FILE *out)
             } else {
                 fputc('[', out);
                 for (int i = 0; i < st->set[j].n; i++) {
-                    if (i)
-                        fputs(", ", out);
+                    if (i) fputs(", ", out);
                     put_number(out, st->set[j].target[i]);
                 }
                 fputc(']', out);

@@ -32,9 +32,9 @@ typedef struct {
     double position[3]; /* where the end is held */
     unsigned fixed;     /* MF_FIX_* bits; default xyz with a position, else none */
     int has_tangent;
-    double tangent[3];  /* clamped tangent direction (unit vector after validation) */
-    double force[3];    /* force applied on the rod at the end, in its free directions */
-    mf_loc loc;         /* of the end's mapping */
+    double tangent[3]; /* clamped tangent direction (unit vector after validation) */
+    double force[3];   /* force applied on the rod at the end, in its free directions */
+    mf_loc loc;        /* of the end's mapping */
 } mf_end;
 
 typedef struct {
@@ -45,9 +45,9 @@ typedef struct {
 /* A distributed load per unit unstretched length: uniform (n == 0) or a table linear in s. */
 typedef struct {
     double uniform[3];
-    int n;               /* rows of the table, 0 when uniform */
-    double *s;           /* [n], strictly increasing, within [0, L] */
-    double (*value)[3];  /* [n] */
+    int n;              /* rows of the table, 0 when uniform */
+    double *s;          /* [n], strictly increasing, within [0, L] */
+    double (*value)[3]; /* [n] */
 } mf_dist_load;
 
 typedef struct {
@@ -59,29 +59,29 @@ typedef struct {
 
 typedef struct {
     mf_method method;
-    int nodes;          /* number of field nodes, >= 2 */
-    double *positions;  /* [nodes] strictly increasing from 0 to L, or NULL for even spacing */
-    double support;     /* support radius in nodal spacings (lrpim, rpim) */
+    int nodes;         /* number of field nodes, >= 2 */
+    double *positions; /* [nodes] strictly increasing from 0 to L, or NULL for even spacing */
+    double support;    /* support radius in nodal spacings (lrpim, rpim) */
     mf_rbf_kind rbf;
-    double alpha_c, q;  /* RBF shape parameters (mq: (d^2 + alpha_c^2)^q; gaussian: exp(-alpha_c d^2);
-                           tps: |d|^q; log: |d|^q log|d|), d in nodal spacings */
-    int polynomial;     /* degree of the polynomial terms of the RBF interpolant */
-    int gauss;          /* Gauss points per quadrature piece */
-    mf_test_kind test;  /* lrpim only */
+    double alpha_c, q; /* RBF shape parameters (mq: (d^2 + alpha_c^2)^q; gaussian: exp(-alpha_c
+                          d^2); tps: |d|^q; log: |d|^q log|d|), d in nodal spacings */
+    int polynomial;    /* degree of the polynomial terms of the RBF interpolant */
+    int gauss;         /* Gauss points per quadrature piece */
+    mf_test_kind test; /* lrpim only */
 } mf_discretization;
 
 typedef struct {
-    int steps;          /* load increments, >= 1 */
-    double tolerance;   /* Newton: relative residual norm */
+    int steps;        /* load increments, >= 1 */
+    double tolerance; /* Newton: relative residual norm */
     int max_iterations;
     mf_initial initial;
 } mf_analysis;
 
 /* One key moved by a stage: the numeric key at `path` goes linearly to `target`. */
 typedef struct {
-    char *path;      /* dotted path, as in --set: "ends.end.position", "rod.length" */
-    int n;           /* number of doubles at that key (1 for a scalar, 3 for a vector) */
-    double *target;  /* [n] */
+    char *path;     /* dotted path, as in --set: "ends.end.position", "rod.length" */
+    int n;          /* number of doubles at that key (1 for a scalar, 3 for a vector) */
+    double *target; /* [n] */
     mf_loc loc;
 } mf_stage_set;
 
@@ -98,14 +98,14 @@ typedef struct {
 } mf_output;
 
 typedef struct {
-    char *source;    /* the model file's name, for diagnostics */
-    char *title;     /* may be NULL */
+    char *source; /* the model file's name, for diagnostics */
+    char *title;  /* may be NULL */
     struct {
-        double length;   /* L > 0 */
-        double EI;       /* >= 0 */
-        double EA;       /* > 0, INFINITY for an inextensible rod */
+        double length; /* L > 0 */
+        double EI;     /* >= 0 */
+        double EA;     /* > 0, INFINITY for an inextensible rod */
         mf_law law;
-        double weight;   /* submerged weight per unit unstretched length, along -z */
+        double weight; /* submerged weight per unit unstretched length, along -z */
         mf_dist_load load;
         mf_loc loc;
     } rod;
@@ -146,12 +146,12 @@ mf_model *mf_model_copy(const mf_model *m);
 void mf_model_free(mf_model *m);
 
 /* Limits of the model file (the rules name them in their messages). */
-#define MF_MAX_NODES 10000000       /* field nodes: the memory of a larger model is not available */
-#define MF_MAX_STEPS 1000000        /* analysis.steps, analysis.max_iterations, a stage's steps */
-#define MF_MAX_SAMPLES 10000000     /* output.samples */
-#define MF_MAX_POLYNOMIAL 8         /* discretization.polynomial: 1 .. 8 */
-#define MF_MAX_GAUSS 20             /* discretization.gauss: 1 .. 20 */
-#define MF_NODE_BYTES 2048.0        /* rough solver memory per field node, for the nodes limit */
+#define MF_MAX_NODES 10000000   /* field nodes: the memory of a larger model is not available */
+#define MF_MAX_STEPS 1000000    /* analysis.steps, analysis.max_iterations, a stage's steps */
+#define MF_MAX_SAMPLES 10000000 /* output.samples */
+#define MF_MAX_POLYNOMIAL 8     /* discretization.polynomial: 1 .. 8 */
+#define MF_MAX_GAUSS 20         /* discretization.gauss: 1 .. 20 */
+#define MF_NODE_BYTES 2048.0    /* rough solver memory per field node, for the nodes limit */
 
 /* The default of discretization.shape.q for an RBF (mq 1.03, tps 5, log 6; gaussian has no q and
  * keeps mq's). The rest of the defaults are in mf_model_defaults. */

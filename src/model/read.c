@@ -27,7 +27,8 @@
 #define PRINTF_LIKE(f, a)
 #endif
 
-/* ---- source places of nodes ------------------------------------------------------------------- */
+/* ---- source places of nodes -------------------------------------------------------------------
+ */
 
 /* Where a node came from; libfyaml 0.7.12 keeps no public place for mappings and lists, so the
  * composer below records one for every node in the node's meta pointer. */
@@ -43,14 +44,14 @@ typedef struct origin_block {
 } origin_block;
 
 typedef struct {
-    const char *name;         /* the model's name in diagnostics */
+    const char *name; /* the model's name in diagnostics */
     int nset;
     const char *const *sets;
     struct fy_document *fyd;
-    struct fy_diag *diag;     /* collects libfyaml's errors instead of printing them */
+    struct fy_diag *diag; /* collects libfyaml's errors instead of printing them */
     origin_block *origins;
     mf_error *err;
-    char printed[160];        /* the first error libfyaml prints instead of collecting it */
+    char printed[160]; /* the first error libfyaml prints instead of collecting it */
 } reader;
 
 static int mark_node(reader *r, struct fy_node *n, int line, int col, int set)
@@ -58,8 +59,7 @@ static int mark_node(reader *r, struct fy_node *n, int line, int col, int set)
     origin_block *b = r->origins;
     if (!b || b->used == (int)(sizeof b->item / sizeof b->item[0])) {
         b = malloc(sizeof *b);
-        if (!b)
-            return -1;
+        if (!b) return -1;
         b->next = r->origins;
         b->used = 0;
         r->origins = b;
@@ -114,10 +114,8 @@ static int at_set(reader *r, int set, const char *message)
 static int at_node(reader *r, struct fy_node *n, const char *message)
 {
     const origin *o = origin_of(n);
-    if (o && o->set >= 0)
-        return at_set(r, o->set, message);
-    if (o)
-        return mf_error_at(r->err, MF_EINPUT, r->name, o->line, o->col, "%s", message);
+    if (o && o->set >= 0) return at_set(r, o->set, message);
+    if (o) return mf_error_at(r->err, MF_EINPUT, r->name, o->line, o->col, "%s", message);
     return mf_error_at(r->err, MF_EINPUT, r->name, 0, 0, "%s", message);
 }
 
@@ -148,7 +146,8 @@ static int out_of_memory(reader *r)
     return mf_error_at(r->err, MF_ENOMEM, r->name, 0, 0, "out of memory reading the model");
 }
 
-/* ---- screening the text ----------------------------------------------------------------------- */
+/* ---- screening the text -----------------------------------------------------------------------
+ */
 
 /* The length of the UTF-8 sequence at s (strict: no overlong forms, surrogates or code points past
  * U+10FFFF), or 0 when it is not one. */
@@ -157,8 +156,7 @@ static size_t utf8_length(const unsigned char *s, size_t avail)
     unsigned c = s[0];
     size_t n;
     unsigned long u;
-    if (c < 0x80)
-        return 1;
+    if (c < 0x80) return 1;
     if (c >= 0xc2 && c <= 0xdf)
         n = 2, u = c & 0x1f;
     else if (c >= 0xe0 && c <= 0xef)
@@ -167,11 +165,9 @@ static size_t utf8_length(const unsigned char *s, size_t avail)
         n = 4, u = c & 0x07;
     else
         return 0;
-    if (avail < n)
-        return 0;
+    if (avail < n) return 0;
     for (size_t k = 1; k < n; k++) {
-        if ((s[k] & 0xc0) != 0x80)
-            return 0;
+        if ((s[k] & 0xc0) != 0x80) return 0;
         u = u << 6 | (s[k] & 0x3f);
     }
     if ((n == 3 && u < 0x800) || (n == 4 && (u < 0x10000 || u > 0x10ffff)) ||
@@ -183,8 +179,7 @@ static size_t utf8_length(const unsigned char *s, size_t avail)
 static int valid_utf8(const char *s, size_t len)
 {
     for (size_t i = 0, n; i < len; i += n)
-        if ((n = utf8_length((const unsigned char *)s + i, len - i)) == 0)
-            return 0;
+        if ((n = utf8_length((const unsigned char *)s + i, len - i)) == 0) return 0;
     return 1;
 }
 
@@ -215,7 +210,8 @@ static int screen_text(reader *r, const char *text, size_t len, int set)
     return MF_OK;
 }
 
-/* ---- composing the document ------------------------------------------------------------------- */
+/* ---- composing the document -------------------------------------------------------------------
+ */
 
 /* libfyaml's output, which stays silent: a few errors ("unsupport version number 9.9") bypass
  * the collection and come here without a place; the first one is kept for the message. */
@@ -223,10 +219,8 @@ static void keep_output(struct fy_diag *diag, void *user, const char *buf, size_
 {
     reader *r = user;
     (void)diag;
-    if (!r || r->printed[0] || !buf)
-        return;
-    if (len >= 7 && memcmp(buf, "[ERR]: ", 7) == 0)
-        buf += 7, len -= 7;
+    if (!r || r->printed[0] || !buf) return;
+    if (len >= 7 && memcmp(buf, "[ERR]: ", 7) == 0) buf += 7, len -= 7;
     while (len > 0 && (buf[len - 1] == '\n' || buf[len - 1] == ' '))
         len--;
     if (len == 0 || len >= sizeof r->printed || memchr(buf, '(', len)) /* internal names */
@@ -242,8 +236,7 @@ static int syntax_error(reader *r, int set, int line, int col)
     struct fy_diag_error *e;
     while ((e = fy_diag_errors_iterate(r->diag, &it))) {
         if (e->type >= FYET_ERROR) {
-            if (e->msg && e->msg[0])
-                what = e->msg;
+            if (e->msg && e->msg[0]) what = e->msg;
             if (e->line > 0) {
                 line = e->line;
                 col = e->column > 0 ? e->column : 1;
@@ -280,15 +273,13 @@ typedef struct {
 static const char *misread_form(struct fy_event *fye, const composition *c)
 {
     struct fy_token *value = fye->scalar.value;
-    if (!value)
-        return NULL;
+    if (!value) return NULL;
     enum fy_scalar_style style = fy_token_scalar_style(value);
     if (style == FYSS_LITERAL || style == FYSS_FOLDED)
         return "a block scalar (| or >) is not read in a model file: write the text in quotes "
                "on one line";
     const struct fy_mark *start = fy_event_start_mark(fye), *end = fy_event_end_mark(fye);
-    if (!start || !end)
-        return NULL;
+    if (!start || !end) return NULL;
     if (start->line != end->line)
         return "a text over several lines is not read in a model file: write it on one line "
                "(in double quotes, \\n is a line break)";
@@ -318,8 +309,7 @@ static int add_node(reader *r, struct fy_parser *fyp, struct fy_event *fye, int 
                             : mf_error_at(r->err, MF_EINPUT, r->name, line, col, "%s", misread);
     }
     struct fy_node *n = fy_node_create_from_event(r->fyd, fyp, fye);
-    if (!n)
-        return syntax_error(r, set, line, col);
+    if (!n) return syntax_error(r, set, line, col);
     if (mark_node(r, n, line, col, set) != 0) {
         fy_node_free(n);
         return out_of_memory(r);
@@ -330,8 +320,7 @@ static int add_node(reader *r, struct fy_parser *fyp, struct fy_event *fye, int 
             rc = -1;
         else if (set < 0)
             rc = fy_document_set_root(r->fyd, n);
-        if (rc == 0)
-            c->root = n;
+        if (rc == 0) c->root = n;
     } else {
         frame *f = &c->at[c->depth - 1];
         if (!fy_node_is_mapping(f->node)) {
@@ -341,13 +330,11 @@ static int add_node(reader *r, struct fy_parser *fyp, struct fy_event *fye, int 
         } else {
             struct fy_node_pair *pair = fy_node_pair_create_with_key(r->fyd, f->node, f->key);
             rc = pair ? fy_node_pair_update_with_value(pair, n) : -1;
-            if (pair)
-                f->key = NULL;
+            if (pair) f->key = NULL;
         }
     }
     if (rc != 0) {
-        if (!fy_node_is_attached(n) && n != c->root)
-            fy_node_free(n);
+        if (!fy_node_is_attached(n) && n != c->root) fy_node_free(n);
         return out_of_memory(r);
     }
     if (fye->type == FYET_MAPPING_START || fye->type == FYET_SEQUENCE_START) {
@@ -361,8 +348,7 @@ static int add_node(reader *r, struct fy_parser *fyp, struct fy_event *fye, int 
         if (c->depth == c->cap) {
             int cap = c->cap ? 2 * c->cap : 16;
             frame *at = realloc(c->at, (size_t)cap * sizeof *at);
-            if (!at)
-                return out_of_memory(r);
+            if (!at) return out_of_memory(r);
             c->at = at;
             c->cap = cap;
         }
@@ -385,8 +371,7 @@ static int compose(reader *r, const char *text, size_t len, int set, struct fy_n
     cfg.diag = r->diag;
     *rootp = NULL;
     struct fy_parser *fyp = fy_parser_create(&cfg);
-    if (!fyp)
-        return out_of_memory(r);
+    if (!fyp) return out_of_memory(r);
     if (fy_parser_set_string(fyp, text, len) != 0) {
         fy_parser_destroy(fyp);
         return out_of_memory(r);
@@ -416,7 +401,8 @@ static int compose(reader *r, const char *text, size_t len, int set, struct fy_n
         case FYET_ALIAS:
         case FYET_MAPPING_START:
         case FYET_SEQUENCE_START:
-            rc = r->fyd ? add_node(r, fyp, fye, set, line, col, &c) : syntax_error(r, set, line, col);
+            rc = r->fyd ? add_node(r, fyp, fye, set, line, col, &c)
+                        : syntax_error(r, set, line, col);
             break;
         case FYET_MAPPING_END:
         case FYET_SEQUENCE_END:
@@ -434,12 +420,11 @@ static int compose(reader *r, const char *text, size_t len, int set, struct fy_n
         rc = syntax_error(r, set, line, col);
     fy_parser_destroy(fyp);
     if (rc != MF_OK) {
-        /* Pending keys belong to nothing yet; the deepest first, since an open key may hold more. */
+        /* Pending keys belong to nothing yet; the deepest first, since an open key may hold more.
+         */
         for (int i = c.depth - 1; i >= 0; i--)
-            if (c.at[i].key && !fy_node_is_attached(c.at[i].key))
-                fy_node_free(c.at[i].key);
-        if (c.root && set >= 0 && !fy_node_is_attached(c.root))
-            fy_node_free(c.root);
+            if (c.at[i].key && !fy_node_is_attached(c.at[i].key)) fy_node_free(c.at[i].key);
+        if (c.root && set >= 0 && !fy_node_is_attached(c.root)) fy_node_free(c.root);
         c.root = NULL;
     }
     free(c.at);
@@ -447,7 +432,8 @@ static int compose(reader *r, const char *text, size_t len, int set, struct fy_n
     return rc;
 }
 
-/* ---- reading nodes ---------------------------------------------------------------------------- */
+/* ---- reading nodes ----------------------------------------------------------------------------
+ */
 
 static const char *text_of(struct fy_node *n, size_t *len)
 {
@@ -461,16 +447,14 @@ static const char *text_of(struct fy_node *n, size_t *len)
 
 static int is_null(struct fy_node *n)
 {
-    if (!n)
-        return 1;
+    if (!n) return 1;
     if (!fy_node_is_scalar(n) || fy_node_is_alias(n) || fy_node_get_style(n) != FYNS_PLAIN)
         return 0;
     size_t len;
     const char *s = text_of(n, &len);
     static const char *const spellings[] = {"", "~", "null", "Null", "NULL"};
     for (size_t i = 0; i < sizeof spellings / sizeof spellings[0]; i++)
-        if (len == strlen(spellings[i]) && memcmp(s, spellings[i], len) == 0)
-            return 1;
+        if (len == strlen(spellings[i]) && memcmp(s, spellings[i], len) == 0) return 1;
     return 0;
 }
 
@@ -498,8 +482,7 @@ static const char *shown(const char *s, size_t len, char *buf, size_t size)
     size_t n = len < 40 ? len : 40;
     while (n > 0 && n < len && ((unsigned char)s[n] & 0xc0) == 0x80)
         n--; /* whole characters only */
-    if (n > size - 4)
-        n = size - 4;
+    if (n > size - 4) n = size - 4;
     for (size_t i = 0; i < n; i++)
         buf[i] = (unsigned char)s[i] < 0x20 || s[i] == 0x7f ? '?' : s[i];
     if (n < len)
@@ -512,12 +495,9 @@ static const char *shown(const char *s, size_t len, char *buf, size_t size)
 /* What a node is, for "(got ...)": null, a mapping, a list of N, or the scalar in quotes. */
 static const char *describe(struct fy_node *n, char *buf, size_t size)
 {
-    if (!n || is_null(n))
-        return "null";
-    if (fy_node_is_alias(n))
-        return "an alias";
-    if (fy_node_is_mapping(n))
-        return "a mapping";
+    if (!n || is_null(n)) return "null";
+    if (fy_node_is_alias(n)) return "an alias";
+    if (fy_node_is_mapping(n)) return "a mapping";
     if (fy_node_is_sequence(n)) {
         int count = fy_node_sequence_item_count(n);
         snprintf(buf, size, "a list of %d", count);
@@ -547,14 +527,12 @@ static int is_digit(char c)
 static int parse_number(const char *s, size_t len, double *value)
 {
     char buf[400];
-    if (len == 0 || len >= sizeof buf)
-        return -1;
+    if (len == 0 || len >= sizeof buf) return -1;
     memcpy(buf, s, len);
     buf[len] = 0;
     const char *p = buf;
     int negative = 0;
-    if (*p == '+' || *p == '-')
-        negative = *p++ == '-';
+    if (*p == '+' || *p == '-') negative = *p++ == '-';
     if (strcmp(p, ".inf") == 0 || strcmp(p, ".Inf") == 0 || strcmp(p, ".INF") == 0) {
         *value = negative ? -INFINITY : INFINITY;
         return 0;
@@ -569,28 +547,22 @@ static int parse_number(const char *s, size_t len, double *value)
     if (*p == '.')
         for (p++; is_digit(*p); p++)
             digits++;
-    if (digits == 0)
-        return -1;
+    if (digits == 0) return -1;
     if (*p == 'e' || *p == 'E') {
         p++;
-        if (*p == '+' || *p == '-')
-            p++;
-        if (!is_digit(*p))
-            return -1;
+        if (*p == '+' || *p == '-') p++;
+        if (!is_digit(*p)) return -1;
         while (is_digit(*p))
             p++;
     }
-    if (*p)
-        return -1;
+    if (*p) return -1;
     char point = locale_point();
     if (point != '.')
         for (char *c = buf; *c; c++)
-            if (*c == '.')
-                *c = point;
+            if (*c == '.') *c = point;
     errno = 0;
     double v = strtod(buf, NULL);
-    if (errno == ERANGE && isinf(v))
-        return 1;
+    if (errno == ERANGE && isinf(v)) return 1;
     *value = v; /* an underflow is a number too small to matter: 0 or subnormal */
     return 0;
 }
@@ -602,10 +574,8 @@ static int get_number(reader *r, struct fy_node *n, const char *path, int allow_
     struct fy_node *v;
     char got[96];
     int rc = value_of(r, n, &v);
-    if (rc)
-        return rc;
-    if (!v)
-        return fail(r, n, "%s must be a number (got null)", path);
+    if (rc) return rc;
+    if (!v) return fail(r, n, "%s must be a number (got null)", path);
     if (!fy_node_is_scalar(v))
         return fail(r, v, "%s must be a number (got %s)", path, describe(v, got, sizeof got));
     size_t len;
@@ -620,8 +590,9 @@ static int get_number(reader *r, struct fy_node *n, const char *path, int allow_
         break;
     }
     if (isnan(x))
-        return fail(r, v, allow_inf ? "%s must be a number or .inf (got .nan)"
-                                    : "%s must be finite (got .nan)",
+        return fail(r, v,
+                    allow_inf ? "%s must be a number or .inf (got .nan)"
+                              : "%s must be finite (got .nan)",
                     path);
     if (isinf(x) && !allow_inf)
         return fail(r, v, "%s must be finite (got %s)", path, shown(s, len, got, sizeof got));
@@ -648,8 +619,7 @@ static int get_int(reader *r, struct fy_node *n, const char *path, int lo, int h
 {
     double v;
     int rc = get_integral(r, n, path, &v);
-    if (rc)
-        return rc;
+    if (rc) return rc;
     struct fy_node *at;
     value_of(r, n, &at);
     size_t len;
@@ -668,8 +638,7 @@ static int get_vec3(reader *r, struct fy_node *n, const char *path, double out[3
     struct fy_node *v;
     char got[96];
     int rc = value_of(r, n, &v);
-    if (rc)
-        return rc;
+    if (rc) return rc;
     if (!v || !fy_node_is_sequence(v) || fy_node_sequence_item_count(v) != 3)
         return fail(r, v ? v : n, "%s must be a list of 3 numbers (got %s)", path,
                     describe(v, got, sizeof got));
@@ -678,8 +647,7 @@ static int get_vec3(reader *r, struct fy_node *n, const char *path, double out[3
     char item_path[160];
     for (int i = 0; i < 3 && (item = fy_node_sequence_iterate(v, &it)); i++) {
         snprintf(item_path, sizeof item_path, "%s.%d", path, i);
-        if ((rc = get_number(r, item, item_path, FINITE, &out[i])))
-            return rc;
+        if ((rc = get_number(r, item, item_path, FINITE, &out[i]))) return rc;
     }
     return MF_OK;
 }
@@ -690,20 +658,16 @@ static int get_string(reader *r, struct fy_node *n, const char *path, char **out
     struct fy_node *v;
     char got[96];
     int rc = value_of(r, n, &v);
-    if (rc)
-        return rc;
+    if (rc) return rc;
     if (!v || !fy_node_is_scalar(v))
         return fail(r, v ? v : n, "%s must be a string (got %s)", path,
                     describe(v, got, sizeof got));
     size_t len;
     const char *s = text_of(v, &len);
-    if (memchr(s, 0, len))
-        return fail(r, v, "%s must not hold a NUL character", path);
-    if (!valid_utf8(s, len))
-        return fail(r, v, "%s is not valid UTF-8 text", path);
+    if (memchr(s, 0, len)) return fail(r, v, "%s must not hold a NUL character", path);
+    if (!valid_utf8(s, len)) return fail(r, v, "%s is not valid UTF-8 text", path);
     char *copy = malloc(len + 1);
-    if (!copy)
-        return out_of_memory(r);
+    if (!copy) return out_of_memory(r);
     memcpy(copy, s, len);
     copy[len] = 0;
     free(*out);
@@ -717,19 +681,19 @@ static int get_choice(reader *r, struct fy_node *n, const char *path, const char
 {
     struct fy_node *v;
     int rc = value_of(r, n, &v);
-    if (rc)
-        return rc;
+    if (rc) return rc;
     if (v && fy_node_is_scalar(v)) {
         size_t len;
         const char *s = text_of(v, &len);
         for (int i = 0; i < count; i++)
-            if (len == strlen(names[i]) && memcmp(s, names[i], len) == 0)
-                return *out = i, MF_OK;
+            if (len == strlen(names[i]) && memcmp(s, names[i], len) == 0) return *out = i, MF_OK;
     }
     char list[200] = "", got[96];
     for (int i = 0; i < count; i++)
         snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", names[i],
-                 i + 2 < count ? ", " : i + 1 < count ? " or " : "");
+                 i + 2 < count   ? ", "
+                 : i + 1 < count ? " or "
+                                 : "");
     return fail(r, v ? v : n, "%s must be %s%s (got %s)", path, count > 2 ? "one of " : "", list,
                 describe(v, got, sizeof got));
 }
@@ -737,20 +701,19 @@ static int get_choice(reader *r, struct fy_node *n, const char *path, const char
 static int need_mapping(reader *r, struct fy_node *v, const char *path, const char *what)
 {
     char got[96];
-    if (fy_node_is_mapping(v))
-        return MF_OK;
+    if (fy_node_is_mapping(v)) return MF_OK;
     return fail(r, v, "%s must be %s (got %s)", path, what, describe(v, got, sizeof got));
 }
 
 static int need_list(reader *r, struct fy_node *v, const char *path, const char *what)
 {
     char got[96];
-    if (fy_node_is_sequence(v))
-        return MF_OK;
+    if (fy_node_is_sequence(v)) return MF_OK;
     return fail(r, v, "%s must be %s (got %s)", path, what, describe(v, got, sizeof got));
 }
 
-/* ---- mappings of known keys ------------------------------------------------------------------- */
+/* ---- mappings of known keys -------------------------------------------------------------------
+ */
 
 typedef struct {
     struct fy_node *key;   /* NULL when the key is absent */
@@ -766,8 +729,7 @@ static int lower(int c)
 static int distance(const char *a, size_t na, const char *b, size_t nb)
 {
     int d[33][33];
-    if (na > 32 || nb > 32)
-        return 99;
+    if (na > 32 || nb > 32) return 99;
     for (size_t i = 0; i <= na; i++)
         d[i][0] = (int)i;
     for (size_t j = 0; j <= nb; j++)
@@ -776,10 +738,8 @@ static int distance(const char *a, size_t na, const char *b, size_t nb)
         for (size_t j = 1; j <= nb; j++) {
             int cost = lower(a[i - 1]) != lower(b[j - 1]);
             int best = d[i - 1][j] + 1;
-            if (d[i][j - 1] + 1 < best)
-                best = d[i][j - 1] + 1;
-            if (d[i - 1][j - 1] + cost < best)
-                best = d[i - 1][j - 1] + cost;
+            if (d[i][j - 1] + 1 < best) best = d[i][j - 1] + 1;
+            if (d[i - 1][j - 1] + cost < best) best = d[i - 1][j - 1] + cost;
             if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) &&
                 lower(a[i - 2]) == lower(b[j - 1]) && d[i - 2][j - 2] + 1 < best)
                 best = d[i - 2][j - 2] + 1;
@@ -791,8 +751,7 @@ static int distance(const char *a, size_t na, const char *b, size_t nb)
 
 static const char *in_section(const char *section, char *buf, size_t size)
 {
-    if (!section[0])
-        return "at the top level";
+    if (!section[0]) return "at the top level";
     snprintf(buf, size, "in %s", section);
     return buf;
 }
@@ -810,8 +769,7 @@ static int read_fields(reader *r, struct fy_node *map, const char *section, cons
     while ((pair = fy_node_mapping_iterate(map, &it))) {
         struct fy_node *key, *value;
         int rc = value_of(r, fy_node_pair_key(pair), &key);
-        if (rc)
-            return rc;
+        if (rc) return rc;
         if (!key || !fy_node_is_scalar(key))
             return fail(r, key ? key : fy_node_pair_key(pair), "a key %s must be a name (got %s)",
                         in_section(section, where, sizeof where), describe(key, got, sizeof got));
@@ -819,8 +777,7 @@ static int read_fields(reader *r, struct fy_node *map, const char *section, cons
         const char *s = text_of(key, &len);
         int found = -1;
         for (int i = 0; i < nkeys && found < 0; i++)
-            if (len == strlen(keys[i]) && memcmp(s, keys[i], len) == 0)
-                found = i;
+            if (len == strlen(keys[i]) && memcmp(s, keys[i], len) == 0) found = i;
         if (found < 0) {
             int best = -1, best_d = 3;
             for (int i = 0; i < nkeys; i++) {
@@ -831,8 +788,7 @@ static int read_fields(reader *r, struct fy_node *map, const char *section, cons
                 }
             }
             char hint[96] = "";
-            if (best >= 0)
-                snprintf(hint, sizeof hint, " (did you mean '%s'?)", keys[best]);
+            if (best >= 0) snprintf(hint, sizeof hint, " (did you mean '%s'?)", keys[best]);
             return fail(r, key, "unknown key '%s' %s%s", shown(s, len, name, sizeof name),
                         in_section(section, where, sizeof where), hint);
         }
@@ -844,8 +800,7 @@ static int read_fields(reader *r, struct fy_node *map, const char *section, cons
             return fail(r, key, "duplicate key '%s' %s%s", keys[found],
                         in_section(section, where, sizeof where), at);
         }
-        if ((rc = value_of(r, fy_node_pair_value(pair), &value)))
-            return rc;
+        if ((rc = value_of(r, fy_node_pair_value(pair), &value))) return rc;
         out[found].key = key;
         out[found].value = value;
     }
@@ -856,19 +811,18 @@ static int missing(reader *r, struct fy_node *map, const field *f, const char *s
                    const char *key)
 {
     char where[96];
-    if (f->key)
-        return fail(r, f->key, "%s%s%s has no value", section, section[0] ? "." : "", key);
+    if (f->key) return fail(r, f->key, "%s%s%s has no value", section, section[0] ? "." : "", key);
     return fail(r, map, "missing required key '%s' %s", key,
                 in_section(section, where, sizeof where));
 }
 
-/* ---- the schema ------------------------------------------------------------------------------- */
+/* ---- the schema -------------------------------------------------------------------------------
+ */
 
 static int read_load(reader *r, struct fy_node *v, mf_dist_load *q)
 {
     char got[96], path[64];
-    if (fy_node_is_sequence(v))
-        return get_vec3(r, v, "rod.load", q->uniform);
+    if (fy_node_is_sequence(v)) return get_vec3(r, v, "rod.load", q->uniform);
     if (!fy_node_is_mapping(v))
         return fail(r, v,
                     "rod.load must be a list of 3 numbers or a table {s: [...], value: [[x, y, z], "
@@ -877,25 +831,21 @@ static int read_load(reader *r, struct fy_node *v, mf_dist_load *q)
     static const char *const keys[] = {"s", "value"};
     field f[2];
     int rc = read_fields(r, v, "rod.load", keys, 2, f);
-    if (rc)
-        return rc;
+    if (rc) return rc;
     for (int i = 0; i < 2; i++)
-        if (!f[i].value)
-            return missing(r, v, &f[i], "rod.load", keys[i]);
+        if (!f[i].value) return missing(r, v, &f[i], "rod.load", keys[i]);
     if ((rc = need_list(r, f[0].value, "rod.load.s", "a list of numbers")) ||
         (rc = need_list(r, f[1].value, "rod.load.value", "a list of [x, y, z] rows")))
         return rc;
     int ns = fy_node_sequence_item_count(f[0].value);
     int nv = fy_node_sequence_item_count(f[1].value);
-    if (ns < 2)
-        return fail(r, f[0].value, "rod.load.s must have at least 2 rows (got %d)", ns);
+    if (ns < 2) return fail(r, f[0].value, "rod.load.s must have at least 2 rows (got %d)", ns);
     if (nv != ns)
         return fail(r, f[1].value, "rod.load.value has %d row%s but rod.load.s has %d", nv,
                     nv == 1 ? "" : "s", ns);
     q->s = calloc((size_t)ns, sizeof *q->s);
     q->value = calloc((size_t)ns, sizeof *q->value);
-    if (!q->s || !q->value)
-        return out_of_memory(r);
+    if (!q->s || !q->value) return out_of_memory(r);
     q->n = ns;
     void *is = NULL, *iv = NULL;
     struct fy_node *s, *value;
@@ -903,11 +853,9 @@ static int read_load(reader *r, struct fy_node *v, mf_dist_load *q)
                     (value = fy_node_sequence_iterate(f[1].value, &iv));
          i++) {
         snprintf(path, sizeof path, "rod.load.s.%d", i);
-        if ((rc = get_number(r, s, path, FINITE, &q->s[i])))
-            return rc;
+        if ((rc = get_number(r, s, path, FINITE, &q->s[i]))) return rc;
         snprintf(path, sizeof path, "rod.load.value.%d", i);
-        if ((rc = get_vec3(r, value, path, q->value[i])))
-            return rc;
+        if ((rc = get_vec3(r, value, path, q->value[i]))) return rc;
     }
     return MF_OK;
 }
@@ -923,10 +871,8 @@ static int read_rod(reader *r, struct fy_node *v, mf_model *m)
         (rc = read_fields(r, v, "rod", keys, NKEYS, f)))
         return rc;
     m->rod.loc = loc_of(v);
-    if (!f[LENGTH].value)
-        return missing(r, v, &f[LENGTH], "rod", "length");
-    if (!f[EA].value)
-        return missing(r, v, &f[EA], "rod", "EA");
+    if (!f[LENGTH].value) return missing(r, v, &f[LENGTH], "rod", "length");
+    if (!f[EA].value) return missing(r, v, &f[EA], "rod", "EA");
     if ((rc = get_number(r, f[LENGTH].value, "rod.length", FINITE, &m->rod.length)) ||
         (f[EI].value && (rc = get_number(r, f[EI].value, "rod.EI", FINITE, &m->rod.EI))) ||
         (rc = get_number(r, f[EA].value, "rod.EA", INF_ALLOWED, &m->rod.EA)) ||
@@ -947,16 +893,16 @@ static int read_fixed(reader *r, struct fy_node *v, const char *path, unsigned *
         const char *s = text_of(v, &len);
         unsigned bits = 0;
         size_t i = 0;
-        if (len == 4 && memcmp(s, "none", 4) == 0)
-            return *fixed = 0, MF_OK;
+        if (len == 4 && memcmp(s, "none", 4) == 0) return *fixed = 0, MF_OK;
         for (; i < len; i++) {
-            unsigned bit = s[i] == 'x' ? MF_FIX_X : s[i] == 'y' ? MF_FIX_Y : s[i] == 'z' ? MF_FIX_Z : 0;
-            if (!bit || (bits & bit))
-                break;
+            unsigned bit = s[i] == 'x'   ? MF_FIX_X
+                           : s[i] == 'y' ? MF_FIX_Y
+                           : s[i] == 'z' ? MF_FIX_Z
+                                         : 0;
+            if (!bit || (bits & bit)) break;
             bits |= bit;
         }
-        if (len > 0 && i == len)
-            return *fixed = bits, MF_OK;
+        if (len > 0 && i == len) return *fixed = bits, MF_OK;
     }
     return fail(r, v, "%s must be none or letters of x, y, z, each at most once (got %s)", path,
                 describe(v, got, sizeof got));
@@ -967,16 +913,13 @@ static int read_fixed(reader *r, struct fy_node *v, const char *path, unsigned *
 static int read_tangent(reader *r, struct fy_node *v, const char *path, double t[3])
 {
     int rc = get_vec3(r, v, path, t);
-    if (rc)
-        return rc;
+    if (rc) return rc;
     double scale = fmax(fabs(t[0]), fmax(fabs(t[1]), fabs(t[2])));
-    if (scale == 0)
-        return fail(r, v, "%s must not be zero: it is a direction", path);
+    if (scale == 0) return fail(r, v, "%s must not be zero: it is a direction", path);
     double u[3] = {t[0] / scale, t[1] / scale, t[2] / scale};
     double norm = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     double length = norm * scale;
-    if (fabs(length - 1.0) <= 4 * 2.220446049250313e-16)
-        return MF_OK;
+    if (fabs(length - 1.0) <= 4 * 2.220446049250313e-16) return MF_OK;
     for (int i = 0; i < 3; i++)
         t[i] = u[i] / norm;
     return MF_OK;
@@ -996,26 +939,22 @@ static int read_end(reader *r, struct fy_node *v, const char *name, mf_end *e)
     e->loc = loc_of(v);
     if (f[POSITION].value) {
         snprintf(path, sizeof path, "%s.position", section);
-        if ((rc = get_vec3(r, f[POSITION].value, path, e->position)))
-            return rc;
+        if ((rc = get_vec3(r, f[POSITION].value, path, e->position))) return rc;
         e->has_position = 1;
     }
     e->fixed = e->has_position ? MF_FIX_X | MF_FIX_Y | MF_FIX_Z : 0;
     if (f[FIXED].value) {
         snprintf(path, sizeof path, "%s.fixed", section);
-        if ((rc = read_fixed(r, f[FIXED].value, path, &e->fixed)))
-            return rc;
+        if ((rc = read_fixed(r, f[FIXED].value, path, &e->fixed))) return rc;
     }
     if (f[TANGENT].value) {
         snprintf(path, sizeof path, "%s.tangent", section);
-        if ((rc = read_tangent(r, f[TANGENT].value, path, e->tangent)))
-            return rc;
+        if ((rc = read_tangent(r, f[TANGENT].value, path, e->tangent))) return rc;
         e->has_tangent = 1;
     }
     if (f[FORCE].value) {
         snprintf(path, sizeof path, "%s.force", section);
-        if ((rc = get_vec3(r, f[FORCE].value, path, e->force)))
-            return rc;
+        if ((rc = get_vec3(r, f[FORCE].value, path, e->force))) return rc;
     }
     return MF_OK;
 }
@@ -1038,14 +977,11 @@ static int read_point_loads(reader *r, struct fy_node *v, mf_model *m)
     static const char *const keys[] = {"s", "force"};
     char section[48], path[64];
     int rc = need_list(r, v, "point_loads", "a list of {s, force}");
-    if (rc)
-        return rc;
+    if (rc) return rc;
     int n = fy_node_sequence_item_count(v);
-    if (n <= 0)
-        return MF_OK;
+    if (n <= 0) return MF_OK;
     m->point = calloc((size_t)n, sizeof *m->point);
-    if (!m->point)
-        return out_of_memory(r);
+    if (!m->point) return out_of_memory(r);
     m->npoint = n;
     void *it = NULL;
     struct fy_node *item;
@@ -1053,22 +989,17 @@ static int read_point_loads(reader *r, struct fy_node *v, mf_model *m)
         struct fy_node *load;
         field f[2];
         snprintf(section, sizeof section, "point_loads.%d", i);
-        if ((rc = value_of(r, item, &load)))
-            return rc;
-        if (!load)
-            return fail(r, item, "%s must be a mapping {s, force} (got null)", section);
+        if ((rc = value_of(r, item, &load))) return rc;
+        if (!load) return fail(r, item, "%s must be a mapping {s, force} (got null)", section);
         if ((rc = need_mapping(r, load, section, "a mapping {s, force}")) ||
             (rc = read_fields(r, load, section, keys, 2, f)))
             return rc;
         for (int k = 0; k < 2; k++)
-            if (!f[k].value)
-                return missing(r, load, &f[k], section, keys[k]);
+            if (!f[k].value) return missing(r, load, &f[k], section, keys[k]);
         snprintf(path, sizeof path, "%s.s", section);
-        if ((rc = get_number(r, f[0].value, path, FINITE, &m->point[i].s)))
-            return rc;
+        if ((rc = get_number(r, f[0].value, path, FINITE, &m->point[i].s))) return rc;
         snprintf(path, sizeof path, "%s.force", section);
-        if ((rc = get_vec3(r, f[1].value, path, m->point[i].force)))
-            return rc;
+        if ((rc = get_vec3(r, f[1].value, path, m->point[i].force))) return rc;
     }
     return MF_OK;
 }
@@ -1081,8 +1012,7 @@ static int read_seabed(reader *r, struct fy_node *v, mf_model *m)
     if ((rc = need_mapping(r, v, "seabed", "a mapping of z, stiffness, friction")) ||
         (rc = read_fields(r, v, "seabed", keys, 3, f)))
         return rc;
-    if (!f[0].value)
-        return missing(r, v, &f[0], "seabed", "z");
+    if (!f[0].value) return missing(r, v, &f[0], "seabed", "z");
     if ((rc = get_number(r, f[0].value, "seabed.z", FINITE, &m->seabed.z)) ||
         (f[1].value &&
          (rc = get_number(r, f[1].value, "seabed.stiffness", FINITE, &m->seabed.stiffness))) ||
@@ -1101,8 +1031,8 @@ static int too_many_nodes(reader *r, struct fy_node *at, const char *what, doubl
 
 static int read_discretization(reader *r, struct fy_node *v, mf_model *m)
 {
-    static const char *const keys[] = {"method", "nodes", "positions", "support", "rbf",
-                                       "shape", "polynomial", "gauss", "test"};
+    static const char *const keys[] = {"method", "nodes",      "positions", "support", "rbf",
+                                       "shape",  "polynomial", "gauss",     "test"};
     static const char *const methods[] = {"lrpim", "fem", "rpim"};
     static const char *const rbfs[] = {"mq", "gaussian", "tps", "log"};
     static const char *const tests[] = {"hermite", "quartic"};
@@ -1122,43 +1052,41 @@ static int read_discretization(reader *r, struct fy_node *v, mf_model *m)
     }
     if (f[POSITIONS].value) {
         struct fy_node *p = f[POSITIONS].value;
-        if ((rc = need_list(r, p, "discretization.positions", "a list of numbers")))
-            return rc;
+        if ((rc = need_list(r, p, "discretization.positions", "a list of numbers"))) return rc;
         int n = fy_node_sequence_item_count(p);
         if (n > MF_MAX_NODES) {
             snprintf(path, sizeof path, "discretization.positions (%d nodes)", n);
             return too_many_nodes(r, p, path, n);
         }
         if (n < 2)
-            return fail(r, p, "discretization.positions must list 2 nodes at least, the ends (got %d)",
-                        n);
+            return fail(
+                r, p, "discretization.positions must list 2 nodes at least, the ends (got %d)", n);
         d->positions = calloc((size_t)n, sizeof *d->positions);
-        if (!d->positions)
-            return out_of_memory(r);
+        if (!d->positions) return out_of_memory(r);
         d->nodes = n;
         void *it = NULL;
         struct fy_node *item;
         for (int i = 0; i < n && (item = fy_node_sequence_iterate(p, &it)); i++) {
             snprintf(path, sizeof path, "discretization.positions.%d", i);
-            if ((rc = get_number(r, item, path, FINITE, &d->positions[i])))
-                return rc;
+            if ((rc = get_number(r, item, path, FINITE, &d->positions[i]))) return rc;
         }
     }
     if (f[NODES].value) {
         struct fy_node *at = f[NODES].value;
         double n;
-        if ((rc = get_integral(r, at, "discretization.nodes", &n)))
-            return rc;
+        if ((rc = get_integral(r, at, "discretization.nodes", &n))) return rc;
         size_t len;
         const char *s = text_of(at, &len);
         if (n > MF_MAX_NODES) {
             char what[128];
-            snprintf(what, sizeof what, "discretization.nodes = %s", shown(s, len, got, sizeof got));
+            snprintf(what, sizeof what, "discretization.nodes = %s",
+                     shown(s, len, got, sizeof got));
             return too_many_nodes(r, at, what, n);
         }
         if (n < 2)
-            return fail(r, at, "discretization.nodes must be >= 2 (got %s): a rod needs two nodes at least",
-                        shown(s, len, got, sizeof got));
+            return fail(
+                r, at, "discretization.nodes must be >= 2 (got %s): a rod needs two nodes at least",
+                shown(s, len, got, sizeof got));
         if (d->positions && (int)n != d->nodes)
             return fail(r, at,
                         "discretization.nodes = %d disagrees with discretization.positions, which "
@@ -1170,14 +1098,14 @@ static int read_discretization(reader *r, struct fy_node *v, mf_model *m)
         (rc = get_number(r, f[SUPPORT].value, "discretization.support", FINITE, &d->support)))
         return rc;
     if (f[RBF].value) {
-        if ((rc = get_choice(r, f[RBF].value, "discretization.rbf", rbfs, 4, &choice)))
-            return rc;
+        if ((rc = get_choice(r, f[RBF].value, "discretization.rbf", rbfs, 4, &choice))) return rc;
         d->rbf = (mf_rbf_kind)choice;
     }
     d->q = mf_model_default_q(d->rbf);
     if (f[SHAPE].value) {
         field s[2];
-        if ((rc = need_mapping(r, f[SHAPE].value, "discretization.shape", "a mapping {alpha_c, q}")) ||
+        if ((rc = need_mapping(r, f[SHAPE].value, "discretization.shape",
+                               "a mapping {alpha_c, q}")) ||
             (rc = read_fields(r, f[SHAPE].value, "discretization.shape", shape_keys, 2, s)) ||
             (s[0].value && (rc = get_number(r, s[0].value, "discretization.shape.alpha_c", FINITE,
                                             &d->alpha_c))) ||
@@ -1215,8 +1143,7 @@ static int read_analysis(reader *r, struct fy_node *v, mf_model *m)
                                      &a->max_iterations))))
         return rc;
     if (f[3].value) {
-        if ((rc = get_choice(r, f[3].value, "analysis.initial", initials, 3, &choice)))
-            return rc;
+        if ((rc = get_choice(r, f[3].value, "analysis.initial", initials, 3, &choice))) return rc;
         a->initial = (mf_initial)choice;
     }
     return MF_OK;
@@ -1229,9 +1156,10 @@ static int read_output(reader *r, struct fy_node *v, mf_model *m)
     int rc;
     if ((rc = need_mapping(r, v, "output", "a mapping of directory, samples")) ||
         (rc = read_fields(r, v, "output", keys, 2, f)) ||
-        (f[0].value && (rc = get_string(r, f[0].value, "output.directory", &m->output.directory))) ||
-        (f[1].value && (rc = get_int(r, f[1].value, "output.samples", 0, MF_MAX_SAMPLES,
-                                     &m->output.samples))))
+        (f[0].value &&
+         (rc = get_string(r, f[0].value, "output.directory", &m->output.directory))) ||
+        (f[1].value &&
+         (rc = get_int(r, f[1].value, "output.samples", 0, MF_MAX_SAMPLES, &m->output.samples))))
         return rc;
     return MF_OK;
 }
@@ -1245,8 +1173,7 @@ typedef struct {
 static int by_address(const void *a, const void *b)
 {
     const moved_key *x = a, *y = b;
-    if (x->address != y->address)
-        return x->address < y->address ? -1 : 1;
+    if (x->address != y->address) return x->address < y->address ? -1 : 1;
     return x->index - y->index;
 }
 
@@ -1256,11 +1183,9 @@ static int read_stage_set(reader *r, struct fy_node *v, int k, mf_model *m, mf_s
     char section[48], path[160], got[96];
     snprintf(section, sizeof section, "stages.%d.set", k);
     int rc = need_mapping(r, v, section, "a mapping of key: target, as {rod.length: 150}");
-    if (rc)
-        return rc;
+    if (rc) return rc;
     int n = fy_node_mapping_item_count(v);
-    if (n <= 0)
-        return MF_OK;
+    if (n <= 0) return MF_OK;
     st->set = calloc((size_t)n, sizeof *st->set);
     moved_key *moved = calloc((size_t)n, sizeof *moved);
     if (!st->set || !moved) {
@@ -1273,8 +1198,7 @@ static int read_stage_set(reader *r, struct fy_node *v, int k, mf_model *m, mf_s
     for (int j = 0; j < n && (pair = fy_node_mapping_iterate(v, &it)); j++) {
         mf_stage_set *s = &st->set[j];
         struct fy_node *key, *value;
-        if ((rc = value_of(r, fy_node_pair_key(pair), &key)))
-            break;
+        if ((rc = value_of(r, fy_node_pair_key(pair), &key))) break;
         if (!key || !fy_node_is_scalar(key)) {
             rc = fail(r, key ? key : fy_node_pair_key(pair),
                       "a key in %s must be a dotted key such as rod.length (got %s)", section,
@@ -1313,16 +1237,14 @@ static int read_stage_set(reader *r, struct fy_node *v, int k, mf_model *m, mf_s
         }
         s->n = count;
         s->loc = loc_of(key);
-        if ((rc = value_of(r, fy_node_pair_value(pair), &value)))
-            break;
+        if ((rc = value_of(r, fy_node_pair_value(pair), &value))) break;
         if (!value) {
             rc = fail(r, key, "%s has no value", path);
             break;
         }
         rc = count == 3 ? get_vec3(r, value, path, s->target)
                         : get_number(r, value, path, FINITE, s->target);
-        if (rc)
-            break;
+        if (rc) break;
         moved[j].address = address;
         moved[j].key = key;
         moved[j].index = j;
@@ -1343,14 +1265,11 @@ static int read_stages(reader *r, struct fy_node *v, mf_model *m)
     static const char *const keys[] = {"steps", "set"};
     char section[48], path[64];
     int rc = need_list(r, v, "stages", "a list of {steps, set}");
-    if (rc)
-        return rc;
+    if (rc) return rc;
     int n = fy_node_sequence_item_count(v);
-    if (n <= 0)
-        return MF_OK;
+    if (n <= 0) return MF_OK;
     m->stage = calloc((size_t)n, sizeof *m->stage);
-    if (!m->stage)
-        return out_of_memory(r);
+    if (!m->stage) return out_of_memory(r);
     m->nstage = n;
     void *it = NULL;
     struct fy_node *item;
@@ -1358,17 +1277,14 @@ static int read_stages(reader *r, struct fy_node *v, mf_model *m)
         struct fy_node *stage;
         field f[2];
         snprintf(section, sizeof section, "stages.%d", k);
-        if ((rc = value_of(r, item, &stage)))
-            return rc;
-        if (!stage)
-            return fail(r, item, "%s must be a mapping {steps, set} (got null)", section);
+        if ((rc = value_of(r, item, &stage))) return rc;
+        if (!stage) return fail(r, item, "%s must be a mapping {steps, set} (got null)", section);
         if ((rc = need_mapping(r, stage, section, "a mapping {steps, set}")) ||
             (rc = read_fields(r, stage, section, keys, 2, f)))
             return rc;
         m->stage[k].loc = loc_of(stage);
         for (int j = 0; j < 2; j++)
-            if (!f[j].value)
-                return missing(r, stage, &f[j], section, keys[j]);
+            if (!f[j].value) return missing(r, stage, &f[j], section, keys[j]);
         snprintf(path, sizeof path, "%s.steps", section);
         if ((rc = get_int(r, f[0].value, path, 1, MF_MAX_STEPS, &m->stage[k].steps)) ||
             (rc = read_stage_set(r, f[1].value, k, m, &m->stage[k])))
@@ -1379,16 +1295,14 @@ static int read_stages(reader *r, struct fy_node *v, mf_model *m)
 
 static int read_model(reader *r, struct fy_node *root, mf_model *m)
 {
-    static const char *const keys[] = {"title",          "rod",      "ends",   "point_loads",
-                                       "seabed",         "discretization", "analysis",
-                                       "stages",         "output"};
+    static const char *const keys[] = {"title",       "rod",    "ends",
+                                       "point_loads", "seabed", "discretization",
+                                       "analysis",    "stages", "output"};
     enum { TITLE, ROD, ENDS, POINTS, SEABED, DISC, ANALYSIS, STAGES, OUTPUT, NKEYS };
     field f[NKEYS];
     int rc = read_fields(r, root, "", keys, NKEYS, f);
-    if (rc)
-        return rc;
-    if (!f[ROD].value)
-        return missing(r, root, &f[ROD], "", "rod");
+    if (rc) return rc;
+    if (!f[ROD].value) return missing(r, root, &f[ROD], "", "rod");
     if ((f[TITLE].value && (rc = get_string(r, f[TITLE].value, "title", &m->title))) ||
         (rc = read_rod(r, f[ROD].value, m)) ||
         (f[ENDS].value && (rc = read_ends(r, f[ENDS].value, m))) ||
@@ -1402,17 +1316,16 @@ static int read_model(reader *r, struct fy_node *root, mf_model *m)
     return MF_OK;
 }
 
-/* ---- places of dotted paths ------------------------------------------------------------------- */
+/* ---- places of dotted paths -------------------------------------------------------------------
+ */
 
 /* A list index as written in a path: decimal digits, no sign, no leading zero; -1 otherwise. */
 static int path_index(const char *s, size_t len)
 {
-    if (len == 0 || len > 9 || (len > 1 && s[0] == '0'))
-        return -1;
+    if (len == 0 || len > 9 || (len > 1 && s[0] == '0')) return -1;
     int v = 0;
     for (size_t i = 0; i < len; i++) {
-        if (!is_digit(s[i]))
-            return -1;
+        if (!is_digit(s[i])) return -1;
         v = v * 10 + (s[i] - '0');
     }
     return v;
@@ -1425,13 +1338,11 @@ static struct fy_node_pair *find_pair(struct fy_node *map, const char *name, siz
     struct fy_node_pair *pair;
     while ((pair = fy_node_mapping_iterate(map, &it))) {
         struct fy_node *key = fy_node_pair_key(pair);
-        if (key && fy_node_is_alias(key))
-            key = fy_node_resolve_alias(key);
+        if (key && fy_node_is_alias(key)) key = fy_node_resolve_alias(key);
         size_t n;
         if (key && fy_node_is_scalar(key)) {
             const char *s = text_of(key, &n);
-            if (n == len && memcmp(s, name, len) == 0)
-                return pair;
+            if (n == len && memcmp(s, name, len) == 0) return pair;
         }
     }
     return NULL;
@@ -1442,8 +1353,7 @@ static struct fy_node *item_at(struct fy_node *list, int index)
     void *it = NULL;
     struct fy_node *item = NULL;
     for (int i = 0; i <= index; i++)
-        if (!(item = fy_node_sequence_iterate(list, &it)))
-            return NULL;
+        if (!(item = fy_node_sequence_iterate(list, &it))) return NULL;
     return item;
 }
 
@@ -1465,11 +1375,9 @@ static struct fy_node *find_path(reader *r, const char *path)
             int index = path_index(p, len);
             next = index >= 0 ? item_at(node, index) : NULL;
         }
-        if (!next)
-            break;
+        if (!next) break;
         at = next;
-        if (!dot)
-            break;
+        if (!dot) break;
         p = dot + 1;
     }
     return at;
@@ -1502,8 +1410,7 @@ static struct fy_node *stage_entry(reader *r, int k, const char *path)
     struct fy_node *set = at && fy_node_is_alias(at) ? fy_node_resolve_alias(at) : at;
     if (set && fy_node_is_mapping(set)) {
         struct fy_node_pair *pair = find_pair(set, path, strlen(path));
-        if (pair && fy_node_pair_value(pair))
-            at = fy_node_pair_value(pair);
+        if (pair && fy_node_pair_value(pair)) at = fy_node_pair_value(pair);
     }
     return at;
 }
@@ -1523,11 +1430,9 @@ static void locate_in_stage(void *ctx, const char *path, mf_error *err)
 /* Every stage's end state obeys the rules too (the solver moves keys linearly between them). */
 static int check_stage_ends(reader *r, const mf_model *m)
 {
-    if (m->nstage == 0)
-        return MF_OK;
+    if (m->nstage == 0) return MF_OK;
     mf_model *state = mf_model_copy(m);
-    if (!state)
-        return out_of_memory(r);
+    if (!state) return out_of_memory(r);
     int rc = MF_OK;
     for (int k = 0; k < state->nstage && rc == MF_OK; k++) {
         for (int j = 0; j < state->stage[k].nset; j++) {
@@ -1544,11 +1449,9 @@ static int check_stage_ends(reader *r, const mf_model *m)
                 }
                 x[i] = s->target[i];
             }
-            if (rc)
-                break;
+            if (rc) break;
         }
-        if (rc)
-            break;
+        if (rc) break;
         stage_place sp = {r, k};
         rc = mf_model_check(state, r->err, locate_in_stage, &sp);
     }
@@ -1556,7 +1459,8 @@ static int check_stage_ends(reader *r, const mf_model *m)
     return rc;
 }
 
-/* ---- --set ------------------------------------------------------------------------------------ */
+/* ---- --set ------------------------------------------------------------------------------------
+ */
 
 static struct fy_node *made_node(reader *r, struct fy_node *n, int set)
 {
@@ -1571,8 +1475,7 @@ static struct fy_node *made_node(reader *r, struct fy_node *n, int set)
 static int in_stage_set(const char *key, const char *p)
 {
     size_t len = (size_t)(p - key);
-    if (len < 12 || strncmp(key, "stages.", 7) != 0 || strncmp(p - 5, ".set.", 5) != 0)
-        return 0;
+    if (len < 12 || strncmp(key, "stages.", 7) != 0 || strncmp(p - 5, ".set.", 5) != 0) return 0;
     return path_index(key + 7, len - 12) >= 0;
 }
 
@@ -1606,22 +1509,18 @@ static int graft(reader *r, int set, const char *key, size_t keylen, struct fy_n
                 next = fy_node_pair_value(pair);
             } else {
                 next = last ? value : made_step(r, set, key, dot + 1, end);
-                if (!next)
-                    return out_of_memory(r);
+                if (!next) return out_of_memory(r);
                 if (pair) {
                     if (fy_node_pair_set_value(pair, next) != 0) {
-                        if (next != value)
-                            fy_node_free(next);
+                        if (next != value) fy_node_free(next);
                         return out_of_memory(r);
                     }
                 } else {
                     struct fy_node *name =
                         made_node(r, fy_node_create_scalar_copy(r->fyd, p, len), set);
                     if (!name || fy_node_mapping_append(node, name, next) != 0) {
-                        if (name)
-                            fy_node_free(name);
-                        if (next != value)
-                            fy_node_free(next);
+                        if (name) fy_node_free(name);
+                        if (next != value) fy_node_free(next);
                         return out_of_memory(r);
                     }
                 }
@@ -1640,24 +1539,20 @@ static int graft(reader *r, int set, const char *key, size_t keylen, struct fy_n
                 next = item;
             } else {
                 next = last ? value : made_step(r, set, key, dot + 1, end);
-                if (!next)
-                    return out_of_memory(r);
+                if (!next) return out_of_memory(r);
                 int rc = item ? fy_node_sequence_insert_after(node, item, next)
                               : fy_node_sequence_append(node, next);
                 if (rc != 0) {
-                    if (next != value)
-                        fy_node_free(next);
+                    if (next != value) fy_node_free(next);
                     return out_of_memory(r);
                 }
-                if (item && fy_node_sequence_remove(node, item))
-                    fy_node_free(item);
+                if (item && fy_node_sequence_remove(node, item)) fy_node_free(item);
             }
         } else {
             return set_fail(r, set, "%.*s is %s, not a mapping or a list: it has no key '%.*s'",
                             prefix, key, describe(node, got, sizeof got), (int)len, p);
         }
-        if (last)
-            return MF_OK;
+        if (last) return MF_OK;
         at = next;
         p = dot + 1;
     }
@@ -1669,31 +1564,28 @@ static int apply_set(reader *r, int set)
     const char *s = r->sets[set];
     const char *eq = s ? strchr(s, '=') : NULL;
     if (!eq || eq == s)
-        return set_fail(r, set, "--set takes KEY=VALUE: a dotted key and a YAML value, as "
-                                "discretization.nodes=41");
+        return set_fail(r, set,
+                        "--set takes KEY=VALUE: a dotted key and a YAML value, as "
+                        "discretization.nodes=41");
     size_t keylen = (size_t)(eq - s);
     for (const char *p = s; p <= eq; p++)
         if ((p == s || p[-1] == '.') && (*p == '.' || *p == '='))
-            return set_fail(r, set, "'%.*s' is not a dotted key: it has an empty part",
-                            (int)keylen, s);
-    if (!valid_utf8(s, keylen))
-        return set_fail(r, set, "the key is not valid UTF-8");
+            return set_fail(r, set, "'%.*s' is not a dotted key: it has an empty part", (int)keylen,
+                            s);
+    if (!valid_utf8(s, keylen)) return set_fail(r, set, "the key is not valid UTF-8");
     const char *text = eq + 1;
     int rc = screen_text(r, text, strlen(text), set);
-    if (rc)
-        return rc;
+    if (rc) return rc;
     struct fy_node *value = NULL;
-    if ((rc = compose(r, text, strlen(text), set, &value)))
-        return rc;
-    if (!value)
-        return set_fail(r, set, "the value after '=' is empty");
+    if ((rc = compose(r, text, strlen(text), set, &value))) return rc;
+    if (!value) return set_fail(r, set, "the value after '=' is empty");
     rc = graft(r, set, s, keylen, value);
-    if (rc && !fy_node_is_attached(value))
-        fy_node_free(value);
+    if (rc && !fy_node_is_attached(value)) fy_node_free(value);
     return rc;
 }
 
-/* ---- reading ---------------------------------------------------------------------------------- */
+/* ---- reading ----------------------------------------------------------------------------------
+ */
 
 mf_model *mf_model_parse(const char *text, size_t len, const char *name, int nset,
                          const char *const *sets, mf_error *err)
@@ -1714,8 +1606,7 @@ mf_model *mf_model_parse(const char *text, size_t len, const char *name, int nse
         rc = mf_error_at(r.err, MF_EINPUT, r.name, 0, 0, "empty model file");
         goto done;
     }
-    if ((rc = screen_text(&r, text, len, -1)))
-        goto done;
+    if ((rc = screen_text(&r, text, len, -1))) goto done;
     struct fy_diag_cfg dc;
     fy_diag_cfg_default(&dc);
     dc.fp = NULL;
@@ -1727,8 +1618,7 @@ mf_model *mf_model_parse(const char *text, size_t len, const char *name, int nse
         goto done;
     }
     fy_diag_set_collect_errors(r.diag, true);
-    if ((rc = compose(&r, text, len, -1, &root)))
-        goto done;
+    if ((rc = compose(&r, text, len, -1, &root))) goto done;
     if (!root || is_null(root)) {
         rc = mf_error_at(r.err, MF_EINPUT, r.name, 0, 0, "empty model file");
         goto done;
@@ -1741,8 +1631,7 @@ mf_model *mf_model_parse(const char *text, size_t len, const char *name, int nse
     }
     for (int i = 0; i < r.nset && rc == MF_OK; i++)
         rc = apply_set(&r, i);
-    if (rc)
-        goto done;
+    if (rc) goto done;
     if (!(m = malloc(sizeof *m))) {
         rc = out_of_memory(&r);
         goto done;
@@ -1754,14 +1643,11 @@ mf_model *mf_model_parse(const char *text, size_t len, const char *name, int nse
     }
     strcpy(m->source, r.name);
     if ((rc = read_model(&r, fy_document_root(r.fyd), m)) ||
-        (rc = mf_model_check(m, r.err, locate_in_document, &r)) ||
-        (rc = check_stage_ends(&r, m)))
+        (rc = mf_model_check(m, r.err, locate_in_document, &r)) || (rc = check_stage_ends(&r, m)))
         goto done;
 done:
-    if (r.fyd)
-        fy_document_destroy(r.fyd);
-    if (r.diag)
-        fy_diag_destroy(r.diag);
+    if (r.fyd) fy_document_destroy(r.fyd);
+    if (r.diag) fy_diag_destroy(r.diag);
     while (r.origins) {
         origin_block *next = r.origins->next;
         free(r.origins);
@@ -1778,8 +1664,7 @@ done:
 mf_model *mf_model_read(const char *path, int nset, const char *const *sets, mf_error *err)
 {
     mf_error scratch;
-    if (!err)
-        err = &scratch;
+    if (!err) err = &scratch;
     memset(err, 0, sizeof *err);
     const char *name = path ? path : "";
     FILE *f = path ? fopen(path, "rb") : NULL;
@@ -1803,8 +1688,7 @@ mf_model *mf_model_read(const char *path, int nset, const char *const *sets, mf_
         }
         size_t got = fread(text + len, 1, cap - len, f);
         len += got;
-        if (got == 0)
-            break;
+        if (got == 0) break;
     }
     int read_error = ferror(f);
     int saved_errno = errno;
@@ -1828,8 +1712,7 @@ int mf_model_fuzz_one(const uint8_t *data, size_t size)
 {
     mf_error err;
     mf_model *m = mf_model_parse((const char *)data, size, "fuzz", 0, NULL, &err);
-    if (!m)
-        return 0;
+    if (!m) return 0;
     if (mf_model_validate(m, &err) != MF_OK)
         abort(); /* the reader accepted what the rules reject */
     char *written = NULL;
@@ -1840,8 +1723,7 @@ int mf_model_fuzz_one(const uint8_t *data, size_t size)
         fclose(out);
         if (rc == 0) {
             mf_model *back = mf_model_parse(written, length, "fuzz-written", 0, NULL, &err);
-            if (!back)
-                abort(); /* the writer wrote what the reader rejects */
+            if (!back) abort(); /* the writer wrote what the reader rejects */
             mf_model_free(back);
         }
         free(written);

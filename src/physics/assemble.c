@@ -27,10 +27,13 @@ void mf_field_at(const mf_problem *p, const mf_eval *e, const double *U, mf_fiel
         const double *u = U + p->lay.vec_dof[e->trial_slot[j]];
         int value = e->trial_slot[j] % 2 == 0;
         for (int a = 0; a < 4; a++)
-            for (int c = 0; c < d; c++) f->r[a][c] += e->trial[j][a] * (value ? u[c] - ref[c] : u[c]);
+            for (int c = 0; c < d; c++)
+                f->r[a][c] += e->trial[j][a] * (value ? u[c] - ref[c] : u[c]);
     }
-    for (int c = 0; c < d; c++) f->r[0][c] += ref[c];
-    for (int k = 0; k < e->nlam; k++) f->lambda += e->lam[k] * U[p->lay.scal_dof[e->lam_slot[k]]];
+    for (int c = 0; c < d; c++)
+        f->r[0][c] += ref[c];
+    for (int k = 0; k < e->nlam; k++)
+        f->lambda += e->lam[k] * U[p->lay.scal_dof[e->lam_slot[k]]];
 }
 
 /* The table's point q as an mf_eval view is not needed: the loops read the arrays directly. */
@@ -62,21 +65,24 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
                 r2[c] += tr[j][2] * x;
             }
         }
-        for (int c = 0; c < d; c++) r[c] += ref[c];
+        for (int c = 0; c < d; c++)
+            r[c] += ref[c];
         for (int k = 0; k < q->nlam; k++)
             lam += t->lam[q->lam + k] * U[p->lay.scal_dof[t->lam_slot[q->lam + k]]];
         double g, dg;
         if (mf_stretch_law(p->law, p->EA, lam, &g, &dg) != MF_OK) return MF_RETRY;
         double qv[3] = {0, 0, 0};
         const double *ql = p->qload ? p->qload[iq] : p->qconst;
-        for (int c = 0; c < d; c++) qv[c] = lf * ql[c];
+        for (int c = 0; c < d; c++)
+            qv[c] = lf * ql[c];
         double contact = 0.0; /* dq_z/dz = -k in contact */
         if (seabed && r[zc] < zb) {
             qv[zc] += kb * (zb - r[zc]);
             contact = kb;
         }
         double w = q->w, rr = 0.0;
-        for (int c = 0; c < d; c++) rr += r1[c] * r1[c];
+        for (int c = 0; c < d; c++)
+            rr += r1[c] * r1[c];
 
         for (int e = 0; e < q->ntest; e++) {
             int row = p->lay.vec_dof[t->test_slot[q->test + e]];
@@ -87,13 +93,16 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
             for (int j = 0; j < q->ntrial; j++) {
                 int col = p->lay.vec_dof[tslot[j]];
                 double k = w * (EI * tr[j][2] * v[2] + lam * tr[j][1] * v[1]);
-                for (int c = 0; c < d; c++) mf_band_add(J, row + c, col + c, k);
-                if (contact != 0.0) mf_band_add(J, row + zc, col + zc, w * contact * tr[j][0] * v[0]);
+                for (int c = 0; c < d; c++)
+                    mf_band_add(J, row + c, col + c, k);
+                if (contact != 0.0)
+                    mf_band_add(J, row + zc, col + zc, w * contact * tr[j][0] * v[0]);
             }
             for (int k = 0; k < q->nlam; k++) {
                 int col = p->lay.scal_dof[t->lam_slot[q->lam + k]];
                 double a = w * t->lam[q->lam + k] * v[1];
-                for (int c = 0; c < d; c++) mf_band_add(J, row + c, col, a * r1[c]);
+                for (int c = 0; c < d; c++)
+                    mf_band_add(J, row + c, col, a * r1[c]);
             }
         }
         for (int e = 0; e < q->ncon; e++) {
@@ -103,7 +112,8 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
             if (!J) continue;
             for (int j = 0; j < q->ntrial; j++) {
                 int col = p->lay.vec_dof[tslot[j]];
-                for (int c = 0; c < d; c++) mf_band_add(J, row, col + c, mu * r1[c] * tr[j][1]);
+                for (int c = 0; c < d; c++)
+                    mf_band_add(J, row, col + c, mu * r1[c] * tr[j][1]);
             }
             for (int k = 0; k < q->nlam; k++) {
                 int col = p->lay.scal_dof[t->lam_slot[q->lam + k]];
@@ -116,7 +126,8 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
         const mf_eval *e = &p->point_eval[i];
         for (int k = 0; k < e->ntest; k++) {
             int row = p->lay.vec_dof[e->test_slot[k]];
-            for (int c = 0; c < d; c++) R[row + c] -= lf * p->point_force[i][c] * e->test[k][0];
+            for (int c = 0; c < d; c++)
+                R[row + c] -= lf * p->point_force[i][c] * e->test[k][0];
         }
     }
     for (int i = 0; i < p->lay.ndof; i++)
@@ -145,27 +156,32 @@ void mf_apply_ends(const mf_problem *p, const double *U, double *R, mf_band *J,
         if (!b->clamp) continue;
         /* Slope rows: t·R (the stretch stays free), then n_k·r' = 0. */
         double rt = 0.0;
-        for (int c = 0; c < d; c++) rt += b->t[c] * R[srow + c];
+        for (int c = 0; c < d; c++)
+            rt += b->t[c] * R[srow + c];
         if (J) {
             int j0 = srow - p->kl < 0 ? 0 : srow - p->kl;
-            int j1 = srow + d - 1 + p->ku > p->lay.ndof - 1 ? p->lay.ndof - 1
-                                                             : srow + d - 1 + p->ku;
+            int j1 =
+                srow + d - 1 + p->ku > p->lay.ndof - 1 ? p->lay.ndof - 1 : srow + d - 1 + p->ku;
             for (int col = j0; col <= j1; col++) {
                 double v = 0.0;
                 for (int c = 0; c < d; c++) {
                     int row = srow + c;
-                    if (col >= row - J->kl && col <= row + J->ku) v += b->t[c] * *mf_band_at(J, row, col);
+                    if (col >= row - J->kl && col <= row + J->ku)
+                        v += b->t[c] * *mf_band_at(J, row, col);
                 }
                 if (col >= srow - J->kl && col <= srow + J->ku) *mf_band_at(J, srow, col) = v;
             }
-            for (int k = 1; k < d; k++) mf_band_zero_row(J, srow + k);
             for (int k = 1; k < d; k++)
-                for (int c = 0; c < d; c++) *mf_band_at(J, srow + k, srow + c) = b->n[k - 1][c];
+                mf_band_zero_row(J, srow + k);
+            for (int k = 1; k < d; k++)
+                for (int c = 0; c < d; c++)
+                    *mf_band_at(J, srow + k, srow + c) = b->n[k - 1][c];
         }
         R[srow] = rt;
         for (int k = 1; k < d; k++) {
             double v = 0.0;
-            for (int c = 0; c < d; c++) v += b->n[k - 1][c] * U[srow + c];
+            for (int c = 0; c < d; c++)
+                v += b->n[k - 1][c] * U[srow + c];
             R[srow + k] = v;
         }
     }

@@ -33,7 +33,10 @@ double mf_lambda_of_stretch(mf_law law, double EA, double nu)
     return EA * (1.0 - 1.0 / nu);
 }
 
-static int vec_has_y(const double v[3]) { return v[1] != 0.0; }
+static int vec_has_y(const double v[3])
+{
+    return v[1] != 0.0;
+}
 
 int mf_model_is_planar(const mf_model *m)
 {
@@ -59,7 +62,8 @@ double *mf_model_nodes(const mf_model *m)
     if (m->disc.positions) {
         memcpy(s, m->disc.positions, sizeof(double) * (size_t)n);
     } else {
-        for (int i = 0; i < n; i++) s[i] = m->rod.length * (double)i / (double)(n - 1);
+        for (int i = 0; i < n; i++)
+            s[i] = m->rod.length * (double)i / (double)(n - 1);
         s[n - 1] = m->rod.length;
     }
     return s;
@@ -68,21 +72,26 @@ double *mf_model_nodes(const mf_model *m)
 /* Model vector -> component space. */
 static void to_comp(const mf_problem *p, const double v[3], double out[3])
 {
-    for (int c = 0; c < 3; c++) out[c] = c < p->d ? v[p->axis[c]] : 0.0;
+    for (int c = 0; c < 3; c++)
+        out[c] = c < p->d ? v[p->axis[c]] : 0.0;
 }
 
 static void dist_load_at(const mf_model *m, double s, double q[3])
 {
     const mf_dist_load *ld = &m->rod.load;
-    for (int a = 0; a < 3; a++) q[a] = ld->uniform[a];
+    for (int a = 0; a < 3; a++)
+        q[a] = ld->uniform[a];
     if (ld->n > 0) {
         int k = 0;
         if (s <= ld->s[0]) {
-            for (int a = 0; a < 3; a++) q[a] = ld->value[0][a];
+            for (int a = 0; a < 3; a++)
+                q[a] = ld->value[0][a];
         } else if (s >= ld->s[ld->n - 1]) {
-            for (int a = 0; a < 3; a++) q[a] = ld->value[ld->n - 1][a];
+            for (int a = 0; a < 3; a++)
+                q[a] = ld->value[ld->n - 1][a];
         } else {
-            while (k + 1 < ld->n - 1 && ld->s[k + 1] <= s) k++;
+            while (k + 1 < ld->n - 1 && ld->s[k + 1] <= s)
+                k++;
             double t = (s - ld->s[k]) / (ld->s[k + 1] - ld->s[k]);
             for (int a = 0; a < 3; a++)
                 q[a] = (1 - t) * ld->value[k][a] + t * ld->value[k + 1][a];
@@ -113,7 +122,8 @@ static void normals(int d, const double t[3], double n[2][3])
         len += n[0][a] * n[0][a];
     }
     len = sqrt(len);
-    for (int a = 0; a < 3; a++) n[0][a] /= len;
+    for (int a = 0; a < 3; a++)
+        n[0][a] /= len;
     n[1][0] = t[1] * n[0][2] - t[2] * n[0][1];
     n[1][1] = t[2] * n[0][0] - t[0] * n[0][2];
     n[1][2] = t[0] * n[0][1] - t[1] * n[0][0];
@@ -134,9 +144,11 @@ static void build_end(mf_problem *p, const mf_end *e, int node)
         b->clamp = 1;
         to_comp(p, e->tangent, b->t);
         double len = 0.0;
-        for (int c = 0; c < p->d; c++) len += b->t[c] * b->t[c];
+        for (int c = 0; c < p->d; c++)
+            len += b->t[c] * b->t[c];
         len = sqrt(len);
-        for (int c = 0; c < p->d; c++) b->t[c] /= len;
+        for (int c = 0; c < p->d; c++)
+            b->t[c] /= len;
         normals(p->d, b->t, b->n);
     }
 }
@@ -187,13 +199,15 @@ int mf_problem_refresh(mf_problem *p, mf_error *err)
     p->law = m->rod.law;
     double total[3] = {0, 0, 0};
     if (m->rod.load.n > 0) {
-        if (!p->qload) p->qload = malloc(sizeof(double[3]) * (size_t)(p->table.nq > 0 ? p->table.nq : 1));
+        if (!p->qload)
+            p->qload = malloc(sizeof(double[3]) * (size_t)(p->table.nq > 0 ? p->table.nq : 1));
         if (!p->qload) return mf_error_set(err, MF_ENOMEM, "out of memory");
         for (int q = 0; q < p->table.nq; q++) {
             double v[3];
             dist_load_at(m, p->table.q[q].s, v);
             to_comp(p, v, p->qload[q]);
-            for (int a = 0; a < 3; a++) total[a] += fabs(v[a]) * p->table.q[q].w;
+            for (int a = 0; a < 3; a++)
+                total[a] += fabs(v[a]) * p->table.q[q].w;
         }
     } else {
         double v[3];
@@ -201,7 +215,8 @@ int mf_problem_refresh(mf_problem *p, mf_error *err)
         p->qload = NULL;
         dist_load_at(m, 0.0, v);
         to_comp(p, v, p->qconst);
-        for (int a = 0; a < 3; a++) total[a] += fabs(v[a]) * p->L;
+        for (int a = 0; a < 3; a++)
+            total[a] += fabs(v[a]) * p->L;
     }
     build_end(p, &m->start, 0);
     build_end(p, &m->end, p->basis->nnodes - 1);
@@ -216,19 +231,22 @@ int mf_problem_refresh(mf_problem *p, mf_error *err)
             s = i == m->npoint ? 0.0 : p->L;
             memcpy(f, e->force, sizeof f);
         }
-        for (int a = 0; a < 3; a++) total[a] += fabs(f[a]);
+        for (int a = 0; a < 3; a++)
+            total[a] += fabs(f[a]);
         to_comp(p, f, p->point_force[i]);
         /* The piece on the inner side of an end, else the point itself picks the support. */
         double ref = s;
         if (s <= 0.0) ref = 0.25 * (p->basis->node_s[1] - p->basis->node_s[0]);
         if (s >= p->L) ref = p->L - 0.25 * (p->L - p->basis->node_s[p->basis->nnodes - 2]);
         rc = p->basis->eval(p->basis, s, ref, &p->point_eval[i]);
-        if (rc != MF_OK) return mf_error_set(err, MF_EINPUT, "shape functions singular at s = %g", s);
+        if (rc != MF_OK)
+            return mf_error_set(err, MF_EINPUT, "shape functions singular at s = %g", s);
     }
     double scale = sqrt(total[0] * total[0] + total[1] * total[1] + total[2] * total[2]);
     double bend = p->EI / (p->L * p->L);
     p->load_scale = scale > bend ? scale : bend;
-    if (!(p->load_scale > 0.0)) p->load_scale = isfinite(p->EA) ? p->EA : 1.0; /* displacement only */
+    if (!(p->load_scale > 0.0))
+        p->load_scale = isfinite(p->EA) ? p->EA : 1.0; /* displacement only */
     return MF_OK;
 }
 

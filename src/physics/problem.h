@@ -8,12 +8,12 @@
 #include "model/model.h"
 
 typedef struct {
-    int node;        /* 0 or nnodes-1 */
-    unsigned fixed;  /* held components, bits in component space */
-    double target[3];/* held position, component space */
+    int node;         /* 0 or nnodes-1 */
+    unsigned fixed;   /* held components, bits in component space */
+    double target[3]; /* held position, component space */
     int clamp;
     double t[3], n[2][3]; /* clamp frame: tangent direction and its normals (d-1 of them) */
-    double force[3]; /* applied end force, component space, full value */
+    double force[3];      /* applied end force, component space, full value */
 } mf_end_bc;
 
 typedef struct {
@@ -25,11 +25,11 @@ typedef struct {
     mf_basis *basis;
     mf_table table;
     mf_layout lay;
-    int kl, ku;        /* band of the tangent */
-    double (*qload)[3];/* [nq] distributed load at each quadrature point, full value; NULL when
-                          it is uniform: qconst */
+    int kl, ku;         /* band of the tangent */
+    double (*qload)[3]; /* [nq] distributed load at each quadrature point, full value; NULL when
+                           it is uniform: qconst */
     double qconst[3];
-    int npoint;        /* point loads (their test functions at s_p) */
+    int npoint; /* point loads (their test functions at s_p) */
     mf_eval *point_eval;
     double (*point_force)[3];
     mf_end_bc end[2];

@@ -55,16 +55,16 @@ void mf_band_zero_row(mf_band *A, int i)
 {
     int j0 = i - A->kl < 0 ? 0 : i - A->kl;
     int j1 = i + A->ku > A->n - 1 ? A->n - 1 : i + A->ku;
-    for (int j = j0; j <= j1; j++) *mf_band_at(A, i, j) = 0.0;
+    for (int j = j0; j <= j1; j++)
+        *mf_band_at(A, i, j) = 0.0;
 }
 
 int mf_band_factor(mf_band *A, double *rcond)
 {
     double rowcnd, colcnd, amax;
     /* dgbequ reads the band at row offset ku of the factor storage: the matrix starts at kl. */
-    lapack_int info = LAPACKE_dgbequ_work(LAPACK_COL_MAJOR, A->n, A->n, A->kl, A->ku,
-                                          A->ab + A->kl, A->ldab, A->r, A->c, &rowcnd, &colcnd,
-                                          &amax);
+    lapack_int info = LAPACKE_dgbequ_work(LAPACK_COL_MAJOR, A->n, A->n, A->kl, A->ku, A->ab + A->kl,
+                                          A->ldab, A->r, A->c, &rowcnd, &colcnd, &amax);
     if (info != 0) {
         if (rcond) *rcond = 0.0;
         return (int)info;
@@ -72,10 +72,10 @@ int mf_band_factor(mf_band *A, double *rcond)
     for (int j = 0; j < A->n; j++) {
         int i0 = j - A->ku < 0 ? 0 : j - A->ku;
         int i1 = j + A->kl > A->n - 1 ? A->n - 1 : j + A->kl;
-        for (int i = i0; i <= i1; i++) *mf_band_at(A, i, j) *= A->r[i] * A->c[j];
+        for (int i = i0; i <= i1; i++)
+            *mf_band_at(A, i, j) *= A->r[i] * A->c[j];
     }
-    info = LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, A->n, A->n, A->kl, A->ku, A->ab, A->ldab,
-                               A->ipiv);
+    info = LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, A->n, A->n, A->kl, A->ku, A->ab, A->ldab, A->ipiv);
     if (info != 0) {
         if (rcond) *rcond = 0.0;
         return (int)info;
@@ -99,9 +99,11 @@ int mf_band_factor(mf_band *A, double *rcond)
 
 int mf_band_solve(mf_band *A, double *b)
 {
-    for (int i = 0; i < A->n; i++) b[i] *= A->r[i];
+    for (int i = 0; i < A->n; i++)
+        b[i] *= A->r[i];
     lapack_int info = LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', A->n, A->kl, A->ku, 1, A->ab,
                                           A->ldab, A->ipiv, b, A->n);
-    for (int i = 0; i < A->n; i++) b[i] *= A->c[i];
+    for (int i = 0; i < A->n; i++)
+        b[i] *= A->c[i];
     return (int)info;
 }

@@ -7,7 +7,7 @@
 
 typedef struct {
     int n, kl, ku, ldab;
-    double *ab;  /* ldab x n, column-major; A(i,j) at ab[(kl+ku+i-j) + j*ldab] */
+    double *ab; /* ldab x n, column-major; A(i,j) at ab[(kl+ku+i-j) + j*ldab] */
     int *ipiv;
     double *work;
     int *iwork;

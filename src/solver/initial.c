@@ -6,7 +6,10 @@
 #include <math.h>
 #include <string.h>
 
-static int fully_held(const mf_end *e) { return e->has_position && (e->fixed & 7u) == 7u; }
+static int fully_held(const mf_end *e)
+{
+    return e->has_position && (e->fixed & 7u) == 7u;
+}
 
 /* The vertical distributed load the catenary carries: weight less the load's z component. */
 static double line_weight(const mf_model *m)
@@ -68,7 +71,8 @@ static int straight(const mf_problem *p, const mf_model *m, double *U, mf_error 
         len = sqrt(len);
     }
     if (len > 1e-9 * L) {
-        for (int c = 0; c < 3; c++) u[c] = chord[c] / len;
+        for (int c = 0; c < 3; c++)
+            u[c] = chord[c] / len;
         if (fully_held(a) && fully_held(b)) nu = len / L;
     } else if (a->has_tangent) {
         memcpy(u, a->tangent, sizeof u);
@@ -81,7 +85,8 @@ static int straight(const mf_problem *p, const mf_model *m, double *U, mf_error 
     if (a->has_position) {
         memcpy(origin, a->position, sizeof origin);
     } else if (b->has_position) {
-        for (int c = 0; c < 3; c++) origin[c] = b->position[c] - L * nu * u[c];
+        for (int c = 0; c < 3; c++)
+            origin[c] = b->position[c] - L * nu * u[c];
     } else {
         return mf_error_set(err, MF_EINPUT,
                             "the rod is held nowhere: give ends.start or ends.end a position");
@@ -109,9 +114,7 @@ static double catenary_lambda(const void *ctx, double s)
     double x, z, T;
     mf_catenary_eval(c, s, &x, &z, &T);
     /* For a cable T = λν. */
-    double nu = isinf(c->EA) ? 1.0
-                : c->law == MF_LAW_GARRETT ? 0.0
-                                           : 1.0 + T / c->EA;
+    double nu = isinf(c->EA) ? 1.0 : c->law == MF_LAW_GARRETT ? 0.0 : 1.0 + T / c->EA;
     if (c->law == MF_LAW_GARRETT && !isinf(c->EA)) {
         /* T = EA ν (ν² - 1)/2: Newton from ν = 1. */
         nu = 1.0;
@@ -131,8 +134,8 @@ static int catenary(const mf_problem *p, const mf_model *m, double lf1, double *
     double eh[3] = {dx / X, dy / X, 0.0};
     double w = lf1 * line_weight(m), flip = w < 0 ? -1.0 : 1.0; /* a buoyant line arches up */
     cat_ctx ctx;
-    if (w == 0.0 || mf_catenary_solve(m->rod.length, fabs(w), m->rod.EA, m->rod.law, X, flip * Z,
-                                      &ctx.c) != 0)
+    if (w == 0.0 ||
+        mf_catenary_solve(m->rod.length, fabs(w), m->rod.EA, m->rod.law, X, flip * Z, &ctx.c) != 0)
         return straight(p, m, U, err);
     for (int j = 0; j < p->basis->nnodes; j++) {
         double s = p->basis->node_s[j], x, z, T;

@@ -50,20 +50,23 @@ static void row_scales(mf_solver *s)
             s->rowscale[p->lay.vec_dof[2 * j + 1] + c] = 1.0 / (F * h);
         }
     }
-    for (int k = 0; k < p->basis->nscal; k++) s->rowscale[p->lay.scal_dof[k]] = K / h;
+    for (int k = 0; k < p->basis->nscal; k++)
+        s->rowscale[p->lay.scal_dof[k]] = K / h;
     for (int j = 0; j < n; j++)
         for (int c = 0; c < d; c++) {
             s->colscale[p->lay.vec_dof[2 * j] + c] = 1.0 / p->L;
             s->colscale[p->lay.vec_dof[2 * j + 1] + c] = 1.0;
         }
-    for (int k = 0; k < p->basis->nscal; k++) s->colscale[p->lay.scal_dof[k]] = 1.0 / F;
+    for (int k = 0; k < p->basis->nscal; k++)
+        s->colscale[p->lay.scal_dof[k]] = 1.0 / F;
     /* End-condition rows: positions over L, clamp normals as they are. */
     for (int e = 0; e < 2; e++) {
         const mf_end_bc *b = &p->end[e];
         for (int c = 0; c < d; c++)
             if (b->fixed & (1u << c)) s->rowscale[p->lay.vec_dof[2 * b->node] + c] = 1.0 / p->L;
         if (b->clamp)
-            for (int k = 1; k < d; k++) s->rowscale[p->lay.vec_dof[2 * b->node + 1] + k] = 1.0;
+            for (int k = 1; k < d; k++)
+                s->rowscale[p->lay.vec_dof[2 * b->node + 1] + k] = 1.0;
     }
 }
 
@@ -137,8 +140,8 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
         *residual = norm;
         if (norm <= tol) return MF_OK;
         if (it > maxit) {
-            snprintf(why, whylen, "Newton did not converge in %d iterations (residual %.3g)",
-                     maxit, norm);
+            snprintf(why, whylen, "Newton did not converge in %d iterations (residual %.3g)", maxit,
+                     norm);
             return MF_RETRY;
         }
         double rcond;
@@ -152,7 +155,8 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
                      rcond, where);
             return MF_ESINGULAR;
         }
-        for (int i = 0; i < n; i++) s->dU[i] = -s->R[i];
+        for (int i = 0; i < n; i++)
+            s->dU[i] = -s->R[i];
         mf_band_solve(&s->J, s->dU);
         /* Deuflhard's restricted monotonicity test, invariant under the scaling of the
          * equations: the simplified Newton correction J^-1 R(U + alpha dU), with the factors
@@ -160,11 +164,13 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
         double n0 = step_norm(s, s->dU), alpha = 1.0, n1 = INFINITY;
         int accepted = 0;
         for (int ls = 0; ls < 12; ls++) {
-            for (int i = 0; i < n; i++) s->Ut[i] = s->U[i] + alpha * s->dU[i];
+            for (int i = 0; i < n; i++)
+                s->Ut[i] = s->U[i] + alpha * s->dU[i];
             rc = evaluate(s, s->Ut, lf, s->R, NULL, NULL);
             if (rc == MF_OK) {
                 double rn = mf_solver_residual_norm(s, s->R);
-                for (int i = 0; i < n; i++) s->Ut2[i] = -s->R[i];
+                for (int i = 0; i < n; i++)
+                    s->Ut2[i] = -s->R[i];
                 mf_band_solve(&s->J, s->Ut2);
                 n1 = step_norm(s, s->Ut2);
                 if (isfinite(n1) && (n1 <= (1.0 - 0.25 * alpha) * n0 || rn <= tol)) {
@@ -247,14 +253,16 @@ int mf_solver_fields(mf_solver *s, int n, const double *at, mf_fields *f)
             int I = mf_interval(nn, sn, si);
             first = i;
             count = 1;
-            while (count < CHUNK && i + count < n && mf_interval(nn, sn, at[i + count]) == I) count++;
+            while (count < CHUNK && i + count < n && mf_interval(nn, sn, at[i + count]) == I)
+                count++;
             int rc;
             double ref = 0.5 * (sn[I] + sn[I + 1]);
             if (p->basis->eval_piece) {
                 rc = p->basis->eval_piece(p->basis, count, at + first, ref, ev);
             } else {
                 rc = MF_OK;
-                for (int k = 0; k < count && rc == MF_OK; k++) rc = eval_inside(p->basis, at[first + k], &ev[k]);
+                for (int k = 0; k < count && rc == MF_OK; k++)
+                    rc = eval_inside(p->basis, at[first + k], &ev[k]);
             }
             if (rc != MF_OK) {
                 free(ev);
@@ -320,16 +328,19 @@ static int record(mf_solver *s, int stage, int step, double lf, int iterations, 
     int rc = evaluate(s, s->U, lf, s->R, NULL, reaction);
     if (rc != MF_OK) return MF_EINTERNAL;
     for (int e = 0; e < 2; e++)
-        for (int c = 0; c < 3; c++) st->reaction[e][c] = 0.0;
+        for (int c = 0; c < 3; c++)
+            st->reaction[e][c] = 0.0;
     for (int e = 0; e < 2; e++)
-        for (int c = 0; c < s->p.d; c++) st->reaction[e][s->p.axis[c]] = reaction[e][c];
+        for (int c = 0; c < s->p.d; c++)
+            st->reaction[e][s->p.axis[c]] = reaction[e][c];
     rc = mf_solver_fields(s, s->p.basis->nnodes, s->p.basis->node_s, &st->nodes);
     if (rc != MF_OK) return rc;
     int ns = s->m->output.samples;
     if (ns >= 2) {
         double *at = malloc(sizeof(double) * (size_t)ns);
         if (!at) return MF_ENOMEM;
-        for (int i = 0; i < ns; i++) at[i] = s->p.L * (double)i / (double)(ns - 1);
+        for (int i = 0; i < ns; i++)
+            at[i] = s->p.L * (double)i / (double)(ns - 1);
         rc = mf_solver_fields(s, ns, at, &st->samples);
         free(at);
         if (rc != MF_OK) return rc;
@@ -361,8 +372,8 @@ static int apply_path(mf_solver *s, const mf_path *pa, double tau, double *lf, m
         *lf = tau;
         for (int e = 0; e < 2; e++)
             for (int c = 0; c < 3; c++)
-                s->p.end[e].target[c] =
-                    pa->start_target[e][c] + tau * (pa->final_target[e][c] - pa->start_target[e][c]);
+                s->p.end[e].target[c] = pa->start_target[e][c] +
+                                        tau * (pa->final_target[e][c] - pa->start_target[e][c]);
         return MF_OK;
     }
     *lf = 1.0;
@@ -373,7 +384,8 @@ static int apply_path(mf_solver *s, const mf_path *pa, double tau, double *lf, m
         int cnt = 0;
         double *x = mf_model_numeric(s->m, set->path, &cnt);
         if (!x || cnt != set->n) return mf_error_set(err, MF_EINTERNAL, "stage key %s", set->path);
-        for (int i = 0; i < cnt; i++) x[i] = v0[i] + tau * (set->target[i] - v0[i]);
+        for (int i = 0; i < cnt; i++)
+            x[i] = v0[i] + tau * (set->target[i] - v0[i]);
         v0 += cnt;
     }
     if (s->m->rod.length != L_old && s->m->disc.positions)
@@ -393,8 +405,8 @@ static int apply_path(mf_solver *s, const mf_path *pa, double tau, double *lf, m
 
 /* One recorded step: Newton from the last converged state at tau0 to tau1, cut back on failure
  * down to min_increment of the step. */
-static int advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double tau0,
-                   double tau1, mf_error *err)
+static int advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double tau0, double tau1,
+                   mf_error *err)
 {
     int n = s->p.lay.ndof;
     double *Usave = malloc(sizeof(double) * (size_t)n);
@@ -508,7 +520,8 @@ int mf_solver_run(mf_solver *s, mf_error *err)
         int row = s->p.lay.vec_dof[2 * b->node];
         for (int c = 0; c < 3; c++) {
             pa.final_target[e][c] = b->target[c];
-            pa.start_target[e][c] = c < s->p.d && (b->fixed & (1u << c)) ? s->U[row + c] : b->target[c];
+            pa.start_target[e][c] =
+                c < s->p.d && (b->fixed & (1u << c)) ? s->U[row + c] : b->target[c];
         }
     }
     int nsteps = s->m->analysis.steps, rc = MF_OK;
@@ -517,19 +530,21 @@ int mf_solver_run(mf_solver *s, mf_error *err)
     for (int g = 0; g < s->m->nstage && rc == MF_OK; g++) {
         const mf_stage *st = &s->m->stage[g];
         int total = 0;
-        for (int k = 0; k < st->nset; k++) total += st->set[k].n;
+        for (int k = 0; k < st->nset; k++)
+            total += st->set[k].n;
         double *v0 = malloc(sizeof(double) * (size_t)(total > 0 ? total : 1));
         if (!v0) return MF_ENOMEM;
         double *p = v0;
         for (int k = 0; k < st->nset; k++) {
             int cnt = 0;
             double *x = mf_model_numeric(s->m, st->set[k].path, &cnt);
-            for (int i = 0; i < cnt && x; i++) *p++ = x[i];
+            for (int i = 0; i < cnt && x; i++)
+                *p++ = x[i];
         }
         mf_path ps = {.stage = g + 1, .st = st, .start_values = v0};
         for (int k = 1; k <= st->steps && rc == MF_OK; k++)
-            rc = advance(s, &ps, k, st->steps, (double)(k - 1) / st->steps,
-                         (double)k / st->steps, err);
+            rc = advance(s, &ps, k, st->steps, (double)(k - 1) / st->steps, (double)k / st->steps,
+                         err);
         free(v0);
     }
     if (rc != MF_OK) s->converged = 0;

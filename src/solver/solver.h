@@ -14,7 +14,7 @@ typedef struct {
 } mf_fields;
 
 typedef struct {
-    int stage, step;       /* stage 0: the static load steps */
+    int stage, step; /* stage 0: the static load steps */
     double load_factor;
     int iterations;        /* Newton iterations, all sub-steps included */
     int cutbacks;          /* sub-steps that failed and were retried smaller */
@@ -34,20 +34,20 @@ typedef void (*mf_progress_fn)(void *ctx, int stage, int step, int nsteps, int i
                                double residual, int done);
 
 typedef struct mf_solver {
-    mf_model *m;           /* own copy: the values in force now */
+    mf_model *m; /* own copy: the values in force now */
     mf_problem p;
     double *U, *R, *dU, *Ut;
-    double *rowscale;      /* residual norm scale of each row */
-    double *colscale;      /* unknown scale of each column (step norms) */
+    double *rowscale; /* residual norm scale of each row */
+    double *colscale; /* unknown scale of each column (step norms) */
     double *Ut2;
     mf_band J;
     int nstep, cstep;
     mf_step *steps;
-    int converged;         /* every step so far converged */
+    int converged; /* every step so far converged */
     mf_failure failure;
     mf_progress_fn progress;
     void *progress_ctx;
-    double min_increment;  /* smallest load-factor sub-step, as a fraction of a step */
+    double min_increment; /* smallest load-factor sub-step, as a fraction of a step */
     int total_iterations;
     double newton_seconds; /* wall time spent in Newton iterations (benchmarks) */
 } mf_solver;
