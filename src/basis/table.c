@@ -39,8 +39,12 @@ mf_basis *mf_basis_create(const mf_model *m, int n, const double *node_s, mf_err
     switch (m->disc.method) {
     case MF_METHOD_LRPIM:
         return mf_basis_lrpim(m, n, node_s, err);
+    case MF_METHOD_FEM:
+        return mf_basis_fem(m, n, node_s, err);
     default:
-        mf_error_set(err, MF_EINPUT, "discretization.method: this method is not available yet");
+        mf_error_set(err, MF_EINPUT,
+                     "discretization.method: rpim is not available yet (planned: a Galerkin RPIM "
+                     "on background cells); use lrpim or fem");
         return NULL;
     }
 }

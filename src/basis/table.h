@@ -53,6 +53,7 @@ void mf_basis_free(mf_basis *b);
 
 /* Backends. */
 mf_basis *mf_basis_lrpim(const mf_model *m, int n, const double *node_s, mf_error *err);
+mf_basis *mf_basis_fem(const mf_model *m, int n, const double *node_s, mf_error *err);
 
 /* Allocates the common part of a basis (node positions copied, nscal slots). */
 mf_basis *mf_basis_alloc(int n, const double *node_s, int nscal);
