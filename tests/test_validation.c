@@ -6,6 +6,7 @@
 #include "support.h"
 
 #include "analytic/analytic.h"
+#include "io/result.h"
 #include "model/model.h"
 #include "solver/solver.h"
 
@@ -356,6 +357,42 @@ static void stages_should_move_the_support_and_pay_out_line_onto_the_catenary(vo
     mf_solver_free(s);
 }
 
+/* ---- a line resting on a flat frictionless seabed (FORMULATION §13.3) ------------------------ */
+
+/* Anchor on the seabed, fairlead above; EI = 0, a stiff penalty seabed. The start is the analytic
+ * laid catenary (src/solver/initial.c), the answer the discrete equilibrium with penalty contact.
+ * The seabed pushes only vertically, so the horizontal reactions balance exactly. At 121 nodes
+ * the fairlead tension is within 1e-5 and the touchdown within 1 % of the length; the touchdown
+ * is less sharp than the reactions because the curvature jumps there (EI = 0), which a
+ * high-order interpolant resolves only with nodes graded toward it. */
+static void laid_line_should_match_the_catenary_on_a_frictionless_seabed(void **state)
+{
+    (void)state;
+    const char *yaml = "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
+                       "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
+                       "seabed: {z: 0, stiffness: 1.0e7}\n"
+                       "discretization: {nodes: 121}\n"
+                       "analysis: {steps: 2}\n"
+                       "output: {samples: 601}\n";
+    mf_solver *s = solve_text(yaml);
+    mf_catenary_laid ref;
+    assert_int_equal(mf_catenary_laid_solve(150, 100, 1e7, 120, 50, &ref), 0);
+    const mf_step *st = last_step(s);
+    double TF = hypot(ref.H, ref.VF), tf = hypot(st->reaction[1][0], st->reaction[1][2]);
+    print_message("laid line, 121 nodes: fairlead tension %.6f (analytic %.6f), H %.6f (%.6f)\n",
+                  tf, TF, st->reaction[1][0], ref.H);
+    mf_assert_rel(tf, TF, 1e-5, 1.0, "fairlead tension");
+    mf_assert_rel(st->reaction[1][0], ref.H, 1e-4, 1.0, "horizontal tension");
+    mf_assert_close(st->reaction[0][0] + st->reaction[1][0], 0.0, 1e-8 * TF,
+                    "horizontal reactions balance (frictionless seabed)");
+    double td[8];
+    int ntd = mf_touchdowns(&st->samples, 0.0, 100 / 1.0e7, 150 / 120.0, td, 8);
+    assert_int_equal(ntd, 1);
+    print_message("touchdown s = %.4f (analytic %.4f)\n", td[0], ref.LB);
+    mf_assert_close(td[0], ref.LB, 0.01 * 150, "touchdown");
+    mf_solver_free(s);
+}
+
 /* ---- convergence order ---------------------------------------------------------------------- */
 
 static double order(double e1, double e2, int n1, int n2)
@@ -404,6 +441,7 @@ int main(void)
         cmocka_unit_test(catenary_with_garrett_law_should_match_its_own_reference),
         cmocka_unit_test(clamp_should_leave_the_stretch_free_on_a_hanging_riser),
         cmocka_unit_test(stages_should_move_the_support_and_pay_out_line_onto_the_catenary),
+        cmocka_unit_test(laid_line_should_match_the_catenary_on_a_frictionless_seabed),
         cmocka_unit_test(errors_should_fall_at_sixth_order_under_refinement),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

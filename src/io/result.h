@@ -32,6 +32,10 @@ int mf_write_atomic(const char *path, int (*write)(void *ctx, FILE *f), void *ct
 
 #endif
 
-/* Where the rod meets the seabed level zb along fields (linear between points): up to max
- * arc lengths into td; returns the count. */
-int mf_touchdowns(const mf_fields *f, double zb, double *td, int max);
+/* Where the rod comes into or out of contact with the seabed at level zb along fields (linear
+ * between points; in contact within `resting`, the laid line's penetration w/k, above zb;
+ * lift-offs shorter than `gap` ignored): up to max arc lengths into td; returns the count. */
+int mf_touchdowns(const mf_fields *f, double zb, double resting, double gap, double *td, int max);
+
+/* The penetration w/k at which a laid line rests on the model's seabed (0 without one). */
+double mf_resting_penetration(const mf_model *m);

@@ -75,10 +75,19 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
         const double *ql = p->qload ? p->qload[iq] : p->qconst;
         for (int c = 0; c < d; c++)
             qv[c] = lf * ql[c];
-        double contact = 0.0; /* dq_z/dz = -k in contact */
+        double contact = 0.0; /* -dq_z/dz of the seabed's reaction */
         if (seabed && r[zc] < zb) {
-            qv[zc] += kb * (zb - r[zc]);
-            contact = kb;
+            /* Penalty k * pen, its kink rounded over the band delta (C1): k pen^2 / (2 delta)
+             * below it, k (pen - delta/2) beyond, so that Newton sees a continuous stiffness as
+             * points touch down or lift off. */
+            double pen = zb - r[zc], delta = p->seabed_band;
+            if (pen < delta) {
+                qv[zc] += kb * pen * pen / (2 * delta);
+                contact = kb * pen / delta;
+            } else {
+                qv[zc] += kb * (pen - 0.5 * delta);
+                contact = kb;
+            }
         }
         double w = q->w, rr = 0.0;
         for (int c = 0; c < d; c++)

@@ -247,6 +247,12 @@ int mf_problem_refresh(mf_problem *p, mf_error *err)
     p->load_scale = scale > bend ? scale : bend;
     if (!(p->load_scale > 0.0))
         p->load_scale = isfinite(p->EA) ? p->EA : 1.0; /* displacement only */
+    /* A tenth of the static penetration of the line's weight, w / k. */
+    p->seabed_band = 0.0;
+    if (m->seabed.present) {
+        double w = fabs(m->rod.weight - m->rod.load.uniform[2]);
+        p->seabed_band = w > 0 ? 0.1 * w / m->seabed.stiffness : 1e-9 * p->L;
+    }
     return MF_OK;
 }
 

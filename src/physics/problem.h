@@ -34,6 +34,7 @@ typedef struct {
     double (*point_force)[3];
     mf_end_bc end[2];
     double load_scale; /* the force scale of the residual norm */
+    double seabed_band; /* penetration over which the seabed's reaction is rounded */
 } mf_problem;
 
 /* Builds the problem of model m (borrowed until mf_problem_free) on its node set. */

@@ -126,8 +126,60 @@ static double catenary_lambda(const void *ctx, double s)
     return T / nu;
 }
 
+/* A line anchored on the seabed and rising to a fairlead (FORMULATION §13.3): the laid length
+ * LB flat on the seabed, the rest a catenary leaving it horizontally. Returns 0 when it applies:
+ * one end on the seabed, the other above, and a laid length in the solution. */
+static int laid_catenary(const mf_problem *p, const mf_model *m, double w, double *U)
+{
+    if (!m->seabed.present || !(w > 0)) return -1;
+    double zb = m->seabed.z, L = m->rod.length, tol = 1e-6 * L;
+    int from_start = m->start.position[2] <= zb + tol && m->end.position[2] > zb + tol;
+    int from_end = m->end.position[2] <= zb + tol && m->start.position[2] > zb + tol;
+    if (!from_start && !from_end) return -1;
+    const double *A = from_start ? m->start.position : m->end.position;
+    const double *B = from_start ? m->end.position : m->start.position;
+    double dx = B[0] - A[0], dy = B[1] - A[1], X = sqrt(dx * dx + dy * dy), Z = B[2] - zb;
+    if (!(X > tol)) return -1;
+    double EA = isinf(m->rod.EA) ? INFINITY : m->rod.EA;
+    mf_catenary_laid laid;
+    if (mf_catenary_laid_solve(L, w, EA, X, Z, &laid) != 0 || !(laid.LB > 0)) return -1;
+    double eh[3] = {dx / X, dy / X, 0.0}, H = laid.H, nuH = isinf(EA) ? 1.0 : 1.0 + H / EA;
+    mf_catenary span = {.L0 = L - laid.LB, .w = w, .EA = EA, .law = MF_LAW_HOOKE, .H = H, .Va = 0};
+    double pen = w / m->seabed.stiffness;
+    for (int j = 0; j < p->basis->nnodes; j++) {
+        double s = p->basis->node_s[j], sa = from_start ? s : L - s; /* from the anchor */
+        double r[3], r1[3], T, V, x, z;
+        if (sa <= laid.LB) {
+            x = sa * nuH;
+            z = zb - pen - A[2];
+            T = H;
+            V = 0.0;
+        } else {
+            mf_catenary_eval(&span, sa - laid.LB, &x, &z, &T);
+            x += laid.x_touchdown;
+            z += zb - A[2];
+            V = w * (sa - laid.LB);
+        }
+        double nu = isinf(EA) ? 1.0 : 1.0 + T / EA, dir = from_start ? 1.0 : -1.0;
+        for (int c = 0; c < 3; c++) {
+            r[c] = A[c] + x * eh[c];
+            r1[c] = dir * nu * H / T * eh[c];
+        }
+        r[2] = A[2] + z;
+        r1[2] = dir * nu * V / T;
+        put_node(p, U, j, r, r1);
+    }
+    for (int k = 0; k < p->basis->nscal; k++) {
+        double s = p->basis->scal_s[k], sa = from_start ? s : L - s;
+        double T = sa <= laid.LB ? H : hypot(H, w * (sa - laid.LB));
+        U[p->lay.scal_dof[k]] = isinf(EA) ? T : T / (1.0 + T / EA);
+    }
+    return 0;
+}
+
 static int catenary(const mf_problem *p, const mf_model *m, double lf1, double *U, mf_error *err)
 {
+    if (laid_catenary(p, m, lf1 * line_weight(m), U) == 0) return MF_OK;
     const double *A = m->start.position, *B = m->end.position;
     double dx = B[0] - A[0], dy = B[1] - A[1], Z = B[2] - A[2];
     double X = sqrt(dx * dx + dy * dy);
@@ -151,6 +203,13 @@ static int catenary(const mf_problem *p, const mf_model *m, double lf1, double *
         }
         r[2] = A[2] + flip * z;
         r1[2] = flip * nu * V / T;
+        /* A line hanging through the seabed starts on it instead: laid flat, same stretch. */
+        if (m->seabed.present && r[2] < m->seabed.z) {
+            double len = sqrt(r1[0] * r1[0] + r1[1] * r1[1] + r1[2] * r1[2]);
+            r[2] = m->seabed.z - w / m->seabed.stiffness; /* resting on it: penetration w/k */
+            for (int c = 0; c < 2; c++) r1[c] = len * eh[c];
+            r1[2] = 0.0;
+        }
         put_node(p, U, j, r, r1);
     }
     put_lambda(p, U, catenary_lambda, &ctx);
