@@ -68,11 +68,13 @@ static void assert_balance(const mf_solver *s, double tol)
     const mf_step *st = last_step(s);
     for (int a = 0; a < 3; a++)
         scale = fmax(scale, fabs(total[a]));
-    for (int e = 0; e < 2; e++)
+    for (int e = 0; e < st->nsupport; e++)
         for (int a = 0; a < 3; a++)
             scale = fmax(scale, fabs(st->reaction[e][a]));
     for (int a = 0; a < 3; a++) {
-        double r = st->reaction[0][a] + st->reaction[1][a] + total[a];
+        double r = total[a];
+        for (int e = 0; e < st->nsupport; e++)
+            r += st->reaction[e][a];
         char what[64];
         snprintf(what, sizeof what, "force balance, axis %d", a);
         mf_assert_close(r, 0.0, tol * scale, what);
@@ -357,6 +359,40 @@ static void stages_should_move_the_support_and_pay_out_line_onto_the_catenary(vo
     mf_solver_free(s);
 }
 
+/* ---- attachments ---------------------------------------------------------------------------- */
+
+/* A point of the catenary held where the catenary passes anyway: it must carry no load, and the
+ * ends' reactions stay Irvine's. A node is placed at the attachment (here s = 37, between the
+ * nodes of a uniform set). */
+static void attachment_on_the_equilibrium_path_should_carry_no_load(void **state)
+{
+    (void)state;
+    mf_catenary ref;
+    assert_int_equal(mf_catenary_solve(100, 100, 1e7, MF_LAW_HOOKE, 80, 0, &ref), 0);
+    double x, z, T;
+    mf_catenary_eval(&ref, 37.0, &x, &z, &T);
+    char yaml[1024];
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: 100, EI: 0, EA: 1.0e7, weight: 100}\n"
+             "ends: {start: {position: [0, 0, 0]}, end: {position: [80, 0, 0]}}\n"
+             "attachments: [{s: 37, position: [%.17g, 0, %.17g]}]\n"
+             "discretization: {nodes: 41}\n"
+             "analysis: {steps: 1}\n",
+             x, z);
+    mf_solver *s = solve_text(yaml);
+    const mf_step *st = last_step(s);
+    double Tmax = hypot(ref.H, ref.Va);
+    assert_int_equal(st->nsupport, 3);
+    print_message("attachment reaction [%.3e, %.3e, %.3e]\n", st->reaction[2][0],
+                  st->reaction[2][1], st->reaction[2][2]);
+    for (int a = 0; a < 3; a++) mf_assert_close(st->reaction[2][a], 0.0, 1e-6 * Tmax, "attachment");
+    mf_assert_close(-st->reaction[0][0], ref.H, 1e-6 * Tmax, "H with an attachment");
+    assert_balance(s, 1e-9);
+    int node = s->p.end[2].node;
+    mf_assert_close(s->p.basis->node_s[node], 37.0, 0.0, "a node at the attachment");
+    mf_solver_free(s);
+}
+
 /* ---- a line resting on a flat frictionless seabed (FORMULATION §13.3) ------------------------ */
 
 /* Anchor on the seabed, fairlead above; EI = 0, a stiff penalty seabed. The start is the analytic
@@ -442,6 +478,7 @@ int main(void)
         cmocka_unit_test(clamp_should_leave_the_stretch_free_on_a_hanging_riser),
         cmocka_unit_test(stages_should_move_the_support_and_pay_out_line_onto_the_catenary),
         cmocka_unit_test(laid_line_should_match_the_catenary_on_a_frictionless_seabed),
+        cmocka_unit_test(attachment_on_the_equilibrium_path_should_carry_no_load),
         cmocka_unit_test(errors_should_fall_at_sixth_order_under_refinement),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -96,6 +96,10 @@ static void print_summary(const mf_solver *s, const char *dir)
         vec_print(stdout, st->reaction[0]);
         printf("\n    reaction at end    ");
         vec_print(stdout, st->reaction[1]);
+        for (int a = 2; a < st->nsupport; a++) {
+            printf("\n    reaction at s = %-5g", m->attach[a - 2].s);
+            vec_print(stdout, st->reaction[a]);
+        }
         printf("\n");
         mf_summary sum;
         mf_result_summary(s, &sum);

@@ -2,6 +2,7 @@
  * Numbers are printed with 17 significant digits, so they read back exactly; a non-finite number
  * is never printed (the solver refuses to record one). */
 #include "io/result.h"
+#include "io/vtk.h"
 
 #include <errno.h>
 #include <math.h>
@@ -162,6 +163,14 @@ int mf_result_write_json(const mf_solver *s, FILE *f)
         json_array(f, st->reaction[0], 3);
         fputs(", \"end\": ", f);
         json_array(f, st->reaction[1], 3);
+        if (st->nsupport > 2) {
+            fputs(", \"attachments\": [", f);
+            for (int a = 2; a < st->nsupport; a++) {
+                if (a > 2) fputs(", ", f);
+                json_array(f, st->reaction[a], 3);
+            }
+            fputc(']', f);
+        }
         fputc('}', f);
         if (m->seabed.present) {
             double td[64];
@@ -246,6 +255,7 @@ int mf_result_write_files(const mf_solver *s, const char *dir, mf_error *err)
         csv_ctx c = {&s->steps[k].nodes};
         rc = mf_write_atomic(path, write_csv_cb, &c, err);
     }
+    if (rc == MF_OK) rc = mf_vtk_write(s, dir, err);
     if (rc == MF_OK) {
         snprintf(path, n, "%s/result.json", dir);
         rc = mf_write_atomic(path, write_json_cb, (void *)s, err);

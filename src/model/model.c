@@ -109,6 +109,7 @@ mf_model *mf_model_copy(const mf_model *m)
     c->rod.load.value =
         copy_array(m->rod.load.value, (size_t)m->rod.load.n, sizeof *m->rod.load.value, &failed);
     c->point = copy_array(m->point, (size_t)m->npoint, sizeof *m->point, &failed);
+    c->attach = copy_array(m->attach, (size_t)m->nattach, sizeof *m->attach, &failed);
     c->disc.positions =
         copy_array(m->disc.positions, (size_t)m->disc.nodes, sizeof *m->disc.positions, &failed);
     c->output.directory = copy_string(m->output.directory, &failed);
@@ -154,6 +155,7 @@ void mf_model_free(mf_model *m)
     free(m->rod.load.s);
     free(m->rod.load.value);
     free(m->point);
+    free(m->attach);
     free(m->disc.positions);
     for (int k = 0; k < m->nstage && m->stage; k++) {
         for (int j = 0; j < m->stage[k].nset && m->stage[k].set; j++) {
@@ -217,6 +219,12 @@ double *mf_model_numeric(mf_model *m, const char *path, int *count)
             p = &m->seabed.stiffness, n = 1;
         else if (strcmp(key, "friction") == 0)
             p = &m->seabed.friction, n = 1;
+    } else if (strncmp(path, "attachments.", 12) == 0) {
+        const char *index = path + 12;
+        const char *dot = strchr(index, '.');
+        int i = dot ? path_index(index, (size_t)(dot - index)) : -1;
+        if (i >= 0 && i < m->nattach && strcmp(dot + 1, "position") == 0)
+            p = m->attach[i].position, n = 3;
     } else if (strncmp(path, "point_loads.", 12) == 0) {
         const char *index = path + 12;
         const char *dot = strchr(index, '.');
@@ -563,6 +571,26 @@ int mf_model_check(const mf_model *m, mf_error *err, mf_model_locate_fn locate, 
         snprintf(path, sizeof path, "point_loads.%d.force", i);
         if ((rc = check_vector(&c, path, m->point[i].force))) return rc;
     }
+    if (m->nattach > 0 && !m->attach)
+        return broken(&c, "attachments", "attachments: %d without values", m->nattach);
+    for (int i = 0; i < m->nattach; i++) {
+        const mf_attachment *a = &m->attach[i];
+        snprintf(path, sizeof path, "attachments.%d.s", i);
+        if ((rc = check_number(&c, path, a->s, ANY))) return rc;
+        if (!(a->s > 0 && a->s < m->rod.length))
+            return broken(&c, path,
+                          "%s = %g must lie strictly inside the rod (0, %g): hold an end with "
+                          "ends.start or ends.end",
+                          path, a->s, m->rod.length);
+        if (i > 0 && !(a->s > m->attach[i - 1].s))
+            return broken(&c, path, "attachments must be listed in increasing s (%s = %g)", path,
+                          a->s);
+        snprintf(path, sizeof path, "attachments.%d.position", i);
+        if ((rc = check_vector(&c, path, a->position))) return rc;
+        snprintf(path, sizeof path, "attachments.%d.fixed", i);
+        if (a->fixed & ~(unsigned)(MF_FIX_X | MF_FIX_Y | MF_FIX_Z))
+            return broken(&c, path, "%s holds an unknown direction", path);
+    }
     if (m->seabed.present &&
         ((rc = check_number(&c, "seabed.z", m->seabed.z, ANY)) ||
          (rc = check_number(&c, "seabed.stiffness", m->seabed.stiffness, POSITIVE)) ||
@@ -714,6 +742,19 @@ int mf_model_write_yaml(const mf_model *m, FILE *out)
     put_end(out, "start", &m->start);
     put_end(out, "end", &m->end);
 
+    if (m->nattach > 0) {
+        fputs("attachments:", out);
+        for (int i = 0; i < m->nattach; i++) {
+            char held[4];
+            fixed_letters(m->attach[i].fixed, held);
+            fputs("\n  - s: ", out);
+            put_number(out, m->attach[i].s);
+            fputs("\n    position: ", out);
+            put_vector(out, m->attach[i].position);
+            fprintf(out, "\n    fixed: %s", held[0] ? held : "none");
+        }
+        fputc('\n', out);
+    }
     fputs("point_loads:", out);
     if (m->npoint == 0) fputs(" []", out);
     for (int i = 0; i < m->npoint; i++) {

@@ -42,6 +42,17 @@ typedef struct {
     double force[3]; /* dead force */
 } mf_point_load;
 
+/* A point of the rod held at a position away from its ends (a snag, a clump, a mid-span
+ * support): a node is placed at s, its held translations are fixed there. */
+typedef struct {
+    double s;           /* unstretched arc length, strictly inside (0, L) */
+    double position[3]; /* where the point is held */
+    unsigned fixed;     /* MF_FIX_* bits; default xyz */
+    mf_loc loc;
+} mf_attachment;
+
+#define MF_MAX_ATTACHMENTS 16
+
 /* A distributed load per unit unstretched length: uniform (n == 0) or a table linear in s. */
 typedef struct {
     double uniform[3];
@@ -112,6 +123,8 @@ typedef struct {
     mf_end start, end;
     int npoint;
     mf_point_load *point; /* [npoint] */
+    int nattach;
+    mf_attachment *attach; /* [nattach], in increasing s */
     mf_seabed seabed;
     mf_discretization disc;
     mf_analysis analysis;

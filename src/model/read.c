@@ -1004,6 +1004,44 @@ static int read_point_loads(reader *r, struct fy_node *v, mf_model *m)
     return MF_OK;
 }
 
+static int read_attachments(reader *r, struct fy_node *v, mf_model *m)
+{
+    static const char *const keys[] = {"s", "position", "fixed"};
+    char section[48], path[64];
+    int rc = need_list(r, v, "attachments", "a list of {s, position, fixed}");
+    if (rc) return rc;
+    int n = fy_node_sequence_item_count(v);
+    if (n <= 0) return MF_OK;
+    if (n > MF_MAX_ATTACHMENTS)
+        return fail(r, v, "attachments: at most %d (got %d)", MF_MAX_ATTACHMENTS, n);
+    m->attach = calloc((size_t)n, sizeof *m->attach);
+    if (!m->attach) return out_of_memory(r);
+    m->nattach = n;
+    void *it = NULL;
+    struct fy_node *item;
+    for (int i = 0; i < n && (item = fy_node_sequence_iterate(v, &it)); i++) {
+        struct fy_node *a;
+        field f[3];
+        snprintf(section, sizeof section, "attachments.%d", i);
+        if ((rc = value_of(r, item, &a))) return rc;
+        if (!a) return fail(r, item, "%s must be a mapping {s, position, fixed} (got null)", section);
+        if ((rc = need_mapping(r, a, section, "a mapping {s, position, fixed}")) ||
+            (rc = read_fields(r, a, section, keys, 3, f)))
+            return rc;
+        for (int k = 0; k < 2; k++)
+            if (!f[k].value) return missing(r, a, &f[k], section, keys[k]);
+        m->attach[i].loc = loc_of(a);
+        snprintf(path, sizeof path, "%s.s", section);
+        if ((rc = get_number(r, f[0].value, path, FINITE, &m->attach[i].s))) return rc;
+        snprintf(path, sizeof path, "%s.position", section);
+        if ((rc = get_vec3(r, f[1].value, path, m->attach[i].position))) return rc;
+        m->attach[i].fixed = MF_FIX_X | MF_FIX_Y | MF_FIX_Z;
+        snprintf(path, sizeof path, "%s.fixed", section);
+        if (f[2].value && (rc = read_fixed(r, f[2].value, path, &m->attach[i].fixed))) return rc;
+    }
+    return MF_OK;
+}
+
 static int read_seabed(reader *r, struct fy_node *v, mf_model *m)
 {
     static const char *const keys[] = {"z", "stiffness", "friction"};
@@ -1297,8 +1335,9 @@ static int read_model(reader *r, struct fy_node *root, mf_model *m)
 {
     static const char *const keys[] = {"title",       "rod",    "ends",
                                        "point_loads", "seabed", "discretization",
-                                       "analysis",    "stages", "output"};
-    enum { TITLE, ROD, ENDS, POINTS, SEABED, DISC, ANALYSIS, STAGES, OUTPUT, NKEYS };
+                                       "analysis",    "stages", "output",
+                                       "attachments"};
+    enum { TITLE, ROD, ENDS, POINTS, SEABED, DISC, ANALYSIS, STAGES, OUTPUT, ATTACH, NKEYS };
     field f[NKEYS];
     int rc = read_fields(r, root, "", keys, NKEYS, f);
     if (rc) return rc;
@@ -1307,6 +1346,7 @@ static int read_model(reader *r, struct fy_node *root, mf_model *m)
         (rc = read_rod(r, f[ROD].value, m)) ||
         (f[ENDS].value && (rc = read_ends(r, f[ENDS].value, m))) ||
         (f[POINTS].value && (rc = read_point_loads(r, f[POINTS].value, m))) ||
+        (f[ATTACH].value && (rc = read_attachments(r, f[ATTACH].value, m))) ||
         (f[SEABED].value && (rc = read_seabed(r, f[SEABED].value, m))) ||
         (f[DISC].value && (rc = read_discretization(r, f[DISC].value, m))) ||
         (f[ANALYSIS].value && (rc = read_analysis(r, f[ANALYSIS].value, m))) ||

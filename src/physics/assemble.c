@@ -145,10 +145,10 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
 }
 
 void mf_apply_ends(const mf_problem *p, const double *U, double *R, mf_band *J,
-                   double reaction[2][3])
+                   double (*reaction)[3])
 {
     int d = p->d;
-    for (int e = 0; e < 2; e++) {
+    for (int e = 0; e < p->nsupport; e++) {
         const mf_end_bc *b = &p->end[e];
         int vrow = p->lay.vec_dof[2 * b->node], srow = p->lay.vec_dof[2 * b->node + 1];
         if (reaction)

@@ -14,9 +14,10 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
 /* Applies the end conditions to R and J in place: held components and clamp normals become
  * constraint rows, a clamp's slope equations their tangential combination. The support
  * reactions (component space, the force each support exerts on the rod) are read from the rows
- * before they are replaced, into reaction[2][3] when not NULL. */
+ * before they are replaced, into reaction[p->nsupport][3] when not NULL; the supports are
+ * the two ends, then the attachments. */
 void mf_apply_ends(const mf_problem *p, const double *U, double *R, mf_band *J,
-                   double reaction[2][3]);
+                   double (*reaction)[3]);
 
 /* Field values at a point: r, r', r'', r''' (component space) and λ. */
 typedef struct {

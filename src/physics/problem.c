@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "basis/pim.h"
+
 int mf_stretch_law(mf_law law, double EA, double lambda, double *g, double *dg)
 {
     if (isinf(EA)) {
@@ -66,7 +68,23 @@ double *mf_model_nodes(const mf_model *m)
             s[i] = m->rod.length * (double)i / (double)(n - 1);
         s[n - 1] = m->rod.length;
     }
+    /* Each attachment moves the interior node nearest to it onto its s. */
+    for (int a = 0; a < m->nattach && n >= 3; a++) {
+        int j = mf_interval(n, s, m->attach[a].s);
+        if (s[j + 1] - m->attach[a].s < m->attach[a].s - s[j]) j++;
+        if (j == 0) j = 1;
+        if (j == n - 1) j = n - 2;
+        s[j] = m->attach[a].s;
+    }
     return s;
+}
+
+/* The node that carries an attachment at sa (placed there by mf_model_nodes), or -1. */
+static int attachment_node(const mf_basis *b, double sa)
+{
+    for (int j = 1; j + 1 < b->nnodes; j++)
+        if (b->node_s[j] == sa) return j;
+    return -1;
 }
 
 /* Model vector -> component space. */
@@ -129,9 +147,9 @@ static void normals(int d, const double t[3], double n[2][3])
     n[1][2] = t[0] * n[0][1] - t[1] * n[0][0];
 }
 
-static void build_end(mf_problem *p, const mf_end *e, int node)
+static void build_end(mf_problem *p, const mf_end *e, int node, int index)
 {
-    mf_end_bc *b = &p->end[node == 0 ? 0 : 1];
+    mf_end_bc *b = &p->end[index];
     memset(b, 0, sizeof *b);
     b->node = node;
     for (int c = 0; c < p->d; c++) {
@@ -218,8 +236,24 @@ int mf_problem_refresh(mf_problem *p, mf_error *err)
         for (int a = 0; a < 3; a++)
             total[a] += fabs(v[a]) * p->L;
     }
-    build_end(p, &m->start, 0);
-    build_end(p, &m->end, p->basis->nnodes - 1);
+    build_end(p, &m->start, 0, 0);
+    build_end(p, &m->end, p->basis->nnodes - 1, 1);
+    p->nsupport = 2;
+    for (int a = 0; a < m->nattach; a++) {
+        int j = attachment_node(p->basis, m->attach[a].s);
+        for (int b = 0; b < a && j >= 0; b++)
+            if (p->end[2 + b].node == j) j = -1;
+        if (j < 0)
+            return mf_error_set(err, MF_EINPUT,
+                                "attachments.%d.s = %g has no node of its own: attachments must "
+                                "be at least a nodal spacing apart and from the ends (raise "
+                                "discretization.nodes)",
+                                a, m->attach[a].s);
+        mf_end held = {.has_position = 1, .fixed = m->attach[a].fixed};
+        memcpy(held.position, m->attach[a].position, sizeof held.position);
+        build_end(p, &held, j, 2 + a);
+        p->nsupport++;
+    }
     /* Point loads, then the two end forces, all as -f·v(s_p) on the equations. */
     for (int i = 0; i < p->npoint; i++) {
         double s, f[3];

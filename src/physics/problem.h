@@ -7,8 +7,11 @@
 #include "basis/table.h"
 #include "model/model.h"
 
+/* The supports: the two ends, then each attachment (a held node away from the ends). */
+#define MF_MAX_SUPPORTS (2 + MF_MAX_ATTACHMENTS)
+
 typedef struct {
-    int node;         /* 0 or nnodes-1 */
+    int node;         /* 0, nnodes-1, or the node of an attachment */
     unsigned fixed;   /* held components, bits in component space */
     double target[3]; /* held position, component space */
     int clamp;
@@ -32,7 +35,8 @@ typedef struct {
     int npoint; /* point loads (their test functions at s_p) */
     mf_eval *point_eval;
     double (*point_force)[3];
-    mf_end_bc end[2];
+    mf_end_bc end[MF_MAX_SUPPORTS]; /* [nsupport]: start, end, then each attachment */
+    int nsupport;
     double load_scale; /* the force scale of the residual norm */
     double seabed_band; /* penetration over which the seabed's reaction is rounded */
 } mf_problem;

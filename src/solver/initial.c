@@ -104,115 +104,195 @@ static int straight(const mf_problem *p, const mf_model *m, double *U, mf_error 
     return MF_OK;
 }
 
+/* One span of the initial shape: the unstretched arc [s0, s0 + Ls] between held points A (at s0)
+ * and B, with weight w per length. The state of every node and tension unknown in the span is
+ * written; the span is laid on the seabed where one of its ends rests on it (FORMULATION §13.3),
+ * else it hangs as the elastic catenary (§13.2), else it is straight. */
 typedef struct {
-    mf_catenary c;
-} cat_ctx;
+    const mf_problem *p;
+    const mf_model *m;
+    double s0, Ls, w;
+    const double *A, *B;
+    double *U;
+} span;
 
-static double catenary_lambda(const void *ctx, double s)
+static int in_span(const span *sp, double s)
 {
-    const mf_catenary *c = &((const cat_ctx *)ctx)->c;
-    double x, z, T;
-    mf_catenary_eval(c, s, &x, &z, &T);
-    /* For a cable T = λν. */
-    double nu = isinf(c->EA) ? 1.0 : c->law == MF_LAW_GARRETT ? 0.0 : 1.0 + T / c->EA;
-    if (c->law == MF_LAW_GARRETT && !isinf(c->EA)) {
-        /* T = EA ν (ν² - 1)/2: Newton from ν = 1. */
-        nu = 1.0;
-        for (int i = 0; i < 50; i++) {
-            double f = 0.5 * c->EA * nu * (nu * nu - 1.0) - T, df = 0.5 * c->EA * (3 * nu * nu - 1);
-            nu -= f / df;
-        }
-    }
-    return T / nu;
+    double tol = 1e-12 * sp->m->rod.length;
+    return s >= sp->s0 - tol && s <= sp->s0 + sp->Ls + tol;
 }
 
-/* A line anchored on the seabed and rising to a fairlead (FORMULATION §13.3): the laid length
- * LB flat on the seabed, the rest a catenary leaving it horizontally. Returns 0 when it applies:
- * one end on the seabed, the other above, and a laid length in the solution. */
-static int laid_catenary(const mf_problem *p, const mf_model *m, double w, double *U)
+/* Node j and tension slot values from position, slope (model axes) and tension T of a cable. */
+static void put_span_node(const span *sp, int j, const double r[3], const double r1[3])
 {
-    if (!m->seabed.present || !(w > 0)) return -1;
-    double zb = m->seabed.z, L = m->rod.length, tol = 1e-6 * L;
-    int from_start = m->start.position[2] <= zb + tol && m->end.position[2] > zb + tol;
-    int from_end = m->end.position[2] <= zb + tol && m->start.position[2] > zb + tol;
-    if (!from_start && !from_end) return -1;
-    const double *A = from_start ? m->start.position : m->end.position;
-    const double *B = from_start ? m->end.position : m->start.position;
+    put_node(sp->p, sp->U, j, r, r1);
+}
+
+static double lambda_of_tension(const mf_model *m, double T)
+{
+    double EA = m->rod.EA;
+    if (isinf(EA)) return T;
+    if (m->rod.law == MF_LAW_GARRETT) {
+        double nu = 1.0; /* T = EA ν (ν² - 1)/2 */
+        for (int i = 0; i < 50; i++)
+            nu -= (0.5 * EA * nu * (nu * nu - 1.0) - T) / (0.5 * EA * (3 * nu * nu - 1));
+        return T / nu;
+    }
+    return T / (1.0 + T / EA);
+}
+
+static double stretch_of_tension(const mf_model *m, double T)
+{
+    double lam = lambda_of_tension(m, T);
+    return lam != 0.0 ? T / lam : 1.0;
+}
+
+static int laid_span(const span *sp)
+{
+    const mf_model *m = sp->m;
+    if (!m->seabed.present || !(sp->w > 0)) return -1;
+    double zb = m->seabed.z, tol = 1e-6 * m->rod.length;
+    int from_a = sp->A[2] <= zb + tol && sp->B[2] > zb + tol;
+    int from_b = sp->B[2] <= zb + tol && sp->A[2] > zb + tol;
+    if (!from_a && !from_b) return -1;
+    const double *A = from_a ? sp->A : sp->B, *B = from_a ? sp->B : sp->A;
     double dx = B[0] - A[0], dy = B[1] - A[1], X = sqrt(dx * dx + dy * dy), Z = B[2] - zb;
-    if (!(X > tol)) return -1;
-    double EA = isinf(m->rod.EA) ? INFINITY : m->rod.EA;
     mf_catenary_laid laid;
-    if (mf_catenary_laid_solve(L, w, EA, X, Z, &laid) != 0 || !(laid.LB > 0)) return -1;
-    double eh[3] = {dx / X, dy / X, 0.0}, H = laid.H, nuH = isinf(EA) ? 1.0 : 1.0 + H / EA;
-    mf_catenary span = {.L0 = L - laid.LB, .w = w, .EA = EA, .law = MF_LAW_HOOKE, .H = H, .Va = 0};
-    double pen = w / m->seabed.stiffness;
-    for (int j = 0; j < p->basis->nnodes; j++) {
-        double s = p->basis->node_s[j], sa = from_start ? s : L - s; /* from the anchor */
+    if (!(X > tol) || mf_catenary_laid_solve(sp->Ls, sp->w, m->rod.EA, X, Z, &laid) != 0 ||
+        !(laid.LB > 0))
+        return -1;
+    double eh[3] = {dx / X, dy / X, 0.0}, H = laid.H, w = sp->w;
+    mf_catenary hang = {.L0 = sp->Ls - laid.LB, .w = w, .EA = m->rod.EA, .law = MF_LAW_HOOKE,
+                        .H = H, .Va = 0};
+    double pen = w / m->seabed.stiffness, dir = from_a ? 1.0 : -1.0;
+    const mf_basis *b = sp->p->basis;
+    for (int j = 0; j < b->nnodes; j++) {
+        double s = b->node_s[j];
+        if (!in_span(sp, s)) continue;
+        double sa = from_a ? s - sp->s0 : sp->s0 + sp->Ls - s; /* from the laid end */
         double r[3], r1[3], T, V, x, z;
         if (sa <= laid.LB) {
-            x = sa * nuH;
+            x = sa * stretch_of_tension(m, H);
             z = zb - pen - A[2];
             T = H;
             V = 0.0;
         } else {
-            mf_catenary_eval(&span, sa - laid.LB, &x, &z, &T);
+            mf_catenary_eval(&hang, sa - laid.LB, &x, &z, &T);
             x += laid.x_touchdown;
             z += zb - A[2];
             V = w * (sa - laid.LB);
         }
-        double nu = isinf(EA) ? 1.0 : 1.0 + T / EA, dir = from_start ? 1.0 : -1.0;
+        double nu = stretch_of_tension(m, T);
         for (int c = 0; c < 3; c++) {
             r[c] = A[c] + x * eh[c];
             r1[c] = dir * nu * H / T * eh[c];
         }
         r[2] = A[2] + z;
         r1[2] = dir * nu * V / T;
-        put_node(p, U, j, r, r1);
+        put_span_node(sp, j, r, r1);
     }
-    for (int k = 0; k < p->basis->nscal; k++) {
-        double s = p->basis->scal_s[k], sa = from_start ? s : L - s;
+    for (int k = 0; k < b->nscal; k++) {
+        double s = b->scal_s[k];
+        if (!in_span(sp, s)) continue;
+        double sa = from_a ? s - sp->s0 : sp->s0 + sp->Ls - s;
         double T = sa <= laid.LB ? H : hypot(H, w * (sa - laid.LB));
-        U[p->lay.scal_dof[k]] = isinf(EA) ? T : T / (1.0 + T / EA);
+        sp->U[sp->p->lay.scal_dof[k]] = lambda_of_tension(m, T);
     }
     return 0;
 }
 
-static int catenary(const mf_problem *p, const mf_model *m, double lf1, double *U, mf_error *err)
+static int hanging_span(const span *sp)
 {
-    if (laid_catenary(p, m, lf1 * line_weight(m), U) == 0) return MF_OK;
-    const double *A = m->start.position, *B = m->end.position;
+    const mf_model *m = sp->m;
+    const double *A = sp->A, *B = sp->B;
     double dx = B[0] - A[0], dy = B[1] - A[1], Z = B[2] - A[2];
     double X = sqrt(dx * dx + dy * dy);
+    if (!(X > 1e-6 * m->rod.length) || sp->w == 0.0) return -1;
     double eh[3] = {dx / X, dy / X, 0.0};
-    double w = lf1 * line_weight(m), flip = w < 0 ? -1.0 : 1.0; /* a buoyant line arches up */
-    cat_ctx ctx;
-    if (w == 0.0 ||
-        mf_catenary_solve(m->rod.length, fabs(w), m->rod.EA, m->rod.law, X, flip * Z, &ctx.c) != 0)
-        return straight(p, m, U, err);
-    for (int j = 0; j < p->basis->nnodes; j++) {
-        double s = p->basis->node_s[j], x, z, T;
-        mf_catenary_eval(&ctx.c, s, &x, &z, &T);
-        double lam = catenary_lambda(&ctx, s);
-        double V = ctx.c.Va + ctx.c.w * s;
-        /* r' = ν t, with ν = T/λ for a cable. */
-        double nu = lam != 0.0 ? T / lam : 1.0;
+    double flip = sp->w < 0 ? -1.0 : 1.0; /* a buoyant line arches up */
+    mf_catenary c;
+    if (mf_catenary_solve(sp->Ls, fabs(sp->w), m->rod.EA, m->rod.law, X, flip * Z, &c) != 0)
+        return -1;
+    const mf_basis *b = sp->p->basis;
+    for (int j = 0; j < b->nnodes; j++) {
+        double s = b->node_s[j];
+        if (!in_span(sp, s)) continue;
+        double x, z, T, sl = s - sp->s0;
+        mf_catenary_eval(&c, sl, &x, &z, &T);
+        double V = c.Va + c.w * sl, nu = stretch_of_tension(m, T);
         double r[3], r1[3];
-        for (int c = 0; c < 3; c++) {
-            r[c] = A[c] + x * eh[c];
-            r1[c] = nu * ctx.c.H / T * eh[c];
+        for (int k = 0; k < 3; k++) {
+            r[k] = A[k] + x * eh[k];
+            r1[k] = nu * c.H / T * eh[k];
         }
         r[2] = A[2] + flip * z;
         r1[2] = flip * nu * V / T;
         /* A line hanging through the seabed starts on it instead: laid flat, same stretch. */
         if (m->seabed.present && r[2] < m->seabed.z) {
             double len = sqrt(r1[0] * r1[0] + r1[1] * r1[1] + r1[2] * r1[2]);
-            r[2] = m->seabed.z - w / m->seabed.stiffness; /* resting on it: penetration w/k */
-            for (int c = 0; c < 2; c++) r1[c] = len * eh[c];
+            r[2] = m->seabed.z - fabs(sp->w) / m->seabed.stiffness;
+            for (int k = 0; k < 2; k++) r1[k] = len * eh[k];
             r1[2] = 0.0;
         }
-        put_node(p, U, j, r, r1);
+        put_span_node(sp, j, r, r1);
     }
-    put_lambda(p, U, catenary_lambda, &ctx);
+    for (int k = 0; k < b->nscal; k++) {
+        double s = b->scal_s[k];
+        if (!in_span(sp, s)) continue;
+        double x, z, T;
+        mf_catenary_eval(&c, s - sp->s0, &x, &z, &T);
+        sp->U[sp->p->lay.scal_dof[k]] = lambda_of_tension(m, T);
+    }
+    return 0;
+}
+
+/* Straight and uniformly stretched from A to B. */
+static void straight_span(const span *sp)
+{
+    const mf_model *m = sp->m;
+    double chord[3], len = 0.0;
+    for (int c = 0; c < 3; c++) {
+        chord[c] = sp->B[c] - sp->A[c];
+        len += chord[c] * chord[c];
+    }
+    len = sqrt(len);
+    double nu = len / sp->Ls, lam = mf_lambda_of_stretch(m->rod.law, m->rod.EA, nu);
+    const mf_basis *b = sp->p->basis;
+    for (int j = 0; j < b->nnodes; j++) {
+        double s = b->node_s[j];
+        if (!in_span(sp, s)) continue;
+        double r[3], r1[3], t = (s - sp->s0) / sp->Ls;
+        for (int c = 0; c < 3; c++) {
+            r[c] = sp->A[c] + t * chord[c];
+            r1[c] = chord[c] / sp->Ls;
+        }
+        put_span_node(sp, j, r, r1);
+    }
+    for (int k = 0; k < b->nscal; k++)
+        if (in_span(sp, b->scal_s[k])) sp->U[sp->p->lay.scal_dof[k]] = lam;
+}
+
+/* The catenary start: one span between each pair of consecutive held points (the ends and the
+ * attachments), each laid, hanging or straight. */
+static int catenary(const mf_problem *p, const mf_model *m, double lf1, double *U, mf_error *err)
+{
+    (void)err;
+    double w = lf1 * line_weight(m);
+    int n = 2 + m->nattach;
+    double s_at[2 + MF_MAX_ATTACHMENTS];
+    const double *at[2 + MF_MAX_ATTACHMENTS];
+    s_at[0] = 0.0;
+    at[0] = m->start.position;
+    for (int a = 0; a < m->nattach; a++) {
+        s_at[1 + a] = m->attach[a].s;
+        at[1 + a] = m->attach[a].position;
+    }
+    s_at[n - 1] = m->rod.length;
+    at[n - 1] = m->end.position;
+    for (int k = 0; k + 1 < n; k++) {
+        span sp = {p, m, s_at[k], s_at[k + 1] - s_at[k], w, at[k], at[k + 1], U};
+        if (laid_span(&sp) != 0 && hanging_span(&sp) != 0) straight_span(&sp);
+    }
     return MF_OK;
 }
 

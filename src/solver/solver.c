@@ -60,7 +60,7 @@ static void row_scales(mf_solver *s)
     for (int k = 0; k < p->basis->nscal; k++)
         s->colscale[p->lay.scal_dof[k]] = 1.0 / F;
     /* End-condition rows: positions over L, clamp normals as they are. */
-    for (int e = 0; e < 2; e++) {
+    for (int e = 0; e < p->nsupport; e++) {
         const mf_end_bc *b = &p->end[e];
         for (int c = 0; c < d; c++)
             if (b->fixed & (1u << c)) s->rowscale[p->lay.vec_dof[2 * b->node] + c] = 1.0 / p->L;
@@ -94,7 +94,7 @@ static double step_norm(const mf_solver *s, const double *dU)
 
 /* Residual with end conditions at state U, load factor lf; J too when asked. */
 static int evaluate(mf_solver *s, const double *U, double lf, double *R, mf_band *J,
-                    double reaction[2][3])
+                    double (*reaction)[3])
 {
     int rc = mf_assemble(&s->p, U, lf, R, J);
     if (rc != MF_OK) return rc;
@@ -324,13 +324,14 @@ static int record(mf_solver *s, int stage, int step, double lf, int iterations, 
     st->iterations = iterations;
     st->cutbacks = cutbacks;
     st->residual = residual;
-    double reaction[2][3];
+    double reaction[MF_MAX_SUPPORTS][3];
     int rc = evaluate(s, s->U, lf, s->R, NULL, reaction);
     if (rc != MF_OK) return MF_EINTERNAL;
-    for (int e = 0; e < 2; e++)
+    st->nsupport = s->p.nsupport;
+    for (int e = 0; e < MF_MAX_SUPPORTS; e++)
         for (int c = 0; c < 3; c++)
             st->reaction[e][c] = 0.0;
-    for (int e = 0; e < 2; e++)
+    for (int e = 0; e < s->p.nsupport; e++)
         for (int c = 0; c < s->p.d; c++)
             st->reaction[e][s->p.axis[c]] = reaction[e][c];
     rc = mf_solver_fields(s, s->p.basis->nnodes, s->p.basis->node_s, &st->nodes);
@@ -361,7 +362,7 @@ static double wall_seconds(void)
  * linearly from their values at the stage's start. */
 typedef struct {
     int stage;
-    double start_target[2][3], final_target[2][3]; /* stage 0 */
+    double start_target[MF_MAX_SUPPORTS][3], final_target[MF_MAX_SUPPORTS][3]; /* stage 0 */
     const mf_stage *st;                            /* stage > 0 */
     double *start_values;                          /* the stage's keys at its start, flat */
 } mf_path;
@@ -370,7 +371,7 @@ static int apply_path(mf_solver *s, const mf_path *pa, double tau, double *lf, m
 {
     if (pa->stage == 0) {
         *lf = tau;
-        for (int e = 0; e < 2; e++)
+        for (int e = 0; e < s->p.nsupport; e++)
             for (int c = 0; c < 3; c++)
                 s->p.end[e].target[c] = pa->start_target[e][c] +
                                         tau * (pa->final_target[e][c] - pa->start_target[e][c]);
@@ -515,7 +516,7 @@ int mf_solver_run(mf_solver *s, mf_error *err)
     mf_path pa;
     memset(&pa, 0, sizeof pa);
     /* The held components move from where the initial shape has them to their targets. */
-    for (int e = 0; e < 2; e++) {
+    for (int e = 0; e < s->p.nsupport; e++) {
         const mf_end_bc *b = &s->p.end[e];
         int row = s->p.lay.vec_dof[2 * b->node];
         for (int c = 0; c < 3; c++) {

@@ -19,7 +19,9 @@ typedef struct {
     int iterations;        /* Newton iterations, all sub-steps included */
     int cutbacks;          /* sub-steps that failed and were retried smaller */
     double residual;       /* final scaled residual norm */
-    double reaction[2][3]; /* force of each support on the rod, model axes */
+    int nsupport;
+    double reaction[MF_MAX_SUPPORTS][3]; /* force of each support on the rod, model axes: start,
+                                            end, then the attachments */
     mf_fields nodes, samples;
 } mf_step;
 
