@@ -75,18 +75,39 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
         const double *ql = p->qload ? p->qload[iq] : p->qconst;
         for (int c = 0; c < d; c++)
             qv[c] = lf * ql[c];
-        double contact = 0.0; /* -dq_z/dz of the seabed's reaction */
+        double contact = 0.0;         /* -dq_z/dz of the seabed's reaction */
+        double dfric[3][3] = {{0.0}}; /* d(friction force)/dr */
+        int friction = 0;
         if (seabed && r[zc] < zb) {
             /* Penalty k * pen, its kink rounded over the band delta (C1): k pen^2 / (2 delta)
              * below it, k (pen - delta/2) beyond, so that Newton sees a continuous stiffness as
              * points touch down or lift off. */
-            double pen = zb - r[zc], delta = p->seabed_band;
+            double pen = zb - r[zc], delta = p->seabed_band, normal;
             if (pen < delta) {
-                qv[zc] += kb * pen * pen / (2 * delta);
+                normal = kb * pen * pen / (2 * delta);
                 contact = kb * pen / delta;
             } else {
-                qv[zc] += kb * (pen - 0.5 * delta);
+                normal = kb * (pen - 0.5 * delta);
                 contact = kb;
+            }
+            qv[zc] += normal;
+            /* Coulomb friction against the slip u since the last converged step, regularized:
+             * f = -mu N u / sqrt(|u|^2 + eps^2) (docs: the seabed model). */
+            if (p->friction_ref && p->friction > 0.0) {
+                const double *r0 = p->friction_ref[iq];
+                double u[3] = {0, 0, 0}, uu = p->slip_eps * p->slip_eps;
+                for (int c = 0; c < zc; c++) {
+                    u[c] = r[c] - r0[c];
+                    uu += u[c] * u[c];
+                }
+                double sl = sqrt(uu), muN = p->friction * normal;
+                for (int c = 0; c < zc; c++) {
+                    qv[c] -= muN * u[c] / sl;
+                    for (int a = 0; a < zc; a++)
+                        dfric[c][a] = -muN * ((c == a ? 1.0 : 0.0) / sl - u[c] * u[a] / (sl * uu));
+                    dfric[c][zc] = p->friction * contact * u[c] / sl; /* dN/dz = -contact */
+                }
+                friction = 1;
             }
         }
         double w = q->w, rr = 0.0;
@@ -106,6 +127,10 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
                     mf_band_add(J, row + c, col + c, k);
                 if (contact != 0.0)
                     mf_band_add(J, row + zc, col + zc, w * contact * tr[j][0] * v[0]);
+                if (friction)
+                    for (int c = 0; c < zc; c++)
+                        for (int a = 0; a <= zc; a++)
+                            mf_band_add(J, row + c, col + a, -w * dfric[c][a] * tr[j][0] * v[0]);
             }
             for (int k = 0; k < q->nlam; k++) {
                 int col = p->lay.scal_dof[t->lam_slot[q->lam + k]];

@@ -53,6 +53,12 @@ int mf_model_is_planar(const mf_model *m)
         if (vec_has_y(m->rod.load.value[i])) return 0;
     for (int i = 0; i < m->npoint; i++)
         if (vec_has_y(m->point[i].force)) return 0;
+    for (int a = 0; a < m->nattach; a++)
+        if (vec_has_y(m->attach[a].position)) return 0;
+    /* A stage that moves a vector out of the x-z plane makes the whole analysis 3D. */
+    for (int g = 0; g < m->nstage; g++)
+        for (int k = 0; k < m->stage[g].nset; k++)
+            if (m->stage[g].set[k].n == 3 && vec_has_y(m->stage[g].set[k].target)) return 0;
     return 1;
 }
 
@@ -281,6 +287,8 @@ int mf_problem_refresh(mf_problem *p, mf_error *err)
     p->load_scale = scale > bend ? scale : bend;
     if (!(p->load_scale > 0.0))
         p->load_scale = isfinite(p->EA) ? p->EA : 1.0; /* displacement only */
+    p->friction = m->seabed.present ? m->seabed.friction : 0.0;
+    p->slip_eps = 1e-4 * p->L;
     /* A tenth of the static penetration of the line's weight, w / k. */
     p->seabed_band = 0.0;
     if (m->seabed.present) {
@@ -337,8 +345,29 @@ int mf_problem_build(mf_problem *p, const mf_model *m, mf_error *err)
     return MF_OK;
 }
 
+int mf_problem_friction_reference(mf_problem *p, const double *U)
+{
+    const mf_table *t = &p->table;
+    if (!p->friction_ref) p->friction_ref = malloc(sizeof(double[3]) * (size_t)(t->nq ? t->nq : 1));
+    if (!p->friction_ref) return MF_ENOMEM;
+    for (int iq = 0; iq < t->nq; iq++) {
+        const mf_qpoint *q = &t->q[iq];
+        double r[3] = {0, 0, 0};
+        for (int j = 0; j < q->ntrial; j++) {
+            const double *u = U + p->lay.vec_dof[t->trial_slot[q->trial + j]];
+            for (int c = 0; c < p->d; c++)
+                r[c] += t->trial[q->trial + j][0] * u[c];
+        }
+        for (int c = 0; c < 3; c++)
+            p->friction_ref[iq][c] = r[c];
+    }
+    return MF_OK;
+}
+
 void mf_problem_free(mf_problem *p)
 {
+    free(p->friction_ref);
+    p->friction_ref = NULL;
     mf_basis_free(p->basis);
     mf_table_free(&p->table);
     mf_layout_free(&p->lay);

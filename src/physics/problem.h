@@ -37,8 +37,12 @@ typedef struct {
     double (*point_force)[3];
     mf_end_bc end[MF_MAX_SUPPORTS]; /* [nsupport]: start, end, then each attachment */
     int nsupport;
-    double load_scale; /* the force scale of the residual norm */
-    double seabed_band; /* penetration over which the seabed's reaction is rounded */
+    double load_scale;         /* the force scale of the residual norm */
+    double seabed_band;        /* penetration over which the seabed's reaction is rounded */
+    double friction;           /* Coulomb coefficient of the seabed */
+    double slip_eps;           /* slip at which friction is (nearly) fully mobilized: 1e-4 L */
+    double (*friction_ref)[3]; /* [nq] positions of the last converged step at the quadrature
+                                  points (component space), NULL while friction is off */
 } mf_problem;
 
 /* Builds the problem of model m (borrowed until mf_problem_free) on its node set. */
@@ -48,6 +52,10 @@ void mf_problem_free(mf_problem *p);
 /* Re-reads what may change without a new node set (stiffnesses, loads, point loads, end
  * conditions) from the model. */
 int mf_problem_refresh(mf_problem *p, mf_error *err);
+
+/* Friction's reference: the positions of state U at the quadrature points (the slip of the next
+ * step is measured from them). Returns MF_OK or MF_ENOMEM. */
+int mf_problem_friction_reference(mf_problem *p, const double *U);
 
 /* Whether the model is planar: every position, tangent, force and load has y = 0. */
 int mf_model_is_planar(const mf_model *m);

@@ -162,8 +162,8 @@ static int laid_span(const span *sp)
         !(laid.LB > 0))
         return -1;
     double eh[3] = {dx / X, dy / X, 0.0}, H = laid.H, w = sp->w;
-    mf_catenary hang = {.L0 = sp->Ls - laid.LB, .w = w, .EA = m->rod.EA, .law = MF_LAW_HOOKE,
-                        .H = H, .Va = 0};
+    mf_catenary hang = {
+        .L0 = sp->Ls - laid.LB, .w = w, .EA = m->rod.EA, .law = MF_LAW_HOOKE, .H = H, .Va = 0};
     double pen = w / m->seabed.stiffness, dir = from_a ? 1.0 : -1.0;
     const mf_basis *b = sp->p->basis;
     for (int j = 0; j < b->nnodes; j++) {
@@ -231,7 +231,8 @@ static int hanging_span(const span *sp)
         if (m->seabed.present && r[2] < m->seabed.z) {
             double len = sqrt(r1[0] * r1[0] + r1[1] * r1[1] + r1[2] * r1[2]);
             r[2] = m->seabed.z - fabs(sp->w) / m->seabed.stiffness;
-            for (int k = 0; k < 2; k++) r1[k] = len * eh[k];
+            for (int k = 0; k < 2; k++)
+                r1[k] = len * eh[k];
             r1[2] = 0.0;
         }
         put_span_node(sp, j, r, r1);

@@ -363,8 +363,8 @@ static double wall_seconds(void)
 typedef struct {
     int stage;
     double start_target[MF_MAX_SUPPORTS][3], final_target[MF_MAX_SUPPORTS][3]; /* stage 0 */
-    const mf_stage *st;                            /* stage > 0 */
-    double *start_values;                          /* the stage's keys at its start, flat */
+    const mf_stage *st;                                                        /* stage > 0 */
+    double *start_values; /* the stage's keys at its start, flat */
 } mf_path;
 
 static int apply_path(mf_solver *s, const mf_path *pa, double tau, double *lf, mf_error *err)
@@ -420,6 +420,13 @@ static int advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double
         memcpy(Usave, s->U, sizeof(double) * (size_t)n);
         rc = apply_path(s, pa, tau, &lf, err);
         if (rc != MF_OK) break;
+        /* Seabed friction acts in the stages, against the slip since the last converged state
+         * (the static solution is frictionless: it has no history to slip from). */
+        if (pa->stage > 0 && s->p.friction > 0.0 &&
+            mf_problem_friction_reference(&s->p, s->U) != MF_OK) {
+            rc = MF_ENOMEM;
+            break;
+        }
         int it = 0;
         double t0 = wall_seconds();
         rc = mf_solver_newton(s, lf, &it, &resid, why, sizeof why);
