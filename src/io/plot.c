@@ -6,6 +6,7 @@
 
 #include <cjson/cJSON.h>
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -72,6 +73,96 @@ static int write_block(FILE *f, const cJSON *step)
         fputc('\n', f);
     }
     fputs("\n\n", f);
+    return 0;
+}
+
+static double norm3(const cJSON *v)
+{
+    double s = 0.0;
+    for (const cJSON *x = cJSON_IsArray(v) ? v->child : NULL; x; x = x->next)
+        s += x->valuedouble * x->valuedouble;
+    return sqrt(s);
+}
+
+/* For a history of steps (stages): the supports' reactions, the maximum tension, the minimum
+ * bend radius and the touchdown points against the step, in BASE-history.FORMAT. */
+static int plot_history(const cJSON *doc, const cJSON *steps, const char *outdir,
+                        const char *base, const char *format)
+{
+    char data[4400], out[4400];
+    snprintf(data, sizeof data, "%s/.%s-history.dat", outdir, base);
+    snprintf(out, sizeof out, "%s/%s-history.%s", outdir, base, format);
+    FILE *f = fopen(data, "w");
+    if (!f) {
+        fprintf(stderr, "%s: error: cannot write: %s\n", data, strerror(errno));
+        return 1;
+    }
+    int k = 0, nattach = 0, ntd = 0;
+    for (const cJSON *st = steps->child; st; st = st->next, k++) {
+        const cJSON *R = cJSON_GetObjectItemCaseSensitive(st, "reactions");
+        const cJSON *att = cJSON_GetObjectItemCaseSensitive(R, "attachments");
+        const cJSON *set = cJSON_GetObjectItemCaseSensitive(st, "samples");
+        if (!cJSON_IsObject(set)) set = cJSON_GetObjectItemCaseSensitive(st, "nodes");
+        double tmax = -INFINITY, kmax = 0.0;
+        for (const cJSON *x = field(set, "tension") ? field(set, "tension")->child : NULL; x;
+             x = x->next)
+            tmax = fmax(tmax, x->valuedouble);
+        for (const cJSON *x = field(set, "curvature") ? field(set, "curvature")->child : NULL; x;
+             x = x->next)
+            kmax = fmax(kmax, x->valuedouble);
+        fprintf(f, "%d %.12g %.12g %.12g %.12g", k, norm3(cJSON_GetObjectItemCaseSensitive(R, "start")),
+                norm3(cJSON_GetObjectItemCaseSensitive(R, "end")),
+                cJSON_IsArray(att) && att->child ? norm3(att->child) : 0.0, tmax);
+        if (kmax > 0)
+            fprintf(f, " %.12g", 1.0 / kmax);
+        else
+            fputs(" ?", f);
+        if (cJSON_IsArray(att) && cJSON_GetArraySize(att) > nattach) nattach = cJSON_GetArraySize(att);
+        const cJSON *td = cJSON_GetObjectItemCaseSensitive(st, "touchdown");
+        int n = 0;
+        for (const cJSON *x = cJSON_IsArray(td) ? td->child : NULL; x && n < 4; x = x->next, n++)
+            fprintf(f, " %.12g", x->valuedouble);
+        if (n > ntd) ntd = n;
+        for (; n < 4; n++) fputs(" ?", f);
+        fputc('\n', f);
+    }
+    fclose(f);
+    FILE *g = popen("gnuplot 2>/dev/null", "w");
+    if (!g) {
+        remove(data);
+        return 1;
+    }
+    const cJSON *title = cJSON_GetObjectItemCaseSensitive(doc, "title");
+    fprintf(g, "set terminal %s size 1200,900 font 'sans,10'\nset output '%s'\n",
+            !strcmp(format, "png") ? "pngcairo" : "svg", out);
+    fprintf(g, "set datafile missing '?'\nset grid\nset xlabel 'step (in order, all stages)'\n"
+               "set multiplot layout 2,2 title '%s: history'\n",
+            cJSON_IsString(title) && title->valuestring[0] ? title->valuestring : base);
+    fprintf(g, "set title 'support reactions (magnitude)'\nset key top left\n"
+               "plot '%s' using 1:2 with linespoints title 'start', '' using 1:3 with "
+               "linespoints title 'end'%s\n",
+            data, nattach ? ", '' using 1:4 with linespoints title 'attachment 1'" : "");
+    fprintf(g, "set title 'maximum tension'\nset key off\n"
+               "plot '%s' using 1:5 with linespoints lc rgb '#d62728'\n",
+            data);
+    fprintf(g, "set title 'minimum bend radius'\n"
+               "plot '%s' using 1:6 with linespoints lc rgb '#2ca02c'\n",
+            data);
+    if (ntd > 0)
+        fprintf(g, "set title 'touchdown points (arc length s)'\n"
+                   "plot for [c=7:%d] '%s' using 1:c with linespoints lc rgb '#8B4513'\n",
+                6 + ntd, data);
+    else
+        fprintf(g, "set title 'no seabed contact'\nunset xlabel\nset border 0\nunset tics\n"
+                   "plot [0:1][0:1] NaN notitle\n");
+    fputs("unset multiplot\n", g);
+    int st = pclose(g);
+    remove(data);
+    if (st != 0) {
+        fprintf(stderr, "mfrod: error: gnuplot failed on the history\n");
+        return 1;
+    }
+    printf("%s\n", out);
     return 0;
 }
 
@@ -169,7 +260,9 @@ int mf_plot_main(int argc, char **argv)
     else
         fprintf(g, "set terminal svg size 1200,900 font 'sans,10'\n");
     fprintf(g, "set output '%s'\nset grid\nset key off\n", out);
-    fprintf(g, "set multiplot layout 2,2 title '%s'\n",
+    const cJSON *dim = cJSON_GetObjectItemCaseSensitive(doc, "dimension");
+    int three = cJSON_IsNumber(dim) && dim->valueint == 3;
+    fprintf(g, "set multiplot layout 2,%d title '%s'\n", three ? 3 : 2,
             cJSON_IsString(title) && title->valuestring[0] ? title->valuestring : base);
     fprintf(g, "set title 'shape (side view, true scale): final step in black'\n"
                "set xlabel 'x'\nset ylabel 'z'\nset size ratio -1\n");
@@ -182,6 +275,13 @@ int mf_plot_main(int argc, char **argv)
             "plot for [b=1:%d] '%s' index b using 2:4 with lines lc rgb '#9ecae1', "
             "'%s' index 0 using 2:4 with lines lw 2 lc rgb 'black'\n",
             nblocks - 1, data, data);
+    if (three)
+        fprintf(g,
+                "unset arrow\nset title 'plan view (true scale)'\nset xlabel 'x'\n"
+                "set ylabel 'y'\n"
+                "plot for [b=1:%d] '%s' index b using 2:3 with lines lc rgb '#9ecae1', "
+                "'%s' index 0 using 2:3 with lines lw 2 lc rgb 'black'\n",
+                nblocks - 1, data, data);
     fprintf(g,
             "unset arrow\nset size noratio\n"
             "set title 'tension along s'\nset xlabel 's'\nset ylabel 'T'\n"
@@ -198,11 +298,13 @@ int mf_plot_main(int argc, char **argv)
             data);
     int st = pclose(g);
     remove(data);
-    cJSON_Delete(doc);
     if (st != 0) {
+        cJSON_Delete(doc);
         fprintf(stderr, "mfrod: error: gnuplot failed\n");
         return 1;
     }
     printf("%s\n", out);
-    return 0;
+    rc = nsteps > 1 ? plot_history(doc, steps, outdir, base, format) : 0;
+    cJSON_Delete(doc);
+    return rc;
 }
