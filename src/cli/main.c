@@ -46,7 +46,7 @@ typedef struct {
     int on;
     struct timespec t0;
     int stage, step, nsteps;
-    int nstage_total;
+    int total, completed, last_stage, last_step; /* steps of the whole run, and done */
 } progress_state;
 
 static double elapsed(const progress_state *p)
@@ -67,9 +67,18 @@ static void progress(void *ctx, int stage, int step, int nsteps, int iteration, 
         p->nsteps = nsteps;
     }
     double t = elapsed(p);
-    fprintf(stderr, "\r\033[Kstage %d step %d/%d  Newton %d  residual %.2e  %.1f s%s", p->stage,
-            done ? p->step : p->step + 1, p->nsteps ? p->nsteps : 1, iteration, residual, t,
-            done ? "" : " ...");
+    if (done && (stage != p->last_stage || step != p->last_step)) {
+        p->completed++;
+        p->last_stage = stage;
+        p->last_step = step;
+    }
+    char left[48] = "";
+    if (p->completed > 0 && p->total > p->completed)
+        snprintf(left, sizeof left, ", about %.0f s left",
+                 t / p->completed * (p->total - p->completed));
+    fprintf(stderr, "\r\033[Kstage %d step %d/%d (%d of %d)  Newton %d  residual %.2e  %.1f s%s%s",
+            p->stage, done ? p->step : p->step + 1, p->nsteps ? p->nsteps : 1, p->completed,
+            p->total, iteration, residual, t, left, done ? "" : " ...");
     fflush(stderr);
 }
 
@@ -229,7 +238,10 @@ static int cmd_solve(int argc, char **argv)
         print_error(&err);
         goto done;
     }
-    progress_state ps = {.on = !quiet && isatty(2)};
+    progress_state ps = {.on = !quiet && isatty(2), .last_stage = -1, .last_step = -1};
+    ps.total = m->analysis.steps;
+    for (int g = 0; g < m->nstage; g++)
+        ps.total += m->stage[g].steps;
     clock_gettime(CLOCK_MONOTONIC, &ps.t0);
     s->progress = progress;
     s->progress_ctx = &ps;
