@@ -467,8 +467,65 @@ static int advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double
 /* OpenBLAS's threads cost more than they bring on the small dense and banded systems here. */
 void openblas_set_num_threads(int num_threads);
 
+/* Models without an equilibrium, refused before solving: a direction in which nothing holds the
+ * rod (a free rigid translation), and an inextensible rod between held points farther apart
+ * than its length between them. */
+static int check_solvable(const mf_model *m, mf_error *err)
+{
+    int planar = mf_model_is_planar(m);
+    unsigned held = m->start.fixed | m->end.fixed;
+    for (int a = 0; a < m->nattach; a++)
+        held |= m->attach[a].fixed;
+    static const unsigned bit[3] = {MF_FIX_X, MF_FIX_Y, MF_FIX_Z};
+    static const char axis[3] = {'x', 'y', 'z'};
+    for (int c = 0; c < 3; c++) {
+        if (planar && c == 1) continue;
+        if (!(held & bit[c]))
+            return mf_error_set(err, MF_EINPUT,
+                                "nothing holds the rod along %c: it would move freely (hold a "
+                                "translation of an end or an attachment: ends.*.fixed)",
+                                axis[c]);
+    }
+    if (isinf(m->rod.EA)) {
+        /* Consecutive points held in x, y and z. */
+        double s_prev = -1, p_prev[3];
+        for (int k = 0; k < 2 + m->nattach; k++) {
+            double sk, pk[3];
+            unsigned fk;
+            if (k == 0) {
+                sk = 0;
+                fk = m->start.has_position ? m->start.fixed : 0;
+                memcpy(pk, m->start.position, sizeof pk);
+            } else if (k <= m->nattach) {
+                sk = m->attach[k - 1].s;
+                fk = m->attach[k - 1].fixed;
+                memcpy(pk, m->attach[k - 1].position, sizeof pk);
+            } else {
+                sk = m->rod.length;
+                fk = m->end.has_position ? m->end.fixed : 0;
+                memcpy(pk, m->end.position, sizeof pk);
+            }
+            if ((fk & 7u) != 7u) continue;
+            if (s_prev >= 0) {
+                double d = sqrt((pk[0] - p_prev[0]) * (pk[0] - p_prev[0]) +
+                                (pk[1] - p_prev[1]) * (pk[1] - p_prev[1]) +
+                                (pk[2] - p_prev[2]) * (pk[2] - p_prev[2]));
+                if (d > (sk - s_prev) * (1 + 1e-12))
+                    return mf_error_set(err, MF_EINPUT,
+                                        "the points held at s = %g and s = %g are %g apart, "
+                                        "farther than the inextensible rod's %g between them",
+                                        s_prev, sk, d, sk - s_prev);
+            }
+            s_prev = sk;
+            memcpy(p_prev, pk, sizeof pk);
+        }
+    }
+    return MF_OK;
+}
+
 mf_solver *mf_solver_alloc(const mf_model *m, mf_error *err)
 {
+    if (check_solvable(m, err) != MF_OK) return NULL;
     openblas_set_num_threads(1);
     mf_solver *s = calloc(1, sizeof *s);
     if (!s) {

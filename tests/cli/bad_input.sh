@@ -88,6 +88,12 @@ expect_exit 1 "$MFROD" solve "$TMP/good.yaml" --frobnicate
 expect_exit 1 "$MFROD" frobnicate
 expect_exit 1 "$MFROD"
 
+# Models without an equilibrium are refused before solving (exit 1, no output).
+printf 'rod: {length: 10, EI: 1, EA: 1e6, weight: 1}\nends:\n  start: {position: [0, 0, 0], fixed: z}\n  end: {position: [10, 0, 0], fixed: z}\n' >"$TMP/floating.yaml"
+case_ floating '' 'nothing holds the rod along x'
+printf 'rod: {length: 10, EI: 1, EA: .inf}\nends:\n  start: {position: [0, 0, 0]}\n  end: {position: [11, 0, 0]}\n' >"$TMP/toofar.yaml"
+case_ toofar '' 'farther than the inextensible'
+
 # An output path that is a file: an input error before anything is solved.
 : >"$TMP/afile"
 expect_exit 1 "$MFROD" solve "$TMP/good.yaml" -o "$TMP/afile" --quiet
