@@ -228,13 +228,15 @@ static int cmd_solve(int argc, char **argv)
     mf_solver *s = NULL;
     int status = 1;
     if (!dir) goto done;
-    if (mf_output_prepare(dir, &err) != MF_OK) {
-        print_error(&err);
-        goto done;
-    }
+    /* Discretize first (the model's last checks), then the output directory: both before
+     * anything is solved, and nothing is created for a model that is refused. */
     s = mf_solver_alloc(m, &err);
     if (!s) {
         if (!err.where[0]) snprintf(err.where, sizeof err.where, "%s", model_path);
+        print_error(&err);
+        goto done;
+    }
+    if (mf_output_prepare(dir, &err) != MF_OK) {
         print_error(&err);
         goto done;
     }
