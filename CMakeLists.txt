@@ -9,6 +9,8 @@ set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
@@ -30,12 +32,43 @@ add_compile_definitions(_POSIX_C_SOURCE=200809L)
 
 file(GLOB MFROD_SOURCES CONFIGURE_DEPENDS
      src/*.c src/model/*.c src/basis/*.c src/physics/*.c src/solver/*.c src/analytic/*.c src/io/*.c)
-add_library(mfrod_core STATIC ${MFROD_SOURCES})
-target_include_directories(mfrod_core PUBLIC include src)
+# The library is compiled once, with hidden symbols: only what include/mfrod.h marks MF_API is
+# exported by libmfrod.so. The same objects make mfrod_core (static, every internal symbol
+# reachable: the CLI, tests and benchmarks link it), libmfrod.so and libmfrod.a (installed).
+add_library(mfrod_objects OBJECT ${MFROD_SOURCES})
+set_target_properties(mfrod_objects PROPERTIES C_VISIBILITY_PRESET hidden)
+target_include_directories(mfrod_objects PUBLIC include src ${GSL_INCLUDE_DIRS})
+target_link_libraries(mfrod_objects PUBLIC PkgConfig::FYAML PkgConfig::LAPACKE PkgConfig::OPENBLAS PkgConfig::CJSON)
 # GSL's CBLAS symbols come from OpenBLAS; GSL's own libgslcblas is not linked.
-target_link_libraries(mfrod_core PUBLIC PkgConfig::FYAML PkgConfig::LAPACKE PkgConfig::OPENBLAS PkgConfig::CJSON m)
-target_include_directories(mfrod_core PUBLIC ${GSL_INCLUDE_DIRS})
-target_link_libraries(mfrod_core PUBLIC gsl)
+set(MFROD_DEPS PkgConfig::FYAML PkgConfig::LAPACKE PkgConfig::OPENBLAS PkgConfig::CJSON gsl m)
+
+add_library(mfrod_core STATIC $<TARGET_OBJECTS:mfrod_objects>)
+target_include_directories(mfrod_core PUBLIC include src ${GSL_INCLUDE_DIRS})
+target_link_libraries(mfrod_core PUBLIC ${MFROD_DEPS})
+
+add_library(mfrod_shared SHARED $<TARGET_OBJECTS:mfrod_objects>)
+set_target_properties(mfrod_shared PROPERTIES OUTPUT_NAME mfrod EXPORT_NAME mfrod
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_link_libraries(mfrod_shared PRIVATE ${MFROD_DEPS})
+if(NOT MFROD_SANITIZE)
+  target_link_options(mfrod_shared PRIVATE -Wl,--no-undefined)
+endif()
+
+add_library(mfrod_static STATIC $<TARGET_OBJECTS:mfrod_objects>)
+set_target_properties(mfrod_static PROPERTIES OUTPUT_NAME mfrod EXPORT_NAME mfrod_static)
+# What a program linking libmfrod.a needs, by plain library name (the installed package must not
+# name this machine's paths).
+target_link_libraries(mfrod_static INTERFACE
+  ${FYAML_LIBRARIES} ${LAPACKE_LIBRARIES} ${OPENBLAS_LIBRARIES} ${CJSON_LIBRARIES} gsl m)
+foreach(lib mfrod_shared mfrod_static)
+  target_include_directories(${lib} INTERFACE $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+endforeach()
+
+# The API example, built against the shared library as a user would (tests/cli/install.sh builds
+# it again against the installed one).
+add_executable(api_catenary examples/api/catenary.c)
+target_link_libraries(api_catenary PRIVATE mfrod_shared)
 
 file(GLOB MFROD_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.c)
 add_executable(mfrod ${MFROD_CLI_SOURCES})
@@ -66,3 +99,37 @@ foreach(t ${MFROD_CLI_TESTS})
   get_filename_component(name ${t} NAME_WE)
   add_test(NAME cli_${name} COMMAND bash ${t} $<TARGET_FILE:mfrod> ${CMAKE_SOURCE_DIR})
 endforeach()
+
+# ---- install: `make install [PREFIX=/usr/local]` or `cmake --install build --prefix DIR` ------
+# The header, libmfrod.so and libmfrod.a, the program, lib/pkgconfig/mfrod.pc and
+# lib/cmake/mfrod/ (targets mfrod::mfrod and mfrod::mfrod_static). Both package files find the
+# prefix from where they are, so the tree can be installed under any --prefix.
+install(FILES include/mfrod.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS mfrod_shared mfrod_static EXPORT mfrodTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS mfrod RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
+  set(MFROD_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+  set(MFROD_PC_LIBDIR "${CMAKE_INSTALL_FULL_LIBDIR}")
+  set(MFROD_PC_INCLUDEDIR "${CMAKE_INSTALL_FULL_INCLUDEDIR}")
+else()
+  file(RELATIVE_PATH MFROD_PC_UP "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
+  string(REGEX REPLACE "/$" "" MFROD_PC_UP "${MFROD_PC_UP}")
+  set(MFROD_PC_PREFIX "\${pcfiledir}/${MFROD_PC_UP}")
+  set(MFROD_PC_LIBDIR "\${prefix}/${CMAKE_INSTALL_LIBDIR}")
+  set(MFROD_PC_INCLUDEDIR "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
+endif()
+configure_file(mfrod.pc.in ${CMAKE_BINARY_DIR}/mfrod.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/mfrod.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+set(MFROD_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/mfrod)
+install(EXPORT mfrodTargets NAMESPACE mfrod:: DESTINATION ${MFROD_CMAKE_DIR})
+configure_package_config_file(cmake/mfrodConfig.cmake.in ${CMAKE_BINARY_DIR}/mfrodConfig.cmake
+                              INSTALL_DESTINATION ${MFROD_CMAKE_DIR})
+# 0.x: a minor version may change the API.
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/mfrodConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/mfrodConfig.cmake ${CMAKE_BINARY_DIR}/mfrodConfigVersion.cmake
+        DESTINATION ${MFROD_CMAKE_DIR})

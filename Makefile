@@ -6,7 +6,7 @@ JOBS    ?= 2
 WERROR  ?= $(or $(MFROD_WERROR),OFF)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps build run test test-plain test-sanitize bench clean format
+.PHONY: all deps build run test test-plain test-sanitize bench clean format fuzz
 
 all: build
 
@@ -35,8 +35,19 @@ test-sanitize: build-sanitize
 
 test: test-plain test-sanitize
 
+# make install [PREFIX=/usr/local] [DESTDIR=]: the header, libmfrod.so and libmfrod.a, the program,
+# lib/pkgconfig/mfrod.pc and lib/cmake/mfrod/ (both relocatable: they find the prefix themselves).
+PREFIX ?= /usr/local
+.PHONY: install
+install: build
+	@DESTDIR="$(DESTDIR)" cmake --install build --prefix "$(PREFIX)"
+
 bench: build
 	@./bench/run.sh
+
+# libFuzzer campaign (docs/reliability.md): FUZZ_SECONDS per target; non-zero when a target crashed.
+fuzz:
+	@FUZZ_SECONDS=$(or $(FUZZ_SECONDS),60) ./scripts/fuzz.sh all
 
 format:
 	@clang-format -i $$(git ls-files '*.c' '*.h')

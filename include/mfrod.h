@@ -1,7 +1,43 @@
 /* mfrod: static and quasi-static large-deflection analysis of extensible slender rods by the
  * meshfree Local Radial Point Interpolation Method (LRPIM). This is the public C API.
  * Every function returns a status (MF_OK or one of the codes below) and fills an mf_error;
- * the library never prints and never exits. */
+ * the library never prints and never exits.
+ *
+ * A whole solve:
+ *
+ *     mf_error err;
+ *     mf_model_handle *m = mf_model_open("examples/catenary.yaml", &err);
+ *     if (!m) { fprintf(stderr, "%s: error: %s\n", err.where, err.message); return 1; }
+ *     mf_model_set(m, "discretization.nodes", "81", &err);   (as --set discretization.nodes=81)
+ *     mf_solver_handle *s = mf_solver_create(m, &err);
+ *     int rc = mf_solver_solve(s, &err);                       (MF_OK, MF_ENOCONVERGE, ...)
+ *     double start[3], end[3];
+ *     mf_solver_reactions(s, mf_solver_nsteps(s, &err) - 1, start, end, &err);
+ *     mf_solver_write(s, "results", &err);                     (result.json, step_NNNN.csv)
+ *     mf_solver_destroy(s);
+ *     mf_model_destroy(m);
+ *
+ * Names. The library's internal structs are called mf_model and mf_solver (src/model/model.h,
+ * src/solver/solver.h, not installed); the public API hands out opaque handles of its own,
+ * mf_model_handle and mf_solver_handle, that wrap them. Constructors are mf_model_open,
+ * mf_model_from_string and mf_solver_create; destructors mf_model_destroy and mf_solver_destroy
+ * (mf_model_free and mf_solver_free are the internal structs' and are not exported).
+ *
+ * Conventions, for every function below unless it says otherwise:
+ * - err may be NULL. When it is not, it is cleared on entry and, on failure, filled with the
+ *   returned code, a place (file:line:col of the model, "--set KEY=VALUE", or the name of the
+ *   function whose argument is wrong) and a message naming the rule that was broken.
+ * - Every argument is checked: a NULL handle or pointer, an unknown key or a step out of range
+ *   returns MF_EINPUT (or NULL) with a message; nothing crashes, prints or exits.
+ * - Steps are numbered 0 .. mf_solver_nsteps() - 1: the converged steps, in order (the static
+ *   load steps of stage 0, then each stage's).
+ * - Pointers returned into a handle (fields, failure text) are borrowed: valid until that handle
+ *   is destroyed, never to be freed. Strings returned as char * are the caller's: free them with
+ *   mf_free.
+ * - Handles are independent; one handle must not be used by two threads at once.
+ *
+ * Build against the installed library with `pkg-config --cflags --libs mfrod`, or in CMake with
+ * find_package(mfrod) and the target mfrod::mfrod (shared) or mfrod::mfrod_static. */
 #ifndef MFROD_H
 #define MFROD_H
 
@@ -12,6 +48,17 @@ extern "C" {
 #endif
 
 #define MF_VERSION "0.1.0"
+#define MF_VERSION_MAJOR 0
+#define MF_VERSION_MINOR 1
+#define MF_VERSION_PATCH 0
+
+/* Marks the functions that the shared library exports; it is built with -fvisibility=hidden, so
+ * everything else in it stays private. */
+#if defined(__GNUC__) || defined(__clang__)
+#define MF_API __attribute__((visibility("default")))
+#else
+#define MF_API
+#endif
 
 /* Status codes. Positive codes are recoverable inside the solver (SUNDIALS' convention:
  * the stepper cuts the increment and retries); negative codes are final. */
@@ -33,19 +80,194 @@ typedef struct {
     char message[1024];
 } mf_error;
 
-/* Fills err (if not NULL) with code and a printf-style message; where is left as it is. */
-int mf_error_set(mf_error *err, int code, const char *fmt, ...)
+/* Fills err (if not NULL) with code and a printf-style message; where is left as it is.
+ * Returns code. */
+MF_API int mf_error_set(mf_error *err, int code, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
 
-/* Fills err with a place: "file:line:col" (line, col > 0), "file" (line == 0). */
-int mf_error_at(mf_error *err, int code, const char *file, int line, int col, const char *fmt, ...)
+/* Fills err with a place: "file:line:col" (line, col > 0), "file" (line == 0). Returns code. */
+MF_API int mf_error_at(mf_error *err, int code, const char *file, int line, int col,
+                       const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 6, 7)))
 #endif
     ;
+
+/* ---- library ----------------------------------------------------------------------------------
+ */
+
+/* The library's version, "MAJOR.MINOR.PATCH": that of the library linked at run time, which may
+ * differ from the MF_VERSION of the header compiled against. Static storage; never NULL. */
+MF_API const char *mf_version(void);
+
+/* A short name of a status code: "MF_OK", "MF_EINPUT", ...; "unknown status" for any other
+ * value. Static storage; never NULL. */
+MF_API const char *mf_status_name(int code);
+
+/* Frees a string returned by mf_model_yaml or mf_solver_json. NULL is ignored. */
+MF_API void mf_free(void *p);
+
+/* ---- models -----------------------------------------------------------------------------------
+ */
+
+/* A model: the text of a model file (README "The model file"), the overrides applied to it, and
+ * the resolved, validated model they give. Opaque. */
+typedef struct mf_model_handle mf_model_handle;
+
+/* Reads and validates the model file at path. The file is read once: its text is kept in the
+ * handle, so later overrides do not read it again. Returns a new handle (the caller's: free it
+ * with mf_model_destroy), or NULL with err filled: MF_EIO when the file cannot be read,
+ * MF_EINPUT with file:line:col when the model is invalid, MF_ENOMEM. */
+MF_API mf_model_handle *mf_model_open(const char *path, mf_error *err);
+
+/* The same from YAML text in memory (NUL-terminated; copied). name (may be NULL: "model") stands
+ * for the file in diagnostics and in the result document's "model". Returns a new handle or NULL
+ * with err filled (MF_EINPUT, MF_ENOMEM). */
+MF_API mf_model_handle *mf_model_from_string(const char *yaml, const char *name, mf_error *err);
+
+/* Overrides one key by its dotted path, as `mfrod solve --set KEY=VALUE` does: value is YAML
+ * ("81", "[90, 0, 20]", "{position: [0, 0, 0]}"); list items by index ("point_loads.0.force").
+ * The key need not be in the text; an unknown key or a value that breaks a rule is MF_EINPUT
+ * (where: "--set KEY=VALUE"), and then the model is left as it was. On success the model is
+ * read again from its text with every override so far, in order: a later override of a key wins.
+ * Solvers created before keep the model they were created with. Returns MF_OK, MF_EINPUT or
+ * MF_ENOMEM. */
+MF_API int mf_model_set(mf_model_handle *m, const char *key, const char *value, mf_error *err);
+
+/* The resolved model as YAML, every default filled in (what `mfrod check` prints); it reads
+ * back to the same model. Returns a new string (free it with mf_free), or NULL with err filled
+ * (MF_EINPUT for a NULL handle, MF_ENOMEM). */
+MF_API char *mf_model_yaml(const mf_model_handle *m, mf_error *err);
+
+/* Frees the model handle and everything in it. NULL is ignored. Solvers created from it stay
+ * valid: each has its own copy of the model. */
+MF_API void mf_model_destroy(mf_model_handle *m);
+
+/* ---- solvers ----------------------------------------------------------------------------------
+ */
+
+/* A solver: a discretized model (its own copy), its state, and the record of every converged
+ * step. Opaque. */
+typedef struct mf_solver_handle mf_solver_handle;
+
+/* Discretizes the model (copied: m may be destroyed or changed afterwards) and sets the initial
+ * shape. Nothing is solved yet. Returns a new handle (free it with mf_solver_destroy), or NULL
+ * with err filled: MF_EINPUT (a NULL model, or a model the discretization refuses), MF_ENOMEM,
+ * MF_ESINGULAR. */
+MF_API mf_solver_handle *mf_solver_create(const mf_model_handle *m, mf_error *err);
+
+/* Progress report, called from inside mf_solver_solve: after every Newton iteration (done == 0,
+ * and stage == step == -1: the step being solved is the one after the last reported), and after
+ * every converged step (done == 1, with its stage, its step number within the stage, 1 ..
+ * nsteps, and the stage's nsteps). iteration and residual are the Newton iteration count and the
+ * scaled residual norm. The callback must not call back into this solver. */
+typedef void (*mf_progress_callback)(void *ctx, int stage, int step, int nsteps, int iteration,
+                                     double residual, int done);
+
+/* Installs (fn, ctx) as the progress report of s; fn NULL removes it. Returns MF_OK, or
+ * MF_EINPUT for a NULL solver. */
+MF_API int mf_solver_set_progress(mf_solver_handle *s, mf_progress_callback fn, void *ctx,
+                                  mf_error *err);
+
+/* Solves everything the model asks for, in one call: the static load steps (analysis.steps),
+ * then every stage. There is no step-by-step variant: the load stepping, cut-back and stages
+ * run inside; read the steps afterwards. A solver solves once: a second call is MF_EINPUT.
+ * Returns MF_OK when every step converged; MF_ENOCONVERGE when a step failed after every retry
+ * (the converged steps before it are kept and can be read and written; mf_solver_failure says
+ * why, err says where); another negative code (MF_ENOMEM, MF_EINPUT, MF_EINTERNAL) with err
+ * filled. */
+MF_API int mf_solver_solve(mf_solver_handle *s, mf_error *err);
+
+/* The number of converged steps (0 before mf_solver_solve), or MF_EINPUT for a NULL solver. */
+MF_API int mf_solver_nsteps(const mf_solver_handle *s, mf_error *err);
+
+/* What a solver is and how its solve went. */
+typedef struct {
+    int solved;            /* mf_solver_solve has run */
+    int converged;         /* every step converged (0 before the solve) */
+    int nsteps;            /* converged steps recorded */
+    int nodes;             /* field nodes */
+    int equations;         /* unknowns of the discrete system, those fixed by end conditions too */
+    int dimension;         /* 2: planar (x-z) unknowns; 3: spatial */
+    int samples;           /* points of mf_solver_samples per step (output.samples; 0: none) */
+    int newton_iterations; /* over the whole solve */
+    /* Where the solve stopped when a step failed (-1, -1, 0 otherwise). */
+    int failure_stage, failure_step;
+    double failure_load_factor;
+    /* Summary over every converged step (0 and -1 when there is none): the largest tension,
+     * where (s) and in which step; the smallest bend radius 1/curvature (HUGE_VAL when the rod
+     * is straight everywhere), where and in which step. */
+    double max_tension, max_tension_s;
+    int max_tension_step;
+    double min_bend_radius, min_bend_radius_s;
+    int min_bend_radius_step;
+} mf_solution_info;
+
+/* Fills info. Returns MF_OK, or MF_EINPUT for a NULL argument. */
+MF_API int mf_solver_info(const mf_solver_handle *s, mf_solution_info *info, mf_error *err);
+
+/* One converged step. */
+typedef struct {
+    int stage;          /* 0: the static load steps; k >= 1: the model's k-th stage */
+    int step;           /* number within its stage, 1 .. that stage's steps */
+    double load_factor; /* of the static loads, 1 once fully applied */
+    int iterations;     /* Newton iterations, every sub-step included */
+    int cutbacks;       /* sub-steps that failed and were retried smaller */
+    double residual;    /* final scaled residual norm */
+    double reaction_start[3], reaction_end[3]; /* as mf_solver_reactions */
+    int nodes, samples;                        /* the n of mf_solver_nodes and mf_solver_samples */
+} mf_step_info;
+
+/* Fills info with converged step `step` (0 .. nsteps - 1). Returns MF_OK, or MF_EINPUT for a
+ * NULL argument or a step out of range. */
+MF_API int mf_solver_step(const mf_solver_handle *s, int step, mf_step_info *info, mf_error *err);
+
+/* The reactions of converged step `step`: the force each end's support exerts on the rod, in the
+ * model's axes (x, y, z); zero in free directions. start and end hold 3 doubles each. Returns
+ * MF_OK, or MF_EINPUT for a NULL argument or a step out of range. */
+MF_API int mf_solver_reactions(const mf_solver_handle *s, int step, double start[3], double end[3],
+                               mf_error *err);
+
+/* Fields along the rod at n points, as borrowed arrays of n doubles (README "The result
+ * document"): s the unstretched arc length; x, y, z the position; tension T = F.t, positive in
+ * tension; curvature |r' x r''| / |r'|^3; lambda the multiplier; stretch |r'|; moment EI
+ * curvature. */
+typedef struct {
+    int n;
+    const double *s, *x, *y, *z, *tension, *curvature, *lambda, *stretch, *moment;
+} mf_field_view;
+
+/* The fields at the nodes of converged step `step`. The arrays belong to s: valid until
+ * mf_solver_destroy. Returns MF_OK, or MF_EINPUT for a NULL argument or a step out of range
+ * (and then *out is zeroed). */
+MF_API int mf_solver_nodes(const mf_solver_handle *s, int step, mf_field_view *out, mf_error *err);
+
+/* The same at output.samples evenly spaced values of s; n == 0 and every array NULL when the
+ * model asks for no samples (set "output.samples" to get them). */
+MF_API int mf_solver_samples(const mf_solver_handle *s, int step, mf_field_view *out,
+                             mf_error *err);
+
+/* Why the solve stopped, when a step failed after every retry ("singular tangent ... ; the
+ * increment was cut 10 times ..."); mf_solver_info says at which stage and step. NULL when no
+ * step failed, before the solve, or for a NULL solver. Borrowed: valid until mf_solver_destroy. */
+MF_API const char *mf_solver_failure(const mf_solver_handle *s);
+
+/* Writes the result files into dir, created (with its parents) if missing: the files of
+ * `mfrod solve -o dir` (result.json, one step_NNNN.csv per converged step, ...), each written to
+ * a temporary name and renamed. Also after a failed solve (the document records the failure).
+ * Returns MF_OK; MF_EINPUT for a NULL argument or before mf_solver_solve; MF_EIO (or MF_EINPUT for
+ * a directory that cannot be made) with err filled. */
+MF_API int mf_solver_write(const mf_solver_handle *s, const char *dir, mf_error *err);
+
+/* The result document (result.json) as a string: free it with mf_free. NULL with err filled for
+ * a NULL solver, before mf_solver_solve (MF_EINPUT) or out of memory (MF_ENOMEM). */
+MF_API char *mf_solver_json(const mf_solver_handle *s, mf_error *err);
+
+/* Frees the solver and everything it recorded. NULL is ignored. */
+MF_API void mf_solver_destroy(mf_solver_handle *s);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,538 @@
+/* The public API (include/mfrod.h) over the internal modules. A model handle keeps the model
+ * text and its overrides and reads both again on every change (src/model/read.c, the same code as
+ * `mfrod solve --set`); a solver handle wraps mf_solver (src/solver/solver.h) and the result
+ * writers (src/io/result.h). Every argument is checked here, before the internals see it. */
+#include "mfrod.h"
+
+#include "io/result.h"
+#include "model/model.h"
+#include "solver/solver.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The largest model file read, as the reader's own limit (read.c). */
+#define MODEL_FILE_LIMIT (64L * 1024 * 1024)
+
+struct mf_model_handle {
+    char *text; /* the model file as read or given, NUL-terminated */
+    size_t len;
+    char *name;  /* the file's name in diagnostics */
+    int nset;    /* overrides applied, in order */
+    char **sets; /* [nset] "KEY=VALUE", as --set takes them */
+    mf_model *m; /* the resolved model of text and sets */
+};
+
+struct mf_solver_handle {
+    mf_solver *s;
+    int solved; /* mf_solver_solve has run (a solver solves once) */
+};
+
+/* The error record the functions fill: the caller's, or a scratch one when err is NULL, so that
+ * the internals always have somewhere to write. Cleared on entry. */
+static mf_error *record_of(mf_error *err, mf_error *scratch)
+{
+    mf_error *e = err ? err : scratch;
+    memset(e, 0, sizeof *e);
+    return e;
+}
+
+/* A wrong argument: the place is the public function that was given it. */
+#define BAD_ARGUMENT(e, ...) mf_error_at((e), MF_EINPUT, __func__, 0, 0, __VA_ARGS__)
+
+/* After an internal failure: the code returned, a place (the model's name when the fault has
+ * none of its own) and a message, whether the internals wrote one or not. */
+static int complete(mf_error *e, int rc, const char *where)
+{
+    if (rc == MF_OK) return MF_OK;
+    e->code = rc;
+    if (!e->where[0] && where) snprintf(e->where, sizeof e->where, "%s", where);
+    if (!e->message[0]) {
+        if (rc == MF_ENOMEM)
+            snprintf(e->message, sizeof e->message, "out of memory");
+        else
+            snprintf(e->message, sizeof e->message, "failed (%s)", mf_status_name(rc));
+    }
+    return rc;
+}
+
+/* ---- library ----------------------------------------------------------------------------------
+ */
+
+const char *mf_version(void)
+{
+    return MF_VERSION;
+}
+
+const char *mf_status_name(int code)
+{
+    switch (code) {
+    case MF_OK:
+        return "MF_OK";
+    case MF_RETRY:
+        return "MF_RETRY";
+    case MF_EINPUT:
+        return "MF_EINPUT";
+    case MF_ENOMEM:
+        return "MF_ENOMEM";
+    case MF_ESINGULAR:
+        return "MF_ESINGULAR";
+    case MF_ENOCONVERGE:
+        return "MF_ENOCONVERGE";
+    case MF_EIO:
+        return "MF_EIO";
+    case MF_EINTERNAL:
+        return "MF_EINTERNAL";
+    default:
+        return "unknown status";
+    }
+}
+
+void mf_free(void *p)
+{
+    free(p);
+}
+
+/* Text written by a writer into a new string, through a memory stream. NULL out of memory or
+ * when the writer fails (code in *rc). */
+static char *written_text(int (*write)(const void *obj, FILE *f), const void *obj, int *rc)
+{
+    char *text = NULL;
+    size_t length = 0;
+    FILE *f = open_memstream(&text, &length);
+    if (!f) {
+        *rc = MF_ENOMEM;
+        return NULL;
+    }
+    int failed = write(obj, f) != 0;
+    if (fclose(f) != 0) failed = 1;
+    if (failed || !text) {
+        free(text);
+        *rc = failed && text ? MF_EINTERNAL : MF_ENOMEM;
+        return NULL;
+    }
+    *rc = MF_OK;
+    return text;
+}
+
+/* ---- models -----------------------------------------------------------------------------------
+ */
+
+/* The whole file at path, NUL-terminated, into *text (the caller's). */
+static int read_text(const char *path, char **text, size_t *len, mf_error *e)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return mf_error_at(e, MF_EIO, path, 0, 0, "cannot open the model file: %s",
+                           strerror(errno));
+    size_t cap = 1 << 16, n = 0;
+    char *buf = malloc(cap);
+    int rc = buf ? MF_OK : MF_ENOMEM;
+    while (rc == MF_OK) {
+        if (n + 1 >= cap) {
+            if (cap >= (size_t)MODEL_FILE_LIMIT) {
+                rc = mf_error_at(e, MF_EINPUT, path, 0, 0, "the model file is larger than %ld MB",
+                                 MODEL_FILE_LIMIT / (1024 * 1024));
+                break;
+            }
+            char *more = realloc(buf, 2 * cap);
+            if (!more) {
+                rc = MF_ENOMEM;
+                break;
+            }
+            buf = more;
+            cap *= 2;
+        }
+        size_t got = fread(buf + n, 1, cap - n - 1, f);
+        n += got;
+        if (got == 0) break;
+    }
+    if (rc == MF_OK && ferror(f))
+        rc = mf_error_at(e, MF_EIO, path, 0, 0, "cannot read the model file: %s", strerror(errno));
+    fclose(f);
+    if (rc == MF_ENOMEM) mf_error_at(e, MF_ENOMEM, path, 0, 0, "out of memory reading the file");
+    if (rc != MF_OK) {
+        free(buf);
+        return rc;
+    }
+    buf[n] = '\0';
+    *text = buf;
+    *len = n;
+    return MF_OK;
+}
+
+/* A handle over text (taken: freed on failure too), read with no override. */
+static mf_model_handle *model_handle(char *text, size_t len, const char *name, mf_error *e)
+{
+    mf_model_handle *h = calloc(1, sizeof *h);
+    if (!h || !(h->name = malloc(strlen(name) + 1))) {
+        free(h);
+        free(text);
+        mf_error_at(e, MF_ENOMEM, name, 0, 0, "out of memory");
+        return NULL;
+    }
+    strcpy(h->name, name);
+    h->text = text;
+    h->len = len;
+    h->m = mf_model_parse(text, len, name, 0, NULL, e);
+    if (!h->m) {
+        complete(e, e->code ? e->code : MF_EINPUT, name);
+        mf_model_destroy(h);
+        return NULL;
+    }
+    return h;
+}
+
+mf_model_handle *mf_model_open(const char *path, mf_error *err)
+{
+    mf_error scratch;
+    mf_error *e = record_of(err, &scratch);
+    if (!path) {
+        BAD_ARGUMENT(e, "the path is NULL");
+        return NULL;
+    }
+    char *text = NULL;
+    size_t len = 0;
+    if (read_text(path, &text, &len, e) != MF_OK) return NULL;
+    return model_handle(text, len, path, e);
+}
+
+mf_model_handle *mf_model_from_string(const char *yaml, const char *name, mf_error *err)
+{
+    mf_error scratch;
+    mf_error *e = record_of(err, &scratch);
+    if (!yaml) {
+        BAD_ARGUMENT(e, "the model text is NULL");
+        return NULL;
+    }
+    if (!name) name = "model";
+    size_t len = strlen(yaml);
+    char *text = malloc(len + 1);
+    if (!text) {
+        mf_error_at(e, MF_ENOMEM, name, 0, 0, "out of memory");
+        return NULL;
+    }
+    memcpy(text, yaml, len + 1);
+    return model_handle(text, len, name, e);
+}
+
+int mf_model_set(mf_model_handle *h, const char *key, const char *value, mf_error *err)
+{
+    mf_error scratch;
+    mf_error *e = record_of(err, &scratch);
+    if (!h) return BAD_ARGUMENT(e, "the model is NULL");
+    if (!key) return BAD_ARGUMENT(e, "the key is NULL");
+    if (!value) return BAD_ARGUMENT(e, "the value of %s is NULL", key);
+    if (!key[0]) return BAD_ARGUMENT(e, "the key is empty: a dotted path such as rod.length");
+    if (strchr(key, '='))
+        return BAD_ARGUMENT(e, "the key '%s' has an '=': pass the dotted key and the value apart",
+                            key);
+    size_t nk = strlen(key), nv = strlen(value);
+    char *set = malloc(nk + nv + 2);
+    char **sets = realloc(h->sets, sizeof *sets * (size_t)(h->nset + 1));
+    if (sets) h->sets = sets;
+    if (!set || !sets) {
+        free(set);
+        return mf_error_at(e, MF_ENOMEM, h->name, 0, 0, "out of memory");
+    }
+    memcpy(set, key, nk);
+    set[nk] = '=';
+    memcpy(set + nk + 1, value, nv + 1);
+    h->sets[h->nset] = set;
+    /* Every override so far, this one last, through the reader: the same places and rules as
+     * the command line's. On failure the model stays what it was. */
+    mf_model *m =
+        mf_model_parse(h->text, h->len, h->name, h->nset + 1, (const char *const *)h->sets, e);
+    if (!m) {
+        free(set);
+        return complete(e, e->code ? e->code : MF_EINPUT, h->name);
+    }
+    mf_model_free(h->m);
+    h->m = m;
+    h->nset++;
+    return MF_OK;
+}
+
+static int write_model_yaml(const void *m, FILE *f)
+{
+    return mf_model_write_yaml(m, f);
+}
+
+char *mf_model_yaml(const mf_model_handle *h, mf_error *err)
+{
+    mf_error scratch;
+    mf_error *e = record_of(err, &scratch);
+    if (!h) {
+        BAD_ARGUMENT(e, "the model is NULL");
+        return NULL;
+    }
+    int rc = MF_OK;
+    char *text = written_text(write_model_yaml, h->m, &rc);
+    if (!text) complete(e, rc, h->name);
+    return text;
+}
+
+void mf_model_destroy(mf_model_handle *h)
+{
+    if (!h) return;
+    for (int i = 0; i < h->nset; i++)
+        free(h->sets[i]);
+    free(h->sets);
+    mf_model_free(h->m);
+    free(h->text);
+    free(h->name);
+    free(h);
+}
+
+/* ---- solvers ----------------------------------------------------------------------------------
+ */
+
+/* The model's name, for the place of a fault that has none of its own. */
+static const char *source_of(const mf_solver_handle *h)
+{
+    return h->s->m && h->s->m->source ? h->s->m->source : "model";
+}
+
+mf_solver_handle *mf_solver_create(const mf_model_handle *m, mf_error *err)
+{
+    mf_error scratch;
+    mf_error *e = record_of(err, &scratch);
+    if (!m) {
+        BAD_ARGUMENT(e, "the model is NULL: pass a handle of mf_model_open or "
+                        "mf_model_from_string");
+        return NULL;
+    }
+    mf_solver_handle *h = calloc(1, sizeof *h);
+    if (!h) {
+        mf_error_at(e, MF_ENOMEM, m->name, 0, 0, "out of memory");
+        return NULL;
+    }
+    h->s = mf_solver_alloc(m->m, e);
+    if (!h->s) {
+        complete(e, e->code ? e->code : MF_EINTERNAL, m->name);
+        free(h);
+        return NULL;
+    }
+    return h;
+}
+
+int mf_solver_set_progress(mf_solver_handle *h, mf_progress_callback fn, void *ctx, mf_error *err)
+{
+    mf_error scratch;
+    mf_error *e = record_of(err, &scratch);
+    if (!h) return BAD_ARGUMENT(e, "the solver is NULL");
+    h->s->progress = fn;
+    h->s->progress_ctx = fn ? ctx : NULL;
+    return MF_OK;
+}
+
+int mf_solver_solve(mf_solver_handle *h, mf_error *err)
+{
+    mf_error scratch;
+    mf_error *e = record_of(err, &scratch);
+    if (!h) return BAD_ARGUMENT(e, "the solver is NULL");
+    if (h->solved)
+        return BAD_ARGUMENT(e, "this solver has solved already: a solver solves once; create "
+                               "another with mf_solver_create");
+    h->solved = 1;
+    int rc = mf_solver_run(h->s, e);
+    if (rc == MF_ENOCONVERGE) {
+        const mf_failure *f = &h->s->failure;
+        return mf_error_at(e, MF_ENOCONVERGE, source_of(h), 0, 0,
+                           "stage %d step %d did not converge: %s", f->stage, f->step, f->reason);
+    }
+    return complete(e, rc, source_of(h));
+}
+
+int mf_solver_nsteps(const mf_solver_handle *h, mf_error *err)
+{
+    mf_error scratch;
+    mf_error *e = record_of(err, &scratch);
+    if (!h) return BAD_ARGUMENT(e, "the solver is NULL");
+    return h->s->nstep;
+}
+
+/* Whether the solve stopped at a step that failed after every retry. */
+static int failed_step(const mf_solver_handle *h)
+{
+    return h->solved && !h->s->converged && h->s->failure.reason[0];
+}
+
+int mf_solver_info(const mf_solver_handle *h, mf_solution_info *info, mf_error *err)
+{
+    mf_error scratch;
+    mf_error *e = record_of(err, &scratch);
+    if (!info) return BAD_ARGUMENT(e, "info is NULL");
+    memset(info, 0, sizeof *info);
+    if (!h) return BAD_ARGUMENT(e, "the solver is NULL");
+    const mf_solver *s = h->s;
+    info->solved = h->solved;
+    info->converged = h->solved && s->converged;
+    info->nsteps = s->nstep;
+    info->nodes = s->p.basis->nnodes;
+    info->equations = s->p.lay.ndof;
+    info->dimension = s->p.d;
+    info->samples = s->m->output.samples >= 2 ? s->m->output.samples : 0;
+    info->newton_iterations = s->total_iterations;
+    info->failure_stage = failed_step(h) ? s->failure.stage : -1;
+    info->failure_step = failed_step(h) ? s->failure.step : -1;
+    info->failure_load_factor = failed_step(h) ? s->failure.load_factor : 0.0;
+    info->max_tension_step = info->min_bend_radius_step = -1;
+    if (s->nstep > 0) {
+        mf_summary sum;
+        mf_result_summary(s, &sum);
+        info->max_tension = sum.max_tension;
+        info->max_tension_s = sum.max_tension_s;
+        info->max_tension_step = sum.max_tension_step;
+        info->min_bend_radius = isfinite(sum.min_bend_radius) ? sum.min_bend_radius : HUGE_VAL;
+        info->min_bend_radius_s = sum.min_bend_radius_s;
+        info->min_bend_radius_step = sum.min_bend_radius_step;
+    }
+    return MF_OK;
+}
+
+/* Converged step `step` of h, or NULL with e filled in the name of the public function fn. */
+static const mf_step *step_of(const mf_solver_handle *h, int step, const char *fn, mf_error *e)
+{
+    if (!h) {
+        mf_error_at(e, MF_EINPUT, fn, 0, 0, "the solver is NULL");
+        return NULL;
+    }
+    int n = h->s->nstep;
+    if (step >= 0 && step < n) return &h->s->steps[step];
+    if (n == 0)
+        mf_error_at(e, MF_EINPUT, fn, 0, 0, "step %d: %s", step,
+                    h->solved ? "no step converged"
+                              : "nothing is solved yet: call mf_solver_solve first");
+    else
+        mf_error_at(e, MF_EINPUT, fn, 0, 0,
+                    "step %d is out of range: the solver has %d converged step%s, 0 .. %d", step, n,
+                    n == 1 ? "" : "s", n - 1);
+    return NULL;
+}
+
+int mf_solver_step(const mf_solver_handle *h, int step, mf_step_info *info, mf_error *err)
+{
+    mf_error scratch;
+    mf_error *e = record_of(err, &scratch);
+    if (!info) return BAD_ARGUMENT(e, "info is NULL");
+    memset(info, 0, sizeof *info);
+    const mf_step *st = step_of(h, step, __func__, e);
+    if (!st) return MF_EINPUT;
+    info->stage = st->stage;
+    info->step = st->step;
+    info->load_factor = st->load_factor;
+    info->iterations = st->iterations;
+    info->cutbacks = st->cutbacks;
+    info->residual = st->residual;
+    memcpy(info->reaction_start, st->reaction[0], sizeof info->reaction_start);
+    memcpy(info->reaction_end, st->reaction[1], sizeof info->reaction_end);
+    info->nodes = st->nodes.n;
+    info->samples = st->samples.n;
+    return MF_OK;
+}
+
+int mf_solver_reactions(const mf_solver_handle *h, int step, double start[3], double end[3],
+                        mf_error *err)
+{
+    mf_error scratch;
+    mf_error *e = record_of(err, &scratch);
+    if (!start || !end)
+        return BAD_ARGUMENT(e, "%s is NULL: pass arrays of 3 doubles", !start ? "start" : "end");
+    const mf_step *st = step_of(h, step, __func__, e);
+    if (!st) return MF_EINPUT;
+    for (int c = 0; c < 3; c++) {
+        start[c] = st->reaction[0][c];
+        end[c] = st->reaction[1][c];
+    }
+    return MF_OK;
+}
+
+static void view_of(const mf_fields *f, mf_field_view *out)
+{
+    out->n = f->n;
+    out->s = f->s;
+    out->x = f->x;
+    out->y = f->y;
+    out->z = f->z;
+    out->tension = f->tension;
+    out->curvature = f->curvature;
+    out->lambda = f->lambda;
+    out->stretch = f->stretch;
+    out->moment = f->moment;
+}
+
+int mf_solver_nodes(const mf_solver_handle *h, int step, mf_field_view *out, mf_error *err)
+{
+    mf_error scratch;
+    mf_error *e = record_of(err, &scratch);
+    if (!out) return BAD_ARGUMENT(e, "out is NULL");
+    memset(out, 0, sizeof *out);
+    const mf_step *st = step_of(h, step, __func__, e);
+    if (!st) return MF_EINPUT;
+    view_of(&st->nodes, out);
+    return MF_OK;
+}
+
+int mf_solver_samples(const mf_solver_handle *h, int step, mf_field_view *out, mf_error *err)
+{
+    mf_error scratch;
+    mf_error *e = record_of(err, &scratch);
+    if (!out) return BAD_ARGUMENT(e, "out is NULL");
+    memset(out, 0, sizeof *out);
+    const mf_step *st = step_of(h, step, __func__, e);
+    if (!st) return MF_EINPUT;
+    if (st->samples.n > 0) view_of(&st->samples, out);
+    return MF_OK;
+}
+
+const char *mf_solver_failure(const mf_solver_handle *h)
+{
+    return h && failed_step(h) ? h->s->failure.reason : NULL;
+}
+
+int mf_solver_write(const mf_solver_handle *h, const char *dir, mf_error *err)
+{
+    mf_error scratch;
+    mf_error *e = record_of(err, &scratch);
+    if (!h) return BAD_ARGUMENT(e, "the solver is NULL");
+    if (!dir) return BAD_ARGUMENT(e, "the directory is NULL");
+    if (!dir[0]) return BAD_ARGUMENT(e, "the directory name is empty");
+    if (!h->solved) return BAD_ARGUMENT(e, "nothing is solved yet: call mf_solver_solve first");
+    int rc = mf_output_prepare(dir, e);
+    if (rc == MF_OK) rc = mf_result_write_files(h->s, dir, e);
+    return complete(e, rc, dir);
+}
+
+static int write_result_json(const void *s, FILE *f)
+{
+    return mf_result_write_json(s, f);
+}
+
+char *mf_solver_json(const mf_solver_handle *h, mf_error *err)
+{
+    mf_error scratch;
+    mf_error *e = record_of(err, &scratch);
+    if (!h) {
+        BAD_ARGUMENT(e, "the solver is NULL");
+        return NULL;
+    }
+    if (!h->solved) {
+        BAD_ARGUMENT(e, "nothing is solved yet: call mf_solver_solve first");
+        return NULL;
+    }
+    int rc = MF_OK;
+    char *text = written_text(write_result_json, h->s, &rc);
+    if (!text) complete(e, rc, source_of(h));
+    return text;
+}
+
+void mf_solver_destroy(mf_solver_handle *h)
+{
+    if (!h) return;
+    mf_solver_free(h->s);
+    free(h);
+}
