@@ -373,10 +373,11 @@ static void remove_tree(const char *dir)
 {
     DIR *d = opendir(dir);
     if (!d) return;
-    char path[4096];
+    char path[8192];
     for (struct dirent *e; (e = readdir(d));) {
         if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        if (strlen(dir) + strlen(e->d_name) + 2 > sizeof path) continue;
+        snprintf(path, sizeof path, "%s/%.4000s", dir, e->d_name);
         remove(path);
     }
     closedir(d);

@@ -37,8 +37,76 @@ void mf_field_at(const mf_problem *p, const mf_eval *e, const double *U, mf_fiel
 }
 
 /* The table's point q as an mf_eval view is not needed: the loops read the arrays directly. */
+/* The tangent of a run of quadrature points with the same functions (the Gauss points of one
+ * piece, often of one interval): accumulated densely, then added to the band once. */
+typedef struct {
+    const mf_qpoint *q; /* the run's first point: its slot lists */
+    double vv[MF_EVAL_MAX][MF_EVAL_MAX];    /* test e x trial j, the same for every component */
+    double vl[MF_EVAL_MAX][MF_EVAL_MAX][3]; /* test e x tension k, component c */
+    double cv[MF_EVAL_MAX][MF_EVAL_MAX][3]; /* constraint e x trial j, component c */
+    double cl[MF_EVAL_MAX][MF_EVAL_MAX];    /* constraint e x tension k */
+} local_tangent;
+
+static int same_functions(const mf_table *t, const mf_qpoint *a, const mf_qpoint *b)
+{
+    return a->ntrial == b->ntrial && a->ntest == b->ntest && a->nlam == b->nlam &&
+           a->ncon == b->ncon &&
+           !memcmp(t->trial_slot + a->trial, t->trial_slot + b->trial,
+                   sizeof(int) * (size_t)a->ntrial) &&
+           !memcmp(t->test_slot + a->test, t->test_slot + b->test, sizeof(int) * (size_t)a->ntest) &&
+           !memcmp(t->lam_slot + a->lam, t->lam_slot + b->lam, sizeof(int) * (size_t)a->nlam) &&
+           !memcmp(t->con_slot + a->con, t->con_slot + b->con, sizeof(int) * (size_t)a->ncon);
+}
+
+static void local_start(local_tangent *L, const mf_qpoint *q, int d)
+{
+    L->q = q;
+    for (int e = 0; e < q->ntest; e++) {
+        memset(L->vv[e], 0, sizeof(double) * (size_t)q->ntrial);
+        memset(L->vl[e], 0, sizeof(double[3]) * (size_t)q->nlam);
+    }
+    for (int e = 0; e < q->ncon; e++) {
+        memset(L->cv[e], 0, sizeof(double[3]) * (size_t)q->ntrial);
+        memset(L->cl[e], 0, sizeof(double) * (size_t)q->nlam);
+    }
+    (void)d;
+}
+
+static void local_flush(const mf_problem *p, const local_tangent *L, mf_band *J)
+{
+    const mf_table *t = &p->table;
+    const mf_qpoint *q = L->q;
+    int d = p->d;
+    if (!q) return;
+    for (int e = 0; e < q->ntest; e++) {
+        int row = p->lay.vec_dof[t->test_slot[q->test + e]];
+        for (int j = 0; j < q->ntrial; j++) {
+            int col = p->lay.vec_dof[t->trial_slot[q->trial + j]];
+            for (int c = 0; c < d; c++)
+                mf_band_add(J, row + c, col + c, L->vv[e][j]);
+        }
+        for (int k = 0; k < q->nlam; k++) {
+            int col = p->lay.scal_dof[t->lam_slot[q->lam + k]];
+            for (int c = 0; c < d; c++)
+                mf_band_add(J, row + c, col, L->vl[e][k][c]);
+        }
+    }
+    for (int e = 0; e < q->ncon; e++) {
+        int row = p->lay.scal_dof[t->con_slot[q->con + e]];
+        for (int j = 0; j < q->ntrial; j++) {
+            int col = p->lay.vec_dof[t->trial_slot[q->trial + j]];
+            for (int c = 0; c < d; c++)
+                mf_band_add(J, row, col + c, L->cv[e][j][c]);
+        }
+        for (int k = 0; k < q->nlam; k++)
+            mf_band_add(J, row, p->lay.scal_dof[t->lam_slot[q->lam + k]], L->cl[e][k]);
+    }
+}
+
 int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_band *J)
 {
+    static _Thread_local local_tangent L;
+    L.q = NULL;
     const mf_table *t = &p->table;
     const mf_model *m = p->m;
     int d = p->d, zc = d - 1;
@@ -50,6 +118,10 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
 
     for (int iq = 0; iq < t->nq; iq++) {
         const mf_qpoint *q = &t->q[iq];
+        if (J && (!L.q || !same_functions(t, L.q, q))) {
+            local_flush(p, &L, J);
+            local_start(&L, q, d);
+        }
         const int *tslot = t->trial_slot + q->trial;
         double(*tr)[3] = t->trial + q->trial;
         /* Fields at the point, positions relative to a support node (see reference_of). */
@@ -122,9 +194,7 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
             if (!J) continue;
             for (int j = 0; j < q->ntrial; j++) {
                 int col = p->lay.vec_dof[tslot[j]];
-                double k = w * (EI * tr[j][2] * v[2] + lam * tr[j][1] * v[1]);
-                for (int c = 0; c < d; c++)
-                    mf_band_add(J, row + c, col + c, k);
+                L.vv[e][j] += w * (EI * tr[j][2] * v[2] + lam * tr[j][1] * v[1]);
                 if (contact != 0.0)
                     mf_band_add(J, row + zc, col + zc, w * contact * tr[j][0] * v[0]);
                 if (friction)
@@ -133,10 +203,9 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
                             mf_band_add(J, row + c, col + a, -w * dfric[c][a] * tr[j][0] * v[0]);
             }
             for (int k = 0; k < q->nlam; k++) {
-                int col = p->lay.scal_dof[t->lam_slot[q->lam + k]];
                 double a = w * t->lam[q->lam + k] * v[1];
                 for (int c = 0; c < d; c++)
-                    mf_band_add(J, row + c, col, a * r1[c]);
+                    L.vl[e][k][c] += a * r1[c];
             }
         }
         for (int e = 0; e < q->ncon; e++) {
@@ -144,17 +213,14 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
             double mu = w * t->con[q->con + e];
             R[row] += mu * 0.5 * (rr - g);
             if (!J) continue;
-            for (int j = 0; j < q->ntrial; j++) {
-                int col = p->lay.vec_dof[tslot[j]];
+            for (int j = 0; j < q->ntrial; j++)
                 for (int c = 0; c < d; c++)
-                    mf_band_add(J, row, col + c, mu * r1[c] * tr[j][1]);
-            }
-            for (int k = 0; k < q->nlam; k++) {
-                int col = p->lay.scal_dof[t->lam_slot[q->lam + k]];
-                mf_band_add(J, row, col, -0.5 * mu * dg * t->lam[q->lam + k]);
-            }
+                    L.cv[e][j][c] += mu * r1[c] * tr[j][1];
+            for (int k = 0; k < q->nlam; k++)
+                L.cl[e][k] += -0.5 * mu * dg * t->lam[q->lam + k];
         }
     }
+    if (J) local_flush(p, &L, J);
     /* Point loads and end forces: dead, so no tangent. */
     for (int i = 0; i < p->npoint; i++) {
         const mf_eval *e = &p->point_eval[i];

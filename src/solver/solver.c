@@ -488,7 +488,7 @@ static int check_solvable(const mf_model *m, mf_error *err)
     }
     if (isinf(m->rod.EA)) {
         /* Consecutive points held in x, y and z. */
-        double s_prev = -1, p_prev[3];
+        double s_prev = -1, p_prev[3] = {0, 0, 0};
         for (int k = 0; k < 2 + m->nattach; k++) {
             double sk, pk[3];
             unsigned fk;
