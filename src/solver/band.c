@@ -19,7 +19,7 @@ int mf_band_init(mf_band *A, int n, int kl, int ku)
     A->kl = kl;
     A->ku = ku;
     A->ldab = 2 * kl + ku + 1;
-    A->ab = malloc(sizeof(double) * (size_t)A->ldab * (size_t)n); /* set by mf_band_zero */
+    A->ab = malloc(sizeof(double) * (size_t)A->ldab * (size_t)n);
     A->ipiv = malloc(sizeof(int) * (size_t)n);
     A->work = malloc(sizeof(double) * 3 * (size_t)n);
     A->iwork = malloc(sizeof(int) * (size_t)n);
@@ -29,6 +29,9 @@ int mf_band_init(mf_band *A, int n, int kl, int ku)
         mf_band_free(A);
         return -1;
     }
+    /* Touch the storage now, with the rest of the set-up, rather than in the first Newton
+     * iteration's page faults. */
+    memset(A->ab, 0, sizeof(double) * (size_t)A->ldab * (size_t)n);
     return 0;
 }
 
