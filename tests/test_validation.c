@@ -359,6 +359,43 @@ static void stages_should_move_the_support_and_pay_out_line_onto_the_catenary(vo
     mf_solver_free(s);
 }
 
+/* Pay-out while the vessel moves: a stage that lengthens the line and moves the fairlead, then
+ * one that moves the fairlead on. Each stage's final state is the laid catenary of its length
+ * and fairlead (the node set is rebuilt over each new length). */
+static void payout_should_end_each_stage_on_the_laid_catenary(void **state)
+{
+    (void)state;
+    const char *yaml = "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
+                       "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
+                       "seabed: {z: 0, stiffness: 1.0e7}\n"
+                       "discretization: {nodes: 121}\n"
+                       "analysis: {steps: 2}\n"
+                       "stages:\n"
+                       "  - {steps: 5, set: {rod.length: 180, ends.end.position: [140, 0, 50]}}\n"
+                       "  - {steps: 5, set: {ends.end.position: [160, 0, 50]}}\n"
+                       "output: {samples: 601}\n";
+    mf_solver *s = solve_text(yaml);
+    const double geometry[3][3] = {{150, 120, 50}, {180, 140, 50}, {180, 160, 50}};
+    const int at[3] = {1, 6, 11};
+    for (int g = 0; g < 3; g++) {
+        const mf_step *st = &s->steps[at[g]];
+        mf_catenary_laid ref;
+        assert_int_equal(
+            mf_catenary_laid_solve(geometry[g][0], 100, 1e7, geometry[g][1], geometry[g][2], &ref),
+            0);
+        double TF = hypot(ref.H, ref.VF), tf = hypot(st->reaction[1][0], st->reaction[1][2]);
+        double td[8];
+        int ntd = mf_touchdowns(&st->samples, 0.0, 1e-5, geometry[g][0] / 120.0, td, 8);
+        print_message("pay-out stage %d: fairlead tension %.4f (analytic %.4f), touchdown %.3f "
+                      "(%.3f)\n",
+                      st->stage, tf, TF, ntd ? td[0] : -1.0, ref.LB);
+        mf_assert_rel(tf, TF, 1e-4, 1.0, "pay-out fairlead tension");
+        assert_int_equal(ntd, 1);
+        mf_assert_close(td[0], ref.LB, 0.01 * geometry[g][0], "pay-out touchdown");
+    }
+    mf_solver_free(s);
+}
+
 /* ---- attachments ---------------------------------------------------------------------------- */
 
 /* A point of the catenary held where the catenary passes anyway: it must carry no load, and the
@@ -479,6 +516,7 @@ int main(void)
         cmocka_unit_test(stages_should_move_the_support_and_pay_out_line_onto_the_catenary),
         cmocka_unit_test(laid_line_should_match_the_catenary_on_a_frictionless_seabed),
         cmocka_unit_test(attachment_on_the_equilibrium_path_should_carry_no_load),
+        cmocka_unit_test(payout_should_end_each_stage_on_the_laid_catenary),
         cmocka_unit_test(errors_should_fall_at_sixth_order_under_refinement),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -400,6 +400,14 @@ static int apply_path(mf_solver *s, const mf_path *pa, double tau, double *lf, m
     }
     rc = mf_problem_refresh(&s->p, err);
     if (rc != MF_OK) return rc;
+    /* Without friction the equilibrium has no memory: after a change of length, a line between
+     * held points starts better from its analytic spans (laid or hanging) than from the old state
+     * stretched over the new length. */
+    if (s->m->rod.length != L_old && !(s->p.friction > 0.0) &&
+        mf_initial_resolve(s->m) == MF_INITIAL_CATENARY) {
+        rc = mf_initial_state(&s->p, s->m, 1.0, s->U, err);
+        if (rc != MF_OK) return rc;
+    }
     row_scales(s);
     return MF_OK;
 }
