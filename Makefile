@@ -6,7 +6,7 @@ JOBS    ?= 2
 WERROR  ?= $(or $(MFROD_WERROR),OFF)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps build run test test-plain test-sanitize bench clean format fuzz
+.PHONY: all deps build run test test-plain test-sanitize bench study clean format fuzz
 
 all: build
 
@@ -44,6 +44,11 @@ install: build
 
 bench: build
 	@./bench/run.sh
+
+# The measured studies behind the defaults and the comparison of the methods (docs/).
+study: build
+	@bash bench/study_defaults.sh
+	@bash bench/study_methods.sh
 
 # libFuzzer campaign (docs/reliability.md): FUZZ_SECONDS per target; non-zero when a target crashed.
 fuzz:
