@@ -300,9 +300,14 @@ int mf_problem_refresh(mf_problem *p, mf_error *err)
 
 int mf_problem_build(mf_problem *p, const mf_model *m, mf_error *err)
 {
+    return mf_problem_build_dim(p, m, mf_model_is_planar(m) ? 2 : 3, err);
+}
+
+int mf_problem_build_dim(mf_problem *p, const mf_model *m, int d, mf_error *err)
+{
     memset(p, 0, sizeof *p);
     p->m = m;
-    p->d = mf_model_is_planar(m) ? 2 : 3;
+    p->d = d == 2 ? 2 : 3;
     if (p->d == 2) {
         p->axis[0] = 0;
         p->axis[1] = 2;

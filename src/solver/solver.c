@@ -386,7 +386,7 @@ static int apply_path(mf_solver *s, const mf_path *pa, double tau, double *lf, m
         double *x = mf_model_numeric(s->m, set->path, &cnt);
         if (!x || cnt != set->n) return mf_error_set(err, MF_EINTERNAL, "stage key %s", set->path);
         for (int i = 0; i < cnt; i++)
-            x[i] = v0[i] + tau * (set->target[i] - v0[i]);
+            x[i] = tau >= 1.0 ? set->target[i] : v0[i] + tau * (set->target[i] - v0[i]);
         v0 += cnt;
     }
     if (s->m->rod.length != L_old && s->m->disc.positions)
@@ -427,6 +427,21 @@ static int advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double
         double tau = done + inc > tau1 ? tau1 : done + inc;
         memcpy(Usave, s->U, sizeof(double) * (size_t)n);
         rc = apply_path(s, pa, tau, &lf, err);
+        if (rc == MF_EINPUT) {
+            /* A key moved on the way through a value the rules refuse (a tangent through zero,
+             * a length rounding to zero): the steps so far stand, this one fails, honestly. */
+            s->failure.stage = pa->stage;
+            s->failure.step = step;
+            s->failure.load_factor = lf;
+            snprintf(s->failure.reason, sizeof s->failure.reason,
+                     "the stage moves the model "
+                     "through an invalid state: %.400s",
+                     err ? err->message : "invalid model");
+            rc = MF_ENOCONVERGE;
+            break;
+        }
+        if (rc == MF_OK && s->p.lay.ndof != n)
+            rc = mf_error_set(err, MF_EINTERNAL, "the unknowns changed in number");
         if (rc != MF_OK) break;
         /* Seabed friction acts in the stages, against the slip since the last converged state
          * (the static solution is frictionless: it has no history to slip from). */
@@ -630,7 +645,7 @@ int mf_solver_remap(mf_solver *s, double L_old, mf_error *err)
     mf_problem old = s->p;
     double *U_old = s->U;
     s->U = NULL;
-    int rc = mf_problem_build(&s->p, s->m, err);
+    int rc = mf_problem_build_dim(&s->p, s->m, old.d, err);
     if (rc != MF_OK) {
         s->p = old;
         s->U = U_old;
