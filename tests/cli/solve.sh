@@ -45,6 +45,20 @@ assert abs(st["nodes"]["x"][-1] - 70) < 1e-9 and abs(st["nodes"]["z"][-1] - 5) <
 PY
 then ok; else bad "--set overrides"; fi
 
+# The CSV of every step holds the same numbers as the result document.
+if python3 - "$TMP/r" <<'PY'
+import csv, json, sys, os
+d = json.load(open(os.path.join(sys.argv[1], "result.json")))
+for k, st in enumerate(d["steps"]):
+    rows = list(csv.DictReader(open(os.path.join(sys.argv[1], "step_%04d.csv" % (k + 1)))))
+    assert len(rows) == len(st["nodes"]["s"]) > 0
+    for name in ("s", "x", "y", "z", "tension", "curvature", "lambda", "stretch", "moment"):
+        for row, want in zip(rows, st["nodes"][name]):
+            got = float(row[name])
+            assert abs(got - want) <= 1e-12 * max(1.0, abs(want)), (name, got, want)
+PY
+then ok; else bad "CSV and JSON disagree"; fi
+
 # check prints the resolved model, which reads back.
 expect_exit 0 "$MFROD" check "$SRC/examples/catenary.yaml"
 expect_grep 'method: lrpim' "$TMP/out" "check shows defaults"
@@ -84,6 +98,10 @@ Y
 expect_exit 2 "$MFROD" solve "$TMP/pendulum.yaml" -o "$TMP/r4" --quiet
 expect_grep 'singular tangent .* at node [0-9]+ \(s = ' "$TMP/err" "singular tangent named"
 grep -qi nan "$TMP/r4/result.json" && bad "NaN in a failed result" || ok
+
+# plot without gnuplot: says how to install it, exit 1.
+PATH=/nonexistent expect_exit 1 "$MFROD" plot "$TMP/r/result.json"
+expect_grep 'gnuplot' "$TMP/err" "plot names gnuplot when it is missing"
 
 # plot
 if command -v gnuplot >/dev/null; then
