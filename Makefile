@@ -6,7 +6,7 @@ JOBS    ?= 2
 WERROR  ?= $(or $(MFROD_WERROR),OFF)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps build run test test-plain test-sanitize bench study clean format fuzz
+.PHONY: all deps build run test test-plain test-sanitize bench study valgrind clean format fuzz
 
 all: build
 
@@ -44,6 +44,12 @@ install: build
 
 bench: build
 	@./bench/run.sh
+
+# The C tests under valgrind's memcheck (slow: not part of `make test`; ASan covers it there).
+valgrind: build
+	@cd build && for t in test_*; do [ -x "$$t" ] || continue; \
+	  valgrind -q --error-exitcode=9 --leak-check=full ./$$t >/dev/null 2>$$t.valgrind \
+	  && echo "valgrind clean: $$t" || { echo "valgrind: $$t (see build/$$t.valgrind)"; exit 1; }; done
 
 # The measured studies behind the defaults and the comparison of the methods (docs/).
 study: build
