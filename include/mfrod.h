@@ -173,13 +173,22 @@ MF_API int mf_solver_set_progress(mf_solver_handle *s, mf_progress_callback fn, 
                                   mf_error *err);
 
 /* Solves everything the model asks for, in one call: the static load steps (analysis.steps),
- * then every stage. There is no step-by-step variant: the load stepping, cut-back and stages
- * run inside; read the steps afterwards. A solver solves once: a second call is MF_EINPUT.
+ * then every stage (the remaining ones, after mf_solver_advance); the load stepping, cut-back
+ * and stages run inside; read the steps afterwards. A solver solves once: a second call is
+ * MF_EINPUT.
  * Returns MF_OK when every step converged; MF_ENOCONVERGE when a step failed after every retry
  * (the converged steps before it are kept and can be read and written; mf_solver_failure says
  * why, err says where); another negative code (MF_ENOMEM, MF_EINPUT, MF_EINTERNAL) with err
  * filled. */
 MF_API int mf_solver_solve(mf_solver_handle *s, mf_error *err);
+
+/* Solves the next step only (the static load steps, then each stage's steps, in order), for a
+ * caller that looks at or changes nothing between steps but wants them one at a time: returns
+ * MF_OK with *finished = 0 after a converged step, MF_OK with *finished = 1 once every step is
+ * done (the solver then counts as solved), MF_ENOCONVERGE when the step failed after every retry
+ * (err says where and why; *finished = 1). mf_solver_solve afterwards solves the remaining
+ * steps. */
+MF_API int mf_solver_advance(mf_solver_handle *s, int *finished, mf_error *err);
 
 /* The number of converged steps (0 before mf_solver_solve), or MF_EINPUT for a NULL solver. */
 MF_API int mf_solver_nsteps(const mf_solver_handle *s, mf_error *err);

@@ -347,6 +347,25 @@ int mf_solver_solve(mf_solver_handle *h, mf_error *err)
     return complete(e, rc, source_of(h));
 }
 
+int mf_solver_advance(mf_solver_handle *h, int *finished, mf_error *err)
+{
+    mf_error scratch;
+    mf_error *e = record_of(err, &scratch);
+    if (!h) return BAD_ARGUMENT(e, "the solver is NULL");
+    if (!finished) return BAD_ARGUMENT(e, "finished is NULL");
+    if (h->solved)
+        return BAD_ARGUMENT(e, "this solver has solved already: a solver solves once; create "
+                               "another with mf_solver_create");
+    int rc = mf_solver_next(h->s, finished, e);
+    if (*finished) h->solved = 1;
+    if (rc == MF_ENOCONVERGE) {
+        const mf_failure *f = &h->s->failure;
+        return mf_error_at(e, MF_ENOCONVERGE, source_of(h), 0, 0,
+                           "stage %d step %d did not converge: %s", f->stage, f->step, f->reason);
+    }
+    return complete(e, rc, source_of(h));
+}
+
 int mf_solver_nsteps(const mf_solver_handle *h, mf_error *err)
 {
     mf_error scratch;

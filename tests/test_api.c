@@ -441,9 +441,44 @@ static void version_and_status_names_should_be_given(void **state)
     assert_string_equal(mf_status_name(12345), "unknown status");
 }
 
+static void solver_should_advance_one_step_at_a_time_to_the_same_result(void **state)
+{
+    (void)state;
+    const char *yaml = "rod: {length: 100, EI: 0, EA: 1.0e7, weight: 100}\n"
+                       "ends: {start: {position: [0, 0, 0]}, end: {position: [80, 0, 0]}}\n"
+                       "discretization: {nodes: 21}\n"
+                       "analysis: {steps: 3}\n"
+                       "stages: [{steps: 2, set: {ends.end.position: [70, 0, 10]}}]\n";
+    mf_error err;
+    mf_model_handle *m = mf_model_from_string(yaml, "steps.yaml", &err);
+    assert_non_null(m);
+    mf_solver_handle *a = mf_solver_create(m, &err), *b = mf_solver_create(m, &err);
+    assert_int_equal(mf_solver_solve(a, &err), MF_OK);
+    int finished = 0, steps = 0;
+    assert_int_equal(mf_solver_advance(NULL, &finished, &err), MF_EINPUT);
+    assert_int_equal(mf_solver_advance(b, NULL, &err), MF_EINPUT);
+    while (!finished) {
+        assert_int_equal(mf_solver_advance(b, &finished, &err), MF_OK);
+        if (!finished) assert_int_equal(mf_solver_nsteps(b, &err), ++steps);
+    }
+    assert_int_equal(steps, 5);
+    assert_int_equal(mf_solver_advance(b, &finished, &err), MF_EINPUT); /* solved once */
+    double sa[3], ea[3], sb[3], eb[3];
+    assert_int_equal(mf_solver_reactions(a, 4, sa, ea, &err), MF_OK);
+    assert_int_equal(mf_solver_reactions(b, 4, sb, eb, &err), MF_OK);
+    for (int c = 0; c < 3; c++) {
+        mf_assert_close(sb[c], sa[c], 0.0, "step by step = at once (start)");
+        mf_assert_close(eb[c], ea[c], 0.0, "step by step = at once (end)");
+    }
+    mf_solver_destroy(a);
+    mf_solver_destroy(b);
+    mf_model_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(solver_should_advance_one_step_at_a_time_to_the_same_result),
         cmocka_unit_test(every_call_should_refuse_null_arguments_with_a_message),
         cmocka_unit_test(a_bad_model_should_be_refused_with_its_place),
         cmocka_unit_test(an_unknown_key_should_be_refused_and_the_model_kept),

@@ -546,6 +546,8 @@ static int check_solvable(const mf_model *m, mf_error *err)
     return MF_OK;
 }
 
+static void cursor_free(void *cursor);
+
 mf_solver *mf_solver_alloc(const mf_model *m, mf_error *err)
 {
     if (check_solvable(m, err) != MF_OK) return NULL;
@@ -586,6 +588,7 @@ void mf_solver_free(mf_solver *s)
     }
     free(s->steps);
     mf_problem_free(&s->p);
+    cursor_free(s->cursor);
     free(s->U);
     free(s->R);
     free(s->dU);
@@ -598,44 +601,97 @@ void mf_solver_free(mf_solver *s)
     free(s);
 }
 
+/* Where a run stands between recorded steps: the stage being solved, its next step, its path. */
+typedef struct {
+    mf_path path;
+    int stage, step, finished;
+    double *v0; /* the stage's keys at its start (stages > 0) */
+} mf_cursor;
+
+static int cursor_begin_stage(mf_solver *s, mf_cursor *c, mf_error *err)
+{
+    free(c->v0);
+    c->v0 = NULL;
+    memset(&c->path, 0, sizeof c->path);
+    c->step = 1;
+    if (c->stage == 0) {
+        /* The held components move from where the initial shape has them to their targets. */
+        for (int e = 0; e < s->p.nsupport; e++) {
+            const mf_end_bc *b = &s->p.end[e];
+            int row = s->p.lay.vec_dof[2 * b->node];
+            for (int k = 0; k < 3; k++) {
+                c->path.final_target[e][k] = b->target[k];
+                c->path.start_target[e][k] =
+                    k < s->p.d && (b->fixed & (1u << k)) ? s->U[row + k] : b->target[k];
+            }
+        }
+        return MF_OK;
+    }
+    const mf_stage *st = &s->m->stage[c->stage - 1];
+    int total = 0;
+    for (int k = 0; k < st->nset; k++)
+        total += st->set[k].n;
+    c->v0 = malloc(sizeof(double) * (size_t)(total > 0 ? total : 1));
+    if (!c->v0) return mf_error_set(err, MF_ENOMEM, "out of memory");
+    double *p = c->v0;
+    for (int k = 0; k < st->nset; k++) {
+        int cnt = 0;
+        double *x = mf_model_numeric(s->m, st->set[k].path, &cnt);
+        for (int i = 0; i < cnt && x; i++)
+            *p++ = x[i];
+    }
+    c->path.stage = c->stage;
+    c->path.st = st;
+    c->path.start_values = c->v0;
+    return MF_OK;
+}
+
+static void cursor_free(void *cursor)
+{
+    mf_cursor *c = cursor;
+    if (c) free(c->v0);
+    free(c);
+}
+
+int mf_solver_next(mf_solver *s, int *finished, mf_error *err)
+{
+    mf_cursor *c = s->cursor;
+    *finished = 0;
+    if (!c) {
+        c = s->cursor = calloc(1, sizeof *c);
+        if (!c) return mf_error_set(err, MF_ENOMEM, "out of memory");
+        int rc = cursor_begin_stage(s, c, err);
+        if (rc != MF_OK) return rc;
+    }
+    if (c->finished || !s->converged) {
+        *finished = 1;
+        return s->converged ? MF_OK : MF_ENOCONVERGE;
+    }
+    int nsteps = c->stage == 0 ? s->m->analysis.steps : s->m->stage[c->stage - 1].steps;
+    while (c->step > nsteps) {
+        if (c->stage == s->m->nstage) {
+            c->finished = *finished = 1;
+            return MF_OK;
+        }
+        c->stage++;
+        int rc = cursor_begin_stage(s, c, err);
+        if (rc != MF_OK) return rc;
+        nsteps = s->m->stage[c->stage - 1].steps;
+    }
+    int k = c->step++;
+    int rc = advance(s, &c->path, k, nsteps, (double)(k - 1) / nsteps, (double)k / nsteps, err);
+    if (rc != MF_OK) {
+        s->converged = 0;
+        c->finished = *finished = 1;
+    }
+    return rc;
+}
+
 int mf_solver_run(mf_solver *s, mf_error *err)
 {
-    mf_path pa;
-    memset(&pa, 0, sizeof pa);
-    /* The held components move from where the initial shape has them to their targets. */
-    for (int e = 0; e < s->p.nsupport; e++) {
-        const mf_end_bc *b = &s->p.end[e];
-        int row = s->p.lay.vec_dof[2 * b->node];
-        for (int c = 0; c < 3; c++) {
-            pa.final_target[e][c] = b->target[c];
-            pa.start_target[e][c] =
-                c < s->p.d && (b->fixed & (1u << c)) ? s->U[row + c] : b->target[c];
-        }
-    }
-    int nsteps = s->m->analysis.steps, rc = MF_OK;
-    for (int k = 1; k <= nsteps && rc == MF_OK; k++)
-        rc = advance(s, &pa, k, nsteps, (double)(k - 1) / nsteps, (double)k / nsteps, err);
-    for (int g = 0; g < s->m->nstage && rc == MF_OK; g++) {
-        const mf_stage *st = &s->m->stage[g];
-        int total = 0;
-        for (int k = 0; k < st->nset; k++)
-            total += st->set[k].n;
-        double *v0 = malloc(sizeof(double) * (size_t)(total > 0 ? total : 1));
-        if (!v0) return MF_ENOMEM;
-        double *p = v0;
-        for (int k = 0; k < st->nset; k++) {
-            int cnt = 0;
-            double *x = mf_model_numeric(s->m, st->set[k].path, &cnt);
-            for (int i = 0; i < cnt && x; i++)
-                *p++ = x[i];
-        }
-        mf_path ps = {.stage = g + 1, .st = st, .start_values = v0};
-        for (int k = 1; k <= st->steps && rc == MF_OK; k++)
-            rc = advance(s, &ps, k, st->steps, (double)(k - 1) / st->steps, (double)k / st->steps,
-                         err);
-        free(v0);
-    }
-    if (rc != MF_OK) s->converged = 0;
+    int finished = 0, rc = MF_OK;
+    while (!finished && rc == MF_OK)
+        rc = mf_solver_next(s, &finished, err);
     return rc;
 }
 

@@ -52,6 +52,7 @@ typedef struct mf_solver {
     double min_increment; /* smallest load-factor sub-step, as a fraction of a step */
     int total_iterations;
     double newton_seconds; /* wall time spent in Newton iterations (benchmarks) */
+    void *cursor;          /* where mf_solver_next stands */
 } mf_solver;
 
 /* Discretizes the model (copied) and sets the initial state. */
@@ -62,6 +63,12 @@ void mf_solver_free(mf_solver *s);
  * MF_ENOCONVERGE when one failed after every retry (s->failure says where and why; the converged
  * steps are kept), or another negative code with err filled. */
 int mf_solver_run(mf_solver *s, mf_error *err);
+
+/* Solves the next recorded step (the static load steps, then each stage's): MF_OK with
+ * *finished = 0 when a step was solved and recorded, *finished = 1 when the run is complete;
+ * MF_ENOCONVERGE (and *finished = 1) when the step failed after every retry, s->failure says
+ * why. mf_solver_run is this until finished. */
+int mf_solver_next(mf_solver *s, int *finished, mf_error *err);
 
 /* Newton at a fixed load factor from the current state. iterations and residual are returned. */
 int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual, char *why,
