@@ -240,6 +240,13 @@ MF_API int mf_solver_step(const mf_solver_handle *s, int step, mf_step_info *inf
 MF_API int mf_solver_reactions(const mf_solver_handle *s, int step, double start[3], double end[3],
                                mf_error *err);
 
+/* The reaction of attachment `index` (0-based, in the model's order) at converged step `step`,
+ * into out[3], model axes. Returns MF_OK, or MF_EINPUT for a NULL argument, a step or an index
+ * out of range; the number of attachments is mf_solver_nattachments. */
+MF_API int mf_solver_attachment_reaction(const mf_solver_handle *s, int step, int index,
+                                         double out[3], mf_error *err);
+MF_API int mf_solver_nattachments(const mf_solver_handle *s, mf_error *err);
+
 /* Fields along the rod at n points, as borrowed arrays of n doubles (README "The result
  * document"): s the unstretched arc length; x, y, z the position; tension T = F.t, positive in
  * tension; curvature |r' x r''| / |r'|^3; lambda the multiplier; stretch |r'|; moment EI

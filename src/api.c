@@ -470,6 +470,29 @@ int mf_solver_reactions(const mf_solver_handle *h, int step, double start[3], do
     return MF_OK;
 }
 
+int mf_solver_nattachments(const mf_solver_handle *h, mf_error *err)
+{
+    mf_error scratch;
+    mf_error *e = record_of(err, &scratch);
+    if (!h) return BAD_ARGUMENT(e, "the solver is NULL");
+    return h->s->m->nattach;
+}
+
+int mf_solver_attachment_reaction(const mf_solver_handle *h, int step, int index, double out[3],
+                                  mf_error *err)
+{
+    mf_error scratch;
+    mf_error *e = record_of(err, &scratch);
+    if (!out) return BAD_ARGUMENT(e, "out is NULL: pass an array of 3 doubles");
+    const mf_step *st = step_of(h, step, __func__, e);
+    if (!st) return MF_EINPUT;
+    if (index < 0 || index >= st->nsupport - 2)
+        return BAD_ARGUMENT(e, "attachment %d: the model has %d", index, st->nsupport - 2);
+    for (int c = 0; c < 3; c++)
+        out[c] = st->reaction[2 + index][c];
+    return MF_OK;
+}
+
 static void view_of(const mf_fields *f, mf_field_view *out)
 {
     out->n = f->n;

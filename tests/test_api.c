@@ -475,9 +475,36 @@ static void solver_should_advance_one_step_at_a_time_to_the_same_result(void **s
     mf_model_destroy(m);
 }
 
+static void attachment_reactions_should_be_read_by_index(void **state)
+{
+    (void)state;
+    const char *yaml = "rod: {length: 100, EI: 0, EA: 1.0e7, weight: 100}\n"
+                       "ends: {start: {position: [0, 0, 0]}, end: {position: [80, 0, 0]}}\n"
+                       "attachments: [{s: 50, position: [40, 0, -5]}]\n"
+                       "discretization: {nodes: 21}\n";
+    mf_error err;
+    mf_model_handle *m = mf_model_from_string(yaml, "att.yaml", &err);
+    mf_solver_handle *s = mf_solver_create(m, &err);
+    assert_int_equal(mf_solver_solve(s, &err), MF_OK);
+    assert_int_equal(mf_solver_nattachments(s, &err), 1);
+    double a[3], st[3], en[3];
+    int last = mf_solver_nsteps(s, &err) - 1;
+    assert_int_equal(mf_solver_attachment_reaction(s, last, 0, a, &err), MF_OK);
+    assert_int_equal(mf_solver_attachment_reaction(s, last, 1, a, &err), MF_EINPUT);
+    assert_int_equal(mf_solver_attachment_reaction(s, last, -1, a, &err), MF_EINPUT);
+    assert_int_equal(mf_solver_attachment_reaction(s, last, 0, NULL, &err), MF_EINPUT);
+    assert_int_equal(mf_solver_attachment_reaction(s, last, 0, a, &err), MF_OK);
+    mf_solver_reactions(s, last, st, en, &err);
+    /* The supports carry the whole weight, 100 x 100 N. */
+    mf_assert_close(st[2] + en[2] + a[2], 1e4, 1e-9 * 1e4, "attachment and ends carry the weight");
+    mf_solver_destroy(s);
+    mf_model_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(attachment_reactions_should_be_read_by_index),
         cmocka_unit_test(solver_should_advance_one_step_at_a_time_to_the_same_result),
         cmocka_unit_test(every_call_should_refuse_null_arguments_with_a_message),
         cmocka_unit_test(a_bad_model_should_be_refused_with_its_place),
