@@ -59,6 +59,14 @@ for k, st in enumerate(d["steps"]):
 PY
 then ok; else bad "CSV and JSON disagree"; fi
 
+# Progress on a terminal (script(1) gives the program one), none without one or with --quiet.
+if command -v script >/dev/null; then
+  script -qec "$MFROD solve $SRC/examples/snag.yaml -o $TMP/rp" /dev/null >"$TMP/tty" 2>&1
+  expect_grep 'stage 1 step [0-9]+/10 \([0-9]+ of 11\).*Newton' "$TMP/tty" "progress on a terminal"
+  expect_exit 0 "$MFROD" solve "$SRC/examples/snag.yaml" -o "$TMP/rp"
+  grep -q 'Newton' "$TMP/err" && bad "progress printed without a terminal" || ok
+fi
+
 # check prints the resolved model, which reads back.
 expect_exit 0 "$MFROD" check "$SRC/examples/catenary.yaml"
 expect_grep 'method: lrpim' "$TMP/out" "check shows defaults"
