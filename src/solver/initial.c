@@ -208,6 +208,9 @@ static int hanging_span(const span *sp)
     double dx = B[0] - A[0], dy = B[1] - A[1], Z = B[2] - A[2];
     double X = sqrt(dx * dx + dy * dy);
     if (!(X > 1e-6 * m->rod.length) || sp->w == 0.0) return -1;
+    /* A span pulled taut starts straight (the catenary of a line stretched beyond its length is
+     * nearly straight, and can cost the analytic solver minutes at absurd stretches). */
+    if (X * X + Z * Z >= sp->Ls * sp->Ls) return -1;
     double eh[3] = {dx / X, dy / X, 0.0};
     double flip = sp->w < 0 ? -1.0 : 1.0; /* a buoyant line arches up */
     mf_catenary c;
