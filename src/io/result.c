@@ -290,16 +290,25 @@ int mf_output_prepare(const char *dir, mf_error *err)
         free(p);
         return mf_error_at(err, MF_EINPUT, dir, 0, 0, "output path exists and is not a directory");
     }
-    snprintf(p, n + 32, "%s/.mfrod-write-test", dir);
-    FILE *f = fopen(p, "w");
-    if (!f) {
+    /* A probe file of our own (mkstemp: never an existing file or a link's target). */
+    snprintf(p, n + 32, "%s/.mfrod-probe-XXXXXX", dir);
+    int fd = mkstemp(p);
+    if (fd < 0) {
         int e = errno;
         free(p);
         return mf_error_at(err, MF_EINPUT, dir, 0, 0, "output directory is not writable: %s",
                            strerror(e));
     }
-    fclose(f);
+    close(fd);
     remove(p);
+    /* The result document's place must be free for a file. */
+    snprintf(p, n + 32, "%s/result.json", dir);
+    if (lstat(p, &st) == 0 && !S_ISREG(st.st_mode)) {
+        free(p);
+        return mf_error_at(err, MF_EINPUT, dir, 0, 0,
+                           "%s/result.json exists and is not a file: the result cannot be written",
+                           dir);
+    }
     free(p);
     return MF_OK;
 }
