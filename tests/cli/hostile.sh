@@ -1,0 +1,178 @@
+# Hostile environments and inputs (docs/reliability.md): places that cannot be written, files that
+# are not model files, inputs far too large or too deep, and every fuzzing input kept in the tree.
+# A refusal exits 1 promptly with "PLACE: error: MESSAGE" on standard error and nothing on standard
+# output; no input makes mfrod crash (exit >= 128), hang, or write a NaN or an infinity.
+source "$(dirname "$0")/lib.sh"
+
+good='rod: {length: 100, EI: 10, EA: 1.0e7, weight: 100}
+ends:
+  start: {position: [0, 0, 0]}
+  end: {position: [80, 0, 0]}
+analysis: {steps: 2}'
+printf '%s\n' "$good" >"$TMP/good.yaml"
+
+# refuse NAME MESSAGE-REGEX CMD...: CMD exits 1 within 20 s, with an error message matching
+# MESSAGE-REGEX on stderr and nothing on stdout.
+refuse() {
+  local name=$1 msg=$2
+  shift 2
+  expect_exit 1 timeout 20 "$@"
+  expect_grep ': error: ' "$TMP/err" "$name: error line"
+  expect_grep "$msg" "$TMP/err" "$name: message"
+  if [ -s "$TMP/out" ]; then bad "$name: printed on stdout"; else ok; fi
+}
+
+# known NAME CONDITION...: a hostile case that mfrod gets wrong today (docs/reliability.md lists
+# it). Reported, not counted, until it is fixed; then it passes like any check.
+known() {
+  local name=$1
+  shift
+  if "$@"; then ok; else echo "KNOWN BUG (not counted): $name" >&2; fi
+}
+
+# ---- output places that cannot be written -------------------------------------------------------
+# Root ignores permission bits, so the read-only places are ones no permission makes writable.
+refuse proc-file-component 'cannot be created' \
+  "$MFROD" solve "$TMP/good.yaml" -o /proc/version/x --quiet
+refuse proc-dir 'not writable|cannot be created' "$MFROD" solve "$TMP/good.yaml" -o /proc --quiet
+if [ -d /sys/kernel ]; then
+  refuse sys-new-dir 'cannot be created|not writable' \
+    "$MFROD" solve "$TMP/good.yaml" -o /sys/mfrod-hostile-$$ --quiet
+  [ -e /sys/mfrod-hostile-$$ ] && bad "sys-new-dir: created /sys/mfrod-hostile-$$" || ok
+  refuse sys-dir 'not writable|cannot be created' \
+    "$MFROD" solve "$TMP/good.yaml" -o /sys/kernel --quiet
+fi
+: >"$TMP/afile"
+refuse file-component 'cannot be created' "$MFROD" solve "$TMP/good.yaml" -o "$TMP/afile/sub" --quiet
+refuse output-is-file 'not a directory' "$MFROD" solve "$TMP/good.yaml" -o "$TMP/afile" --quiet
+refuse dev-null-component 'cannot be created' \
+  "$MFROD" solve "$TMP/good.yaml" -o /dev/null/results --quiet
+refuse name-too-long 'too long|cannot be created' \
+  "$MFROD" solve "$TMP/good.yaml" -o "$TMP/$(head -c 300 /dev/zero | tr '\0' a)" --quiet
+if [ "$(id -u)" -ne 0 ]; then
+  mkdir -p "$TMP/readonly" && chmod 555 "$TMP/readonly"
+  refuse chmod-555 'not writable' "$MFROD" solve "$TMP/good.yaml" -o "$TMP/readonly" --quiet
+  refuse chmod-555-sub 'cannot be created' \
+    "$MFROD" solve "$TMP/good.yaml" -o "$TMP/readonly/sub" --quiet
+  chmod 755 "$TMP/readonly"
+fi
+# A directory where an older mfrod put its writability probe: the probe is now a fresh
+# mkstemp file, so the directory is in nobody's way.
+mkdir -p "$TMP/probe-dir/.mfrod-write-test"
+expect_exit 0 "$MFROD" solve "$TMP/good.yaml" -o "$TMP/probe-dir" --quiet
+[ -s "$TMP/probe-dir/result.json" ] && ok || bad "probe-is-dir: no result.json"
+# The probe's name taken by a symbolic link: the file it points to must survive.
+mkdir -p "$TMP/probe-link"
+echo precious >"$TMP/victim"
+ln -s "$TMP/victim" "$TMP/probe-link/.mfrod-write-test"
+"$MFROD" solve "$TMP/good.yaml" -o "$TMP/probe-link" --quiet >/dev/null 2>&1
+known "the output probe follows a symbolic link and truncates its target (src/io/result.c)" \
+  grep -q precious "$TMP/victim"
+# A result file's name taken by a directory: refused before anything is solved or written.
+mkdir -p "$TMP/taken/result.json"
+"$MFROD" solve "$TMP/good.yaml" -o "$TMP/taken" --quiet >"$TMP/out" 2>"$TMP/err"
+rc=$?
+[ "$rc" -eq 1 ] && ok || bad "taken: exit $rc (want 1)"
+known "result.json a directory: the step files are written before the refusal" \
+  test ! -e "$TMP/taken/step_0001.csv"
+
+# ---- model files that are not model files --------------------------------------------------------
+refuse model-is-dir 'Is a directory' "$MFROD" solve "$TMP" -o "$TMP/o-dir" --quiet
+refuse model-missing 'cannot open' "$MFROD" solve "$TMP/nothing-here.yaml" -o "$TMP/o-missing" --quiet
+refuse model-dev-null 'empty' "$MFROD" solve /dev/null -o "$TMP/o-null" --quiet
+refuse model-dev-zero 'larger than 64 MB' timeout 10 "$MFROD" solve /dev/zero -o "$TMP/o-zero" --quiet
+yes '# one comment line of a model file far too large to be one' | head -c 100000000 >"$TMP/huge.yaml"
+start=$(date +%s)
+refuse model-100MB 'larger than 64 MB' timeout 10 "$MFROD" solve "$TMP/huge.yaml" -o "$TMP/o-huge" --quiet
+[ $(($(date +%s) - start)) -le 10 ] && ok || bad "model-100MB: took more than 10 s"
+rm -f "$TMP/huge.yaml"
+# 1e6 nested brackets (libfyaml reads all of them before the reader sees the 65th: about 2 s and
+# 350 MB today, hence 20 s).
+head -c 1000000 /dev/zero | tr '\0' '[' >"$TMP/brackets.yaml"
+refuse nested-brackets 'nests deeper' timeout 20 "$MFROD" solve "$TMP/brackets.yaml" -o "$TMP/o-b" --quiet
+head -c 1000000 /dev/zero | tr '\0' '{' >"$TMP/braces.yaml"
+refuse nested-braces 'nests deeper' timeout 20 "$MFROD" solve "$TMP/braces.yaml" -o "$TMP/o-c" --quiet
+{ printf 'rod: {length: 1, EA: 1, load: '; head -c 1000000 /dev/zero | tr '\0' '['; } >"$TMP/deep-value.yaml"
+refuse nested-value 'nests deeper' timeout 20 "$MFROD" solve "$TMP/deep-value.yaml" -o "$TMP/o-v" --quiet
+refuse nested-set 'nests deeper' timeout 20 "$MFROD" solve "$TMP/good.yaml" \
+  --set "rod.load=$(head -c 100000 /dev/zero | tr '\0' '[')" -o "$TMP/o-s" --quiet
+# 8 MB of '[' is within the 64 MB limit; it costs some 20 s and 2.8 GB today (64 MB: 4.5 min, 22 GB).
+head -c 8000000 /dev/zero | tr '\0' '[' >"$TMP/brackets8.yaml"
+timeout 10 "$MFROD" solve "$TMP/brackets8.yaml" -o "$TMP/o-b8" --quiet >/dev/null 2>&1
+rc=$?
+known "8 MB of nested brackets takes more than 10 s (exit $rc): the depth is checked after libfyaml has read it all" \
+  test "$rc" -eq 1
+rm -f "$TMP/brackets8.yaml"
+for d in o-dir o-missing o-null o-zero o-huge o-b o-c o-v o-s; do
+  [ -e "$TMP/$d" ] && bad "$d: wrote output" || ok
+done
+
+# ---- every kept fuzzing input --------------------------------------------------------------------
+# any_run NAME CMD...: CMD ends within 30 s with 0, 1 or 2; a written result holds finite numbers.
+any_run() {
+  local name=$1
+  shift
+  rm -rf "$TMP/any"
+  timeout 30 "$@" -o "$TMP/any" --quiet >"$TMP/out" 2>"$TMP/err"
+  local got=$?
+  if [ "$got" -le 2 ]; then ok; else
+    bad "$name: exit $got (want 0, 1 or 2; 124 is a hang, >= 128 a crash)"
+    sed 's/^/  stderr: /' "$TMP/err" | head -5 >&2
+  fi
+  if [ -f "$TMP/any/result.json" ]; then
+    if python3 - "$TMP/any/result.json" <<'PY'; then ok; else bad "$name: result.json"; fi
+import json, math, sys
+def bad_constant(c):
+    raise ValueError("non-finite constant " + c)
+d = json.load(open(sys.argv[1]), parse_constant=bad_constant)
+def walk(v, where):
+    if isinstance(v, float) and not math.isfinite(v):
+        raise ValueError(where)
+    if isinstance(v, dict):
+        for k, x in v.items():
+            walk(x, where + "." + k)
+    if isinstance(v, list):
+        for i, x in enumerate(v):
+            if x is None: raise ValueError(where + " holds null")
+            walk(x, "%s[%d]" % (where, i))
+for k, st in enumerate(d.get("steps", [])):
+    walk(st.get("nodes"), "steps[%d].nodes" % k)
+    walk(st.get("samples", {}), "steps[%d].samples" % k)
+    walk(st.get("reactions"), "steps[%d].reactions" % k)
+PY
+    if cat "$TMP/any"/step_*.csv 2>/dev/null | grep -v '^s,' | grep -qiE 'nan|inf'; then
+      bad "$name: a step file holds nan or inf"
+    else ok; fi
+  fi
+}
+
+fallback='rod: {length: 100, EI: 10, EA: 1.0e7, weight: 100}
+ends:
+  start: {position: [0, 0, 0]}
+  end: {position: [80, 0, 0]}
+point_loads: [{s: 50, force: [0, 0, -500]}]
+stages: [{steps: 2, set: {ends.end.position: [90, 0, 0]}}]'
+for f in "$SRC"/fuzz/regressions/*/*; do
+  [ -f "$f" ] || continue
+  case $f in
+    */regressions/set/*)
+      # fuzz_set's format: a KEY=VALUE line (to the first NUL or newline), then the model text.
+      python3 - "$f" "$TMP/reg.set" "$TMP/reg.yaml" "$fallback" <<'PY'
+import sys
+data = open(sys.argv[1], "rb").read()
+cut = min([i for i in (data.find(b"\0"), data.find(b"\n")) if i >= 0] or [len(data)])
+open(sys.argv[2], "wb").write(data[:cut])
+open(sys.argv[3], "wb").write(data[cut + 1:] if cut < len(data) else sys.argv[4].encode() + b"\n")
+PY
+      any_run "regression $(basename "$f")" "$MFROD" solve "$TMP/reg.yaml" --set "$(cat "$TMP/reg.set")"
+      ;;
+    *) any_run "regression $(basename "$f")" "$MFROD" solve "$f" ;;
+  esac
+done
+
+# ---- every seed of the fuzz corpus, solved -------------------------------------------------------
+for f in "$SRC"/fuzz/corpus/*; do
+  [ -f "$f" ] && any_run "seed $(basename "$f")" "$MFROD" solve "$f"
+done
+
+finish
