@@ -186,22 +186,25 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
             snprintf(why, whylen, "line search failed at iteration %d (residual %.3g)", it, norm);
             return MF_RETRY;
         }
+        /* s->R holds the residual of the accepted step (the line search's last evaluation):
+         * the tangent is assembled there only if another iteration follows. */
         memcpy(s->U, s->Ut, sizeof(double) * (size_t)n);
+        norm = mf_solver_residual_norm(s, s->R);
+        if (s->progress) s->progress(s->progress_ctx, -1, -1, 0, it, norm, 0);
+        /* At the arithmetic floor: rounding keeps the residual of a fine 4th-order operator
+         * (about eps EI/h^3) above tol, and Newton's corrections have stopped shrinking while
+         * they change no unknown by more than FLOOR_STEP (relative). */
+        if (norm <= tol || (alpha == 1.0 && n1 <= tol && n0 <= 1e3 * tol) ||
+            (n0 <= FLOOR_STEP && n1 > 0.25 * n0)) {
+            *residual = norm;
+            return MF_OK;
+        }
         rc = evaluate(s, s->U, lf, s->R, &s->J, NULL);
         if (rc != MF_OK) {
             snprintf(why, whylen, "non-finite residual");
             return MF_RETRY;
         }
         norm = mf_solver_residual_norm(s, s->R);
-        if (s->progress) s->progress(s->progress_ctx, -1, -1, 0, it, norm, 0);
-        /* At the arithmetic floor: rounding keeps the residual of a fine 4th-order operator
-         * (about eps EI/h^3) above tol, and Newton's corrections have stopped shrinking while
-         * they change no unknown by more than FLOOR_STEP (relative). */
-        if ((alpha == 1.0 && n1 <= tol && n0 <= 1e3 * tol) ||
-            (n0 <= FLOOR_STEP && n1 > 0.25 * n0)) {
-            *residual = norm;
-            return MF_OK;
-        }
     }
 }
 
