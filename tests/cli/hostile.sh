@@ -47,6 +47,7 @@ refuse file-component 'cannot be created' "$MFROD" solve "$TMP/good.yaml" -o "$T
 refuse output-is-file 'not a directory' "$MFROD" solve "$TMP/good.yaml" -o "$TMP/afile" --quiet
 refuse dev-null-component 'cannot be created' \
   "$MFROD" solve "$TMP/good.yaml" -o /dev/null/results --quiet
+refuse empty-output-path 'directory' "$MFROD" solve "$TMP/good.yaml" -o "" --quiet
 refuse name-too-long 'too long|cannot be created' \
   "$MFROD" solve "$TMP/good.yaml" -o "$TMP/$(head -c 300 /dev/zero | tr '\0' a)" --quiet
 if [ "$(id -u)" -ne 0 ]; then
@@ -65,16 +66,13 @@ expect_exit 0 "$MFROD" solve "$TMP/good.yaml" -o "$TMP/probe-dir" --quiet
 mkdir -p "$TMP/probe-link"
 echo precious >"$TMP/victim"
 ln -s "$TMP/victim" "$TMP/probe-link/.mfrod-write-test"
-"$MFROD" solve "$TMP/good.yaml" -o "$TMP/probe-link" --quiet >/dev/null 2>&1
-known "the output probe follows a symbolic link and truncates its target (src/io/result.c)" \
-  grep -q precious "$TMP/victim"
+expect_exit 0 "$MFROD" solve "$TMP/good.yaml" -o "$TMP/probe-link" --quiet
+grep -q precious "$TMP/victim" && ok || bad "probe-link: the link's target was overwritten"
+[ -L "$TMP/probe-link/.mfrod-write-test" ] && ok || bad "probe-link: the link was removed"
 # A result file's name taken by a directory: refused before anything is solved or written.
 mkdir -p "$TMP/taken/result.json"
-"$MFROD" solve "$TMP/good.yaml" -o "$TMP/taken" --quiet >"$TMP/out" 2>"$TMP/err"
-rc=$?
-[ "$rc" -eq 1 ] && ok || bad "taken: exit $rc (want 1)"
-known "result.json a directory: the step files are written before the refusal" \
-  test ! -e "$TMP/taken/step_0001.csv"
+refuse result-json-is-dir 'result.json' "$MFROD" solve "$TMP/good.yaml" -o "$TMP/taken" --quiet
+[ "$(ls -A "$TMP/taken")" = result.json ] && ok || bad "result-json-is-dir: wrote $(ls -A "$TMP/taken" | tr '\n' ' ')"
 
 # ---- model files that are not model files --------------------------------------------------------
 refuse model-is-dir 'Is a directory' "$MFROD" solve "$TMP" -o "$TMP/o-dir" --quiet
