@@ -213,6 +213,8 @@ typedef struct {
     int max_tension_step;
     double min_bend_radius, min_bend_radius_s;
     int min_bend_radius_step;
+    int unstable_steps;   /* converged steps whose equilibrium is unstable */
+    const char *failure_kind; /* the failure's class (README "Failures"), NULL when none */
 } mf_solution_info;
 
 /* Fills info. Returns MF_OK, or MF_EINPUT for a NULL argument. */
@@ -228,6 +230,8 @@ typedef struct {
     double residual;    /* final scaled residual norm */
     double reaction_start[3], reaction_end[3]; /* as mf_solver_reactions */
     int nodes, samples;                        /* the n of mf_solver_nodes and mf_solver_samples */
+    int stable; /* 1: the equilibrium is stable (the energy's second variation is positive
+                   definite); 0: unstable; -1: not known */
 } mf_step_info;
 
 /* Fills info with converged step `step` (0 .. nsteps - 1). Returns MF_OK, or MF_EINPUT for a

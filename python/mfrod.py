@@ -79,7 +79,8 @@ class _SolutionInfo(ctypes.Structure):
         ("max_tension", ctypes.c_double), ("max_tension_s", ctypes.c_double),
         ("max_tension_step", ctypes.c_int),
         ("min_bend_radius", ctypes.c_double), ("min_bend_radius_s", ctypes.c_double),
-        ("min_bend_radius_step", ctypes.c_int)]
+        ("min_bend_radius_step", ctypes.c_int),
+        ("unstable_steps", ctypes.c_int), ("failure_kind", ctypes.c_char_p)]
 
 
 class _StepInfo(ctypes.Structure):
@@ -87,7 +88,7 @@ class _StepInfo(ctypes.Structure):
                 ("iterations", ctypes.c_int), ("cutbacks", ctypes.c_int),
                 ("residual", ctypes.c_double), ("reaction_start", ctypes.c_double * 3),
                 ("reaction_end", ctypes.c_double * 3), ("nodes", ctypes.c_int),
-                ("samples", ctypes.c_int)]
+                ("samples", ctypes.c_int), ("stable", ctypes.c_int)]
 
 
 class _FieldView(ctypes.Structure):
@@ -336,17 +337,22 @@ class Solver:
     def info(self):
         """The solve as a dict: solved, converged, nsteps, nodes, equations, dimension, samples,
         newton_iterations, failure_stage/step/load_factor, max_tension(_s, _step),
-        min_bend_radius(_s, _step)."""
+        min_bend_radius(_s, _step), unstable_steps, failure_kind (None, or the failure's class:
+        "diverged", "singular_tangent", "limit_point", "unstable_path", "non_finite",
+        "invalid_state")."""
         err, out = _Error(), _SolutionInfo()
         if _lib.mf_solver_info(self._handle(), ctypes.byref(out), ctypes.byref(err)) != OK:
             raise Error(err)
         info = {name: getattr(out, name) for name, _ in _SolutionInfo._fields_}
         info["solved"], info["converged"] = bool(info["solved"]), bool(info["converged"])
+        if info["failure_kind"] is not None:
+            info["failure_kind"] = info["failure_kind"].decode()
         return info
 
     def step(self, step):
         """Converged step `step` (negative from the end) as a dict: stage, step, load_factor,
-        iterations, cutbacks, residual, reaction_start, reaction_end, nodes, samples."""
+        iterations, cutbacks, residual, reaction_start, reaction_end, nodes, samples, stable
+        (True, False, or None when not known)."""
         err, out = _Error(), _StepInfo()
         if _lib.mf_solver_step(self._handle(), self._index(step), ctypes.byref(out),
                                ctypes.byref(err)) != OK:
@@ -354,6 +360,7 @@ class Solver:
         d = {name: getattr(out, name) for name, _ in _StepInfo._fields_}
         d["reaction_start"] = _vector(out.reaction_start)
         d["reaction_end"] = _vector(out.reaction_end)
+        d["stable"] = None if out.stable < 0 else bool(out.stable)
         return d
 
     def reactions(self, step=-1):

@@ -409,7 +409,9 @@ int mf_solver_info(const mf_solver_handle *h, mf_solution_info *info, mf_error *
         info->min_bend_radius = isfinite(sum.min_bend_radius) ? sum.min_bend_radius : HUGE_VAL;
         info->min_bend_radius_s = sum.min_bend_radius_s;
         info->min_bend_radius_step = sum.min_bend_radius_step;
+        info->unstable_steps = sum.unstable_steps;
     }
+    info->failure_kind = failed_step(h) ? (s->failure.kind ? s->failure.kind : "diverged") : NULL;
     return MF_OK;
 }
 
@@ -451,6 +453,7 @@ int mf_solver_step(const mf_solver_handle *h, int step, mf_step_info *info, mf_e
     memcpy(info->reaction_end, st->reaction[1], sizeof info->reaction_end);
     info->nodes = st->nodes.n;
     info->samples = st->samples.n;
+    info->stable = st->stable;
     return MF_OK;
 }
 

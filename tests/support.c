@@ -1,8 +1,12 @@
 /* Shared helpers for the cmocka tests (tests/support.h). */
 #include "support.h"
 
+#include "model/model.h"
+#include "solver/solver.h"
+
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 void mf_assert_close(double got, double want, double tol, const char *what)
 {
@@ -41,4 +45,28 @@ double mf_test_uniform(double a, double b)
     rng_state ^= rng_state >> 27;
     double u = (double)((rng_state * 2685821657736338717ull) >> 11) * 0x1.0p-53;
     return a + (b - a) * u;
+}
+
+mf_solver *mf_test_solve(const char *yaml)
+{
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    mf_model *m = mf_model_parse(yaml, strlen(yaml), "test.yaml", 0, NULL, &err);
+    if (!m) {
+        print_error("model: %s: %s\n", err.where, err.message);
+        fail();
+    }
+    mf_solver *s = mf_solver_alloc(m, &err);
+    mf_model_free(m);
+    if (!s) {
+        print_error("solver: %s\n", err.message);
+        fail();
+    }
+    int rc = mf_solver_run(s, &err);
+    if (rc != MF_OK) {
+        print_error("run: rc %d: %s %s\n", rc, err.message, s->failure.reason);
+        mf_solver_free(s);
+        fail();
+    }
+    return s;
 }

@@ -20,4 +20,9 @@ const char *mf_test_path(const char *relative);
 void mf_test_seed(uint64_t state);
 double mf_test_uniform(double a, double b);
 
+/* Reads a model from YAML text (named "test.yaml") and solves it; the test fails unless every
+ * step converged. The caller frees the solver (mf_solver_free). */
+struct mf_solver;
+struct mf_solver *mf_test_solve(const char *yaml);
+
 #endif

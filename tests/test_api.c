@@ -260,6 +260,11 @@ static void catenary_through_the_api_should_match_irvine(void **state)
     assert_int_equal(info.equations, 5 * 41);
     assert_int_equal(info.samples, 101);
     assert_int_equal(info.failure_stage, -1);
+    assert_null(info.failure_kind);
+    assert_int_equal(info.unstable_steps, 0);
+    mf_step_info si;
+    assert_int_equal(mf_solver_step(s, 0, &si, &err), MF_OK);
+    assert_int_equal(si.stable, 1);
     mf_assert_rel(info.max_tension, 6033.7287, 1e-7, 1.0, "max tension");
     assert_null(mf_solver_failure(s));
     mf_solver_destroy(s);
@@ -404,6 +409,8 @@ static void a_failed_solve_should_say_why_and_still_write_its_steps(void **state
     assert_int_equal(info.failure_stage, 0);
     assert_true(info.failure_step >= 1);
     assert_int_equal(info.nsteps, info.failure_step - 1);
+    assert_non_null(info.failure_kind);
+    assert_string_equal(info.failure_kind, "diverged");
 
     char dir[] = "/tmp/mfrod-test-api-XXXXXX";
     assert_non_null(mkdtemp(dir));

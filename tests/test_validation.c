@@ -17,30 +17,6 @@
 
 #define PI 3.14159265358979323846
 
-/* Solves a model given as YAML text; the test fails unless every step converged. */
-static mf_solver *solve_text(const char *yaml)
-{
-    mf_error err;
-    memset(&err, 0, sizeof err);
-    mf_model *m = mf_model_parse(yaml, strlen(yaml), "test.yaml", 0, NULL, &err);
-    if (!m) {
-        print_error("model: %s: %s\n", err.where, err.message);
-        fail();
-    }
-    mf_solver *s = mf_solver_alloc(m, &err);
-    mf_model_free(m);
-    if (!s) {
-        print_error("solver: %s\n", err.message);
-        fail();
-    }
-    int rc = mf_solver_run(s, &err);
-    if (rc != MF_OK) {
-        print_error("run: rc %d: %s %s\n", rc, err.message, s->failure.reason);
-        fail();
-    }
-    return s;
-}
-
 static const mf_step *last_step(const mf_solver *s)
 {
     return &s->steps[s->nstep - 1];
@@ -103,7 +79,7 @@ static pinned_result solve_pinned(double p_over_pcr, int nodes, mf_solver **keep
              "analysis: {steps: 20}\n"
              "stages: [{steps: 1, set: {point_loads.0.force: [0, 0, 0]}}]\n",
              -P, imperfection, nodes);
-    mf_solver *s = solve_text(yaml);
+    mf_solver *s = mf_test_solve(yaml);
     const mf_fields *f = &last_step(s)->nodes;
     int n = f->n - 1;
     pinned_result r;
@@ -173,7 +149,7 @@ static void solve_cantilever(double a, double beta, int nodes, double *along, do
              "discretization: {nodes: %d}\n"
              "analysis: {steps: 10}\n",
              fy, fz, nodes);
-    mf_solver *s = solve_text(yaml);
+    mf_solver *s = mf_test_solve(yaml);
     assert_int_equal(s->p.d, beta == 0.0 ? 2 : 3);
     const mf_fields *f = &last_step(s)->nodes;
     int n = f->n - 1;
@@ -228,7 +204,7 @@ static void catenary_case(double EA, const char *law, int nodes, double tol, dou
              "discretization: {nodes: %d}\n"
              "analysis: {steps: 2}\n",
              EA, law, nodes);
-    mf_solver *s = solve_text(yaml);
+    mf_solver *s = mf_test_solve(yaml);
     mf_catenary ref;
     assert_int_equal(mf_catenary_solve(100, 100, EA,
                                        !strcmp(law, "garrett") ? MF_LAW_GARRETT : MF_LAW_HOOKE, 80,
@@ -294,7 +270,7 @@ static void hanging_riser(double EA, double *tension_error, double *stretch_erro
              "discretization: {nodes: 21}\n"
              "analysis: {steps: 4}\n",
              EA);
-    mf_solver *s = solve_text(yaml);
+    mf_solver *s = mf_test_solve(yaml);
     const mf_step *st = last_step(s);
     double W = 500 * 100;
     mf_assert_rel(st->reaction[0][2], W, 1e-9, 1.0, "hang-off vertical reaction");
@@ -338,7 +314,7 @@ static void stages_should_move_the_support_and_pay_out_line_onto_the_catenary(vo
                        "stages:\n"
                        "  - {steps: 5, set: {ends.end.position: [70, 0, 10]}}\n"
                        "  - {steps: 4, set: {rod.length: 110}}\n";
-    mf_solver *s = solve_text(yaml);
+    mf_solver *s = mf_test_solve(yaml);
     assert_int_equal(s->nstep, 1 + 5 + 4);
     const double geometry[2][3] = {{100, 70, 10}, {110, 70, 10}}; /* L0, X, Z */
     const int at[2] = {5, 9};                                     /* step index */
@@ -374,7 +350,7 @@ static void payout_should_end_each_stage_on_the_laid_catenary(void **state)
                        "  - {steps: 5, set: {rod.length: 180, ends.end.position: [140, 0, 50]}}\n"
                        "  - {steps: 5, set: {ends.end.position: [160, 0, 50]}}\n"
                        "output: {samples: 601}\n";
-    mf_solver *s = solve_text(yaml);
+    mf_solver *s = mf_test_solve(yaml);
     const double geometry[3][3] = {{150, 120, 50}, {180, 140, 50}, {180, 160, 50}};
     const int at[3] = {1, 6, 11};
     for (int g = 0; g < 3; g++) {
@@ -416,7 +392,7 @@ static void attachment_on_the_equilibrium_path_should_carry_no_load(void **state
              "discretization: {nodes: 41}\n"
              "analysis: {steps: 1}\n",
              x, z);
-    mf_solver *s = solve_text(yaml);
+    mf_solver *s = mf_test_solve(yaml);
     const mf_step *st = last_step(s);
     double Tmax = hypot(ref.H, ref.Va);
     assert_int_equal(st->nsupport, 3);
@@ -447,7 +423,7 @@ static void laid_line_should_match_the_catenary_on_a_frictionless_seabed(void **
                        "discretization: {nodes: 121}\n"
                        "analysis: {steps: 2}\n"
                        "output: {samples: 601}\n";
-    mf_solver *s = solve_text(yaml);
+    mf_solver *s = mf_test_solve(yaml);
     mf_catenary_laid ref;
     assert_int_equal(mf_catenary_laid_solve(150, 100, 1e7, 120, 50, &ref), 0);
     const mf_step *st = last_step(s);

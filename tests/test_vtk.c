@@ -21,29 +21,6 @@ static const char *const arrays[] = {"s",      "tension", "curvature",          
                                      "strain", "lambda",  "seabed_contact_force"};
 #define NARRAYS ((int)(sizeof arrays / sizeof arrays[0]))
 
-static mf_solver *solve_text(const char *yaml)
-{
-    mf_error err;
-    memset(&err, 0, sizeof err);
-    mf_model *m = mf_model_parse(yaml, strlen(yaml), "test.yaml", 0, NULL, &err);
-    if (!m) {
-        print_error("model: %s: %s\n", err.where, err.message);
-        fail();
-    }
-    mf_solver *s = mf_solver_alloc(m, &err);
-    mf_model_free(m);
-    if (!s) {
-        print_error("solver: %s\n", err.message);
-        fail();
-    }
-    int rc = mf_solver_run(s, &err);
-    if (rc != MF_OK) {
-        print_error("run: rc %d: %s %s\n", rc, err.message, s->failure.reason);
-        fail();
-    }
-    return s;
-}
-
 /* A whole file as a string (NULL if it cannot be read). */
 static char *slurp(const char *dir, const char *name)
 {
@@ -262,7 +239,7 @@ static const char *laid_yaml = "rod: {length: 150, EI: 2.0e4, EA: 1.0e7, weight:
 static void staged_line_on_seabed_should_write_every_step_and_the_collection(void **state)
 {
     (void)state;
-    mf_solver *s = solve_text(laid_yaml);
+    mf_solver *s = mf_test_solve(laid_yaml);
     assert_int_equal(s->nstep, 5);
     char dir[] = "/tmp/mfrod-test-vtk-XXXXXX";
     assert_non_null(mkdtemp(dir));
@@ -300,7 +277,7 @@ static void staged_line_on_seabed_should_write_every_step_and_the_collection(voi
 static void nodes_without_seabed_should_be_written_with_zero_contact(void **state)
 {
     (void)state;
-    mf_solver *s = solve_text("rod: {length: 100, EA: 1.0e7, weight: 100}\n"
+    mf_solver *s = mf_test_solve("rod: {length: 100, EA: 1.0e7, weight: 100}\n"
                               "ends: {start: {position: [0, 0, 0]}, end: {position: [80, 0, 0]}}\n"
                               "discretization: {nodes: 11}\n"
                               "analysis: {steps: 1}\n"
@@ -327,7 +304,7 @@ static void nodes_without_seabed_should_be_written_with_zero_contact(void **stat
 static void unwritable_directory_should_be_an_io_error(void **state)
 {
     (void)state;
-    mf_solver *s = solve_text("rod: {length: 10, EA: 1.0e7, weight: 1}\n"
+    mf_solver *s = mf_test_solve("rod: {length: 10, EA: 1.0e7, weight: 1}\n"
                               "ends: {start: {position: [0, 0, 0]}, end: {position: [8, 0, 0]}}\n"
                               "discretization: {nodes: 5}\n"
                               "analysis: {steps: 1}\n");

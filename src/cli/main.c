@@ -132,6 +132,17 @@ static void print_summary(const mf_solver *s, const char *dir)
                 printf("    touchdown          s = %.6g\n", td[i]);
         }
     }
+    if (s->nstep > 0) {
+        mf_summary sum;
+        mf_result_summary(s, &sum);
+        if (sum.unstable_steps > 0) {
+            const mf_step *u = &s->steps[sum.first_unstable];
+            printf("  WARNING: %d of %d equilibria are UNSTABLE (from stage %d step %d, load "
+                   "factor %g): a small disturbance makes the rod jump to another shape; "
+                   "\"stable\": false in result.json\n",
+                   sum.unstable_steps, s->nstep, u->stage, u->step, u->load_factor);
+        }
+    }
     if (!s->converged)
         printf("  stopped at stage %d step %d (load factor %g): %s\n", s->failure.stage,
                s->failure.step, s->failure.load_factor, s->failure.reason);
@@ -262,9 +273,18 @@ static int cmd_solve(int argc, char **argv)
         mf_result_write_json(s, stdout);
     else
         print_summary(s, dir);
+    if (json && s->nstep > 0) {
+        mf_summary sum;
+        mf_result_summary(s, &sum);
+        if (sum.unstable_steps > 0)
+            fprintf(stderr, "%s: warning: %d equilibria are unstable, from stage %d step %d\n",
+                    model_path, sum.unstable_steps, s->steps[sum.first_unstable].stage,
+                    s->steps[sum.first_unstable].step);
+    }
     if (rc == MF_ENOCONVERGE)
-        fprintf(stderr, "%s: error: stage %d step %d did not converge: %s\n", model_path,
-                s->failure.stage, s->failure.step, s->failure.reason);
+        fprintf(stderr, "%s: error: stage %d step %d did not converge (%s): %s\n", model_path,
+                s->failure.stage, s->failure.step, s->failure.kind ? s->failure.kind : "diverged",
+                s->failure.reason);
     status = rc == MF_OK ? 0 : 2;
 done:
     mf_solver_free(s);

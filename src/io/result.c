@@ -86,7 +86,10 @@ void mf_result_summary(const mf_solver *s, mf_summary *sum)
     sum->min_bend_radius = INFINITY;
     sum->min_bend_radius_s = 0.0;
     sum->min_bend_radius_step = -1;
+    sum->unstable_steps = 0;
+    sum->first_unstable = -1;
     for (int k = 0; k < s->nstep; k++) {
+        if (s->steps[k].stable == 0 && sum->unstable_steps++ == 0) sum->first_unstable = k;
         /* Samples are denser than nodes when given; use both. */
         const mf_fields *sets[2] = {&s->steps[k].nodes, &s->steps[k].samples};
         for (int g = 0; g < 2; g++) {
@@ -127,6 +130,8 @@ int mf_result_write_json(const mf_solver *s, FILE *f)
         fprintf(f, ",\n \"failure\": {\"stage\": %d, \"step\": %d, \"load_factor\": ",
                 s->failure.stage, s->failure.step);
         json_number(f, s->failure.load_factor);
+        fputs(", \"kind\": ", f);
+        json_string(f, s->failure.kind ? s->failure.kind : "diverged");
         fputs(", \"reason\": ", f);
         json_string(f, s->failure.reason);
         fputc('}', f);
@@ -148,6 +153,7 @@ int mf_result_write_json(const mf_solver *s, FILE *f)
         } else {
             fputs(", \"min_bend_radius\": null", f);
         }
+        fprintf(f, ", \"unstable_steps\": %d", sum.unstable_steps);
         fputc('}', f);
     }
     fputs(",\n \"steps\": [", f);
@@ -159,6 +165,8 @@ int mf_result_write_json(const mf_solver *s, FILE *f)
         fprintf(f, ", \"iterations\": %d, \"cutbacks\": %d, \"residual\": ", st->iterations,
                 st->cutbacks);
         json_number(f, st->residual);
+        fprintf(f, ", \"stable\": %s",
+                st->stable < 0 ? "null" : st->stable ? "true" : "false");
         fputs(",\n   \"reactions\": {\"start\": ", f);
         json_array(f, st->reaction[0], 3);
         fputs(", \"end\": ", f);

@@ -23,6 +23,8 @@ typedef struct {
     int max_tension_step;                      /* index into s->steps */
     double min_bend_radius, min_bend_radius_s; /* INFINITY when straight */
     int min_bend_radius_step;
+    int unstable_steps; /* recorded steps whose equilibrium is unstable */
+    int first_unstable; /* index of the first of them, -1 when none */
 } mf_summary;
 
 void mf_result_summary(const mf_solver *s, mf_summary *sum);

@@ -2,6 +2,7 @@
  * converged steps (FORMULATION §9). The linear solve is the banded LU of band.c. */
 #include "solver/solver.h"
 #include "solver/initial.h"
+#include "solver/stability.h"
 #include "basis/pim.h"
 
 #include <math.h>
@@ -12,6 +13,7 @@
 
 #define RCOND_MIN 1e-14 /* smallest pivot ratio of the equilibrated tangent */
 #define FLOOR_STEP 1e-8
+#define LIMIT_FRACTION 0.02 /* a least stiffness this far below the path's largest: limit point */
 
 static int realloc_state(mf_solver *s)
 {
@@ -133,6 +135,7 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
     int rc = evaluate(s, s->U, lf, s->R, &s->J, NULL);
     if (rc != MF_OK) {
         snprintf(why, whylen, "non-finite residual or stretch out of the law's range");
+        s->failure.kind = "non_finite";
         return MF_RETRY;
     }
     double norm = mf_solver_residual_norm(s, s->R);
@@ -142,6 +145,7 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
         if (it > maxit) {
             snprintf(why, whylen, "Newton did not converge in %d iterations (residual %.3g)", maxit,
                      norm);
+            s->failure.kind = "diverged";
             return MF_RETRY;
         }
         double rcond;
@@ -153,6 +157,7 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
                      "singular tangent (pivot ratio %.2g) at %s: the rod is not held against "
                      "a rigid motion there, or is at a bifurcation",
                      rcond, where);
+            s->failure.kind = "singular_tangent";
             return MF_ESINGULAR;
         }
         for (int i = 0; i < n; i++)
@@ -184,6 +189,7 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
         if (!accepted) {
             /* Take the full step anyway when the residual is already near rounding. */
             snprintf(why, whylen, "line search failed at iteration %d (residual %.3g)", it, norm);
+            s->failure.kind = "diverged";
             return MF_RETRY;
         }
         /* s->R holds the residual of the accepted step (the line search's last evaluation):
@@ -202,6 +208,7 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
         rc = evaluate(s, s->U, lf, s->R, &s->J, NULL);
         if (rc != MF_OK) {
             snprintf(why, whylen, "non-finite residual");
+            s->failure.kind = "non_finite";
             return MF_RETRY;
         }
         norm = mf_solver_residual_norm(s, s->R);
@@ -331,6 +338,11 @@ static int record(mf_solver *s, int stage, int step, double lf, int iterations, 
     int rc = evaluate(s, s->U, lf, s->R, NULL, reaction);
     if (rc != MF_OK) return MF_EINTERNAL;
     st->nsupport = s->p.nsupport;
+    mf_stability stab;
+    rc = mf_stability_check(&s->p, s->U, &stab);
+    if (rc == MF_ENOMEM) return rc;
+    st->stable = rc == MF_OK ? stab.stable : -1;
+    st->margin = rc == MF_OK ? stab.margin : 0.0;
     for (int e = 0; e < MF_MAX_SUPPORTS; e++)
         for (int c = 0; c < 3; c++)
             st->reaction[e][c] = 0.0;
@@ -415,6 +427,44 @@ static int apply_path(mf_solver *s, const mf_path *pa, double tau, double *lf, m
     return MF_OK;
 }
 
+/* After every cut-back failed: what the last converged state (s->U, at path parameter done) says
+ * about why. Its energy Hessian's smallest eigenvalue, against the largest any recorded step of
+ * the run had: far below it, the path is at a limit point (the load cannot grow further along
+ * it) or a bifurcation; negative, the path had gone through a bifurcation onto an unstable
+ * branch. The reason gets the finding; Newton's own message stays in it. */
+static void classify_failure(mf_solver *s, const mf_path *pa, double done)
+{
+    double lf;
+    mf_error ignore;
+    /* A stage that changes the length rebuilt the node set for the failed attempt: the state
+     * at done is not the current node set's (left unclassified). */
+    for (int k = 0; pa->stage > 0 && k < pa->st->nset; k++)
+        if (!strcmp(pa->st->set[k].path, "rod.length")) return;
+    if (apply_path(s, pa, done, &lf, &ignore) != MF_OK) return;
+    mf_stability now;
+    if (mf_stability_check(&s->p, s->U, &now) != MF_OK) return;
+    double best = now.margin;
+    for (int k = 0; k < s->nstep; k++)
+        if (s->steps[k].stable == 1 && s->steps[k].margin > best) best = s->steps[k].margin;
+    size_t len = strlen(s->failure.reason);
+    char *tail = s->failure.reason + len;
+    size_t room = sizeof s->failure.reason - len;
+    if (!now.stable) {
+        s->failure.kind = "unstable_path";
+        snprintf(tail, room,
+                 "; the last converged equilibrium is unstable (the path went through a "
+                 "bifurcation: perturb the model, e.g. a small transverse load, to follow a "
+                 "stable branch)");
+    } else if (now.margin < LIMIT_FRACTION * best) {
+        s->failure.kind = "limit_point";
+        snprintf(tail, room,
+                 "; limit point: the stiffness of the least stiff mode fell to %.2g of its "
+                 "largest along the path, so the load cannot grow further this way (snap-through "
+                 "or buckling; load control cannot follow it)",
+                 now.margin / best);
+    }
+}
+
 /* One recorded step: Newton from the last converged state at tau0 to tau1, cut back on failure
  * down to min_increment of the step. */
 static int advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double tau0, double tau1,
@@ -440,6 +490,7 @@ static int advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double
                      "the stage moves the model "
                      "through an invalid state: %.400s",
                      err ? err->message : "invalid model");
+            s->failure.kind = "invalid_state";
             rc = MF_ENOCONVERGE;
             break;
         }
@@ -475,6 +526,7 @@ static int advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double
                      "%s; the increment was cut %d times, down to %.3g of a step", why,
                      cutbacks - 1, 2 * inc / full);
             rc = MF_ENOCONVERGE;
+            classify_failure(s, pa, done);
             break;
         }
         rc = MF_OK;

@@ -22,12 +22,22 @@ typedef struct {
     int nsupport;
     double reaction[MF_MAX_SUPPORTS][3]; /* force of each support on the rod, model axes: start,
                                             end, then the attachments */
+    int stable;    /* the energy's second variation is positive definite (stability.h); -1:
+                      not known (the check could not be evaluated) */
+    double margin; /* its smallest eigenvalue, unit diagonal: (0, 1] stable, -1 unstable */
     mf_fields nodes, samples;
 } mf_step;
 
+/* Failure classes (docs/reliability.md): "diverged" (Newton's iterations or line search),
+ * "singular_tangent" (an unknown lost its support), "limit_point" (the path's stiffness fell to
+ * zero: the load cannot grow further this way), "unstable_path" (the path went through a
+ * bifurcation: the last equilibrium was unstable), "non_finite" (a non-finite value or a
+ * stretch outside the law's range), "invalid_state" (a stage moved a key through a value the
+ * rules refuse). */
 typedef struct {
     int stage, step;
     double load_factor;
+    const char *kind;
     char reason[512];
 } mf_failure;
 

@@ -100,6 +100,8 @@ calls = []
 assert f.solve(progress=lambda *a: calls.append(a)) is False
 assert f.failure and f.error.code == mfrod.ENOCONVERGE and "did not converge" in f.error.message
 assert calls, "no progress reported"
+assert f.info()["failure_kind"] == "diverged" and f.info()["unstable_steps"] == 0
+assert all(f.step(k)["stable"] is True for k in range(len(f)))
 f.write(os.path.join(tmp, "failed"))
 assert os.path.exists(os.path.join(tmp, "failed", "result.json"))
 assert f.result()["converged"] is False

@@ -73,39 +73,7 @@ expect_grep 'method: lrpim' "$TMP/out" "check shows defaults"
 cp "$TMP/out" "$TMP/resolved.yaml"
 expect_exit 0 "$MFROD" check "$TMP/resolved.yaml"
 
-# A step that cannot converge: exit 2, converged steps kept, failure named.
-cat >"$TMP/stiff.yaml" <<'Y'
-rod: {length: 1, EI: 1, EA: .inf}
-ends:
-  start: {position: [0, 0, 0], tangent: [1, 0, 0]}
-  end: {force: [0, 0, -10]}
-analysis: {steps: 4, max_iterations: 1}
-Y
-expect_exit 2 "$MFROD" solve "$TMP/stiff.yaml" -o "$TMP/r3" --quiet
-expect_grep 'did not converge' "$TMP/err" "failure message"
-if python3 - "$TMP/r3/result.json" <<'PY'
-import json, math, sys
-d = json.load(open(sys.argv[1]))
-assert d["converged"] is False
-f = d["failure"]
-assert f["stage"] == 0 and f["step"] >= 1 and f["reason"]
-for st in d["steps"]:
-    for v in st["nodes"]["x"] + st["nodes"]["tension"]:
-        assert math.isfinite(v)
-PY
-then ok; else bad "failure document"; fi
-
-# A rod held at one pin, loaded across: its rigid rotation is free, the tangent singular. Exit 2
-# with the unknown named, never a NaN.
-cat >"$TMP/pendulum.yaml" <<'Y'
-rod: {length: 10, EI: 100, EA: 1.0e6}
-ends:
-  start: {position: [0, 0, 0]}
-  end: {force: [0, 0, -10]}
-Y
-expect_exit 2 "$MFROD" solve "$TMP/pendulum.yaml" -o "$TMP/r4" --quiet
-expect_grep 'singular tangent .* at node [0-9]+ \(s = ' "$TMP/err" "singular tangent named"
-grep -qi nan "$TMP/r4/result.json" && bad "NaN in a failed result" || ok
+# Failures (exit 2, each class) are tests/cli/failures.sh.
 
 # plot without gnuplot: says how to install it, exit 1.
 PATH=/nonexistent expect_exit 1 "$MFROD" plot "$TMP/r/result.json"

@@ -1,0 +1,145 @@
+# Honest failure (issue 6, README "Failures"): every failure class gives exit 2, its message on
+# standard error, and result.json with converged false, failure.kind, the place, the converged
+# steps before it, and no non-finite number. A converged but unstable equilibrium is exit 0,
+# flagged in the summary and in every step's "stable".
+source "$(dirname "$0")/lib.sh"
+
+# check_failure NAME KIND STEPS_AT_LEAST: the result document of a failed run.
+check_failure() {
+  if python3 - "$TMP/$1/result.json" "$2" "$3" <<'PY'
+import json, math, sys
+d = json.load(open(sys.argv[1]))
+kind, nmin = sys.argv[2], int(sys.argv[3])
+assert d["converged"] is False, "converged"
+f = d["failure"]
+assert f["kind"] == kind, (f["kind"], kind)
+assert f["reason"] and f["step"] >= 1 and f["stage"] >= 0, f
+assert len(d["steps"]) >= nmin, len(d["steps"])
+def finite(x):
+    if isinstance(x, dict): return all(finite(v) for v in x.values())
+    if isinstance(x, list): return all(finite(v) for v in x)
+    if isinstance(x, float): return math.isfinite(x)
+    return True
+assert finite(d), "non-finite number"
+PY
+  then ok; else bad "$1: failure document (want kind $2)"; fi
+}
+
+# diverged: one Newton iteration allowed for a large rotation.
+cat >"$TMP/diverged.yaml" <<'Y'
+rod: {length: 1, EI: 1, EA: .inf}
+ends:
+  start: {position: [0, 0, 0], tangent: [1, 0, 0]}
+  end: {force: [0, 0, -10]}
+analysis: {steps: 4, max_iterations: 1}
+Y
+expect_exit 2 "$MFROD" solve "$TMP/diverged.yaml" -o "$TMP/diverged" --quiet
+expect_grep 'did not converge \(diverged\): (Newton did not converge|line search failed)' "$TMP/err" "diverged message"
+check_failure diverged diverged 0
+
+# singular_tangent: a rod on one pin, loaded across, may swing freely; the unknown is named.
+cat >"$TMP/singular.yaml" <<'Y'
+rod: {length: 10, EI: 100, EA: 1.0e6}
+ends:
+  start: {position: [0, 0, 0]}
+  end: {force: [0, 0, -10]}
+Y
+expect_exit 2 "$MFROD" solve "$TMP/singular.yaml" -o "$TMP/singular" --quiet
+expect_grep '\(singular_tangent\): singular tangent .* at node [0-9]+ \(s = [0-9.e+-]+\), (position|slope) [xyz]' "$TMP/err" "singular unknown named"
+check_failure singular singular_tangent 0
+
+# non_finite: a stretch beyond the hooke law's range (1000 times the length).
+cat >"$TMP/overstretch.yaml" <<'Y'
+rod: {length: 1, EI: 1, EA: 1.0e6}
+ends:
+  start: {position: [0, 0, 0]}
+  end: {position: [2000, 0, 0]}
+Y
+expect_exit 2 "$MFROD" solve "$TMP/overstretch.yaml" -o "$TMP/overstretch" --quiet
+expect_grep "\(non_finite\): non-finite residual or stretch out of the law's range" "$TMP/err" "non-finite message"
+check_failure overstretch non_finite 0
+
+# invalid_state: a stage turns a clamp's tangent through zero; stage 0's steps are kept.
+expect_exit 2 "$MFROD" solve "$SRC/fuzz/regressions/solve/stage-tangent-through-zero.yaml" -o "$TMP/invalid" --quiet
+expect_grep '\(invalid_state\): the stage moves the model through an invalid state: ends.start.tangent must not be zero' "$TMP/err" "invalid-state message"
+check_failure invalid invalid_state 2
+
+# A shallow arch (an extensible rod pinned at both ends, pushed 5 % shorter, buckled upwards),
+# then pressed down by a point load. Off-centre, the arch snaps through at a limit point; at the
+# centre, it first passes an asymmetric bifurcation (the symmetric path goes on, unstable), then
+# fails at the symmetric limit point from an unstable state.
+arch() {
+  cat <<Y
+rod: {length: 1, EI: 1, EA: 1.0e5}
+ends:
+  start: {position: [0, 0, 0], fixed: xz}
+  end: {position: [1, 0, 0], fixed: xz}
+point_loads: [{s: $1, force: [0, 0, 0.5]}]
+analysis: {steps: 1}
+stages:
+  - {steps: 10, set: {ends.end.position: [0.95, 0, 0]}}
+  - {steps: 1, set: {point_loads.0.force: [0, 0, 0]}}
+  - {steps: 40, set: {point_loads.0.force: [0, 0, -200]}}
+Y
+}
+arch 0.4 >"$TMP/arch_limit.yaml"
+expect_exit 2 "$MFROD" solve "$TMP/arch_limit.yaml" -o "$TMP/limit" --quiet
+expect_grep '\(limit_point\): .*limit point: the stiffness of the least stiff mode fell to' "$TMP/err" "limit-point message"
+check_failure limit limit_point 12
+arch 0.5 >"$TMP/arch_bif.yaml"
+expect_exit 2 "$MFROD" solve "$TMP/arch_bif.yaml" -o "$TMP/bif" --quiet
+expect_grep '\(unstable_path\): .*the last converged equilibrium is unstable' "$TMP/err" "unstable-path message"
+check_failure bif unstable_path 12
+# ... and the steps after the bifurcation are flagged unstable, those before it stable.
+if python3 - "$TMP/bif/result.json" <<'PY'
+import json, sys
+st = json.load(open(sys.argv[1]))["steps"]
+flags = [s["stable"] for s in st]
+assert flags[0] is True and flags[-1] is False, flags
+k = flags.index(False)
+assert all(flags[:k]) and not any(flags[k:]), flags   # one crossing
+assert st[k]["stage"] == 3, st[k]["stage"]            # while the load presses down
+PY
+then ok; else bad "bifurcation: stable flags along the path"; fi
+
+# Unstable but converged: a perfectly straight pinned column (EI = L = 1) under P = 2.541 Pcr,
+# Pcr = pi^2: exit 0, the summary warns, steps above Pcr (load factor > 1/2.541 = 0.394) are flagged.
+cat >"$TMP/column.yaml" <<'Y'
+rod: {length: 1, EI: 1, EA: .inf}
+ends:
+  start: {position: [0, 0, 0], fixed: xz}
+  end: {position: [1, 0, 0], fixed: z, force: [-25.078665, 0, 0]}
+analysis: {steps: 10}
+Y
+expect_exit 0 "$MFROD" solve "$TMP/column.yaml" -o "$TMP/column"
+expect_grep 'WARNING: 7 of 10 equilibria are UNSTABLE \(from stage 0 step 4, load factor 0.4\)' "$TMP/out" "unstable warning"
+expect_exit 0 "$MFROD" solve "$TMP/column.yaml" -o "$TMP/column" --json --quiet
+expect_grep 'warning: 7 equilibria are unstable, from stage 0 step 4' "$TMP/err" "unstable warning with --json"
+if python3 - "$TMP/out" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["converged"] is True and d["summary"]["unstable_steps"] == 7
+assert [s["stable"] for s in d["steps"]] == [True] * 3 + [False] * 7
+PY
+then ok; else bad "column: stable flags"; fi
+# The same column with a small lateral imperfection follows the stable post-buckled branch.
+cat >"$TMP/buckled.yaml" <<'Y'
+rod: {length: 1, EI: 1, EA: .inf}
+ends:
+  start: {position: [0, 0, 0], fixed: xz}
+  end: {position: [1, 0, 0], fixed: z, force: [-25.078665, 0, 0]}
+point_loads: [{s: 0.5, force: [0, 0, 0.0987]}]
+analysis: {steps: 20}
+stages: [{steps: 1, set: {point_loads.0.force: [0, 0, 0]}}]
+Y
+expect_exit 0 "$MFROD" solve "$TMP/buckled.yaml" -o "$TMP/buckled" --json --quiet
+if python3 - "$TMP/out" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["summary"]["unstable_steps"] == 0 and all(s["stable"] for s in d["steps"])
+assert abs(d["steps"][-1]["nodes"]["z"][10]) > 0.3   # buckled, not straight
+PY
+then ok; else bad "buckled column: stable"; fi
+grep -q UNSTABLE "$TMP/err" && bad "buckled column warned" || ok
+
+finish
