@@ -12,6 +12,7 @@
 #   FUZZ_TIMEOUT  seconds after which one input counts as a hang (default 20)
 #   FUZZ_OUT      build and work folder (default build-fuzz)
 #   FUZZ_KEEP_GOING=1  do not stop at the first crash (libFuzzer -fork=1 -ignore_crashes=1 ...)
+#   FUZZ_SEED     libFuzzer's random seed (default: a new one each run; CI gives 1)
 # Exit status: 0 when no target crashed, leaked, hung or ran out of memory; 1 otherwise, and the
 # input that did it is left in FUZZ_OUT/crashes/<target>/ (crash-*, leak-*, timeout-*, oom-*).
 # The growing corpus is kept in FUZZ_OUT/corpus/<target>/ between runs.
@@ -28,7 +29,7 @@ out=${FUZZ_OUT:-build-fuzz}
 export OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-1}
 
 case $mode in all | build | regress | run) ;; *)
-  sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//' >&2
   exit 1
   ;;
 esac
@@ -106,6 +107,7 @@ fuzz_one() { # fuzz_one TARGET: runs in the background, status in $out/logs/TARG
   local rc=0 more=()
   # Keep going after a crash: one forked worker, every crash, hang and oom kept as an artifact.
   [ "${FUZZ_KEEP_GOING:-0}" = 1 ] && more=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
+  [ -n "${FUZZ_SEED:-}" ] && more+=(-seed="$FUZZ_SEED")
   "$out/fuzz_$t" "$out/corpus/$t" "$out/seeds/$t" \
     -max_total_time="$seconds" -timeout="$hang" -rss_limit_mb=2048 -max_len=8192 \
     -dict=fuzz/mfrod.dict -artifact_prefix="$out/crashes/$t/" -print_final_stats=1 \

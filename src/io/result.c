@@ -272,53 +272,73 @@ int mf_result_write_files(const mf_solver *s, const char *dir, mf_error *err)
     return rc;
 }
 
+/* Removes the directories mf_output_prepare made, the deepest first: the ends of their names
+ * in p are at made[0..nmade). */
+static void remove_made(char *p, const size_t *made, int nmade)
+{
+    for (int k = nmade - 1; k >= 0; k--) {
+        p[made[k]] = '\0';
+        rmdir(p);
+    }
+}
+
 int mf_output_prepare(const char *dir, mf_error *err)
 {
+    if (!dir[0])
+        return mf_error_at(err, MF_EINPUT, "-o", 0, 0,
+                           "the output directory name is empty (give a directory, e.g. -o results)");
     size_t n = strlen(dir);
     char *p = malloc(n + 32);
-    if (!p) return mf_error_set(err, MF_ENOMEM, "out of memory");
+    size_t *made = malloc(sizeof(size_t) * (n + 1)); /* where each made directory's name ends */
+    int nmade = 0, rc = MF_OK;
+    if (!p || !made) {
+        free(p);
+        free(made);
+        return mf_error_set(err, MF_ENOMEM, "out of memory");
+    }
     memcpy(p, dir, n + 1);
-    /* mkdir -p */
-    for (size_t i = 1; i <= n; i++) {
-        if (p[i] == '/' || p[i] == '\0') {
-            char c = p[i];
-            p[i] = '\0';
-            if (mkdir(p, 0777) != 0 && errno != EEXIST) {
-                int e = errno;
-                int rc = mf_error_at(err, MF_EINPUT, dir, 0, 0,
-                                     "output directory cannot be created: %s", strerror(e));
-                free(p);
-                return rc;
-            }
-            p[i] = c;
-        }
+    /* mkdir -p, remembering what it made: a failure leaves nothing behind. */
+    for (size_t i = 1; i <= n && rc == MF_OK; i++) {
+        if (p[i] != '/' && p[i] != '\0') continue;
+        char c = p[i];
+        p[i] = '\0';
+        if (mkdir(p, 0777) == 0)
+            made[nmade++] = i;
+        else if (errno != EEXIST)
+            rc = mf_error_at(err, MF_EINPUT, dir, 0, 0, "output directory cannot be created: %s",
+                             strerror(errno));
+        p[i] = c;
     }
     struct stat st;
-    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
-        free(p);
-        return mf_error_at(err, MF_EINPUT, dir, 0, 0, "output path exists and is not a directory");
+    if (rc == MF_OK && (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)))
+        rc = mf_error_at(err, MF_EINPUT, dir, 0, 0, "output path exists and is not a directory");
+    if (rc == MF_OK) {
+        /* A probe file of our own (mkstemp: never an existing file or a link's target). */
+        snprintf(p, n + 32, "%s/.mfrod-probe-XXXXXX", dir);
+        int fd = mkstemp(p);
+        if (fd < 0) {
+            rc = mf_error_at(err, MF_EINPUT, dir, 0, 0, "output directory is not writable: %s",
+                             strerror(errno));
+        } else {
+            close(fd);
+            remove(p);
+        }
     }
-    /* A probe file of our own (mkstemp: never an existing file or a link's target). */
-    snprintf(p, n + 32, "%s/.mfrod-probe-XXXXXX", dir);
-    int fd = mkstemp(p);
-    if (fd < 0) {
-        int e = errno;
-        free(p);
-        return mf_error_at(err, MF_EINPUT, dir, 0, 0, "output directory is not writable: %s",
-                           strerror(e));
+    if (rc == MF_OK) {
+        /* The result document's place must be free for a file. */
+        snprintf(p, n + 32, "%s/result.json", dir);
+        if (lstat(p, &st) == 0 && !S_ISREG(st.st_mode))
+            rc = mf_error_at(err, MF_EINPUT, dir, 0, 0,
+                             "%s/result.json exists and is not a file: the result cannot be written",
+                             dir);
     }
-    close(fd);
-    remove(p);
-    /* The result document's place must be free for a file. */
-    snprintf(p, n + 32, "%s/result.json", dir);
-    if (lstat(p, &st) == 0 && !S_ISREG(st.st_mode)) {
-        free(p);
-        return mf_error_at(err, MF_EINPUT, dir, 0, 0,
-                           "%s/result.json exists and is not a file: the result cannot be written",
-                           dir);
+    if (rc != MF_OK) {
+        memcpy(p, dir, n + 1);
+        remove_made(p, made, nmade);
     }
+    free(made);
     free(p);
-    return MF_OK;
+    return rc;
 }
 
 double mf_resting_penetration(const mf_model *m)

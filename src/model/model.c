@@ -615,6 +615,22 @@ int mf_model_check(const mf_model *m, mf_error *err, mf_model_locate_fn locate, 
     if (m->output.samples > MF_MAX_SAMPLES)
         return broken(&c, "output.samples", "output.samples must be <= %d (got %d)", MF_MAX_SAMPLES,
                       m->output.samples);
+    /* What the run keeps: every step is held in memory and written as files. */
+    double recorded = m->analysis.steps;
+    for (int k = 0; k < m->nstage; k++)
+        recorded += m->stage[k].steps;
+    if (recorded > MF_MAX_RECORDED)
+        return broken(&c, "analysis.steps",
+                      "the run would record %.0f steps (analysis.steps and every stage's); at "
+                      "most %d: each is kept in memory and written as a CSV and a VTK file",
+                      recorded, MF_MAX_RECORDED);
+    double bytes = recorded * (m->disc.nodes + m->output.samples) * 9.0 * sizeof(double);
+    if (bytes > MF_RECORD_BYTES)
+        return broken(&c, "analysis.steps",
+                      "the run would keep %.3g GB of results (%.0f steps of %d nodes and %d "
+                      "samples); at most %.0f GB: fewer steps, nodes or samples",
+                      bytes / 1e9, recorded, m->disc.nodes, m->output.samples,
+                      MF_RECORD_BYTES / 1e9);
     return MF_OK;
 }
 

@@ -21,6 +21,11 @@
  * document recursively (a file of 300000 '[' would overflow the stack). */
 #define MAX_DEPTH 64
 
+/* Values (scalars, mappings, lists) a document may hold: a list of a million positions fits; the
+ * composed document costs some 300 bytes a value, so a 64 MB file of small values would
+ * otherwise take gigabytes before the schema refused it (docs/reliability.md, F8). */
+#define MAX_VALUES 1500000
+
 #if defined(__GNUC__)
 #define PRINTF_LIKE(f, a) __attribute__((format(printf, f, a)))
 #else
@@ -183,13 +188,57 @@ static int valid_utf8(const char *s, size_t len)
     return 1;
 }
 
+/* Where a quoted scalar may start: at the start of a line or after a space or an indicator (an
+ * apostrophe inside a plain word, "don't", is not a quote). */
+static int starts_scalar(const unsigned char *s, size_t i)
+{
+    return i == 0 || strchr(" \t\n\r:,[{-?", s[i - 1]) != NULL;
+}
+
 /* libfyaml 0.7.12 loops forever on invalid UTF-8 in a directive line, so nothing reaches it before
- * this check: every byte valid UTF-8, none NUL. Places count characters, as libfyaml's do. */
+ * this check: every byte valid UTF-8, none NUL. Places count characters, as libfyaml's do.
+ * It also counts the nesting of flow collections ([ and { outside quotes and comments): libfyaml
+ * queues a token for every opening bracket before the reader's own depth check sees the first
+ * node, so 8 MB of '[' would cost a minute and gigabytes (docs/reliability.md, F7). Quoted
+ * scalars end on their line (a model file's scalars sit on one line). */
 static int screen_text(reader *r, const char *text, size_t len, int set)
 {
     const unsigned char *s = (const unsigned char *)text;
-    int line = 1, col = 1;
+    int line = 1, col = 1, depth = 0;
+    enum { PLAIN, SINGLE, DOUBLE, COMMENT } state = PLAIN;
     for (size_t i = 0, n; i < len; i += n) {
+        unsigned char ch = s[i];
+        if (ch == '\n' || ch == '\r') {
+            state = PLAIN;
+        } else if (state == PLAIN) {
+            if (ch == '#' && (i == 0 || s[i - 1] == ' ' || s[i - 1] == '\t'))
+                state = COMMENT;
+            else if (ch == '\'' && starts_scalar(s, i))
+                state = SINGLE;
+            else if (ch == '"' && starts_scalar(s, i))
+                state = DOUBLE;
+            else if (ch == '[' || ch == '{')
+                depth++;
+            else if ((ch == ']' || ch == '}') && depth > 0)
+                depth--;
+            if (depth > MAX_DEPTH && set >= 0)
+                return set_fail(r, set, "the value nests deeper than %d levels (column %d)",
+                                MAX_DEPTH, col);
+            if (depth > MAX_DEPTH)
+                return mf_error_at(r->err, MF_EINPUT, r->name, line, col,
+                                   "the YAML nests deeper than %d levels (a model needs a few)",
+                                   MAX_DEPTH);
+        } else if (state == SINGLE && ch == '\'') {
+            if (i + 1 < len && s[i + 1] == '\'')
+                i++, col++; /* '' is a quote inside single quotes */
+            else
+                state = PLAIN;
+        } else if (state == DOUBLE && ch == '\\' && i + 1 < len && s[i + 1] >= ' ' &&
+                   s[i + 1] < 0x80) {
+            i++, col++; /* an escape: \" and \\ hold no quote */
+        } else if (state == DOUBLE && ch == '"') {
+            state = PLAIN;
+        }
         n = utf8_length(s + i, len - i);
         if (s[i] == 0 && set >= 0)
             return set_fail(r, set, "the value holds a NUL byte (column %d)", col);
@@ -260,6 +309,7 @@ typedef struct {
 typedef struct {
     frame *at;
     int depth, cap;
+    long values; /* composed so far */
     struct fy_node *root;
     const char *text; /* the text being composed, for the raw form of scalars */
     size_t len;
@@ -307,6 +357,13 @@ static int add_node(reader *r, struct fy_parser *fyp, struct fy_event *fye, int 
         if (misread)
             return set >= 0 ? at_set(r, set, misread)
                             : mf_error_at(r->err, MF_EINPUT, r->name, line, col, "%s", misread);
+    }
+    if (++c->values > MAX_VALUES) {
+        char message[128];
+        snprintf(message, sizeof message,
+                 "the YAML holds more than %d values (a model needs a few hundred)", MAX_VALUES);
+        return set >= 0 ? at_set(r, set, message)
+                        : mf_error_at(r->err, MF_EINPUT, r->name, line, col, "%s", message);
     }
     struct fy_node *n = fy_node_create_from_event(r->fyd, fyp, fye);
     if (!n) return syntax_error(r, set, line, col);
@@ -376,7 +433,7 @@ static int compose(reader *r, const char *text, size_t len, int set, struct fy_n
         fy_parser_destroy(fyp);
         return out_of_memory(r);
     }
-    composition c = {NULL, 0, 0, NULL, text, len};
+    composition c = {NULL, 0, 0, 0, NULL, text, len};
     int rc = MF_OK, documents = 0, line = 1, col = 1;
     struct fy_event *fye;
     while (rc == MF_OK && (fye = fy_parser_parse(fyp))) {

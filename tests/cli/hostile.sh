@@ -47,9 +47,15 @@ refuse file-component 'cannot be created' "$MFROD" solve "$TMP/good.yaml" -o "$T
 refuse output-is-file 'not a directory' "$MFROD" solve "$TMP/good.yaml" -o "$TMP/afile" --quiet
 refuse dev-null-component 'cannot be created' \
   "$MFROD" solve "$TMP/good.yaml" -o /dev/null/results --quiet
-refuse empty-output-path 'directory' "$MFROD" solve "$TMP/good.yaml" -o "" --quiet
+refuse empty-output-path 'output directory name is empty' "$MFROD" solve "$TMP/good.yaml" -o "" --quiet
 refuse name-too-long 'too long|cannot be created' \
   "$MFROD" solve "$TMP/good.yaml" -o "$TMP/$(head -c 300 /dev/zero | tr '\0' a)" --quiet
+# Parents made on the way to a directory that cannot be made are removed again (F10).
+long=$(head -c 250 /dev/zero | tr '\0' b)
+deep="$TMP/made"
+for i in $(seq 20); do deep="$deep/$long"; done
+refuse deep-path 'too long|cannot be created' "$MFROD" solve "$TMP/good.yaml" -o "$deep" --quiet
+[ -e "$TMP/made" ] && bad "deep-path: left $(find "$TMP/made" -type d | wc -l) directories" || ok
 if [ "$(id -u)" -ne 0 ]; then
   mkdir -p "$TMP/readonly" && chmod 555 "$TMP/readonly"
   refuse chmod-555 'not writable' "$MFROD" solve "$TMP/good.yaml" -o "$TMP/readonly" --quiet
@@ -74,6 +80,18 @@ mkdir -p "$TMP/taken/result.json"
 refuse result-json-is-dir 'result.json' "$MFROD" solve "$TMP/good.yaml" -o "$TMP/taken" --quiet
 [ "$(ls -A "$TMP/taken")" = result.json ] && ok || bad "result-json-is-dir: wrote $(ls -A "$TMP/taken" | tr '\n' ' ')"
 
+# A full disk, simulated by a file-size limit (ulimit -f, SIGXFSZ ignored: write fails with
+# EFBIG): the run says which file it could not write and exits 1; the previous result.json stays
+# whole and no temporary file is left.
+expect_exit 0 "$MFROD" solve "$SRC/examples/catenary.yaml" -o "$TMP/full" --quiet
+before=$(md5sum <"$TMP/full/result.json")
+expect_exit 1 bash -c "trap '' XFSZ; ulimit -f 16; exec \"\$0\" solve \"\$1\" --set discretization.nodes=81 -o \"\$2\" --quiet" \
+  "$MFROD" "$SRC/examples/catenary.yaml" "$TMP/full"
+expect_grep 'error: cannot write: File too large' "$TMP/err" "full disk: the failed write named"
+[ "$(md5sum <"$TMP/full/result.json")" = "$before" ] && ok || bad "full disk: result.json changed"
+ls -A "$TMP/full" | grep -q -- '\.tmp\|XXXXXX\|probe' && bad "full disk: temporary files left" || ok
+python3 -c 'import json,sys; json.load(open(sys.argv[1]))' "$TMP/full/result.json" && ok || bad "full disk: result.json not whole"
+
 # ---- model files that are not model files --------------------------------------------------------
 refuse model-is-dir 'Is a directory' "$MFROD" solve "$TMP" -o "$TMP/o-dir" --quiet
 refuse model-missing 'cannot open' "$MFROD" solve "$TMP/nothing-here.yaml" -o "$TMP/o-missing" --quiet
@@ -84,8 +102,7 @@ start=$(date +%s)
 refuse model-100MB 'larger than 64 MB' timeout 10 "$MFROD" solve "$TMP/huge.yaml" -o "$TMP/o-huge" --quiet
 [ $(($(date +%s) - start)) -le 10 ] && ok || bad "model-100MB: took more than 10 s"
 rm -f "$TMP/huge.yaml"
-# 1e6 nested brackets (libfyaml reads all of them before the reader sees the 65th: about 2 s and
-# 350 MB today, hence 20 s).
+# 1e6 nested brackets: refused by the text screen before libfyaml reads them (F7).
 head -c 1000000 /dev/zero | tr '\0' '[' >"$TMP/brackets.yaml"
 refuse nested-brackets 'nests deeper' timeout 20 "$MFROD" solve "$TMP/brackets.yaml" -o "$TMP/o-b" --quiet
 head -c 1000000 /dev/zero | tr '\0' '{' >"$TMP/braces.yaml"
@@ -94,14 +111,30 @@ refuse nested-braces 'nests deeper' timeout 20 "$MFROD" solve "$TMP/braces.yaml"
 refuse nested-value 'nests deeper' timeout 20 "$MFROD" solve "$TMP/deep-value.yaml" -o "$TMP/o-v" --quiet
 refuse nested-set 'nests deeper' timeout 20 "$MFROD" solve "$TMP/good.yaml" \
   --set "rod.load=$(head -c 100000 /dev/zero | tr '\0' '[')" -o "$TMP/o-s" --quiet
-# 8 MB of '[' is within the 64 MB limit; it costs some 20 s and 2.8 GB today (64 MB: 4.5 min, 22 GB).
-head -c 8000000 /dev/zero | tr '\0' '[' >"$TMP/brackets8.yaml"
-timeout 10 "$MFROD" solve "$TMP/brackets8.yaml" -o "$TMP/o-b8" --quiet >/dev/null 2>&1
-rc=$?
-known "8 MB of nested brackets takes more than 10 s (exit $rc): the depth is checked after libfyaml has read it all" \
-  test "$rc" -eq 1
-rm -f "$TMP/brackets8.yaml"
-for d in o-dir o-missing o-null o-zero o-huge o-b o-c o-v o-s; do
+# 60 MB of '[' (within the 64 MB limit): refused within 2 s, at line 1 column 65 (F7; it cost
+# minutes and gigabytes while libfyaml saw the brackets first).
+head -c 60000000 /dev/zero | tr '\0' '[' >"$TMP/brackets60.yaml"
+start=$(date +%s)
+refuse nested-60MB '1:65: error: the YAML nests deeper than 64 levels' timeout 10 \
+  "$MFROD" solve "$TMP/brackets60.yaml" -o "$TMP/o-b60" --quiet
+[ $(($(date +%s) - start)) -le 2 ] && ok || bad "nested-60MB: took more than 2 s"
+rm -f "$TMP/brackets60.yaml"
+# Brackets inside quotes and comments are text, not nesting.
+{ printf '%s\n' "$good"; printf 'title: "%s"  # %s\n' "$(head -c 200 /dev/zero | tr '\0' '[')" \
+  "$(head -c 200 /dev/zero | tr '\0' '{')"; } >"$TMP/quoted-brackets.yaml"
+expect_exit 0 "$MFROD" solve "$TMP/quoted-brackets.yaml" -o "$TMP/o-q" --quiet
+# A document of 2 million values (F8): refused while composing, within 10 s.
+{ printf 'title: ['; head -c 2000000 /dev/zero | tr '\0' '1' | sed 's/1/1,/g'; printf '1]\n'; } >"$TMP/values.yaml"
+start=$(date +%s)
+refuse many-values 'more than 1500000 values' timeout 20 "$MFROD" solve "$TMP/values.yaml" -o "$TMP/o-n" --quiet
+[ $(($(date +%s) - start)) -le 10 ] && ok || bad "many-values: took more than 10 s"
+rm -f "$TMP/values.yaml"
+# A run that would record a million steps (15 min and 12 GB when it was accepted).
+refuse million-steps 'record 1000000 steps' "$MFROD" solve "$TMP/good.yaml" \
+  --set analysis.steps=1000000 -o "$TMP/o-m" --quiet
+refuse record-memory 'GB of results' "$MFROD" solve "$TMP/good.yaml" --set analysis.steps=50000 \
+  --set discretization.nodes=3000 -o "$TMP/o-g" --quiet
+for d in o-dir o-missing o-null o-zero o-huge o-b o-c o-v o-s o-b60 o-n o-m o-g; do
   [ -e "$TMP/$d" ] && bad "$d: wrote output" || ok
 done
 
