@@ -168,13 +168,12 @@ static int read_text(const char *path, char **text, size_t *len, mf_error *e)
 static mf_model_handle *model_handle(char *text, size_t len, const char *name, mf_error *e)
 {
     mf_model_handle *h = calloc(1, sizeof *h);
-    if (!h || !(h->name = malloc(strlen(name) + 1))) {
+    if (!h || !(h->name = strdup(name))) {
         free(h);
         free(text);
         mf_error_at(e, MF_ENOMEM, name, 0, 0, "out of memory");
         return NULL;
     }
-    strcpy(h->name, name);
     h->text = text;
     h->len = len;
     h->m = mf_model_parse(text, len, name, 0, NULL, e);
@@ -238,9 +237,7 @@ int mf_model_set(mf_model_handle *h, const char *key, const char *value, mf_erro
         free(set);
         return mf_error_at(e, MF_ENOMEM, h->name, 0, 0, "out of memory");
     }
-    memcpy(set, key, nk);
-    set[nk] = '=';
-    memcpy(set + nk + 1, value, nv + 1);
+    snprintf(set, nk + nv + 2, "%s=%s", key, value);
     h->sets[h->nset] = set;
     /* Every override so far, this one last, through the reader: the same places and rules as
      * the command line's. On failure the model stays what it was. */

@@ -28,24 +28,21 @@ typedef struct {
  * (h its length), at least nmin of them (padded with the nodes nearest the centre). One support
  * per interval makes the trial field smooth inside it and, by the Kronecker property, C1 across
  * nodes; on uniform nodes it is the support of radius `support` around any point of the interval
- * for support <= 2 (docs/defaults.md). */
-static void support_range(const mf_basis *b, const lrpim_impl *p, int I, int *j0, int *j1)
+ * for support <= 2 (docs/defaults.md). rpim uses the same support per background cell. */
+void mf_cell_support(const mf_basis *b, double support, int nmin, int I, int *j0, int *j1)
 {
     const double *s = b->node_s;
     int n = b->nnodes;
-    double h = s[I + 1] - s[I], ds = p->support * h, eps = 1e-9 * h;
+    double h = s[I + 1] - s[I], ds = support * h, eps = 1e-9 * h;
     double centre = 0.5 * (s[I] + s[I + 1]);
     int lo = I, hi = I + 1;
     while (lo > 0 && centre - s[lo - 1] <= ds + eps)
         lo--;
     while (hi < n - 1 && s[hi + 1] - centre <= ds + eps)
         hi++;
-    while (hi - lo + 1 < p->nmin && (lo > 0 || hi < n - 1)) {
-        if (lo == 0)
-            hi++;
-        else if (hi == n - 1)
-            lo--;
-        else if (centre - s[lo - 1] <= s[hi + 1] - centre)
+    while (hi - lo + 1 < nmin && (lo > 0 || hi < n - 1)) {
+        /* Grow towards the nearer neighbour, or the only side left. */
+        if (lo > 0 && (hi == n - 1 || centre - s[lo - 1] <= s[hi + 1] - centre))
             lo--;
         else
             hi++;
@@ -134,7 +131,7 @@ static int lrpim_eval_piece(mf_basis *b, int npts, const double *s, double s_ref
 
     /* Trial functions: Hermite RPIM on the interval's support. */
     int j0, j1;
-    support_range(b, p, I, &j0, &j1);
+    mf_cell_support(b, p->support, p->nmin, I, &j0, &j1);
     int ns = j1 - j0 + 1;
     int rc = mf_hrpim_eval_many(&p->hp, &p->work, npts, s, 0.5 * (sn[I] + sn[I + 1]), ns, sn + j0,
                                 h, p->N, p->H);

@@ -32,11 +32,8 @@ int mf_pim_nearest(int n, const double *s, double x, int k)
     int lo = I, hi = I + 1; /* the run [lo, hi] */
     if (k <= 1) return x - s[I] <= s[I + 1] - x ? I : I + 1;
     while (hi - lo + 1 < k) {
-        if (lo == 0)
-            hi++;
-        else if (hi == n - 1)
-            lo--;
-        else if (x - s[lo - 1] <= s[hi + 1] - x)
+        /* Grow towards the nearer neighbour, or the only side left. */
+        if (lo > 0 && (hi == n - 1 || x - s[lo - 1] <= s[hi + 1] - x))
             lo--;
         else
             hi++;

@@ -41,10 +41,11 @@ mf_basis *mf_basis_create(const mf_model *m, int n, const double *node_s, mf_err
         return mf_basis_lrpim(m, n, node_s, err);
     case MF_METHOD_FEM:
         return mf_basis_fem(m, n, node_s, err);
+    case MF_METHOD_RPIM:
+        return mf_basis_rpim(m, n, node_s, err);
     default:
-        mf_error_set(err, MF_EINPUT,
-                     "discretization.method: rpim is not available yet (planned: a Galerkin RPIM "
-                     "on background cells); use lrpim or fem");
+        mf_error_set(err, MF_EINTERNAL, "discretization.method: unknown method %d",
+                     (int)m->disc.method);
         return NULL;
     }
 }
@@ -152,23 +153,27 @@ int mf_table_build(mf_basis *b, const double *extra, int nextra, mf_table *t, mf
     double tiny = 1e-12 * L;
     for (int i = 0; i < n; i++)
         if (u == 0 || all[i] - all[u - 1] > tiny) all[u++] = all[i];
-    gsl_integration_glfixed_table *gl = gsl_integration_glfixed_table_alloc((size_t)b->gauss);
-    mf_eval *e = malloc(sizeof *e * (size_t)b->gauss);
-    double *gs = malloc(sizeof(double) * (size_t)b->gauss),
-           *gw = malloc(sizeof(double) * (size_t)b->gauss);
+    const int ng = b->gauss; /* the backends' eval may not change it: read once */
+    gsl_integration_glfixed_table *gl = gsl_integration_glfixed_table_alloc((size_t)ng);
+    mf_eval *e = malloc(sizeof *e * (size_t)ng);
+    double *gs = malloc(sizeof(double) * (size_t)ng),
+           *gw = malloc(sizeof(double) * (size_t)ng);
     int status = MF_OK;
-    if (!gl || !e || !gs || !gw) status = mf_error_set(err, MF_ENOMEM, "out of memory");
+    if (!gl || !e || !gs || !gw) {
+        mf_error_set(err, MF_ENOMEM, "out of memory");
+        status = MF_ENOMEM;
+    }
     for (int i = 0; status == MF_OK && i + 1 < u; i++) {
         double a = all[i], c = all[i + 1], mid = 0.5 * (a + c);
-        for (int g = 0; g < b->gauss; g++)
+        for (int g = 0; g < ng; g++)
             gsl_integration_glfixed_point(a, c, (size_t)g, &gs[g], &gw[g], gl);
         int rc = MF_OK;
         if (b->eval_piece)
-            rc = b->eval_piece(b, b->gauss, gs, mid, e);
+            rc = b->eval_piece(b, ng, gs, mid, e);
         else
-            for (int g = 0; g < b->gauss && rc == MF_OK; g++)
+            for (int g = 0; g < ng && rc == MF_OK; g++)
                 rc = b->eval(b, gs[g], mid, &e[g]);
-        for (int g = 0; g < b->gauss; g++) {
+        for (int g = 0; g < ng; g++) {
             double s = gs[g], w = gw[g];
             if (rc != MF_OK) {
                 status = mf_error_set(err, MF_EINPUT,

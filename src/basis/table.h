@@ -54,6 +54,11 @@ void mf_basis_free(mf_basis *b);
 /* Backends. */
 mf_basis *mf_basis_lrpim(const mf_model *m, int n, const double *node_s, mf_error *err);
 mf_basis *mf_basis_fem(const mf_model *m, int n, const double *node_s, mf_error *err);
+mf_basis *mf_basis_rpim(const mf_model *m, int n, const double *node_s, mf_error *err);
+
+/* The Hermite RPIM support of interval I (lrpim.c; shared by lrpim and rpim): nodes j0..j1, those
+ * within support*h of its centre (h its length), at least nmin, at most MF_EVAL_MAX / 2. */
+void mf_cell_support(const mf_basis *b, double support, int nmin, int I, int *j0, int *j1);
 
 /* Allocates the common part of a basis (node positions copied, nscal slots). */
 mf_basis *mf_basis_alloc(int n, const double *node_s, int nscal);

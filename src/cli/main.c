@@ -178,7 +178,7 @@ static int parse_options(const char *cmd, int solve, int argc, char **argv, opti
         }
         if (solve && (!strcmp(a, "--help") || !strcmp(a, "-h")))
             o->help = 1;
-        else if (takes_value && strcmp(a, "--set"))
+        else if (takes_value && strcmp(a, "--set") != 0)
             o->outdir = argv[++i];
         else if (solve && !strcmp(a, "--json"))
             o->json = 1;

@@ -36,9 +36,26 @@ static char *slurp(const char *path, size_t *len)
     return buf;
 }
 
+/* src as text inside a gnuplot single-quoted string: a quote doubled (gnuplot's only escape
+ * there), control characters as spaces, so that no title or path can end the string and run
+ * commands of its own (gnuplot has `system`). */
+static const char *gp_text(char *dst, size_t n, const char *src)
+{
+    size_t k = 0;
+    for (const char *c = src; *c && k + 3 < n; c++) {
+        char ch = *c;
+        if (ch == '\'') dst[k++] = '\'';
+        if ((unsigned char)ch < 0x20 || ch == 0x7f) ch = ' ';
+        dst[k++] = ch;
+    }
+    dst[k] = '\0';
+    return dst;
+}
+
 static int have_gnuplot(void)
 {
-    FILE *p = popen("command -v gnuplot >/dev/null 2>&1 && echo yes", "r");
+    /* The shell finds gnuplot on the PATH, by design; every command here is a constant. */
+    FILE *p = popen("command -v gnuplot >/dev/null 2>&1 && echo yes", "r"); // NOLINT(cert-env33-c)
     if (!p) return 0;
     char buf[8] = "";
     int ok = fgets(buf, sizeof buf, p) && !strncmp(buf, "yes", 3);
@@ -127,31 +144,36 @@ static int plot_history(const cJSON *doc, const cJSON *steps, const char *outdir
         fputc('\n', f);
     }
     fclose(f);
-    FILE *g = popen("gnuplot 2>/dev/null", "w");
+    FILE *g = popen("gnuplot 2>/dev/null", "w"); // NOLINT(cert-env33-c): a constant command
     if (!g) {
         remove(data);
         return 1;
     }
     const cJSON *title = cJSON_GetObjectItemCaseSensitive(doc, "title");
+    char qd[2 * sizeof data], qo[2 * sizeof out], qt[2048];
+    gp_text(qd, sizeof qd, data);
+    gp_text(qo, sizeof qo, out);
+    gp_text(qt, sizeof qt,
+            cJSON_IsString(title) && title->valuestring[0] ? title->valuestring : base);
     fprintf(g, "set terminal %s size 1200,900 font 'sans,10'\nset output '%s'\n",
-            !strcmp(format, "png") ? "pngcairo" : "svg", out);
+            !strcmp(format, "png") ? "pngcairo" : "svg", qo);
     fprintf(g, "set datafile missing '?'\nset grid\nset xlabel 'step (in order, all stages)'\n"
                "set multiplot layout 2,2 title '%s: history'\n",
-            cJSON_IsString(title) && title->valuestring[0] ? title->valuestring : base);
+            qt);
     fprintf(g, "set title 'support reactions (magnitude)'\nset key top left\n"
                "plot '%s' using 1:2 with linespoints title 'start', '' using 1:3 with "
                "linespoints title 'end'%s\n",
-            data, nattach ? ", '' using 1:4 with linespoints title 'attachment 1'" : "");
+            qd, nattach ? ", '' using 1:4 with linespoints title 'attachment 1'" : "");
     fprintf(g, "set title 'maximum tension'\nset key off\n"
                "plot '%s' using 1:5 with linespoints lc rgb '#d62728'\n",
-            data);
+            qd);
     fprintf(g, "set title 'minimum bend radius'\n"
                "plot '%s' using 1:6 with linespoints lc rgb '#2ca02c'\n",
-            data);
+            qd);
     if (ntd > 0)
         fprintf(g, "set title 'touchdown points (arc length s)'\n"
                    "plot for [c=7:%d] '%s' using 1:c with linespoints lc rgb '#8B4513'\n",
-                6 + ntd, data);
+                6 + ntd, qd);
     else
         fprintf(g, "set title 'no seabed contact'\nunset xlabel\nset border 0\nunset tics\n"
                    "plot [0:1][0:1] NaN notitle\n");
@@ -184,7 +206,7 @@ int mf_plot_main(int argc, char **argv)
         fprintf(stderr, "usage: mfrod plot RESULT.json [-o DIR] [--format png|svg]\n");
         return 1;
     }
-    if (strcmp(format, "png") && strcmp(format, "svg")) {
+    if (strcmp(format, "png") != 0 && strcmp(format, "svg") != 0) {
         fprintf(stderr, "mfrod: error: plot: --format must be png or svg (got '%s')\n", format);
         return 1;
     }
@@ -248,7 +270,7 @@ int mf_plot_main(int argc, char **argv)
     }
     const cJSON *title = cJSON_GetObjectItemCaseSensitive(doc, "title");
     const cJSON *seabed = cJSON_GetObjectItemCaseSensitive(doc, "seabed_z");
-    FILE *g = popen("gnuplot 2>/dev/null", "w");
+    FILE *g = popen("gnuplot 2>/dev/null", "w"); // NOLINT(cert-env33-c): a constant command
     if (!g) {
         fprintf(stderr, "mfrod: error: cannot run gnuplot\n");
         remove(data);
@@ -259,11 +281,15 @@ int mf_plot_main(int argc, char **argv)
         fprintf(g, "set terminal pngcairo size 1200,900 font 'sans,10'\n");
     else
         fprintf(g, "set terminal svg size 1200,900 font 'sans,10'\n");
-    fprintf(g, "set output '%s'\nset grid\nset key off\n", out);
+    char qd[2 * sizeof data], qo[2 * sizeof out], qt[2048];
+    gp_text(qd, sizeof qd, data);
+    gp_text(qo, sizeof qo, out);
+    gp_text(qt, sizeof qt,
+            cJSON_IsString(title) && title->valuestring[0] ? title->valuestring : base);
+    fprintf(g, "set output '%s'\nset grid\nset key off\n", qo);
     const cJSON *dim = cJSON_GetObjectItemCaseSensitive(doc, "dimension");
     int three = cJSON_IsNumber(dim) && dim->valueint == 3;
-    fprintf(g, "set multiplot layout 2,%d title '%s'\n", three ? 3 : 2,
-            cJSON_IsString(title) && title->valuestring[0] ? title->valuestring : base);
+    fprintf(g, "set multiplot layout 2,%d title '%s'\n", three ? 3 : 2, qt);
     fprintf(g, "set title 'shape (side view, true scale): final step in black'\n"
                "set xlabel 'x'\nset ylabel 'z'\nset size ratio -1\n");
     if (cJSON_IsNumber(seabed))
@@ -274,28 +300,28 @@ int mf_plot_main(int argc, char **argv)
     fprintf(g,
             "plot for [b=1:%d] '%s' index b using 2:4 with lines lc rgb '#9ecae1', "
             "'%s' index 0 using 2:4 with lines lw 2 lc rgb 'black'\n",
-            nblocks - 1, data, data);
+            nblocks - 1, qd, qd);
     if (three)
         fprintf(g,
                 "unset arrow\nset title 'plan view (true scale)'\nset xlabel 'x'\n"
                 "set ylabel 'y'\n"
                 "plot for [b=1:%d] '%s' index b using 2:3 with lines lc rgb '#9ecae1', "
                 "'%s' index 0 using 2:3 with lines lw 2 lc rgb 'black'\n",
-                nblocks - 1, data, data);
+                nblocks - 1, qd, qd);
     fprintf(g,
             "unset arrow\nset size noratio\n"
             "set title 'tension along s'\nset xlabel 's'\nset ylabel 'T'\n"
             "plot '%s' index 0 using 1:5 with lines lw 2 lc rgb '#d62728'\n",
-            data);
+            qd);
     fprintf(g,
             "set title 'curvature along s'\nset ylabel 'curvature'\n"
             "plot '%s' index 0 using 1:6 with lines lw 2 lc rgb '#2ca02c'\n",
-            data);
+            qd);
     fprintf(g,
             "set title 'bending moment along s'\nset ylabel 'M = EI kappa'\n"
             "plot '%s' index 0 using 1:7 with lines lw 2 lc rgb '#9467bd'\n"
             "unset multiplot\n",
-            data);
+            qd);
     int st = pclose(g);
     remove(data);
     if (st != 0) {

@@ -249,7 +249,8 @@ done:
 static char locale_point(void)
 {
     const struct lconv *lc = localeconv();
-    return lc && lc->decimal_point && lc->decimal_point[0] ? lc->decimal_point[0] : '.';
+    if (lc && lc->decimal_point && lc->decimal_point[0]) return lc->decimal_point[0];
+    return '.';
 }
 
 static double read_back(const char *text)

@@ -164,6 +164,7 @@ void mf_model_free(mf_model *m);
 #define MF_MAX_SAMPLES 10000000 /* output.samples */
 #define MF_MAX_POLYNOMIAL 8     /* discretization.polynomial: 1 .. 8 */
 #define MF_MAX_GAUSS 20         /* discretization.gauss: 1 .. 20 */
+#define MF_RPIM_GAUSS 8         /* its default for rpim (4 for lrpim and fem): docs/methods.md */
 #define MF_NODE_BYTES 2048.0    /* rough solver memory per field node, for the nodes limit */
 #define MF_MAX_RECORDED 100000  /* steps a run records (each one a CSV and a VTK file) */
 #define MF_RECORD_BYTES 8e9     /* memory of the recorded fields: 9 doubles a node or sample */

@@ -208,8 +208,8 @@ static int screen_text(reader *r, const char *text, size_t len, int set)
     enum { PLAIN, SINGLE, DOUBLE, COMMENT } state = PLAIN;
     for (size_t i = 0, n; i < len; i += n) {
         unsigned char ch = s[i];
-        if (ch == '\n' || ch == '\r') {
-            state = PLAIN;
+        if (ch == '\n' || ch == '\r' || (state == DOUBLE && ch == '"')) {
+            state = PLAIN; /* a line's end ends a quote (and a comment) */
         } else if (state == PLAIN) {
             if (ch == '#' && (i == 0 || s[i - 1] == ' ' || s[i - 1] == '\t'))
                 state = COMMENT;
@@ -236,8 +236,6 @@ static int screen_text(reader *r, const char *text, size_t len, int set)
         } else if (state == DOUBLE && ch == '\\' && i + 1 < len && s[i + 1] >= ' ' &&
                    s[i + 1] < 0x80) {
             i++, col++; /* an escape: \" and \\ hold no quote */
-        } else if (state == DOUBLE && ch == '"') {
-            state = PLAIN;
         }
         n = utf8_length(s + i, len - i);
         if (s[i] == 0 && set >= 0)
@@ -540,8 +538,11 @@ static const char *shown(const char *s, size_t len, char *buf, size_t size)
     while (n > 0 && n < len && ((unsigned char)s[n] & 0xc0) == 0x80)
         n--; /* whole characters only */
     if (n > size - 4) n = size - 4;
-    for (size_t i = 0; i < n; i++)
-        buf[i] = (unsigned char)s[i] < 0x20 || s[i] == 0x7f ? '?' : s[i];
+    for (size_t i = 0; i < n; i++) {
+        char ch = s[i];
+        if ((unsigned char)ch < 0x20 || ch == 0x7f) ch = '?';
+        buf[i] = ch;
+    }
     if (n < len)
         memcpy(buf + n, "...", 4);
     else
@@ -571,7 +572,8 @@ static const char *describe(struct fy_node *n, char *buf, size_t size)
 static char locale_point(void)
 {
     const struct lconv *lc = localeconv();
-    return lc && lc->decimal_point && lc->decimal_point[0] ? lc->decimal_point[0] : '.';
+    if (lc && lc->decimal_point && lc->decimal_point[0]) return lc->decimal_point[0];
+    return '.';
 }
 
 static int is_digit(char c)
@@ -1213,6 +1215,8 @@ static int read_discretization(reader *r, struct fy_node *v, mf_model *m)
         (f[GAUSS].value &&
          (rc = get_int(r, f[GAUSS].value, "discretization.gauss", 1, MF_MAX_GAUSS, &d->gauss))))
         return rc;
+    /* rpim integrates products of RBF functions over whole cells: its default is its own. */
+    if (!f[GAUSS].value && d->method == MF_METHOD_RPIM) d->gauss = MF_RPIM_GAUSS;
     if (f[TEST].value) {
         if ((rc = get_choice(r, f[TEST].value, "discretization.test", tests, 2, &choice)))
             return rc;
@@ -1734,11 +1738,10 @@ mf_model *mf_model_parse(const char *text, size_t len, const char *name, int nse
         goto done;
     }
     mf_model_defaults(m);
-    if (!(m->source = malloc(strlen(r.name) + 1))) {
+    if (!(m->source = strdup(r.name))) {
         rc = out_of_memory(&r);
         goto done;
     }
-    strcpy(m->source, r.name);
     if ((rc = read_model(&r, fy_document_root(r.fyd), m)) ||
         (rc = mf_model_check(m, r.err, locate_in_document, &r)) || (rc = check_stage_ends(&r, m)))
         goto done;

@@ -49,7 +49,7 @@ void mf_band_free(mf_band *A)
 void mf_band_zero(mf_band *A)
 {
     /* The first kl rows of each column are dgbtrf's room for fill-in: it sets them itself. */
-    size_t rows = (size_t)(A->kl + A->ku + 1);
+    size_t rows = (size_t)A->kl + (size_t)A->ku + 1;
     for (int j = 0; j < A->n; j++)
         memset(A->ab + (size_t)j * (size_t)A->ldab + (size_t)A->kl, 0, sizeof(double) * rows);
 }

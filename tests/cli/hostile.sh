@@ -92,6 +92,16 @@ expect_grep 'error: cannot write: File too large' "$TMP/err" "full disk: the fai
 ls -A "$TMP/full" | grep -q -- '\.tmp\|XXXXXX\|probe' && bad "full disk: temporary files left" || ok
 python3 -c 'import json,sys; json.load(open(sys.argv[1]))' "$TMP/full/result.json" && ok || bad "full disk: result.json not whole"
 
+# A title and an output path with quotes cannot run commands through gnuplot's script (gnuplot
+# has `system`): they are quoted as gnuplot text, and the plot is made.
+if command -v gnuplot >/dev/null; then
+  { printf '%s\n' "$good"; printf 'title: "it'"'"'s; system '"'"'touch %s/pwned'"'"'; x"\n' "$TMP"; } >"$TMP/inject.yaml"
+  expect_exit 0 "$MFROD" solve "$TMP/inject.yaml" -o "$TMP/o'q" --quiet
+  expect_exit 0 "$MFROD" plot "$TMP/o'q/result.json" -o "$TMP/o'q"
+  [ -e "$TMP/pwned" ] && bad "plot: the title ran a command" || ok
+  [ -s "$TMP/o'q/inject.png" ] && ok || bad "plot: no picture for a quoted title and path"
+fi
+
 # ---- model files that are not model files --------------------------------------------------------
 refuse model-is-dir 'Is a directory' "$MFROD" solve "$TMP" -o "$TMP/o-dir" --quiet
 refuse model-missing 'cannot open' "$MFROD" solve "$TMP/nothing-here.yaml" -o "$TMP/o-missing" --quiet
@@ -111,13 +121,13 @@ refuse nested-braces 'nests deeper' timeout 20 "$MFROD" solve "$TMP/braces.yaml"
 refuse nested-value 'nests deeper' timeout 20 "$MFROD" solve "$TMP/deep-value.yaml" -o "$TMP/o-v" --quiet
 refuse nested-set 'nests deeper' timeout 20 "$MFROD" solve "$TMP/good.yaml" \
   --set "rod.load=$(head -c 100000 /dev/zero | tr '\0' '[')" -o "$TMP/o-s" --quiet
-# 60 MB of '[' (within the 64 MB limit): refused within 2 s, at line 1 column 65 (F7; it cost
+# 60 MB of '[' (within the 64 MB limit): refused within 5 s (0.2 s alone), at line 1 column 65 (F7; it cost
 # minutes and gigabytes while libfyaml saw the brackets first).
 head -c 60000000 /dev/zero | tr '\0' '[' >"$TMP/brackets60.yaml"
 start=$(date +%s)
 refuse nested-60MB '1:65: error: the YAML nests deeper than 64 levels' timeout 10 \
   "$MFROD" solve "$TMP/brackets60.yaml" -o "$TMP/o-b60" --quiet
-[ $(($(date +%s) - start)) -le 2 ] && ok || bad "nested-60MB: took more than 2 s"
+[ $(($(date +%s) - start)) -le 5 ] && ok || bad "nested-60MB: took more than 5 s"
 rm -f "$TMP/brackets60.yaml"
 # Brackets inside quotes and comments are text, not nesting.
 { printf '%s\n' "$good"; printf 'title: "%s"  # %s\n' "$(head -c 200 /dev/zero | tr '\0' '[')" \
