@@ -774,10 +774,29 @@ static void reader_should_check_the_model_after_each_stage(void **state)
         "model.yaml:6:7", "after stages.0: point_loads.0.s = 80 is outside the rod [0, 50]");
     expect_error("rod: {length: 1, EA: .inf}\nstages: [{steps: 1, set: {rod.EA: 5}}]\n",
                  "model.yaml:2:35", "stages.0.set moves rod.EA from .inf");
-    expect_error(
-        MINIMAL
-        "discretization: {positions: [0, 100]}\nstages: [{steps: 1, set: {rod.length: 9}}]\n",
-        "model.yaml:3:27", "stages.0.set moves rod.length, but discretization.positions fixes");
+    /* graded nodes follow a change of length: their positions scale with it */
+    mf_model *m = parse(MINIMAL "discretization: {positions: [0, 30, 100]}\n"
+                                "stages: [{steps: 1, set: {rod.length: 9}}]\n");
+    assert_non_null(m);
+    double L_old = m->rod.length;
+    m->rod.length = 9;
+    mf_model_scale_positions(m, L_old);
+    assert_true(m->disc.positions[0] == 0.0 && m->disc.positions[2] == 9.0);
+    mf_assert_close(m->disc.positions[1], 2.7, 1e-15, "scaled inner position");
+    mf_model_free(m);
+}
+
+static void reader_should_want_enough_nodes_for_the_rpim_polynomial(void **state)
+{
+    (void)state;
+    expect_error(MINIMAL "discretization: {nodes: 2}\n", "model.yaml:2:25",
+                 "discretization.nodes must be >= 3 for lrpim with discretization.polynomial = 4");
+    expect_error(MINIMAL "discretization: {method: rpim, nodes: 4, polynomial: 8}\n",
+                 "model.yaml:2:39",
+                 "discretization.nodes must be >= 5 for rpim with discretization.polynomial = 8");
+    mf_model *m = parse(MINIMAL "discretization: {method: fem, nodes: 2}\n");
+    assert_non_null(m); /* the element needs two */
+    mf_model_free(m);
 }
 
 /* ---- --set ------------------------------------------------------------------------------------
@@ -1122,6 +1141,7 @@ int main(void)
         cmocka_unit_test(reader_should_reject_a_stage_key_that_is_not_numeric),
         cmocka_unit_test(reader_should_reject_a_stage_target_of_the_wrong_count),
         cmocka_unit_test(reader_should_check_the_model_after_each_stage),
+        cmocka_unit_test(reader_should_want_enough_nodes_for_the_rpim_polynomial),
         cmocka_unit_test(set_should_override_an_existing_key),
         cmocka_unit_test(set_should_add_a_missing_section),
         cmocka_unit_test(set_should_address_a_list_item_by_index),

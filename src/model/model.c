@@ -455,6 +455,14 @@ static int check_discretization(const checker *c, const mf_model *m)
         return broken(c, "discretization.nodes",
                       "discretization.nodes must be >= 2 (got %d): a rod needs two nodes at least",
                       d->nodes);
+    /* Hermite RPIM interpolates values and slopes: 2 conditions a support node against the
+     * polynomial's degree + 1 terms, and a support holds at most every node. */
+    if (d->method != MF_METHOD_FEM && 2 * d->nodes < d->polynomial + 1)
+        return broken(c, "discretization.nodes",
+                      "discretization.nodes must be >= %d for %s with discretization.polynomial = "
+                      "%d (got %d): its Hermite interpolation needs 2 x nodes >= polynomial + 1",
+                      (d->polynomial + 2) / 2, d->method == MF_METHOD_RPIM ? "rpim" : "lrpim",
+                      d->polynomial, d->nodes);
     if (d->nodes > MF_MAX_NODES)
         return broken(c, "discretization.nodes",
                       "discretization.nodes = %d needs about %.3g GB; at most %d nodes", d->nodes,
@@ -633,6 +641,15 @@ int mf_model_check(const mf_model *m, mf_error *err, mf_model_locate_fn locate, 
                       bytes / 1e9, recorded, m->disc.nodes, m->output.samples,
                       MF_RECORD_BYTES / 1e9);
     return MF_OK;
+}
+
+void mf_model_scale_positions(mf_model *m, double L_old)
+{
+    if (!m->disc.positions || m->rod.length == L_old || !(L_old > 0)) return;
+    int n = m->disc.nodes;
+    for (int j = 1; j + 1 < n; j++)
+        m->disc.positions[j] *= m->rod.length / L_old;
+    m->disc.positions[n - 1] = m->rod.length;
 }
 
 int mf_model_validate(const mf_model *m, mf_error *err)

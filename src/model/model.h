@@ -152,6 +152,10 @@ int mf_model_write_yaml(const mf_model *m, FILE *out);
  * numeric key. Stages use it to move keys; the same paths as --set. */
 double *mf_model_numeric(mf_model *m, const char *path, int *count);
 
+/* After rod.length changed from L_old (a stage's pay-out or haul-in): graded nodes keep their
+ * grading, every discretization.positions entry scaled with the length, the last one exactly L. */
+void mf_model_scale_positions(mf_model *m, double L_old);
+
 /* Validates a model after a change (stage step): the same rules as reading, without locations. */
 int mf_model_validate(const mf_model *m, mf_error *err);
 

@@ -1322,13 +1322,6 @@ static int read_stage_set(reader *r, struct fy_node *v, int k, mf_model *m, mf_s
                       section, shown(text, len, got, sizeof got));
             break;
         }
-        if (address == &m->rod.length && m->disc.positions) {
-            rc = fail(r, key,
-                      "%s moves rod.length, but discretization.positions fixes the nodes to the "
-                      "length read; give discretization.nodes instead",
-                      section);
-            break;
-        }
         snprintf(path, sizeof path, "%s.%s", section, s->path);
         if (!(s->target = calloc((size_t)count, sizeof *s->target))) {
             rc = out_of_memory(r);
@@ -1536,6 +1529,7 @@ static int check_stage_ends(reader *r, const mf_model *m)
     if (!state) return out_of_memory(r);
     int rc = MF_OK;
     for (int k = 0; k < state->nstage && rc == MF_OK; k++) {
+        double L_old = state->rod.length;
         for (int j = 0; j < state->stage[k].nset; j++) {
             const mf_stage_set *s = &state->stage[k].set[j];
             int n = 0;
@@ -1553,6 +1547,7 @@ static int check_stage_ends(reader *r, const mf_model *m)
             if (rc) break;
         }
         if (rc) break;
+        mf_model_scale_positions(state, L_old);
         stage_place sp = {r, k};
         rc = mf_model_check(state, r->err, locate_in_stage, &sp);
     }

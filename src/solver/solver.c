@@ -13,6 +13,8 @@
 
 #define RCOND_MIN 1e-14 /* smallest pivot ratio of the equilibrated tangent */
 #define FLOOR_STEP 1e-8
+#define QUICK_NEWTON 5        /* iterations of a sub-step easy enough to try a larger one */
+#define FLOOR_RESIDUAL 1e-6 /* the largest scaled residual accepted at the rounding floor */
 #define LIMIT_FRACTION 0.02 /* a least stiffness this far below the path's largest: limit point */
 
 static int realloc_state(mf_solver *s)
@@ -200,10 +202,21 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
         /* At the arithmetic floor: rounding keeps the residual of a fine 4th-order operator
          * (about eps EI/h^3) above tol, and Newton's corrections have stopped shrinking while
          * they change no unknown by more than FLOOR_STEP (relative). */
-        if (norm <= tol || (alpha == 1.0 && n1 <= tol && n0 <= 1e3 * tol) ||
-            (n0 <= FLOOR_STEP && n1 > 0.25 * n0)) {
+        int stalled = n0 <= FLOOR_STEP && n1 > 0.25 * n0;
+        if (norm <= tol ||
+            (norm <= FLOOR_RESIDUAL && ((alpha == 1.0 && n1 <= tol && n0 <= 1e3 * tol) || stalled))) {
             *residual = norm;
             return MF_OK;
+        }
+        if (stalled || (alpha == 1.0 && n1 <= tol && n0 <= 1e3 * tol)) {
+            /* Corrections at rounding level, the residual far above the tolerance: the
+             * discretization is beyond double precision (a spacing far finer than the rest). */
+            snprintf(why, whylen,
+                     "the residual stalled at %.3g, above the tolerance, with corrections at "
+                     "rounding level: the node spacing is too fine for double precision",
+                     norm);
+            s->failure.kind = "diverged";
+            return MF_RETRY;
         }
         rc = evaluate(s, s->U, lf, s->R, &s->J, NULL);
         if (rc != MF_OK) {
@@ -404,9 +417,7 @@ static int apply_path(mf_solver *s, const mf_path *pa, double tau, double *lf, m
             x[i] = tau >= 1.0 ? set->target[i] : v0[i] + tau * (set->target[i] - v0[i]);
         v0 += cnt;
     }
-    if (s->m->rod.length != L_old && s->m->disc.positions)
-        for (int j = 0; j < s->m->disc.nodes; j++)
-            s->m->disc.positions[j] *= s->m->rod.length / L_old;
+    mf_model_scale_positions(s->m, L_old);
     int rc = mf_model_validate(s->m, err);
     if (rc != MF_OK) return rc;
     if (s->m->rod.length != L_old) {
@@ -474,7 +485,7 @@ static int advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double
     double *Usave = malloc(sizeof(double) * (size_t)n);
     if (!Usave) return MF_ENOMEM;
     double full = tau1 - tau0, done = tau0, inc = full, resid = 0.0, lf = 1.0;
-    int total_it = 0, cutbacks = 0, rc = MF_OK;
+    int total_it = 0, cutbacks = 0, rc = MF_OK, successes = 0;
     char why[384] = "";
     while (done < tau1 - 1e-14) {
         double tau = done + inc > tau1 ? tau1 : done + inc;
@@ -513,8 +524,16 @@ static int advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double
         if (rc == MF_OK) {
             done = tau;
             if (s->progress) s->progress(s->progress_ctx, pa->stage, step, nsteps, it, resid, 1);
+            /* After a cut-back, two quick converged sub-steps in a row double the increment
+             * again: a hard passage does not leave the rest of the step in its smallest pieces. */
+            if (inc < full && it <= QUICK_NEWTON && ++successes == 2) {
+                inc = fmin(2 * inc, full);
+                successes = 0;
+            }
+            if (it > QUICK_NEWTON) successes = 0;
             continue;
         }
+        successes = 0;
         memcpy(s->U, Usave, sizeof(double) * (size_t)n);
         cutbacks++;
         inc *= 0.5;

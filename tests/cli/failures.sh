@@ -37,6 +37,32 @@ expect_exit 2 "$MFROD" solve "$TMP/diverged.yaml" -o "$TMP/diverged" --quiet
 expect_grep 'did not converge \(diverged\): (Newton did not converge|line search failed)' "$TMP/err" "diverged message"
 check_failure diverged diverged 0
 
+# diverged, at the rounding floor: 41 nodes graded from a first spacing of 3e-7 m under EI = 1e5
+# leave a residual of about eps EI / h^3 ~ 0.1 of the load scale that no correction can lower
+# (it was once accepted as converged, its reactions 22 % short of the weight: soak fault 04).
+python3 - "$TMP/floor.yaml" <<'PY'
+import sys
+h, L, n = 3e-7, 100.0, 41
+# geometric grading from h to fill L: solve for the ratio by bisection
+lo, hi = 1.0, 2.0
+for _ in range(200):
+    r = 0.5 * (lo + hi)
+    if h * (r ** (n - 1) - 1) / (r - 1) > L: hi = r
+    else: lo = r
+pos, s = [0.0], 0.0
+for k in range(n - 2):
+    s += h * r ** k
+    pos.append(s)
+pos.append(L)
+open(sys.argv[1], "w").write(
+    "rod: {length: 100, EI: 100000, EA: 1.0e7, weight: 100}\n"
+    "ends: {start: {position: [0, 0, 0]}, end: {position: [80, 0, 0]}}\n"
+    "discretization: {positions: [%s]}\nanalysis: {steps: 1}\n" % ", ".join(repr(p) for p in pos))
+PY
+expect_exit 2 "$MFROD" solve "$TMP/floor.yaml" -o "$TMP/floor" --quiet
+expect_grep '\(diverged\): the residual stalled at [0-9.e-]+, above the tolerance, with corrections at rounding level' "$TMP/err" "rounding-floor message"
+check_failure floor diverged 0
+
 # singular_tangent: a rod on one pin, loaded across, may swing freely; the unknown is named.
 cat >"$TMP/singular.yaml" <<'Y'
 rod: {length: 10, EI: 100, EA: 1.0e6}
