@@ -2,6 +2,8 @@
  * factorization alone, and peak memory, for one model size per run. bench/run.sh calls it for
  * N = 11 ... 100,001 in planar and 3D and writes docs/benchmarks.md.
  * usage: bench_scaling planar|3d NODES [REPEAT]   prints one markdown-ready line of numbers. */
+#include "study_common.h" /* the clocks and study_time_iteration, inline */
+
 #include "model/model.h"
 #include "solver/solver.h"
 
@@ -9,14 +11,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <time.h>
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 int main(int argc, char **argv)
 {
@@ -44,14 +38,14 @@ int main(int argc, char **argv)
     double t_alloc = 0, t_run = 0, t_factor = 0, t_assemble = 0, t_newton = 0;
     int iterations = 0, equations = 0, bandwidth = 0;
     for (int r = 0; r < repeat; r++) {
-        double t0 = now();
+        double t0 = study_now();
         mf_solver *s = mf_solver_alloc(m, &err);
-        double t1 = now();
+        double t1 = study_now();
         if (!s || mf_solver_run(s, &err) != MF_OK) {
             fprintf(stderr, "solve failed: %s\n", err.message);
             return 1;
         }
-        double t2 = now();
+        double t2 = study_now();
         t_alloc += t1 - t0;
         t_run += t2 - t1;
         iterations = s->total_iterations;
@@ -59,15 +53,10 @@ int main(int argc, char **argv)
         equations = s->p.lay.ndof;
         bandwidth = s->p.kl + s->p.ku + 1;
         /* The factorization alone, and one assembly of residual and tangent, at the solution. */
-        double t3 = now();
-        mf_assemble(&s->p, s->U, 1.0, s->R, &s->J);
-        mf_apply_ends(&s->p, s->U, s->R, &s->J, NULL);
-        double t4 = now();
-        double rcond;
-        mf_band_factor(&s->J, &rcond);
-        double t5 = now();
-        t_assemble += t4 - t3;
-        t_factor += t5 - t4;
+        double assemble, factor;
+        study_time_iteration(s, &assemble, &factor);
+        t_assemble += assemble;
+        t_factor += factor;
         mf_solver_free(s);
     }
     struct rusage ru;

@@ -22,69 +22,29 @@
  * --base: an override applied to every setting (moves the reference); --serial: no child
  * processes (for a debugger); -c: every solve as a CSV row.
  * Study ids: mq mqint gaussian tps support polynomial gauss test grid.
+ * The cases and their errors, the solve, the pool of children and the table markers are
+ * bench/study_common.c's, shared with bench/study_methods.c.
  */
-#include "analytic/analytic.h"
+#include "study_common.h"
+
 #include "basis/rbf.h"
 #include "model/model.h"
 #include "solver/solver.h"
 
-#include <errno.h>
 #include <lapacke.h>
 #include <math.h>
-#include <signal.h>
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
-#include <time.h>
-#include <unistd.h>
 
-#define PI 3.14159265358979323846
+/* ---- the cases (study_common.c poses them) --------------------------------------------------- */
 
-/* ---- the cases ------------------------------------------------------------------------------- */
-
-enum { PIN1, PIN2, CANT, CATE, NCASE };
 static const char *const case_name[NCASE] = {"pinned 1.152", "pinned 2.541", "cantilever 10",
                                              "catenary 1e7"};
 static const int NODES[3] = {11, 21, 41};
 #define NN 3
-
-/* The model texts of tests/test_validation.c. */
-static void case_yaml(int c, char *yaml, size_t len)
-{
-    if (c == PIN1 || c == PIN2) {
-        double ratio = c == PIN1 ? 1.152 : 2.541;
-        double P = ratio * PI * PI, imperfection = 0.01 * PI * PI;
-        snprintf(yaml, len,
-                 "rod: {length: 1, EI: 1, EA: .inf}\n"
-                 "ends:\n"
-                 "  start: {position: [0, 0, 0], fixed: xz}\n"
-                 "  end: {position: [1, 0, 0], fixed: z, force: [%.17g, 0, 0]}\n"
-                 "point_loads: [{s: 0.5, force: [0, 0, %.17g]}]\n"
-                 "discretization: {nodes: 21}\n"
-                 "analysis: {steps: 20}\n"
-                 "stages: [{steps: 1, set: {point_loads.0.force: [0, 0, 0]}}]\n",
-                 -P, imperfection);
-    } else if (c == CANT) {
-        snprintf(yaml, len,
-                 "rod: {length: 1, EI: 1, EA: .inf}\n"
-                 "ends:\n"
-                 "  start: {position: [0, 0, 0], tangent: [1, 0, 0]}\n"
-                 "  end: {force: [0, 0, %.17g]}\n"
-                 "discretization: {nodes: 21}\n"
-                 "analysis: {steps: 10}\n",
-                 -10.0);
-    } else {
-        snprintf(yaml, len,
-                 "rod: {length: 100, EI: 0, EA: 1e7, weight: 100, stretch_law: hooke}\n"
-                 "ends:\n"
-                 "  start: {position: [0, 0, 0]}\n"
-                 "  end: {position: [80, 0, 0]}\n"
-                 "discretization: {nodes: 21}\n"
-                 "analysis: {steps: 2}\n");
-    }
-}
 
 /* ---- the settings ---------------------------------------------------------------------------- */
 
@@ -155,6 +115,23 @@ static int with_default(const double *values, int n, double def, double *out)
     return k;
 }
 
+/* The study id of the one parameter discretization.KEY over values[0..n) and the reference
+ * value ref, one row "LABEL VALUE" a value. */
+static void scan_study(const char *id, const char *title, const char *key, const char *label,
+                       const double *values, int n, double ref)
+{
+    study *st = new_study(id, title);
+    double v[16];
+    int k = with_default(values, n, ref, v);
+    for (int i = 0; i < k; i++) {
+        char set[80], lab[96], num[24];
+        fmt_num(num, sizeof num, v[i]);
+        snprintf(set, sizeof set, "discretization.%s=%s", key, num);
+        snprintf(lab, sizeof lab, "%s %s", label, num);
+        add_row(st, lab, 1, set);
+    }
+}
+
 /* The studies, one parameter at a time around the discretization d (the library's defaults, or
  * those with --base overrides). */
 static void build_studies(const mf_discretization *d)
@@ -205,32 +182,13 @@ static void build_studies(const mf_discretization *d)
     add_row(st, "log, q 6", 2, "discretization.rbf=log", "discretization.shape.q=6");
     add_row(st, "log, q 8", 2, "discretization.rbf=log", "discretization.shape.q=8");
 
-    st = new_study("support", "support radius (nodal spacings)");
     const double su[] = {1.1, 1.5, 2.0, 2.5, 3.0, 3.5, 4.5};
-    k1 = with_default(su, 7, d->support, v1);
-    for (int i = 0; i < k1; i++) {
-        snprintf(a, sizeof a, "discretization.support=%s", fmt_num(n1, sizeof n1, v1[i]));
-        snprintf(lab, sizeof lab, "support %s", n1);
-        add_row(st, lab, 1, a);
-    }
-
-    st = new_study("polynomial", "polynomial degree");
+    scan_study("support", "support radius (nodal spacings)", "support", "support", su, 7,
+               d->support);
     const double po[] = {3, 4, 5, 6};
-    k1 = with_default(po, 4, d->polynomial, v1);
-    for (int i = 0; i < k1; i++) {
-        snprintf(a, sizeof a, "discretization.polynomial=%d", (int)v1[i]);
-        snprintf(lab, sizeof lab, "degree %d", (int)v1[i]);
-        add_row(st, lab, 1, a);
-    }
-
-    st = new_study("gauss", "Gauss points per piece");
+    scan_study("polynomial", "polynomial degree", "polynomial", "degree", po, 4, d->polynomial);
     const double gp[] = {2, 3, 4, 6, 8};
-    k1 = with_default(gp, 5, d->gauss, v1);
-    for (int i = 0; i < k1; i++) {
-        snprintf(a, sizeof a, "discretization.gauss=%d", (int)v1[i]);
-        snprintf(lab, sizeof lab, "gauss %d", (int)v1[i]);
-        add_row(st, lab, 1, a);
-    }
+    scan_study("gauss", "Gauss points per piece", "gauss", "gauss", gp, 5, d->gauss);
 
     st = new_study("test", "test functions");
     add_row(st, "hermite", 1, "discretization.test=hermite");
@@ -289,7 +247,7 @@ static mf_model *setting_model(const setting *r, int c, int nodes, mf_error *err
     char yaml[2048], nodeset[64], positions[4096];
     const char *sets[MAXBASE + MAXSET + 2];
     int n = 0;
-    case_yaml(c, yaml, sizeof yaml);
+    study_case_yaml(c, yaml, sizeof yaml);
     for (int i = 0; i < nbase; i++)
         sets[n++] = base_set[i];
     for (int i = 0; i < r->nset; i++)
@@ -325,73 +283,39 @@ typedef struct {
     char reason[320];
 } outcome;
 
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static double cpu_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 static void solve_one(const setting *r, int c, int nodes, outcome *o)
 {
     mf_error err;
     memset(&err, 0, sizeof err);
     memset(o, 0, sizeof *o);
-    double t0 = cpu_now();
+    double t0 = study_cpu_now();
     mf_model *m = setting_model(r, c, nodes, &err);
     if (!m) {
         snprintf(o->reason, sizeof o->reason, "model: %.300s", err.message);
         return;
     }
-    mf_solver *s = mf_solver_alloc(m, &err);
+    mf_solver *s = study_alloc(m, NULL, o->reason, sizeof o->reason);
     mf_model_free(m);
-    if (!s) {
-        snprintf(o->reason, sizeof o->reason, "%.300s", err.message);
-        return;
-    }
+    if (!s) return;
     o->nq = s->p.table.nq;
     o->band = s->p.kl + s->p.ku + 1;
-    int rc = mf_solver_run(s, &err);
+    int failed = study_run(s, o->reason, sizeof o->reason);
     o->iterations = s->total_iterations;
-    for (int k = 0; k < s->nstep; k++)
-        o->cutbacks += s->steps[k].cutbacks;
-    if (rc != MF_OK) {
-        snprintf(o->reason, sizeof o->reason, "%.300s",
-                 rc == MF_ENOCONVERGE ? s->failure.reason : err.message);
+    o->cutbacks = study_cutbacks(s);
+    if (failed) {
         mf_solver_free(s);
         return;
     }
-    const mf_step *st = &s->steps[s->nstep - 1];
-    const mf_fields *f = &st->nodes;
-    int n = f->n - 1;
-    double e = NAN;
-    if (c == PIN1 || c == PIN2) {
-        mf_elastica_pinned ref;
-        if (mf_elastica_pinned_solve(c == PIN1 ? 1.152 : 2.541, &ref) == 0)
-            e = fabs((1.0 - (f->x[n] - f->x[0])) - ref.shortening);
-    } else if (c == CANT) {
-        mf_elastica_cantilever ref;
-        if (mf_elastica_cantilever_solve(10.0, &ref) == 0) e = fabs(-f->z[n] - ref.deflection);
-    } else {
-        mf_catenary ref;
-        if (mf_catenary_solve(100, 100, 1e7, MF_LAW_HOOKE, 80, 0, &ref) == 0)
-            e = fabs(-st->reaction[0][0] - ref.H) / ref.H;
-    }
+    double e[STUDY_NSLOT];
+    study_measure(c, s, e);
     mf_solver_free(s);
-    o->seconds = cpu_now() - t0;
-    if (!isfinite(e)) {
+    o->seconds = study_cpu_now() - t0;
+    if (!isfinite(e[0])) {
         snprintf(o->reason, sizeof o->reason, "non-finite result");
         return;
     }
     o->ok = 1;
-    o->error = e;
+    o->error = e[0];
 }
 
 /* ---- the moment matrix ----------------------------------------------------------------------- */
@@ -473,90 +397,28 @@ typedef struct {
 static unique *uniq;
 static int nuniq;
 
-typedef struct {
-    int u, c, k;
-    pid_t pid;
-    int fd;
-} job;
+/* Job index of the pool: unique setting u, case c, node count k. */
+static void solve_job(int index, void *result)
+{
+    int u = index / (NCASE * NN), c = (index / NN) % NCASE, k = index % NN;
+    outcome *o = result;
+    if (uniq[u].model_error[0])
+        snprintf(o->reason, sizeof o->reason, "%.300s", uniq[u].model_error);
+    else
+        solve_one(&uniq[u].rep, c, NODES[k], o);
+}
 
+/* Every case at every node count of every unique setting, njobs children at once (0: all in
+ * this process, for a debugger). */
 static void run_jobs(int njobs, double timeout)
 {
-    int total = nuniq * NCASE * NN, next = 0, running = 0, done = 0;
-    job *pool = calloc((size_t)(njobs ? njobs : 1), sizeof *pool);
-    for (int i = 0; i < njobs; i++)
-        pool[i].pid = 0;
-    while (done < total) {
-        while ((running < njobs || njobs == 0) && next < total) {
-            int u = next / (NCASE * NN), c = (next / NN) % NCASE, k = next % NN;
-            next++;
-            if (uniq[u].model_error[0]) {
-                outcome *o = &uniq[u].out[c][k];
-                memset(o, 0, sizeof *o);
-                snprintf(o->reason, sizeof o->reason, "%.300s", uniq[u].model_error);
-                done++;
-                continue;
-            }
-            if (njobs == 0) { /* --serial: in this process, for a debugger */
-                solve_one(&uniq[u].rep, c, NODES[k], &uniq[u].out[c][k]);
-                done++;
-                continue;
-            }
-            int fds[2];
-            if (pipe(fds) != 0) {
-                perror("pipe");
-                exit(3);
-            }
-            fflush(NULL);
-            pid_t pid = fork();
-            if (pid < 0) {
-                perror("fork");
-                exit(3);
-            }
-            if (pid == 0) {
-                close(fds[0]);
-                alarm((unsigned)ceil(timeout));
-                outcome o;
-                solve_one(&uniq[u].rep, c, NODES[k], &o);
-                ssize_t w = write(fds[1], &o, sizeof o);
-                _exit(w == (ssize_t)sizeof o ? 0 : 4);
-            }
-            close(fds[1]);
-            for (int i = 0; i < njobs; i++)
-                if (!pool[i].pid) {
-                    pool[i] = (job){u, c, k, pid, fds[0]};
-                    break;
-                }
-            running++;
-        }
-        if (!running) continue;
-        int status;
-        pid_t pid = waitpid(-1, &status, 0);
-        if (pid < 0) {
-            if (errno == EINTR) continue;
-            perror("waitpid");
-            exit(3);
-        }
-        for (int i = 0; i < njobs; i++) {
-            if (pool[i].pid != pid) continue;
-            outcome *o = &uniq[pool[i].u].out[pool[i].c][pool[i].k];
-            memset(o, 0, sizeof *o);
-            ssize_t got = read(pool[i].fd, o, sizeof *o);
-            close(pool[i].fd);
-            if (WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM)
-                snprintf(o->reason, sizeof o->reason, "no answer within %g s", timeout);
-            else if (WIFSIGNALED(status))
-                snprintf(o->reason, sizeof o->reason, "crashed (signal %d)", WTERMSIG(status));
-            else if (got != (ssize_t)sizeof *o)
-                snprintf(o->reason, sizeof o->reason, "no result (exit %d)", WEXITSTATUS(status));
-            pool[i].pid = 0;
-            running--;
-            done++;
-            if (isatty(2)) fprintf(stderr, "\r%d/%d solves", done, total);
-            break;
-        }
-    }
-    if (isatty(2)) fprintf(stderr, "\n");
-    free(pool);
+    int total = nuniq * NCASE * NN;
+    outcome *res = calloc((size_t)total, sizeof *res);
+    study_run_pool(total, njobs, timeout, sizeof *res, res, solve_job, offsetof(outcome, reason),
+                   sizeof res->reason);
+    for (int i = 0; i < total; i++)
+        uniq[i / (NCASE * NN)].out[(i / NN) % NCASE][i % NN] = res[i];
+    free(res);
 }
 
 /* ---- the tables ------------------------------------------------------------------------------ */
@@ -613,14 +475,6 @@ static void simplify_reason(const char *in, char *out, size_t len)
     }
 }
 
-static void cell_error(char *buf, size_t len, double e)
-{
-    if (e == 0.0)
-        snprintf(buf, len, "0");
-    else
-        snprintf(buf, len, "%.1e", e);
-}
-
 /* --only takes a comma-separated list of study ids. */
 static int wanted(const char *only, const char *id)
 {
@@ -640,7 +494,7 @@ static void print_table(FILE *out, const study *st, const char *defkey)
 {
     notes nt;
     nt.n = 0;
-    fprintf(out, "<!-- table:%s%s -->\n", prefix, st->id);
+    study_table_begin(out, prefix, st->id);
     fprintf(out, "| %s |", st->title);
     for (int c = 0; c < NCASE; c++)
         fprintf(out, " %s |", case_name[c]);
@@ -658,7 +512,7 @@ static void print_table(FILE *out, const study *st, const char *defkey)
             for (int k = 0; k < NN; k++) {
                 const outcome *o = &u->out[c][k];
                 if (o->ok)
-                    cell_error(part, sizeof part, o->error);
+                    study_fmt_error(part, sizeof part, o->error);
                 else {
                     char r[320];
                     simplify_reason(o->reason, r, sizeof r);
@@ -667,11 +521,9 @@ static void print_table(FILE *out, const study *st, const char *defkey)
                 strcat(cell, part);
                 if (k < NN - 1) strcat(cell, " · ");
             }
-            double p = order21_41(u->out[c]);
-            if (isfinite(p))
-                snprintf(part, sizeof part, " (%.1f)", p);
-            else
-                snprintf(part, sizeof part, " (–)");
+            char p[16];
+            study_fmt_order(p, sizeof p, order21_41(u->out[c]));
+            snprintf(part, sizeof part, " (%s)", p);
             strcat(cell, part);
             fprintf(out, " %s |", cell);
         }
@@ -743,7 +595,7 @@ static void print_table(FILE *out, const study *st, const char *defkey)
         for (int i = 0; i < nt.n; i++)
             fprintf(out, "<sup>%d</sup> %s  \n", i + 1, nt.text[i]);
     }
-    fprintf(out, "<!-- end:%s%s -->\n\n", prefix, st->id);
+    study_table_end(out, prefix, st->id);
 }
 
 static void print_csv(FILE *out)
@@ -791,8 +643,7 @@ int main(int argc, char **argv)
     }
     if (njobs < 1) njobs = 1;
     if (serial) njobs = 0;
-    setenv("OPENBLAS_NUM_THREADS", "1", 1);
-    setenv("OMP_NUM_THREADS", "1", 1);
+    study_single_threaded();
 
     /* The default discretization, as the reader resolves a model that names nothing. */
     setting none;
@@ -844,30 +695,27 @@ int main(int argc, char **argv)
         }
     }
 
-    double t0 = now();
+    double t0 = study_now();
     run_jobs(njobs, timeout);
-    double elapsed = now() - t0;
+    double elapsed = study_now() - t0;
 
-    FILE *out = outpath ? fopen(outpath, "w") : stdout;
-    if (!out) {
-        perror(outpath);
-        return 2;
-    }
-    fprintf(out, "<!-- table:%sdefaults -->\n", prefix);
+    FILE *out = study_open(outpath);
+    if (!out) return 2;
+    study_table_begin(out, prefix, "defaults");
     fprintf(out, "| parameter | default |\n|---|---|\n");
     fprintf(out,
             "| rbf | %s |\n| shape.alpha_c | %g |\n| shape.q | %g |\n| support | %g |\n"
             "| polynomial | %d |\n| gauss | %d |\n| test | %s |\n",
             rbf_name[d0.rbf], d0.alpha_c, d0.q, d0.support, d0.polynomial, d0.gauss,
             d0.test == MF_TEST_HERMITE ? "hermite" : "quartic");
-    fprintf(out, "<!-- end:%sdefaults -->\n\n", prefix);
+    study_table_end(out, prefix, "defaults");
     for (int s = 0; s < nstudy; s++)
         if (wanted(only, studies[s].id)) print_table(out, &studies[s], defkey);
     fprintf(out,
             "<!-- table:%sruntime -->\n%d distinct settings, %d solves, %.0f s wall time with "
             "%d parallel solves.\n<!-- end:%sruntime -->\n",
             prefix, nuniq, nuniq * NCASE * NN, elapsed, njobs, prefix);
-    if (outpath) fclose(out);
+    study_close(out);
     if (csvpath) {
         FILE *c = fopen(csvpath, "w");
         if (c) {

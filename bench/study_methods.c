@@ -34,40 +34,33 @@
  * was linked with (bench/study_methods.sh links src/basis/rpim.c built with -DMF_RPIM_TENSION=k
  * before the library), NAME its label: equations, catenary tension and H, pinned shortening, at 4
  * and 8 Gauss points per cell.
+ * The cases and their errors, the solve, the clocks, the pool of children and the table markers
+ * are bench/study_common.c's, shared with bench/study_defaults.c.
  */
-#include "analytic/analytic.h"
+#include "study_common.h"
+
 #include "model/model.h"
-#include "physics/assemble.h"
-#include "solver/band.h"
 #include "solver/solver.h"
 
-#include <errno.h>
 #include <math.h>
-#include <signal.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
-#include <time.h>
-#include <unistd.h>
-
-#define PI 3.14159265358979323846
 
 /* ---- methods, cases, quantities ------------------------------------------------------------ */
 
 enum { LRPIM, FEM, RPIM, NMETHOD };
 static const char *const method_name[NMETHOD] = {"lrpim", "fem", "rpim"};
 
-enum { PIN1, PIN2, CANT, CATE, NCASE };
+/* The cases of study_common.h. */
 static const char *const case_name[NCASE] = {"pinned 1.152", "pinned 2.541", "cantilever 10",
                                              "catenary"};
 
 /* The measured quantities: one to three per case; q_slot is the quantity's place among its case's.
  */
 enum { Q_PIN1, Q_PIN2, Q_PIN2T, Q_CANT, Q_CATH, Q_CATT, Q_CATTM, NQ };
-#define NSLOT 3
 static const char *const q_id[NQ] = {"pin1", "pin2", "pin2T", "cant", "cateH", "cateT", "cateTm"};
 static const char *const q_name[NQ] = {"pinned 1.152: end shortening / L",
                                        "pinned 2.541: end shortening / L",
@@ -84,43 +77,6 @@ static const int NODES[] = {11, 21, 41, 81, 161};
 
 /* The error that "reaching a given accuracy" is measured at. */
 #define TARGET 1e-6
-
-/* The model texts of tests/test_validation.c. */
-static void case_yaml(int c, char *yaml, size_t len)
-{
-    if (c == PIN1 || c == PIN2) {
-        double ratio = c == PIN1 ? 1.152 : 2.541;
-        double P = ratio * PI * PI, imperfection = 0.01 * PI * PI;
-        snprintf(yaml, len,
-                 "rod: {length: 1, EI: 1, EA: .inf}\n"
-                 "ends:\n"
-                 "  start: {position: [0, 0, 0], fixed: xz}\n"
-                 "  end: {position: [1, 0, 0], fixed: z, force: [%.17g, 0, 0]}\n"
-                 "point_loads: [{s: 0.5, force: [0, 0, %.17g]}]\n"
-                 "discretization: {nodes: 21}\n"
-                 "analysis: {steps: 20}\n"
-                 "stages: [{steps: 1, set: {point_loads.0.force: [0, 0, 0]}}]\n",
-                 -P, imperfection);
-    } else if (c == CANT) {
-        snprintf(yaml, len,
-                 "rod: {length: 1, EI: 1, EA: .inf}\n"
-                 "ends:\n"
-                 "  start: {position: [0, 0, 0], tangent: [1, 0, 0]}\n"
-                 "  end: {force: [0, %.17g, %.17g]}\n"
-                 "discretization: {nodes: 21}\n"
-                 "analysis: {steps: 10}\n",
-                 0.0, -10.0);
-    } else {
-        snprintf(yaml, len,
-                 "rod: {length: 100, EI: 0, EA: %.17g, weight: 100, stretch_law: hooke}\n"
-                 "ends:\n"
-                 "  start: {position: [0, 0, 0]}\n"
-                 "  end: {position: [80, 0, 0]}\n"
-                 "discretization: {nodes: 21}\n"
-                 "analysis: {steps: 2}\n",
-                 1e7);
-    }
-}
 
 /* The equation-count models of tests/test_methods.c: planar and out of the x-z plane. */
 static const char *const count_yaml[2] = {
@@ -151,35 +107,6 @@ static mf_model *model_of(const char *yaml, int method, int nodes, mf_error *err
 /* Newton tolerance of the accuracy solves (--tolerance; 0: the model's, 1e-10). */
 static double accuracy_tolerance = 1e-13;
 
-/* ---- timing ---------------------------------------------------------------------------------- */
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static double cpu_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static double median(double *v, int n)
-{
-    if (n <= 0) return NAN;
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 static int quick;
 
 /* ---- one solve cell, in a child -------------------------------------------------------------- */
@@ -188,9 +115,9 @@ static int quick;
 
 typedef struct {
     int ok;
-    double error[NSLOT];         /* the case's quantities (q_slot), accuracy solve */
-    double error_default[NSLOT]; /* the same at the model's own Newton tolerance */
-    int acc_iterations;          /* Newton iterations of the accuracy solve */
+    double error[STUDY_NSLOT];         /* the case's quantities (q_slot), accuracy solve */
+    double error_default[STUDY_NSLOT]; /* the same at the model's own Newton tolerance */
+    int acc_iterations;                /* Newton iterations of the accuracy solve */
     int equations, band, iterations, nstep, cutbacks, repeats;
     double seconds; /* median wall time of alloc + run + free */
     double newton;  /* median time inside Newton */
@@ -199,62 +126,6 @@ typedef struct {
     double fields;  /* one evaluation of the fields at the nodes (median of 5) */
     char reason[320];
 } outcome;
-
-static void measure(int c, const mf_solver *s, double e[NSLOT])
-{
-    const mf_step *st = &s->steps[s->nstep - 1];
-    const mf_fields *f = &st->nodes;
-    int n = f->n - 1;
-    for (int k = 0; k < NSLOT; k++)
-        e[k] = NAN;
-    if (c == PIN1 || c == PIN2) {
-        double ratio = c == PIN1 ? 1.152 : 2.541;
-        mf_elastica_pinned ref;
-        if (mf_elastica_pinned_solve(ratio, &ref) == 0)
-            e[0] = fabs((1.0 - (f->x[n] - f->x[0])) - ref.shortening);
-        /* The internal force is (-P, 0) everywhere; at mid-span the tangent is horizontal. */
-        double P = ratio * PI * PI;
-        if (n % 2 == 0) e[1] = fabs(f->tension[n / 2] + P) / P;
-    } else if (c == CANT) {
-        mf_elastica_cantilever ref;
-        if (mf_elastica_cantilever_solve(10.0, &ref) == 0) e[0] = fabs(-f->z[n] - ref.deflection);
-    } else {
-        mf_catenary ref;
-        if (mf_catenary_solve(100, 100, 1e7, MF_LAW_HOOKE, 80, 0, &ref) == 0) {
-            double x, z, T;
-            mf_catenary_eval(&ref, 0.0, &x, &z, &T);
-            e[0] = fabs(-st->reaction[0][0] - ref.H) / ref.H;
-            e[1] = fabs(f->tension[0] - T) / T;
-            double Tmax = hypot(ref.H, ref.Va), worst = 0.0;
-            for (int i = 0; i < f->n; i++) {
-                mf_catenary_eval(&ref, f->s[i], &x, &z, &T);
-                worst = fmax(worst, fabs(f->tension[i] - T) / Tmax);
-            }
-            e[2] = worst;
-        }
-    }
-}
-
-/* One solve of a model; on failure the reason is written and NULL returned. */
-static mf_solver *solve(const mf_model *m, double *setup, char *reason, size_t len)
-{
-    mf_error err;
-    memset(&err, 0, sizeof err);
-    double t0 = now();
-    mf_solver *s = mf_solver_alloc(m, &err);
-    if (setup) *setup = now() - t0;
-    if (!s) {
-        snprintf(reason, len, "%.300s", err.message);
-        return NULL;
-    }
-    int rc = mf_solver_run(s, &err);
-    if (rc != MF_OK) {
-        snprintf(reason, len, "%.300s", rc == MF_ENOCONVERGE ? s->failure.reason : err.message);
-        mf_solver_free(s);
-        return NULL;
-    }
-    return s;
-}
 
 /* One case, every method, every node count. First the accuracy solves, with Newton to a tighter
  * tolerance, so that the errors measure the discretization and not where Newton stopped. Then the
@@ -268,7 +139,7 @@ static void solve_case(int c, outcome o[NMETHOD][NN])
     char yaml[2048];
     mf_error err;
     memset(&err, 0, sizeof err);
-    case_yaml(c, yaml, sizeof yaml);
+    study_case_yaml(c, yaml, sizeof yaml);
     mf_model *m[NCONF];
     int live[NCONF];
     for (int i = 0; i < NCONF; i++) {
@@ -282,21 +153,21 @@ static void solve_case(int c, outcome o[NMETHOD][NN])
             snprintf(oi->reason, sizeof oi->reason, "model: %.300s", err.message);
             continue;
         }
-        mf_solver *s = solve(ma, NULL, oi->reason, sizeof oi->reason);
+        mf_solver *s = study_solve(ma, NULL, oi->reason, sizeof oi->reason);
         mf_model_free(ma);
         if (!s) continue;
-        measure(c, s, oi->error);
+        study_measure(c, s, oi->error);
         oi->acc_iterations = s->total_iterations;
         /* What recording a step costs besides the reactions: the fields at the nodes. */
         double tf[5];
         for (int r = 0; r < 5; r++) {
             mf_fields f;
-            double t0 = now();
+            double t0 = study_now();
             mf_solver_fields(s, s->p.basis->nnodes, s->p.basis->node_s, &f);
-            tf[r] = now() - t0;
+            tf[r] = study_now() - t0;
             mf_fields_free(&f);
         }
-        oi->fields = median(tf, 5);
+        oi->fields = study_median(tf, 5);
         mf_solver_free(s);
         m[i] = model_of(yaml, k, NODES[n], &err);
         if (!m[i]) {
@@ -316,8 +187,8 @@ static void solve_case(int c, outcome o[NMETHOD][NN])
             int rep = oi->repeats;
             if (!live[i] || rep >= want_max || (rep >= want_min && spent[i] >= budget)) continue;
             more = 1;
-            double t0 = now(), c0 = cpu_now();
-            mf_solver *s = solve(m[i], &ts[i][rep], oi->reason, sizeof oi->reason);
+            double t0 = study_now(), c0 = study_cpu_now();
+            mf_solver *s = study_solve(m[i], &ts[i][rep], oi->reason, sizeof oi->reason);
             if (!s) {
                 live[i] = 0;
                 continue;
@@ -327,14 +198,13 @@ static void solve_case(int c, outcome o[NMETHOD][NN])
                 oi->band = s->p.kl + s->p.ku + 1;
                 oi->iterations = s->total_iterations;
                 oi->nstep = s->nstep;
-                for (int j = 0; j < s->nstep; j++)
-                    oi->cutbacks += s->steps[j].cutbacks;
-                measure(c, s, oi->error_default);
+                oi->cutbacks = study_cutbacks(s);
+                study_measure(c, s, oi->error_default);
             }
             tn[i][rep] = s->newton_seconds;
             mf_solver_free(s);
-            t[i][rep] = now() - t0;
-            tc[i][rep] = cpu_now() - c0;
+            t[i][rep] = study_now() - t0;
+            tc[i][rep] = study_cpu_now() - c0;
             spent[i] += t[i][rep];
             oi->repeats = rep + 1;
         }
@@ -344,10 +214,10 @@ static void solve_case(int c, outcome o[NMETHOD][NN])
         mf_model_free(m[i]);
         int rep = oi->repeats;
         if (!live[i] || rep <= 0) continue;
-        oi->seconds = median(t[i], rep);
-        oi->newton = median(tn[i], rep);
-        oi->cpu = median(tc[i], rep);
-        oi->setup = median(ts[i], rep);
+        oi->seconds = study_median(t[i], rep);
+        oi->newton = study_median(tn[i], rep);
+        oi->cpu = study_median(tc[i], rep);
+        oi->setup = study_median(ts[i], rep);
         int bad = 0;
         for (int q = 0; q < NQ; q++)
             if (q_case[q] == c && !isfinite(oi->error[q_slot[q]])) bad = 1;
@@ -378,7 +248,7 @@ static void bench_cell(int nodes, bench b[NMETHOD])
     char yaml[2048];
     mf_error err;
     memset(&err, 0, sizeof err);
-    case_yaml(CATE, yaml, sizeof yaml);
+    study_case_yaml(CATE, yaml, sizeof yaml);
     mf_model *m[NMETHOD] = {NULL};
     int live[NMETHOD];
     for (int k = 0; k < NMETHOD; k++) {
@@ -398,26 +268,23 @@ static void bench_cell(int nodes, bench b[NMETHOD])
             int rep = b[k].repeats;
             if (!live[k] || rep >= want_max || (rep >= want_min && spent[k] >= budget)) continue;
             more = 1;
-            double t0 = now();
-            mf_solver *s = mf_solver_alloc(m[k], &err);
-            double t1 = now();
+            double t0 = study_now();
+            mf_solver *s = study_alloc(m[k], NULL, b[k].reason, sizeof b[k].reason);
+            double t1 = study_now();
             if (!s) {
-                snprintf(b[k].reason, sizeof b[k].reason, "%.300s", err.message);
                 live[k] = 0;
                 continue;
             }
-            int rc = mf_solver_run(s, &err);
-            double t2 = now();
-            if (rc != MF_OK) {
-                snprintf(b[k].reason, sizeof b[k].reason, "%.300s",
-                         rc == MF_ENOCONVERGE ? s->failure.reason : err.message);
+            int failed = study_run(s, b[k].reason, sizeof b[k].reason);
+            double t2 = study_now();
+            if (failed) {
                 mf_solver_free(s);
                 live[k] = 0;
                 continue;
             }
             if (rep == 0) {
-                double e[NSLOT];
-                measure(CATE, s, e);
+                double e[STUDY_NSLOT];
+                study_measure(CATE, s, e);
                 b[k].H_error = e[0];
                 b[k].equations = s->p.lay.ndof;
                 b[k].band = s->p.kl + s->p.ku + 1;
@@ -426,19 +293,10 @@ static void bench_cell(int nodes, bench b[NMETHOD])
             ts[k][rep] = t1 - t0;
             tr[k][rep] = t2 - t1;
             ti[k][rep] = s->newton_seconds / s->total_iterations;
-            /* One assembly of residual and tangent (with the end conditions), and one banded
-             * factorization alone, at the solution: what an iteration is made of. */
-            double t3 = now();
-            mf_assemble(&s->p, s->U, 1.0, s->R, &s->J);
-            mf_apply_ends(&s->p, s->U, s->R, &s->J, NULL);
-            double t4 = now();
-            double rcond;
-            mf_band_factor(&s->J, &rcond);
-            double t5 = now();
-            ta[k][rep] = t4 - t3;
-            tf[k][rep] = t5 - t4;
+            /* What an iteration is made of, at the solution. */
+            study_time_iteration(s, &ta[k][rep], &tf[k][rep]);
             mf_solver_free(s);
-            spent[k] += now() - t0;
+            spent[k] += study_now() - t0;
             b[k].repeats = rep + 1;
         }
     }
@@ -446,96 +304,13 @@ static void bench_cell(int nodes, bench b[NMETHOD])
         mf_model_free(m[k]);
         int rep = b[k].repeats;
         if (!live[k] || rep <= 0) continue;
-        b[k].setup = median(ts[k], rep);
-        b[k].solve = median(tr[k], rep);
-        b[k].per_iteration = median(ti[k], rep);
-        b[k].assemble = median(ta[k], rep);
-        b[k].factor = median(tf[k], rep);
+        b[k].setup = study_median(ts[k], rep);
+        b[k].solve = study_median(tr[k], rep);
+        b[k].per_iteration = study_median(ti[k], rep);
+        b[k].assemble = study_median(ta[k], rep);
+        b[k].factor = study_median(tf[k], rep);
         b[k].ok = 1;
     }
-}
-
-/* ---- a pool of children, each writing one fixed-size result through a pipe ------------------- */
-
-typedef void (*job_fn)(int index, void *result);
-
-static void run_pool(int total, int njobs, double timeout, size_t size, void *results, job_fn fn,
-                     size_t reason_offset, size_t reason_len)
-{
-    typedef struct {
-        int index;
-        pid_t pid;
-        int fd;
-    } slot;
-    slot *pool = calloc((size_t)njobs, sizeof *pool);
-    int next = 0, running = 0, done = 0;
-    while (done < total) {
-        while (running < njobs && next < total) {
-            int fds[2];
-            if (pipe(fds) != 0) {
-                perror("pipe");
-                exit(3);
-            }
-            fflush(NULL);
-            pid_t pid = fork();
-            if (pid < 0) {
-                perror("fork");
-                exit(3);
-            }
-            if (pid == 0) {
-                close(fds[0]);
-                alarm((unsigned)ceil(timeout));
-                void *r = calloc(1, size);
-                fn(next, r);
-                ssize_t w = write(fds[1], r, size);
-                _exit(w == (ssize_t)size ? 0 : 4);
-            }
-            close(fds[1]);
-            for (int i = 0; i < njobs; i++)
-                if (!pool[i].pid) {
-                    pool[i] = (slot){next, pid, fds[0]};
-                    break;
-                }
-            next++;
-            running++;
-        }
-        int status;
-        pid_t pid = waitpid(-1, &status, 0);
-        if (pid < 0) {
-            if (errno == EINTR) continue;
-            perror("waitpid");
-            exit(3);
-        }
-        for (int i = 0; i < njobs; i++) {
-            if (pool[i].pid != pid) continue;
-            char *r = (char *)results + (size_t)pool[i].index * size;
-            memset(r, 0, size);
-            size_t got = 0;
-            while (got < size) {
-                ssize_t k = read(pool[i].fd, r + got, size - got);
-                if (k <= 0) break;
-                got += (size_t)k;
-            }
-            close(pool[i].fd);
-            char *reason = r + reason_offset;
-            if (got != size) {
-                memset(r, 0, size);
-                if (WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM)
-                    snprintf(reason, reason_len, "no answer within %g s", timeout);
-                else if (WIFSIGNALED(status))
-                    snprintf(reason, reason_len, "crashed (signal %d)", WTERMSIG(status));
-                else
-                    snprintf(reason, reason_len, "no result (exit %d)", WEXITSTATUS(status));
-            }
-            pool[i].pid = 0;
-            running--;
-            done++;
-            if (isatty(2)) fprintf(stderr, "\r%d/%d", done, total);
-            break;
-        }
-    }
-    if (isatty(2)) fprintf(stderr, "\n");
-    free(pool);
 }
 
 static outcome cells[NMETHOD][NCASE][NN];
@@ -603,16 +378,6 @@ static double order_of(int m, int q, int k, int xeq)
     return log(e0 / e1) / log(x1 / x0);
 }
 
-static void fmt_err(char *buf, size_t len, double e)
-{
-    if (!isfinite(e))
-        snprintf(buf, len, "fail");
-    else if (e == 0.0)
-        snprintf(buf, len, "0");
-    else
-        snprintf(buf, len, "%.1e", e);
-}
-
 static void fmt_ms(char *buf, size_t len, double seconds)
 {
     double ms = 1e3 * seconds;
@@ -673,20 +438,16 @@ static int reach(int m, int q, int cpu, double *nodes, double *equations, double
 
 /* ---- the tables ------------------------------------------------------------------------------ */
 
-static void table_begin(FILE *out, const char *id)
+/* Widens [*lo, *hi] to hold v (the range of the repeats under a table). */
+static void widen(int v, int *lo, int *hi)
 {
-    fprintf(out, "<!-- table:%s -->\n", id);
-}
-
-static void table_end(FILE *out, const char *id)
-{
-    fprintf(out, "<!-- end:%s -->\n\n", id);
+    if (v < *lo) *lo = v;
+    if (v > *hi) *hi = v;
 }
 
 /* Errors against nodes, with the observed orders against h between successive node counts. */
 static void print_errors(FILE *out)
 {
-    table_begin(out, "errors");
     fprintf(out, "| quantity | method |");
     for (int k = 0; k < NN; k++)
         fprintf(out, " N = %d |", NODES[k]);
@@ -699,20 +460,16 @@ static void print_errors(FILE *out)
             fprintf(out, "| %s | %s |", m == 0 ? q_name[q] : "", method_name[m]);
             for (int k = 0; k < NN; k++) {
                 char b[32];
-                fmt_err(b, sizeof b, err_of(m, q, k));
+                study_fmt_error(b, sizeof b, err_of(m, q, k));
                 fprintf(out, " %s |", b);
             }
             fprintf(out, " ");
             for (int k = 1; k < NN; k++) {
-                double p = order_of(m, q, k, 0);
-                if (isfinite(p))
-                    fprintf(out, "%.1f", p);
-                else
-                    fprintf(out, "–");
-                fprintf(out, k < NN - 1 ? " · " : " |\n");
+                char p[16];
+                study_fmt_order(p, sizeof p, order_of(m, q, k, 0));
+                fprintf(out, "%s%s", p, k < NN - 1 ? " · " : " |\n");
             }
         }
-    table_end(out, "errors");
 }
 
 /* Errors against equations: each method's equations at each node count, and the error of the
@@ -732,7 +489,6 @@ static double err_at_equations(int m, int q, double eqs)
 
 static void print_equations_errors(FILE *out)
 {
-    table_begin(out, "equations-errors");
     fprintf(out,
             "| quantity | equations: lrpim at N = 21 · 41 · 81 · 161 | lrpim error | fem error "
             "at the same equations | rpim error at the same equations | orders (equations), "
@@ -747,7 +503,7 @@ static void print_equations_errors(FILE *out)
             for (int m = 0; m < NMETHOD; m++) {
                 double e = m == LRPIM ? err_of(LRPIM, q, k) : err_at_equations(m, q, o->equations);
                 if (isfinite(e))
-                    fmt_err(b, sizeof b, e);
+                    study_fmt_error(b, sizeof b, e);
                 else
                     snprintf(b, sizeof b, "–");
                 strcat(col[m], b);
@@ -760,10 +516,7 @@ static void print_equations_errors(FILE *out)
             for (int k = NN - 1; k >= 1 && !isfinite(p); k--)
                 p = order_of(m, q, k, 1);
             char b[32];
-            if (isfinite(p))
-                snprintf(b, sizeof b, "%.1f", p);
-            else
-                snprintf(b, sizeof b, "–");
+            study_fmt_order(b, sizeof b, p);
             strcat(ord, b);
             if (m < NMETHOD - 1) strcat(ord, " · ");
         }
@@ -775,13 +528,11 @@ static void print_equations_errors(FILE *out)
             "whose equation counts bracket lrpim's (their 11 nodes give %d equations, more than "
             "lrpim's %d at 11: hence no column for 11).\n",
             cell_of(FEM, 0, 0)->equations, cell_of(LRPIM, 0, 0)->equations);
-    table_end(out, "equations-errors");
 }
 
 /* Equations and band widths, planar and 3D, from the counting models (solver allocated only). */
 static void print_counts(FILE *out)
 {
-    table_begin(out, "counts");
     fprintf(out, "| N | planar equations · band: lrpim | fem | rpim | 3D equations · band: lrpim | "
                  "fem | rpim | 5N, 6N−1, 6N−1, 7N, 8N−1, 8N−1 hold |\n"
                  "|---:|---|---|---|---|---|---|---|\n");
@@ -819,13 +570,11 @@ static void print_counts(FILE *out)
             fprintf(out, "%s%s %s (%d, %d)", d + m ? ", " : " ", d ? "3D" : "planar",
                     method_name[m], kl[d][m], ku[d][m]);
     fprintf(out, ".\n");
-    table_end(out, "counts");
 }
 
 /* Newton iterations (total, and per recorded load step) and the wall time of a solve. */
 static void print_newton_time(FILE *out)
 {
-    table_begin(out, "newton-time");
     fprintf(out, "| case | method | Newton its (per step) at N = 11 · 21 · 41 · 81 · 161 | ms per "
                  "solve (median) at N = 11 · 21 · 41 · 81 · 161 | method / lrpim: wall time (CPU "
                  "time) |\n|---|---|---|---|---|\n");
@@ -873,12 +622,8 @@ static void print_newton_time(FILE *out)
     for (int m = 0; m < NMETHOD; m++)
         for (int c = 0; c < NCASE; c++)
             for (int k = 0; k < NN; k++)
-                if (cells[m][c][k].ok) {
-                    if (cells[m][c][k].repeats < rmin) rmin = cells[m][c][k].repeats;
-                    if (cells[m][c][k].repeats > rmax) rmax = cells[m][c][k].repeats;
-                }
+                if (cells[m][c][k].ok) widen(cells[m][c][k].repeats, &rmin, &rmax);
     fprintf(out, "%d to %d.\n", rmin, rmax);
-    table_end(out, "newton-time");
 }
 
 /* Where the time of a solve goes: inside Newton (assembly, factorization, solves, line search)
@@ -887,7 +632,6 @@ static void print_newton_time(FILE *out)
 static void print_split(FILE *out)
 {
     int K = NN - 1;
-    table_begin(out, "split");
     fprintf(out,
             "| case | method | solve | setup | in Newton | the rest: recording steps | fields at "
             "the nodes, once | ms per iteration |\n|---|---|---:|---:|---:|---:|---:|---:|\n");
@@ -910,13 +654,11 @@ static void print_split(FILE *out)
                     method_name[m], a, b, d, e, f, g);
         }
     fprintf(out, "\nMilliseconds at N = %d, medians (wall time).\n", NODES[K]);
-    table_end(out, "split");
 }
 
 /* Nodes, equations and wall time to reach TARGET. */
 static void print_reach(FILE *out)
 {
-    table_begin(out, "reach");
     fprintf(out, "| quantity | lrpim: nodes · equations · ms | fem: nodes · equations · ms | rpim: "
                  "nodes · equations · ms | fem / lrpim: equations · wall time · CPU time | rpim / "
                  "lrpim: equations · wall time · CPU time |\n|---|---|---|---|---|---|\n");
@@ -958,12 +700,10 @@ static void print_reach(FILE *out)
         fprintf(out, "| %s | %s | %s | %s | %s | %s |\n", q_name[q], cell[LRPIM], cell[FEM],
                 cell[RPIM], ratio[FEM], ratio[RPIM]);
     }
-    table_end(out, "reach");
 }
 
 static void print_bench(FILE *out)
 {
-    table_begin(out, "bench");
     fprintf(out, "| N | method | equations | band | Newton its | setup ms | solve ms | ms per "
                  "iteration | assemble ms | factor ms | H error | per iteration / lrpim's |\n"
                  "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
@@ -981,7 +721,7 @@ static void print_bench(FILE *out)
             fmt_ms(s3, sizeof s3, b->per_iteration);
             fmt_ms(s4, sizeof s4, b->assemble);
             fmt_ms(s5, sizeof s5, b->factor);
-            fmt_err(e, sizeof e, b->H_error);
+            study_fmt_error(e, sizeof e, b->H_error);
             if (m != LRPIM && benches[LRPIM][k].ok)
                 snprintf(r, sizeof r, "%.2f", b->per_iteration / benches[LRPIM][k].per_iteration);
             fprintf(out, "| %d | %s | %d | %d | %d | %s | %s | %s | %s | %s | %s | %s |\n",
@@ -991,18 +731,28 @@ static void print_bench(FILE *out)
     int rmin = 1 << 30, rmax = 0;
     for (int m = 0; m < NMETHOD; m++)
         for (int k = 0; k < NB; k++)
-            if (benches[m][k].ok) {
-                if (benches[m][k].repeats < rmin) rmin = benches[m][k].repeats;
-                if (benches[m][k].repeats > rmax) rmax = benches[m][k].repeats;
-            }
+            if (benches[m][k].ok) widen(benches[m][k].repeats, &rmin, &rmax);
     fprintf(out, "\nRepeats per row: %d to %d; every time is the median over them.\n", rmin, rmax);
-    table_end(out, "bench");
+}
+
+/* Failures, if any, listed once. */
+static void print_failures(FILE *out)
+{
+    int nf = 0;
+    for (int m = 0; m < NMETHOD; m++)
+        for (int c = 0; c < NCASE; c++)
+            for (int k = 0; k < NN; k++)
+                if (!cells[m][c][k].ok) {
+                    fprintf(out, "- %s, %s, %d nodes: %s\n", method_name[m], case_name[c], NODES[k],
+                            cells[m][c][k].reason);
+                    nf++;
+                }
+    if (!nf) fprintf(out, "Every solve converged.\n");
 }
 
 /* Where the model's own Newton tolerance (1e-10) moves an error by more than a factor 2. */
 static void print_tolerance(FILE *out)
 {
-    table_begin(out, "tolerance");
     int n = 0;
     for (int q = 0; q < NQ; q++)
         for (int m = 0; m < NMETHOD; m++)
@@ -1018,14 +768,23 @@ static void print_tolerance(FILE *out)
                             "1e-10 |\n|---|---|---:|---:|---:|\n",
                             accuracy_tolerance);
                 char e1[32], e2[32];
-                fmt_err(e1, sizeof e1, a);
-                fmt_err(e2, sizeof e2, b);
+                study_fmt_error(e1, sizeof e1, a);
+                study_fmt_error(e2, sizeof e2, b);
                 fprintf(out, "| %s | %s | %d | %s | %s |\n", q_name[q], method_name[m], NODES[k],
                         e1, e2);
             }
     if (!n) fprintf(out, "No error moves by more than a factor 2.\n");
-    table_end(out, "tolerance");
 }
+
+/* The tables of a run (the "<!-- table:ID -->" ids of docs/methods.md), in their order. */
+static const struct {
+    const char *id;
+    void (*print)(FILE *out);
+} tables[] = {{"errors", print_errors},      {"equations-errors", print_equations_errors},
+              {"counts", print_counts},      {"newton-time", print_newton_time},
+              {"split", print_split},        {"reach", print_reach},
+              {"bench", print_bench},        {"failures", print_failures},
+              {"tolerance", print_tolerance}};
 
 /* ---- the rpim ablation (--ablation) ---------------------------------------------------------- */
 
@@ -1037,7 +796,7 @@ static void fmt_errs(char *buf, size_t len, const double e[NABL])
     buf[0] = 0;
     for (int k = 0; k < NABL; k++) {
         char b[32];
-        fmt_err(b, sizeof b, e[k]);
+        study_fmt_error(b, sizeof b, e[k]);
         strncat(buf, b, len - strlen(buf) - 1);
         if (k < NABL - 1) strncat(buf, " · ", len - strlen(buf) - 1);
     }
@@ -1045,11 +804,9 @@ static void fmt_errs(char *buf, size_t len, const double e[NABL])
                    ? log(e[NABL - 2] / e[NABL - 1]) /
                          log((double)(ABL_NODES[NABL - 1] - 1) / (ABL_NODES[NABL - 2] - 1))
                    : NAN;
-    char b[32];
-    if (isfinite(p))
-        snprintf(b, sizeof b, " (%.1f)", p);
-    else
-        snprintf(b, sizeof b, " (–)");
+    char b[32], order[16];
+    study_fmt_order(order, sizeof order, p);
+    snprintf(b, sizeof b, " (%s)", order);
     strncat(buf, b, len - strlen(buf) - 1);
 }
 
@@ -1065,7 +822,7 @@ static void ablation(const char *name, const char *gauss_list, FILE *out)
         int equations = -1;
         for (int c = 0; c < 2; c++) {
             char yaml[2048];
-            case_yaml(c ? PIN2 : CATE, yaml, sizeof yaml);
+            study_case_yaml(c ? PIN2 : CATE, yaml, sizeof yaml);
             for (int k = 0; k < NABL; k++) {
                 char m[64], n[64], t[64], gs[64];
                 snprintf(m, sizeof m, "discretization.method=rpim");
@@ -1077,10 +834,10 @@ static void ablation(const char *name, const char *gauss_list, FILE *out)
                 memset(&err, 0, sizeof err);
                 mf_model *mo = mf_model_parse(yaml, strlen(yaml), "study.yaml", 4, sets, &err);
                 char reason[320];
-                mf_solver *s = mo ? solve(mo, NULL, reason, sizeof reason) : NULL;
-                double e[NSLOT] = {NAN, NAN, NAN};
+                mf_solver *s = mo ? study_solve(mo, NULL, reason, sizeof reason) : NULL;
+                double e[STUDY_NSLOT] = {NAN, NAN, NAN};
                 if (s) {
-                    measure(c ? PIN2 : CATE, s, e);
+                    study_measure(c ? PIN2 : CATE, s, e);
                     if (k == 0) equations = s->p.lay.ndof;
                 }
                 if (c) {
@@ -1201,23 +958,19 @@ int main(int argc, char **argv)
     }
     if (njobs < 1) njobs = 1;
     if (bjobs < 1) bjobs = 1;
-    setenv("OPENBLAS_NUM_THREADS", "1", 1);
-    setenv("OMP_NUM_THREADS", "1", 1);
+    study_single_threaded();
     if (ablation_name) {
-        FILE *out = outpath ? fopen(outpath, "w") : stdout;
-        if (!out) {
-            perror(outpath);
-            return 2;
-        }
+        FILE *out = study_open(outpath);
+        if (!out) return 2;
         ablation(ablation_name, ablation_gauss, out);
-        if (outpath) fclose(out);
+        study_close(out);
         return 0;
     }
 
-    double t0 = now();
+    double t0 = study_now();
     static cell_pair cp[NCASE];
-    run_pool(NCASE, njobs, timeout, sizeof(cell_pair), cp, cell_job, offsetof(cell_pair, reason),
-             sizeof cp[0].reason);
+    study_run_pool(NCASE, njobs, timeout, sizeof(cell_pair), cp, cell_job,
+                   offsetof(cell_pair, reason), sizeof cp[0].reason);
     for (int c = 0; c < NCASE; c++)
         for (int k = 0; k < NMETHOD; k++)
             for (int n = 0; n < NN; n++) {
@@ -1225,54 +978,38 @@ int main(int argc, char **argv)
                 *o = cp[c].o[k][n];
                 if (cp[c].reason[0]) snprintf(o->reason, sizeof o->reason, "%s", cp[c].reason);
             }
-    double t1 = now();
+    double t1 = study_now();
     static bench_pair bp[NB];
-    run_pool(NB, bjobs, timeout, sizeof(bench_pair), bp, bench_job, offsetof(bench_pair, reason),
-             sizeof bp[0].reason);
+    study_run_pool(NB, bjobs, timeout, sizeof(bench_pair), bp, bench_job,
+                   offsetof(bench_pair, reason), sizeof bp[0].reason);
     for (int i = 0; i < NB; i++)
         for (int k = 0; k < NMETHOD; k++) {
             benches[k][i] = bp[i].b[k];
             if (bp[i].reason[0])
                 snprintf(benches[k][i].reason, sizeof benches[k][i].reason, "%s", bp[i].reason);
         }
-    double t2 = now();
+    double t2 = study_now();
 
-    FILE *out = outpath ? fopen(outpath, "w") : stdout;
-    if (!out) {
-        perror(outpath);
-        return 2;
+    FILE *out = study_open(outpath);
+    if (!out) return 2;
+    for (size_t i = 0; i < sizeof tables / sizeof *tables; i++) {
+        study_table_begin(out, "", tables[i].id);
+        tables[i].print(out);
+        study_table_end(out, "", tables[i].id);
     }
-    print_errors(out);
-    print_equations_errors(out);
-    print_counts(out);
-    print_newton_time(out);
-    print_split(out);
-    print_reach(out);
-    print_bench(out);
-    /* Failures, if any, listed once. */
-    table_begin(out, "failures");
     int nf = 0;
-    for (int m = 0; m < NMETHOD; m++)
-        for (int c = 0; c < NCASE; c++)
-            for (int k = 0; k < NN; k++)
-                if (!cells[m][c][k].ok) {
-                    fprintf(out, "- %s, %s, %d nodes: %s\n", method_name[m], case_name[c], NODES[k],
-                            cells[m][c][k].reason);
-                    nf++;
-                }
-    if (!nf) fprintf(out, "Every solve converged.\n");
-    table_end(out, "failures");
-    print_tolerance(out);
     double rlo = INFINITY, rhi = 0.0;
     for (int m = 0; m < NMETHOD; m++)
         for (int c = 0; c < NCASE; c++)
             for (int k = 0; k < NN; k++)
-                if (cells[m][c][k].ok && cells[m][c][k].cpu > 0) {
+                if (!cells[m][c][k].ok)
+                    nf++;
+                else if (cells[m][c][k].cpu > 0) {
                     double r = cells[m][c][k].seconds / cells[m][c][k].cpu;
                     rlo = fmin(rlo, r);
                     rhi = fmax(rhi, r);
                 }
-    table_begin(out, "runtime");
+    study_table_begin(out, "", "runtime");
     fprintf(out,
             "%d cases (each in one child: every method and node count, the timed solves "
             "round-robin) in %.0f s with %d children at a time; the per-iteration benchmark in "
@@ -1281,8 +1018,8 @@ int main(int argc, char **argv)
             "shared).%s\n",
             NCASE, t1 - t0, njobs, t2 - t1, bjobs, rlo, rhi,
             quick ? " **Quick run: few repeats, noisy timings.**" : "");
-    table_end(out, "runtime");
-    if (outpath) fclose(out);
+    study_table_end(out, "", "runtime");
+    study_close(out);
     if (dir) {
         write_data(dir);
         write_csv(dir);

@@ -3,79 +3,55 @@
 # discretization methods (lrpim, the paper's method, Garrett's fem and the Galerkin rpim) on the
 # same code path:
 #   bash bench/study_methods.sh [BUILD_DIR]      (default BUILD_DIR: ${TMPDIR:-/tmp}/build-methods)
-# Builds the library (CMake target mfrod_core) and bench/study_methods.c into BUILD_DIR, runs the
-# study, draws the plots with gnuplot (pngcairo) and writes the document from the template at the
-# end of this file with the measured tables. About a minute on 2 cores, plus the build.
+# Builds the library (CMake target mfrod_core) and bench/study_methods.c with bench/study_common.c
+# into BUILD_DIR (bench/study_common.sh), runs the study, draws the plots with gnuplot (pngcairo)
+# and writes the document from the template at the end of this file with the measured tables.
+# About a minute on 2 cores, plus the build.
 # The rpim ablation (the table "rpim: the tension space and the quadrature") links the study with
 # src/basis/rpim.c compiled once per tension space (-DMF_RPIM_TENSION=k, k as in rpim.c's enum).
 # STUDY_JOBS sets the parallel solve cells (default 2); the per-iteration benchmark runs alone.
 # STUDY_REUSE=1 redraws the figures and rewrites the document from the last run's tables in
 # BUILD_DIR without solving again (after an edit of the text below).
 set -eu
+# shellcheck source=bench/study_common.sh
+. "$(dirname "$0")/study_common.sh"
 
 main() {
-    root=$(cd "$(dirname "$0")/.." && pwd)
-    build=${1:-${TMPDIR:-/tmp}/build-methods}
-    jobs=${STUDY_JOBS:-2}
+    study_init study_methods.sh "${1:-${TMPDIR:-/tmp}/build-methods}" study_methods_build.log
+    exe="$study_build/study_methods"
+    data="$study_build/methods-data"
 
-    mkdir -p "$build"
-    log="$build/study_methods_build.log"
-    exe="$build/study_methods"
-    data="$build/methods-data"
-
-    build_once() {
-        cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >"$log" 2>&1 || return 1
-        cmake --build "$build" -j2 --target mfrod_core >>"$log" 2>&1 || return 1
-        libs=$(pkg-config --libs libfyaml lapacke openblas libcjson gsl) || return 1
-        # shellcheck disable=SC2086 # $libs holds several words on purpose
-        gcc -O2 -std=c11 -D_POSIX_C_SOURCE=200809L -I"$root/include" -I"$root/src" \
-            "$root/bench/study_methods.c" "$build/libmfrod_core.a" $libs -lm -o "$exe" >>"$log" 2>&1 || return 1
+    # The study, and the ablation's binaries.
+    build_programs() {
+        study_link "$exe" "$study_root/bench/study_methods.c" || return 1
         # The ablation binaries: rpim.c with another tension space, linked before the library
         # (whose own rpim.o is then not pulled in).
         for k in 0 1 2 3 4 5; do
-            gcc -O2 -std=c11 -D_POSIX_C_SOURCE=200809L -DMF_RPIM_TENSION="$k" -I"$root/include" \
-                -I"$root/src" -c "$root/src/basis/rpim.c" -o "$build/rpim_tension_$k.o" >>"$log" 2>&1 || return 1
-            # shellcheck disable=SC2086
-            gcc -O2 -std=c11 -D_POSIX_C_SOURCE=200809L -I"$root/include" -I"$root/src" \
-                "$root/bench/study_methods.c" "$build/rpim_tension_$k.o" "$build/libmfrod_core.a" \
-                $libs -lm -o "$exe-rpim-$k" >>"$log" 2>&1 || return 1
+            study_compile -DMF_RPIM_TENSION="$k" -c "$study_root/src/basis/rpim.c" \
+                -o "$study_build/rpim_tension_$k.o" || return 1
+            study_link "$exe-rpim-$k" "$study_root/bench/study_methods.c" "$study_build/rpim_tension_$k.o" ||
+                return 1
         done
     }
 
-    if [ "${STUDY_REUSE:-0}" = 1 ] && [ -s "$build/study_methods.md" ] && [ -s "$build/study_methods.stamp" ]; then
-        render "$root" "$build" "$data" "$(cat "$build/study_methods.stamp")"
+    if [ "${STUDY_REUSE:-0}" = 1 ] && [ -s "$study_build/study_methods.md" ] && [ -s "$study_build/study_methods.stamp" ]; then
+        render "$study_root" "$study_build" "$data" "$(cat "$study_build/study_methods.stamp")"
         return
     fi
-
-    # The sources may be mid-edit by someone else: retry a failed build twice, a minute apart.
-    attempt=1
-    until build_once; do
-        if [ "$attempt" -ge 3 ]; then
-            cat "$log" >&2
-            echo "study_methods.sh: the build failed $attempt times (log: $log)" >&2
-            exit 1
-        fi
-        echo "study_methods.sh: build failed (sources mid-edit?), retrying in 60 s" >&2
-        attempt=$((attempt + 1))
-        sleep 60
-    done
+    study_make build_programs
 
     start=$(date +%s)
     rm -rf "$data"
-    OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 "$exe" -j "$jobs" -o "$build/study_methods.md" -d "$data" || {
-        echo "study_methods.sh: some solves failed (see the failures table in $build/study_methods.md)" >&2
+    OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 "$exe" -j "$study_jobs" -o "$study_build/study_methods.md" -d "$data" || {
+        echo "study_methods.sh: some solves failed (see the failures table in $study_build/study_methods.md)" >&2
     }
-    ablation "$exe" >>"$build/study_methods.md"
+    ablation "$exe" >>"$study_build/study_methods.md"
     elapsed=$(($(date +%s) - start))
 
-    commit=$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)
-    if git -C "$root" status --porcelain -- src include 2>/dev/null | grep -q .; then
-        commit="$commit, with uncommitted changes in src/ or include/"
-    fi
     cpu=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo 2>/dev/null | head -n 1)
-    stamp="Generated by \`bench/study_methods.sh\` on $(date -u '+%Y-%m-%d %H:%M UTC') from commit $commit; $elapsed s of solving on ${cpu:-an unknown CPU}, $jobs parallel solve cells."
-    printf '%s\n' "$stamp" >"$build/study_methods.stamp"
-    render "$root" "$build" "$data" "$stamp"
+    stamp="$(study_generated); $elapsed s of solving on ${cpu:-an unknown CPU}, $study_jobs parallel solve cells."
+    printf '%s\n' "$stamp" >"$study_build/study_methods.stamp"
+    render "$study_root" "$study_build" "$data" "$stamp"
 }
 
 # The table of rpim's tension spaces and Gauss points, one binary per tension space.
@@ -109,25 +85,7 @@ render() {
     plots "$data" "$root/docs"
     out="$root/docs/methods.md"
     # The template is at the end of this file; "@@TABLE id@@" lines become tables.
-    template |
-        awk -v tables="$build/study_methods.md" -v stamp="$stamp" '
-        BEGIN {
-            cur = ""
-            while ((getline line < tables) > 0) {
-                if (line ~ /^<!-- table:/) { cur = line; sub(/^<!-- table:/, "", cur); sub(/ -->$/, "", cur); body[cur] = ""; continue }
-                if (line ~ /^<!-- end:/) { cur = ""; continue }
-                if (cur != "") body[cur] = body[cur] line "\n"
-            }
-        }
-        /^@@STAMP@@$/ { print stamp; next }
-        /^@@TABLE [^ ]+@@$/ {
-            id = $2; sub(/@@$/, "", id)
-            if (!(id in body)) { print "study_methods.sh: no table " id > "/dev/stderr"; failed = 1; exit 1 }
-            printf "%s", body[id]; next
-        }
-        { print }
-        END { if (failed) exit 1 }' >"$out.tmp"
-    mv "$out.tmp" "$out"
+    template | study_fill "$build/study_methods.md" "$stamp" "$out"
     echo "wrote $out and $root/docs/methods_*.png"
 }
 
@@ -148,6 +106,8 @@ set style line 1 lc rgb "#1f77b4" lw 2 pt 7 ps 1.1
 set style line 2 lc rgb "#d62728" lw 2 pt 5 ps 1.1
 set style line 5 lc rgb "#2ca02c" lw 2 pt 9 ps 1.2
 set style line 3 lc rgb "#888888" lw 1 dt 2
+methods = "lrpim fem rpim"
+style(m) = m eq "lrpim" ? 1 : m eq "fem" ? 2 : 5
 target = 1e-6
 q1 = "pin1"; t1 = "pinned elastica P/Pcr = 1.152: end shortening / L"
 q2 = "pin2"; t2 = "pinned elastica P/Pcr = 2.541: end shortening / L"
@@ -170,9 +130,7 @@ do for [i=1:7] {
     set title t(i)
     stats file("fem", i) every ::1::1 using 3 name "F" nooutput
     stats file("lrpim", i) every ::1::1 using 3 name "R" nooutput
-    plot file("lrpim", i) using 1:3 with linespoints ls 1 title "lrpim", \
-         file("fem", i) using 1:3 with linespoints ls 2 title "fem", \
-         file("rpim", i) using 1:3 with linespoints ls 5 title "rpim", \
+    plot for [m in methods] file(m, i) using 1:3 with linespoints ls style(m) title m, \
          F_max * (20.0 / (x - 1))**4 with lines ls 3 notitle, \
          R_max * (20.0 / (x - 1))**6 with lines ls 3 dt 3 notitle, \
          target with lines lc rgb "#444444" dt 4 title "1e-6"
@@ -185,9 +143,7 @@ set xlabel "equations"
 set xrange [40:1200]
 do for [i=1:7] {
     set title t(i)
-    plot file("lrpim", i) using 2:3 with linespoints ls 1 title "lrpim", \
-         file("fem", i) using 2:3 with linespoints ls 2 title "fem", \
-         file("rpim", i) using 2:3 with linespoints ls 5 title "rpim", \
+    plot for [m in methods] file(m, i) using 2:3 with linespoints ls style(m) title m, \
          target with lines lc rgb "#444444" dt 4 title "1e-6"
 }
 unset multiplot
@@ -198,9 +154,7 @@ set xlabel "ms per solve"
 set autoscale x
 do for [i=1:7] {
     set title t(i)
-    plot file("lrpim", i) using 4:3 with linespoints ls 1 title "lrpim", \
-         file("fem", i) using 4:3 with linespoints ls 2 title "fem", \
-         file("rpim", i) using 4:3 with linespoints ls 5 title "rpim", \
+    plot for [m in methods] file(m, i) using 4:3 with linespoints ls style(m) title m, \
          target with lines lc rgb "#444444" dt 4 title "1e-6"
 }
 unset multiplot
