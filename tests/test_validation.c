@@ -477,6 +477,34 @@ static void errors_should_fall_at_sixth_order_under_refinement(void **state)
     assert_true(ep[3] < 1e-8 && ec[3] < 1e-9);
 }
 
+/* A chain held at its top, free at its foot with a clump weight C: a vertical line whose
+ * tension is the weight below each point, T(s) = w (L - s) + C, and whose stretch is 1 + T/EA
+ * (hooke), so its foot hangs at z = -(L + (w L^2/2 + C L)/EA). With EI = 0 it starts from that
+ * tension (a start with none has no transverse stiffness: soak fault 03). */
+static void hanging_chain_should_carry_the_weight_below_each_point(void **state)
+{
+    (void)state;
+    const double L = 100, w = 100, EA = 1e7, C = 1000;
+    const char *EI[] = {"0", "10"};
+    for (int k = 0; k < 2; k++) {
+        char yaml[512];
+        snprintf(yaml, sizeof yaml,
+                 "rod: {length: 100, EI: %s, EA: 1.0e7, weight: 100}\n"
+                 "ends:\n  start: {position: [0, 0, 0]}\n  end: {force: [0, 0, -1000]}\n",
+                 EI[k]);
+        mf_solver *s = mf_test_solve(yaml);
+        const mf_fields *f = &last_step(s)->nodes;
+        for (int i = 0; i < f->n; i++) {
+            double T = w * (L - f->s[i]) + C;
+            mf_assert_rel(f->tension[i], T, 1e-7, w * L, "chain tension");
+            mf_assert_close(f->x[i], 0.0, 1e-12 * L, "chain hangs vertically");
+        }
+        mf_assert_rel(f->z[f->n - 1], -(L + (w * L * L / 2 + C * L) / EA), 1e-12, L, "foot");
+        mf_assert_rel(last_step(s)->reaction[0][2], w * L + C, 1e-10, 1.0, "top reaction");
+        mf_solver_free(s);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -494,6 +522,7 @@ int main(void)
         cmocka_unit_test(attachment_on_the_equilibrium_path_should_carry_no_load),
         cmocka_unit_test(payout_should_end_each_stage_on_the_laid_catenary),
         cmocka_unit_test(errors_should_fall_at_sixth_order_under_refinement),
+        cmocka_unit_test(hanging_chain_should_carry_the_weight_below_each_point),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

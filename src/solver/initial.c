@@ -58,7 +58,34 @@ static double const_lambda(const void *ctx, double s)
     return *(const double *)ctx;
 }
 
-static int straight(const mf_problem *p, const mf_model *m, double *U, mf_error *err)
+static double lambda_of_tension(const mf_model *m, double T);
+
+/* The tension at s of a straight line along u with one free end, under lf1 of the dead loads
+ * (weight, the uniform load, point loads, the free end's force): what the loads beyond s pull
+ * along the line. A line started without it (λ = 0) has no transverse stiffness when EI = 0, so
+ * a hanging chain's first tangent would be singular (soak fault 03). Load tables are left out:
+ * this is a start, not a solution. */
+static double free_end_tension(const mf_model *m, const double u[3], int free_at_end, double lf1,
+                               double s)
+{
+    double q[3], F[3] = {0, 0, 0}, L = m->rod.length;
+    for (int c = 0; c < 3; c++)
+        q[c] = m->rod.load.uniform[c] - (c == 2 ? m->rod.weight : 0.0);
+    const mf_end *e = free_at_end ? &m->end : &m->start;
+    double len = free_at_end ? L - s : s; /* the part between s and the free end */
+    for (int c = 0; c < 3; c++)
+        F[c] = e->force[c] + q[c] * len;
+    for (int i = 0; i < m->npoint; i++)
+        if (free_at_end ? m->point[i].s > s : m->point[i].s < s)
+            for (int c = 0; c < 3; c++)
+                F[c] += m->point[i].force[c];
+    double T = 0.0;
+    for (int c = 0; c < 3; c++)
+        T += (free_at_end ? 1.0 : -1.0) * u[c] * F[c];
+    return lf1 * T;
+}
+
+static int straight(const mf_problem *p, const mf_model *m, double lf1, double *U, mf_error *err)
 {
     double L = m->rod.length, u[3] = {1, 0, 0}, nu = 1.0, origin[3] = {0, 0, 0};
     const mf_end *a = &m->start, *b = &m->end;
@@ -98,6 +125,14 @@ static int straight(const mf_problem *p, const mf_model *m, double *U, mf_error 
             r1[c] = nu * u[c];
         }
         put_node(p, U, j, r, r1);
+    }
+    if (!a->fixed != !b->fixed && m->nattach == 0) {
+        /* One end free (no held translation): the tension of the loads it carries. */
+        for (int k = 0; k < p->basis->nscal; k++) {
+            double T = free_end_tension(m, u, b->fixed == 0, lf1, p->basis->scal_s[k]);
+            U[p->lay.scal_dof[k]] = lambda_of_tension(m, T);
+        }
+        return MF_OK;
     }
     double lam = mf_lambda_of_stretch(m->rod.law, m->rod.EA, nu);
     put_lambda(p, U, const_lambda, &lam);
@@ -309,5 +344,5 @@ int mf_initial_state(const mf_problem *p, const mf_model *m, double lf1, double 
                                 "analysis.initial: catenary needs both ends' positions");
         return catenary(p, m, lf1, U, err);
     }
-    return straight(p, m, U, err);
+    return straight(p, m, lf1, U, err);
 }
