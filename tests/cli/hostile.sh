@@ -135,9 +135,12 @@ rm -f "$TMP/brackets60.yaml"
 expect_exit 0 "$MFROD" solve "$TMP/quoted-brackets.yaml" -o "$TMP/o-q" --quiet
 # A document of 2 million values (F8): refused while composing, within 10 s.
 { printf 'title: ['; head -c 2000000 /dev/zero | tr '\0' '1' | sed 's/1/1,/g'; printf '1]\n'; } >"$TMP/values.yaml"
+# (About 1 s in the release build; the sanitizers make composing 1.5 million values slow.)
+limit=10
+case $MFROD in *sanitize*) limit=60 ;; esac
 start=$(date +%s)
-refuse many-values 'more than 1500000 values' timeout 20 "$MFROD" solve "$TMP/values.yaml" -o "$TMP/o-n" --quiet
-[ $(($(date +%s) - start)) -le 10 ] && ok || bad "many-values: took more than 10 s"
+refuse many-values 'more than 1500000 values' timeout $((limit + 10)) "$MFROD" solve "$TMP/values.yaml" -o "$TMP/o-n" --quiet
+[ $(($(date +%s) - start)) -le $limit ] && ok || bad "many-values: took more than $limit s"
 rm -f "$TMP/values.yaml"
 # A run that would record a million steps (15 min and 12 GB when it was accepted).
 refuse million-steps 'record 1000000 steps' "$MFROD" solve "$TMP/good.yaml" \
