@@ -99,6 +99,11 @@ foreach(t ${MFROD_CLI_TESTS})
   get_filename_component(name ${t} NAME_WE)
   add_test(NAME cli_${name} COMMAND bash ${t} $<TARGET_FILE:mfrod> ${CMAKE_SOURCE_DIR})
 endforeach()
+# Static analysis of the sources does not depend on the build: the plain build runs it, the
+# sanitizer build (ctest -LE slow) does not.
+if(TEST cli_clang_tidy)
+  set_tests_properties(cli_clang_tidy PROPERTIES LABELS slow)
+endif()
 
 # ---- install: `make install [PREFIX=/usr/local]` or `cmake --install build --prefix DIR` ------
 # The header, libmfrod.so and libmfrod.a, the program, lib/pkgconfig/mfrod.pc and
