@@ -110,9 +110,10 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
     const mf_table *t = &p->table;
     const mf_model *m = p->m;
     int d = p->d, zc = d - 1;
+    if (d != 2 && d != 3) return MF_EINTERNAL; /* by construction; bounds the loops below */
     double EI = p->EI;
     int seabed = m->seabed.present;
-    double zb = m->seabed.z, kb = m->seabed.stiffness;
+    double zb = m->seabed.z, kb = p->seabed_k; /* the stiffness in force */
     memset(R, 0, sizeof(double) * (size_t)p->lay.ndof);
     if (J) mf_band_zero(J);
 

@@ -289,13 +289,20 @@ int mf_problem_refresh(mf_problem *p, mf_error *err)
         p->load_scale = isfinite(p->EA) ? p->EA : 1.0; /* displacement only */
     p->friction = m->seabed.present ? m->seabed.friction : 0.0;
     p->slip_eps = 1e-4 * p->L;
-    /* A tenth of the static penetration of the line's weight, w / k. */
+    p->seabed_k = 0.0;
     p->seabed_band = 0.0;
-    if (m->seabed.present) {
-        double w = fabs(m->rod.weight - m->rod.load.uniform[2]);
-        p->seabed_band = w > 0 ? 0.1 * w / m->seabed.stiffness : 1e-9 * p->L;
-    }
+    if (m->seabed.present) mf_problem_seabed_stiffness(p, m->seabed.stiffness);
     return MF_OK;
+}
+
+void mf_problem_seabed_stiffness(mf_problem *p, double k)
+{
+    const mf_model *m = p->m;
+    /* The kink rounded over a tenth of the static penetration of the line's weight, w / k (a
+     * wider band, w/k or 3 w/k, made stiff seabeds converge worse, not better). */
+    double w = fabs(m->rod.weight - m->rod.load.uniform[2]);
+    p->seabed_k = k;
+    p->seabed_band = w > 0 ? 0.1 * w / k : 1e-9 * p->L;
 }
 
 int mf_problem_build(mf_problem *p, const mf_model *m, mf_error *err)
@@ -353,6 +360,7 @@ int mf_problem_build_dim(mf_problem *p, const mf_model *m, int d, mf_error *err)
 int mf_problem_friction_reference(mf_problem *p, const double *U)
 {
     const mf_table *t = &p->table;
+    int d = p->d < 3 ? p->d : 3; /* 2 or 3 by construction */
     if (!p->friction_ref) p->friction_ref = malloc(sizeof(double[3]) * (size_t)(t->nq ? t->nq : 1));
     if (!p->friction_ref) return MF_ENOMEM;
     for (int iq = 0; iq < t->nq; iq++) {
@@ -360,7 +368,7 @@ int mf_problem_friction_reference(mf_problem *p, const double *U)
         double r[3] = {0, 0, 0};
         for (int j = 0; j < q->ntrial; j++) {
             const double *u = U + p->lay.vec_dof[t->trial_slot[q->trial + j]];
-            for (int c = 0; c < p->d; c++)
+            for (int c = 0; c < d; c++)
                 r[c] += t->trial[q->trial + j][0] * u[c];
         }
         for (int c = 0; c < 3; c++)

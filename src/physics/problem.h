@@ -38,6 +38,8 @@ typedef struct {
     mf_end_bc end[MF_MAX_SUPPORTS]; /* [nsupport]: start, end, then each attachment */
     int nsupport;
     double load_scale;         /* the force scale of the residual norm */
+    double seabed_k;           /* seabed stiffness in force: the model's, or less during a
+                                  stiffness continuation (mf_problem_seabed_stiffness) */
     double seabed_band;        /* penetration over which the seabed's reaction is rounded */
     double friction;           /* Coulomb coefficient of the seabed */
     double slip_eps;           /* slip at which friction is (nearly) fully mobilized: 1e-4 L */
@@ -56,6 +58,10 @@ void mf_problem_free(mf_problem *p);
 /* Re-reads what may change without a new node set (stiffnesses, loads, point loads, end
  * conditions) from the model. */
 int mf_problem_refresh(mf_problem *p, mf_error *err);
+
+/* Sets the seabed stiffness in force (k > 0) and the rounding band that goes with it; a
+ * continuation raises k step by step to the model's (mf_problem_refresh restores it). */
+void mf_problem_seabed_stiffness(mf_problem *p, double k);
 
 /* Friction's reference: the positions of state U at the quadrature points (the slip of the next
  * step is measured from them). Returns MF_OK or MF_ENOMEM. */

@@ -36,6 +36,17 @@ mf_initial mf_initial_resolve(const mf_model *m)
     return MF_INITIAL_STRAIGHT;
 }
 
+/* A point of a straight start at or below the seabed's level starts at the line's resting
+ * penetration w/k instead: exactly on the level, the rounded penalty has no stiffness yet, and the
+ * first Newton step would let the whole line fall through the seabed (issue 4). */
+static void rest_on_seabed(const mf_model *m, double r[3])
+{
+    double w = line_weight(m);
+    if (!m->seabed.present || !(w > 0)) return;
+    double rest = m->seabed.z - w / m->seabed.stiffness;
+    if (r[2] <= m->seabed.z + 1e-12 * m->rod.length && r[2] > rest) r[2] = rest;
+}
+
 /* Stores a nodal state given in model axes. */
 static void put_node(const mf_problem *p, double *U, int j, const double r[3], const double r1[3])
 {
@@ -124,6 +135,7 @@ static int straight(const mf_problem *p, const mf_model *m, double lf1, double *
             r[c] = origin[c] + s * nu * u[c];
             r1[c] = nu * u[c];
         }
+        rest_on_seabed(m, r);
         put_node(p, U, j, r, r1);
     }
     if (!a->fixed != !b->fixed && m->nattach == 0) {
@@ -305,6 +317,7 @@ static void straight_span(const span *sp)
             r[c] = sp->A[c] + t * chord[c];
             r1[c] = chord[c] / sp->Ls;
         }
+        rest_on_seabed(m, r);
         put_span_node(sp, j, r, r1);
     }
     for (int k = 0; k < b->nscal; k++)

@@ -476,6 +476,39 @@ static void classify_failure(mf_solver *s, const mf_path *pa, double done)
     }
 }
 
+/* A stiff seabed (issue 4): a point that touches down during an iteration sees no contact
+ * stiffness in the tangent, so Newton drives it as deep as the step takes it, where a penetration
+ * of w/k already carries the whole weight, and the damping rejects the step (or Newton cycles
+ * between contact states). A continuation from a soft seabed (static penetration 1e-5 L) raising
+ * the stiffness tenfold per Newton solve reaches it through states that differ by penetrations
+ * only. Starts from U; MF_RETRY when a solve fails (the caller cuts the increment back). */
+static int seabed_continuation(mf_solver *s, double lf, int *iterations, double *residual,
+                               char *why, size_t whylen)
+{
+    const mf_model *m = s->m;
+    double k = m->seabed.stiffness, w = fabs(m->rod.weight - m->rod.load.uniform[2]);
+    double k0 = w > 0 ? 1e5 * w / s->p.L : 1e-4 * k;
+    if (!m->seabed.present || !(k > 10 * k0)) return MF_RETRY;
+    int rc = MF_RETRY;
+    double kj = k0;
+    for (;;) {
+        int it = 0;
+        mf_problem_seabed_stiffness(&s->p, kj);
+        rc = mf_solver_newton(s, lf, &it, residual, why, whylen);
+        *iterations += it;
+        if (rc != MF_OK) {
+            size_t len = strlen(why);
+            snprintf(why + len, whylen - len, " (seabed stiffness continuation, at k = %.3g of %.3g)",
+                     kj, k);
+            break;
+        }
+        if (kj >= k) break;
+        kj = fmin(10 * kj, k);
+    }
+    mf_problem_seabed_stiffness(&s->p, k);
+    return rc;
+}
+
 /* One recorded step: Newton from the last converged state at tau0 to tau1, cut back on failure
  * down to min_increment of the step. */
 static int advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double tau0, double tau1,
@@ -518,6 +551,10 @@ static int advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double
         int it = 0;
         double t0 = wall_seconds();
         rc = mf_solver_newton(s, lf, &it, &resid, why, sizeof why);
+        if (rc == MF_RETRY && s->m->seabed.present) {
+            memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+            rc = seabed_continuation(s, lf, &it, &resid, why, sizeof why);
+        }
         s->newton_seconds += wall_seconds() - t0;
         total_it += it;
         s->total_iterations += it;

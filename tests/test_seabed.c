@@ -1,0 +1,523 @@
+/* Seabed contact against independent references (FORMULATION §10, §13.3, §13.4): the mid-span
+ * lift of a seabed cable (the §13.4 table, first reproduced by src/analytic, then the solver on
+ * graded nodes), the laid catenary's error shrinking as the penalty seabed stiffens, stiff seabeds
+ * (1e7 .. 1e9 N/m/m) converging on the examples, LRPIM and the finite element agreeing on a
+ * frictionless snag whose horizontal reactions balance at every step, and the trawl example. */
+#include "support.h"
+
+#include "analytic/analytic.h"
+#include "io/result.h"
+#include "model/model.h"
+#include "physics/problem.h"
+#include "solver/solver.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- helpers -------------------------------------------------------------------------------- */
+
+/* Node positions on [0, L] graded toward centres c_i: the spacing at s is
+ * min(hmax, min_i(h_i + growth |s - c_i|)), so neighbouring spacings differ by about `growth`
+ * (a smooth grading: abrupt ones upset the RBF supports). Caller frees; *n receives the count. */
+typedef struct {
+    double c, h;
+} grade_centre;
+
+static double *graded_nodes(double L, double hmax, double growth, int nc, const grade_centre *gc,
+                            int *n)
+{
+    enum { M = 200000 };
+    double *cum = malloc(sizeof(double) * (M + 1));
+    assert_non_null(cum);
+    cum[0] = 0.0;
+    for (int i = 1; i <= M; i++) {
+        double s = L * (i - 0.5) / M, h = hmax;
+        for (int k = 0; k < nc; k++)
+            h = fmin(h, gc[k].h + growth * fabs(s - gc[k].c));
+        cum[i] = cum[i - 1] + (L / M) / h;
+    }
+    int intervals = (int)ceil(cum[M]);
+    double *s = malloc(sizeof(double) * (size_t)(intervals + 1));
+    assert_non_null(s);
+    s[0] = 0.0;
+    int j = 1;
+    for (int i = 1; i <= M && j < intervals; i++)
+        while (j < intervals && cum[i] >= cum[M] * j / intervals) {
+            double t = (cum[M] * j / intervals - cum[i - 1]) / (cum[i] - cum[i - 1]);
+            s[j++] = L * (i - 1 + t) / M;
+        }
+    s[intervals] = L;
+    free(cum);
+    *n = intervals + 1;
+    return s;
+}
+
+/* "[0, 0.5, ...]" of n positions; caller frees. */
+static char *yaml_list(const double *s, int n)
+{
+    char *buf = malloc((size_t)n * 26 + 4);
+    assert_non_null(buf);
+    int o = sprintf(buf, "[");
+    for (int i = 0; i < n; i++)
+        o += sprintf(buf + o, "%s%.17g", i ? "," : "", s[i]);
+    sprintf(buf + o, "]");
+    return buf;
+}
+
+static mf_model *parse(const char *yaml, int nset, const char *const *sets)
+{
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    mf_model *m = mf_model_parse(yaml, strlen(yaml), "test.yaml", nset, sets, &err);
+    if (!m) {
+        print_error("model: %s: %s\n", err.where, err.message);
+        fail();
+    }
+    return m;
+}
+
+/* Solves the model; the test fails unless every step converged. */
+static mf_solver *solve_model(const mf_model *m)
+{
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    mf_solver *s = mf_solver_alloc(m, &err);
+    if (!s) {
+        print_error("solver: %s\n", err.message);
+        fail();
+    }
+    if (mf_solver_run(s, &err) != MF_OK) {
+        print_error("run: %s %s\n", err.message, s->failure.reason);
+        fail();
+    }
+    return s;
+}
+
+static mf_solver *solve_yaml(const char *yaml)
+{
+    mf_model *m = parse(yaml, 0, NULL);
+    mf_solver *s = solve_model(m);
+    mf_model_free(m);
+    return s;
+}
+
+/* The touchdowns of the converged state within [a, b], located on a grid of spacing ds on the
+ * solution (the trial field itself, not the output samples): count, arc lengths into td. */
+static int touchdowns_in(mf_solver *s, double a, double b, double ds, double *td, int max)
+{
+    int n = (int)ceil((b - a) / ds) + 1;
+    double *at = malloc(sizeof(double) * (size_t)n);
+    assert_non_null(at);
+    for (int i = 0; i < n; i++)
+        at[i] = a + (b - a) * i / (n - 1);
+    mf_fields f;
+    assert_int_equal(mf_solver_fields(s, n, at, &f), MF_OK);
+    int ntd = mf_touchdowns(&f, s->m->seabed.z, mf_resting_penetration(s->m), 0.0, td, max);
+    mf_fields_free(&f);
+    free(at);
+    return ntd;
+}
+
+static double x_at(mf_solver *s, double at)
+{
+    mf_fields f;
+    assert_int_equal(mf_solver_fields(s, 1, &at, &f), MF_OK);
+    double x = f.x[0];
+    mf_fields_free(&f);
+    return x;
+}
+
+/* ---- FORMULATION §13.4: the mid-span lift of a seabed cable --------------------------------- */
+
+/* L0 = 202 m, w = 100 N/m, anchors at x = ±100 m on a frictionless seabed, the material midpoint
+ * lifted to h. By symmetry each half is the line from an anchor on the seabed to the hook
+ * (X = 100, Z = h, L0 = 101): the laid catenary (§13.3) while part of it rests on the seabed,
+ * else the suspended elastic catenary (§13.2), whose anchor force then points upward. */
+typedef struct {
+    int laid;         /* part of each half rests on the seabed */
+    double H;         /* horizontal tension */
+    double touchdown; /* laid: distance of the touchdowns from the hook in x, abs(x_TD) */
+    double s_td;      /* laid: arc length of the start half's touchdown (its laid length LB) */
+    double hook;      /* vertical hook force, 2 x the half's vertical force there */
+    double Va;        /* suspended: vertical force at the anchor (positive: the line pulls up) */
+} lift_ref;
+
+static lift_ref lift_reference(double h, double EA)
+{
+    lift_ref r;
+    memset(&r, 0, sizeof r);
+    mf_catenary_laid laid;
+    if (mf_catenary_laid_solve(101, 100, EA, 100, h, &laid) == 0) {
+        r.laid = 1;
+        r.H = laid.H;
+        r.touchdown = 100 - laid.x_touchdown;
+        r.s_td = laid.LB;
+        r.hook = 2 * laid.VF;
+        return r;
+    }
+    mf_catenary c;
+    assert_int_equal(mf_catenary_solve(101, 100, EA, MF_LAW_HOOKE, 100, h, &c), 0);
+    r.H = c.H;
+    r.Va = c.Va;
+    r.hook = 2 * (c.Va + 100 * 101);
+    return r;
+}
+
+/* The published table (§13.4), to its printed digits: src/analytic must reproduce it. */
+static void lift_table_should_be_reproduced_by_the_analytic_catenaries(void **state)
+{
+    (void)state;
+    static const struct {
+        double h, H, touchdown, hook; /* touchdown < 0: lifted off */
+    } table[] = {
+        {2, 120.370, 1.968, 593.79},    {3, 505.792, 5.268, 1254.50},
+        {5, 2492.142, 15.536, 3311.39}, {10, 16069.243, 56.447, 11503.39},
+        {15, 38520.18, -1, 21720.13},   {20, 99099.79, -1, 49772.55},
+    };
+    for (size_t i = 0; i < sizeof table / sizeof table[0]; i++) {
+        lift_ref r = lift_reference(table[i].h, 1e7);
+        char what[64];
+        snprintf(what, sizeof what, "table H at h = %g", table[i].h);
+        mf_assert_close(r.H, table[i].H, table[i].h < 15 ? 5.1e-4 : 5.1e-3, what);
+        snprintf(what, sizeof what, "table hook force at h = %g", table[i].h);
+        mf_assert_close(r.hook, table[i].hook, 5.1e-3, what);
+        assert_int_equal(r.laid, table[i].touchdown > 0);
+        if (r.laid) {
+            snprintf(what, sizeof what, "table touchdown at h = %g", table[i].h);
+            mf_assert_close(r.touchdown, table[i].touchdown, 5.1e-4, what);
+        }
+    }
+    lift_ref r15 = lift_reference(15, 1e7);
+    mf_assert_close(r15.Va, 760.06, 5.1e-3, "anchor V at h = 15 (lifted off)");
+    /* A softer line stays in touchdown up to h = 20. */
+    lift_ref soft = lift_reference(20, 1e5);
+    assert_true(soft.laid);
+    mf_assert_close(soft.H, 4456.53, 5.1e-3, "EA = 1e5: H at h = 20");
+    mf_assert_close(soft.touchdown, 41.808, 5.1e-4, "EA = 1e5: touchdown at h = 20");
+}
+
+/* The lift solved by mfrod (lrpim, EI = 0, EA = 1e7, seabed k = 1e9 N/m/m) on nodes graded
+ * toward the hook (spacing 2 mm there) and, while laid, toward the analytic touchdowns (5 mm),
+ * growing by 10 % per node to at most 2 m: 221 to 420 nodes.
+ *
+ * What limits the accuracy, measured:
+ * - The hook. With EI = 0 the cable kinks there (68 degrees each side at h = 2, 20 at h = 10);
+ *   the C1 trial field rounds the kink over about one spacing h_hook, an error of first order in
+ *   it. At h = 2, where the lifted spans are only 2 m long, the hook force's relative error is
+ *   about 0.05 h_hook/m (1e-3 at 20 mm, 2.6e-4 at 5 mm, 8e-5 at 2 mm, 4e-5 at 1 mm) and H's
+ *   of the same order; 101 even nodes (2 m apart, k = 1e5) give H = 149 N for 120 N and a hook
+ *   force of 663 N for 594 N, and 21 (10 m apart) find no equilibrium.
+ * - The touchdown. The penalty seabed lets the line down over a transition of length
+ *   sqrt(H/k) (a string on an elastic foundation: 0.35 mm at h = 2, 4 mm at h = 10 for
+ *   k = 1e9, 0.4 m at h = 10 for k = 1e5), and the curvature jumps there (EI = 0), which the
+ *   interpolant resolves to a fraction of the local spacing. The tolerance is
+ *   0.4 h_td + 2.5 sqrt(H/k). The laid line's own penetration w/k is 1e-7 m.
+ * The touchdowns move outward as the hook rises, and the cable lifts off between 10 and 15 m. */
+static void midpoint_lift_should_match_the_analytic_table_on_graded_nodes(void **state)
+{
+    (void)state;
+    const double hs[] = {2, 3, 5, 10, 15, 20}, k = 1e9, h_hook = 0.002, h_td = 0.005;
+    /* Measured: H 2.8e-5, 4e-6, 6.4e-6, 4.5e-5, 1.1e-6, 4.4e-6; the hook force 8.2e-5, 4.6e-5,
+     * 1.7e-5, 1.6e-5, 3e-6, 6e-6; the touchdown 0.1, 0.7, 2.5, 6.6 mm. Where the nodes fall
+     * against the touchdown's curvature jump moves H by some 3e-5 (other gradings of the same
+     * density gave 1.4e-5 at h = 10 and 3e-4 at h = 2). */
+    const double tol_H[] = {5e-4, 5e-4, 1e-4, 1e-4, 1e-4, 1e-4};
+    const double tol_F[] = {2e-4, 2e-4, 5e-5, 5e-5, 5e-5, 5e-5};
+    double last_td = 0.0;
+    print_message("   h   nodes   H (analytic)             hook force (analytic)    touchdown "
+                  "from hook (analytic)\n");
+    for (int i = 0; i < 6; i++) {
+        double h = hs[i];
+        lift_ref ref = lift_reference(h, 1e7);
+        grade_centre gc[3] = {{101, h_hook}, {ref.s_td, h_td}, {202 - ref.s_td, h_td}};
+        int n;
+        double *nodes = graded_nodes(202, 2.0, 0.1, ref.laid ? 3 : 1, gc, &n);
+        char *list = yaml_list(nodes, n);
+        char *yaml = malloc(strlen(list) + 1024);
+        assert_non_null(yaml);
+        sprintf(yaml,
+                "rod: {length: 202, EI: 0, EA: 1.0e7, weight: 100}\n"
+                "ends: {start: {position: [-100, 0, 0]}, end: {position: [100, 0, 0]}}\n"
+                "attachments: [{s: 101, position: [0, 0, %g]}]\n"
+                "seabed: {z: 0, stiffness: %g}\n"
+                "discretization: {nodes: %d, positions: %s}\n"
+                "analysis: {steps: 1}\n",
+                h, k, n, list);
+        mf_solver *s = solve_yaml(yaml);
+        const mf_step *st = &s->steps[s->nstep - 1];
+        double H = st->reaction[1][0], hook = st->reaction[2][2];
+        char what[64];
+        snprintf(what, sizeof what, "H at h = %g", h);
+        mf_assert_rel(H, ref.H, tol_H[i], 1.0, what);
+        snprintf(what, sizeof what, "hook force at h = %g", h);
+        mf_assert_rel(hook, ref.hook, tol_F[i], 1.0, what);
+        /* A frictionless seabed pushes only vertically. */
+        mf_assert_close(st->reaction[0][0] + st->reaction[1][0] + st->reaction[2][0], 0.0,
+                        1e-8 * ref.hook, "horizontal reactions balance");
+        double td[8];
+        if (ref.laid) {
+            int ntd = touchdowns_in(s, ref.s_td - 1.0, ref.s_td + 1.0, 1e-4, td, 8);
+            assert_int_equal(ntd, 1);
+            double dist = -x_at(s, td[0]);
+            double tol = 0.4 * h_td + 2.5 * sqrt(ref.H / k);
+            print_message("%4g   %5d   %-11.4f (%-10.4f)   %-10.4f (%-10.4f)   %.5f (%.5f), "
+                          "tolerance %.4f\n",
+                          h, n, H, ref.H, hook, ref.hook, dist, ref.touchdown, tol);
+            snprintf(what, sizeof what, "touchdown at h = %g", h);
+            mf_assert_close(dist, ref.touchdown, tol, what);
+            /* The other half's touchdown mirrors it. */
+            assert_int_equal(touchdowns_in(s, 201 - ref.s_td, 203 - ref.s_td, 1e-4, td + 1, 7), 1);
+            mf_assert_close(x_at(s, td[1]), ref.touchdown, tol, "mirrored touchdown");
+            assert_true(dist > last_td); /* outward as the hook rises */
+            last_td = dist;
+        } else {
+            /* Lifted off: no contact anywhere but at the anchors themselves. */
+            print_message("%4g   %5d   %-11.4f (%-10.4f)   %-10.4f (%-10.4f)   lifted off\n", h, n,
+                          H, ref.H, hook, ref.hook);
+            assert_int_equal(touchdowns_in(s, 0.5, 201.5, 0.01, td, 8), 0);
+            assert_true(ref.Va > 0);
+        }
+        mf_solver_free(s);
+        free(yaml);
+        free(list);
+        free(nodes);
+    }
+}
+
+/* ---- FORMULATION §13.3: the laid catenary as the seabed stiffens ---------------------------- */
+
+/* Anchor on the seabed, fairlead at (120, 50), L0 = 150 m, w = 100 N/m, EA = 1e7, EI = 0; nodes
+ * graded toward the analytic touchdown (5 mm there, 176 nodes), so that the penalty's transition
+ * sqrt(H/k) (0.13 m at k = 1e5 down to 1.3 mm at k = 1e9) is resolved. The fairlead tension's
+ * error falls as 1/k (2e-5 at 1e5 to 2e-9 at 1e9) and the touchdown's as 1/sqrt(k) (0.23 m to
+ * 2.3 mm); on 121 even nodes (1.25 m apart) the touchdown's error stalls at 0.3-0.4 m from k = 1e7
+ * on. The issue's bounds, fairlead reaction within 1e-3 and touchdown within 0.5 % of the length,
+ * hold from k = 1e5 on. */
+static void laid_line_error_should_shrink_as_the_seabed_stiffens(void **state)
+{
+    (void)state;
+    mf_catenary_laid ref;
+    assert_int_equal(mf_catenary_laid_solve(150, 100, 1e7, 120, 50, &ref), 0);
+    double TF = hypot(ref.H, ref.VF);
+    grade_centre gc = {ref.LB, 0.005};
+    int n;
+    double *nodes = graded_nodes(150, 2.0, 0.1, 1, &gc, &n);
+    char *list = yaml_list(nodes, n);
+    char *yaml = malloc(strlen(list) + 1024);
+    assert_non_null(yaml);
+    double last_tf = INFINITY, last_td = INFINITY;
+    print_message("        k   fairlead tension error   touchdown error (m)   (%d nodes)\n", n);
+    for (double k = 1e5; k <= 1e9 * 1.01; k *= 10) {
+        sprintf(yaml,
+                "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
+                "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
+                "seabed: {z: 0, stiffness: %g}\n"
+                "discretization: {nodes: %d, positions: %s}\n"
+                "analysis: {steps: 1}\n",
+                k, n, list);
+        mf_solver *s = solve_yaml(yaml);
+        const mf_step *st = &s->steps[s->nstep - 1];
+        double tf = hypot(st->reaction[1][0], st->reaction[1][2]);
+        double td[4];
+        assert_int_equal(touchdowns_in(s, ref.LB - 2.0, ref.LB + 2.0, 1e-4, td, 4), 1);
+        double e_tf = fabs(tf / TF - 1), e_td = fabs(td[0] - ref.LB);
+        print_message("%9.0e   %.3e                %.3e\n", k, e_tf, e_td);
+        assert_true(e_tf <= 1e-3);
+        assert_true(e_td <= 0.005 * 150);
+        /* Each tenfold stiffening: the tension's error at least 5 times smaller, the
+         * touchdown's at least twice (1/k and 1/sqrt(k) would give 10 and 3.2). */
+        assert_true(e_tf <= last_tf / 5);
+        assert_true(e_td <= last_td / 2);
+        assert_true(e_td <= 0.4 * 0.005 + 2.5 * sqrt(ref.H / k));
+        last_tf = e_tf;
+        last_td = e_td;
+        mf_solver_free(s);
+    }
+    free(yaml);
+    free(list);
+    free(nodes);
+}
+
+/* ---- stiff seabeds -------------------------------------------------------------------------- */
+
+static char *read_text(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    long len = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *buf = malloc((size_t)len + 1);
+    assert_non_null(buf);
+    assert_int_equal(fread(buf, 1, (size_t)len, f), (size_t)len);
+    buf[len] = '\0';
+    fclose(f);
+    return buf;
+}
+
+/* Stiff seabeds, 1e7 and 1e9 N/m/m under a line of 100 N/m and 1e9 under 1000 N/m (all four
+ * combinations pass; three keep the test short), on three examples: the snag
+ * (EI = 0, a hook lifted in a stage), the mooring line (EI = 2e4) and the pay-out (EI = 0, the
+ * length changing). Before the stiffness continuation (src/solver/solver.c) the snag failed from
+ * k = 1e7 on, the pay-out at 1e8 and the mooring line at 1e9: Newton overshoots into a stiff
+ * foundation where points touch down. Each run must converge and end at the analytic answer of
+ * its final geometry to the discretization's accuracy: the snag's hook force within 1 % (its
+ * uniform nodes do not resolve the kink at the hook), the pay-out's fairlead tension within
+ * 1e-3; the mooring line's within 1 % of the chain's (EI = 2e4 lowers it by 0.66 %), and the same
+ * to 1e-4 at both stiffnesses. */
+static void stiff_seabeds_should_converge_on_the_examples(void **state)
+{
+    (void)state;
+    static const char *examples[3] = {"examples/snag.yaml", "examples/mooring.yaml",
+                                      "examples/payout.yaml"};
+    for (int e = 0; e < 3; e++) {
+        char *text = read_text(mf_test_path(examples[e]));
+        for (int iw = 0; iw < 2; iw++) {
+            double soft = 0.0;
+            for (int ik = iw; ik < 2; ik++) {
+                double w = iw ? 1000 : 100, k = ik ? 1e9 : 1e7;
+                char set_k[64], set_w[64];
+                snprintf(set_k, sizeof set_k, "seabed.stiffness=%g", k);
+                snprintf(set_w, sizeof set_w, "rod.weight=%g", w);
+                const char *sets[3] = {set_k, set_w, "output.samples=2"};
+                mf_model *m = parse(text, 3, sets);
+                mf_solver *s = solve_model(m);
+                const mf_step *st = &s->steps[s->nstep - 1];
+                double got, want, tol;
+                mf_catenary_laid l;
+                if (e == 0) { /* the snag ends with the hook 10 m up */
+                    assert_int_equal(mf_catenary_laid_solve(101, w, 1e7, 100, 10, &l), 0);
+                    got = st->reaction[2][2];
+                    want = 2 * l.VF;
+                    tol = 0.01;
+                } else {
+                    double L = e == 1 ? 150 : 180, X = e == 1 ? 120 : 160;
+                    assert_int_equal(mf_catenary_laid_solve(L, w, 1e7, X, 50, &l), 0);
+                    got = hypot(st->reaction[1][0], st->reaction[1][2]);
+                    want = hypot(l.H, l.VF);
+                    tol = e == 1 ? 0.01 : 1e-3;
+                }
+                print_message("%-22s w = %4g, k = %.0e: %3d steps, %4d Newton iterations, "
+                              "%.2f N (analytic, EI = 0: %.2f N)\n",
+                              examples[e], w, k, s->nstep, s->total_iterations, got, want);
+                mf_assert_rel(got, want, tol, 1.0, examples[e]);
+                if (ik == 0) soft = got;
+                if (ik == 1 && iw == 0 && e == 1)
+                    mf_assert_rel(got, soft, 1e-4, 1.0, "k = 1e7 against 1e9");
+                mf_solver_free(s);
+                mf_model_free(m);
+            }
+        }
+        free(text);
+    }
+}
+
+/* ---- LRPIM and the finite element on a frictionless snag ------------------------------------ */
+
+/* A cable lying between anchors 200 m apart with 4 m of slack, hooked at mid-span, lifted from 3
+ * to 4 m in two steps and dragged 10 m sideways in five on a frictionless seabed (k = 1e7): at
+ * every step the seabed pushes only vertically, so the horizontal reactions balance exactly; the
+ * final state does not depend on the path, and is the laid catenary of each half in the vertical
+ * plane through its anchor and the hook (X = sqrt(100^2 + 10^2), Z = 4). Nodes graded toward the
+ * hook (0.5 mm) and the final touchdowns (1 cm), 388 nodes. The two methods agree on the final snag
+ * load within 1e-3 and each is within 1e-3 of the analytic load (measured: lrpim 1.9e-5 sideways
+ * and 1.1e-5 vertically, fem 4.4e-4 and 1.8e-4, 4.2e-4 apart; at 1 mm, fem's errors double: the
+ * kink at the hook costs the element more, an error of first order in the hook's spacing). */
+static void lrpim_and_fem_should_agree_on_a_frictionless_snag(void **state)
+{
+    (void)state;
+    double X = hypot(100, 10);
+    mf_catenary_laid l;
+    assert_int_equal(mf_catenary_laid_solve(102, 100, 1e7, X, 4, &l), 0);
+    double want[3] = {0, 2 * l.H * 10 / X, 2 * l.VF};
+    grade_centre gc[3] = {{102, 0.0005}, {l.LB, 0.01}, {204 - l.LB, 0.01}};
+    int n;
+    double *nodes = graded_nodes(204, 2.0, 0.1, 3, gc, &n);
+    char *list = yaml_list(nodes, n);
+    char *yaml = malloc(strlen(list) + 1024);
+    assert_non_null(yaml);
+    static const char *method[2] = {"lrpim", "fem"};
+    double load[2][3];
+    for (int k = 0; k < 2; k++) {
+        sprintf(yaml,
+                "rod: {length: 204, EI: 0, EA: 1.0e7, weight: 100}\n"
+                "ends: {start: {position: [-100, 0, 0]}, end: {position: [100, 0, 0]}}\n"
+                "attachments: [{s: 102, position: [0, 0, 3]}]\n"
+                "seabed: {z: 0, stiffness: 1.0e7}\n"
+                "discretization: {method: %s, nodes: %d, positions: %s}\n"
+                "analysis: {steps: 1}\n"
+                "stages:\n"
+                "  - {steps: 2, set: {attachments.0.position: [0, 0, 4]}}\n"
+                "  - {steps: 5, set: {attachments.0.position: [0, 10, 4]}}\n",
+                method[k], n, list);
+        mf_solver *s = solve_yaml(yaml);
+        assert_int_equal(s->nstep, 8);
+        double worst = 0.0;
+        for (int i = 0; i < s->nstep; i++) {
+            const mf_step *st = &s->steps[i];
+            double scale = fabs(st->reaction[2][2]);
+            for (int a = 0; a < 2; a++) {
+                double sum = 0.0;
+                for (int e = 0; e < st->nsupport; e++)
+                    sum += st->reaction[e][a];
+                worst = fmax(worst, fabs(sum) / scale);
+            }
+        }
+        const mf_step *st = &s->steps[s->nstep - 1];
+        for (int a = 0; a < 3; a++)
+            load[k][a] = st->reaction[2][a];
+        print_message("%-5s (%d nodes, %d Newton iterations): snag load [%.3e, %.5f, %.4f], "
+                      "analytic [0, %.5f, %.4f]; worst horizontal imbalance %.1e of the load\n",
+                      method[k], n, s->total_iterations, load[k][0], load[k][1], load[k][2],
+                      want[1], want[2], worst);
+        assert_true(worst <= 1e-8);
+        /* Symmetric about the hook: no load along the route. */
+        mf_assert_close(load[k][0], 0.0, 1e-3 * hypot(want[1], want[2]), "snag load along x");
+        mf_assert_rel(load[k][1], want[1], 1e-3, 1.0, "sideways snag load against the analytic");
+        mf_assert_rel(load[k][2], want[2], 1e-3, 1.0, "vertical snag load against the analytic");
+        mf_solver_free(s);
+    }
+    mf_assert_rel(load[1][1], load[0][1], 1e-3, 1.0, "fem against lrpim: sideways snag load");
+    mf_assert_rel(load[1][2], load[0][2], 1e-3, 1.0, "fem against lrpim: vertical snag load");
+    free(yaml);
+    free(list);
+    free(nodes);
+}
+
+/* examples/trawl.yaml (README: DNV-RP-F111's hooking case) is solved in about 6 s, too long for
+ * the suite: here it must read as the model the README describes; bench_snag times it on even
+ * nodes. */
+static void trawl_example_should_be_a_staged_3d_snag_with_friction(void **state)
+{
+    (void)state;
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    mf_model *m = mf_model_read(mf_test_path("examples/trawl.yaml"), 0, NULL, &err);
+    if (!m) {
+        print_error("%s: %s\n", err.where, err.message);
+        fail();
+    }
+    assert_int_equal(m->nattach, 1);
+    assert_int_equal(m->nstage, 2);
+    assert_true(m->seabed.present && m->seabed.friction == 0.6);
+    assert_false(mf_model_is_planar(m));
+    mf_assert_close(m->attach[0].s, m->rod.length / 2, 0.0, "hooked at mid-span");
+    mf_model_free(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(lift_table_should_be_reproduced_by_the_analytic_catenaries),
+        cmocka_unit_test(midpoint_lift_should_match_the_analytic_table_on_graded_nodes),
+        cmocka_unit_test(laid_line_error_should_shrink_as_the_seabed_stiffens),
+        cmocka_unit_test(stiff_seabeds_should_converge_on_the_examples),
+        cmocka_unit_test(lrpim_and_fem_should_agree_on_a_frictionless_snag),
+        cmocka_unit_test(trawl_example_should_be_a_staged_3d_snag_with_friction),
+    };
+    /* MF_TEST_FILTER=midpoint* runs only the tests matching it. */
+    if (getenv("MF_TEST_FILTER")) cmocka_set_test_filter(getenv("MF_TEST_FILTER"));
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
