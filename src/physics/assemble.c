@@ -103,6 +103,24 @@ static void local_flush(const mf_problem *p, const local_tangent *L, mf_band *J)
     }
 }
 
+double mf_seabed_reaction(const mf_problem *p, double z, double *contact)
+{
+    /* Penalty k * pen, its kink rounded over the band delta (C1): k pen^2 / (2 delta) below it,
+     * k (pen - delta/2) beyond, so that Newton sees a continuous stiffness as points touch down
+     * or lift off. */
+    double pen = p->m->seabed.z - z, delta = p->seabed_band, k = p->seabed_k;
+    if (!p->m->seabed.present || !(pen > 0)) {
+        *contact = 0.0;
+        return 0.0;
+    }
+    if (pen < delta) {
+        *contact = k * pen / delta;
+        return k * pen * pen / (2 * delta);
+    }
+    *contact = k;
+    return k * (pen - 0.5 * delta);
+}
+
 int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_band *J)
 {
     static _Thread_local local_tangent L;
@@ -113,7 +131,7 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
     if (d != 2 && d != 3) return MF_EINTERNAL; /* by construction; bounds the loops below */
     double EI = p->EI;
     int seabed = m->seabed.present;
-    double zb = m->seabed.z, kb = p->seabed_k; /* the stiffness in force */
+    double zb = m->seabed.z;
     memset(R, 0, sizeof(double) * (size_t)p->lay.ndof);
     if (J) mf_band_zero(J);
 
@@ -152,17 +170,7 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
         double dfric[3][3] = {{0.0}}; /* d(friction force)/dr */
         int friction = 0;
         if (seabed && r[zc] < zb) {
-            /* Penalty k * pen, its kink rounded over the band delta (C1): k pen^2 / (2 delta)
-             * below it, k (pen - delta/2) beyond, so that Newton sees a continuous stiffness as
-             * points touch down or lift off. */
-            double pen = zb - r[zc], delta = p->seabed_band, normal;
-            if (pen < delta) {
-                normal = kb * pen * pen / (2 * delta);
-                contact = kb * pen / delta;
-            } else {
-                normal = kb * (pen - 0.5 * delta);
-                contact = kb;
-            }
+            double normal = mf_seabed_reaction(p, r[zc], &contact);
             qv[zc] += normal;
             /* Coulomb friction against the slip u since the last converged step, regularized:
              * f = -mu N u / sqrt(|u|^2 + eps^2) (docs: the seabed model). */

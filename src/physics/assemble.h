@@ -19,6 +19,10 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
 void mf_apply_ends(const mf_problem *p, const double *U, double *R, mf_band *J,
                    double (*reaction)[3]);
 
+/* The seabed's normal reaction per unit length at level z (0 above the seabed), and its
+ * stiffness -d(reaction)/dz into *contact: the penalty k pen with its kink rounded (C1). */
+double mf_seabed_reaction(const mf_problem *p, double z, double *contact);
+
 /* Field values at a point: r, r', r'', r''' (component space) and λ. */
 typedef struct {
     double r[4][3];

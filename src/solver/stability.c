@@ -7,6 +7,7 @@
  * scaled to a unit diagonal, shifted by SHIFT (rounding of neutral modes is not instability) and
  * factored by banded Cholesky (dpbtrf); the smallest eigenvalue comes from inverse iteration. */
 #include "solver/stability.h"
+#include "physics/assemble.h"
 
 #include <lapacke.h>
 #include <math.h>
@@ -30,15 +31,6 @@ static double *at(sym_band *A, int i, int j)
         j = t;
     }
     return &A->ab[(size_t)(A->kd + i - j) + (size_t)j * (size_t)A->ld];
-}
-
-/* The seabed's contact stiffness -dq_z/dz at level z (assemble.c's rounded penalty). */
-static double contact_stiffness(const mf_problem *p, double z)
-{
-    const mf_model *m = p->m;
-    if (!m->seabed.present || !(z < m->seabed.z)) return 0.0;
-    double pen = m->seabed.z - z, delta = p->seabed_band, k = m->seabed.stiffness;
-    return pen < delta ? k * pen / delta : k;
 }
 
 /* Half-bandwidth of the trial-trial coupling. */
@@ -101,7 +93,8 @@ static int assemble_hessian(const mf_problem *p, const double *U, sym_band *A)
         for (int c = 0; c < d; c++)
             tv[c] = r1[c] / nu;
         double stretch = dg > 0 ? 2.0 * nu2 / dg : penalty;
-        double contact = contact_stiffness(p, r[zc] + ref[zc]);
+        double contact;
+        mf_seabed_reaction(p, r[zc] + ref[zc], &contact);
         double w = q->w;
         for (int a = 0; a < q->ntrial; a++) {
             int ra = p->lay.vec_dof[slot[a]];
