@@ -206,8 +206,30 @@ def _array(pointer, n):
     return pointer[:n]
 
 
-class Model:
+class _Handle:
+    """A library handle, freed by close() (or `with`, or when garbage): _destroy names the
+    library function that frees it."""
+    _destroy = None
+
+    def close(self):
+        if self._h:
+            getattr(_lib, self._destroy)(self._h)
+            self._h = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):
+        if getattr(self, "_h", None):
+            self.close()
+
+
+class Model(_Handle):
     """A model file's text, the overrides applied to it, and the validated model they give."""
+    _destroy = "mf_model_destroy"
 
     def __init__(self, handle):
         self._h = handle
@@ -259,24 +281,11 @@ class Model:
         solver.solve(progress)
         return solver
 
-    def close(self):
-        if self._h:
-            _lib.mf_model_destroy(self._h)
-            self._h = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-    def __del__(self):
-        if getattr(self, "_h", None):
-            self.close()
 
 
-class Solver:
+class Solver(_Handle):
     """A discretized model (its own copy of it), solved once, and every converged step."""
+    _destroy = "mf_solver_destroy"
 
     def __init__(self, model):
         err = _Error()
@@ -407,17 +416,3 @@ class Solver:
             raise Error(err)
         return json.loads(_taken_string(address))
 
-    def close(self):
-        if self._h:
-            _lib.mf_solver_destroy(self._h)
-            self._h = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-    def __del__(self):
-        if getattr(self, "_h", None):
-            self.close()
