@@ -518,7 +518,7 @@ static int advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double
     double *Usave = malloc(sizeof(double) * (size_t)n);
     if (!Usave) return MF_ENOMEM;
     double full = tau1 - tau0, done = tau0, inc = full, resid = 0.0, lf = 1.0;
-    int total_it = 0, cutbacks = 0, rc = MF_OK, successes = 0;
+    int total_it = 0, cutbacks = 0, rc = MF_OK, successes = 0, need = 2, grew = 0;
     char why[384] = "";
     while (done < tau1 - 1e-14) {
         double tau = done + inc > tau1 ? tau1 : done + inc;
@@ -561,15 +561,22 @@ static int advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double
         if (rc == MF_OK) {
             done = tau;
             if (s->progress) s->progress(s->progress_ctx, pa->stage, step, nsteps, it, resid, 1);
-            /* After a cut-back, two quick converged sub-steps in a row double the increment
-             * again: a hard passage does not leave the rest of the step in its smallest pieces. */
-            if (inc < full && it <= QUICK_NEWTON && ++successes == 2) {
+            /* After a cut-back, `need` quick converged sub-steps in a row double the increment
+             * again: a hard passage does not leave the rest of the step in its smallest pieces.
+             * Each grown increment that fails doubles `need`, so that where the largest
+             * increment that converges stays put, the attempts to exceed it thin out
+             * (h, h, 2h failing, h, h, ... cost more than they saved: soak fault 06). */
+            grew = 0;
+            if (inc < full && it <= QUICK_NEWTON && ++successes >= need) {
                 inc = fmin(2 * inc, full);
                 successes = 0;
+                grew = 1;
             }
             if (it > QUICK_NEWTON) successes = 0;
             continue;
         }
+        if (grew && need < (1 << 20)) need *= 2;
+        grew = 0;
         successes = 0;
         memcpy(s->U, Usave, sizeof(double) * (size_t)n);
         cutbacks++;
