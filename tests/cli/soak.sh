@@ -39,4 +39,16 @@ if [ "$rc" -eq 0 ]; then ok; else
     cat "$f" >&2
   done
 fi
+
+# Each fault the soak found stays fixed: its reproducer ends as its header's "Expect: exit N"
+# says (the slow ones, marked "Expect: slow", run in the release build only).
+for f in "$SRC"/tests/soak/faults/*.yaml; do
+  want=$(sed -n 's/^# Expect: exit \([0-9]\).*/\1/p' "$f")
+  if [ -z "$want" ]; then
+    grep -q '^# Expect: slow' "$f" && continue
+    bad "$(basename "$f"): no '# Expect: exit N' line"
+    continue
+  fi
+  expect_exit "$want" timeout $((per_model * 3)) "$MFROD" solve "$f" -o "$TMP/fault" --quiet
+done
 finish

@@ -10,6 +10,7 @@
 # and the contract. Same model with `nodes: 6` instead of positions: exit 0.
 # Status: fixed in fa66121 (the graded nodes scale with the length; mf_model_scale_positions):
 #   exit 0 at 65378b2.
+# Expect: exit 0 (converged: the graded nodes scale with the length)
 title: pay-out with graded nodes
 rod: {length: 100, EI: 0, EA: 1.0e7, weight: 100}
 ends:

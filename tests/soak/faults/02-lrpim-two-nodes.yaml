@@ -14,6 +14,7 @@
 #   (02-lrpim-two-nodes.yaml:21:25: error: discretization.nodes must be >= 3 for lrpim with
 #   discretization.polynomial = 4 (got 2): its Hermite interpolation needs 2 x nodes >= polynomial + 1).
 #   The README's key table states the rule.
+# Expect: exit 1 (refused at discretization.nodes with the rule)
 rod: {length: 100, EI: 0, EA: 1.0e7, weight: 100}
 ends:
   start: {position: [0, 0, 0]}

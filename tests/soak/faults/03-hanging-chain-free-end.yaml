@@ -15,6 +15,7 @@
 # (lambda(s) = lf1 * (w (L - s) + |F_end|) along the hanging line) would remove the zero pivots.
 # Seen in the soak campaign as most of the `riser` models' exit 2 (singular tangent).
 # Status: fixed in e2cf80d (straight() sets lambda from the dead loads beyond each point): exit 0.
+# Expect: exit 0 (converged)
 rod: {length: 100, EI: 0, EA: 1.0e7, weight: 100}
 ends:
   start: {position: [0, 0, 0]}

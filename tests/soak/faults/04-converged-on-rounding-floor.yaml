@@ -19,6 +19,7 @@
 # Status: fixed in fa66121 (the floor exits need a residual below 1e-6): exit 2, "the residual
 #   stalled at 0.0952, above the tolerance, with corrections at rounding level: the node spacing
 #   is too fine for double precision".
+# Expect: exit 2 (the residual stalled: honest failure)
 rod: {length: 100, EI: 100000, EA: 1.0e7, weight: 100}
 ends:
   start: {position: [0, 0, 0]}

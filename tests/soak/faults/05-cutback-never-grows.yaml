@@ -14,6 +14,7 @@
 # (From the soak campaign: seed campaign3, model 414.)
 # Status: partly fixed in fa66121 (two quick sub-steps double the increment): 11,831 iterations
 #   at 65378b2 (was 15,637), but stage 3 now thrashes, 67-154 cut-backs a step: see 06.
+# Expect: exit 0 (converged, some 11,600 Newton iterations)
 rod:
   length: 0.2268495607056341
   EI: 0.0

@@ -16,6 +16,7 @@
 # seabed by 1.1 m, pays out 10.6 m and moves the anchor 4 m down, below the seabed.
 # Status: improved in a24afc5 (regrowth backs off after each failed growth): 28,993 iterations,
 # 31 s; still over the soak's 20 s limit, so model 216 of the CI seed stays listed as known.
+# Expect: slow (converges in some 29,000 Newton iterations, 31 s; not run by soak.sh)
 rod:
   length: 36.14734055669888
   EI: 1142.867358627551
