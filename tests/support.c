@@ -47,17 +47,23 @@ double mf_test_uniform(double a, double b)
     return a + (b - a) * u;
 }
 
-mf_solver *mf_test_solve(const char *yaml)
+mf_model *mf_test_model(const char *yaml, int nset, const char *const *sets)
 {
     mf_error err;
     memset(&err, 0, sizeof err);
-    mf_model *m = mf_model_parse(yaml, strlen(yaml), "test.yaml", 0, NULL, &err);
+    mf_model *m = mf_model_parse(yaml, strlen(yaml), "test.yaml", nset, sets, &err);
     if (!m) {
         print_error("model: %s: %s\n", err.where, err.message);
         fail();
     }
+    return m;
+}
+
+mf_solver *mf_test_solve_model(const mf_model *m)
+{
+    mf_error err;
+    memset(&err, 0, sizeof err);
     mf_solver *s = mf_solver_alloc(m, &err);
-    mf_model_free(m);
     if (!s) {
         print_error("solver: %s\n", err.message);
         fail();
@@ -68,5 +74,13 @@ mf_solver *mf_test_solve(const char *yaml)
         mf_solver_free(s);
         fail();
     }
+    return s;
+}
+
+mf_solver *mf_test_solve(const char *yaml)
+{
+    mf_model *m = mf_test_model(yaml, 0, NULL);
+    mf_solver *s = mf_test_solve_model(m);
+    mf_model_free(m);
     return s;
 }

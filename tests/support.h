@@ -8,6 +8,9 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "model/model.h"
+#include "solver/solver.h"
+
 /* Fails the test unless |got - want| <= tol; prints both with what. */
 void mf_assert_close(double got, double want, double tol, const char *what);
 /* Fails the test unless |got - want| <= tol * max(|want|, floor). */
@@ -22,7 +25,10 @@ double mf_test_uniform(double a, double b);
 
 /* Reads a model from YAML text (named "test.yaml") and solves it; the test fails unless every
  * step converged. The caller frees the solver (mf_solver_free). */
-struct mf_solver;
-struct mf_solver *mf_test_solve(const char *yaml);
+mf_solver *mf_test_solve(const char *yaml);
+/* The same in parts: the model of YAML text with nset --set overrides (the test fails unless it
+ * reads), and a solver of a model, solved (the test fails unless every step converged). */
+mf_model *mf_test_model(const char *yaml, int nset, const char *const *sets);
+mf_solver *mf_test_solve_model(const mf_model *m);
 
 #endif

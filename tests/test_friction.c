@@ -14,18 +14,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static mf_model *model_of(const char *yaml, int nset, const char *const *sets)
-{
-    mf_error err;
-    memset(&err, 0, sizeof err);
-    mf_model *m = mf_model_parse(yaml, strlen(yaml), "test.yaml", nset, sets, &err);
-    if (!m) {
-        print_error("model: %s: %s\n", err.where, err.message);
-        fail();
-    }
-    return m;
-}
-
 static void friction_tangent_should_match_finite_differences(void **state)
 {
     (void)state;
@@ -34,7 +22,7 @@ static void friction_tangent_should_match_finite_differences(void **state)
                        "seabed: {z: 0.05, stiffness: 1e4, friction: 0.4}\n"
                        "discretization: {nodes: 7}\n";
     mf_error err;
-    mf_model *m = model_of(yaml, 0, NULL);
+    mf_model *m = mf_test_model(yaml, 0, NULL);
     mf_solver *s = mf_solver_alloc(m, &err);
     assert_non_null(s);
     int n = s->p.lay.ndof;
@@ -92,7 +80,7 @@ static double drag(const char *friction, int lift_steps, int drag_steps, double 
     snprintf(set, sizeof set, "seabed.friction=%s", friction);
     const char *sets[1] = {set};
     mf_error err;
-    mf_model *m = model_of(yaml, 1, sets);
+    mf_model *m = mf_test_model(yaml, 1, sets);
     mf_solver *s = mf_solver_alloc(m, &err);
     mf_model_free(m);
     assert_non_null(s);

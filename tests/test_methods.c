@@ -21,33 +21,6 @@
 
 #define PI 3.14159265358979323846
 
-static mf_model *model_of(const char *yaml)
-{
-    mf_error err;
-    memset(&err, 0, sizeof err);
-    mf_model *m = mf_model_parse(yaml, strlen(yaml), "test.yaml", 0, NULL, &err);
-    if (!m) {
-        print_error("model: %s: %s\n", err.where, err.message);
-        fail();
-    }
-    return m;
-}
-
-static mf_solver *solve_text(const char *yaml)
-{
-    mf_error err;
-    memset(&err, 0, sizeof err);
-    mf_model *m = model_of(yaml);
-    mf_solver *s = mf_solver_alloc(m, &err);
-    mf_model_free(m);
-    assert_non_null(s);
-    if (mf_solver_run(s, &err) != MF_OK) {
-        print_error("run: %s %s\n", err.message, s->failure.reason);
-        fail();
-    }
-    return s;
-}
-
 static int equations_of(const char *yaml, const char *method)
 {
     mf_error err;
@@ -110,7 +83,7 @@ static mf_basis *rpim_basis(int irregular, double *nodes)
         k += snprintf(yaml + k, sizeof yaml - (size_t)k, "]");
     }
     snprintf(yaml + k, sizeof yaml - (size_t)k, "}\n");
-    mf_model *m = model_of(yaml);
+    mf_model *m = mf_test_model(yaml, 0, NULL);
     mf_error err;
     mf_basis *b = mf_basis_create(m, RN, nodes, &err);
     mf_model_free(m);
@@ -257,7 +230,7 @@ static void every_method_should_pass_the_patch_test_of_a_uniformly_stretched_rod
                      "discretization: {method: %s, nodes: 9}\n"
                      "analysis: {steps: 2, initial: straight}\n",
                      t[0], t[1], t[2], 50 * t[0], 50 * t[1], 50 * t[2], methods[k]);
-            mf_solver *s = solve_text(yaml);
+            mf_solver *s = mf_test_solve(yaml);
             const mf_step *st = &s->steps[s->nstep - 1];
             const mf_fields *f = &st->nodes;
             double nu = 1.0 + 50.0 / 1000.0;
@@ -291,7 +264,7 @@ static void every_method_should_pass_the_patch_test_of_a_uniformly_stretched_rod
 static void check_tangent(const char *yaml, int symmetric)
 {
     mf_error err;
-    mf_model *m = model_of(yaml);
+    mf_model *m = mf_test_model(yaml, 0, NULL);
     mf_solver *s = mf_solver_alloc(m, &err);
     assert_non_null(s);
     int n = s->p.lay.ndof;
@@ -378,7 +351,7 @@ static void fem_should_match_the_cantilever_and_the_catenary(void **state)
     (void)state;
     mf_elastica_cantilever ref;
     mf_elastica_cantilever_solve(10, &ref);
-    mf_solver *s = solve_text("rod: {length: 1, EI: 1, EA: .inf}\n"
+    mf_solver *s = mf_test_solve("rod: {length: 1, EI: 1, EA: .inf}\n"
                               "ends: {start: {position: [0, 0, 0], tangent: [1, 0, 0]},\n"
                               "       end: {force: [0, 0, -10]}}\n"
                               "discretization: {method: fem, nodes: 21}\n");
@@ -390,7 +363,7 @@ static void fem_should_match_the_cantilever_and_the_catenary(void **state)
 
     mf_catenary c;
     mf_catenary_solve(100, 100, 1e7, MF_LAW_HOOKE, 80, 0, &c);
-    s = solve_text("rod: {length: 100, EI: 0, EA: 1e7, weight: 100}\n"
+    s = mf_test_solve("rod: {length: 100, EI: 0, EA: 1e7, weight: 100}\n"
                    "ends: {start: {position: [0, 0, 0]}, end: {position: [80, 0, 0]}}\n"
                    "discretization: {method: fem, nodes: 41}\n"
                    "analysis: {steps: 1}\n");
@@ -415,7 +388,7 @@ static double pinned_shortening_error(const char *method, double ratio, int node
              "analysis: {steps: 20, tolerance: 1e-13}\n"
              "stages: [{steps: 1, set: {point_loads.0.force: [0, 0, 0]}}]\n",
              -ratio * PI * PI, 0.01 * PI * PI, method, nodes);
-    mf_solver *s = solve_text(yaml);
+    mf_solver *s = mf_test_solve(yaml);
     const mf_fields *f = &s->steps[s->nstep - 1].nodes;
     mf_elastica_pinned ref;
     mf_elastica_pinned_solve(ratio, &ref);
@@ -461,7 +434,7 @@ static void rpim_should_match_the_cantilever_in_the_plane_and_out_of_it(void **s
                  "       end: {force: [0, %.17g, %.17g]}}\n"
                  "discretization: {method: rpim, nodes: 21}\n",
                  fy, fz);
-        mf_solver *s = solve_text(yaml);
+        mf_solver *s = mf_test_solve(yaml);
         assert_int_equal(s->p.d, g ? 3 : 2);
         const mf_step *st = &s->steps[s->nstep - 1];
         const mf_fields *f = &st->nodes;
@@ -491,7 +464,7 @@ static double catenary_tension_error(const char *method, double EA, int nodes, d
              "discretization: {method: %s, nodes: %d}\n"
              "analysis: {steps: 2, tolerance: 1e-13}\n",
              EA, method, nodes);
-    mf_solver *s = solve_text(yaml);
+    mf_solver *s = mf_test_solve(yaml);
     mf_catenary c;
     mf_catenary_solve(100, 100, EA, MF_LAW_HOOKE, 80, 0, &c);
     double Tmax = hypot(c.H, c.Va), worst = 0.0, x, z, T;
@@ -540,7 +513,7 @@ static void rpim_tension_should_converge_on_the_catenary(void **state)
 static void rpim_should_follow_stages_and_pay_out_onto_the_catenary(void **state)
 {
     (void)state;
-    mf_solver *s = solve_text("rod: {length: 100, EI: 0, EA: 1.0e7, weight: 100}\n"
+    mf_solver *s = mf_test_solve("rod: {length: 100, EI: 0, EA: 1.0e7, weight: 100}\n"
                               "ends: {start: {position: [0, 0, 0]}, end: {position: [80, 0, 0]}}\n"
                               "discretization: {method: rpim, nodes: 41}\n"
                               "analysis: {steps: 1}\n"
@@ -575,7 +548,7 @@ static void rpim_should_match_the_laid_catenary_on_a_seabed(void **state)
 {
     (void)state;
     mf_solver *s =
-        solve_text("rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
+        mf_test_solve("rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
                    "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
                    "seabed: {z: 0, stiffness: 1.0e7}\n"
                    "discretization: {method: rpim, nodes: 121}\n"

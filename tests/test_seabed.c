@@ -66,43 +66,6 @@ static char *yaml_list(const double *s, int n)
     return buf;
 }
 
-static mf_model *parse(const char *yaml, int nset, const char *const *sets)
-{
-    mf_error err;
-    memset(&err, 0, sizeof err);
-    mf_model *m = mf_model_parse(yaml, strlen(yaml), "test.yaml", nset, sets, &err);
-    if (!m) {
-        print_error("model: %s: %s\n", err.where, err.message);
-        fail();
-    }
-    return m;
-}
-
-/* Solves the model; the test fails unless every step converged. */
-static mf_solver *solve_model(const mf_model *m)
-{
-    mf_error err;
-    memset(&err, 0, sizeof err);
-    mf_solver *s = mf_solver_alloc(m, &err);
-    if (!s) {
-        print_error("solver: %s\n", err.message);
-        fail();
-    }
-    if (mf_solver_run(s, &err) != MF_OK) {
-        print_error("run: %s %s\n", err.message, s->failure.reason);
-        fail();
-    }
-    return s;
-}
-
-static mf_solver *solve_yaml(const char *yaml)
-{
-    mf_model *m = parse(yaml, 0, NULL);
-    mf_solver *s = solve_model(m);
-    mf_model_free(m);
-    return s;
-}
-
 /* The touchdowns of the converged state within [a, b], located on a grid of spacing ds on the
  * solution (the trial field itself, not the output samples): count, arc lengths into td. */
 static int touchdowns_in(mf_solver *s, double a, double b, double ds, double *td, int max)
@@ -245,7 +208,7 @@ static void midpoint_lift_should_match_the_analytic_table_on_graded_nodes(void *
                 "discretization: {nodes: %d, positions: %s}\n"
                 "analysis: {steps: 1}\n",
                 h, k, n, list);
-        mf_solver *s = solve_yaml(yaml);
+        mf_solver *s = mf_test_solve(yaml);
         const mf_step *st = &s->steps[s->nstep - 1];
         double H = st->reaction[1][0], hook = st->reaction[2][2];
         char what[64];
@@ -317,7 +280,7 @@ static void laid_line_error_should_shrink_as_the_seabed_stiffens(void **state)
                 "discretization: {nodes: %d, positions: %s}\n"
                 "analysis: {steps: 1}\n",
                 k, n, list);
-        mf_solver *s = solve_yaml(yaml);
+        mf_solver *s = mf_test_solve(yaml);
         const mf_step *st = &s->steps[s->nstep - 1];
         double tf = hypot(st->reaction[1][0], st->reaction[1][2]);
         double td[4];
@@ -382,8 +345,8 @@ static void stiff_seabeds_should_converge_on_the_examples(void **state)
                 snprintf(set_k, sizeof set_k, "seabed.stiffness=%g", k);
                 snprintf(set_w, sizeof set_w, "rod.weight=%g", w);
                 const char *sets[3] = {set_k, set_w, "output.samples=2"};
-                mf_model *m = parse(text, 3, sets);
-                mf_solver *s = solve_model(m);
+                mf_model *m = mf_test_model(text, 3, sets);
+                mf_solver *s = mf_test_solve_model(m);
                 const mf_step *st = &s->steps[s->nstep - 1];
                 double got, want, tol;
                 mf_catenary_laid l;
@@ -452,7 +415,7 @@ static void lrpim_and_fem_should_agree_on_a_frictionless_snag(void **state)
                 "  - {steps: 2, set: {attachments.0.position: [0, 0, 4]}}\n"
                 "  - {steps: 5, set: {attachments.0.position: [0, 10, 4]}}\n",
                 method[k], n, list);
-        mf_solver *s = solve_yaml(yaml);
+        mf_solver *s = mf_test_solve(yaml);
         assert_int_equal(s->nstep, 8);
         double worst = 0.0;
         for (int i = 0; i < s->nstep; i++) {
