@@ -447,6 +447,9 @@ static void classify_failure(mf_solver *s, const mf_path *pa, double done)
 {
     double lf;
     mf_error ignore;
+    /* Before the first sub-step converged, the state is the starting shape, not an equilibrium:
+     * nothing to say. */
+    if (pa->stage == 0 && !(done > 0.0)) return;
     /* A stage that changes the length rebuilt the node set for the failed attempt: the state
      * at done is not the current node set's (left unclassified). */
     for (int k = 0; pa->stage > 0 && k < pa->st->nset; k++)
