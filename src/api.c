@@ -97,24 +97,24 @@ void mf_free(void *p)
 }
 
 /* Text written by a writer into a new string, through a memory stream. NULL out of memory or
- * when the writer fails (code in *rc). */
-static char *written_text(int (*write)(const void *obj, FILE *f), const void *obj, int *rc)
+ * when the writer fails, with e completed at place. */
+static char *written_text(int (*write)(const void *obj, FILE *f), const void *obj, mf_error *e,
+                         const char *place)
 {
     char *text = NULL;
     size_t length = 0;
     FILE *f = open_memstream(&text, &length);
     if (!f) {
-        *rc = MF_ENOMEM;
+        complete(e, MF_ENOMEM, place);
         return NULL;
     }
     int failed = write(obj, f) != 0;
     if (fclose(f) != 0) failed = 1;
     if (failed || !text) {
+        complete(e, failed && text ? MF_EINTERNAL : MF_ENOMEM, place);
         free(text);
-        *rc = failed && text ? MF_EINTERNAL : MF_ENOMEM;
         return NULL;
     }
-    *rc = MF_OK;
     return text;
 }
 
@@ -266,10 +266,7 @@ char *mf_model_yaml(const mf_model_handle *h, mf_error *err)
         BAD_ARGUMENT(e, "the model is NULL");
         return NULL;
     }
-    int rc = MF_OK;
-    char *text = written_text(write_model_yaml, h->m, &rc);
-    if (!text) complete(e, rc, h->name);
-    return text;
+    return written_text(write_model_yaml, h->m, e, h->name);
 }
 
 void mf_model_destroy(mf_model_handle *h)
@@ -566,10 +563,7 @@ char *mf_solver_json(const mf_solver_handle *h, mf_error *err)
         BAD_ARGUMENT(e, "nothing is solved yet: call mf_solver_solve first");
         return NULL;
     }
-    int rc = MF_OK;
-    char *text = written_text(write_result_json, h->s, &rc);
-    if (!text) complete(e, rc, source_of(h));
-    return text;
+    return written_text(write_result_json, h->s, e, source_of(h));
 }
 
 void mf_solver_destroy(mf_solver_handle *h)

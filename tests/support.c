@@ -2,10 +2,12 @@
 #include "support.h"
 
 #include "model/model.h"
+#include "physics/assemble.h"
 #include "solver/solver.h"
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 void mf_assert_close(double got, double want, double tol, const char *what)
@@ -83,4 +85,37 @@ mf_solver *mf_test_solve(const char *yaml)
     mf_solver *s = mf_test_solve_model(m);
     mf_model_free(m);
     return s;
+}
+
+int mf_test_tangent_against_differences(mf_solver *s, double lf, int ends, double h_abs,
+                                        double h_rel, double tol, const char *what)
+{
+    int n = s->p.lay.ndof, nonzero = 0;
+    double *R1 = malloc(sizeof(double) * (size_t)n), *R2 = malloc(sizeof(double) * (size_t)n);
+    assert_non_null(R1);
+    assert_non_null(R2);
+    for (int j = 0; j < n; j++) {
+        double u = s->U[j], h = h_abs + h_rel * fabs(u), cmax = 0.0;
+        s->U[j] = u + h;
+        mf_assemble(&s->p, s->U, lf, R1, NULL);
+        if (ends) mf_apply_ends(&s->p, s->U, R1, NULL, NULL);
+        s->U[j] = u - h;
+        mf_assemble(&s->p, s->U, lf, R2, NULL);
+        if (ends) mf_apply_ends(&s->p, s->U, R2, NULL, NULL);
+        s->U[j] = u;
+        for (int i = 0; i < n; i++)
+            cmax = fmax(cmax, fabs(R1[i] - R2[i]) / (2 * h));
+        for (int i = 0; i < n; i++) {
+            double fd = (R1[i] - R2[i]) / (2 * h);
+            int in = i - j <= s->J.kl && j - i <= s->J.ku;
+            double an = in ? *mf_band_at(&s->J, i, j) : 0.0;
+            char where[160];
+            snprintf(where, sizeof where, "%s row %d column %d", what, i, j);
+            mf_assert_close(an, fd, tol * (cmax + 1e-12), where);
+            if (an != 0.0) nonzero++;
+        }
+    }
+    free(R1);
+    free(R2);
+    return nonzero;
 }

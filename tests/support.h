@@ -31,4 +31,11 @@ mf_solver *mf_test_solve(const char *yaml);
 mf_model *mf_test_model(const char *yaml, int nset, const char *const *sets);
 mf_solver *mf_test_solve_model(const mf_model *m);
 
+/* The solver's band s->J, assembled at s->U and load factor lf (with the end conditions when
+ * ends), against central differences of the residual, entry by entry: within tol of the column's
+ * largest difference. The step of unknown u is h_abs + h_rel |u|. Returns the number of nonzero
+ * analytic entries compared. */
+int mf_test_tangent_against_differences(mf_solver *s, double lf, int ends, double h_abs,
+                                        double h_rel, double tol, const char *what);
+
 #endif

@@ -31,32 +31,10 @@ static void friction_tangent_should_match_finite_differences(void **state)
     mf_test_seed(3);
     for (int i = 0; i < n; i++)
         s->U[i] += 0.02 * mf_test_uniform(-1, 1);
-    double *R1 = malloc(sizeof(double) * (size_t)n), *R2 = malloc(sizeof(double) * (size_t)n);
     assert_int_equal(mf_assemble(&s->p, s->U, 1.0, s->R, &s->J), MF_OK);
-    int contact_rows = 0;
-    for (int j = 0; j < n; j++) {
-        double u = s->U[j], h = 1e-7, cmax = 0.0;
-        s->U[j] = u + h;
-        mf_assemble(&s->p, s->U, 1.0, R1, NULL);
-        s->U[j] = u - h;
-        mf_assemble(&s->p, s->U, 1.0, R2, NULL);
-        s->U[j] = u;
-        for (int i = 0; i < n; i++)
-            cmax = fmax(cmax, fabs(R1[i] - R2[i]) / (2 * h));
-        for (int i = 0; i < n; i++) {
-            double fd = (R1[i] - R2[i]) / (2 * h);
-            int in = i - j <= s->J.kl && j - i <= s->J.ku;
-            double an = in ? *mf_band_at(&s->J, i, j) : 0.0;
-            char what[64];
-            snprintf(what, sizeof what, "friction tangent row %d column %d", i, j);
-            /* Central differences of a smooth (regularized) law: O(h^2) and rounding. */
-            mf_assert_close(an, fd, 1e-5 * (cmax + 1e-12), what);
-            if (fabs(an) > 0) contact_rows++;
-        }
-    }
-    assert_true(contact_rows > 0);
-    free(R1);
-    free(R2);
+    /* Central differences of a smooth (regularized) law: O(h^2) and rounding. */
+    int nonzero = mf_test_tangent_against_differences(s, 1.0, 0, 1e-7, 0.0, 1e-5, "friction tangent");
+    assert_true(nonzero > 0);
     mf_solver_free(s);
     mf_model_free(m);
 }

@@ -271,31 +271,13 @@ static void check_tangent(const char *yaml, int symmetric)
     mf_test_seed(7);
     for (int i = 0; i < n; i++)
         s->U[i] += 0.01 * mf_test_uniform(-1, 1) * (1 + fabs(s->U[i]));
-    double *R1 = malloc(sizeof(double) * (size_t)n), *R2 = malloc(sizeof(double) * (size_t)n);
     for (int ends = 0; ends <= 1; ends++) {
         assert_int_equal(mf_assemble(&s->p, s->U, 0.7, s->R, &s->J), MF_OK);
         if (ends) mf_apply_ends(&s->p, s->U, s->R, &s->J, NULL);
-        for (int j = 0; j < n; j++) {
-            double u = s->U[j], h = 1e-6 * (1 + fabs(u)), cmax = 0.0;
-            s->U[j] = u + h;
-            mf_assemble(&s->p, s->U, 0.7, R1, NULL);
-            if (ends) mf_apply_ends(&s->p, s->U, R1, NULL, NULL);
-            s->U[j] = u - h;
-            mf_assemble(&s->p, s->U, 0.7, R2, NULL);
-            if (ends) mf_apply_ends(&s->p, s->U, R2, NULL, NULL);
-            s->U[j] = u;
-            for (int i = 0; i < n; i++)
-                cmax = fmax(cmax, fabs(R1[i] - R2[i]) / (2 * h));
-            for (int i = 0; i < n; i++) {
-                double fd = (R1[i] - R2[i]) / (2 * h);
-                int in = i - j <= s->J.kl && j - i <= s->J.ku;
-                double an = in ? *mf_band_at(&s->J, i, j) : 0.0;
-                char what[80];
-                snprintf(what, sizeof what, "%s tangent (%s) row %d column %d", s->p.basis->name,
-                         ends ? "with end conditions" : "raw", i, j);
-                mf_assert_close(an, fd, 1e-6 * (cmax + 1e-12), what);
-            }
-        }
+        char what[80];
+        snprintf(what, sizeof what, "%s tangent (%s)", s->p.basis->name,
+                 ends ? "with end conditions" : "raw");
+        mf_test_tangent_against_differences(s, 0.7, ends, 1e-6, 1e-6, 1e-6, what);
         if (!ends && symmetric)
             for (int j = 0; j < n; j++)
                 for (int i = j + 1; i < n && i - j <= s->J.kl && i - j <= s->J.ku; i++) {
@@ -303,8 +285,6 @@ static void check_tangent(const char *yaml, int symmetric)
                     mf_assert_close(a, b, 1e-10 * (fabs(a) + fabs(b) + 1e-12), "symmetry");
                 }
     }
-    free(R1);
-    free(R2);
     mf_solver_free(s);
     mf_model_free(m);
 }

@@ -245,8 +245,7 @@ done:
 /* ---- numbers as text --------------------------------------------------------------------------
  */
 
-/* strtod and printf follow LC_NUMERIC; the model file's decimal point is always '.'. */
-static char locale_point(void)
+char mf_locale_point(void)
 {
     const struct lconv *lc = localeconv();
     if (lc && lc->decimal_point && lc->decimal_point[0]) return lc->decimal_point[0];
@@ -257,7 +256,7 @@ static double read_back(const char *text)
 {
     char buf[64];
     snprintf(buf, sizeof buf, "%s", text);
-    char point = locale_point();
+    char point = mf_locale_point();
     for (char *c = buf; *c; c++)
         if (*c == '.') *c = point;
     return strtod(buf, NULL);
@@ -274,7 +273,7 @@ static void format_number(char *buf, size_t size, double v)
         snprintf(buf, size, v > 0 ? ".inf" : "-.inf");
         return;
     }
-    char point = locale_point();
+    char point = mf_locale_point();
     for (int digits = 15; digits <= 17; digits++) {
         snprintf(buf, size, "%.*g", digits, v);
         if (point != '.')

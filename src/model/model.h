@@ -156,6 +156,10 @@ double *mf_model_numeric(mf_model *m, const char *path, int *count);
  * grading, every discretization.positions entry scaled with the length, the last one exactly L. */
 void mf_model_scale_positions(mf_model *m, double L_old);
 
+/* The decimal point of LC_NUMERIC, which strtod and printf follow; a model file's is always '.'
+ * (the reader and writer translate). */
+char mf_locale_point(void);
+
 /* Validates a model after a change (stage step): the same rules as reading, without locations. */
 int mf_model_validate(const mf_model *m, mf_error *err);
 

@@ -6,7 +6,6 @@
 #include <libfyaml.h>
 
 #include <errno.h>
-#include <locale.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdbool.h>
@@ -568,13 +567,6 @@ static const char *describe(struct fy_node *n, char *buf, size_t size)
     return buf;
 }
 
-/* libfyaml hands over text as written; strtod follows LC_NUMERIC, the file always uses '.'. */
-static char locale_point(void)
-{
-    const struct lconv *lc = localeconv();
-    if (lc && lc->decimal_point && lc->decimal_point[0]) return lc->decimal_point[0];
-    return '.';
-}
 
 static int is_digit(char c)
 {
@@ -615,7 +607,7 @@ static int parse_number(const char *s, size_t len, double *value)
             p++;
     }
     if (*p) return -1;
-    char point = locale_point();
+    char point = mf_locale_point(); /* libfyaml hands over the text as written */
     if (point != '.')
         for (char *c = buf; *c; c++)
             if (*c == '.') *c = point;
