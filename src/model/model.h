@@ -35,7 +35,18 @@ typedef struct {
     double tangent[3]; /* clamped tangent direction (unit vector after validation) */
     double force[3];   /* force applied on the rod at the end, in its free directions */
     mf_loc loc;        /* of the end's mapping */
+    /* A line of a system (README "Systems"): the end attached to a named point, or to a named
+     * body at `offset` in the body's axes. mf_model_derive resolves the name into attach_index
+     * and fills position (the point's, or the body's pose applied to the offset) with fixed xyz,
+     * so that the line is a valid one-line model held where it is attached. */
+    char *point, *body; /* NULL when not attached */
+    double offset[3];
+    int has_offset;
+    int attach_kind;  /* MF_ATTACH_* */
+    int attach_index; /* into the system's points or bodies; -1 when held */
 } mf_end;
+
+enum { MF_ATTACH_HELD = 0, MF_ATTACH_POINT, MF_ATTACH_BODY };
 
 typedef struct {
     double s;        /* unstretched arc length of the point, in [0, L] */
@@ -174,7 +185,52 @@ typedef struct {
     int vtk;          /* output.vtk: MF_VTK_BINARY (appended, raw) or MF_VTK_ASCII */
 } mf_output;
 
+/* Systems (README "Systems"): a model with `lines` instead of `rod`. */
+
+/* A named point: fixed (an anchor) in its held translations, free in the others (its position is
+ * solved for: a buoy, a clump, a bridle junction). */
 typedef struct {
+    char *name;
+    double position[3]; /* where it is held, or where a free point starts */
+    unsigned fixed;     /* MF_FIX_* bits; default none */
+    double mass, volume; /* a free point's: force (rho V - m) g along z (0 when not given) */
+    double force[3];     /* applied force besides (default 0) */
+    int has_mass, has_volume;
+    double weight_force[3]; /* force[] + (rho V - m) g along z (mf_model_derive) */
+    mf_loc loc;
+} mf_sys_point;
+
+/* A body's six degrees of freedom: x, y, z, roll, pitch, yaw (rad; the rotation is
+ * Rz(yaw) Ry(pitch) Rx(roll), as MoorDyn and MoorPy), held ones as bits. */
+enum {
+    MF_DOF_X = 1,
+    MF_DOF_Y = 2,
+    MF_DOF_Z = 4,
+    MF_DOF_ROLL = 8,
+    MF_DOF_PITCH = 16,
+    MF_DOF_YAW = 32,
+    MF_DOF_ALL = 63
+};
+
+typedef struct {
+    char *name;
+    double position[6]; /* the start, or where it is held */
+    unsigned fixed;     /* MF_DOF_* bits; default none */
+    double force[6];    /* applied force and moment (about the body's origin, global axes) */
+    double stiffness[6][6]; /* hydrostatic: a restoring force -K (q - position) */
+    int has_stiffness;
+    mf_loc loc;
+} mf_sys_body;
+
+/* The rotation of a body with angles (roll, pitch, yaw), and with dR != NULL its derivatives
+ * dR[k] = dR/d(angle k) (model/bodies.c). */
+void mf_body_rotation(const double angles[3], double R[3][3], double dR[3][3][3]);
+/* The global position of a point at `offset` in the axes of a body at pose q. */
+void mf_body_point(const double q[6], const double offset[3], double out[3]);
+
+typedef struct mf_model mf_model;
+
+struct mf_model {
     char *source; /* the model file's name, for diagnostics */
     char *title;  /* may be NULL */
     struct {
@@ -204,7 +260,20 @@ typedef struct {
     mf_stage *stage;
     mf_output output;
     int units; /* MF_UNITS_*: what the plots' axes say (SI: m, N; or "consistent units") */
-} mf_model;
+    /* A system (nline > 0): its points, bodies and lines. Each line is a whole one-line model
+     * (its own rod, ends, point loads, attachments, seabed, discretization) with the system's
+     * environment and analysis copied in by mf_model_derive; its ends attached to a point or a
+     * body are held where they are attached. A line's own name is `name`. */
+    char *name;
+    int nsyspoint;
+    mf_sys_point *syspoint; /* [nsyspoint] */
+    int nbody;
+    mf_sys_body *body; /* [nbody] */
+    int nline;
+    mf_model *line; /* [nline] */
+    int force_3d;   /* a line of a system: solved in 3D even when it lies in a vertical plane
+                       (its ends move out of it); not a key */
+};
 
 /* Fills what follows from the keys: the segments' properties (given, from the line-type table,
  * or defaults), rod.length of a segmented line, the force of a clump or buoy. Idempotent; called
