@@ -6,7 +6,7 @@
 #include <math.h>
 #include <string.h>
 
-static void matmul(const double A[3][3], const double B[3][3], double C[3][3])
+static void matmul(double A[3][3], double B[3][3], double C[3][3])
 {
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) {
