@@ -19,6 +19,7 @@ static int vec_has_y(const double v[3])
 int mf_model_is_planar(const mf_model *m)
 {
     const mf_end *ends[2] = {&m->start, &m->end};
+    if (m->force_3d) return 0; /* a line of a system: its ends move out of any plane */
     for (int e = 0; e < 2; e++) {
         if (ends[e]->has_position && vec_has_y(ends[e]->position)) return 0;
         if (ends[e]->has_tangent && vec_has_y(ends[e]->tangent)) return 0;

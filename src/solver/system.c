@@ -1,0 +1,430 @@
+/* The system solver (system.h): the lines' solvers, the coordinates of the points and bodies,
+ * and the stepper of the system's load steps and stages. The outer Newton, its tangent and the
+ * stiffness matrices are system_newton.c's. */
+#include "solver/newton.h"
+#include "solver/record.h"
+#include "solver/system_impl.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MIN_MOVE (1.0 / 64.0) /* smallest piece of an attachment's move a line is cut to */
+
+/* ---- the lines ------------------------------------------------------------------------------
+ */
+
+void mf_system_end_position(const mf_system *y, int l, int e, double r[3])
+{
+    const mf_end *end = e == 0 ? &y->base->line[l].start : &y->base->line[l].end;
+    if (end->attach_kind == MF_ATTACH_POINT) {
+        memcpy(r, y->q + 3 * end->attach_index, 3 * sizeof(double));
+    } else if (end->attach_kind == MF_ATTACH_BODY) {
+        mf_body_point(y->q + 3 * y->npt + 6 * end->attach_index, end->offset, r);
+    } else {
+        memcpy(r, end->position, 3 * sizeof(double));
+    }
+}
+
+/* Holds line l's ends at r (model axes; the line is 3D, so its components are the axes). */
+static void set_targets(mf_solver *s, double r[2][3])
+{
+    for (int e = 0; e < 2; e++)
+        for (int c = 0; c < s->p.d; c++)
+            s->p.end[e].target[c] = r[e][s->p.axis[c]] - s->p.origin[c];
+}
+
+/* Where line solver s holds its ends now, model axes. */
+static void line_targets(const mf_solver *s, double r[2][3])
+{
+    memset(r, 0, 6 * sizeof(double));
+    for (int e = 0; e < 2; e++)
+        for (int c = 0; c < s->p.d; c++)
+            r[e][s->p.axis[c]] = s->p.end[e].target[c] + s->p.origin[c];
+}
+
+void mf_system_hold_lines(mf_system *y)
+{
+    for (int l = 0; l < y->nline; l++) {
+        double r[2][3];
+        for (int e = 0; e < 2; e++)
+            mf_system_end_position(y, l, e, r[e]);
+        set_targets(y->line[l], r);
+    }
+}
+
+/* Moves line l's held ends from `from` to `to` and re-balances it: the whole move, else in
+ * halves down to MIN_MOVE. MF_OK with the line at `to`, else MF_ENOCONVERGE with the line back
+ * where it was (its state and targets), why filled. */
+static int line_move(mf_system *y, int l, double from[2][3], double to[2][3],
+                     int *iterations, char *why, size_t whylen)
+{
+    mf_solver *s = y->line[l];
+    int n = s->p.lay.ndof;
+    double *U0 = y->Uback[l];
+    memcpy(U0, s->U, sizeof(double) * (size_t)n);
+    double done = 0.0, inc = 1.0;
+    double r[2][3];
+    while (done < 1.0 - 1e-14) {
+        double t = fmin(done + inc, 1.0);
+        for (int e = 0; e < 2; e++)
+            for (int c = 0; c < 3; c++)
+                r[e][c] = from[e][c] + t * (to[e][c] - from[e][c]);
+        set_targets(s, r);
+        double *Usave = s->nw->Usave;
+        memcpy(Usave, s->U, sizeof(double) * (size_t)n);
+        int it = 0;
+        double resid = 0.0;
+        int rc = mf_solver_newton(s, 1.0, &it, &resid, why, whylen);
+        *iterations += it;
+        if (rc == MF_OK) {
+            done = t;
+            continue;
+        }
+        memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+        inc *= 0.5;
+        if (inc < MIN_MOVE) {
+            memcpy(s->U, U0, sizeof(double) * (size_t)n);
+            set_targets(s, from);
+            return MF_ENOCONVERGE;
+        }
+    }
+    return MF_OK;
+}
+
+int mf_system_lines_move(mf_system *y, const double *q_new, int *iterations, char *why,
+                         size_t whylen, int *failed_line)
+{
+    double (*from)[2][3] = malloc(sizeof *from * (size_t)y->nline);
+    if (!from) return MF_ENOMEM;
+    for (int l = 0; l < y->nline; l++)
+        line_targets(y->line[l], from[l]);
+    memcpy(y->qsave, y->q, sizeof(double) * (size_t)y->nq);
+    if (q_new != y->q) memcpy(y->q, q_new, sizeof(double) * (size_t)y->nq);
+    int rc = MF_OK, moved = 0;
+    for (int l = 0; l < y->nline && rc == MF_OK; l++) {
+        double to[2][3];
+        for (int e = 0; e < 2; e++)
+            mf_system_end_position(y, l, e, to[e]);
+        rc = line_move(y, l, from[l], to, iterations, why, whylen);
+        if (rc != MF_OK)
+            *failed_line = l;
+        else
+            moved = l + 1;
+    }
+    if (rc != MF_OK) {
+        /* Every line back where it was: the ones already moved, from their backups. */
+        for (int k = 0; k < moved; k++) {
+            mf_solver *s = y->line[k];
+            memcpy(s->U, y->Uback[k], sizeof(double) * (size_t)s->p.lay.ndof);
+            set_targets(s, from[k]);
+        }
+        memcpy(y->q, y->qsave, sizeof(double) * (size_t)y->nq);
+    }
+    free(from);
+    return rc;
+}
+
+/* ---- allocation -------------------------------------------------------------------------------
+ */
+
+static int setup_coordinates(mf_system *y, mf_error *err)
+{
+    const mf_model *m = y->base;
+    y->npt = m->nsyspoint;
+    y->nbody = m->nbody;
+    y->nq = 3 * y->npt + 6 * y->nbody;
+    int nq = y->nq > 0 ? y->nq : 1;
+    y->q = calloc((size_t)nq, sizeof(double));
+    y->qsave = calloc((size_t)nq, sizeof(double));
+    y->qstep = calloc((size_t)nq, sizeof(double));
+    y->qref = calloc((size_t)nq, sizeof(double));
+    y->free_ = calloc((size_t)nq, 1);
+    y->free_index = calloc((size_t)nq, sizeof(int));
+    y->A = calloc((size_t)nq * (size_t)nq, sizeof(double));
+    y->G = calloc((size_t)nq, sizeof(double));
+    y->applied = calloc((size_t)nq, sizeof(double));
+    y->scale = calloc((size_t)nq, sizeof(double));
+    y->work = calloc((size_t)(4 * nq * nq + 8 * nq), sizeof(double));
+    y->ipiv = calloc((size_t)nq, sizeof(int));
+    if (!y->q || !y->qsave || !y->qstep || !y->qref || !y->free_ || !y->free_index || !y->A || !y->G ||
+        !y->applied || !y->scale || !y->work || !y->ipiv)
+        return mf_error_set(err, MF_ENOMEM, "out of memory");
+    for (int i = 0; i < y->npt; i++) {
+        const mf_sys_point *pt = &m->syspoint[i];
+        for (int c = 0; c < 3; c++) {
+            y->q[3 * i + c] = pt->position[c];
+            y->free_[3 * i + c] = !(pt->fixed & (1u << c));
+        }
+    }
+    for (int b = 0; b < y->nbody; b++) {
+        const mf_sys_body *bd = &m->body[b];
+        for (int k = 0; k < 6; k++) {
+            y->q[3 * y->npt + 6 * b + k] = bd->position[k];
+            y->free_[3 * y->npt + 6 * b + k] = !(bd->fixed & (1u << k));
+        }
+    }
+    memcpy(y->qref, y->q, sizeof(double) * (size_t)y->nq);
+    y->nfree = 0;
+    for (int i = 0; i < y->nq; i++)
+        if (y->free_[i]) y->free_index[y->nfree++] = i;
+    return MF_OK;
+}
+
+mf_system *mf_system_alloc(const mf_model *m, mf_error *err)
+{
+    if (!m || m->nline < 1) {
+        mf_error_set(err, MF_EINPUT, "a system needs at least one line");
+        return NULL;
+    }
+    for (int k = 0; k < m->nstage; k++)
+        for (int j = 0; j < m->stage[k].nset; j++) {
+            const char *path = m->stage[k].set[j].path;
+            if (strncmp(path, "points.", 7) != 0 && strncmp(path, "bodies.", 7) != 0) {
+                mf_error_set(err, MF_EINPUT,
+                             "stages.%d.set: %s: a system's stage moves points and bodies "
+                             "(their positions and forces); moving a line's own keys in a "
+                             "system is not available yet",
+                             k, path);
+                return NULL;
+            }
+        }
+    mf_system *y = calloc(1, sizeof *y);
+    if (!y) {
+        mf_error_set(err, MF_ENOMEM, "out of memory");
+        return NULL;
+    }
+    y->converged = 1;
+    y->base = y->m = mf_model_copy(m);
+    int rc = y->base ? MF_OK : mf_error_set(err, MF_ENOMEM, "out of memory");
+    if (rc == MF_OK) rc = setup_coordinates(y, err);
+    y->nline = m->nline;
+    if (rc == MF_OK) {
+        y->line = calloc((size_t)y->nline, sizeof *y->line);
+        y->Uback = calloc((size_t)y->nline, sizeof *y->Uback);
+        y->Ustep = calloc((size_t)y->nline, sizeof *y->Ustep);
+        y->lineK = calloc((size_t)y->nline, sizeof *y->lineK);
+        y->endf = calloc((size_t)y->nline, sizeof *y->endf);
+        if (!y->line || !y->Uback || !y->Ustep || !y->lineK || !y->endf)
+            rc = mf_error_set(err, MF_ENOMEM, "out of memory");
+    }
+    for (int l = 0; l < y->nline && rc == MF_OK; l++) {
+        /* The line as a one-line model: held where it is attached, in 3D, its own final
+         * stability left to the system's check. */
+        mf_model *lm = mf_model_copy(&y->base->line[l]);
+        if (!lm) {
+            rc = mf_error_set(err, MF_ENOMEM, "out of memory");
+            break;
+        }
+        lm->force_3d = 1;
+        lm->analysis.allow_unstable = 1;
+        lm->nstage = 0;
+        mf_error lerr = {0};
+        y->line[l] = mf_solver_alloc(lm, &lerr);
+        mf_model_free(lm);
+        if (!y->line[l]) {
+            rc = mf_error_set(err, lerr.code ? lerr.code : MF_EINPUT, "line %s: %s",
+                              m->line[l].name ? m->line[l].name : "?", lerr.message);
+            break;
+        }
+        y->Uback[l] = malloc(sizeof(double) * (size_t)y->line[l]->p.lay.ndof);
+        y->Ustep[l] = malloc(sizeof(double) * (size_t)y->line[l]->p.lay.ndof);
+        if (!y->Uback[l] || !y->Ustep[l]) rc = mf_error_set(err, MF_ENOMEM, "out of memory");
+    }
+    if (rc != MF_OK) {
+        mf_system_free(y);
+        return NULL;
+    }
+    return y;
+}
+
+static void steps_free(mf_system *y)
+{
+    for (int k = 0; k < y->cstep; k++) {
+        free(y->steps[k].q);
+        free(y->steps[k].force);
+        free(y->steps[k].stiffness);
+        free(y->steps[k].end_force);
+    }
+    free(y->steps);
+    y->steps = NULL;
+    y->nstep = y->cstep = 0;
+}
+
+void mf_system_free(mf_system *y)
+{
+    if (!y) return;
+    for (int l = 0; l < y->nline; l++) {
+        if (y->line) mf_solver_free(y->line[l]);
+        if (y->Uback) free(y->Uback[l]);
+        if (y->Ustep) free(y->Ustep[l]);
+    }
+    free(y->Ustep);
+    free(y->line);
+    free(y->Uback);
+    free(y->lineK);
+    free(y->endf);
+    steps_free(y);
+    free(y->q);
+    free(y->qsave);
+    free(y->qstep);
+    free(y->qref);
+    free(y->free_);
+    free(y->free_index);
+    free(y->A);
+    free(y->G);
+    free(y->applied);
+    free(y->scale);
+    free(y->work);
+    free(y->ipiv);
+    if (y->m != y->base && y->m != y->stage_start) mf_model_free(y->m);
+    if (y->stage_start != y->base) mf_model_free(y->stage_start);
+    mf_model_free(y->base);
+    free(y);
+}
+
+/* ---- the record -------------------------------------------------------------------------------
+ */
+
+static int record(mf_system *y, int stage, int step, double lf, double tau, int its, int line_its,
+                  double resid)
+{
+    if (y->nstep == y->cstep) {
+        int c = y->cstep ? 2 * y->cstep : 8;
+        mf_sys_step *st = realloc(y->steps, sizeof *st * (size_t)c);
+        if (!st) return MF_ENOMEM;
+        memset(st + y->cstep, 0, sizeof *st * (size_t)(c - y->cstep));
+        y->steps = st;
+        y->cstep = c;
+    }
+    mf_sys_step *st = &y->steps[y->nstep];
+    size_t nq = (size_t)(y->nq > 0 ? y->nq : 1), nk = (size_t)(9 * y->npt + 36 * y->nbody + 1);
+    if (!st->q) st->q = malloc(sizeof(double) * nq);
+    if (!st->force) st->force = malloc(sizeof(double) * nq);
+    if (!st->stiffness) st->stiffness = malloc(sizeof(double) * nk);
+    if (!st->end_force) st->end_force = malloc(sizeof *st->end_force * (size_t)y->nline);
+    if (!st->q || !st->force || !st->stiffness || !st->end_force) return MF_ENOMEM;
+    st->stage = stage;
+    st->step = step;
+    st->load_factor = lf;
+    st->stage_parameter = tau;
+    st->iterations = its;
+    st->line_iterations = line_its;
+    st->residual = resid;
+    memcpy(st->q, y->q, sizeof(double) * (size_t)y->nq);
+    memcpy(st->end_force, y->endf, sizeof *st->end_force * (size_t)y->nline);
+    int rc = mf_system_stiffness(y, st->force, st->stiffness, &st->lowest, &st->stable);
+    if (rc != MF_OK) return rc;
+    for (int l = 0; l < y->nline; l++) {
+        mf_solver *s = y->line[l];
+        /* The workspace's reactions at the line's state: mf_system_forces evaluated them. */
+        rc = mf_record_add(s, stage, step, 1.0, tau, 0, 0, s->nw->norm);
+        if (rc != MF_OK) return rc;
+        if (st->stable == 1 && mf_record_stable(s, s->nstep - 1) == 0) st->stable = 0;
+    }
+    y->nstep++;
+    return MF_OK;
+}
+
+/* ---- the stepper ------------------------------------------------------------------------------
+ */
+
+static void fail(mf_system *y, int stage, int step, double lf, const char *kind, const char *why)
+{
+    y->converged = 0;
+    y->failure.stage = stage;
+    y->failure.step = step;
+    y->failure.load_factor = lf;
+    y->failure.kind = kind;
+    snprintf(y->failure.reason, sizeof y->failure.reason, "%.500s", why);
+}
+
+/* One recorded step from the converged state at (lf0, tau0) to (lf1, tau1): the outer Newton,
+ * the increment halved on failure down to 1/1024 of the step. */
+static int advance(mf_system *y, int stage, int step, double lf0, double lf1, double tau0,
+                   double tau1, mf_error *err)
+{
+    double done = 0.0, inc = 1.0;
+    int its = 0, line_its = 0, rc = MF_OK;
+    double resid = 0.0;
+    char why[400] = "";
+    const char *kind = "diverged";
+    while (done < 1.0 - 1e-14) {
+        double t = fmin(done + inc, 1.0);
+        double lf = lf0 + t * (lf1 - lf0), tau = tau0 + t * (tau1 - tau0);
+        rc = mf_system_apply(y, stage, tau, err);
+        if (rc != MF_OK) return rc;
+        memcpy(y->qstep, y->q, sizeof(double) * (size_t)y->nq);
+        for (int l = 0; l < y->nline; l++)
+            memcpy(y->Ustep[l], y->line[l]->U, sizeof(double) * (size_t)y->line[l]->p.lay.ndof);
+        int it = 0;
+        rc = mf_system_newton(y, lf, &it, &line_its, &resid, why, sizeof why, &kind);
+        its += it;
+        y->total_iterations += it;
+        if (rc == MF_OK) {
+            done = t;
+            if (y->progress) y->progress(y->progress_ctx, stage, step, 0, it, resid, 1);
+            continue;
+        }
+        if (rc != MF_ENOCONVERGE) return rc;
+        /* Back to the last converged state, and a smaller increment. */
+        for (int l = 0; l < y->nline; l++) {
+            mf_solver *s = y->line[l];
+            memcpy(s->U, y->Ustep[l], sizeof(double) * (size_t)s->p.lay.ndof);
+        }
+        memcpy(y->q, y->qstep, sizeof(double) * (size_t)y->nq);
+        mf_system_hold_lines(y);
+        inc *= 0.5;
+        if (inc < 1.0 / 1024.0) {
+            char message[512];
+            snprintf(message, sizeof message, "%s; the increment was cut down to %.3g of a step",
+                     why, 2 * inc);
+            fail(y, stage, step, lf0 + done * (lf1 - lf0), kind, message);
+            return MF_ENOCONVERGE;
+        }
+    }
+    return record(y, stage, step, lf1, tau1, its, line_its, resid);
+}
+
+int mf_system_run(mf_system *y, mf_error *err)
+{
+    int rc = MF_OK;
+    /* Each line balanced under its own loads where it is attached; the record of those steps
+     * is not the system's. */
+    for (int l = 0; l < y->nline && rc == MF_OK; l++) {
+        mf_solver *s = y->line[l];
+        mf_error lerr = {0};
+        rc = mf_solver_steps(s, &lerr);
+        if (rc == MF_ENOCONVERGE) {
+            char message[600];
+            snprintf(message, sizeof message,
+                     "line %s does not balance at the points' and bodies' starting positions: "
+                     "%.500s",
+                     y->base->line[l].name ? y->base->line[l].name : "?", s->failure.reason);
+            fail(y, 0, 1, 0.0, s->failure.kind ? s->failure.kind : "diverged", message);
+            return MF_ENOCONVERGE;
+        }
+        if (rc != MF_OK) return mf_error_set(err, rc, "line %d: %s", l, lerr.message);
+        mf_record_clear(s);
+    }
+    int n = y->base->analysis.steps;
+    for (int k = 1; k <= n && rc == MF_OK; k++)
+        rc = advance(y, 0, k, (double)(k - 1) / n, (double)k / n, (double)(k - 1) / n,
+                     (double)k / n, err);
+    for (int g = 0; g < y->base->nstage && rc == MF_OK; g++) {
+        rc = mf_system_begin_stage(y, g + 1, err);
+        int ns = y->base->stage[g].steps;
+        for (int k = 1; k <= ns && rc == MF_OK; k++)
+            rc = advance(y, g + 1, k, 1.0, 1.0, (double)(k - 1) / ns, (double)k / ns, err);
+    }
+    if (rc == MF_OK && y->nstep > 0 && y->steps[y->nstep - 1].stable == 0 &&
+        !y->base->analysis.allow_unstable) {
+        const mf_sys_step *st = &y->steps[y->nstep - 1];
+        fail(y, st->stage, st->step, st->load_factor, "unstable_equilibrium",
+             "every step converged, but the last equilibrium is unstable (a line, or the "
+             "stiffness of the free points and bodies, is not positive definite)");
+        return MF_ENOCONVERGE;
+    }
+    return rc;
+}

@@ -1,0 +1,85 @@
+/* A mooring system (README "Systems"): lines joined at free points and bodies. Each line keeps
+ * its own solver (its band, its stepper's Newton) with its attached ends held where the points
+ * and bodies are; the points' and bodies' free coordinates are the unknowns of an outer Newton
+ * whose tangent is the lines' end stiffness, condensed exactly from their converged tangents
+ * (docs/systems.md). At convergence that tangent is the system's stiffness. */
+#ifndef MF_SYSTEM_H
+#define MF_SYSTEM_H
+
+#include "solver/solver.h"
+
+/* One converged step of the system. */
+typedef struct {
+    int stage, step;
+    double load_factor;     /* of the forces on points and bodies in stage 0; 1 after */
+    double stage_parameter; /* as a one-line step's */
+    int iterations;         /* outer Newton iterations */
+    int line_iterations;    /* the lines' Newton iterations within them */
+    double residual;        /* the largest force imbalance on a free coordinate over the scale */
+    int stable;             /* every line stable with its ends held, and the free coordinates'
+                               stiffness positive definite; -1 not known */
+    double lowest;          /* the lowest eigenvalue of the free coordinates' stiffness (its
+                               symmetric part), N/m or N m/rad; NAN without free coordinates */
+    double *q;              /* [nq]: points' x, y, z, then bodies' six coordinates */
+    double *force;          /* [nq]: the lines' total force on each point; force and moment
+                               (about its origin, global axes) on each body */
+    double *stiffness;      /* each point's 3x3 then each body's 6x6, row-major:
+                               -d(force)/d(its coordinates) with the other free coordinates
+                               re-balanced (condensed) */
+    double (*end_force)[2][3]; /* [nline]: the force each line exerts where its ends are held */
+} mf_sys_step;
+
+typedef struct mf_system {
+    mf_model *base; /* own copy of the system model */
+    mf_model *m;    /* the model in force (a stage's copy, or base) */
+    int nline;
+    mf_solver **line; /* [nline] */
+    int npt, nbody, nq;
+    double *q;         /* [nq] the coordinates now */
+    double *qref;      /* [nq] the bodies' hydrostatic reference (their given positions) */
+    unsigned char *free_; /* [nq] whether each coordinate is solved for */
+    int nfree;
+    int *free_index;      /* [nfree] */
+    double *A;            /* [nq * nq] the tangent dG/dq, row-major */
+    double *G;            /* [nq] the residual: force on each coordinate */
+    double (*lineK)[36];  /* [nline] each line's end stiffness, 6x6 */
+    double (*endf)[2][3]; /* [nline] each line's force on its two attachments */
+    double *applied;      /* [nq] the forces applied on each coordinate at full load: a point's
+                             force and weight, a body's force and moment */
+    double *scale;        /* [nq] each coordinate's force scale of the residual norm */
+    double *qsave, *qstep; /* [nq] before a trial move; at the last converged step */
+    double **Uback, **Ustep; /* [nline] each line's state before a trial move; at the last
+                                converged step */
+    mf_model *stage_start;   /* the model in force when the stage began (NULL in stage 0) */
+    double *work;         /* scratch */
+    int *ipiv;
+    int nstep, cstep;
+    mf_sys_step *steps;
+    int converged;
+    mf_failure failure;
+    mf_progress_fn progress;
+    void *progress_ctx;
+    int total_iterations;
+} mf_system;
+
+/* A system solver for model m (nline > 0; copied): each line solved at the given positions of
+ * the points and bodies. NULL with err filled when a line cannot be solved there, or the model
+ * asks for what systems do not do yet. */
+mf_system *mf_system_alloc(const mf_model *m, mf_error *err);
+void mf_system_free(mf_system *y);
+
+/* The static load steps (the forces on points and bodies raised in analysis.steps steps, the
+ * lines' own loads applied from the start), then every stage. MF_OK, MF_ENOCONVERGE (y->failure
+ * says where and why; the converged steps kept), or another negative code with err filled. */
+int mf_system_run(mf_system *y, mf_error *err);
+
+/* The stiffness of a line's two supports at its converged state: K (6x6, row-major, model axes)
+ * = d(force of support i on the rod)/d(position of support j) = -d(force of the rod on support
+ * i)/d(position j), i, j the start's then the end's x, y, z; zero rows and columns for components
+ * not held. Static condensation of the tangent: one band solve per held component. */
+int mf_solver_end_stiffness(mf_solver *s, double K[36], mf_error *err);
+
+/* Where line end e (0 start, 1 end) of line l is held now, model axes. */
+void mf_system_end_position(const mf_system *y, int l, int e, double r[3]);
+
+#endif

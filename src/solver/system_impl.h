@@ -1,0 +1,36 @@
+/* Private to the system solver (system.c, system_newton.c): the outer Newton and the moves of
+ * the lines it makes. */
+#ifndef MF_SYSTEM_IMPL_H
+#define MF_SYSTEM_IMPL_H
+
+#include "solver/system.h"
+
+#include <stddef.h>
+
+/* Moves the points and bodies to q_new (y->q may be it) and re-balances every line there:
+ * MF_OK, or MF_ENOCONVERGE with *failed_line, why, and every line and y->q back as they were. */
+int mf_system_lines_move(mf_system *y, const double *q_new, int *iterations, char *why,
+                         size_t whylen, int *failed_line);
+
+/* Holds every line's ends where y->q puts them, without solving (after a restore). */
+void mf_system_hold_lines(mf_system *y);
+
+/* Puts stage `stage` in force at tau (stage 0: nothing moves; the load factor is Newton's):
+ * the model in force, the held coordinates and the applied forces from it. */
+int mf_system_apply(mf_system *y, int stage, double tau, mf_error *err);
+
+/* Begins stage g (1-based): the model in force now is where its keys move from. */
+int mf_system_begin_stage(mf_system *y, int g, mf_error *err);
+
+/* The outer Newton at load factor lf from the current state: MF_OK, MF_ENOCONVERGE (why and
+ * *kind filled; the state is left wherever it got: the caller restores), or another code. */
+int mf_system_newton(mf_system *y, double lf, int *iterations, int *line_iterations,
+                     double *residual, char *why, size_t whylen, const char **kind);
+
+/* At a converged state: the lines' force on each coordinate (force), each point's 3x3 and each
+ * body's 6x6 condensed stiffness (stiffness), the lowest eigenvalue of the free coordinates'
+ * stiffness and whether it is positive definite (1, 0; -1 not known). */
+int mf_system_stiffness(mf_system *y, double *force, double *stiffness, double *lowest,
+                        int *stable);
+
+#endif

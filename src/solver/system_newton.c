@@ -1,0 +1,490 @@
+/* The system's outer Newton (system_impl.h): the force on every point and body coordinate from
+ * the lines attached to it, its exact tangent from the lines' condensed end stiffness and the
+ * bodies' kinematics, the damped Newton on the free coordinates, and, at convergence, the
+ * condensed stiffness of each point and body and the system's stability (docs/systems.md). */
+#include "solver/newton.h"
+#include "solver/system_impl.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- forces and tangent -----------------------------------------------------------------------
+ */
+
+/* Each line's force on its attachments (y->endf) at its state, and with K its end stiffness. */
+static int line_forces(mf_system *y, int with_K, char *why, size_t whylen)
+{
+    for (int l = 0; l < y->nline; l++) {
+        mf_solver *s = y->line[l];
+        if (mf_newton_evaluate(s->nw, &s->p, s->U, 1.0, NULL) != MF_OK) {
+            snprintf(why, whylen, "line %d: non-finite residual", l);
+            return MF_ENOCONVERGE;
+        }
+        for (int e = 0; e < 2; e++) {
+            for (int c = 0; c < 3; c++)
+                y->endf[l][e][c] = 0.0;
+            for (int c = 0; c < s->p.d; c++)
+                y->endf[l][e][s->p.axis[c]] = -s->nw->reaction[e][c];
+        }
+        if (!with_K) continue;
+        mf_error err = {0};
+        int rc = mf_solver_end_stiffness(s, y->lineK[l], &err);
+        if (rc != MF_OK) {
+            snprintf(why, whylen, "line %s: %s", y->base->line[l].name, err.message);
+            return rc == MF_ENOMEM ? rc : MF_ENOCONVERGE;
+        }
+    }
+    return MF_OK;
+}
+
+/* The coordinates an end of line l moves with: their first index, how many (3 a point, 6 a
+ * body; 0 held in space), and for a body its arm R o and the arm's derivatives dR/dθk o. */
+typedef struct {
+    int base, n;
+    double arm[3], darm[3][3]; /* darm[k]: d(arm)/d(angle k) */
+} attach_frame;
+
+static attach_frame frame_of(const mf_system *y, int l, int e)
+{
+    const mf_end *end = e == 0 ? &y->base->line[l].start : &y->base->line[l].end;
+    attach_frame f = {.base = -1, .n = 0};
+    if (end->attach_kind == MF_ATTACH_POINT) {
+        f.base = 3 * end->attach_index;
+        f.n = 3;
+    } else if (end->attach_kind == MF_ATTACH_BODY) {
+        f.base = 3 * y->npt + 6 * end->attach_index;
+        f.n = 6;
+        double R[3][3], dR[3][3][3];
+        mf_body_rotation(y->q + f.base + 3, R, dR);
+        for (int i = 0; i < 3; i++) {
+            f.arm[i] = 0.0;
+            for (int j = 0; j < 3; j++)
+                f.arm[i] += R[i][j] * end->offset[j];
+            for (int k = 0; k < 3; k++) {
+                f.darm[k][i] = 0.0;
+                for (int j = 0; j < 3; j++)
+                    f.darm[k][i] += dR[k][i][j] * end->offset[j];
+            }
+        }
+    }
+    return f;
+}
+
+static void cross(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* G = the lines' force on each coordinate, plus lf times the applied forces and the bodies'
+ * hydrostatic restoring force when `all`. */
+static void residual(mf_system *y, double lf, int all, double *G)
+{
+    memset(G, 0, sizeof(double) * (size_t)y->nq);
+    for (int l = 0; l < y->nline; l++)
+        for (int e = 0; e < 2; e++) {
+            attach_frame f = frame_of(y, l, e);
+            const double *fe = y->endf[l][e];
+            if (f.n == 0) continue;
+            for (int c = 0; c < 3; c++)
+                G[f.base + c] += fe[c];
+            if (f.n == 6) {
+                double m[3];
+                cross(f.arm, fe, m);
+                for (int c = 0; c < 3; c++)
+                    G[f.base + 3 + c] += m[c];
+            }
+        }
+    if (!all) return;
+    for (int i = 0; i < y->nq; i++)
+        G[i] += lf * y->applied[i];
+    for (int b = 0; b < y->nbody; b++) {
+        const mf_sys_body *bd = &y->m->body[b];
+        if (!bd->has_stiffness) continue;
+        int o = 3 * y->npt + 6 * b;
+        for (int i = 0; i < 6; i++)
+            for (int j = 0; j < 6; j++)
+                G[o + i] -= bd->stiffness[i][j] * (y->q[o + j] - y->qref[o + j]);
+    }
+}
+
+/* A = dG/dq (row-major nq x nq), the hydrostatic stiffness included when `all`. */
+static void tangent(mf_system *y, int all, double *A)
+{
+    int nq = y->nq;
+    memset(A, 0, sizeof(double) * (size_t)nq * (size_t)nq);
+    for (int l = 0; l < y->nline; l++) {
+        attach_frame fr[2] = {frame_of(y, l, 0), frame_of(y, l, 1)};
+        const double *K = y->lineK[l];
+        for (int e = 0; e < 2; e++) {
+            if (fr[e].n == 0) continue;
+            /* df_e/dq = -sum_e' K[e][e'] J_e', J_e' = [I | darm] on e''s coordinates. */
+            for (int e2 = 0; e2 < 2; e2++) {
+                if (fr[e2].n == 0) continue;
+                for (int col = 0; col < fr[e2].n; col++) {
+                    double Jc[3];
+                    for (int j = 0; j < 3; j++)
+                        Jc[j] = col < 3 ? (j == col) : fr[e2].darm[col - 3][j];
+                    double df[3];
+                    for (int i = 0; i < 3; i++) {
+                        df[i] = 0.0;
+                        for (int j = 0; j < 3; j++)
+                            df[i] -= K[6 * (3 * e + i) + 3 * e2 + j] * Jc[j];
+                    }
+                    int c = fr[e2].base + col;
+                    for (int i = 0; i < 3; i++)
+                        A[(size_t)(fr[e].base + i) * nq + c] += df[i];
+                    if (fr[e].n == 6) {
+                        double m[3];
+                        cross(fr[e].arm, df, m);
+                        for (int i = 0; i < 3; i++)
+                            A[(size_t)(fr[e].base + 3 + i) * nq + c] += m[i];
+                    }
+                }
+            }
+            if (fr[e].n == 6) /* d(arm x f)/dθk, the arm's part: darm_k x f */
+                for (int k = 0; k < 3; k++) {
+                    double m[3];
+                    cross(fr[e].darm[k], y->endf[l][e], m);
+                    for (int i = 0; i < 3; i++)
+                        A[(size_t)(fr[e].base + 3 + i) * nq + fr[e].base + 3 + k] += m[i];
+                }
+        }
+    }
+    if (!all) return;
+    for (int b = 0; b < y->nbody; b++) {
+        const mf_sys_body *bd = &y->m->body[b];
+        if (!bd->has_stiffness) continue;
+        int o = 3 * y->npt + 6 * b;
+        for (int i = 0; i < 6; i++)
+            for (int j = 0; j < 6; j++)
+                A[(size_t)(o + i) * nq + o + j] -= bd->stiffness[i][j];
+    }
+}
+
+/* The residual's force scale of each coordinate: the largest force in the system, times the
+ * longest arm of its body for a rotation. */
+static void set_scales(mf_system *y, double lf)
+{
+    double F = 0.0;
+    for (int l = 0; l < y->nline; l++)
+        for (int e = 0; e < 2; e++)
+            for (int c = 0; c < 3; c++)
+                F = fmax(F, fabs(y->endf[l][e][c]));
+    for (int i = 0; i < y->nq; i++)
+        F = fmax(F, fabs(lf * y->applied[i]));
+    if (!(F > 0.0)) F = 1.0;
+    for (int i = 0; i < y->nq; i++)
+        y->scale[i] = 1.0 / F;
+    for (int b = 0; b < y->nbody; b++) {
+        double arm = 0.0;
+        for (int l = 0; l < y->nline; l++)
+            for (int e = 0; e < 2; e++) {
+                const mf_end *end = e == 0 ? &y->base->line[l].start : &y->base->line[l].end;
+                if (end->attach_kind == MF_ATTACH_BODY && end->attach_index == b)
+                    arm = fmax(arm, sqrt(end->offset[0] * end->offset[0] +
+                                         end->offset[1] * end->offset[1] +
+                                         end->offset[2] * end->offset[2]));
+            }
+        if (!(arm > 0.0)) arm = 1.0;
+        for (int k = 3; k < 6; k++)
+            y->scale[3 * y->npt + 6 * b + k] = 1.0 / (F * arm);
+    }
+}
+
+static double free_norm(const mf_system *y, const double *G)
+{
+    double m = 0.0;
+    for (int k = 0; k < y->nfree; k++) {
+        int i = y->free_index[k];
+        double v = fabs(G[i] * y->scale[i]);
+        if (!(v <= m)) m = v;
+    }
+    return m;
+}
+
+/* Solves A_ff x = b (b overwritten) on the free coordinates. MF_OK or MF_ESINGULAR. */
+static int solve_free(mf_system *y, const double *A, double *b)
+{
+    int nf = y->nfree;
+    double *M = y->work;
+    for (int r = 0; r < nf; r++)
+        for (int c = 0; c < nf; c++)
+            M[(size_t)r * nf + c] = A[(size_t)y->free_index[r] * y->nq + y->free_index[c]];
+    lapack_int info = LAPACKE_dgesv(LAPACK_ROW_MAJOR, nf, 1, M, nf, y->ipiv, b, 1);
+    if (info != 0) return MF_ESINGULAR;
+    for (int i = 0; i < nf; i++)
+        if (!isfinite(b[i])) return MF_ESINGULAR;
+    return MF_OK;
+}
+
+/* "point buoy, z" or "body platform, yaw" for coordinate i. */
+static void describe(const mf_system *y, int i, char *buf, size_t len)
+{
+    static const char *const dof[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+    if (i < 3 * y->npt)
+        snprintf(buf, len, "point %s, %s", y->m->syspoint[i / 3].name, dof[i % 3]);
+    else {
+        int k = i - 3 * y->npt;
+        snprintf(buf, len, "body %s, %s", y->m->body[k / 6].name, dof[k % 6]);
+    }
+}
+
+/* ---- Newton ---------------------------------------------------------------------------------
+ */
+
+int mf_system_newton(mf_system *y, double lf, int *iterations, int *line_iterations,
+                     double *residual_out, char *why, size_t whylen, const char **kind)
+{
+    int maxit = y->m->analysis.max_iterations;
+    double tol = 10.0 * y->m->analysis.tolerance;
+    int failed = -1;
+    *iterations = 0;
+    *kind = "diverged";
+    /* The held coordinates may have moved (a stage): the lines follow first. */
+    int rc = mf_system_lines_move(y, y->q, line_iterations, why, whylen, &failed);
+    if (rc != MF_OK) return rc;
+    double *dq = y->work + (size_t)y->nq * y->nq, *qt = dq + y->nq;
+    for (int it = 0;; it++) {
+        rc = line_forces(y, 1, why, whylen);
+        if (rc != MF_OK) return rc;
+        if (it == 0) set_scales(y, lf);
+        residual(y, lf, 1, y->G);
+        double norm = free_norm(y, y->G);
+        *residual_out = norm;
+        if (norm <= tol) return MF_OK;
+        if (it >= maxit) {
+            snprintf(why, whylen,
+                     "the points and bodies did not balance in %d iterations (force residual "
+                     "%.3g of the system's force scale)",
+                     maxit, norm);
+            return MF_ENOCONVERGE;
+        }
+        tangent(y, 1, y->A);
+        for (int k = 0; k < y->nfree; k++)
+            dq[k] = -y->G[y->free_index[k]];
+        if (solve_free(y, y->A, dq) != MF_OK) {
+            char where[96] = "a free coordinate";
+            /* The coordinate whose diagonal of the tangent vanishes, when one does. */
+            for (int k = 0; k < y->nfree; k++) {
+                int i = y->free_index[k];
+                if (!(fabs(y->A[(size_t)i * y->nq + i]) > 0.0)) {
+                    describe(y, i, where, sizeof where);
+                    break;
+                }
+            }
+            snprintf(why, whylen,
+                     "the system's tangent is singular (%s): nothing holds a free point or body "
+                     "in some direction",
+                     where);
+            *kind = "singular_tangent";
+            return MF_ENOCONVERGE;
+        }
+        /* Damped: the whole correction, else halves, while the residual does not fall. */
+        int accepted = 0;
+        for (double alpha = 1.0; alpha >= 1.0 / 64.0 && !accepted; alpha *= 0.5) {
+            memcpy(qt, y->q, sizeof(double) * (size_t)y->nq);
+            for (int k = 0; k < y->nfree; k++)
+                qt[y->free_index[k]] += alpha * dq[k];
+            rc = mf_system_lines_move(y, qt, line_iterations, why, whylen, &failed);
+            if (rc == MF_ENOMEM) return rc;
+            if (rc != MF_OK) continue;
+            rc = line_forces(y, 0, why, whylen);
+            if (rc == MF_OK) {
+                residual(y, lf, 1, y->G);
+                double trial = free_norm(y, y->G);
+                if (trial < (1.0 - 1e-4 * alpha) * norm || trial <= tol) {
+                    accepted = 1;
+                    break;
+                }
+            }
+            /* Back: each line from its state before this move. */
+            for (int l = 0; l < y->nline; l++) {
+                mf_solver *s = y->line[l];
+                memcpy(s->U, y->Uback[l], sizeof(double) * (size_t)s->p.lay.ndof);
+            }
+            memcpy(y->q, y->qsave, sizeof(double) * (size_t)y->nq);
+            mf_system_hold_lines(y);
+        }
+        *iterations = it + 1;
+        if (!accepted) {
+            if (failed >= 0)
+                snprintf(why + strlen(why), whylen - strlen(why), " (line %s)",
+                         y->base->line[failed].name);
+            else
+                snprintf(why, whylen,
+                         "the line search found no correction that lowers the force residual "
+                         "(%.3g)",
+                         norm);
+            return MF_ENOCONVERGE;
+        }
+    }
+}
+
+/* ---- stiffness and stability ------------------------------------------------------------------
+ */
+
+/* Euler-angle rates to the angular velocity: the columns are the axes roll, pitch and yaw turn
+ * about, in global axes (Rz Ry ex, Rz ey, ez). */
+static void angle_axes(const double ang[3], double T[3][3])
+{
+    double cy = cos(ang[2]), sy = sin(ang[2]), cp = cos(ang[1]), sp = sin(ang[1]);
+    double ax[3][3] = {{cy * cp, sy * cp, -sp}, {-sy, cy, 0.0}, {0.0, 0.0, 1.0}};
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; i < 3; i++)
+            T[i][k] = ax[k][i];
+}
+
+int mf_system_stiffness(mf_system *y, double *force, double *stiffness, double *lowest,
+                        int *stable)
+{
+    char why[256];
+    int nq = y->nq, rc = line_forces(y, 1, why, sizeof why);
+    if (rc != MF_OK) return rc == MF_ENOMEM ? rc : MF_EINTERNAL;
+    residual(y, 0.0, 0, force);
+    /* B = -dG/dq with the hydrostatic stiffness; each thing's own block without it. */
+    double *B = y->A;
+    tangent(y, 1, B);
+    for (size_t i = 0; i < (size_t)nq * nq; i++)
+        B[i] = -B[i];
+    int at = 0;
+    double *Bo = y->work + 6 * (size_t)nq, *rhs = Bo + (size_t)nq * nq;
+    int *others = malloc(sizeof(int) * (size_t)(nq > 0 ? nq : 1));
+    if (!others) return MF_ENOMEM;
+    for (int t = 0; t < y->npt + y->nbody; t++) {
+        int base = t < y->npt ? 3 * t : 3 * y->npt + 6 * (t - y->npt), n = t < y->npt ? 3 : 6;
+        int no = 0;
+        for (int k = 0; k < y->nfree; k++)
+            if (y->free_index[k] < base || y->free_index[k] >= base + n)
+                others[no++] = y->free_index[k];
+        /* K_T = K_tt - B_to B_oo^-1 B_ot: the other free coordinates re-balanced. */
+        double *K = stiffness + at;
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++)
+                K[n * i + j] = B[(size_t)(base + i) * nq + base + j];
+        if (t >= y->npt && y->m->body[t - y->npt].has_stiffness)
+            for (int i = 0; i < 6; i++)
+                for (int j = 0; j < 6; j++)
+                    K[6 * i + j] -= y->m->body[t - y->npt].stiffness[i][j];
+        if (no > 0) {
+            for (int r = 0; r < no; r++) {
+                for (int c = 0; c < no; c++)
+                    Bo[(size_t)r * no + c] = B[(size_t)others[r] * nq + others[c]];
+                for (int j = 0; j < n; j++)
+                    rhs[(size_t)r * n + j] = B[(size_t)others[r] * nq + base + j];
+            }
+            lapack_int info = LAPACKE_dgesv(LAPACK_ROW_MAJOR, no, n, Bo, no, y->ipiv, rhs, n);
+            for (int i = 0; i < n; i++)
+                for (int j = 0; j < n; j++) {
+                    double v = 0.0;
+                    for (int r = 0; r < no; r++)
+                        v += B[(size_t)(base + i) * nq + others[r]] * rhs[(size_t)r * n + j];
+                    K[n * i + j] = info == 0 ? K[n * i + j] - v : NAN;
+                }
+        }
+        at += n * n;
+    }
+    free(others);
+    /* Stability: the energy's second variation in the free coordinates, D B with D turning a
+     * body's moment rows into the generalized forces of its angles; symmetric at an equilibrium
+     * of conservative forces (its symmetric part otherwise). */
+    int nf = y->nfree;
+    *lowest = NAN;
+    *stable = 1;
+    if (nf == 0) return MF_OK;
+    double *H = y->work, *ev = H + (size_t)nf * nf;
+    double *DB = y->work + (size_t)nf * nf + nf;
+    memcpy(DB, B, sizeof(double) * (size_t)nq * nq);
+    for (int b = 0; b < y->nbody; b++) {
+        int o = 3 * y->npt + 6 * b;
+        double T[3][3];
+        angle_axes(y->q + o + 3, T);
+        for (int col = 0; col < nq; col++) {
+            double v[3];
+            for (int k = 0; k < 3; k++) {
+                v[k] = 0.0;
+                for (int i = 0; i < 3; i++)
+                    v[k] += T[i][k] * B[(size_t)(o + 3 + i) * nq + col];
+            }
+            for (int k = 0; k < 3; k++)
+                DB[(size_t)(o + 3 + k) * nq + col] = v[k];
+        }
+    }
+    double dmax = 0.0;
+    for (int r = 0; r < nf; r++)
+        for (int c = 0; c < nf; c++) {
+            int i = y->free_index[r], j = y->free_index[c];
+            H[(size_t)r * nf + c] = 0.5 * (DB[(size_t)i * nq + j] + DB[(size_t)j * nq + i]);
+            if (r == c) dmax = fmax(dmax, fabs(H[(size_t)r * nf + c]));
+        }
+    lapack_int info = LAPACKE_dsyev(LAPACK_ROW_MAJOR, 'N', 'U', nf, H, nf, ev);
+    if (info != 0) {
+        *stable = -1;
+        return MF_OK;
+    }
+    *lowest = ev[0];
+    *stable = ev[0] > -1e-12 * dmax && ev[0] != 0.0;
+    return MF_OK;
+}
+
+/* ---- stages -----------------------------------------------------------------------------------
+ */
+
+/* The applied forces and held coordinates of the model in force. */
+static void read_model(mf_system *y)
+{
+    const mf_model *m = y->m;
+    for (int i = 0; i < y->npt; i++) {
+        const mf_sys_point *pt = &m->syspoint[i];
+        double g = m->env.gravity, rho = m->env.water_density;
+        for (int c = 0; c < 3; c++) {
+            y->applied[3 * i + c] = pt->force[c];
+            if (pt->fixed & (1u << c)) y->q[3 * i + c] = pt->position[c];
+        }
+        y->applied[3 * i + 2] += (rho * pt->volume - pt->mass) * g;
+    }
+    for (int b = 0; b < y->nbody; b++) {
+        const mf_sys_body *bd = &m->body[b];
+        int o = 3 * y->npt + 6 * b;
+        for (int k = 0; k < 6; k++) {
+            y->applied[o + k] = bd->force[k];
+            if (bd->fixed & (1u << k)) y->q[o + k] = bd->position[k];
+        }
+    }
+}
+
+int mf_system_begin_stage(mf_system *y, int g, mf_error *err)
+{
+    (void)g;
+    (void)err;
+    if (y->stage_start && y->stage_start != y->base && y->stage_start != y->m)
+        mf_model_free(y->stage_start);
+    y->stage_start = y->m;
+    return MF_OK;
+}
+
+int mf_system_apply(mf_system *y, int stage, double tau, mf_error *err)
+{
+    if (stage == 0) {
+        read_model(y);
+        return MF_OK;
+    }
+    const mf_stage *st = &y->base->stage[stage - 1];
+    mf_model *next = mf_model_copy(y->stage_start);
+    if (!next) return mf_error_set(err, MF_ENOMEM, "out of memory");
+    for (int j = 0; j < st->nset; j++) {
+        int n = 0, n0 = 0;
+        double *x = mf_model_numeric(next, st->set[j].path, &n);
+        const double *x0 = mf_model_numeric(y->stage_start, st->set[j].path, &n0);
+        for (int i = 0; x && x0 && i < n && i < st->set[j].n; i++)
+            x[i] = x0[i] + tau * (st->set[j].target[i] - x0[i]);
+    }
+    if (y->m != y->base && y->m != y->stage_start) mf_model_free(y->m);
+    y->m = next;
+    read_model(y);
+    return MF_OK;
+}
