@@ -398,6 +398,62 @@ MF_API int mf_output_directory(const char *dir, mf_error *err);
  * mf_solver_create (see "Repeated solves" above). NULL is ignored. */
 MF_API void mf_solver_destroy(mf_solver_handle *s);
 
+/* ---- systems ----------------------------------------------------------------------------------
+ *
+ * A model with `lines` (README "Systems") is a system: lines joined at named points and bodies.
+ * Its solver is made, solved, written and destroyed as a one-line model's (mf_solver_create,
+ * mf_solver_set_progress, mf_solver_solve, mf_solver_nsteps, mf_solver_info, mf_solver_step,
+ * mf_solver_failure, mf_solver_write, mf_solver_json, mf_solver_destroy); the accessors of one
+ * line's fields (mf_solver_nodes, _samples, _reactions, _touchdowns, _segment, ...) refuse it
+ * with MF_EINPUT and are called on mf_solver_line(s, l), a view of line l that every one of them
+ * takes (its steps are the system's steps). mf_solver_advance and mf_solver_start_from refuse a
+ * system. */
+
+/* The number of lines of a system's solver (0 for a one-line model), or MF_EINPUT for NULL. */
+MF_API int mf_solver_nlines(const mf_solver_handle *s, mf_error *err);
+
+/* Line `line` (0 .. nlines - 1) of a system's solver, as a solver of its own: borrowed, valid
+ * until mf_solver_destroy(s), never destroyed by itself (mf_solver_destroy ignores it). NULL with
+ * err filled (MF_EINPUT) for a NULL solver, a one-line solver or an index out of range. */
+MF_API const mf_solver_handle *mf_solver_line(const mf_solver_handle *s, int line,
+                                              mf_error *err);
+
+/* The name of line `line` (borrowed), NULL when there is none. */
+MF_API const char *mf_solver_line_name(const mf_solver_handle *s, int line);
+
+/* A point or a body of a system at one converged step. */
+typedef struct {
+    const char *name;      /* borrowed, valid until mf_solver_destroy */
+    int dof;               /* 3: a point (x, y, z); 6: a body (x, y, z, roll, pitch, yaw) */
+    unsigned fixed;        /* its held coordinates, bit k for coordinate k (x = 1, y = 2, ...) */
+    double position[6];    /* where it is (angles in rad); the first dof are used */
+    double force[6];       /* the lines' total force on it, and on a body their moment about
+                              its origin, global axes */
+    double stiffness[36];  /* dof x dof, row-major: -d(force)/d(position) at the equilibrium,
+                              every other free coordinate re-balanced; NAN where the others have
+                              no stiffness to re-balance with */
+} mf_connection_info;
+
+/* The number of points and bodies (points first, in the model's order), or MF_EINPUT. */
+MF_API int mf_solver_nconnections(const mf_solver_handle *s, mf_error *err);
+
+/* Point or body `index` at converged step `step`. MF_OK, or MF_EINPUT for a NULL argument, a
+ * one-line solver, or a step or index out of range. */
+MF_API int mf_solver_connection(const mf_solver_handle *s, int step, int index,
+                                mf_connection_info *info, mf_error *err);
+
+/* Where line `line` is held at converged step `step`: the force it exerts on what holds each
+ * end (its point, body or support), global axes; the tension there (the force's magnitude) and
+ * the angle of its pull below the horizontal (degrees). */
+typedef struct {
+    double start_force[3], end_force[3];
+    double start_tension, end_tension;
+    double start_angle, end_angle;
+} mf_line_ends_info;
+
+MF_API int mf_solver_line_ends(const mf_solver_handle *s, int step, int line,
+                               mf_line_ends_info *info, mf_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -8,6 +8,7 @@
 
 #include "model/model.h"
 #include "solver/solver.h"
+#include "solver/system.h"
 
 #include <pthread.h>
 #include <stdio.h>
@@ -35,7 +36,10 @@ struct mf_model_handle {
 };
 
 struct mf_solver_handle {
-    mf_solver *s;
+    mf_solver *s;         /* a one-line model's solver; NULL for a system */
+    mf_system *sys;       /* a system's solver (src/api_system.c), else NULL */
+    mf_solver_handle *lines; /* [sys->nline] each line's solver, borrowed views (mf_solver_line) */
+    int borrowed;         /* a view of a system's line: destroyed with the system */
     int solved;           /* mf_solver_solve has run (a solver solves once) */
     solver_cache *cache;  /* of the model it was created from */
     unsigned version;     /* the model's version it was created from */
@@ -63,6 +67,18 @@ solver_cache *mf_api_cache_alloc(void);
 /* Drops one reference; the caller holds c->lock, which this releases. The last frees c and its
  * spare solver. */
 void mf_api_cache_release(solver_cache *c);
+
+/* Systems (src/api_system.c): a system model's solver handle, and the functions of
+ * api_solver.c that dispatch to them. */
+mf_solver_handle *mf_api_system_create(const mf_model_handle *m, mf_error *e);
+int mf_api_system_solve(mf_solver_handle *h, mf_error *e);
+int mf_api_system_info(const mf_solver_handle *h, mf_solution_info *info, mf_error *e);
+int mf_api_system_step(const mf_solver_handle *h, int step, mf_step_info *info, mf_error *e);
+int mf_api_system_write(const mf_solver_handle *h, const char *dir, mf_error *e);
+char *mf_api_system_json(const mf_solver_handle *h, mf_error *e);
+void mf_api_system_free(mf_solver_handle *h);
+/* The refusal of a one-line accessor given a system: MF_EINPUT naming fn. */
+int mf_api_not_for_system(mf_error *e, const char *fn);
 
 /* Frees a solver handle and its solver (NULL is ignored). */
 void mf_api_solver_free(mf_solver_handle *h);

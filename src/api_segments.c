@@ -13,6 +13,7 @@ int mf_solver_nsegments(const mf_solver_handle *h, mf_error *err)
     mf_error scratch;
     mf_error *e = mf_api_error_of(err, &scratch);
     if (!h) return BAD_ARGUMENT(e, "the solver is NULL");
+    if (h->sys) return mf_api_not_for_system(e, __func__);
     return h->s->m->nprop;
 }
 
@@ -23,6 +24,7 @@ int mf_solver_segment(const mf_solver_handle *h, int index, mf_segment_info *inf
     if (!info) return BAD_ARGUMENT(e, "info is NULL");
     memset(info, 0, sizeof *info);
     if (!h) return BAD_ARGUMENT(e, "the solver is NULL");
+    if (h->sys) return mf_api_not_for_system(e, __func__);
     int n = h->s->m->nprop;
     if (index < 0 || index >= n)
         return BAD_ARGUMENT(e, "segment %d is out of range: the line has %d segment%s, 0 .. %d",

@@ -23,7 +23,11 @@ solver_cache *mf_api_cache_alloc(void)
 
 void mf_api_solver_free(mf_solver_handle *h)
 {
-    if (!h) return;
+    if (!h || h->borrowed) return;
+    if (h->sys) {
+        mf_api_system_free(h);
+        return;
+    }
     mf_solver_free(h->s);
     free(h);
 }
@@ -47,6 +51,7 @@ void mf_api_cache_release(solver_cache *c)
 /* The model's name, for the place of a fault that has none of its own. */
 static const char *source_of(const mf_solver_handle *h)
 {
+    if (h->sys) return h->sys->base->source ? h->sys->base->source : "model";
     return h->s->m && h->s->m->source ? h->s->m->source : "model";
 }
 
@@ -59,6 +64,7 @@ mf_solver_handle *mf_solver_create(const mf_model_handle *m, mf_error *err)
                         "mf_model_from_string");
         return NULL;
     }
+    if (m->m->nline > 0) return mf_api_system_create(m, e);
     solver_cache *c = m->cache;
     pthread_mutex_lock(&c->lock);
     mf_solver_handle *h = c->spare;
@@ -91,6 +97,11 @@ int mf_solver_set_progress(mf_solver_handle *h, mf_progress_callback fn, void *c
     mf_error scratch;
     mf_error *e = mf_api_error_of(err, &scratch);
     if (!h) return BAD_ARGUMENT(e, "the solver is NULL");
+    if (h->sys) {
+        h->sys->progress = fn;
+        h->sys->progress_ctx = fn ? ctx : NULL;
+        return MF_OK;
+    }
     h->s->progress = fn;
     h->s->progress_ctx = fn ? ctx : NULL;
     return MF_OK;
@@ -116,6 +127,7 @@ int mf_solver_solve(mf_solver_handle *h, mf_error *err)
         return BAD_ARGUMENT(e, "this solver has solved already: a solver solves once; create "
                                "another with mf_solver_create");
     h->solved = 1;
+    if (h->sys) return mf_api_system_solve(h, e);
     return stopped(h, e, mf_solver_steps(h->s, e));
 }
 
@@ -125,6 +137,7 @@ int mf_solver_advance(mf_solver_handle *h, int *finished, mf_error *err)
     mf_error *e = mf_api_error_of(err, &scratch);
     if (!h) return BAD_ARGUMENT(e, "the solver is NULL");
     if (!finished) return BAD_ARGUMENT(e, "finished is NULL");
+    if (h->sys) return mf_api_not_for_system(e, __func__);
     if (h->solved)
         return BAD_ARGUMENT(e, "this solver has solved already: a solver solves once; create "
                                "another with mf_solver_create");
@@ -139,6 +152,7 @@ int mf_solver_start_from(mf_solver_handle *h, const mf_solver_handle *previous, 
     mf_error *e = mf_api_error_of(err, &scratch);
     if (!h) return BAD_ARGUMENT(e, "the solver is NULL");
     if (!previous) return BAD_ARGUMENT(e, "the previous solver is NULL");
+    if (h->sys || previous->sys) return mf_api_not_for_system(e, __func__);
     if (h->solved || h->s->nstep > 0)
         return BAD_ARGUMENT(e, "this solver has started: a warm start comes before the solve");
     if (!previous->solved) return BAD_ARGUMENT(e, "the previous solver has not solved yet");
@@ -156,7 +170,7 @@ int mf_solver_nsteps(const mf_solver_handle *h, mf_error *err)
     mf_error scratch;
     mf_error *e = mf_api_error_of(err, &scratch);
     if (!h) return BAD_ARGUMENT(e, "the solver is NULL");
-    return h->s->nstep;
+    return h->sys ? h->sys->nstep : h->s->nstep;
 }
 
 /* The steps' stability and fields, computed when first read (solver/record.h). */
@@ -179,6 +193,7 @@ int mf_solver_info(const mf_solver_handle *h, mf_solution_info *info, mf_error *
     if (!info) return BAD_ARGUMENT(e, "info is NULL");
     memset(info, 0, sizeof *info);
     if (!h) return BAD_ARGUMENT(e, "the solver is NULL");
+    if (h->sys) return mf_api_system_info(h, info, e);
     const mf_solver *s = h->s;
     info->solved = h->solved;
     info->converged = h->solved && s->converged;
@@ -218,6 +233,10 @@ static const mf_step *step_of(const mf_solver_handle *h, int step, const char *f
         mf_error_at(e, MF_EINPUT, fn, 0, 0, "the solver is NULL");
         return NULL;
     }
+    if (h->sys) {
+        mf_api_not_for_system(e, fn);
+        return NULL;
+    }
     if (what && step >= 0 && step < h->s->nstep) {
         int rc = mf_record_complete_step(h->s, step, what);
         if (rc != MF_OK) {
@@ -244,6 +263,7 @@ int mf_solver_step(const mf_solver_handle *h, int step, mf_step_info *info, mf_e
     mf_error *e = mf_api_error_of(err, &scratch);
     if (!info) return BAD_ARGUMENT(e, "info is NULL");
     memset(info, 0, sizeof *info);
+    if (h && h->sys) return mf_api_system_step(h, step, info, e);
     const mf_step *st = step_of(h, step, __func__, e, MF_RECORD_STABILITY);
     if (!st) return MF_EINPUT;
     info->stage = st->stage;
@@ -288,6 +308,7 @@ int mf_solver_nattachments(const mf_solver_handle *h, mf_error *err)
     mf_error scratch;
     mf_error *e = mf_api_error_of(err, &scratch);
     if (!h) return BAD_ARGUMENT(e, "the solver is NULL");
+    if (h->sys) return mf_api_not_for_system(e, __func__);
     return h->s->m->nattach;
 }
 
@@ -346,6 +367,7 @@ int mf_solver_samples(const mf_solver_handle *h, int step, mf_field_view *out, m
 
 const char *mf_solver_failure(const mf_solver_handle *h)
 {
+    if (h && h->sys) return h->solved && !h->sys->converged ? h->sys->failure.reason : NULL;
     return h && failed_step(h) ? h->s->failure.reason : NULL;
 }
 
@@ -357,6 +379,7 @@ int mf_solver_write(const mf_solver_handle *h, const char *dir, mf_error *err)
     if (!dir) return BAD_ARGUMENT(e, "the directory is NULL");
     if (!dir[0]) return BAD_ARGUMENT(e, "the directory name is empty");
     if (!h->solved) return BAD_ARGUMENT(e, "nothing is solved yet: call mf_solver_solve first");
+    if (h->sys) return mf_api_system_write(h, dir, e);
     int rc = completed(h, e);
     if (rc == MF_OK) rc = mf_output_prepare(dir, e);
     if (rc == MF_OK) rc = mf_result_write_files(h->s, dir, e);
@@ -380,6 +403,7 @@ char *mf_solver_json(const mf_solver_handle *h, mf_error *err)
         BAD_ARGUMENT(e, "nothing is solved yet: call mf_solver_solve first");
         return NULL;
     }
+    if (h->sys) return mf_api_system_json(h, e);
     if (completed(h, e) != MF_OK) return NULL;
     return mf_api_written_text(write_result_json, h->s, e, source_of(h));
 }
@@ -406,10 +430,10 @@ int mf_output_directory(const char *dir, mf_error *err)
 
 void mf_solver_destroy(mf_solver_handle *h)
 {
-    if (!h) return;
+    if (!h || h->borrowed) return;
     solver_cache *c = h->cache;
     pthread_mutex_lock(&c->lock);
-    int keep = c->model_alive && !c->spare && h->version == c->version &&
+    int keep = !h->sys && c->model_alive && !c->spare && h->version == c->version &&
                mf_solver_reset(h->s) == MF_OK;
     if (keep) {
         h->solved = 0;

@@ -11,6 +11,11 @@ int mf_cli_import(int argc, char **argv);
  * this folder). Returns the exit status. */
 int mf_sweep_main(int argc, char **argv);
 
+/* The printed summary of a solved system (summary_system.c): points, bodies, each line's end
+ * tensions and extremes, and where the files are. */
+#include "mfrod.h"
+void mf_cli_print_system(const mf_model_handle *m, const mf_solver_handle *s, const char *dir);
+
 /* 0 when everything printed on standard output reached it; else 1, the reason on standard
  * error (a full disk, a closed pipe: the output is not what was meant, so the exit says so). */
 int mf_cli_stdout_status(void);

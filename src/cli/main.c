@@ -406,7 +406,9 @@ static int cmd_solve(int argc, char **argv)
         }
         fputs(text, stdout);
         mf_free(text);
-    } else
+    } else if (mf_solver_nlines(s, NULL) > 0)
+        mf_cli_print_system(m, s, dir);
+    else
         print_summary(m, s, dir);
     if (json && in.unstable_steps > 0) {
         mf_step_info u = step_info(s, first_unstable(s, in.nsteps));

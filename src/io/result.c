@@ -51,19 +51,19 @@ void mf_result_json_string(FILE *f, const char *s)
     fputc('"', f);
 }
 
-static void json_number(FILE *f, double v)
+void mf_result_json_number(FILE *f, double v)
 {
     if (!isfinite(v)) v = 0.0; /* unreachable: recorded states are finite */
     if (v == 0.0) v = 0.0;     /* no "-0" */
     fprintf(f, "%.17g", v);
 }
 
-static void json_array(FILE *f, const double *v, int n)
+void mf_result_json_array(FILE *f, const double *v, int n)
 {
     fputc('[', f);
     for (int i = 0; i < n; i++) {
         if (i) fputc(',', f);
-        json_number(f, v[i]);
+        mf_result_json_number(f, v[i]);
     }
     fputc(']', f);
 }
@@ -74,9 +74,9 @@ static void json_point(FILE *f, const char *list, int k, int n, double s, const 
 {
     if (k == 0) fprintf(f, " \"%s\": [", list);
     fputs(k ? ", {\"s\": " : "{\"s\": ", f);
-    json_number(f, s);
+    mf_result_json_number(f, s);
     fprintf(f, ", \"%s\": ", name);
-    json_array(f, v, 3);
+    mf_result_json_array(f, v, 3);
     fputs(k + 1 == n ? "}],\n" : "}", f);
 }
 
@@ -90,7 +90,7 @@ static void json_fields(FILE *f, const mf_fields *fd, const mf_solver *s)
     for (int k = 0; k < 9; k++) {
         if (k) fputs(", ", f);
         fprintf(f, "\"%s\": ", names[k]);
-        json_array(f, cols[k], fd->n);
+        mf_result_json_array(f, cols[k], fd->n);
     }
     mf_result_json_segment_of(f, s, fd);
     fputc('}', f);
@@ -144,6 +144,71 @@ int mf_result_touchdowns(const mf_solver *s, int k, double *td, int max)
     return mf_seabed_touchdowns(&rule, fd->n, fd->s, fd->z, td, max);
 }
 
+void mf_result_write_steps(const mf_solver *s, FILE *f)
+{
+    mf_run_view run;
+    mf_record_view(s, &run);
+    const mf_model *m = run.model;
+    fputc('[', f);
+    for (int k = 0; k < run.nstep; k++) {
+        const mf_step *st = mf_record_at(s, k);
+        fprintf(f, "%s\n  {\"stage\": %d, \"step\": %d, \"load_factor\": ", k ? "," : "", st->stage,
+                st->step);
+        mf_result_json_number(f, st->load_factor);
+        fputs(", \"stage_parameter\": ", f);
+        mf_result_json_number(f, st->stage_parameter);
+        fprintf(f, ", \"iterations\": %d, \"cutbacks\": %d, \"residual\": ", st->iterations,
+                st->cutbacks);
+        mf_result_json_number(f, st->residual);
+        fprintf(f, ", \"stable\": %s",
+                st->stable < 0 ? "null" : st->stable ? "true" : "false");
+        fputs(", \"lowest_eigenvalue\": ", f);
+        if (isfinite(st->lowest))
+            mf_result_json_number(f, st->lowest);
+        else
+            fputs("null", f);
+        if (st->negative >= 0)
+            fprintf(f, ", \"negative_eigenvalues\": %d", st->negative);
+        else
+            fputs(", \"negative_eigenvalues\": null", f);
+        if (st->critical.kind != MF_CRITICAL_NONE) {
+            fprintf(f, ",\n   \"critical\": {\"kind\": \"%s\", \"stage_parameter\": ",
+                    st->critical.kind == MF_CRITICAL_BIFURCATION ? "bifurcation" : "limit_point");
+            mf_result_json_number(f, st->critical.tau);
+            fputs(", \"load_factor\": ", f);
+            mf_result_json_number(f, st->critical.load_factor);
+            fprintf(f, ", \"switched\": %s}", st->critical.switched ? "true" : "false");
+        }
+        fputs(",\n   \"reactions\": {\"start\": ", f);
+        mf_result_json_array(f, st->reaction[0], 3);
+        fputs(", \"end\": ", f);
+        mf_result_json_array(f, st->reaction[1], 3);
+        if (st->nsupport > 2) {
+            fputs(", \"attachments\": [", f);
+            for (int a = 2; a < st->nsupport; a++) {
+                if (a > 2) fputs(", ", f);
+                mf_result_json_array(f, st->reaction[a], 3);
+            }
+            fputc(']', f);
+        }
+        fputc('}', f);
+        if (m->seabed.present) {
+            double td[64];
+            int ntd = mf_result_touchdowns(s, k, td, 64);
+            fputs(", \"touchdown\": ", f);
+            mf_result_json_array(f, td, ntd);
+        }
+        fputs(",\n   \"nodes\": ", f);
+        json_fields(f, &st->nodes, s);
+        if (st->samples.n > 0) {
+            fputs(",\n   \"samples\": ", f);
+            json_fields(f, &st->samples, s);
+        }
+        fputc('}', f);
+    }
+    fputc(']', f);
+}
+
 int mf_result_write_json(const mf_solver *s, FILE *f)
 {
     mf_run_view run;
@@ -158,7 +223,7 @@ int mf_result_write_json(const mf_solver *s, FILE *f)
             m->units == MF_UNITS_CONSISTENT ? "consistent" : "SI");
     if (m->seabed.present) {
         fputs(" \"seabed_z\": ", f);
-        json_number(f, m->seabed.z);
+        mf_result_json_number(f, m->seabed.z);
         fputs(",\n", f);
     }
     /* Where the rod is held and loaded at points, at the last step (for plots). */
@@ -172,7 +237,7 @@ int mf_result_write_json(const mf_solver *s, FILE *f)
         const mf_failure *fl = run.failure;
         fprintf(f, ",\n \"failure\": {\"stage\": %d, \"step\": %d, \"load_factor\": ",
                 fl->stage, fl->step);
-        json_number(f, fl->load_factor);
+        mf_result_json_number(f, fl->load_factor);
         fputs(", \"kind\": ", f);
         mf_result_json_string(f, fl->kind ? fl->kind : "diverged");
         fputs(", \"reason\": ", f);
@@ -183,15 +248,15 @@ int mf_result_write_json(const mf_solver *s, FILE *f)
         mf_summary sum;
         mf_result_summary(s, &sum);
         fputs(",\n \"summary\": {\"max_tension\": ", f);
-        json_number(f, sum.max_tension);
+        mf_result_json_number(f, sum.max_tension);
         fputs(", \"max_tension_s\": ", f);
-        json_number(f, sum.max_tension_s);
+        mf_result_json_number(f, sum.max_tension_s);
         fprintf(f, ", \"max_tension_step\": %d", sum.max_tension_step + 1); /* 1-based */
         if (isfinite(sum.min_bend_radius)) {
             fputs(", \"min_bend_radius\": ", f);
-            json_number(f, sum.min_bend_radius);
+            mf_result_json_number(f, sum.min_bend_radius);
             fputs(", \"min_bend_radius_s\": ", f);
-            json_number(f, sum.min_bend_radius_s);
+            mf_result_json_number(f, sum.min_bend_radius_s);
             fprintf(f, ", \"min_bend_radius_step\": %d", sum.min_bend_radius_step + 1);
         } else {
             fputs(", \"min_bend_radius\": null", f);
@@ -204,64 +269,9 @@ int mf_result_write_json(const mf_solver *s, FILE *f)
     mf_history_write_stages_json(s, f);
     fputs(",\n ", f);
     mf_history_write_json(s, f);
-    fputs(",\n \"steps\": [", f);
-    for (int k = 0; k < run.nstep; k++) {
-        const mf_step *st = mf_record_at(s, k);
-        fprintf(f, "%s\n  {\"stage\": %d, \"step\": %d, \"load_factor\": ", k ? "," : "", st->stage,
-                st->step);
-        json_number(f, st->load_factor);
-        fputs(", \"stage_parameter\": ", f);
-        json_number(f, st->stage_parameter);
-        fprintf(f, ", \"iterations\": %d, \"cutbacks\": %d, \"residual\": ", st->iterations,
-                st->cutbacks);
-        json_number(f, st->residual);
-        fprintf(f, ", \"stable\": %s",
-                st->stable < 0 ? "null" : st->stable ? "true" : "false");
-        fputs(", \"lowest_eigenvalue\": ", f);
-        if (isfinite(st->lowest))
-            json_number(f, st->lowest);
-        else
-            fputs("null", f);
-        if (st->negative >= 0)
-            fprintf(f, ", \"negative_eigenvalues\": %d", st->negative);
-        else
-            fputs(", \"negative_eigenvalues\": null", f);
-        if (st->critical.kind != MF_CRITICAL_NONE) {
-            fprintf(f, ",\n   \"critical\": {\"kind\": \"%s\", \"stage_parameter\": ",
-                    st->critical.kind == MF_CRITICAL_BIFURCATION ? "bifurcation" : "limit_point");
-            json_number(f, st->critical.tau);
-            fputs(", \"load_factor\": ", f);
-            json_number(f, st->critical.load_factor);
-            fprintf(f, ", \"switched\": %s}", st->critical.switched ? "true" : "false");
-        }
-        fputs(",\n   \"reactions\": {\"start\": ", f);
-        json_array(f, st->reaction[0], 3);
-        fputs(", \"end\": ", f);
-        json_array(f, st->reaction[1], 3);
-        if (st->nsupport > 2) {
-            fputs(", \"attachments\": [", f);
-            for (int a = 2; a < st->nsupport; a++) {
-                if (a > 2) fputs(", ", f);
-                json_array(f, st->reaction[a], 3);
-            }
-            fputc(']', f);
-        }
-        fputc('}', f);
-        if (m->seabed.present) {
-            double td[64];
-            int ntd = mf_result_touchdowns(s, k, td, 64);
-            fputs(", \"touchdown\": ", f);
-            json_array(f, td, ntd);
-        }
-        fputs(",\n   \"nodes\": ", f);
-        json_fields(f, &st->nodes, s);
-        if (st->samples.n > 0) {
-            fputs(",\n   \"samples\": ", f);
-            json_fields(f, &st->samples, s);
-        }
-        fputc('}', f);
-    }
-    fputs("]}\n", f);
+    fputs(",\n \"steps\": ", f);
+    mf_result_write_steps(s, f);
+    fputs("}\n", f);
     return ferror(f) ? MF_EIO : MF_OK;
 }
 

@@ -11,6 +11,13 @@
 /* The result document to a stream: MF_OK, or MF_EIO on a stream error. */
 int mf_result_write_json(const mf_solver *s, FILE *out);
 
+/* The document's "steps" list of s (each step's reactions, nodes, samples, ...), from [ to ]. */
+void mf_result_write_steps(const mf_solver *s, FILE *f);
+
+/* A finite number with 17 digits (no "-0"), and a list of n of them. */
+void mf_result_json_number(FILE *f, double v);
+void mf_result_json_array(FILE *f, const double *v, int n);
+
 /* s as a JSON string, quoted and escaped. */
 void mf_result_json_string(FILE *f, const char *s);
 

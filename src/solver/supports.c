@@ -8,12 +8,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-int mf_solver_end_stiffness(mf_solver *s, double K[36], mf_error *err)
+int mf_solver_end_stiffness(mf_solver *s, double K[36], double *dU, mf_error *err)
 {
     mf_problem *p = &s->p;
     mf_newton *w = s->nw;
     int n = p->lay.ndof, d = p->d;
     memset(K, 0, 36 * sizeof(double));
+    if (dU) memset(dU, 0, sizeof(double) * 6 * (size_t)n);
     /* The rows of the held components before the end conditions replace them: the reaction is
      * what these rows hold at equilibrium, so their derivative is the reaction's. */
     int row[6] = {0}, held[6] = {0}, nrow = 0;
@@ -56,6 +57,7 @@ int mf_solver_end_stiffness(mf_solver *s, double K[36], mf_error *err)
             free(saved);
             return mf_error_set(err, MF_EINTERNAL, "band solve failed");
         }
+        if (dU) memcpy(dU + (size_t)j * n, b, sizeof(double) * (size_t)n);
         for (int i = 0; i < 6; i++) {
             if (!held[i]) continue;
             double v = 0.0;

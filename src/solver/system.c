@@ -66,6 +66,19 @@ static int line_move(mf_system *y, int l, double from[2][3], double to[2][3],
     memcpy(U0, s->U, sizeof(double) * (size_t)n);
     double done = 0.0, inc = 1.0;
     double r[2][3];
+    /* The linear response of the state to the move, where it is known: Newton then starts next
+     * to the moved equilibrium. */
+    if (y->pred_ok[l]) {
+        for (int e = 0; e < 2; e++)
+            for (int c = 0; c < 3; c++) {
+                double d = to[e][c] - from[e][c];
+                if (d == 0.0) continue;
+                const double *v = y->dUdr[l] + (size_t)(3 * e + c) * n;
+                for (int i = 0; i < n; i++)
+                    s->U[i] += d * v[i];
+            }
+        y->pred_ok[l] = 0;
+    }
     while (done < 1.0 - 1e-14) {
         double t = fmin(done + inc, 1.0);
         for (int e = 0; e < 2; e++)
@@ -82,7 +95,7 @@ static int line_move(mf_system *y, int l, double from[2][3], double to[2][3],
             done = t;
             continue;
         }
-        memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+        memcpy(s->U, done > 0.0 ? Usave : U0, sizeof(double) * (size_t)n);
         inc *= 0.5;
         if (inc < MIN_MOVE) {
             memcpy(s->U, U0, sizeof(double) * (size_t)n);
@@ -205,8 +218,10 @@ mf_system *mf_system_alloc(const mf_model *m, mf_error *err)
         y->Uback = calloc((size_t)y->nline, sizeof *y->Uback);
         y->Ustep = calloc((size_t)y->nline, sizeof *y->Ustep);
         y->lineK = calloc((size_t)y->nline, sizeof *y->lineK);
+        y->dUdr = calloc((size_t)y->nline, sizeof *y->dUdr);
+        y->pred_ok = calloc((size_t)y->nline, sizeof *y->pred_ok);
         y->endf = calloc((size_t)y->nline, sizeof *y->endf);
-        if (!y->line || !y->Uback || !y->Ustep || !y->lineK || !y->endf)
+        if (!y->line || !y->Uback || !y->Ustep || !y->dUdr || !y->pred_ok || !y->lineK || !y->endf)
             rc = mf_error_set(err, MF_ENOMEM, "out of memory");
     }
     for (int l = 0; l < y->nline && rc == MF_OK; l++) {
@@ -230,7 +245,8 @@ mf_system *mf_system_alloc(const mf_model *m, mf_error *err)
         }
         y->Uback[l] = malloc(sizeof(double) * (size_t)y->line[l]->p.lay.ndof);
         y->Ustep[l] = malloc(sizeof(double) * (size_t)y->line[l]->p.lay.ndof);
-        if (!y->Uback[l] || !y->Ustep[l]) rc = mf_error_set(err, MF_ENOMEM, "out of memory");
+        y->dUdr[l] = malloc(sizeof(double) * 6 * (size_t)y->line[l]->p.lay.ndof);
+        if (!y->Uback[l] || !y->Ustep[l] || !y->dUdr[l]) rc = mf_error_set(err, MF_ENOMEM, "out of memory");
     }
     if (rc != MF_OK) {
         mf_system_free(y);
@@ -259,7 +275,10 @@ void mf_system_free(mf_system *y)
         if (y->line) mf_solver_free(y->line[l]);
         if (y->Uback) free(y->Uback[l]);
         if (y->Ustep) free(y->Ustep[l]);
+        if (y->dUdr) free(y->dUdr[l]);
     }
+    free(y->dUdr);
+    free(y->pred_ok);
     free(y->Ustep);
     free(y->line);
     free(y->Uback);

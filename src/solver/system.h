@@ -43,6 +43,8 @@ typedef struct mf_system {
     double *A;            /* [nq * nq] the tangent dG/dq, row-major */
     double *G;            /* [nq] the residual: force on each coordinate */
     double (*lineK)[36];  /* [nline] each line's end stiffness, 6x6 */
+    double **dUdr;        /* [nline] each line's state response to its ends' moves (6 x ndof) */
+    int *pred_ok;         /* [nline] dUdr is of the line's current state */
     double (*endf)[2][3]; /* [nline] each line's force on its two attachments */
     double *applied;      /* [nq] the forces applied on each coordinate at full load: a point's
                              force and weight, a body's force and moment */
@@ -76,8 +78,10 @@ int mf_system_run(mf_system *y, mf_error *err);
 /* The stiffness of a line's two supports at its converged state: K (6x6, row-major, model axes)
  * = d(force of support i on the rod)/d(position of support j) = -d(force of the rod on support
  * i)/d(position j), i, j the start's then the end's x, y, z; zero rows and columns for components
- * not held. Static condensation of the tangent: one band solve per held component. */
-int mf_solver_end_stiffness(mf_solver *s, double K[36], mf_error *err);
+ * not held. Static condensation of the tangent: one band solve per held component. With dU,
+ * also the state's response to a unit move of each held component j (dU + j n, n unknowns;
+ * zero for a component not held): a predictor of the state after a small move. */
+int mf_solver_end_stiffness(mf_solver *s, double K[36], double *dU, mf_error *err);
 
 /* Where line end e (0 start, 1 end) of line l is held now, model axes. */
 void mf_system_end_position(const mf_system *y, int l, int e, double r[3]);

@@ -31,7 +31,8 @@ static int line_forces(mf_system *y, int with_K, char *why, size_t whylen)
         }
         if (!with_K) continue;
         mf_error err = {0};
-        int rc = mf_solver_end_stiffness(s, y->lineK[l], &err);
+        int rc = mf_solver_end_stiffness(s, y->lineK[l], y->dUdr[l], &err);
+        y->pred_ok[l] = rc == MF_OK;
         if (rc != MF_OK) {
             snprintf(why, whylen, "line %s: %s", y->base->line[l].name, err.message);
             return rc == MF_ENOMEM ? rc : MF_ENOCONVERGE;
@@ -306,6 +307,7 @@ int mf_system_newton(mf_system *y, double lf, int *iterations, int *line_iterati
             for (int l = 0; l < y->nline; l++) {
                 mf_solver *s = y->line[l];
                 memcpy(s->U, y->Uback[l], sizeof(double) * (size_t)s->p.lay.ndof);
+                y->pred_ok[l] = 1; /* its response was computed there, this iteration */
             }
             memcpy(y->q, y->qsave, sizeof(double) * (size_t)y->nq);
             mf_system_hold_lines(y);

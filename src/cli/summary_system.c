@@ -1,0 +1,76 @@
+/* The summary `mfrod solve` prints for a system (README "Systems"): how the solve went, each
+ * point's and body's position, the lines' force on it and its stiffness, each line's end
+ * tensions and extremes. A client of include/mfrod.h only. */
+#include "cli.h"
+
+#include <math.h>
+#include <stdio.h>
+
+static void numbers(const double *v, int n)
+{
+    double scale = 0.0;
+    for (int k = 0; k < n; k++)
+        scale = fmax(scale, fabs(v[k]));
+    printf("[");
+    for (int k = 0; k < n; k++)
+        printf("%s%.6g", k ? ", " : "", fabs(v[k]) < 1e-12 * scale ? 0.0 : v[k]);
+    printf("]");
+}
+
+void mf_cli_print_system(const mf_model_handle *m, const mf_solver_handle *s, const char *dir)
+{
+    mf_model_properties mp;
+    mf_solution_info in;
+    mf_model_info(m, &mp, NULL);
+    mf_solver_info(s, &in, NULL);
+    int nl = mf_solver_nlines(s, NULL), nc = mf_solver_nconnections(s, NULL);
+    printf("mfrod %s%s%s\n", MF_VERSION, mp.title ? ": " : "", mp.title ? mp.title : "");
+    printf("  system of %d line%s and %d point%s and bod%s: %d nodes, %d equations (3D), %d "
+           "step%s, %d system iteration%s: %s\n",
+           nl, nl == 1 ? "" : "s", nc, nc == 1 ? "" : "s", nc == 1 ? "y" : "ies", in.nodes,
+           in.equations, in.nsteps, in.nsteps == 1 ? "" : "s", in.newton_iterations,
+           in.newton_iterations == 1 ? "" : "s", in.converged ? "converged" : "NOT CONVERGED");
+    if (in.nsteps > 0) {
+        int last = in.nsteps - 1;
+        mf_step_info st;
+        mf_solver_step(s, last, &st, NULL);
+        printf("  at stage %d step %d (load factor %g), force residual %.2e, %s:\n", st.stage,
+               st.step, st.load_factor, st.residual,
+               st.stable == 1 ? "stable" : st.stable == 0 ? "UNSTABLE" : "stability not known");
+        for (int i = 0; i < nc; i++) {
+            mf_connection_info c;
+            if (mf_solver_connection(s, last, i, &c, NULL) != MF_OK) continue;
+            printf("    %s %-10s position ", c.dof == 6 ? "body " : "point", c.name);
+            numbers(c.position, c.dof);
+            printf("\n           %-10s lines' force ", "");
+            numbers(c.force, c.dof);
+            double diag[6];
+            for (int k = 0; k < c.dof; k++)
+                diag[k] = c.stiffness[c.dof * k + k];
+            printf("\n           %-10s stiffness (diagonal) ", "");
+            numbers(diag, c.dof);
+            printf("\n");
+        }
+        for (int l = 0; l < nl; l++) {
+            mf_line_ends_info e;
+            mf_solution_info li;
+            const mf_solver_handle *ls = mf_solver_line(s, l, NULL);
+            if (mf_solver_line_ends(s, last, l, &e, NULL) != MF_OK || !ls) continue;
+            mf_solver_info(ls, &li, NULL);
+            printf("    line %-10s tension %.6g at the start (%.3g deg below horizontal), "
+                   "%.6g at the end (%.3g deg); maximum %.6g at s = %.6g\n",
+                   mf_solver_line_name(s, l), e.start_tension, e.start_angle, e.end_tension,
+                   e.end_angle, li.max_tension, li.max_tension_s);
+        }
+        if (in.unstable_steps > 0)
+            printf("  WARNING: %d of %d equilibria are UNSTABLE: \"stable\": false in "
+                   "result.json\n",
+                   in.unstable_steps, in.nsteps);
+    }
+    if (!in.converged)
+        printf("  stopped at stage %d step %d (load factor %g): %s\n", in.failure_stage,
+               in.failure_step, in.failure_load_factor, mf_solver_failure(s));
+    printf("  results in %s/ (result.json, history.csv, system.pvd; each line's step files in "
+           "lines/NAME/)\n",
+           dir);
+}
