@@ -44,12 +44,20 @@ list(FILTER MFROD_SOURCES EXCLUDE REGEX "/src/(cli|sweep)/")
 # exported by libmfrod.so. The same objects make mfrod_core (static, every internal symbol
 # reachable: the CLI, tests and benchmarks link it), libmfrod.so and libmfrod.a (installed).
 add_library(mfrod_objects OBJECT ${MFROD_SOURCES})
+# The lines of a system are solved side by side (src/solver/system*.c) when OpenMP is there.
+find_package(OpenMP COMPONENTS C)
 set_target_properties(mfrod_objects PROPERTIES C_VISIBILITY_PRESET hidden)
 target_include_directories(mfrod_objects PUBLIC include src ${GSL_INCLUDE_DIRS})
 target_link_libraries(mfrod_objects PUBLIC PkgConfig::FYAML PkgConfig::LAPACKE PkgConfig::OPENBLAS PkgConfig::CJSON
                       mfrod_klu)
+if(OpenMP_C_FOUND)
+  target_link_libraries(mfrod_objects PUBLIC OpenMP::OpenMP_C)
+endif()
 # GSL's CBLAS symbols come from OpenBLAS; GSL's own libgslcblas is not linked.
 set(MFROD_DEPS PkgConfig::FYAML PkgConfig::LAPACKE PkgConfig::OPENBLAS PkgConfig::CJSON mfrod_klu gsl m)
+if(OpenMP_C_FOUND)
+  list(APPEND MFROD_DEPS OpenMP::OpenMP_C)
+endif()
 
 add_library(mfrod_core STATIC $<TARGET_OBJECTS:mfrod_objects>)
 target_include_directories(mfrod_core PUBLIC include src ${GSL_INCLUDE_DIRS})
@@ -68,7 +76,8 @@ set_target_properties(mfrod_static PROPERTIES OUTPUT_NAME mfrod EXPORT_NAME mfro
 # What a program linking libmfrod.a needs, by plain library name (the installed package must not
 # name this machine's paths).
 target_link_libraries(mfrod_static INTERFACE
-  ${FYAML_LIBRARIES} ${LAPACKE_LIBRARIES} ${OPENBLAS_LIBRARIES} ${CJSON_LIBRARIES} klu gsl m)
+  ${FYAML_LIBRARIES} ${LAPACKE_LIBRARIES} ${OPENBLAS_LIBRARIES} ${CJSON_LIBRARIES} klu gsl m
+  $<$<BOOL:${OpenMP_C_FOUND}>:gomp>)
 foreach(lib mfrod_shared mfrod_static)
   target_include_directories(${lib} INTERFACE $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -89,7 +89,7 @@ static int line_move(mf_system *y, int l, double from[2][3], double to[2][3],
         memcpy(Usave, s->U, sizeof(double) * (size_t)n);
         int it = 0;
         double resid = 0.0;
-        int rc = mf_solver_newton(s, 1.0, &it, &resid, why, whylen);
+        int rc = mf_solver_newton(s, y->lf, &it, &resid, why, whylen);
         *iterations += it;
         if (rc == MF_OK) {
             done = t;
@@ -115,20 +115,32 @@ int mf_system_lines_move(mf_system *y, const double *q_new, int *iterations, cha
         line_targets(y->line[l], from[l]);
     memcpy(y->qsave, y->q, sizeof(double) * (size_t)y->nq);
     if (q_new != y->q) memcpy(y->q, q_new, sizeof(double) * (size_t)y->nq);
-    int rc = MF_OK, moved = 0;
-    for (int l = 0; l < y->nline && rc == MF_OK; l++) {
+    /* The lines are independent given where their ends go: moved side by side (OpenMP). */
+    int rc = MF_OK, first = -1, total = 0;
+    int *status = y->status;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic) reduction(+ : total) if (y->nline >= 2)
+#endif
+    for (int l = 0; l < y->nline; l++) {
         double to[2][3];
+        char lwhy[256] = "";
+        int it = 0;
         for (int e = 0; e < 2; e++)
             mf_system_end_position(y, l, e, to[e]);
-        rc = line_move(y, l, from[l], to, iterations, why, whylen);
-        if (rc != MF_OK)
-            *failed_line = l;
-        else
-            moved = l + 1;
+        status[l] = line_move(y, l, from[l], to, &it, lwhy, sizeof lwhy);
+        if (status[l] != MF_OK) memcpy(y->why[l], lwhy, sizeof lwhy);
+        total += it;
     }
-    if (rc != MF_OK) {
-        /* Every line back where it was: the ones already moved, from their backups. */
-        for (int k = 0; k < moved; k++) {
+    *iterations += total;
+    for (int l = 0; l < y->nline; l++)
+        if (status[l] != MF_OK && first < 0) first = l;
+    if (first >= 0) {
+        rc = MF_ENOCONVERGE;
+        *failed_line = first;
+        snprintf(why, whylen, "%s", y->why[first]);
+        /* Every line back where it was: the ones that moved, from their backups. */
+        for (int k = 0; k < y->nline; k++) {
+            if (status[k] != MF_OK) continue;
             mf_solver *s = y->line[k];
             memcpy(s->U, y->Uback[k], sizeof(double) * (size_t)s->p.lay.ndof);
             set_targets(s, from[k]);
@@ -220,8 +232,12 @@ mf_system *mf_system_alloc(const mf_model *m, mf_error *err)
         y->lineK = calloc((size_t)y->nline, sizeof *y->lineK);
         y->dUdr = calloc((size_t)y->nline, sizeof *y->dUdr);
         y->pred_ok = calloc((size_t)y->nline, sizeof *y->pred_ok);
+        y->status = calloc((size_t)y->nline, sizeof *y->status);
+        y->why = calloc((size_t)y->nline, sizeof *y->why);
+        y->dU0 = calloc((size_t)y->nline, sizeof *y->dU0);
+        y->linenorm = calloc((size_t)y->nline, sizeof *y->linenorm);
         y->endf = calloc((size_t)y->nline, sizeof *y->endf);
-        if (!y->line || !y->Uback || !y->Ustep || !y->dUdr || !y->pred_ok || !y->lineK || !y->endf)
+        if (!y->line || !y->Uback || !y->Ustep || !y->dUdr || !y->pred_ok || !y->status || !y->why || !y->dU0 || !y->linenorm || !y->lineK || !y->endf)
             rc = mf_error_set(err, MF_ENOMEM, "out of memory");
     }
     for (int l = 0; l < y->nline && rc == MF_OK; l++) {
@@ -246,7 +262,8 @@ mf_system *mf_system_alloc(const mf_model *m, mf_error *err)
         y->Uback[l] = malloc(sizeof(double) * (size_t)y->line[l]->p.lay.ndof);
         y->Ustep[l] = malloc(sizeof(double) * (size_t)y->line[l]->p.lay.ndof);
         y->dUdr[l] = malloc(sizeof(double) * 6 * (size_t)y->line[l]->p.lay.ndof);
-        if (!y->Uback[l] || !y->Ustep[l] || !y->dUdr[l]) rc = mf_error_set(err, MF_ENOMEM, "out of memory");
+        y->dU0[l] = malloc(sizeof(double) * (size_t)y->line[l]->p.lay.ndof);
+        if (!y->Uback[l] || !y->Ustep[l] || !y->dUdr[l] || !y->dU0[l]) rc = mf_error_set(err, MF_ENOMEM, "out of memory");
     }
     if (rc != MF_OK) {
         mf_system_free(y);
@@ -276,9 +293,14 @@ void mf_system_free(mf_system *y)
         if (y->Uback) free(y->Uback[l]);
         if (y->Ustep) free(y->Ustep[l]);
         if (y->dUdr) free(y->dUdr[l]);
+        if (y->dU0) free(y->dU0[l]);
     }
+    free(y->dU0);
+    free(y->linenorm);
     free(y->dUdr);
     free(y->pred_ok);
+    free(y->status);
+    free(y->why);
     free(y->Ustep);
     free(y->line);
     free(y->Uback);
@@ -338,7 +360,7 @@ static int record(mf_system *y, int stage, int step, double lf, double tau, int 
     for (int l = 0; l < y->nline; l++) {
         mf_solver *s = y->line[l];
         /* The workspace's reactions at the line's state: mf_system_forces evaluated them. */
-        rc = mf_record_add(s, stage, step, 1.0, tau, 0, 0, s->nw->norm);
+        rc = mf_record_add(s, stage, step, y->lf, tau, its, 0, s->nw->norm);
         if (rc != MF_OK) return rc;
         if (st->stable == 1 && mf_record_stable(s, s->nstep - 1) == 0) st->stable = 0;
     }
@@ -357,6 +379,18 @@ static void fail(mf_system *y, int stage, int step, double lf, const char *kind,
     y->failure.load_factor = lf;
     y->failure.kind = kind;
     snprintf(y->failure.reason, sizeof y->failure.reason, "%.500s", why);
+}
+
+/* Back to the state of the last converged step. */
+static void restore_step(mf_system *y)
+{
+    for (int l = 0; l < y->nline; l++) {
+        mf_solver *s = y->line[l];
+        memcpy(s->U, y->Ustep[l], sizeof(double) * (size_t)s->p.lay.ndof);
+        y->pred_ok[l] = 0;
+    }
+    memcpy(y->q, y->qstep, sizeof(double) * (size_t)y->nq);
+    mf_system_hold_lines(y);
 }
 
 /* One recorded step from the converged state at (lf0, tau0) to (lf1, tau1): the outer Newton,
@@ -378,9 +412,23 @@ static int advance(mf_system *y, int stage, int step, double lf0, double lf1, do
         for (int l = 0; l < y->nline; l++)
             memcpy(y->Ustep[l], y->line[l]->U, sizeof(double) * (size_t)y->line[l]->p.lay.ndof);
         int it = 0;
-        rc = mf_system_newton(y, lf, &it, &line_its, &resid, why, sizeof why, &kind);
+        /* One Newton of the whole system first; where it does not converge quadratically, the
+         * damped iteration that keeps every line balanced, from the same start. */
+        rc = y->skip_bordered ? MF_ENOCONVERGE
+                              : mf_system_bordered(y, lf, &it, &resid, why, sizeof why, &kind);
         its += it;
+        line_its += it * y->nline;
         y->total_iterations += it;
+        /* Where the lines' response is far from linear over a step (a seabed contact moving),
+         * the next step goes to the damped iteration directly; a stage tries again. */
+        if (!y->skip_bordered) y->skip_bordered = rc == MF_ENOCONVERGE;
+        if (rc == MF_ENOCONVERGE) {
+            restore_step(y);
+            it = 0;
+            rc = mf_system_newton(y, lf, &it, &line_its, &resid, why, sizeof why, &kind);
+            its += it;
+            y->total_iterations += it;
+        }
         if (rc == MF_OK) {
             done = t;
             if (y->progress) y->progress(y->progress_ctx, stage, step, 0, it, resid, 1);
@@ -388,12 +436,7 @@ static int advance(mf_system *y, int stage, int step, double lf0, double lf1, do
         }
         if (rc != MF_ENOCONVERGE) return rc;
         /* Back to the last converged state, and a smaller increment. */
-        for (int l = 0; l < y->nline; l++) {
-            mf_solver *s = y->line[l];
-            memcpy(s->U, y->Ustep[l], sizeof(double) * (size_t)s->p.lay.ndof);
-        }
-        memcpy(y->q, y->qstep, sizeof(double) * (size_t)y->nq);
-        mf_system_hold_lines(y);
+        restore_step(y);
         inc *= 0.5;
         if (inc < 1.0 / 1024.0) {
             char message[512];
@@ -409,13 +452,22 @@ static int advance(mf_system *y, int stage, int step, double lf0, double lf1, do
 int mf_system_run(mf_system *y, mf_error *err)
 {
     int rc = MF_OK;
-    /* Each line balanced under its own loads where it is attached; the record of those steps
-     * is not the system's. */
-    for (int l = 0; l < y->nline && rc == MF_OK; l++) {
-        mf_solver *s = y->line[l];
+    /* Each line balanced under its own loads where it is attached (the one-line stepper: initial
+     * shape, load steps, cut-back); the record of those steps is not the system's. The system's
+     * load steps then raise the forces on the points and bodies. */
+    y->lf = 1.0;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic) if (y->nline >= 4)
+#endif
+    for (int l = 0; l < y->nline; l++) {
         mf_error lerr = {0};
-        rc = mf_solver_steps(s, &lerr);
-        if (rc == MF_ENOCONVERGE) {
+        y->status[l] = mf_solver_steps(y->line[l], &lerr);
+        if (y->status[l] != MF_OK && y->status[l] != MF_ENOCONVERGE)
+            snprintf(y->why[l], sizeof y->why[l], "%.250s", lerr.message);
+    }
+    for (int l = 0; l < y->nline; l++) {
+        mf_solver *s = y->line[l];
+        if (y->status[l] == MF_ENOCONVERGE) {
             char message[600];
             snprintf(message, sizeof message,
                      "line %s does not balance at the points' and bodies' starting positions: "
@@ -424,7 +476,9 @@ int mf_system_run(mf_system *y, mf_error *err)
             fail(y, 0, 1, 0.0, s->failure.kind ? s->failure.kind : "diverged", message);
             return MF_ENOCONVERGE;
         }
-        if (rc != MF_OK) return mf_error_set(err, rc, "line %d: %s", l, lerr.message);
+        if (y->status[l] != MF_OK)
+            return mf_error_set(err, y->status[l], "line %s: %s", y->base->line[l].name,
+                                y->why[l]);
         mf_record_clear(s);
     }
     int n = y->base->analysis.steps;
@@ -433,6 +487,7 @@ int mf_system_run(mf_system *y, mf_error *err)
                      (double)k / n, err);
     for (int g = 0; g < y->base->nstage && rc == MF_OK; g++) {
         rc = mf_system_begin_stage(y, g + 1, err);
+        y->skip_bordered = 0;
         int ns = y->base->stage[g].steps;
         for (int k = 1; k <= ns && rc == MF_OK; k++)
             rc = advance(y, g + 1, k, 1.0, 1.0, (double)(k - 1) / ns, (double)k / ns, err);

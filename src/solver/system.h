@@ -45,6 +45,12 @@ typedef struct mf_system {
     double (*lineK)[36];  /* [nline] each line's end stiffness, 6x6 */
     double **dUdr;        /* [nline] each line's state response to its ends' moves (6 x ndof) */
     int *pred_ok;         /* [nline] dUdr is of the line's current state */
+    int *status;          /* [nline] of the last move */
+    double **dU0;         /* [nline] each line's own Newton correction (system_bordered.c) */
+    double *linenorm;     /* [nline] each line's scaled residual norm */
+    double lf;            /* the load factor the lines are solved at */
+    int skip_bordered;    /* the whole-system Newton failed in this stage: damped from now on */
+    char (*why)[256];     /* [nline] why a line's last move failed */
     double (*endf)[2][3]; /* [nline] each line's force on its two attachments */
     double *applied;      /* [nq] the forces applied on each coordinate at full load: a point's
                              force and weight, a body's force and moment */
@@ -75,13 +81,28 @@ void mf_system_free(mf_system *y);
  * says where and why; the converged steps kept), or another negative code with err filled. */
 int mf_system_run(mf_system *y, mf_error *err);
 
-/* The stiffness of a line's two supports at its converged state: K (6x6, row-major, model axes)
- * = d(force of support i on the rod)/d(position of support j) = -d(force of the rod on support
- * i)/d(position j), i, j the start's then the end's x, y, z; zero rows and columns for components
- * not held. Static condensation of the tangent: one band solve per held component. With dU,
- * also the state's response to a unit move of each held component j (dU + j n, n unknowns;
- * zero for a component not held): a predictor of the state after a small move. */
-int mf_solver_end_stiffness(mf_solver *s, double K[36], double *dU, mf_error *err);
+/* A line's two supports at its state (supports.c): the tangent at load factor lf assembled, the
+ * held components' rows kept, the end conditions applied and the band factored. Then:
+ * - K = d(force of support i on the rod)/d(position of support j), 6x6 row-major, i, j the
+ *   start's then the end's x, y, z (zero for components not held): at an equilibrium, minus the
+ *   supports' stiffness, -d(force of the rod on support i)/d(position j). One band solve per
+ *   held component (static condensation).
+ * - with dU: the state's response to a unit move of each held component j, dU + j n (n
+ *   unknowns), the predictor of a move.
+ * - with dU0: the line's own Newton correction -J^-1 R at the state, and the change it makes in
+ *   the supports' forces (dreaction): a Newton iteration of the whole system is these and the
+ *   border's correction (system_bordered.c).
+ * The workspace's residual, reactions and norm are those at the state. */
+typedef struct {
+    double K[36];
+    double reaction[6];  /* the supports' force on the rod at the state, model axes */
+    double dreaction[6]; /* its change with dU0 */
+    double norm;         /* the line's scaled residual norm at the state */
+    double *dU;          /* [6 n] or NULL */
+    double *dU0;         /* [n] or NULL */
+} mf_end_linearization;
+
+int mf_solver_linearize_ends(mf_solver *s, double lf, mf_end_linearization *out, mf_error *err);
 
 /* Where line end e (0 start, 1 end) of line l is held now, model axes. */
 void mf_system_end_position(const mf_system *y, int l, int e, double r[3]);

@@ -33,4 +33,19 @@ int mf_system_newton(mf_system *y, double lf, int *iterations, int *line_iterati
 int mf_system_stiffness(mf_system *y, double *force, double *stiffness, double *lowest,
                         int *stable);
 
+/* One Newton of the whole system at load factor lf (system_bordered.c): every line's unknowns
+ * and the free coordinates together, undamped; MF_ENOCONVERGE when it does not converge
+ * quadratically (the caller then restores and takes the damped mf_system_newton). */
+int mf_system_bordered(mf_system *y, double lf, int *iterations, double *residual, char *why,
+                       size_t whylen, const char **kind);
+
+/* The pieces both iterations share (system_newton.c): G, the force on every coordinate (with
+ * the applied and hydrostatic forces when all); A = dG/dq (row-major); the residual's scales;
+ * the scaled norm of G on the free coordinates; A_ff x = b on them (b overwritten). */
+void mf_system_residual(mf_system *y, double lf, int all, double *G);
+void mf_system_tangent(mf_system *y, int all, double *A);
+void mf_system_set_scales(mf_system *y, double lf);
+double mf_system_free_norm(const mf_system *y, const double *G);
+int mf_system_solve_free(mf_system *y, const double *A, double *b);
+
 #endif

@@ -17,11 +17,31 @@
 /* Each line's force on its attachments (y->endf) at its state, and with K its end stiffness. */
 static int line_forces(mf_system *y, int with_K, char *why, size_t whylen)
 {
+    int *status = y->status;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic) if (y->nline >= 2)
+#endif
     for (int l = 0; l < y->nline; l++) {
         mf_solver *s = y->line[l];
-        if (mf_newton_evaluate(s->nw, &s->p, s->U, 1.0, NULL) != MF_OK) {
-            snprintf(why, whylen, "line %d: non-finite residual", l);
-            return MF_ENOCONVERGE;
+        status[l] = MF_OK;
+        if (!with_K && mf_newton_evaluate(s->nw, &s->p, s->U, y->lf, NULL) != MF_OK) {
+            snprintf(y->why[l], sizeof y->why[l], "line %s: non-finite residual",
+                     y->base->line[l].name);
+            status[l] = MF_ENOCONVERGE;
+            continue;
+        }
+        if (with_K) {
+            mf_error err = {0};
+            mf_end_linearization lin = {.dU = y->dUdr[l]};
+            int rc = mf_solver_linearize_ends(s, y->lf, &lin, &err);
+            y->pred_ok[l] = rc == MF_OK;
+            if (rc != MF_OK) {
+                snprintf(y->why[l], sizeof y->why[l], "line %s: %.200s",
+                         y->base->line[l].name, err.message);
+                status[l] = rc == MF_ENOMEM ? rc : MF_ENOCONVERGE;
+                continue;
+            }
+            memcpy(y->lineK[l], lin.K, sizeof lin.K);
         }
         for (int e = 0; e < 2; e++) {
             for (int c = 0; c < 3; c++)
@@ -29,15 +49,12 @@ static int line_forces(mf_system *y, int with_K, char *why, size_t whylen)
             for (int c = 0; c < s->p.d; c++)
                 y->endf[l][e][s->p.axis[c]] = -s->nw->reaction[e][c];
         }
-        if (!with_K) continue;
-        mf_error err = {0};
-        int rc = mf_solver_end_stiffness(s, y->lineK[l], y->dUdr[l], &err);
-        y->pred_ok[l] = rc == MF_OK;
-        if (rc != MF_OK) {
-            snprintf(why, whylen, "line %s: %s", y->base->line[l].name, err.message);
-            return rc == MF_ENOMEM ? rc : MF_ENOCONVERGE;
-        }
     }
+    for (int l = 0; l < y->nline; l++)
+        if (status[l] != MF_OK) {
+            snprintf(why, whylen, "%s", y->why[l]);
+            return status[l];
+        }
     return MF_OK;
 }
 
@@ -83,7 +100,7 @@ static void cross(const double a[3], const double b[3], double c[3])
 
 /* G = the lines' force on each coordinate, plus lf times the applied forces and the bodies'
  * hydrostatic restoring force when `all`. */
-static void residual(mf_system *y, double lf, int all, double *G)
+void mf_system_residual(mf_system *y, double lf, int all, double *G)
 {
     memset(G, 0, sizeof(double) * (size_t)y->nq);
     for (int l = 0; l < y->nline; l++)
@@ -114,7 +131,7 @@ static void residual(mf_system *y, double lf, int all, double *G)
 }
 
 /* A = dG/dq (row-major nq x nq), the hydrostatic stiffness included when `all`. */
-static void tangent(mf_system *y, int all, double *A)
+void mf_system_tangent(mf_system *y, int all, double *A)
 {
     int nq = y->nq;
     memset(A, 0, sizeof(double) * (size_t)nq * (size_t)nq);
@@ -169,7 +186,7 @@ static void tangent(mf_system *y, int all, double *A)
 
 /* The residual's force scale of each coordinate: the largest force in the system, times the
  * longest arm of its body for a rotation. */
-static void set_scales(mf_system *y, double lf)
+void mf_system_set_scales(mf_system *y, double lf)
 {
     double F = 0.0;
     for (int l = 0; l < y->nline; l++)
@@ -197,7 +214,7 @@ static void set_scales(mf_system *y, double lf)
     }
 }
 
-static double free_norm(const mf_system *y, const double *G)
+double mf_system_free_norm(const mf_system *y, const double *G)
 {
     double m = 0.0;
     for (int k = 0; k < y->nfree; k++) {
@@ -209,7 +226,7 @@ static double free_norm(const mf_system *y, const double *G)
 }
 
 /* Solves A_ff x = b (b overwritten) on the free coordinates. MF_OK or MF_ESINGULAR. */
-static int solve_free(mf_system *y, const double *A, double *b)
+int mf_system_solve_free(mf_system *y, const double *A, double *b)
 {
     int nf = y->nfree;
     double *M = y->work;
@@ -253,9 +270,9 @@ int mf_system_newton(mf_system *y, double lf, int *iterations, int *line_iterati
     for (int it = 0;; it++) {
         rc = line_forces(y, 1, why, whylen);
         if (rc != MF_OK) return rc;
-        if (it == 0) set_scales(y, lf);
-        residual(y, lf, 1, y->G);
-        double norm = free_norm(y, y->G);
+        if (it == 0) mf_system_set_scales(y, lf);
+        mf_system_residual(y, lf, 1, y->G);
+        double norm = mf_system_free_norm(y, y->G);
         *residual_out = norm;
         if (norm <= tol) return MF_OK;
         if (it >= maxit) {
@@ -265,10 +282,10 @@ int mf_system_newton(mf_system *y, double lf, int *iterations, int *line_iterati
                      maxit, norm);
             return MF_ENOCONVERGE;
         }
-        tangent(y, 1, y->A);
+        mf_system_tangent(y, 1, y->A);
         for (int k = 0; k < y->nfree; k++)
             dq[k] = -y->G[y->free_index[k]];
-        if (solve_free(y, y->A, dq) != MF_OK) {
+        if (mf_system_solve_free(y, y->A, dq) != MF_OK) {
             char where[96] = "a free coordinate";
             /* The coordinate whose diagonal of the tangent vanishes, when one does. */
             for (int k = 0; k < y->nfree; k++) {
@@ -296,8 +313,8 @@ int mf_system_newton(mf_system *y, double lf, int *iterations, int *line_iterati
             if (rc != MF_OK) continue;
             rc = line_forces(y, 0, why, whylen);
             if (rc == MF_OK) {
-                residual(y, lf, 1, y->G);
-                double trial = free_norm(y, y->G);
+                mf_system_residual(y, lf, 1, y->G);
+                double trial = mf_system_free_norm(y, y->G);
                 if (trial < (1.0 - 1e-4 * alpha) * norm || trial <= tol) {
                     accepted = 1;
                     break;
@@ -347,10 +364,10 @@ int mf_system_stiffness(mf_system *y, double *force, double *stiffness, double *
     char why[256];
     int nq = y->nq, rc = line_forces(y, 1, why, sizeof why);
     if (rc != MF_OK) return rc == MF_ENOMEM ? rc : MF_EINTERNAL;
-    residual(y, 0.0, 0, force);
+    mf_system_residual(y, 0.0, 0, force);
     /* B = -dG/dq with the hydrostatic stiffness; each thing's own block without it. */
     double *B = y->A;
-    tangent(y, 1, B);
+    mf_system_tangent(y, 1, B);
     for (size_t i = 0; i < (size_t)nq * nq; i++)
         B[i] = -B[i];
     int at = 0;

@@ -1,0 +1,153 @@
+/* One Newton of the whole system (system_impl.h): every line's unknowns and the free coordinates
+ * of the points and bodies corrected together, by a bordered band solve. Each line's band is
+ * factored once an iteration; the same LU gives its own correction, its response to its ends'
+ * moves and its condensed end stiffness; the border's correction comes from the dense system of
+ * the free coordinates; then each line takes its correction plus its response to the move
+ * (docs/systems.md "How it is solved"). */
+#include "solver/newton.h"
+#include "solver/system_impl.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Linearizes every line at its state: its residual norm, its supports' forces (y->endf), their
+ * change with the line's own correction (dreaction), the end stiffness and responses. */
+static int linearize_lines(mf_system *y, double lf, double (*dreac)[6], char *why, size_t whylen)
+{
+    int *status = y->status;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic) if (y->nline >= 4)
+#endif
+    for (int l = 0; l < y->nline; l++) {
+        mf_solver *s = y->line[l];
+        mf_error err = {0};
+        mf_end_linearization lin = {.dU = y->dUdr[l], .dU0 = y->dU0[l]};
+        status[l] = mf_solver_linearize_ends(s, lf, &lin, &err);
+        y->pred_ok[l] = 0;
+        if (status[l] != MF_OK) {
+            snprintf(y->why[l], sizeof y->why[l], "line %s: %.200s", y->base->line[l].name,
+                     err.message);
+            continue;
+        }
+        memcpy(y->lineK[l], lin.K, sizeof lin.K);
+        memcpy(dreac[l], lin.dreaction, sizeof lin.dreaction);
+        y->linenorm[l] = lin.norm;
+        for (int e = 0; e < 2; e++)
+            for (int c = 0; c < 3; c++)
+                y->endf[l][e][c] = -lin.reaction[3 * e + c];
+    }
+    for (int l = 0; l < y->nline; l++)
+        if (status[l] != MF_OK) {
+            snprintf(why, whylen, "%s", y->why[l]);
+            return status[l] == MF_ENOMEM ? MF_ENOMEM : MF_ENOCONVERGE;
+        }
+    return MF_OK;
+}
+
+int mf_system_bordered(mf_system *y, double lf, int *iterations, double *residual_out,
+                       char *why, size_t whylen, const char **kind)
+{
+    const mf_analysis *an = &y->m->analysis;
+    int maxit = an->max_iterations;
+    double tol = an->tolerance, tolb = 10.0 * an->tolerance;
+    *iterations = 0;
+    *kind = "diverged";
+    double (*dreac)[6] = malloc(sizeof *dreac * (size_t)y->nline);
+    double (*saved)[2][3] = malloc(sizeof *saved * (size_t)y->nline);
+    if (!dreac || !saved) {
+        free(dreac);
+        free(saved);
+        return MF_ENOMEM;
+    }
+    double *dq = y->work + (size_t)y->nq * y->nq, *qn = dq + y->nq;
+    double best = INFINITY;
+    int rc = MF_OK, stalled = 0;
+    mf_system_hold_lines(y);
+    for (int it = 0;; it++) {
+        rc = linearize_lines(y, y->lf, dreac, why, whylen);
+        if (rc != MF_OK) break;
+        if (it == 0) mf_system_set_scales(y, lf);
+        mf_system_residual(y, lf, 1, y->G);
+        double nb = mf_system_free_norm(y, y->G), nl = 0.0;
+        for (int l = 0; l < y->nline; l++)
+            if (!(y->linenorm[l] <= nl)) nl = y->linenorm[l];
+        *residual_out = nb;
+        if (nl <= tol && nb <= tolb) {
+            for (int l = 0; l < y->nline; l++)
+                y->pred_ok[l] = 1;
+            break;
+        }
+        double merit = fmax(nl / tol, nb / tolb);
+        if (!isfinite(merit)) {
+            snprintf(why, whylen, "a non-finite residual");
+            *kind = "non_finite";
+            rc = MF_ENOCONVERGE;
+            break;
+        }
+        /* Newton's quadratic convergence, or nothing: a merit that stops falling hands the step
+         * to the damped iteration (system_newton.c). */
+        stalled = merit < 0.5 * best ? 0 : stalled + 1;
+        best = fmin(best, merit);
+        if (it >= maxit || stalled >= 3) {
+            snprintf(why, whylen,
+                     "the system's Newton did not converge in %d iterations (lines' residual "
+                     "%.3g, points' and bodies' %.3g)",
+                     it, nl, nb);
+            rc = MF_ENOCONVERGE;
+            break;
+        }
+        /* The border's equation with the lines' corrections in it: G + dG/dU dU0 + A dq = 0. */
+        mf_system_tangent(y, 1, y->A);
+        memcpy(saved, y->endf, sizeof *saved * (size_t)y->nline);
+        for (int l = 0; l < y->nline; l++)
+            for (int e = 0; e < 2; e++)
+                for (int c = 0; c < 3; c++)
+                    y->endf[l][e][c] -= dreac[l][3 * e + c];
+        mf_system_residual(y, lf, 1, y->G);
+        memcpy(y->endf, saved, sizeof *saved * (size_t)y->nline);
+        for (int k = 0; k < y->nfree; k++)
+            dq[k] = -y->G[y->free_index[k]];
+        if (mf_system_solve_free(y, y->A, dq) != MF_OK) {
+            snprintf(why, whylen,
+                     "the system's tangent is singular: nothing holds a free point or body in "
+                     "some direction");
+            *kind = "singular_tangent";
+            rc = MF_ENOCONVERGE;
+            break;
+        }
+        memcpy(qn, y->q, sizeof(double) * (size_t)y->nq);
+        for (int k = 0; k < y->nfree; k++)
+            qn[y->free_index[k]] += dq[k];
+        /* Each line: its own correction and its response to where its ends go. */
+        for (int l = 0; l < y->nline; l++) {
+            mf_solver *s = y->line[l];
+            int n = s->p.lay.ndof;
+            double r0[2][3], r1[2][3];
+            for (int e = 0; e < 2; e++)
+                mf_system_end_position(y, l, e, r0[e]);
+            memcpy(y->qsave, y->q, sizeof(double) * (size_t)y->nq);
+            memcpy(y->q, qn, sizeof(double) * (size_t)y->nq);
+            for (int e = 0; e < 2; e++)
+                mf_system_end_position(y, l, e, r1[e]);
+            memcpy(y->q, y->qsave, sizeof(double) * (size_t)y->nq);
+            for (int i = 0; i < n; i++)
+                s->U[i] += y->dU0[l][i];
+            for (int e = 0; e < 2; e++)
+                for (int c = 0; c < 3; c++) {
+                    double dr = r1[e][c] - r0[e][c];
+                    if (dr == 0.0) continue;
+                    const double *v = y->dUdr[l] + (size_t)(3 * e + c) * n;
+                    for (int i = 0; i < n; i++)
+                        s->U[i] += dr * v[i];
+                }
+        }
+        memcpy(y->q, qn, sizeof(double) * (size_t)y->nq);
+        mf_system_hold_lines(y);
+        *iterations = it + 1;
+    }
+    free(dreac);
+    free(saved);
+    return rc;
+}
