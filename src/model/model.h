@@ -273,7 +273,18 @@ struct mf_model {
     mf_model *line; /* [nline] */
     int force_3d;   /* a line of a system: solved in 3D even when it lies in a vertical plane
                        (its ends move out of it); not a key */
+    /* 1: a system, read with a `lines` key (also mf_model_derive with nline > 0): its lines are
+     * in line[]; its own rod, ends, point_loads and attachments (MF_KEY_ONE_LINE) keep their
+     * defaults and are neither checked, written nor found by a dotted path. */
+    int system;
+    /* A line of a system: whether it gives its own seabed and discretization (else the system's
+     * are copied in by mf_model_derive). */
+    int line_seabed, line_disc;
+    /* The reader: bit i set when key i of the top-level table was given, and MF_GIVEN_READ; 0 for a
+     * model made in code (the rules that need to know what the file gave skip it). */
+    unsigned given;
 };
+#define MF_GIVEN_READ (1u << 31)
 
 /* Fills what follows from the keys: the segments' properties (given, from the line-type table,
  * or defaults), rod.length of a segmented line, the force of a clump or buoy. Idempotent; called

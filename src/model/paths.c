@@ -28,7 +28,7 @@ static const mf_key *walk(const mf_schema *s, const char *path, size_t len, void
     for (;;) {
         const char *rest;
         const mf_key *k = mf_schema_key_named(s, p, part(p, (size_t)(end - p), &rest));
-        if (at && (!mf_present(at, s->present) || (k && !mf_present(at, k->present)))) at = NULL;
+        if (at && (!mf_present(at, s->present) || (k && !mf_key_present(k, at)))) at = NULL;
         if (!k || !rest) {
             *base = at;
             return k;

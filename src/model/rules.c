@@ -124,7 +124,19 @@ static int check_end_fixed(const mf_checker *c, const char *section, const char 
         return mf_broken(c, path, "%s holds %s but %s has no position", path, held, section);
     return MF_OK;
 }
-const mf_key_hooks mf_hooks_end_fixed = {.check = check_end_fixed};
+/* An end on a point or a body is held where it is attached: fixed is not its key. */
+static int write_end_fixed(FILE *out, const mf_key *k, const void *base, const char *pad,
+                           int indent)
+{
+    const mf_end *e = base;
+    char held[4];
+    (void)indent;
+    if (e->point || e->body) return 0;
+    mf_fixed_letters(e->fixed, held);
+    fprintf(out, "%s%s: %s\n", pad, k->name, held[0] ? held : "none");
+    return 1;
+}
+const mf_key_hooks mf_hooks_end_fixed = {.check = check_end_fixed, .write = write_end_fixed};
 
 /* A held direction takes a reaction, not an applied force. */
 static int check_end_force(const mf_checker *c, const char *section, const char *path,
@@ -148,7 +160,19 @@ static int check_end_force(const mf_checker *c, const char *section, const char 
     }
     return MF_OK;
 }
-const mf_key_hooks mf_hooks_end_force = {.check = check_end_force};
+/* An end on a point or a body takes the force of what it is attached to, not one of its own. */
+static int write_end_force(FILE *out, const mf_key *k, const void *base, const char *pad,
+                           int indent)
+{
+    const mf_end *e = base;
+    (void)indent;
+    if ((e->point || e->body) && !e->force[0] && !e->force[1] && !e->force[2]) return 0;
+    fprintf(out, "%s%s: ", pad, k->name);
+    mf_put_vector(out, e->force);
+    fputc('\n', out);
+    return 1;
+}
+const mf_key_hooks mf_hooks_end_force = {.check = check_end_force, .write = write_end_force};
 
 /* ---- rod.load: uniform [x, y, z] or a table {s: [...], value: [[x, y, z], ...]} -----------------
  */
@@ -544,8 +568,8 @@ static int read_stage_set(mf_reader *r, struct fy_node *v, const char *section, 
             rc = mf_yaml_fail(r, key, "%s has no value", path);
             break;
         }
-        rc = count == 3 ? mf_yaml_vec3(r, value, path, s->target)
-                        : mf_yaml_number(r, value, path, MF_FINITE, s->target);
+        rc = count > 1 ? mf_yaml_numbers(r, value, path, count, s->target)
+                       : mf_yaml_number(r, value, path, MF_FINITE, s->target);
         if (rc) break;
         moved[j].address = address;
         moved[j].key = key;

@@ -1,6 +1,7 @@
 /* The model file's one key table (schema.h) and the walks it drives: defaults, reading the YAML
  * document, the rules of each key's kind, dotted paths (mf_model_numeric, --set) and the writer of
  * `mfrod check`. Rules that span keys are the hooks of rules.c. */
+#define MF_SCHEMA_TABLES
 #include "schema.h"
 
 #include <math.h>
@@ -8,21 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define AT(type, field) offsetof(type, field)
-#define FLAG(type, field) (offsetof(type, field) + 1)
 #define ROD(field) (offsetof(mf_model, rod.field) - offsetof(mf_model, rod))
-/* One row of a table: name, kind, offset in its section's struct, then the other fields. */
-#define KEY(name_, kind_, offset_, ...)                                                            \
-    {                                                                                              \
-        .name = name_, .kind = MF_KEY_##kind_, .offset = offset_, __VA_ARGS__                      \
-    }
-/* A table: what its mapping is ("of length, EA, ..."), its rows, then the other fields (at least
- * one: `.size = 0` where there is nothing else). FLAG and .loc hold 1 + an offset (0: none). */
-#define SCHEMA(what_, keys_, ...)                                                                  \
-    {                                                                                              \
-        .what = what_, .keys = keys_, .nkeys = COUNT(keys_), __VA_ARGS__                           \
-    }
-#define COUNT(keys) ((int)(sizeof(keys) / sizeof((keys)[0])))
 
 /* ---- the table --------------------------------------------------------------------------------
  */
@@ -83,26 +70,31 @@ static const mf_key rod_keys[] = {
     KEY("segments", LIST, ROD(segments), .count = ROD(nseg), .flags = MF_KEY_OMIT_EMPTY,
         .max_items = MF_MAX_SEGMENTS, .what = "{length, EA, weight, ...}", .sub = &segment_schema),
 };
-static const mf_schema rod_schema =
+const mf_schema mf_rod_schema =
     SCHEMA("of length, EA, ...", rod_keys, .loc = ROD(loc) + 1, .finish = mf_rule_rod_finish,
            .check = mf_rule_rod_check);
 
 static const mf_key end_keys[] = {
     KEY("position", VECTOR3, AT(mf_end, position), .present = FLAG(mf_end, has_position),
-        .flags = MF_KEY_STAGE),
+        .flags = MF_KEY_STAGE, .hooks = &mf_hooks_end_position),
     KEY("fixed", FIXED, AT(mf_end, fixed), .hooks = &mf_hooks_end_fixed),
     KEY("tangent", DIRECTION, AT(mf_end, tangent), .present = FLAG(mf_end, has_tangent),
         .flags = MF_KEY_STAGE),
     KEY("force", VECTOR3, AT(mf_end, force), .flags = MF_KEY_STAGE, .hooks = &mf_hooks_end_force),
+    /* a line of a system: attached to a point, or to a body at offset in its axes (systems.c) */
+    KEY("point", STRING, AT(mf_end, point), .hooks = &mf_hooks_end_point),
+    KEY("body", STRING, AT(mf_end, body), .hooks = &mf_hooks_end_body),
+    KEY("offset", VECTOR3, AT(mf_end, offset), .present = FLAG(mf_end, has_offset)),
 };
 static const mf_schema end_schema = SCHEMA("of position, fixed, tangent, force", end_keys,
-                                           .loc = FLAG(mf_end, loc), .finish = mf_rule_end_finish);
+                                           .loc = FLAG(mf_end, loc), .finish = mf_rule_end_finish,
+                                           .check = mf_rule_end_check);
 
 static const mf_key ends_keys[] = {
     KEY("start", SECTION, AT(mf_model, start), .sub = &end_schema),
     KEY("end", SECTION, AT(mf_model, end), .sub = &end_schema),
 };
-static const mf_schema ends_schema = SCHEMA("of start and end", ends_keys, .size = 0);
+const mf_schema mf_ends_schema = SCHEMA("of start and end", ends_keys, .size = 0);
 
 /* A force, or a clump or buoy of mass and volume: force (rho V - m) g along z (segments.c). */
 static const mf_key point_keys[] = {
@@ -115,7 +107,7 @@ static const mf_key point_keys[] = {
     KEY("volume", NUMBER, AT(mf_point_load, volume), .present = FLAG(mf_point_load, has_volume),
         .flags = MF_KEY_STAGE, .range = MF_RANGE_NONNEGATIVE),
 };
-static const mf_schema point_schema = SCHEMA("{s, force} or {s, mass, volume}", point_keys,
+const mf_schema mf_point_schema = SCHEMA("{s, force} or {s, mass, volume}", point_keys,
                                              .size = sizeof(mf_point_load),
                                              .check = mf_rule_point_check);
 
@@ -127,7 +119,7 @@ static const mf_key environment_keys[] = {
     KEY("current", CUSTOM, AT(mf_environment, current), .flags = MF_KEY_STAGE,
         .hooks = &mf_hooks_current),
 };
-static const mf_schema environment_schema =
+const mf_schema mf_environment_schema =
     SCHEMA("of water_density, gravity, current", environment_keys, .size = 0);
 
 static const mf_key attach_keys[] = {
@@ -135,7 +127,7 @@ static const mf_key attach_keys[] = {
     KEY("position", VECTOR3, AT(mf_attachment, position), .flags = MF_KEY_REQUIRED | MF_KEY_STAGE),
     KEY("fixed", FIXED, AT(mf_attachment, fixed), .def = MF_FIX_X | MF_FIX_Y | MF_FIX_Z),
 };
-static const mf_schema attach_schema =
+const mf_schema mf_attach_schema =
     SCHEMA("{s, position, fixed}", attach_keys, .size = sizeof(mf_attachment),
            .loc = FLAG(mf_attachment, loc));
 
@@ -146,7 +138,7 @@ static const mf_key seabed_keys[] = {
     KEY("friction", NUMBER, AT(mf_seabed, friction), .flags = MF_KEY_STAGE,
         .range = MF_RANGE_NONNEGATIVE, .def = 0.0),
 };
-static const mf_schema seabed_schema =
+const mf_schema mf_seabed_schema =
     SCHEMA("of z, stiffness, friction", seabed_keys, .present = FLAG(mf_seabed, present));
 
 /* discretization.shape: the RBF's parameters (q's default follows the rbf: rules.c). */
@@ -175,7 +167,7 @@ static const mf_key disc_keys[] = {
     KEY("test", ENUM, AT(mf_discretization, test), .pass = 1, .names = test_names,
         .nnames = COUNT(test_names), .def = MF_TEST_HERMITE),
 };
-static const mf_schema disc_schema =
+const mf_schema mf_disc_schema =
     SCHEMA("of method, nodes, ...", disc_keys, .prepare = mf_rule_disc_prepare,
            .finish = mf_rule_disc_finish, .check = mf_rule_disc_check);
 
@@ -238,23 +230,34 @@ static const mf_key model_keys[] = {
     KEY("title", STRING, AT(mf_model, title), .flags = 0),
     KEY("units", ENUM, AT(mf_model, units), .names = units_names, .nnames = COUNT(units_names),
         .def = MF_UNITS_SI),
-    KEY("rod", SECTION, AT(mf_model, rod), .flags = MF_KEY_REQUIRED, .sub = &rod_schema),
-    KEY("ends", SECTION, 0, .sub = &ends_schema),
-    KEY("environment", SECTION, AT(mf_model, env), .write_pass = 1, .sub = &environment_schema),
+    KEY("points", MAP, AT(mf_model, syspoint), .count = AT(mf_model, nsyspoint),
+        .flags = MF_KEY_OMIT_EMPTY, .what = "{position, fixed, mass, volume, force}",
+        .sub = &mf_points_schema),
+    KEY("bodies", MAP, AT(mf_model, body), .count = AT(mf_model, nbody),
+        .flags = MF_KEY_OMIT_EMPTY, .what = "{position, fixed, force, stiffness}",
+        .sub = &mf_bodies_schema),
+    /* before rod: its check says first whether the model is one line or a system (systems.c) */
+    KEY("lines", LIST, AT(mf_model, line), .count = AT(mf_model, nline), .flags = MF_KEY_OMIT_EMPTY,
+        .what = "{name, rod, ends, ...}", .sub = &mf_lines_schema, .hooks = &mf_hooks_lines),
+    KEY("rod", SECTION, AT(mf_model, rod), .flags = MF_KEY_ONE_LINE, .sub = &mf_rod_schema),
+    KEY("ends", SECTION, 0, .flags = MF_KEY_ONE_LINE, .sub = &mf_ends_schema),
+    KEY("environment", SECTION, AT(mf_model, env), .write_pass = 1, .sub = &mf_environment_schema),
     KEY("point_loads", LIST, AT(mf_model, point), .count = AT(mf_model, npoint), .write_pass = 1,
-        .what = "{s, force} or {s, mass, volume}", .sub = &point_schema),
+        .flags = MF_KEY_ONE_LINE,
+        .what = "{s, force} or {s, mass, volume}", .sub = &mf_point_schema),
     KEY("attachments", LIST, AT(mf_model, attach), .count = AT(mf_model, nattach),
-        .flags = MF_KEY_OMIT_EMPTY, .max_items = MF_MAX_ATTACHMENTS, .what = "{s, position, fixed}",
-        .sub = &attach_schema),
-    KEY("seabed", SECTION, AT(mf_model, seabed), .write_pass = 1, .sub = &seabed_schema),
-    KEY("discretization", SECTION, AT(mf_model, disc), .write_pass = 1, .sub = &disc_schema),
+        .flags = MF_KEY_OMIT_EMPTY | MF_KEY_ONE_LINE, .max_items = MF_MAX_ATTACHMENTS,
+        .what = "{s, position, fixed}", .sub = &mf_attach_schema),
+    KEY("seabed", SECTION, AT(mf_model, seabed), .write_pass = 1, .sub = &mf_seabed_schema),
+    KEY("discretization", SECTION, AT(mf_model, disc), .write_pass = 1, .sub = &mf_disc_schema),
     KEY("analysis", SECTION, AT(mf_model, analysis), .write_pass = 1, .sub = &analysis_schema),
     KEY("stages", LIST, AT(mf_model, stage), .count = AT(mf_model, nstage), .pass = 1,
         .write_pass = 1, .what = "{steps, set}", .sub = &stage_schema),
     KEY("output", SECTION, AT(mf_model, output), .write_pass = 1, .sub = &output_schema),
 };
 const mf_schema mf_model_schema =
-    SCHEMA(NULL, model_keys, .size = sizeof(mf_model), .check = mf_rule_model_check);
+    SCHEMA(NULL, model_keys, .size = sizeof(mf_model), .finish = mf_rule_top_finish,
+           .check = mf_rule_system_check);
 
 /* ---- paths and flags -----------------------------------------------------------------------
  */
@@ -405,7 +408,9 @@ static int read_items(mf_reader *r, struct fy_node *v, const mf_key *k, const ch
             return mf_yaml_fail(r, item, "%s must be a mapping %s (got null)", item_path,
                                 k->sub->what);
         mf_schema_defaults(k->sub, to);
-        if ((rc = mf_schema_read(r, value, k->sub, item_path, to, m))) return rc;
+        if ((rc = mf_schema_read(r, value, k->sub, item_path, to,
+                                 k->sub->items_are_models ? (mf_model *)to : m)))
+            return rc;
     }
     return MF_OK;
 }
@@ -619,7 +624,7 @@ int mf_schema_check(const mf_checker *c, const mf_schema *s, const char *path, c
     if (!mf_present(base, s->present)) return MF_OK;
     for (int i = 0; i < s->nkeys; i++) {
         const mf_key *k = &s->keys[i];
-        if (!mf_present(base, k->present)) continue;
+        if (!mf_key_present(k, base)) continue;
         mf_schema_join(key_path, sizeof key_path, path, k->name);
         int rc = check_key(c, k, path, key_path, base);
         if (rc) return rc;

@@ -35,8 +35,10 @@ enum {
     MF_KEY_STAGE = 1 << 2,      /* numeric, and a stage may move it (mf_model_numeric finds it) */
     MF_KEY_FLOW = 1 << 3,       /* a section written on one line: {alpha_c: 2.5, q: 1.5} */
     MF_KEY_OMIT_EMPTY = 1 << 4, /* a list not written at all when empty (else `key: []`) */
-    MF_KEY_DOTTED = 1 << 5      /* a mapping whose keys are dotted paths: --set takes the rest of
+    MF_KEY_DOTTED = 1 << 5,     /* a mapping whose keys are dotted paths: --set takes the rest of
                                    its key as one key (stages.N.set.rod.length) */
+    MF_KEY_ONE_LINE = 1 << 6    /* a key of an mf_model that a system does not have (rod, ends,
+                                   point_loads, attachments: each line has its own) */
 };
 
 typedef struct mf_key mf_key;
@@ -110,7 +112,27 @@ struct mf_schema {
     /* rules between its keys, after their own checks */
     int (*check)(const mf_checker *c, const char *path, const void *base);
     int nkeys;
+    int items_are_models; /* a list of lines: each item is an mf_model, the one its keys' hooks
+                             read into */
 };
+
+#ifdef MF_SCHEMA_TABLES
+/* For the files that hold tables (schema.c, systems.c). */
+#define AT(type, field) offsetof(type, field)
+#define FLAG(type, field) (offsetof(type, field) + 1)
+/* One row of a table: name, kind, offset in its section's struct, then the other fields. */
+#define KEY(name_, kind_, offset_, ...)                                                            \
+    {                                                                                              \
+        .name = name_, .kind = MF_KEY_##kind_, .offset = offset_, __VA_ARGS__                      \
+    }
+/* A table: what its mapping is ("of length, EA, ..."), its rows, then the other fields (at least
+ * one: `.size = 0` where there is nothing else). FLAG and .loc hold 1 + an offset (0: none). */
+#define SCHEMA(what_, keys_, ...)                                                                  \
+    {                                                                                              \
+        .what = what_, .keys = keys_, .nkeys = COUNT(keys_), __VA_ARGS__                           \
+    }
+#define COUNT(keys) ((int)(sizeof(keys) / sizeof((keys)[0])))
+#endif
 
 /* The value at `offset` of a section's struct, and a flag stored as 1 + its offset (0: none; a
  * key or section without one is always present). */
@@ -126,6 +148,13 @@ static inline int mf_present(const void *base, size_t flag)
 {
     return flag == 0 || *(const int *)mf_at_c(base, flag - 1);
 }
+/* Whether key k of the struct at base is there: given (its present flag), and not a one-line
+ * model's key of a system. */
+static inline int mf_key_present(const mf_key *k, const void *base)
+{
+    return mf_present(base, k->present) &&
+           !((k->flags & MF_KEY_ONE_LINE) && ((const mf_model *)base)->system);
+}
 /* A list's items and their count. */
 static inline void *mf_items(const mf_key *k, const void *base, int *count)
 {
@@ -133,8 +162,11 @@ static inline void *mf_items(const mf_key *k, const void *base, int *count)
     return *(void *const *)mf_at_c(base, k->offset);
 }
 
-/* The model file: the top-level table (schema.c). */
-extern const mf_schema mf_model_schema;
+/* The model file: the top-level table and the sections a line of a system shares with it
+ * (schema.c); the tables of a system's points, bodies and lines (systems.c). */
+extern const mf_schema mf_model_schema, mf_rod_schema, mf_ends_schema, mf_point_schema,
+    mf_attach_schema, mf_seabed_schema, mf_disc_schema, mf_environment_schema;
+extern const mf_schema mf_points_schema, mf_bodies_schema, mf_lines_schema;
 
 /* The key of table s named by the first len bytes of name, or NULL (schema.c). */
 const mf_key *mf_schema_key_named(const mf_schema *s, const char *name, size_t len);
@@ -202,6 +234,15 @@ void mf_rule_disc_finish(const mf_schema *s, void *base, unsigned given);
 void mf_rule_analysis_finish(const mf_schema *s, void *base, unsigned given);
 int mf_rule_disc_check(const mf_checker *c, const char *path, const void *base);
 int mf_rule_model_check(const mf_checker *c, const char *path, const void *base);
+/* Systems (systems.c): the hooks of a line end's attachment and of the lines, the rules of a
+ * system (the top-level table's check), what the reader records of the top level, and what
+ * mf_model_derive fills in a system's lines. */
+extern const mf_key_hooks mf_hooks_lines, mf_hooks_end_position, mf_hooks_end_point,
+    mf_hooks_end_body;
+int mf_rule_end_check(const mf_checker *c, const char *path, const void *base);
+int mf_rule_system_check(const mf_checker *c, const char *path, const void *base);
+void mf_rule_top_finish(const mf_schema *s, void *base, unsigned given);
+int mf_system_derive(mf_model *m, mf_error *err);
 /* Lines as built (segments.c). */
 void mf_rule_rod_finish(const mf_schema *s, void *base, unsigned given);
 int mf_rule_rod_check(const mf_checker *c, const char *path, const void *base);

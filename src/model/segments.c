@@ -41,7 +41,6 @@ static mf_segprops segment_props(const mf_model *m, const mf_segment *g, double 
 
 int mf_model_derive(mf_model *m, mf_error *err)
 {
-    (void)err;
     if (m->rod.nseg > 0 && m->rod.segments) {
         double s = 0.0;
         int n = m->rod.nseg < MF_MAX_SEGMENTS ? m->rod.nseg : MF_MAX_SEGMENTS;
@@ -81,7 +80,9 @@ int mf_model_derive(mf_model *m, mf_error *err)
         q->force[0] = q->force[1] = 0.0;
         q->force[2] = (m->env.water_density * q->volume - q->mass) * m->env.gravity;
     }
-    return MF_OK;
+    if (m->start.attach_kind == MF_ATTACH_HELD) m->start.attach_index = -1;
+    if (m->end.attach_kind == MF_ATTACH_HELD) m->end.attach_index = -1;
+    return m->nline > 0 ? mf_system_derive(m, err) : MF_OK;
 }
 
 int mf_model_segment_at(const mf_model *m, double s)

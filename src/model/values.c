@@ -211,23 +211,29 @@ int mf_yaml_int(mf_reader *r, struct fy_node *n, const char *path, int lo, int h
     return MF_OK;
 }
 
-int mf_yaml_vec3(mf_reader *r, struct fy_node *n, const char *path, double out[3])
+/* A list of exactly `count` finite numbers (a vector, a body's pose). */
+int mf_yaml_numbers(mf_reader *r, struct fy_node *n, const char *path, int count, double *out)
 {
     struct fy_node *v;
     char got[96];
     int rc = mf_yaml_value(r, n, &v);
     if (rc) return rc;
-    if (!v || !fy_node_is_sequence(v) || fy_node_sequence_item_count(v) != 3)
-        return mf_yaml_fail(r, v ? v : n, "%s must be a list of 3 numbers (got %s)", path,
+    if (!v || !fy_node_is_sequence(v) || fy_node_sequence_item_count(v) != count)
+        return mf_yaml_fail(r, v ? v : n, "%s must be a list of %d numbers (got %s)", path, count,
                             mf_yaml_describe(v, got, sizeof got));
     void *it = NULL;
     struct fy_node *item;
     char item_path[160];
-    for (int i = 0; i < 3 && (item = fy_node_sequence_iterate(v, &it)); i++) {
+    for (int i = 0; i < count && (item = fy_node_sequence_iterate(v, &it)); i++) {
         snprintf(item_path, sizeof item_path, "%s.%d", path, i);
         if ((rc = mf_yaml_number(r, item, item_path, MF_FINITE, &out[i]))) return rc;
     }
     return MF_OK;
+}
+
+int mf_yaml_vec3(mf_reader *r, struct fy_node *n, const char *path, double out[3])
+{
+    return mf_yaml_numbers(r, n, path, 3, out);
 }
 
 /* A text value (a number is taken as its text). */

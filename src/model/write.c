@@ -194,7 +194,7 @@ static void write_key(FILE *out, const mf_key *k, const void *base, int indent, 
     memset(pad, ' ', (size_t)width);
     pad[width] = 0;
     if (*dash && width >= 2) pad[width - 2] = '-';
-    if (!mf_present(base, k->present)) return;
+    if (!mf_key_present(k, base)) return;
     if (k->hooks && k->hooks->write) {
         if (k->hooks->write(out, k, base, pad, indent)) *dash = 0;
         return;

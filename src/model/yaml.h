@@ -79,6 +79,7 @@ int mf_yaml_number(mf_reader *r, struct fy_node *n, const char *path, int allow_
 int mf_yaml_integral(mf_reader *r, struct fy_node *n, const char *path, double *out);
 int mf_yaml_int(mf_reader *r, struct fy_node *n, const char *path, int lo, int hi, int *out);
 int mf_yaml_vec3(mf_reader *r, struct fy_node *n, const char *path, double out[3]);
+int mf_yaml_numbers(mf_reader *r, struct fy_node *n, const char *path, int count, double *out);
 int mf_yaml_string(mf_reader *r, struct fy_node *n, const char *path, char **out);
 int mf_yaml_choice(mf_reader *r, struct fy_node *n, const char *path, const char *const *names,
                    int count, int *out);
