@@ -1105,8 +1105,11 @@ static const char *const every_key_sets[] = {
     "attachments.0={s: 50, position: [40, 0, -20], fixed: xz}", "ends.end.tangent=[1, 0, 0]"};
 static const char *const every_key_files[] = {"tests/data/model/every_key.yaml",
                                               "tests/data/model/every_key_segments.yaml",
-                                              "tests/data/model/every_key_weight.yaml"};
-#define EVERY_KEY_FILES 3
+                                              "tests/data/model/every_key_weight.yaml",
+                                              "tests/data/model/system_every_key.yaml",
+                                              "tests/data/model/system_every_key_held.yaml",
+                                              "tests/data/model/system_every_key_weight.yaml"};
+#define EVERY_KEY_FILES 6
 
 static mf_model *every_key_file_model(int file, int nextra, const char *extra, mf_error *err)
 {
@@ -1118,19 +1121,30 @@ static mf_model *every_key_file_model(int file, int nextra, const char *extra, m
 /* A key whose value is written as a comment only (what a segment's keys derive). */
 static int written_as_comment(const char *pattern)
 {
-    return strcmp(pattern, "rod.segments.*.derived") == 0;
+    size_t n = strlen(pattern), k = strlen("rod.segments.*.derived");
+    return n >= k && strcmp(pattern + n - k, "rod.segments.*.derived") == 0; /* lines.*. too */
+}
+
+/* A key of a line end that only a line of a system has (ends.start.point: a one-line model
+ * refuses it; lines.*.ends.start.point is in the system files). */
+static int system_line_only(const char *pattern)
+{
+    const char *last = strrchr(pattern, '.');
+    return strncmp(pattern, "ends.", 5) == 0 && last &&
+           (strcmp(last, ".point") == 0 || strcmp(last, ".body") == 0 ||
+            strcmp(last, ".offset") == 0);
 }
 
 typedef struct {
-    char pattern[128][160];
-    const mf_key *key[128];
+    char pattern[320][160];
+    const mf_key *key[320];
     int n;
 } key_list;
 
 static void collect_key(void *ctx, const char *pattern, const mf_key *k)
 {
     key_list *list = ctx;
-    assert_true(list->n < 128);
+    assert_true(list->n < 320);
     snprintf(list->pattern[list->n], sizeof list->pattern[0], "%s", pattern);
     list->key[list->n++] = k;
 }
@@ -1203,7 +1217,7 @@ static void every_table_key_should_be_accepted_by_set_and_appear_in_check_output
     int tried = 0;
     for (int i = 0; i < keys.n; i++) {
         char path[160], pointer[170], set[400];
-        if (written_as_comment(keys.pattern[i])) continue;
+        if (written_as_comment(keys.pattern[i]) || system_line_only(keys.pattern[i])) continue;
         first_item(keys.pattern[i], path, sizeof path);
         size_t k = 0;
         pointer[k++] = '/';
@@ -1274,7 +1288,10 @@ static void every_stage_key_should_round_trip_through_mf_model_numeric(void **st
         if (k->kind == MF_KEY_CUSTOM && !x) continue; /* rod.load: a table here */
         assert_non_null(x);
         if (!isfinite(x[0])) continue; /* rod.EA = .inf: a stage moves from a finite value */
-        assert_int_equal(count, k->kind == MF_KEY_NUMBER ? 1 : 3);
+        /* a body's position and force: six numbers */
+        assert_int_equal(count, k->kind == MF_KEY_NUMBER              ? 1
+                                : strncmp(path, "bodies.", 7) == 0 ? 6
+                                                                   : 3);
         if (k->kind != MF_KEY_CUSTOM) assert_ptr_equal(x, mf_schema_value(m, path, NULL));
         for (int j = 0; j < count; j++)
             snprintf(target + strlen(target), sizeof target - strlen(target), "%s%.17g",

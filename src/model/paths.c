@@ -80,12 +80,12 @@ double *mf_model_numeric(mf_model *m, const char *path, int *count)
     const mf_key *k;
     double *found = mf_schema_value(m, path, &k);
     if (found && (k->flags & MF_KEY_STAGE)) {
-        if (k->kind == MF_KEY_NUMBER)
+        if (k->hooks && k->hooks->numeric) /* first: it may say a vector is not numeric now */
+            n = k->hooks->numeric(k, (char *)found - k->offset, &found);
+        else if (k->kind == MF_KEY_NUMBER)
             n = 1;
         else if (k->kind == MF_KEY_VECTOR3 || k->kind == MF_KEY_DIRECTION)
             n = 3;
-        else if (k->hooks && k->hooks->numeric)
-            n = k->hooks->numeric(k, (char *)found - k->offset, &found);
     }
     if (n == 0) found = NULL;
     if (count) *count = n;

@@ -254,7 +254,16 @@ static int write_end_position(FILE *out, const mf_key *k, const void *base, cons
     fputc('\n', out);
     return 1;
 }
-const mf_key_hooks mf_hooks_end_position = {.write = write_end_position};
+/* ... and not a key that a stage moves (the point or the body moves it). */
+static int numeric_end_position(const mf_key *k, void *base, double **values)
+{
+    mf_end *e = base;
+    (void)k;
+    *values = e->position;
+    return attached(e) ? 0 : 3;
+}
+const mf_key_hooks mf_hooks_end_position = {.write = write_end_position,
+                                            .numeric = numeric_end_position};
 
 /* point or body: only in a line of a system, and alone of point, body, position and fixed. */
 static int read_attachment(mf_reader *r, struct fy_node *v, const char *path, char **name,
