@@ -318,7 +318,7 @@ int mf_rule_end_check(const mf_checker *c, const char *path, const void *base)
     char key[192];
     if (e->has_offset && !e->body) {
         snprintf(key, sizeof key, "%s.offset", path);
-        return mf_broken(c, key, "%s is in the axes of a body: it needs %s.body", key, path);
+        return mf_broken(c, key, "%s is in the axes of a body: the end needs a body", key);
     }
     if (!attached(e)) return MF_OK;
     snprintf(key, sizeof key, "%s.%s", path, e->point ? "point" : "body");
