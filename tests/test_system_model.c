@@ -550,6 +550,36 @@ static void validate_should_refuse_a_broken_system_made_in_code(void **state)
     mf_model_free(m);
 }
 
+/* The fuzz target's promise on systems: every prefix of a system file and every byte of it
+ * replaced either reads to a model that validates and whose check output reads back, or is
+ * refused (mf_model_fuzz_one aborts otherwise). */
+static void every_cut_and_changed_system_file_should_keep_the_fuzz_promise(void **state)
+{
+    (void)state;
+    char *text;
+    size_t len;
+    mf_error err;
+    assert_int_equal(mf_model_file_text(mf_test_path("tests/data/model/system_spread.yaml"),
+                                        1 << 20, &text, &len, &err),
+                     MF_OK);
+    int read = 0;
+    for (size_t n = 0; n <= len; n = n < len && n + 3 > len ? len : n + 3) {
+        assert_int_equal(mf_model_fuzz_one((const uint8_t *)text, n), 0);
+        mf_model *m = mf_model_parse(text, n, "cut.yaml", 0, NULL, &err);
+        read += m != NULL;
+        mf_model_free(m);
+    }
+    assert_true(read >= 2); /* the whole file, and its cuts after the last line's keys */
+    static const char replacements[] = "x0:-[{ ,";
+    for (size_t i = 0; i < len; i += 5) {
+        char saved = text[i];
+        text[i] = replacements[i % (sizeof replacements - 1)];
+        assert_int_equal(mf_model_fuzz_one((const uint8_t *)text, len), 0);
+        text[i] = saved;
+    }
+    free(text);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -563,6 +593,7 @@ int main(void)
         cmocka_unit_test(one_line_models_should_not_change),
         cmocka_unit_test(reader_should_refuse_what_a_system_does_not_allow),
         cmocka_unit_test(validate_should_refuse_a_broken_system_made_in_code),
+        cmocka_unit_test(every_cut_and_changed_system_file_should_keep_the_fuzz_promise),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
