@@ -1289,7 +1289,7 @@ static void every_stage_key_should_round_trip_through_mf_model_numeric(void **st
         assert_non_null(x);
         if (!isfinite(x[0])) continue; /* rod.EA = .inf: a stage moves from a finite value */
         /* a body's position and force: six numbers */
-        assert_int_equal(count, k->kind == MF_KEY_NUMBER              ? 1
+        assert_int_equal(count, k->kind == MF_KEY_NUMBER           ? 1
                                 : strncmp(path, "bodies.", 7) == 0 ? 6
                                                                    : 3);
         if (k->kind != MF_KEY_CUSTOM) assert_ptr_equal(x, mf_schema_value(m, path, NULL));

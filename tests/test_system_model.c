@@ -1,5 +1,5 @@
-/* The model reader on systems (README "Systems", src/model/systems.c): points, bodies and lines read,
- * each line end resolved to where it is attached (against an independent rotation), --set and
+/* The model reader on systems (README "Systems", src/model/systems.c): points, bodies and lines
+ * read, each line end resolved to where it is attached (against an independent rotation), --set and
  * dotted paths on system keys, deep copy, the check output read back, and every refusal with
  * its place. */
 #include "support.h"
@@ -195,7 +195,8 @@ static void spread_mooring_should_attach_each_end_where_the_file_says(void **sta
     assert_int_equal(m->line[3].disc.nodes, 41);
     mf_assert_close(m->line[1].rod.length, 700, 0, "leg2 segments' length");
     assert_int_equal(m->line[1].nprop, 2);
-    mf_assert_close(m->line[1].prop[1].weight, 12 * 9.80665 - 1025 * 9.80665 * 3.14159265358979323846 * 0.0036, 1e-9,
+    mf_assert_close(m->line[1].prop[1].weight,
+                    12 * 9.80665 - 1025 * 9.80665 * 3.14159265358979323846 * 0.0036, 1e-9,
                     "leg2 rope submerged weight");
     assert_true(m->line[3].prop[0].EA > 0 && isfinite(m->line[3].prop[0].EA)); /* line type */
     /* the one-line fields of a system keep their defaults: nothing of them is a key here */
@@ -292,8 +293,9 @@ static void numeric_should_find_system_paths(void **state)
 static void stages_should_move_system_keys_and_check_their_end_state(void **state)
 {
     (void)state;
-    const char *ok[] = {"stages.0={steps: 3, set: {bodies.platform.position: [30, 0, 0, 0, 0, 0.2], "
-                        "points.buoy.position: [-210, 350, -110], lines.0.rod.length: 840}}"};
+    const char *ok[] = {
+        "stages.0={steps: 3, set: {bodies.platform.position: [30, 0, 0, 0, 0, 0.2], "
+        "points.buoy.position: [-210, 350, -110], lines.0.rod.length: 840}}"};
     mf_model *m = read_file("tests/data/model/system_spread.yaml", 1, ok);
     assert_int_equal(m->stage[0].nset, 3);
     assert_int_equal(m->stage[0].set[0].n, 6);
@@ -366,8 +368,9 @@ static char *written(const mf_model *m)
 static void copy_should_be_deep(void **state)
 {
     (void)state;
-    const char *current[] = {"environment.current={z: [0, -200], velocity: [[1, 0, 0], [0.2, 0, 0]]}",
-                             "lines.2.discretization.positions=[0, 100, 420]"};
+    const char *current[] = {
+        "environment.current={z: [0, -200], velocity: [[1, 0, 0], [0.2, 0, 0]]}",
+        "lines.2.discretization.positions=[0, 100, 420]"};
     mf_model *m = read_file("tests/data/model/system_spread.yaml", 2, current);
     mf_model *c = mf_model_copy(m);
     assert_non_null(c);
@@ -455,9 +458,11 @@ static void reader_should_refuse_what_a_system_does_not_allow(void **state)
         {PTS BODY LINE "      start: {point: anchor}\n      end: {body: b}\n", "model.yaml:9:22",
          "lines.0.ends.start.point: no point named 'anchor'"},
         {PTS BODY LINE "      start: {point: a, position: [0, 0, 0]}\n      end: {body: b}\n",
-         "model.yaml:9:25", "lines.0.ends.start: give one of point, body or position (got point "
-                            "and position)"},
-        {PTS BODY LINE "      start: {point: a, body: b}\n      end: {body: b}\n", "model.yaml:9:25",
+         "model.yaml:9:25",
+         "lines.0.ends.start: give one of point, body or position (got point "
+         "and position)"},
+        {PTS BODY LINE "      start: {point: a, body: b}\n      end: {body: b}\n",
+         "model.yaml:9:25",
          "lines.0.ends.start: give one of point, body or position (got point and body)"},
         {PTS BODY LINE "      start: {point: a}\n      end: {}\n", "model.yaml:10:12",
          "lines.0.ends.end: a line of a system is held at each end: give point, body or position"},
@@ -465,13 +470,16 @@ static void reader_should_refuse_what_a_system_does_not_allow(void **state)
          "model.yaml:9:34",
          "lines.0.ends.start.tangent: not available: a line end on a point or a body is pinned"},
         {PTS BODY LINE "      start: {point: a, fixed: xz}\n      end: {body: b}\n",
-         "model.yaml:9:25", "lines.0.ends.start.fixed: an end on a point is held where it is "
-                            "attached"},
+         "model.yaml:9:25",
+         "lines.0.ends.start.fixed: an end on a point is held where it is "
+         "attached"},
         {PTS BODY LINE "      start: {point: a, offset: [1, 0, 0]}\n      end: {body: b}\n",
-         "model.yaml:9:33", "lines.0.ends.start.offset is in the axes of a body: the end needs a "
-                            "body"},
+         "model.yaml:9:33",
+         "lines.0.ends.start.offset is in the axes of a body: the end needs a "
+         "body"},
         {PTS BODY LINE "      start: {point: a, force: [0, 0, 5]}\n      end: {body: b}\n",
-         "model.yaml:9:32", "lines.0.ends.start.force has 5 along z, which ends.start holds (fixed: xyz)"},
+         "model.yaml:9:32",
+         "lines.0.ends.start.force has 5 along z, which ends.start holds (fixed: xyz)"},
         {"rod: {length: 100, EA: 1e7}\nends:\n  start: {point: a}\n", "model.yaml:3:18",
          "ends.start.point: only an end of a line of a system (lines.N.ends) is attached"},
         {"rod: {length: 100, EA: 1e7}\nends:\n  end: {position: [1, 0, 0], offset: [1, 0, 0]}\n",
@@ -482,8 +490,8 @@ static void reader_should_refuse_what_a_system_does_not_allow(void **state)
          "bodies: only a system (a model with lines) has bodies"},
         {PTS BODY LINE "      start: {point: a}\n      end: {body: b}\nrod: {length: 1, EA: 1}\n",
          "model.yaml:11:6", "rod: a model has either rod (one line) or lines (a system), not both"},
-        {PTS BODY LINE "      start: {point: a}\n      end: {body: b}\nends: {}\n", "model.yaml:11:7",
-         "ends: a system gives each line its own (lines.N.ends)"},
+        {PTS BODY LINE "      start: {point: a}\n      end: {body: b}\nends: {}\n",
+         "model.yaml:11:7", "ends: a system gives each line its own (lines.N.ends)"},
         {PTS BODY LINE "      start: {point: a}\n      end: {body: b}\npoint_loads: [{s: 1, "
                        "force: [0, 0, 1]}]\n",
          "model.yaml:11:14", "point_loads: a system gives each line its own (lines.N.point_loads)"},
@@ -492,8 +500,9 @@ static void reader_should_refuse_what_a_system_does_not_allow(void **state)
          "model.yaml:11:14", "attachments: a system gives each line its own"},
         {PTS "lines: []\n", "model.yaml:3:8", "lines: a system needs at least one line"},
         {"title: x\n", "model.yaml:1:1", "missing required key 'rod' at the top level"},
-        {PTS BODY LINE "      start: {point: a}\n      end: {body: b}\n  - name: l\n    rod: {length: "
-                       "150, EA: 1e9}\n    ends: {start: {point: a}, end: {body: b}}\n",
+        {PTS BODY LINE
+         "      start: {point: a}\n      end: {body: b}\n  - name: l\n    rod: {length: "
+         "150, EA: 1e9}\n    ends: {start: {point: a}, end: {body: b}}\n",
          "model.yaml:11:11", "lines.1.name: duplicate line name 'l' (also lines.0)"},
         {PTS BODY "lines:\n  - rod: {length: 150, EA: 1e9}\n", "model.yaml:6:5",
          "missing required key 'name' in lines.0"},
@@ -502,13 +511,15 @@ static void reader_should_refuse_what_a_system_does_not_allow(void **state)
         {PTS "  buoy: {position: [0, 0, -50], mass: 10}\n" BODY
              "lines:\n  - name: l\n    rod: {length: 150, EA: 1e9}\n"
              "    ends: {start: {point: a}, end: {body: b}}\n",
-         "model.yaml:3:9", "points.buoy: a free point that no line is attached to has no "
-                           "equilibrium"},
+         "model.yaml:3:9",
+         "points.buoy: a free point that no line is attached to has no "
+         "equilibrium"},
         {PTS "bodies:\n  b: {position: [0, 0, 0, 0, 0, 0]}\n  c: {position: [0, 0, 0, 0, 0, 0]}\n"
              "lines:\n  - name: l\n    rod: {length: 150, EA: 1e9}\n"
              "    ends: {start: {point: a}, end: {body: b}}\n",
-         "model.yaml:5:6", "bodies.c: a body with no held degree of freedom, no stiffness and no "
-                           "line attached has nothing that holds it"},
+         "model.yaml:5:6",
+         "bodies.c: a body with no held degree of freedom, no stiffness and no "
+         "line attached has nothing that holds it"},
         {"points:\n  a: {position: [0, 0, 0], fixed: xyz}\n  a: {position: [1, 0, 0]}\n",
          "model.yaml:3:3", "duplicate name 'a' in points"},
         {PTS BODY LINE "      start: {point: a}\n      end: {body: b}\n    rod: {length: 1}\n",

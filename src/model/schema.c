@@ -70,9 +70,8 @@ static const mf_key rod_keys[] = {
     KEY("segments", LIST, ROD(segments), .count = ROD(nseg), .flags = MF_KEY_OMIT_EMPTY,
         .max_items = MF_MAX_SEGMENTS, .what = "{length, EA, weight, ...}", .sub = &segment_schema),
 };
-const mf_schema mf_rod_schema =
-    SCHEMA("of length, EA, ...", rod_keys, .loc = ROD(loc) + 1, .finish = mf_rule_rod_finish,
-           .check = mf_rule_rod_check);
+const mf_schema mf_rod_schema = SCHEMA("of length, EA, ...", rod_keys, .loc = ROD(loc) + 1,
+                                       .finish = mf_rule_rod_finish, .check = mf_rule_rod_check);
 
 static const mf_key end_keys[] = {
     KEY("position", VECTOR3, AT(mf_end, position), .present = FLAG(mf_end, has_position),
@@ -86,9 +85,9 @@ static const mf_key end_keys[] = {
     KEY("body", STRING, AT(mf_end, body), .hooks = &mf_hooks_end_body),
     KEY("offset", VECTOR3, AT(mf_end, offset), .present = FLAG(mf_end, has_offset)),
 };
-static const mf_schema end_schema = SCHEMA("of position, fixed, tangent, force", end_keys,
-                                           .loc = FLAG(mf_end, loc), .finish = mf_rule_end_finish,
-                                           .check = mf_rule_end_check);
+static const mf_schema end_schema =
+    SCHEMA("of position, fixed, tangent, force", end_keys, .loc = FLAG(mf_end, loc),
+           .finish = mf_rule_end_finish, .check = mf_rule_end_check);
 
 static const mf_key ends_keys[] = {
     KEY("start", SECTION, AT(mf_model, start), .sub = &end_schema),
@@ -233,9 +232,8 @@ static const mf_key model_keys[] = {
     KEY("points", MAP, AT(mf_model, syspoint), .count = AT(mf_model, nsyspoint),
         .flags = MF_KEY_OMIT_EMPTY, .what = "{position, fixed, mass, volume, force}",
         .sub = &mf_points_schema),
-    KEY("bodies", MAP, AT(mf_model, body), .count = AT(mf_model, nbody),
-        .flags = MF_KEY_OMIT_EMPTY, .what = "{position, fixed, force, stiffness}",
-        .sub = &mf_bodies_schema),
+    KEY("bodies", MAP, AT(mf_model, body), .count = AT(mf_model, nbody), .flags = MF_KEY_OMIT_EMPTY,
+        .what = "{position, fixed, force, stiffness}", .sub = &mf_bodies_schema),
     /* before rod: its check says first whether the model is one line or a system (systems.c) */
     KEY("lines", LIST, AT(mf_model, line), .count = AT(mf_model, nline), .flags = MF_KEY_OMIT_EMPTY,
         .what = "{name, rod, ends, ...}", .sub = &mf_lines_schema, .hooks = &mf_hooks_lines),
@@ -243,8 +241,8 @@ static const mf_key model_keys[] = {
     KEY("ends", SECTION, 0, .flags = MF_KEY_ONE_LINE, .sub = &mf_ends_schema),
     KEY("environment", SECTION, AT(mf_model, env), .write_pass = 1, .sub = &mf_environment_schema),
     KEY("point_loads", LIST, AT(mf_model, point), .count = AT(mf_model, npoint), .write_pass = 1,
-        .flags = MF_KEY_ONE_LINE,
-        .what = "{s, force} or {s, mass, volume}", .sub = &mf_point_schema),
+        .flags = MF_KEY_ONE_LINE, .what = "{s, force} or {s, mass, volume}",
+        .sub = &mf_point_schema),
     KEY("attachments", LIST, AT(mf_model, attach), .count = AT(mf_model, nattach),
         .flags = MF_KEY_OMIT_EMPTY | MF_KEY_ONE_LINE, .max_items = MF_MAX_ATTACHMENTS,
         .what = "{s, position, fixed}", .sub = &mf_attach_schema),

@@ -106,8 +106,7 @@ static int read_dofs(mf_reader *r, struct fy_node *v, const char *path, void *ba
     return MF_OK;
 }
 
-static int check_dofs(const mf_checker *c, const char *section, const char *path,
-                      const void *base)
+static int check_dofs(const mf_checker *c, const char *section, const char *path, const void *base)
 {
     unsigned fixed = ((const mf_sys_body *)base)->fixed;
     (void)section;
@@ -126,7 +125,8 @@ static int write_dofs(FILE *out, const mf_key *k, const void *base, const char *
     fputs("]\n", out);
     return 1;
 }
-static const mf_key_hooks dofs_hooks = {.read = read_dofs, .check = check_dofs, .write = write_dofs};
+static const mf_key_hooks dofs_hooks = {
+    .read = read_dofs, .check = check_dofs, .write = write_dofs};
 
 /* ---- a body's 6x6 stiffness: six rows of six numbers ------------------------------------------
  */
@@ -196,12 +196,11 @@ const mf_schema mf_points_schema =
            .loc = FLAG(mf_sys_point, loc), .name_offset = FLAG(mf_sys_point, name));
 
 static const mf_key body_keys[] = {
-    KEY("position", CUSTOM, AT(mf_sys_body, position), .flags = MF_KEY_STAGE,
-        .hooks = &pose_hooks),
+    KEY("position", CUSTOM, AT(mf_sys_body, position), .flags = MF_KEY_STAGE, .hooks = &pose_hooks),
     KEY("fixed", CUSTOM, AT(mf_sys_body, fixed), .hooks = &dofs_hooks),
     KEY("force", CUSTOM, AT(mf_sys_body, force), .flags = MF_KEY_STAGE, .hooks = &wrench_hooks),
-    KEY("stiffness", CUSTOM, AT(mf_sys_body, stiffness), .present = FLAG(mf_sys_body, has_stiffness),
-        .hooks = &stiffness_hooks),
+    KEY("stiffness", CUSTOM, AT(mf_sys_body, stiffness),
+        .present = FLAG(mf_sys_body, has_stiffness), .hooks = &stiffness_hooks),
 };
 const mf_schema mf_bodies_schema =
     SCHEMA("{position, fixed, force, stiffness}", body_keys, .size = sizeof(mf_sys_body),
@@ -286,8 +285,8 @@ static int read_attachment(mf_reader *r, struct fy_node *v, const char *path, ch
         if (!pair) continue;
         if (i < 2)
             return mf_yaml_fail(r, fy_node_pair_key(pair),
-                                "%s: give one of point, body or position (got %s and %s)",
-                                section, mine, refused[i]);
+                                "%s: give one of point, body or position (got %s and %s)", section,
+                                mine, refused[i]);
         return mf_yaml_fail(r, fy_node_pair_key(pair),
                             "%s.fixed: an end on a %s is held where it is attached (in x, y "
                             "and z); it takes no fixed",
@@ -304,8 +303,7 @@ static int read_end_point(mf_reader *r, struct fy_node *v, const char *path, voi
 }
 const mf_key_hooks mf_hooks_end_point = {.read = read_end_point};
 
-static int read_end_body(mf_reader *r, struct fy_node *v, const char *path, void *base,
-                         mf_model *m)
+static int read_end_body(mf_reader *r, struct fy_node *v, const char *path, void *base, mf_model *m)
 {
     (void)m;
     return read_attachment(r, v, path, &((mf_end *)base)->body, "body", "point");
@@ -393,8 +391,7 @@ static void locate_in_line(void *ctx, const char *path, mf_error *err)
     if (lp->outer->locate) lp->outer->locate(lp->outer->ctx, full, err);
 }
 
-static int check_line_end(const mf_checker *c, const mf_model *m, const mf_end *e,
-                          const char *path)
+static int check_line_end(const mf_checker *c, const mf_model *m, const mf_end *e, const char *path)
 {
     char key[192];
     if (e->point && point_named(m, e->point) < 0) {
@@ -435,8 +432,7 @@ static int check_line(const mf_checker *c, const mf_model *m, int i)
 }
 
 /* The check of `lines`, before rod's: a model is one line or a system, and a system's lines. */
-static int check_lines(const mf_checker *c, const char *section, const char *path,
-                       const void *base)
+static int check_lines(const mf_checker *c, const char *section, const char *path, const void *base)
 {
     const mf_model *m = base;
     int read = (m->given & MF_GIVEN_READ) != 0;
@@ -444,15 +440,15 @@ static int check_lines(const mf_checker *c, const char *section, const char *pat
 #define GIVEN(key) (read && mf_schema_given(&mf_model_schema, m->given, key))
     if (!m->system) {
         if (read && !GIVEN("rod"))
-            return mf_broken(c, "", "missing required key 'rod' at the top level (or lines: a "
-                                    "system)");
+            return mf_broken(c, "",
+                             "missing required key 'rod' at the top level (or lines: a "
+                             "system)");
         if (m->nsyspoint > 0)
             return mf_broken(c, "points",
                              "points: only a system (a model with lines) has points; a one-line "
                              "model holds its ends with ends.start and ends.end");
         if (m->nbody > 0)
-            return mf_broken(c, "bodies",
-                             "bodies: only a system (a model with lines) has bodies");
+            return mf_broken(c, "bodies", "bodies: only a system (a model with lines) has bodies");
         return MF_OK;
     }
     if (GIVEN("rod"))
@@ -462,8 +458,8 @@ static int check_lines(const mf_checker *c, const char *section, const char *pat
     const int count[] = {0, m->npoint, m->nattach};
     for (int k = 0; k < 3; k++)
         if (GIVEN(own[k]) || count[k] > 0)
-            return mf_broken(c, own[k], "%s: a system gives each line its own (lines.N.%s)",
-                             own[k], own[k]);
+            return mf_broken(c, own[k], "%s: a system gives each line its own (lines.N.%s)", own[k],
+                             own[k]);
 #undef GIVEN
     if (m->nline <= 0 || !m->line)
         return mf_broken(c, "lines", "lines: a system needs at least one line");
@@ -513,8 +509,8 @@ static void copy_lines(const mf_key *k, void *to, const void *from, int *failed)
     mf_model *t = to;
     const mf_model *f = from;
     (void)k;
-    t->line = mf_copy_array(f->line, (size_t)(f->nline > 0 ? f->nline : 0), sizeof *f->line,
-                            failed);
+    t->line =
+        mf_copy_array(f->line, (size_t)(f->nline > 0 ? f->nline : 0), sizeof *f->line, failed);
     t->nline = t->line ? f->nline : 0;
     for (int i = 0; i < t->nline; i++) {
         t->line[i].source = mf_copy_string(f->line[i].source, failed);
