@@ -28,7 +28,7 @@ static const mf_key *walk(const mf_schema *s, const char *path, size_t len, void
     for (;;) {
         const char *rest;
         const mf_key *k = mf_schema_key_named(s, p, part(p, (size_t)(end - p), &rest));
-        if (at && (!mf_present(at, s->present) || (k && !mf_present(at, k->present)))) at = NULL;
+        if (at && (!mf_present(at, s->present) || (k && !mf_key_present(k, at)))) at = NULL;
         if (!k || !rest) {
             *base = at;
             return k;
@@ -80,12 +80,12 @@ double *mf_model_numeric(mf_model *m, const char *path, int *count)
     const mf_key *k;
     double *found = mf_schema_value(m, path, &k);
     if (found && (k->flags & MF_KEY_STAGE)) {
-        if (k->kind == MF_KEY_NUMBER)
+        if (k->hooks && k->hooks->numeric) /* first: it may say a vector is not numeric now */
+            n = k->hooks->numeric(k, (char *)found - k->offset, &found);
+        else if (k->kind == MF_KEY_NUMBER)
             n = 1;
         else if (k->kind == MF_KEY_VECTOR3 || k->kind == MF_KEY_DIRECTION)
             n = 3;
-        else if (k->hooks && k->hooks->numeric)
-            n = k->hooks->numeric(k, (char *)found - k->offset, &found);
     }
     if (n == 0) found = NULL;
     if (count) *count = n;
