@@ -164,7 +164,13 @@ int mf_system_write_json(const mf_system *y, FILE *f)
         mf_record_view(y->line[l], &run);
         fputs(l ? ",\n  {\"name\": " : "\n  {\"name\": ", f);
         mf_result_json_string(f, m->line[l].name);
-        fprintf(f, ", \"nodes\": %d, \"equations\": %d, \"steps\": ", run.nodes, run.equations);
+        fprintf(f, ", \"nodes\": %d, \"equations\": %d, ", run.nodes, run.equations);
+        if (m->line[l].seabed.present) {
+            fputs("\"seabed_z\": ", f);
+            mf_result_json_number(f, m->line[l].seabed.z);
+            fputs(", ", f);
+        }
+        fputs("\"steps\": ", f);
         mf_result_write_steps(y->line[l], f);
         fputc('}', f);
     }
