@@ -170,11 +170,12 @@ static int setup_coordinates(mf_system *y, mf_error *err)
     y->A = calloc((size_t)nq * (size_t)nq, sizeof(double));
     y->G = calloc((size_t)nq, sizeof(double));
     y->applied = calloc((size_t)nq, sizeof(double));
+    y->weight = calloc((size_t)nq, sizeof(double));
     y->scale = calloc((size_t)nq, sizeof(double));
     y->work = calloc((size_t)(4 * nq * nq + 8 * nq), sizeof(double));
     y->ipiv = calloc((size_t)nq, sizeof(int));
     if (!y->q || !y->qsave || !y->qstep || !y->qref || !y->free_ || !y->free_index || !y->A || !y->G ||
-        !y->applied || !y->scale || !y->work || !y->ipiv)
+        !y->applied || !y->weight || !y->scale || !y->work || !y->ipiv)
         return mf_error_set(err, MF_ENOMEM, "out of memory");
     for (int i = 0; i < y->npt; i++) {
         const mf_sys_point *pt = &m->syspoint[i];
@@ -316,6 +317,7 @@ void mf_system_free(mf_system *y)
     free(y->A);
     free(y->G);
     free(y->applied);
+    free(y->weight);
     free(y->scale);
     free(y->work);
     free(y->ipiv);

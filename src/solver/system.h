@@ -11,7 +11,9 @@
 /* One converged step of the system. */
 typedef struct {
     int stage, step;
-    double load_factor;     /* of the forces on points and bodies in stage 0; 1 after */
+    double load_factor;     /* of the forces applied on points and bodies in stage 0 (not of
+                               weights: the lines' and the points' are there from the start); 1
+                               after */
     double stage_parameter; /* as a one-line step's */
     int iterations;         /* outer Newton iterations */
     int line_iterations;    /* the lines' Newton iterations within them */
@@ -53,7 +55,9 @@ typedef struct mf_system {
     char (*why)[256];     /* [nline] why a line's last move failed */
     double (*endf)[2][3]; /* [nline] each line's force on its two attachments */
     double *applied;      /* [nq] the forces applied on each coordinate at full load: a point's
-                             force and weight, a body's force and moment */
+                             force, a body's force and moment (raised by the load steps) */
+    double *weight;       /* [nq] a point's weight in water, (rho V - m) g along z: there from
+                             the start, as the lines' own weight */
     double *scale;        /* [nq] each coordinate's force scale of the residual norm */
     double *qsave, *qstep; /* [nq] before a trial move; at the last converged step */
     double **Uback, **Ustep; /* [nline] each line's state before a trial move; at the last

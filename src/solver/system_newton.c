@@ -119,7 +119,7 @@ void mf_system_residual(mf_system *y, double lf, int all, double *G)
         }
     if (!all) return;
     for (int i = 0; i < y->nq; i++)
-        G[i] += lf * y->applied[i];
+        G[i] += lf * y->applied[i] + y->weight[i];
     for (int b = 0; b < y->nbody; b++) {
         const mf_sys_body *bd = &y->m->body[b];
         if (!bd->has_stiffness) continue;
@@ -194,7 +194,7 @@ void mf_system_set_scales(mf_system *y, double lf)
             for (int c = 0; c < 3; c++)
                 F = fmax(F, fabs(y->endf[l][e][c]));
     for (int i = 0; i < y->nq; i++)
-        F = fmax(F, fabs(lf * y->applied[i]));
+        F = fmax(F, fabs(lf * y->applied[i] + y->weight[i]));
     if (!(F > 0.0)) F = 1.0;
     for (int i = 0; i < y->nq; i++)
         y->scale[i] = 1.0 / F;
@@ -464,7 +464,7 @@ static void read_model(mf_system *y)
             y->applied[3 * i + c] = pt->force[c];
             if (pt->fixed & (1u << c)) y->q[3 * i + c] = pt->position[c];
         }
-        y->applied[3 * i + 2] += (rho * pt->volume - pt->mass) * g;
+        y->weight[3 * i + 2] = (rho * pt->volume - pt->mass) * g;
     }
     for (int b = 0; b < y->nbody; b++) {
         const mf_sys_body *bd = &m->body[b];
