@@ -1,0 +1,130 @@
+# Systems through the command line (docs/systems.md): a three-leg spread mooring solved, its
+# result.json (points, bodies with 6x6 stiffness, each line's steps), history.csv, system.pvd and
+# every line's VTK read back by VTK; --json; an unstable system is exit 2; a MoorDyn file imported
+# and solved (its lines balance the body); a system refused before anything is written.
+source "$(dirname "$0")/lib.sh"
+
+PY=/usr/bin/python3
+cat >"$TMP/spread.yaml" <<'EOF'
+title: Three-leg spread mooring
+points:
+  a1: {position: [800, 0, -200], fixed: xyz}
+  a2: {position: [-400, 692.8203230275509, -200], fixed: xyz}
+  a3: {position: [-400, -692.8203230275509, -200], fixed: xyz}
+bodies:
+  platform:
+    position: [0, 0, 0, 0, 0, 0]
+    fixed: [z, roll, pitch]
+    force: [1.0e6, 0, 0, 0, 0, 0]
+lines:
+  - name: leg1
+    rod: {segments: [{length: 850, EA: 7.5e8, weight: 1300}]}
+    ends: {start: {point: a1}, end: {body: platform, offset: [20, 0, -10]}}
+  - name: leg2
+    rod: {segments: [{length: 850, EA: 7.5e8, weight: 1300}]}
+    ends: {start: {point: a2}, end: {body: platform, offset: [-10, 17.320508075688775, -10]}}
+  - name: leg3
+    rod: {segments: [{length: 850, EA: 7.5e8, weight: 1300}]}
+    ends: {start: {point: a3}, end: {body: platform, offset: [-10, -17.320508075688775, -10]}}
+seabed: {z: -200, stiffness: 1.0e5}
+discretization: {nodes: 31}
+analysis: {steps: 4}
+EOF
+
+expect_exit 0 "$MFROD" solve "$TMP/spread.yaml" -o "$TMP/res"
+expect_grep 'system of 3 lines' "$TMP/out" "summary"
+expect_grep 'body  platform' "$TMP/out" "summary names the body"
+expect_grep 'line leg2 ' "$TMP/out" "summary names the lines"
+for f in result.json history.csv system.pvd lines/leg1/step_0004.vtp lines/leg3/step_0001.csv; do
+  if [ -f "$TMP/res/$f" ]; then ok; else bad "no $f"; fi
+done
+
+# The document: the body's force balances the load, its stiffness is 6x6 and finite, each line's
+# steps are the system's, and the lines' end forces sum to the force on the body.
+"$PY" - "$TMP/res" >"$TMP/check.out" 2>&1 <<'PY'
+import json, math, os, sys
+d = sys.argv[1]
+doc = json.load(open(os.path.join(d, "result.json")))
+assert doc["system"] is True and doc["converged"] is True
+steps = doc["steps"]
+assert len(steps) == 4, len(steps)
+last = steps[-1]
+assert last["stable"] is True
+b = last["bodies"]["platform"]
+assert abs(b["force"][0] + 1.0e6) < 1e-6 * 1.0e6, b["force"]  # the lines hold the load
+assert abs(b["force"][1]) < 1e-3 and abs(b["force"][5]) < 1e-2, b["force"]
+K = b["stiffness"]
+assert len(K) == 6 and all(len(r) == 6 for r in K)
+assert all(v is not None and math.isfinite(v) for r in K for v in r)
+assert K[0][0] > 0 and K[1][1] > 0 and K[5][5] > 0
+assert abs(K[0][1] - K[1][0]) < 1e-6 * K[0][0]  # conservative: symmetric
+assert len(doc["lines"]) == 3
+fx = 0.0
+for l in doc["lines"]:
+    assert len(l["steps"]) == 4
+    fx += last["lines"][l["name"]]["end_force"][0]
+assert abs(fx - b["force"][0]) < 1e-9 * 1e6, (fx, b["force"][0])
+assert "a1" in last["points"] and "stiffness" not in last["points"]["a1"]  # an anchor
+hist = open(os.path.join(d, "history.csv")).read().splitlines()
+assert len(hist) == 5 and "platform_x" in hist[0] and "leg1_end_tension" in hist[0], hist[0]
+pvd = open(os.path.join(d, "system.pvd")).read()
+assert pvd.count("<DataSet") == 12 and 'file="lines/leg2/step_0004.vtp"' in pvd
+print("ok")
+PY
+if grep -q '^ok$' "$TMP/check.out"; then ok; else bad "result.json of the system:"; sed 's/^/  /' "$TMP/check.out" >&2; fi
+
+# Every line's last VTK read by VTK: as many points as its nodes, at the nodes' positions.
+if "$PY" -c 'import vtkmodules.vtkIOXML' 2>/dev/null; then
+  "$PY" - "$TMP/res" >"$TMP/vtk.out" 2>&1 <<'PY'
+import json, os, sys
+from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+d = sys.argv[1]
+doc = json.load(open(os.path.join(d, "result.json")))
+for l in doc["lines"]:
+    r = vtkXMLPolyDataReader()
+    r.SetFileName(os.path.join(d, "lines", l["name"], "step_0004.vtp"))
+    r.Update()
+    pd = r.GetOutput()
+    nodes = l["steps"][-1]["nodes"]
+    assert pd.GetNumberOfPoints() == len(nodes["s"]), l["name"]
+    p = pd.GetPoint(pd.GetNumberOfPoints() - 1)
+    assert abs(p[0] - nodes["x"][-1]) < 1e-9 * 1e3 and abs(p[2] - nodes["z"][-1]) < 1e-9 * 1e3
+print("ok")
+PY
+  if grep -q '^ok$' "$TMP/vtk.out"; then ok; else bad "the lines' VTK:"; sed 's/^/  /' "$TMP/vtk.out" >&2; fi
+else
+  bad "$PY cannot import vtk: install python3-vtk9 (scripts/install-deps.sh)"
+fi
+
+# --json prints the document and nothing else on standard output.
+expect_exit 0 "$MFROD" solve "$TMP/spread.yaml" -o "$TMP/out2" --json --quiet
+if "$PY" -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["system"]' "$TMP/out"; then ok; else bad "--json is not the document"; fi
+
+# A platform whose own yaw stiffness is negative and larger than the legs': every step converges
+# to an unstable equilibrium, exit 2, the steps written.
+expect_exit 2 "$MFROD" solve "$TMP/spread.yaml" -o "$TMP/out3" --quiet \
+  --set 'bodies.platform.stiffness=[[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,-1.0e12]]'
+expect_grep 'unstable' "$TMP/err" "the unstable equilibrium is reported"
+if [ -f "$TMP/out3/result.json" ]; then ok; else bad "no result.json after a failure"; fi
+
+# A MoorDyn file imported and solved: its two lines balance the free buoy.
+expect_exit 0 "$MFROD" import moordyn "$SRC/tests/data/moordyn/buoy.dat" -o "$TMP/buoy.yaml"
+expect_exit 0 "$MFROD" solve "$TMP/buoy.yaml" -o "$TMP/buoy" --quiet
+"$PY" - "$TMP/buoy" >"$TMP/buoy.out" 2>&1 <<'PY'
+import json, os, sys
+doc = json.load(open(os.path.join(sys.argv[1], "result.json")))
+p2 = doc["steps"][-1]["points"]["p2"]
+w = (1020 * 6.5 - 800) * 9.81  # its weight in water, up
+assert abs(p2["force"][2] + w) < 1e-8 * w, p2
+assert abs(p2["force"][0]) < 1e-8 * w, p2
+print("ok")
+PY
+if grep -q '^ok$' "$TMP/buoy.out"; then ok; else bad "the MoorDyn buoy:"; sed 's/^/  /' "$TMP/buoy.out" >&2; fi
+
+# A line end on a body that does not exist: exit 1, the place, nothing written.
+sed 's/body: platform, offset: \[20/body: platfrom, offset: [20/' "$TMP/spread.yaml" >"$TMP/bad.yaml"
+expect_exit 1 "$MFROD" solve "$TMP/bad.yaml" -o "$TMP/bad"
+expect_grep 'bad.yaml:[0-9]+:[0-9]+: error: .*platfrom' "$TMP/err" "the unknown body is located"
+if [ ! -e "$TMP/bad" ]; then ok; else bad "a refused model wrote $TMP/bad"; fi
+
+finish
