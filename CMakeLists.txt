@@ -153,6 +153,11 @@ else()
   set(MFROD_PC_LIBDIR "\${prefix}/${CMAKE_INSTALL_LIBDIR}")
   set(MFROD_PC_INCLUDEDIR "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
 endif()
+# The static library's OpenMP runtime (the lines of a system are solved side by side).
+set(MFROD_PC_OPENMP "")
+if(OpenMP_C_FOUND)
+  set(MFROD_PC_OPENMP "-lgomp")
+endif()
 configure_file(mfrod.pc.in ${CMAKE_BINARY_DIR}/mfrod.pc @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/mfrod.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 

@@ -187,11 +187,11 @@ static int json_cb(void *ctx, FILE *f)
 static void folder_of(const char *name, char *out, size_t size)
 {
     size_t n = 0;
-    for (const char *p = name ? name : "line"; *p && n + 1 < size; p++)
-        out[n++] = (*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') ||
-                           (*p >= '0' && *p <= '9') || *p == '-' || *p == '_'
-                       ? *p
-                       : '_';
+    for (const char *p = name ? name : "line"; *p && n + 1 < size; p++) {
+        int keep = (*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') ||
+                   (*p >= '0' && *p <= '9') || *p == '-' || *p == '_';
+        out[n++] = keep ? *p : '_';
+    }
     out[n] = 0;
 }
 

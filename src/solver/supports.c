@@ -23,7 +23,7 @@ int mf_solver_linearize_ends(mf_solver *s, double lf, mf_end_linearization *out,
     for (int e = 0; e < 2; e++) {
         const mf_end_bc *b = &p->end[e];
         for (int c = 0; c < d; c++) {
-            held[3 * e + p->axis[c]] = (b->fixed >> c) & 1u;
+            held[3 * e + p->axis[c]] = (b->fixed & (1u << c)) != 0;
             row[3 * e + p->axis[c]] = p->lay.vec_dof[2 * b->node] + c;
         }
     }

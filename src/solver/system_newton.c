@@ -304,7 +304,8 @@ int mf_system_newton(mf_system *y, double lf, int *iterations, int *line_iterati
         }
         /* Damped: the whole correction, else halves, while the residual does not fall. */
         int accepted = 0;
-        for (double alpha = 1.0; alpha >= 1.0 / 64.0 && !accepted; alpha *= 0.5) {
+        for (int half = 0; half <= 6 && !accepted; half++) {
+            double alpha = ldexp(1.0, -half);
             memcpy(qt, y->q, sizeof(double) * (size_t)y->nq);
             for (int k = 0; k < y->nfree; k++)
                 qt[y->free_index[k]] += alpha * dq[k];
