@@ -1,14 +1,18 @@
 /* The reference mooring system (src/analytic/mooring.c): one line's forces against catenary.c and
  * the MAP table of docs/formulation.md §13.3, its stiffness against central differences of its
  * own force, the body's stiffness likewise, global balance, a symmetric spread's symmetry and its
- * offset under a horizontal load against a hand check, and the table of docs/validation-systems.md. */
+ * offset under a horizontal load against a hand check, and the table of docs/validation-systems.md
+ * for examples/spread_mooring.yaml, read from the file. */
 #include "support.h"
 
 #include "analytic/analytic.h"
 #include "analytic/mooring.h"
 
 #include <gsl/gsl_errno.h>
+#include <libfyaml.h>
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define PI 3.14159265358979323846
@@ -46,8 +50,11 @@ static void line_should_match_catenary_c_when_suspended(void **state)
      * hybrid solver: H and Va to 1e-10 relative (both solve to ~1e-13). */
     const struct {
         double L, w, EA, X, Z;
-    } cs[] = {{100, 100, 1e7, 80, 20},  {100, 100, 1e7, 40, 85},   {100, 100, 1e7, 80, -30},
-              {100, 100, 1e6, 100.5, 5}, {850, 1279, 7.5e8, 780, 190}};
+    } cs[] = {{100, 100, 1e7, 80, 20},
+              {100, 100, 1e7, 40, 85},
+              {100, 100, 1e7, 80, -30},
+              {100, 100, 1e6, 100.5, 5},
+              {850, 1279, 7.5e8, 780, 190}};
     const double anchor[3] = {3.0, -7.0, 11.0};
     for (size_t i = 0; i < sizeof cs / sizeof cs[0]; i++) {
         mf_ref_line l = {cs[i].L, cs[i].w, cs[i].EA, 0};
@@ -55,9 +62,9 @@ static void line_should_match_catenary_c_when_suspended(void **state)
         mf_ref_line_state s;
         double f[3], az = 0.37 + (double)i, T;
         place(anchor, az, cs[i].X, cs[i].Z, f);
-        assert_int_equal(mf_catenary_solve(cs[i].L, cs[i].w, cs[i].EA, MF_LAW_HOOKE, cs[i].X,
-                                           cs[i].Z, &c),
-                         MF_OK);
+        assert_int_equal(
+            mf_catenary_solve(cs[i].L, cs[i].w, cs[i].EA, MF_LAW_HOOKE, cs[i].X, cs[i].Z, &c),
+            MF_OK);
         assert_int_equal(mf_ref_line_force(&l, anchor, f, &s), MF_OK);
         assert_int_equal(s.regime, MF_REF_SUSPENDED);
         T = hypot(c.H, c.Va + cs[i].w * cs[i].L);
@@ -169,8 +176,8 @@ static void check_line_stiffness(const mf_ref_line *l, const double a[3], const 
         assert_int_equal(mf_ref_line_force(l, ap, f, &p), MF_OK);
         assert_int_equal(mf_ref_line_force(l, am, f, &m), MF_OK);
         for (int i = 0; i < 3; i++)
-            mf_assert_close(s.K[i][j], (p.fairlead[i] - m.fairlead[i]) / (2.0 * h),
-                            1e-6 * scale, "K from the anchor");
+            mf_assert_close(s.K[i][j], (p.fairlead[i] - m.fairlead[i]) / (2.0 * h), 1e-6 * scale,
+                            "K from the anchor");
     }
 }
 
@@ -448,9 +455,180 @@ static void horizontal_load_should_offset_the_spread_by_the_hand_check(void **st
 /* ---------------------------------------------------------------------------------------------
  * The example of examples/spread_mooring.yaml and its table in docs/validation-systems.md. */
 
+/* The scalar of the example's YAML at a libfyaml path ("/points/anchor1/position/0"), NULL when
+ * there is none (fy_document_scanf does not take a path ending in an index). */
+static const char *yaml_scalar(struct fy_document *d, const char *path, char *buf, size_t size)
+{
+    struct fy_node *n = fy_node_by_path(fy_document_root(d), path, FY_NT, FYNWF_DONT_FOLLOW);
+    size_t len;
+    const char *text = n && fy_node_is_scalar(n) ? fy_node_get_scalar(n, &len) : NULL;
+    if (!text || len + 1 > size) return NULL;
+    memcpy(buf, text, len);
+    buf[len] = '\0';
+    return buf;
+}
+
+static double yaml_number(struct fy_document *d, const char *path)
+{
+    char buf[64], *end;
+    assert_non_null(yaml_scalar(d, path, buf, sizeof buf));
+    double v = strtod(buf, &end);
+    assert_true(end != buf && *end == '\0');
+    return v;
+}
+
+/* The reference body of examples/spread_mooring.yaml, read from the file (so that the table is
+ * the file's): each line's one segment and seabed, its anchor point and fairlead offset, the
+ * platform's force and held DOFs; then its state at the start (q = 0) when loaded = 0, else at
+ * equilibrium under the file's force. */
+static void example(int loaded, mf_ref_body *b, mf_ref_body_state *s)
+{
+    static const char *dof[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+    struct fy_document *d =
+        fy_document_build_from_file(NULL, mf_test_path("examples/spread_mooring.yaml"));
+    char path[200], name[64], held[64];
+    double q0[6];
+    assert_non_null(d);
+    memset(b, 0, sizeof *b);
+    b->nline = 3;
+    for (int i = 0; i < 3; i++) {
+        snprintf(path, sizeof path, "/lines/%d/ends/start/point", i);
+        assert_non_null(yaml_scalar(d, path, name, sizeof name));
+        for (int j = 0; j < 3; j++) {
+            snprintf(path, sizeof path, "/points/%s/position/%d", name, j);
+            b->anchor[i][j] = yaml_number(d, path);
+            snprintf(path, sizeof path, "/lines/%d/ends/end/offset/%d", i, j);
+            b->offset[i][j] = yaml_number(d, path);
+        }
+        snprintf(path, sizeof path, "/lines/%d/rod/segments/0/", i);
+        char *tail = path + strlen(path);
+        strcpy(tail, "length");
+        b->line[i].L = yaml_number(d, path);
+        strcpy(tail, "weight");
+        b->line[i].w = yaml_number(d, path);
+        strcpy(tail, "EA");
+        b->line[i].EA = yaml_number(d, path);
+        strcpy(tail, "EI");
+        mf_assert_close(yaml_number(d, path), 0.0, 0.0, "EI = 0");
+        snprintf(path, sizeof path, "/lines/%d/seabed/z", i);
+        /* the reference's seabed is at the anchor's level, frictionless */
+        mf_assert_close(yaml_number(d, path), b->anchor[i][2], 0.0, "seabed at the anchor");
+        snprintf(path, sizeof path, "/lines/%d/seabed/friction", i);
+        mf_assert_close(yaml_number(d, path), 0.0, 0.0, "no friction");
+        b->line[i].seabed = 1;
+    }
+    for (int k = 0; k < 6; k++) {
+        snprintf(path, sizeof path, "/bodies/platform/force/%d", k);
+        b->force[k] = yaml_number(d, path);
+        snprintf(path, sizeof path, "/bodies/platform/position/%d", k);
+        q0[k] = yaml_number(d, path);
+    }
+    for (int k = 0; k < 6; k++) {
+        snprintf(path, sizeof path, "/bodies/platform/fixed/%d", k);
+        if (!yaml_scalar(d, path, held, sizeof held)) break;
+        for (int j = 0; j < 6; j++)
+            if (!strcmp(held, dof[j])) b->fixed |= 1u << j;
+    }
+    fy_document_destroy(d);
+    assert_int_equal(b->fixed, MF_DOF_Z | MF_DOF_ROLL | MF_DOF_PITCH);
+    if (loaded) {
+        assert_int_equal(mf_ref_body_equilibrium(b, q0, s), MF_OK);
+    } else {
+        memset(b->force, 0, sizeof b->force);
+        assert_int_equal(mf_ref_body_force(b, q0, s), MF_OK);
+    }
+}
+
+/* MFROD_PRINT_TABLE=1 ./test_mooring_ref prints the table of docs/validation-systems.md. */
+static void print_table(const char *what, const mf_ref_body_state *s)
+{
+    static const char *dof[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+    static const char *row[6] = {"Fx", "Fy", "Fz", "Mx", "My", "Mz"};
+    printf("\n%s: pose [%.10g, %.3g, %g, %g, %g, %.3g]; lines' force and moment [%.10g, %.3g, "
+           "%.10g, %.3g, %.10g, %.3g]\n\n",
+           what, s->q[0], s->q[1], s->q[2], s->q[3], s->q[4], s->q[5], s->force[0], s->force[1],
+           s->force[2], s->force[3], s->force[4], s->force[5]);
+    printf(
+        "| leg | X (m) | H (N) | V (N) | fairlead tension (N) | anchor tension (N) | LB (m) |\n");
+    printf("|---|---|---|---|---|---|---|\n");
+    for (int i = 0; i < 3; i++) {
+        const mf_ref_line_state *l = &s->line[i];
+        printf("| %d | %.10g | %.10g | %.10g | %.10g | %.10g | %.10g |\n", i + 1, l->X, l->H, l->V,
+               l->tension_fairlead, l->tension_anchor, l->LB);
+    }
+    printf("\n| leg | dH/dX (N/m) | dH/dZ = dV/dX (N/m) | dV/dZ (N/m) | H/X (N/m) |\n");
+    printf("|---|---|---|---|---|\n");
+    for (int i = 0; i < 3; i++) {
+        const mf_ref_line_state *l = &s->line[i];
+        double det = l->flex[0][0] * l->flex[1][1] - l->flex[0][1] * l->flex[1][0];
+        printf("| %d | %.7g | %.7g | %.7g | %.7g |\n", i + 1, l->flex[1][1] / det,
+               -l->flex[0][1] / det, l->flex[0][0] / det, l->H / l->X);
+    }
+    printf("\n| K | x (/m) | y (/m) | z (/m) | roll (/rad) | pitch (/rad) | yaw (/rad) |\n");
+    printf("|---|---|---|---|---|---|---|\n");
+    for (int i = 0; i < 6; i++) {
+        printf("| %s (%s) |", row[i], i < 3 ? "N" : "N m");
+        for (int j = 0; j < 6; j++) {
+            /* entries below 1e-12 of the row's scale are rounding: zero by symmetry */
+            double scale = 3e4 * (i < 3 ? 1.0 : 20.0) * (j < 3 ? 1.0 : 20.0);
+            if (fabs(s->K[i][j]) < 1e-12 * scale)
+                printf(" 0 |");
+            else
+                printf(" %.7g |", s->K[i][j]);
+        }
+        printf("   <!-- %s -->\n", dof[i]);
+    }
+}
+
 static void example_should_match_the_docs_table(void **state)
 {
+    mf_ref_body b;
+    mf_ref_body_state s0, s;
     (void)state;
+    example(0, &b, &s0);
+    example(1, &b, &s);
+    if (getenv("MFROD_PRINT_TABLE")) {
+        print_table("At rest", &s0);
+        print_table("Under 500 kN along +x", &s);
+    }
+    /* docs/validation-systems.md, to its printed digits (10 significant for the states, 7 for
+     * K); the zeros of K are zero by symmetry, here to 1e-12 of 3e4 N/m l_i l_j */
+    const struct {
+        double X, H, V, T, LB;
+    } rest = {780, 322153.5327, 464181.6208, 565019.8897, 487.0745733},
+      leg[3] = {{748.4199088, 119614.051, 342245.6049, 362545.9629, 582.4115677},
+                {796.2598654, 585148.3635, 585720.8375, 827929.6509, 392.0478205},
+                {796.2598654, 585148.3635, 585720.8375, 827929.6509, 392.0478205}};
+    const double K0[6][6] = {{17058.97, 0, 0, 0, 1307.771, 0}, {0, 17058.97, 0, -1307.771, 0, 0},
+                             {0, 0, 13654.18, 0, 0, 0},        {0, -1307.771, 0, 24588840, 0, 0},
+                             {1307.771, 0, 0, 0, 24588840, 0}, {0, 0, 0, 0, 0, 19824830}};
+    const double K[6][6] = {
+        {17774.83, 0, 7709.779, 0, -24113.07, 0},  {0, 34258.71, 0, 57815.58, 0, 14920.34},
+        {7709.779, 0, 14800.43, 0, -24021.15, 0},  {0, 57815.58, 0, 33554150, 0, -4950894},
+        {-24113.07, 0, -24021.15, 0, 24859390, 0}, {0, 14920.34, 0, -5081389, 0, 26457630}};
+    mf_assert_close(s.q[0], 31.58009118, 0.5e-8, "surge");
+    mf_assert_close(s.q[1], 0.0, 1e-9, "sway");
+    mf_assert_close(s.q[5], 0.0, 1e-11, "yaw");
+    for (int i = 0; i < 3; i++) {
+        const mf_ref_line_state *l = &s.line[i], *r = &s0.line[i];
+        mf_assert_rel(r->X, rest.X, 0.5e-9, 0.0, "X at rest");
+        mf_assert_rel(r->H, rest.H, 0.5e-9, 0.0, "H at rest");
+        mf_assert_rel(r->V, rest.V, 0.5e-9, 0.0, "V at rest");
+        mf_assert_rel(r->tension_fairlead, rest.T, 0.5e-9, 0.0, "tension at rest");
+        mf_assert_rel(r->LB, rest.LB, 0.5e-9, 0.0, "LB at rest");
+        mf_assert_rel(l->X, leg[i].X, 0.5e-9, 0.0, "X");
+        mf_assert_rel(l->H, leg[i].H, 0.5e-9, 0.0, "H");
+        mf_assert_rel(l->V, leg[i].V, 0.5e-9, 0.0, "V");
+        mf_assert_rel(l->tension_fairlead, leg[i].T, 0.5e-9, 0.0, "fairlead tension");
+        mf_assert_rel(l->tension_anchor, leg[i].H, 0.5e-9, 0.0, "anchor tension");
+        mf_assert_rel(l->LB, leg[i].LB, 0.5e-9, 0.0, "LB");
+    }
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) {
+            double zero = 1e-12 * 3e4 * (i < 3 ? 1.0 : 20.0) * (j < 3 ? 1.0 : 20.0);
+            mf_assert_close(s0.K[i][j], K0[i][j], fmax(0.5e-6 * fabs(K0[i][j]), zero), "K at rest");
+            mf_assert_close(s.K[i][j], K[i][j], fmax(0.5e-6 * fabs(K[i][j]), zero), "K loaded");
+        }
 }
 
 static void reference_should_refuse_what_it_cannot_solve(void **state)

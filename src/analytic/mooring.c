@@ -25,7 +25,7 @@
 static double asinh_gap(double H, double Va, double V, double wL)
 {
     if (Va < 0.0 && V > 0.0) return asinh(V / H) - asinh(Va / H); /* a sum of two positives */
-    if (V <= 0.0) {                                                 /* asinh is odd */
+    if (V <= 0.0) {                                               /* asinh is odd */
         double t = V;
         V = -Va;
         Va = -t;
@@ -124,8 +124,8 @@ int mf_ref_line_force(const mf_ref_line *line, const double anchor[3], const dou
     double d[3], X, Z, H = 0.0, V = 0.0, J[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
     int rc;
     gsl_set_error_handler_off();
-    if (!l || !anchor || !fairlead || !out || !(l->L > 0.0) || !(l->w > 0.0) ||
-        !(l->EA > 0.0) || !isfinite(l->L) || !isfinite(l->w) || !isfinite(l->EA))
+    if (!l || !anchor || !fairlead || !out || !(l->L > 0.0) || !(l->w > 0.0) || !(l->EA > 0.0) ||
+        !isfinite(l->L) || !isfinite(l->w) || !isfinite(l->EA))
         return MF_EINPUT;
     for (int i = 0; i < 3; i++) {
         d[i] = fairlead[i] - anchor[i];
@@ -274,7 +274,8 @@ static double scaled_residual(const mf_ref_body *b, const mf_ref_body_state *s, 
     for (int i = 0; i < b->nline; i++) {
         double a[3];
         for (int j = 0; j < 3; j++)
-            a[j] = R[j][0] * b->offset[i][0] + R[j][1] * b->offset[i][1] + R[j][2] * b->offset[i][2];
+            a[j] =
+                R[j][0] * b->offset[i][0] + R[j][1] * b->offset[i][1] + R[j][2] * b->offset[i][2];
         double f = norm3(s->line[i].fairlead);
         sf += f;
         sm += norm3(a) * f;
@@ -304,7 +305,8 @@ static int newton_step(const mf_ref_body *b, const mf_ref_body_state *s, const d
             A[i * n + j] = s->K[free_[i]][free_[j]];
     }
     gsl_matrix_view Am = gsl_matrix_view_array(A, (size_t)n, (size_t)n);
-    gsl_vector_view bv = gsl_vector_view_array(rhs, (size_t)n), xv = gsl_vector_view_array(x, (size_t)n);
+    gsl_vector_view bv = gsl_vector_view_array(rhs, (size_t)n),
+                    xv = gsl_vector_view_array(x, (size_t)n);
     gsl_permutation *perm = gsl_permutation_alloc((size_t)n);
     if (!perm) return MF_ENOMEM;
     rc = gsl_linalg_LU_decomp(&Am.matrix, perm, &sign);

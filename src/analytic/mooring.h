@@ -35,7 +35,7 @@ typedef struct {
     int regime;    /* MF_REF_* */
     double fairlead[3]; /* force the line exerts on the fairlead: -(H e_h + V e_z) */
     double anchor[3];   /* force the line exerts on the anchor: H e_h + Va e_z */
-    double seabed_z;    /* vertical force of the seabed on the line: w LB (slack: w (L - hanging)) */
+    double seabed_z; /* vertical force of the seabed on the line: w LB (slack: w (L - hanging)) */
     double tension_fairlead, tension_anchor; /* hypot(H, V), hypot(H, Va) */
     /* d(X, Z)/d(H, V): the flexibility of the span equations, symmetric positive definite
      * (zero except flex[1][1] in the slack regime, where only Z depends on V) */
