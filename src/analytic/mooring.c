@@ -343,14 +343,14 @@ int mf_ref_body_equilibrium(const mf_ref_body *b, const double q0[6], mf_ref_bod
         if (move > 0.1 * span) f = 0.1 * span / move;
         if (turn > 0.1) f = fmin(f, 0.1 / turn);
         int accepted = 0;
-        for (int cut = 0; cut < 40 && !accepted; cut++, f *= 0.5) {
-            double q[6], tres[6];
+        for (int cut = 0; cut < 40 && !accepted; cut++) {
+            double q[6], tres[6], g = ldexp(f, -cut); /* halved while it does not help */
             for (int k = 0; k < 6; k++)
-                q[k] = out->q[k] + f * dq[k];
+                q[k] = out->q[k] + g * dq[k];
             if (mf_ref_body_force(b, q, &trial) != MF_OK) continue;
             double tr = scaled_residual(b, &trial, tres);
             /* near rounding the residual may not fall; accept the full step there */
-            if (tr < r || (f == 1.0 && tr <= 1e-10)) {
+            if (tr < r || (g == 1.0 && tr <= 1e-10)) {
                 *out = trial;
                 memcpy(res, tres, sizeof res);
                 r = tr;
