@@ -256,10 +256,10 @@ static void catenary_with_garrett_law_should_match_its_own_reference(void **stat
  * stretch 1 + T/EA (hooke). Fixing the whole slope vector would force zero strain at the clamp,
  * where the tension is largest (docs/formulation.md §15). The weak form's bending term EI r''·r''
  * also carries the stretch gradient (r'' = ν' t on a straight rod), which the natural conditions at
- * the ends set to zero within a layer of width √(EI/EA): the end tension and stretch differ from
- * the string values by O(strain) there, 1.5e-4 of T at 5 % strain, 1.5e-6 at 0.05 %. The test
- * asserts both levels and that the difference scales with the strain (a model property, not a
- * discretization error: it does not shrink with more nodes). */
+ * the ends set to zero within a layer of width √(EI/EA): the interpolated tension (2.5) and |r'|
+ * differed from the string values there by O(strain), 1.5e-4 of T at 5 % strain. The reported
+ * tension is now recovered from the ends' equilibrium and the stretch is the law's of it
+ * (docs/accuracy.md): both are the string values at the hang-off, at either strain. */
 static void hanging_riser(double EA, double *tension_error, double *stretch_error)
 {
     char yaml[512];
@@ -292,9 +292,8 @@ static void clamp_should_leave_the_stretch_free_on_a_hanging_riser(void **state)
     hanging_riser(1e6, &t6, &s6);
     hanging_riser(1e8, &t8, &s8);
     print_message("hang-off tension error %.2e (5 %% strain), %.2e (0.05 %%)\n", t6, t8);
-    assert_true(t6 < 2e-4 && s6 < 2e-4);
-    assert_true(t8 < 2e-6 && s8 < 2e-6);
-    assert_true(t6 / t8 > 50 && t6 / t8 < 200); /* O(strain) */
+    assert_true(t6 < 1e-9 && s6 < 1e-9);
+    assert_true(t8 < 1e-9 && s8 < 1e-9);
 }
 
 /* ---- stages: a moving support and pay-out ---------------------------------------------------- */

@@ -2,6 +2,9 @@
  * come from an mf_eval or from the basis table, and the tension, stretch and curvature that
  * follow (docs/formulation.md §2.1). */
 #include "physics/fields.h"
+#include "physics/drag.h"
+#include "physics/loads.h"
+#include "physics/seabed.h"
 
 #include <math.h>
 #include <string.h>
@@ -87,4 +90,39 @@ void mf_field_values_at(const mf_problem *p, const mf_eval *e, const double *U,
     out->tension = nu > 0 ? fd.lambda * nu - EI * r13 / nu : 0.0;
     out->curvature = kappa;
     out->moment = EI * kappa;
+    out->seg = e->seg;
+}
+
+int mf_field_load_needs_shape(const mf_problem *p)
+{
+    return p->m->seabed.present || p->drag;
+}
+
+void mf_field_load(const mf_problem *p, double s, int seg, double lf, const mf_field *f,
+                   double q[3])
+{
+    const mf_model *m = p->m;
+    int d = p->d < 3 ? p->d : 3, zc = d - 1;
+    double dead[3];
+    mf_dist_load_at(m, s, dead);
+    for (int c = 0; c < 3; c++)
+        q[c] = c < d ? lf * dead[p->axis[c]] : 0.0;
+    if (!f) return;
+    const double *r = f->r[0], *r1 = f->r[1];
+    /* The same terms as mf_assemble's at a quadrature point (docs/formulation.md §2.2, §17). */
+    if (m->seabed.present && r[zc] < p->zb) {
+        double contact;
+        q[zc] += mf_seabed_reaction(p, r[zc], &contact);
+    }
+    const mf_segprops *sp = &m->prop[seg];
+    if (p->drag && sp->diameter > 0.0) {
+        const mf_current *cur = &m->env.current;
+        double u[3], du[3], fd[3] = {0, 0, 0}, df_drp[3][3], df_dz[3];
+        mf_drag_coeffs dc = {m->env.water_density, sp->diameter, sp->cd_normal, sp->cd_axial};
+        mf_current_at(cur->n, cur->z, (const double(*)[3])cur->velocity, cur->uniform,
+                      r[zc] + p->origin[zc], u, du);
+        mf_drag_at(d, p->axis, u, du, r1, &dc, fd, df_drp, df_dz);
+        for (int c = 0; c < d; c++)
+            q[c] += lf * fd[c];
+    }
 }

@@ -28,10 +28,23 @@ typedef struct {
     double tension;   /* T = F·t = λν - EI (r'''·r')/ν */
     double curvature; /* κ = |r' × r''| / ν³ */
     double moment;    /* EI κ */
+    int seg;          /* the segment whose properties hold at the point */
 } mf_field_values;
 
 /* The fields at the functions e and what follows from them. */
 void mf_field_values_at(const mf_problem *p, const mf_eval *e, const double *U,
                         mf_field_values *out);
+
+/* Whether the distributed load depends on the shape (a seabed's reaction, a current's drag):
+ * mf_field_load then needs the fields at the point. */
+int mf_field_load_needs_shape(const mf_problem *p);
+
+/* The distributed load per unit unstretched length at s at load factor lf, component space:
+ * the dead load (rod.load less the weight: mf_dist_load_at), and, when f is not NULL, the
+ * seabed's normal reaction and the current's drag on the shape f of segment seg, as the
+ * assembler applies them. Seabed friction is left out: it depends on the slip since the
+ * friction reference, which the problem holds at its quadrature points only. */
+void mf_field_load(const mf_problem *p, double s, int seg, double lf, const mf_field *f,
+                   double q[3]);
 
 #endif

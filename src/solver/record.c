@@ -5,8 +5,10 @@
 #include "solver/newton.h"
 #include "physics/hessian.h"
 #include "physics/fields.h"
+#include "physics/law.h"
 #include "basis/pim.h"
 
+#include <gsl/gsl_integration.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -28,35 +30,21 @@ void mf_fields_free(mf_fields *f)
     memset(f, 0, sizeof *f);
 }
 
-int mf_solver_fields(mf_solver *s, int n, const double *at, mf_fields *f)
+/* The raw fields at the points at[0..n-1] of state U: the interpolated ones (fields.c), into
+ * fd (component space) and v (model axes) when not NULL. */
+static int raw_fields(const mf_problem *p, const double *U, int n, const double *at, mf_field *fd,
+                      mf_field_values *v)
 {
-    const mf_problem *p = &s->p;
-    memset(f, 0, sizeof *f);
-    f->n = n;
-    f->s = calloc((size_t)n * 9 + 1, sizeof(double));
-    if (!f->s) return MF_ENOMEM;
-    f->x = f->s + n;
-    f->y = f->x + n;
-    f->z = f->y + n;
-    f->tension = f->z + n;
-    f->curvature = f->tension + n;
-    f->lambda = f->curvature + n;
-    f->stretch = f->lambda + n;
-    f->moment = f->stretch + n;
     enum { CHUNK = 16 };
     mf_eval *ev = malloc(sizeof *ev * CHUNK);
-    if (!ev) {
-        mf_fields_free(f);
-        return MF_ENOMEM;
-    }
+    if (!ev) return MF_ENOMEM;
     const double *sn = p->basis->node_s;
     int nn = p->basis->nnodes, first = 0, count = 0;
     for (int i = 0; i < n; i++) {
-        double si = at[i];
         /* Points of one interval (the one to the right of a node, to the left at s = L) share
          * their support: evaluate them together. */
         if (i >= first + count) {
-            int I = mf_interval(nn, sn, si);
+            int I = mf_interval(nn, sn, at[i]);
             first = i;
             count = 1;
             while (count < CHUNK && i + count < n && mf_interval(nn, sn, at[i + count]) == I)
@@ -72,25 +60,239 @@ int mf_solver_fields(mf_solver *s, int n, const double *at, mf_fields *f)
             }
             if (rc != MF_OK) {
                 free(ev);
-                mf_fields_free(f);
                 return MF_EINTERNAL;
             }
         }
         const mf_eval *e = &ev[i - first];
-        mf_field_values v;
-        mf_field_values_at(p, e, s->U, &v);
-        f->s[i] = si;
-        f->x[i] = v.r[0];
-        f->y[i] = v.r[1];
-        f->z[i] = v.r[2];
-        f->lambda[i] = v.lambda;
-        f->stretch[i] = v.stretch;
-        f->tension[i] = v.tension;
-        f->curvature[i] = v.curvature;
-        f->moment[i] = v.moment;
+        if (fd) mf_field_at(p, e, U, &fd[i]);
+        if (v) mf_field_values_at(p, e, U, &v[i]);
     }
     free(ev);
     return MF_OK;
+}
+
+/* ---- the tension recovered from the equilibrium of the ends (docs/accuracy.md) --------------
+ * The internal force is what the balance F' + q = 0 (docs/formulation.md (2.1)) carries in from
+ * each end: from s = 0, F(s) = -P_0 - (integral of q over [0, s]) - (the point forces before s),
+ * with P_0 the total force on the start end (its support's reaction and its applied force); from
+ * s = L, F(s) = P_L + (integral over [s, L]) + (the point forces after s). The two agree to the
+ * discrete balance of the reactions; they are blended linearly in s so that each end's is exact
+ * at its end. T = F.t with the tangent t = r'/|r'| of the solution: the end tension is the end
+ * force along the end tangent whatever EI is (its shear part, normal to t, drops out), and T
+ * needs no r''' anywhere. */
+
+typedef struct {
+    double s, f[3]; /* a point force on the rod (a point load, an attachment's reaction) */
+} point_force;
+
+/* The breakpoints of the load integral: the nodes (so the joints), and the rows of a load
+ * table, where q has kinks. Sorted; their count into *nb. Caller frees. */
+static double *breakpoints(const mf_problem *p, int *nb)
+{
+    const mf_dist_load *ld = &p->m->rod.load;
+    int nn = p->basis->nnodes, cap = nn + ld->n;
+    double *b = malloc(sizeof(double) * (size_t)cap);
+    if (!b) return NULL;
+    int i = 0, k = 0, n = 0;
+    const double *sn = p->basis->node_s;
+    while (i < nn || k < ld->n) {
+        double x;
+        if (k >= ld->n || (i < nn && sn[i] <= ld->s[k]))
+            x = sn[i++];
+        else
+            x = ld->s[k++];
+        if (x < 0.0 || x > p->L) continue;
+        if (n > 0 && x <= b[n - 1]) continue;
+        b[n++] = x;
+    }
+    *nb = n;
+    return b;
+}
+
+/* How much of a point force at sp belongs to the force carried in from the start at s: all of
+ * it past sp, half at sp (the mean of the two sides), none before; at an end it is the end's. */
+static double from_start(double sp, double s, double L)
+{
+    if (sp <= 0.0) return 1.0;
+    if (sp >= L) return 0.0;
+    return sp < s ? 1.0 : sp == s ? 0.5 : 0.0;
+}
+
+/* The recovered tension at the points at[] (fd: their raw fields, component space) into T[],
+ * at load factor lf with the supports' reactions (model axes). */
+static int recover_tension(const mf_problem *p, const double *U, double lf,
+                           const double (*reaction)[3], int n, const double *at,
+                           const mf_field *fd, double *T)
+{
+    int d = p->d, shape = mf_field_load_needs_shape(p), G = shape ? 6 : 2, nb = 0;
+    double L = p->L;
+    double *b = breakpoints(p, &nb);
+    int np = p->m->npoint + (p->nsupport > 2 ? p->nsupport - 2 : 0);
+    point_force *pf = malloc(sizeof *pf * (size_t)(np > 0 ? np : 1));
+    /* Gauss points: G on each piece between breakpoints, then G on [b_k, at_i] for each point
+     * inside a piece. */
+    int ng = G * (nb + n);
+    double *gs = malloc(sizeof(double) * (size_t)ng), *gw = malloc(sizeof(double) * (size_t)ng);
+    double(*gq)[3] = malloc(sizeof(double[3]) * (size_t)ng);
+    double(*C)[3] = malloc(sizeof(double[3]) * (size_t)(nb > 0 ? nb : 1));
+    int *piece = malloc(sizeof(int) * (size_t)(n > 0 ? n : 1));
+    mf_field *gf = shape ? malloc(sizeof *gf * (size_t)ng) : NULL;
+    gsl_integration_glfixed_table *gl = gsl_integration_glfixed_table_alloc((size_t)G);
+    int rc = MF_ENOMEM;
+    if (!b || nb < 2 || !pf || !gs || !gw || !gq || !C || !piece || (shape && !gf) || !gl)
+        goto done;
+    int m = 0;
+    for (int k = 0; k + 1 < nb; k++)
+        for (int g = 0; g < G; g++, m++)
+            gsl_integration_glfixed_point(b[k], b[k + 1], (size_t)g, &gs[m], &gw[m], gl);
+    int nfull = m;
+    for (int i = 0; i < n; i++) {
+        int k = mf_interval(nb, b, at[i]);
+        if (at[i] >= b[nb - 1]) k = nb - 1;
+        piece[i] = k;
+        if (at[i] > b[k])
+            for (int g = 0; g < G; g++, m++)
+                gsl_integration_glfixed_point(b[k], at[i], (size_t)g, &gs[m], &gw[m], gl);
+    }
+    ng = m;
+    if (shape && (rc = raw_fields(p, U, ng, gs, gf, NULL)) != MF_OK) goto done;
+    for (int g = 0; g < ng; g++)
+        mf_field_load(p, gs[g], mf_model_segment_at(p->m, gs[g]), lf, shape ? &gf[g] : NULL,
+                      gq[g]);
+    for (int c = 0; c < 3; c++)
+        C[0][c] = 0.0;
+    for (int k = 0; k + 1 < nb; k++)
+        for (int c = 0; c < 3; c++) {
+            double sum = 0.0;
+            for (int g = 0; g < G; g++)
+                sum += gw[k * G + g] * gq[k * G + g][c];
+            C[k + 1][c] = C[k][c] + sum;
+        }
+    /* The point forces, component space: the point loads, then the attachments' reactions. */
+    np = 0;
+    for (int i = 0; i < p->m->npoint; i++, np++) {
+        pf[np].s = p->m->point[i].s;
+        for (int c = 0; c < 3; c++)
+            pf[np].f[c] = c < d ? lf * p->point_force[i][c] : 0.0;
+    }
+    for (int e = 2; e < p->nsupport; e++, np++) {
+        pf[np].s = p->basis->node_s[p->end[e].node];
+        for (int c = 0; c < 3; c++)
+            pf[np].f[c] = c < d ? reaction[e][p->axis[c]] : 0.0;
+    }
+    /* The total force on each end: its support's reaction (zero in free directions) and the
+     * force applied on it (assembled as a point load at the end, times lf). */
+    double P[2][3] = {{0.0}};
+    for (int e = 0; e < 2; e++)
+        for (int c = 0; c < d; c++)
+            P[e][c] = reaction[e][p->axis[c]] + lf * p->end[e].force[c];
+    int partial = nfull;
+    for (int i = 0; i < n; i++) {
+        double I[3], F[3] = {0, 0, 0}, beta = L > 0 ? fmin(fmax(at[i] / L, 0.0), 1.0) : 0.0;
+        int k = piece[i];
+        for (int c = 0; c < 3; c++)
+            I[c] = C[k][c];
+        if (at[i] > b[k]) {
+            for (int g = 0; g < G; g++)
+                for (int c = 0; c < 3; c++)
+                    I[c] += gw[partial + g] * gq[partial + g][c];
+            partial += G;
+        }
+        for (int c = 0; c < d; c++) {
+            double Fs = -P[0][c] - I[c], Fe = P[1][c] + (C[nb - 1][c] - I[c]);
+            for (int j = 0; j < np; j++) {
+                double a = from_start(pf[j].s, at[i], L);
+                Fs -= a * pf[j].f[c];
+                Fe += (1.0 - a) * pf[j].f[c];
+            }
+            F[c] = (1.0 - beta) * Fs + beta * Fe;
+        }
+        const double *r1 = fd[i].r[1];
+        double nu = 0.0, Ft = 0.0;
+        for (int c = 0; c < d; c++) {
+            nu += r1[c] * r1[c];
+            Ft += F[c] * r1[c];
+        }
+        nu = sqrt(nu);
+        if (nu > 0.0) T[i] = Ft / nu;
+    }
+    rc = MF_OK;
+done:
+    if (gl) gsl_integration_glfixed_table_free(gl);
+    free(gf);
+    free(piece);
+    free(C);
+    free(gq);
+    free(gw);
+    free(gs);
+    free(pf);
+    free(b);
+    return rc;
+}
+
+/* The fields of state U at at[0..n-1], with the tension recovered from the ends' equilibrium at
+ * load factor lf and the reactions given (model axes), and the stretch the law gives it. */
+static int fields_of(const mf_problem *p, const double *U, double lf, const double (*reaction)[3],
+                     int n, const double *at, mf_fields *f)
+{
+    memset(f, 0, sizeof *f);
+    f->n = n;
+    f->s = calloc((size_t)n * 9 + 1, sizeof(double));
+    mf_field *fd = malloc(sizeof *fd * (size_t)(n > 0 ? n : 1));
+    mf_field_values *v = malloc(sizeof *v * (size_t)(n > 0 ? n : 1));
+    int rc = f->s && fd && v ? MF_OK : MF_ENOMEM;
+    if (rc == MF_OK) rc = raw_fields(p, U, n, at, fd, v);
+    if (rc == MF_OK) {
+        f->x = f->s + n;
+        f->y = f->x + n;
+        f->z = f->y + n;
+        f->tension = f->z + n;
+        f->curvature = f->tension + n;
+        f->lambda = f->curvature + n;
+        f->stretch = f->lambda + n;
+        f->moment = f->stretch + n;
+        for (int i = 0; i < n; i++) {
+            f->s[i] = at[i];
+            f->x[i] = v[i].r[0];
+            f->y[i] = v[i].r[1];
+            f->z[i] = v[i].r[2];
+            f->lambda[i] = v[i].lambda;
+            f->tension[i] = v[i].tension;
+            f->curvature[i] = v[i].curvature;
+            f->moment[i] = v[i].moment;
+        }
+        rc = recover_tension(p, U, lf, reaction, n, at, fd, f->tension);
+    }
+    for (int i = 0; rc == MF_OK && i < n; i++) {
+        /* The law's stretch of the reported tension, so that strain and tension agree; where no
+         * stretch carries T (a compression beyond the law's range), the interpolated |r'|. */
+        double nu = mf_law_stretch_of_tension(p->law, p->m->prop[v[i].seg].EA, f->tension[i]);
+        f->stretch[i] = isfinite(nu) ? nu : v[i].stretch;
+    }
+    free(v);
+    free(fd);
+    if (rc != MF_OK) mf_fields_free(f);
+    return rc;
+}
+
+int mf_solver_fields(mf_solver *s, int n, const double *at, mf_fields *f)
+{
+    /* The reactions of the state: a recorded step's when s->U is one (the last), else those of
+     * the Newton workspace's last evaluation, which is at s->U after a converged step. */
+    const mf_problem *p = &s->p;
+    double reaction[MF_MAX_SUPPORTS][3] = {{0.0}}, lf = s->nw->lf;
+    const mf_step *last = s->nstep > 0 ? &s->steps[s->nstep - 1] : NULL;
+    int n_u = p->lay.ndof;
+    if (last && last->U && last->nU >= n_u &&
+        !memcmp(last->U, s->U, sizeof(double) * (size_t)n_u)) {
+        memcpy(reaction, last->reaction, sizeof reaction);
+        lf = last->load_factor;
+    } else {
+        for (int e = 0; e < p->nsupport; e++)
+            for (int c = 0; c < p->d; c++)
+                reaction[e][p->axis[c]] = s->nw->reaction[e][c];
+    }
+    return fields_of(p, s->U, lf, (const double(*)[3])reaction, n, at, f);
 }
 
 static int grow_steps(mf_solver *s)
@@ -158,12 +360,11 @@ static int complete_step(mf_solver *s, mf_step *st, unsigned what)
         st->negative = rc == MF_OK ? stab.negative : -1;
         st->pending &= ~MF_RECORD_STABILITY;
     }
-    /* mf_solver_fields reads the current state: the step's, for the time of the calls. */
-    double *current = s->U;
-    s->U = st->U;
     int rc = MF_OK, ns = s->m->output.samples;
+    const double(*reaction)[3] = (const double(*)[3])st->reaction;
     if (what & MF_RECORD_NODES) {
-        rc = mf_solver_fields(s, s->p.basis->nnodes, s->p.basis->node_s, &st->nodes);
+        rc = fields_of(&s->p, st->U, st->load_factor, reaction, s->p.basis->nnodes,
+                       s->p.basis->node_s, &st->nodes);
         if (rc == MF_OK) st->pending &= ~MF_RECORD_NODES;
     }
     if (rc == MF_OK && (what & MF_RECORD_SAMPLES)) {
@@ -171,11 +372,10 @@ static int complete_step(mf_solver *s, mf_step *st, unsigned what)
         if (ns >= 2 && !at) rc = MF_ENOMEM;
         for (int i = 0; at && i < ns; i++)
             at[i] = s->p.L * (double)i / (double)(ns - 1);
-        if (at) rc = mf_solver_fields(s, ns, at, &st->samples);
+        if (at) rc = fields_of(&s->p, st->U, st->load_factor, reaction, ns, at, &st->samples);
         free(at);
         if (rc == MF_OK) st->pending &= ~MF_RECORD_SAMPLES;
     }
-    s->U = current;
     return rc;
 }
 
