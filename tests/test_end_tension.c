@@ -270,6 +270,59 @@ static void stretch_should_follow_the_law_from_the_tension(void **state)
     mf_solver_free(s);
 }
 
+/* ---- a seabed, an attachment, friction ------------------------------------------------------- */
+
+/* A cable lying between anchors 200 m apart with 4 m of slack, hooked at mid-span (an
+ * attachment) and lifted to 4 m, then dragged 10 m sideways (3D), on a seabed with friction mu
+ * (tests/test_friction.c's snag). The end tensions are the anchors' reactions along the end
+ * tangents in every step. Without friction the tension is integrated through the seabed's
+ * reaction and the hook's force: away from the hook it agrees with the cable's λ/(1 - λ/EA)
+ * (hooke, EI = 0: T = λν), the solver's own unknown. With friction the interpolated tension is
+ * corrected at the ends (docs/accuracy.md). */
+static void snag_end_tensions_should_be_the_anchor_reactions(void **state)
+{
+    (void)state;
+    const char *mus[] = {"0", "0.3"};
+    for (int k = 0; k < 2; k++) {
+        char yaml[1024];
+        snprintf(yaml, sizeof yaml,
+                 "rod: {length: 204, EI: 0, EA: 1.0e7, weight: 100}\n"
+                 "ends: {start: {position: [-100, 0, 0]}, end: {position: [100, 0, 0]}}\n"
+                 "attachments: [{s: 102, position: [0, 0, 3]}]\n"
+                 "seabed: {z: 0, stiffness: 1.0e5, friction: %s}\n"
+                 "discretization: {nodes: 101}\n"
+                 "analysis: {steps: 1}\n"
+                 "output: {samples: 205}\n"
+                 "stages:\n"
+                 "  - {steps: 5, set: {attachments.0.position: [0, 0, 4]}}\n"
+                 "  - {steps: 10, set: {attachments.0.position: [0, 10, 4]}}\n",
+                 mus[k]);
+        mf_solver *s = mf_test_solve(yaml);
+        assert_int_equal(s->p.d, 3);
+        const mf_step *st = last_step(s);
+        const double none[2][3] = {{0}};
+        double scale = fabs(st->reaction[2][2]);
+        double e = end_tension_error(s, none, scale);
+        print_message("snag, mu = %s: end tensions within %.2e of the hook's load\n", mus[k], e);
+        mf_assert_rel(e, 0.0, 1, 1e-7, "snag end tensions against the anchors' reactions");
+        if (k == 0) {
+            const mf_fields *f = &st->nodes;
+            double worst = 0.0;
+            for (int i = 0; i < f->n; i++) {
+                if (fabs(f->s[i] - 102) < 10) continue; /* the hook's kink */
+                double lam = f->lambda[i];
+                worst = fmax(worst, fabs(f->tension[i] - lam / (1 - lam / 1e7)) / scale);
+            }
+            print_message("snag, mu = 0: recovered T against the cable's T(λ) within %.2e\n",
+                          worst);
+            /* λ ripples by about 1 N near the touchdowns (the recovered T by 0.02 N); leaving out
+             * the seabed's reaction or the hook's force would be off by thousands. */
+            mf_assert_close(worst, 0.0, 2e-3, "recovered tension against T(λ)");
+        }
+        mf_solver_free(s);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -278,6 +331,7 @@ int main(void)
         cmocka_unit_test(hanging_rod_end_tensions_should_be_its_reactions),
         cmocka_unit_test(free_end_tension_should_be_the_applied_force_along_the_tangent),
         cmocka_unit_test(stretch_should_follow_the_law_from_the_tension),
+        cmocka_unit_test(snag_end_tensions_should_be_the_anchor_reactions),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -98,18 +98,13 @@ int mf_field_load_needs_shape(const mf_problem *p)
     return p->m->seabed.present || p->drag;
 }
 
-void mf_field_load(const mf_problem *p, double s, int seg, double lf, const mf_field *f,
-                   double q[3])
+/* Adds the seabed's normal reaction and the current's drag on the shape f of segment seg: the
+ * same terms as mf_assemble's at a quadrature point (docs/formulation.md §2.2, §17). */
+static void shape_load(const mf_problem *p, int seg, double lf, const mf_field *f, double q[3])
 {
     const mf_model *m = p->m;
     int d = p->d < 3 ? p->d : 3, zc = d - 1;
-    double dead[3];
-    mf_dist_load_at(m, s, dead);
-    for (int c = 0; c < 3; c++)
-        q[c] = c < d ? lf * dead[p->axis[c]] : 0.0;
-    if (!f) return;
     const double *r = f->r[0], *r1 = f->r[1];
-    /* The same terms as mf_assemble's at a quadrature point (docs/formulation.md §2.2, §17). */
     if (m->seabed.present && r[zc] < p->zb) {
         double contact;
         q[zc] += mf_seabed_reaction(p, r[zc], &contact);
@@ -125,4 +120,26 @@ void mf_field_load(const mf_problem *p, double s, int seg, double lf, const mf_f
         for (int c = 0; c < d; c++)
             q[c] += lf * fd[c];
     }
+}
+
+void mf_field_load(const mf_problem *p, double s, int seg, double lf, const mf_field *f,
+                   double q[3])
+{
+    double dead[3];
+    mf_dist_load_at(p->m, s, dead);
+    for (int c = 0; c < 3; c++)
+        q[c] = c < p->d ? lf * dead[p->axis[c]] : 0.0;
+    if (f) shape_load(p, seg, lf, f, q);
+}
+
+void mf_field_load_at_qpoint(const mf_problem *p, int iq, const double *U, double lf,
+                             double q[3])
+{
+    const double *ql = p->qload ? p->qload[iq] : p->qconst;
+    for (int c = 0; c < 3; c++)
+        q[c] = c < p->d ? lf * ql[c] : 0.0;
+    if (!mf_field_load_needs_shape(p)) return;
+    mf_field f;
+    mf_field_at_qpoint(p, iq, U, &f);
+    shape_load(p, p->table.q[iq].seg, lf, &f, q);
 }

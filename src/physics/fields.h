@@ -47,4 +47,9 @@ int mf_field_load_needs_shape(const mf_problem *p);
 void mf_field_load(const mf_problem *p, double s, int seg, double lf, const mf_field *f,
                    double q[3]);
 
+/* The same at quadrature point iq of the problem's table on state U, with the load the
+ * assembler samples there (friction left out as above). */
+void mf_field_load_at_qpoint(const mf_problem *p, int iq, const double *U, double lf,
+                             double q[3]);
+
 #endif

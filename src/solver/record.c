@@ -118,56 +118,144 @@ static double from_start(double sp, double s, double L)
     return sp < s ? 1.0 : sp == s ? 0.5 : 0.0;
 }
 
-/* The recovered tension at the points at[] (fd: their raw fields, component space) into T[],
- * at load factor lf with the supports' reactions (model axes). */
+/* The total force on each end, component space: its support's reaction (model axes, zero in
+ * free directions) and the force applied on it (assembled as a point load at the end, times lf). */
+static void end_forces(const mf_problem *p, double lf, const double (*reaction)[3], double P[2][3])
+{
+    for (int e = 0; e < 2; e++)
+        for (int c = 0; c < 3; c++)
+            P[e][c] = c < p->d ? reaction[e][p->axis[c]] + lf * p->end[e].force[c] : 0.0;
+}
+
+static double along(const mf_problem *p, const double F[3], const double r1[3])
+{
+    double nu = 0.0, Ft = 0.0;
+    for (int c = 0; c < p->d; c++) {
+        nu += r1[c] * r1[c];
+        Ft += F[c] * r1[c];
+    }
+    return nu > 0.0 ? Ft / sqrt(nu) : 0.0;
+}
+
+/* With seabed friction acting, whose force depends on the slip since a reference held at the
+ * quadrature points only, the load cannot be integrated between the ends: the interpolated
+ * tension T[] is kept and corrected by the two end errors, blended linearly in s, so that the
+ * end tensions are still the end forces along the end tangents. */
+static int correct_ends(const mf_problem *p, const double *U, double lf,
+                        const double (*reaction)[3], int n, const double *at, double *T)
+{
+    double ends[2] = {0.0, p->L}, P[2][3], delta[2];
+    mf_field fd[2];
+    mf_field_values v[2];
+    int rc = raw_fields(p, U, 2, ends, fd, v);
+    if (rc != MF_OK) return rc;
+    end_forces(p, lf, reaction, P);
+    delta[0] = -along(p, P[0], fd[0].r[1]) - v[0].tension;
+    delta[1] = along(p, P[1], fd[1].r[1]) - v[1].tension;
+    for (int i = 0; i < n; i++) {
+        double beta = p->L > 0 ? fmin(fmax(at[i] / p->L, 0.0), 1.0) : 0.0;
+        T[i] += (1.0 - beta) * delta[0] + beta * delta[1];
+    }
+    return MF_OK;
+}
+
+/* Whether the table's quadrature points partition [0, L] in order of s (every method's do: the
+ * pieces of the intervals, background cells or elements). */
+static int table_partitions(const mf_problem *p)
+{
+    const mf_table *t = &p->table;
+    double sum = 0.0;
+    for (int q = 0; q < t->nq; q++) {
+        if (q > 0 && t->q[q].s < t->q[q - 1].s) return 0;
+        sum += t->q[q].w;
+    }
+    return t->nq > 0 && fabs(sum - p->L) <= 1e-9 * p->L;
+}
+
+/* The recovered tension at the points at[] (fd: their raw fields, component space; T: their
+ * interpolated tension) into T[], at load factor lf with the supports' reactions (model axes).
+ * The load is integrated between breakpoints with the table's own quadrature, the one the
+ * discrete equations balance (docs/formulation.md §8: with partition-of-unity test functions the
+ * reactions balance it to rounding); inside a piece, from its start by Gauss-Legendre, with the
+ * difference of the two rules over the piece spread linearly across it so that the integral is
+ * continuous. */
 static int recover_tension(const mf_problem *p, const double *U, double lf,
                            const double (*reaction)[3], int n, const double *at,
                            const mf_field *fd, double *T)
 {
-    int d = p->d, shape = mf_field_load_needs_shape(p), G = shape ? 6 : 2, nb = 0;
+    if (p->m->seabed.present && p->friction > 0.0 && p->friction_ref)
+        return correct_ends(p, U, lf, reaction, n, at, T);
+    int d = p->d, shape = mf_field_load_needs_shape(p), G = shape ? 4 : 2, nb = 0;
+    int table = table_partitions(p);
     double L = p->L;
     double *b = breakpoints(p, &nb);
     int np = p->m->npoint + (p->nsupport > 2 ? p->nsupport - 2 : 0);
     point_force *pf = malloc(sizeof *pf * (size_t)(np > 0 ? np : 1));
-    /* Gauss points: G on each piece between breakpoints, then G on [b_k, at_i] for each point
-     * inside a piece. */
-    int ng = G * (nb + n);
-    double *gs = malloc(sizeof(double) * (size_t)ng), *gw = malloc(sizeof(double) * (size_t)ng);
-    double(*gq)[3] = malloc(sizeof(double[3]) * (size_t)ng);
-    double(*C)[3] = malloc(sizeof(double[3]) * (size_t)(nb > 0 ? nb : 1));
     int *piece = malloc(sizeof(int) * (size_t)(n > 0 ? n : 1));
-    mf_field *gf = shape ? malloc(sizeof *gf * (size_t)ng) : NULL;
+    int *own = malloc(sizeof(int) * (size_t)(nb > 0 ? nb : 1)); /* Gauss offset of a piece, or -1 */
+    double(*C)[3] = malloc(sizeof(double[3]) * (size_t)(nb > 0 ? nb : 1));
     gsl_integration_glfixed_table *gl = gsl_integration_glfixed_table_alloc((size_t)G);
+    double *gs = NULL, *gw = NULL, (*gq)[3] = NULL;
+    mf_field *gf = NULL;
     int rc = MF_ENOMEM;
-    if (!b || nb < 2 || !pf || !gs || !gw || !gq || !C || !piece || (shape && !gf) || !gl)
-        goto done;
+    if (!b || nb < 2 || !pf || !piece || !own || !C || !gl) goto done;
+    /* Own Gauss points: G on each piece that holds a point inside it (every piece without a
+     * usable table), then G on [b_k, at_i] for each such point. */
+    int nown = 0, ng = 0;
+    for (int k = 0; k < nb; k++)
+        own[k] = table ? -1 : 0;
+    for (int i = 0; i < n; i++) {
+        int k = at[i] >= b[nb - 1] ? nb - 1 : mf_interval(nb, b, at[i]);
+        piece[i] = k;
+        if (at[i] > b[k]) {
+            own[k] = 0;
+            ng += G;
+        }
+    }
+    for (int k = 0; k + 1 < nb; k++)
+        if (own[k] >= 0) own[k] = G * nown++;
+    ng += G * nown;
+    gs = malloc(sizeof(double) * (size_t)(ng > 0 ? ng : 1));
+    gw = malloc(sizeof(double) * (size_t)(ng > 0 ? ng : 1));
+    gq = malloc(sizeof(double[3]) * (size_t)(ng > 0 ? ng : 1));
+    gf = shape ? malloc(sizeof *gf * (size_t)(ng > 0 ? ng : 1)) : NULL;
+    if (!gs || !gw || !gq || (shape && !gf)) goto done;
     int m = 0;
     for (int k = 0; k + 1 < nb; k++)
-        for (int g = 0; g < G; g++, m++)
-            gsl_integration_glfixed_point(b[k], b[k + 1], (size_t)g, &gs[m], &gw[m], gl);
-    int nfull = m;
-    for (int i = 0; i < n; i++) {
-        int k = mf_interval(nb, b, at[i]);
-        if (at[i] >= b[nb - 1]) k = nb - 1;
-        piece[i] = k;
-        if (at[i] > b[k])
+        if (own[k] >= 0)
             for (int g = 0; g < G; g++, m++)
-                gsl_integration_glfixed_point(b[k], at[i], (size_t)g, &gs[m], &gw[m], gl);
-    }
-    ng = m;
-    if (shape && (rc = raw_fields(p, U, ng, gs, gf, NULL)) != MF_OK) goto done;
+                gsl_integration_glfixed_point(b[k], b[k + 1], (size_t)g, &gs[m], &gw[m], gl);
+    for (int i = 0; i < n; i++)
+        if (at[i] > b[piece[i]])
+            for (int g = 0; g < G; g++, m++)
+                gsl_integration_glfixed_point(b[piece[i]], at[i], (size_t)g, &gs[m], &gw[m], gl);
+    if (shape && ng > 0 && (rc = raw_fields(p, U, ng, gs, gf, NULL)) != MF_OK) goto done;
     for (int g = 0; g < ng; g++)
         mf_field_load(p, gs[g], mf_model_segment_at(p->m, gs[g]), lf, shape ? &gf[g] : NULL,
                       gq[g]);
-    for (int c = 0; c < 3; c++)
-        C[0][c] = 0.0;
-    for (int k = 0; k + 1 < nb; k++)
-        for (int c = 0; c < 3; c++) {
-            double sum = 0.0;
-            for (int g = 0; g < G; g++)
-                sum += gw[k * G + g] * gq[k * G + g][c];
-            C[k + 1][c] = C[k][c] + sum;
+    /* The integral up to each breakpoint. */
+    for (int k = 0; k < nb; k++)
+        for (int c = 0; c < 3; c++)
+            C[k][c] = 0.0;
+    if (table) {
+        int k = 0;
+        for (int iq = 0; iq < p->table.nq; iq++) {
+            double sq = p->table.q[iq].s, w = p->table.q[iq].w, q[3];
+            while (k + 2 < nb && sq >= b[k + 1])
+                k++;
+            mf_field_load_at_qpoint(p, iq, U, lf, q);
+            for (int c = 0; c < 3; c++)
+                C[k + 1][c] += w * q[c];
         }
+    } else {
+        for (int k = 0; k + 1 < nb; k++)
+            for (int g = 0; g < G; g++)
+                for (int c = 0; c < 3; c++)
+                    C[k + 1][c] += gw[own[k] + g] * gq[own[k] + g][c];
+    }
+    for (int k = 0; k + 1 < nb; k++)
+        for (int c = 0; c < 3; c++)
+            C[k + 1][c] += C[k][c];
     /* The point forces, component space: the point loads, then the attachments' reactions. */
     np = 0;
     for (int i = 0; i < p->m->npoint; i++, np++) {
@@ -180,22 +268,24 @@ static int recover_tension(const mf_problem *p, const double *U, double lf,
         for (int c = 0; c < 3; c++)
             pf[np].f[c] = c < d ? reaction[e][p->axis[c]] : 0.0;
     }
-    /* The total force on each end: its support's reaction (zero in free directions) and the
-     * force applied on it (assembled as a point load at the end, times lf). */
-    double P[2][3] = {{0.0}};
-    for (int e = 0; e < 2; e++)
-        for (int c = 0; c < d; c++)
-            P[e][c] = reaction[e][p->axis[c]] + lf * p->end[e].force[c];
-    int partial = nfull;
+    double P[2][3];
+    end_forces(p, lf, reaction, P);
+    int partial = G * nown;
     for (int i = 0; i < n; i++) {
         double I[3], F[3] = {0, 0, 0}, beta = L > 0 ? fmin(fmax(at[i] / L, 0.0), 1.0) : 0.0;
         int k = piece[i];
         for (int c = 0; c < 3; c++)
             I[c] = C[k][c];
         if (at[i] > b[k]) {
-            for (int g = 0; g < G; g++)
-                for (int c = 0; c < 3; c++)
-                    I[c] += gw[partial + g] * gq[partial + g][c];
+            double x = (at[i] - b[k]) / (b[k + 1] - b[k]);
+            for (int c = 0; c < 3; c++) {
+                double part = 0.0, whole = 0.0;
+                for (int g = 0; g < G; g++) {
+                    part += gw[partial + g] * gq[partial + g][c];
+                    whole += gw[own[k] + g] * gq[own[k] + g][c];
+                }
+                I[c] += part + x * (C[k + 1][c] - C[k][c] - whole);
+            }
             partial += G;
         }
         for (int c = 0; c < d; c++) {
@@ -207,24 +297,18 @@ static int recover_tension(const mf_problem *p, const double *U, double lf,
             }
             F[c] = (1.0 - beta) * Fs + beta * Fe;
         }
-        const double *r1 = fd[i].r[1];
-        double nu = 0.0, Ft = 0.0;
-        for (int c = 0; c < d; c++) {
-            nu += r1[c] * r1[c];
-            Ft += F[c] * r1[c];
-        }
-        nu = sqrt(nu);
-        if (nu > 0.0) T[i] = Ft / nu;
+        T[i] = along(p, F, fd[i].r[1]);
     }
     rc = MF_OK;
 done:
     if (gl) gsl_integration_glfixed_table_free(gl);
     free(gf);
-    free(piece);
-    free(C);
     free(gq);
     free(gw);
     free(gs);
+    free(C);
+    free(own);
+    free(piece);
     free(pf);
     free(b);
     return rc;
