@@ -229,6 +229,7 @@ static int recover_tension(const mf_problem *p, const double *U, double lf,
         if (at[i] > b[piece[i]])
             for (int g = 0; g < G; g++, m++)
                 gsl_integration_glfixed_point(b[piece[i]], at[i], (size_t)g, &gs[m], &gw[m], gl);
+    ng = m; /* the same count, counted as filled */
     if (shape && ng > 0 && (rc = raw_fields(p, U, ng, gs, gf, NULL)) != MF_OK) goto done;
     for (int g = 0; g < ng; g++)
         mf_field_load(p, gs[g], mf_model_segment_at(p->m, gs[g]), lf, shape ? &gf[g] : NULL,
