@@ -363,7 +363,11 @@ int mf_system_stiffness(mf_system *y, double *force, double *stiffness, double *
                         int *stable)
 {
     char why[256];
-    int nq = y->nq, rc = line_forces(y, 1, why, sizeof why);
+    int nq = y->nq, rc = MF_OK, known = 1;
+    /* The iteration that converged linearized every line at this state already. */
+    for (int l = 0; l < y->nline; l++)
+        known &= y->pred_ok[l];
+    if (!known) rc = line_forces(y, 1, why, sizeof why);
     if (rc != MF_OK) return rc == MF_ENOMEM ? rc : MF_EINTERNAL;
     mf_system_residual(y, 0.0, 0, force);
     /* B = -dG/dq with the hydrostatic stiffness; each thing's own block without it. */

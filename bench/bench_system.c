@@ -1,0 +1,109 @@
+/* Cost of a system against its lines solved alone (issue 13, "Performance"): a platform held in
+ * heave, roll and pitch on N catenary legs of 41 nodes (700 m, 1300 N/m, anchors 600 m out at
+ * 200 m depth), pulled by 100 kN, against one such leg solved as a one-line model between its
+ * anchor and its fairlead. bench/bench_system.sh runs it over N and the threads.
+ * usage: bench_system N [REPEAT] [NODES]   prints: N nodes one_line_ms system_ms ratio_to_N_lines
+ *        outer_iterations line_iterations_per_line threads */
+#include "study_common.h" /* the clocks */
+
+#include "model/model.h"
+#include "solver/solver.h"
+#include "solver/system.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#define PI 3.14159265358979323846
+
+static char *system_text(int n, int nodes)
+{
+    size_t cap = 4096 + (size_t)n * 512;
+    char *buf = malloc(cap);
+    if (!buf) return NULL;
+    int at = snprintf(buf, cap, "points:\n");
+    for (int i = 0; i < n; i++) {
+        double t = 2.0 * PI * i / n;
+        at += snprintf(buf + at, cap - (size_t)at,
+                       "  a%d: {position: [%.17g, %.17g, -200], fixed: xyz}\n", i, 600 * cos(t),
+                       600 * sin(t));
+    }
+    at += snprintf(buf + at, cap - (size_t)at,
+                   "bodies:\n  platform: {position: [0, 0, 0, 0, 0, 0], fixed: [z, roll, pitch], "
+                   "force: [1.0e5, 0, 0, 0, 0, 0]}\nlines:\n");
+    for (int i = 0; i < n; i++) {
+        double t = 2.0 * PI * i / n;
+        at += snprintf(buf + at, cap - (size_t)at,
+                       "  - name: leg%d\n"
+                       "    rod: {segments: [{length: 700, EA: 7.5e8, weight: 1300}]}\n"
+                       "    ends: {start: {point: a%d}, end: {body: platform, offset: [%.17g, "
+                       "%.17g, -10]}}\n"
+                       "    discretization: {nodes: %d}\n",
+                       i, i, 20 * cos(t), 20 * sin(t), nodes);
+    }
+    return buf;
+}
+
+int main(int argc, char **argv)
+{
+    int n = argc > 1 ? atoi(argv[1]) : 12, repeat = argc > 2 ? atoi(argv[2]) : 5;
+    int nodes = argc > 3 ? atoi(argv[3]) : 41;
+    if (n < 1 || repeat < 1 || nodes < 2) {
+        fprintf(stderr, "usage: bench_system N [REPEAT] [NODES]\n");
+        return 1;
+    }
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    /* One leg alone: its fairlead where the platform's start puts it. */
+    char one[512];
+    snprintf(one, sizeof one,
+             "rod: {length: 700, EA: 7.5e8, weight: 1300}\n"
+             "ends: {start: {position: [600, 0, -200]}, end: {position: [20, 0, -10]}}\n"
+             "discretization: {nodes: %d}\n",
+             nodes);
+    mf_model *m1 = mf_model_parse(one, strlen(one), "one", 0, NULL, &err);
+    char *text = system_text(n, nodes);
+    mf_model *ms = text ? mf_model_parse(text, strlen(text), "system", 0, NULL, &err) : NULL;
+    free(text);
+    if (!m1 || !ms) {
+        fprintf(stderr, "bench_system: %s\n", err.message);
+        return 1;
+    }
+    double t_one = INFINITY, t_sys = INFINITY;
+    int outer = 0, line_its = 0;
+    for (int r = 0; r < repeat; r++) {
+        double t0 = study_now();
+        mf_solver *s = mf_solver_alloc(m1, &err);
+        if (!s || mf_solver_run(s, &err) != MF_OK) {
+            fprintf(stderr, "bench_system: one line: %s\n", err.message);
+            return 1;
+        }
+        t_one = fmin(t_one, study_now() - t0);
+        mf_solver_free(s);
+        t0 = study_now();
+        mf_system *y = mf_system_alloc(ms, &err);
+        if (!y || mf_system_run(y, &err) != MF_OK) {
+            fprintf(stderr, "bench_system: system: %s\n", y ? y->failure.reason : err.message);
+            return 1;
+        }
+        t_sys = fmin(t_sys, study_now() - t0);
+        outer = y->total_iterations;
+        line_its = 0;
+        for (int l = 0; l < y->nline; l++)
+            line_its += y->line[l]->total_iterations;
+        mf_system_free(y);
+    }
+    int threads = 1;
+#ifdef _OPENMP
+    threads = omp_get_max_threads();
+#endif
+    printf("%d %d %.4g %.4g %.3f %d %.1f %d\n", n, nodes, 1e3 * t_one, 1e3 * t_sys,
+           t_sys / (n * t_one), outer, (double)line_its / n, threads);
+    mf_model_free(m1);
+    mf_model_free(ms);
+    return 0;
+}

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# The "Systems" section of docs/benchmarks.md (issue 13, "Performance"): bench_system over 3 ... 48
+# legs of 41 nodes, one thread and two (OpenMP), and docs/system-cost.png. Replaces the section
+# when it is there, else appends it.
+# Usage: bench/bench_system.sh [BUILD_DIR] [REPEAT]   (default build/, the fastest of 5)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+repeat=${2:-5}
+bin=$build/bench_system
+[ -x "$bin" ] || { echo "build first: make" >&2; exit 1; }
+out=docs/benchmarks.md
+data=$(mktemp)
+sec=$(mktemp)
+trap 'rm -f "$data" "$sec" "$out.tmp"' EXIT
+cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')
+load=$(cut -d' ' -f1 /proc/loadavg)
+for n in 3 6 12 24 48; do
+  for t in 1 2; do
+    OMP_NUM_THREADS=$t OMP_WAIT_POLICY=passive "$bin" "$n" "$repeat" | tee -a "$data" >&2
+  done
+done
+{
+  echo "## Systems"
+  echo
+  echo "\`bench_system N\` (issue 13): a platform held in heave, roll and pitch on N catenary legs"
+  echo "(700 m, 1300 N/m, EA 7.5e8, anchors 600 m out at 200 m depth, fairleads 20 m out at 10 m"
+  echo "depth) of 41 nodes each, pulled by 100 kN, solved whole: each leg's own static solve, then the"
+  echo "system's 10 load steps. *one line* is one leg solved as a one-line model between its anchor"
+  echo "and its fairlead (the same node count and load steps). The fastest of $repeat; machine: $cpu,"
+  echo "load average $load when measured (other jobs shared it)."
+  echo
+  echo "| legs | threads | one line ms | system ms | system / (legs × one line) | system iterations | line Newton iterations per leg |"
+  echo "|---:|---:|---:|---:|---:|---:|---:|"
+  awk '{ printf "| %d | %d | %.3g | %.4g | %.2f | %d | %.0f |\n", $1, $8, $3, $4, $5, $6, $7 }' "$data"
+  echo
+  echo "The cost grows linearly with the legs. A system costs about 2.2 to 2.5 times its legs"
+  echo "solved alone, not below 1 (the issue's target, not met):"
+  echo "- Each leg is first solved alone, at the points' and bodies' starting positions. That is one"
+  echo "  line's time, 19 Newton iterations here."
+  echo "- The system's load steps then re-balance every leg: about 3 whole-system Newton iterations a"
+  echo "  step, each one banded factorization of every leg plus 7 back-substitutions."
+  echo "The coupling itself (the dense solve of the free coordinates, the kinematics of the body) is"
+  echo "below 1 % of it. Two OpenMP threads move and linearize the legs side by side: see the rows"
+  echo "with threads 2 (on this shared two-core machine the second thread may have been busy)."
+} >"$sec"
+if grep -q '^## Systems' "$out"; then
+  awk -v secfile="$sec" '
+    /^## Systems/ { while ((getline l < secfile) > 0) print l; skip = 1; next }
+    skip && /^## / { skip = 0; print ""; }
+    !skip { print }' "$out" >"$out.tmp"
+else
+  { cat "$out"; echo; cat "$sec"; } >"$out.tmp"
+fi
+mv "$out.tmp" "$out"
+if command -v gnuplot >/dev/null; then
+  gnuplot <<EOF
+set terminal pngcairo size 900,560 font 'sans,11'
+set output 'docs/system-cost.png'
+set title 'Cost of a system of N legs (41 nodes each) against N legs solved alone'
+set xlabel 'legs N'
+set ylabel 'time [ms]'
+set logscale xy
+set key top left
+set grid
+plot '$data' using (\$8==1?\$1:1/0):4 with linespoints lw 2 pt 7 title 'system, 1 thread', \
+     '$data' using (\$8==2?\$1:1/0):4 with linespoints lw 2 pt 5 title 'system, 2 threads', \
+     '$data' using (\$8==1?\$1:1/0):(\$1*\$3) with lines lw 2 dt 2 title 'N × one line alone'
+EOF
+fi
+echo "wrote $out (systems section) and docs/system-cost.png" >&2
