@@ -44,6 +44,11 @@ void mf_cli_print_system(const mf_model_handle *m, const mf_solver_handle *s, co
             numbers(c.position, c.dof);
             printf("\n           %-10s lines' force ", "");
             numbers(c.force, c.dof);
+            /* A point held in x, y and z (an anchor) moves with nothing: no stiffness of its own. */
+            if (c.dof == 3 && (c.fixed & 7u) == 7u) {
+                printf("\n");
+                continue;
+            }
             double diag[6];
             for (int k = 0; k < c.dof; k++)
                 diag[k] = c.stiffness[c.dof * k + k];
@@ -57,10 +62,14 @@ void mf_cli_print_system(const mf_model_handle *m, const mf_solver_handle *s, co
             const mf_solver_handle *ls = mf_solver_line(s, l, NULL);
             if (mf_solver_line_ends(s, last, l, &e, NULL) != MF_OK || !ls) continue;
             mf_solver_info(ls, &li, NULL);
-            printf("    line %-10s tension %.6g at the start (%.3g deg below horizontal), "
-                   "%.6g at the end (%.3g deg); maximum %.6g at s = %.6g\n",
+            mf_step_info at;
+            mf_solver_step(ls, li.max_tension_step, &at, NULL);
+            printf("    line %-10s tension %.6g at the start (pull %.3g deg below horizontal), "
+                   "%.6g at the end (%.3g deg)\n",
                    mf_solver_line_name(s, l), e.start_tension, e.start_angle, e.end_tension,
-                   e.end_angle, li.max_tension, li.max_tension_s);
+                   e.end_angle);
+            printf("         %-10s maximum tension %.6g at s = %.6g (stage %d step %d)\n", "",
+                   li.max_tension, li.max_tension_s, at.stage, at.step);
         }
         if (in.unstable_steps > 0)
             printf("  WARNING: %d of %d equilibria are UNSTABLE: \"stable\": false in "
