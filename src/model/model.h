@@ -260,23 +260,24 @@ struct mf_model {
     mf_stage *stage;
     mf_output output;
     int units; /* MF_UNITS_*: what the plots' axes say (SI: m, N; or "consistent units") */
+    /* 1: a system, read with a `lines` key (also mf_model_derive with nline > 0): its lines are
+     * in line[]; its own rod, ends, point_loads and attachments (MF_KEY_ONE_LINE) keep their
+     * defaults and are neither checked, written nor found by a dotted path. */
+    int system;
     /* A system (nline > 0): its points, bodies and lines. Each line is a whole one-line model
      * (its own rod, ends, point loads, attachments, seabed, discretization) with the system's
      * environment and analysis copied in by mf_model_derive; its ends attached to a point or a
      * body are held where they are attached. A line's own name is `name`. */
     char *name;
+    /* (the counts side by side: no padding between them and the pointers) */
     int nsyspoint;
-    mf_sys_point *syspoint; /* [nsyspoint] */
     int nbody;
-    mf_sys_body *body; /* [nbody] */
+    mf_sys_point *syspoint; /* [nsyspoint] */
+    mf_sys_body *body;      /* [nbody] */
     int nline;
-    mf_model *line; /* [nline] */
     int force_3d;   /* a line of a system: solved in 3D even when it lies in a vertical plane
                        (its ends move out of it); not a key */
-    /* 1: a system, read with a `lines` key (also mf_model_derive with nline > 0): its lines are
-     * in line[]; its own rod, ends, point_loads and attachments (MF_KEY_ONE_LINE) keep their
-     * defaults and are neither checked, written nor found by a dotted path. */
-    int system;
+    mf_model *line; /* [nline] */
     /* A line of a system: whether it gives its own seabed and discretization (else the system's
      * are copied in by mf_model_derive). */
     int line_seabed, line_disc;

@@ -543,11 +543,11 @@ static void resolve_end(const mf_model *m, mf_end *e)
     int p = point_named(m, e->point), b = body_named(m, e->body);
     e->attach_kind = MF_ATTACH_HELD;
     e->attach_index = -1;
-    if (e->point && p >= 0) {
+    if (e->point && p >= 0 && m->syspoint) {
         e->attach_kind = MF_ATTACH_POINT;
         e->attach_index = p;
         memcpy(e->position, m->syspoint[p].position, sizeof e->position);
-    } else if (e->body && !e->point && b >= 0) {
+    } else if (e->body && !e->point && b >= 0 && m->body) {
         e->attach_kind = MF_ATTACH_BODY;
         e->attach_index = b;
         mf_body_point(m->body[b].position, e->offset, e->position);
