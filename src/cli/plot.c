@@ -533,8 +533,10 @@ int mf_plot_main(int argc, char **argv)
     char gp[4400];
     snprintf(out, sizeof out, "%s/%s.%s", outdir, base, format);
     snprintf(gp, sizeof gp, "%s/%s.gp", outdir, base);
-    int rc = plot_shape(doc, steps, out, qt, format, keep_script ? gp : NULL);
-    if (rc == 0 && cJSON_GetArraySize(steps) > 1) {
+    int sys = cJSON_IsTrue(mf_plot_item(doc, "system")); /* lines, points and bodies */
+    int rc = sys ? mf_plot_system(doc, out, qt, format, keep_script ? gp : NULL)
+                 : plot_shape(doc, steps, out, qt, format, keep_script ? gp : NULL);
+    if (rc == 0 && !sys && cJSON_GetArraySize(steps) > 1) {
         snprintf(out, sizeof out, "%s/%s-history.%s", outdir, base, format);
         snprintf(gp, sizeof gp, "%s/%s-history.gp", outdir, base);
         rc = mf_plot_history(doc, steps, out, qt, format, keep_script ? gp : NULL);
