@@ -16,10 +16,21 @@
     90.0              /* a true-scale view whose short side would be drawn thinner is stretched */
 #define MAX_SEABEDS 8 /* distinct seabed levels drawn */
 
-/* Line colours (no brown: the seabed's; no grey: the tracks'). */
+/* Line colours (no brown: the seabed's; no grey: the tracks'); past the last, the colours
+ * come again with dashes (line_style). */
 static const char *const palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728",
-                                      "#9467bd", "#e377c2", "#17becf", "#bcbd22"};
+                                      "#9467bd", "#e377c2", "#17becf", "#bcbd22",
+                                      "#393b79", "#637939", "#7b4173", "#e7969c"};
 #define NPALETTE ((int)(sizeof palette / sizeof palette[0]))
+
+/* The gnuplot style of line l: its colour and dash type. */
+static const char *line_style(int l)
+{
+    static char made[4][48];
+    char *s = made[l % 4];
+    snprintf(s, sizeof made[0], "lc rgb '%s' dt %d", palette[l % NPALETTE], 1 + (l / NPALETTE) % 4);
+    return s;
+}
 
 /* A range of one coordinate (plot.c has its own, private to it). */
 typedef struct {
@@ -69,11 +80,12 @@ static void scene_free(scene *sc)
     free(sc->name);
 }
 
-/* Every object of the "points" or "bodies" of a system step, position p (3 numbers read). */
-#define FOR_OBJECT(o, step, kind)                                                                  \
-    for (const cJSON *o =                                                                          \
-             cJSON_IsObject(mf_plot_item(step, kind)) ? mf_plot_item(step, kind)->child : NULL;    \
-         o; o = o->next)
+/* The first of the objects of the "points" or "bodies" (kind) of a system step; NULL if none. */
+static const cJSON *first_of(const cJSON *step, const char *kind)
+{
+    const cJSON *set = mf_plot_item(step, kind);
+    return cJSON_IsObject(set) ? set->child : NULL;
+}
 
 /* 0, or -1 when a line's last step lacks a field (or out of memory). */
 static int scene_read(const cJSON *doc, scene *sc)
@@ -111,9 +123,9 @@ static int scene_read(const cJSON *doc, scene *sc)
     for (const cJSON *s = steps->child; s; s = s->next) {
         const char *kinds[2] = {"points", "bodies"};
         for (int k = 0; k < 2; k++)
-            FOR_OBJECT(o, s, kinds[k])
-        for (int a = 0; a < 3; a++)
-            span_add(&sc->r[a], number(mf_plot_item(o, "position"), a));
+            for (const cJSON *o = first_of(s, kinds[k]); o; o = o->next)
+                for (int a = 0; a < 3; a++)
+                    span_add(&sc->r[a], number(mf_plot_item(o, "position"), a));
     }
     return 0;
 }
@@ -124,8 +136,7 @@ static int block_objects(FILE *g, const scene *sc, const char *block, int fixed)
 {
     int n = 0;
     fprintf(g, "%s << EOD\n", block);
-    FOR_OBJECT(o, sc->last, fixed < 0 ? "bodies" : "points")
-    {
+    for (const cJSON *o = first_of(sc->last, fixed < 0 ? "bodies" : "points"); o; o = o->next) {
         if (fixed >= 0 && (mf_plot_item(o, "stiffness") == NULL) != fixed) continue;
         const cJSON *p = mf_plot_item(o, "position");
         fprintf(g, "%.10g %.10g %.10g\n", number(p, 0), number(p, 1), number(p, 2));
@@ -143,8 +154,7 @@ static int block_tracks(FILE *g, const cJSON *doc, const scene *sc)
     fputs("$track << EOD\n", g);
     const char *kinds[2] = {"points", "bodies"};
     for (int k = 0; k < 2; k++)
-        FOR_OBJECT(o, sc->last, kinds[k])
-        {
+        for (const cJSON *o = first_of(sc->last, kinds[k]); o; o = o->next) {
             for (const cJSON *s = steps->child; s; s = s->next) {
                 const cJSON *p =
                     mf_plot_item(mf_plot_item(mf_plot_item(s, kinds[k]), o->string), "position");
@@ -164,8 +174,7 @@ static void name_labels(FILE *g, const scene *sc, int h, int v, int points)
 {
     char q[512];
     for (int k = points ? 0 : 1; k < 2; k++)
-        FOR_OBJECT(o, sc->last, k ? "bodies" : "points")
-        {
+        for (const cJSON *o = first_of(sc->last, k ? "bodies" : "points"); o; o = o->next) {
             const cJSON *p = mf_plot_item(o, "position");
             fprintf(g,
                     "set label '%s' at first %.10g, first %.10g offset char 0.9,0.7 front "
@@ -244,8 +253,8 @@ static void view_panel(FILE *g, const scene *sc, int h, int v, box avail, const 
                 "'#999999' notitle, ",
                 ntrack - 1, h + 1, v + 1);
     for (int l = 0; l < sc->nline; l++)
-        fprintf(g, "$lines index %d using %d:%d with lines lw 2 lc rgb '%s' notitle, ", l, h + 2,
-                v + 2, palette[l % NPALETTE]);
+        fprintf(g, "$lines index %d using %d:%d with lines lw 2 %s notitle, ", l, h + 2, v + 2,
+                line_style(l));
     if (nfixed)
         fprintf(g, "$fixed using %d:%d with points pt 9 ps 2 lc rgb '#333333' notitle, ", h + 1,
                 v + 1);
@@ -269,7 +278,7 @@ static void key_panel(FILE *g, const scene *sc, int ntrack, int nfixed, int nfre
           "set key center center horizontal samplen 2.5 width 1 font 'sans,10'\nplot ",
           g);
     for (int l = 0; l < sc->nline; l++)
-        fprintf(g, "NaN with lines lw 2 lc rgb '%s' title '%s' noenhanced, ", palette[l % NPALETTE],
+        fprintf(g, "NaN with lines lw 2 %s title '%s' noenhanced, ", line_style(l),
                 mf_plot_gp_text(q, sizeof q, sc->name[l]));
     if (sc->nseabed) fputs("NaN with lines lw 2 lc rgb '" SEABED_RGB "' title 'seabed', ", g);
     if (nfixed) fputs("NaN with points pt 9 ps 2 lc rgb '#333333' title 'fixed point', ", g);
@@ -321,24 +330,26 @@ static void ends_panel(FILE *g, const scene *sc, box a, int si)
     fputs("EOD\n", g);
     set_box(g, a);
     char q[512];
+    /* Many lines: the values stand up and the names lean, so that they do not run together. */
+    int upright = sc->nline > 5;
     fprintf(g,
             "unset arrow\nunset label\nset title 'tension at each line''s ends, last step "
             "(light: start, dark: end)'\nset xlabel ''\nset ylabel '%s'\n"
             "set xrange [0.4:%.4f]\nset yrange [0:%.10g]\nset ytics autofreq\nset xtics (",
-            mf_plot_label("end tension T [N]"), sc->nline + 0.6, top > 0 ? 1.18 * top : 1.0);
+            mf_plot_label("end tension T [N]"), sc->nline + 0.6,
+            top > 0 ? (upright ? 1.45 : 1.18) * top : 1.0);
     for (int l = 0; l < sc->nline; l++)
         fprintf(g, "%s'%s' %d", l ? ", " : "", mf_plot_gp_text(q, sizeof q, sc->name[l]), l + 1);
-    /* Many lines: the values stand up so that they do not run into each other. */
-    int upright = sc->nline > 5;
     fprintf(g,
-            ") noenhanced\nset style fill solid border lc rgb '#333333'\n"
+            ") noenhanced%s\nset style fill solid border lc rgb '#333333'\n"
             "plot $ends using 1:($5 == 0 ? $2 : NaN):(0.36):3 with boxes fs solid 0.35 lc rgb "
             "variable notitle, \\\n"
             "     $ends using 1:($5 == 1 ? $2 : NaN):(0.36):3 with boxes fs solid 0.9 lc rgb "
             "variable notitle, \\\n"
             "     $ends using 1:2:4 with labels %s offset 0,%s font 'sans,8' notitle\n"
-            "set style fill empty\nset xtics autofreq enhanced\n",
-            upright ? "rotate by 90 left" : "center", upright ? "0.3" : "0.6");
+            "set style fill empty\nset xtics autofreq enhanced norotate\n",
+            sc->nline > 7 ? " rotate by 30 right" : "", upright ? "rotate by 90 left" : "center",
+            upright ? "0.3" : "0.6");
 }
 
 /* Tension along s of every line (each from its own start). */
@@ -355,8 +366,8 @@ static void tension_panel(FILE *g, const scene *sc, box a)
             mf_plot_label("s, arc length (unstretched) of each line from its start [m]"),
             mf_plot_label("tension T [N]"), smax > 0 ? smax : 1.0);
     for (int l = 0; l < sc->nline; l++)
-        fprintf(g, "%s$lines index %d using 1:5 with lines lw 2 lc rgb '%s' notitle", l ? ", " : "",
-                l, palette[l % NPALETTE]);
+        fprintf(g, "%s$lines index %d using 1:5 with lines lw 2 %s notitle", l ? ", " : "", l,
+                line_style(l));
     fputc('\n', g);
 }
 
