@@ -12,9 +12,10 @@
 #define WIDTH 1400
 #define HEIGHT 1150
 #define SEABED_RGB "#8B4513"
-#define MIN_TRUE_PX                                                                                \
-    90.0              /* a true-scale view whose short side would be drawn thinner is stretched */
-#define MAX_SEABEDS 8 /* distinct seabed levels drawn */
+/* A true-scale view whose short side would be drawn thinner (pixels) is stretched. */
+#define MIN_TRUE_PX 90.0
+#define MAX_SEABEDS 8      /* distinct seabed levels drawn */
+#define MAX_POINT_NAMES 24 /* more points are drawn unnamed */
 
 /* Line colours (no brown: the seabed's; no grey: the tracks'); past the last, the colours
  * come again with dashes (line_style). */
@@ -168,11 +169,13 @@ static int block_tracks(FILE *g, const cJSON *doc, const scene *sc)
     return n;
 }
 
-/* Labels naming the bodies (and, with points, the points) at their positions in the view of
- * columns h and v (0 x, 1 y, 2 z). */
+/* Labels naming the bodies (and, with points, the points: up to MAX_POINT_NAMES of them, beyond
+ * which names would cover the drawing) at their positions in the view of columns h and v. */
 static void name_labels(FILE *g, const scene *sc, int h, int v, int points)
 {
     char q[512];
+    const cJSON *set = mf_plot_item(sc->last, "points");
+    if (cJSON_IsObject(set) && cJSON_GetArraySize(set) > MAX_POINT_NAMES) points = 0;
     for (int k = points ? 0 : 1; k < 2; k++)
         for (const cJSON *o = first_of(sc->last, k ? "bodies" : "points"); o; o = o->next) {
             const cJSON *p = mf_plot_item(o, "position");
