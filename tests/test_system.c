@@ -300,6 +300,33 @@ static void test_stage_offsets_against_static(void **state)
     mf_system_free(y);
 }
 
+/* A stage that pays out the rope (a line's own key, lines.1.rod.segments.0.length): its end
+ * state is the static solve of the system with the longer rope. */
+static void test_payout_stage_against_static(void **state)
+{
+    (void)state;
+    char yaml[4096], longer[4096];
+    buoy_yaml(yaml, sizeof yaml, 0, 0, 0, 0.0, 41);
+    strcat(yaml, "stages:\n  - steps: 4\n    set: {lines.1.rod.segments.0.length: 280}\n");
+    mf_system *y = solve_system(yaml, 1);
+    assert_int_equal(y->nstep, 14);
+    buoy_yaml(longer, sizeof longer, 0, 0, 0, 0.0, 41);
+    char *at = strstr(longer, "length: 250");
+    assert_non_null(at);
+    memcpy(at, "length: 280", 11);
+    mf_system *z = solve_system(longer, 1);
+    const mf_sys_step *a = last(y), *b = last(z);
+    for (int c = 6; c < 9; c++)
+        mf_assert_close(a->q[c], b->q[c], 1e-6, "buoy after the pay-out");
+    for (int c = 0; c < 3; c++)
+        mf_assert_rel(a->end_force[1][1][c], b->end_force[1][1][c], 1e-8, 1e4,
+                      "fairlead force after the pay-out");
+    /* The rope's own record: its length went through the stage. */
+    assert_true(y->line[1]->m->rod.length == 280.0);
+    mf_system_free(y);
+    mf_system_free(z);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -310,6 +337,7 @@ int main(void)
         cmocka_unit_test(test_point_stiffness_against_differences),
         cmocka_unit_test(test_body_stiffness_against_differences),
         cmocka_unit_test(test_stage_offsets_against_static),
+        cmocka_unit_test(test_payout_stage_against_static),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -204,18 +204,7 @@ mf_system *mf_system_alloc(const mf_model *m, mf_error *err)
         mf_error_set(err, MF_EINPUT, "a system needs at least one line");
         return NULL;
     }
-    for (int k = 0; k < m->nstage; k++)
-        for (int j = 0; j < m->stage[k].nset; j++) {
-            const char *path = m->stage[k].set[j].path;
-            if (strncmp(path, "points.", 7) != 0 && strncmp(path, "bodies.", 7) != 0) {
-                mf_error_set(err, MF_EINPUT,
-                             "stages.%d.set: %s: a system's stage moves points and bodies "
-                             "(their positions and forces); moving a line's own keys in a "
-                             "system is not available yet",
-                             k, path);
-                return NULL;
-            }
-        }
+    if (mf_system_check_stages(m, err) != MF_OK) return NULL;
     mf_system *y = calloc(1, sizeof *y);
     if (!y) {
         mf_error_set(err, MF_ENOMEM, "out of memory");
@@ -321,6 +310,7 @@ void mf_system_free(mf_system *y)
     free(y->scale);
     free(y->work);
     free(y->ipiv);
+    mf_system_stages_free(y);
     if (y->m != y->base && y->m != y->stage_start) mf_model_free(y->m);
     if (y->stage_start != y->base) mf_model_free(y->stage_start);
     mf_model_free(y->base);

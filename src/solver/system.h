@@ -31,6 +31,13 @@ typedef struct {
     double (*end_force)[2][3]; /* [nline]: the force each line exerts where its ends are held */
 } mf_sys_step;
 
+/* A line's own keys in the stage in force (system_stages.c), as a stage of that line. */
+typedef struct {
+    mf_stage st;   /* its sets' paths relative to the line */
+    double *v0;    /* their values at the stage's start */
+    mf_path path;  /* the line's path through the stage */
+} mf_system_line_stage;
+
 typedef struct mf_system {
     mf_model *base; /* own copy of the system model */
     mf_model *m;    /* the model in force (a stage's copy, or base) */
@@ -63,6 +70,7 @@ typedef struct mf_system {
     double **Uback, **Ustep; /* [nline] each line's state before a trial move; at the last
                                 converged step */
     mf_model *stage_start;   /* the model in force when the stage began (NULL in stage 0) */
+    mf_system_line_stage *lstage; /* [nline] in a stage, NULL before */
     double *work;         /* scratch */
     int *ipiv;
     int nstep, cstep;

@@ -19,6 +19,11 @@ void mf_system_hold_lines(mf_system *y);
  * the model in force, the held coordinates and the applied forces from it. */
 int mf_system_apply(mf_system *y, int stage, double tau, mf_error *err);
 
+/* Refuses a stage key that is neither a point's or a body's nor a numeric key of a line
+ * (lines.N.KEY). MF_OK or MF_EINPUT with the reason. */
+int mf_system_check_stages(const mf_model *m, mf_error *err);
+void mf_system_stages_free(mf_system *y);
+
 /* Begins stage g (1-based): the model in force now is where its keys move from. */
 int mf_system_begin_stage(mf_system *y, int g, mf_error *err);
 

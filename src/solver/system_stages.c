@@ -1,0 +1,161 @@
+/* A system's stages (system_impl.h): the model in force at a stage's parameter, the points' and
+ * bodies' held coordinates and applied forces read from it, and the keys of a line of the system
+ * (lines.N.rod.length: a pay-out) handed to that line's own stepper, which remaps its nodes. */
+#include "solver/path.h"
+#include "solver/system_impl.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+/* The applied forces and held coordinates of the model in force. */
+static void read_model(mf_system *y)
+{
+    const mf_model *m = y->m;
+    for (int i = 0; i < y->npt; i++) {
+        const mf_sys_point *pt = &m->syspoint[i];
+        double g = m->env.gravity, rho = m->env.water_density;
+        for (int c = 0; c < 3; c++) {
+            y->applied[3 * i + c] = pt->force[c];
+            if (pt->fixed & (1u << c)) y->q[3 * i + c] = pt->position[c];
+        }
+        y->weight[3 * i + 2] = (rho * pt->volume - pt->mass) * g;
+    }
+    for (int b = 0; b < y->nbody; b++) {
+        const mf_sys_body *bd = &m->body[b];
+        int o = 3 * y->npt + 6 * b;
+        for (int k = 0; k < 6; k++) {
+            y->applied[o + k] = bd->force[k];
+            if (bd->fixed & (1u << k)) y->q[o + k] = bd->position[k];
+        }
+    }
+}
+
+/* The line that a stage key "lines.N.rest" belongs to, and where `rest` starts; -1 for a key
+ * of the points and bodies. */
+static int line_of(const char *path, const char **rest)
+{
+    if (strncmp(path, "lines.", 6) != 0) return -1;
+    char *end = NULL;
+    long l = strtol(path + 6, &end, 10);
+    if (end == path + 6 || *end != '.' || l < 0 || l > 1000000) return -1;
+    *rest = end + 1;
+    return (int)l;
+}
+
+void mf_system_stages_free(mf_system *y)
+{
+    if (!y->lstage) return;
+    for (int l = 0; l < y->nline; l++) {
+        mf_system_line_stage *ls = &y->lstage[l];
+        for (int k = 0; k < ls->st.nset; k++)
+            free(ls->st.set[k].path);
+        free(ls->st.set);
+        free(ls->v0);
+    }
+    free(y->lstage);
+    y->lstage = NULL;
+}
+
+int mf_system_check_stages(const mf_model *m, mf_error *err)
+{
+    for (int k = 0; k < m->nstage; k++)
+        for (int j = 0; j < m->stage[k].nset; j++) {
+            const char *path = m->stage[k].set[j].path, *rest = NULL;
+            int l = line_of(path, &rest);
+            if (strncmp(path, "points.", 7) == 0 || strncmp(path, "bodies.", 7) == 0) continue;
+            if (l < 0 || l >= m->nline)
+                return mf_error_set(err, MF_EINPUT, "stages.%d.set: %s: not a key of a point, a "
+                                    "body or a line of the system", k, path);
+            int n = 0;
+            if (!mf_model_numeric(&m->line[l], rest, &n) || n != m->stage[k].set[j].n)
+                return mf_error_set(err, MF_EINPUT,
+                                    "stages.%d.set: %s: line %d has no such key a stage moves",
+                                    k, path, l);
+        }
+    return MF_OK;
+}
+
+int mf_system_begin_stage(mf_system *y, int g, mf_error *err)
+{
+    if (y->stage_start && y->stage_start != y->base && y->stage_start != y->m)
+        mf_model_free(y->stage_start);
+    y->stage_start = y->m;
+    /* Each line's own keys of the stage, as a stage of that line: paths relative to it. */
+    mf_system_stages_free(y);
+    y->lstage = calloc((size_t)y->nline, sizeof *y->lstage);
+    if (!y->lstage) return mf_error_set(err, MF_ENOMEM, "out of memory");
+    const mf_stage *st = &y->base->stage[g - 1];
+    for (int j = 0; j < st->nset; j++) {
+        const char *rest = NULL;
+        int l = line_of(st->set[j].path, &rest);
+        if (l < 0) continue;
+        mf_system_line_stage *ls = &y->lstage[l];
+        mf_stage_set *set = realloc(ls->st.set, sizeof *set * (size_t)(ls->st.nset + 1));
+        if (!set) return mf_error_set(err, MF_ENOMEM, "out of memory");
+        ls->st.set = set;
+        mf_stage_set *to = &set[ls->st.nset++];
+        *to = st->set[j];
+        to->path = strdup(rest);
+        if (!to->path) return mf_error_set(err, MF_ENOMEM, "out of memory");
+    }
+    for (int l = 0; l < y->nline; l++) {
+        mf_system_line_stage *ls = &y->lstage[l];
+        if (ls->st.nset == 0) continue;
+        ls->st.steps = st->steps;
+        mf_solver *s = y->line[l];
+        int total = 0;
+        for (int k = 0; k < ls->st.nset; k++)
+            total += ls->st.set[k].n;
+        ls->v0 = malloc(sizeof(double) * (size_t)(total > 0 ? total : 1));
+        if (!ls->v0) return mf_error_set(err, MF_ENOMEM, "out of memory");
+        double *p = ls->v0;
+        for (int k = 0; k < ls->st.nset; k++) {
+            int cnt = 0;
+            const double *x = mf_model_numeric(s->m, ls->st.set[k].path, &cnt);
+            for (int i = 0; i < cnt && x; i++)
+                *p++ = x[i];
+        }
+        memset(&ls->path, 0, sizeof ls->path);
+        ls->path.stage = g;
+        ls->path.st = &ls->st;
+        ls->path.start_values = ls->v0;
+        s->reusable = 0;
+    }
+    return MF_OK;
+}
+
+int mf_system_apply(mf_system *y, int stage, double tau, mf_error *err)
+{
+    if (stage == 0) {
+        read_model(y);
+        return MF_OK;
+    }
+    const mf_stage *st = &y->base->stage[stage - 1];
+    mf_model *next = mf_model_copy(y->stage_start);
+    if (!next) return mf_error_set(err, MF_ENOMEM, "out of memory");
+    for (int j = 0; j < st->nset; j++) {
+        int n = 0, n0 = 0;
+        double *x = mf_model_numeric(next, st->set[j].path, &n);
+        const double *x0 = mf_model_numeric(y->stage_start, st->set[j].path, &n0);
+        for (int i = 0; x && x0 && i < n && i < st->set[j].n; i++)
+            x[i] = x0[i] + tau * (st->set[j].target[i] - x0[i]);
+    }
+    if (y->m != y->base && y->m != y->stage_start) mf_model_free(y->m);
+    y->m = next;
+    read_model(y);
+    /* A line's own keys: its stepper puts them in force (a new node set over a new length), its
+     * ends first where the system holds them now, so that a fresh start spans them. */
+    for (int l = 0; y->lstage && l < y->nline; l++) {
+        mf_system_line_stage *ls = &y->lstage[l];
+        if (ls->st.nset == 0) continue;
+        mf_solver *s = y->line[l];
+        mf_system_end_position(y, l, 0, s->m->start.position);
+        mf_system_end_position(y, l, 1, s->m->end.position);
+        double lf = 1.0;
+        int rc = mf_path_apply(s, &ls->path, tau, &lf, err);
+        if (rc != MF_OK) return rc;
+        y->pred_ok[l] = 0;
+    }
+    mf_system_hold_lines(y);
+    return MF_OK;
+}
