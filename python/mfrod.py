@@ -113,6 +113,18 @@ class _SegmentInfo(ctypes.Structure):
                 ("min_bend_radius_s", ctypes.c_double), ("min_bend_radius_step", ctypes.c_int)]
 
 
+class _ConnectionInfo(ctypes.Structure):
+    _fields_ = [("name", ctypes.c_char_p), ("dof", ctypes.c_int), ("fixed", ctypes.c_uint),
+                ("position", ctypes.c_double * 6), ("force", ctypes.c_double * 6),
+                ("stiffness", ctypes.c_double * 36)]
+
+
+class _LineEndsInfo(ctypes.Structure):
+    _fields_ = [("start_force", ctypes.c_double * 3), ("end_force", ctypes.c_double * 3),
+                ("start_tension", ctypes.c_double), ("end_tension", ctypes.c_double),
+                ("start_angle", ctypes.c_double), ("end_angle", ctypes.c_double)]
+
+
 _PROGRESS = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_int, ctypes.c_int, ctypes.c_int,
                              ctypes.c_int, ctypes.c_double, ctypes.c_int)
 
@@ -149,6 +161,12 @@ def _declare(lib):
         "mf_solver_write": (i, [P, s, E]),
         "mf_solver_json": (P, [P, E]),
         "mf_solver_destroy": (None, [P]),
+        "mf_solver_nlines": (i, [P, E]),
+        "mf_solver_line": (P, [P, i, E]),
+        "mf_solver_line_name": (s, [P, i]),
+        "mf_solver_nconnections": (i, [P, E]),
+        "mf_solver_connection": (i, [P, i, i, ctypes.POINTER(_ConnectionInfo), E]),
+        "mf_solver_line_ends": (i, [P, i, i, ctypes.POINTER(_LineEndsInfo), E]),
     }
     for name, (restype, argtypes) in sig.items():
         f = getattr(lib, name)
@@ -513,6 +531,56 @@ class Solver(_Handle):
                                 ctypes.byref(err)) != OK:
             raise Error(err)
 
+    # ---- systems (README "Mooring systems") -------------------------------------------------
+
+    def lines(self):
+        """A system's lines, each a Solver view of that line (its nodes, reactions, segments, ...),
+        valid while this solver is open; [] for a one-line model."""
+        err = _Error()
+        n = _lib.mf_solver_nlines(self._handle(), ctypes.byref(err))
+        if n < 0:
+            raise Error(err)
+        views = []
+        for k in range(n):
+            h = _lib.mf_solver_line(self._handle(), k, ctypes.byref(err))
+            if not h:
+                raise Error(err)
+            v = _LineView.__new__(_LineView)
+            v._h, v._owner, v.converged, v.error = h, self, self.converged, None
+            v.name = _lib.mf_solver_line_name(self._handle(), k).decode()
+            views.append(v)
+        return views
+
+    def connections(self, step=-1):
+        """A system's points and bodies at a step, by name: {"position", "force", "stiffness"
+        (a dof x dof list of lists), "dof", "fixed"}."""
+        err = _Error()
+        n = _lib.mf_solver_nconnections(self._handle(), ctypes.byref(err))
+        out = {}
+        for k in range(max(n, 0)):
+            c = _ConnectionInfo()
+            if _lib.mf_solver_connection(self._handle(), self._index(step), k, ctypes.byref(c),
+                                         ctypes.byref(err)) != OK:
+                raise Error(err)
+            d = c.dof
+            out[c.name.decode()] = {
+                "dof": d, "fixed": c.fixed, "position": list(c.position[:d]),
+                "force": list(c.force[:d]),
+                "stiffness": [list(c.stiffness[d * r:d * r + d]) for r in range(d)]}
+        return out
+
+    def line_ends(self, line, step=-1):
+        """Where line `line` (an index) is held at a step: the force on what holds each end, the
+        tension there and the angle of the pull below the horizontal (degrees)."""
+        err = _Error()
+        e = _LineEndsInfo()
+        if _lib.mf_solver_line_ends(self._handle(), self._index(step), line, ctypes.byref(e),
+                                    ctypes.byref(err)) != OK:
+            raise Error(err)
+        return {"start_force": list(e.start_force), "end_force": list(e.end_force),
+                "start_tension": e.start_tension, "end_tension": e.end_tension,
+                "start_angle": e.start_angle, "end_angle": e.end_angle}
+
     def result(self):
         """The result document (result.json) as a dict."""
         err = _Error()
@@ -520,4 +588,15 @@ class Solver(_Handle):
         if not address:
             raise Error(err)
         return json.loads(_taken_string(address))
+
+
+class _LineView(Solver):
+    """One line of a system's solver (Solver.lines()): every reading call of Solver works on it;
+    it is freed with its system, never by itself."""
+
+    def close(self):
+        self._h = None
+
+    def solve(self, progress=None):
+        raise ValueError("a line of a system is solved with its system")
 

@@ -132,6 +132,39 @@ print("python checks passed")
 PY
 then ok; else bad "python checks"; fi
 
+# A system: its lines as solver views, its points and bodies with their stiffness, its line ends.
+if "${PYRUN[@]}" - "$SRC" <<'PY'
+import os, sys
+import mfrod
+src = sys.argv[1]
+m = mfrod.Model.open(os.path.join(src, "examples", "spread_mooring.yaml"),
+                     ["lines.%d.discretization.nodes=41" % k for k in range(3)])
+s = m.solve()
+assert s.converged is True and len(s) == 10
+lines = s.lines()
+assert [l.name for l in lines] == ["leg1", "leg2", "leg3"]
+assert len(lines[0]) == 10 and len(lines[0].nodes()["s"]) == 41
+c = s.connections()
+p = c["platform"]
+assert p["dof"] == 6 and len(p["stiffness"]) == 6 and p["stiffness"][0][0] > 1e4
+assert abs(p["force"][0] + 5.0e5) < 1e-3, p["force"]
+e = s.line_ends(1)
+assert abs(e["end_tension"] - sum(f * f for f in e["end_force"]) ** 0.5) < 1e-6
+# a line's reaction at its fairlead is minus its force on the platform
+r0, r1 = lines[1].reactions()
+assert all(abs(r1[k] + e["end_force"][k]) < 1e-6 * e["end_tension"] for k in range(3))
+try:
+    s.nodes()
+    raise SystemExit("nodes() of a system did not raise")
+except mfrod.Error:
+    pass
+lines[0].close()  # a view: nothing freed
+assert s.result()["system"] is True
+s.close()
+print("python system checks passed")
+PY
+then ok; else bad "python system checks"; fi
+
 # The module finds a library beside it, without MFROD_LIB.
 mkdir -p "$TMP/beside"
 cp "$SRC/python/mfrod.py" "$TMP/beside/"
