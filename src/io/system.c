@@ -190,7 +190,9 @@ static void folder_of(const char *name, char *out, size_t size)
     for (const char *p = name ? name : "line"; *p && n + 1 < size; p++) {
         int keep = (*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') ||
                    (*p >= '0' && *p <= '9') || *p == '-' || *p == '_';
-        out[n++] = keep ? *p : '_';
+        char c = *p;
+        if (!keep) c = '_';
+        out[n++] = c;
     }
     out[n] = 0;
 }

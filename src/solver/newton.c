@@ -244,8 +244,17 @@ int mf_newton_iterate(mf_newton *w, const mf_problem *p, double *U, double tol, 
         *kind = "singular_tangent";
         return MF_ESINGULAR;
     }
+    if (!accepted && n0 <= FLOOR_STEP && w->norm <= FLOOR_RESIDUAL) {
+        /* At the rounding floor: the correction changes no unknown by more than rounding, and
+         * no fraction of it can pass the monotonicity test. U stays; the caller's floor test
+         * (stalled corrections, a residual below FLOOR_RESIDUAL) decides. */
+        if (evaluate_into(w, p, U, w->lf, w->R, NULL) == MF_OK) {
+            w->norm = mf_newton_residual_norm(w, w->R);
+            w->n1 = INFINITY;
+            return MF_OK;
+        }
+    }
     if (!accepted) {
-        /* Take the full step anyway when the residual is already near rounding. */
         snprintf(why, whylen, "line search failed at iteration %d (residual %.3g)", it, w->norm);
         *kind = "diverged";
         return MF_RETRY;

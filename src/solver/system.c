@@ -157,6 +157,7 @@ int mf_system_lines_move(mf_system *y, const double *q_new, int *iterations, cha
 static int setup_coordinates(mf_system *y, mf_error *err)
 {
     const mf_model *m = y->base;
+    if (!m) return mf_error_set(err, MF_ENOMEM, "out of memory");
     y->npt = m->nsyspoint;
     y->nbody = m->nbody;
     y->nq = 3 * y->npt + 6 * y->nbody;
@@ -172,7 +173,7 @@ static int setup_coordinates(mf_system *y, mf_error *err)
     y->applied = calloc((size_t)nq, sizeof(double));
     y->weight = calloc((size_t)nq, sizeof(double));
     y->scale = calloc((size_t)nq, sizeof(double));
-    y->work = calloc((size_t)(4 * nq * nq + 8 * nq), sizeof(double));
+    y->work = calloc((size_t)4 * (size_t)nq * (size_t)nq + (size_t)8 * (size_t)nq, sizeof(double));
     y->ipiv = calloc((size_t)nq, sizeof(int));
     if (!y->q || !y->qsave || !y->qstep || !y->qref || !y->free_ || !y->free_index || !y->A || !y->G ||
         !y->applied || !y->weight || !y->scale || !y->work || !y->ipiv)
@@ -214,26 +215,33 @@ mf_system *mf_system_alloc(const mf_model *m, mf_error *err)
     y->base = y->m = mf_model_copy(m);
     int rc = y->base ? MF_OK : mf_error_set(err, MF_ENOMEM, "out of memory");
     if (rc == MF_OK) rc = setup_coordinates(y, err);
-    y->nline = m->nline;
-    if (rc == MF_OK) {
-        y->line = calloc((size_t)y->nline, sizeof *y->line);
-        y->Uback = calloc((size_t)y->nline, sizeof *y->Uback);
-        y->Ustep = calloc((size_t)y->nline, sizeof *y->Ustep);
-        y->lineK = calloc((size_t)y->nline, sizeof *y->lineK);
-        y->dUdr = calloc((size_t)y->nline, sizeof *y->dUdr);
-        y->pred_ok = calloc((size_t)y->nline, sizeof *y->pred_ok);
-        y->status = calloc((size_t)y->nline, sizeof *y->status);
-        y->why = calloc((size_t)y->nline, sizeof *y->why);
-        y->dU0 = calloc((size_t)y->nline, sizeof *y->dU0);
-        y->linenorm = calloc((size_t)y->nline, sizeof *y->linenorm);
-        y->endf = calloc((size_t)y->nline, sizeof *y->endf);
-        if (!y->line || !y->Uback || !y->Ustep || !y->dUdr || !y->pred_ok || !y->status || !y->why || !y->dU0 || !y->linenorm || !y->lineK || !y->endf)
-            rc = mf_error_set(err, MF_ENOMEM, "out of memory");
+    if (rc != MF_OK) {
+        mf_system_free(y);
+        return NULL;
     }
+    size_t nl = (size_t)m->nline;
+    y->line = calloc(nl, sizeof(mf_solver *));
+    y->Uback = calloc(nl, sizeof(double *));
+    y->Ustep = calloc(nl, sizeof(double *));
+    y->dUdr = calloc(nl, sizeof(double *));
+    y->dU0 = calloc(nl, sizeof(double *));
+    y->lineK = calloc(nl, sizeof *y->lineK);
+    y->pred_ok = calloc(nl, sizeof(int));
+    y->status = calloc(nl, sizeof(int));
+    y->why = calloc(nl, sizeof *y->why);
+    y->linenorm = calloc(nl, sizeof(double));
+    y->endf = calloc(nl, sizeof *y->endf);
+    if (!y->line || !y->Uback || !y->Ustep || !y->dUdr || !y->dU0 || !y->lineK || !y->pred_ok ||
+        !y->status || !y->why || !y->linenorm || !y->endf) {
+        mf_error_set(err, MF_ENOMEM, "out of memory");
+        mf_system_free(y);
+        return NULL;
+    }
+    y->nline = m->nline;
     for (int l = 0; l < y->nline && rc == MF_OK; l++) {
         /* The line as a one-line model: held where it is attached, in 3D, its own final
          * stability left to the system's check. */
-        mf_model *lm = mf_model_copy(&y->base->line[l]);
+        mf_model *lm = mf_model_copy(&m->line[l]);
         if (!lm) {
             rc = mf_error_set(err, MF_ENOMEM, "out of memory");
             break;
@@ -253,7 +261,8 @@ mf_system *mf_system_alloc(const mf_model *m, mf_error *err)
         y->Ustep[l] = malloc(sizeof(double) * (size_t)y->line[l]->p.lay.ndof);
         y->dUdr[l] = malloc(sizeof(double) * 6 * (size_t)y->line[l]->p.lay.ndof);
         y->dU0[l] = malloc(sizeof(double) * (size_t)y->line[l]->p.lay.ndof);
-        if (!y->Uback[l] || !y->Ustep[l] || !y->dUdr[l] || !y->dU0[l]) rc = mf_error_set(err, MF_ENOMEM, "out of memory");
+        if (!y->Uback[l] || !y->Ustep[l] || !y->dUdr[l] || !y->dU0[l])
+            rc = mf_error_set(err, MF_ENOMEM, "out of memory");
     }
     if (rc != MF_OK) {
         mf_system_free(y);
@@ -332,7 +341,8 @@ static int record(mf_system *y, int stage, int step, double lf, double tau, int 
         y->cstep = c;
     }
     mf_sys_step *st = &y->steps[y->nstep];
-    size_t nq = (size_t)(y->nq > 0 ? y->nq : 1), nk = (size_t)(9 * y->npt + 36 * y->nbody + 1);
+    size_t nq = (size_t)(y->nq > 0 ? y->nq : 1);
+    size_t nk = (size_t)9 * (size_t)y->npt + (size_t)36 * (size_t)y->nbody + 1;
     if (!st->q) st->q = malloc(sizeof(double) * nq);
     if (!st->force) st->force = malloc(sizeof(double) * nq);
     if (!st->stiffness) st->stiffness = malloc(sizeof(double) * nk);
@@ -441,6 +451,143 @@ static int advance(mf_system *y, int stage, int step, double lf0, double lf1, do
     return record(y, stage, step, lf1, tau1, its, line_its, resid);
 }
 
+/* Whether v lies in the vertical plane of the horizontal unit e (its component across is 0). */
+static int in_plane(const double v[3], const double e[2])
+{
+    double across = -e[1] * v[0] + e[0] * v[1];
+    return fabs(across) <= 1e-12 * (fabs(v[0]) + fabs(v[1]) + fabs(v[2]));
+}
+
+/* A point p of the plane through a with horizontal unit e, written in the x-z plane through a. */
+static void to_plane(const double p[3], const double a[3], const double e[2], double out[3])
+{
+    out[0] = a[0] + e[0] * (p[0] - a[0]) + e[1] * (p[1] - a[1]);
+    out[1] = 0.0;
+    out[2] = p[2];
+}
+
+static void vector_to_plane(double v[3], const double e[2])
+{
+    double h = e[0] * v[0] + e[1] * v[1];
+    v[0] = h;
+    v[1] = 0.0;
+}
+
+/* The one-line stepper on *ps; when it fails, again from the start in other numbers of load steps
+ * (a laid line on coarse nodes fails for one geometry and not its neighbours: which node sits
+ * at the touchdown when). The steps are the line's own start, not recorded. */
+static int solve_retrying(mf_solver **ps, mf_error *err)
+{
+    static const int tries[] = {0, 5, 20, 3, 40};
+    int rc = MF_ENOCONVERGE;
+    for (int k = 0; k < (int)(sizeof tries / sizeof tries[0]); k++) {
+        mf_solver *s = *ps;
+        if (k > 0) {
+            if (tries[k] == s->base->analysis.steps) continue;
+            mf_model *m = mf_model_copy(s->base);
+            if (!m) return MF_ENOMEM;
+            m->analysis.steps = tries[k];
+            mf_solver *t = mf_solver_alloc(m, err);
+            mf_model_free(m);
+            if (!t) return MF_ENOCONVERGE;
+            mf_solver_free(s);
+            *ps = s = t;
+        }
+        rc = mf_solver_steps(s, err);
+        if (rc != MF_ENOCONVERGE) return rc;
+    }
+    return rc;
+}
+
+/* Line l balanced where it is attached, by the one-line stepper. A line whose ends, loads and
+ * supports lie in one vertical plane is solved in that plane first, as a planar model (the
+ * planar solver is the one-line models' own, and the more robust start on a seabed), its state
+ * turned into the plane's place in 3D; Newton in 3D then only confirms it. */
+static int initial_line(mf_system *y, int l, mf_error *err)
+{
+    mf_solver *s = y->line[l];
+    const mf_model *lm = s->m;
+    const double *a = lm->start.position, *b = lm->end.position;
+    double h = hypot(b[0] - a[0], b[1] - a[1]);
+    int planar = h > 1e-9 * lm->rod.length && lm->env.current.n == 0 &&
+                 !(fabs(lm->env.current.uniform[0]) + fabs(lm->env.current.uniform[1]) > 0.0) &&
+                 lm->rod.load.n == 0 && s->p.d == 3;
+    double e[2] = {planar ? (b[0] - a[0]) / h : 1.0, planar ? (b[1] - a[1]) / h : 0.0};
+    for (int i = 0; planar && i < lm->npoint; i++)
+        planar = in_plane(lm->point[i].force, e);
+    for (int i = 0; planar && i < lm->nattach; i++) {
+        const double *p = lm->attach[i].position;
+        double d[3] = {p[0] - a[0], p[1] - a[1], 0.0};
+        planar = in_plane(d, e);
+    }
+    planar = planar && in_plane(lm->rod.load.uniform, e) && !lm->start.has_tangent &&
+             !lm->end.has_tangent;
+    if (planar) {
+        mf_model *pm = mf_model_copy(lm);
+        mf_solver *ps = NULL;
+        if (pm) {
+            pm->force_3d = 0;
+            to_plane(lm->start.position, a, e, pm->start.position);
+            to_plane(lm->end.position, a, e, pm->end.position);
+            vector_to_plane(pm->start.force, e);
+            vector_to_plane(pm->end.force, e);
+            vector_to_plane(pm->rod.load.uniform, e);
+            for (int i = 0; i < pm->npoint; i++)
+                vector_to_plane(pm->point[i].force, e);
+            for (int i = 0; i < pm->nattach; i++)
+                to_plane(lm->attach[i].position, a, e, pm->attach[i].position);
+            mf_error perr = {0};
+            ps = mf_model_is_planar(pm) ? mf_solver_alloc(pm, &perr) : NULL;
+            mf_model_free(pm);
+        }
+        int ok = ps && solve_retrying(&ps, err) == MF_OK && ps->p.d == 2 &&
+                 ps->p.basis->nvec == s->p.basis->nvec &&
+                 ps->p.basis->nscal == s->p.basis->nscal;
+        if (ok) {
+            for (int v = 0; v < s->p.basis->nvec; v++) {
+                const double *u2 = ps->U + ps->p.lay.vec_dof[v];
+                double *u3 = s->U + s->p.lay.vec_dof[v];
+                if (s->p.lay.vec_dof[v] < 0 || ps->p.lay.vec_dof[v] < 0) continue;
+                u3[0] = u2[0] * e[0];
+                u3[1] = u2[0] * e[1];
+                u3[2] = u2[1];
+            }
+            for (int k = 0; k < s->p.basis->nscal; k++)
+                s->U[s->p.lay.scal_dof[k]] = ps->U[ps->p.lay.scal_dof[k]];
+            int it = 0;
+            double resid = 0.0;
+            char why[256];
+            s->warm = 1;
+            ok = mf_solver_newton(s, 1.0, &it, &resid, why, sizeof why) == MF_OK;
+            s->warm = 0;
+        }
+        mf_solver_free(ps);
+        if (ok) return MF_OK;
+        /* Else from the start, in 3D. */
+        memcpy(s->U, s->U0, sizeof(double) * (size_t)s->p.lay.ndof);
+    }
+    int rc = mf_solver_steps(s, err);
+    if (rc == MF_OK) mf_record_clear(s);
+    if (rc != MF_ENOCONVERGE) return rc;
+    /* Other load steps, on a solver of its own (the system's keeps its place), its state
+     * taken over. */
+    mf_solver *t = mf_solver_alloc(s->base, err);
+    if (!t) return rc;
+    int trc = solve_retrying(&t, err);
+    if (trc == MF_OK && t->p.lay.ndof == s->p.lay.ndof) {
+        memcpy(s->U, t->U, sizeof(double) * (size_t)s->p.lay.ndof);
+        mf_record_clear(s);
+        int it = 0;
+        double resid = 0.0;
+        char why[256];
+        s->warm = 1;
+        if (mf_solver_newton(s, 1.0, &it, &resid, why, sizeof why) == MF_OK) rc = MF_OK;
+        s->warm = 0;
+    }
+    mf_solver_free(t);
+    return rc;
+}
+
 int mf_system_run(mf_system *y, mf_error *err)
 {
     int rc = MF_OK;
@@ -453,25 +600,39 @@ int mf_system_run(mf_system *y, mf_error *err)
 #endif
     for (int l = 0; l < y->nline; l++) {
         mf_error lerr = {0};
-        y->status[l] = mf_solver_steps(y->line[l], &lerr);
+        y->status[l] = initial_line(y, l, &lerr);
         if (y->status[l] != MF_OK && y->status[l] != MF_ENOCONVERGE)
             snprintf(y->why[l], sizeof y->why[l], "%.250s", lerr.message);
     }
     for (int l = 0; l < y->nline; l++) {
         mf_solver *s = y->line[l];
         if (y->status[l] == MF_ENOCONVERGE) {
-            char message[600];
+            char message[600], hint[200] = "";
+            /* Longer than the way down to the seabed, along it and up again: the excess has no
+             * place on a frictionless seabed (no stable equilibrium of it). */
+            const mf_model *lm = &y->base->line[l];
+            if (lm->seabed.present) {
+                double r[2][3];
+                for (int e = 0; e < 2; e++)
+                    mf_system_end_position(y, l, e, r[e]);
+                double way = fabs(r[0][2] - lm->seabed.z) + fabs(r[1][2] - lm->seabed.z) +
+                             hypot(r[1][0] - r[0][0], r[1][1] - r[0][1]);
+                if (lm->rod.length > way)
+                    snprintf(hint, sizeof hint,
+                             " (it is %.6g long, longer than the %.6g down to the seabed, along it "
+                             "and up: start its point or body where it is taut)",
+                             lm->rod.length, way);
+            }
             snprintf(message, sizeof message,
-                     "line %s does not balance at the points' and bodies' starting positions: "
-                     "%.500s",
-                     y->base->line[l].name ? y->base->line[l].name : "?", s->failure.reason);
+                     "line %s does not balance at the points' and bodies' starting "
+                     "positions%s: %.380s",
+                     lm->name ? lm->name : "?", hint, s->failure.reason);
             fail(y, 0, 1, 0.0, s->failure.kind ? s->failure.kind : "diverged", message);
             return MF_ENOCONVERGE;
         }
         if (y->status[l] != MF_OK)
             return mf_error_set(err, y->status[l], "line %s: %s", y->base->line[l].name,
                                 y->why[l]);
-        mf_record_clear(s);
     }
     int n = y->base->analysis.steps;
     for (int k = 1; k <= n && rc == MF_OK; k++)
@@ -487,9 +648,24 @@ int mf_system_run(mf_system *y, mf_error *err)
     if (rc == MF_OK && y->nstep > 0 && y->steps[y->nstep - 1].stable == 0 &&
         !y->base->analysis.allow_unstable) {
         const mf_sys_step *st = &y->steps[y->nstep - 1];
-        fail(y, st->stage, st->step, st->load_factor, "unstable_equilibrium",
-             "every step converged, but the last equilibrium is unstable (a line, or the "
-             "stiffness of the free points and bodies, is not positive definite)");
+        char why[600];
+        int at = snprintf(why, sizeof why, "every step converged, but the last equilibrium is "
+                                           "unstable:");
+        int named = 0;
+        for (int l = 0; l < y->nline && at < (int)sizeof why - 80; l++) {
+            const mf_solver *s = y->line[l];
+            const mf_step *ls = &s->steps[s->nstep - 1];
+            if (ls->stable != 0) continue;
+            at += snprintf(why + at, sizeof why - (size_t)at,
+                           "%s line %s with its ends held (lowest eigenvalue %.3g)",
+                           named++ ? "," : "", y->base->line[l].name, ls->lowest);
+        }
+        if (!named)
+            snprintf(why + at, sizeof why - (size_t)at,
+                     " the stiffness of the free points and bodies is not positive definite "
+                     "(lowest eigenvalue %.3g)",
+                     st->lowest);
+        fail(y, st->stage, st->step, st->load_factor, "unstable_equilibrium", why);
         return MF_ENOCONVERGE;
     }
     return rc;
