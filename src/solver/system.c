@@ -653,12 +653,19 @@ int mf_system_run(mf_system *y, mf_error *err)
                                            "unstable:");
         int named = 0;
         for (int l = 0; l < y->nline && at < (int)sizeof why - 80; l++) {
-            const mf_solver *s = y->line[l];
+            mf_solver *s = y->line[l];
             const mf_step *ls = &s->steps[s->nstep - 1];
             if (ls->stable != 0) continue;
+            double tmin = 0.0;
+            if (mf_record_complete_step(s, s->nstep - 1, MF_RECORD_NODES) == MF_OK)
+                for (int i = 0; i < ls->nodes.n; i++)
+                    tmin = fmin(tmin, ls->nodes.tension[i]);
             at += snprintf(why + at, sizeof why - (size_t)at,
-                           "%s line %s with its ends held (lowest eigenvalue %.3g)",
-                           named++ ? "," : "", y->base->line[l].name, ls->lowest);
+                           "%s line %s with its ends held (lowest eigenvalue %.3g%s)",
+                           named++ ? "," : "", y->base->line[l].name, ls->lowest,
+                           tmin < 0.0 ? "; part of it is in compression: slack, longer than "
+                                        "its way down to the seabed, along it and up"
+                                      : "");
         }
         if (!named)
             snprintf(why + at, sizeof why - (size_t)at,
