@@ -437,6 +437,10 @@ typedef struct {
 /* The number of points and bodies (points first, in the model's order), or MF_EINPUT. */
 MF_API int mf_solver_nconnections(const mf_solver_handle *s, mf_error *err);
 
+/* The name of point or body `index` (borrowed) and its number of coordinates in *dof (3 or 6;
+ * dof may be NULL); NULL for a one-line solver or an index out of range. */
+MF_API const char *mf_solver_connection_name(const mf_solver_handle *s, int index, int *dof);
+
 /* Point or body `index` at converged step `step`. MF_OK, or MF_EINPUT for a NULL argument, a
  * one-line solver, or a step or index out of range. */
 MF_API int mf_solver_connection(const mf_solver_handle *s, int step, int index,

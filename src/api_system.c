@@ -226,6 +226,14 @@ int mf_solver_nconnections(const mf_solver_handle *h, mf_error *err)
     return h->sys ? h->sys->npt + h->sys->nbody : 0;
 }
 
+const char *mf_solver_connection_name(const mf_solver_handle *h, int index, int *dof)
+{
+    if (!h || !h->sys || index < 0 || index >= h->sys->npt + h->sys->nbody) return NULL;
+    int body = index >= h->sys->npt;
+    if (dof) *dof = body ? 6 : 3;
+    return body ? h->sys->base->body[index - h->sys->npt].name : h->sys->base->syspoint[index].name;
+}
+
 int mf_solver_connection(const mf_solver_handle *h, int step, int index,
                          mf_connection_info *info, mf_error *err)
 {

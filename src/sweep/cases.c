@@ -322,6 +322,34 @@ static int cases_from_csv(mf_sweep_plan *plan, const char *path, mf_error *err)
     return rc;
 }
 
+/* A system's columns: each body's six coordinates and each free point's three (where the case
+ * put them), then each line's start and end tension; the first MF_SWEEP_MAX_SYS. */
+static int system_columns(mf_sweep_plan *plan, const mf_solver_handle *s, mf_error *err)
+{
+    static const char *const dof[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+    int nl = mf_solver_nlines(s, NULL), nc = mf_solver_nconnections(s, NULL);
+    plan->nsys = 0;
+    if (nl <= 0) return MF_OK;
+    plan->sys_cols = calloc(MF_SWEEP_MAX_SYS, sizeof *plan->sys_cols);
+    if (!plan->sys_cols) return mf_sweep_no_memory(err);
+    char name[256];
+    for (int i = 0; i < nc; i++) {
+        int d = 0;
+        const char *cn = mf_solver_connection_name(s, i, &d);
+        for (int k = 0; cn && k < d && plan->nsys < MF_SWEEP_MAX_SYS; k++) {
+            snprintf(name, sizeof name, "%s_%s", cn, dof[k]);
+            if (!(plan->sys_cols[plan->nsys++] = strdup(name))) return mf_sweep_no_memory(err);
+        }
+    }
+    for (int l = 0; l < nl; l++)
+        for (int e = 0; e < 2 && plan->nsys < MF_SWEEP_MAX_SYS; e++) {
+            const char *ln = mf_solver_line_name(s, l);
+            snprintf(name, sizeof name, "%s_%s_tension", ln ? ln : "line", e ? "end" : "start");
+            if (!(plan->sys_cols[plan->nsys++] = strdup(name))) return mf_sweep_no_memory(err);
+        }
+    return MF_OK;
+}
+
 int mf_sweep_plan_init(mf_sweep_plan *plan, const char *model_path, const char *cases_path,
                        mf_error *err)
 {
@@ -359,6 +387,12 @@ int mf_sweep_plan_init(mf_sweep_plan *plan, const char *model_path, const char *
     }
     int na = mf_solver_nattachments(s, NULL);
     plan->nattach = na < 0 ? 0 : na > MF_SWEEP_MAX_ATTACH ? MF_SWEEP_MAX_ATTACH : na;
+    rc = system_columns(plan, s, err);
+    if (rc != MF_OK) {
+        mf_free(resolved);
+        mf_solver_destroy(s);
+        return rc;
+    }
     plan->touchdown = !strncmp(resolved, "seabed:", 7) || strstr(resolved, "\nseabed:") ||
                       strstr(resolved, " seabed:");
     mf_free(resolved);
@@ -375,6 +409,9 @@ int mf_sweep_plan_init(mf_sweep_plan *plan, const char *model_path, const char *
 
 void mf_sweep_plan_free(mf_sweep_plan *plan)
 {
+    for (int k = 0; plan->sys_cols && k < plan->nsys; k++)
+        free(plan->sys_cols[k]);
+    free(plan->sys_cols);
     if (plan->values)
         for (long i = 0; i < (long)plan->ncases * plan->nkeys; i++)
             free(plan->values[i]);

@@ -87,7 +87,24 @@ static void summarize(const mf_sweep_plan *plan, const mf_solver_handle *s, mf_s
     r->min_bend_radius = r->has_bend ? info.min_bend_radius : 0.0;
     r->min_bend_radius_s = r->has_bend ? info.min_bend_radius_s : 0.0;
     int last = info.nsteps - 1;
-    mf_solver_reactions(s, last, r->start, r->end, NULL);
+    r->has_reactions = mf_solver_reactions(s, last, r->start, r->end, NULL) == MF_OK;
+    if (plan->nsys > 0) {
+        /* A system: its points' and bodies' coordinates, its lines' end tensions. */
+        int k = 0, nc = mf_solver_nconnections(s, NULL), nl = mf_solver_nlines(s, NULL);
+        for (int i = 0; i < nc; i++) {
+            mf_connection_info c;
+            if (mf_solver_connection(s, last, i, &c, NULL) != MF_OK) break;
+            for (int j = 0; j < c.dof && k < plan->nsys; j++)
+                r->sys[k++] = c.position[j];
+        }
+        for (int l = 0; l < nl; l++) {
+            mf_line_ends_info e;
+            if (mf_solver_line_ends(s, last, l, &e, NULL) != MF_OK) break;
+            if (k < plan->nsys) r->sys[k++] = e.start_tension;
+            if (k < plan->nsys) r->sys[k++] = e.end_tension;
+        }
+        r->nsys = k;
+    }
     int na = mf_solver_nattachments(s, NULL);
     r->nattach = na < plan->nattach ? (na < 0 ? 0 : na) : plan->nattach;
     for (int a = 0; a < r->nattach; a++)

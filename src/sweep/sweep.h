@@ -10,6 +10,9 @@
 
 /* Attachment reactions carried per case (more are dropped from the table, docs/sweeps.md). */
 #define MF_SWEEP_MAX_ATTACH 8
+/* A system's numbers in a row: its bodies' and free points' coordinates and its lines' end
+ * tensions, the first this many (the record stays below PIPE_BUF: one write, never torn). */
+#define MF_SWEEP_MAX_SYS 240
 
 enum { MF_SWEEP_CONVERGED = 0, MF_SWEEP_FAILED = 1, MF_SWEEP_INVALID = 2 };
 
@@ -23,6 +26,9 @@ typedef struct {
     char **values; /* [ncases * nkeys] YAML text; "" leaves the key as the model has it */
     int touchdown; /* the model (or a case) has a seabed: the table has touchdown_s */
     int nattach;   /* attachment reactions in the table, from the base model */
+    int nsys;      /* a system's columns (docs/sweeps.md): each body's and free point's
+                      coordinates, each line's end tensions, from the base model */
+    char **sys_cols; /* [nsys] their names */
     int keep_results;
     int warm; /* --continue-from-previous: a case starts from the last case its worker solved */
     const char *outdir;
@@ -34,13 +40,17 @@ typedef struct {
     int32_t index; /* 0-based case */
     int32_t status;
     int32_t iterations, steps, unstable_steps, has_summary, has_bend, has_touchdown, nattach;
+    int32_t nsys;          /* a system's numbers in sys[] (0: a one-line model) */
+    int32_t has_reactions; /* start and end reactions known (not of a system) */
     double seconds;
     double max_tension, max_tension_s, min_bend_radius, min_bend_radius_s, touchdown_s;
     double start[3], end[3];
     double attach[MF_SWEEP_MAX_ATTACH][3];
+    double sys[MF_SWEEP_MAX_SYS];
     char failure_kind[32];
     char message[1024];
 } mf_sweep_result;
+_Static_assert(sizeof(mf_sweep_result) <= 4096, "a worker's record must fit one pipe write");
 
 /* The table: its columns and a row of cells (CSV text) per case; NULL row: not yet run. */
 typedef struct {

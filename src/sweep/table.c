@@ -95,7 +95,8 @@ int mf_sweep_table_init(mf_sweep_table *t, const mf_sweep_plan *plan, mf_error *
 {
     memset(t, 0, sizeof *t);
     t->journal = -1;
-    int n = 1 + plan->nkeys + NFIXED + (plan->touchdown ? 1 : 0) + 3 * plan->nattach + 1;
+    int n = 1 + plan->nkeys + NFIXED + (plan->touchdown ? 1 : 0) + 3 * plan->nattach +
+            plan->nsys + 1;
     t->cols = calloc((size_t)n, sizeof *t->cols);
     t->rows = calloc((size_t)plan->ncases, sizeof *t->rows);
     if (!t->cols || !t->rows) return mf_sweep_no_memory(err);
@@ -116,6 +117,8 @@ int mf_sweep_table_init(mf_sweep_table *t, const mf_sweep_plan *plan, mf_error *
             snprintf(name, sizeof name, "attachment_%d_reaction_%c", a + 1, "xyz"[x]);
             t->cols[c++] = dup_text(name);
         }
+    for (int k = 0; k < plan->nsys; k++)
+        t->cols[c++] = dup_text(plan->sys_cols[k]);
     t->cols[c++] = dup_text("message");
     for (int k = 0; k < n; k++)
         if (!t->cols[k]) return mf_sweep_no_memory(err);
@@ -172,8 +175,10 @@ static char **row_of(const mf_sweep_table *t, const mf_sweep_plan *plan, const m
                              r->start[1],    r->start[2],         r->end[0],          r->end[1],
                              r->end[2],      r->min_bend_radius_s};
     for (int k = 0; k < 10; k++) {
-        int bend = k == 2 || k == 9;
-        cells[c++] = r->has_summary && (!bend || r->has_bend) ? number(design[k]) : dup_text("");
+        int bend = k == 2 || k == 9, reaction = k >= 3 && k <= 8;
+        cells[c++] = r->has_summary && (!bend || r->has_bend) && (!reaction || r->has_reactions)
+                         ? number(design[k])
+                         : dup_text("");
     }
     cells[c++] = unknown ? dup_text("") : integer(r->steps);
     cells[c++] = unknown ? dup_text("") : integer(r->unstable_steps);
@@ -181,6 +186,8 @@ static char **row_of(const mf_sweep_table *t, const mf_sweep_plan *plan, const m
     for (int a = 0; a < plan->nattach; a++)
         for (int x = 0; x < 3; x++)
             cells[c++] = a < r->nattach ? number(r->attach[a][x]) : dup_text("");
+    for (int k = 0; k < plan->nsys; k++)
+        cells[c++] = k < r->nsys ? number(r->sys[k]) : dup_text("");
     cells[c++] = dup_text(r->message);
     for (int k = 0; k < c; k++)
         ok = ok && cells[k];

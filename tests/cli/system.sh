@@ -107,6 +107,26 @@ expect_exit 2 "$MFROD" solve "$TMP/spread.yaml" -o "$TMP/out3" --quiet \
 expect_grep 'unstable' "$TMP/err" "the unstable equilibrium is reported"
 if [ -f "$TMP/out3/result.json" ]; then ok; else bad "no result.json after a failure"; fi
 
+# A sweep of the system: a row a load, with the platform's place and the legs' end tensions;
+# the 1 MN row equals the single solve above.
+printf 'bodies.platform.force\n"[5.0e5, 0, 0, 0, 0, 0]"\n"[1.0e6, 0, 0, 0, 0, 0]"\n' >"$TMP/cases.csv"
+expect_exit 0 "$MFROD" sweep "$TMP/spread.yaml" "$TMP/cases.csv" -o "$TMP/sweep" --quiet
+"$PY" - "$TMP/sweep/sweep.csv" "$TMP/res/result.json" >"$TMP/sweep.out" 2>&1 <<'PY'
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+doc = json.load(open(sys.argv[2]))
+last = doc["steps"][-1]
+assert len(rows) == 2 and all(r["status"] == "converged" for r in rows)
+assert rows[0]["start_reaction_x"] == "" and "platform_yaw" in rows[0] and "leg3_end_tension" in rows[1]
+x = float(rows[1]["platform_x"])
+assert abs(x - last["bodies"]["platform"]["position"][0]) <= 1e-12 * max(1.0, abs(x)), x
+T = float(rows[1]["leg2_end_tension"])
+assert abs(T - last["lines"]["leg2"]["end_tension"]) <= 1e-12 * T, T
+assert float(rows[0]["platform_x"]) < x  # half the load, less offset
+print("ok")
+PY
+if grep -q '^ok$' "$TMP/sweep.out"; then ok; else bad "the system's sweep:"; sed 's/^/  /' "$TMP/sweep.out" >&2; fi
+
 # A MoorDyn file imported and solved: its two lines balance the free buoy.
 expect_exit 0 "$MFROD" import moordyn "$SRC/tests/data/moordyn/buoy.dat" -o "$TMP/buoy.yaml"
 expect_exit 0 "$MFROD" solve "$TMP/buoy.yaml" -o "$TMP/buoy" --quiet
