@@ -561,6 +561,7 @@ static int initial_line(mf_system *y, int l, mf_error *err)
             ok = mf_solver_newton(s, 1.0, &it, &resid, why, sizeof why) == MF_OK;
             s->warm = 0;
         }
+        if (ps) s->total_iterations += ps->total_iterations; /* the line's start, counted */
         mf_solver_free(ps);
         if (ok) return MF_OK;
         /* Else from the start, in 3D. */
@@ -574,6 +575,7 @@ static int initial_line(mf_system *y, int l, mf_error *err)
     mf_solver *t = mf_solver_alloc(s->base, err);
     if (!t) return rc;
     int trc = solve_retrying(&t, err);
+    s->total_iterations += t->total_iterations;
     if (trc == MF_OK && t->p.lay.ndof == s->p.lay.ndof) {
         memcpy(s->U, t->U, sizeof(double) * (size_t)s->p.lay.ndof);
         mf_record_clear(s);
