@@ -478,12 +478,17 @@ static void vector_to_plane(double v[3], const double e[2])
  * at the touchdown when). The steps are the line's own start, not recorded. */
 static int solve_retrying(mf_solver **ps, mf_error *err)
 {
-    static const int tries[] = {0, 5, 20, 3, 40};
-    int rc = MF_ENOCONVERGE;
+    /* One step first: the stepper's cut-back and regrowth make it adaptive, and a line's start
+     * needs no intermediate equilibria; then the model's own steps, then others. */
+    int own = (*ps)->base->analysis.steps, rc = MF_ENOCONVERGE;
+    const int tries[] = {1, own, 5, 20, 3, 40};
     for (int k = 0; k < (int)(sizeof tries / sizeof tries[0]); k++) {
+        int seen = 0;
+        for (int j = 0; j < k; j++)
+            seen |= tries[j] == tries[k];
+        if (seen) continue;
         mf_solver *s = *ps;
-        if (k > 0) {
-            if (tries[k] == s->base->analysis.steps) continue;
+        if (s->base->analysis.steps != tries[k] || s->nstep > 0 || !s->converged) {
             mf_model *m = mf_model_copy(s->base);
             if (!m) return MF_ENOMEM;
             m->analysis.steps = tries[k];
