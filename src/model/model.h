@@ -132,6 +132,14 @@ typedef struct {
     double friction;  /* Coulomb coefficient, >= 0 */
 } mf_seabed;
 
+/* One entry of discretization.refine: nodes gathered around s with the local spacing there
+ * (refine.c grades them to the base spacing). */
+typedef struct {
+    double s, spacing;
+} mf_refine;
+#define MF_MAX_REFINE 64          /* entries of discretization.refine */
+#define MF_REFINE_RATIO 1.2       /* the largest ratio of neighbouring intervals it grades by */
+
 typedef struct {
     mf_method method;
     int nodes;         /* number of field nodes, >= 2 */
@@ -144,6 +152,8 @@ typedef struct {
     int gauss;         /* Gauss points per quadrature piece */
     mf_test_kind test; /* lrpim only */
     int nodes_given;   /* nodes or positions given (else a segmented line's default applies) */
+    mf_refine *refine; /* [nrefine]: hand grading around points of s, or NULL */
+    int nrefine;
 } mf_discretization;
 
 typedef struct {
@@ -317,6 +327,15 @@ int mf_model_write_yaml(const mf_model *m, FILE *out);
  * "point_loads.0.force", "seabed.z", ...): their address and count, or NULL if the path is not a
  * numeric key. Stages use it to move keys; the same paths as --set. */
 double *mf_model_numeric(mf_model *m, const char *path, int *count);
+
+/* The node positions of discretization.refine (refine.c): the line's base spacing (L / (nodes - 1))
+ * graded geometrically to each entry's spacing at its s (clipped to [0, L]); the ends, the joints,
+ * the attachments, the point loads and the refine points are nodes. Each segment gets at least
+ * least_intervals intervals. max_nodes > 0: stops and returns NULL with *count = max_nodes + 1
+ * once the count would pass it; otherwise NULL only when out of memory. */
+double *mf_model_refined_nodes(const mf_model *m, int least_intervals, int max_nodes, int *count);
+/* The fewest node intervals a segment may have (lrpim, rpim: enough for its supports; fem 1). */
+int mf_model_min_intervals(const mf_model *m);
 
 /* After rod.length changed from L_old (a stage's pay-out or haul-in): graded nodes keep their
  * grading, every discretization.positions entry scaled with the length, the last one exactly L. */

@@ -452,6 +452,56 @@ static int check_support(const mf_checker *c, const char *section, const char *p
 }
 const mf_key_hooks mf_hooks_support = {.check = check_support};
 
+/* discretization.refine: a point of the rod (a system's own discretization, the default of its
+ * lines, has no one length: each line clips the points to its own), a spacing below the length. */
+static int check_refine_s(const mf_checker *c, const char *section, const char *path,
+                          const void *base)
+{
+    (void)section;
+    double s = ((const mf_refine *)base)->s;
+    if (c->m->system) return mf_check_number(c, path, s, MF_RANGE_ANY);
+    return check_on_rod(c, path, s, c->m->rod.length);
+}
+const mf_key_hooks mf_hooks_refine_s = {.check = check_refine_s};
+
+static int check_refine_spacing(const mf_checker *c, const char *section, const char *path,
+                                const void *base)
+{
+    (void)section;
+    double h = ((const mf_refine *)base)->spacing, L = c->m->rod.length;
+    int rc = mf_check_number(c, path, h, MF_RANGE_POSITIVE);
+    if (rc || c->m->system || h < L) return rc;
+    char got[40], len[40];
+    mf_format_number(got, sizeof got, h);
+    mf_format_number(len, sizeof len, L);
+    return mf_broken(c, path, "%s must be < rod.length = %s (got %s): it is a local spacing", path,
+                     len, got);
+}
+const mf_key_hooks mf_hooks_refine_spacing = {.check = check_refine_spacing};
+
+/* refine grades the nodes it places; listed positions are placed by hand already. The grading's
+ * node count is counted here, where the refusal can name the key. */
+static int check_refine(const mf_checker *c, const mf_discretization *d)
+{
+    if (d->nrefine == 0) return MF_OK;
+    if (d->positions)
+        return mf_broken(c, "discretization.refine",
+                         "discretization.refine and discretization.positions are exclusive: "
+                         "refine grades the nodes it places, positions lists every node by hand "
+                         "(grade the list itself instead)");
+    if (c->m->system || !(c->m->rod.length > 0)) return MF_OK;
+    int n = 0;
+    double *s = mf_model_refined_nodes(c->m, mf_model_min_intervals(c->m), MF_MAX_NODES, &n);
+    free(s);
+    if (!s && n > MF_MAX_NODES)
+        return mf_broken(c, "discretization.refine",
+                         "discretization.refine grades to more than %d nodes, the most a "
+                         "model may have, on discretization.nodes = %d: fewer base nodes or "
+                         "coarser entries",
+                         MF_MAX_NODES, d->nodes);
+    return MF_OK;
+}
+
 /* Kernels that are polynomials make the moment matrix singular (docs/defaults.md), and the
  * slope shape functions need the kernel's fourth derivative to be bounded. */
 int mf_rule_disc_check(const mf_checker *c, const char *path, const void *base)
@@ -460,6 +510,8 @@ int mf_rule_disc_check(const mf_checker *c, const char *path, const void *base)
     const char *q = "discretization.shape.q";
     char got[40];
     (void)path;
+    int rc = check_refine(c, d);
+    if (rc) return rc;
     mf_format_number(got, sizeof got, d->q);
     if (d->rbf == MF_RBF_MQ && d->q >= 0 && d->q == floor(d->q))
         return mf_broken(c, q,

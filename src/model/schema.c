@@ -147,6 +147,16 @@ static const mf_key shape_keys[] = {
 };
 static const mf_schema shape_schema = SCHEMA("{alpha_c, q}", shape_keys, .size = 0);
 
+/* One entry of discretization.refine: a point of s and the spacing of the nodes there (refine.c);
+ * not moved by stages (a stage that changes the length grades around the same s, clipped). */
+static const mf_key refine_keys[] = {
+    KEY("s", NUMBER, AT(mf_refine, s), .flags = MF_KEY_REQUIRED, .hooks = &mf_hooks_refine_s),
+    KEY("spacing", NUMBER, AT(mf_refine, spacing), .flags = MF_KEY_REQUIRED,
+        .hooks = &mf_hooks_refine_spacing),
+};
+static const mf_schema refine_schema =
+    SCHEMA("{s, spacing}", refine_keys, .size = sizeof(mf_refine));
+
 /* positions are read before nodes, which must agree with them (pass 0 before pass 1). */
 static const mf_key disc_keys[] = {
     KEY("method", ENUM, AT(mf_discretization, method), .names = method_names,
@@ -165,6 +175,9 @@ static const mf_key disc_keys[] = {
         .def = 4),
     KEY("test", ENUM, AT(mf_discretization, test), .pass = 1, .names = test_names,
         .nnames = COUNT(test_names), .def = MF_TEST_HERMITE),
+    KEY("refine", LIST, AT(mf_discretization, refine), .count = AT(mf_discretization, nrefine),
+        .flags = MF_KEY_OMIT_EMPTY, .max_items = MF_MAX_REFINE, .what = "{s, spacing}",
+        .sub = &refine_schema),
 };
 const mf_schema mf_disc_schema =
     SCHEMA("of method, nodes, ...", disc_keys, .prepare = mf_rule_disc_prepare,

@@ -227,7 +227,8 @@ void mf_fixed_letters(unsigned fixed, char out[4]);
 /* The hooks and rules that span keys (rules.c), named by the table. */
 extern const mf_key_hooks mf_hooks_load, mf_hooks_positions, mf_hooks_nodes, mf_hooks_support,
     mf_hooks_stage_set, mf_hooks_end_fixed, mf_hooks_end_force, mf_hooks_point_s, mf_hooks_attach_s,
-    mf_hooks_directory, mf_hooks_samples, mf_hooks_current, mf_hooks_segment_derived;
+    mf_hooks_directory, mf_hooks_samples, mf_hooks_current, mf_hooks_segment_derived,
+    mf_hooks_refine_s, mf_hooks_refine_spacing;
 void mf_rule_end_finish(const mf_schema *s, void *base, unsigned given);
 void mf_rule_disc_prepare(void *base);
 void mf_rule_disc_finish(const mf_schema *s, void *base, unsigned given);

@@ -46,9 +46,7 @@ int mf_model_is_planar(const mf_model *m)
  * polynomial terms ask for (lrpim, rpim), an element needs one (fem). */
 static int segment_min_intervals(const mf_model *m)
 {
-    if (m->disc.method == MF_METHOD_FEM) return 1;
-    int terms = m->disc.polynomial + 1, nmin = (terms + 1) / 2 + 1;
-    return (nmin < 3 ? 3 : nmin) - 1;
+    return mf_model_min_intervals(m);
 }
 
 /* Whether s is a joint of two segments. */
@@ -98,6 +96,11 @@ double *mf_model_nodes(const mf_model *m, int *count)
 {
     int n = m->disc.nodes;
     double *s;
+    if (m->disc.nrefine > 0 && !m->disc.positions) {
+        /* graded by hand: the joints, attachments and point loads are nodes already */
+        s = mf_model_refined_nodes(m, segment_min_intervals(m), 0, count);
+        return s;
+    }
     if (m->disc.positions) {
         s = malloc(sizeof(double) * (size_t)n);
         if (!s) return NULL;

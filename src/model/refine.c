@@ -1,0 +1,165 @@
+/* discretization.refine (docs/model-format.md, "Grading by hand"): the node positions of a line
+ * graded geometrically from each entry's spacing at its s to the base spacing, with the ends,
+ * joints, attachments, point loads and refine points as nodes. */
+#include "model.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+    double *s;
+    int n, cap, max, over;
+} node_list;
+
+static int add(node_list *b, double s)
+{
+    if (b->max > 0 && b->n > b->max) {
+        b->over = 1;
+        return 0;
+    }
+    if (b->n == b->cap) {
+        int cap = b->cap ? 2 * b->cap : 64;
+        double *grown = realloc(b->s, sizeof(double) * (size_t)cap);
+        if (!grown) return -1;
+        b->s = grown;
+        b->cap = cap;
+    }
+    b->s[b->n++] = s;
+    return 1;
+}
+
+static int by_value(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* The local spacing the entries ask for at s: each grows linearly away from its point with the
+ * slope (ratio - 1), which is what intervals growing by the ratio one after the other do; capped. */
+static double size_at(const double *p, const double *h, int n, double s, double cap)
+{
+    double v = cap;
+    for (int i = 0; i < n; i++)
+        v = fmin(v, h[i] + (MF_REFINE_RATIO - 1.0) * fabs(s - p[i]));
+    return v;
+}
+
+/* y_k = min(ta q^k, tb q^(n-1-k), cap): intervals that grow from each end by at most q. */
+static double gap_sum(int n, double ta, double tb, double cap)
+{
+    double sum = 0.0, q = MF_REFINE_RATIO, left = ta, right = tb * pow(q, n - 1);
+    for (int k = 0; k < n; k++, left *= q, right /= q)
+        sum += fmin(fmin(left, right), cap);
+    return sum;
+}
+
+/* Fills (a, b) with the fewest intervals y_k whose sum reaches b - a, scaled down to fit exactly:
+ * neighbouring intervals within the gap differ by the ratio at most. */
+static int fill_gap(node_list *b, double a, double e, double ta, double tb, double cap)
+{
+    double D = e - a, q = MF_REFINE_RATIO;
+    ta = fmin(ta, cap);
+    tb = fmin(tb, cap);
+    /* a first guess: the growth from each end to the cap, then the cap's plateau */
+    double ka = log(cap / ta) / log(q), kb = log(cap / tb) / log(q);
+    double da = (cap - ta) / (q - 1.0), db = (cap - tb) / (q - 1.0);
+    double guess = D - da - db > 0 ? ka + kb + (D - da - db) / cap : D / cap;
+    int n = (int)fmax(1.0, fmin(floor(guess) - 2.0, 2.0 * (double)MF_MAX_NODES));
+    if (b->max > 0 && b->n + n > b->max + 1) {
+        b->over = 1;
+        return 0;
+    }
+    /* (a rounding of b - a does not add an interval) */
+    double want = D * (1.0 - 1e-12);
+    while (gap_sum(n, ta, tb, cap) < want)
+        n++;
+    while (n > 1 && gap_sum(n - 1, ta, tb, cap) >= want)
+        n--;
+    double scale = D / gap_sum(n, ta, tb, cap), x = a, left = ta, right = tb * pow(q, n - 1);
+    for (int k = 0; k + 1 < n; k++, left *= q, right /= q) {
+        x += scale * fmin(fmin(left, right), cap);
+        int rc = add(b, x);
+        if (rc <= 0) return rc;
+    }
+    return 1;
+}
+
+double *mf_model_refined_nodes(const mf_model *m, int least, int max_nodes, int *count)
+{
+    const mf_discretization *d = &m->disc;
+    double L = m->rod.length, h0 = L / (double)(d->nodes > 1 ? d->nodes - 1 : 1);
+    int nr = d->nrefine;
+    node_list fixed = {0}, out = {0};
+    double *p = malloc(sizeof(double) * (size_t)(2 * nr + 1));
+    double *h = p ? p + nr : NULL;
+    if (!p) return NULL;
+    int rc = 1;
+    /* the nodes the line must have: its ends, joints, attachments and point loads */
+    add(&fixed, 0.0);
+    add(&fixed, L);
+    for (int k = 1; k < m->nprop; k++)
+        add(&fixed, m->prop[k].s0);
+    for (int a = 0; a < m->nattach; a++)
+        if (m->attach[a].s > 0 && m->attach[a].s < L) add(&fixed, m->attach[a].s);
+    for (int j = 0; j < m->npoint; j++)
+        if (m->point[j].s > 0 && m->point[j].s < L) add(&fixed, m->point[j].s);
+    int nhard = fixed.n;
+    if (!fixed.s) rc = -1;
+    /* each refine point, clipped to the line and moved onto such a node within half its spacing */
+    for (int i = 0; i < nr && rc > 0; i++) {
+        p[i] = fmin(fmax(d->refine[i].s, 0.0), L);
+        h[i] = d->refine[i].spacing;
+        for (int j = 0; j < nhard; j++)
+            if (fabs(fixed.s[j] - p[i]) < 0.5 * h[i]) p[i] = fixed.s[j];
+    }
+    for (int i = 0; i < nr && rc > 0; i++)
+        rc = add(&fixed, p[i]);
+    /* its two neighbours at exactly its spacing, on each side where no other node of the above
+     * lies within twice the spacing */
+    int nbase = fixed.n;
+    for (int i = 0; i < nr && rc > 0; i++) {
+        for (int side = -1; side <= 1 && rc > 0; side += 2) {
+            int clear = 1;
+            for (int j = 0; j < nbase; j++) {
+                double gap = side * (fixed.s[j] - p[i]);
+                if (gap > 0 && gap < 2.0 * h[i] * (1.0 - 1e-9)) clear = 0;
+            }
+            double at = p[i] + side * h[i];
+            if (clear && at > 0 && at < L) rc = add(&fixed, at);
+        }
+    }
+    if (rc < 0) goto done;
+    qsort(fixed.s, (size_t)fixed.n, sizeof(double), by_value);
+    out.max = max_nodes;
+    rc = add(&out, 0.0);
+    for (int j = 1; j < fixed.n && rc > 0; j++) {
+        double a = fixed.s[j - 1], e = fixed.s[j];
+        if (!(e > a)) continue;
+        /* a segment keeps the fewest intervals its supports need */
+        int seg = mf_model_segment_at(m, 0.5 * (a + e));
+        double cap = fmin(h0, (m->prop[seg].s1 - m->prop[seg].s0) / (least > 0 ? least : 1));
+        rc = fill_gap(&out, a, e, size_at(p, h, nr, a, cap), size_at(p, h, nr, e, cap), cap);
+        if (rc > 0) rc = add(&out, e);
+    }
+done:
+    free(p);
+    free(fixed.s);
+    if (rc <= 0) {
+        free(out.s);
+        *count = out.over ? max_nodes + 1 : 0;
+        return NULL;
+    }
+    out.s[out.n - 1] = L;
+    *count = out.n;
+    return out.s;
+}
+
+/* The fewest node intervals a segment may have: its supports need as many nodes as the
+ * polynomial terms ask for (lrpim, rpim), an element needs one (fem). */
+int mf_model_min_intervals(const mf_model *m)
+{
+    if (m->disc.method == MF_METHOD_FEM) return 1;
+    int terms = m->disc.polynomial + 1, nmin = (terms + 1) / 2 + 1;
+    return (nmin < 3 ? 3 : nmin) - 1;
+}
