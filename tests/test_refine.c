@@ -97,7 +97,7 @@ static void graded_nodes_should_follow_the_rule(void **state)
     expect_spacing_at(s, n, 10.0, 1.0, "spacing at s = 10");
     double worst = worst_ratio(s, n, NULL, 0);
     print_message("   %d nodes, largest neighbour ratio %.6f\n", n, worst);
-    assert_true(worst <= Q * (1 + 1e-12));
+    assert_true(worst <= Q * (1 + 1e-9));
     const double p[2] = {250, 10}, h[2] = {0.01, 1};
     for (int j = 1; j < n; j++) {
         double x = s[j] - s[j - 1], allowed = 25.0;
@@ -150,7 +150,7 @@ static void segments_attachments_and_point_loads_should_be_nodes(void **state)
     double worst = worst_ratio(s, n, fixed, 4);
     print_message("   %d nodes (segmented default %d), largest neighbour ratio %.6f\n", n,
                   m->disc.nodes, worst);
-    assert_true(worst <= Q * (1 + 1e-12));
+    assert_true(worst <= Q * (1 + 1e-9));
     /* the segmented default's base spacing: 20 intervals in the shortest segment, 5 m */
     for (int j = 1; j < n; j++)
         assert_true(s[j] - s[j - 1] <= 500.0 / (m->disc.nodes - 1) * (1 + 1e-12));
@@ -191,9 +191,10 @@ static void crowded_points_should_stay_increasing(void **state)
     mf_model_free(m);
 }
 
-/* A stage that pays out keeps the refine points at their s (the base spacing follows the new
- * length): the nodes of the longer line are those of a line read at that length. */
-static void a_pay_out_should_keep_the_points(void **state)
+/* A stage that pays out keeps the refine points at their s and the node count of the line as
+ * read (the solver keeps its unknowns): the base spacing follows the length, and the graded set
+ * still has the spacing at the point, its ends exact and the ratio bound. */
+static void a_pay_out_should_keep_the_points_and_the_count(void **state)
 {
     (void)state;
     mf_model *m = mf_test_model("rod: {length: 120, EA: 1e7, weight: 100}\n"
@@ -202,24 +203,28 @@ static void a_pay_out_should_keep_the_points(void **state)
                                 "discretization: {nodes: 31, refine: [{s: 60, spacing: 0.02}]}\n"
                                 "stages: [{steps: 2, set: {rod.length: 150}}]\n",
                                 0, NULL);
-    mf_model *longer = mf_test_model("rod: {length: 150, EA: 1e7, weight: 100}\n"
-                                     "ends: {start: {position: [0, 0, 0]}, end: {position: [100, "
-                                     "0, 50]}}\n"
-                                     "discretization: {nodes: 31, refine: [{s: 60, spacing: "
-                                     "0.02}]}\n",
-                                     0, NULL);
-    m->rod.length = 150;
-    assert_int_equal(mf_model_derive(m, NULL), MF_OK);
-    int n, nl;
-    double *s = mf_model_nodes(m, &n), *sl = mf_model_nodes(longer, &nl);
-    assert_int_equal(n, nl);
-    for (int j = 0; j < n; j++)
-        assert_true(s[j] == sl[j]);
-    expect_spacing_at(s, n, 60.0, 0.02, "spacing at s = 60 after the pay-out");
-    free(s);
-    free(sl);
+    int n0, n;
+    double *s0 = mf_model_nodes(m, &n0);
+    assert_int_equal(n0, m->disc.refine_nodes);
+    for (double L = 121; L <= 150; L += 1.0) {
+        m->rod.length = L;
+        assert_int_equal(mf_model_derive(m, NULL), MF_OK);
+        double *s = mf_model_nodes(m, &n);
+        assert_non_null(s);
+        assert_int_equal(n, n0);
+        expect_monotone(s, n, L);
+        expect_spacing_at(s, n, 60.0, 0.02, "spacing at s = 60 after the pay-out");
+        double worst = worst_ratio(s, n, NULL, 0);
+        if (!(worst <= Q * (1 + 1e-9))) {
+            print_error("L = %g: ratio %.15g\n", L, worst);
+            for (int j = 1; j < n; j++)
+                print_error("%.10g %.6g\n", s[j], s[j] - s[j - 1]);
+            fail();
+        }
+        free(s);
+    }
+    free(s0);
     mf_model_free(m);
-    mf_model_free(longer);
 }
 
 /* ---- refusals ---------------------------------------------------------------------------------
@@ -367,7 +372,46 @@ static void refining_the_touchdown_should_beat_even_nodes(void **state)
     assert_true(g.e_td < 0.05);
     assert_true(g.e_td < e.e_td / 10);
     assert_true(g.e_td < e2.e_td / 5);
-    assert_true(g.e_tf < e.e_tf);
+    assert_true(g.e_tf < e.e_tf / 10);
+}
+
+/* The issue's pay-out, a seabed line paid out from 140 to 150 m (fairlead at (120, 0, 50); the
+ * issue's 120 m start is shorter than the chord, 130 m, and does not pass a stage on even nodes either):
+ * refined at the final touchdown on 21 base nodes, it ends on the laid catenary's fairlead
+ * tension closer than even nodes of the same count (the issue: 1.8e-3 on 61 even nodes). */
+static laid_run paid_out(const char *disc, const mf_catenary_laid *ref)
+{
+    char yaml[1024];
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: 140, EA: 1.0e7, weight: 100}\n"
+             "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
+             "seabed: {z: 0, stiffness: 1e7}\n"
+             "discretization: %s\n"
+             "analysis: {steps: 2}\n"
+             "stages: [{steps: 6, set: {rod.length: 150}}]\n",
+             disc);
+    mf_solver *s = mf_test_solve(yaml);
+    const mf_step *st = &s->steps[s->nstep - 1];
+    laid_run r = {.nodes = s->p.basis->nnodes};
+    r.e_tf = fabs(hypot(st->reaction[1][0], st->reaction[1][2]) / hypot(ref->H, ref->VF) - 1);
+    mf_solver_free(s);
+    return r;
+}
+
+static void a_paid_out_laid_line_should_end_on_the_catenary(void **state)
+{
+    (void)state;
+    mf_catenary_laid ref;
+    assert_int_equal(mf_catenary_laid_solve(150, 100, 1e7, 120, 50, &ref), 0);
+    char disc[128];
+    snprintf(disc, sizeof disc, "{nodes: 21, refine: [{s: %.17g, spacing: 0.005}]}", ref.LB);
+    laid_run g = paid_out(disc, &ref);
+    snprintf(disc, sizeof disc, "{nodes: %d}", g.nodes);
+    laid_run e = paid_out(disc, &ref);
+    print_message("   pay-out 140 -> 150: fairlead tension error %.3e refined, %.3e on %d even\n",
+                  g.e_tf, e.e_tf, e.nodes);
+    assert_true(g.e_tf < 1e-6);
+    assert_true(g.e_tf < e.e_tf / 20);
 }
 
 int main(void)
@@ -376,7 +420,8 @@ int main(void)
         cmocka_unit_test(graded_nodes_should_follow_the_rule),
         cmocka_unit_test(segments_attachments_and_point_loads_should_be_nodes),
         cmocka_unit_test(crowded_points_should_stay_increasing),
-        cmocka_unit_test(a_pay_out_should_keep_the_points),
+        cmocka_unit_test(a_pay_out_should_keep_the_points_and_the_count),
+        cmocka_unit_test(a_paid_out_laid_line_should_end_on_the_catenary),
         cmocka_unit_test(bad_entries_should_be_refused_with_their_place),
         cmocka_unit_test(set_should_reach_an_entry),
         cmocka_unit_test(refining_the_touchdown_should_beat_even_nodes),

@@ -154,6 +154,8 @@ typedef struct {
     int nodes_given;   /* nodes or positions given (else a segmented line's default applies) */
     mf_refine *refine; /* [nrefine]: hand grading around points of s, or NULL */
     int nrefine;
+    int refine_nodes; /* the graded count of the line as read (mf_model_derive), which a stage
+                         that changes the length keeps; 0: not yet known */
 } mf_discretization;
 
 typedef struct {
@@ -332,7 +334,9 @@ double *mf_model_numeric(mf_model *m, const char *path, int *count);
  * graded geometrically to each entry's spacing at its s (clipped to [0, L]); the ends, the joints,
  * the attachments, the point loads and the refine points are nodes. Each segment gets at least
  * least_intervals intervals. max_nodes > 0: stops and returns NULL with *count = max_nodes + 1
- * once the count would pass it; otherwise NULL only when out of memory. */
+ * once the count would pass it; otherwise NULL only when out of memory. With disc.refine_nodes
+ * set, the count is that one where the grading can meet it (a longer base spacing, or more
+ * intervals in the gaps of the longest ones). */
 double *mf_model_refined_nodes(const mf_model *m, int least_intervals, int max_nodes, int *count);
 /* The fewest node intervals a segment may have (lrpim, rpim: enough for its supports; fem 1). */
 int mf_model_min_intervals(const mf_model *m);

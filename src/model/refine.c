@@ -54,33 +54,90 @@ static double gap_sum(int n, double ta, double tb, double cap)
     return sum;
 }
 
-/* Fills (a, b) with the fewest intervals y_k whose sum reaches b - a, scaled down to fit exactly:
- * neighbouring intervals within the gap differ by the ratio at most. */
-static int fill_gap(node_list *b, double a, double e, double ta, double tb, double cap)
+/* The fewest intervals y_k whose sum reaches D. */
+static int gap_count(double D, double ta, double tb, double cap)
 {
-    double D = e - a, q = MF_REFINE_RATIO;
-    ta = fmin(ta, cap);
-    tb = fmin(tb, cap);
+    double q = MF_REFINE_RATIO;
     /* a first guess: the growth from each end to the cap, then the cap's plateau */
     double ka = log(cap / ta) / log(q), kb = log(cap / tb) / log(q);
     double da = (cap - ta) / (q - 1.0), db = (cap - tb) / (q - 1.0);
     double guess = D - da - db > 0 ? ka + kb + (D - da - db) / cap : D / cap;
     int n = (int)fmax(1.0, fmin(floor(guess) - 2.0, 2.0 * (double)MF_MAX_NODES));
-    if (b->max > 0 && b->n + n > b->max + 1) {
-        b->over = 1;
-        return 0;
-    }
-    /* (a rounding of b - a does not add an interval) */
+    /* (a rounding of the gap's length does not add an interval) */
     double want = D * (1.0 - 1e-12);
-    while (gap_sum(n, ta, tb, cap) < want)
+    while (gap_sum(n, ta, tb, cap) < want && n < 2 * MF_MAX_NODES)
         n++;
     while (n > 1 && gap_sum(n - 1, ta, tb, cap) >= want)
         n--;
-    double scale = D / gap_sum(n, ta, tb, cap), x = a, left = ta, right = tb * pow(q, n - 1);
+    return n;
+}
+
+/* Fills (a, e) with n intervals y_k scaled to fit exactly: a uniform scale, so neighbouring
+ * intervals within the gap still differ by the ratio at most. */
+static int fill_gap(node_list *b, double a, double e, double ta, double tb, double cap, int n)
+{
+    double q = MF_REFINE_RATIO, x = a, left = ta, right = tb * pow(q, n - 1);
+    double scale = (e - a) / gap_sum(n, ta, tb, cap);
     for (int k = 0; k + 1 < n; k++, left *= q, right /= q) {
         x += scale * fmin(fmin(left, right), cap);
         int rc = add(b, x);
         if (rc <= 0) return rc;
+    }
+    return 1;
+}
+
+typedef struct {
+    double a, e, ta, tb, cap;
+    int n;
+} gap;
+
+/* The gaps between the sorted fixed nodes with their targets at base spacing h0 and their
+ * fewest intervals; the total, or -1 once it passes max (> 0). */
+static long plan(const mf_model *m, const double *fixed, int nfixed, const double *p,
+                 const double *h, int nr, double h0, int least, int max, gap *g, int *ngap)
+{
+    long total = 0;
+    int k = 0;
+    for (int j = 1; j < nfixed; j++) {
+        double a = fixed[j - 1], e = fixed[j];
+        if (!(e > a)) continue;
+        /* a segment keeps the fewest intervals its supports need */
+        int seg = mf_model_segment_at(m, 0.5 * (a + e));
+        double cap = fmin(h0, (m->prop[seg].s1 - m->prop[seg].s0) / (least > 0 ? least : 1));
+        gap *x = &g[k++];
+        x->a = a;
+        x->e = e;
+        x->cap = cap;
+        x->ta = fmin(size_at(p, h, nr, a, cap), cap);
+        x->tb = fmin(size_at(p, h, nr, e, cap), cap);
+        /* beyond the most nodes a model may have: not worth counting further */
+        if (max > 0 && (e - a) / cap > (double)max) return -1;
+        x->n = gap_count(e - a, x->ta, x->tb, cap);
+        total += x->n;
+        if (max > 0 && total + 1 > max) return -1;
+    }
+    *ngap = k;
+    return total;
+}
+
+/* A stage that changes the length keeps the node count of the line as read (the solver keeps its
+ * unknowns): the base spacing grows until the fewest intervals are not more than that, then the
+ * gaps of the longest intervals get one more each. 0 when the count cannot be met. */
+static int meet_count(const mf_model *m, const double *fixed, int nfixed, const double *p,
+                      const double *h, int nr, double h0, int least, gap *g, int *ngap,
+                      long target)
+{
+    long total = plan(m, fixed, nfixed, p, h, nr, h0, least, 0, g, ngap);
+    for (double f = 1.0; total > target && f < 1e6;) {
+        f *= 1.05;
+        total = plan(m, fixed, nfixed, p, h, nr, h0 * f, least, 0, g, ngap);
+    }
+    if (total > target) return 0;
+    for (; total < target; total++) {
+        int best = 0;
+        for (int k = 1; k < *ngap; k++)
+            if ((g[k].e - g[k].a) / g[k].n > (g[best].e - g[best].a) / g[best].n) best = k;
+        g[best].n++;
     }
     return 1;
 }
@@ -91,10 +148,18 @@ double *mf_model_refined_nodes(const mf_model *m, int least, int max_nodes, int 
     double L = m->rod.length, h0 = L / (double)(d->nodes > 1 ? d->nodes - 1 : 1);
     int nr = d->nrefine;
     node_list fixed = {0}, out = {0};
+    gap *g = NULL;
+    *count = 0;
+    /* before the rules have looked at them (mf_model_derive): nothing to grade */
+    for (int i = 0; i < nr; i++)
+        if (!isfinite(d->refine[i].s) || !(d->refine[i].spacing > 0) ||
+            !(d->refine[i].spacing < INFINITY))
+            return NULL;
+    if (!(h0 > 0 && h0 < INFINITY)) return NULL;
     double *p = malloc(sizeof(double) * (size_t)(2 * nr + 1));
     double *h = p ? p + nr : NULL;
     if (!p) return NULL;
-    int rc = 1;
+    int rc = 1, ngap = 0;
     /* the nodes the line must have: its ends, joints, attachments and point loads */
     add(&fixed, 0.0);
     add(&fixed, L);
@@ -122,28 +187,33 @@ double *mf_model_refined_nodes(const mf_model *m, int least, int max_nodes, int 
         for (int side = -1; side <= 1 && rc > 0; side += 2) {
             int clear = 1;
             for (int j = 0; j < nbase; j++) {
-                double gap = side * (fixed.s[j] - p[i]);
-                if (gap > 0 && gap < 2.0 * h[i] * (1.0 - 1e-9)) clear = 0;
+                double apart = side * (fixed.s[j] - p[i]);
+                if (apart > 0 && apart < 2.0 * h[i] * (1.0 - 1e-9)) clear = 0;
             }
             double at = p[i] + side * h[i];
             if (clear && at > 0 && at < L) rc = add(&fixed, at);
         }
     }
+    if (rc > 0 && !(g = malloc(sizeof *g * (size_t)fixed.n))) rc = -1;
     if (rc < 0) goto done;
     qsort(fixed.s, (size_t)fixed.n, sizeof(double), by_value);
+    long total = plan(m, fixed.s, fixed.n, p, h, nr, h0, least, max_nodes, g, &ngap);
+    if (total < 0) {
+        out.over = 1;
+        rc = 0;
+        goto done;
+    }
+    if (d->refine_nodes > 1 && total + 1 != d->refine_nodes)
+        meet_count(m, fixed.s, fixed.n, p, h, nr, h0, least, g, &ngap, d->refine_nodes - 1);
     out.max = max_nodes;
     rc = add(&out, 0.0);
-    for (int j = 1; j < fixed.n && rc > 0; j++) {
-        double a = fixed.s[j - 1], e = fixed.s[j];
-        if (!(e > a)) continue;
-        /* a segment keeps the fewest intervals its supports need */
-        int seg = mf_model_segment_at(m, 0.5 * (a + e));
-        double cap = fmin(h0, (m->prop[seg].s1 - m->prop[seg].s0) / (least > 0 ? least : 1));
-        rc = fill_gap(&out, a, e, size_at(p, h, nr, a, cap), size_at(p, h, nr, e, cap), cap);
-        if (rc > 0) rc = add(&out, e);
+    for (int k = 0; k < ngap && rc > 0; k++) {
+        rc = fill_gap(&out, g[k].a, g[k].e, g[k].ta, g[k].tb, g[k].cap, g[k].n);
+        if (rc > 0) rc = add(&out, g[k].e);
     }
 done:
     free(p);
+    free(g);
     free(fixed.s);
     if (rc <= 0) {
         free(out.s);

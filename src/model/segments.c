@@ -82,7 +82,16 @@ int mf_model_derive(mf_model *m, mf_error *err)
     }
     if (m->start.attach_kind == MF_ATTACH_HELD) m->start.attach_index = -1;
     if (m->end.attach_kind == MF_ATTACH_HELD) m->end.attach_index = -1;
-    return m->nline > 0 ? mf_system_derive(m, err) : MF_OK;
+    if (m->nline > 0) return mf_system_derive(m, err);
+    /* once, at the length as read: the node count a stage that changes the length keeps */
+    if (m->disc.nrefine > 0 && m->disc.refine_nodes == 0 && !m->disc.positions &&
+        m->rod.length > 0 && m->disc.nodes >= 2) {
+        int n = 0;
+        double *s = mf_model_refined_nodes(m, mf_model_min_intervals(m), MF_MAX_NODES, &n);
+        if (s) m->disc.refine_nodes = n;
+        free(s);
+    }
+    return MF_OK;
 }
 
 int mf_model_segment_at(const mf_model *m, double s)
