@@ -15,5 +15,7 @@ ends:
 point_loads:
   - {s: 40, mass: 5000, volume: 0.6}
 seabed: {z: -150}
+discretization:
+  refine: [{s: 40, spacing: 0.5}]
 stages:
   - {steps: 2, set: {ends.end.position: [310, 0, 0]}}

@@ -13,5 +13,7 @@ lines:
     ends:
       start: {body: "0", offset: [-20, 0, -10]}
       end: {point: "0"}
+    discretization:
+      refine: [{s: 40, spacing: 0.5}]
 stages:
   - {steps: 2, set: {points.0.position: [-310, 0, -150]}}
