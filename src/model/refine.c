@@ -49,8 +49,11 @@ static double size_at(const double *p, const double *h, int n, double s, double 
 static double gap_sum(int n, double ta, double tb, double cap)
 {
     double sum = 0.0, q = MF_REFINE_RATIO, left = ta, right = tb * pow(q, n - 1);
-    for (int k = 0; k < n; k++, left *= q, right /= q)
+    for (int k = 0; k < n; k++) {
         sum += fmin(fmin(left, right), cap);
+        left *= q;
+        right /= q;
+    }
     return sum;
 }
 
@@ -78,8 +81,10 @@ static int fill_gap(node_list *b, double a, double e, double ta, double tb, doub
 {
     double q = MF_REFINE_RATIO, x = a, left = ta, right = tb * pow(q, n - 1);
     double scale = (e - a) / gap_sum(n, ta, tb, cap);
-    for (int k = 0; k + 1 < n; k++, left *= q, right /= q) {
+    for (int k = 0; k + 1 < n; k++) {
         x += scale * fmin(fmin(left, right), cap);
+        left *= q;
+        right /= q;
         int rc = add(b, x);
         if (rc <= 0) return rc;
     }
@@ -128,7 +133,8 @@ static int meet_count(const mf_model *m, const double *fixed, int nfixed, const 
                       long target)
 {
     long total = plan(m, fixed, nfixed, p, h, nr, h0, least, 0, g, ngap);
-    for (double f = 1.0; total > target && f < 1e6;) {
+    double f = 1.0;
+    for (int tries = 0; total > target && tries < 300; tries++) { /* 1.05^300: 2e6 */
         f *= 1.05;
         total = plan(m, fixed, nfixed, p, h, nr, h0 * f, least, 0, g, ngap);
     }
