@@ -15,7 +15,8 @@ const char mf_history_header[] =
     "step,stage,stage_step,load_factor,stage_parameter,iterations,residual,stable,"
     "start_reaction_x,start_reaction_y,start_reaction_z,end_reaction_x,end_reaction_y,"
     "end_reaction_z,start_tension,start_angle,end_tension,end_angle,layback,touchdown_s,"
-    "anchor_uplift,max_tension,max_tension_s,min_bend_radius,min_bend_radius_s";
+    "anchor_uplift,max_tension,max_tension_s,min_bend_radius,min_bend_radius_s,"
+    "error_position,error_tension,error_reactions";
 
 static const double PI = 3.14159265358979323846;
 
@@ -85,7 +86,7 @@ static step_extremes extremes(const mf_step *st)
 enum {
     H_STEP, H_STAGE, H_STAGE_STEP, H_LOAD_FACTOR, H_STAGE_PARAMETER, H_ITERATIONS, H_RESIDUAL,
     H_STABLE, H_REACTIONS, H_START_TENSION = H_REACTIONS + 6, H_START_ANGLE, H_END_TENSION,
-    H_END_ANGLE, H_LAYBACK, H_TOUCHDOWN, H_UPLIFT, H_TMAX, H_TMAX_S, H_RMIN, H_RMIN_S, H_COUNT
+    H_END_ANGLE, H_LAYBACK, H_TOUCHDOWN, H_UPLIFT, H_TMAX, H_TMAX_S, H_RMIN, H_RMIN_S, H_ERROR, H_COUNT = H_ERROR + 3
 };
 typedef struct {
     double v[H_COUNT];
@@ -140,6 +141,8 @@ static void history_row_of(const mf_solver *s, const mf_run_view *run, int k, hi
         put(r, H_RMIN, x.rmin);
         put(r, H_RMIN_S, x.rmin_s);
     }
+    for (int q = 0; q < 3; q++) /* empty: no honest estimate (solver/estimate.h) */
+        if (isfinite(st->error_estimate[q])) put(r, H_ERROR + q, st->error_estimate[q]);
 }
 
 static void value(FILE *f, const history_row *r, int c)

@@ -96,6 +96,21 @@ static void json_fields(FILE *f, const mf_fields *fd, const mf_solver *s)
     fputc('}', f);
 }
 
+/* "error_estimate": {"position": ..., "tension": ..., "reactions": ...}, null where NAN. */
+static void json_estimate(FILE *f, const double e[3])
+{
+    static const char *const name[3] = {"position", "tension", "reactions"};
+    fputs("\"error_estimate\": {", f);
+    for (int q = 0; q < 3; q++) {
+        fprintf(f, "%s\"%s\": ", q ? ", " : "", name[q]);
+        if (isfinite(e[q]))
+            mf_result_json_number(f, e[q]);
+        else
+            fputs("null", f);
+    }
+    fputc('}', f);
+}
+
 void mf_result_summary(const mf_solver *s, mf_summary *sum)
 {
     sum->max_tension = -INFINITY;
@@ -108,9 +123,15 @@ void mf_result_summary(const mf_solver *s, mf_summary *sum)
     sum->first_unstable = -1;
     mf_run_view run;
     mf_record_view(s, &run);
+    for (int q = 0; q < 3; q++)
+        sum->error_estimate[q] = 0.0;
     for (int k = 0; k < run.nstep; k++) {
         const mf_step *st = mf_record_at(s, k);
         if (st->stable == 0 && sum->unstable_steps++ == 0) sum->first_unstable = k;
+        for (int q = 0; q < 3; q++) /* NAN, once met, stays: fmax would drop it */
+            sum->error_estimate[q] = isnan(sum->error_estimate[q]) || isnan(st->error_estimate[q])
+                                         ? NAN
+                                         : fmax(sum->error_estimate[q], st->error_estimate[q]);
         /* Samples are denser than nodes when given; use both. */
         const mf_fields *sets[2] = {&st->nodes, &st->samples};
         for (int g = 0; g < 2; g++) {
@@ -171,6 +192,8 @@ void mf_result_write_steps(const mf_solver *s, FILE *f)
             fprintf(f, ", \"negative_eigenvalues\": %d", st->negative);
         else
             fputs(", \"negative_eigenvalues\": null", f);
+        fputs(", ", f);
+        json_estimate(f, st->error_estimate);
         if (st->critical.kind != MF_CRITICAL_NONE) {
             fprintf(f, ",\n   \"critical\": {\"kind\": \"%s\", \"stage_parameter\": ",
                     st->critical.kind == MF_CRITICAL_BIFURCATION ? "bifurcation" : "limit_point");
@@ -262,6 +285,8 @@ int mf_result_write_json(const mf_solver *s, FILE *f)
             fputs(", \"min_bend_radius\": null", f);
         }
         fprintf(f, ", \"unstable_steps\": %d, ", sum.unstable_steps);
+        json_estimate(f, sum.error_estimate);
+        fputs(", ", f);
         mf_result_json_segments(f, s);
         fputc('}', f);
     }

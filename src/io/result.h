@@ -35,6 +35,8 @@ typedef struct {
     int min_bend_radius_step;
     int unstable_steps; /* recorded steps whose equilibrium is unstable */
     int first_unstable; /* index of the first of them, -1 when none */
+    double error_estimate[3]; /* the largest of the steps' (position, tension, reactions); NAN
+                                 when a step has none */
 } mf_summary;
 
 void mf_result_summary(const mf_solver *s, mf_summary *sum);

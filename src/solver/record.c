@@ -3,6 +3,7 @@
  * at the nodes and the samples (mf_solver_fields, docs/formulation.md §2.1). */
 #include "solver/record.h"
 #include "solver/newton.h"
+#include "solver/estimate.h"
 #include "physics/hessian.h"
 #include "physics/fields.h"
 #include "physics/law.h"
@@ -360,6 +361,12 @@ static int fields_of(const mf_problem *p, const double *U, double lf, const doub
     return rc;
 }
 
+int mf_record_fields(const mf_problem *p, const double *U, double lf, const double (*reaction)[3],
+                     int n, const double *at, mf_fields *f)
+{
+    return fields_of(p, U, lf, reaction, n, at, f);
+}
+
 int mf_solver_fields(mf_solver *s, int n, const double *at, mf_fields *f)
 {
     /* The reactions of the state: a recorded step's when s->U is one (the last), else those of
@@ -426,6 +433,8 @@ int mf_record_add(mf_solver *s, int stage, int step, double lf, double tau, int 
     st->negative = -1;
     st->nnodes = s->p.basis->nnodes;
     st->nsamples = s->m->output.samples >= 2 ? s->m->output.samples : 0;
+    for (int q = 0; q < 3; q++)
+        st->error_estimate[q] = NAN;
     st->pending = MF_RECORD_ALL;
     s->nstep++;
     return MF_OK;
@@ -435,6 +444,7 @@ int mf_record_add(mf_solver *s, int stage, int step, double lf, double tau, int 
 static int complete_step(mf_solver *s, mf_step *st, unsigned what)
 {
     what &= st->pending;
+    if (what & MF_RECORD_ESTIMATE) what |= st->pending & MF_RECORD_NODES; /* it reads them */
     if (what & MF_RECORD_STABILITY) {
         mf_stability stab;
         int rc = mf_stability_check(&s->p, st->U, &stab);
@@ -460,6 +470,10 @@ static int complete_step(mf_solver *s, mf_step *st, unsigned what)
         if (at) rc = fields_of(&s->p, st->U, st->load_factor, reaction, ns, at, &st->samples);
         free(at);
         if (rc == MF_OK) st->pending &= ~MF_RECORD_SAMPLES;
+    }
+    if (rc == MF_OK && (what & MF_RECORD_ESTIMATE)) {
+        rc = mf_estimate_step(s, st, st->error_estimate);
+        if (rc == MF_OK) st->pending &= ~MF_RECORD_ESTIMATE;
     }
     return rc;
 }

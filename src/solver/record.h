@@ -36,7 +36,13 @@ int mf_record_add(mf_solver *s, int stage, int step, double lf, double tau, int 
 int mf_record_complete(mf_solver *s);
 
 /* The parts of a step left to be computed (mf_step.pending). */
-enum { MF_RECORD_STABILITY = 1u, MF_RECORD_NODES = 2u, MF_RECORD_SAMPLES = 4u, MF_RECORD_ALL = 7u };
+enum {
+    MF_RECORD_STABILITY = 1u,
+    MF_RECORD_NODES = 2u,
+    MF_RECORD_SAMPLES = 4u,
+    MF_RECORD_ESTIMATE = 8u, /* error_estimate (solver/estimate.h; needs the nodes) */
+    MF_RECORD_ALL = 15u
+};
 
 /* The same for step k's parts `what` only (a caller that reads its nodes need not pay for its
  * samples): on the problem in force, like every pending step. */
@@ -55,6 +61,11 @@ void mf_record_set_stability(mf_solver *s, int k, const mf_stability *st);
  * problem in force: by a sufficient condition when the rod is in tension everywhere (the lowest
  * eigenvalue is then left to be computed when read), else by the full check. */
 int mf_record_stable(mf_solver *s, int k);
+
+/* The fields of state U of problem p at at[0..n-1] as a step reports them (the tension
+ * recovered at load factor lf with the supports' reactions, model axes). MF_OK or an error. */
+int mf_record_fields(const mf_problem *p, const double *U, double lf, const double (*reaction)[3],
+                     int n, const double *at, mf_fields *f);
 
 /* Forgets the steps, keeping their memory for the next run (mf_solver_reset). */
 void mf_record_clear(mf_solver *s);

@@ -45,6 +45,8 @@ typedef struct {
     int negative;  /* the count of its negative eigenvalues; -1 when not known */
     mf_critical critical; /* the last critical point passed in the step (kind NONE: none) */
     mf_fields nodes, samples;
+    double error_estimate[3]; /* estimated relative errors of the position, tension and
+                                 reactions (solver/estimate.h); NAN: no honest estimate */
     int nnodes, nsamples; /* their n, known before they are computed */
     /* The record's own (record.c): the converged state, and whether the stability check and
      * the fields above are still to be computed from it (they are, at the latest, before the

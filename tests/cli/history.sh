@@ -7,7 +7,7 @@
 source "$(dirname "$0")/lib.sh"
 
 PY=/usr/bin/python3
-HEADER='step,stage,stage_step,load_factor,stage_parameter,iterations,residual,stable,start_reaction_x,start_reaction_y,start_reaction_z,end_reaction_x,end_reaction_y,end_reaction_z,start_tension,start_angle,end_tension,end_angle,layback,touchdown_s,anchor_uplift,max_tension,max_tension_s,min_bend_radius,min_bend_radius_s'
+HEADER='step,stage,stage_step,load_factor,stage_parameter,iterations,residual,stable,start_reaction_x,start_reaction_y,start_reaction_z,end_reaction_x,end_reaction_y,end_reaction_z,start_tension,start_angle,end_tension,end_angle,layback,touchdown_s,anchor_uplift,max_tension,max_tension_s,min_bend_radius,min_bend_radius_s,error_position,error_tension,error_reactions'
 
 # check DIR PYTHON-ASSERTIONS: rows = the CSV's rows as dicts of floats (None when empty),
 # doc = result.json.

@@ -1,0 +1,263 @@
+/* The error estimate of a recorded step (estimate.h, docs/accuracy.md "Error estimate"): the
+ * step's model solved again on every other node (joints and attachments kept) and on every other
+ * node of that, each by Newton from the step's own solution, and Richardson's extrapolation with
+ * the order the three solutions show. */
+#include "solver/estimate.h"
+#include "solver/newton.h"
+#include "solver/record.h"
+#include "physics/fields.h"
+#include "basis/pim.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Relative differences below FLOOR_TOL times Newton's tolerance (analysis.tolerance, on the
+ * scaled residual) are what the fine and coarse solutions' convergence leaves, not
+ * discretization error: no order can be read there (and never below FLOOR_MIN, rounding). */
+#define FLOOR_TOL 10.0
+#define FLOOR_MIN 1e-13
+/* The fewest nodes a coarse level may have: below it the coarse solution is not a
+ * discretization of the same problem in any useful sense. */
+#define MIN_NODES 4
+/* The observed order is bounded to the range the methods show on smooth solutions
+ * (docs/methods.md: 2 to 7); outside it the three solutions are not in the asymptotic range. */
+#define P_MIN 1.0
+#define P_MAX 7.0
+
+static int is_kept(const mf_model *m, double s)
+{
+    for (int k = 1; k < m->nprop; k++)
+        if (m->prop[k].s0 == s) return 1;
+    for (int a = 0; a < m->nattach; a++)
+        if (m->attach[a].s == s) return 1;
+    return 0;
+}
+
+/* Every other one of the n points s (the ends, joints and attachments always), their indices
+ * into idx; their count, or 0 when fewer than MIN_NODES. */
+static int coarsen(const mf_model *m, int n, const double *s, int *idx)
+{
+    int nc = 0;
+    for (int i = 0, last = -2; i < n; i++) {
+        if (i == 0 || i == n - 1 || is_kept(m, s[i]) || i - last >= 2) {
+            /* A kept node right after the last taken one would leave an interval of one fine
+             * spacing next to one of two: take it, and restart the alternation from it. */
+            idx[nc++] = i;
+            last = i;
+        }
+    }
+    return nc >= MIN_NODES && nc < n ? nc : 0;
+}
+
+/* A coarse solution: its problem, state and workspace, its fields at its nodes and its
+ * reactions (model axes). */
+typedef struct {
+    mf_model *m;
+    mf_solver c;
+    int ok;
+    mf_fields f, finer; /* its fields at its nodes, and the finer level's there */
+    double reaction[MF_MAX_SUPPORTS][3];
+} level;
+
+static void level_free(level *l)
+{
+    mf_fields_free(&l->f);
+    mf_fields_free(&l->finer);
+    if (l->c.nw) mf_newton_free(l->c.nw);
+    free(l->c.U);
+    if (l->m) mf_problem_free(&l->c.p);
+    mf_model_free(l->m);
+    memset(l, 0, sizeof *l);
+}
+
+/* Solves s's model on the nodes at[0..nc-1] at step st's load factor, its held components where
+ * the step's solution (state Ufine of problem pf) holds them, warm-started from that solution.
+ * l->ok = 1 when it converged. MF_OK or MF_ENOMEM. */
+static int solve_level(mf_solver *s, const mf_step *st, const mf_problem *pf, const double *Ufine,
+                       const double (*Rfine)[3], int nc, const double *at, level *l)
+{
+    memset(l, 0, sizeof *l);
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    l->m = mf_model_copy(s->m);
+    double *pos = at ? malloc(sizeof(double) * (size_t)nc) : NULL;
+    if (!l->m || (at && !pos)) {
+        free(pos);
+        mf_model_free(l->m);
+        l->m = NULL;
+        return MF_ENOMEM;
+    }
+    if (at) memcpy(pos, at, sizeof(double) * (size_t)nc);
+    free(l->m->disc.positions);
+    l->m->disc.positions = pos; /* NULL: the model's own spacing (even, or even per segment) */
+    l->m->disc.nodes = nc;
+    l->m->disc.nodes_given = 1;
+    mf_problem *p = &l->c.p;
+    if (mf_problem_init_dim(p, l->m, pf->d, &err) != MF_OK) {
+        mf_model_free(l->m);
+        l->m = NULL;
+        return MF_OK; /* not ok: no estimate */
+    }
+    memcpy(p->origin, pf->origin, sizeof p->origin);
+    if (mf_problem_refresh(p, &err) != MF_OK || p->basis->nnodes != nc) return MF_OK;
+    /* The penalty as the step was solved with (a stiffness continuation may be under way). */
+    p->seabed_k = pf->seabed_k;
+    p->seabed_band = pf->seabed_band;
+    p->zb = pf->zb;
+    l->c.m = l->m;
+    l->c.nstep = 1; /* a warm start: the first step's extra iterations do not apply */
+    l->c.U = malloc(sizeof(double) * (size_t)(p->lay.ndof > 0 ? p->lay.ndof : 1));
+    l->c.nw = mf_newton_alloc(p);
+    mf_eval *e = malloc(sizeof *e);
+    if (!l->c.U || !l->c.nw || !e) {
+        free(e);
+        return MF_ENOMEM;
+    }
+    const mf_basis *nb = p->basis;
+    for (int j = 0; j < nb->nnodes; j++) {
+        mf_field f;
+        mf_eval_inside(pf->basis, nb->node_s[j], e);
+        mf_field_at(pf, e, Ufine, &f);
+        for (int c = 0; c < p->d; c++) {
+            l->c.U[p->lay.vec_dof[2 * j] + c] = f.r[0][c];
+            l->c.U[p->lay.vec_dof[2 * j + 1] + c] = f.r[1][c];
+        }
+    }
+    for (int v = 2 * nb->nnodes + 1; v < nb->nvec; v += 2)
+        for (int c = 0; c < p->d; c++)
+            l->c.U[p->lay.vec_dof[v] + c] = l->c.U[p->lay.vec_dof[2 * nb->vec_block[v] + 1] + c];
+    for (int k = 0; k < nb->nscal; k++) {
+        mf_field f;
+        mf_eval_inside(pf->basis, nb->scal_s[k], e);
+        mf_field_at(pf, e, Ufine, &f);
+        l->c.U[p->lay.scal_dof[k]] = f.lambda;
+    }
+    free(e);
+    /* The held components where the step held them: its solution's positions at its supports
+     * (a static stage moves them with its parameter; the problem in force holds the last). */
+    for (int k = 0; k < p->nsupport && k < pf->nsupport; k++)
+        for (int c = 0; c < p->d; c++)
+            if (p->end[k].fixed & (1u << c))
+                p->end[k].target[c] = Ufine[pf->lay.vec_dof[2 * pf->end[k].node] + c];
+    int it = 0;
+    double res = 0.0;
+    char why[256];
+    l->c.failure.kind = "";
+    int rc = mf_solver_newton(&l->c, st->load_factor, &it, &res, why, sizeof why);
+    if (rc != MF_OK) return MF_OK;
+    for (int k = 0; k < p->nsupport; k++)
+        for (int c = 0; c < p->d; c++)
+            l->reaction[k][p->axis[c]] = l->c.nw->reaction[k][c];
+    rc = mf_record_fields(p, l->c.U, st->load_factor, (const double(*)[3])l->reaction, nc,
+                          nb->node_s, &l->f);
+    /* The finer solution at the same points. */
+    if (rc == MF_OK)
+        rc = mf_record_fields(pf, Ufine, st->load_factor, Rfine, nc, nb->node_s, &l->finer);
+    if (rc == MF_ENOMEM) return rc;
+    l->ok = rc == MF_OK;
+    return MF_OK;
+}
+
+/* The differences between fields a and b at the same points, and between their reactions:
+ * position over L, tension over tscale, reactions over rscale. */
+static void differences(const mf_fields *a, const mf_fields *b, const double (*ra)[3],
+                        const double (*rb)[3], int nsup, double L, double tscale, double rscale,
+                        double d[3])
+{
+    double dp = 0.0, dt = 0.0, dr = 0.0;
+    for (int i = 0; i < a->n && i < b->n; i++) {
+        double dx = a->x[i] - b->x[i], dy = a->y[i] - b->y[i], dz = a->z[i] - b->z[i];
+        dp = fmax(dp, sqrt(dx * dx + dy * dy + dz * dz));
+        dt = fmax(dt, fabs(a->tension[i] - b->tension[i]));
+    }
+    for (int e = 0; e < nsup; e++)
+        for (int c = 0; c < 3; c++)
+            dr = fmax(dr, fabs(ra[e][c] - rb[e][c]));
+    d[0] = L > 0 ? dp / L : NAN;
+    d[1] = tscale > 0 ? dt / tscale : NAN;
+    d[2] = rscale > 0 ? dr / rscale : NAN;
+}
+
+/* Richardson's estimate of the fine error from d1 = |u_h - u_H1| and d2 = |u_H1 - u_H2|, with
+ * e(h) = C h^p and the spacings' ratios H1 = r1 h, H2 = r2 H1 (the node counts'): p where
+ * (r1^p r2^p - r1^p) / (r1^p - 1) = d2 / d1 (bisection: the left side grows with p), bounded to
+ * [P_MIN, P_MAX], then d1 / (r1^p - 1). Without a second difference, or where d2 <= d1 shows
+ * no convergence between the coarse levels, the order P_MIN (the most cautious). NAN below
+ * the floor. */
+static double richardson(double d1, double d2, double r1, double r2, double floor)
+{
+    if (!isfinite(d1) || d1 <= floor) return NAN;
+    double p = P_MIN;
+    if (isfinite(d2) && d2 > d1) {
+        double lo = P_MIN, hi = P_MAX, want = d2 / d1;
+        for (int it = 0; it < 60; it++) {
+            double mid = 0.5 * (lo + hi), a = pow(r1, mid);
+            if ((a * pow(r2, mid) - a) / (a - 1.0) < want)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        p = 0.5 * (lo + hi);
+    }
+    return d1 / (pow(r1, p) - 1.0);
+}
+
+/* The node set of the level below one of n nodes at s: every other node; given positions
+ * keep the ends, joints and attachments (coarsen), the model's own spacing is asked for
+ * n / 2 + 1 nodes (*at = NULL). Its count, 0 when too few. Caller frees *at. */
+static int next_level(const mf_model *m, int n, const double *s, double **at)
+{
+    *at = NULL;
+    int *idx = malloc(sizeof(int) * (size_t)n);
+    int nc = idx ? coarsen(m, n, s, idx) : 0;
+    *at = nc > 0 ? malloc(sizeof(double) * (size_t)nc) : NULL;
+    for (int k = 0; *at && k < nc; k++)
+        (*at)[k] = s[idx[k]];
+    free(idx);
+    return *at ? nc : idx ? 0 : -1;
+}
+
+int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
+{
+    est[0] = est[1] = est[2] = NAN;
+    const mf_problem *pf = &s->p;
+    int n = pf->basis->nnodes;
+    /* Friction's force depends on a slip reference held at the fine quadrature points only. */
+    if ((pf->m->seabed.present && pf->friction > 0.0) || st->nodes.n != n || !st->U) return MF_OK;
+    const double(*R)[3] = (const double(*)[3])st->reaction;
+    level l1, l2;
+    memset(&l1, 0, sizeof l1);
+    memset(&l2, 0, sizeof l2);
+    double *at = NULL;
+    int rc = MF_OK, n2 = 0, n1 = next_level(s->m, n, pf->basis->node_s, &at);
+    if (n1 < 0) return MF_ENOMEM;
+    if (n1 > 0) rc = solve_level(s, st, pf, st->U, R, n1, at, &l1);
+    free(at);
+    if (rc == MF_OK && l1.ok) {
+        double tscale = 0.0, rscale = 0.0, d1[3], d2[3] = {NAN, NAN, NAN};
+        for (int i = 0; i < n; i++)
+            tscale = fmax(tscale, fabs(st->nodes.tension[i]));
+        for (int e = 0; e < st->nsupport; e++)
+            for (int c = 0; c < 3; c++)
+                rscale = fmax(rscale, fabs(st->reaction[e][c]));
+        differences(&l1.finer, &l1.f, R, (const double(*)[3])l1.reaction, st->nsupport, pf->L,
+                    tscale, rscale, d1);
+        n2 = next_level(s->m, n1, l1.c.p.basis->node_s, &at);
+        if (n2 < 0) rc = MF_ENOMEM;
+        if (n2 > 0)
+            rc = solve_level(s, st, &l1.c.p, l1.c.U, (const double(*)[3])l1.reaction, n2, at,
+                             &l2);
+        free(at);
+        if (rc == MF_OK && l2.ok)
+            differences(&l2.finer, &l2.f, (const double(*)[3])l1.reaction,
+                        (const double(*)[3])l2.reaction, st->nsupport, pf->L, tscale, rscale, d2);
+        for (int q = 0; q < 3; q++)
+            est[q] = richardson(d1[q], d2[q], (n - 1.0) / (n1 - 1.0),
+                                n2 > 0 ? (n1 - 1.0) / (n2 - 1.0) : 2.0,
+                                fmax(FLOOR_TOL * s->m->analysis.tolerance, FLOOR_MIN));
+    }
+    level_free(&l2);
+    level_free(&l1);
+    return rc;
+}
