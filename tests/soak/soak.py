@@ -1009,7 +1009,9 @@ def check_model(m, mfrod, workdir, timeout, use_json, tol, retry=6.0):
     bad = []
     walk_finite(doc, "result", bad)
     # A straight rod has no bend radius: the summary says null (the text summary "straight").
-    bad = [b for b in bad if b != "result.summary.min_bend_radius is null"]
+    # An error estimate is null where none is honest (docs/accuracy.md, "Error estimate").
+    bad = [b for b in bad if b != "result.summary.min_bend_radius is null"
+           and ".error_estimate." not in b]
     if bad:
         F("non-finite or null in result.json: %s" % ", ".join(bad[:3]))
     if use_json:
