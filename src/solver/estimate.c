@@ -81,16 +81,16 @@ static int solve_level(mf_solver *s, const mf_step *st, const mf_problem *pf, co
     mf_error err;
     memset(&err, 0, sizeof err);
     l->m = mf_model_copy(s->m);
-    double *pos = at ? malloc(sizeof(double) * (size_t)nc) : NULL;
-    if (!l->m || (at && !pos)) {
+    double *pos = malloc(sizeof(double) * (size_t)nc);
+    if (!l->m || !pos) {
         free(pos);
         mf_model_free(l->m);
         l->m = NULL;
         return MF_ENOMEM;
     }
-    if (at) memcpy(pos, at, sizeof(double) * (size_t)nc);
+    memcpy(pos, at, sizeof(double) * (size_t)nc);
     free(l->m->disc.positions);
-    l->m->disc.positions = pos; /* NULL: the model's own spacing (even, or even per segment) */
+    l->m->disc.positions = pos;
     l->m->disc.nodes = nc;
     l->m->disc.nodes_given = 1;
     mf_problem *p = &l->c.p;
@@ -203,19 +203,19 @@ static double richardson(double d1, double d2, double r1, double r2, double floo
     return d1 / (pow(r1, p) - 1.0);
 }
 
-/* The node set of the level below one of n nodes at s: every other node; given positions
- * keep the ends, joints and attachments (coarsen), the model's own spacing is asked for
- * n / 2 + 1 nodes (*at = NULL). Its count, 0 when too few. Caller frees *at. */
+/* The node set of the level below one of n nodes at s (coarsen) into *at (caller frees): its
+ * count, 0 when too few, -1 out of memory. */
 static int next_level(const mf_model *m, int n, const double *s, double **at)
 {
     *at = NULL;
     int *idx = malloc(sizeof(int) * (size_t)n);
-    int nc = idx ? coarsen(m, n, s, idx) : 0;
-    *at = nc > 0 ? malloc(sizeof(double) * (size_t)nc) : NULL;
+    if (!idx) return -1;
+    int nc = coarsen(m, n, s, idx);
+    if (nc > 0) *at = malloc(sizeof(double) * (size_t)nc);
     for (int k = 0; *at && k < nc; k++)
         (*at)[k] = s[idx[k]];
     free(idx);
-    return *at ? nc : idx ? 0 : -1;
+    return nc > 0 && !*at ? -1 : nc;
 }
 
 int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
