@@ -1,7 +1,8 @@
 /* Cost of a system against its lines solved alone (issue 13, "Performance"): a platform held in
  * heave, roll and pitch on N catenary legs of 41 nodes (700 m, 1300 N/m, anchors 600 m out at
  * 200 m depth), pulled by 100 kN, against one such leg solved as a one-line model between its
- * anchor and its fairlead. bench/bench_system.sh runs it over N and the threads.
+ * anchor and its fairlead. Both are timed without the fields, stability checks and error
+ * estimates their records compute when read. bench/bench_system.sh runs it over N and threads.
  * usage: bench_system N [REPEAT] [NODES]   prints: N nodes one_line_ms system_ms ratio_to_N_lines
  *        outer_iterations line_iterations_per_line threads */
 #include "study_common.h" /* the clocks */
@@ -78,7 +79,7 @@ int main(int argc, char **argv)
     for (int r = 0; r < repeat; r++) {
         double t0 = study_now();
         mf_solver *s = mf_solver_alloc(m1, &err);
-        if (!s || mf_solver_run(s, &err) != MF_OK) {
+        if (!s || mf_solver_steps(s, &err) != MF_OK) {
             fprintf(stderr, "bench_system: one line: %s\n", err.message);
             return 1;
         }

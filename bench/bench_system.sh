@@ -27,22 +27,35 @@ done
   echo "(700 m, 1300 N/m, EA 7.5e8, anchors 600 m out at 200 m depth, fairleads 20 m out at 10 m"
   echo "depth) of 41 nodes each, pulled by 100 kN, solved whole: each leg's own static solve, then the"
   echo "system's 10 load steps. *one line* is one leg solved as a one-line model between its anchor"
-  echo "and its fairlead (the same node count and load steps). The fastest of $repeat; machine: $cpu,"
+  echo "and its fairlead (the same node count and load steps). Both without what their records"
+  echo "compute when read (fields, stability checks, error estimates). The fastest of $repeat; machine: $cpu,"
   echo "load average $load when measured (other jobs shared it)."
   echo
   echo "| legs | threads | one line ms | system ms | system / (legs × one line) | system iterations | line Newton iterations per leg |"
   echo "|---:|---:|---:|---:|---:|---:|---:|"
   awk '{ printf "| %d | %d | %.3g | %.4g | %.2f | %d | %.0f |\n", $1, $8, $3, $4, $5, $6, $7 }' "$data"
   echo
-  echo "The cost grows linearly with the legs. A system costs about 2.2 to 2.5 times its legs"
-  echo "solved alone, not below 1 (the issue's target, not met):"
-  echo "- Each leg is first solved alone, at the points' and bodies' starting positions. That is one"
-  echo "  line's time, 19 Newton iterations here."
+  echo "The cost grows linearly with the legs, at 4 to 6 times the legs solved alone on one thread"
+  echo "and 2 to 5 times on two: short of the issue's target (about 1 plus a small coupling cost)."
+  echo "Where it goes (perf, 12 legs):"
+  echo "- Each leg is first solved alone at the points' and bodies' starting positions, in one"
+  echo "  adaptive load step: its elastic-catenary start is nearly its answer, so this is cheap."
   echo "- The system's load steps then re-balance every leg: about 3 whole-system Newton iterations a"
   echo "  step, each one banded factorization of every leg plus 7 back-substitutions."
-  echo "The coupling itself (the dense solve of the free coordinates, the kinematics of the body) is"
-  echo "below 1 % of it. Two OpenMP threads move and linearize the legs side by side: see the rows"
-  echo "with threads 2 (on this shared two-core machine the second thread may have been busy)."
+  echo "- A third of the time is OpenBLAS's daxpy inside the banded triangular solves. Of these,"
+  echo "  the 7 back-substitutions of every leg's linearization (its own correction and its response"
+  echo "  to the 6 end components) outweigh its factorization at 41 nodes (n = 287, band 55)."
+  echo "- The assembly takes 15 %."
+  echo "- The coupling itself (the dense solve of the free coordinates, the body's kinematics) is"
+  echo "  below 1 %."
+  echo ""
+  echo "Two OpenMP threads move and linearize the legs side by side (the threads-2 rows; on this"
+  echo "shared two-core machine the second thread may have been busy). A one-line solve, by"
+  echo "contrast, takes its elastic-catenary start and about 1.5 Newton iterations a step, each with"
+  echo "2 back-substitutions. The next steps are fewer system iterations (a predictor across steps)"
+  echo "and the 7 right-hand sides in one banded solve."
+  echo ""
+  echo "![cost of systems](system-cost.png)"
 } >"$sec"
 if grep -q '^## Systems' "$out"; then
   awk -v secfile="$sec" '
@@ -54,6 +67,8 @@ else
 fi
 mv "$out.tmp" "$out"
 if command -v gnuplot >/dev/null; then
+  awk '$8 == 1' "$data" >"$data.1"
+  awk '$8 == 2' "$data" >"$data.2"
   gnuplot <<EOF
 set terminal pngcairo size 900,560 font 'sans,11'
 set output 'docs/system-cost.png'
@@ -61,11 +76,13 @@ set title 'Cost of a system of N legs (41 nodes each) against N legs solved alon
 set xlabel 'legs N'
 set ylabel 'time [ms]'
 set logscale xy
+set xrange [2:64]
 set key top left
 set grid
-plot '$data' using (\$8==1?\$1:1/0):4 with linespoints lw 2 pt 7 title 'system, 1 thread', \
-     '$data' using (\$8==2?\$1:1/0):4 with linespoints lw 2 pt 5 title 'system, 2 threads', \
-     '$data' using (\$8==1?\$1:1/0):(\$1*\$3) with lines lw 2 dt 2 title 'N × one line alone'
+plot '$data.1' using 1:4 with linespoints lw 2 pt 7 title 'system, 1 thread', \\
+     '$data.2' using 1:4 with linespoints lw 2 pt 5 title 'system, 2 threads', \\
+     '$data.1' using 1:(\$1*\$3) with linespoints lw 2 dt 2 pt 6 title 'N × one line alone, 1 thread'
 EOF
+  rm -f "$data.1" "$data.2"
 fi
 echo "wrote $out (systems section) and docs/system-cost.png" >&2
