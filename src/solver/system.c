@@ -614,7 +614,7 @@ int mf_system_run(mf_system *y, mf_error *err)
     for (int l = 0; l < y->nline; l++) {
         mf_solver *s = y->line[l];
         if (y->status[l] == MF_ENOCONVERGE) {
-            char message[600], hint[200] = "";
+            char message[1400], hint[200] = "";
             /* Longer than the way down to the seabed, along it and up again: the excess has no
              * place on a frictionless seabed (no stable equilibrium of it). */
             const mf_model *lm = &y->base->line[l];
@@ -634,6 +634,7 @@ int mf_system_run(mf_system *y, mf_error *err)
                      "line %s does not balance at the points' and bodies' starting "
                      "positions%s: %.380s",
                      lm->name ? lm->name : "?", hint, s->failure.reason);
+            /* (fail keeps the first 500 characters: the line's name, the hint, Newton's why) */
             fail(y, 0, 1, 0.0, s->failure.kind ? s->failure.kind : "diverged", message);
             return MF_ENOCONVERGE;
         }
