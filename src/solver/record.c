@@ -208,7 +208,8 @@ static int recover_tension(const mf_problem *p, const double *U, double lf,
     for (int i = 0; i < n; i++) {
         int k = at[i] >= b[nb - 1] ? nb - 1 : mf_interval(nb, b, at[i]);
         piece[i] = k;
-        if (at[i] > b[k]) {
+        /* A point at or past the last breakpoint (s = L, rounding included) is at it. */
+        if (k + 1 < nb && at[i] > b[k]) {
             own[k] = 0;
             ng += G;
         }
@@ -227,7 +228,7 @@ static int recover_tension(const mf_problem *p, const double *U, double lf,
             for (int g = 0; g < G; g++, m++)
                 gsl_integration_glfixed_point(b[k], b[k + 1], (size_t)g, &gs[m], &gw[m], gl);
     for (int i = 0; i < n; i++)
-        if (at[i] > b[piece[i]])
+        if (piece[i] + 1 < nb && at[i] > b[piece[i]])
             for (int g = 0; g < G; g++, m++)
                 gsl_integration_glfixed_point(b[piece[i]], at[i], (size_t)g, &gs[m], &gw[m], gl);
     ng = m; /* the same count, counted as filled */
@@ -278,7 +279,7 @@ static int recover_tension(const mf_problem *p, const double *U, double lf,
         int k = piece[i];
         for (int c = 0; c < 3; c++)
             I[c] = C[k][c];
-        if (at[i] > b[k]) {
+        if (k + 1 < nb && at[i] > b[k]) {
             double x = (at[i] - b[k]) / (b[k + 1] - b[k]);
             for (int c = 0; c < 3; c++) {
                 double part = 0.0, whole = 0.0;
