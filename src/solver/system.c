@@ -17,11 +17,16 @@
 
 void mf_system_end_position(const mf_system *y, int l, int e, double r[3])
 {
+    mf_system_end_position_at(y, y->q, l, e, r);
+}
+
+void mf_system_end_position_at(const mf_system *y, const double *q, int l, int e, double r[3])
+{
     const mf_end *end = e == 0 ? &y->base->line[l].start : &y->base->line[l].end;
     if (end->attach_kind == MF_ATTACH_POINT) {
-        memcpy(r, y->q + 3 * end->attach_index, 3 * sizeof(double));
+        memcpy(r, q + 3 * end->attach_index, 3 * sizeof(double));
     } else if (end->attach_kind == MF_ATTACH_BODY) {
-        mf_body_point(y->q + 3 * y->npt + 6 * end->attach_index, end->offset, r);
+        mf_body_point(q + 3 * y->npt + 6 * end->attach_index, end->offset, r);
     } else {
         memcpy(r, end->position, 3 * sizeof(double));
     }

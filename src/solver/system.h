@@ -118,5 +118,7 @@ int mf_solver_linearize_ends(mf_solver *s, double lf, mf_end_linearization *out,
 
 /* Where line end e (0 start, 1 end) of line l is held now, model axes. */
 void mf_system_end_position(const mf_system *y, int l, int e, double r[3]);
+/* The same with the points and bodies at coordinates q. */
+void mf_system_end_position_at(const mf_system *y, const double *q, int l, int e, double r[3]);
 
 #endif

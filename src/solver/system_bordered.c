@@ -125,13 +125,10 @@ int mf_system_bordered(mf_system *y, double lf, int *iterations, double *residua
             mf_solver *s = y->line[l];
             int n = s->p.lay.ndof;
             double r0[2][3], r1[2][3];
-            for (int e = 0; e < 2; e++)
+            for (int e = 0; e < 2; e++) {
                 mf_system_end_position(y, l, e, r0[e]);
-            memcpy(y->qsave, y->q, sizeof(double) * (size_t)y->nq);
-            memcpy(y->q, qn, sizeof(double) * (size_t)y->nq);
-            for (int e = 0; e < 2; e++)
-                mf_system_end_position(y, l, e, r1[e]);
-            memcpy(y->q, y->qsave, sizeof(double) * (size_t)y->nq);
+                mf_system_end_position_at(y, qn, l, e, r1[e]);
+            }
             for (int i = 0; i < n; i++)
                 s->U[i] += y->dU0[l][i];
             for (int e = 0; e < 2; e++)
