@@ -105,11 +105,19 @@ int mf_band_factor(mf_band *A, double *rcond)
 
 int mf_band_solve(mf_band *A, double *b)
 {
-    for (int i = 0; i < A->n; i++)
-        b[i] *= A->r[i];
-    lapack_int info = LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', A->n, A->kl, A->ku, 1, A->ab,
-                                          A->ldab, A->ipiv, b, A->n);
-    for (int i = 0; i < A->n; i++)
-        b[i] *= A->c[i];
+    return mf_band_solve_many(A, 1, b, A->n);
+}
+
+int mf_band_solve_many(mf_band *A, int nrhs, double *B, int ldb)
+{
+    if (nrhs < 1 || ldb < A->n) return MF_EINTERNAL;
+    for (int k = 0; k < nrhs; k++)
+        for (int i = 0; i < A->n; i++)
+            B[(size_t)k * (size_t)ldb + (size_t)i] *= A->r[i];
+    lapack_int info = LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', A->n, A->kl, A->ku, nrhs, A->ab,
+                                          A->ldab, A->ipiv, B, ldb);
+    for (int k = 0; k < nrhs; k++)
+        for (int i = 0; i < A->n; i++)
+            B[(size_t)k * (size_t)ldb + (size_t)i] *= A->c[i];
     return info == 0 ? MF_OK : MF_EINTERNAL;
 }

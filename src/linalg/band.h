@@ -43,4 +43,8 @@ int mf_band_factor(mf_band *A, double *rcond);
  * arguments were wrong). */
 int mf_band_solve(mf_band *A, double *b);
 
+/* The same for nrhs right-hand sides at once, column k at B + k ldb (ldb >= n): one dgbtrs call,
+ * whose row interchanges and rank-one updates of L then serve every column together. */
+int mf_band_solve_many(mf_band *A, int nrhs, double *B, int ldb);
+
 #endif

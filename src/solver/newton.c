@@ -124,7 +124,19 @@ void mf_newton_free(mf_newton *w)
     if (!w) return;
     vectors_free(w);
     mf_band_free(&w->J);
+    free(w->scratch);
     free(w);
+}
+
+double *mf_newton_scratch(mf_newton *w, size_t len)
+{
+    if (len > w->scratch_len) {
+        double *grown = realloc(w->scratch, sizeof(double) * len);
+        if (!grown) return NULL;
+        w->scratch = grown;
+        w->scratch_len = len;
+    }
+    return w->scratch;
 }
 
 double mf_newton_residual_norm(const mf_newton *w, const double *R)

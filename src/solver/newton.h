@@ -25,7 +25,14 @@ struct mf_newton {
     double n0;    /* step norm of the last Newton correction */
     double n1;    /* step norm of its simplified correction at the accepted point */
     double alpha; /* the line search's accepted fraction */
+    /* Scratch for the callers that linearize a line's supports (supports.c), kept between calls:
+     * the hot path of a system's iteration allocates nothing. */
+    double *scratch;
+    size_t scratch_len;
 };
+
+/* w's scratch, grown to at least len doubles; NULL out of memory. */
+double *mf_newton_scratch(mf_newton *w, size_t len);
 
 /* A workspace for p's unknowns and band (row scales included). NULL out of memory. */
 mf_newton *mf_newton_alloc(const mf_problem *p);

@@ -31,9 +31,10 @@ int mf_solver_linearize_ends(mf_solver *s, double lf, mf_end_linearization *out,
     if (mf_assemble(p, s->U, lf, w->R, &w->J) != MF_OK)
         return mf_error_set(err, MF_ENOCONVERGE, "the line's residual is not finite");
     int width = w->J.kl + w->J.ku + 1;
-    double *saved = malloc(sizeof(double) * (size_t)(6 * width + n));
+    /* The held rows (6 x width), then one column a held component and the own correction. */
+    double *saved = mf_newton_scratch(w, (size_t)6 * width + (size_t)7 * n);
     if (!saved) return mf_error_set(err, MF_ENOMEM, "out of memory");
-    double *b = saved + 6 * width;
+    double *cols = saved + 6 * width;
     for (int i = 0; i < 6; i++)
         for (int k = 0; held[i] && k < width; k++) {
             int col = row[i] - w->J.kl + k;
@@ -48,11 +49,9 @@ int mf_solver_linearize_ends(mf_solver *s, double lf, mf_end_linearization *out,
     for (int e = 0; e < 2; e++)
         for (int c = 0; c < d; c++)
             out->reaction[3 * e + p->axis[c]] = w->reaction[e][c];
-    if (mf_band_factor(&w->J, NULL) != MF_OK) {
-        free(saved);
+    if (mf_band_factor(&w->J, NULL) != MF_OK)
         return mf_error_set(err, MF_ESINGULAR,
                             "the line's tangent is singular: its end stiffness is not defined");
-    }
     /* The rows' change for a change dU of the state. */
 #define ROWS_TIMES(i, v, out_)                                                                     \
     do {                                                                                           \
@@ -63,26 +62,36 @@ int mf_solver_linearize_ends(mf_solver *s, double lf, mf_end_linearization *out,
         }                                                                                          \
         (out_) = acc_;                                                                             \
     } while (0)
-    int rc = MF_OK;
+    /* One solve for every right-hand side: a unit move of each held component j (the end
+     * condition's row says dU_j = 1), then the own correction -J^-1 R. */
+    int nrhs = 0, which[7];
+    for (int j = 0; j < 6; j++)
+        if (held[j]) {
+            double *v = cols + (size_t)nrhs * n;
+            memset(v, 0, sizeof(double) * (size_t)n);
+            v[row[j]] = 1.0;
+            which[nrhs++] = j;
+        }
     if (out->dU0) {
+        double *v = cols + (size_t)nrhs * n;
         for (int i = 0; i < n; i++)
-            out->dU0[i] = -w->R[i];
-        rc = mf_band_solve(&w->J, out->dU0);
-        for (int i = 0; rc == MF_OK && i < 6; i++)
-            if (held[i]) ROWS_TIMES(i, out->dU0, out->dreaction[i]);
+            v[i] = -w->R[i];
+        which[nrhs++] = -1;
     }
-    for (int j = 0; j < 6 && rc == MF_OK; j++) {
-        if (!held[j]) continue;
-        /* A unit move of held component j: the end condition's row says dU_j = 1. */
-        memset(b, 0, sizeof(double) * (size_t)n);
-        b[row[j]] = 1.0;
-        rc = mf_band_solve(&w->J, b);
-        if (rc != MF_OK) break;
-        if (out->dU) memcpy(out->dU + (size_t)j * n, b, sizeof(double) * (size_t)n);
+    int rc = nrhs > 0 ? mf_band_solve_many(&w->J, nrhs, cols, n) : MF_OK;
+    for (int k = 0; k < nrhs && rc == MF_OK; k++) {
+        const double *v = cols + (size_t)k * n;
+        int j = which[k];
+        if (j < 0) {
+            memcpy(out->dU0, v, sizeof(double) * (size_t)n);
+            for (int i = 0; i < 6; i++)
+                if (held[i]) ROWS_TIMES(i, v, out->dreaction[i]);
+            continue;
+        }
+        if (out->dU) memcpy(out->dU + (size_t)j * n, v, sizeof(double) * (size_t)n);
         for (int i = 0; i < 6; i++)
-            if (held[i]) ROWS_TIMES(i, b, out->K[6 * i + j]);
+            if (held[i]) ROWS_TIMES(i, v, out->K[6 * i + j]);
     }
 #undef ROWS_TIMES
-    free(saved);
     return rc == MF_OK ? MF_OK : mf_error_set(err, MF_EINTERNAL, "band solve failed");
 }

@@ -236,7 +236,8 @@ mf_system *mf_system_alloc(const mf_model *m, mf_error *err)
     y->why = calloc(nl, sizeof *y->why);
     y->linenorm = calloc(nl, sizeof(double));
     y->endf = calloc(nl, sizeof *y->endf);
-    if (!y->line || !y->Uback || !y->Ustep || !y->dUdr || !y->dU0 || !y->lineK || !y->pred_ok ||
+    y->dreac = calloc(nl, sizeof *y->dreac);
+    if (!y->dreac || !y->line || !y->Uback || !y->Ustep || !y->dUdr || !y->dU0 || !y->lineK || !y->pred_ok ||
         !y->status || !y->why || !y->linenorm || !y->endf) {
         mf_error_set(err, MF_ENOMEM, "out of memory");
         mf_system_free(y);
@@ -310,6 +311,8 @@ void mf_system_free(mf_system *y)
     free(y->Uback);
     free(y->lineK);
     free(y->endf);
+    free(y->dreac);
+    free(y->lin_q);
     steps_free(y);
     free(y->q);
     free(y->qsave);
@@ -396,6 +399,7 @@ static void restore_step(mf_system *y)
         memcpy(s->U, y->Ustep[l], sizeof(double) * (size_t)s->p.lay.ndof);
         y->pred_ok[l] = 0;
     }
+    y->lin_valid = 0;
     memcpy(y->q, y->qstep, sizeof(double) * (size_t)y->nq);
     mf_system_hold_lines(y);
 }

@@ -57,6 +57,11 @@ typedef struct mf_system {
     int *status;          /* [nline] of the last move */
     double **dU0;         /* [nline] each line's own Newton correction (system_bordered.c) */
     double *linenorm;     /* [nline] each line's scaled residual norm */
+    double (*dreac)[6];   /* [nline] the change of each line's support forces with its dU0 */
+    int lin_valid;        /* the lines' linearization (dUdr, dU0, lineK, endf, linenorm, dreac)
+                             is that of the converged state at lin_q: the next step's first
+                             iteration starts from it instead of linearizing again */
+    double *lin_q;        /* [nq] */
     double lf;            /* the load factor the lines are solved at */
     int skip_bordered;    /* the whole-system Newton failed in this stage: damped from now on */
     char (*why)[256];     /* [nline] why a line's last move failed */

@@ -54,19 +54,26 @@ int mf_system_bordered(mf_system *y, double lf, int *iterations, double *residua
     double tol = an->tolerance, tolb = 10.0 * an->tolerance;
     *iterations = 0;
     *kind = "diverged";
-    double (*dreac)[6] = malloc(sizeof *dreac * (size_t)y->nline);
+    double (*dreac)[6] = y->dreac;
     double (*saved)[2][3] = malloc(sizeof *saved * (size_t)y->nline);
-    if (!dreac || !saved) {
-        free(dreac);
+    if (!y->lin_q) y->lin_q = malloc(sizeof(double) * (size_t)(y->nq > 0 ? y->nq : 1));
+    if (!saved || !y->lin_q) {
         free(saved);
         return MF_ENOMEM;
     }
+    /* The last step's converged linearization is this state's when nothing moved since: the
+     * forces applied on the points and bodies are all that changed, and the first correction is
+     * the tangent predictor. */
+    int reuse = y->lin_valid && !memcmp(y->lin_q, y->q, sizeof(double) * (size_t)y->nq);
+    for (int l = 0; reuse && l < y->nline; l++)
+        reuse = y->pred_ok[l];
+    y->lin_valid = 0;
     double *dq = y->work + (size_t)y->nq * y->nq, *qn = dq + y->nq;
     double best = INFINITY;
     int rc = MF_OK, stalled = 0;
     mf_system_hold_lines(y);
     for (int it = 0;; it++) {
-        rc = linearize_lines(y, y->lf, dreac, why, whylen);
+        if (!(it == 0 && reuse)) rc = linearize_lines(y, y->lf, dreac, why, whylen);
         if (rc != MF_OK) break;
         if (it == 0) mf_system_set_scales(y, lf);
         mf_system_residual(y, lf, 1, y->G);
@@ -77,6 +84,8 @@ int mf_system_bordered(mf_system *y, double lf, int *iterations, double *residua
         if (nl <= tol && nb <= tolb) {
             for (int l = 0; l < y->nline; l++)
                 y->pred_ok[l] = 1;
+            memcpy(y->lin_q, y->q, sizeof(double) * (size_t)y->nq);
+            y->lin_valid = 1;
             break;
         }
         double merit = fmax(nl / tol, nb / tolb);
@@ -144,7 +153,6 @@ int mf_system_bordered(mf_system *y, double lf, int *iterations, double *residua
         mf_system_hold_lines(y);
         *iterations = it + 1;
     }
-    free(dreac);
     free(saved);
     return rc;
 }

@@ -263,6 +263,7 @@ int mf_system_newton(mf_system *y, double lf, int *iterations, int *line_iterati
     int failed = -1;
     *iterations = 0;
     *kind = "diverged";
+    y->lin_valid = 0;
     /* The held coordinates may have moved (a stage): the lines follow first. */
     int rc = mf_system_lines_move(y, y->q, line_iterations, why, whylen, &failed);
     if (rc != MF_OK) return rc;

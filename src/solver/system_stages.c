@@ -130,6 +130,7 @@ int mf_system_apply(mf_system *y, int stage, double tau, mf_error *err)
         read_model(y);
         return MF_OK;
     }
+    y->lin_valid = 0;
     const mf_stage *st = &y->base->stage[stage - 1];
     mf_model *next = mf_model_copy(y->stage_start);
     if (!next) return mf_error_set(err, MF_ENOMEM, "out of memory");
