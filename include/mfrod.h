@@ -275,6 +275,10 @@ typedef struct {
     int min_bend_radius_step;
     int unstable_steps;   /* converged steps whose equilibrium is unstable */
     const char *failure_kind; /* the failure's class (README "Failures"), NULL when none */
+    /* The estimated relative errors of the position, the tension and the reactions, the largest
+     * over the steps (result.json's summary "error_estimate", docs/accuracy.md); NAN where no
+     * honest estimate exists, and for a system. */
+    double error_estimate[3];
 } mf_solution_info;
 
 /* Fills info. Returns MF_OK, or MF_EINPUT for a NULL argument. */

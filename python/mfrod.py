@@ -80,7 +80,8 @@ class _SolutionInfo(ctypes.Structure):
         ("max_tension_step", ctypes.c_int),
         ("min_bend_radius", ctypes.c_double), ("min_bend_radius_s", ctypes.c_double),
         ("min_bend_radius_step", ctypes.c_int),
-        ("unstable_steps", ctypes.c_int), ("failure_kind", ctypes.c_char_p)]
+        ("unstable_steps", ctypes.c_int), ("failure_kind", ctypes.c_char_p),
+        ("error_estimate", ctypes.c_double * 3)]
 
 
 class _StepInfo(ctypes.Structure):
@@ -429,7 +430,8 @@ class Solver(_Handle):
         newton_iterations, failure_stage/step/load_factor, max_tension(_s, _step),
         min_bend_radius(_s, _step), unstable_steps, failure_kind (None, or the failure's class:
         "diverged", "singular_tangent", "limit_point", "unstable_path", "non_finite",
-        "invalid_state")."""
+        "invalid_state") and error_estimate (a dict of position, tension, reactions: the
+        estimated relative errors, the largest over the steps, None where not known)."""
         err, out = _Error(), _SolutionInfo()
         if _lib.mf_solver_info(self._handle(), ctypes.byref(out), ctypes.byref(err)) != OK:
             raise Error(err)
@@ -437,6 +439,9 @@ class Solver(_Handle):
         info["solved"], info["converged"] = bool(info["solved"]), bool(info["converged"])
         if info["failure_kind"] is not None:
             info["failure_kind"] = info["failure_kind"].decode()
+        info["error_estimate"] = {
+            name: None if math.isnan(v) else v
+            for name, v in zip(("position", "tension", "reactions"), out.error_estimate)}
         return info
 
     def step(self, step):

@@ -207,6 +207,8 @@ int mf_solver_info(const mf_solver_handle *h, mf_solution_info *info, mf_error *
     info->failure_step = failed_step(h) ? s->failure.step : -1;
     info->failure_load_factor = failed_step(h) ? s->failure.load_factor : 0.0;
     info->max_tension_step = info->min_bend_radius_step = -1;
+    for (int q = 0; q < 3; q++)
+        info->error_estimate[q] = NAN;
     if (s->nstep > 0) {
         int rc = completed(h, e);
         if (rc != MF_OK) return rc;
@@ -219,6 +221,8 @@ int mf_solver_info(const mf_solver_handle *h, mf_solution_info *info, mf_error *
         info->min_bend_radius_s = sum.min_bend_radius_s;
         info->min_bend_radius_step = sum.min_bend_radius_step;
         info->unstable_steps = sum.unstable_steps;
+        for (int q = 0; q < 3; q++)
+            info->error_estimate[q] = sum.error_estimate[q];
     }
     info->failure_kind = failed_step(h) ? (s->failure.kind ? s->failure.kind : "diverged") : NULL;
     return MF_OK;

@@ -7,7 +7,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #ifdef MFROD_HAVE_MPI
 #include <mpi.h>
 #endif
@@ -73,11 +72,21 @@ static int32_t next_case(const mf_sweep_table *t, int *next)
     return *next < t->nrows ? (int32_t)(*next)++ : -1;
 }
 
+/* The most cases one answer carries: enough that a rank's requests are few (each one a round
+ * trip through both ranks' polling), few enough that the queue's tail stays balanced. */
+#define MAX_CHUNK 64
+
+/* Rank 0: its own workers take cases from the queue directly; another rank's request for up
+ * to `want` cases gets a chunk of them (guided: about the cases left over twice the workers,
+ * so the chunks shrink toward the end and no rank is left with a long tail), an empty answer
+ * when none are left. Results come one a message and need no answer. */
 static int master(const mf_sweep_plan *plan, mf_sweep_table *t, mf_sweep_pool *pool, int quiet,
                   int ok, int size)
 {
     int next = ok ? 0 : t->nrows, remotes = size - 1, rc = MF_OK;
+    int workers = size * (mf_sweep_pool_idle(pool) > 0 ? mf_sweep_pool_idle(pool) : 1);
     mf_sweep_result r;
+    int32_t chunk[MAX_CHUNK];
     for (;;) {
         while (mf_sweep_pool_idle(pool) > 0) {
             int32_t c = next_case(t, &next);
@@ -88,22 +97,31 @@ static int master(const mf_sweep_plan *plan, mf_sweep_table *t, mf_sweep_pool *p
         MPI_Status st;
         while (MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st) == MPI_SUCCESS &&
                flag) {
-            int32_t word = 0;
             handled = 1;
             if (st.MPI_TAG == TAG_RESULT) {
                 MPI_Recv(&r, (int)sizeof r, MPI_BYTE, st.MPI_SOURCE, TAG_RESULT, MPI_COMM_WORLD,
                          MPI_STATUS_IGNORE);
                 if (rc == MF_OK) rc = mf_sweep_table_put(t, plan, &r);
-            } else {
-                MPI_Recv(&word, 1, MPI_INT32_T, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD,
-                         MPI_STATUS_IGNORE);
+                continue;
             }
+            int32_t want = 0;
+            MPI_Recv(&want, 1, MPI_INT32_T, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD,
+                     MPI_STATUS_IGNORE);
             if (st.MPI_TAG == TAG_DONE) {
                 remotes--;
                 continue;
             }
-            int32_t c = rc == MF_OK ? next_case(t, &next) : -1;
-            MPI_Send(&c, 1, MPI_INT32_T, st.MPI_SOURCE, TAG_WORK, MPI_COMM_WORLD);
+            int left = t->nrows - next, give = left / (2 * workers);
+            if (give > want) give = want;
+            if (give > MAX_CHUNK) give = MAX_CHUNK;
+            if (give < 1) give = 1;
+            int n = 0;
+            while (rc == MF_OK && n < give) {
+                int32_t c = next_case(t, &next);
+                if (c < 0) break;
+                chunk[n++] = c;
+            }
+            MPI_Send(chunk, n, MPI_INT32_T, st.MPI_SOURCE, TAG_WORK, MPI_COMM_WORLD);
         }
         if (remotes == 0 && mf_sweep_pool_busy(pool) == 0 &&
             (next >= t->nrows || mf_sweep_pool_idle(pool) == 0))
@@ -114,49 +132,45 @@ static int master(const mf_sweep_plan *plan, mf_sweep_table *t, mf_sweep_pool *p
     }
 }
 
-/* Waits for rank 0's answer without spinning a core (the workers need it). */
-static int32_t ask(const void *msg, int count, MPI_Datatype type, int tag)
-{
-    int32_t work = -1;
-    MPI_Send(msg, count, type, 0, tag, MPI_COMM_WORLD);
-    int flag = 0;
-    long ns = 10000; /* a pause growing to 1 ms: few wake-ups when rank 0 is slow to answer */
-    while (MPI_Iprobe(0, TAG_WORK, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE) == MPI_SUCCESS &&
-           !flag) {
-        struct timespec pause = {0, ns};
-        nanosleep(&pause, NULL);
-        if (ns < 1000000) ns *= 2;
-    }
-    MPI_Recv(&work, 1, MPI_INT32_T, 0, TAG_WORK, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    return work;
-}
-
 static void give(mf_sweep_pool *pool, int32_t c)
 {
     if (mf_sweep_pool_give(pool, c) != MF_OK)
         fprintf(stderr, "mfrod: error: case %d lost: no worker to take it\n", (int)c + 1);
 }
 
+/* Another rank: its workers' free places asked for while they still have cases queued (one
+ * request out at a time), so that the answer's round trip overlaps their work; every result
+ * sent as it comes. An empty answer: no cases left. */
 static int serve(mf_sweep_pool *pool)
 {
-    int no_more = 0;
-    int32_t none = 0;
+    int no_more = 0, asked = 0, nq = 0, head = 0;
+    int32_t queue[MAX_CHUNK], none = 0;
     mf_sweep_result r;
     for (;;) {
-        while (!no_more && mf_sweep_pool_idle(pool) > 0) {
-            int32_t c = ask(&none, 1, MPI_INT32_T, TAG_REQUEST);
-            if (c < 0)
-                no_more = 1;
-            else
-                give(pool, c);
+        int flag = 0;
+        MPI_Status st;
+        if (asked && MPI_Iprobe(0, TAG_WORK, MPI_COMM_WORLD, &flag, &st) == MPI_SUCCESS && flag) {
+            int n = 0;
+            MPI_Get_count(&st, MPI_INT32_T, &n);
+            MPI_Recv(queue, MAX_CHUNK, MPI_INT32_T, 0, TAG_WORK, MPI_COMM_WORLD,
+                     MPI_STATUS_IGNORE);
+            asked = 0;
+            nq = n;
+            head = 0;
+            if (n == 0) no_more = 1;
         }
-        if (mf_sweep_pool_busy(pool) == 0) break;
-        if (!mf_sweep_pool_wait(pool, -1, &r)) continue;
-        int32_t c = ask(&r, (int)sizeof r, MPI_BYTE, TAG_RESULT);
-        if (c < 0)
-            no_more = 1;
-        else
-            give(pool, c);
+        while (head < nq && mf_sweep_pool_idle(pool) > 0)
+            give(pool, queue[head++]);
+        int idle = mf_sweep_pool_idle(pool);
+        if (!no_more && !asked && head == nq && idle > 0) {
+            int32_t want = idle < MAX_CHUNK ? idle : MAX_CHUNK;
+            MPI_Send(&want, 1, MPI_INT32_T, 0, TAG_REQUEST, MPI_COMM_WORLD);
+            asked = 1;
+        }
+        if (!asked && head == nq && mf_sweep_pool_busy(pool) == 0) break;
+        /* With an answer due, look for it every millisecond; else sleep until a worker ends. */
+        if (!mf_sweep_pool_wait(pool, asked ? 1 : -1, &r)) continue;
+        MPI_Send(&r, (int)sizeof r, MPI_BYTE, 0, TAG_RESULT, MPI_COMM_WORLD);
     }
     MPI_Send(&none, 1, MPI_INT32_T, 0, TAG_DONE, MPI_COMM_WORLD);
     return MF_OK;

@@ -81,6 +81,8 @@ static void summarize(const mf_sweep_plan *plan, const mf_solver_handle *s, mf_s
     r->unstable_steps = info.unstable_steps;
     if (info.nsteps <= 0) return;
     r->has_summary = 1;
+    for (int q = 0; q < 3; q++)
+        r->error[q] = info.error_estimate[q];
     r->max_tension = info.max_tension;
     r->max_tension_s = info.max_tension_s;
     r->has_bend = isfinite(info.min_bend_radius);

@@ -45,6 +45,7 @@ typedef struct {
     double seconds;
     double max_tension, max_tension_s, min_bend_radius, min_bend_radius_s, touchdown_s;
     double start[3], end[3];
+    double error[3]; /* the estimated relative errors (mf_solution_info); NAN: not known */
     double attach[MF_SWEEP_MAX_ATTACH][3];
     double sys[MF_SWEEP_MAX_SYS];
     char failure_kind[32];

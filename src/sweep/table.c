@@ -4,6 +4,7 @@
 #include "sweep.h"
 
 #include <errno.h>
+#include <math.h>
 #include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,7 +17,8 @@ static const char *const fixed_cols[] = {
     "status",           "failure_kind",      "iterations",      "seconds",
     "max_tension",      "max_tension_s",     "min_bend_radius", "start_reaction_x",
     "start_reaction_y", "start_reaction_z",  "end_reaction_x",  "end_reaction_y",
-    "end_reaction_z",   "min_bend_radius_s", "steps",           "unstable_steps"};
+    "end_reaction_z",   "min_bend_radius_s", "steps",           "unstable_steps",
+    "error_position",   "error_tension",     "error_reactions"};
 #define NFIXED ((int)(sizeof fixed_cols / sizeof fixed_cols[0]))
 
 static char *dup_text(const char *s)
@@ -182,6 +184,8 @@ static char **row_of(const mf_sweep_table *t, const mf_sweep_plan *plan, const m
     }
     cells[c++] = unknown ? dup_text("") : integer(r->steps);
     cells[c++] = unknown ? dup_text("") : integer(r->unstable_steps);
+    for (int q = 0; q < 3; q++)
+        cells[c++] = r->has_summary && isfinite(r->error[q]) ? number(r->error[q]) : dup_text("");
     if (plan->touchdown) cells[c++] = r->has_touchdown ? number(r->touchdown_s) : dup_text("");
     for (int a = 0; a < plan->nattach; a++)
         for (int x = 0; x < 3; x++)

@@ -70,6 +70,9 @@ for r in rows:
     for i, c in enumerate("xyz"):
         want["start_reaction_" + c] = last["start"][i]
         want["end_reaction_" + c] = last["end"][i]
+    for q in ("position", "tension", "reactions"):
+        want["error_" + q] = s["error_estimate"][q]
+    assert want["error_tension"] is not None, (r["case"], "no estimate to compare")
     for k, v in want.items():
         got = None if r[k] == "" else float(r[k])
         assert got == v, (r["case"], k, got, v)   # exactly: both are %.17g of one double
