@@ -962,7 +962,7 @@ static void writer_should_write_every_default_and_exact_numbers(void **state)
                               "  test: hermite\n",
                               "  steps: 10\n",
                               "  tolerance: 1e-10\n",
-                              "  max_iterations: 30\n",
+                              "  # max_iterations: 30 (the default;",
                               "  initial: auto\n",
                               "stages: []\n",
                               "  samples: 0\n"};

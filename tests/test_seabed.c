@@ -489,7 +489,7 @@ static void touchdowns_should_ignore_lift_offs_shorter_than_the_local_spacing(vo
     mf_basis *bc = mf_basis_alloc(6, coarse, 0), *bg = mf_basis_alloc(5, graded, 0);
     assert_non_null(bc);
     assert_non_null(bg);
-    mf_touchdown_rule rule = {0.0, 0.0, 0.0, bc};
+    mf_touchdown_rule rule = {0.0, 0.0, 0.0, bc, NULL, 0.0};
     assert_int_equal(mf_seabed_touchdowns(&rule, N, s, z, td, 8), 1);
     mf_assert_close(td[0], 7.025, 1e-12, "the lift-off at s = 7 (coarse nodes)");
     rule.nodes = bg;
@@ -505,6 +505,67 @@ static void touchdowns_should_ignore_lift_offs_shorter_than_the_local_spacing(vo
     mf_basis_free(bg);
 }
 
+/* The touchdown of the solved laid line on even nodes (the issue-14 line: L = 150, w = 100,
+ * EA = 1e7, k = 1e9, fairlead at (120, 0, 50)), as the result reports it (mf_result_touchdowns):
+ * one point at every node count, though the nodes past it hover micrometres to millimetres
+ * above the bed (41 nodes once gave s = 66.05 for the analytic 85.29; 121 nodes three points),
+ * within a fraction of the spacing of the laid catenary's touchdown. */
+static void touchdown_should_be_one_point_near_the_laid_catenarys_at_any_node_count(void **state)
+{
+    (void)state;
+    mf_catenary_laid ref;
+    assert_int_equal(mf_catenary_laid_solve(150, 100, 1e7, 120, 50, &ref), 0);
+    const int nodes[] = {41, 121, 321};
+    const double within[] = {0.6, 0.5, 0.2}; /* measured 0.47, 0.38, 0.11 */
+    for (int i = 0; i < 3; i++) {
+        char yaml[512];
+        snprintf(yaml, sizeof yaml,
+                 "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
+                 "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
+                 "seabed: {z: 0, stiffness: 1.0e9}\n"
+                 "discretization: {nodes: %d}\n",
+                 nodes[i]);
+        mf_solver *s = mf_test_solve(yaml);
+        double td[8];
+        int ntd = mf_result_touchdowns(s, s->nstep - 1, td, 8);
+        print_message("%d nodes: %d touchdown(s), first at %.4f (analytic %.4f, error %.3f)\n",
+                      nodes[i], ntd, ntd > 0 ? td[0] : NAN, ref.LB,
+                      ntd > 0 ? td[0] - ref.LB : NAN);
+        assert_int_equal(ntd, 1);
+        assert_true(fabs(td[0] - ref.LB) <= within[i]);
+        mf_solver_free(s);
+    }
+}
+
+/* The rule on a profile of its own: flat on the bed with a ripple of +-1e-6 m (rising above the
+ * resting level, and twice the length of the spacing), then the cable's parabola
+ * z = w (s - 40)^2 / (2 T): one touchdown, at 40, to the sampling's resolution. Without the
+ * tension, the ripple counts. */
+static void touchdown_rule_should_see_through_a_ripple_to_the_parabola(void **state)
+{
+    (void)state;
+    enum { N = 1001 };
+    double s[N], z[N], T[N], td[8];
+    const double w = 100, H = 1700, resting = 1e-7;
+    for (int i = 0; i < N; i++) {
+        s[i] = 0.1 * i;
+        T[i] = H;
+        z[i] = s[i] < 40 ? (fmod(s[i], 6.0) < 3.0 ? 1e-6 : -1e-6)
+                         : w * (s[i] - 40) * (s[i] - 40) / (2 * H);
+    }
+    double spacing[21];
+    for (int k = 0; k <= 20; k++)
+        spacing[k] = 5.0 * k;
+    mf_basis *b = mf_basis_alloc(21, spacing, 0);
+    assert_non_null(b);
+    mf_touchdown_rule rule = {0.0, resting, 0.0, b, T, w};
+    assert_int_equal(mf_seabed_touchdowns(&rule, N, s, z, td, 8), 1);
+    mf_assert_close(td[0], 40.0, 2e-3, "the parabola's vertex");
+    rule.tension = NULL;
+    assert_true(mf_seabed_touchdowns(&rule, N, s, z, td, 8) > 1);
+    mf_basis_free(b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -515,6 +576,8 @@ int main(void)
         cmocka_unit_test(lrpim_and_fem_should_agree_on_a_frictionless_snag),
         cmocka_unit_test(trawl_example_should_be_a_staged_3d_snag_with_friction),
         cmocka_unit_test(touchdowns_should_ignore_lift_offs_shorter_than_the_local_spacing),
+        cmocka_unit_test(touchdown_should_be_one_point_near_the_laid_catenarys_at_any_node_count),
+        cmocka_unit_test(touchdown_rule_should_see_through_a_ripple_to_the_parabola),
     };
     /* MF_TEST_FILTER=midpoint* runs only the tests matching it. */
     if (getenv("MF_TEST_FILTER")) cmocka_set_test_filter(getenv("MF_TEST_FILTER"));

@@ -6,6 +6,7 @@
 #include "io/history.h"
 #include "io/outdir.h"
 #include "io/vtk.h"
+#include "physics/loads.h"
 #include "physics/seabed.h"
 #include "solver/record.h"
 
@@ -161,7 +162,8 @@ int mf_result_touchdowns(const mf_solver *s, int k, double *td, int max)
     if (!m->seabed.present || !st) return 0;
     const mf_fields *fd = st->samples.n ? &st->samples : &st->nodes;
     /* Lift-offs shorter than the local node spacing are the rounding ripples of a laid line. */
-    mf_touchdown_rule rule = {m->seabed.z, mf_seabed_resting_penetration(m), 0.0, run.problem->basis};
+    mf_touchdown_rule rule = {m->seabed.z, mf_seabed_resting_penetration(m), 0.0,
+                              run.problem->basis, fd->tension, fabs(mf_line_weight(m))};
     return mf_seabed_touchdowns(&rule, fd->n, fd->s, fd->z, td, max);
 }
 
@@ -449,6 +451,6 @@ int mf_output_prepare(const char *dir, mf_error *err)
 
 int mf_touchdowns(const mf_fields *f, double zb, double resting, double gap, double *td, int max)
 {
-    mf_touchdown_rule rule = {zb, resting, gap, NULL};
+    mf_touchdown_rule rule = {zb, resting, gap, NULL, NULL, 0.0};
     return mf_seabed_touchdowns(&rule, f->n, f->s, f->z, td, max);
 }

@@ -200,12 +200,31 @@ static int check_control(const mf_checker *c, const char *section, const char *p
 }
 static const mf_key_hooks control_hooks = {.check = check_control};
 
+/* analysis.max_iterations is written as a key only when given: a given one also bounds the
+ * first increment, which by default may take several times as many (from the initial shape),
+ * so a printed default would change how the printed model solves. The default is shown as a
+ * comment. */
+static int write_max_iterations(FILE *out, const mf_key *k, const void *base, const char *pad,
+                                int indent)
+{
+    const mf_analysis *a = base;
+    (void)indent;
+    if (a->max_iterations_given)
+        fprintf(out, "%s%s: %d\n", pad, k->name, a->max_iterations);
+    else
+        fprintf(out, "%s# %s: %d (the default; not given, so the first increment, from the "
+                     "initial shape, may take more)\n",
+                pad, k->name, a->max_iterations);
+    return 1;
+}
+static const mf_key_hooks max_iterations_hooks = {.write = write_max_iterations};
+
 static const mf_key analysis_keys[] = {
     KEY("steps", INTEGER, AT(mf_analysis, steps), .lo = 1, .hi = MF_MAX_STEPS, .def = 10),
     KEY("tolerance", NUMBER, AT(mf_analysis, tolerance), .range = MF_RANGE_POSITIVE,
         .def = 1.0e-10),
     KEY("max_iterations", INTEGER, AT(mf_analysis, max_iterations), .lo = 1, .hi = MF_MAX_STEPS,
-        .def = 30),
+        .def = 30, .hooks = &max_iterations_hooks),
     KEY("initial", ENUM, AT(mf_analysis, initial), .names = initial_names,
         .nnames = COUNT(initial_names), .def = MF_INITIAL_AUTO),
     KEY("control", ENUM, AT(mf_analysis, control), .names = control_names,

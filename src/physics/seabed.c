@@ -78,32 +78,51 @@ double mf_seabed_resting_penetration(const mf_model *m)
     return m->seabed.present && m->seabed.stiffness > 0 ? w / m->seabed.stiffness : 0.0;
 }
 
+/* The least rise above the seabed that the interpolant resolves at point i, w h^2 / (8 T)
+ * (mf_touchdown_rule); 0 without the tension and weight. */
+static double resolved_rise(const mf_touchdown_rule *rule, const double *s, int i)
+{
+    if (!rule->tension || !(rule->weight > 0.0) || !(rule->tension[i] > 0.0)) return 0.0;
+    double h = rule->nodes ? mf_basis_spacing(rule->nodes, s[i]) : rule->gap;
+    return rule->weight * h * h / (8.0 * rule->tension[i]);
+}
+
 int mf_seabed_touchdowns(const mf_touchdown_rule *rule, int n, const double *s, const double *z,
                          double *td, int max)
 {
-    /* In contact within one resting penetration (w/k) above the seabed's level; contact
-     * stretches separated by less than the gap of arc length are one. */
+    /* In contact within one resting penetration (w/k) above the seabed's level, and with the
+     * tension given, within the rise the interpolant resolves: where the line leaves that band
+     * it has risen by it along the cable's parabola, of curvature w / T at the touchdown, so
+     * the touchdown is sqrt(2 T rise / w) before. Contact stretches separated by less than the
+     * gap of arc length are one. */
     double level = rule->level + (rule->resting > 0 ? rule->resting : 0.0);
     double cross[256];
-    int nc = 0;
+    int nc = 0, into[256];
     for (int i = 0; i + 1 < n && nc < 256; i++) {
-        double a = z[i] - level, b = z[i + 1] - level;
+        double ra = resolved_rise(rule, s, i), rb = resolved_rise(rule, s, i + 1);
+        double a = z[i] - level - ra, b = z[i + 1] - level - rb;
         if ((a < 0) != (b < 0)) {
-            double t = a / (a - b);
-            cross[nc++] = s[i] + t * (s[i + 1] - s[i]);
+            double t = a / (a - b), c = s[i] + t * (s[i + 1] - s[i]), back = 0.0;
+            double rise = ra + t * (rb - ra);
+            if (rise > 0.0) {
+                double T = rule->tension[i] + t * (rule->tension[i + 1] - rule->tension[i]);
+                back = sqrt(2.0 * T * rise / rule->weight);
+            }
+            /* Leaving contact (a < 0) the touchdown is behind, entering it ahead. */
+            c += a < 0 ? -back : back;
+            into[nc] = a >= 0;
+            cross[nc++] = fmin(fmax(c, s[0]), s[n - 1]);
         }
     }
     /* cross[] alternates between leaving and entering contact; drop short gaps. */
-    int in_contact = n > 0 && z[0] < level, count = 0;
+    int count = 0;
     for (int k = 0; k < nc; k++) {
-        int leaving = in_contact;
         double gap = rule->nodes ? mf_basis_spacing(rule->nodes, cross[k]) : rule->gap;
-        if (leaving && k + 1 < nc && cross[k + 1] - cross[k] < gap) {
+        if (!into[k] && k + 1 < nc && cross[k + 1] - cross[k] < gap) {
             k++; /* a short lift-off and its touchdown: skip both */
             continue;
         }
         if (count < max) td[count++] = cross[k];
-        in_contact = !in_contact;
     }
     return count;
 }

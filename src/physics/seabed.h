@@ -41,6 +41,14 @@ typedef struct {
     const mf_basis *nodes; /* when not NULL the shortest lift-off counted is instead the node
                               spacing where it starts (the rounding-level ripples of a laid line
                               near its touchdown are not lift-offs) */
+    /* With tension (the points' T) and weight (the line's weight per length, > 0), a point is
+     * in contact also within w h^2 / (8 T) of the resting level, h the node spacing (nodes) or
+     * gap: the sag of a hanging span one spacing long, the least rise the interpolant resolves
+     * (below it lie the discretization's ripples around a laid catenary's touchdown: a weighted
+     * cable cannot span between two contacts on a flat seabed). The touchdown is then placed
+     * back from where the line leaves that band along the cable's parabola, of curvature w / T. */
+    const double *tension;
+    double weight;
 } mf_touchdown_rule;
 
 /* Where the line through the points (s[i], z[i]), i < n, in order of s, comes into or out of
