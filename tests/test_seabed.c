@@ -537,6 +537,41 @@ static void touchdown_should_be_one_point_near_the_laid_catenarys_at_any_node_co
     }
 }
 
+/* The laid line above on even nodes with the default 10 load steps: every node count from 41
+ * to 641 solves without a cut-back in at most 80 Newton iterations, no step after the first
+ * taking more than 12 (measured: 46 ... 77 in all, the first step 6 ... 47, the others 2 ...
+ * 11). Before the seabed continuation's start sank to the soft seabed's penetration and the
+ * rounding-floor test asked for a residual that no longer falls, 41 nodes took 351 (330 and
+ * ten cut-backs in the first step). */
+static void laid_line_should_solve_in_few_iterations_at_any_node_count(void **state)
+{
+    (void)state;
+    const int nodes[] = {41, 81, 121, 201, 321, 641};
+    for (int i = 0; i < 6; i++) {
+        char yaml[512];
+        snprintf(yaml, sizeof yaml,
+                 "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
+                 "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
+                 "seabed: {z: 0, stiffness: 1.0e9}\n"
+                 "discretization: {nodes: %d}\n",
+                 nodes[i]);
+        mf_solver *s = mf_test_solve(yaml);
+        int worst = 0, cut = 0;
+        for (int k = 0; k < s->nstep; k++) {
+            if (k > 0 && s->steps[k].iterations > worst) worst = s->steps[k].iterations;
+            cut += s->steps[k].cutbacks;
+        }
+        print_message("%d nodes: %d Newton iterations, the first step %d, the others at most %d, "
+                      "%d cut-backs\n",
+                      nodes[i], s->total_iterations, s->steps[0].iterations, worst, cut);
+        assert_int_equal(s->nstep, 10);
+        assert_true(s->total_iterations <= 80);
+        assert_true(worst <= 12);
+        assert_true(cut <= 1);
+        mf_solver_free(s);
+    }
+}
+
 /* The rule on a profile of its own: flat on the bed with a ripple of +-1e-6 m (rising above the
  * resting level, and twice the length of the spacing), then the cable's parabola
  * z = w (s - 40)^2 / (2 T): one touchdown, at 40, to the sampling's resolution. Without the
@@ -578,6 +613,7 @@ int main(void)
         cmocka_unit_test(touchdowns_should_ignore_lift_offs_shorter_than_the_local_spacing),
         cmocka_unit_test(touchdown_should_be_one_point_near_the_laid_catenarys_at_any_node_count),
         cmocka_unit_test(touchdown_rule_should_see_through_a_ripple_to_the_parabola),
+        cmocka_unit_test(laid_line_should_solve_in_few_iterations_at_any_node_count),
     };
     /* MF_TEST_FILTER=midpoint* runs only the tests matching it. */
     if (getenv("MF_TEST_FILTER")) cmocka_set_test_filter(getenv("MF_TEST_FILTER"));

@@ -533,3 +533,13 @@ int mf_initial_state(const mf_problem *p, const mf_model *m, double lf1, double 
     copy_joint_slopes(p, U);
     return rc;
 }
+
+void mf_initial_seabed_scale(const mf_problem *p, double ratio, double *U)
+{
+    if (!p->m->seabed.present || !(ratio > 0.0)) return;
+    int zc = p->d - 1;
+    for (int j = 0; j < p->basis->nnodes; j++) {
+        double *z = &U[p->lay.vec_dof[2 * j] + zc];
+        if (*z < p->zb) *z = p->zb - (p->zb - *z) * ratio;
+    }
+}

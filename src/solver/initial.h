@@ -11,4 +11,11 @@ int mf_initial_state(const mf_problem *p, const mf_model *m, double lf1, double 
 /* Which initial shape `auto` resolves to for this model. */
 mf_initial mf_initial_resolve(const mf_model *m);
 
+/* The nodes of U below the seabed's level: their penetration times ratio, k_from / k_to when
+ * the seabed stiffens from k_from (at which U rests) to k_to. The predictor of each stage of the
+ * seabed stiffness continuation (path.c): the contact force k pen is kept, where a start at
+ * another stiffness's penetration lies in, or far beyond, the contact law's rounded kink, and
+ * Newton's first correction from there fails the line search. */
+void mf_initial_seabed_scale(const mf_problem *p, double ratio, double *U);
+
 #endif

@@ -302,7 +302,7 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
         return MF_RETRY;
     }
     for (int it = 1;; it++) {
-        double norm = w->norm;
+        double norm = w->norm, before = norm;
         *residual = norm;
         if (norm <= tol) return MF_OK;
         if (it > maxit) {
@@ -319,15 +319,18 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
         if (s->progress) s->progress(s->progress_ctx, -1, -1, 0, it, norm, 0);
         /* At the arithmetic floor: rounding keeps the residual of a fine 4th-order operator
          * (about eps EI/h^3) above tol, and Newton's corrections have stopped shrinking while
-         * they change no unknown by more than FLOOR_STEP (relative). */
+         * they change no unknown by more than FLOOR_STEP (relative) and the residual no longer
+         * falls. (Corrections that small still matter on a stiff seabed, where a penetration
+         * of w/k is far below FLOOR_STEP L: there the residual keeps falling.) */
         double n0 = w->n0, n1 = w->n1, alpha = w->alpha;
-        int stalled = n0 <= FLOOR_STEP && n1 > 0.25 * n0;
-        if (norm <= tol ||
-            (norm <= FLOOR_RESIDUAL && ((alpha == 1.0 && n1 <= tol && n0 <= 1e3 * tol) || stalled))) {
+        int tiny = (alpha == 1.0 && n1 <= tol && n0 <= 1e3 * tol) ||
+                   (n0 <= FLOOR_STEP && n1 > 0.25 * n0);
+        int floor = tiny && norm > 0.5 * before;
+        if (norm <= tol || (norm <= FLOOR_RESIDUAL && floor)) {
             *residual = norm;
             return MF_OK;
         }
-        if (stalled || (alpha == 1.0 && n1 <= tol && n0 <= 1e3 * tol)) {
+        if (floor) {
             /* Corrections at rounding level, the residual far above the tolerance: the
              * discretization is beyond double precision (a spacing far finer than the rest). */
             snprintf(why, whylen,

@@ -163,10 +163,15 @@ static int seabed_continuation(mf_solver *s, double lf, int *iterations, double 
     double k0 = w > 0 ? 1e5 * w / s->p.L : 1e-4 * k;
     if (!m->seabed.present || !(k > 10 * k0)) return MF_RETRY;
     int rc = MF_RETRY;
-    double kj = k0;
+    double kj = k0, k_state = k; /* the stiffness s->U rests at: the model's, at the start */
     for (;;) {
         int it = 0;
         mf_problem_seabed_stiffness(&s->p, kj);
+        /* From the model's stiffness down to the first soft one, the resting nodes sink to the
+         * soft seabed's penetration (a start in the rounded kink fails the line search); up
+         * from there, each converged state is a closer start than any scaling of it. */
+        if (s->nstep == 0 && k_state > kj) mf_initial_seabed_scale(&s->p, k_state / kj, s->U);
+        k_state = kj;
         rc = mf_solver_newton(s, lf, &it, residual, why, whylen);
         *iterations += it;
         if (rc != MF_OK) {
