@@ -505,6 +505,20 @@ static void touchdowns_should_ignore_lift_offs_shorter_than_the_local_spacing(vo
     mf_basis_free(bg);
 }
 
+/* The issue-14 laid line (L = 150, w = 100, EA = 1e7, k = 1e9, fairlead at (120, 0, 50)) on n
+ * even nodes with the default load steps, solved. */
+static mf_solver *laid_line(int n)
+{
+    char yaml[512];
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
+             "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
+             "seabed: {z: 0, stiffness: 1.0e9}\n"
+             "discretization: {nodes: %d}\n",
+             n);
+    return mf_test_solve(yaml);
+}
+
 /* The touchdown of the solved laid line on even nodes (the issue-14 line: L = 150, w = 100,
  * EA = 1e7, k = 1e9, fairlead at (120, 0, 50)), as the result reports it (mf_result_touchdowns):
  * one point at every node count, though the nodes past it hover micrometres to millimetres
@@ -518,14 +532,7 @@ static void touchdown_should_be_one_point_near_the_laid_catenarys_at_any_node_co
     const int nodes[] = {41, 121, 321};
     const double within[] = {0.6, 0.5, 0.2}; /* measured 0.47, 0.38, 0.11 */
     for (int i = 0; i < 3; i++) {
-        char yaml[512];
-        snprintf(yaml, sizeof yaml,
-                 "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
-                 "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
-                 "seabed: {z: 0, stiffness: 1.0e9}\n"
-                 "discretization: {nodes: %d}\n",
-                 nodes[i]);
-        mf_solver *s = mf_test_solve(yaml);
+        mf_solver *s = laid_line(nodes[i]);
         double td[8];
         int ntd = mf_result_touchdowns(s, s->nstep - 1, td, 8);
         print_message("%d nodes: %d touchdown(s), first at %.4f (analytic %.4f, error %.3f)\n",
@@ -548,14 +555,7 @@ static void laid_line_should_solve_in_few_iterations_at_any_node_count(void **st
     (void)state;
     const int nodes[] = {41, 81, 121, 201, 321, 641};
     for (int i = 0; i < 6; i++) {
-        char yaml[512];
-        snprintf(yaml, sizeof yaml,
-                 "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
-                 "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
-                 "seabed: {z: 0, stiffness: 1.0e9}\n"
-                 "discretization: {nodes: %d}\n",
-                 nodes[i]);
-        mf_solver *s = mf_test_solve(yaml);
+        mf_solver *s = laid_line(nodes[i]);
         int worst = 0, cut = 0;
         for (int k = 0; k < s->nstep; k++) {
             if (k > 0 && s->steps[k].iterations > worst) worst = s->steps[k].iterations;
