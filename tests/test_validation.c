@@ -500,6 +500,37 @@ static void hanging_chain_should_carry_the_weight_below_each_point(void **state)
     }
 }
 
+/* A cable whose far end slides on a vertical-free rail (fixed: yz, pulled along x by H = 5000 N)
+ * at height 20, L = 100, w = 100, EA = 1e7: the elastic catenary with that H whose end is at
+ * z = 20 (Va found by bisection on z(L)), against the solved end position and start reaction.
+ * With initial: auto it used to start straight and fail with a singular tangent (issue 11). */
+static void sliding_cable_end_should_settle_where_the_catenary_puts_it(void **state)
+{
+    (void)state;
+    const double L = 100, w = 100, EA = 1e7, H = 5000, Z = 20;
+    mf_catenary c = {.L0 = L, .w = w, .EA = EA, .law = MF_LAW_HOOKE, .H = H, .Va = 0};
+    double lo = -w * L, hi = 0.0, x, z, T;
+    for (int it = 0; it < 200; it++) {
+        c.Va = 0.5 * (lo + hi);
+        mf_catenary_eval(&c, L, &x, &z, &T);
+        if (z > Z) hi = c.Va; else lo = c.Va;
+    }
+    mf_catenary_eval(&c, L, &x, &z, &T);
+    mf_solver *s = mf_test_solve(
+        "rod: {length: 100, EI: 0, EA: 1.0e7, weight: 100}\n"
+        "ends:\n  start: {position: [0, 0, 0]}\n"
+        "  end: {position: [80, 0, 20], fixed: yz, force: [5000, 0, 0]}\n"
+        "discretization: {nodes: 41}\n");
+    const mf_step *st = last_step(s);
+    const mf_fields *f = &st->nodes;
+    print_message("sliding end: x = %.9f (catenary %.9f), start reaction z %.6f (%.6f)\n",
+                  f->x[f->n - 1], x, st->reaction[0][2], -c.Va);
+    mf_assert_rel(f->x[f->n - 1], x, 1e-7, L, "where the end slides to");
+    mf_assert_rel(st->reaction[0][0], -H, 1e-9, H, "start reaction x");
+    mf_assert_rel(st->reaction[0][2], -c.Va, 1e-7, w * L, "start reaction z");
+    mf_solver_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -518,6 +549,7 @@ int main(void)
         cmocka_unit_test(payout_should_end_each_stage_on_the_laid_catenary),
         cmocka_unit_test(errors_should_fall_at_sixth_order_under_refinement),
         cmocka_unit_test(hanging_chain_should_carry_the_weight_below_each_point),
+        cmocka_unit_test(sliding_cable_end_should_settle_where_the_catenary_puts_it),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

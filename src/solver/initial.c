@@ -16,6 +16,11 @@ static int fully_held(const mf_end *e)
     return e->has_position && (e->fixed & 7u) == 7u;
 }
 
+static int held_z(const mf_end *e)
+{
+    return e->has_position && (e->fixed & MF_FIX_Z);
+}
+
 /* Whether a current drags a segment of the line (one with a diameter). */
 static int has_drag(const mf_model *m)
 {
@@ -31,7 +36,13 @@ static int has_drag(const mf_model *m)
 mf_initial mf_initial_resolve(const mf_model *m)
 {
     if (m->analysis.initial != MF_INITIAL_AUTO) return m->analysis.initial;
-    if (fully_held(&m->start) && fully_held(&m->end) && (mf_line_weight(m) != 0.0 || has_drag(m))) {
+    /* A cable with an end that slides (held in z, free along the bed, pulled by its force):
+     * straight, it would have no transverse stiffness where the force is not along it, and its
+     * first tangent is singular; its given position is a fair guess of where it slides to. */
+    int sliding = !(m->rod.EI > 0.0) && held_z(&m->start) && held_z(&m->end) &&
+                  (fully_held(&m->start) || fully_held(&m->end));
+    if ((sliding || (fully_held(&m->start) && fully_held(&m->end))) &&
+        (mf_line_weight(m) != 0.0 || has_drag(m))) {
         double dx = m->end.position[0] - m->start.position[0];
         double dy = m->end.position[1] - m->start.position[1];
         double dz = m->end.position[2] - m->start.position[2];
