@@ -305,6 +305,12 @@ typedef struct {
     int critical;
     double critical_stage_parameter, critical_load_factor;
     int critical_switched;
+    /* The step ends a snap-through (arc length over a limit point and back to a stable
+     * equilibrium, docs/stability.md): 1, with the converged step index (0-based) of the stable
+     * equilibrium before the limit point and the limit's stage parameter; 0 otherwise. */
+    int snap_through;
+    int snap_from_step;
+    double snap_stage_parameter;
 } mf_step_info;
 
 /* Fills info with converged step `step` (0 .. nsteps - 1). Returns MF_OK, or MF_EINPUT for a

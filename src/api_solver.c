@@ -284,6 +284,9 @@ int mf_solver_step(const mf_solver_handle *h, int step, mf_step_info *info, mf_e
     info->critical_stage_parameter = st->critical.tau;
     info->critical_load_factor = st->critical.load_factor;
     info->critical_switched = st->critical.switched;
+    info->snap_through = st->snap.present;
+    info->snap_from_step = st->snap.from_step;
+    info->snap_stage_parameter = st->snap.tau;
     return MF_OK;
 }
 

@@ -10,6 +10,7 @@
 #include "mfrod.h"
 
 #include <gsl/gsl_errno.h>
+#include <gsl/gsl_min.h>
 #include <gsl/gsl_multiroots.h>
 #include <gsl/gsl_odeiv2.h>
 #include <math.h>
@@ -21,6 +22,8 @@ typedef struct {
     double P, Q;
     double Rz;  /* pinned: the start reaction being tried */
     int beyond; /* pinned: past the mid-span load */
+    int by_angle;  /* pinned: the unknowns are (Q, Rz), θ(0) = theta0 given */
+    double theta0;
 } column_par;
 
 static int rhs(double s, const double y[], double dy[], void *vp)
@@ -78,6 +81,10 @@ static int residual(const gsl_vector *u, void *vp, gsl_vector *f)
 {
     column_par *p = vp;
     double un[2] = {gsl_vector_get(u, 0), u->size > 1 ? gsl_vector_get(u, 1) : 0.0}, y[4];
+    if (p->by_angle) {
+        p->Q = un[0];
+        un[0] = p->theta0;
+    }
     p->Rz = un[1];
     start_state(p, un, y);
     if (integrate(p, y, 1.0) != MF_OK) return GSL_EBADFUNC;
@@ -131,11 +138,11 @@ static int fill(column_par *p, mf_column *out)
     return MF_OK;
 }
 
-int mf_column_solve_from(mf_column_kind kind, double P, double Q, mf_column *out)
+/* Newton (hybridsj) on the n unknowns u of p's boundary value problem from the guess in u:
+ * MF_OK with u the root. */
+static int root(column_par *p, double *u0, size_t n)
 {
-    column_par p = {kind, P, Q, 0.0, 0};
-    size_t n = kind == MF_COLUMN_PINNED ? 2 : 1;
-    gsl_multiroot_function_fdf fn = {residual, jacobian, residual_jacobian, n, &p};
+    gsl_multiroot_function_fdf fn = {residual, jacobian, residual_jacobian, n, p};
     gsl_vector *u = gsl_vector_alloc(n);
     gsl_multiroot_fdfsolver *solver =
         gsl_multiroot_fdfsolver_alloc(gsl_multiroot_fdfsolver_hybridsj, n);
@@ -145,8 +152,8 @@ int mf_column_solve_from(mf_column_kind kind, double P, double Q, mf_column *out
         return MF_ENOMEM;
     }
     gsl_error_handler_t *old = gsl_set_error_handler_off();
-    gsl_vector_set(u, 0, out->theta0);
-    if (n > 1) gsl_vector_set(u, 1, out->Rz);
+    for (size_t i = 0; i < n; i++)
+        gsl_vector_set(u, i, u0[i]);
     int rc = gsl_multiroot_fdfsolver_set(solver, &fn, u) == GSL_SUCCESS ? GSL_CONTINUE : GSL_EFAILED;
     /* A start that is already the solution: hybridsj would report no progress. */
     if (rc == GSL_CONTINUE) rc = gsl_multiroot_test_residual(solver->f, 1e-13);
@@ -158,15 +165,97 @@ int mf_column_solve_from(mf_column_kind kind, double P, double Q, mf_column *out
         rc = gsl_multiroot_test_residual(solver->f, 1e-13);
     }
     gsl_set_error_handler(old);
-    int status = rc == GSL_SUCCESS ? MF_OK : MF_ENOCONVERGE;
-    if (status == MF_OK) {
-        out->theta0 = gsl_vector_get(solver->x, 0);
-        out->Rz = n > 1 ? gsl_vector_get(solver->x, 1) : 0.0;
-        status = fill(&p, out);
-    }
+    for (size_t i = 0; rc == GSL_SUCCESS && i < n; i++)
+        u0[i] = gsl_vector_get(solver->x, i);
     gsl_vector_free(u);
     gsl_multiroot_fdfsolver_free(solver);
+    return rc == GSL_SUCCESS ? MF_OK : MF_ENOCONVERGE;
+}
+
+int mf_column_solve_from(mf_column_kind kind, double P, double Q, mf_column *out)
+{
+    column_par p = {kind, P, Q, 0.0, 0, 0, 0.0};
+    size_t n = kind == MF_COLUMN_PINNED ? 2 : 1;
+    double u[2] = {out->theta0, out->Rz};
+    int status = root(&p, u, n);
+    if (status == MF_OK) {
+        out->theta0 = u[0];
+        out->Rz = n > 1 ? u[1] : 0.0;
+        status = fill(&p, out);
+    }
     return status;
+}
+
+int mf_column_at_angle(double P, double theta0, double *Q, mf_column *c)
+{
+    column_par p = {MF_COLUMN_PINNED, P, *Q, 0.0, 0, 1, theta0};
+    double u[2] = {*Q, c->Rz};
+    int status = root(&p, u, 2);
+    if (status != MF_OK) return status;
+    *Q = u[0];
+    c->theta0 = theta0;
+    c->Rz = u[1];
+    p.by_angle = 0;
+    p.Q = *Q;
+    return fill(&p, c);
+}
+
+/* Q(θ0) times sign for the minimizer, continued from the last solution (par). */
+typedef struct {
+    double P, sign, Q;
+    mf_column c;
+    int failed;
+} limit_par;
+
+static double limit_objective(double theta0, void *vp)
+{
+    limit_par *lp = vp;
+    double Q = lp->Q;
+    mf_column c = lp->c;
+    if (mf_column_at_angle(lp->P, theta0, &Q, &c) != MF_OK) {
+        lp->failed = 1;
+        return GSL_NAN;
+    }
+    lp->Q = Q;
+    lp->c = c;
+    return lp->sign * Q;
+}
+
+int mf_column_limit(double P, double theta_lo, double theta_hi, double Q_guess, double Rz_guess,
+                    double *theta_star, double *Q_star)
+{
+    /* A grid brackets the extreme (its sign is the guess's), Brent's minimizer closes in on it. */
+    enum { GRID = 40 };
+    limit_par lp = {P, Q_guess < 0 ? 1.0 : -1.0, Q_guess, {0, 0, 0, 0, 0, 0, 0}, 0};
+    lp.c.Rz = Rz_guess;
+    double best = GSL_POSINF, at = theta_lo, h = (theta_hi - theta_lo) / GRID;
+    for (int i = 0; i <= GRID; i++) {
+        double f = limit_objective(theta_lo + i * h, &lp);
+        if (lp.failed) return MF_ENOCONVERGE;
+        if (f < best) {
+            best = f;
+            at = theta_lo + i * h;
+        }
+    }
+    if (at <= theta_lo || at >= theta_hi) return MF_ENOCONVERGE; /* no interior extreme */
+    lp.failed = 0;
+    limit_objective(at, &lp);
+    gsl_function fn = {limit_objective, &lp};
+    gsl_min_fminimizer *m = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
+    if (!m) return MF_ENOMEM;
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    int rc = gsl_min_fminimizer_set(m, &fn, at, at - h, at + h);
+    for (int it = 0; it < 100 && rc == GSL_SUCCESS; it++) {
+        rc = gsl_min_fminimizer_iterate(m);
+        if (rc != GSL_SUCCESS || lp.failed) break;
+        double a = gsl_min_fminimizer_x_lower(m), b = gsl_min_fminimizer_x_upper(m);
+        if (gsl_min_test_interval(a, b, 1e-10, 0.0) == GSL_SUCCESS) break;
+    }
+    gsl_set_error_handler(old);
+    *theta_star = gsl_min_fminimizer_x_minimum(m);
+    *Q_star = lp.sign * gsl_min_fminimizer_f_minimum(m);
+    gsl_min_fminimizer_free(m);
+    return rc == GSL_SUCCESS && !lp.failed ? MF_OK : MF_ENOCONVERGE;
 }
 
 /* Past the buckling load the near-straight start would lead Newton to the unstable straight
@@ -212,7 +301,7 @@ int mf_column_solve(mf_column_kind kind, double P, double Q, int steps, mf_colum
 int mf_column_eval(mf_column_kind kind, double P, double Q, const mf_column *c, double s,
                    double *x, double *z, double *theta)
 {
-    column_par p = {kind, P, Q, c->Rz, 0};
+    column_par p = {kind, P, Q, c->Rz, 0, 0, 0.0};
     double u[2] = {c->theta0, c->Rz}, y[4];
     start_state(&p, u, y);
     if (s > 0 && integrate(&p, y, s) != MF_OK) return MF_ENOCONVERGE;

@@ -32,6 +32,20 @@ int mf_column_solve(mf_column_kind kind, double P, double Q, int steps, mf_colum
 /* The same from a given start (out holds the guess on entry): one solve at (P, Q). */
 int mf_column_solve_from(mf_column_kind kind, double P, double Q, mf_column *out);
 
+/* The pinned column at axial load P held at the start angle θ(0) = theta0 by a mid-span lateral
+ * load: *Q (the guess on entry, c->Rz the start reaction's) gets that load and c the column.
+ * Any point of the path Q(θ0) at fixed P, the unstable part past a limit point included (load
+ * control's unknowns cannot pass the limit, these can). MF_OK or MF_ENOCONVERGE. */
+int mf_column_at_angle(double P, double theta0, double *Q, mf_column *c);
+
+/* The limit load of the pinned column at axial load P pushed at mid-span: the extreme of Q(θ0)
+ * with θ0 in (theta_lo, theta_hi), a minimum when Q_guess < 0 (a maximum otherwise), found on a
+ * grid of 40 and closed in on by Brent's minimizer to 1e-10 in θ0 (so to rounding in Q). The
+ * guesses start the first solve at theta_lo. MF_OK with θ0* and Q*; MF_ENOCONVERGE when a solve
+ * fails or the extreme is at an end of the interval. */
+int mf_column_limit(double P, double theta_lo, double theta_hi, double Q_guess, double Rz_guess,
+                    double *theta_star, double *Q_star);
+
 /* Position (x, z) and angle at s in [0, 1] of a solved column. MF_OK or MF_ENOCONVERGE. */
 int mf_column_eval(mf_column_kind kind, double P, double Q, const mf_column *c, double s,
                    double *x, double *z, double *theta);

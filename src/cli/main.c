@@ -191,6 +191,14 @@ static void print_summary(const mf_model_handle *m, const mf_solver_handle *s, c
             for (int i = 0; i < ntd; i++)
                 printf("    touchdown          s = %.6g\n", td[i]);
         }
+        for (int k = 0; k < in.nsteps; k++) {
+            mf_step_info sn = step_info(s, k), a;
+            if (!sn.snap_through) continue;
+            a = step_info(s, sn.snap_from_step);
+            printf("  snap-through: limit point at stage %d parameter %.6g; from stage %d step %d "
+                   "to stage %d step %d (arc length over the unstable part)\n",
+                   sn.stage, sn.snap_stage_parameter, a.stage, a.step, sn.stage, sn.step);
+        }
         if (in.unstable_steps > 0) {
             mf_step_info u = step_info(s, first_unstable(s, in.nsteps));
             printf("  WARNING: %d of %d equilibria are UNSTABLE (from stage %d step %d, load "

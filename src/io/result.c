@@ -202,6 +202,15 @@ void mf_result_write_steps(const mf_solver *s, FILE *f)
             mf_result_json_number(f, st->critical.load_factor);
             fprintf(f, ", \"switched\": %s}", st->critical.switched ? "true" : "false");
         }
+        if (st->snap.present) {
+            fprintf(f, ",\n   \"snap_through\": {\"from_step\": %d, \"to_step\": %d, "
+                       "\"stage_parameter\": ",
+                    st->snap.from_step + 1, st->snap.to_step + 1); /* 1-based, as the summary's */
+            mf_result_json_number(f, st->snap.tau);
+            fputs(", \"load_factor\": ", f);
+            mf_result_json_number(f, st->snap.load_factor);
+            fputc('}', f);
+        }
         fputs(",\n   \"reactions\": {\"start\": ", f);
         mf_result_json_array(f, st->reaction[0], 3);
         fputs(", \"end\": ", f);

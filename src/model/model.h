@@ -163,8 +163,8 @@ typedef struct {
     double tolerance; /* Newton: relative residual norm */
     int max_iterations;
     mf_initial initial;
-    /* Path control (analysis.control): load, arc_length (refused: not available yet), auto
-     * (load control for now); the names' order is the key table's. */
+    /* Path control (analysis.control): load, arc_length, auto (load control until a limit
+     * point, then arc length: solver/arclength.h); the names' order is the key table's. */
     enum { MF_CONTROL_LOAD = 0, MF_CONTROL_ARC_LENGTH, MF_CONTROL_AUTO } control;
     int allow_unstable; /* 1: a final unstable equilibrium is exit 0 with a warning, not a failure */
     int max_iterations_given; /* else the first increment, from the initial shape, may take

@@ -183,17 +183,12 @@ const mf_schema mf_disc_schema =
     SCHEMA("of method, nodes, ...", disc_keys, .prepare = mf_rule_disc_prepare,
            .finish = mf_rule_disc_finish, .check = mf_rule_disc_check);
 
-/* analysis.control: arc length is a name of the contract the stepper does not follow yet. */
+/* analysis.control: load, arc_length or auto (solver/arclength.h, docs/stability.md). */
 static int check_control(const mf_checker *c, const char *section, const char *path,
                          const void *base)
 {
     int v = (int)((const mf_analysis *)base)->control;
     (void)section;
-    if (v == MF_CONTROL_ARC_LENGTH)
-        return mf_broken(c, path,
-                         "%s: arc_length is not available yet (use load, or auto: load control "
-                         "for now)",
-                         path);
     if (v < 0 || v > MF_CONTROL_AUTO)
         return mf_broken(c, path, "%s is not load, arc_length or auto", path);
     return MF_OK;

@@ -5,6 +5,7 @@
  * along the critical mode (docs/stability.md "Path following"). The model in force for a
  * stage's sub-step is built afresh from the one before and the stage's keys. */
 #include "solver/path.h"
+#include "solver/arclength.h"
 #include "solver/initial.h"
 #include "solver/newton.h"
 #include "solver/record.h"
@@ -52,8 +53,10 @@ static mf_model *stage_model(const mf_solver *s, const mf_path *pa, double tau, 
             mf_model_free(next);
             return NULL;
         }
+        /* Exactly the target at 1; past either end the line goes on (arc length's corrector
+         * and differences step over them). */
         for (int i = 0; i < cnt; i++)
-            x[i] = tau >= 1.0 ? set->target[i] : v0[i] + tau * (set->target[i] - v0[i]);
+            x[i] = tau == 1.0 ? set->target[i] : v0[i] + tau * (set->target[i] - v0[i]);
         v0 += cnt;
     }
     mf_model_derive(next, err);
@@ -296,10 +299,28 @@ static int cross(mf_solver *s, const mf_path *pa, double done, double tau, doubl
     return MF_OK;
 }
 
+/* Under analysis.control auto at a limit point: the stable state s->U at done is recorded as
+ * step `step` (unless done is the step's start, the last recorded step already), and the caller
+ * goes on by arc length from it (MF_PATH_ARC, *arc_from = done). */
+static int hand_to_arc(mf_solver *s, const mf_path *pa, int step, double tau0, double done,
+                       int iterations, int cutbacks, double *arc_from, mf_error *err)
+{
+    double lf;
+    int rc = mf_path_apply(s, pa, done, &lf, err);
+    if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, s->U, lf, NULL);
+    if (rc != MF_OK) return rc == MF_RETRY ? mf_error_set(err, MF_EINTERNAL, "limit point") : rc;
+    if (done > tau0) {
+        rc = mf_record_add(s, pa->stage, step, lf, done, iterations, cutbacks, s->nw->norm);
+        if (rc != MF_OK) return rc;
+    }
+    *arc_from = done;
+    return MF_PATH_ARC;
+}
+
 /* One recorded step: Newton from the last converged state at tau0 to tau1, cut back on failure
  * down to min_increment of the step. */
 int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double tau0,
-                    double tau1, mf_error *err)
+                    double tau1, double *arc_from, mf_error *err)
 {
     int n = s->p.lay.ndof;
     double *Usave = s->nw->Usave;
@@ -313,6 +334,8 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
         if (!strcmp(pa->st->set[k].path, "rod.length")) track = 0;
     if (track) track = mf_record_stable(s, s->nstep - 1) == 1;
     double mu_done = track ? s->steps[s->nstep - 1].lowest : NAN;
+    /* Under auto a limit point hands the path to arc length (docs/stability.md). */
+    int to_arc = track && mf_arc_possible(s, pa);
     mf_critical crit = {0};
     double inc_landing = 0.0; /* the increment that first landed unstable, while bracketing */
     mf_stability known;  /* the full check of the state at done, when known_ok */
@@ -377,6 +400,11 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
                 s->total_iterations += it;
                 it = 0;
                 if (rc != MF_OK) break;
+                if (!stable_now && to_arc && crit.kind == MF_CRITICAL_LIMIT_POINT) {
+                    memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+                    return hand_to_arc(s, pa, step, tau0, done, total_it, cutbacks, arc_from,
+                                       err);
+                }
                 if (!stable_now) {
                     /* No stable branch from here: the path goes on as plain load control takes
                      * it, from the stable state and with the increment that first landed
@@ -438,6 +466,11 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
                      cutbacks - 1, 2 * inc / full);
             rc = MF_ENOCONVERGE;
             classify_failure(s, pa, done);
+            if (to_arc && track && s->failure.kind && !strcmp(s->failure.kind, "limit_point")) {
+                /* Load control cannot go on, arc length can: from the last converged state. */
+                memset(&s->failure, 0, sizeof s->failure);
+                return hand_to_arc(s, pa, step, tau0, done, total_it, cutbacks, arc_from, err);
+            }
             break;
         }
         rc = MF_OK;

@@ -13,10 +13,16 @@
  * as it was); another negative code. */
 int mf_path_apply(mf_solver *s, const mf_path *pa, double tau, double *lf, mf_error *err);
 
+/* What mf_path_advance returns under analysis.control auto at a limit point. */
+#define MF_PATH_ARC 2
+
 /* One recorded step: Newton from the last converged state at tau0 to tau1, cut back on failure
  * down to s->min_increment of the step, then recorded. MF_OK, MF_ENOCONVERGE (s->failure says
- * why) or another negative code. */
+ * why) or another negative code; under auto, MF_PATH_ARC at a limit point (found as a crossing,
+ * seen coming in the lowest eigenvalue, or as load control's failure): the stable state before
+ * it is s->U at *arc_from (recorded as this step unless it is tau0) and the stage goes on by arc
+ * length (solver/arclength.h). */
 int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double tau0,
-                    double tau1, mf_error *err);
+                    double tau1, double *arc_from, mf_error *err);
 
 #endif

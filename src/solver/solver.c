@@ -1,6 +1,7 @@
 /* The solver object (solver.h): a discretized copy of the model, its state, its Newton
  * workspace and its record; allocated once, reset for another solve of the same model without
  * allocating (mf_solver_reset). The run itself is stages.c's, a step path.c's. */
+#include "solver/arclength.h"
 #include "solver/initial.h"
 #include "solver/newton.h"
 #include "solver/record.h"
@@ -159,6 +160,7 @@ int mf_solver_reset(mf_solver *s)
     s->total_iterations = 0;
     s->newton_seconds = 0.0;
     double *v0 = s->cursor.v0;
+    mf_arc_free(s->cursor.arc);
     memset(&s->cursor, 0, sizeof s->cursor);
     s->cursor.v0 = v0;
     return MF_OK;
@@ -170,6 +172,7 @@ void mf_solver_free(mf_solver *s)
     mf_record_free(s);
     mf_problem_free(&s->p);
     free(s->cursor.v0);
+    mf_arc_free(s->cursor.arc);
     free(s->U);
     free(s->U0);
     mf_newton_free(s->nw);

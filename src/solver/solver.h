@@ -25,6 +25,16 @@ typedef struct {
                            critical mode at a bifurcation) */
 } mf_critical;
 
+/* A snap-through the arc-length path went through (solver/arclength.c): from the last stable
+ * step before a limit point, over the unstable part, to the first stable step past it whose
+ * stage parameter has come back to the limit's: where load control would have the rod jump. */
+typedef struct {
+    int present;
+    int from_step, to_step; /* record indices (0-based) of the two equilibria */
+    double tau;             /* the stage parameter of the limit point */
+    double load_factor;     /* the load factor there */
+} mf_snap;
+
 typedef struct {
     int stage, step; /* stage 0: the static load steps */
     double load_factor;
@@ -44,6 +54,7 @@ typedef struct {
                       node count; NAN when not known */
     int negative;  /* the count of its negative eigenvalues; -1 when not known */
     mf_critical critical; /* the last critical point passed in the step (kind NONE: none) */
+    mf_snap snap;         /* set on the step that ends a snap-through */
     mf_fields nodes, samples;
     double error_estimate[3]; /* estimated relative errors of the position, tension and
                                  reactions (solver/estimate.h); NAN: no honest estimate */
@@ -94,6 +105,8 @@ typedef struct {
     int started; /* the first stage has begun */
     int stage, step, finished;
     double *v0; /* the stage's keys at its start (stages > 0) */
+    struct mf_arc *arc; /* the stage's arc-length continuation (solver/arclength.h); NULL
+                           under load control */
 } mf_cursor;
 
 typedef struct mf_solver {

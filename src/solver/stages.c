@@ -1,6 +1,7 @@
 /* The run: the static load steps, then each stage's steps, one recorded step at a time
  * (mf_solver_next), and the node-set change of a stage that pays out or hauls in (the state
  * carried over to the new nodes through the old shape functions, docs/formulation.md §9). */
+#include "solver/arclength.h"
 #include "solver/newton.h"
 #include "solver/path.h"
 #include "solver/record.h"
@@ -31,6 +32,8 @@ static int check_final(mf_solver *s)
 
 static int cursor_begin_stage(mf_solver *s, mf_cursor *c, mf_error *err)
 {
+    mf_arc_free(c->arc);
+    c->arc = NULL;
     memset(&c->path, 0, sizeof c->path);
     c->step = 1;
     c->path.warm = c->stage == 0 && s->warm;
@@ -85,7 +88,7 @@ int mf_solver_next(mf_solver *s, int *finished, mf_error *err)
     /* A warm static stage is one step (cut back as needed): its loads are already on. */
     int nsteps = c->stage == 0 ? (s->warm ? 1 : s->base->analysis.steps)
                                : s->base->stage[c->stage - 1].steps;
-    while (c->step > nsteps) {
+    while (!c->arc && c->step > nsteps) {
         if (c->stage == s->base->nstage) {
             c->finished = *finished = 1;
             return check_final(s);
@@ -95,9 +98,33 @@ int mf_solver_next(mf_solver *s, int *finished, mf_error *err)
         if (rc != MF_OK) return rc;
         nsteps = s->base->stage[c->stage - 1].steps;
     }
-    int k = c->step++;
-    int rc =
-        mf_path_advance(s, &c->path, k, nsteps, (double)(k - 1) / nsteps, (double)k / nsteps, err);
+    int k = c->step++, rc = MF_OK;
+    if (!c->arc && s->base->analysis.control == MF_CONTROL_ARC_LENGTH && s->nstep > 0 &&
+        (c->stage > 0 ? k == 1 : k == 2 && !c->path.warm) && mf_arc_possible(s, &c->path)) {
+        /* analysis.control arc_length: from the stage's start (in the static stage, from its
+         * first load step: the initial shape is no equilibrium to start a path from). */
+        rc = mf_arc_begin(s, &c->path, c->stage > 0 ? 0.0 : s->steps[s->nstep - 1].stage_parameter,
+                          nsteps, &c->arc, err);
+    } else if (!c->arc) {
+        double from = 0.0;
+        int before = s->nstep;
+        rc = mf_path_advance(s, &c->path, k, nsteps, (double)(k - 1) / nsteps,
+                             (double)k / nsteps, &from, err);
+        if (rc == MF_PATH_ARC) {
+            /* auto at a limit point: arc length from the stable state before it. */
+            rc = mf_arc_begin(s, &c->path, from, nsteps, &c->arc, err);
+            if (rc == MF_OK && s->nstep > before) return MF_OK; /* the state it starts from */
+        }
+    }
+    if (rc == MF_OK && c->arc) {
+        int done = 0;
+        rc = mf_arc_advance(s, &c->path, c->arc, k, &done, err);
+        if (rc == MF_OK && done) {
+            mf_arc_free(c->arc);
+            c->arc = NULL;
+            c->step = nsteps + 1;
+        }
+    }
     if (rc != MF_OK) {
         s->converged = 0;
         c->finished = *finished = 1;

@@ -1,0 +1,484 @@
+/* Pseudo-arclength continuation (arclength.h). The path is the curve R(U, τ) = 0 in the unknowns
+ * and the stage parameter; from a point (U0, τ0) with the unit tangent (t, t_τ) the next one
+ * solves
+ *     R(U, τ) = 0,    g(U, τ) = <t, U - U0> + t_τ (τ - τ0) - Δs = 0,
+ * by Newton on the augmented system, bordered: with K = ∂R/∂U (the banded tangent, factored once
+ * per iteration) and q = ∂R/∂τ (a central difference of residuals at τ ± h), K a = -R and
+ * K b = -q give δτ = -(g + <t, a>) / (<t, b> + t_τ) and δU = a + δτ b (docs/formulation.md "The
+ * augmented system"). <x, y> = Σ w_i x_i y_i over the position and slope unknowns, each in
+ * unknown units (positions over L) and w_i = 1/N their count: a root mean square, so that Δs
+ * means the same at any node count and in any units; τ is dimensionless. The tangent at a point
+ * is (b, 1) normalized, oriented to go on the way the path came. Where t_τ changes sign between
+ * two points the path passed a limit point (a fold in τ): it is located by regula falsi on t_τ
+ * along the arc. */
+#include "solver/arclength.h"
+#include "solver/newton.h"
+#include "solver/path.h"
+#include "solver/record.h"
+#include "physics/hessian.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define ARC_QUICK 4          /* corrector iterations of a point easy enough to grow Δs */
+#define ARC_GROW 1.5         /* the growth then */
+#define ARC_POINTS 50        /* points per step of the stage before an honest failure */
+#define ARC_MIN_FRACTION (1.0 / 1024.0) /* smallest Δs, of the first */
+#define ARC_GROW_CAP 8.0     /* largest Δs, of the first */
+#define ARC_DTAU 1e-5        /* the central difference's half step in τ */
+#define ARC_FOLD_ITER 12     /* regula falsi iterations locating a fold */
+#define ARC_FLOOR_RESIDUAL 1e-6 /* as Newton's: a stalled correction at rounding level */
+#define ARC_FLOOR_STEP 1e-9
+#define ARC_GUARD 8          /* halvings of Δs that tell a jump to an unstable branch from a
+                                crossing on the path */
+
+struct mf_arc {
+    int n;
+    double *w;           /* the norm's weights */
+    double *t, t_tau;    /* the unit tangent at the last point */
+    double *U0, tau0;    /* the last point */
+    double *ra, *rb, *rp; /* work: K a = -R, K b = -q; the new tangent while a fold is located */
+    double *Ua;          /* the accepted point, kept while a fold is located */
+    double *tn;          /* a new tangent */
+    double ds, ds_max, ds_min;
+    int points, cap;
+    int stable;          /* the last point's stability (1, 0, -1) */
+    /* A snap-through in progress: a fold where τ had its largest value, not yet passed again
+     * on a stable equilibrium. */
+    int fold, from, unstable_seen;
+    double tau_fold, lf_fold;
+};
+
+void mf_arc_free(mf_arc *a)
+{
+    if (!a) return;
+    free(a->w);
+    free(a);
+}
+
+int mf_arc_possible(const mf_solver *s, const mf_path *pa)
+{
+    for (int k = 0; pa->stage > 0 && k < pa->st->nset; k++)
+        if (!strcmp(pa->st->set[k].path, "rod.length")) return 0;
+    return !(s->p.friction > 0.0);
+}
+
+static double dot(const mf_arc *a, const double *x, const double *y)
+{
+    double v = 0.0;
+    for (int i = 0; i < a->n; i++)
+        v += a->w[i] * x[i] * y[i];
+    return v;
+}
+
+/* q = ∂R/∂τ at state U into q (central difference; the residuals are those of the end
+ * conditions too, so moving held targets count), the problem left at tau with *lf. */
+static int dR_dtau(mf_solver *s, const mf_path *pa, const double *U, double tau, double *q,
+                   double *lf, mf_error *err)
+{
+    int n = s->p.lay.ndof;
+    double h = ARC_DTAU, l;
+    int rc = mf_path_apply(s, pa, tau + h, &l, err);
+    if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, U, l, NULL);
+    if (rc != MF_OK) return rc;
+    memcpy(q, s->nw->R, sizeof(double) * (size_t)n);
+    rc = mf_path_apply(s, pa, tau - h, &l, err);
+    if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, U, l, NULL);
+    if (rc != MF_OK) return rc;
+    for (int i = 0; i < n; i++)
+        q[i] = (q[i] - s->nw->R[i]) / (2.0 * h);
+    return mf_path_apply(s, pa, tau, lf, err);
+}
+
+/* The unit tangent (tn, *tn_tau) at s->U, tau (the problem in force there), with t_τ >= 0. */
+static int tangent(mf_solver *s, const mf_path *pa, mf_arc *a, double tau, double *tn,
+                   double *tn_tau, mf_error *err)
+{
+    double lf, rcond;
+    int rc = dR_dtau(s, pa, s->U, tau, a->rb, &lf, err);
+    if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, s->U, lf, &s->nw->J);
+    if (rc == MF_OK) rc = mf_band_factor(&s->nw->J, &rcond);
+    if (rc != MF_OK) return rc == MF_ENOMEM ? rc : MF_RETRY;
+    for (int i = 0; i < a->n; i++)
+        tn[i] = -a->rb[i];
+    mf_band_solve(&s->nw->J, tn);
+    double norm = sqrt(dot(a, tn, tn) + 1.0);
+    if (!isfinite(norm)) return MF_RETRY;
+    for (int i = 0; i < a->n; i++)
+        tn[i] /= norm;
+    *tn_tau = 1.0 / norm;
+    return MF_OK;
+}
+
+/* The corrector from the last point along the tangent (t, t_tau) for the arc length sigma:
+ * s->U and *tau get the point, the problem in force there and the Newton workspace's last
+ * evaluation at it. MF_OK; MF_RETRY (did not converge: why set) or another negative code. */
+static int correct(mf_solver *s, const mf_path *pa, mf_arc *a, const double *t, double t_tau,
+                   double sigma, double *tau, double *lf, int *iterations, double *resid,
+                   char *why, size_t whylen, mf_error *err)
+{
+    mf_newton *w = s->nw;
+    int n = a->n, maxit = s->m->analysis.max_iterations;
+    double tol = s->m->analysis.tolerance, last = INFINITY;
+    for (int i = 0; i < n; i++)
+        s->U[i] = a->U0[i] + sigma * t[i];
+    double ta = a->tau0 + sigma * t_tau;
+    *iterations = 0;
+    for (int it = 0;; it++) {
+        int rc = mf_path_apply(s, pa, ta, lf, err);
+        if (rc == MF_OK) rc = mf_newton_evaluate(w, &s->p, s->U, *lf, &w->J);
+        if (rc == MF_ENOMEM || rc == MF_EINTERNAL) return rc;
+        if (rc != MF_OK) {
+            snprintf(why, whylen, "non-finite residual or an invalid state at stage parameter %g",
+                     ta);
+            s->failure.kind = "non_finite";
+            return MF_RETRY;
+        }
+        *resid = w->norm;
+        *tau = ta;
+        if (it > 0 && (w->norm <= tol || (w->norm <= ARC_FLOOR_RESIDUAL && last <= ARC_FLOOR_STEP)))
+            return MF_OK;
+        if (it >= maxit) {
+            snprintf(why, whylen,
+                     "the arc-length corrector did not converge in %d iterations (residual %.3g)",
+                     maxit, w->norm);
+            s->failure.kind = "diverged";
+            return MF_RETRY;
+        }
+        memcpy(a->ra, w->R, sizeof(double) * (size_t)n);
+        rc = dR_dtau(s, pa, s->U, ta, a->rb, lf, err);
+        double rcond;
+        if (rc == MF_OK) rc = mf_band_factor(&w->J, &rcond);
+        if (rc == MF_ENOMEM) return rc;
+        if (rc != MF_OK) {
+            snprintf(why, whylen, "singular augmented system at stage parameter %g", ta);
+            s->failure.kind = "singular_tangent";
+            return MF_RETRY;
+        }
+        for (int i = 0; i < n; i++) {
+            a->ra[i] = -a->ra[i];
+            a->rb[i] = -a->rb[i];
+        }
+        mf_band_solve(&w->J, a->ra);
+        mf_band_solve(&w->J, a->rb);
+        double g = -sigma + t_tau * (ta - a->tau0);
+        for (int i = 0; i < n; i++)
+            g += a->w[i] * t[i] * (s->U[i] - a->U0[i]);
+        double den = dot(a, t, a->rb) + t_tau, dtau = -(g + dot(a, t, a->ra)) / den;
+        last = fabs(dtau);
+        for (int i = 0; i < n; i++) {
+            double d = a->ra[i] + dtau * a->rb[i];
+            s->U[i] += d;
+            double v = fabs(d * w->colscale[i]);
+            if (!(v <= last)) last = v;
+        }
+        ta += dtau;
+        *iterations = it + 1;
+        if (!isfinite(last) || last > 1.0) {
+            /* A correction larger than the rod (or τ's whole range): the predictor left the
+             * path's reach. */
+            snprintf(why, whylen,
+                     "the arc-length corrector left the path (correction %.3g at iteration %d)",
+                     last, it + 1);
+            s->failure.kind = "diverged";
+            return MF_RETRY;
+        }
+        if (s->progress) s->progress(s->progress_ctx, -1, -1, 0, it + 1, w->norm, 0);
+    }
+}
+
+/* The tangent at the point just accepted (s->U, tau), oriented along a->t, into a->tn. */
+static int oriented_tangent(mf_solver *s, const mf_path *pa, mf_arc *a, double tau,
+                            double *tn_tau, mf_error *err)
+{
+    int rc = tangent(s, pa, a, tau, a->tn, tn_tau, err);
+    if (rc != MF_OK) return rc;
+    if (dot(a, a->tn, a->t) + *tn_tau * a->t_tau < 0.0) {
+        for (int i = 0; i < a->n; i++)
+            a->tn[i] = -a->tn[i];
+        *tn_tau = -*tn_tau;
+    }
+    return MF_OK;
+}
+
+/* The fold between the last point (t_τ = a->t_tau) and the one at arc length a->ds (t_τ =
+ * f_hi, of the other sign): regula falsi (Illinois) on t_τ(σ), each σ a corrector from the last
+ * point and its tangent. *tau_fold gets τ where t_τ is nearest zero (τ is extreme there, so it
+ * is known far better than σ). The accepted point is a->Ua at tau_acc; s->U is left there and the
+ * problem in force at it. */
+static int locate_fold(mf_solver *s, const mf_path *pa, mf_arc *a, double f_hi, double tau_acc,
+                       double *tau_fold, double *lf_fold, mf_error *err)
+{
+    double lo = 0.0, f_lo = a->t_tau, hi = a->ds, best = fabs(f_hi), lf;
+    *tau_fold = fabs(f_lo) < fabs(f_hi) ? a->tau0 : tau_acc;
+    if (fabs(f_lo) < fabs(f_hi)) best = fabs(f_lo);
+    int side = 0;
+    char why[256];
+    for (int k = 0; k < ARC_FOLD_ITER && hi - lo > 1e-10 * a->ds; k++) {
+        double sig = hi - f_hi * (hi - lo) / (f_hi - f_lo), tau, resid, f;
+        int it;
+        if (!(sig > lo && sig < hi)) sig = 0.5 * (lo + hi);
+        int rc = correct(s, pa, a, a->t, a->t_tau, sig, &tau, &lf, &it, &resid, why, sizeof why,
+                         err);
+        if (rc == MF_OK) rc = oriented_tangent(s, pa, a, tau, &f, err);
+        if (rc == MF_ENOMEM) return rc;
+        if (rc != MF_OK) break;
+        if (fabs(f) < best) {
+            best = fabs(f);
+            *tau_fold = tau;
+        }
+        if (f * f_lo > 0.0) {
+            lo = sig;
+            f_lo = f;
+            if (side == -1) f_hi *= 0.5;
+            side = -1;
+        } else {
+            hi = sig;
+            f_hi = f;
+            if (side == 1) f_lo *= 0.5;
+            side = 1;
+        }
+        if (best < 1e-12) break;
+    }
+    *lf_fold = pa->stage == 0 && !pa->warm ? *tau_fold : 1.0;
+    memcpy(s->U, a->Ua, sizeof(double) * (size_t)a->n);
+    int rc = mf_path_apply(s, pa, tau_acc, &lf, err);
+    return rc == MF_ENOMEM ? rc : MF_OK;
+}
+
+/* The weighted scaled distance between two states. */
+static double distance(const mf_arc *a, const double *x, const double *y)
+{
+    double v = 0.0;
+    for (int i = 0; i < a->n; i++)
+        v += a->w[i] * (x[i] - y[i]) * (x[i] - y[i]);
+    return sqrt(v);
+}
+
+int mf_arc_begin(mf_solver *s, const mf_path *pa, double tau, int nsteps, mf_arc **out,
+                 mf_error *err)
+{
+    int n = s->p.lay.ndof;
+    mf_arc *a = calloc(1, sizeof *a);
+    double *buf = malloc(sizeof(double) * 8 * (size_t)(n > 0 ? n : 1));
+    if (!a || !buf) {
+        free(a);
+        free(buf);
+        return mf_error_set(err, MF_ENOMEM, "out of memory");
+    }
+    a->n = n;
+    a->w = buf;
+    a->t = buf + n;
+    a->U0 = buf + 2 * n;
+    a->ra = buf + 3 * n;
+    a->rb = buf + 4 * n;
+    a->rp = buf + 5 * n;
+    a->Ua = buf + 6 * n;
+    a->tn = buf + 7 * n;
+    /* The norm: every unknown in its unit (colscale), the tension unknowns left out (they follow
+     * the shape), a mean over the rest. */
+    for (int i = 0; i < n; i++)
+        a->w[i] = s->nw->colscale[i] * s->nw->colscale[i];
+    for (int k = 0; k < s->p.basis->nscal; k++)
+        a->w[s->p.lay.scal_dof[k]] = 0.0;
+    int nv = n - s->p.basis->nscal;
+    for (int i = 0; i < n; i++)
+        a->w[i] /= (double)(nv > 0 ? nv : 1);
+    memcpy(a->U0, s->U, sizeof(double) * (size_t)n);
+    a->tau0 = tau;
+    a->cap = ARC_POINTS * (nsteps > 0 ? nsteps : 1);
+    a->from = -1;
+    a->stable = s->nstep > 0 ? mf_record_stable(s, s->nstep - 1) : -1;
+    /* The first tangent points toward τ increasing. */
+    a->t_tau = 1.0;
+    memset(a->t, 0, sizeof(double) * (size_t)n);
+    double t_tau;
+    int rc = oriented_tangent(s, pa, a, tau, &t_tau, err);
+    if (rc != MF_OK) {
+        mf_arc_free(a);
+        if (rc == MF_ENOMEM) return mf_error_set(err, MF_ENOMEM, "out of memory");
+        return mf_error_set(err, MF_ENOCONVERGE, "no tangent to the path at stage parameter %g",
+                            tau);
+    }
+    memcpy(a->t, a->tn, sizeof(double) * (size_t)n);
+    a->t_tau = t_tau;
+    /* One step's length along the tangent, or the last recorded step's when shorter (next to a
+     * limit point the tangent's is far too long). */
+    double step = 1.0 / (double)(nsteps > 0 ? nsteps : 1);
+    a->ds = step / fmax(t_tau, 1e-12);
+    int k = s->nstep - 1;
+    if (k >= 1 && s->steps[k].stage == pa->stage && s->steps[k - 1].stage == pa->stage &&
+        s->steps[k - 1].nU >= n) {
+        double d = distance(a, s->steps[k].U, s->steps[k - 1].U);
+        d = sqrt(d * d + pow(s->steps[k].stage_parameter - s->steps[k - 1].stage_parameter, 2));
+        if (d > 0.0 && d < a->ds) a->ds = d;
+    }
+    a->ds_max = fmin(ARC_GROW_CAP * a->ds, step / fmax(t_tau, 1e-12));
+    a->ds_min = ARC_MIN_FRACTION * a->ds;
+    *out = a;
+    return MF_OK;
+}
+
+/* The snap-through bookkeeping of the point just recorded as record k (stable: 1, 0, -1),
+ * after the fold test. */
+static void snap_track(mf_solver *s, mf_arc *a, int k, double tau, int stable)
+{
+    if (!a->fold) return;
+    if (stable == 0) a->unstable_seen = 1;
+    if (stable == 1 && a->unstable_seen && tau >= a->tau_fold) {
+        mf_snap *sn = &s->steps[k].snap;
+        sn->present = 1;
+        sn->from_step = a->from;
+        sn->to_step = k;
+        sn->tau = a->tau_fold;
+        sn->load_factor = a->lf_fold;
+        a->fold = 0;
+    }
+}
+
+/* The stability of the state s->U on the problem in force: 1, 0 or -1 (not known); *full and
+ * *st the full check when one was made (not for a rod in tension everywhere). */
+static int point_stability(mf_solver *s, mf_stability *st, int *full)
+{
+    *full = 0;
+    if (mf_record_taut(&s->p, s->U)) return 1;
+    if (mf_stability_check(&s->p, s->U, st) != MF_OK) return -1;
+    *full = 1;
+    return st->stable;
+}
+
+/* The failure of a point after every cut of the arc length: the state back at the last point. */
+static int arc_failed(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int cutbacks,
+                      const char *why, mf_error *err)
+{
+    double lf;
+    s->failure.stage = pa->stage;
+    s->failure.step = step;
+    s->failure.load_factor = pa->stage == 0 && !pa->warm ? a->tau0 : 1.0;
+    snprintf(s->failure.reason, sizeof s->failure.reason,
+             "%s; the arc length was cut %d times, down to %.3g of the first (from stage "
+             "parameter %.6g)",
+             why, cutbacks, a->ds / (a->ds_min / ARC_MIN_FRACTION), a->tau0);
+    memcpy(s->U, a->U0, sizeof(double) * (size_t)a->n);
+    mf_path_apply(s, pa, a->tau0, &lf, err);
+    return MF_ENOCONVERGE;
+}
+
+int mf_arc_advance(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int *done,
+                   mf_error *err)
+{
+    int n = a->n, total = 0, cutbacks = 0, landed = 0, rc = MF_OK, it = 0, guard = 0;
+    int full = 0, stable = -1, have_tangent = 0;
+    double tau = a->tau0, lf = 1.0, resid = 0.0, tn_tau = 0.0;
+    mf_stability st;
+    char why[384] = "";
+    *done = 0;
+    if (a->points >= a->cap) {
+        s->failure.stage = pa->stage;
+        s->failure.step = step;
+        s->failure.load_factor = pa->stage == 0 && !pa->warm ? a->tau0 : 1.0;
+        s->failure.kind = "diverged";
+        snprintf(s->failure.reason, sizeof s->failure.reason,
+                 "arc length took %d points without reaching the stage's end (stage parameter "
+                 "%.6g): the path does not come back to 1 (analysis.control: load stops at the "
+                 "first limit point instead)",
+                 a->points, a->tau0);
+        return MF_ENOCONVERGE;
+    }
+    for (;;) {
+        if (a->ds < a->ds_min) return arc_failed(s, pa, a, step, cutbacks, why, err);
+        rc = correct(s, pa, a, a->t, a->t_tau, a->ds, &tau, &lf, &it, &resid, why, sizeof why,
+                     err);
+        total += it;
+        landed = have_tangent = 0;
+        if (rc == MF_OK && tau >= 1.0 - 1e-12 && a->tau0 < 1.0) {
+            /* Past the stage's end: the point on the path at τ = 1, by Newton at τ = 1 from the
+             * chord's state there. */
+            double f = (1.0 - a->tau0) / (tau - a->tau0);
+            for (int i = 0; i < n; i++)
+                s->U[i] = a->U0[i] + f * (s->U[i] - a->U0[i]);
+            rc = mf_path_apply(s, pa, 1.0, &lf, err);
+            if (rc == MF_OK) rc = mf_solver_newton(s, lf, &it, &resid, why, sizeof why);
+            total += it;
+            if (rc == MF_OK) {
+                tau = 1.0;
+                landed = 1;
+            }
+        }
+        if (rc == MF_ENOMEM || rc == MF_EINTERNAL) return rc;
+        if (rc == MF_OK) {
+            /* The point's stability, on the problem it converged on; from a stable point to an
+             * unstable one with no fold between, the arc length is cut back as load control's
+             * sub-step is: a jump to another branch goes away, a crossing on the path stays. */
+            stable = point_stability(s, &st, &full);
+            if (!landed) {
+                memcpy(a->Ua, s->U, sizeof(double) * (size_t)n);
+                rc = oriented_tangent(s, pa, a, tau, &tn_tau, err);
+                if (rc == MF_ENOMEM) return rc;
+                have_tangent = rc == MF_OK;
+                memcpy(s->U, a->Ua, sizeof(double) * (size_t)n);
+                rc = mf_path_apply(s, pa, tau, &lf, err);
+                if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, s->U, lf, NULL);
+                if (rc == MF_ENOMEM || rc == MF_EINTERNAL) return rc;
+                if (rc != MF_OK) return arc_failed(s, pa, a, step, cutbacks, why, err);
+            }
+            int fold = have_tangent && tn_tau * a->t_tau < 0.0;
+            if (!(a->stable == 1 && stable == 0 && !fold && guard < ARC_GUARD)) break;
+            guard++;
+        }
+        cutbacks++;
+        a->ds *= 0.5;
+    }
+    s->total_iterations += total;
+    rc = mf_record_add(s, pa->stage, step, lf, tau, total, cutbacks, resid);
+    if (rc != MF_OK) return rc;
+    int k = s->nstep - 1;
+    if (full) mf_record_set_stability(s, k, &st);
+    a->points++;
+    a->stable = stable;
+    if (s->progress) s->progress(s->progress_ctx, pa->stage, step, 0, it, resid, 1);
+    if (landed) {
+        snap_track(s, a, k, tau, stable);
+        *done = 1;
+        return MF_OK;
+    }
+    if (!have_tangent) {
+        /* No tangent at the new point (a singular tangent exactly there): the chord stands in. */
+        double d = sqrt(pow(distance(a, s->U, a->U0), 2) + pow(tau - a->tau0, 2));
+        for (int i = 0; i < n; i++)
+            a->tn[i] = (s->U[i] - a->U0[i]) / d;
+        tn_tau = (tau - a->tau0) / d;
+    }
+    if (tn_tau * a->t_tau < 0.0) {
+        double tf, lff;
+        int was_rising = a->t_tau > 0.0;
+        memcpy(a->rp, a->tn, sizeof(double) * (size_t)n); /* locate_fold's tangents use tn */
+        rc = locate_fold(s, pa, a, tn_tau, tau, &tf, &lff, err);
+        if (rc != MF_OK) return rc;
+        memcpy(a->tn, a->rp, sizeof(double) * (size_t)n);
+        s->steps[k].critical.kind = MF_CRITICAL_LIMIT_POINT;
+        s->steps[k].critical.tau = tf;
+        s->steps[k].critical.load_factor = lff;
+        s->steps[k].critical.switched = 0;
+        if (was_rising && !a->fold) {
+            /* τ at its largest: where load control would jump, from the last stable point. */
+            a->fold = 1;
+            a->unstable_seen = 0;
+            a->tau_fold = tf;
+            a->lf_fold = lff;
+            a->from = -1;
+            for (int j = k - 1; j >= 0 && s->steps[j].stage == pa->stage && a->from < 0; j--)
+                if (mf_record_stable(s, j) == 1) a->from = j;
+            if (a->from < 0) a->fold = 0;
+        }
+    }
+    snap_track(s, a, k, tau, stable);
+    memcpy(a->U0, s->U, sizeof(double) * (size_t)n);
+    memcpy(a->t, a->tn, sizeof(double) * (size_t)n);
+    a->t_tau = tn_tau;
+    a->tau0 = tau;
+    if (cutbacks == 0 && it <= ARC_QUICK) a->ds = fmin(ARC_GROW * a->ds, a->ds_max);
+    return MF_OK;
+}
