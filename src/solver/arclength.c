@@ -49,6 +49,7 @@ struct mf_arc {
      * on a stable equilibrium. */
     int fold, from, unstable_seen;
     double tau_fold, lf_fold;
+    int negative; /* eigenvalues below zero at the first unstable point past that fold */
 };
 
 void mf_arc_free(mf_arc *a)
@@ -138,7 +139,8 @@ static int correct(mf_solver *s, const mf_path *pa, mf_arc *a, const double *t, 
         }
         *resid = w->norm;
         *tau = ta;
-        if (it > 0 && (w->norm <= tol || (w->norm <= ARC_FLOOR_RESIDUAL && last <= ARC_FLOOR_STEP)))
+        /* The predictor meets the constraint exactly (the tangent is a unit vector). */
+        if (w->norm <= tol || (w->norm <= ARC_FLOOR_RESIDUAL && last <= ARC_FLOOR_STEP))
             return MF_OK;
         if (it >= maxit) {
             snprintf(why, whylen,
@@ -326,6 +328,7 @@ int mf_arc_begin(mf_solver *s, const mf_path *pa, double tau, int nsteps, mf_arc
 static void snap_track(mf_solver *s, mf_arc *a, int k, double tau, int stable)
 {
     if (!a->fold) return;
+    if (stable == 0 && !a->unstable_seen) a->negative = s->steps[k].negative;
     if (stable == 0) a->unstable_seen = 1;
     if (stable == 1 && a->unstable_seen && tau >= a->tau_fold) {
         mf_snap *sn = &s->steps[k].snap;
@@ -425,7 +428,9 @@ int mf_arc_advance(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int *do
                 if (rc != MF_OK) return arc_failed(s, pa, a, step, cutbacks, why, err);
             }
             int fold = have_tangent && tn_tau * a->t_tau < 0.0;
-            if (!(a->stable == 1 && stable == 0 && !fold && guard < ARC_GUARD)) break;
+            if (!(a->stable == 1 && stable == 0 && !fold && guard < ARC_GUARD &&
+                  0.5 * a->ds >= a->ds_min))
+                break;
             guard++;
         }
         cutbacks++;
@@ -441,6 +446,7 @@ int mf_arc_advance(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int *do
     if (s->progress) s->progress(s->progress_ctx, pa->stage, step, 0, it, resid, 1);
     if (landed) {
         snap_track(s, a, k, tau, stable);
+        if (!s->failure.kind) s->failure.reason[0] = '\0'; /* load control's, now answered */
         *done = 1;
         return MF_OK;
     }
@@ -475,6 +481,23 @@ int mf_arc_advance(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int *do
         }
     }
     snap_track(s, a, k, tau, stable);
+    if (a->fold && a->unstable_seen && stable == 0 && s->steps[k].negative > a->negative &&
+        s->base->analysis.control == MF_CONTROL_AUTO) {
+        /* Past the limit the path climbs into another unstable mode instead of coming back to
+         * a stable equilibrium: under auto, the snap-through is not found this way (the rod
+         * jumps to an equilibrium not on this path). The points so far stay recorded. */
+        size_t len = strlen(s->failure.reason);
+        if (len + 2 >= sizeof s->failure.reason) len = 0;
+        snprintf(s->failure.reason + len, sizeof s->failure.reason - len,
+                 "%sarc length over the limit at stage parameter %.6g finds no stable "
+                 "equilibrium on the path (%d negative eigenvalues at %.6g)",
+                 len ? "; " : "", a->tau_fold, s->steps[k].negative, tau);
+        s->failure.stage = pa->stage;
+        s->failure.step = step;
+        s->failure.load_factor = lf;
+        s->failure.kind = "limit_point";
+        return MF_ENOCONVERGE;
+    }
     memcpy(a->U0, s->U, sizeof(double) * (size_t)n);
     memcpy(a->t, a->tn, sizeof(double) * (size_t)n);
     a->t_tau = tn_tau;

@@ -467,8 +467,9 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
             rc = MF_ENOCONVERGE;
             classify_failure(s, pa, done);
             if (to_arc && track && s->failure.kind && !strcmp(s->failure.kind, "limit_point")) {
-                /* Load control cannot go on, arc length can: from the last converged state. */
-                memset(&s->failure, 0, sizeof s->failure);
+                /* Load control cannot go on, arc length can: from the last converged state. The
+                 * reason stays for arc length to complete, should it not find the way either. */
+                s->failure.kind = NULL;
                 return hand_to_arc(s, pa, step, tau0, done, total_it, cutbacks, arc_from, err);
             }
             break;

@@ -171,13 +171,12 @@ assert d["converged"] is True and "failure" not in d and d["summary"]["unstable_
 assert d["steps"][0]["stable"] is True and d["steps"][-1]["stable"] is False
 PY
 then ok; else bad "column: allow_unstable"; fi
-# arc length is a name of the contract not followed yet: refused with its place, exit 1.
-expect_exit 1 "$MFROD" solve "$TMP/column.yaml" -o "$TMP/arc" --set analysis.control=arc_length --quiet
-expect_grep 'analysis.control: arc_length is not available yet' "$TMP/err" "arc length refused"
-[ -e "$TMP/arc" ] && bad "arc length: output written" || ok
+# Under arc length the straight column has no limit point to turn at: the path stays straight
+# through the bifurcation (docs/stability.md) and ends unstable, exit 2.
+expect_exit 2 "$MFROD" solve "$TMP/column.yaml" -o "$TMP/arc" --set analysis.control=arc_length --quiet
+expect_grep 'stage 0 step [0-9]+ is unstable \(unstable_equilibrium\)' "$TMP/err" "arc length: straight path unstable"
 printf 'rod: {length: 1, EI: 1, EA: .inf}\nends: {start: {position: [0, 0, 0]}, end: {position: [1, 0, 0]}}\nanalysis:\n  control: arc_length\n' >"$TMP/arc.yaml"
-expect_exit 1 "$MFROD" solve "$TMP/arc.yaml" -o "$TMP/arc" --quiet
-expect_grep 'arc.yaml:4:12: error: analysis.control: arc_length is not available yet' "$TMP/err" "arc length refused at its place"
+expect_exit 0 "$MFROD" solve "$TMP/arc.yaml" -o "$TMP/arc" --quiet
 # The same column with a small lateral imperfection follows the stable post-buckled branch (to
 # 2 Pcr: past 2.18 Pcr its ends have crossed and the branch is unstable, docs/stability.md).
 cat >"$TMP/buckled.yaml" <<'Y'
