@@ -283,7 +283,8 @@ MF_API int mf_solver_info(const mf_solver_handle *s, mf_solution_info *info, mf_
 /* One converged step. */
 typedef struct {
     int stage;          /* 0: the static load steps; k >= 1: the model's k-th stage */
-    int step;           /* number within its stage, 1 .. that stage's steps */
+    int step;           /* number within its stage, 1 .. that stage's steps (under arc length,
+                           1 .. the number of points the stage took) */
     double load_factor; /* of the static loads, 1 once fully applied */
     int iterations;     /* Newton iterations, every sub-step included */
     int cutbacks;       /* sub-steps that failed and were retried smaller */
@@ -298,7 +299,9 @@ typedef struct {
                                  NAN when not known */
     int negative_eigenvalues; /* how many of its eigenvalues are negative; -1: not known */
     double stage_parameter;   /* the fraction of its stage's change applied: the load factor in
-                                 stage 0, the linear progress of a later stage's keys (0 .. 1) */
+                                 stage 0, the linear progress of a later stage's keys (0 .. 1;
+                                 under arc length it falls and rises with the path, and the
+                                 stage's last step is at 1) */
     /* The critical point the step passed, if any (README "Failures and stability"): 0 none, 1 a
      * bifurcation, 2 a limit point; its stage parameter and load factor; whether the path left
      * it on a stable branch. */
