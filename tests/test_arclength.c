@@ -296,12 +296,60 @@ static void static_arc_length_should_land_where_load_control_does(void **state)
     }
 }
 
+/* Arc length in a later stage that moves a held end (a catenary of 100 m, EA = 1e7 N, 100 N/m,
+ * its end carried from x = 80 to 84 in 4 steps): τ moves the end's target, the end conditions'
+ * rows carry ∂R/∂τ; the stage lands on τ = 1 where load control does, every node within 1e-9 L,
+ * and the end is at x = 84. */
+static void staged_arc_length_should_land_where_load_control_does(void **state)
+{
+    (void)state;
+    mf_field_view v[2];
+    mf_solver_handle *s[2];
+    mf_model_handle *m[2];
+    int steps[2];
+    for (int c = 0; c < 2; c++) {
+        char yaml[512];
+        snprintf(yaml, sizeof yaml,
+                 "rod: {length: 100, EA: 1.0e7, weight: 100}\n"
+                 "ends: {start: {position: [0, 0, 0]}, end: {position: [80, 0, 0]}}\n"
+                 "discretization: {nodes: 41}\n"
+                 "analysis: {steps: 2, control: %s}\n"
+                 "stages: [{steps: 4, set: {ends.end.position: [84, 0, 0]}}]\n",
+                 c ? "arc_length" : "load");
+        mf_error err;
+        m[c] = mf_model_from_string(yaml, "staged.yaml", &err);
+        assert_non_null(m[c]);
+        s[c] = mf_solver_create(m[c], &err);
+        assert_non_null(s[c]);
+        assert_int_equal(mf_solver_solve(s[c], &err), MF_OK);
+        steps[c] = mf_solver_nsteps(s[c], &err);
+        mf_step_info last;
+        assert_int_equal(mf_solver_step(s[c], steps[c] - 1, &last, &err), MF_OK);
+        assert_int_equal(last.stage, 1);
+        assert_true(last.stage_parameter == 1.0);
+        assert_int_equal(mf_solver_nodes(s[c], steps[c] - 1, &v[c], &err), MF_OK);
+    }
+    double worst = 0.0;
+    for (int j = 0; j < v[0].n; j++)
+        worst = fmax(worst, fmax(fabs(v[0].x[j] - v[1].x[j]), fabs(v[0].z[j] - v[1].z[j])));
+    print_message("catenary stage: load control %d steps, arc length %d; largest difference "
+                  "%.2e m on 100 m\n",
+                  steps[0], steps[1], worst);
+    assert_true(fabs(v[1].x[v[1].n - 1] - 84.0) < 1e-9);
+    assert_true(worst < 1e-9 * 100.0);
+    for (int c = 0; c < 2; c++) {
+        mf_solver_destroy(s[c]);
+        mf_model_destroy(m[c]);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(snap_through_should_follow_the_shooting_path),
         cmocka_unit_test(load_control_should_stop_at_the_limit_point),
         cmocka_unit_test(static_arc_length_should_land_where_load_control_does),
+        cmocka_unit_test(staged_arc_length_should_land_where_load_control_does),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

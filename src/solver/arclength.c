@@ -441,6 +441,18 @@ int mf_arc_advance(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int *do
     if (rc != MF_OK) return rc;
     int k = s->nstep - 1;
     if (full) mf_record_set_stability(s, k, &st);
+    if (a->stable == 1 && stable == 0 && !(have_tangent && tn_tau * a->t_tau < 0.0) && k > 0) {
+        /* Stable to unstable with no fold between, after the guard's cuts: a crossing on the
+         * path, a bifurcation that arc length goes through (no branch switching here); its τ
+         * interpolated linearly in the lowest eigenvalue. */
+        double mu_a = s->steps[k - 1].lowest, mu_b = full ? st.lowest : NAN;
+        double f = isfinite(mu_a) && isfinite(mu_b) && mu_a > mu_b ? mu_a / (mu_a - mu_b) : 1.0;
+        mf_critical *c = &s->steps[k].critical;
+        c->kind = MF_CRITICAL_BIFURCATION;
+        c->tau = a->tau0 + f * (tau - a->tau0);
+        c->load_factor = pa->stage == 0 && !pa->warm ? c->tau : 1.0;
+        c->switched = 0;
+    }
     a->points++;
     a->stable = stable;
     if (s->progress) s->progress(s->progress_ctx, pa->stage, step, 0, it, resid, 1);
