@@ -352,14 +352,20 @@ static int point_stability(mf_solver *s, mf_stability *st, int *full)
     return st->stable;
 }
 
+/* Where a failure of step `step` is: the stage, the step, the last point's load factor. */
+static void failure_at(mf_solver *s, const mf_path *pa, const mf_arc *a, int step)
+{
+    s->failure.stage = pa->stage;
+    s->failure.step = step;
+    s->failure.load_factor = pa->stage == 0 && !pa->warm ? a->tau0 : 1.0;
+}
+
 /* The failure of a point after every cut of the arc length: the state back at the last point. */
 static int arc_failed(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int cutbacks,
                       const char *why, mf_error *err)
 {
     double lf;
-    s->failure.stage = pa->stage;
-    s->failure.step = step;
-    s->failure.load_factor = pa->stage == 0 && !pa->warm ? a->tau0 : 1.0;
+    failure_at(s, pa, a, step);
     snprintf(s->failure.reason, sizeof s->failure.reason,
              "%s; the arc length was cut %d times, down to %.3g of the first (from stage "
              "parameter %.6g)",
@@ -379,9 +385,7 @@ int mf_arc_advance(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int *do
     char why[384] = "";
     *done = 0;
     if (a->points >= a->cap) {
-        s->failure.stage = pa->stage;
-        s->failure.step = step;
-        s->failure.load_factor = pa->stage == 0 && !pa->warm ? a->tau0 : 1.0;
+        failure_at(s, pa, a, step);
         s->failure.kind = "diverged";
         snprintf(s->failure.reason, sizeof s->failure.reason,
                  "arc length took %d points without reaching the stage's end (stage parameter "
@@ -504,9 +508,7 @@ int mf_arc_advance(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int *do
                  "%sarc length over the limit at stage parameter %.6g finds no stable "
                  "equilibrium on the path (%d negative eigenvalues at %.6g)",
                  len ? "; " : "", a->tau_fold, s->steps[k].negative, tau);
-        s->failure.stage = pa->stage;
-        s->failure.step = step;
-        s->failure.load_factor = lf;
+        failure_at(s, pa, a, step);
         s->failure.kind = "limit_point";
         return MF_ENOCONVERGE;
     }
