@@ -92,7 +92,9 @@ class _StepInfo(ctypes.Structure):
                 ("lowest_eigenvalue", ctypes.c_double), ("negative_eigenvalues", ctypes.c_int),
                 ("stage_parameter", ctypes.c_double), ("critical", ctypes.c_int),
                 ("critical_stage_parameter", ctypes.c_double),
-                ("critical_load_factor", ctypes.c_double), ("critical_switched", ctypes.c_int)]
+                ("critical_load_factor", ctypes.c_double), ("critical_switched", ctypes.c_int),
+                ("snap_through", ctypes.c_int), ("snap_from_step", ctypes.c_int),
+                ("snap_stage_parameter", ctypes.c_double)]
 
 
 class _ModelProperties(ctypes.Structure):
@@ -447,7 +449,9 @@ class Solver(_Handle):
         known), stage_parameter (the fraction of its stage's change applied: the load factor
         in stage 0, the linear progress of a later stage's keys) and critical (None, or the
         bifurcation or limit point the step passed: a dict of kind, stage_parameter,
-        load_factor, switched)."""
+        load_factor, switched) and snap_through (None, or on the step that ends a snap-through
+        found by arc length: a dict of from_step, the 0-based index of the stable step before
+        the limit point, and stage_parameter, the limit's)."""
         err, out = _Error(), _StepInfo()
         if _lib.mf_solver_step(self._handle(), self._index(step), ctypes.byref(out),
                                ctypes.byref(err)) != OK:
@@ -458,8 +462,11 @@ class Solver(_Handle):
         d["stable"] = None if out.stable < 0 else bool(out.stable)
         d["lowest_eigenvalue"] = None if math.isnan(out.lowest_eigenvalue) else out.lowest_eigenvalue
         d["negative_eigenvalues"] = None if out.negative_eigenvalues < 0 else out.negative_eigenvalues
-        for name in ("critical_stage_parameter", "critical_load_factor", "critical_switched"):
+        for name in ("critical_stage_parameter", "critical_load_factor", "critical_switched",
+                     "snap_from_step", "snap_stage_parameter"):
             del d[name]
+        d["snap_through"] = None if not out.snap_through else {
+            "from_step": out.snap_from_step, "stage_parameter": out.snap_stage_parameter}
         d["critical"] = None if out.critical == 0 else {
             "kind": "bifurcation" if out.critical == 1 else "limit_point",
             "stage_parameter": out.critical_stage_parameter,

@@ -508,7 +508,7 @@ int mf_arc_advance(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int *do
                  "%sarc length over the limit at stage parameter %.6g finds no stable "
                  "equilibrium on the path (%d negative eigenvalues at %.6g)",
                  len ? "; " : "", a->tau_fold, s->steps[k].negative, tau);
-        failure_at(s, pa, a, step);
+        failure_at(s, pa, a, step + 1); /* the step it cannot find */
         s->failure.kind = "limit_point";
         return MF_ENOCONVERGE;
     }

@@ -819,6 +819,52 @@ def step_states(m):
     return out
 
 
+def arc_states(m, expected, steps, failure):
+    """expected, with every stage that arc length followed (analysis.control arc_length, or auto
+    past a limit point: docs/stability.md) replaced by the steps the run lists for it, numbered
+    1, 2, ... at the stage parameter each reports (the load factor in stage 0; a later stage's
+    keys there, on the line through its start and target, which the path may leave [0, 1] on).
+    A stage is arc length's when a listed step of it is numbered past the stage's steps or sits
+    at another parameter than step/steps. A run that failed in such a stage may name the step
+    after its last listed one. Returns (expected, the set of those stages)."""
+    n = [m.get("analysis", {}).get("steps", 10)] + [st["steps"] for st in m.get("stages", [])]
+    arc = set()
+    for s in steps:
+        j, k, tau = s.get("stage"), s.get("step"), s.get("stage_parameter")
+        if not isinstance(j, int) or not isinstance(k, int) or not 0 <= j < len(n):
+            continue
+        if k > n[j] or not isinstance(tau, (int, float)) or abs(tau - k / n[j]) > 1e-12:
+            arc.add(j)
+    if not arc:
+        return expected, arc
+    starts = [numeric_state(m)]
+    for stage in m.get("stages", []):
+        target = dict(starts[-1])
+        target.update(stage["set"])
+        starts.append(target)
+    out = []
+    for j in range(len(n)):
+        if j not in arc:
+            out += [e for e in expected if e[0] == j]
+            continue
+        mine = [s for s in steps if s.get("stage") == j]
+        for k, s in enumerate(mine, 1):
+            tau = s.get("stage_parameter")
+            if j == 0:
+                out.append((0, k, tau, starts[0]))
+                continue
+            st = dict(starts[j - 1])
+            for key, tg in m["stages"][j - 1]["set"].items():
+                a = starts[j - 1][key]
+                st[key] = copy.deepcopy(tg) if tau == 1.0 else (
+                    [x + tau * (y - x) for x, y in zip(a, tg)] if isinstance(a, list)
+                    else a + tau * (tg - a))
+            out.append((j, k, 1.0, st))
+        if isinstance(failure, dict) and failure.get("stage") == j:
+            out.append((j, len(mine) + 1, None, None))
+    return out, arc
+
+
 def table_integral(ss, vals, L):
     tot = [0.0, 0.0, 0.0]
     mag = 0.0
@@ -1025,8 +1071,8 @@ def check_model(m, mfrod, workdir, timeout, use_json, tol, retry=6.0):
     strays = [f for f in files if not re.match(r"^(result\.json|result\.pvd|history\.csv|\.mfrod\.lock|step_\d{4,}\.(csv|vtp))$", f)]
     if strays:
         F("stray files in the output directory: %s" % strays[:5])
-    expected = step_states(m)
     steps = doc.get("steps", [])
+    expected, arc = arc_states(m, step_states(m), steps, doc.get("failure"))
     listed = [(s.get("stage"), s.get("step")) for s in steps]
     want = [(a, b) for a, b, _, _ in expected]
     if rc == 0:
@@ -1047,7 +1093,7 @@ def check_model(m, mfrod, workdir, timeout, use_json, tol, retry=6.0):
                 F("exit 2 with an empty failure reason")
             key = (fl["stage"], fl["step"])
             lfw = fl["load_factor"]
-            if key in want and isinstance(lfw, (int, float)):
+            if key in want and isinstance(lfw, (int, float)) and key[0] not in arc:
                 n0 = expected_n0(m)
                 lo, hi = ((key[1] - 1) / n0, key[1] / n0) if key[0] == 0 else (0.0, 1.0)
                 if not (lo - 1e-12 <= lfw <= hi + 1e-12):
@@ -1105,7 +1151,7 @@ def check_model(m, mfrod, workdir, timeout, use_json, tol, retry=6.0):
         elif "samples" in s:
             F("%s: samples without output.samples" % where)
         key = (s.get("stage"), s.get("step"))
-        if key not in exp or bad:
+        if key not in exp or bad or exp[key][1] is None:
             continue
         lf, st = exp[key]
         if s["stage"] == 0 and abs(s.get("load_factor", -1) - lf) > 1e-12:
