@@ -497,11 +497,13 @@ int mf_arc_advance(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int *do
         }
     }
     snap_track(s, a, k, tau, stable);
-    if (a->fold && a->unstable_seen && stable == 0 && s->steps[k].negative > a->negative &&
+    if (a->fold && a->unstable_seen && stable == 0 &&
+        (s->steps[k].negative > a->negative || tau < -1.0) &&
         s->base->analysis.control == MF_CONTROL_AUTO) {
-        /* Past the limit the path climbs into another unstable mode instead of coming back to
-         * a stable equilibrium: under auto, the snap-through is not found this way (the rod
-         * jumps to an equilibrium not on this path). The points so far stay recorded. */
+        /* Past the limit the path climbs into another unstable mode, or goes back past the
+         * stage's start by more than the whole stage, instead of coming back to a stable
+         * equilibrium: under auto, the snap-through is not found this way (the rod jumps to an
+         * equilibrium not on this path). The points so far stay recorded. */
         size_t len = strlen(s->failure.reason);
         if (len + 2 >= sizeof s->failure.reason) len = 0;
         snprintf(s->failure.reason + len, sizeof s->failure.reason - len,
