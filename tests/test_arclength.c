@@ -153,7 +153,8 @@ static void snap_through_should_follow_the_shooting_path(void **state)
                 assert_true(from.stage_parameter <= in.snap_stage_parameter);
                 assert_int_equal(in.stable, 1);
                 assert_true(mid_z(s, k) < 0.0);
-                assert_true(in.stage_parameter >= in.snap_stage_parameter);
+                /* the far branch's equilibrium at the limit load itself */
+                assert_true(in.stage_parameter == in.snap_stage_parameter);
                 assert_true(fabs(in.snap_stage_parameter - tau_limit) < 1e-15);
             }
             mf_step_info prev;

@@ -400,18 +400,24 @@ int mf_arc_advance(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int *do
                      err);
         total += it;
         landed = have_tangent = 0;
-        if (rc == MF_OK && tau >= 1.0 - 1e-12 && a->tau0 < 1.0) {
-            /* Past the stage's end: the point on the path at τ = 1, by Newton at τ = 1 from the
-             * chord's state there. */
-            double f = (1.0 - a->tau0) / (tau - a->tau0);
+        /* Where a point lands exactly: the stage's end, and on the far stable branch of a
+         * snap-through the limit's stage parameter (the equilibrium the rod jumps to there). */
+        double end = 1.0;
+        if (a->fold && a->unstable_seen && a->stable == 1 && a->tau0 < a->tau_fold &&
+            a->tau_fold < 1.0)
+            end = a->tau_fold;
+        if (rc == MF_OK && tau >= end - 1e-12 && a->tau0 < end) {
+            /* Past it: the point on the path there, by Newton at fixed τ from the chord's
+             * state (a load-controlled final corrector). */
+            double f = (end - a->tau0) / (tau - a->tau0);
             for (int i = 0; i < n; i++)
                 s->U[i] = a->U0[i] + f * (s->U[i] - a->U0[i]);
-            rc = mf_path_apply(s, pa, 1.0, &lf, err);
+            rc = mf_path_apply(s, pa, end, &lf, err);
             if (rc == MF_OK) rc = mf_solver_newton(s, lf, &it, &resid, why, sizeof why);
             total += it;
             if (rc == MF_OK) {
-                tau = 1.0;
-                landed = 1;
+                tau = end;
+                landed = end == 1.0;
             }
         }
         if (rc == MF_ENOMEM || rc == MF_EINTERNAL) return rc;
