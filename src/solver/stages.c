@@ -98,13 +98,14 @@ int mf_solver_next(mf_solver *s, int *finished, mf_error *err)
         if (rc != MF_OK) return rc;
         nsteps = s->base->stage[c->stage - 1].steps;
     }
-    int k = c->step++, rc = MF_OK;
+    int k = c->step++, rc = MF_OK, begun = 0;
     if (!c->arc && s->base->analysis.control == MF_CONTROL_ARC_LENGTH && s->nstep > 0 &&
         (c->stage > 0 ? k == 1 : k == 2 && !c->path.warm) && mf_arc_possible(s, &c->path)) {
         /* analysis.control arc_length: from the stage's start (in the static stage, from its
          * first load step: the initial shape is no equilibrium to start a path from). */
         rc = mf_arc_begin(s, &c->path, c->stage > 0 ? 0.0 : s->steps[s->nstep - 1].stage_parameter,
                           nsteps, &c->arc, err);
+        begun = 1;
     } else if (!c->arc) {
         double from = 0.0;
         int before = s->nstep;
@@ -113,8 +114,18 @@ int mf_solver_next(mf_solver *s, int *finished, mf_error *err)
         if (rc == MF_PATH_ARC) {
             /* auto at a limit point: arc length from the stable state before it. */
             rc = mf_arc_begin(s, &c->path, from, nsteps, &c->arc, err);
+            begun = 1;
             if (rc == MF_OK && s->nstep > before) return MF_OK; /* the state it starts from */
         }
+    }
+    if (begun && rc == MF_ENOCONVERGE) {
+        /* No tangent to start arc length from (mf_arc_begin's message says where). */
+        s->failure.stage = c->stage;
+        s->failure.step = k;
+        s->failure.load_factor = s->nstep > 0 ? s->steps[s->nstep - 1].load_factor : 0.0;
+        s->failure.kind = "singular_tangent";
+        snprintf(s->failure.reason, sizeof s->failure.reason, "%.480s",
+                 err ? err->message : "no tangent to the path");
     }
     if (rc == MF_OK && c->arc) {
         int done = 0;
