@@ -449,6 +449,47 @@ static void lazy_wave_case(const char *extra, int with_clump, int direct, double
     mf_model_free(m);
 }
 
+/* The lazy wave's buoyancy given as a rod.load table on a uniform line (weight 900, EA 6e8, an
+ * upward 1600 N/m over s in [700, 950], its steps spread over 1 mm), solved directly: before the
+ * piecewise-catenary start took a vertical load table in (src/solver/initial.c), the uniform
+ * start with the mean weight diverged at 1/1024 of the first step (issue 11's example); the
+ * staged buoyancy solved it. Against shooting of the same line with the section's net weight
+ * -700 (EA 6e8 throughout). Measured at 561 nodes: H 2.2e-6, positions 1.05e-6 of L. */
+static void lazy_wave_with_a_load_table_should_solve_directly_and_match_shooting(void **state)
+{
+    (void)state;
+    const double Ls[3] = {700, 250, 450}, w[3] = {900, -700, 900}, EA[3] = {6e8, 6e8, 6e8};
+    mf_shoot_line sl = {.nseg = 3, .L = Ls, .w = w, .EA = EA, .rho = RHO};
+    const double start[3] = {0, 0, 0}, end[3] = {1000, 0, 500};
+    mf_shoot ref;
+    assert_int_equal(mf_shoot_solve_laid(&sl, start, end, NULL, &ref), MF_OK);
+    mf_solver *s = mf_test_solve(
+        "rod:\n  length: 1400\n  EI: 0\n  EA: 6.0e8\n  weight: 900\n"
+        "  load: {s: [0, 699.9995, 700.0005, 949.9995, 950.0005, 1400],\n"
+        "         value: [[0,0,0], [0,0,0], [0,0,1600], [0,0,1600], [0,0,0], [0,0,0]]}\n"
+        "ends: {start: {position: [0, 0, 0]}, end: {position: [1000, 0, 500]}}\n"
+        "seabed: {z: 0, stiffness: 1.0e9}\n"
+        "discretization: {nodes: 561}\n");
+    assert_int_equal(mf_record_complete(s), MF_OK);
+    const mf_step *st = last_step(s);
+    const mf_fields *f = &st->nodes;
+    double pos = 0.0;
+    for (int i = 0; i < f->n; i++) {
+        double r[3];
+        assert_int_equal(mf_shoot_eval(&sl, &ref, f->s[i], r, NULL), MF_OK);
+        pos = fmax(pos, hypot(f->x[i] - r[0], f->z[i] - r[2]) / 1400.0);
+    }
+    double eH = fabs(st->reaction[1][0] - ref.H) / ref.H;
+    print_message("lazy wave, load table, 561 nodes: %d steps, %d Newton iterations; H %.2e, "
+                  "positions %.2e of L\n",
+                  s->nstep, s->total_iterations, eH, pos);
+    assert_int_equal(s->nstep, 10);
+    assert_int_equal(st->stable, 1);
+    mf_assert_close(eH, 0.0, 5e-6, "H at the hang-off");
+    mf_assert_close(pos, 0.0, 2e-6, "node positions / L");
+    mf_solver_free(s);
+}
+
 /* Measured: H 3.2e-5, 2.2e-6, 5.8e-7 at 113 (the default), 561, 1121 nodes (about second order
  * past 561), positions 1.0e-5, 8.9e-7, 2.4e-7 of L, the touchdown 15, 2.6, 1.3 m off (first
  * order; 3 touchdowns found at 113). With a clump at the buoyancy's upper end: H 1.6e-5 and
@@ -894,6 +935,7 @@ int main(void)
         cmocka_unit_test(two_segments_should_match_segcat_at_default_nodes),
         cmocka_unit_test(laid_chain_wire_chain_should_match_segcat_on_the_seabed),
         cmocka_unit_test(lazy_wave_should_match_the_shooting_solution),
+        cmocka_unit_test(lazy_wave_with_a_load_table_should_solve_directly_and_match_shooting),
         cmocka_unit_test(cable_in_a_current_should_match_the_shooting_solution),
         cmocka_unit_test(drag_tangent_should_match_finite_differences_on_segments),
         cmocka_unit_test(segmented_line_with_EI_should_match_one_rod_with_a_load_table),

@@ -414,19 +414,63 @@ static int dragged_span(const span *sp)
     return 0;
 }
 
-/* A span of a segmented line, or one with clumps and buoys, as the piecewise elastic catenary
- * (analytic/segcat.h): each segment's own weight and EA, the vertical point forces inside it,
- * laid from the end that rests on the seabed or hung between its ends. Lines with other loads
- * (a distributed load, horizontal point forces) are left to the uniform spans. */
+/* Whether rod.load has a vertical part and no horizontal one (-1: a horizontal part). */
+static int vertical_load(const mf_dist_load *ld)
+{
+    int vertical = ld->uniform[2] != 0;
+    if (ld->uniform[0] != 0 || ld->uniform[1] != 0) return -1;
+    for (int i = 0; i < ld->n; i++) {
+        if (ld->value[i][0] != 0 || ld->value[i][1] != 0) return -1;
+        vertical |= ld->value[i][2] != 0;
+    }
+    return vertical;
+}
+
+/* The net downward load per length (weight less rod.load's z) averaged over [lo, hi], a piece
+ * within one segment and one row interval of the load's table (linear there). */
+static double piece_weight(const mf_model *m, double lo, double hi)
+{
+    double e = 1e-9 * (hi - lo), q0[3], q1[3];
+    mf_dist_load_at(m, lo + e, q0);
+    mf_dist_load_at(m, hi - e, q1);
+    return -0.5 * (q0[2] + q1[2]);
+}
+
+/* The breaks of [a, b] where a segment ends or the load's table has a row, in order; their
+ * count (at most max), or -1 when there are more. */
+static int piece_breaks(const mf_model *m, double a, double b, double *at, int max)
+{
+    int n = 0;
+    at[n++] = a;
+    int k = 0, i = 0;
+    const mf_dist_load *ld = &m->rod.load;
+    for (;;) {
+        double next = b;
+        while (k < m->nprop && !(m->prop[k].s1 > at[n - 1] + 1e-12 * m->rod.length))
+            k++;
+        if (k < m->nprop) next = fmin(next, m->prop[k].s1);
+        while (i < ld->n && !(ld->s[i] > at[n - 1] + 1e-12 * m->rod.length))
+            i++;
+        if (i < ld->n) next = fmin(next, ld->s[i]);
+        if (n == max) return -1;
+        at[n++] = next;
+        if (next >= b) return n;
+    }
+}
+
+/* A span of a segmented line, or one with clumps and buoys, or with a vertical distributed
+ * load (a buoyancy section given as rod.load), as the piecewise elastic catenary
+ * (analytic/segcat.h): each piece's own net weight and EA, the vertical point forces inside it,
+ * laid from the end that rests on the seabed or hung between its ends. Lines with horizontal
+ * loads (a distributed load, point forces) are left to the uniform spans. */
 static int segmented_span(const span *sp)
 {
     const mf_model *m = sp->m;
     int clumps = 0;
     for (int i = 0; i < m->npoint; i++)
         clumps |= m->point[i].has_mass || m->point[i].has_volume;
-    if (m->nprop <= 1 && !clumps) return -1;
-    const mf_dist_load *ld = &m->rod.load;
-    if (ld->n > 0 || ld->uniform[0] != 0 || ld->uniform[1] != 0 || ld->uniform[2] != 0) return -1;
+    int vload = vertical_load(&m->rod.load);
+    if (vload < 0 || (m->nprop <= 1 && !clumps && !vload)) return -1;
     double a = sp->s0, b = sp->s0 + sp->Ls, tol = 1e-6 * m->rod.length;
     int laid = 0, forward = 1;
     if (m->seabed.present) {
@@ -436,15 +480,16 @@ static int segmented_span(const span *sp)
     }
     /* The pieces from the first end P (the laid one, else A) to Q, in arc length t from P. */
     double L[MF_MAX_SEGMENTS], w[MF_MAX_SEGMENTS], EA[MF_MAX_SEGMENTS];
-    double ts[MF_MAX_POINTS_START], F[MF_MAX_POINTS_START];
-    int nseg = 0, npt = 0;
-    for (int i = 0; i < m->nprop; i++) {
-        int k = forward ? i : m->nprop - 1 - i;
-        double lo = fmax(a, m->prop[k].s0), hi = fmin(b, m->prop[k].s1);
+    double ts[MF_MAX_POINTS_START], F[MF_MAX_POINTS_START], at[MF_MAX_SEGMENTS + 1];
+    int nseg = 0, npt = 0, nb = piece_breaks(m, a, b, at, MF_MAX_SEGMENTS + 1);
+    if (nb < 2) return -1;
+    for (int i = 0; i + 1 < nb; i++) {
+        int k = forward ? i : nb - 2 - i;
+        double lo = at[k], hi = at[k + 1];
         if (!(hi > lo)) continue;
         L[nseg] = hi - lo;
-        w[nseg] = sp->lf1 * m->prop[k].weight;
-        EA[nseg++] = m->prop[k].EA;
+        w[nseg] = sp->lf1 * piece_weight(m, lo, hi);
+        EA[nseg++] = m->prop[mf_model_segment_at(m, 0.5 * (lo + hi))].EA;
     }
     for (int i = 0; i < m->npoint; i++) {
         const mf_point_load *q = &m->point[i];
