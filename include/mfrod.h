@@ -275,6 +275,14 @@ typedef struct {
     int min_bend_radius_step;
     int unstable_steps;   /* converged steps whose equilibrium is unstable */
     const char *failure_kind; /* the failure's class (README "Failures"), NULL when none */
+    /* discretization.tolerance's adaptive nodes (docs/accuracy.md "Adaptive nodes"): the solves
+     * made (0: no tolerance), whether the error estimate met the tolerance, the largest estimate
+     * reached over position, tension and reactions (NAN: none honest), and why not when not
+     * met (NULL otherwise). */
+    int adapt_passes;
+    int adapt_met;
+    double adapt_tolerance, adapt_estimate;
+    const char *adapt_note;
 } mf_solution_info;
 
 /* Fills info. Returns MF_OK, or MF_EINPUT for a NULL argument. */

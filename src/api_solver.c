@@ -4,6 +4,7 @@
 #include "api.h"
 
 #include "io/result.h"
+#include "solver/adapt.h"
 #include "solver/record.h"
 
 #include <math.h>
@@ -128,7 +129,7 @@ int mf_solver_solve(mf_solver_handle *h, mf_error *err)
                                "another with mf_solver_create");
     h->solved = 1;
     if (h->sys) return mf_api_system_solve(h, e);
-    return stopped(h, e, mf_solver_steps(h->s, e));
+    return stopped(h, e, mf_adapt_solve(&h->s, e));
 }
 
 int mf_solver_advance(mf_solver_handle *h, int *finished, mf_error *err)
@@ -141,6 +142,9 @@ int mf_solver_advance(mf_solver_handle *h, int *finished, mf_error *err)
     if (h->solved)
         return BAD_ARGUMENT(e, "this solver has solved already: a solver solves once; create "
                                "another with mf_solver_create");
+    if (h->s->base->disc.has_tolerance)
+        return BAD_ARGUMENT(e, "discretization.tolerance adapts the nodes over whole solves: "
+                               "use mf_solver_solve (or solve step by step without it)");
     int rc = mf_solver_next(h->s, finished, e);
     if (*finished) h->solved = 1;
     return stopped(h, e, rc);
@@ -221,6 +225,16 @@ int mf_solver_info(const mf_solver_handle *h, mf_solution_info *info, mf_error *
         info->unstable_steps = sum.unstable_steps;
     }
     info->failure_kind = failed_step(h) ? (s->failure.kind ? s->failure.kind : "diverged") : NULL;
+    info->adapt_passes = s->adapt.passes;
+    info->adapt_met = s->adapt.met;
+    info->adapt_tolerance = s->adapt.tolerance;
+    info->adapt_estimate = NAN;
+    for (int q = 0; q < 3; q++)
+        if (isfinite(s->adapt.estimate[q]))
+            info->adapt_estimate = isnan(info->adapt_estimate)
+                                       ? s->adapt.estimate[q]
+                                       : fmax(info->adapt_estimate, s->adapt.estimate[q]);
+    info->adapt_note = s->adapt.passes && !s->adapt.met ? s->adapt.note : NULL;
     return MF_OK;
 }
 
@@ -434,7 +448,7 @@ void mf_solver_destroy(mf_solver_handle *h)
     solver_cache *c = h->cache;
     pthread_mutex_lock(&c->lock);
     int keep = !h->sys && c->model_alive && !c->spare && h->version == c->version &&
-               mf_solver_reset(h->s) == MF_OK;
+               !h->s->adapt.passes && mf_solver_reset(h->s) == MF_OK;
     if (keep) {
         h->solved = 0;
         c->spare = h;

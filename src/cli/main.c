@@ -164,6 +164,16 @@ static void print_summary(const mf_model_handle *m, const mf_solver_handle *s, c
             vec_print(stdout, r);
         }
         printf("\n");
+        if (in.adapt_passes > 0 && in.adapt_met)
+            printf("    adaptive nodes     %d nodes in %d pass%s: error estimate %.2g <= "
+                   "tolerance %.2g\n",
+                   in.nodes, in.adapt_passes, in.adapt_passes == 1 ? "" : "es",
+                   in.adapt_estimate, in.adapt_tolerance);
+        else if (in.adapt_passes > 0)
+            printf("  WARNING: tolerance %.2g NOT MET: error estimate %.2g on %d nodes after %d "
+                   "pass%s (%s); \"met\": false in result.json\n",
+                   in.adapt_tolerance, in.adapt_estimate, in.nodes, in.adapt_passes,
+                   in.adapt_passes == 1 ? "" : "es", in.adapt_note);
         mf_step_info tmax = step_info(s, in.max_tension_step);
         printf("    maximum tension    %.6g at s = %.6g (stage %d step %d)\n", in.max_tension,
                in.max_tension_s, tmax.stage, tmax.step);

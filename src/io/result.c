@@ -111,6 +111,23 @@ static void json_estimate(FILE *f, const double e[3])
     fputc('}', f);
 }
 
+/* ,"adapt": {"passes", "nodes", "tolerance", "error_estimate", "met", "note"} (solver/adapt.h):
+ * the node loop of discretization.tolerance; note only when not met. */
+static void json_adapt(FILE *f, const mf_adapt_report *a)
+{
+    fprintf(f, ",\n \"adapt\": {\"passes\": %d, \"nodes\": %d, \"tolerance\": ", a->passes,
+            a->nodes);
+    mf_result_json_number(f, a->tolerance);
+    fputs(", ", f);
+    json_estimate(f, a->estimate);
+    fprintf(f, ", \"met\": %s", a->met ? "true" : "false");
+    if (!a->met) {
+        fputs(", \"note\": ", f);
+        mf_result_json_string(f, a->note);
+    }
+    fputc('}', f);
+}
+
 void mf_result_summary(const mf_solver *s, mf_summary *sum)
 {
     sum->max_tension = -INFINITY;
@@ -267,6 +284,7 @@ int mf_result_write_json(const mf_solver *s, FILE *f)
         mf_result_json_string(f, fl->reason);
         fputc('}', f);
     }
+    if (s->adapt.passes > 0) json_adapt(f, &s->adapt);
     if (run.nstep > 0) {
         mf_summary sum;
         mf_result_summary(s, &sum);

@@ -156,6 +156,9 @@ typedef struct {
     int nrefine;
     int refine_nodes; /* the graded count of the line as read (mf_model_derive), which a stage
                          that changes the length keeps; 0: not yet known */
+    double tolerance; /* discretization.tolerance: the relative error estimate the adaptive
+                         nodes aim at (solver/adapt.c), with has_tolerance */
+    int has_tolerance;
 } mf_discretization;
 
 typedef struct {
@@ -338,6 +341,11 @@ double *mf_model_numeric(mf_model *m, const char *path, int *count);
  * set, the count is that one where the grading can meet it (a longer base spacing, or more
  * intervals in the gaps of the longest ones). */
 double *mf_model_refined_nodes(const mf_model *m, int least_intervals, int max_nodes, int *count);
+
+/* The points of s that must be nodes (refine.c): 0, L, the segment joints, the attachments and
+ * the point loads inside the line, sorted, without repeats, into a new array (caller frees);
+ * their count in *count. NULL when out of memory. */
+double *mf_model_feature_nodes(const mf_model *m, int *count);
 /* The fewest node intervals a segment may have (lrpim, rpim: enough for its supports; fem 1). */
 int mf_model_min_intervals(const mf_model *m);
 

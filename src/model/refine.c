@@ -35,6 +35,38 @@ static int by_value(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
+/* The points that must be nodes: the ends, the joints, the attachments and the point loads
+ * inside the line (unsorted, possibly repeated). 1, or -1 out of memory. */
+static int add_features(const mf_model *m, node_list *b)
+{
+    double L = m->rod.length;
+    int rc = add(b, 0.0);
+    if (rc > 0) rc = add(b, L);
+    for (int k = 1; k < m->nprop && rc > 0; k++)
+        rc = add(b, m->prop[k].s0);
+    for (int a = 0; a < m->nattach && rc > 0; a++)
+        if (m->attach[a].s > 0 && m->attach[a].s < L) rc = add(b, m->attach[a].s);
+    for (int j = 0; j < m->npoint && rc > 0; j++)
+        if (m->point[j].s > 0 && m->point[j].s < L) rc = add(b, m->point[j].s);
+    return rc > 0 ? 1 : -1;
+}
+
+double *mf_model_feature_nodes(const mf_model *m, int *count)
+{
+    node_list b = {0};
+    *count = 0;
+    if (add_features(m, &b) < 0) {
+        free(b.s);
+        return NULL;
+    }
+    qsort(b.s, (size_t)b.n, sizeof(double), by_value);
+    int n = 0;
+    for (int i = 0; i < b.n; i++)
+        if (n == 0 || b.s[i] > b.s[n - 1]) b.s[n++] = b.s[i];
+    *count = n;
+    return b.s;
+}
+
 /* The local spacing the entries ask for at s: each grows linearly away from its point with the
  * slope (ratio - 1), which is what intervals growing by the ratio one after the other do; capped. */
 static double size_at(const double *p, const double *h, int n, double s, double cap)
@@ -167,16 +199,8 @@ double *mf_model_refined_nodes(const mf_model *m, int least, int max_nodes, int 
     if (!p) return NULL;
     int rc = 1, ngap = 0;
     /* the nodes the line must have: its ends, joints, attachments and point loads */
-    add(&fixed, 0.0);
-    add(&fixed, L);
-    for (int k = 1; k < m->nprop; k++)
-        add(&fixed, m->prop[k].s0);
-    for (int a = 0; a < m->nattach; a++)
-        if (m->attach[a].s > 0 && m->attach[a].s < L) add(&fixed, m->attach[a].s);
-    for (int j = 0; j < m->npoint; j++)
-        if (m->point[j].s > 0 && m->point[j].s < L) add(&fixed, m->point[j].s);
+    if (add_features(m, &fixed) < 0) rc = -1;
     int nhard = fixed.n;
-    if (!fixed.s) rc = -1;
     /* each refine point, clipped to the line and moved onto such a node within half its spacing */
     for (int i = 0; i < nr && rc > 0; i++) {
         p[i] = fmin(fmax(d->refine[i].s, 0.0), L);

@@ -157,6 +157,47 @@ static const mf_key refine_keys[] = {
 static const mf_schema refine_schema =
     SCHEMA("{s, spacing}", refine_keys, .size = sizeof(mf_refine));
 
+/* discretization.tolerance (solver/adapt.c): a relative error in (0, 1) that the error estimate
+ * can see (above its floor of 10 times analysis.tolerance), on a one-line model whose nodes the
+ * loop may place (not a positions list) and whose estimate exists (no seabed friction). */
+static int check_tolerance(const mf_checker *c, const char *section, const char *path,
+                           const void *base)
+{
+    const mf_discretization *d = base;
+    (void)section;
+    int rc = mf_check_number(c, path, d->tolerance, MF_RANGE_POSITIVE);
+    if (rc) return rc;
+    char got[40], floor_[40];
+    mf_format_number(got, sizeof got, d->tolerance);
+    mf_format_number(floor_, sizeof floor_, 10.0 * c->m->analysis.tolerance);
+    if (!(d->tolerance < 1.0))
+        return mf_broken(c, path, "%s must be < 1 (got %s): it is a relative error", path, got);
+    if (d->tolerance < 10.0 * c->m->analysis.tolerance)
+        return mf_broken(c, path,
+                         "%s = %s is below 10 x analysis.tolerance = %s, what Newton's "
+                         "convergence leaves: the error estimate cannot see it (lower "
+                         "analysis.tolerance)",
+                         path, got, floor_);
+    if (c->m->system)
+        return mf_broken(c, path,
+                         "%s is for a one-line model: a system's lines are not adapted (give "
+                         "each line its nodes, positions or refine)",
+                         path);
+    if (d->positions)
+        return mf_broken(c, path,
+                         "%s and discretization.positions are exclusive: the tolerance places "
+                         "the nodes, positions lists them by hand (nodes and refine give the "
+                         "starting set)",
+                         path);
+    if (c->m->seabed.present && c->m->seabed.friction > 0)
+        return mf_broken(c, path,
+                         "%s needs the error estimate, which seabed friction does not have (its "
+                         "force depends on a slip held at the fine nodes only)",
+                         path);
+    return MF_OK;
+}
+static const mf_key_hooks tolerance_hooks = {.check = check_tolerance};
+
 /* positions are read before nodes, which must agree with them (pass 0 before pass 1). */
 static const mf_key disc_keys[] = {
     KEY("method", ENUM, AT(mf_discretization, method), .names = method_names,
@@ -178,6 +219,8 @@ static const mf_key disc_keys[] = {
     KEY("refine", LIST, AT(mf_discretization, refine), .count = AT(mf_discretization, nrefine),
         .flags = MF_KEY_OMIT_EMPTY, .max_items = MF_MAX_REFINE, .what = "{s, spacing}",
         .sub = &refine_schema),
+    KEY("tolerance", NUMBER, AT(mf_discretization, tolerance), .pass = 1,
+        .present = FLAG(mf_discretization, has_tolerance), .hooks = &tolerance_hooks),
 };
 const mf_schema mf_disc_schema =
     SCHEMA("of method, nodes, ...", disc_keys, .prepare = mf_rule_disc_prepare,

@@ -96,6 +96,18 @@ typedef struct {
     double *v0; /* the stage's keys at its start (stages > 0) */
 } mf_cursor;
 
+/* What the adaptive node loop did (solver/adapt.c, discretization.tolerance); passes 0: it did
+ * not run (no tolerance). */
+typedef struct {
+    int passes;         /* solves on successive node sets, the kept one the last counted */
+    int nodes;          /* the kept node set's */
+    double tolerance;   /* discretization.tolerance */
+    double estimate[3]; /* the largest position, tension, reactions estimate over the checked
+                           steps of the kept solve (NAN: none honest) */
+    int met;            /* the estimate met the tolerance */
+    char note[200];     /* why not, when not */
+} mf_adapt_report;
+
 typedef struct mf_solver {
     mf_model *base; /* the model as given (own copy), never changed */
     mf_model *m;          /* the model in force now: base itself for the static steps, a
@@ -119,6 +131,7 @@ typedef struct mf_solver {
     mf_end_bc end0[MF_MAX_SUPPORTS];
     int reusable;
     int warm; /* the static stage starts from another solve's equilibrium (mf_solver_warm_start) */
+    mf_adapt_report adapt; /* solver/adapt.c's, when it made this solver's node set */
 } mf_solver;
 
 /* Discretizes the model (copied) and sets the initial state. */

@@ -1,0 +1,383 @@
+/* Adaptive nodes (adapt.h, docs/accuracy.md "Adaptive nodes"): solve, estimate (estimate.c) at
+ * the end of every stage, and while an estimate exceeds discretization.tolerance, place a new
+ * node set that equidistributes a monitor of the solutions (the local surplus of their positions
+ * and tensions over a cubic through the neighbouring nodes), the line's features kept as nodes,
+ * and solve again. */
+#include "solver/adapt.h"
+#include "solver/record.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The estimate is aimed at this fraction of the tolerance: the estimate of the next pass is
+ * itself uncertain (effectivity 0.5 .. 5, docs/accuracy.md). */
+#define AIM 0.5
+/* The order a surplus falls with the spacing (surplus ~ C h^ORDER): the methods' smooth order
+ * is 4 and more; a touchdown's or a kink's is lower, and the next pass refines it again. */
+#define ORDER 4.0
+/* A pass refines an interval by at most REFINE_MAX; it coarsens one by COARSEN_MAX only where
+ * the spacing the surplus allows is more than COARSEN_BELOW times the present one (coarsening
+ * nearer the aim makes the passes oscillate). */
+#define REFINE_MAX 16.0
+#define COARSEN_MAX 1.25
+#define COARSEN_BELOW 3.0
+
+/* What a step's surplus is measured against: its length, largest tension and reaction
+ * component, and the seabed (k = 0: none). */
+typedef struct {
+    double L, tscale, rscale, k, zb;
+} scales;
+
+/* The cubic through the four nearest other nodes of the window i-2 .. i+2 (shifted inside
+ * 0 .. n-1) of points s, evaluated at s_i: its weights into w, their nodes into at. n >= 5. */
+static void cubic_weights(const double *s, int n, int i, double w[4], int at[4])
+{
+    int lo = i - 2, k = 0;
+    if (lo < 0) lo = 0;
+    if (lo > n - 5) lo = n - 5;
+    for (int j = lo; j < lo + 5; j++)
+        if (j != i) at[k++] = j;
+    for (int a = 0; a < 4; a++) {
+        w[a] = 1.0;
+        for (int b = 0; b < 4; b++)
+            if (b != a) w[a] *= (s[i] - s[at[b]]) / (s[at[a]] - s[at[b]]);
+    }
+}
+
+/* The seabed's reaction per unit length at node i (the penalty's k times the penetration). */
+static double bed_force(const mf_fields *f, int i, const scales *c)
+{
+    return c->k > 0 && f->z[i] < c->zb ? c->k * (c->zb - f->z[i]) : 0.0;
+}
+
+/* The surplus of node i, |u_i - P(s_i)| with P the cubic of cubic_weights, as relative errors:
+ * e[0] the larger of the position's (over L) and the tension's (over tscale); e[1], on a seabed,
+ * the bed's reaction per unit length times the local spacing (over rscale: what the ends'
+ * reactions lose where a contact transition is not resolved). n >= 5. */
+static void surplus(const mf_fields *f, int i, const scales *c, double e[2])
+{
+    int n = f->n, at[4];
+    double w[4], px = 0, py = 0, pz = 0, pt = 0, pq = 0;
+    cubic_weights(f->s, n, i, w, at);
+    for (int a = 0; a < 4; a++) {
+        px += w[a] * f->x[at[a]];
+        py += w[a] * f->y[at[a]];
+        pz += w[a] * f->z[at[a]];
+        pt += w[a] * f->tension[at[a]];
+        pq += w[a] * bed_force(f, at[a], c);
+    }
+    double dx = px - f->x[i], dy = py - f->y[i], dz = pz - f->z[i];
+    e[0] = sqrt(dx * dx + dy * dy + dz * dz) / c->L;
+    if (c->tscale > 0) e[0] = fmax(e[0], fabs(pt - f->tension[i]) / c->tscale);
+    e[1] = 0.0;
+    if (c->k > 0 && c->rscale > 0) {
+        double h = 0.5 * (f->s[i < n - 1 ? i + 1 : i] - f->s[i > 0 ? i - 1 : i]);
+        e[1] = fabs(pq - bed_force(f, i, c)) * h / c->rscale;
+    }
+}
+
+/* The monitor of one step on its own intervals: the larger surplus of each interval's two
+ * nodes, component q of interval j at eta[2 j + q]; 0, or -1 with fewer than 5 nodes. */
+static int step_monitor(const mf_solver *s, const mf_step *st, double *eta)
+{
+    const mf_fields *f = &st->nodes;
+    int n = f->n;
+    if (n < 5) return -1;
+    scales c = {.L = f->s[n - 1]};
+    for (int i = 0; i < n; i++)
+        c.tscale = fmax(c.tscale, fabs(f->tension[i]));
+    for (int e = 0; e < st->nsupport; e++)
+        for (int q = 0; q < 3; q++)
+            c.rscale = fmax(c.rscale, fabs(st->reaction[e][q]));
+    if (s->base->seabed.present) {
+        c.k = s->base->seabed.stiffness;
+        c.zb = s->base->seabed.z;
+    }
+    double prev[2], next[2];
+    surplus(f, 0, &c, prev);
+    for (int j = 0; j + 1 < n; j++) {
+        surplus(f, j + 1, &c, next);
+        for (int q = 0; q < 2; q++) {
+            eta[2 * j + q] = fmax(prev[q], next[q]);
+            prev[q] = next[q];
+        }
+    }
+    return 0;
+}
+
+/* The index of the interval of the sorted points x[0 .. n-1] that holds v. */
+static int interval_of(const double *x, int n, double v)
+{
+    int lo = 0, hi = n - 1;
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (x[mid] <= v)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+/* The steps the tolerance is checked at: the last of each stage (the static steps' last at
+ * full load, then each stage's end). */
+static int checked(const mf_solver *s, int k)
+{
+    return k == s->nstep - 1 || s->steps[k + 1].stage != s->steps[k].stage;
+}
+
+/* The largest estimate of each quantity over the checked steps into est (NAN where none is a
+ * number); 1 when a checked step has no estimate at all (no honest estimate), else 0. */
+static int worst_estimate(const mf_solver *s, double est[3])
+{
+    int none = 0;
+    est[0] = est[1] = est[2] = NAN;
+    for (int k = 0; k < s->nstep; k++) {
+        if (!checked(s, k)) continue;
+        const double *e = s->steps[k].error_estimate;
+        if (isnan(e[0]) && isnan(e[1]) && isnan(e[2])) none = 1;
+        for (int q = 0; q < 3; q++)
+            if (isfinite(e[q])) est[q] = isnan(est[q]) ? e[q] : fmax(est[q], e[q]);
+    }
+    return none;
+}
+
+static double largest(const double est[3])
+{
+    double v = 0.0;
+    for (int q = 0; q < 3; q++)
+        if (isfinite(est[q])) v = fmax(v, est[q]);
+    return v;
+}
+
+/* The nodes of gap [a, e] of the base line, where the wanted spacing on the intervals of grid
+ * x[0 .. nx-1] is H[j]: k intervals of equal integral of 1/H, at least `least`; into out at *n. */
+static void fill_gap(const double *x, const double *H, int nx, double a, double e, int least,
+                     double *out, int *n)
+{
+    /* The integral of 1/H from a to e, piecewise. */
+    int j0 = interval_of(x, nx, a);
+    double total = 0.0;
+    for (int j = j0; j < nx - 1 && x[j] < e; j++)
+        total += (fmin(x[j + 1], e) - fmax(x[j], a)) / H[j];
+    int k = (int)lround(total);
+    if (k < least) k = least;
+    if (k < 1) k = 1;
+    double want = total / k, acc = 0.0;
+    int made = 1;
+    for (int j = j0; j < nx - 1 && x[j] < e && made < k; j++) {
+        double lo = fmax(x[j], a), hi = fmin(x[j + 1], e), piece = (hi - lo) / H[j];
+        while (made < k && acc + piece >= made * want) {
+            out[(*n)++] = lo + (made * want - acc) * H[j];
+            made++;
+        }
+        acc += piece;
+    }
+    out[(*n)++] = e;
+}
+
+/* The next node set of s (base model positions, base length) into *out, its count; 0 when it
+ * cannot be made (too few nodes to read a monitor), -1 out of memory. ratio = estimate over
+ * tolerance (> 1). */
+static int next_nodes(const mf_solver *s, double ratio, double tol, double **out)
+{
+    const mf_model *b = s->base;
+    double Lb = b->rod.length;
+    const mf_step *last = &s->steps[s->nstep - 1];
+    int n = last->nodes.n, rc = 0, nf = 0, count = 0;
+    *out = NULL;
+    if (n < 5) return 0;
+    double *x = malloc(sizeof(double) * (size_t)n), *H = malloc(sizeof(double) * (size_t)n);
+    double *Q = malloc(sizeof(double) * (size_t)n);
+    double *r = NULL, *feat = mf_model_feature_nodes(b, &nf);
+    if (!x || !H || !Q || !feat) goto fail;
+    /* The grid: the last step's nodes over sigma, in the base length. */
+    for (int i = 0; i < n; i++)
+        x[i] = last->nodes.s[i] / last->nodes.s[n - 1] * Lb;
+    x[n - 1] = Lb;
+    for (int j = 0; j + 1 < n; j++)
+        H[j] = Q[j] = 0.0; /* the monitor's two parts, the largest of the checked steps' */
+    for (int k = 0; k < s->nstep; k++) {
+        const mf_step *st = &s->steps[k];
+        int m = st->nodes.n;
+        if (!checked(s, k) || m < 5) continue;
+        double *rk = realloc(r, sizeof(double) * (size_t)(2 * m));
+        if (!rk) goto fail;
+        r = rk;
+        if (step_monitor(s, st, r) != 0) continue;
+        double Lk = st->nodes.s[m - 1];
+        for (int j = 0; j + 1 < n; j++) {
+            double mid = 0.5 * (x[j] + x[j + 1]) / Lb * Lk;
+            int i = interval_of(st->nodes.s, m, mid);
+            H[j] = fmax(H[j], r[2 * i]);
+            Q[j] = fmax(Q[j], r[2 * i + 1]);
+        }
+    }
+    /* The spacings: each interval's surplus brought to AIM times the tolerance (the smooth part
+     * ~ C h^ORDER, the contact part ~ C h: a jump of the bed's reaction), the surpluses
+     * calibrated to the estimate (the largest surplus taken as the estimate's: a line's
+     * position error is global, its sources local), coarsened only well below the aim, and
+     * refined by at most REFINE_MAX. */
+    double top = 0.0;
+    for (int j = 0; j + 1 < n; j++)
+        top = fmax(top, fmax(H[j], Q[j]));
+    if (!(top > 0) || !isfinite(top)) goto done;
+    double calib = isfinite(ratio) ? ratio * tol / top : 1.0;
+    for (int j = 0; j + 1 < n; j++) {
+        double h = x[j + 1] - x[j];
+        double fs = pow(AIM * tol / fmax(H[j] * calib, 1e-300), 1.0 / ORDER);
+        double fc = AIM * tol / fmax(Q[j] * calib, 1e-300);
+        double f = fmin(fs, fc);
+        H[j] = h * (f > COARSEN_BELOW ? COARSEN_MAX : fmin(fmax(f, 1.0 / REFINE_MAX), 1.0));
+    }
+    /* Graded: neighbouring spacings differ by at most the ratio refine.c grades by, i.e. the
+     * spacing grows at most linearly with slope (ratio - 1) away from where it is smallest. */
+    for (int pass = 0; pass < 2; pass++)
+        for (int jj = 1; jj + 1 < n; jj++) {
+            int j = pass == 0 ? jj : n - 2 - jj, from = pass == 0 ? j - 1 : j + 1;
+            double d = fabs(0.5 * (x[j] + x[j + 1]) - 0.5 * (x[from] + x[from + 1]));
+            H[j] = fmin(H[j], H[from] + (MF_REFINE_RATIO - 1.0) * d);
+        }
+    /* The nodes, gap by gap between the features; each segment keeps its fewest intervals. */
+    int least = mf_model_min_intervals(b);
+    double span = 0.0;
+    for (int j = 0; j + 1 < n; j++)
+        span += (x[j + 1] - x[j]) / H[j];
+    if (span > MF_ADAPT_MAX_NODES) {
+        rc = MF_ADAPT_MAX_NODES + 1; /* past the cap: not worth placing */
+        goto done;
+    }
+    double *o = malloc(sizeof(double) * (size_t)(span + (double)nf * (least + 2) + 8));
+    if (!o) goto fail;
+    o[count++] = 0.0;
+    for (int g = 1; g < nf; g++) {
+        double a = feat[g - 1], e = feat[g];
+        const mf_segprops *pr = &b->prop[mf_model_segment_at(b, 0.5 * (a + e))];
+        int lg = (int)ceil(least * (e - a) / (pr->s1 - pr->s0) - 1e-9);
+        fill_gap(x, H, n, a, e, lg, o, &count);
+    }
+    if (count > MF_ADAPT_MAX_NODES) {
+        free(o);
+        rc = MF_ADAPT_MAX_NODES + 1;
+        goto done;
+    }
+    o[count - 1] = Lb;
+    *out = o;
+    rc = count;
+    goto done;
+fail:
+    rc = -1;
+done:
+    free(x);
+    free(H);
+    free(Q);
+    free(r);
+    free(feat);
+    return rc;
+}
+
+/* A solver of s's base model on the nodes at[0 .. n-1] (taken), the tolerance cleared (it holds
+ * what the loop made: solving it again is solving these nodes). NULL with err filled. */
+static mf_solver *solver_on(const mf_solver *s, double *at, int n, mf_error *err)
+{
+    mf_model *m = mf_model_copy(s->base);
+    if (!m) {
+        free(at);
+        mf_error_set(err, MF_ENOMEM, "out of memory");
+        return NULL;
+    }
+    free(m->disc.positions);
+    m->disc.positions = at;
+    m->disc.nodes = n;
+    m->disc.nodes_given = 1;
+    m->disc.refine_nodes = n;
+    free(m->disc.refine);
+    m->disc.refine = NULL;
+    m->disc.nrefine = 0;
+    m->disc.has_tolerance = 0;
+    mf_solver *t = mf_solver_alloc(m, err);
+    mf_model_free(m);
+    if (t) {
+        t->progress = s->progress;
+        t->progress_ctx = s->progress_ctx;
+    }
+    return t;
+}
+
+int mf_adapt_solve(mf_solver **sp, mf_error *err)
+{
+    mf_solver *s = *sp;
+    if (!s->base->disc.has_tolerance) return mf_solver_steps(s, err);
+    double tol = s->base->disc.tolerance;
+    int rc = mf_solver_steps(s, err);
+    mf_adapt_report rep;
+    memset(&rep, 0, sizeof rep);
+    rep.tolerance = tol;
+    rep.estimate[0] = rep.estimate[1] = rep.estimate[2] = NAN;
+    if (rc != MF_OK) {
+        rep.passes = 1;
+        rep.nodes = s->p.basis->nnodes;
+        snprintf(rep.note, sizeof rep.note, "the solve on the starting nodes failed");
+        s->adapt = rep;
+        return rc;
+    }
+    for (int pass = 1;; pass++) {
+        if (rc == MF_OK) rc = mf_record_complete(s);
+        if (rc != MF_OK) break; /* the first pass's failure, or an error */
+        rep.passes = pass;
+        rep.nodes = s->p.basis->nnodes;
+        int none = worst_estimate(s, rep.estimate);
+        double ratio = largest(rep.estimate) / tol;
+
+        rep.met = !none && ratio <= 1.0;
+        if (rep.met) break;
+        /* Without an estimate (a coarse level of a stiff seabed failed), the monitor alone
+         * refines, by the most a pass grows, until there is one. */
+        if (none) ratio = HUGE_VAL;
+        if (pass == MF_ADAPT_MAX_PASSES) {
+            if (none)
+                snprintf(rep.note, sizeof rep.note,
+                         "no honest error estimate at a stage's end on %d nodes after %d passes "
+                         "(a coarse level failed or was too small)",
+                         rep.nodes, pass);
+            else
+                snprintf(rep.note, sizeof rep.note, "%d passes made, the cap", pass);
+            break;
+        }
+        double *at = NULL;
+        int n = next_nodes(s, ratio, tol, &at);
+        if (n < 0) {
+            rc = mf_error_set(err, MF_ENOMEM, "out of memory");
+            break;
+        }
+        if (n == 0 || n > MF_ADAPT_MAX_NODES) {
+            snprintf(rep.note, sizeof rep.note,
+                     n ? "the next node set would pass %d nodes, the cap"
+                       : "no monitor could be read (fewer than 5 nodes)",
+                     MF_ADAPT_MAX_NODES);
+            break;
+        }
+        mf_error scratch;
+        memset(&scratch, 0, sizeof scratch);
+        mf_solver *t = solver_on(s, at, n, &scratch);
+        int trc = t ? mf_solver_steps(t, &scratch) : scratch.code;
+        if (trc == MF_ENOMEM) {
+            mf_solver_free(t);
+            rc = mf_error_set(err, MF_ENOMEM, "out of memory");
+            break;
+        }
+        if (trc != MF_OK) {
+            /* The finer set's solve failed: the last converged one is kept, honestly flagged. */
+            snprintf(rep.note, sizeof rep.note, "the solve on %d adapted nodes failed (%s)", n,
+                     t ? (t->failure.kind ? t->failure.kind : "diverged") : "discretization");
+            mf_solver_free(t);
+            break;
+        }
+        mf_solver_free(s);
+        *sp = s = t;
+    }
+    s->adapt = rep;
+    return rc;
+}

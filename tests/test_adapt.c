@@ -1,0 +1,240 @@
+/* Adaptive nodes (discretization.tolerance, src/solver/adapt.c, docs/accuracy.md "Adaptive
+ * nodes"), through the public API: with a tolerance and no positions list, the true error
+ * against an independent reference of src/analytic is within the tolerance, the loop says it met
+ * it, and the nodes gather where the solution needs them. */
+#include "support.h"
+
+#include "analytic/analytic.h"
+#include "analytic/segcat.h"
+#include "mfrod.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static mf_solver_handle *solve(const char *yaml, mf_solution_info *in)
+{
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    mf_model_handle *m = mf_model_from_string(yaml, "test.yaml", &err);
+    if (!m) print_message("%s\n", err.message);
+    assert_non_null(m);
+    mf_solver_handle *s = mf_solver_create(m, &err);
+    assert_non_null(s);
+    int rc = mf_solver_solve(s, &err);
+    if (rc != MF_OK) print_message("%s\n", err.message);
+    assert_int_equal(rc, MF_OK);
+    assert_int_equal(mf_solver_info(s, in, &err), MF_OK);
+    mf_model_destroy(m);
+    print_message("  %d nodes in %d passes, estimate %.3g (tolerance %.3g), met %d\n", in->nodes,
+                  in->adapt_passes, in->adapt_estimate, in->adapt_tolerance, in->adapt_met);
+    return s;
+}
+
+/* The mean node spacing over [a, b] of the last step. */
+static double spacing_over(const mf_solver_handle *s, int step, double a, double b)
+{
+    mf_field_view v;
+    assert_int_equal(mf_solver_nodes(s, step, &v, NULL), MF_OK);
+    int first = -1, last = -1;
+    for (int i = 0; i < v.n; i++)
+        if (v.s[i] >= a && v.s[i] <= b) {
+            if (first < 0) first = i;
+            last = i;
+        }
+    if (last > first) return (v.s[last] - v.s[first]) / (last - first);
+    /* no two nodes there: the interval that holds the middle */
+    for (int i = 0; i + 1 < v.n; i++)
+        if (v.s[i + 1] >= 0.5 * (a + b)) return v.s[i + 1] - v.s[i];
+    fail();
+    return 0;
+}
+
+/* The laid catenary (issue 14: L = 150, w = 100, EA = 1e7, anchor on the seabed at the origin,
+ * fairlead at (120, 0, 50)) from 41 even nodes with tolerance 1e-7. The penalty bed carries the
+ * laid part w/k below its surface: the reference is the laid catenary to a fairlead w/k higher.
+ * Touchdown to 0.05 m, fairlead tension to 1e-7, and the spacing at the touchdown finer than
+ * over the suspended span near the fairlead. */
+static void laid_case(double k)
+{
+    const double L = 150, w = 100, EA = 1e7, X = 120, Z = 50;
+    char yaml[1024];
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: %g, EI: 0, EA: %g, weight: %g}\n"
+             "ends: {start: {position: [0, 0, 0]}, end: {position: [%g, 0, %g]}}\n"
+             "seabed: {z: 0, stiffness: %g}\n"
+             "discretization: {nodes: 41, tolerance: 1e-7}\n"
+             "analysis: {steps: 1}\n",
+             L, EA, w, X, Z, k);
+    mf_catenary_laid ref;
+    assert_int_equal(mf_catenary_laid_solve(L, w, EA, X, Z + w / k, &ref), 0);
+    mf_solution_info in;
+    mf_solver_handle *s = solve(yaml, &in), *fine = NULL;
+    if (k < 1e8) {
+        char graded[1024];
+        mf_solution_info fin;
+        snprintf(graded, sizeof graded,
+                 "rod: {length: %g, EI: 0, EA: %g, weight: %g}\n"
+                 "ends: {start: {position: [0, 0, 0]}, end: {position: [%g, 0, %g]}}\n"
+                 "seabed: {z: 0, stiffness: %g}\n"
+                 "discretization: {nodes: 301, refine: [{s: 0, spacing: 0.002}, "
+                 "{s: %.6f, spacing: 0.002}]}\n"
+                 "analysis: {steps: 1}\n",
+                 L, EA, w, X, Z, k, ref.LB + 0.23);
+        fine = solve(graded, &fin);
+    }
+    assert_true(in.adapt_passes >= 1);
+    assert_true(in.adapt_met);
+    assert_true(in.adapt_estimate <= 1e-7);
+    int last = in.nsteps - 1;
+    double td[8], r0[3], r1[3];
+    int ntd = mf_solver_touchdowns(s, last, td, 8, NULL);
+    assert_int_equal(ntd, 1);
+    assert_int_equal(mf_solver_reactions(s, last, r0, r1, NULL), MF_OK);
+    double T = sqrt(r1[0] * r1[0] + r1[2] * r1[2]), Tref = hypot(ref.H, ref.VF);
+    print_message("  k = %g: touchdown %.6f (analytic %.6f), fairlead tension %.10g (%.10g, "
+                  "%.2e)\n",
+                  k, td[0], ref.LB, T, Tref, T / Tref - 1);
+    if (fine) {
+        /* A soft bed is another model than the rigid one: the line bends onto it over
+         * sqrt(H / k) (0.13 m at k = 1e5), which moves the touchdown by 0.23 m and the fairlead
+         * tension by 1.7e-5. The reference is then the same model on graded nodes, converged
+         * (its spacing 2 mm at the anchor and the touchdown). */
+        double ftd[8], f0[3], f1[3];
+        assert_int_equal(mf_solver_touchdowns(fine, 0, ftd, 8, NULL), 1);
+        assert_int_equal(mf_solver_reactions(fine, 0, f0, f1, NULL), MF_OK);
+        print_message("  against the rigid bed: touchdown %+.3f, tension %.2e; the graded "
+                      "reference: touchdown %.6f, tension %.10g\n",
+                      td[0] - ref.LB, T / Tref - 1, ftd[0], hypot(f1[0], f1[2]));
+        mf_assert_close(fabs(td[0] - ref.LB), 0.0, 3.0 * sqrt(ref.H / k), "the bed's layer");
+        Tref = hypot(f1[0], f1[2]);
+        ref.LB = ftd[0];
+    }
+    mf_assert_close(td[0], ref.LB, 0.05, "touchdown s");
+    mf_assert_rel(T, Tref, 1e-7, 1.0, "fairlead tension");
+    double near = spacing_over(s, last, ref.LB - 1.0, ref.LB + 1.0);
+    double far = spacing_over(s, last, 120.0, 150.0);
+    print_message("  spacing at the touchdown %.4g, near the fairlead %.4g\n", near, far);
+    assert_true(near < 0.5 * far);
+    mf_solver_destroy(fine);
+    mf_solver_destroy(s);
+}
+
+static void laid_catenary_stiff_bed_should_meet_the_tolerance(void **state)
+{
+    (void)state;
+    laid_case(1e9);
+}
+
+static void laid_catenary_soft_bed_should_meet_the_tolerance(void **state)
+{
+    (void)state;
+    laid_case(1e5);
+}
+
+/* A clamped cantilever under a dead tip load P L^2 / EI = 5 (the elastica,
+ * mf_elastica_cantilever_solve), from 11 nodes with tolerance 1e-7: the tip to 1e-7 of L. */
+static void cantilever_should_meet_the_tolerance(void **state)
+{
+    (void)state;
+    const double a = 5.0;
+    char yaml[1024];
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: 1, EI: 1, EA: .inf}\n"
+             "ends:\n"
+             "  start: {position: [0, 0, 0], tangent: [1, 0, 0]}\n"
+             "  end: {force: [0, 0, %.17g]}\n"
+             "discretization: {nodes: 11, tolerance: 1e-7}\n"
+             "analysis: {steps: 5}\n",
+             -a);
+    mf_elastica_cantilever ref;
+    assert_int_equal(mf_elastica_cantilever_solve(a, &ref), 0);
+    mf_solution_info in;
+    mf_solver_handle *s = solve(yaml, &in);
+    assert_true(in.adapt_met);
+    mf_field_view v;
+    assert_int_equal(mf_solver_nodes(s, in.nsteps - 1, &v, NULL), MF_OK);
+    double dx = v.x[v.n - 1] - ref.x, dz = -v.z[v.n - 1] - ref.deflection;
+    print_message("  tip error %.3e along, %.3e across\n", dx, dz);
+    assert_true(in.adapt_passes > 1);
+    mf_assert_close(v.x[v.n - 1], ref.x, 1e-7, "tip x / L");
+    mf_assert_close(-v.z[v.n - 1], ref.deflection, 1e-7, "tip deflection / L");
+    mf_solver_destroy(s);
+}
+
+/* Chain-wire-chain 60 + 400 + 40 m to (400, 200) (tests/test_segments_validation.c's line)
+ * against segcat from 41 nodes with tolerance 1e-7: the reactions to 1e-7 of the largest, and the
+ * spacing next to the joints (a jump of the weight: a kink of the curvature) finer than inside
+ * the wire. */
+static void segmented_line_should_meet_the_tolerance(void **state)
+{
+    (void)state;
+    const double Ls[3] = {60, 400, 40}, w[3] = {1200, 40, 1200}, EA[3] = {7.5e8, 1.2e8, 7.5e8};
+    const char *yaml = "rod:\n  segments:\n"
+                       "    - {length: 60, EA: 7.5e8, EI: 0, weight: 1200}\n"
+                       "    - {length: 400, EA: 1.2e8, EI: 0, weight: 40}\n"
+                       "    - {length: 40, EA: 7.5e8, EI: 0, weight: 1200}\n"
+                       "ends: {start: {position: [0, 0, 0]}, end: {position: [400, 0, 200]}}\n"
+                       "discretization: {nodes: 41, tolerance: 1e-7}\n"
+                       "analysis: {steps: 2}\n";
+    mf_segcat_line line = {3, Ls, w, EA, 0, NULL, NULL};
+    mf_segcat ref;
+    assert_int_equal(mf_segcat_solve(&line, 400, 200, &ref), MF_OK);
+    mf_solution_info in;
+    mf_solver_handle *s = solve(yaml, &in);
+    assert_true(in.adapt_met);
+    double r0[3], r1[3];
+    assert_int_equal(mf_solver_reactions(s, in.nsteps - 1, r0, r1, NULL), MF_OK);
+    double scale = fmax(fabs(ref.H), fmax(fabs(ref.Va), fabs(ref.Vb)));
+    double err = fmax(fmax(fabs(r0[0] + ref.H), fabs(r0[2] + ref.Va)),
+                      fmax(fabs(r1[0] - ref.H), fabs(r1[2] - ref.Vb))) /
+                 scale;
+    print_message("  reactions' error %.3e of the largest\n", err);
+    assert_true(err <= 1e-7);
+    double joint = spacing_over(s, in.nsteps - 1, 59.0, 61.0);
+    double wire = spacing_over(s, in.nsteps - 1, 200.0, 300.0);
+    print_message("  spacing at the joint %.4g, inside the wire %.4g\n", joint, wire);
+    assert_true(joint < wire);
+    mf_solver_destroy(s);
+}
+
+/* The keys' rules: a tolerance with a positions list, not above 0, not below what Newton's
+ * tolerance leaves, on a system: refused with the place. */
+static void contradictory_tolerances_should_be_refused(void **state)
+{
+    (void)state;
+#define BASE                                                                                   \
+    "rod: {length: 10, EI: 0, EA: 1e6, weight: 1}\n"                                              \
+    "ends: {start: {position: [0, 0, 0]}, end: {position: [8, 0, 0]}}\n"
+    const char *bad[] = {
+        BASE "discretization: {positions: [0, 5, 10], tolerance: 1e-6}\n",
+        BASE "discretization: {tolerance: 0}\n",
+        BASE "discretization: {tolerance: -1e-6}\n",
+        BASE "discretization: {tolerance: .nan}\n",
+        BASE "discretization: {tolerance: 1e-12}\n",
+        BASE "discretization: {tolerance: 2}\n",
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        mf_error err;
+        memset(&err, 0, sizeof err);
+        mf_model_handle *m = mf_model_from_string(bad[k], "bad.yaml", &err);
+        print_message("  %s", err.message[0] ? err.message : "(accepted)\n");
+        print_message("\n");
+        assert_null(m);
+        assert_int_equal(err.code, MF_EINPUT);
+        assert_non_null(strstr(err.where, "bad.yaml:"));
+        assert_non_null(strstr(err.message, "tolerance"));
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(laid_catenary_stiff_bed_should_meet_the_tolerance),
+        cmocka_unit_test(laid_catenary_soft_bed_should_meet_the_tolerance),
+        cmocka_unit_test(cantilever_should_meet_the_tolerance),
+        cmocka_unit_test(segmented_line_should_meet_the_tolerance),
+        cmocka_unit_test(contradictory_tolerances_should_be_refused),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
