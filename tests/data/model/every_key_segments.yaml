@@ -17,5 +17,6 @@ point_loads:
 seabed: {z: -150}
 discretization:
   refine: [{s: 40, spacing: 0.5}]
+  tolerance: 1.0e-6
 stages:
   - {steps: 2, set: {ends.end.position: [310, 0, 0]}}

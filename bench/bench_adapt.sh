@@ -1,0 +1,77 @@
+#!/bin/sh
+# Adaptive nodes' cost (docs/benchmarks.md, "Adaptive nodes"): the wall time of a solve with
+# discretization.tolerance against one solve of the same model on the final node set (given as
+# positions), best of 5 each. Usage: bench/bench_adapt.sh [build dir]. Not part of make test.
+set -eu
+build=${1:-build}
+mfrod=$build/mfrod
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+laid() { # k tolerance
+    cat <<YAML
+rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}
+ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}
+seabed: {z: 0, stiffness: $1}
+analysis: {steps: 1}
+YAML
+}
+cwc() {
+    cat <<YAML
+rod:
+  segments:
+    - {length: 60, EA: 7.5e8, EI: 0, weight: 1200}
+    - {length: 400, EA: 1.2e8, EI: 0, weight: 40}
+    - {length: 40, EA: 7.5e8, EI: 0, weight: 1200}
+ends: {start: {position: [0, 0, 0]}, end: {position: [400, 0, 200]}}
+analysis: {steps: 2}
+YAML
+}
+cantilever() {
+    cat <<YAML
+rod: {length: 1, EI: 1, EA: .inf}
+ends: {start: {position: [0, 0, 0], tangent: [1, 0, 0]}, end: {force: [0, 0, -5]}}
+analysis: {steps: 5}
+YAML
+}
+
+best() { # model dir: the best wall time of 5 solves, seconds
+    python3 - "$mfrod" "$1" "$2" <<'PY'
+import subprocess, sys, time
+best = 1e9
+for _ in range(5):
+    t = time.perf_counter()
+    subprocess.run([sys.argv[1], "solve", sys.argv[2], "-o", sys.argv[3], "--quiet"],
+                   check=True, stdout=subprocess.DEVNULL)
+    best = min(best, time.perf_counter() - t)
+print("%.4f" % best)
+PY
+}
+
+printf '| model | tolerance | passes | final nodes | estimate | adaptive (s) | one solve on the final nodes (s) | ratio |\n'
+printf '|---|---|---|---|---|---|---|---|\n'
+for case in "laid k=1e9:laid 1e9:1e-7" "laid k=1e5:laid 1e5:1e-7" "chain-wire-chain:cwc:1e-7" \
+    "cantilever PL²/EI=5:cantilever:1e-7"; do
+    name=${case%%:*}
+    rest=${case#*:}
+    gen=${rest%:*}
+    tol=${rest##*:}
+    $gen > "$tmp/a.yaml"
+    printf 'discretization: {nodes: %s, tolerance: %s}\n' "$([ "$gen" = cantilever ] && echo 11 || echo 41)" "$tol" >> "$tmp/a.yaml"
+    ta=$(best "$tmp/a.yaml" "$tmp/oa")
+    $gen > "$tmp/f.yaml"
+    python3 - "$tmp/oa/result.json" >> "$tmp/f.yaml" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+s = r["steps"][-1]["nodes"]["s"]
+print("discretization: {nodes: %d, positions: [%s]}" % (len(s), ", ".join(repr(v) for v in s)))
+PY
+    tf=$(best "$tmp/f.yaml" "$tmp/of")
+    python3 - "$tmp/oa/result.json" "$name" "$tol" "$ta" "$tf" <<'PY'
+import json, sys
+a = json.load(open(sys.argv[1]))["adapt"]
+e = max(v for v in a["error_estimate"].values() if v is not None)
+print("| %s | %s | %d | %d | %.2g | %s | %s | %.1f |" % (sys.argv[2], sys.argv[3], a["passes"],
+      a["nodes"], e, sys.argv[4], sys.argv[5], float(sys.argv[4]) / float(sys.argv[5])))
+PY
+done
