@@ -198,6 +198,53 @@ static void segmented_line_should_meet_the_tolerance(void **state)
     mf_solver_destroy(s);
 }
 
+/* examples/payout.yaml with a tolerance and no positions (41 even nodes to start): 150 m paid
+ * out to 180 m while the fairlead moves from (120, 50) to (140, 50), then to (160, 50), on a
+ * k = 1e7 bed; the touchdown moves 20 m. At each stage's end the fairlead tension against the
+ * laid catenary to a fairlead w/k higher, within the tolerance 1e-6 (the bed's layer sqrt(H/k)
+ * = 2 cm is below what moves it). */
+static void payout_should_meet_the_tolerance_at_every_stage_end(void **state)
+{
+    (void)state;
+    const char *yaml = "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
+                       "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
+                       "seabed: {z: 0, stiffness: 1.0e7}\n"
+                       "discretization: {nodes: 41, tolerance: 1e-6}\n"
+                       "analysis: {steps: 2}\n"
+                       "stages:\n"
+                       "  - {steps: 4, set: {rod.length: 180, ends.end.position: [140, 0, 50]}}\n"
+                       "  - {steps: 4, set: {ends.end.position: [160, 0, 50]}}\n";
+    const double ends[3][2] = {{150, 120}, {180, 140}, {180, 160}}; /* L, X at each stage end */
+    mf_solution_info in;
+    mf_solver_handle *s = solve(yaml, &in);
+    assert_true(in.adapt_met);
+    int stage = 0;
+    for (int k = 0; k < in.nsteps; k++) {
+        mf_step_info st, next;
+        assert_int_equal(mf_solver_step(s, k, &st, NULL), MF_OK);
+        if (k + 1 < in.nsteps) {
+            assert_int_equal(mf_solver_step(s, k + 1, &next, NULL), MF_OK);
+            if (next.stage == st.stage) continue;
+        }
+        mf_catenary_laid ref;
+        assert_int_equal(
+            mf_catenary_laid_solve(ends[stage][0], 100, 1e7, ends[stage][1], 50 + 100 / 1e7, &ref),
+            0);
+        double T = hypot(st.reaction_end[0], st.reaction_end[2]), Tref = hypot(ref.H, ref.VF);
+        double td[8];
+        int ntd = mf_solver_touchdowns(s, k, td, 8, NULL);
+        print_message("  stage %d end: fairlead tension %.10g against %.10g (%.2e), touchdown "
+                      "%.4f against %.4f\n",
+                      stage, T, Tref, T / Tref - 1, ntd ? td[0] : NAN, ref.LB);
+        assert_int_equal(ntd, 1);
+        mf_assert_rel(T, Tref, 1e-6, 1.0, "fairlead tension at a stage end");
+        mf_assert_close(td[0], ref.LB, 0.05, "touchdown at a stage end");
+        stage++;
+    }
+    assert_int_equal(stage, 3);
+    mf_solver_destroy(s);
+}
+
 /* The keys' rules: a tolerance with a positions list, not above 0, not below what Newton's
  * tolerance leaves, on a system: refused with the place. */
 static void contradictory_tolerances_should_be_refused(void **state)
@@ -234,6 +281,7 @@ int main(void)
         cmocka_unit_test(laid_catenary_soft_bed_should_meet_the_tolerance),
         cmocka_unit_test(cantilever_should_meet_the_tolerance),
         cmocka_unit_test(segmented_line_should_meet_the_tolerance),
+        cmocka_unit_test(payout_should_meet_the_tolerance_at_every_stage_end),
         cmocka_unit_test(contradictory_tolerances_should_be_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
