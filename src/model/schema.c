@@ -178,7 +178,7 @@ static int check_tolerance(const mf_checker *c, const char *section, const char 
                          "convergence leaves: the error estimate cannot see it (lower "
                          "analysis.tolerance)",
                          path, got, floor_);
-    if (c->m->system)
+    if (c->m->system || c->m->line_disc) /* a system's, or a line's own */
         return mf_broken(c, path,
                          "%s is for a one-line model: a system's lines are not adapted (give "
                          "each line its nodes, positions or refine)",

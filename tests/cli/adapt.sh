@@ -1,0 +1,60 @@
+# discretization.tolerance from the command line (docs/model-format.md "Adaptive nodes"): `mfrod
+# check` prints it, a solve reports the loop in the summary and in result.json's adapt, a
+# tolerance the loop cannot meet is exit 0 with a WARNING and "met": false, and a contradictory
+# or bad tolerance exits 1 with file:line:col.
+source "$(dirname "$0")/lib.sh"
+
+cat >"$TMP/laid.yaml" <<'YAML'
+rod: {length: 150, EA: 1.0e7, weight: 100}
+ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}
+seabed: {z: 0, stiffness: 1.0e7}
+discretization: {nodes: 41, tolerance: 1.0e-6}
+analysis: {steps: 1}
+YAML
+expect_exit 0 "$MFROD" check "$TMP/laid.yaml"
+expect_grep '^  tolerance: 1e-06$' "$TMP/out" "check prints the tolerance"
+
+expect_exit 0 "$MFROD" solve "$TMP/laid.yaml" -o "$TMP/o"
+expect_grep '^    adaptive nodes     [0-9]+ nodes in [0-9]+ passes: error estimate .* <= tolerance 1e-06$' "$TMP/out" "the summary's line"
+if python3 - "$TMP/o/result.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+a = r["adapt"]
+assert a["met"] is True and a["passes"] >= 2 and a["tolerance"] == 1e-6, a
+assert a["nodes"] == r["nodes"] == len(r["steps"][-1]["nodes"]["s"]), a
+e = [v for v in a["error_estimate"].values() if v is not None]
+assert e and max(e) <= 1e-6 and "note" not in a, a
+PY
+then ok; else bad "result.json's adapt"; fi
+
+# not met: a tolerance of 1e-12 (Newton's at 1e-13) is past what the passes reach: exit 0, the
+# WARNING line, "met": false and the reason
+expect_exit 0 "$MFROD" solve "$TMP/laid.yaml" -o "$TMP/o2" --set analysis.tolerance=1e-13 \
+    --set discretization.tolerance=1e-12
+expect_grep '^  WARNING: tolerance 1e-12 NOT MET: error estimate .* after [0-9]+ passes \(.*\); "met": false in result.json$' "$TMP/out" "the summary's warning"
+if python3 -c 'import json,sys; a=json.load(open(sys.argv[1]))["adapt"]; assert a["met"] is False and a["note"] and a["passes"] >= 2, a' "$TMP/o2/result.json"
+then ok; else bad "not met: the flag and the note"; fi
+
+# bad and contradictory tolerances: the place of the value and the rule
+expect_exit 1 "$MFROD" check "$TMP/laid.yaml" --set discretization.tolerance=0
+expect_grep 'discretization.tolerance must be > 0 \(got 0\)' "$TMP/err" "a zero tolerance"
+printf 'rod: {length: 100, EA: 1e7, weight: 10}\nends: {start: {position: [0, 0, 0]}, end: {position: [80, 0, 20]}}\ndiscretization:\n  positions: [0, 50, 100]\n  tolerance: 1.0e-6\n' >"$TMP/both.yaml"
+expect_exit 1 "$MFROD" check "$TMP/both.yaml"
+expect_grep 'both.yaml:5:14: error: discretization.tolerance and discretization.positions are exclusive' "$TMP/err" "tolerance with positions"
+cat >"$TMP/sys.yaml" <<'YAML'
+points:
+  anchor: {position: [-300, 0, -100], fixed: xyz}
+bodies:
+  platform: {position: [0, 0, 0, 0, 0, 0], fixed: [x, y, z, roll, pitch, yaw]}
+lines:
+  - name: leg
+    rod: {length: 350, EA: 7.5e8, weight: 1100}
+    ends:
+      start: {point: anchor}
+      end: {body: platform, offset: [-20, 0, -10]}
+    discretization: {nodes: 31, tolerance: 1.0e-6}
+seabed: {z: -100}
+YAML
+expect_exit 1 "$MFROD" check "$TMP/sys.yaml"
+expect_grep 'sys.yaml:11:.*: error: lines.0.discretization.tolerance is for a one-line model' "$TMP/err" "a system refuses it"
+finish
