@@ -226,10 +226,13 @@ static void payout_should_meet_the_tolerance_at_every_stage_end(void **state)
             assert_int_equal(mf_solver_step(s, k + 1, &next, NULL), MF_OK);
             if (next.stage == st.stage) continue;
         }
+        if (stage >= 3) { /* more stage ends than the model has: the count below fails */
+            stage++;
+            break;
+        }
+        double Lk = ends[stage][0], Xk = ends[stage][1];
         mf_catenary_laid ref;
-        assert_int_equal(
-            mf_catenary_laid_solve(ends[stage][0], 100, 1e7, ends[stage][1], 50 + 100 / 1e7, &ref),
-            0);
+        assert_int_equal(mf_catenary_laid_solve(Lk, 100, 1e7, Xk, 50 + 100 / 1e7, &ref), 0);
         double T = hypot(st.reaction_end[0], st.reaction_end[2]), Tref = hypot(ref.H, ref.VF);
         double td[8];
         int ntd = mf_solver_touchdowns(s, k, td, 8, NULL);
@@ -250,8 +253,8 @@ static void payout_should_meet_the_tolerance_at_every_stage_end(void **state)
 static void contradictory_tolerances_should_be_refused(void **state)
 {
     (void)state;
-#define BASE                                                                                   \
-    "rod: {length: 10, EI: 0, EA: 1e6, weight: 1}\n"                                              \
+#define BASE                                                                                       \
+    "rod: {length: 10, EI: 0, EA: 1e6, weight: 1}\n"                                               \
     "ends: {start: {position: [0, 0, 0]}, end: {position: [8, 0, 0]}}\n"
     const char *bad[] = {
         BASE "discretization: {positions: [0, 5, 10], tolerance: 1e-6}\n",

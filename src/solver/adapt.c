@@ -35,6 +35,11 @@ typedef struct {
 static void cubic_weights(const double *s, int n, int i, double w[4], int at[4])
 {
     int lo = i - 2, k = 0;
+    for (int a = 0; a < 4; a++) { /* (n < 5: no cubic; the callers never ask) */
+        at[a] = i;
+        w[a] = 0.0;
+    }
+    if (n < 5) return;
     if (lo < 0) lo = 0;
     if (lo > n - 5) lo = n - 5;
     for (int j = lo; j < lo + 5; j++)

@@ -6,8 +6,8 @@
 
 #include "solver/solver.h"
 
-#define MF_ADAPT_MAX_PASSES 8    /* solves, the first on the model's own nodes included */
-#define MF_ADAPT_MAX_NODES 4001  /* the most nodes a pass may place */
+#define MF_ADAPT_MAX_PASSES 8   /* solves, the first on the model's own nodes included */
+#define MF_ADAPT_MAX_NODES 4001 /* the most nodes a pass may place */
 
 /* Runs *sp's model (mf_solver_steps) and, when its base model has a tolerance, adapts: *sp is
  * replaced by the solver of the kept node set (the previous one freed), its adapt report
