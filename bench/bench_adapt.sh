@@ -1,7 +1,7 @@
 #!/bin/sh
 # Adaptive nodes' cost (docs/benchmarks.md, "Adaptive nodes"): the wall time of a solve with
 # discretization.tolerance against one solve of the same model on the final node set (given as
-# positions), best of 5 each. Usage: bench/bench_adapt.sh [build dir]. Not part of make test.
+# positions), best of 9 each. Usage: bench/bench_adapt.sh [build dir]. Not part of make test.
 set -eu
 build=${1:-build}
 mfrod=$build/mfrod
@@ -39,7 +39,7 @@ best() { # model dir: the best wall time of 5 solves, seconds
     python3 - "$mfrod" "$1" "$2" <<'PY'
 import subprocess, sys, time
 best = 1e9
-for _ in range(5):
+for _ in range(9):
     t = time.perf_counter()
     subprocess.run([sys.argv[1], "solve", sys.argv[2], "-o", sys.argv[3], "--quiet"],
                    check=True, stdout=subprocess.DEVNULL)

@@ -23,6 +23,8 @@
 #define REFINE_MAX 16.0
 #define COARSEN_MAX 1.25
 #define COARSEN_BELOW 3.0
+/* A pass converges when its estimate is below STALL times the last pass's. */
+#define STALL 0.5
 
 /* What a step's surplus is measured against: its length, largest tension and reaction
  * component, and the seabed (k = 0: none). */
@@ -186,7 +188,7 @@ static void fill_gap(const double *x, const double *H, int nx, double a, double 
 /* The next node set of s (base model positions, base length) into *out, its count; 0 when it
  * cannot be made (too few nodes to read a monitor), -1 out of memory. ratio = estimate over
  * tolerance (> 1). */
-static int next_nodes(const mf_solver *s, double ratio, double tol, double **out)
+static int next_nodes(const mf_solver *s, double ratio, double tol, int coarsen, double **out)
 {
     const mf_model *b = s->base;
     double Lb = b->rod.length;
@@ -235,7 +237,8 @@ static int next_nodes(const mf_solver *s, double ratio, double tol, double **out
         double fs = pow(AIM * tol / fmax(H[j] * calib, 1e-300), 1.0 / ORDER);
         double fc = AIM * tol / fmax(Q[j] * calib, 1e-300);
         double f = fmin(fs, fc);
-        H[j] = h * (f > COARSEN_BELOW ? COARSEN_MAX : fmin(fmax(f, 1.0 / REFINE_MAX), 1.0));
+        H[j] =
+            h * (coarsen && f > COARSEN_BELOW ? COARSEN_MAX : fmin(fmax(f, 1.0 / REFINE_MAX), 1.0));
     }
     /* Graded: neighbouring spacings differ by at most the ratio refine.c grades by, i.e. the
      * spacing grows at most linearly with slope (ratio - 1) away from where it is smallest. */
@@ -328,31 +331,58 @@ int mf_adapt_solve(mf_solver **sp, mf_error *err)
         s->adapt = rep;
         return rc;
     }
+    /* The kept solve: the smallest estimate so far (a pass may come out worse than the one
+     * before it: the result is the best, not the last). */
+    mf_solver *best = s;
+    double best_est[3] = {NAN, NAN, NAN}, best_ratio = HUGE_VAL, last_ratio = HUGE_VAL;
+    int stalled = 0;
     for (int pass = 1;; pass++) {
-        if (rc == MF_OK) rc = mf_record_complete(s);
-        if (rc != MF_OK) break; /* the first pass's failure, or an error */
+        /* Only what the check and the monitor read (the stepper completed every step before a
+         * stage changed the problem; the kept pass's other parts are computed when read). */
+        for (int k = 0; k < s->nstep && rc == MF_OK; k++)
+            if (checked(s, k))
+                rc = mf_record_complete_step(s, k, MF_RECORD_NODES | MF_RECORD_ESTIMATE);
+        if (rc != MF_OK) break;
         rep.passes = pass;
-        rep.nodes = s->p.basis->nnodes;
-        int none = worst_estimate(s, rep.estimate);
-        double ratio = largest(rep.estimate) / tol;
-
-        rep.met = !none && ratio <= 1.0;
+        double est[3];
+        int none = worst_estimate(s, est);
+        double ratio = none ? HUGE_VAL : largest(est) / tol;
+        if (s == best || ratio < best_ratio) {
+            if (best != s) mf_solver_free(best);
+            best = s;
+            best_ratio = ratio;
+            memcpy(best_est, est, sizeof est);
+        }
+        rep.met = ratio <= 1.0;
         if (rep.met) break;
         /* Without an estimate (a coarse level of a stiff seabed failed), the monitor alone
-         * refines, by the most a pass grows, until there is one. */
-        if (none) ratio = HUGE_VAL;
+         * refines, by the most a pass grows, until there is one. Converging: the estimate fell
+         * by STALL since the pass before (or none before); a pass coarsens only then. Two passes
+         * without that: refining does not reach it (an error that does not fall with the
+         * spacing, the tension next to a hook's kink). */
+        int converging = !(ratio > STALL * last_ratio);
+        stalled = converging ? 0 : stalled + 1;
+        if (isfinite(ratio)) last_ratio = ratio;
+        int n = s->p.basis->nnodes;
+        if (stalled >= 2) {
+            snprintf(rep.note, sizeof rep.note,
+                     "the estimate stalls: two passes (the last on %d nodes) did not lower it "
+                     "by %g, an error that refining does not reduce",
+                     n, 1.0 / STALL);
+            break;
+        }
         if (pass == MF_ADAPT_MAX_PASSES) {
             if (none)
                 snprintf(rep.note, sizeof rep.note,
                          "no honest error estimate at a stage's end on %d nodes after %d passes "
                          "(a coarse level failed or was too small)",
-                         rep.nodes, pass);
+                         n, pass);
             else
                 snprintf(rep.note, sizeof rep.note, "%d passes made, the cap", pass);
             break;
         }
         double *at = NULL;
-        int n = next_nodes(s, ratio, tol, &at);
+        n = next_nodes(s, ratio, tol, converging, &at);
         if (n < 0) {
             rc = mf_error_set(err, MF_ENOMEM, "out of memory");
             break;
@@ -374,15 +404,19 @@ int mf_adapt_solve(mf_solver **sp, mf_error *err)
             break;
         }
         if (trc != MF_OK) {
-            /* The finer set's solve failed: the last converged one is kept, honestly flagged. */
+            /* The finer set's solve failed: the best converged one is kept, honestly flagged. */
             snprintf(rep.note, sizeof rep.note, "the solve on %d adapted nodes failed (%s)", n,
                      t ? (t->failure.kind ? t->failure.kind : "diverged") : "discretization");
             mf_solver_free(t);
             break;
         }
-        mf_solver_free(s);
-        *sp = s = t;
+        if (s != best) mf_solver_free(s);
+        s = t;
     }
+    if (s != best) mf_solver_free(s);
+    *sp = s = best;
+    rep.nodes = s->p.basis->nnodes;
+    memcpy(rep.estimate, best_est, sizeof best_est);
     s->adapt = rep;
     return rc;
 }

@@ -10,9 +10,9 @@
 #define MF_ADAPT_MAX_NODES 4001 /* the most nodes a pass may place */
 
 /* Runs *sp's model (mf_solver_steps) and, when its base model has a tolerance, adapts: *sp is
- * replaced by the solver of the kept node set (the previous one freed), its adapt report
- * filled (s->adapt; met = 0 with a note when the cap was reached or a pass failed: the kept
- * solve is then the last one that converged). The return code is the kept solve's: MF_OK,
+ * replaced by the solver of the kept node set, the pass of the smallest estimate (the others
+ * freed), its adapt report filled (s->adapt; met = 0 with a note when a cap was reached, the
+ * estimate stalled or a finer pass failed). The return code is the kept solve's: MF_OK,
  * MF_ENOCONVERGE (the first pass failed; nothing adapted), or another negative code with err
  * filled. */
 int mf_adapt_solve(mf_solver **sp, mf_error *err);

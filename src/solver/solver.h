@@ -99,8 +99,8 @@ typedef struct {
 /* What the adaptive node loop did (solver/adapt.c, discretization.tolerance); passes 0: it did
  * not run (no tolerance). */
 typedef struct {
-    int passes;         /* solves on successive node sets, the kept one the last counted */
-    int nodes;          /* the kept node set's */
+    int passes;         /* solves made on successive node sets */
+    int nodes;          /* the kept node set's (the pass of the smallest estimate) */
     double tolerance;   /* discretization.tolerance */
     double estimate[3]; /* the largest position, tension, reactions estimate over the checked
                            steps of the kept solve (NAN: none honest) */
