@@ -277,6 +277,32 @@ static void contradictory_tolerances_should_be_refused(void **state)
     }
 }
 
+/* mf_solver_advance solves step by step: it refuses a model with a tolerance (the loop adapts
+ * whole solves), and the solver solves it whole afterwards. */
+static void advance_should_refuse_a_tolerance(void **state)
+{
+    (void)state;
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    mf_model_handle *m =
+        mf_model_from_string("rod: {length: 10, EI: 0, EA: 1e6, weight: 1}\n"
+                             "ends: {start: {position: [0, 0, 0]}, end: {position: [8, 0, 0]}}\n"
+                             "discretization: {tolerance: 1e-6}\n",
+                             "test.yaml", &err);
+    assert_non_null(m);
+    mf_solver_handle *s = mf_solver_create(m, &err);
+    assert_non_null(s);
+    int finished = 0;
+    assert_int_equal(mf_solver_advance(s, &finished, &err), MF_EINPUT);
+    assert_non_null(strstr(err.message, "discretization.tolerance"));
+    assert_int_equal(mf_solver_solve(s, &err), MF_OK);
+    mf_solution_info in;
+    assert_int_equal(mf_solver_info(s, &in, &err), MF_OK);
+    assert_true(in.adapt_passes >= 1 && in.adapt_met);
+    mf_solver_destroy(s);
+    mf_model_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -286,6 +312,7 @@ int main(void)
         cmocka_unit_test(segmented_line_should_meet_the_tolerance),
         cmocka_unit_test(payout_should_meet_the_tolerance_at_every_stage_end),
         cmocka_unit_test(contradictory_tolerances_should_be_refused),
+        cmocka_unit_test(advance_should_refuse_a_tolerance),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
