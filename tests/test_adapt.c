@@ -248,6 +248,75 @@ static void payout_should_meet_the_tolerance_at_every_stage_end(void **state)
     mf_solver_destroy(s);
 }
 
+/* A clump of 20 kN at s = 60 on a 150 m catenary (w = 100, EA = 1e7) between (0, 0) and
+ * (100, 20), against segcat with the same point force, from 21 nodes with tolerance 1e-7: the
+ * reactions within the tolerance, the nodes denser next to the clump's kink than in the
+ * spans. */
+static void clump_should_meet_the_tolerance(void **state)
+{
+    (void)state;
+    const double Ls[1] = {150}, w[1] = {100}, EA[1] = {1e7}, sp[1] = {60}, F[1] = {-20000};
+    const char *yaml = "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
+                       "ends: {start: {position: [0, 0, 0]}, end: {position: [100, 0, 20]}}\n"
+                       "point_loads: [{s: 60, force: [0, 0, -20000]}]\n"
+                       "discretization: {nodes: 21, tolerance: 1e-7}\n"
+                       "analysis: {steps: 2}\n";
+    mf_segcat_line line = {1, Ls, w, EA, 1, sp, F};
+    mf_segcat ref;
+    assert_int_equal(mf_segcat_solve(&line, 100, 20, &ref), MF_OK);
+    mf_solution_info in;
+    mf_solver_handle *s = solve(yaml, &in);
+    assert_true(in.adapt_met);
+    double r0[3], r1[3];
+    assert_int_equal(mf_solver_reactions(s, in.nsteps - 1, r0, r1, NULL), MF_OK);
+    double scale = fmax(fabs(ref.H), fmax(fabs(ref.Va), fabs(ref.Vb)));
+    double err = fmax(fmax(fabs(r0[0] + ref.H), fabs(r0[2] + ref.Va)),
+                      fmax(fabs(r1[0] - ref.H), fabs(r1[2] - ref.Vb))) /
+                 scale;
+    double at = spacing_over(s, in.nsteps - 1, 59.0, 61.0);
+    double span = spacing_over(s, in.nsteps - 1, 100.0, 140.0);
+    print_message("  reactions' error %.3e; spacing at the clump %.4g, in the span %.4g\n", err, at,
+                  span);
+    assert_true(err <= 1e-7);
+    assert_true(at < 0.5 * span);
+    mf_solver_destroy(s);
+}
+
+/* The hanging riser of tests/test_end_tension.c clamped along (0.6, 0, -0.8) (EI = 1e6,
+ * EA = 1e9, w = 500, L = 200): a bending layer sqrt(EI / T) = 3.5 m at the clamp. From 21 nodes
+ * with tolerance 1e-6: the top tension 0.8 w L, its position against the same model on 641 even
+ * nodes (its own estimate below 1e-9), and the nodes denser in the layer than at the free end. */
+static void clamped_riser_should_meet_the_tolerance(void **state)
+{
+    (void)state;
+    const char *fmt = "rod: {length: 200, EI: 1.0e6, EA: 1.0e9, weight: 500}\n"
+                      "ends:\n"
+                      "  start: {position: [0, 0, 0], tangent: [0.6, 0, -0.8]}\n"
+                      "discretization: {nodes: %s}\n"
+                      "analysis: {steps: 4}\n";
+    char yaml[512], fine_yaml[512];
+    snprintf(yaml, sizeof yaml, fmt, "21, tolerance: 1e-6");
+    snprintf(fine_yaml, sizeof fine_yaml, fmt, "641");
+    mf_solution_info in, fin;
+    mf_solver_handle *s = solve(yaml, &in), *fine = solve(fine_yaml, &fin);
+    assert_true(in.adapt_met);
+    mf_field_view v, f;
+    assert_int_equal(mf_solver_nodes(s, in.nsteps - 1, &v, NULL), MF_OK);
+    assert_int_equal(mf_solver_nodes(fine, fin.nsteps - 1, &f, NULL), MF_OK);
+    double dx = v.x[v.n - 1] - f.x[f.n - 1], dz = v.z[v.n - 1] - f.z[f.n - 1];
+    double err = sqrt(dx * dx + dz * dz) / 200.0;
+    double layer = spacing_over(s, in.nsteps - 1, 0.0, 3.5);
+    double end = spacing_over(s, in.nsteps - 1, 150.0, 200.0);
+    print_message("  free end against 641 nodes %.3e of L; top tension %.10g; spacing in the "
+                  "layer %.4g, near the free end %.4g\n",
+                  err, v.tension[0], layer, end);
+    mf_assert_rel(v.tension[0], 0.8 * 500 * 200, 1e-7, 1.0, "top tension");
+    assert_true(err <= 1e-6);
+    assert_true(layer < 0.5 * end);
+    mf_solver_destroy(fine);
+    mf_solver_destroy(s);
+}
+
 /* The keys' rules: a tolerance with a positions list, not above 0, not below what Newton's
  * tolerance leaves, on a system: refused with the place. */
 static void contradictory_tolerances_should_be_refused(void **state)
@@ -311,6 +380,8 @@ int main(void)
         cmocka_unit_test(cantilever_should_meet_the_tolerance),
         cmocka_unit_test(segmented_line_should_meet_the_tolerance),
         cmocka_unit_test(payout_should_meet_the_tolerance_at_every_stage_end),
+        cmocka_unit_test(clump_should_meet_the_tolerance),
+        cmocka_unit_test(clamped_riser_should_meet_the_tolerance),
         cmocka_unit_test(contradictory_tolerances_should_be_refused),
         cmocka_unit_test(advance_should_refuse_a_tolerance),
     };

@@ -4,6 +4,7 @@
  * and tensions over a cubic through the neighbouring nodes), the line's features kept as nodes,
  * and solve again. */
 #include "solver/adapt.h"
+#include "solver/estimate.h"
 #include "solver/record.h"
 
 #include <math.h>
@@ -23,6 +24,10 @@
 #define REFINE_MAX 16.0
 #define COARSEN_MAX 1.25
 #define COARSEN_BELOW 3.0
+/* No pass places a spacing below MIN_SPACING times the length (nor refines one already there):
+ * finer, Newton's corrections reach rounding before its residual does (a stiff contact, a
+ * hook's kink). */
+#define MIN_SPACING 1e-6
 /* A pass converges when its estimate is below STALL times the last pass's. */
 #define STALL 0.5
 
@@ -232,14 +237,24 @@ static int next_nodes(const mf_solver *s, double ratio, double tol, int coarsen,
         top = fmax(top, fmax(H[j], Q[j]));
     if (!(top > 0) || !isfinite(top)) goto done;
     double calib = isfinite(ratio) ? ratio * tol / top : 1.0;
+    int nk = mf_estimate_kinks(b, NULL, 0);
+    double *kink = nk > 0 ? malloc(sizeof(double) * (size_t)nk) : NULL;
+    if (nk > 0 && !kink) goto fail;
+    mf_estimate_kinks(b, kink, nk);
     for (int j = 0; j + 1 < n; j++) {
         double h = x[j + 1] - x[j];
-        double fs = pow(AIM * tol / fmax(H[j] * calib, 1e-300), 1.0 / ORDER);
+        /* next to a cable's kink (within two spacings) the error falls as the spacing */
+        int order1 = 0;
+        for (int q = 0; q < nk && !order1; q++)
+            order1 = kink[q] > x[j] - 2.0 * h && kink[q] < x[j + 1] + 2.0 * h;
+        double fs = pow(AIM * tol / fmax(H[j] * calib, 1e-300), order1 ? 1.0 : 1.0 / ORDER);
         double fc = AIM * tol / fmax(Q[j] * calib, 1e-300);
         double f = fmin(fs, fc);
         H[j] =
             h * (coarsen && f > COARSEN_BELOW ? COARSEN_MAX : fmin(fmax(f, 1.0 / REFINE_MAX), 1.0));
+        H[j] = fmax(H[j], fmin(h, MIN_SPACING * Lb));
     }
+    free(kink);
     /* Graded: neighbouring spacings differ by at most the ratio refine.c grades by, i.e. the
      * spacing grows at most linearly with slope (ratio - 1) away from where it is smallest. */
     for (int pass = 0; pass < 2; pass++)
@@ -314,6 +329,23 @@ static mf_solver *solver_on(const mf_solver *s, double *at, int n, mf_error *err
     return t;
 }
 
+/* Starts t's static stage from s's last static equilibrium, carried over to t's nodes (the same
+ * model: one load step at full load, docs/accuracy.md "Adaptive nodes"). MF_OK; MF_EINPUT when
+ * s has none on its problem in force (a stage changed the length: its node set moved);
+ * MF_ENOMEM. */
+static int warm_from(const mf_solver *s, mf_solver *t)
+{
+    int k = s->nstep - 1;
+    while (k >= 0 && s->steps[k].stage != 0)
+        k--;
+    if (k < 0 || !s->steps[k].U || s->steps[k].nodes.n != s->p.basis->nnodes) return MF_EINPUT;
+    for (int j = 0; j < s->p.basis->nnodes; j++)
+        if (s->steps[k].nodes.s[j] != s->p.basis->node_s[j]) return MF_EINPUT;
+    int rc = mf_estimate_carry(&s->p, s->steps[k].U, &t->p, t->U);
+    if (rc == MF_OK) t->warm = 1;
+    return rc;
+}
+
 int mf_adapt_solve(mf_solver **sp, mf_error *err)
 {
     mf_solver *s = *sp;
@@ -347,7 +379,7 @@ int mf_adapt_solve(mf_solver **sp, mf_error *err)
         double est[3];
         int none = worst_estimate(s, est);
         double ratio = none ? HUGE_VAL : largest(est) / tol;
-        if (s == best || ratio < best_ratio) {
+        if (s == best || ratio <= best_ratio) { /* (no estimate twice: the finer) */
             if (best != s) mf_solver_free(best);
             best = s;
             best_ratio = ratio;
@@ -382,7 +414,7 @@ int mf_adapt_solve(mf_solver **sp, mf_error *err)
             break;
         }
         double *at = NULL;
-        n = next_nodes(s, ratio, tol, converging, &at);
+        n = next_nodes(s, ratio, tol, pass == 1, &at);
         if (n < 0) {
             rc = mf_error_set(err, MF_ENOMEM, "out of memory");
             break;
@@ -396,8 +428,29 @@ int mf_adapt_solve(mf_solver **sp, mf_error *err)
         }
         mf_error scratch;
         memset(&scratch, 0, sizeof scratch);
+        double *again = malloc(sizeof(double) * (size_t)n);
+        if (again) memcpy(again, at, sizeof(double) * (size_t)n);
         mf_solver *t = solver_on(s, at, n, &scratch);
         int trc = t ? mf_solver_steps(t, &scratch) : scratch.code;
+        if (trc == MF_ENOCONVERGE && again) {
+            /* From the last pass's static equilibrium instead of the initial shape (a
+             * clump's kink on fine nodes: the initial shape has none). */
+            mf_error e2;
+            memset(&e2, 0, sizeof e2);
+            mf_solver *w = solver_on(s, again, n, &e2);
+            again = NULL;
+            int wrc = w ? warm_from(s, w) : MF_EINPUT;
+            if (wrc == MF_OK) wrc = mf_solver_steps(w, &e2);
+            if (wrc == MF_OK) {
+                mf_solver_free(t);
+                t = w;
+                trc = MF_OK;
+            } else {
+                mf_solver_free(w);
+                if (wrc == MF_ENOMEM) trc = MF_ENOMEM;
+            }
+        }
+        free(again);
         if (trc == MF_ENOMEM) {
             mf_solver_free(t);
             rc = mf_error_set(err, MF_ENOMEM, "out of memory");
@@ -405,8 +458,15 @@ int mf_adapt_solve(mf_solver **sp, mf_error *err)
         }
         if (trc != MF_OK) {
             /* The finer set's solve failed: the best converged one is kept, honestly flagged. */
-            snprintf(rep.note, sizeof rep.note, "the solve on %d adapted nodes failed (%s)", n,
-                     t ? (t->failure.kind ? t->failure.kind : "diverged") : "discretization");
+            if (t)
+                snprintf(rep.note, sizeof rep.note,
+                         "the solve on %d adapted nodes failed at stage %d step %d (%s)", n,
+                         t->failure.stage, t->failure.step,
+                         t->failure.kind ? t->failure.kind : "diverged");
+            else
+                snprintf(rep.note, sizeof rep.note,
+                         "the %d adapted nodes could not be discretized (%.100s)", n,
+                         scratch.message);
             mf_solver_free(t);
             break;
         }

@@ -1,7 +1,7 @@
 /* The error estimate of a recorded step (estimate.h, docs/accuracy.md "Error estimate"): the
- * step's model solved again on every other node (joints and attachments kept) and on every other
- * node of that, each by Newton from the step's own solution, and Richardson's extrapolation with
- * the order the three solutions show. */
+ * step's model solved again on every other node (joints, attachments and point loads kept) and on
+ * every other node of that, each by Newton from the step's own solution, and Richardson's
+ * extrapolation with the order the three solutions show. */
 #include "solver/estimate.h"
 #include "solver/newton.h"
 #include "solver/record.h"
@@ -31,7 +31,35 @@ static int is_kept(const mf_model *m, double s)
         if (m->prop[k].s0 == s) return 1;
     for (int a = 0; a < m->nattach; a++)
         if (m->attach[a].s == s) return 1;
+    /* a point load's kink: a coarse level without its node is another discretization (the
+     * force between nodes), whose difference is not the fine level's error */
+    for (int j = 0; j < m->npoint; j++)
+        if (m->point[j].s == s) return 1;
     return 0;
+}
+
+/* With a cable's kink (mf_estimate_kinks) the estimate takes order 1: the error there falls as
+ * the spacing next to it while the smooth spans fall faster, so the coarsest level's difference
+ * comes from the spans and reads an order the kink does not have (on an adapted set, an
+ * estimate 130 times too small). */
+int mf_estimate_kinks(const mf_model *m, double *at, int max)
+{
+    int n = 0;
+    for (int j = 0; j < m->npoint; j++) {
+        double s = m->point[j].s;
+        if (s > 0 && s < m->rod.length && m->prop[mf_model_segment_at(m, s)].EI == 0.0) {
+            if (n < max) at[n] = s;
+            n++;
+        }
+    }
+    for (int a = 0; a < m->nattach; a++) {
+        double s = m->attach[a].s;
+        if (m->prop[mf_model_segment_at(m, s)].EI == 0.0) {
+            if (n < max) at[n] = s;
+            n++;
+        }
+    }
+    return n;
 }
 
 /* Every other one of the n points s (the ends, joints and attachments always), their indices
@@ -69,6 +97,33 @@ static void level_free(level *l)
     if (l->m) mf_problem_free(&l->c.p);
     mf_model_free(l->m);
     memset(l, 0, sizeof *l);
+}
+
+int mf_estimate_carry(const mf_problem *pf, const double *Uf, const mf_problem *p, double *U)
+{
+    mf_eval *e = malloc(sizeof *e);
+    if (!e) return MF_ENOMEM;
+    const mf_basis *nb = p->basis;
+    for (int j = 0; j < nb->nnodes; j++) {
+        mf_field f;
+        mf_eval_inside(pf->basis, nb->node_s[j], e);
+        mf_field_at(pf, e, Uf, &f);
+        for (int c = 0; c < p->d; c++) {
+            U[p->lay.vec_dof[2 * j] + c] = f.r[0][c] + pf->origin[c] - p->origin[c];
+            U[p->lay.vec_dof[2 * j + 1] + c] = f.r[1][c];
+        }
+    }
+    for (int v = 2 * nb->nnodes + 1; v < nb->nvec; v += 2)
+        for (int c = 0; c < p->d; c++)
+            U[p->lay.vec_dof[v] + c] = U[p->lay.vec_dof[2 * nb->vec_block[v] + 1] + c];
+    for (int k = 0; k < nb->nscal; k++) {
+        mf_field f;
+        mf_eval_inside(pf->basis, nb->scal_s[k], e);
+        mf_field_at(pf, e, Uf, &f);
+        U[p->lay.scal_dof[k]] = f.lambda;
+    }
+    free(e);
+    return MF_OK;
 }
 
 /* Solves s's model on the nodes at[0..nc-1] at step st's load factor, its held components where
@@ -109,31 +164,7 @@ static int solve_level(mf_solver *s, const mf_step *st, const mf_problem *pf, co
     l->c.nstep = 1; /* a warm start: the first step's extra iterations do not apply */
     l->c.U = malloc(sizeof(double) * (size_t)(p->lay.ndof > 0 ? p->lay.ndof : 1));
     l->c.nw = mf_newton_alloc(p);
-    mf_eval *e = malloc(sizeof *e);
-    if (!l->c.U || !l->c.nw || !e) {
-        free(e);
-        return MF_ENOMEM;
-    }
-    const mf_basis *nb = p->basis;
-    for (int j = 0; j < nb->nnodes; j++) {
-        mf_field f;
-        mf_eval_inside(pf->basis, nb->node_s[j], e);
-        mf_field_at(pf, e, Ufine, &f);
-        for (int c = 0; c < p->d; c++) {
-            l->c.U[p->lay.vec_dof[2 * j] + c] = f.r[0][c];
-            l->c.U[p->lay.vec_dof[2 * j + 1] + c] = f.r[1][c];
-        }
-    }
-    for (int v = 2 * nb->nnodes + 1; v < nb->nvec; v += 2)
-        for (int c = 0; c < p->d; c++)
-            l->c.U[p->lay.vec_dof[v] + c] = l->c.U[p->lay.vec_dof[2 * nb->vec_block[v] + 1] + c];
-    for (int k = 0; k < nb->nscal; k++) {
-        mf_field f;
-        mf_eval_inside(pf->basis, nb->scal_s[k], e);
-        mf_field_at(pf, e, Ufine, &f);
-        l->c.U[p->lay.scal_dof[k]] = f.lambda;
-    }
-    free(e);
+    if (!l->c.U || !l->c.nw || mf_estimate_carry(pf, Ufine, p, l->c.U) != MF_OK) return MF_ENOMEM;
     /* The held components where the step held them: its solution's positions at its supports
      * (a static stage moves them with its parameter; the problem in force holds the last). */
     for (int k = 0; k < p->nsupport && k < pf->nsupport; k++)
@@ -150,10 +181,10 @@ static int solve_level(mf_solver *s, const mf_step *st, const mf_problem *pf, co
         for (int c = 0; c < p->d; c++)
             l->reaction[k][p->axis[c]] = l->c.nw->reaction[k][c];
     rc = mf_record_fields(p, l->c.U, st->load_factor, (const double(*)[3])l->reaction, nc,
-                          nb->node_s, &l->f);
+                          p->basis->node_s, &l->f);
     /* The finer solution at the same points. */
     if (rc == MF_OK)
-        rc = mf_record_fields(pf, Ufine, st->load_factor, Rfine, nc, nb->node_s, &l->finer);
+        rc = mf_record_fields(pf, Ufine, st->load_factor, Rfine, nc, p->basis->node_s, &l->finer);
     if (rc == MF_ENOMEM) return rc;
     l->ok = rc == MF_OK;
     return MF_OK;
@@ -246,14 +277,14 @@ int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
         n2 = next_level(s->m, n1, l1.c.p.basis->node_s, &at);
         if (n2 < 0) rc = MF_ENOMEM;
         if (n2 > 0)
-            rc = solve_level(s, st, &l1.c.p, l1.c.U, (const double(*)[3])l1.reaction, n2, at,
-                             &l2);
+            rc = solve_level(s, st, &l1.c.p, l1.c.U, (const double(*)[3])l1.reaction, n2, at, &l2);
         free(at);
         if (rc == MF_OK && l2.ok)
             differences(&l2.finer, &l2.f, (const double(*)[3])l1.reaction,
                         (const double(*)[3])l2.reaction, st->nsupport, pf->L, tscale, rscale, d2);
+        int kink = mf_estimate_kinks(s->m, NULL, 0) > 0;
         for (int q = 0; q < 3; q++)
-            est[q] = richardson(d1[q], d2[q], (n - 1.0) / (n1 - 1.0),
+            est[q] = richardson(d1[q], kink ? NAN : d2[q], (n - 1.0) / (n1 - 1.0),
                                 n2 > 0 ? (n1 - 1.0) / (n2 - 1.0) : 2.0,
                                 fmax(FLOOR_TOL * s->m->analysis.tolerance, FLOOR_MIN));
     }

@@ -13,4 +13,17 @@
  * computed (fine). MF_OK, or MF_ENOMEM. */
 int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3]);
 
+/* A cable's kinks inside its segments: the point loads and attachments where EI = 0, whose
+ * slope the trial field does not split (a joint's it does, docs/formulation.md "Segments"), so
+ * that the error next to one falls only as the spacing there (order 1; measured: the
+ * reactions' error 4.8e-4 times that spacing on a 20 kN clump). Their s into at[0 .. max-1]
+ * (at may be NULL with max 0); their count. */
+int mf_estimate_kinks(const mf_model *m, double *at, int max);
+
+/* The state U of problem p carried over from state Uf of problem pf, the same line on other
+ * nodes: positions (relative to each one's origin) and slopes at p's nodes, a split joint's
+ * right slope as its left, λ at p's scalar points, all read from pf's trial field. The coarse
+ * levels' warm start, and the adaptive passes' (adapt.c). MF_OK or MF_ENOMEM. */
+int mf_estimate_carry(const mf_problem *pf, const double *Uf, const mf_problem *p, double *U);
+
 #endif

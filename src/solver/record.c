@@ -198,6 +198,7 @@ static int recover_tension(const mf_problem *p, const double *U, double lf,
     gsl_integration_glfixed_table *gl = gsl_integration_glfixed_table_alloc((size_t)G);
     double *gs = NULL, *gw = NULL, (*gq)[3] = NULL;
     mf_field *gf = NULL;
+    int nkink = mf_estimate_kinks(p->m, NULL, 0); /* a cable's kinks (estimate.h) */
     int rc = MF_ENOMEM;
     if (!b || nb < 2 || !pf || !piece || !own || !C || !gl) goto done;
     /* Own Gauss points: G on each piece that holds a point inside it (every piece without a
@@ -301,6 +302,17 @@ static int recover_tension(const mf_problem *p, const double *U, double lf,
             F[c] = (1.0 - beta) * Fs + beta * Fe;
         }
         T[i] = along(p, F, fd[i].r[1]);
+        /* On a line with a cable's kink (a clump or a hook where EI = 0: the trial field is
+         * smooth across it, estimate.h) the tangent next to the kink is off by a fixed
+         * fraction of it at any spacing. A cable carries no shear: inside its EI = 0 segments
+         * the tension is |F| (signed by F . t); the ends keep their force along the tangent. */
+        if (nkink > 0 && at[i] > 0.0 && at[i] < L &&
+            p->m->prop[mf_model_segment_at(p->m, at[i])].EI == 0.0) {
+            double F2 = 0.0;
+            for (int c = 0; c < d; c++)
+                F2 += F[c] * F[c];
+            T[i] = T[i] < 0 ? -sqrt(F2) : sqrt(F2);
+        }
     }
     rc = MF_OK;
 done:
