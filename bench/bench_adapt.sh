@@ -1,7 +1,7 @@
 #!/bin/sh
-# Adaptive nodes' cost (docs/benchmarks.md, "Adaptive nodes"): the wall time of a solve with
+# Adaptive nodes' cost (docs/benchmarks.md, "Adaptive nodes"): the CPU time of a solve with
 # discretization.tolerance against one solve of the same model on the final node set (given as
-# positions), best of 9 each. Usage: bench/bench_adapt.sh [build dir]. Not part of make test.
+# positions), the least of 9 each. Usage: bench/bench_adapt.sh [build dir]. Not part of make test.
 set -eu
 build=${1:-build}
 mfrod=$build/mfrod
@@ -24,6 +24,14 @@ rod:
     - {length: 400, EA: 1.2e8, EI: 0, weight: 40}
     - {length: 40, EA: 7.5e8, EI: 0, weight: 1200}
 ends: {start: {position: [0, 0, 0]}, end: {position: [400, 0, 200]}}
+analysis: {steps: 2}
+YAML
+}
+clump() {
+    cat <<YAML
+rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}
+ends: {start: {position: [0, 0, 0]}, end: {position: [100, 0, 20]}}
+point_loads: [{s: 60, force: [0, 0, -20000]}]
 analysis: {steps: 2}
 YAML
 }
@@ -51,13 +59,13 @@ PY
 printf '| model | tolerance | passes | final nodes | estimate | adaptive (s) | one solve on the final nodes (s) | ratio |\n'
 printf '|---|---|---|---|---|---|---|---|\n'
 for case in "laid k=1e9:laid 1e9:1e-7" "laid k=1e5:laid 1e5:1e-7" "chain-wire-chain:cwc:1e-7" \
-    "cantilever PL²/EI=5:cantilever:1e-7"; do
+    "clump:clump:1e-7" "cantilever PL²/EI=5:cantilever:1e-7"; do
     name=${case%%:*}
     rest=${case#*:}
     gen=${rest%:*}
     tol=${rest##*:}
     $gen > "$tmp/a.yaml"
-    printf 'discretization: {nodes: %s, tolerance: %s}\n' "$([ "$gen" = cantilever ] && echo 11 || echo 41)" "$tol" >> "$tmp/a.yaml"
+    printf 'discretization: {nodes: %s, tolerance: %s}\n' "$(case $gen in cantilever) echo 11 ;; clump) echo 21 ;; *) echo 41 ;; esac)" "$tol" >> "$tmp/a.yaml"
     ta=$(best "$tmp/a.yaml" "$tmp/oa")
     $gen > "$tmp/f.yaml"
     python3 - "$tmp/oa/result.json" >> "$tmp/f.yaml" <<'PY'
