@@ -317,6 +317,54 @@ static void clamped_riser_should_meet_the_tolerance(void **state)
     mf_solver_destroy(s);
 }
 
+/* Issue 14, item 4: a laid cable's micrometre ripples near its touchdown are not lift-offs (a
+ * sinking cable with nothing pulling it up cannot leave the bed and come back, seabed.c): the
+ * laid line of the issue on even nodes, k = 1e9, reports one touchdown at every node count (on
+ * 121 it reported three: 81.35, 83.48, 83.76), at most 20 m before the analytic one (its
+ * place is the discretization's: the tolerance above brings it within 2.3 mm). A hook's
+ * lift-off is real: the snag's two touchdowns stay. */
+static void laid_line_should_report_one_touchdown_at_any_node_count(void **state)
+{
+    (void)state;
+    const int counts[] = {41, 61, 81, 121, 161, 241};
+    mf_catenary_laid ref;
+    assert_int_equal(mf_catenary_laid_solve(150, 100, 1e7, 120, 50 + 100 / 1e9, &ref), 0);
+    for (size_t k = 0; k < sizeof counts / sizeof counts[0]; k++) {
+        char yaml[512];
+        snprintf(yaml, sizeof yaml,
+                 "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
+                 "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
+                 "seabed: {z: 0, stiffness: 1e9}\n"
+                 "discretization: {nodes: %d}\n"
+                 "analysis: {steps: 1}\n",
+                 counts[k]);
+        mf_solution_info in;
+        mf_solver_handle *s = solve(yaml, &in);
+        double td[8];
+        int ntd = mf_solver_touchdowns(s, in.nsteps - 1, td, 8, NULL);
+        print_message("  %d nodes: %d touchdown(s), the first at %.4f (analytic %.4f)\n", counts[k],
+                      ntd, ntd ? td[0] : NAN, ref.LB);
+        assert_int_equal(ntd, 1);
+        assert_true(td[0] > ref.LB - 20.0 && td[0] < ref.LB + 0.05);
+        mf_solver_destroy(s);
+    }
+    mf_solution_info in;
+    mf_solver_handle *s = solve("rod: {length: 202, EI: 0, EA: 1.0e7, weight: 100}\n"
+                                "ends: {start: {position: [-100, 0, 0]}, end: {position: [100, "
+                                "0, 0]}}\n"
+                                "attachments: [{s: 101, position: [0, 0, 10]}]\n"
+                                "seabed: {z: 0, stiffness: 1.0e5}\n"
+                                "discretization: {nodes: 101}\n"
+                                "analysis: {steps: 4}\n",
+                                &in);
+    double td[8];
+    int ntd = mf_solver_touchdowns(s, in.nsteps - 1, td, 8, NULL);
+    print_message("  snag: %d touchdowns, %.4f and %.4f\n", ntd, td[0], ntd > 1 ? td[1] : NAN);
+    assert_int_equal(ntd, 2);
+    mf_assert_close(td[0] + td[1], 202.0, 1e-6, "symmetric touchdowns");
+    mf_solver_destroy(s);
+}
+
 /* The keys' rules: a tolerance with a positions list, not above 0, not below what Newton's
  * tolerance leaves, on a system: refused with the place. */
 static void contradictory_tolerances_should_be_refused(void **state)
@@ -382,6 +430,7 @@ int main(void)
         cmocka_unit_test(payout_should_meet_the_tolerance_at_every_stage_end),
         cmocka_unit_test(clump_should_meet_the_tolerance),
         cmocka_unit_test(clamped_riser_should_meet_the_tolerance),
+        cmocka_unit_test(laid_line_should_report_one_touchdown_at_any_node_count),
         cmocka_unit_test(contradictory_tolerances_should_be_refused),
         cmocka_unit_test(advance_should_refuse_a_tolerance),
     };

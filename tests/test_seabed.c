@@ -489,7 +489,7 @@ static void touchdowns_should_ignore_lift_offs_shorter_than_the_local_spacing(vo
     mf_basis *bc = mf_basis_alloc(6, coarse, 0), *bg = mf_basis_alloc(5, graded, 0);
     assert_non_null(bc);
     assert_non_null(bg);
-    mf_touchdown_rule rule = {0.0, 0.0, 0.0, bc};
+    mf_touchdown_rule rule = {0.0, 0.0, 0.0, bc, NULL};
     assert_int_equal(mf_seabed_touchdowns(&rule, N, s, z, td, 8), 1);
     mf_assert_close(td[0], 7.025, 1e-12, "the lift-off at s = 7 (coarse nodes)");
     rule.nodes = bg;

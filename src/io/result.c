@@ -178,7 +178,8 @@ int mf_result_touchdowns(const mf_solver *s, int k, double *td, int max)
     if (!m->seabed.present || !st) return 0;
     const mf_fields *fd = st->samples.n ? &st->samples : &st->nodes;
     /* Lift-offs shorter than the local node spacing are the rounding ripples of a laid line. */
-    mf_touchdown_rule rule = {m->seabed.z, mf_seabed_resting_penetration(m), 0.0, run.problem->basis};
+    mf_touchdown_rule rule = {m->seabed.z, mf_seabed_resting_penetration(m), 0.0, run.problem->basis,
+                              m};
     return mf_seabed_touchdowns(&rule, fd->n, fd->s, fd->z, td, max);
 }
 
@@ -467,6 +468,6 @@ int mf_output_prepare(const char *dir, mf_error *err)
 
 int mf_touchdowns(const mf_fields *f, double zb, double resting, double gap, double *td, int max)
 {
-    mf_touchdown_rule rule = {zb, resting, gap, NULL};
+    mf_touchdown_rule rule = {zb, resting, gap, NULL, NULL};
     return mf_seabed_touchdowns(&rule, f->n, f->s, f->z, td, max);
 }

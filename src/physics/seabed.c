@@ -78,6 +78,28 @@ double mf_seabed_resting_penetration(const mf_model *m)
     return m->seabed.present && m->seabed.stiffness > 0 ? w / m->seabed.stiffness : 0.0;
 }
 
+/* Whether the line may lift off the flat seabed over [a, b]. A sinking cable there (EI = 0,
+ * weight > 0, tension T > 0) with no force that pulls it up has (T z')' = w > 0 off the bed:
+ * T z' only grows, so z has no maximum inside a free stretch, and a stretch that leaves the
+ * bed cannot come back down to it. What can lift it: an attachment or an upward point load in
+ * the stretch, a buoyant or a stiff segment, a current, a distributed rod.load. */
+static int can_lift(const mf_model *m, double a, double b)
+{
+    const mf_current *c = &m->env.current;
+    if (c->n > 0 || c->uniform[0] != 0 || c->uniform[1] != 0 || c->uniform[2] != 0) return 1;
+    const mf_dist_load *q = &m->rod.load;
+    if (q->n > 0 || q->uniform[0] != 0 || q->uniform[1] != 0 || q->uniform[2] != 0) return 1;
+    for (int k = 0; k < m->nprop; k++)
+        if (m->prop[k].s1 > a && m->prop[k].s0 < b &&
+            (m->prop[k].EI != 0.0 || !(m->prop[k].weight > 0.0)))
+            return 1;
+    for (int i = 0; i < m->nattach; i++)
+        if (m->attach[i].s >= a && m->attach[i].s <= b) return 1;
+    for (int j = 0; j < m->npoint; j++)
+        if (m->point[j].s >= a && m->point[j].s <= b && m->point[j].force[2] > 0.0) return 1;
+    return 0;
+}
+
 int mf_seabed_touchdowns(const mf_touchdown_rule *rule, int n, const double *s, const double *z,
                          double *td, int max)
 {
@@ -98,8 +120,10 @@ int mf_seabed_touchdowns(const mf_touchdown_rule *rule, int n, const double *s, 
     for (int k = 0; k < nc; k++) {
         int leaving = in_contact;
         double gap = rule->nodes ? mf_basis_spacing(rule->nodes, cross[k]) : rule->gap;
-        if (leaving && k + 1 < nc && cross[k + 1] - cross[k] < gap) {
-            k++; /* a short lift-off and its touchdown: skip both */
+        if (leaving && k + 1 < nc &&
+            (cross[k + 1] - cross[k] < gap ||
+             (rule->model && !can_lift(rule->model, cross[k], cross[k + 1])))) {
+            k++; /* a short or an impossible lift-off and its touchdown: skip both */
             continue;
         }
         if (count < max) td[count++] = cross[k];

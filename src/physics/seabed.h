@@ -41,6 +41,8 @@ typedef struct {
     const mf_basis *nodes; /* when not NULL the shortest lift-off counted is instead the node
                               spacing where it starts (the rounding-level ripples of a laid line
                               near its touchdown are not lift-offs) */
+    const mf_model *model; /* when not NULL, a lift-off the line cannot make is not one
+                              (mf_seabed_touchdowns) */
 } mf_touchdown_rule;
 
 /* Where the line through the points (s[i], z[i]), i < n, in order of s, comes into or out of
