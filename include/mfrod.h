@@ -279,6 +279,14 @@ typedef struct {
      * over the steps (result.json's summary "error_estimate", docs/accuracy.md); NAN where no
      * honest estimate exists, and for a system. */
     double error_estimate[3];
+    /* discretization.tolerance's adaptive nodes (docs/accuracy.md "Adaptive nodes"): the solves
+     * made (0: no tolerance), whether the error estimate met the tolerance, the largest estimate
+     * reached over position, tension and reactions (NAN: none honest), and why not when not
+     * met (NULL otherwise). */
+    int adapt_passes;
+    int adapt_met;
+    double adapt_tolerance, adapt_estimate;
+    const char *adapt_note;
 } mf_solution_info;
 
 /* Fills info. Returns MF_OK, or MF_EINPUT for a NULL argument. */

@@ -81,7 +81,10 @@ class _SolutionInfo(ctypes.Structure):
         ("min_bend_radius", ctypes.c_double), ("min_bend_radius_s", ctypes.c_double),
         ("min_bend_radius_step", ctypes.c_int),
         ("unstable_steps", ctypes.c_int), ("failure_kind", ctypes.c_char_p),
-        ("error_estimate", ctypes.c_double * 3)]
+        ("error_estimate", ctypes.c_double * 3),
+        ("adapt_passes", ctypes.c_int), ("adapt_met", ctypes.c_int),
+        ("adapt_tolerance", ctypes.c_double), ("adapt_estimate", ctypes.c_double),
+        ("adapt_note", ctypes.c_char_p)]
 
 
 class _StepInfo(ctypes.Structure):
@@ -441,6 +444,8 @@ class Solver(_Handle):
         info["solved"], info["converged"] = bool(info["solved"]), bool(info["converged"])
         if info["failure_kind"] is not None:
             info["failure_kind"] = info["failure_kind"].decode()
+        if info["adapt_note"] is not None:
+            info["adapt_note"] = info["adapt_note"].decode()
         info["error_estimate"] = {
             name: None if math.isnan(v) else v
             for name, v in zip(("position", "tension", "reactions"), out.error_estimate)}

@@ -489,7 +489,7 @@ static void touchdowns_should_ignore_lift_offs_shorter_than_the_local_spacing(vo
     mf_basis *bc = mf_basis_alloc(6, coarse, 0), *bg = mf_basis_alloc(5, graded, 0);
     assert_non_null(bc);
     assert_non_null(bg);
-    mf_touchdown_rule rule = {0.0, 0.0, 0.0, bc, NULL, 0.0};
+    mf_touchdown_rule rule = {0.0, 0.0, 0.0, bc, NULL, 0.0, NULL};
     assert_int_equal(mf_seabed_touchdowns(&rule, N, s, z, td, 8), 1);
     mf_assert_close(td[0], 7.025, 1e-12, "the lift-off at s = 7 (coarse nodes)");
     rule.nodes = bg;
@@ -545,11 +545,10 @@ static void touchdown_should_be_one_point_near_the_laid_catenarys_at_any_node_co
 }
 
 /* The laid line above on even nodes with the default 10 load steps: every node count from 41
- * to 641 solves without a cut-back in at most 80 Newton iterations, no step after the first
- * taking more than 12 (measured: 46 ... 77 in all, the first step 6 ... 47, the others 2 ...
- * 11). Before the seabed continuation's start sank to the soft seabed's penetration and the
- * rounding-floor test asked for a residual that no longer falls, 41 nodes took 351 (330 and
- * ten cut-backs in the first step). */
+ * to 641 solves with at most one cut-back in at most 80 Newton iterations, no step after the
+ * first taking more than 12 (measured: 28 ... 73 in all, the first step 5 ... 50, the others 2
+ * ... 10). Before the seabed continuation's start sank to the soft seabed's penetration, 41
+ * nodes took 351 (330 and ten cut-backs in the first step). */
 static void laid_line_should_solve_in_few_iterations_at_any_node_count(void **state)
 {
     (void)state;
@@ -593,7 +592,7 @@ static void touchdown_rule_should_see_through_a_ripple_to_the_parabola(void **st
         spacing[k] = 5.0 * k;
     mf_basis *b = mf_basis_alloc(21, spacing, 0);
     assert_non_null(b);
-    mf_touchdown_rule rule = {0.0, resting, 0.0, b, T, w};
+    mf_touchdown_rule rule = {0.0, resting, 0.0, b, T, w, NULL};
     assert_int_equal(mf_seabed_touchdowns(&rule, N, s, z, td, 8), 1);
     mf_assert_close(td[0], 40.0, 2e-3, "the parabola's vertex");
     rule.tension = NULL;

@@ -112,6 +112,23 @@ static void json_estimate(FILE *f, const double e[3])
     fputc('}', f);
 }
 
+/* ,"adapt": {"passes", "nodes", "tolerance", "error_estimate", "met", "note"} (solver/adapt.h):
+ * the node loop of discretization.tolerance; note only when not met. */
+static void json_adapt(FILE *f, const mf_adapt_report *a)
+{
+    fprintf(f, ",\n \"adapt\": {\"passes\": %d, \"nodes\": %d, \"tolerance\": ", a->passes,
+            a->nodes);
+    mf_result_json_number(f, a->tolerance);
+    fputs(", ", f);
+    json_estimate(f, a->estimate);
+    fprintf(f, ", \"met\": %s", a->met ? "true" : "false");
+    if (!a->met) {
+        fputs(", \"note\": ", f);
+        mf_result_json_string(f, a->note);
+    }
+    fputc('}', f);
+}
+
 void mf_result_summary(const mf_solver *s, mf_summary *sum)
 {
     sum->max_tension = -INFINITY;
@@ -163,7 +180,7 @@ int mf_result_touchdowns(const mf_solver *s, int k, double *td, int max)
     const mf_fields *fd = st->samples.n ? &st->samples : &st->nodes;
     /* Lift-offs shorter than the local node spacing are the rounding ripples of a laid line. */
     mf_touchdown_rule rule = {m->seabed.z, mf_seabed_resting_penetration(m), 0.0,
-                              run.problem->basis, fd->tension, fabs(mf_line_weight(m))};
+                              run.problem->basis, fd->tension, fabs(mf_line_weight(m)), m};
     return mf_seabed_touchdowns(&rule, fd->n, fd->s, fd->z, td, max);
 }
 
@@ -278,6 +295,7 @@ int mf_result_write_json(const mf_solver *s, FILE *f)
         mf_result_json_string(f, fl->reason);
         fputc('}', f);
     }
+    if (s->adapt.passes > 0) json_adapt(f, &s->adapt);
     if (run.nstep > 0) {
         mf_summary sum;
         mf_result_summary(s, &sum);
@@ -460,6 +478,6 @@ int mf_output_prepare(const char *dir, mf_error *err)
 
 int mf_touchdowns(const mf_fields *f, double zb, double resting, double gap, double *td, int max)
 {
-    mf_touchdown_rule rule = {zb, resting, gap, NULL, NULL, 0.0};
+    mf_touchdown_rule rule = {zb, resting, gap, NULL, NULL, 0.0, NULL};
     return mf_seabed_touchdowns(&rule, f->n, f->s, f->z, td, max);
 }

@@ -49,6 +49,8 @@ typedef struct {
      * back from where the line leaves that band along the cable's parabola, of curvature w / T. */
     const double *tension;
     double weight;
+    const mf_model *model; /* when not NULL, a lift-off the line cannot make is not one
+                              (mf_seabed_touchdowns) */
 } mf_touchdown_rule;
 
 /* Where the line through the points (s[i], z[i]), i < n, in order of s, comes into or out of

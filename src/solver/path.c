@@ -165,26 +165,31 @@ static int seabed_continuation(mf_solver *s, double lf, int *iterations, double 
     double k = m->seabed.stiffness, w = fabs(mf_line_weight(m));
     double k0 = w > 0 ? 1e5 * w / s->p.L : 1e-4 * k;
     if (!m->seabed.present || !(k > 10 * k0)) return MF_RETRY;
-    int rc = MF_RETRY;
-    double kj = k0, k_state = k; /* the stiffness s->U rests at: the model's, at the start */
-    for (;;) {
-        int it = 0;
-        mf_problem_seabed_stiffness(&s->p, kj);
-        /* From the model's stiffness down to the first soft one, the resting nodes sink to the
-         * soft seabed's penetration (a start in the rounded kink fails the line search); up
-         * from there, each converged state is a closer start than any scaling of it. */
-        if (s->nstep == 0 && k_state > kj) mf_initial_seabed_scale(&s->p, k_state / kj, s->U);
-        k_state = kj;
-        rc = mf_solver_newton(s, lf, &it, residual, why, whylen);
-        *iterations += it;
-        if (rc != MF_OK) {
-            size_t len = strlen(why);
-            snprintf(why + len, whylen - len, " (seabed stiffness continuation, at k = %.3g of %.3g)",
-                     kj, k);
-            break;
+    int rc = MF_RETRY, n = s->p.lay.ndof;
+    /* From the initial shape (the first step), the resting nodes first sink to the soft
+     * seabed's penetration (a start in the rounded kink of the contact law fails the line
+     * search); when that continuation fails (a node set whose rounding floor it meets at the
+     * soft stiffness), it is tried again as the state stands. From a converged step, and going
+     * up from k0, each converged state is a closer start than any scaling of it. */
+    for (int sink = s->nstep == 0; sink >= 0; sink--) {
+        if (sink == 0 && s->nstep == 0) memcpy(s->U, s->nw->Usave, sizeof(double) * (size_t)n);
+        double kj = k0;
+        if (sink) mf_initial_seabed_scale(&s->p, k / k0, s->U);
+        for (;;) {
+            int it = 0;
+            mf_problem_seabed_stiffness(&s->p, kj);
+            rc = mf_solver_newton(s, lf, &it, residual, why, whylen);
+            *iterations += it;
+            if (rc != MF_OK) {
+                size_t len = strlen(why);
+                snprintf(why + len, whylen - len,
+                         " (seabed stiffness continuation, at k = %.3g of %.3g)", kj, k);
+                break;
+            }
+            if (kj >= k) break;
+            kj = fmin(10 * kj, k);
         }
-        if (kj >= k) break;
-        kj = fmin(10 * kj, k);
+        if (rc == MF_OK || rc == MF_ENOMEM) break;
     }
     mf_problem_seabed_stiffness(&s->p, k);
     return rc;

@@ -1,0 +1,438 @@
+/* Adaptive nodes (discretization.tolerance, src/solver/adapt.c, docs/accuracy.md "Adaptive
+ * nodes"), through the public API: with a tolerance and no positions list, the true error
+ * against an independent reference of src/analytic is within the tolerance, the loop says it met
+ * it, and the nodes gather where the solution needs them. */
+#include "support.h"
+
+#include "analytic/analytic.h"
+#include "analytic/segcat.h"
+#include "mfrod.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static mf_solver_handle *solve(const char *yaml, mf_solution_info *in)
+{
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    mf_model_handle *m = mf_model_from_string(yaml, "test.yaml", &err);
+    if (!m) print_message("%s\n", err.message);
+    assert_non_null(m);
+    mf_solver_handle *s = mf_solver_create(m, &err);
+    assert_non_null(s);
+    int rc = mf_solver_solve(s, &err);
+    if (rc != MF_OK) print_message("%s\n", err.message);
+    assert_int_equal(rc, MF_OK);
+    assert_int_equal(mf_solver_info(s, in, &err), MF_OK);
+    mf_model_destroy(m);
+    print_message("  %d nodes in %d passes, estimate %.3g (tolerance %.3g), met %d\n", in->nodes,
+                  in->adapt_passes, in->adapt_estimate, in->adapt_tolerance, in->adapt_met);
+    return s;
+}
+
+/* The mean node spacing over [a, b] of the last step. */
+static double spacing_over(const mf_solver_handle *s, int step, double a, double b)
+{
+    mf_field_view v;
+    assert_int_equal(mf_solver_nodes(s, step, &v, NULL), MF_OK);
+    int first = -1, last = -1;
+    for (int i = 0; i < v.n; i++)
+        if (v.s[i] >= a && v.s[i] <= b) {
+            if (first < 0) first = i;
+            last = i;
+        }
+    if (last > first) return (v.s[last] - v.s[first]) / (last - first);
+    /* no two nodes there: the interval that holds the middle */
+    for (int i = 0; i + 1 < v.n; i++)
+        if (v.s[i + 1] >= 0.5 * (a + b)) return v.s[i + 1] - v.s[i];
+    fail();
+    return 0;
+}
+
+/* The laid catenary (issue 14: L = 150, w = 100, EA = 1e7, anchor on the seabed at the origin,
+ * fairlead at (120, 0, 50)) from 41 even nodes with tolerance 1e-7. The penalty bed carries the
+ * laid part w/k below its surface: the reference is the laid catenary to a fairlead w/k higher.
+ * Touchdown to 0.05 m, fairlead tension to 1e-7, and the spacing at the touchdown finer than
+ * over the suspended span near the fairlead. */
+static void laid_case(double k)
+{
+    const double L = 150, w = 100, EA = 1e7, X = 120, Z = 50;
+    char yaml[1024];
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: %g, EI: 0, EA: %g, weight: %g}\n"
+             "ends: {start: {position: [0, 0, 0]}, end: {position: [%g, 0, %g]}}\n"
+             "seabed: {z: 0, stiffness: %g}\n"
+             "discretization: {nodes: 41, tolerance: 1e-7}\n"
+             "analysis: {steps: 1}\n",
+             L, EA, w, X, Z, k);
+    mf_catenary_laid ref;
+    assert_int_equal(mf_catenary_laid_solve(L, w, EA, X, Z + w / k, &ref), 0);
+    mf_solution_info in;
+    mf_solver_handle *s = solve(yaml, &in), *fine = NULL;
+    if (k < 1e8) {
+        char graded[1024];
+        mf_solution_info fin;
+        snprintf(graded, sizeof graded,
+                 "rod: {length: %g, EI: 0, EA: %g, weight: %g}\n"
+                 "ends: {start: {position: [0, 0, 0]}, end: {position: [%g, 0, %g]}}\n"
+                 "seabed: {z: 0, stiffness: %g}\n"
+                 "discretization: {nodes: 301, refine: [{s: 0, spacing: 0.002}, "
+                 "{s: %.6f, spacing: 0.002}]}\n"
+                 "analysis: {steps: 1}\n",
+                 L, EA, w, X, Z, k, ref.LB + 0.23);
+        fine = solve(graded, &fin);
+    }
+    assert_true(in.adapt_passes >= 1);
+    assert_true(in.adapt_met);
+    assert_true(in.adapt_estimate <= 1e-7);
+    int last = in.nsteps - 1;
+    double td[8], r0[3], r1[3];
+    int ntd = mf_solver_touchdowns(s, last, td, 8, NULL);
+    assert_int_equal(ntd, 1);
+    assert_int_equal(mf_solver_reactions(s, last, r0, r1, NULL), MF_OK);
+    double T = sqrt(r1[0] * r1[0] + r1[2] * r1[2]), Tref = hypot(ref.H, ref.VF);
+    print_message("  k = %g: touchdown %.6f (analytic %.6f), fairlead tension %.10g (%.10g, "
+                  "%.2e)\n",
+                  k, td[0], ref.LB, T, Tref, T / Tref - 1);
+    if (fine) {
+        /* A soft bed is another model than the rigid one: the line bends onto it over
+         * sqrt(H / k) (0.13 m at k = 1e5), which moves the touchdown by 0.23 m and the fairlead
+         * tension by 1.7e-5. The reference is then the same model on graded nodes, converged
+         * (its spacing 2 mm at the anchor and the touchdown). */
+        double ftd[8], f0[3], f1[3];
+        assert_int_equal(mf_solver_touchdowns(fine, 0, ftd, 8, NULL), 1);
+        assert_int_equal(mf_solver_reactions(fine, 0, f0, f1, NULL), MF_OK);
+        print_message("  against the rigid bed: touchdown %+.3f, tension %.2e; the graded "
+                      "reference: touchdown %.6f, tension %.10g\n",
+                      td[0] - ref.LB, T / Tref - 1, ftd[0], hypot(f1[0], f1[2]));
+        mf_assert_close(fabs(td[0] - ref.LB), 0.0, 3.0 * sqrt(ref.H / k), "the bed's layer");
+        Tref = hypot(f1[0], f1[2]);
+        ref.LB = ftd[0];
+    }
+    mf_assert_close(td[0], ref.LB, 0.05, "touchdown s");
+    mf_assert_rel(T, Tref, 1e-7, 1.0, "fairlead tension");
+    double near = spacing_over(s, last, ref.LB - 1.0, ref.LB + 1.0);
+    double far = spacing_over(s, last, 120.0, 150.0);
+    print_message("  spacing at the touchdown %.4g, near the fairlead %.4g\n", near, far);
+    assert_true(near < 0.5 * far);
+    mf_solver_destroy(fine);
+    mf_solver_destroy(s);
+}
+
+static void laid_catenary_stiff_bed_should_meet_the_tolerance(void **state)
+{
+    (void)state;
+    laid_case(1e9);
+}
+
+static void laid_catenary_soft_bed_should_meet_the_tolerance(void **state)
+{
+    (void)state;
+    laid_case(1e5);
+}
+
+/* A clamped cantilever under a dead tip load P L^2 / EI = 5 (the elastica,
+ * mf_elastica_cantilever_solve), from 11 nodes with tolerance 1e-7: the tip to 1e-7 of L. */
+static void cantilever_should_meet_the_tolerance(void **state)
+{
+    (void)state;
+    const double a = 5.0;
+    char yaml[1024];
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: 1, EI: 1, EA: .inf}\n"
+             "ends:\n"
+             "  start: {position: [0, 0, 0], tangent: [1, 0, 0]}\n"
+             "  end: {force: [0, 0, %.17g]}\n"
+             "discretization: {nodes: 11, tolerance: 1e-7}\n"
+             "analysis: {steps: 5}\n",
+             -a);
+    mf_elastica_cantilever ref;
+    assert_int_equal(mf_elastica_cantilever_solve(a, &ref), 0);
+    mf_solution_info in;
+    mf_solver_handle *s = solve(yaml, &in);
+    assert_true(in.adapt_met);
+    mf_field_view v;
+    assert_int_equal(mf_solver_nodes(s, in.nsteps - 1, &v, NULL), MF_OK);
+    double dx = v.x[v.n - 1] - ref.x, dz = -v.z[v.n - 1] - ref.deflection;
+    print_message("  tip error %.3e along, %.3e across\n", dx, dz);
+    assert_true(in.adapt_passes > 1);
+    mf_assert_close(v.x[v.n - 1], ref.x, 1e-7, "tip x / L");
+    mf_assert_close(-v.z[v.n - 1], ref.deflection, 1e-7, "tip deflection / L");
+    mf_solver_destroy(s);
+}
+
+/* Chain-wire-chain 60 + 400 + 40 m to (400, 200) (tests/test_segments_validation.c's line)
+ * against segcat from 41 nodes with tolerance 1e-7: the reactions to 1e-7 of the largest, and the
+ * spacing next to the joints (a jump of the weight: a kink of the curvature) finer than inside
+ * the wire. */
+static void segmented_line_should_meet_the_tolerance(void **state)
+{
+    (void)state;
+    const double Ls[3] = {60, 400, 40}, w[3] = {1200, 40, 1200}, EA[3] = {7.5e8, 1.2e8, 7.5e8};
+    const char *yaml = "rod:\n  segments:\n"
+                       "    - {length: 60, EA: 7.5e8, EI: 0, weight: 1200}\n"
+                       "    - {length: 400, EA: 1.2e8, EI: 0, weight: 40}\n"
+                       "    - {length: 40, EA: 7.5e8, EI: 0, weight: 1200}\n"
+                       "ends: {start: {position: [0, 0, 0]}, end: {position: [400, 0, 200]}}\n"
+                       "discretization: {nodes: 41, tolerance: 1e-7}\n"
+                       "analysis: {steps: 2}\n";
+    mf_segcat_line line = {3, Ls, w, EA, 0, NULL, NULL};
+    mf_segcat ref;
+    assert_int_equal(mf_segcat_solve(&line, 400, 200, &ref), MF_OK);
+    mf_solution_info in;
+    mf_solver_handle *s = solve(yaml, &in);
+    assert_true(in.adapt_met);
+    double r0[3], r1[3];
+    assert_int_equal(mf_solver_reactions(s, in.nsteps - 1, r0, r1, NULL), MF_OK);
+    double scale = fmax(fabs(ref.H), fmax(fabs(ref.Va), fabs(ref.Vb)));
+    double err = fmax(fmax(fabs(r0[0] + ref.H), fabs(r0[2] + ref.Va)),
+                      fmax(fabs(r1[0] - ref.H), fabs(r1[2] - ref.Vb))) /
+                 scale;
+    print_message("  reactions' error %.3e of the largest\n", err);
+    assert_true(err <= 1e-7);
+    double joint = spacing_over(s, in.nsteps - 1, 59.0, 61.0);
+    double wire = spacing_over(s, in.nsteps - 1, 200.0, 300.0);
+    print_message("  spacing at the joint %.4g, inside the wire %.4g\n", joint, wire);
+    assert_true(joint < wire);
+    mf_solver_destroy(s);
+}
+
+/* examples/payout.yaml with a tolerance and no positions (41 even nodes to start): 150 m paid
+ * out to 180 m while the fairlead moves from (120, 50) to (140, 50), then to (160, 50), on a
+ * k = 1e7 bed; the touchdown moves 20 m. At each stage's end the fairlead tension against the
+ * laid catenary to a fairlead w/k higher, within the tolerance 1e-6 (the bed's layer sqrt(H/k)
+ * = 2 cm is below what moves it). */
+static void payout_should_meet_the_tolerance_at_every_stage_end(void **state)
+{
+    (void)state;
+    const char *yaml = "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
+                       "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
+                       "seabed: {z: 0, stiffness: 1.0e7}\n"
+                       "discretization: {nodes: 41, tolerance: 1e-6}\n"
+                       "analysis: {steps: 2}\n"
+                       "stages:\n"
+                       "  - {steps: 4, set: {rod.length: 180, ends.end.position: [140, 0, 50]}}\n"
+                       "  - {steps: 4, set: {ends.end.position: [160, 0, 50]}}\n";
+    const double ends[3][2] = {{150, 120}, {180, 140}, {180, 160}}; /* L, X at each stage end */
+    mf_solution_info in;
+    mf_solver_handle *s = solve(yaml, &in);
+    assert_true(in.adapt_met);
+    int stage = 0;
+    for (int k = 0; k < in.nsteps; k++) {
+        mf_step_info st, next;
+        assert_int_equal(mf_solver_step(s, k, &st, NULL), MF_OK);
+        if (k + 1 < in.nsteps) {
+            assert_int_equal(mf_solver_step(s, k + 1, &next, NULL), MF_OK);
+            if (next.stage == st.stage) continue;
+        }
+        if (stage >= 3) { /* more stage ends than the model has: the count below fails */
+            stage++;
+            break;
+        }
+        double Lk = ends[stage][0], Xk = ends[stage][1];
+        mf_catenary_laid ref;
+        assert_int_equal(mf_catenary_laid_solve(Lk, 100, 1e7, Xk, 50 + 100 / 1e7, &ref), 0);
+        double T = hypot(st.reaction_end[0], st.reaction_end[2]), Tref = hypot(ref.H, ref.VF);
+        double td[8];
+        int ntd = mf_solver_touchdowns(s, k, td, 8, NULL);
+        print_message("  stage %d end: fairlead tension %.10g against %.10g (%.2e), touchdown "
+                      "%.4f against %.4f\n",
+                      stage, T, Tref, T / Tref - 1, ntd ? td[0] : NAN, ref.LB);
+        assert_int_equal(ntd, 1);
+        mf_assert_rel(T, Tref, 1e-6, 1.0, "fairlead tension at a stage end");
+        mf_assert_close(td[0], ref.LB, 0.05, "touchdown at a stage end");
+        stage++;
+    }
+    assert_int_equal(stage, 3);
+    mf_solver_destroy(s);
+}
+
+/* A clump of 20 kN at s = 60 on a 150 m catenary (w = 100, EA = 1e7) between (0, 0) and
+ * (100, 20), against segcat with the same point force, from 21 nodes with tolerance 1e-7: the
+ * reactions within the tolerance, the nodes denser next to the clump's kink than in the
+ * spans. */
+static void clump_should_meet_the_tolerance(void **state)
+{
+    (void)state;
+    const double Ls[1] = {150}, w[1] = {100}, EA[1] = {1e7}, sp[1] = {60}, F[1] = {-20000};
+    const char *yaml = "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
+                       "ends: {start: {position: [0, 0, 0]}, end: {position: [100, 0, 20]}}\n"
+                       "point_loads: [{s: 60, force: [0, 0, -20000]}]\n"
+                       "discretization: {nodes: 21, tolerance: 1e-7}\n"
+                       "analysis: {steps: 2}\n";
+    mf_segcat_line line = {1, Ls, w, EA, 1, sp, F};
+    mf_segcat ref;
+    assert_int_equal(mf_segcat_solve(&line, 100, 20, &ref), MF_OK);
+    mf_solution_info in;
+    mf_solver_handle *s = solve(yaml, &in);
+    assert_true(in.adapt_met);
+    double r0[3], r1[3];
+    assert_int_equal(mf_solver_reactions(s, in.nsteps - 1, r0, r1, NULL), MF_OK);
+    double scale = fmax(fabs(ref.H), fmax(fabs(ref.Va), fabs(ref.Vb)));
+    double err = fmax(fmax(fabs(r0[0] + ref.H), fabs(r0[2] + ref.Va)),
+                      fmax(fabs(r1[0] - ref.H), fabs(r1[2] - ref.Vb))) /
+                 scale;
+    double at = spacing_over(s, in.nsteps - 1, 59.0, 61.0);
+    double span = spacing_over(s, in.nsteps - 1, 100.0, 140.0);
+    print_message("  reactions' error %.3e; spacing at the clump %.4g, in the span %.4g\n", err, at,
+                  span);
+    assert_true(err <= 1e-7);
+    assert_true(at < 0.5 * span);
+    mf_solver_destroy(s);
+}
+
+/* The hanging riser of tests/test_end_tension.c clamped along (0.6, 0, -0.8) (EI = 1e6,
+ * EA = 1e9, w = 500, L = 200): a bending layer sqrt(EI / T) = 3.5 m at the clamp. From 21 nodes
+ * with tolerance 1e-6: the top tension 0.8 w L, its position against the same model on 641 even
+ * nodes (its own estimate below 1e-9), and the nodes denser in the layer than at the free end. */
+static void clamped_riser_should_meet_the_tolerance(void **state)
+{
+    (void)state;
+    const char *fmt = "rod: {length: 200, EI: 1.0e6, EA: 1.0e9, weight: 500}\n"
+                      "ends:\n"
+                      "  start: {position: [0, 0, 0], tangent: [0.6, 0, -0.8]}\n"
+                      "discretization: {nodes: %s}\n"
+                      "analysis: {steps: 4}\n";
+    char yaml[512], fine_yaml[512];
+    snprintf(yaml, sizeof yaml, fmt, "21, tolerance: 1e-6");
+    snprintf(fine_yaml, sizeof fine_yaml, fmt, "641");
+    mf_solution_info in, fin;
+    mf_solver_handle *s = solve(yaml, &in), *fine = solve(fine_yaml, &fin);
+    assert_true(in.adapt_met);
+    mf_field_view v, f;
+    assert_int_equal(mf_solver_nodes(s, in.nsteps - 1, &v, NULL), MF_OK);
+    assert_int_equal(mf_solver_nodes(fine, fin.nsteps - 1, &f, NULL), MF_OK);
+    double dx = v.x[v.n - 1] - f.x[f.n - 1], dz = v.z[v.n - 1] - f.z[f.n - 1];
+    double err = sqrt(dx * dx + dz * dz) / 200.0;
+    double layer = spacing_over(s, in.nsteps - 1, 0.0, 3.5);
+    double end = spacing_over(s, in.nsteps - 1, 150.0, 200.0);
+    print_message("  free end against 641 nodes %.3e of L; top tension %.10g; spacing in the "
+                  "layer %.4g, near the free end %.4g\n",
+                  err, v.tension[0], layer, end);
+    mf_assert_rel(v.tension[0], 0.8 * 500 * 200, 1e-7, 1.0, "top tension");
+    assert_true(err <= 1e-6);
+    assert_true(layer < 0.5 * end);
+    mf_solver_destroy(fine);
+    mf_solver_destroy(s);
+}
+
+/* Issue 14, item 4: a laid cable's micrometre ripples near its touchdown are not lift-offs (a
+ * sinking cable with nothing pulling it up cannot leave the bed and come back, seabed.c): the
+ * laid line of the issue on even nodes, k = 1e9, reports one touchdown at every node count (on
+ * 121 it reported three: 81.35, 83.48, 83.76), at most 20 m before the analytic one (its
+ * place is the discretization's: the tolerance above brings it within 2.3 mm). A hook's
+ * lift-off is real: the snag's two touchdowns stay. */
+static void laid_line_should_report_one_touchdown_at_any_node_count(void **state)
+{
+    (void)state;
+    const int counts[] = {41, 61, 81, 121, 161, 241};
+    mf_catenary_laid ref;
+    assert_int_equal(mf_catenary_laid_solve(150, 100, 1e7, 120, 50 + 100 / 1e9, &ref), 0);
+    for (size_t k = 0; k < sizeof counts / sizeof counts[0]; k++) {
+        char yaml[512];
+        snprintf(yaml, sizeof yaml,
+                 "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
+                 "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
+                 "seabed: {z: 0, stiffness: 1e9}\n"
+                 "discretization: {nodes: %d}\n"
+                 "analysis: {steps: 1}\n",
+                 counts[k]);
+        mf_solution_info in;
+        mf_solver_handle *s = solve(yaml, &in);
+        double td[8];
+        int ntd = mf_solver_touchdowns(s, in.nsteps - 1, td, 8, NULL);
+        print_message("  %d nodes: %d touchdown(s), the first at %.4f (analytic %.4f)\n", counts[k],
+                      ntd, ntd ? td[0] : NAN, ref.LB);
+        assert_int_equal(ntd, 1);
+        assert_true(td[0] > ref.LB - 20.0 && td[0] < ref.LB + 0.05);
+        mf_solver_destroy(s);
+    }
+    mf_solution_info in;
+    mf_solver_handle *s = solve("rod: {length: 202, EI: 0, EA: 1.0e7, weight: 100}\n"
+                                "ends: {start: {position: [-100, 0, 0]}, end: {position: [100, "
+                                "0, 0]}}\n"
+                                "attachments: [{s: 101, position: [0, 0, 10]}]\n"
+                                "seabed: {z: 0, stiffness: 1.0e5}\n"
+                                "discretization: {nodes: 101}\n"
+                                "analysis: {steps: 4}\n",
+                                &in);
+    double td[8];
+    int ntd = mf_solver_touchdowns(s, in.nsteps - 1, td, 8, NULL);
+    print_message("  snag: %d touchdowns, %.4f and %.4f\n", ntd, td[0], ntd > 1 ? td[1] : NAN);
+    assert_int_equal(ntd, 2);
+    mf_assert_close(td[0] + td[1], 202.0, 1e-6, "symmetric touchdowns");
+    mf_solver_destroy(s);
+}
+
+/* The keys' rules: a tolerance with a positions list, not above 0, not below what Newton's
+ * tolerance leaves, on a system: refused with the place. */
+static void contradictory_tolerances_should_be_refused(void **state)
+{
+    (void)state;
+#define BASE                                                                                       \
+    "rod: {length: 10, EI: 0, EA: 1e6, weight: 1}\n"                                               \
+    "ends: {start: {position: [0, 0, 0]}, end: {position: [8, 0, 0]}}\n"
+    const char *bad[] = {
+        BASE "discretization: {positions: [0, 5, 10], tolerance: 1e-6}\n",
+        BASE "discretization: {tolerance: 0}\n",
+        BASE "discretization: {tolerance: -1e-6}\n",
+        BASE "discretization: {tolerance: .nan}\n",
+        BASE "discretization: {tolerance: 1e-12}\n",
+        BASE "discretization: {tolerance: 2}\n",
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        mf_error err;
+        memset(&err, 0, sizeof err);
+        mf_model_handle *m = mf_model_from_string(bad[k], "bad.yaml", &err);
+        print_message("  %s", err.message[0] ? err.message : "(accepted)\n");
+        print_message("\n");
+        assert_null(m);
+        assert_int_equal(err.code, MF_EINPUT);
+        assert_non_null(strstr(err.where, "bad.yaml:"));
+        assert_non_null(strstr(err.message, "tolerance"));
+    }
+}
+
+/* mf_solver_advance solves step by step: it refuses a model with a tolerance (the loop adapts
+ * whole solves), and the solver solves it whole afterwards. */
+static void advance_should_refuse_a_tolerance(void **state)
+{
+    (void)state;
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    mf_model_handle *m =
+        mf_model_from_string("rod: {length: 10, EI: 0, EA: 1e6, weight: 1}\n"
+                             "ends: {start: {position: [0, 0, 0]}, end: {position: [8, 0, 0]}}\n"
+                             "discretization: {tolerance: 1e-6}\n",
+                             "test.yaml", &err);
+    assert_non_null(m);
+    mf_solver_handle *s = mf_solver_create(m, &err);
+    assert_non_null(s);
+    int finished = 0;
+    assert_int_equal(mf_solver_advance(s, &finished, &err), MF_EINPUT);
+    assert_non_null(strstr(err.message, "discretization.tolerance"));
+    assert_int_equal(mf_solver_solve(s, &err), MF_OK);
+    mf_solution_info in;
+    assert_int_equal(mf_solver_info(s, &in, &err), MF_OK);
+    assert_true(in.adapt_passes >= 1 && in.adapt_met);
+    mf_solver_destroy(s);
+    mf_model_destroy(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(laid_catenary_stiff_bed_should_meet_the_tolerance),
+        cmocka_unit_test(laid_catenary_soft_bed_should_meet_the_tolerance),
+        cmocka_unit_test(cantilever_should_meet_the_tolerance),
+        cmocka_unit_test(segmented_line_should_meet_the_tolerance),
+        cmocka_unit_test(payout_should_meet_the_tolerance_at_every_stage_end),
+        cmocka_unit_test(clump_should_meet_the_tolerance),
+        cmocka_unit_test(clamped_riser_should_meet_the_tolerance),
+        cmocka_unit_test(laid_line_should_report_one_touchdown_at_any_node_count),
+        cmocka_unit_test(contradictory_tolerances_should_be_refused),
+        cmocka_unit_test(advance_should_refuse_a_tolerance),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
