@@ -32,6 +32,18 @@ static mf_solver_handle *solve(const char *yaml, mf_solution_info *in)
 }
 
 /* The mean node spacing over [a, b] of the last step. */
+/* The largest error of the last step's end reactions against the piecewise catenary ref, over
+ * its largest force component. */
+static double reaction_error(const mf_solver_handle *s, int step, const mf_segcat *ref)
+{
+    double r0[3], r1[3];
+    assert_int_equal(mf_solver_reactions(s, step, r0, r1, NULL), MF_OK);
+    double scale = fmax(fabs(ref->H), fmax(fabs(ref->Va), fabs(ref->Vb)));
+    return fmax(fmax(fabs(r0[0] + ref->H), fabs(r0[2] + ref->Va)),
+                fmax(fabs(r1[0] - ref->H), fabs(r1[2] - ref->Vb))) /
+           scale;
+}
+
 static double spacing_over(const mf_solver_handle *s, int step, double a, double b)
 {
     mf_field_view v;
@@ -183,12 +195,7 @@ static void segmented_line_should_meet_the_tolerance(void **state)
     mf_solution_info in;
     mf_solver_handle *s = solve(yaml, &in);
     assert_true(in.adapt_met);
-    double r0[3], r1[3];
-    assert_int_equal(mf_solver_reactions(s, in.nsteps - 1, r0, r1, NULL), MF_OK);
-    double scale = fmax(fabs(ref.H), fmax(fabs(ref.Va), fabs(ref.Vb)));
-    double err = fmax(fmax(fabs(r0[0] + ref.H), fabs(r0[2] + ref.Va)),
-                      fmax(fabs(r1[0] - ref.H), fabs(r1[2] - ref.Vb))) /
-                 scale;
+    double err = reaction_error(s, in.nsteps - 1, &ref);
     print_message("  reactions' error %.3e of the largest\n", err);
     assert_true(err <= 1e-7);
     double joint = spacing_over(s, in.nsteps - 1, 59.0, 61.0);
@@ -267,12 +274,7 @@ static void clump_should_meet_the_tolerance(void **state)
     mf_solution_info in;
     mf_solver_handle *s = solve(yaml, &in);
     assert_true(in.adapt_met);
-    double r0[3], r1[3];
-    assert_int_equal(mf_solver_reactions(s, in.nsteps - 1, r0, r1, NULL), MF_OK);
-    double scale = fmax(fabs(ref.H), fmax(fabs(ref.Va), fabs(ref.Vb)));
-    double err = fmax(fmax(fabs(r0[0] + ref.H), fabs(r0[2] + ref.Va)),
-                      fmax(fabs(r1[0] - ref.H), fabs(r1[2] - ref.Vb))) /
-                 scale;
+    double err = reaction_error(s, in.nsteps - 1, &ref);
     double at = spacing_over(s, in.nsteps - 1, 59.0, 61.0);
     double span = spacing_over(s, in.nsteps - 1, 100.0, 140.0);
     print_message("  reactions' error %.3e; spacing at the clump %.4g, in the span %.4g\n", err, at,
