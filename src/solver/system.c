@@ -254,6 +254,8 @@ mf_system *mf_system_alloc(const mf_model *m, mf_error *err)
         }
         lm->force_3d = 1;
         lm->analysis.allow_unstable = 1;
+        /* Its own start is load control; the system's path is the system's (system_arc.c). */
+        if (lm->analysis.control == MF_CONTROL_ARC_LENGTH) lm->analysis.control = MF_CONTROL_AUTO;
         lm->nstage = 0;
         mf_error lerr = {0};
         y->line[l] = mf_solver_alloc(lm, &lerr);
@@ -337,8 +339,8 @@ void mf_system_free(mf_system *y)
 /* ---- the record -------------------------------------------------------------------------------
  */
 
-static int record(mf_system *y, int stage, int step, double lf, double tau, int its, int line_its,
-                  double resid)
+int mf_system_record(mf_system *y, int stage, int step, double lf, double tau, int its,
+                     int line_its, double resid)
 {
     if (y->nstep == y->cstep) {
         int c = y->cstep ? 2 * y->cstep : 8;
@@ -381,7 +383,7 @@ static int record(mf_system *y, int stage, int step, double lf, double tau, int 
 /* ---- the stepper ------------------------------------------------------------------------------
  */
 
-static void fail(mf_system *y, int stage, int step, double lf, const char *kind, const char *why)
+void mf_system_fail(mf_system *y, int stage, int step, double lf, const char *kind, const char *why)
 {
     y->converged = 0;
     y->failure.stage = stage;
@@ -391,8 +393,7 @@ static void fail(mf_system *y, int stage, int step, double lf, const char *kind,
     snprintf(y->failure.reason, sizeof y->failure.reason, "%.500s", why);
 }
 
-/* Back to the state of the last converged step. */
-static void restore_step(mf_system *y)
+void mf_system_restore_step(mf_system *y)
 {
     for (int l = 0; l < y->nline; l++) {
         mf_solver *s = y->line[l];
@@ -426,7 +427,8 @@ static int advance(mf_system *y, int stage, int step, double lf0, double lf1, do
         /* One Newton of the whole system first; where it does not converge quadratically, the
          * damped iteration that keeps every line balanced, from the same start. */
         rc = y->skip_bordered ? MF_ENOCONVERGE
-                              : mf_system_bordered(y, lf, &it, &resid, why, sizeof why, &kind);
+                              : mf_system_bordered(y, lf, NULL, &it, &resid, why, sizeof why,
+                                                   &kind);
         its += it;
         line_its += it * y->nline;
         y->total_iterations += it;
@@ -434,7 +436,7 @@ static int advance(mf_system *y, int stage, int step, double lf0, double lf1, do
          * the next step goes to the damped iteration directly; a stage tries again. */
         if (!y->skip_bordered) y->skip_bordered = rc == MF_ENOCONVERGE;
         if (rc == MF_ENOCONVERGE) {
-            restore_step(y);
+            mf_system_restore_step(y);
             it = 0;
             rc = mf_system_newton(y, lf, &it, &line_its, &resid, why, sizeof why, &kind);
             its += it;
@@ -447,17 +449,17 @@ static int advance(mf_system *y, int stage, int step, double lf0, double lf1, do
         }
         if (rc != MF_ENOCONVERGE) return rc;
         /* Back to the last converged state, and a smaller increment. */
-        restore_step(y);
+        mf_system_restore_step(y);
         inc *= 0.5;
         if (inc < 1.0 / 1024.0) {
             char message[512];
             snprintf(message, sizeof message, "%s; the increment was cut down to %.3g of a step",
                      why, 2 * inc);
-            fail(y, stage, step, lf0 + done * (lf1 - lf0), kind, message);
+            mf_system_fail(y, stage, step, lf0 + done * (lf1 - lf0), kind, message);
             return MF_ENOCONVERGE;
         }
     }
-    return record(y, stage, step, lf1, tau1, its, line_its, resid);
+    return mf_system_record(y, stage, step, lf1, tau1, its, line_its, resid);
 }
 
 /* Whether v lies in the vertical plane of the horizontal unit e (its component across is 0). */
@@ -644,7 +646,7 @@ int mf_system_run(mf_system *y, mf_error *err)
                      "positions%s: %.380s",
                      lm->name ? lm->name : "?", hint, s->failure.reason);
             /* (fail keeps the first 500 characters: the line's name, the hint, Newton's why) */
-            fail(y, 0, 1, 0.0, s->failure.kind ? s->failure.kind : "diverged", message);
+            mf_system_fail(y, 0, 1, 0.0, s->failure.kind ? s->failure.kind : "diverged", message);
             return MF_ENOCONVERGE;
         }
         if (y->status[l] != MF_OK)
@@ -652,7 +654,10 @@ int mf_system_run(mf_system *y, mf_error *err)
                                 y->why[l]);
     }
     int n = y->base->analysis.steps;
-    for (int k = 1; k <= n && rc == MF_OK; k++)
+    if (y->base->analysis.control == MF_CONTROL_ARC_LENGTH)
+        rc = mf_system_arc_static(y, err);
+    for (int k = 1; y->base->analysis.control != MF_CONTROL_ARC_LENGTH && k <= n && rc == MF_OK;
+         k++)
         rc = advance(y, 0, k, (double)(k - 1) / n, (double)k / n, (double)(k - 1) / n,
                      (double)k / n, err);
     for (int g = 0; g < y->base->nstage && rc == MF_OK; g++) {
@@ -689,7 +694,7 @@ int mf_system_run(mf_system *y, mf_error *err)
                      " the stiffness of the free points and bodies is not positive definite "
                      "(lowest eigenvalue %.3g)",
                      st->lowest);
-        fail(y, st->stage, st->step, st->load_factor, "unstable_equilibrium", why);
+        mf_system_fail(y, st->stage, st->step, st->load_factor, "unstable_equilibrium", why);
         return MF_ENOCONVERGE;
     }
     return rc;

@@ -46,9 +46,10 @@ static int linearize_lines(mf_system *y, double lf, double (*dreac)[6], char *wh
     return MF_OK;
 }
 
-int mf_system_bordered(mf_system *y, double lf, int *iterations, double *residual_out,
-                       char *why, size_t whylen, const char **kind)
+int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterations,
+                       double *residual_out, char *why, size_t whylen, const char **kind)
 {
+    if (arc) lf = arc->lf;
     const mf_analysis *an = &y->m->analysis;
     int maxit = an->max_iterations;
     double tol = an->tolerance, tolb = 10.0 * an->tolerance;
@@ -118,7 +119,31 @@ int mf_system_bordered(mf_system *y, double lf, int *iterations, double *residua
         memcpy(y->endf, saved, sizeof *saved * (size_t)y->nline);
         for (int k = 0; k < y->nfree; k++)
             dq[k] = -y->G[y->free_index[k]];
-        if (mf_system_solve_free(y, y->A, dq) != MF_OK) {
+        int singular = mf_system_solve_free(y, y->A, dq) != MF_OK;
+        if (arc && !singular) {
+            /* The load factor's correction: dq = a + dlf b with A b = -dG/dlf, on the
+             * hyperplane. */
+            double *b = qn; /* scratch until qn is filled below */
+            for (int k = 0; k < y->nfree; k++)
+                b[k] = -y->applied[y->free_index[k]];
+            singular = mf_system_solve_free(y, y->A, b) != MF_OK;
+            double c = arc->n_lf * (lf - arc->lf_p), na = 0.0, nbb = arc->n_lf;
+            for (int i = 0; i < y->nq; i++)
+                c += arc->n[i] * (y->q[i] - arc->q_p[i]);
+            for (int k = 0; k < y->nfree; k++) {
+                na += arc->n[y->free_index[k]] * dq[k];
+                nbb += arc->n[y->free_index[k]] * b[k];
+            }
+            double dlf = -(c + na) / nbb;
+            if (!singular && isfinite(dlf)) {
+                for (int k = 0; k < y->nfree; k++)
+                    dq[k] += dlf * b[k];
+                lf += dlf;
+                arc->lf = lf;
+            } else
+                singular = 1;
+        }
+        if (singular) {
             snprintf(why, whylen,
                      "the system's tangent is singular: nothing holds a free point or body in "
                      "some direction");

@@ -38,11 +38,32 @@ int mf_system_newton(mf_system *y, double lf, int *iterations, int *line_iterati
 int mf_system_stiffness(mf_system *y, double *force, double *stiffness, double *lowest,
                         int *stable);
 
+/* Arc length's constraint on a corrector (system_arc.c): the hyperplane n . (q - q_p) +
+ * n_lf (lf - lf_p) = 0 through the predicted point, n the scaled tangent; lf is an unknown. */
+typedef struct {
+    const double *q_p; /* [nq] */
+    const double *n;   /* [nq], zero on held coordinates */
+    double lf_p, n_lf;
+    double lf; /* in: the predictor's; out: the corrected load factor */
+} mf_system_arc;
+
 /* One Newton of the whole system at load factor lf (system_bordered.c): every line's unknowns
  * and the free coordinates together, undamped; MF_ENOCONVERGE when it does not converge
- * quadratically (the caller then restores and takes the damped mf_system_newton). */
-int mf_system_bordered(mf_system *y, double lf, int *iterations, double *residual, char *why,
-                       size_t whylen, const char **kind);
+ * quadratically (the caller then restores and takes the damped mf_system_newton). With arc,
+ * the load factor is an unknown too, held to arc's hyperplane (lf is then unused). */
+int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterations,
+                       double *residual, char *why, size_t whylen, const char **kind);
+
+/* The static stage by arc length in the load factor of the forces on the points and bodies
+ * (analysis.control: arc_length; system_arc.c), each converged point a step, the last at lf 1. */
+int mf_system_arc_static(mf_system *y, mf_error *err);
+
+/* The record and the stepper's pieces the arc-length stepper shares (system.c). */
+int mf_system_record(mf_system *y, int stage, int step, double lf, double tau, int its,
+                     int line_its, double resid);
+void mf_system_restore_step(mf_system *y); /* back to the last converged step */
+void mf_system_fail(mf_system *y, int stage, int step, double lf, const char *kind,
+                    const char *why);
 
 /* The pieces both iterations share (system_newton.c): G, the force on every coordinate (with
  * the applied and hydrostatic forces when all); A = dG/dq (row-major); the residual's scales;
