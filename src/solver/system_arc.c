@@ -12,7 +12,7 @@
 #include <string.h>
 
 #define ARC_CAP 50        /* steps at most, times analysis.steps */
-#define ARC_MIN 1.0 / 1024 /* the least ds, times the first */
+#define ARC_MIN (1.0 / 1024) /* the least ds, times the first */
 #define ARC_GROW 1.5      /* ds after a quick corrector (at most QUICK iterations) */
 #define ARC_MAX 4.0       /* the largest ds, times the first */
 #define QUICK 4
@@ -129,7 +129,6 @@ int mf_system_arc_static(mf_system *y, mf_error *err)
         if (rc == MF_ENOCONVERGE) {
             mf_system_restore_step(y);
             ds *= 0.5;
-            rc = MF_OK;
             if (ds < ARC_MIN * ds0) {
                 char message[512];
                 snprintf(message, sizeof message,
