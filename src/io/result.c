@@ -204,6 +204,15 @@ void mf_result_write_steps(const mf_solver *s, FILE *f)
             mf_result_json_number(f, st->critical.load_factor);
             fprintf(f, ", \"switched\": %s}", st->critical.switched ? "true" : "false");
         }
+        if (st->escape.present) {
+            fputs(",\n   \"escaped_start\": {\"stage_parameter\": ", f);
+            mf_result_json_number(f, st->escape.tau);
+            fputs(", \"lowest_eigenvalue\": ", f);
+            mf_result_json_number(f, st->escape.lowest);
+            fprintf(f, ", \"negative_eigenvalues\": %d, \"amplitude\": ", st->escape.negative);
+            mf_result_json_number(f, st->escape.amplitude);
+            fputc('}', f);
+        }
         if (st->snap.present) {
             fprintf(f, ",\n   \"snap_through\": {\"from_step\": %d, \"to_step\": %d, "
                        "\"stage_parameter\": ",

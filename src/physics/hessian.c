@@ -252,3 +252,28 @@ int mf_stability_check(const mf_problem *p, const double *U, mf_stability *out)
 {
     return mf_stability_mode(p, U, out, NULL);
 }
+
+int mf_stability_mode_nearest(const mf_problem *p, const double *U, double *mu, double *phi)
+{
+    mf_symband H, M, F = {0, 0, 0, NULL};
+    double scale = 0.0, rho = NAN;
+    int rc = mf_hessian_assemble(p, U, &H, &M, &scale), negative = 0;
+    if (rc != MF_OK) return rc;
+    double sigma = -MF_STABILITY_TOL * scale;
+    double *x = malloc(sizeof(double) * (size_t)(H.n > 0 ? H.n : 1));
+    rc = x ? factor_at(&H, &M, sigma, &F, &negative, NULL) : MF_ENOMEM;
+    /* Shift-invert at σ: the iteration goes to the eigenvalue nearest σ, whatever the factor's
+     * inertia (M is positive definite, so x'Mx stays positive). */
+    for (int i = 0; rc == MF_OK && i < H.n; i++)
+        x[i] = 1.0 + 0.5 * sin(1.7 * i);
+    if (rc == MF_OK) rc = mf_symband_lowest(&M, &F, sigma, LOWEST_ITS, LOWEST_TOL, x, &rho);
+    if (rc == MF_OK) {
+        *mu = rho / scale;
+        mode_out(p, x, phi);
+    }
+    free(x);
+    mf_symband_free(&F);
+    mf_symband_free(&H);
+    mf_symband_free(&M);
+    return rc;
+}

@@ -44,4 +44,11 @@ int mf_stability_check(const mf_problem *p, const double *U, mf_stability *out);
  * unknowns, that largest entry positive. phi may be NULL. */
 int mf_stability_mode(const mf_problem *p, const double *U, mf_stability *out, double *phi);
 
+/* The mode of the eigenvalue of H φ = μ M φ nearest to zero (from below when the state is
+ * unstable in a mode that is all but neutral: for a compressed string the smoothest one, where
+ * the lowest is the finest the nodes resolve), by inverse iteration at σ; *mu gets μ / μ_ref
+ * (its sign says whether the mode is unstable), phi as mf_stability_mode's. MF_OK, MF_ENOMEM or
+ * MF_RETRY. */
+int mf_stability_mode_nearest(const mf_problem *p, const double *U, double *mu, double *phi);
+
 #endif

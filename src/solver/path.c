@@ -241,11 +241,11 @@ static int crossing_kind(mf_solver *s, const mf_path *pa, double tau_a, double t
 
 /* Branch switching at a bifurcation: from the unstable state Ub (at load factor lf) perturbed
  * along its critical mode phi by ±a, a = SWITCH_AMPLITUDE L doubled up to SWITCH_TRIES times,
- * Newton until it reaches a stable equilibrium (then MF_OK, s->U holds it and *st its check);
- * else s->U is Ub again and MF_RETRY. */
+ * Newton until it reaches a stable equilibrium (then MF_OK, s->U holds it, *st its check and
+ * *amp, when not NULL, a / L); else s->U is Ub again and MF_RETRY. */
 static int switch_branch(mf_solver *s, double lf, const double *Ub, const double *phi,
-                         mf_stability *st, int *full, int *iterations, double *resid, char *why,
-                         size_t whylen)
+                         mf_stability *st, int *full, double *amp, int *iterations,
+                         double *resid, char *why, size_t whylen)
 {
     int n = s->p.lay.ndof;
     for (int k = 0; k < SWITCH_TRIES; k++) {
@@ -256,11 +256,60 @@ static int switch_branch(mf_solver *s, double lf, const double *Ub, const double
             int it = 0;
             int rc = mf_solver_newton(s, lf, &it, resid, why, whylen);
             *iterations += it;
-            if (rc == MF_OK && state_stability(s, st, full) == 1) return MF_OK;
+            if (rc == MF_OK && state_stability(s, st, full) == 1) {
+                if (amp) *amp = a / s->p.L;
+                return MF_OK;
+            }
         }
     }
     memcpy(s->U, Ub, sizeof(double) * (size_t)n);
     return MF_RETRY;
+}
+
+/* An unstable start (docs/stability.md "Unstable starts"): the first sub-step of the static
+ * stage, at tau (load factor lf), converged from the initial shape (in Usave) onto the unstable
+ * equilibrium s->U, its check *esc. When the unloaded model does not hold the initial shape in a
+ * stable equilibrium (a slack line started straight converges to the line compressed), no path
+ * led there: the state is perturbed along its least unstable mode (the eigenvalue nearest zero
+ * from below: the smoothest of a compressed string's, where the lowest is the finest the nodes
+ * resolve) and re-converged as at a bifurcation (switch_branch). When that reaches a stable
+ * equilibrium, s->U holds it, *st and *full its check, and *escape says what was left;
+ * otherwise s->U is as it came. The Newton workspace's last evaluation is at s->U. MF_OK or
+ * MF_ENOMEM. */
+static int escape_start(mf_solver *s, const mf_path *pa, double tau, double lf,
+                        const mf_stability *esc, mf_stability *st, int *full, mf_escape *escape,
+                        int *iterations, double *resid, char *why, size_t whylen)
+{
+    int n = s->p.lay.ndof, it = 0;
+    double *buf = malloc(sizeof(double) * 2 * (size_t)(n > 0 ? n : 1)), lf0, r0, mu = 0.0, a;
+    if (!buf) return MF_ENOMEM;
+    double *phi = buf, *Ub = buf + n, *U0 = s->nw->Usave;
+    mf_error ignore;
+    memset(escape, 0, sizeof *escape);
+    memcpy(Ub, s->U, sizeof(double) * (size_t)n);
+    /* The initial shape relaxed under no load: a stable equilibrium there (a straight column)
+     * makes the step a path from it, and its unstable end the path's, not the start's. */
+    memcpy(s->U, U0, sizeof(double) * (size_t)n);
+    int from_stable = mf_path_apply(s, pa, 0.0, &lf0, &ignore) == MF_OK &&
+                      mf_solver_newton(s, lf0, &it, &r0, why, whylen) == MF_OK;
+    *iterations += it;
+    if (from_stable) {
+        mf_stability st0;
+        int full0;
+        from_stable = state_stability(s, &st0, &full0) == 1;
+    }
+    int rc = mf_path_apply(s, pa, tau, &lf0, &ignore);
+    if (rc == MF_OK && !from_stable && mf_stability_mode_nearest(&s->p, Ub, &mu, phi) == MF_OK &&
+        mu < 0.0 &&
+        switch_branch(s, lf, Ub, phi, st, full, &a, iterations, resid, why, whylen) == MF_OK) {
+        *escape = (mf_escape){1, tau, esc->lowest, esc->negative, a};
+    } else
+        memcpy(s->U, Ub, sizeof(double) * (size_t)n);
+    if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, s->U, lf, NULL);
+    *resid = mf_solver_residual_norm(s, s->nw->R);
+    why[0] = '\0';
+    free(buf);
+    return rc == MF_ENOMEM ? MF_ENOMEM : MF_OK;
 }
 
 /* The sub-step that landed at tau on the unstable s->U from the stable state at done (its
@@ -292,7 +341,7 @@ static int cross(mf_solver *s, const mf_path *pa, double done, double tau, doubl
     crit->kind = crossing_kind(s, pa, done, tau, phi, work);
     crit->switched = 0;
     if (crit->kind == MF_CRITICAL_BIFURCATION &&
-        switch_branch(s, lf, Ub, phi, st, full, iterations, resid, why, whylen) == MF_OK) {
+        switch_branch(s, lf, Ub, phi, st, full, NULL, iterations, resid, why, whylen) == MF_OK) {
         crit->switched = 1;
         *stable_now = 1;
     } else {
@@ -345,6 +394,11 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
     double inc_landing = 0.0; /* the increment that first landed unstable, while bracketing */
     mf_stability known;  /* the full check of the state at done, when known_ok */
     int known_ok = 0;
+    /* The first sub-step from the initial shape (no equilibrium yet): an unstable landing is
+     * escaped, except under plain load control. */
+    int start = s->nstep == 0 && pa->stage == 0 && !pa->warm &&
+                s->m->analysis.control != MF_CONTROL_LOAD;
+    mf_escape escape = {0};
     while (done < tau1 - 1e-14) {
         double tau = done + inc > tau1 ? tau1 : done + inc;
         memcpy(Usave, s->U, sizeof(double) * (size_t)n);
@@ -383,6 +437,26 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
         s->newton_seconds += wall_seconds() - t0;
         total_it += it;
         s->total_iterations += it;
+        if (rc == MF_OK && start) {
+            start = 0;
+            int checked = 0;
+            mf_stability first;
+            if (state_stability(s, &first, &checked) == 0) {
+                it = 0;
+                rc = escape_start(s, pa, tau, lf, &first, &known, &checked, &escape, &it, &resid,
+                                  why, sizeof why);
+                total_it += it;
+                s->total_iterations += it;
+                if (rc != MF_OK) break;
+                if (escape.present) {
+                    /* On a stable equilibrium now: the rest of the step is the stable branch's. */
+                    track = s->m->analysis.control == MF_CONTROL_AUTO;
+                    to_arc = track && mf_arc_possible(s, pa);
+                    known_ok = checked;
+                    mu_done = checked ? known.lowest : NAN;
+                }
+            }
+        }
         if (rc == MF_OK && track) {
             mf_stability now;
             int checked = 0, stable = state_stability(s, &now, &checked);
@@ -491,6 +565,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
     rc = mf_record_add(s, pa->stage, step, lf, tau1, total_it, cutbacks, resid);
     if (rc != MF_OK) return rc;
     s->steps[s->nstep - 1].critical = crit;
+    s->steps[s->nstep - 1].escape = escape;
     if (known_ok) mf_record_set_stability(s, s->nstep - 1, &known);
     return MF_OK;
 }

@@ -429,6 +429,7 @@ int mf_record_add(mf_solver *s, int stage, int step, double lf, double tau, int 
             st->reaction[e][s->p.axis[c]] = s->nw->reaction[e][c];
     memset(&st->critical, 0, sizeof st->critical);
     memset(&st->snap, 0, sizeof st->snap);
+    memset(&st->escape, 0, sizeof st->escape);
     st->stable = -1;
     st->margin = 0.0;
     st->lowest = NAN;

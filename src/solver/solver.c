@@ -13,6 +13,28 @@
 /* OpenBLAS's threads cost more than they bring on the small dense and banded systems here. */
 void openblas_set_num_threads(int num_threads);
 
+/* Held point k of the line in order of s (0: the start, 1 .. nattach: the attachments, then the
+ * end): its s, its position and the translations held there (none at an end without a position). */
+static void held_point(const mf_model *m, int k, double *s, double p[3], unsigned *fixed)
+{
+    const mf_end *e = k == 0 ? &m->start : &m->end;
+    if (k > 0 && k <= m->nattach) {
+        *s = m->attach[k - 1].s;
+        *fixed = m->attach[k - 1].fixed;
+        memcpy(p, m->attach[k - 1].position, sizeof(double[3]));
+        return;
+    }
+    *s = k == 0 ? 0.0 : m->rod.length;
+    *fixed = e->has_position ? e->fixed : 0;
+    memcpy(p, e->position, sizeof(double[3]));
+}
+
+static double distance(const double a[3], const double b[3])
+{
+    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                (a[2] - b[2]) * (a[2] - b[2]));
+}
+
 /* Models without an equilibrium, refused before solving: a direction in which nothing holds the
  * rod (a free rigid translation), and an inextensible rod between held points farther apart
  * than its length between them. */
@@ -41,24 +63,10 @@ static int check_solvable(const mf_model *m, mf_error *err)
         for (int k = 0; k < 2 + m->nattach; k++) {
             double sk, pk[3];
             unsigned fk;
-            if (k == 0) {
-                sk = 0;
-                fk = m->start.has_position ? m->start.fixed : 0;
-                memcpy(pk, m->start.position, sizeof pk);
-            } else if (k <= m->nattach) {
-                sk = m->attach[k - 1].s;
-                fk = m->attach[k - 1].fixed;
-                memcpy(pk, m->attach[k - 1].position, sizeof pk);
-            } else {
-                sk = m->rod.length;
-                fk = m->end.has_position ? m->end.fixed : 0;
-                memcpy(pk, m->end.position, sizeof pk);
-            }
+            held_point(m, k, &sk, pk, &fk);
             if ((fk & 7u) != 7u) continue;
             if (s_prev >= 0) {
-                double d = sqrt((pk[0] - p_prev[0]) * (pk[0] - p_prev[0]) +
-                                (pk[1] - p_prev[1]) * (pk[1] - p_prev[1]) +
-                                (pk[2] - p_prev[2]) * (pk[2] - p_prev[2]));
+                double d = distance(pk, p_prev);
                 if (d > (sk - s_prev) * (1 + 1e-12))
                     return mf_error_set(err, MF_EINPUT,
                                         "the points held at s = %g and s = %g are %g apart, "
@@ -70,6 +78,53 @@ static int check_solvable(const mf_model *m, mf_error *err)
         }
     }
     return MF_OK;
+}
+
+/* Whether the problem loads [a, b] at all: a distributed load at one of its quadrature points,
+ * a point load in it, drag anywhere. */
+static int span_loaded(const mf_problem *p, double a, double b)
+{
+    const mf_model *m = p->m;
+    if (p->drag) return 1;
+    for (int q = 0; q < p->table.nq; q++) {
+        const double *v = p->qload ? p->qload[q] : p->qconst;
+        if (p->table.q[q].s >= a && p->table.q[q].s <= b && (v[0] != 0 || v[1] != 0 || v[2] != 0))
+            return 1;
+    }
+    for (int i = 0; i < m->npoint; i++) {
+        const double *f = m->point[i].force;
+        if (m->point[i].s >= a && m->point[i].s <= b && (f[0] != 0 || f[1] != 0 || f[2] != 0))
+            return 1;
+    }
+    return 0;
+}
+
+int mf_solver_slack(const mf_solver *s, char *why, size_t len)
+{
+    const mf_model *m = s->m;
+    double s_prev = -1, p_prev[3] = {0, 0, 0};
+    for (int k = 0; k < 2 + m->nattach; k++) {
+        double sk, pk[3];
+        unsigned fk;
+        held_point(m, k, &sk, pk, &fk);
+        if ((fk & 7u) != 7u) continue;
+        double d = s_prev >= 0 ? distance(pk, p_prev) : 0.0;
+        int bending = 0;
+        for (int g = 0; g < m->nprop; g++)
+            bending |= m->prop[g].EI > 0 && m->prop[g].s0 < sk && m->prop[g].s1 > s_prev;
+        if (s_prev >= 0 && d < sk - s_prev && !bending && !span_loaded(&s->p, s_prev, sk)) {
+            snprintf(why, len,
+                     "the line is slack between s = %g and s = %g (%g of line between held points "
+                     "%g apart) and carries no load that would give it a shape: without bending "
+                     "stiffness every slack shape of it is an equilibrium, and none is the one "
+                     "it takes (give it its weight, a load, or EI > 0)",
+                     s_prev, sk, sk - s_prev, d);
+            return 1;
+        }
+        s_prev = sk;
+        memcpy(p_prev, pk, sizeof pk);
+    }
+    return 0;
 }
 
 mf_solver *mf_solver_alloc(const mf_model *m, mf_error *err)

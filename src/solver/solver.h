@@ -35,6 +35,18 @@ typedef struct {
     double load_factor;     /* the load factor there */
 } mf_snap;
 
+/* An unstable start left (solver/path.c, docs/stability.md "Unstable starts"): the first
+ * sub-step from the initial shape had converged to an unstable equilibrium, which was perturbed
+ * along its least unstable mode onto a stable one. */
+typedef struct {
+    int present;
+    double tau;       /* the stage parameter of that sub-step */
+    double lowest;    /* the unstable equilibrium's lowest eigenvalue (μ_min / μ_ref) */
+    int negative;     /* and its count of negative ones */
+    double amplitude; /* the perturbation along the mode (max |φ| = 1) that reached the stable
+                         one, over L, signed */
+} mf_escape;
+
 typedef struct {
     int stage, step; /* stage 0: the static load steps */
     double load_factor;
@@ -55,6 +67,7 @@ typedef struct {
     int negative;  /* the count of its negative eigenvalues; -1 when not known */
     mf_critical critical; /* the last critical point passed in the step (kind NONE: none) */
     mf_snap snap;         /* set on the step that ends a snap-through */
+    mf_escape escape;     /* set on the step whose start was escaped */
     mf_fields nodes, samples;
     double error_estimate[3]; /* estimated relative errors of the position, tension and
                                  reactions (solver/estimate.h); NAN: no honest estimate */
@@ -165,6 +178,12 @@ int mf_solver_steps(mf_solver *s, mf_error *err);
  * "unstable_equilibrium", the steps kept); s->failure says why. The step's fields and the rest
  * of its stability are left to mf_record_complete. */
 int mf_solver_next(mf_solver *s, int *finished, mf_error *err);
+
+/* Whether the line has no equilibrium shape (README "Failures and stability", failure kind
+ * "slack"): a span between two points held in x, y and z that is longer than their distance,
+ * without bending stiffness and without any load on it (no weight or other distributed load, no
+ * point load, no current). 1 with the reason in why, or 0. */
+int mf_solver_slack(const mf_solver *s, char *why, size_t len);
 
 /* Newton at a fixed load factor from the current state. iterations and residual are returned. */
 int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual, char *why,

@@ -80,6 +80,16 @@ int mf_solver_next(mf_solver *s, int *finished, mf_error *err)
         c->started = 1;
         int rc = cursor_begin_stage(s, c, err);
         if (rc != MF_OK) return rc;
+        if (mf_solver_slack(s, s->failure.reason, sizeof s->failure.reason)) {
+            /* No shape to solve for (solver.h): said so before any step. */
+            s->converged = 0;
+            s->failure.stage = 0;
+            s->failure.step = 1;
+            s->failure.load_factor = 0.0;
+            s->failure.kind = "slack";
+            c->finished = *finished = 1;
+            return MF_ENOCONVERGE;
+        }
     }
     if (c->finished || !s->converged) {
         *finished = 1;

@@ -1158,8 +1158,10 @@ def check_model(m, mfrod, workdir, timeout, use_json, tol, retry=6.0):
             F("%s: load_factor %r, want %r" % (where, s.get("load_factor"), lf))
         if s["stage"] > 0 and s.get("load_factor") != 1:
             F("%s: load_factor %r in a stage, want 1" % (where, s.get("load_factor")))
-        check_step(m, s, st, lf, where, F, o, tol, meta,
-                   final_of_stage0=s["stage"] == 0 and s["step"] == expected_n0(m))
+        # stage 0 under arc length ends at its step of stage parameter 1, whatever its number
+        last0 = s["stage"] == 0 and (s.get("stage_parameter") == 1.0 if 0 in arc
+                                     else s["step"] == expected_n0(m))
+        check_step(m, s, st, lf, where, F, o, tol, meta, final_of_stage0=last0)
         if i < len(csvs):
             check_csv(os.path.join(out, "step_%04d.csv" % (i + 1)), nd, where, F)
     if o.findings:

@@ -1,0 +1,243 @@
+/* Unstable starts and shapeless slack lines (issue 11 item 4, docs/stability.md "Unstable
+ * starts", README "Failures and stability"): a slack catenary started straight converges to the
+ * line compressed, an unstable equilibrium; it is left along its least unstable mode for the
+ * hanging catenary, which is checked against the elastic catenary of src/analytic (Irvine's,
+ * mf_catenary_solve) and against the same model started from the catenary. A weightless slack
+ * cable has no equilibrium shape and fails as `slack` before any step; a taut cable, a column
+ * from its stable unloaded state and plain load control are left as they were. */
+#include "support.h"
+
+#include "analytic/analytic.h"
+#include "solver/record.h"
+#include "solver/solver.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+
+/* A line of L = 100, EA = 1e7 between [0, 0, 0] and [X, 0, 0], held in x, y and z, weight w,
+ * on n nodes, with `extra` appended (more keys, or ""); EI = 0 unless `EI` sets it. */
+static mf_model *line(double X, double w, int n, const char *extra, const char *EI)
+{
+    char yaml[1024];
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: 100, EI: 0, EA: 1.0e7, weight: %.17g}\n"
+             "ends:\n"
+             "  start: {position: [0, 0, 0], fixed: xyz}\n"
+             "  end: {position: [%.17g, 0, 0], fixed: xyz}\n"
+             "discretization: {nodes: %d}\n"
+             "%s",
+             w, X, n, extra);
+    return mf_test_model(yaml, EI ? 1 : 0, &EI);
+}
+
+static mf_model *cable(double X, double w, int n, const char *extra)
+{
+    return line(X, w, n, extra, NULL);
+}
+
+/* The model solved as the program solves it (no analysis.allow_unstable): *rc gets the run's
+ * code. */
+static mf_solver *run(mf_model *m, int *rc)
+{
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    mf_solver *s = mf_solver_alloc(m, &err);
+    mf_model_free(m);
+    assert_non_null(s);
+    *rc = mf_solver_run(s, &err);
+    return s;
+}
+
+static const mf_step *last(const mf_solver *s)
+{
+    assert_true(s->nstep > 0);
+    return &s->steps[s->nstep - 1];
+}
+
+/* The slack catenary (L = 100 between points 80 apart, w = 100) started straight, on 41 and 161
+ * nodes: the first sub-step's compressed line is escaped (recorded on step 1), every step is
+ * stable and in tension, and the last one is the catenary: positions within 1e-8 L and tensions
+ * within 1e-8 of the largest of Irvine's elastic catenary, and within 1e-9 of the same model
+ * started from the catenary. */
+static void slack_catenary_started_straight_should_end_hanging(void **state)
+{
+    (void)state;
+    mf_catenary ref;
+    assert_int_equal(mf_catenary_solve(100, 100, 1e7, MF_LAW_HOOKE, 80, 0, &ref), 0);
+    double Tmax = sqrt(ref.H * ref.H + ref.Va * ref.Va);
+    static const int nodes[] = {41, 161};
+    for (int k = 0; k < 2; k++) {
+        int rc, rc_cat;
+        mf_solver *s = run(cable(80, 100, nodes[k], "analysis: {initial: straight}\n"), &rc);
+        mf_solver *c = run(cable(80, 100, nodes[k], "analysis: {initial: catenary}\n"), &rc_cat);
+        assert_int_equal(rc, MF_OK);
+        assert_int_equal(rc_cat, MF_OK);
+        assert_int_equal(s->nstep, 10);
+        const mf_escape *e = &s->steps[0].escape;
+        assert_true(e->present);
+        assert_true(e->lowest < 0.0 && e->negative > 0);
+        assert_true(fabs(e->tau - 0.1) < 1e-12 && e->amplitude != 0.0);
+        assert_false(c->steps[0].escape.present);
+        double tmin = INFINITY;
+        for (int i = 0; i < s->nstep; i++) {
+            assert_int_equal(s->steps[i].stable, 1);
+            if (i > 0) assert_false(s->steps[i].escape.present);
+            for (int j = 0; j < s->steps[i].nodes.n; j++)
+                tmin = fmin(tmin, s->steps[i].nodes.tension[j]);
+        }
+        const mf_fields *f = &last(s)->nodes, *g = &last(c)->nodes;
+        assert_int_equal(f->n, nodes[k]);
+        double pos = 0.0, ten = 0.0, same = 0.0;
+        for (int j = 0; j < f->n; j++) {
+            double x, z, T;
+            mf_catenary_eval(&ref, f->s[j], &x, &z, &T);
+            pos = fmax(pos, hypot(f->x[j] - x, f->z[j] - z) / 100.0);
+            ten = fmax(ten, fabs(f->tension[j] - T) / Tmax);
+            same = fmax(same, hypot(f->x[j] - g->x[j], f->z[j] - g->z[j]) / 100.0);
+            same = fmax(same, fabs(f->tension[j] - g->tension[j]) / Tmax);
+        }
+        print_message("slack catenary started straight, %d nodes: escaped from lowest %.4g (%d "
+                      "negative) at amplitude %.4g L; least tension %.6g; against Irvine: "
+                      "position %.2e L, tension %.2e; against the catenary start %.2e\n",
+                      nodes[k], e->lowest, e->negative, e->amplitude, tmin, pos, ten, same);
+        assert_true(tmin > 0.0);
+        mf_assert_close(pos, 0.0, 1e-8, "position against Irvine's catenary");
+        mf_assert_close(ten, 0.0, 1e-8, "tension against Irvine's catenary");
+        mf_assert_close(same, 0.0, 1e-9, "against the catenary start");
+        mf_solver_free(s);
+        mf_solver_free(c);
+    }
+}
+
+/* The same under analysis.control: load: plain load control leaves the start alone, and the run
+ * ends as before on the compressed line, unstable_equilibrium. */
+static void load_control_should_not_escape(void **state)
+{
+    (void)state;
+    int rc;
+    mf_solver *s = run(cable(80, 100, 41, "analysis: {initial: straight, control: load}\n"), &rc);
+    assert_int_equal(rc, MF_ENOCONVERGE);
+    assert_string_equal(s->failure.kind, "unstable_equilibrium");
+    assert_false(s->steps[0].escape.present);
+    assert_int_equal(last(s)->stable, 0);
+    mf_solver_free(s);
+}
+
+/* The weightless slack cable: no step, failure slack with its reason; with a weight, a point
+ * load, bending stiffness or a taut span it is not slack, and a slack span between an attachment
+ * and an end is found. */
+static void weightless_slack_cable_should_say_so(void **state)
+{
+    (void)state;
+    int rc;
+    mf_solver *s = run(cable(80, 0, 41, "analysis: {initial: straight}\n"), &rc);
+    assert_int_equal(rc, MF_ENOCONVERGE);
+    assert_int_equal(s->nstep, 0);
+    assert_false(s->converged);
+    assert_string_equal(s->failure.kind, "slack");
+    assert_int_equal(s->failure.step, 1);
+    assert_non_null(strstr(s->failure.reason, "slack between s = 0 and s = 100"));
+    print_message("weightless slack cable: %s\n", s->failure.reason);
+    mf_solver_free(s);
+
+    char why[512];
+    mf_error err;
+    for (int k = 0; k < 2; k++) {
+        mf_model *m = k == 0 ? cable(80, 0, 21, "point_loads: [{s: 30, force: [0, 0, -10]}]\n")
+                             : line(80, 0, 21, "", "rod.EI=10");
+        s = mf_solver_alloc(m, &err);
+        mf_model_free(m);
+        assert_non_null(s);
+        assert_int_equal(mf_solver_slack(s, why, sizeof why), 0);
+        mf_solver_free(s);
+    }
+    mf_model *m = cable(100.5, 0, 21, "");
+    s = mf_solver_alloc(m, &err);
+    mf_model_free(m);
+    assert_int_equal(mf_solver_slack(s, why, sizeof why), 0);
+    mf_solver_free(s);
+    /* Held at s = 50 at x = 50: the first span is taut, the second 50 long over 20. */
+    m = cable(70, 0, 21, "attachments: [{s: 50, position: [50, 0, 0], fixed: xyz}]\n");
+    s = mf_solver_alloc(m, &err);
+    mf_model_free(m);
+    assert_non_null(s);
+    assert_int_equal(mf_solver_slack(s, why, sizeof why), 1);
+    assert_non_null(strstr(why, "between s = 50 and s = 100"));
+    mf_solver_free(s);
+}
+
+/* A taut cable started straight (ends 100.5 apart, L = 100, EA = 1e7, w = 100) is stable at
+ * once: nothing is escaped, and every step equals plain load control's to 1e-12. */
+static void taut_cable_should_be_untouched(void **state)
+{
+    (void)state;
+    int rc, rc_load;
+    mf_solver *s = run(cable(100.5, 100, 41, "analysis: {initial: straight}\n"), &rc);
+    mf_solver *l =
+        run(cable(100.5, 100, 41, "analysis: {initial: straight, control: load}\n"), &rc_load);
+    assert_int_equal(rc, MF_OK);
+    assert_int_equal(rc_load, MF_OK);
+    assert_int_equal(s->nstep, l->nstep);
+    double worst = 0.0, T = 0.0;
+    for (int i = 0; i < s->nstep; i++) {
+        assert_false(s->steps[i].escape.present);
+        assert_int_equal(s->steps[i].stable, 1);
+        assert_int_equal(s->steps[i].iterations, l->steps[i].iterations);
+        const mf_fields *a = &s->steps[i].nodes, *b = &l->steps[i].nodes;
+        for (int j = 0; j < a->n; j++) {
+            worst = fmax(worst, hypot(a->x[j] - b->x[j], a->z[j] - b->z[j]) / 100.0);
+            worst = fmax(worst, fabs(a->tension[j] - b->tension[j]) / fabs(b->tension[j]));
+            T = fmax(T, b->tension[j]);
+        }
+    }
+    print_message("taut cable: largest tension %.6g, against load control %.2e\n", T, worst);
+    assert_true(T > 0.0);
+    mf_assert_close(worst, 0.0, 1e-12, "taut cable against load control");
+    mf_solver_free(s);
+    mf_solver_free(l);
+}
+
+/* The straight pinned column (L = EI = 1, EA = .inf) under 1.5 Pcr in one load step: its
+ * unloaded state is a stable equilibrium, so the step is a path from it and its straight,
+ * unstable end is not a start to escape (docs/stability.md): exit as before,
+ * unstable_equilibrium, the column straight. */
+static void column_from_stable_start_should_not_escape(void **state)
+{
+    (void)state;
+    char yaml[512];
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: 1, EI: 1, EA: .inf}\n"
+             "ends:\n"
+             "  start: {position: [0, 0, 0], fixed: xz}\n"
+             "  end: {position: [1, 0, 0], fixed: z, force: [%.17g, 0, 0]}\n"
+             "discretization: {nodes: 41}\n"
+             "analysis: {steps: 1}\n",
+             -1.5 * PI * PI);
+    int rc;
+    mf_solver *s = run(mf_test_model(yaml, 0, NULL), &rc);
+    assert_int_equal(rc, MF_ENOCONVERGE);
+    assert_string_equal(s->failure.kind, "unstable_equilibrium");
+    assert_int_equal(s->nstep, 1);
+    assert_false(s->steps[0].escape.present);
+    double zmax = 0.0;
+    for (int j = 0; j < s->steps[0].nodes.n; j++)
+        zmax = fmax(zmax, fabs(s->steps[0].nodes.z[j]));
+    mf_assert_close(zmax, 0.0, 1e-12, "the column stays straight");
+    mf_solver_free(s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(slack_catenary_started_straight_should_end_hanging),
+        cmocka_unit_test(load_control_should_not_escape),
+        cmocka_unit_test(weightless_slack_cable_should_say_so),
+        cmocka_unit_test(taut_cable_should_be_untouched),
+        cmocka_unit_test(column_from_stable_start_should_not_escape),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
