@@ -198,4 +198,28 @@ PY
 then ok; else bad "buckled column: stable"; fi
 grep -q UNSTABLE "$TMP/err" && bad "buckled column warned" || ok
 
+# slack: a weightless cable without bending stiffness between held points closer than its
+# length has no equilibrium shape; it fails before any step (README "Failures and stability").
+cat >"$TMP/slack.yaml" <<'Y'
+rod: {length: 100, EI: 0, EA: 1.0e7, weight: 0}
+ends: {start: {position: [0, 0, 0]}, end: {position: [80, 0, 0]}}
+analysis: {initial: straight}
+Y
+expect_exit 2 "$MFROD" solve "$TMP/slack.yaml" -o "$TMP/slack" --quiet
+expect_grep 'did not converge \(slack\): the line is slack between s = 0 and s = 100' "$TMP/err" "slack message"
+check_failure slack slack 0
+# With its weight the same cable started straight converges first to the line compressed (an
+# unstable equilibrium); the start is escaped and the run ends on the hanging catenary, exit 0.
+expect_exit 0 "$MFROD" solve "$TMP/slack.yaml" -o "$TMP/escaped" --set rod.weight=100 --json --quiet
+if python3 - "$TMP/out" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+e = d["steps"][0]["escaped_start"]
+assert e["lowest_eigenvalue"] < 0 and e["negative_eigenvalues"] > 0, e
+assert all(s["stable"] for s in d["steps"]) and "escaped_start" not in d["steps"][1]
+assert min(d["steps"][-1]["nodes"]["tension"]) > 0       # hanging, not compressed
+assert min(d["steps"][-1]["nodes"]["z"]) < -20
+PY
+then ok; else bad "slack catenary started straight: escaped"; fi
+
 finish
