@@ -14,9 +14,15 @@
 #define BAND_ROWS 8    /* at most; a run of more stages reuses them in turn */
 #define CHAR_PX 5.6    /* the mean width of a character of the band's 8-point font */
 
-/* A stage's span of steps (1-based, inclusive) and what it moves. */
+#define MAX_TURNS 6 /* stage parameter values a band label shows: the start, turns, the end */
+
+/* A stage's span of steps (1-based, inclusive), the values its stage parameter went through in
+ * order (0 at the stage's start, each value where it turned, under arc length, and the last
+ * step's: tau[0 .. ntau-1], `skipped` when turns past MAX_TURNS were left out), and what it moves. */
 typedef struct {
     int stage, first, last;
+    double tau[MAX_TURNS], prev;
+    int ntau, dir, skipped;
     char what[400];
 } stage_span;
 
@@ -65,11 +71,27 @@ static void append(char *out, size_t n, const char *text)
     if (k + 1 < n) snprintf(out + k, n - k, "%s", text);
 }
 
-/* What stage sn moves, from the document's "stages": "rod.length 150 → 180, ends.end.position
- * x 120 → 140" (a vector: only the components that move; the load factor for stage 0). Empty
- * when the document does not say (an older result document). */
-static void stage_what(const cJSON *doc, int sn, char *out, size_t n)
+/* The values from + tau (to - from) of a key's component at the stage parameters of sp: "0.1 →
+ * -8.22 → 8.21 → -12.3" (from and to exactly at 0 and 1; "… →" where turns were left out). */
+static void key_path(const stage_span *sp, double from, double to, char *out, size_t n)
 {
+    for (int k = 0; k < sp->ntau; k++) {
+        double tau = sp->tau[k], v = tau == 0.0 ? from : tau == 1.0 ? to : from + tau * (to - from);
+        char part[48];
+        snprintf(part, sizeof part, "%s%.6g", k ? " → " : " ", v);
+        if (k == sp->ntau - 1 && sp->skipped) append(out, n, " → …");
+        append(out, n, part);
+    }
+}
+
+/* What stage sp->stage moves, from the document's "stages", and how far: "rod.length 150 → 180,
+ * ends.end.position x 120 → 140" (a vector: only the components that move; the load factor for
+ * stage 0), each value where the stage parameter turned (arc length) in between and the last
+ * step's at the end (a stage that stopped short ends there). Empty when the document does not
+ * say (an older result document). */
+static void stage_what(const cJSON *doc, const stage_span *sp, char *out, size_t n)
+{
+    int sn = sp->stage;
     out[0] = '\0';
     const cJSON *st = NULL;
     for (const cJSON *x = mf_plot_item(doc, "stages") ? mf_plot_item(doc, "stages")->child : NULL; x;
@@ -97,12 +119,14 @@ static void stage_what(const cJSON *doc, int sn, char *out, size_t n)
                 snprintf(comp, sizeof comp, " %c", "xyz"[c]);
             else if (nt > 1)
                 snprintf(comp, sizeof comp, " [%d]", c);
-            if (has_from)
-                snprintf(part, sizeof part, "%s%s %.6g → %.6g", moved ? "," : "", comp, a->valuedouble,
-                         b->valuedouble);
-            else
-                snprintf(part, sizeof part, "%s%s → %.6g", moved ? "," : "", comp, b->valuedouble);
+            snprintf(part, sizeof part, "%s%s", moved ? "," : "", comp);
             append(out, n, part);
+            if (has_from) {
+                key_path(sp, a->valuedouble, b->valuedouble, out, n);
+            } else {
+                snprintf(part, sizeof part, " → %.6g", b->valuedouble);
+                append(out, n, part);
+            }
             moved = 1;
         }
         if (!moved) append(out, n, " (held)");
@@ -121,7 +145,8 @@ static int text_chars(const char *s)
 /* The band above an upper panel (its plot area a; the panel's title on top): a row a stage, a
  * bar over the stage's steps labelled "stage k: what it moves", beginning where the bar does
  * when the text fits to the band's right end, else ending where the bar ends, else from the
- * band's left end; the stage boundaries dashed, as in the panels. */
+ * band's left end (as plain text: a key's underscores are no subscripts); the stage boundaries
+ * dashed, as in the panels. */
 static void stage_band(FILE *g, const stage_span *sp, int nsp, int nsteps, box a, const char *title)
 {
     static const char *const fill[] = {"#9ecae1", "#fdae6b", "#a1d99b", "#bcbddc", "#fc9272"};
@@ -147,15 +172,15 @@ static void stage_band(FILE *g, const stage_span *sp, int nsp, int nsteps, box a
         mf_plot_gp_text(q, sizeof q, text);
         if (start + w <= px)
             fprintf(g, "set label '%s' at first %g, first %d left offset character 0.4,0 font "
-                       "'sans,8' front\n",
+                       "'sans,8' front noenhanced\n",
                     q, x0, row);
         else if ((x1 - 0.5) * per_step >= w)
             fprintf(g, "set label '%s' at first %g, first %d right offset character -0.4,0 font "
-                       "'sans,8' front\n",
+                       "'sans,8' front noenhanced\n",
                     q, x1, row);
         else
             fprintf(g, "set label '%s' at graph 0, first %d left offset character 0.4,0 font "
-                       "'sans,8' front\n",
+                       "'sans,8' front noenhanced\n",
                     q, row);
     }
     fputs("plot NaN notitle\n"
@@ -177,9 +202,32 @@ static void upper_panel(FILE *g, const stage_span *sp, int nsp, int nsteps, box 
             a.r + 0.01, a.t, ylabel);
 }
 
+/* Appends tau to the values sp's stage parameter went through; past MAX_TURNS the last slot
+ * is overwritten (the turns before it are kept, `skipped` marks the gap). */
+static void span_push(stage_span *sp, double tau)
+{
+    if (sp->ntau == MAX_TURNS) {
+        sp->skipped = 1;
+        sp->ntau--;
+    }
+    sp->tau[sp->ntau++] = tau;
+}
+
+/* The next step's stage parameter in sp: where it turns (arc length: it fell after rising, or
+ * rose after falling), the value before is kept. */
+static void span_parameter(stage_span *sp, double tau)
+{
+    double d = tau - sp->prev;
+    int dir = d > 0 ? 1 : d < 0 ? -1 : 0;
+    if (dir && sp->dir && dir != sp->dir) span_push(sp, sp->prev);
+    if (dir) sp->dir = dir;
+    sp->prev = tau;
+}
+
 /* The history's data, $history: step, |R start|, |R end|, |R| of attachments 1-3, T max, T start,
- * T end, minimum bend radius, layback, touchdowns 1-4 (a missing value '?'). The stages' spans
- * into sp (*nsp), and what the panels need: attachments, touchdowns, any bending. 0 or -1. */
+ * T end, minimum bend radius, layback, touchdowns 1-4, stage parameter (a missing value '?'). The
+ * stages' spans into sp (*nsp), and what the panels need: attachments, touchdowns, any bending.
+ * 0 or -1. */
 static int history_data(FILE *g, const cJSON *doc, const cJSON *steps, stage_span *sp, int *nsp,
                         int *natt, int *ntd, int *bends)
 {
@@ -193,9 +241,11 @@ static int history_data(FILE *g, const cJSON *doc, const cJSON *steps, stage_spa
             stage_span *s = &sp[(*nsp)++];
             s->stage = sn;
             s->first = k;
-            stage_what(doc, sn, s->what, sizeof s->what);
+            s->ntau = 1; /* tau[0] = 0 (calloc) */
         }
         sp[*nsp - 1].last = k;
+        const cJSON *tj = mf_plot_item(st, "stage_parameter");
+        if (cJSON_IsNumber(tj)) span_parameter(&sp[*nsp - 1], tj->valuedouble);
         plot_curve c;
         if (mf_plot_curve_of(st, &c) != 0) return -1;
         double tmax = -INFINITY, kmax = 0.0;
@@ -226,10 +276,19 @@ static int history_data(FILE *g, const cJSON *doc, const cJSON *steps, stage_spa
         *ntd = n > *ntd ? n : *ntd;
         for (; n < 4; n++)
             fputs(" ?", g);
+        if (cJSON_IsNumber(tj))
+            fprintf(g, " %.10g", tj->valuedouble);
+        else
+            fputs(" ?", g);
         fputc('\n', g);
         mf_plot_curve_free(&c);
     }
     fputs("EOD\n", g);
+    for (int j = 0; j < *nsp; j++) {
+        stage_span *s = &sp[j];
+        if (s->prev != s->tau[s->ntau - 1]) span_push(s, s->prev);
+        stage_what(doc, s, s->what, sizeof s->what);
+    }
     return 0;
 }
 
@@ -265,12 +324,27 @@ int mf_plot_history(const cJSON *doc, const cJSON *steps, const char *out, const
     step_axis(g, nsteps);
     upper_panel(g, sp, nsp, nsteps, bands[0], panel[0], "support reactions (magnitude)",
                 mf_plot_label("reaction |R| [N]"));
+    /* A stage whose parameter turned (arc length): the parameter as it goes, dashed grey on the
+     * right axis, named by its label (the key moved past the axis). */
+    int turned = 0;
+    for (int k = 0; k < nsp; k++)
+        turned |= sp[k].ntau > 2 || sp[k].skipped;
+    if (turned)
+        fprintf(g, "set y2tics nomirror font 'sans,8'\nset ytics nomirror\nset y2label "
+                   "'stage parameter' offset -1.5,0\nset key at screen %.4f, screen %.4f left "
+                   "top vertical\n",
+                panel[0].r + 0.045, panel[0].t);
     fputs("plot $history using 1:2 with linespoints pt 7 ps 0.6 title 'start', "
           "'' using 1:3 with linespoints pt 7 ps 0.6 title 'end'",
           g);
     for (int a = 0; a < natt && a < 3; a++)
         fprintf(g, ", '' using 1:%d with linespoints pt 7 ps 0.6 title 'attachment %d'", 4 + a, a + 1);
+    if (turned)
+        fputs(", '' using 1:16 axes x1y2 with linespoints dt 2 pt 6 ps 0.5 lc rgb '#555555' "
+              "notitle",
+              g);
     fputc('\n', g);
+    if (turned) fputs("unset y2tics\nunset y2label\nset ytics mirror\n", g);
     upper_panel(g, sp, nsp, nsteps, bands[1], panel[1], "tension",
                 mf_plot_label("tension T [N]"));
     fputs("plot $history using 1:7 with linespoints pt 7 ps 0.6 lc rgb '#d62728' title 'maximum', "

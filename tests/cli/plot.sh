@@ -87,6 +87,20 @@ has "$TMP/pay/payout-history.svg" "stage 1: rod.length 150 → 180, ends.end.pos
   "stage 2: ends.end.position x 140 → 160" "history, 22 steps"
 expect_grep "^set arrow from first 12.5, graph 0 to first 12.5, graph 1 nohead" "$TMP/pay/payout-history.gp" "the boundary between stages 1 and 2"
 
+# Arc length (examples/snap_through.yaml, docs/snap_through.png): the stage parameter falls and
+# rises; the band names the values where it turned, and the parameter is drawn on the right axis.
+expect_exit 0 "$MFROD" solve "$SRC/examples/snap_through.yaml" -o "$TMP/snap" --quiet
+expect_exit 0 "$MFROD" plot "$TMP/snap/result.json" --format svg --script
+expect_grep 'stage 1: point_loads.0.force z 0.1 → -8\.2[0-9]* → 8\.[0-9]+ → -12.3273' "$TMP/snap/snap_through-history.svg" "the band follows the turning stage parameter"
+expect_grep "^set y2label 'stage parameter'" "$TMP/snap/snap_through-history.gp" "the stage parameter on the right axis"
+expect_grep "using 1:16 axes x1y2" "$TMP/snap/snap_through-history.gp" "the stage parameter drawn"
+# Under load control the same push stops at the limit (stage 1 step 7): the band ends where the
+# last converged step (τ = 0.6) left the load, not at the stage's target.
+expect_exit 2 "$MFROD" solve "$SRC/examples/snap_through.yaml" -o "$TMP/snapload" --quiet --set analysis.control=load
+expect_exit 0 "$MFROD" plot "$TMP/snapload/result.json" --format svg --script
+has "$TMP/snapload/snap_through-history.svg" "stage 1: point_loads.0.force z 0.1 → -7.35639"
+grep -q "y2label" "$TMP/snapload/snap_through-history.gp" && bad "load control: no right axis" || ok
+
 # 3D (a side load): plan and end views, unsigned curvature.
 expect_exit 0 "$MFROD" solve "$SRC/examples/catenary.yaml" -o "$TMP/c3" --quiet --set 'rod.load=[0,30,0]'
 expect_exit 0 "$MFROD" plot "$TMP/c3/result.json" --format svg
