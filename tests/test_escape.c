@@ -52,6 +52,19 @@ static mf_solver *run(mf_model *m, int *rc)
     return s;
 }
 
+/* mf_solver_slack of the model (freed here) set up for solving. */
+static int slack_of(mf_model *m, char *why, size_t len)
+{
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    mf_solver *s = mf_solver_alloc(m, &err);
+    mf_model_free(m);
+    assert_non_null(s);
+    int slack = mf_solver_slack(s, why, len);
+    mf_solver_free(s);
+    return slack;
+}
+
 static const mf_step *last(const mf_solver *s)
 {
     assert_true(s->nstep > 0);
@@ -145,29 +158,14 @@ static void weightless_slack_cable_should_say_so(void **state)
     mf_solver_free(s);
 
     char why[512];
-    mf_error err;
-    for (int k = 0; k < 2; k++) {
-        mf_model *m = k == 0 ? cable(80, 0, 21, "point_loads: [{s: 30, force: [0, 0, -10]}]\n")
-                             : line(80, 0, 21, "", "rod.EI=10");
-        s = mf_solver_alloc(m, &err);
-        mf_model_free(m);
-        assert_non_null(s);
-        assert_int_equal(mf_solver_slack(s, why, sizeof why), 0);
-        mf_solver_free(s);
-    }
-    mf_model *m = cable(100.5, 0, 21, "");
-    s = mf_solver_alloc(m, &err);
-    mf_model_free(m);
-    assert_int_equal(mf_solver_slack(s, why, sizeof why), 0);
-    mf_solver_free(s);
+    mf_model *point = cable(80, 0, 21, "point_loads: [{s: 30, force: [0, 0, -10]}]\n");
+    assert_int_equal(slack_of(point, why, sizeof why), 0);
+    assert_int_equal(slack_of(line(80, 0, 21, "", "rod.EI=10"), why, sizeof why), 0);
+    assert_int_equal(slack_of(cable(100.5, 0, 21, ""), why, sizeof why), 0);
     /* Held at s = 50 at x = 50: the first span is taut, the second 50 long over 20. */
-    m = cable(70, 0, 21, "attachments: [{s: 50, position: [50, 0, 0], fixed: xyz}]\n");
-    s = mf_solver_alloc(m, &err);
-    mf_model_free(m);
-    assert_non_null(s);
-    assert_int_equal(mf_solver_slack(s, why, sizeof why), 1);
+    mf_model *held = cable(70, 0, 21, "attachments: [{s: 50, position: [50, 0, 0], fixed: xyz}]\n");
+    assert_int_equal(slack_of(held, why, sizeof why), 1);
     assert_non_null(strstr(why, "between s = 50 and s = 100"));
-    mf_solver_free(s);
 }
 
 /* A taut cable started straight (ends 100.5 apart, L = 100, EA = 1e7, w = 100) is stable at

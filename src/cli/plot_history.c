@@ -18,7 +18,8 @@
 
 /* A stage's span of steps (1-based, inclusive), the values its stage parameter went through in
  * order (0 at the stage's start, each value where it turned, under arc length, and the last
- * step's: tau[0 .. ntau-1], `skipped` when turns past MAX_TURNS were left out), and what it moves. */
+ * step's: tau[0 .. ntau-1], `skipped` when turns past MAX_TURNS were left out), and what it
+ * moves. */
 typedef struct {
     int stage, first, last;
     double tau[MAX_TURNS], prev;
@@ -171,16 +172,19 @@ static void stage_band(FILE *g, const stage_span *sp, int nsp, int nsteps, box a
         double w = CHAR_PX * (text_chars(text) + 1), start = (x0 - 0.5) * per_step;
         mf_plot_gp_text(q, sizeof q, text);
         if (start + w <= px)
-            fprintf(g, "set label '%s' at first %g, first %d left offset character 0.4,0 font "
-                       "'sans,8' front noenhanced\n",
+            fprintf(g,
+                    "set label '%s' at first %g, first %d left offset character 0.4,0 font "
+                    "'sans,8' front noenhanced\n",
                     q, x0, row);
         else if ((x1 - 0.5) * per_step >= w)
-            fprintf(g, "set label '%s' at first %g, first %d right offset character -0.4,0 font "
-                       "'sans,8' front noenhanced\n",
+            fprintf(g,
+                    "set label '%s' at first %g, first %d right offset character -0.4,0 font "
+                    "'sans,8' front noenhanced\n",
                     q, x1, row);
         else
-            fprintf(g, "set label '%s' at graph 0, first %d left offset character 0.4,0 font "
-                       "'sans,8' front noenhanced\n",
+            fprintf(g,
+                    "set label '%s' at graph 0, first %d left offset character 0.4,0 font "
+                    "'sans,8' front noenhanced\n",
                     q, row);
     }
     fputs("plot NaN notitle\n"
@@ -330,9 +334,10 @@ int mf_plot_history(const cJSON *doc, const cJSON *steps, const char *out, const
     for (int k = 0; k < nsp; k++)
         turned |= sp[k].ntau > 2 || sp[k].skipped;
     if (turned)
-        fprintf(g, "set y2tics nomirror font 'sans,8'\nset ytics nomirror\nset y2label "
-                   "'stage parameter' offset -1.5,0\nset key at screen %.4f, screen %.4f left "
-                   "top vertical\n",
+        fprintf(g,
+                "set y2tics nomirror font 'sans,8'\nset ytics nomirror\nset y2label "
+                "'stage parameter' offset -1.5,0\nset key at screen %.4f, screen %.4f left "
+                "top vertical\n",
                 panel[0].r + 0.045, panel[0].t);
     fputs("plot $history using 1:2 with linespoints pt 7 ps 0.6 title 'start', "
           "'' using 1:3 with linespoints pt 7 ps 0.6 title 'end'",

@@ -244,8 +244,8 @@ static int crossing_kind(mf_solver *s, const mf_path *pa, double tau_a, double t
  * Newton until it reaches a stable equilibrium (then MF_OK, s->U holds it, *st its check and
  * *amp, when not NULL, a / L); else s->U is Ub again and MF_RETRY. */
 static int switch_branch(mf_solver *s, double lf, const double *Ub, const double *phi,
-                         mf_stability *st, int *full, double *amp, int *iterations,
-                         double *resid, char *why, size_t whylen)
+                         mf_stability *st, int *full, double *amp, int *iterations, double *resid,
+                         char *why, size_t whylen)
 {
     int n = s->p.lay.ndof;
     for (int k = 0; k < SWITCH_TRIES; k++) {
@@ -281,7 +281,8 @@ static int escape_start(mf_solver *s, const mf_path *pa, double tau, double lf,
                         int *iterations, double *resid, char *why, size_t whylen)
 {
     int n = s->p.lay.ndof, it = 0;
-    double *buf = malloc(sizeof(double) * 2 * (size_t)(n > 0 ? n : 1)), lf0, r0, mu = 0.0, a;
+    double lf0, r0, mu = 0.0, a = 0.0;
+    double *buf = malloc(sizeof(double) * 2 * (size_t)(n > 0 ? n : 1));
     if (!buf) return MF_ENOMEM;
     double *phi = buf, *Ub = buf + n, *U0 = s->nw->Usave;
     mf_error ignore;
@@ -396,8 +397,8 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
     int known_ok = 0;
     /* The first sub-step from the initial shape (no equilibrium yet): an unstable landing is
      * escaped, except under plain load control. */
-    int start = s->nstep == 0 && pa->stage == 0 && !pa->warm &&
-                s->m->analysis.control != MF_CONTROL_LOAD;
+    int start =
+        s->nstep == 0 && pa->stage == 0 && !pa->warm && s->m->analysis.control != MF_CONTROL_LOAD;
     mf_escape escape = {0};
     while (done < tau1 - 1e-14) {
         double tau = done + inc > tau1 ? tau1 : done + inc;

@@ -13,26 +13,33 @@
 /* OpenBLAS's threads cost more than they bring on the small dense and banded systems here. */
 void openblas_set_num_threads(int num_threads);
 
-/* Held point k of the line in order of s (0: the start, 1 .. nattach: the attachments, then the
- * end): its s, its position and the translations held there (none at an end without a position). */
-static void held_point(const mf_model *m, int k, double *s, double p[3], unsigned *fixed)
-{
-    const mf_end *e = k == 0 ? &m->start : &m->end;
-    if (k > 0 && k <= m->nattach) {
-        *s = m->attach[k - 1].s;
-        *fixed = m->attach[k - 1].fixed;
-        memcpy(p, m->attach[k - 1].position, sizeof(double[3]));
-        return;
-    }
-    *s = k == 0 ? 0.0 : m->rod.length;
-    *fixed = e->has_position ? e->fixed : 0;
-    memcpy(p, e->position, sizeof(double[3]));
-}
+/* The spans between consecutive points held in x, y and z (the ends with a position, the
+ * attachments), in order of s: from h = {0}, each call gives the next one's ends s0 < s1 and the
+ * distance d between its held points, and returns 0 after the last. */
+typedef struct {
+    int k, have;
+    double s0, s1, d, p[3];
+} held_span;
 
-static double distance(const double a[3], const double b[3])
+static int next_held_span(const mf_model *m, held_span *h)
 {
-    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                (a[2] - b[2]) * (a[2] - b[2]));
+    while (h->k < 2 + m->nattach) {
+        int k = h->k++;
+        const mf_end *e = k == 0 ? &m->start : &m->end;
+        int attach = k > 0 && k <= m->nattach;
+        unsigned fixed = attach ? m->attach[k - 1].fixed : e->has_position ? e->fixed : 0;
+        const double *p = attach ? m->attach[k - 1].position : e->position;
+        if ((fixed & 7u) != 7u) continue;
+        int have = h->have;
+        h->d = sqrt((p[0] - h->p[0]) * (p[0] - h->p[0]) + (p[1] - h->p[1]) * (p[1] - h->p[1]) +
+                    (p[2] - h->p[2]) * (p[2] - h->p[2]));
+        h->s0 = h->s1;
+        h->s1 = attach ? m->attach[k - 1].s : k == 0 ? 0.0 : m->rod.length;
+        memcpy(h->p, p, sizeof h->p);
+        h->have = 1;
+        if (have) return 1;
+    }
+    return 0;
 }
 
 /* Models without an equilibrium, refused before solving: a direction in which nothing holds the
@@ -58,24 +65,13 @@ static int check_solvable(const mf_model *m, mf_error *err)
     for (int k = 0; k < m->nprop; k++)
         inextensible &= isinf(m->prop[k].EA);
     if (inextensible) {
-        /* Consecutive points held in x, y and z. */
-        double s_prev = -1, p_prev[3] = {0, 0, 0};
-        for (int k = 0; k < 2 + m->nattach; k++) {
-            double sk, pk[3];
-            unsigned fk;
-            held_point(m, k, &sk, pk, &fk);
-            if ((fk & 7u) != 7u) continue;
-            if (s_prev >= 0) {
-                double d = distance(pk, p_prev);
-                if (d > (sk - s_prev) * (1 + 1e-12))
-                    return mf_error_set(err, MF_EINPUT,
-                                        "the points held at s = %g and s = %g are %g apart, "
-                                        "farther than the inextensible rod's %g between them",
-                                        s_prev, sk, d, sk - s_prev);
-            }
-            s_prev = sk;
-            memcpy(p_prev, pk, sizeof pk);
-        }
+        held_span h = {0};
+        while (next_held_span(m, &h))
+            if (h.d > (h.s1 - h.s0) * (1 + 1e-12))
+                return mf_error_set(err, MF_EINPUT,
+                                    "the points held at s = %g and s = %g are %g apart, farther "
+                                    "than the inextensible rod's %g between them",
+                                    h.s0, h.s1, h.d, h.s1 - h.s0);
     }
     return MF_OK;
 }
@@ -102,27 +98,20 @@ static int span_loaded(const mf_problem *p, double a, double b)
 int mf_solver_slack(const mf_solver *s, char *why, size_t len)
 {
     const mf_model *m = s->m;
-    double s_prev = -1, p_prev[3] = {0, 0, 0};
-    for (int k = 0; k < 2 + m->nattach; k++) {
-        double sk, pk[3];
-        unsigned fk;
-        held_point(m, k, &sk, pk, &fk);
-        if ((fk & 7u) != 7u) continue;
-        double d = s_prev >= 0 ? distance(pk, p_prev) : 0.0;
+    held_span h = {0};
+    while (next_held_span(m, &h)) {
         int bending = 0;
         for (int g = 0; g < m->nprop; g++)
-            bending |= m->prop[g].EI > 0 && m->prop[g].s0 < sk && m->prop[g].s1 > s_prev;
-        if (s_prev >= 0 && d < sk - s_prev && !bending && !span_loaded(&s->p, s_prev, sk)) {
+            bending |= m->prop[g].EI > 0 && m->prop[g].s0 < h.s1 && m->prop[g].s1 > h.s0;
+        if (h.d < h.s1 - h.s0 && !bending && !span_loaded(&s->p, h.s0, h.s1)) {
             snprintf(why, len,
                      "the line is slack between s = %g and s = %g (%g of line between held points "
                      "%g apart) and carries no load that would give it a shape: without bending "
                      "stiffness every slack shape of it is an equilibrium, and none is the one "
                      "it takes (give it its weight, a load, or EI > 0)",
-                     s_prev, sk, sk - s_prev, d);
+                     h.s0, h.s1, h.s1 - h.s0, h.d);
             return 1;
         }
-        s_prev = sk;
-        memcpy(p_prev, pk, sizeof pk);
     }
     return 0;
 }
