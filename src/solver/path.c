@@ -355,10 +355,12 @@ static int cross(mf_solver *s, const mf_path *pa, double done, double tau, doubl
 }
 
 /* Under analysis.control auto at a limit point: the stable state s->U at done is recorded as
- * step `step` (unless done is the step's start, the last recorded step already), and the caller
- * goes on by arc length from it (MF_PATH_ARC, *arc_from = done). */
+ * step `step` (unless done is the step's start, the last recorded step already; with the
+ * step's escaped start, if any), and the caller goes on by arc length from it (MF_PATH_ARC,
+ * *arc_from = done). */
 static int hand_to_arc(mf_solver *s, const mf_path *pa, int step, double tau0, double done,
-                       int iterations, int cutbacks, double *arc_from, mf_error *err)
+                       int iterations, int cutbacks, const mf_escape *escape, double *arc_from,
+                       mf_error *err)
 {
     double lf;
     int rc = mf_path_apply(s, pa, done, &lf, err);
@@ -367,6 +369,7 @@ static int hand_to_arc(mf_solver *s, const mf_path *pa, int step, double tau0, d
     if (done > tau0) {
         rc = mf_record_add(s, pa->stage, step, lf, done, iterations, cutbacks, s->nw->norm);
         if (rc != MF_OK) return rc;
+        s->steps[s->nstep - 1].escape = *escape;
     }
     *arc_from = done;
     return MF_PATH_ARC;
@@ -482,8 +485,8 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
                 if (rc != MF_OK) break;
                 if (!stable_now && to_arc && crit.kind == MF_CRITICAL_LIMIT_POINT) {
                     memcpy(s->U, Usave, sizeof(double) * (size_t)n);
-                    return hand_to_arc(s, pa, step, tau0, done, total_it, cutbacks, arc_from,
-                                       err);
+                    return hand_to_arc(s, pa, step, tau0, done, total_it, cutbacks, &escape,
+                                       arc_from, err);
                 }
                 if (!stable_now) {
                     /* No stable branch from here: the path goes on as plain load control takes
@@ -550,7 +553,8 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
                 /* Load control cannot go on, arc length can: from the last converged state. The
                  * reason stays for arc length to complete, should it not find the way either. */
                 s->failure.kind = NULL;
-                return hand_to_arc(s, pa, step, tau0, done, total_it, cutbacks, arc_from, err);
+                return hand_to_arc(s, pa, step, tau0, done, total_it, cutbacks, &escape, arc_from,
+                                   err);
             }
             break;
         }
