@@ -13,6 +13,35 @@
 /* OpenBLAS's threads cost more than they bring on the small dense and banded systems here. */
 void openblas_set_num_threads(int num_threads);
 
+/* The spans between consecutive points held in x, y and z (the ends with a position, the
+ * attachments), in order of s: from h = {0}, each call gives the next one's ends s0 < s1 and the
+ * distance d between its held points, and returns 0 after the last. */
+typedef struct {
+    int k, have;
+    double s0, s1, d, p[3];
+} held_span;
+
+static int next_held_span(const mf_model *m, held_span *h)
+{
+    while (h->k < 2 + m->nattach) {
+        int k = h->k++;
+        const mf_end *e = k == 0 ? &m->start : &m->end;
+        int attach = k > 0 && k <= m->nattach;
+        unsigned fixed = attach ? m->attach[k - 1].fixed : e->has_position ? e->fixed : 0;
+        const double *p = attach ? m->attach[k - 1].position : e->position;
+        if ((fixed & 7u) != 7u) continue;
+        int have = h->have;
+        h->d = sqrt((p[0] - h->p[0]) * (p[0] - h->p[0]) + (p[1] - h->p[1]) * (p[1] - h->p[1]) +
+                    (p[2] - h->p[2]) * (p[2] - h->p[2]));
+        h->s0 = h->s1;
+        h->s1 = attach ? m->attach[k - 1].s : k == 0 ? 0.0 : m->rod.length;
+        memcpy(h->p, p, sizeof h->p);
+        h->have = 1;
+        if (have) return 1;
+    }
+    return 0;
+}
+
 /* Models without an equilibrium, refused before solving: a direction in which nothing holds the
  * rod (a free rigid translation), and an inextensible rod between held points farther apart
  * than its length between them. */
@@ -36,40 +65,55 @@ static int check_solvable(const mf_model *m, mf_error *err)
     for (int k = 0; k < m->nprop; k++)
         inextensible &= isinf(m->prop[k].EA);
     if (inextensible) {
-        /* Consecutive points held in x, y and z. */
-        double s_prev = -1, p_prev[3] = {0, 0, 0};
-        for (int k = 0; k < 2 + m->nattach; k++) {
-            double sk, pk[3];
-            unsigned fk;
-            if (k == 0) {
-                sk = 0;
-                fk = m->start.has_position ? m->start.fixed : 0;
-                memcpy(pk, m->start.position, sizeof pk);
-            } else if (k <= m->nattach) {
-                sk = m->attach[k - 1].s;
-                fk = m->attach[k - 1].fixed;
-                memcpy(pk, m->attach[k - 1].position, sizeof pk);
-            } else {
-                sk = m->rod.length;
-                fk = m->end.has_position ? m->end.fixed : 0;
-                memcpy(pk, m->end.position, sizeof pk);
-            }
-            if ((fk & 7u) != 7u) continue;
-            if (s_prev >= 0) {
-                double d = sqrt((pk[0] - p_prev[0]) * (pk[0] - p_prev[0]) +
-                                (pk[1] - p_prev[1]) * (pk[1] - p_prev[1]) +
-                                (pk[2] - p_prev[2]) * (pk[2] - p_prev[2]));
-                if (d > (sk - s_prev) * (1 + 1e-12))
-                    return mf_error_set(err, MF_EINPUT,
-                                        "the points held at s = %g and s = %g are %g apart, "
-                                        "farther than the inextensible rod's %g between them",
-                                        s_prev, sk, d, sk - s_prev);
-            }
-            s_prev = sk;
-            memcpy(p_prev, pk, sizeof pk);
-        }
+        held_span h = {0};
+        while (next_held_span(m, &h))
+            if (h.d > (h.s1 - h.s0) * (1 + 1e-12))
+                return mf_error_set(err, MF_EINPUT,
+                                    "the points held at s = %g and s = %g are %g apart, farther "
+                                    "than the inextensible rod's %g between them",
+                                    h.s0, h.s1, h.d, h.s1 - h.s0);
     }
     return MF_OK;
+}
+
+/* Whether the problem loads [a, b] at all: a distributed load at one of its quadrature points,
+ * a point load in it, drag anywhere. */
+static int span_loaded(const mf_problem *p, double a, double b)
+{
+    const mf_model *m = p->m;
+    if (p->drag) return 1;
+    for (int q = 0; q < p->table.nq; q++) {
+        const double *v = p->qload ? p->qload[q] : p->qconst;
+        if (p->table.q[q].s >= a && p->table.q[q].s <= b && (v[0] != 0 || v[1] != 0 || v[2] != 0))
+            return 1;
+    }
+    for (int i = 0; i < m->npoint; i++) {
+        const double *f = m->point[i].force;
+        if (m->point[i].s >= a && m->point[i].s <= b && (f[0] != 0 || f[1] != 0 || f[2] != 0))
+            return 1;
+    }
+    return 0;
+}
+
+int mf_solver_slack(const mf_solver *s, char *why, size_t len)
+{
+    const mf_model *m = s->m;
+    held_span h = {0};
+    while (next_held_span(m, &h)) {
+        int bending = 0;
+        for (int g = 0; g < m->nprop; g++)
+            bending |= m->prop[g].EI > 0 && m->prop[g].s0 < h.s1 && m->prop[g].s1 > h.s0;
+        if (h.d < h.s1 - h.s0 && !bending && !span_loaded(&s->p, h.s0, h.s1)) {
+            snprintf(why, len,
+                     "the line is slack between s = %g and s = %g (%g of line between held points "
+                     "%g apart) and carries no load that would give it a shape: without bending "
+                     "stiffness every slack shape of it is an equilibrium, and none is the one "
+                     "it takes (give it its weight, a load, or EI > 0)",
+                     h.s0, h.s1, h.s1 - h.s0, h.d);
+            return 1;
+        }
+    }
+    return 0;
 }
 
 mf_solver *mf_solver_alloc(const mf_model *m, mf_error *err)
