@@ -387,6 +387,8 @@ int mf_sweep_plan_init(mf_sweep_plan *plan, const char *model_path, const char *
     }
     int na = mf_solver_nattachments(s, NULL);
     plan->nattach = na < 0 ? 0 : na > MF_SWEEP_MAX_ATTACH ? MF_SWEEP_MAX_ATTACH : na;
+    int ns = mf_solver_nsegments(s, NULL);
+    plan->nseg = ns > 1 ? (ns > MF_SWEEP_MAX_SEG ? MF_SWEEP_MAX_SEG : ns) : 0;
     rc = system_columns(plan, s, err);
     if (rc != MF_OK) {
         mf_free(resolved);

@@ -107,6 +107,15 @@ static void summarize(const mf_sweep_plan *plan, const mf_solver_handle *s, mf_s
         }
         r->nsys = k;
     }
+    for (int g = 0; g < plan->nseg; g++) {
+        mf_segment_info si;
+        if (mf_solver_segment(s, g, &si, NULL) != MF_OK) break;
+        double v[MF_SWEEP_SEG_COLS] = {si.max_tension, si.max_tension_s, si.utilization,
+                                       si.min_bend_radius, si.min_bend_radius_s};
+        if (!isfinite(si.min_bend_radius)) v[3] = v[4] = NAN;
+        memcpy(r->seg[g], v, sizeof v);
+        r->nseg = g + 1;
+    }
     int na = mf_solver_nattachments(s, NULL);
     r->nattach = na < plan->nattach ? (na < 0 ? 0 : na) : plan->nattach;
     for (int a = 0; a < r->nattach; a++)

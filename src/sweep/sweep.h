@@ -13,6 +13,8 @@
 /* A system's numbers in a row: its bodies' and free points' coordinates and its lines' end
  * tensions, the first this many (the record stays below PIPE_BUF: one write, never torn). */
 #define MF_SWEEP_MAX_SYS 240
+#define MF_SWEEP_MAX_SEG 12 /* segments whose design numbers are columns */
+#define MF_SWEEP_SEG_COLS 5 /* each one's: max tension and where, utilization, min bend radius and where */
 
 enum { MF_SWEEP_CONVERGED = 0, MF_SWEEP_FAILED = 1, MF_SWEEP_INVALID = 2 };
 
@@ -29,6 +31,8 @@ typedef struct {
     int nsys;      /* a system's columns (docs/sweeps.md): each body's and free point's
                       coordinates, each line's end tensions, from the base model */
     char **sys_cols; /* [nsys] their names */
+    int nseg;        /* a segmented line's segments in the table (0: one segment), up to
+                        MF_SWEEP_MAX_SEG, from the base model */
     int keep_results;
     int warm; /* --continue-from-previous: a case starts from the last case its worker solved */
     const char *outdir;
@@ -48,6 +52,8 @@ typedef struct {
     double error[3]; /* the estimated relative errors (mf_solution_info); NAN: not known */
     double attach[MF_SWEEP_MAX_ATTACH][3];
     double sys[MF_SWEEP_MAX_SYS];
+    int32_t nseg; /* segments in seg[] */
+    double seg[MF_SWEEP_MAX_SEG][MF_SWEEP_SEG_COLS]; /* NAN: not known (no MBL, straight) */
     char failure_kind[32];
     char message[1024];
 } mf_sweep_result;

@@ -98,7 +98,7 @@ int mf_sweep_table_init(mf_sweep_table *t, const mf_sweep_plan *plan, mf_error *
     memset(t, 0, sizeof *t);
     t->journal = -1;
     int n = 1 + plan->nkeys + NFIXED + (plan->touchdown ? 1 : 0) + 3 * plan->nattach +
-            plan->nsys + 1;
+            plan->nsys + MF_SWEEP_SEG_COLS * plan->nseg + 1;
     t->cols = calloc((size_t)n, sizeof *t->cols);
     t->rows = calloc((size_t)plan->ncases, sizeof *t->rows);
     if (!t->cols || !t->rows) return mf_sweep_no_memory(err);
@@ -121,6 +121,14 @@ int mf_sweep_table_init(mf_sweep_table *t, const mf_sweep_plan *plan, mf_error *
         }
     for (int k = 0; k < plan->nsys; k++)
         t->cols[c++] = dup_text(plan->sys_cols[k]);
+    static const char *const seg_cols[MF_SWEEP_SEG_COLS] = {
+        "max_tension", "max_tension_s", "utilization", "min_bend_radius", "min_bend_radius_s"};
+    for (int g = 0; g < plan->nseg; g++)
+        for (int k = 0; k < MF_SWEEP_SEG_COLS; k++) {
+            char name[64];
+            snprintf(name, sizeof name, "segment_%d_%s", g + 1, seg_cols[k]);
+            t->cols[c++] = dup_text(name);
+        }
     t->cols[c++] = dup_text("message");
     for (int k = 0; k < n; k++)
         if (!t->cols[k]) return mf_sweep_no_memory(err);
@@ -192,6 +200,11 @@ static char **row_of(const mf_sweep_table *t, const mf_sweep_plan *plan, const m
             cells[c++] = a < r->nattach ? number(r->attach[a][x]) : dup_text("");
     for (int k = 0; k < plan->nsys; k++)
         cells[c++] = k < r->nsys ? number(r->sys[k]) : dup_text("");
+    for (int g = 0; g < plan->nseg; g++)
+        for (int k = 0; k < MF_SWEEP_SEG_COLS; k++)
+            cells[c++] = r->has_summary && g < r->nseg && isfinite(r->seg[g][k])
+                             ? number(r->seg[g][k])
+                             : dup_text("");
     cells[c++] = dup_text(r->message);
     for (int k = 0; k < c; k++)
         ok = ok && cells[k];

@@ -259,4 +259,29 @@ assert iw < ic, (iw, ic)
 print("cold", ic, "warm", iw, "Newton iterations")
 PY
 then ok; else bad "warm-started sweep against cold"; fi
+# A segmented line: each segment's design numbers, as the single solve's summary.segments gives.
+printf 'ends.end.position\n"[870, 0, -15]"\n"[860, 0, -15]"\n' >"$TMP/legs.csv"
+"$MFROD" sweep "$SRC/examples/mooring_leg.yaml" "$TMP/legs.csv" -o "$TMP/legs" --quiet
+if python3 - "$MFROD" "$SRC/examples/mooring_leg.yaml" "$TMP" <<'PY'
+import csv, json, subprocess, sys
+mfrod, model, tmp = sys.argv[1:4]
+rows = list(csv.DictReader(open(tmp + "/legs/sweep.csv")))
+assert len(rows) == 2 and all(r["status"] == "converged" for r in rows), rows
+for r in rows:
+    p = subprocess.run([mfrod, "solve", model, "--json", "--quiet", "-o", tmp + "/leg1",
+                        "--set", "ends.end.position=" + r["ends.end.position"]],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    segs = json.loads(p.stdout)["summary"]["segments"]
+    assert len(segs) == 3 and "segment_4_max_tension" not in r
+    for g, s in enumerate(segs, 1):
+        for col, key in (("max_tension", "max_tension"), ("max_tension_s", "max_tension_s"),
+                         ("utilization", "utilization"), ("min_bend_radius", "min_bend_radius"),
+                         ("min_bend_radius_s", "min_bend_radius_s")):
+            got = r["segment_%d_%s" % (g, col)]
+            want = s.get(key)
+            assert (got == "" and want is None) or float(got) == want, (g, col, got, want)
+PY
+then ok; else bad "a segmented sweep's segment columns differ from single solves"; fi
+
 finish
