@@ -326,6 +326,14 @@ typedef struct {
     int snap_through;
     int snap_from_step;
     double snap_stage_parameter;
+    /* The step's start was escaped (docs/stability.md "Unstable starts"): 1 when the first
+     * sub-step from the initial shape converged to an unstable equilibrium (escape_lowest its
+     * lowest eigenvalue, escape_negative their count) that a perturbation along a mode (its
+     * amplitude over L, signed) left for this stable one; 0 otherwise. */
+    int escaped_start;
+    double escape_lowest;
+    int escape_negative;
+    double escape_amplitude;
 } mf_step_info;
 
 /* Fills info with converged step `step` (0 .. nsteps - 1). Returns MF_OK, or MF_EINPUT for a

@@ -98,7 +98,9 @@ class _StepInfo(ctypes.Structure):
                 ("critical_stage_parameter", ctypes.c_double),
                 ("critical_load_factor", ctypes.c_double), ("critical_switched", ctypes.c_int),
                 ("snap_through", ctypes.c_int), ("snap_from_step", ctypes.c_int),
-                ("snap_stage_parameter", ctypes.c_double)]
+                ("snap_stage_parameter", ctypes.c_double), ("escaped_start", ctypes.c_int),
+                ("escape_lowest", ctypes.c_double), ("escape_negative", ctypes.c_int),
+                ("escape_amplitude", ctypes.c_double)]
 
 
 class _ModelProperties(ctypes.Structure):
@@ -459,7 +461,9 @@ class Solver(_Handle):
         known), stage_parameter (the fraction of its stage's change applied: the load factor
         in stage 0, the linear progress of a later stage's keys) and critical (None, or the
         bifurcation or limit point the step passed: a dict of kind, stage_parameter,
-        load_factor, switched) and snap_through (None, or on the step that ends a snap-through
+        load_factor, switched), escaped_start (None, or on a step whose start was an unstable
+        equilibrium left along a mode: a dict of lowest_eigenvalue, negative_eigenvalues,
+        amplitude) and snap_through (None, or on the step that ends a snap-through
         found by arc length: a dict of from_step, the 0-based index of the stable step before
         the limit point, and stage_parameter, the limit's)."""
         err, out = _Error(), _StepInfo()
@@ -473,8 +477,12 @@ class Solver(_Handle):
         d["lowest_eigenvalue"] = None if math.isnan(out.lowest_eigenvalue) else out.lowest_eigenvalue
         d["negative_eigenvalues"] = None if out.negative_eigenvalues < 0 else out.negative_eigenvalues
         for name in ("critical_stage_parameter", "critical_load_factor", "critical_switched",
-                     "snap_from_step", "snap_stage_parameter"):
+                     "snap_from_step", "snap_stage_parameter", "escape_lowest",
+                     "escape_negative", "escape_amplitude"):
             del d[name]
+        d["escaped_start"] = None if not out.escaped_start else {
+            "lowest_eigenvalue": out.escape_lowest, "negative_eigenvalues": out.escape_negative,
+            "amplitude": out.escape_amplitude}
         d["snap_through"] = None if not out.snap_through else {
             "from_step": out.snap_from_step, "stage_parameter": out.snap_stage_parameter}
         d["critical"] = None if out.critical == 0 else {

@@ -305,6 +305,10 @@ int mf_solver_step(const mf_solver_handle *h, int step, mf_step_info *info, mf_e
     info->snap_through = st->snap.present;
     info->snap_from_step = st->snap.from_step;
     info->snap_stage_parameter = st->snap.tau;
+    info->escaped_start = st->escape.present;
+    info->escape_lowest = st->escape.lowest;
+    info->escape_negative = st->escape.negative;
+    info->escape_amplitude = st->escape.amplitude;
     return MF_OK;
 }
 
