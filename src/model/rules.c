@@ -57,7 +57,7 @@ void mf_rule_analysis_finish(const mf_schema *s, void *base, unsigned given)
  */
 
 /* s within [0, L]: a point of the rod. */
-static int check_on_rod(const mf_checker *c, const char *path, double s, double L)
+int mf_rule_on_rod(const mf_checker *c, const char *path, double s, double L)
 {
     int rc = mf_check_number(c, path, s, MF_RANGE_ANY);
     if (rc) return rc;
@@ -74,7 +74,7 @@ static int check_point_s(const mf_checker *c, const char *section, const char *p
                          const void *base)
 {
     (void)section;
-    return check_on_rod(c, path, ((const mf_point_load *)base)->s, c->m->rod.length);
+    return mf_rule_on_rod(c, path, ((const mf_point_load *)base)->s, c->m->rod.length);
 }
 const mf_key_hooks mf_hooks_point_s = {.check = check_point_s};
 
@@ -99,8 +99,8 @@ static int check_attach_s(const mf_checker *c, const char *section, const char *
 const mf_key_hooks mf_hooks_attach_s = {.check = check_attach_s};
 
 /* s values strictly increasing: "(got after before)". */
-static int check_increasing(const mf_checker *c, const char *path, const char *what,
-                            const double *s, int i)
+int mf_rule_increasing(const mf_checker *c, const char *path, const char *what, const double *s,
+                       int i)
 {
     if (i == 0 || s[i] > s[i - 1]) return MF_OK;
     char got[40], before[40];
@@ -232,8 +232,8 @@ static int check_load(const mf_checker *c, const char *section, const char *path
         return mf_broken(c, "rod.load.s", "rod.load.s must have at least 2 rows (got %d)", q->n);
     for (int i = 0; i < q->n; i++) {
         snprintf(item, sizeof item, "rod.load.s.%d", i);
-        if ((rc = check_on_rod(c, item, q->s[i], c->m->rod.length)) ||
-            (rc = check_increasing(c, item, "rod.load.s", q->s, i)))
+        if ((rc = mf_rule_on_rod(c, item, q->s[i], c->m->rod.length)) ||
+            (rc = mf_rule_increasing(c, item, "rod.load.s", q->s, i)))
             return rc;
         snprintf(item, sizeof item, "rod.load.value.%d", i);
         if ((rc = mf_check_vector(c, item, q->value[i]))) return rc;
@@ -291,260 +291,6 @@ const mf_key_hooks mf_hooks_load = {.read = read_load,
                                     .numeric = numeric_load,
                                     .copy = copy_load,
                                     .free = free_load};
-
-/* ---- discretization ---------------------------------------------------------------------------
- */
-
-static int too_many_nodes(mf_reader *r, struct fy_node *at, const char *what, double nodes)
-{
-    return mf_yaml_fail(r, at, "%s needs about %.3g GB; at most %d nodes", what,
-                        nodes * MF_NODE_BYTES / 1e9, MF_MAX_NODES);
-}
-
-static int read_positions(mf_reader *r, struct fy_node *p, const char *path, void *base,
-                          mf_model *m)
-{
-    mf_discretization *d = base;
-    char item[64];
-    (void)m;
-    int rc = mf_yaml_need_list(r, p, path, "a list of numbers");
-    if (rc) return rc;
-    int n = fy_node_sequence_item_count(p);
-    if (n > MF_MAX_NODES) {
-        snprintf(item, sizeof item, "%s (%d nodes)", path, n);
-        return too_many_nodes(r, p, item, n);
-    }
-    if (n < 2)
-        return mf_yaml_fail(r, p, "%s must list 2 nodes at least, the ends (got %d)", path, n);
-    d->positions = calloc((size_t)n, sizeof *d->positions);
-    if (!d->positions) return mf_yaml_nomem(r);
-    d->nodes = n;
-    void *it = NULL;
-    struct fy_node *node;
-    for (int i = 0; i < n && (node = fy_node_sequence_iterate(p, &it)); i++) {
-        snprintf(item, sizeof item, "%s.%d", path, i);
-        if ((rc = mf_yaml_number(r, node, item, MF_FINITE, &d->positions[i]))) return rc;
-    }
-    return MF_OK;
-}
-
-static int check_positions(const mf_checker *c, const char *section, const char *path,
-                           const void *base)
-{
-    const mf_discretization *d = base;
-    char item[80], got[40], len[40];
-    int rc;
-    (void)section;
-    if (!d->positions) return MF_OK;
-    for (int i = 0; i < d->nodes; i++) {
-        snprintf(item, sizeof item, "%s.%d", path, i);
-        if ((rc = mf_check_number(c, item, d->positions[i], MF_RANGE_ANY)) ||
-            (rc = check_increasing(c, item, path, d->positions, i)))
-            return rc;
-    }
-    if (d->positions[0] != 0) {
-        mf_format_number(got, sizeof got, d->positions[0]);
-        snprintf(item, sizeof item, "%s.0", path);
-        return mf_broken(c, item, "%s must start at 0, the start end (got %s)", path, got);
-    }
-    if (d->positions[d->nodes - 1] != c->m->rod.length) {
-        snprintf(item, sizeof item, "%s.%d", path, d->nodes - 1);
-        mf_format_number(got, sizeof got, d->positions[d->nodes - 1]);
-        mf_format_number(len, sizeof len, c->m->rod.length);
-        return mf_broken(c, item, "%s must end at rod.length = %s, the end end (got %s)", path, len,
-                         got);
-    }
-    return MF_OK;
-}
-
-static int write_positions(FILE *out, const mf_key *k, const void *base, const char *pad,
-                           int indent)
-{
-    const mf_discretization *d = base;
-    (void)indent;
-    if (!d->positions) return 0;
-    fprintf(out, "%s%s: ", pad, k->name);
-    mf_put_numbers(out, d->positions, d->nodes);
-    fputc('\n', out);
-    return 1;
-}
-static void copy_positions(const mf_key *k, void *to, const void *from, int *failed)
-{
-    const mf_discretization *d = from;
-    (void)k;
-    ((mf_discretization *)to)->positions =
-        mf_copy_array(d->positions, (size_t)d->nodes, sizeof *d->positions, failed);
-}
-
-static void free_positions(const mf_key *k, void *base)
-{
-    (void)k;
-    free(((mf_discretization *)base)->positions);
-}
-const mf_key_hooks mf_hooks_positions = {.read = read_positions,
-                                         .check = check_positions,
-                                         .write = write_positions,
-                                         .copy = copy_positions,
-                                         .free = free_positions};
-
-/* nodes: its own words for its limits, and it must agree with positions (read before it). */
-static int read_nodes(mf_reader *r, struct fy_node *at, const char *path, void *base, mf_model *m)
-{
-    mf_discretization *d = base;
-    char got[64], what[128];
-    double n;
-    (void)m;
-    int rc = mf_yaml_integral(r, at, path, &n);
-    if (rc) return rc;
-    size_t len;
-    const char *s = mf_yaml_text(at, &len);
-    if (n > MF_MAX_NODES) {
-        snprintf(what, sizeof what, "%s = %s", path, mf_yaml_shown(s, len, got, sizeof got));
-        return too_many_nodes(r, at, what, n);
-    }
-    if (n < 2)
-        return mf_yaml_fail(r, at, "%s must be >= 2 (got %s): a rod needs two nodes at least", path,
-                            mf_yaml_shown(s, len, got, sizeof got));
-    if (d->positions && (int)n != d->nodes)
-        return mf_yaml_fail(r, at,
-                            "%s = %d disagrees with discretization.positions, which lists %d "
-                            "nodes",
-                            path, (int)n, d->nodes);
-    d->nodes = (int)n;
-    return MF_OK;
-}
-
-/* Hermite RPIM interpolates values and slopes: 2 conditions a support node against the
- * polynomial's degree + 1 terms, and a support holds at most every node. */
-static int check_nodes(const mf_checker *c, const char *section, const char *path, const void *base)
-{
-    const mf_discretization *d = base;
-    (void)section;
-    if (d->nodes < 2)
-        return mf_broken(c, path, "%s must be >= 2 (got %d): a rod needs two nodes at least", path,
-                         d->nodes);
-    if (d->method != MF_METHOD_FEM && 2 * d->nodes < d->polynomial + 1)
-        return mf_broken(c, path,
-                         "%s must be >= %d for %s with discretization.polynomial = %d (got %d): "
-                         "its Hermite interpolation needs 2 x nodes >= polynomial + 1",
-                         path, (d->polynomial + 2) / 2,
-                         d->method == MF_METHOD_RPIM ? "rpim" : "lrpim", d->polynomial, d->nodes);
-    if (d->nodes > MF_MAX_NODES)
-        return mf_broken(c, path, "%s = %d needs about %.3g GB; at most %d nodes", path, d->nodes,
-                         d->nodes * MF_NODE_BYTES / 1e9, MF_MAX_NODES);
-    return MF_OK;
-}
-const mf_key_hooks mf_hooks_nodes = {.read = read_nodes, .check = check_nodes};
-
-static int check_support(const mf_checker *c, const char *section, const char *path,
-                         const void *base)
-{
-    const mf_discretization *d = base;
-    (void)section;
-    int rc = mf_check_number(c, path, d->support, MF_RANGE_ANY);
-    if (rc) return rc;
-    if (!(d->support > 1.0)) {
-        char got[40];
-        mf_format_number(got, sizeof got, d->support);
-        return mf_broken(c, path, "%s must be > 1 nodal spacing (got %s)", path, got);
-    }
-    return MF_OK;
-}
-const mf_key_hooks mf_hooks_support = {.check = check_support};
-
-/* discretization.refine: a point of the rod (a system's own discretization, the default of its
- * lines, has no one length: each line clips the points to its own), a spacing below the length. */
-static int check_refine_s(const mf_checker *c, const char *section, const char *path,
-                          const void *base)
-{
-    (void)section;
-    double s = ((const mf_refine *)base)->s;
-    if (c->m->system) return mf_check_number(c, path, s, MF_RANGE_ANY);
-    return check_on_rod(c, path, s, c->m->rod.length);
-}
-const mf_key_hooks mf_hooks_refine_s = {.check = check_refine_s};
-
-static int check_refine_spacing(const mf_checker *c, const char *section, const char *path,
-                                const void *base)
-{
-    (void)section;
-    double h = ((const mf_refine *)base)->spacing, L = c->m->rod.length;
-    int rc = mf_check_number(c, path, h, MF_RANGE_POSITIVE);
-    if (rc || c->m->system || h < L) return rc;
-    char got[40], len[40];
-    mf_format_number(got, sizeof got, h);
-    mf_format_number(len, sizeof len, L);
-    return mf_broken(c, path, "%s must be < rod.length = %s (got %s): it is a local spacing", path,
-                     len, got);
-}
-const mf_key_hooks mf_hooks_refine_spacing = {.check = check_refine_spacing};
-
-/* refine grades the nodes it places; listed positions are placed by hand already. The grading's
- * node count is counted here, where the refusal can name the key. */
-static int check_refine(const mf_checker *c, const mf_discretization *d)
-{
-    if (d->nrefine == 0) return MF_OK;
-    if (d->positions)
-        return mf_broken(c, "discretization.refine",
-                         "discretization.refine and discretization.positions are exclusive: "
-                         "refine grades the nodes it places, positions lists every node by hand "
-                         "(grade the list itself instead)");
-    if (c->m->system || !(c->m->rod.length > 0)) return MF_OK;
-    int n = 0;
-    double *s = mf_model_refined_nodes(c->m, mf_model_min_intervals(c->m), MF_MAX_NODES, &n);
-    free(s);
-    if (!s && n > MF_MAX_NODES)
-        return mf_broken(c, "discretization.refine",
-                         "discretization.refine grades to more than %d nodes, the most a "
-                         "model may have, on discretization.nodes = %d: fewer base nodes or "
-                         "coarser entries",
-                         MF_MAX_NODES, d->nodes);
-    return MF_OK;
-}
-
-/* Kernels that are polynomials make the moment matrix singular (docs/defaults.md), and the
- * slope shape functions need the kernel's fourth derivative to be bounded. */
-int mf_rule_disc_check(const mf_checker *c, const char *path, const void *base)
-{
-    const mf_discretization *d = base;
-    const char *q = "discretization.shape.q";
-    char got[40];
-    (void)path;
-    int rc = check_refine(c, d);
-    if (rc) return rc;
-    mf_format_number(got, sizeof got, d->q);
-    if (d->rbf == MF_RBF_MQ && d->q >= 0 && d->q == floor(d->q))
-        return mf_broken(c, q,
-                         "%s must not be a whole number for mq (got %s): (d^2 + alpha_c^2)^q is "
-                         "then a polynomial and the moment matrix singular; use for example 1.5",
-                         q, got);
-    if ((d->rbf == MF_RBF_TPS || d->rbf == MF_RBF_LOG) && !(d->q > 4.0))
-        return mf_broken(c, q,
-                         "%s must be > 4 for %s (got %s): the slope shape functions need a "
-                         "bounded fourth derivative of the kernel",
-                         q, d->rbf == MF_RBF_TPS ? "tps" : "log", got);
-    if (d->rbf == MF_RBF_TPS && d->q == 2.0 * floor(d->q / 2.0))
-        return mf_broken(c, q,
-                         "%s must not be an even number for tps (got %s): |d|^q is then a "
-                         "polynomial and the moment matrix singular",
-                         q, got);
-    /* A joint of a segmented line is a node: given positions must hold each one. */
-    for (int k = 1; d->positions && k < c->m->nprop; k++) {
-        double sj = c->m->prop[k].s0;
-        int found = 0;
-        for (int j = 0; j < d->nodes && !found; j++)
-            found = d->positions[j] == sj;
-        if (!found) {
-            char at[40];
-            mf_format_number(at, sizeof at, sj);
-            return mf_broken(c, "discretization.positions",
-                             "discretization.positions must hold the joint of rod.segments.%d "
-                             "and %d at s = %s (a joint is a node)",
-                             k - 1, k, at);
-        }
-    }
-    return MF_OK;
-}
 
 /* ---- a stage's `set`: each key a numeric key of the model read so far -------------------------
  */

@@ -157,47 +157,6 @@ static const mf_key refine_keys[] = {
 static const mf_schema refine_schema =
     SCHEMA("{s, spacing}", refine_keys, .size = sizeof(mf_refine));
 
-/* discretization.tolerance (solver/adapt.c): a relative error in (0, 1) that the error estimate
- * can see (above its floor of 10 times analysis.tolerance), on a one-line model whose nodes the
- * loop may place (not a positions list) and whose estimate exists (no seabed friction). */
-static int check_tolerance(const mf_checker *c, const char *section, const char *path,
-                           const void *base)
-{
-    const mf_discretization *d = base;
-    (void)section;
-    int rc = mf_check_number(c, path, d->tolerance, MF_RANGE_POSITIVE);
-    if (rc) return rc;
-    char got[40], floor_[40];
-    mf_format_number(got, sizeof got, d->tolerance);
-    mf_format_number(floor_, sizeof floor_, 10.0 * c->m->analysis.tolerance);
-    if (!(d->tolerance < 1.0))
-        return mf_broken(c, path, "%s must be < 1 (got %s): it is a relative error", path, got);
-    if (d->tolerance < 10.0 * c->m->analysis.tolerance)
-        return mf_broken(c, path,
-                         "%s = %s is below 10 x analysis.tolerance = %s, what Newton's "
-                         "convergence leaves: the error estimate cannot see it (lower "
-                         "analysis.tolerance)",
-                         path, got, floor_);
-    if (c->m->system || c->m->line_disc) /* a system's, or a line's own */
-        return mf_broken(c, path,
-                         "%s is for a one-line model: a system's lines are not adapted (give "
-                         "each line its nodes, positions or refine)",
-                         path);
-    if (d->positions)
-        return mf_broken(c, path,
-                         "%s and discretization.positions are exclusive: the tolerance places "
-                         "the nodes, positions lists them by hand (nodes and refine give the "
-                         "starting set)",
-                         path);
-    if (c->m->seabed.present && c->m->seabed.friction > 0)
-        return mf_broken(c, path,
-                         "%s needs the error estimate, which seabed friction does not have (its "
-                         "force depends on a slip held at the fine nodes only)",
-                         path);
-    return MF_OK;
-}
-static const mf_key_hooks tolerance_hooks = {.check = check_tolerance};
-
 /* positions are read before nodes, which must agree with them (pass 0 before pass 1). */
 static const mf_key disc_keys[] = {
     KEY("method", ENUM, AT(mf_discretization, method), .names = method_names,
@@ -220,53 +179,22 @@ static const mf_key disc_keys[] = {
         .flags = MF_KEY_OMIT_EMPTY, .max_items = MF_MAX_REFINE, .what = "{s, spacing}",
         .sub = &refine_schema),
     KEY("tolerance", NUMBER, AT(mf_discretization, tolerance), .pass = 1,
-        .present = FLAG(mf_discretization, has_tolerance), .hooks = &tolerance_hooks),
+        .present = FLAG(mf_discretization, has_tolerance), .hooks = &mf_hooks_tolerance),
 };
 const mf_schema mf_disc_schema =
     SCHEMA("of method, nodes, ...", disc_keys, .prepare = mf_rule_disc_prepare,
            .finish = mf_rule_disc_finish, .check = mf_rule_disc_check);
-
-/* analysis.control: load, arc_length or auto (solver/arclength.h, docs/stability.md). */
-static int check_control(const mf_checker *c, const char *section, const char *path,
-                         const void *base)
-{
-    int v = (int)((const mf_analysis *)base)->control;
-    (void)section;
-    if (v < 0 || v > MF_CONTROL_AUTO)
-        return mf_broken(c, path, "%s is not load, arc_length or auto", path);
-    return MF_OK;
-}
-static const mf_key_hooks control_hooks = {.check = check_control};
-
-/* analysis.max_iterations is written as a key only when given: a given one also bounds the
- * first increment, which by default may take several times as many (from the initial shape),
- * so a printed default would change how the printed model solves. The default is shown as a
- * comment. */
-static int write_max_iterations(FILE *out, const mf_key *k, const void *base, const char *pad,
-                                int indent)
-{
-    const mf_analysis *a = base;
-    (void)indent;
-    if (a->max_iterations_given)
-        fprintf(out, "%s%s: %d\n", pad, k->name, a->max_iterations);
-    else
-        fprintf(out, "%s# %s: %d (the default; not given, so the first increment, from the "
-                     "initial shape, may take more)\n",
-                pad, k->name, a->max_iterations);
-    return 1;
-}
-static const mf_key_hooks max_iterations_hooks = {.write = write_max_iterations};
 
 static const mf_key analysis_keys[] = {
     KEY("steps", INTEGER, AT(mf_analysis, steps), .lo = 1, .hi = MF_MAX_STEPS, .def = 10),
     KEY("tolerance", NUMBER, AT(mf_analysis, tolerance), .range = MF_RANGE_POSITIVE,
         .def = 1.0e-10),
     KEY("max_iterations", INTEGER, AT(mf_analysis, max_iterations), .lo = 1, .hi = MF_MAX_STEPS,
-        .def = 30, .hooks = &max_iterations_hooks),
+        .def = 30, .hooks = &mf_hooks_max_iterations),
     KEY("initial", ENUM, AT(mf_analysis, initial), .names = initial_names,
         .nnames = COUNT(initial_names), .def = MF_INITIAL_AUTO),
     KEY("control", ENUM, AT(mf_analysis, control), .names = control_names,
-        .nnames = COUNT(control_names), .def = MF_CONTROL_AUTO, .hooks = &control_hooks),
+        .nnames = COUNT(control_names), .def = MF_CONTROL_AUTO, .hooks = &mf_hooks_control),
     KEY("allow_unstable", ENUM, AT(mf_analysis, allow_unstable), .names = bool_names,
         .nnames = COUNT(bool_names), .def = 0),
 };

@@ -229,6 +229,12 @@ extern const mf_key_hooks mf_hooks_load, mf_hooks_positions, mf_hooks_nodes, mf_
     mf_hooks_stage_set, mf_hooks_end_fixed, mf_hooks_end_force, mf_hooks_point_s, mf_hooks_attach_s,
     mf_hooks_directory, mf_hooks_samples, mf_hooks_current, mf_hooks_segment_derived,
     mf_hooks_refine_s, mf_hooks_refine_spacing;
+/* s within [0, L] (a point of the rod); s[i] after s[i - 1] (rules.c, for rules_disc.c too). */
+int mf_rule_on_rod(const mf_checker *c, const char *path, double s, double L);
+int mf_rule_increasing(const mf_checker *c, const char *path, const char *what, const double *s,
+                       int i);
+/* The discretization's and the analysis' (rules_disc.c). */
+extern const mf_key_hooks mf_hooks_tolerance, mf_hooks_control, mf_hooks_max_iterations;
 void mf_rule_end_finish(const mf_schema *s, void *base, unsigned given);
 void mf_rule_disc_prepare(void *base);
 void mf_rule_disc_finish(const mf_schema *s, void *base, unsigned given);
