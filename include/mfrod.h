@@ -283,6 +283,11 @@ typedef struct {
      * made (0: no tolerance), whether the error estimate met the tolerance, the largest estimate
      * reached over position, tension and reactions (NAN: none honest), and why not when not
      * met (NULL otherwise). */
+    /* Whether the error estimate says the summary's extremes are resolved: 1, 0, or -1 (no
+     * estimate): the maximum tension's step's tension estimate within 1e-3, the minimum bend
+     * radius's curvature error (10 e L / h^2 from the position estimate e at the node spacing h
+     * there) within a tenth of its curvature (docs/accuracy.md). */
+    int max_tension_resolved, min_bend_radius_resolved;
     int adapt_passes;
     int adapt_met;
     double adapt_tolerance, adapt_estimate;

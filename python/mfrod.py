@@ -82,6 +82,7 @@ class _SolutionInfo(ctypes.Structure):
         ("min_bend_radius_step", ctypes.c_int),
         ("unstable_steps", ctypes.c_int), ("failure_kind", ctypes.c_char_p),
         ("error_estimate", ctypes.c_double * 3),
+        ("max_tension_resolved", ctypes.c_int), ("min_bend_radius_resolved", ctypes.c_int),
         ("adapt_passes", ctypes.c_int), ("adapt_met", ctypes.c_int),
         ("adapt_tolerance", ctypes.c_double), ("adapt_estimate", ctypes.c_double),
         ("adapt_note", ctypes.c_char_p)]

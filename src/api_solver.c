@@ -213,6 +213,7 @@ int mf_solver_info(const mf_solver_handle *h, mf_solution_info *info, mf_error *
     info->max_tension_step = info->min_bend_radius_step = -1;
     for (int q = 0; q < 3; q++)
         info->error_estimate[q] = NAN;
+    info->max_tension_resolved = info->min_bend_radius_resolved = -1;
     if (s->nstep > 0) {
         int rc = completed(h, e);
         if (rc != MF_OK) return rc;
@@ -227,6 +228,8 @@ int mf_solver_info(const mf_solver_handle *h, mf_solution_info *info, mf_error *
         info->unstable_steps = sum.unstable_steps;
         for (int q = 0; q < 3; q++)
             info->error_estimate[q] = sum.error_estimate[q];
+        info->max_tension_resolved = sum.max_tension_resolved;
+        info->min_bend_radius_resolved = sum.min_bend_radius_resolved;
     }
     info->failure_kind = failed_step(h) ? (s->failure.kind ? s->failure.kind : "diverged") : NULL;
     info->adapt_passes = s->adapt.passes;

@@ -94,6 +94,7 @@ int mf_api_system_info(const mf_solver_handle *h, mf_solution_info *info, mf_err
     info->newton_iterations = y->total_iterations;
     for (int q = 0; q < 3; q++)
         info->error_estimate[q] = NAN;
+    info->max_tension_resolved = info->min_bend_radius_resolved = -1;
     for (int l = 0; l < y->nline; l++) {
         const mf_solver *s = y->line[l];
         info->nodes += s->p.basis->nnodes;

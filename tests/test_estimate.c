@@ -8,6 +8,7 @@
 #include "analytic/analytic.h"
 #include "solver/record.h"
 #include "solver/estimate.h"
+#include "io/result.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -210,6 +211,34 @@ static void laid_line_estimate_should_be_within_0_5_to_5_of_the_true_error(void 
     fine_case("laid catenary, k = 1e5", yaml, 41, laid);
 }
 
+/* The summary's extremes flagged by the estimate (io/result.c, docs/accuracy.md): the default
+ * catenary's maximum tension and smallest bend radius are resolved; the snag's bend radius of
+ * 0.185 m at its hook (a cable's kink, where the interpolant rings) is not, while its maximum
+ * tension is. */
+static void summary_extremes_should_be_flagged_where_the_estimate_says_unresolved(void **state)
+{
+    (void)state;
+    const char *models[2] = {"examples/catenary.yaml", "examples/snag.yaml"};
+    const int tension[2] = {1, 1}, bend[2] = {1, 0};
+    for (int k = 0; k < 2; k++) {
+        mf_error err;
+        memset(&err, 0, sizeof err);
+        mf_model *m = mf_model_read(mf_test_path(models[k]), 0, NULL, &err);
+        assert_non_null(m);
+        mf_solver *s = mf_test_solve_model(m);
+        assert_int_equal(mf_record_complete(s), MF_OK);
+        mf_summary sum;
+        mf_result_summary(s, &sum);
+        print_message("%s: max tension %.6g resolved %d; min bend radius %.6g resolved %d\n",
+                      models[k], sum.max_tension, sum.max_tension_resolved, sum.min_bend_radius,
+                      sum.min_bend_radius_resolved);
+        assert_int_equal(sum.max_tension_resolved, tension[k]);
+        assert_int_equal(sum.min_bend_radius_resolved, bend[k]);
+        mf_solver_free(s);
+        mf_model_free(m);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -217,6 +246,7 @@ int main(void)
         cmocka_unit_test(cantilever_estimate_should_be_within_0_5_to_5_of_the_true_error),
         cmocka_unit_test(segmented_line_estimate_should_be_within_0_5_to_5_of_the_true_error),
         cmocka_unit_test(laid_line_estimate_should_be_within_0_5_to_5_of_the_true_error),
+        cmocka_unit_test(summary_extremes_should_be_flagged_where_the_estimate_says_unresolved),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

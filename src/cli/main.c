@@ -175,12 +175,19 @@ static void print_summary(const mf_model_handle *m, const mf_solver_handle *s, c
                    in.adapt_tolerance, in.adapt_estimate, in.nodes, in.adapt_passes,
                    in.adapt_passes == 1 ? "" : "es", in.adapt_note);
         mf_step_info tmax = step_info(s, in.max_tension_step);
-        printf("    maximum tension    %.6g at s = %.6g (stage %d step %d)\n", in.max_tension,
-               in.max_tension_s, tmax.stage, tmax.step);
+        printf("    maximum tension    %.6g at s = %.6g (stage %d step %d)%s\n", in.max_tension,
+               in.max_tension_s, tmax.stage, tmax.step,
+               in.max_tension_resolved == 0
+                   ? " NOT RESOLVED: the error estimate of the tension is above 1e-3"
+                   : "");
         if (isfinite(in.min_bend_radius)) {
             mf_step_info bmin = step_info(s, in.min_bend_radius_step);
-            printf("    minimum bend radius %.6g at s = %.6g (stage %d step %d)\n",
-                   in.min_bend_radius, in.min_bend_radius_s, bmin.stage, bmin.step);
+            printf("    minimum bend radius %.6g at s = %.6g (stage %d step %d)%s\n",
+                   in.min_bend_radius, in.min_bend_radius_s, bmin.stage, bmin.step,
+                   in.min_bend_radius_resolved == 0
+                       ? " NOT RESOLVED: the position's error estimate allows a curvature error "
+                         "above a tenth there"
+                       : "");
         } else
             printf("    minimum bend radius: straight (no curvature)\n");
         int nseg = mf_solver_nsegments(s, NULL);

@@ -168,6 +168,18 @@ void mf_result_summary(const mf_solver *s, mf_summary *sum)
             }
         }
     }
+    sum->max_tension_resolved = sum->min_bend_radius_resolved = -1;
+    if (sum->max_tension_step >= 0) {
+        double e = mf_record_at(s, sum->max_tension_step)->error_estimate[1];
+        if (isfinite(e)) sum->max_tension_resolved = e <= MF_RESOLVED_TENSION;
+    }
+    if (sum->min_bend_radius_step >= 0 && isfinite(sum->min_bend_radius)) {
+        double e = mf_record_at(s, sum->min_bend_radius_step)->error_estimate[0];
+        double h = mf_basis_spacing(run.problem->basis, sum->min_bend_radius_s);
+        if (isfinite(e) && h > 0)
+            sum->min_bend_radius_resolved = 10.0 * e * run.problem->L / (h * h) <=
+                                            MF_RESOLVED_CURVATURE / sum->min_bend_radius;
+    }
 }
 
 int mf_result_touchdowns(const mf_solver *s, int k, double *td, int max)
@@ -313,12 +325,18 @@ int mf_result_write_json(const mf_solver *s, FILE *f)
         fputs(", \"max_tension_s\": ", f);
         mf_result_json_number(f, sum.max_tension_s);
         fprintf(f, ", \"max_tension_step\": %d", sum.max_tension_step + 1); /* 1-based */
+        fprintf(f, ", \"max_tension_resolved\": %s",
+                sum.max_tension_resolved < 0 ? "null" : sum.max_tension_resolved ? "true" : "false");
         if (isfinite(sum.min_bend_radius)) {
             fputs(", \"min_bend_radius\": ", f);
             mf_result_json_number(f, sum.min_bend_radius);
             fputs(", \"min_bend_radius_s\": ", f);
             mf_result_json_number(f, sum.min_bend_radius_s);
             fprintf(f, ", \"min_bend_radius_step\": %d", sum.min_bend_radius_step + 1);
+            fprintf(f, ", \"min_bend_radius_resolved\": %s",
+                    sum.min_bend_radius_resolved < 0   ? "null"
+                    : sum.min_bend_radius_resolved ? "true"
+                                                   : "false");
         } else {
             fputs(", \"min_bend_radius\": null", f);
         }

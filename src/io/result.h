@@ -37,7 +37,15 @@ typedef struct {
     int first_unstable; /* index of the first of them, -1 when none */
     double error_estimate[3]; /* the largest of the steps' (position, tension, reactions); NAN
                                  when a step has none */
+    /* Whether the error estimate of the extreme's step says it is resolved (1), not (0), or
+     * cannot say (-1: no estimate): the tension's estimate within MF_RESOLVED_TENSION; the
+     * curvature's error that the position's estimate allows at the node spacing there,
+     * 10 e L / h^2, within MF_RESOLVED_CURVATURE of the curvature. */
+    int max_tension_resolved, min_bend_radius_resolved;
 } mf_summary;
+
+#define MF_RESOLVED_TENSION 1e-3
+#define MF_RESOLVED_CURVATURE 0.1
 
 void mf_result_summary(const mf_solver *s, mf_summary *sum);
 
