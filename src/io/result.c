@@ -325,18 +325,18 @@ int mf_result_write_json(const mf_solver *s, FILE *f)
         fputs(", \"max_tension_s\": ", f);
         mf_result_json_number(f, sum.max_tension_s);
         fprintf(f, ", \"max_tension_step\": %d", sum.max_tension_step + 1); /* 1-based */
-        fprintf(f, ", \"max_tension_resolved\": %s",
-                sum.max_tension_resolved < 0 ? "null" : sum.max_tension_resolved ? "true" : "false");
+        if (sum.max_tension_resolved >= 0) /* left out when no estimate can say */
+            fprintf(f, ", \"max_tension_resolved\": %s",
+                    sum.max_tension_resolved ? "true" : "false");
         if (isfinite(sum.min_bend_radius)) {
             fputs(", \"min_bend_radius\": ", f);
             mf_result_json_number(f, sum.min_bend_radius);
             fputs(", \"min_bend_radius_s\": ", f);
             mf_result_json_number(f, sum.min_bend_radius_s);
             fprintf(f, ", \"min_bend_radius_step\": %d", sum.min_bend_radius_step + 1);
-            fprintf(f, ", \"min_bend_radius_resolved\": %s",
-                    sum.min_bend_radius_resolved < 0   ? "null"
-                    : sum.min_bend_radius_resolved ? "true"
-                                                   : "false");
+            if (sum.min_bend_radius_resolved >= 0)
+                fprintf(f, ", \"min_bend_radius_resolved\": %s",
+                        sum.min_bend_radius_resolved ? "true" : "false");
         } else {
             fputs(", \"min_bend_radius\": null", f);
         }
