@@ -163,8 +163,7 @@ static int correct(mf_solver *s, const mf_path *pa, mf_arc *a, const double *t, 
             a->ra[i] = -a->ra[i];
             a->rb[i] = -a->rb[i];
         }
-        mf_band_solve(&w->J, a->ra);
-        mf_band_solve(&w->J, a->rb);
+        mf_band_solve_many(&w->J, 2, a->ra, n); /* a->rb = a->ra + n: both at once */
         double g = -sigma + t_tau * (ta - a->tau0);
         for (int i = 0; i < n; i++)
             g += a->w[i] * t[i] * (s->U[i] - a->U0[i]);
