@@ -166,6 +166,34 @@ static void weightless_slack_cable_should_say_so(void **state)
     mf_model *held = cable(70, 0, 21, "attachments: [{s: 50, position: [50, 0, 0], fixed: xyz}]\n");
     assert_int_equal(slack_of(held, why, sizeof why), 1);
     assert_non_null(strstr(why, "between s = 50 and s = 100"));
+    /* An end that slides along x (held in y and z only), weightless: slack beyond the last
+     * held point unless a force pulls the end along x or the part carries a load. */
+    const char *slide[] = {"ends.end.fixed=yz"};
+    assert_int_equal(slack_of(mf_test_model(
+                                  "rod: {length: 100, EI: 0, EA: 1.0e7, weight: 0}\n"
+                                  "ends: {start: {position: [0, 0, 0]}, end: {position: [80, 0, "
+                                  "0]}}\ndiscretization: {nodes: 21}\n",
+                                  1, slide),
+                              why, sizeof why),
+                     1);
+    assert_non_null(strstr(why, "between s = 0 and s = 100"));
+    assert_non_null(strstr(why, "rod's end is free"));
+    const char *pulled[] = {"ends.end.fixed=yz", "ends.end.force=[10, 0, 0]"};
+    assert_int_equal(slack_of(mf_test_model(
+                                  "rod: {length: 100, EI: 0, EA: 1.0e7, weight: 0}\n"
+                                  "ends: {start: {position: [0, 0, 0]}, end: {position: [80, 0, "
+                                  "0]}}\ndiscretization: {nodes: 21}\n",
+                                  2, pulled),
+                              why, sizeof why),
+                     0);
+    /* Free beyond an attachment: the tail from it to the free end. */
+    mf_model *tail = mf_test_model("rod: {length: 100, EI: 0, EA: 1.0e7, weight: 0}\n"
+                                   "ends: {start: {position: [0, 0, 0]}}\n"
+                                   "attachments: [{s: 60, position: [60, 0, 0]}]\n"
+                                   "discretization: {nodes: 21}\n",
+                                   0, NULL);
+    assert_int_equal(slack_of(tail, why, sizeof why), 1);
+    assert_non_null(strstr(why, "between s = 60 and s = 100"));
 }
 
 /* A taut cable started straight (ends 100.5 apart, L = 100, EA = 1e7, w = 100) is stable at

@@ -113,6 +113,42 @@ int mf_solver_slack(const mf_solver *s, char *why, size_t len)
             return 1;
         }
     }
+    /* A tail beyond the last held point (or before the first) ending at an end held in fewer
+     * than three directions: pulled by nothing along its free directions, a weightless cable
+     * there takes any shape, as slack as the held span above. */
+    double first = HUGE_VAL, last = -HUGE_VAL;
+    for (int k = 0; k < 2 + m->nattach; k++) {
+        int attach = k > 0 && k <= m->nattach;
+        const mf_end *e = k == 0 ? &m->start : &m->end;
+        unsigned fixed = attach ? m->attach[k - 1].fixed : e->has_position ? e->fixed : 0;
+        double at = attach ? m->attach[k - 1].s : k == 0 ? 0.0 : m->rod.length;
+        if ((fixed & 7u) == 7u) {
+            first = fmin(first, at);
+            last = fmax(last, at);
+        }
+    }
+    for (int k = 0; k < 2 && last >= first; k++) {
+        const mf_end *e = k == 0 ? &m->start : &m->end;
+        double a = k == 0 ? 0.0 : last, b = k == 0 ? first : m->rod.length;
+        unsigned fixed = e->has_position ? e->fixed : 0;
+        if (!(b > a) || (fixed & 7u) == 7u) continue;
+        int pulled = 0, bending = 0;
+        static const unsigned bit[3] = {MF_FIX_X, MF_FIX_Y, MF_FIX_Z};
+        for (int c = 0; c < 3; c++)
+            pulled |= !(fixed & bit[c]) && e->force[c] != 0.0;
+        for (int g = 0; g < m->nprop; g++)
+            bending |= m->prop[g].EI > 0 && m->prop[g].s0 < b && m->prop[g].s1 > a;
+        if (!pulled && !bending && !span_loaded(&s->p, a, b)) {
+            snprintf(why, len,
+                     "the line is slack between s = %g and s = %g: the rod's %s is free along "
+                     "a direction no end force pulls it in, and the part carries no load "
+                     "that would give it a shape: without bending stiffness every shape of it "
+                     "is an equilibrium, and none is the one it takes (give it its weight, a "
+                     "load, an end force, or EI > 0)",
+                     a, b, k == 0 ? "start" : "end");
+            return 1;
+        }
+    }
     return 0;
 }
 
