@@ -57,7 +57,7 @@ static void stage_parameter_should_be_each_stage_fraction(void **state)
 /* The pinned column of L = EI = 1, EA = .inf on 41 nodes under P = ratio Pcr (Pcr = π²) and a
  * mid-span lateral load Q along +z, in the default 10 load steps; solved without
  * analysis.allow_unstable, so MF_OK means the last equilibrium is stable. */
-static mf_solver *pinned_column(double ratio, double Q, int *rc)
+static mf_solver *pinned_column_in(double ratio, double Q, int steps, int *rc)
 {
     char load[128] = "", yaml[512];
     if (Q != 0.0)
@@ -67,8 +67,9 @@ static mf_solver *pinned_column(double ratio, double Q, int *rc)
              "ends:\n"
              "  start: {position: [0, 0, 0], fixed: xz}\n"
              "  end: {position: [1, 0, 0], fixed: z, force: [%.17g, 0, 0]}\n"
-             "%sdiscretization: {nodes: 41}\n",
-             -ratio * PI * PI, load);
+             "%sdiscretization: {nodes: 41}\n"
+             "analysis: {steps: %d}\n",
+             -ratio * PI * PI, load, steps);
     mf_model *m = mf_test_model(yaml, 0, NULL);
     mf_error err;
     mf_solver *s = mf_solver_alloc(m, &err);
@@ -76,6 +77,11 @@ static mf_solver *pinned_column(double ratio, double Q, int *rc)
     assert_non_null(s);
     *rc = mf_solver_run(s, &err);
     return s;
+}
+
+static mf_solver *pinned_column(double ratio, double Q, int *rc)
+{
+    return pinned_column_in(ratio, Q, 10, rc);
 }
 
 /* Mid-span deflection of the last step (node 20 of 41 sits at s = 1/2). */
@@ -132,6 +138,47 @@ static void imperfect_flagpole_should_stay_on_its_stable_branch(void **state)
                       Q, ratios[i], z, ref.z_end, z - ref.z_end);
         assert_true(z > 0.0 && ref.z_end > 0.0);
         assert_true(fabs(z - ref.z_end) < 1e-4);
+        mf_solver_free(s);
+    }
+}
+
+/* The same columns in one load step (analysis.steps: 1) from the straight start, which is a
+ * stable equilibrium unloaded: the step is a path from it, so its first landing on an unstable
+ * equilibrium is cut back as from any stable step. The perfect column at 1.5 Pcr brackets its
+ * bifurcation (load factor 1/1.5 to 1e-4) and ends buckled, |deflection| of the elastica to
+ * 1e-6; the imperfect one (Q = 0.01) stays on its stable branch, deflection to 1e-6. (Before,
+ * the one step landed on the straight or the wrongly bent, unstable equilibrium: exit 2.) */
+static void one_step_from_a_straight_start_should_follow_the_stable_branch(void **state)
+{
+    (void)state;
+    double ratio = 1.5;
+    mf_column perfect, imperfect;
+    assert_int_equal(mf_column_solve(MF_COLUMN_PINNED, ratio * PI * PI, 1e-9, 20, &perfect),
+                     MF_OK);
+    assert_int_equal(mf_column_solve(MF_COLUMN_PINNED, ratio * PI * PI, 0.01, 50, &imperfect),
+                     MF_OK);
+    for (int k = 0; k < 2; k++) {
+        int rc;
+        mf_solver *s = pinned_column_in(ratio, k == 0 ? 0.0 : 0.01, 1, &rc);
+        assert_int_equal(rc, MF_OK);
+        assert_int_equal(s->nstep, 1);
+        assert_int_equal(s->steps[0].stable, 1);
+        assert_false(s->steps[0].escape.present);
+        const mf_critical *c = &s->steps[0].critical;
+        double z = mid_deflection(s), want = k == 0 ? perfect.z_mid : imperfect.z_mid;
+        print_message("%s column at %.2f Pcr in one step: crossing %d at load factor %.6f, "
+                      "switched %d, %d cut-backs; deflection %.8f, shooting %.8f\n",
+                      k == 0 ? "perfect" : "imperfect", ratio, c->kind, c->load_factor,
+                      c->switched, s->steps[0].cutbacks, z, want);
+        if (k == 0) {
+            assert_int_equal(c->kind, MF_CRITICAL_BIFURCATION);
+            assert_int_equal(c->switched, 1);
+            mf_assert_close(c->load_factor, 1.0 / ratio, 1e-4, "critical load factor");
+            mf_assert_close(fabs(z), fabs(want), 1e-6, "buckled deflection");
+        } else {
+            assert_true(z > 0.0);
+            mf_assert_close(z, want, 1e-6, "imperfect column deflection");
+        }
         mf_solver_free(s);
     }
 }
@@ -250,6 +297,7 @@ int main(void)
         cmocka_unit_test(stage_parameter_should_be_each_stage_fraction),
         cmocka_unit_test(imperfect_column_should_stay_on_its_stable_branch),
         cmocka_unit_test(perfect_column_should_switch_to_the_buckled_branch),
+        cmocka_unit_test(one_step_from_a_straight_start_should_follow_the_stable_branch),
         cmocka_unit_test(imperfect_flagpole_should_stay_on_its_stable_branch),
         cmocka_unit_test(unstable_last_step_should_fail_unless_allowed),
     };

@@ -229,31 +229,41 @@ static void taut_cable_should_be_untouched(void **state)
 
 /* The straight pinned column (L = EI = 1, EA = .inf) under 1.5 Pcr in one load step: its
  * unloaded state is a stable equilibrium, so the step is a path from it and its straight,
- * unstable end is not a start to escape (docs/stability.md): exit as before,
- * unstable_equilibrium, the column straight. */
+ * unstable landing is not a start to escape (docs/stability.md): it is cut back as from any
+ * stable step, the bifurcation bracketed and the path switched to the buckled branch (nothing
+ * escaped, exit 0). Under plain load control the step stays straight and ends
+ * unstable_equilibrium. */
 static void column_from_stable_start_should_not_escape(void **state)
 {
     (void)state;
-    char yaml[512];
-    snprintf(yaml, sizeof yaml,
-             "rod: {length: 1, EI: 1, EA: .inf}\n"
-             "ends:\n"
-             "  start: {position: [0, 0, 0], fixed: xz}\n"
-             "  end: {position: [1, 0, 0], fixed: z, force: [%.17g, 0, 0]}\n"
-             "discretization: {nodes: 41}\n"
-             "analysis: {steps: 1}\n",
-             -1.5 * PI * PI);
-    int rc;
-    mf_solver *s = run(mf_test_model(yaml, 0, NULL), &rc);
-    assert_int_equal(rc, MF_ENOCONVERGE);
-    assert_string_equal(s->failure.kind, "unstable_equilibrium");
-    assert_int_equal(s->nstep, 1);
-    assert_false(s->steps[0].escape.present);
-    double zmax = 0.0;
-    for (int j = 0; j < s->steps[0].nodes.n; j++)
-        zmax = fmax(zmax, fabs(s->steps[0].nodes.z[j]));
-    mf_assert_close(zmax, 0.0, 1e-12, "the column stays straight");
-    mf_solver_free(s);
+    for (int load = 0; load < 2; load++) {
+        char yaml[512];
+        snprintf(yaml, sizeof yaml,
+                 "rod: {length: 1, EI: 1, EA: .inf}\n"
+                 "ends:\n"
+                 "  start: {position: [0, 0, 0], fixed: xz}\n"
+                 "  end: {position: [1, 0, 0], fixed: z, force: [%.17g, 0, 0]}\n"
+                 "discretization: {nodes: 41}\n"
+                 "analysis: {steps: 1%s}\n",
+                 -1.5 * PI * PI, load ? ", control: load" : "");
+        int rc;
+        mf_solver *s = run(mf_test_model(yaml, 0, NULL), &rc);
+        assert_int_equal(s->nstep, 1);
+        assert_false(s->steps[0].escape.present);
+        double zmax = 0.0;
+        for (int j = 0; j < s->steps[0].nodes.n; j++)
+            zmax = fmax(zmax, fabs(s->steps[0].nodes.z[j]));
+        if (load) {
+            assert_int_equal(rc, MF_ENOCONVERGE);
+            assert_string_equal(s->failure.kind, "unstable_equilibrium");
+            mf_assert_close(zmax, 0.0, 1e-12, "the column stays straight");
+        } else {
+            assert_int_equal(rc, MF_OK);
+            assert_int_equal(s->steps[0].critical.kind, MF_CRITICAL_BIFURCATION);
+            assert_true(zmax > 0.1); /* buckled: 0.3 of L at 1.5 Pcr */
+        }
+        mf_solver_free(s);
+    }
 }
 
 int main(void)

@@ -17,7 +17,9 @@
 #define PI 3.14159265358979323846
 
 /* The model of a straight column of L = EI = 1 under the axial compression P (one load step) on
- * n nodes, in 3D when spatial; pinned (z and, in 3D, y held at both ends) or clamped-free. */
+ * n nodes, in 3D when spatial; pinned (z and, in 3D, y held at both ends) or clamped-free. Plain
+ * load control: the straight state is kept past Pcr (under auto the step would bracket the
+ * bifurcation and switch to the buckled branch), so that its check is the one tested. */
 static void column_yaml(char *yaml, size_t len, double P, int clamped, int spatial,
                         const char *method, int n)
 {
@@ -30,7 +32,7 @@ static void column_yaml(char *yaml, size_t len, double P, int clamped, int spati
                  "  start: {position: [0, 0, 0], tangent: [1, 0, 0]}\n"
                  "  end: {force: [%.17g, 0, 0]}\n"
                  "%sdiscretization: {method: %s, nodes: %d}\n"
-                 "analysis: {steps: 1}\n",
+                 "analysis: {steps: 1, control: load}\n",
                  -P, load3d, method, n);
     else
         snprintf(yaml, len,
@@ -39,7 +41,7 @@ static void column_yaml(char *yaml, size_t len, double P, int clamped, int spati
                  "  start: {position: [0, 0, 0], fixed: xyz}\n"
                  "  end: {position: [1, 0, 0], fixed: %s, force: [%.17g, 0, 0]}\n"
                  "%sdiscretization: {method: %s, nodes: %d}\n"
-                 "analysis: {steps: 1}\n",
+                 "analysis: {steps: 1, control: load}\n",
                  spatial ? "yz" : "z", -P, load3d, method, n);
 }
 

@@ -279,11 +279,14 @@ static int switch_branch(mf_solver *s, double lf, const double *Ub, const double
  * from below: the smoothest of a compressed string's, where the lowest is the finest the nodes
  * resolve) and re-converged as at a bifurcation (switch_branch). When that reaches a stable
  * equilibrium, s->U holds it, *st and *full its check, and *escape says what was left;
- * otherwise s->U is as it came. The Newton workspace's last evaluation is at s->U. MF_OK or
- * MF_ENOMEM. */
+ * otherwise s->U is as it came. *mu_start is the lowest eigenvalue of the relaxed unloaded state
+ * when that is a stable equilibrium (INFINITY when decided by tension), NAN otherwise: the step
+ * is then a path from it, to be followed (mf_path_advance). The Newton workspace's last
+ * evaluation is at s->U. MF_OK or MF_ENOMEM. */
 static int escape_start(mf_solver *s, const mf_path *pa, double tau, double lf,
                         const mf_stability *esc, mf_stability *st, int *full, mf_escape *escape,
-                        int *iterations, double *resid, char *why, size_t whylen)
+                        double *mu_start, int *iterations, double *resid, char *why,
+                        size_t whylen)
 {
     int n = s->p.lay.ndof, it = 0;
     double lf0, r0, mu = 0.0, a = 0.0;
@@ -299,10 +302,12 @@ static int escape_start(mf_solver *s, const mf_path *pa, double tau, double lf,
     int from_stable = mf_path_apply(s, pa, 0.0, &lf0, &ignore) == MF_OK &&
                       mf_solver_newton(s, lf0, &it, &r0, why, whylen) == MF_OK;
     *iterations += it;
+    *mu_start = NAN;
     if (from_stable) {
         mf_stability st0;
         int full0;
         from_stable = state_stability(s, &st0, &full0) == 1;
+        if (from_stable) *mu_start = full0 ? st0.lowest : INFINITY;
     }
     int rc = mf_path_apply(s, pa, tau, &lf0, &ignore);
     if (rc == MF_OK && !from_stable && mf_stability_mode_nearest(&s->p, Ub, &mu, phi) == MF_OK &&
@@ -452,11 +457,28 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
             mf_stability first;
             if (state_stability(s, &first, &checked) == 0) {
                 it = 0;
-                rc = escape_start(s, pa, tau, lf, &first, &known, &checked, &escape, &it, &resid,
-                                  why, sizeof why);
+                double mu_start = NAN;
+                rc = escape_start(s, pa, tau, lf, &first, &known, &checked, &escape, &mu_start,
+                                  &it, &resid, why, sizeof why);
                 total_it += it;
                 s->total_iterations += it;
                 if (rc != MF_OK) break;
+                if (!escape.present && !isnan(mu_start) &&
+                    s->m->analysis.control == MF_CONTROL_AUTO &&
+                    inc > full / (double)(1 << CROSSING_LEVELS)) {
+                    /* The unloaded start is a stable equilibrium (a straight column): the first
+                     * sub-step is a path from it, and its unstable landing a crossing, bracketed
+                     * as from any stable step. */
+                    track = 1;
+                    to_arc = mf_arc_possible(s, pa);
+                    mu_done = isfinite(mu_start) ? mu_start : NAN;
+                    known_ok = 0;
+                    inc_landing = inc;
+                    memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+                    cutbacks++;
+                    inc *= 0.5;
+                    continue;
+                }
                 if (escape.present) {
                     /* On a stable equilibrium now: the rest of the step is the stable branch's. */
                     track = s->m->analysis.control == MF_CONTROL_AUTO;
