@@ -551,6 +551,22 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
             if (it > QUICK_NEWTON) successes = 0;
             continue;
         }
+        if (inc_landing > 0.0 && inc > full / (double)(1 << CROSSING_LEVELS)) {
+            /* Newton failed while the crossing is bracketed: a smaller sub-step from the stable
+             * state (past a fold close ahead, Newton from it has nothing to converge to). */
+            memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+            cutbacks++;
+            inc *= 0.5;
+            rc = MF_OK;
+            continue;
+        }
+        if (inc_landing > 0.0 && to_arc) {
+            /* ... down to the bracket's width: the stable path ends within it, at a fold that
+             * arc length can follow. */
+            memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+            return hand_to_arc(s, pa, step, tau0, done, total_it, cutbacks, &escape, arc_from,
+                               err);
+        }
         if (inc_landing > 0.0) {
             /* Newton failed next to the crossing being bracketed (its tangent all but singular):
              * the search ends, and the path goes on as plain load control takes it. */

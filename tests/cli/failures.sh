@@ -129,6 +129,31 @@ assert st[k]["stage"] == 3, st[k]["stage"]            # while the load presses d
 PY
 then ok; else bad "bifurcation: stable flags along the path"; fi
 
+# A clamped-clamped strip shortened by 3 %, buckled upwards, then pressed down off-centre
+# (s = 0.45) to 800 N in 10 steps: its stable path ends at a limit point at 15.007 N (stage
+# parameter 0.018759; 41 and 81 nodes agree to 1e-6), inside the first step. That step lands
+# on an unstable equilibrium, and Newton fails in the halved sub-steps that bracket it: the
+# bracket goes on halving down to its width, and the fold is handed to arc length, whose path
+# past it winds into ever more unstable modes: limit_point, with the fold's parameter (the
+# bracket used to end at the first failed sub-step and go on by plain load control, reported
+# as a bifurcation, unstable_path, with the advice to perturb the model).
+cat >"$TMP/strip.yaml" <<'Y'
+rod: {length: 1, EI: 1, EA: 1.0e5}
+ends:
+  start: {position: [0, 0, 0], tangent: [1, 0, 0]}
+  end: {position: [1, 0, 0], tangent: [1, 0, 0]}
+point_loads: [{s: 0.45, force: [0, 0, 5]}]
+discretization: {nodes: 41}
+analysis: {steps: 1}
+stages:
+  - {steps: 10, set: {ends.end.position: [0.97, 0, 0]}}
+  - {steps: 1, set: {point_loads.0.force: [0, 0, 0]}}
+  - {steps: 10, set: {point_loads.0.force: [0, 0, -800]}}
+Y
+expect_exit 2 "$MFROD" solve "$TMP/strip.yaml" -o "$TMP/strip" --quiet
+expect_grep '\(limit_point\): .*arc length over the limit at stage parameter 0\.01875[89]' "$TMP/err" "strip: limit point at 15.007 N"
+check_failure strip limit_point 12
+
 # Unstable at the end: a perfectly straight pinned column (EI = L = 1) under P = 2.541 Pcr,
 # Pcr = pi^2, is exit 2 with failure.kind unstable_equilibrium, its 10 steps written, the last
 # one unstable; with analysis.allow_unstable: true it is exit 0 and the summary warns.
