@@ -162,6 +162,10 @@ int mf_api_system_step(const mf_solver_handle *h, int step, mf_step_info *info, 
     info->lowest_eigenvalue = st->lowest;
     info->negative_eigenvalues = -1;
     info->stage_parameter = st->stage_parameter;
+    /* A system's snap-through is in its static stage, where the parameter is the load factor. */
+    info->snap_through = st->snap_from > 0;
+    info->snap_from_step = st->snap_from - 1;
+    info->snap_stage_parameter = st->snap_load_factor;
     return MF_OK;
 }
 

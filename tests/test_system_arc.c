@@ -6,7 +6,8 @@
  *   F(z) = -2 EA (l/L - 1) z / l,   l = sqrt(100 + z^2),  L = sqrt(101),
  * which rises to a limit F* = 381.087 N at z* = 0.5764, falls to -F* at -z* and rises again: a
  * snap-through. Load control stops at the limit; arc length follows the whole path to the
- * inverted equilibrium of F = 1000 N, below the anchors. */
+ * inverted equilibrium of F = 1000 N, below the anchors; auto takes load control to the limit
+ * and arc length from there, and marks the snap-through. */
 #include "support.h"
 
 #include "solver/system.h"
@@ -56,12 +57,11 @@ static mf_system *run_truss(const char *control, int *rc)
     return y;
 }
 
-static void arc_length_should_follow_the_truss_through_its_snap(void **state)
+/* The whole path of y against the closed form: every step's load within 1e-8 of F(z), the
+ * stability flags where dF/dz says, up to the limit and down to the other one, and the end on
+ * the inverted truss. */
+static void check_path(const mf_system *y, const char *how)
 {
-    (void)state;
-    int rc;
-    mf_system *y = run_truss("arc_length", &rc);
-    assert_int_equal(rc, MF_OK);
     int apex = 3 * 2 + 2; /* the apex's z among q */
     double worst = 0.0, top = -INFINITY, bottom = INFINITY;
     int unstable = 0, wrong_stability = 0;
@@ -83,9 +83,9 @@ static void arc_length_should_follow_the_truss_through_its_snap(void **state)
         if (truss_force(mid) > F_END) lo = mid; else hi = mid;
     }
     const mf_sys_step *end = &y->steps[y->nstep - 1];
-    print_message("truss by arc length: %d steps (%d unstable), the load %.3f .. %.3f N (limit "
+    print_message("truss by %s: %d steps (%d unstable), the load %.3f .. %.3f N (limit "
                   "+-381.087), worst |F - F(z)| %.2e of F, apex at %.10f (closed form %.10f)\n",
-                  y->nstep, unstable, top, bottom, worst, end->q[apex], lo);
+                  how, y->nstep, unstable, top, bottom, worst, end->q[apex], lo);
     assert_true(worst <= 1e-8);
     assert_int_equal(wrong_stability, 0);
     assert_true(unstable >= 3);
@@ -94,6 +94,49 @@ static void arc_length_should_follow_the_truss_through_its_snap(void **state)
     mf_assert_close(end->load_factor, 1.0, 0.0, "the last step at the full load");
     assert_int_equal(end->stable, 1);
     mf_assert_rel(end->q[apex], lo, 1e-8, 1.0, "the inverted truss's apex");
+}
+
+static void arc_length_should_follow_the_truss_through_its_snap(void **state)
+{
+    (void)state;
+    int rc;
+    mf_system *y = run_truss("arc_length", &rc);
+    assert_int_equal(rc, MF_OK);
+    check_path(y, "arc length");
+    mf_system_free(y);
+}
+
+/* Under auto (the default), load control up to the limit, then arc length from the last state
+ * it converged (recorded, stable, within the last sub-step of the limit: its load factor within
+ * 1/1024 of a step below F* / 1000), the same path on, and the snap-through marked on the first
+ * stable step past the limit's load on the inverted branch. */
+static void auto_should_snap_through_by_arc_length(void **state)
+{
+    (void)state;
+    int rc;
+    mf_system *y = run_truss("auto", &rc);
+    assert_int_equal(rc, MF_OK);
+    check_path(y, "auto");
+    const double limit = 381.0871 / F_END; /* F(z*) at z* = 0.5764 */
+    int snaps = 0, at = -1;
+    for (int k = 0; k < y->nstep; k++)
+        if (y->steps[k].snap_from > 0) {
+            snaps++;
+            at = k;
+        }
+    assert_int_equal(snaps, 1);
+    const mf_sys_step *to = &y->steps[at], *from = &y->steps[to->snap_from - 1];
+    print_message("auto: snap-through at load factor %.8f (F*/F %.8f) from step %d (z %.4f) "
+                  "to step %d (z %.4f, load factor %.4f)\n",
+                  to->snap_load_factor, limit, to->snap_from, from->q[3 * 2 + 2], at + 1,
+                  to->q[3 * 2 + 2], to->load_factor);
+    assert_int_equal(from->stable, 1);
+    assert_int_equal(to->stable, 1);
+    assert_true(from->q[3 * 2 + 2] > 0.0 && to->q[3 * 2 + 2] < 0.0); /* over to the other side */
+    assert_true(to->load_factor >= to->snap_load_factor);
+    mf_assert_close(to->snap_load_factor, from->load_factor, 0.0, "the limit's load factor");
+    assert_true(to->snap_load_factor <= limit + 1e-9);
+    assert_true(to->snap_load_factor >= limit - 1.0 / (1024.0 * 10.0)); /* 10 load steps */
     mf_system_free(y);
 }
 
@@ -117,6 +160,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(arc_length_should_follow_the_truss_through_its_snap),
         cmocka_unit_test(load_control_should_stop_at_the_limit),
+        cmocka_unit_test(auto_should_snap_through_by_arc_length),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

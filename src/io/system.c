@@ -62,6 +62,11 @@ static void write_step(const mf_system *y, const mf_sys_step *st, FILE *f)
     fprintf(f, ", \"stable\": %s, \"lowest_eigenvalue\": ",
             st->stable < 0 ? "null" : st->stable ? "true" : "false");
     number_or_null(f, st->lowest);
+    if (st->snap_from > 0) {
+        fprintf(f, ", \"snap_through\": {\"from_step\": %d, \"load_factor\": ", st->snap_from);
+        mf_result_json_number(f, st->snap_load_factor);
+        fputc('}', f);
+    }
     fputs(",\n   \"points\": {", f);
     int at = 0;
     for (int i = 0; i < y->npt; i++) {

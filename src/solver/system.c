@@ -365,6 +365,8 @@ int mf_system_record(mf_system *y, int stage, int step, double lf, double tau, i
     st->iterations = its;
     st->line_iterations = line_its;
     st->residual = resid;
+    st->snap_from = 0;
+    st->snap_load_factor = 0.0;
     memcpy(st->q, y->q, sizeof(double) * (size_t)y->nq);
     memcpy(st->end_force, y->endf, sizeof *st->end_force * (size_t)y->nline);
     int rc = mf_system_stiffness(y, st->force, st->stiffness, &st->lowest, &st->stable);
@@ -382,28 +384,6 @@ int mf_system_record(mf_system *y, int stage, int step, double lf, double tau, i
 
 /* ---- the stepper ------------------------------------------------------------------------------
  */
-
-void mf_system_fail(mf_system *y, int stage, int step, double lf, const char *kind, const char *why)
-{
-    y->converged = 0;
-    y->failure.stage = stage;
-    y->failure.step = step;
-    y->failure.load_factor = lf;
-    y->failure.kind = kind;
-    snprintf(y->failure.reason, sizeof y->failure.reason, "%.500s", why);
-}
-
-void mf_system_restore_step(mf_system *y)
-{
-    for (int l = 0; l < y->nline; l++) {
-        mf_solver *s = y->line[l];
-        memcpy(s->U, y->Ustep[l], sizeof(double) * (size_t)s->p.lay.ndof);
-        y->pred_ok[l] = 0;
-    }
-    y->lin_valid = 0;
-    memcpy(y->q, y->qstep, sizeof(double) * (size_t)y->nq);
-    mf_system_hold_lines(y);
-}
 
 /* One recorded step from the converged state at (lf0, tau0) to (lf1, tau1): the outer Newton,
  * the increment halved on failure down to 1/1024 of the step. */
@@ -654,12 +634,12 @@ int mf_system_run(mf_system *y, mf_error *err)
                                 y->why[l]);
     }
     int n = y->base->analysis.steps;
-    if (y->base->analysis.control == MF_CONTROL_ARC_LENGTH)
-        rc = mf_system_arc_static(y, err);
-    for (int k = 1; y->base->analysis.control != MF_CONTROL_ARC_LENGTH && k <= n && rc == MF_OK;
-         k++)
+    int control = y->base->analysis.control;
+    if (control == MF_CONTROL_ARC_LENGTH) rc = mf_system_arc_static(y, 0.0, err);
+    for (int k = 1; control != MF_CONTROL_ARC_LENGTH && k <= n && rc == MF_OK; k++)
         rc = advance(y, 0, k, (double)(k - 1) / n, (double)k / n, (double)(k - 1) / n,
                      (double)k / n, err);
+    if (rc == MF_ENOCONVERGE && control == MF_CONTROL_AUTO) rc = mf_system_arc_resume(y, err);
     for (int g = 0; g < y->base->nstage && rc == MF_OK; g++) {
         rc = mf_system_begin_stage(y, g + 1, err);
         y->skip_bordered = 0;

@@ -29,6 +29,9 @@ typedef struct {
                                -d(force)/d(its coordinates) with the other free coordinates
                                re-balanced (condensed) */
     double (*end_force)[2][3]; /* [nline]: the force each line exerts where its ends are held */
+    int snap_from;             /* on the step a snap-through lands on: 1 + the 0-based index of
+                                  the last stable step before the limit (0: none) */
+    double snap_load_factor;   /* the limit's load factor */
 } mf_sys_step;
 
 /* A line's own keys in the stage in force (system_stages.c), as a stage of that line. */

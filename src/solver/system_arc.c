@@ -53,7 +53,7 @@ static int tangent(mf_system *y, double Lref, const double *prev_q, double prev_
     return MF_OK;
 }
 
-int mf_system_arc_static(mf_system *y, mf_error *err)
+int mf_system_arc_static(mf_system *y, double lf_start, mf_error *err)
 {
     int nq = y->nq, steps = y->base->analysis.steps, rc = MF_OK;
     double Lref = length_scale(y);
@@ -74,21 +74,28 @@ int mf_system_arc_static(mf_system *y, mf_error *err)
         free(buf);
         return rc;
     }
-    rc = mf_system_bordered(y, ds0, NULL, &it, &resid, why, sizeof why, &kind);
+    /* From a converged state (auto, after load control): linearized there again. */
+    lf = lf_start > 0.0 ? lf_start : ds0;
+    rc = mf_system_bordered(y, lf, NULL, &it, &resid, why, sizeof why, &kind);
     if (rc != MF_OK) {
-        mf_system_fail(y, 0, 1, 0.0, kind, why);
+        mf_system_fail(y, 0, y->nstep + 1, lf_start, kind, why);
         free(buf);
         return rc;
     }
     y->total_iterations += it;
-    lf = ds0;
-    step = 1;
+    /* The first step, or the state handed over (the last stable one before the limit, as a
+     * one-line auto records it). */
+    step = lf_start > 0.0 ? y->nstep + 1 : 1;
     rc = mf_system_record(y, 0, step, lf, lf, it, it * y->nline, resid);
     if (rc != MF_OK || !(lf < 1.0)) {
         free(buf);
         return rc;
     }
     mf_system_tangent(y, 1, y->A);
+    /* The snap-through: the largest load factor before it falls (the limit), the last stable
+     * step before it, and the first stable step after it at or past that load. */
+    double lf_top = lf;
+    int folded = 0, from = -1;
     while (rc == MF_OK) {
         if (step >= ARC_CAP * steps) {
             snprintf(why, sizeof why,
@@ -155,14 +162,60 @@ int mf_system_arc_static(mf_system *y, mf_error *err)
         for (int i = 0; i < nq; i++)
             prev_q[i] = tq[i];
         prev_l = tl;
+        if (!folded && lf_new < lf) {
+            folded = 1;
+            for (int k = y->nstep - 1; k >= 0 && from < 0; k--)
+                if (y->steps[k].stable == 1) from = k;
+        }
         lf = lf_new;
+        lf_top = folded ? lf_top : fmax(lf_top, lf);
         step++;
         rc = mf_system_record(y, 0, step, lf, lf, it, it * y->nline, resid);
+        if (rc == MF_OK && folded && from >= 0 && lf >= lf_top &&
+            y->steps[y->nstep - 1].stable == 1) {
+            y->steps[y->nstep - 1].snap_from = from + 1;
+            y->steps[y->nstep - 1].snap_load_factor = lf_top;
+            from = -2; /* one snap-through recorded */
+        }
         if (rc != MF_OK || last) break;
         if (it <= QUICK) ds = fmin(ARC_GROW * ds, ARC_MAX * ds0);
         /* The converged linearization is the next tangent's (the record leaves it). */
         mf_system_tangent(y, 1, y->A);
     }
     free(buf);
+    return rc;
+}
+
+#define LIMIT_FRACTION 0.1 /* the least stiffness below this of the path's largest: a limit */
+
+int mf_system_arc_resume(mf_system *y, mf_error *err)
+{
+    double lf = y->failure.load_factor;
+    if (y->failure.stage != 0 || !(lf > 0.0) || y->nstep == 0 || y->nfree == 0)
+        return MF_ENOCONVERGE;
+    double best = 0.0;
+    for (int k = 0; k < y->nstep; k++)
+        if (y->steps[k].stable == 1 && isfinite(y->steps[k].lowest))
+            best = fmax(best, y->steps[k].lowest);
+    size_t nk = (size_t)9 * (size_t)y->npt + (size_t)36 * (size_t)y->nbody + 1;
+    double *force = malloc(sizeof(double) * ((size_t)y->nq + nk)), lowest = NAN;
+    if (!force) return mf_error_set(err, MF_ENOMEM, "out of memory");
+    int stable = -1;
+    int rc = mf_system_stiffness(y, force, force + y->nq, &lowest, &stable);
+    free(force);
+    if (rc != MF_OK) return rc;
+    if (!(stable == 1 && lowest < LIMIT_FRACTION * best)) return MF_ENOCONVERGE;
+    /* Load control's failure is answered by arc length, or replaced by its own. */
+    char was[sizeof y->failure.reason];
+    snprintf(was, sizeof was, "%s", y->failure.reason);
+    memset(&y->failure, 0, sizeof y->failure);
+    y->converged = 1;
+    rc = mf_system_arc_static(y, lf, err);
+    if (rc == MF_ENOCONVERGE) {
+        size_t len = strlen(y->failure.reason);
+        snprintf(y->failure.reason + len, sizeof y->failure.reason - len,
+                 " (arc length from load factor %.6g, where load control stopped: %.200s)", lf,
+                 was);
+    }
     return rc;
 }

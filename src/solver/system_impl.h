@@ -55,8 +55,18 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
                        double *residual, char *why, size_t whylen, const char **kind);
 
 /* The static stage by arc length in the load factor of the forces on the points and bodies
- * (analysis.control: arc_length; system_arc.c), each converged point a step, the last at lf 1. */
-int mf_system_arc_static(mf_system *y, mf_error *err);
+ * (analysis.control: arc_length; system_arc.c), each converged point a step, the last at lf 1:
+ * from the start (lf_start 0: the first step by load control), or from the converged state at
+ * lf_start after the steps recorded so far. */
+int mf_system_arc_static(mf_system *y, double lf_start, mf_error *err);
+
+/* Under analysis.control auto, after the static stage's load control failed (y->failure set,
+ * the state the last converged one): when the least stiffness of the free coordinates there
+ * fell below a tenth of the largest along the path, a limit point is ahead and the rest of the
+ * stage is followed by arc length from that state (the failure cleared; a snap-through marked
+ * on the step it lands on). MF_OK, or MF_ENOCONVERGE with the failure (load control's when arc
+ * length was not tried), or another code. */
+int mf_system_arc_resume(mf_system *y, mf_error *err);
 
 /* The record and the stepper's pieces the arc-length stepper shares (system.c). */
 int mf_system_record(mf_system *y, int stage, int step, double lf, double tau, int its,

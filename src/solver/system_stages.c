@@ -1,9 +1,11 @@
 /* A system's stages (system_impl.h): the model in force at a stage's parameter, the points' and
  * bodies' held coordinates and applied forces read from it, and the keys of a line of the system
- * (lines.N.rod.length: a pay-out) handed to that line's own stepper, which remaps its nodes. */
+ * (lines.N.rod.length: a pay-out) handed to that line's own stepper, which remaps its nodes;
+ * and a failed run's record and the return to the last converged step. */
 #include "solver/path.h"
 #include "solver/system_impl.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -159,4 +161,28 @@ int mf_system_apply(mf_system *y, int stage, double tau, mf_error *err)
     }
     mf_system_hold_lines(y);
     return MF_OK;
+}
+
+/* ---- failure and restore (system_impl.h) ------------------------------------------------------ */
+
+void mf_system_fail(mf_system *y, int stage, int step, double lf, const char *kind, const char *why)
+{
+    y->converged = 0;
+    y->failure.stage = stage;
+    y->failure.step = step;
+    y->failure.load_factor = lf;
+    y->failure.kind = kind;
+    snprintf(y->failure.reason, sizeof y->failure.reason, "%.500s", why);
+}
+
+void mf_system_restore_step(mf_system *y)
+{
+    for (int l = 0; l < y->nline; l++) {
+        mf_solver *s = y->line[l];
+        memcpy(s->U, y->Ustep[l], sizeof(double) * (size_t)s->p.lay.ndof);
+        y->pred_ok[l] = 0;
+    }
+    y->lin_valid = 0;
+    memcpy(y->q, y->qstep, sizeof(double) * (size_t)y->nq);
+    mf_system_hold_lines(y);
 }
