@@ -221,12 +221,27 @@ static void print_summary(const mf_model_handle *m, const mf_solver_handle *s, c
                    "to stage %d step %d (arc length over the unstable part)\n",
                    sn.stage, sn.snap_stage_parameter, a.stage, a.step, sn.stage, sn.step);
         }
-        if (in.unstable_steps > 0) {
-            mf_step_info u = step_info(s, first_unstable(s, in.nsteps));
+        /* Unstable points on a snap-through's path (between the stable step before its limit
+         * and the one it lands on) are the path arc length traced, which the rod jumps over;
+         * others are equilibria the rod would sit in. */
+        int jumped = 0, other = -1, from = in.nsteps;
+        for (int k = in.nsteps - 1; k >= 0; k--) { /* backwards: each snap's from step first */
+            mf_step_info sk = step_info(s, k);
+            if (sk.stable == 0 && k > from) jumped++;
+            else if (sk.stable == 0) other = k;
+            if (k <= from) from = in.nsteps;
+            if (sk.snap_through) from = sk.snap_from_step;
+        }
+        if (jumped > 0)
+            printf("  note: %d of %d equilibria are unstable points of a snap-through's path, "
+                   "which the rod jumps over (\"stable\": false in result.json)\n",
+                   jumped, in.nsteps);
+        if (other >= 0) {
+            mf_step_info u = step_info(s, other);
             printf("  WARNING: %d of %d equilibria are UNSTABLE (from stage %d step %d, load "
                    "factor %g): a small disturbance makes the rod jump to another shape; "
                    "\"stable\": false in result.json\n",
-                   in.unstable_steps, in.nsteps, u.stage, u.step, u.load_factor);
+                   in.unstable_steps - jumped, in.nsteps, u.stage, u.step, u.load_factor);
         }
     }
     if (!in.converged)

@@ -26,6 +26,14 @@ PY
 expect_exit 0 "$MFROD" solve "$SRC/examples/mooring.yaml" -o "$TMP/moor"
 expect_grep '^    reaction at start  \[-1645\.[0-9]+, 0, 16\.[0-9]+\]$' "$TMP/out" "a small real component is printed"
 
+# A snap-through (examples/snap_through.yaml): its unstable points are the path arc length traced
+# between the limit and the landing, which the rod jumps over: a note, not the warning that the
+# rod sits on an unstable equilibrium.
+expect_exit 0 "$MFROD" solve "$SRC/examples/snap_through.yaml" -o "$TMP/snap"
+expect_grep '^  snap-through: limit point at stage 1 parameter 0\.6693' "$TMP/out" "the snap-through line"
+expect_grep '^  note: [0-9]+ of [0-9]+ equilibria are unstable points of a snap-through' "$TMP/out" "the jumped points noted"
+if grep -q 'WARNING: .* UNSTABLE' "$TMP/out"; then bad "a snap-through's path is not a warning"; else ok; fi
+
 expect_exit 0 "$MFROD" solve --help
 for f in result.json history.csv step_NNNN.csv step_NNNN.vtp result.pvd .mfrod.lock; do
   expect_grep "$f" "$TMP/out" "solve --help names $f"
