@@ -119,6 +119,9 @@ if(CMOCKA_FOUND)
     target_compile_definitions(${name} PRIVATE MFROD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     add_test(NAME ${name} COMMAND ${name})
   endforeach()
+  # The error estimate's heavy effectivity cases (tests/test_estimate.c, argument "slow").
+  add_test(NAME test_estimate_slow COMMAND test_estimate slow)
+  set_tests_properties(test_estimate_slow PROPERTIES LABELS slow)
 endif()
 # Command-line tests: the program as users and the acceptance checks run it.
 file(GLOB MFROD_CLI_TESTS CONFIGURE_DEPENDS tests/cli/*.sh)

@@ -1,11 +1,14 @@
 /* The error estimate of a recorded step (estimate.h, docs/accuracy.md "Error estimate"): the
- * step's model solved again on every other node (joints, attachments and point loads kept) and on
- * every other node of that, each by Newton from the step's own solution, and Richardson's
- * extrapolation with the order the three solutions show. */
+ * step's model solved again on a node set 1.5 times coarser (each gap between joints,
+ * attachments and point loads coarsened alike) and on one 1.5 times coarser than that, each by
+ * Newton from the finer solution, and Richardson's extrapolation with the order the three
+ * solutions show; order 1 where the fine level has a kink or a layer it does not resolve. */
 #include "solver/estimate.h"
 #include "solver/newton.h"
 #include "solver/record.h"
 #include "physics/fields.h"
+#include "physics/loads.h"
+#include "physics/seabed.h"
 #include "basis/pim.h"
 
 #include <math.h>
@@ -17,6 +20,13 @@
  * discretization error: no order can be read there (and never below FLOOR_MIN, rounding). */
 #define FLOOR_TOL 10.0
 #define FLOOR_MIN 1e-13
+/* The coarse levels' spacing over the finer level's. Every other node (2) left the coarsest
+ * level of short segments and of layers outside the asymptotic range (a chain-wire-chain's 40 m
+ * end segment with 12 intervals on 151 nodes had 3 at the coarsest level and read order 2.2
+ * where the fine level converges at 5: the position estimate 6 times the error); 1.5 keeps
+ * both levels closer to the fine one, at 1.1 times the fine level's unknowns in the two solves
+ * together instead of 0.75. */
+#define LEVEL_RATIO 1.5
 /* The fewest nodes a coarse level may have: below it the coarse solution is not a
  * discretization of the same problem in any useful sense. */
 #define MIN_NODES 4
@@ -62,20 +72,52 @@ int mf_estimate_kinks(const mf_model *m, double *at, int max)
     return n;
 }
 
-/* Every other one of the n points s (the ends, joints and attachments always), their indices
- * into idx; their count, or 0 when fewer than MIN_NODES. */
-static int coarsen(const mf_model *m, int n, const double *s, int *idx)
+/* A layer narrower than LAYER_NODES spacings is not resolved (below). */
+#define LAYER_NODES 0.5
+
+/* The width of the layer at a line's contact transition: a cable's sqrt(T / k) (its tangent
+ * turns onto the bed over that length), a rod's shorter of its bending length sqrt(EI / T) and
+ * the beam-on-foundation length (EI / k)^(1/4). */
+static double contact_layer(double EI, double T, double k)
 {
-    int nc = 0;
-    for (int i = 0, last = -2; i < n; i++) {
-        if (i == 0 || i == n - 1 || is_kept(m, s[i]) || i - last >= 2) {
-            /* A kept node right after the last taken one would leave an interval of one fine
-             * spacing next to one of two: take it, and restart the alternation from it. */
-            idx[nc++] = i;
-            last = i;
-        }
+    T = fabs(T);
+    if (EI > 0.0) return fmin(T > 0 ? sqrt(EI / T) : INFINITY, pow(EI / k, 0.25));
+    return sqrt(T / k);
+}
+
+/* Whether step st's solution has a layer its nodes do not resolve (the spacing there more than
+ * twice the layer's width): a clamp's bending layer sqrt(EI / T), or a contact transition
+ * (contact_layer). The error there does not fall at the order of the smooth spans until the
+ * spacing resolves it, and the coarse levels read an order the fine level does not have
+ * (measured: a laid line with k = 1e5 on 161 even nodes, sqrt(T / k) = 0.13 m for a spacing of
+ * 0.94 m, read order 4.6 and estimated the tension 44 times low; the 21-node riser clamped
+ * at 37 degrees, its layer 3.5 m for a spacing of 10 m, 4 times low). */
+static int unresolved_layer(const mf_problem *pf, const mf_step *st)
+{
+    const mf_model *m = pf->m;
+    const mf_fields *f = &st->nodes;
+    for (int k = 0; k < pf->nsupport; k++) {
+        const mf_end_bc *e = &pf->end[k];
+        double s = pf->basis->node_s[e->node], EI = m->prop[mf_model_segment_at(m, s)].EI;
+        double T = fabs(f->tension[e->node]);
+        if (e->clamp && EI > 0.0 && T > 0.0 &&
+            LAYER_NODES * mf_basis_spacing(pf->basis, s) > sqrt(EI / T))
+            return 1;
     }
-    return nc >= MIN_NODES && nc < n ? nc : 0;
+    if (!m->seabed.present || !(pf->seabed_k > 0.0)) return 0;
+    double td[64];
+    mf_touchdown_rule rule = {m->seabed.z, mf_seabed_resting_penetration(m), 0.0, pf->basis,
+                              f->tension, fabs(mf_line_weight(m)), m};
+    int ntd = mf_seabed_touchdowns(&rule, f->n, f->s, f->z, td, 64);
+    for (int j = 0; j < ntd && j < 64; j++) {
+        int i = 0;
+        while (i + 2 < f->n && f->s[i + 1] < td[j])
+            i++;
+        double EI = m->prop[mf_model_segment_at(m, td[j])].EI;
+        double T = 0.5 * (f->tension[i] + f->tension[i + 1]);
+        if (LAYER_NODES * (f->s[i + 1] - f->s[i]) > contact_layer(EI, T, pf->seabed_k)) return 1;
+    }
+    return 0;
 }
 
 /* A coarse solution: its problem, state and workspace, its fields at its nodes and its
@@ -124,6 +166,30 @@ int mf_estimate_carry(const mf_problem *pf, const double *Uf, const mf_problem *
     }
     free(e);
     return MF_OK;
+}
+
+/* A stiff seabed's penalty (k = 1e9 on a laid line) fails a coarse level's Newton from the fine
+ * solution carried over (the fine level's penetrations, w/k, are below what the coarse
+ * interpolant resolves, so the coarse residual starts at k times its misfit): the level is then
+ * solved from that start on a seabed of the solver's soft stiffness (a penetration of 1e-5 L,
+ * path.c's continuation), raised STIFFEN times per solve to k. MF_OK, or Newton's code. */
+/* Tenfold (path.c's) stalls at the rounding floor on the 81-node laid line's 41-node level
+ * (k = 6.7e8 of 1e9); threefold reaches k. */
+#define STIFFEN 3.0
+static int stiffen(mf_solver *c, double lf, double k)
+{
+    double w = fabs(mf_line_weight(c->m)), kj = w > 0 ? fmin(1e5 * w / c->p.L, k) : 1e-4 * k;
+    int rc = MF_OK;
+    for (;;) {
+        int it = 0;
+        double res = 0.0;
+        char why[256];
+        mf_problem_seabed_stiffness(&c->p, kj);
+        rc = mf_solver_newton(c, lf, &it, &res, why, sizeof why);
+        if (rc != MF_OK || kj >= k) break;
+        kj = fmin(STIFFEN * kj, k);
+    }
+    return rc;
 }
 
 /* Solves s's model on the nodes at[0..nc-1] at step st's load factor, its held components where
@@ -176,6 +242,10 @@ static int solve_level(mf_solver *s, const mf_step *st, const mf_problem *pf, co
     char why[256];
     l->c.failure.kind = "";
     int rc = mf_solver_newton(&l->c, st->load_factor, &it, &res, why, sizeof why);
+    if (rc == MF_RETRY && p->seabed_k > 0.0) {
+        if (mf_estimate_carry(pf, Ufine, p, l->c.U) != MF_OK) return MF_ENOMEM;
+        rc = stiffen(&l->c, st->load_factor, pf->seabed_k);
+    }
     if (rc != MF_OK) return MF_OK;
     for (int k = 0; k < p->nsupport; k++)
         for (int c = 0; c < p->d; c++)
@@ -234,19 +304,60 @@ static double richardson(double d1, double d2, double r1, double r2, double floo
     return d1 / (pow(r1, p) - 1.0);
 }
 
-/* The node set of the level below one of n nodes at s (coarsen) into *at (caller frees): its
- * count, 0 when too few, -1 out of memory. */
-static int next_level(const mf_model *m, int n, const double *s, double **at)
+/* The node set of the level below one of n nodes at s into *at (caller frees): each gap between
+ * the ends and the kept nodes (is_kept), of m intervals, gets round(m / ratio) of them (at least
+ * 1), their nodes at equal steps of the node index, so that a graded set keeps its grading and
+ * every segment is coarsened alike; with snap, each moved to the nearest node of s (a subset).
+ * Its count, 0 when fewer than MIN_NODES or no fewer than n, -1 out of memory. */
+static int next_level(const mf_model *m, int n, const double *s, double ratio, int snap,
+                      double **at)
 {
-    *at = NULL;
-    int *idx = malloc(sizeof(int) * (size_t)n);
-    if (!idx) return -1;
-    int nc = coarsen(m, n, s, idx);
-    if (nc > 0) *at = malloc(sizeof(double) * (size_t)nc);
-    for (int k = 0; *at && k < nc; k++)
-        (*at)[k] = s[idx[k]];
-    free(idx);
-    return nc > 0 && !*at ? -1 : nc;
+    *at = malloc(sizeof(double) * (size_t)n);
+    if (!*at) return -1;
+    int nc = 0;
+    for (int a = 0; a < n - 1;) {
+        int b = a + 1;
+        while (b < n - 1 && !is_kept(m, s[b]))
+            b++;
+        int mg = b - a, mc = (int)lround(mg / ratio);
+        if (mc < 1) mc = 1;
+        for (int j = 0; j < mc; j++) {
+            double xi = a + (double)j * mg / mc;
+            int i = snap ? (int)lround(xi) : (int)xi;
+            (*at)[nc++] = snap ? s[i] : s[i] + (xi - i) * (s[i + 1] - s[i]);
+        }
+        a = b;
+    }
+    (*at)[nc++] = s[n - 1];
+    if (nc < MIN_NODES || nc >= n) {
+        free(*at);
+        *at = NULL;
+        return 0;
+    }
+    return nc;
+}
+
+/* The level below the finer one (problem pf, state U, reactions R) solved into l (l->ok when
+ * it converged), its node count into *nc (0: none). The level of LEVEL_RATIO first; when its
+ * Newton fails, every other node of the finer level (a subset, on which the carried state is
+ * the finer solution itself: the snag's first step, its hook lifted 2 m between two
+ * touchdowns, fails from the other). MF_OK or MF_ENOMEM. */
+static int coarse_level(mf_solver *s, const mf_step *st, const mf_problem *pf, const double *U,
+                        const double (*R)[3], level *l, int *nc)
+{
+    int rc = MF_OK;
+    memset(l, 0, sizeof *l);
+    *nc = 0;
+    for (int pass = 0; pass < 2 && rc == MF_OK && !l->ok; pass++) {
+        double *at = NULL;
+        level_free(l);
+        *nc = next_level(s->m, pf->basis->nnodes, pf->basis->node_s, pass ? 2.0 : LEVEL_RATIO,
+                         pass, &at);
+        if (*nc < 0) return MF_ENOMEM;
+        if (*nc > 0) rc = solve_level(s, st, pf, U, R, *nc, at, l);
+        free(at);
+    }
+    return rc;
 }
 
 int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
@@ -260,11 +371,7 @@ int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
     level l1, l2;
     memset(&l1, 0, sizeof l1);
     memset(&l2, 0, sizeof l2);
-    double *at = NULL;
-    int rc = MF_OK, n2 = 0, n1 = next_level(s->m, n, pf->basis->node_s, &at);
-    if (n1 < 0) return MF_ENOMEM;
-    if (n1 > 0) rc = solve_level(s, st, pf, st->U, R, n1, at, &l1);
-    free(at);
+    int n1 = 0, n2 = 0, rc = coarse_level(s, st, pf, st->U, R, &l1, &n1);
     if (rc == MF_OK && l1.ok) {
         double tscale = 0.0, rscale = 0.0, d1[3], d2[3] = {NAN, NAN, NAN};
         for (int i = 0; i < n; i++)
@@ -274,15 +381,11 @@ int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
                 rscale = fmax(rscale, fabs(st->reaction[e][c]));
         differences(&l1.finer, &l1.f, R, (const double(*)[3])l1.reaction, st->nsupport, pf->L,
                     tscale, rscale, d1);
-        n2 = next_level(s->m, n1, l1.c.p.basis->node_s, &at);
-        if (n2 < 0) rc = MF_ENOMEM;
-        if (n2 > 0)
-            rc = solve_level(s, st, &l1.c.p, l1.c.U, (const double(*)[3])l1.reaction, n2, at, &l2);
-        free(at);
+        rc = coarse_level(s, st, &l1.c.p, l1.c.U, (const double(*)[3])l1.reaction, &l2, &n2);
         if (rc == MF_OK && l2.ok)
             differences(&l2.finer, &l2.f, (const double(*)[3])l1.reaction,
                         (const double(*)[3])l2.reaction, st->nsupport, pf->L, tscale, rscale, d2);
-        int kink = mf_estimate_kinks(s->m, NULL, 0) > 0;
+        int kink = mf_estimate_kinks(s->m, NULL, 0) > 0 || unresolved_layer(pf, st);
         for (int q = 0; q < 3; q++)
             est[q] = richardson(d1[q], kink ? NAN : d2[q], (n - 1.0) / (n1 - 1.0),
                                 n2 > 0 ? (n1 - 1.0) / (n2 - 1.0) : 2.0,

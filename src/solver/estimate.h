@@ -1,5 +1,5 @@
 /* The error estimate of a recorded step (docs/accuracy.md, "Error estimate"): Richardson's, from
- * the same model solved again on two coarser node sets (every other node, twice), warm-started
+ * the same model solved again on two coarser node sets (1.5 times coarser, twice), warm-started
  * from the step's solution. */
 #ifndef MF_ESTIMATE_H
 #define MF_ESTIMATE_H

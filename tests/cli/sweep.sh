@@ -72,7 +72,7 @@ for r in rows:
         want["end_reaction_" + c] = last["end"][i]
     for q in ("position", "tension", "reactions"):
         want["error_" + q] = s["error_estimate"][q]
-    assert want["error_tension"] is not None, (r["case"], "no estimate to compare")
+    assert want["error_position"] is not None, (r["case"], "no estimate to compare")
     for k, v in want.items():
         got = None if r[k] == "" else float(r[k])
         assert got == v, (r["case"], k, got, v)   # exactly: both are %.17g of one double
