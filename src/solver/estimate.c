@@ -179,6 +179,7 @@ int mf_estimate_carry(const mf_problem *pf, const double *Uf, const mf_problem *
 static int stiffen(mf_solver *c, double lf, double k)
 {
     double w = fabs(mf_line_weight(c->m)), kj = w > 0 ? fmin(1e5 * w / c->p.L, k) : 1e-4 * k;
+
     int rc = MF_OK;
     for (;;) {
         int it = 0;
@@ -196,7 +197,7 @@ static int stiffen(mf_solver *c, double lf, double k)
  * the step's solution (state Ufine of problem pf) holds them, warm-started from that solution.
  * l->ok = 1 when it converged. MF_OK or MF_ENOMEM. */
 static int solve_level(mf_solver *s, const mf_step *st, const mf_problem *pf, const double *Ufine,
-                       const double (*Rfine)[3], int nc, const double *at, level *l)
+                       const double (*Rfine)[3], int nc, const double *at, int stiff, level *l)
 {
     memset(l, 0, sizeof *l);
     mf_error err;
@@ -242,7 +243,7 @@ static int solve_level(mf_solver *s, const mf_step *st, const mf_problem *pf, co
     char why[256];
     l->c.failure.kind = "";
     int rc = mf_solver_newton(&l->c, st->load_factor, &it, &res, why, sizeof why);
-    if (rc == MF_RETRY && p->seabed_k > 0.0) {
+    if (rc == MF_RETRY && stiff && p->seabed_k > 0.0) {
         if (mf_estimate_carry(pf, Ufine, p, l->c.U) != MF_OK) return MF_ENOMEM;
         rc = stiffen(&l->c, st->load_factor, pf->seabed_k);
     }
@@ -341,20 +342,23 @@ static int next_level(const mf_model *m, int n, const double *s, double ratio, i
  * it converged), its node count into *nc (0: none). The level of LEVEL_RATIO first; when its
  * Newton fails, every other node of the finer level (a subset, on which the carried state is
  * the finer solution itself: the snag's first step, its hook lifted 2 m between two
- * touchdowns, fails from the other). MF_OK or MF_ENOMEM. */
+ * touchdowns, fails from the other); on a seabed then the first through the stiffness
+ * continuation (stiffen: the 57-node level of the lazy wave, k = 1e6, and the levels of a laid
+ * line on k = 1e9). MF_OK or MF_ENOMEM. */
 static int coarse_level(mf_solver *s, const mf_step *st, const mf_problem *pf, const double *U,
                         const double (*R)[3], level *l, int *nc)
 {
-    int rc = MF_OK;
+    int rc = MF_OK, passes = pf->seabed_k > 0.0 ? 3 : 2;
     memset(l, 0, sizeof *l);
     *nc = 0;
-    for (int pass = 0; pass < 2 && rc == MF_OK && !l->ok; pass++) {
+    for (int pass = 0; pass < passes && rc == MF_OK && !l->ok; pass++) {
         double *at = NULL;
         level_free(l);
-        *nc = next_level(s->m, pf->basis->nnodes, pf->basis->node_s, pass ? 2.0 : LEVEL_RATIO,
-                         pass, &at);
+        int subset = pass == 1;
+        *nc = next_level(s->m, pf->basis->nnodes, pf->basis->node_s,
+                         subset ? 2.0 : LEVEL_RATIO, subset, &at);
         if (*nc < 0) return MF_ENOMEM;
-        if (*nc > 0) rc = solve_level(s, st, pf, U, R, *nc, at, l);
+        if (*nc > 0) rc = solve_level(s, st, pf, U, R, *nc, at, pass == 2, l);
         free(at);
     }
     return rc;
