@@ -27,6 +27,12 @@
  * both levels closer to the fine one, at 1.1 times the fine level's unknowns in the two solves
  * together instead of 0.75. */
 #define LEVEL_RATIO 1.5
+/* A coarse level's stiffness continuation (stiffen) raises k this many times per solve:
+ * tenfold, as path.c's, stalled at the rounding floor on the 81-node laid line's 41-node level
+ * (at k = 6.7e8 of 1e9); threefold reaches k. */
+#define STIFFEN 3.0
+/* A layer narrower than LAYER_NODES spacings is not resolved (unresolved_layer). */
+#define LAYER_NODES 0.5
 /* The fewest nodes a coarse level may have: below it the coarse solution is not a
  * discretization of the same problem in any useful sense. */
 #define MIN_NODES 4
@@ -71,9 +77,6 @@ int mf_estimate_kinks(const mf_model *m, double *at, int max)
     }
     return n;
 }
-
-/* A layer narrower than LAYER_NODES spacings is not resolved (below). */
-#define LAYER_NODES 0.5
 
 /* The width of the layer at a line's contact transition: a cable's sqrt(T / k) (its tangent
  * turns onto the bed over that length), a rod's shorter of its bending length sqrt(EI / T) and
@@ -173,13 +176,9 @@ int mf_estimate_carry(const mf_problem *pf, const double *Uf, const mf_problem *
  * interpolant resolves, so the coarse residual starts at k times its misfit): the level is then
  * solved from that start on a seabed of the solver's soft stiffness (a penetration of 1e-5 L,
  * path.c's continuation), raised STIFFEN times per solve to k. MF_OK, or Newton's code. */
-/* Tenfold (path.c's) stalls at the rounding floor on the 81-node laid line's 41-node level
- * (k = 6.7e8 of 1e9); threefold reaches k. */
-#define STIFFEN 3.0
 static int stiffen(mf_solver *c, double lf, double k)
 {
     double w = fabs(mf_line_weight(c->m)), kj = w > 0 ? fmin(1e5 * w / c->p.L, k) : 1e-4 * k;
-
     int rc = MF_OK;
     for (;;) {
         int it = 0;
@@ -389,9 +388,10 @@ int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
         if (rc == MF_OK && l2.ok)
             differences(&l2.finer, &l2.f, (const double(*)[3])l1.reaction,
                         (const double(*)[3])l2.reaction, st->nsupport, pf->L, tscale, rscale, d2);
-        int kink = mf_estimate_kinks(s->m, NULL, 0) > 0 || unresolved_layer(pf, st);
+        /* Order 1 at a cable's kink or an unresolved layer: no second difference. */
+        int order1 = mf_estimate_kinks(s->m, NULL, 0) > 0 || unresolved_layer(pf, st);
         for (int q = 0; q < 3; q++)
-            est[q] = richardson(d1[q], kink ? NAN : d2[q], (n - 1.0) / (n1 - 1.0),
+            est[q] = richardson(d1[q], order1 ? NAN : d2[q], (n - 1.0) / (n1 - 1.0),
                                 n2 > 0 ? (n1 - 1.0) / (n2 - 1.0) : 2.0,
                                 fmax(FLOOR_TOL * s->m->analysis.tolerance, FLOOR_MIN));
     }
