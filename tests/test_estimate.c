@@ -5,8 +5,10 @@
  * tolerance far below the error measured; a solved reference's own estimate must be below a tenth
  * of the error it measures (or null: below its floor). The effectivity estimate / true error must
  * lie in [0.5, 5] for the position, the tension and the reactions wherever the true error is
- * above 1e-9 (MEASURABLE); below it the estimate must be below 1e-8 or null. Run with the
- * argument "slow" (ctest test_estimate_slow, label slow): the heavy cases. */
+ * above 1e-9 (MEASURABLE), on every case but the laid lines, whose bounds are [0.5, 12],
+ * [0.5, 150] and [0.5, 6] (LAID_UPPER, and why); below 1e-9 the estimate must be below 1e-8 or
+ * null. Run with the argument "slow" (ctest test_estimate_slow, label slow): the finer lazy
+ * wave. */
 #include "support.h"
 
 #include "analytic/analytic.h"
