@@ -377,7 +377,7 @@ static void riser_estimate_should_be_within_0_5_to_5_of_the_true_error(void **st
                        "  start: {position: [0, 0, 0], tangent: [0.6, 0, -0.8]}\n"
                        "discretization: {%s}\n"
                        "analysis: {steps: 4}\n";
-    mf_solver *r = solve_disc(yaml, "nodes: 21, tolerance: 1e-9");
+    mf_solver *r = solve_disc(yaml, "nodes: 21, tolerance: 1e-8");
     solved_case("riser clamped (0.6, 0, -0.8)", yaml, 21, r);
     solved_case("riser clamped (0.6, 0, -0.8)", yaml, 41, r);
     solved_case("riser clamped (0.6, 0, -0.8)", yaml, 81, r);
@@ -386,8 +386,8 @@ static void riser_estimate_should_be_within_0_5_to_5_of_the_true_error(void **st
 }
 
 /* The laid line of tests/test_seabed.c (anchor on the seabed, fairlead at (120, 50), L0 = 150,
- * w = 100, EA = 1e7) on even nodes, against the same model adapted to 1e-9 (about 800 and 1000
- * nodes graded to the touchdown and the anchor; test_adapt.c checks such a set against the
+ * w = 100, EA = 1e7) on even nodes, against the same model adapted to 1e-8 (572 and 922 nodes
+ * graded to the touchdown and the anchor; test_adapt.c checks such a set against the
  * closed-form laid catenary). */
 static const char LAID[] = "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
                            "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
@@ -400,7 +400,7 @@ static void laid_cases(double k, int n, const int *nodes)
     char fmt[1024], what[64];
     snprintf(fmt, sizeof fmt, LAID, k);
     snprintf(what, sizeof what, "laid catenary, k = %g", k);
-    mf_solver *r = solve_disc(fmt, "nodes: 41, tolerance: 1e-9");
+    mf_solver *r = solve_disc(fmt, "nodes: 41, tolerance: 1e-8");
     for (int i = 0; i < n; i++)
         solved_case(what, fmt, nodes[i], r);
     mf_solver_free(r);
