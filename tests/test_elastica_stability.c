@@ -9,7 +9,7 @@
  * natural ends, discretized by linear elements (its lowest eigenvalue against the L2 metric).
  * mfrod's solution of the column with a small mid-span load Q = 1e-3 is compared at loads on
  * both sides of P_c: its `stable` flag with the sign of the reference, its end position with the
- * elastica's, on 21, 81 and 321 nodes. */
+ * elastica's, on 21, 81, 321 and 641 nodes. */
 #include "support.h"
 
 #include "solver/solver.h"
@@ -131,6 +131,7 @@ static void column_against_the_reference(int n, const double *ratios, int count)
                  -ratios[r] * PI * PI, n);
         mf_solver *s = mf_test_solve(yaml);
         assert_true(s->converged);
+        assert_true(s->nstep <= 60); /* 10 load steps and the points arc length adds */
         const mf_step *st = &s->steps[s->nstep - 1];
         assert_true(fabs(st->load_factor - 1.0) < 1e-12 && fabs(st->stage_parameter - 1.0) < 1e-12);
         double x_ref, mu = second_variation(ratios[r], &x_ref);
@@ -148,8 +149,9 @@ static void column_against_the_reference(int n, const double *ratios, int count)
             print_message("  crossing located at %.5f Pcr\n", at);
             /* 1e-4 at 21 and 81 nodes; at 321 the lowest eigenvalue near zero jitters by about
              * 5e-4 from point to point (the state's error grows as the tangent turns singular),
-             * and the crossing lands 5e-3 late. */
-            mf_assert_close(at, rc, (n > 100 ? 1e-2 : 1e-4) * rc, "the located crossing");
+             * and the crossing lands 5e-3 late; at 641, 5e-2 late (docs/stability.md). */
+            double tol = n > 400 ? 6e-2 : n > 100 ? 1e-2 : 1e-4;
+            mf_assert_close(at, rc, tol * rc, "the located crossing");
         }
         assert_int_equal(st->stable, mu > 0.0);
         assert_true(ratios[r] < rc ? mu > 0.0 : mu < 0.0);
@@ -165,6 +167,9 @@ static void pinned_elastica_should_lose_stability_past_the_crossing(void **state
     column_against_the_reference(81, ratios, 4);
     static const double fine[] = {2.1, 2.541};
     column_against_the_reference(321, fine, 2);
+    /* On 641 nodes the lowest eigenvalue's jitter past the crossing once stalled arc length in
+     * 500 points short of the end (ARC_GUARDED, src/solver/arclength.c). */
+    column_against_the_reference(641, fine + 1, 1);
 }
 
 int main(void)

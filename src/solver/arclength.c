@@ -33,6 +33,11 @@
 #define ARC_FLOOR_STEP 1e-9
 #define ARC_GUARD 8          /* halvings of Δs that tell a jump to an unstable branch from a
                                 crossing on the path */
+#define ARC_GUARDED 3        /* stable-to-unstable transitions so told, at most per path: past
+                                them the lowest eigenvalue is taken to hover at zero within its
+                                accuracy (the pinned elastica past its ends' crossing on 641
+                                nodes flipped `stable` from point to point, each flip cut Δs, and
+                                the path stalled in 500 points short of its end) */
 
 struct mf_arc {
     int n;
@@ -50,6 +55,7 @@ struct mf_arc {
     int fold, from, unstable_seen;
     double tau_fold, lf_fold;
     int negative; /* eigenvalues below zero at the first unstable point past that fold */
+    int guarded;  /* transitions told by ARC_GUARD's halvings so far */
 };
 
 void mf_arc_free(mf_arc *a)
@@ -438,9 +444,9 @@ int mf_arc_advance(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int *do
             }
             int fold = have_tangent && tn_tau * a->t_tau < 0.0;
             if (!(a->stable == 1 && stable == 0 && !fold && guard < ARC_GUARD &&
-                  0.5 * a->ds >= a->ds_min))
+                  a->guarded < ARC_GUARDED && 0.5 * a->ds >= a->ds_min))
                 break;
-            guard++;
+            if (guard++ == 0) a->guarded++;
         }
         cutbacks++;
         a->ds *= 0.5;
