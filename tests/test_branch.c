@@ -57,7 +57,7 @@ static void stage_parameter_should_be_each_stage_fraction(void **state)
 /* The pinned column of L = EI = 1, EA = .inf on 41 nodes under P = ratio Pcr (Pcr = π²) and a
  * mid-span lateral load Q along +z, in the default 10 load steps; solved without
  * analysis.allow_unstable, so MF_OK means the last equilibrium is stable. */
-static mf_solver *pinned_column_in(double ratio, double Q, int steps, int *rc)
+static mf_solver *pinned_column_on(double ratio, double Q, int steps, int nodes, int *rc)
 {
     char load[128] = "", yaml[512];
     if (Q != 0.0)
@@ -67,9 +67,9 @@ static mf_solver *pinned_column_in(double ratio, double Q, int steps, int *rc)
              "ends:\n"
              "  start: {position: [0, 0, 0], fixed: xz}\n"
              "  end: {position: [1, 0, 0], fixed: z, force: [%.17g, 0, 0]}\n"
-             "%sdiscretization: {nodes: 41}\n"
+             "%sdiscretization: {nodes: %d}\n"
              "analysis: {steps: %d}\n",
-             -ratio * PI * PI, load, steps);
+             -ratio * PI * PI, load, nodes, steps);
     mf_model *m = mf_test_model(yaml, 0, NULL);
     mf_error err;
     mf_solver *s = mf_solver_alloc(m, &err);
@@ -77,6 +77,11 @@ static mf_solver *pinned_column_in(double ratio, double Q, int steps, int *rc)
     assert_non_null(s);
     *rc = mf_solver_run(s, &err);
     return s;
+}
+
+static mf_solver *pinned_column_in(double ratio, double Q, int steps, int *rc)
+{
+    return pinned_column_on(ratio, Q, steps, 41, rc);
 }
 
 static mf_solver *pinned_column(double ratio, double Q, int *rc)
@@ -95,7 +100,7 @@ static double mid_deflection(const mf_solver *s)
 
 /* The flagpole (clamped at s = 0 along +x, free tip) of L = EI = 1 on 41 nodes under P = ratio
  * Pcr at the tip (Pcr = π²/4) and a tip load Q along +z, the default 10 steps. */
-static mf_solver *flagpole(double ratio, double Q, int *rc)
+static mf_solver *flagpole_on(double ratio, double Q, int nodes, int *rc)
 {
     char yaml[512];
     snprintf(yaml, sizeof yaml,
@@ -103,8 +108,8 @@ static mf_solver *flagpole(double ratio, double Q, int *rc)
              "ends:\n"
              "  start: {position: [0, 0, 0], tangent: [1, 0, 0]}\n"
              "  end: {force: [%.17g, 0, %.17g]}\n"
-             "discretization: {nodes: 41}\n",
-             -ratio * 0.25 * PI * PI, Q);
+             "discretization: {nodes: %d}\n",
+             -ratio * 0.25 * PI * PI, Q, nodes);
     mf_model *m = mf_test_model(yaml, 0, NULL);
     mf_error err;
     mf_solver *s = mf_solver_alloc(m, &err);
@@ -112,6 +117,11 @@ static mf_solver *flagpole(double ratio, double Q, int *rc)
     assert_non_null(s);
     *rc = mf_solver_run(s, &err);
     return s;
+}
+
+static mf_solver *flagpole(double ratio, double Q, int *rc)
+{
+    return flagpole_on(ratio, Q, 41, rc);
 }
 
 /* Issue 11 item 2, the flagpole with a tip load of 1e-3: the default steps used to jump to the
@@ -140,6 +150,56 @@ static void imperfect_flagpole_should_stay_on_its_stable_branch(void **state)
         assert_true(fabs(z - ref.z_end) < 1e-4);
         mf_solver_free(s);
     }
+}
+
+/* The validation list of issue 11 at the node counts users run: the imperfect pinned column
+ * (Q = 0.01 and 0.001) at 1.2 and 1.5 Pcr and the flagpole (tip load 1e-3) at 1.2, 1.5 and 2.541
+ * Pcr, the default 10 steps, on 21, 161 and 641 nodes: every step stable, the deflection on the
+ * side of Q, within 1e-6 of the shooting solution. (The pinned column at 2.541 Pcr is past its
+ * ends' crossing, unstable: tests/test_elastica_stability.c.) */
+static void stable_branch_should_hold_at_every_node_count(void **state)
+{
+    (void)state;
+    static const int nodes[] = {21, 161, 641};
+    static const double Qs[] = {0.01, 0.001}, pr[] = {1.2, 1.5}, fr[] = {1.2, 1.5, 2.541};
+    double worst = 0.0;
+    for (int i = 0; i < 3; i++) {
+        for (int q = 0; q < 2; q++)
+            for (int r = 0; r < 2; r++) {
+                mf_column ref;
+                assert_int_equal(mf_column_solve(MF_COLUMN_PINNED, pr[r] * PI * PI, Qs[q], 50, &ref),
+                                 MF_OK);
+                int rc;
+                mf_solver *s = pinned_column_on(pr[r], Qs[q], 10, nodes[i], &rc);
+                assert_int_equal(rc, MF_OK);
+                for (int k = 0; k < s->nstep; k++)
+                    assert_int_equal(s->steps[k].stable, 1);
+                const mf_fields *f = &s->steps[s->nstep - 1].nodes;
+                double z = f->z[f->n / 2];
+                assert_true(fabs(f->s[f->n / 2] - 0.5) < 1e-12);
+                assert_true(z > 0.0);
+                worst = fmax(worst, fabs(z - ref.z_mid));
+                mf_assert_close(z, ref.z_mid, 1e-6, "pinned column's mid-span deflection");
+                mf_solver_free(s);
+            }
+        for (int r = 0; r < 3; r++) {
+            mf_column ref;
+            assert_int_equal(
+                mf_column_solve(MF_COLUMN_FLAGPOLE, fr[r] * 0.25 * PI * PI, 1e-3, 50, &ref), MF_OK);
+            int rc;
+            mf_solver *s = flagpole_on(fr[r], 1e-3, nodes[i], &rc);
+            assert_int_equal(rc, MF_OK);
+            for (int k = 0; k < s->nstep; k++)
+                assert_int_equal(s->steps[k].stable, 1);
+            const mf_fields *f = &s->steps[s->nstep - 1].nodes;
+            double z = f->z[f->n - 1];
+            assert_true(z > 0.0);
+            worst = fmax(worst, fabs(z - ref.z_end));
+            mf_assert_close(z, ref.z_end, 1e-6, "flagpole's tip deflection");
+            mf_solver_free(s);
+        }
+    }
+    print_message("21 ... 641 nodes: worst deflection error against shooting %.2e\n", worst);
 }
 
 /* The same columns in one load step (analysis.steps: 1) from the straight start, which is a
@@ -298,6 +358,7 @@ int main(void)
         cmocka_unit_test(imperfect_column_should_stay_on_its_stable_branch),
         cmocka_unit_test(perfect_column_should_switch_to_the_buckled_branch),
         cmocka_unit_test(one_step_from_a_straight_start_should_follow_the_stable_branch),
+        cmocka_unit_test(stable_branch_should_hold_at_every_node_count),
         cmocka_unit_test(imperfect_flagpole_should_stay_on_its_stable_branch),
         cmocka_unit_test(unstable_last_step_should_fail_unless_allowed),
     };
