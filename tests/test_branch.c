@@ -243,6 +243,76 @@ static void one_step_from_a_straight_start_should_follow_the_stable_branch(void 
     }
 }
 
+/* A stage that changes the length is followed on its stable branch too: a column (L = 1, EI = 1,
+ * EA = 1e3) pinned between points 1 apart, grown to 1.05 in 10 steps. Straight, its compression
+ * EA (1 - 1/L) reaches the Euler load of this formulation, π² EI / L³ (the string term T/ν with
+ * ν = 1/L), at L_c = 1.0096812 (stage parameter 0.1936249); there the path bifurcates, and it
+ * goes on buckled: the crossing located to 1e-5, switched, every step stable, exit 0, and the
+ * last step the same equilibrium as the rod of 1.05 solved at once (its start escaped) to
+ * 1e-12. (Before, the stage kept the rod straight and unstable: exit 2.) */
+static void growing_column_should_buckle_on_its_stable_branch(void **state)
+{
+    (void)state;
+    static const char grow[] = "rod: {length: 1, EI: 1, EA: 1000}\n"
+                               "ends:\n"
+                               "  start: {position: [0, 0, 0], fixed: xz}\n"
+                               "  end: {position: [1, 0, 0], fixed: xz}\n"
+                               "discretization: {nodes: 41}\n"
+                               "stages: [{steps: 10, set: {rod.length: 1.05}}]\n";
+    static const char once[] = "rod: {length: 1.05, EI: 1, EA: 1000}\n"
+                               "ends:\n"
+                               "  start: {position: [0, 0, 0], fixed: xz}\n"
+                               "  end: {position: [1, 0, 0], fixed: xz}\n"
+                               "discretization: {nodes: 41}\n";
+    double lo = 1.0, hi = 1.1, L = 1.0;
+    for (int i = 0; i < 200; i++) {
+        L = 0.5 * (lo + hi);
+        if (1000.0 * (1.0 - 1.0 / L) > PI * PI / (L * L * L)) hi = L;
+        else lo = L;
+    }
+    double tau_c = (L - 1.0) / 0.05;
+    mf_error err;
+    int rc;
+    mf_model *m = mf_test_model(grow, 0, NULL);
+    mf_solver *s = mf_solver_alloc(m, &err);
+    mf_model_free(m);
+    assert_non_null(s);
+    rc = mf_solver_run(s, &err);
+    assert_int_equal(rc, MF_OK);
+    int found = -1;
+    for (int k = 0; k < s->nstep; k++) {
+        assert_int_equal(s->steps[k].stable, 1);
+        if (s->steps[k].critical.kind != MF_CRITICAL_NONE) {
+            assert_int_equal(found, -1);
+            found = k;
+        }
+    }
+    assert_true(found >= 0);
+    const mf_critical *c = &s->steps[found].critical;
+    m = mf_test_model(once, 0, NULL);
+    mf_solver *o = mf_solver_alloc(m, &err);
+    mf_model_free(m);
+    assert_non_null(o);
+    assert_int_equal(mf_solver_run(o, &err), MF_OK);
+    const mf_fields *a = &s->steps[s->nstep - 1].nodes, *b = &o->steps[o->nstep - 1].nodes;
+    double diff = 0.0, zmax = 0.0;
+    for (int j = 0; j < a->n; j++) {
+        diff = fmax(diff, fabs(fabs(a->z[j]) - fabs(b->z[j])) + fabs(a->x[j] - b->x[j]));
+        zmax = fmax(zmax, fabs(a->z[j]));
+    }
+    print_message("growing column: %s at stage parameter %.8f (closed form %.8f), switched %d; "
+                  "buckled to %.6f, against the rod of 1.05 at once %.2e\n",
+                  c->kind == MF_CRITICAL_BIFURCATION ? "bifurcation" : "limit point", c->tau,
+                  tau_c, c->switched, zmax, diff);
+    assert_int_equal(c->kind, MF_CRITICAL_BIFURCATION);
+    assert_int_equal(c->switched, 1);
+    mf_assert_close(c->tau, tau_c, 1e-5, "the crossing's stage parameter");
+    assert_true(zmax > 0.1);
+    mf_assert_close(diff, 0.0, 1e-12, "against the rod solved at its final length");
+    mf_solver_free(o);
+    mf_solver_free(s);
+}
+
 /* The exit decision through the public API: the perfect column under plain load control stays
  * straight and ends unstable, MF_ENOCONVERGE with failure kind unstable_equilibrium and its 10
  * steps kept; with analysis.allow_unstable: true, MF_OK and the same steps. */
@@ -359,6 +429,7 @@ int main(void)
         cmocka_unit_test(perfect_column_should_switch_to_the_buckled_branch),
         cmocka_unit_test(one_step_from_a_straight_start_should_follow_the_stable_branch),
         cmocka_unit_test(stable_branch_should_hold_at_every_node_count),
+        cmocka_unit_test(growing_column_should_buckle_on_its_stable_branch),
         cmocka_unit_test(imperfect_flagpole_should_stay_on_its_stable_branch),
         cmocka_unit_test(unstable_last_step_should_fail_unless_allowed),
     };

@@ -225,12 +225,18 @@ static int crossing_kind(mf_solver *s, const mf_path *pa, double tau_a, double t
         memcpy(work, s->nw->R, sizeof(double) * (size_t)n);
         if (mf_newton_evaluate(s->nw, &s->p, s->U, lf_a, NULL) != MF_OK) return MF_CRITICAL_NONE;
     } else {
+        /* At the same unknowns on both models: a change of length remaps the state, which is
+         * put back after each (work + n holds it). */
+        double *U = work + n;
+        memcpy(U, s->U, sizeof(double) * (size_t)n);
         if (mf_newton_evaluate(s->nw, &s->p, s->U, 1.0, NULL) != MF_OK) return MF_CRITICAL_NONE;
         memcpy(work, s->nw->R, sizeof(double) * (size_t)n);
         int rc = mf_path_apply(s, pa, tau_a, &lf, &ignore);
+        memcpy(s->U, U, sizeof(double) * (size_t)n);
         if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, s->U, 1.0, NULL);
-        if (mf_path_apply(s, pa, tau_b, &lf, &ignore) != MF_OK || rc != MF_OK)
-            return MF_CRITICAL_NONE;
+        int rb = mf_path_apply(s, pa, tau_b, &lf, &ignore);
+        memcpy(s->U, U, sizeof(double) * (size_t)n);
+        if (rb != MF_OK || rc != MF_OK) return MF_CRITICAL_NONE;
     }
     /* The work of the mode (max |φ| = 1 over the positions) against the whole load change,
      * Σ|q_i|: the same measure at any node count. */
@@ -385,6 +391,20 @@ static int hand_to_arc(mf_solver *s, const mf_path *pa, int step, double tau0, d
     return MF_PATH_ARC;
 }
 
+/* Back to the last converged state Usave at done, for a smaller sub-step. In a stage that
+ * changes the length the model goes back to done's first (its node set is done's), so that the
+ * next sub-step's remap starts from the length the state belongs to. */
+static void back_to(mf_solver *s, const mf_path *pa, double done, const double *Usave,
+                    int remaps)
+{
+    if (remaps) {
+        double lf;
+        mf_error ignore;
+        mf_path_apply(s, pa, done, &lf, &ignore);
+    }
+    memcpy(s->U, Usave, sizeof(double) * (size_t)s->p.lay.ndof);
+}
+
 /* One recorded step: Newton from the last converged state at tau0 to tau1, cut back on failure
  * down to min_increment of the step. */
 int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double tau0,
@@ -396,10 +416,12 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
     int total_it = 0, cutbacks = 0, rc = MF_OK, successes = 0, need = 2, grew = 0;
     char why[384] = "";
     /* The stable branch (analysis.control auto): from a stable recorded step on, every accepted
-     * sub-step is checked. Not through a change of length (its node set changes under it). */
+     * sub-step is checked, through a change of length too (its node set scales with it: a
+     * cut-back goes back to the length of the state it restores). */
     int track = s->m->analysis.control == MF_CONTROL_AUTO && s->nstep > 0, crossings = 0;
-    for (int k = 0; track && pa->stage > 0 && k < pa->st->nset; k++)
-        if (!strcmp(pa->st->set[k].path, "rod.length")) track = 0;
+    int remaps = 0;
+    for (int k = 0; pa->stage > 0 && k < pa->st->nset; k++)
+        if (!strcmp(pa->st->set[k].path, "rod.length")) remaps = 1;
     if (track) track = mf_record_stable(s, s->nstep - 1) == 1;
     double mu_done = track ? s->steps[s->nstep - 1].lowest : NAN;
     /* Under auto a limit point hands the path to arc length (docs/stability.md). */
@@ -474,7 +496,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
                     mu_done = isfinite(mu_start) ? mu_start : NAN;
                     known_ok = 0;
                     inc_landing = inc;
-                    memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+                    back_to(s, pa, done, Usave, remaps);
                     cutbacks++;
                     inc *= 0.5;
                     continue;
@@ -497,7 +519,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
                  * or a crossing; a smaller increment tells which, and brackets the crossing. */
                 if (grew && need < (1 << 20)) need *= 2;
                 grew = successes = 0;
-                memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+                back_to(s, pa, done, Usave, remaps);
                 cutbacks++;
                 inc *= 0.5;
                 continue;
@@ -511,7 +533,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
                 it = 0;
                 if (rc != MF_OK) break;
                 if (!stable_now && to_arc && crit.kind == MF_CRITICAL_LIMIT_POINT) {
-                    memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+                    back_to(s, pa, done, Usave, remaps);
                     return hand_to_arc(s, pa, step, tau0, done, total_it, cutbacks, &escape,
                                        arc_from, err);
                 }
@@ -520,7 +542,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
                      * it, from the stable state and with the increment that first landed
                      * unstable (not from next to the critical point, where the tangent is all
                      * but singular). */
-                    memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+                    back_to(s, pa, done, Usave, remaps);
                     inc = inc_landing > 0.0 ? inc_landing : inc;
                     inc_landing = 0.0;
                     track = known_ok = 0;
@@ -554,7 +576,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
         if (inc_landing > 0.0 && inc > full / (double)(1 << CROSSING_LEVELS)) {
             /* Newton failed while the crossing is bracketed: a smaller sub-step from the stable
              * state (past a fold close ahead, Newton from it has nothing to converge to). */
-            memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+            back_to(s, pa, done, Usave, remaps);
             cutbacks++;
             inc *= 0.5;
             rc = MF_OK;
@@ -563,14 +585,14 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
         if (inc_landing > 0.0 && to_arc) {
             /* ... down to the bracket's width: the stable path ends within it, at a fold that
              * arc length can follow. */
-            memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+            back_to(s, pa, done, Usave, remaps);
             return hand_to_arc(s, pa, step, tau0, done, total_it, cutbacks, &escape, arc_from,
                                err);
         }
         if (inc_landing > 0.0) {
             /* Newton failed next to the crossing being bracketed (its tangent all but singular):
              * the search ends, and the path goes on as plain load control takes it. */
-            memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+            back_to(s, pa, done, Usave, remaps);
             inc = inc_landing;
             inc_landing = 0.0;
             track = known_ok = 0;
@@ -580,7 +602,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
         if (grew && need < (1 << 20)) need *= 2;
         grew = 0;
         successes = 0;
-        memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+        back_to(s, pa, done, Usave, remaps);
         cutbacks++;
         inc *= 0.5;
         if (inc < s->min_increment * full) {

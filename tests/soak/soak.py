@@ -826,7 +826,8 @@ def arc_states(m, expected, steps, failure):
     keys there, on the line through its start and target, which the path may leave [0, 1] on).
     A stage is arc length's when a listed step of it is numbered past the stage's steps or sits
     at another parameter than step/steps. A run that failed in such a stage may name the step
-    after its last listed one. Returns (expected, the set of those stages)."""
+    after its last listed one (unless its last equilibrium is unstable: then that one). Returns
+    (expected, the set of those stages)."""
     n = [m.get("analysis", {}).get("steps", 10)] + [st["steps"] for st in m.get("stages", [])]
     arc = set()
     for s in steps:
@@ -860,7 +861,10 @@ def arc_states(m, expected, steps, failure):
                     [x + tau * (y - x) for x, y in zip(a, tg)] if isinstance(a, list)
                     else a + tau * (tg - a))
             out.append((j, k, 1.0, st))
-        if isinstance(failure, dict) and failure.get("stage") == j:
+        # a failed step after the last listed one; not an unstable last equilibrium, which
+        # names the last listed step itself (every step converged)
+        if (isinstance(failure, dict) and failure.get("stage") == j
+                and failure.get("kind") != "unstable_equilibrium"):
             out.append((j, len(mine) + 1, None, None))
     return out, arc
 
