@@ -156,8 +156,59 @@ static void classify_failure(mf_solver *s, const mf_path *pa, double done)
  * stiffness in the tangent, so Newton drives it as deep as the step takes it, where a penetration
  * of w/k already carries the whole weight, and the damping rejects the step (or Newton cycles
  * between contact states). A continuation from a soft seabed (static penetration 1e-5 L) raising
- * the stiffness tenfold per Newton solve reaches it through states that differ by penetrations
- * only. Starts from U; MF_RETRY when a solve fails (the caller cuts the increment back). */
+ * the stiffness reaches it through states that differ by penetrations and by the few points near
+ * the touchdown that change contact (docs/accuracy.md "Touchdowns" has the iterations it takes).
+ * The stages below the model's stiffness only lead to the answer: each is solved to
+ * SEABED_STAGE_TOL, not the tolerance, in at most SEABED_STAGE_ITERATIONS, and with the rounding
+ * band of the step's weight (below load factor 1 the model's band, a tenth of the full weight's
+ * penetration, would put every resting point in or next to the rounded kink). The stiffness
+ * grows tenfold a stage, a hundredfold and more after stages that took at most
+ * SEABED_QUICK_STAGE iterations; a stage that fails is tried again from the last one with the
+ * square root of its jump. */
+#define SEABED_STAGE_TOL 1e-4
+#define SEABED_STAGE_ITERATIONS 8
+#define SEABED_QUICK_STAGE 2
+#define SEABED_JUMP_MAX 1e4
+
+/* One stage of the continuation below the model's stiffness, at the stiffness in force: Newton
+ * from s->U to the residual tol, in at most cap iterations; with impatient, given up as soon as
+ * two iterations have not halved the residual (Newton cycling between contact states, which the
+ * line search's monotonicity test accepts step by step). Adds its iterations to *iterations. */
+static int seabed_stage(mf_solver *s, double lf, double tol, int cap, int impatient,
+                        int *iterations, double *residual, char *why, size_t whylen)
+{
+    mf_newton *w = s->nw;
+    double before[2] = {INFINITY, INFINITY}; /* the residual two and one iterations back */
+    for (int it = 1;; it++) {
+        if (mf_newton_evaluate(w, &s->p, s->U, lf, &w->J) != MF_OK) {
+            snprintf(why, whylen, "non-finite residual");
+            s->failure.kind = "non_finite";
+            return MF_RETRY;
+        }
+        *residual = w->norm;
+        if (w->norm <= tol) return MF_OK;
+        if (it > cap || (impatient && w->norm > 0.5 * before[0])) {
+            snprintf(why, whylen, "the residual stopped falling at %.3g", w->norm);
+            s->failure.kind = "diverged";
+            return MF_RETRY;
+        }
+        before[0] = before[1];
+        before[1] = w->norm;
+        int rc = mf_newton_iterate(w, &s->p, s->U, tol, it, why, whylen, &s->failure.kind);
+        ++*iterations;
+        if (rc != MF_OK) return rc;
+    }
+}
+
+/* The seabed at stiffness kj for a stage of the continuation at load factor lf: below the
+ * model's stiffness, the rounding band of the step's weight. */
+static void seabed_stage_stiffness(mf_solver *s, double kj, double lf)
+{
+    mf_problem_seabed_stiffness(&s->p, kj);
+    if (kj < s->m->seabed.stiffness && lf > 0.0 && lf < 1.0) s->p.seabed_band *= lf;
+}
+
+/* Starts from U; MF_RETRY when the continuation fails (the caller cuts the increment back). */
 static int seabed_continuation(mf_solver *s, double lf, int *iterations, double *residual,
                                char *why, size_t whylen)
 {
@@ -166,31 +217,54 @@ static int seabed_continuation(mf_solver *s, double lf, int *iterations, double 
     double k0 = w > 0 ? 1e5 * w / s->p.L : 1e-4 * k;
     if (!m->seabed.present || !(k > 10 * k0)) return MF_RETRY;
     int rc = MF_RETRY, n = s->p.lay.ndof;
+    double tol = fmax(m->analysis.tolerance, SEABED_STAGE_TOL);
+    int first_cap = m->analysis.max_iterations;
+    if (s->nstep == 0 && !s->warm && !m->analysis.max_iterations_given)
+        first_cap *= MF_FIRST_ITERATIONS;
+    double *Uk = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1)); /* the last stage's state */
+    if (!Uk) return MF_ENOMEM;
     /* From the initial shape (the first step), the resting nodes first sink to the soft
      * seabed's penetration (a start in the rounded kink of the contact law fails the line
      * search); when that continuation fails (a node set whose rounding floor it meets at the
      * soft stiffness), it is tried again as the state stands. From a converged step, and going
      * up from k0, each converged state is a closer start than any scaling of it. */
-    for (int sink = s->nstep == 0; sink >= 0; sink--) {
+    for (int sink = s->nstep == 0; sink >= 0 && rc != MF_OK && rc != MF_ENOMEM; sink--) {
         if (sink == 0 && s->nstep == 0) memcpy(s->U, s->nw->Usave, sizeof(double) * (size_t)n);
-        double kj = k0;
         if (sink) mf_initial_seabed_scale(&s->p, k / k0, s->U);
-        for (;;) {
+        double kj = k0, jump = 10.0;
+        /* The first stage, from a shape that is no equilibrium yet, as patient as a step. */
+        seabed_stage_stiffness(s, kj, lf);
+        rc = seabed_stage(s, lf, tol, first_cap, 0, iterations, residual, why, whylen);
+        while (rc == MF_OK && kj < k) {
+            memcpy(Uk, s->U, sizeof(double) * (size_t)n);
+            double kn = fmin(jump * kj, k);
             int it = 0;
-            mf_problem_seabed_stiffness(&s->p, kj);
-            rc = mf_solver_newton(s, lf, &it, residual, why, whylen);
+            seabed_stage_stiffness(s, kn, lf);
+            if (kn < k)
+                rc = seabed_stage(s, lf, tol, SEABED_STAGE_ITERATIONS, 1, &it, residual, why,
+                                  whylen);
+            else
+                rc = mf_solver_newton(s, lf, &it, residual, why, whylen);
             *iterations += it;
-            if (rc != MF_OK) {
-                size_t len = strlen(why);
-                snprintf(why + len, whylen - len,
-                         " (seabed stiffness continuation, at k = %.3g of %.3g)", kj, k);
-                break;
+            if (rc == MF_OK) {
+                kj = kn;
+                if (it <= SEABED_QUICK_STAGE) jump = fmin(10 * jump, SEABED_JUMP_MAX);
+                continue;
             }
-            if (kj >= k) break;
-            kj = fmin(10 * kj, k);
+            /* A smaller jump from the last stage, while it is a different one. */
+            jump = sqrt(jump);
+            if (rc == MF_ENOMEM || rc == MF_ESINGULAR || !(jump > 3.0) || !(jump * kj < kn))
+                break;
+            memcpy(s->U, Uk, sizeof(double) * (size_t)n);
+            rc = MF_OK;
         }
-        if (rc == MF_OK || rc == MF_ENOMEM) break;
+        if (rc != MF_OK) {
+            size_t len = strlen(why);
+            snprintf(why + len, whylen - len,
+                     " (seabed stiffness continuation, from k = %.3g of %.3g)", kj, k);
+        }
     }
+    free(Uk);
     mf_problem_seabed_stiffness(&s->p, k);
     return rc;
 }
