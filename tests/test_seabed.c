@@ -545,10 +545,11 @@ static void touchdown_should_be_one_point_near_the_laid_catenarys_at_any_node_co
 }
 
 /* The laid line above on even nodes with the default 10 load steps: every node count from 41
- * to 641 solves with at most one cut-back in at most 80 Newton iterations, no step after the
- * first taking more than 12 (measured: 28 ... 73 in all, the first step 5 ... 50, the others 2
- * ... 10). Before the seabed continuation's start sank to the soft seabed's penetration, 41
- * nodes took 351 (330 and ten cut-backs in the first step). */
+ * to 641 solves with at most one cut-back in at most 55 Newton iterations, no step after the
+ * first taking more than 12 (measured: 28 ... 43 in all, the first step 5 ... 21, the others 2
+ * ... 10, no cut-back; 28 ... 73, 5 ... 50 and two cut-backs before the continuation's stages
+ * were solved loosely). Before the seabed continuation's start sank to the soft seabed's
+ * penetration, 41 nodes took 351 (330 and ten cut-backs in the first step). */
 static void laid_line_should_solve_in_few_iterations_at_any_node_count(void **state)
 {
     (void)state;
@@ -564,10 +565,61 @@ static void laid_line_should_solve_in_few_iterations_at_any_node_count(void **st
                       "%d cut-backs\n",
                       nodes[i], s->total_iterations, s->steps[0].iterations, worst, cut);
         assert_int_equal(s->nstep, 10);
-        assert_true(s->total_iterations <= 80);
+        assert_true(s->total_iterations <= 55);
         assert_true(worst <= 12);
         assert_true(cut <= 1);
         mf_solver_free(s);
+    }
+}
+
+/* The laid line's cost step by step (docs/accuracy.md "Touchdowns"), on even nodes with the
+ * default 10 load steps, in Newton iterations as the steps report them (the seabed stiffness
+ * continuation's and every retry's included). At k = 1e9 the first step fails at the model's
+ * stiffness and runs the continuation: at most 24 iterations (measured 21, 19, 11, 5 at 41, 121,
+ * 241, 641 nodes; 50, 28, 26, 5 before its stages were solved loosely and its jumps adapted),
+ * every later step at most 10 (measured 2 ... 4, and 9 in the second step at 241 nodes, as
+ * before). At k = 1e5 Newton converges at the model's stiffness from the laid catenary: every
+ * step at most 8 (measured 4 ... 6 the first, 2 ... 4 the others). Not the issue's 8 at k = 1e9:
+ * each of the continuation's stages takes 2 to 4 iterations for the points near the touchdown
+ * that change contact. The fairlead tension against the laid catenary of a fairlead w/k higher
+ * (the resting part sinks w/k), to what the node count resolves (measured at 1e9: 2.7e-5,
+ * 7.2e-6, 6.0e-6, 4.6e-7); at 1e5 the reference itself is off by the soft bed's rounded
+ * touchdown, about 2e-5 (measured 6.9e-5, 2.7e-6, 1.3e-5, 1.8e-5). */
+static void laid_line_steps_should_stay_within_their_iteration_bounds(void **state)
+{
+    (void)state;
+    const int nodes[] = {41, 121, 241, 641};
+    const double ks[] = {1e9, 1e5};
+    const double within[2][4] = {{5e-5, 1.5e-5, 1.2e-5, 1e-6}, {1.4e-4, 4e-5, 4e-5, 4e-5}};
+    for (int ik = 0; ik < 2; ik++) {
+        double k = ks[ik];
+        mf_catenary_laid ref;
+        assert_int_equal(mf_catenary_laid_solve(150, 100, 1e7, 120, 50 + 100 / k, &ref), 0);
+        for (int i = 0; i < 4; i++) {
+            char yaml[512];
+            snprintf(yaml, sizeof yaml,
+                     "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
+                     "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
+                     "seabed: {z: 0, stiffness: %g}\n"
+                     "discretization: {nodes: %d}\n",
+                     k, nodes[i]);
+            mf_solver *s = mf_test_solve(yaml);
+            assert_int_equal(s->nstep, 10);
+            int later = 0;
+            for (int j = 1; j < s->nstep; j++)
+                if (s->steps[j].iterations > later) later = s->steps[j].iterations;
+            const mf_step *st = &s->steps[s->nstep - 1];
+            double T = hypot(st->reaction[1][0], st->reaction[1][2]);
+            double err = fabs(T / hypot(ref.H, ref.VF) - 1);
+            print_message("k = %g, %d nodes: the first step %d Newton iterations, the later ones "
+                          "at most %d; fairlead tension %.9g (laid catenary %.9g, %.2e)\n",
+                          k, nodes[i], s->steps[0].iterations, later, T, hypot(ref.H, ref.VF),
+                          err);
+            assert_true(s->steps[0].iterations <= (k > 1e8 ? 24 : 8));
+            assert_true(later <= (k > 1e8 ? 10 : 8));
+            assert_true(err <= within[ik][i]);
+            mf_solver_free(s);
+        }
     }
 }
 
@@ -613,6 +665,7 @@ int main(void)
         cmocka_unit_test(touchdown_should_be_one_point_near_the_laid_catenarys_at_any_node_count),
         cmocka_unit_test(touchdown_rule_should_see_through_a_ripple_to_the_parabola),
         cmocka_unit_test(laid_line_should_solve_in_few_iterations_at_any_node_count),
+        cmocka_unit_test(laid_line_steps_should_stay_within_their_iteration_bounds),
     };
     /* MF_TEST_FILTER=midpoint* runs only the tests matching it. */
     if (getenv("MF_TEST_FILTER")) cmocka_set_test_filter(getenv("MF_TEST_FILTER"));
