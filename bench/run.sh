@@ -216,3 +216,4 @@ GP
 fi
 echo "wrote $out" >&2
 bench/bench_sweep.sh "$build"   # docs/sweeps.md "Benchmark": sweep throughput
+bench/bench_seabed.sh "$build"  # "Seabed line against its closed form"

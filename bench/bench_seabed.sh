@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# The "Seabed line against its closed form" section of docs/benchmarks.md (issue 14,
+# "Performance"): bench_seabed on the issue's laid line at 41, 121, 241 and 641 even nodes, with
+# the default 10 load steps and with one. Replaces the section when it is there, else appends it
+# (bench/run.sh, which rewrites the file, keeps it as it was and then calls this).
+# Usage: bench/bench_seabed.sh [BUILD_DIR] [REPEAT]   (default build/, the fastest of 10)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+repeat=${2:-10}
+bin=$build/bench_seabed
+[ -x "$bin" ] || { echo "build first: make" >&2; exit 1; }
+out=docs/benchmarks.md
+data=$(mktemp)
+sec=$(mktemp)
+trap 'rm -f "$data" "$sec" "$out.tmp"' EXIT
+cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')
+load=$(cut -d' ' -f1 /proc/loadavg)
+for steps in 10 1; do
+  for n in 41 121 241 641; do
+    "$bin" "$n" "$steps" "$repeat" | tee -a "$data" >&2
+  done
+done
+{
+  echo "## Seabed line against its closed form"
+  echo
+  echo "\`bench_seabed\` (issue 14, \"Performance\"): the laid line of issue 14 (L = 150 m, w = 100 N/m,"
+  echo "EA = 1e7 N, EI = 0, anchor on the seabed at the origin, fairlead at (120, 0, 50), seabed"
+  echo "k = 1e9 N/m/m) on even nodes, solved from the model to the converged last load step: set-up"
+  echo "(basis table, initial shape) and every step, without what the record computes when read"
+  echo "(fields, stability, error estimates). Against it, mfrod's own closed form in C: the laid"
+  echo "catenary (\`mf_catenary_laid_solve\` to a fairlead w/k higher, the resting part w/k below the"
+  echo "bed) and its shape sampled at the same nodes. The fastest of $repeat solves, and of five"
+  echo "batches of closed forms; machine: $cpu, one thread, load average $load when measured (other"
+  echo "jobs shared it). *Newton its* are all the iterations of the solve, the seabed stiffness"
+  echo "continuation's included (docs/accuracy.md \"Touchdowns\"); *in Newton* is the time inside"
+  echo "them; *tension* and *positions* the fairlead tension's relative difference and the nodes'"
+  echo "largest distance from the closed form."
+  echo
+  echo "| load steps | nodes | Newton its (first step) | set-up ms | solve ms | in Newton ms | closed form µs | solve / closed form | tension | positions m |"
+  echo "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+  awk '{ printf "| %d | %d | %d (%d) | %.3g | %.3g | %.3g | %.3g | %.0f | %.2g | %.2g |\n", $2, $1, $4, $5, $6, $7, $8, $9, $10, $11, $12 }' "$data"
+  echo
+  echo "The closed form costs microseconds (a scalar root for the horizontal tension, then one"
+  echo "catenary evaluation a node); a solve costs hundreds to thousands of times that: it assembles"
+  echo "and factors the banded tangent of every unknown (positions, slopes, tensions) at every Newton"
+  echo "iteration, and its line search evaluates more residuals. Its time follows its iterations"
+  echo "(about 0.8 ms an iteration at 121 nodes): before the continuation's"
+  echo "stages were solved loosely and its jumps adapted, the same line with 10 steps took 71, 50,"
+  echo "53 and 28 iterations at 41, 121, 241 and 641 nodes (18.8, 34.5, 72.5 and 205 ms measured side"
+  echo "by side with 42, 41, 38 and 28 iterations in 17.8, 20.3, 45.9 and 169 ms)."
+} >"$sec"
+if grep -q '^## Seabed line against its closed form' "$out"; then
+  awk -v secfile="$sec" '
+    /^## Seabed line against its closed form/ { while ((getline l < secfile) > 0) print l; skip = 1; next }
+    skip && /^## / { skip = 0; print ""; }
+    !skip { print }' "$out" >"$out.tmp"
+else
+  { cat "$out"; echo; cat "$sec"; } >"$out.tmp"
+fi
+mv "$out.tmp" "$out"
+echo "wrote $out (seabed line section)" >&2
