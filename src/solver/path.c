@@ -164,7 +164,7 @@ static void classify_failure(mf_solver *s, const mf_path *pa, double done)
  * penetration, would put every resting point in or next to the rounded kink). The stiffness
  * grows tenfold a stage, a hundredfold and more after stages that took at most
  * SEABED_QUICK_STAGE iterations; a stage that fails is tried again from the last one with the
- * square root of its jump. */
+ * square root of its jump, and without giving up on a cycle (as many iterations as a step). */
 #define SEABED_STAGE_TOL 1e-4
 #define SEABED_STAGE_ITERATIONS 8
 #define SEABED_QUICK_STAGE 2
@@ -232,6 +232,7 @@ static int seabed_continuation(mf_solver *s, double lf, int *iterations, double 
         if (sink == 0 && s->nstep == 0) memcpy(s->U, s->nw->Usave, sizeof(double) * (size_t)n);
         if (sink) mf_initial_seabed_scale(&s->p, k / k0, s->U);
         double kj = k0, jump = 10.0;
+        int patient = 0; /* the stage retried after an impatient one failed */
         /* The first stage, from a shape that is no equilibrium yet, as patient as a step. */
         seabed_stage_stiffness(s, kj, lf);
         rc = seabed_stage(s, lf, tol, first_cap, 0, iterations, residual, why, whylen);
@@ -241,18 +242,21 @@ static int seabed_continuation(mf_solver *s, double lf, int *iterations, double 
             int it = 0;
             seabed_stage_stiffness(s, kn, lf);
             if (kn < k)
-                rc = seabed_stage(s, lf, tol, SEABED_STAGE_ITERATIONS, 1, &it, residual, why,
-                                  whylen);
+                rc = seabed_stage(s, lf, tol, patient ? first_cap : SEABED_STAGE_ITERATIONS,
+                                  !patient, &it, residual, why, whylen);
             else
                 rc = mf_solver_newton(s, lf, &it, residual, why, whylen);
             *iterations += it;
             if (rc == MF_OK) {
                 kj = kn;
+                patient = 0;
                 if (it <= SEABED_QUICK_STAGE) jump = fmin(10 * jump, SEABED_JUMP_MAX);
                 continue;
             }
-            /* A smaller jump from the last stage, while it is a different one. */
+            /* A smaller jump from the last stage, while it is a different one, and as patient
+             * as a step. */
             jump = sqrt(jump);
+            patient = 1;
             if (rc == MF_ENOMEM || rc == MF_ESINGULAR || !(jump > 3.0) || !(jump * kj < kn))
                 break;
             memcpy(s->U, Uk, sizeof(double) * (size_t)n);
