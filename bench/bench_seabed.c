@@ -33,8 +33,12 @@ static int closed_form(double k, int n, const double *s, double *xz, mf_catenary
 {
     double pen = LINE_W / k;
     if (mf_catenary_laid_solve(LINE_L, LINE_W, LINE_EA, FAIR_X, FAIR_Z + pen, laid) != 0) return -1;
-    mf_catenary hang = {.L0 = LINE_L - laid->LB, .w = LINE_W, .EA = LINE_EA, .law = MF_LAW_HOOKE,
-                        .H = laid->H, .Va = 0};
+    mf_catenary hang = {.L0 = LINE_L - laid->LB,
+                        .w = LINE_W,
+                        .EA = LINE_EA,
+                        .law = MF_LAW_HOOKE,
+                        .H = laid->H,
+                        .Va = 0};
     for (int i = 0; i < n; i++) {
         double x, z, T;
         if (s[i] <= laid->LB) {
@@ -52,9 +56,10 @@ static int closed_form(double k, int n, const double *s, double *xz, mf_catenary
 
 int main(int argc, char **argv)
 {
-    int nodes = argc > 1 ? atoi(argv[1]) : 121, steps = argc > 2 ? atoi(argv[2]) : 10;
-    int repeat = argc > 3 ? atoi(argv[3]) : 5;
-    double k = argc > 4 ? atof(argv[4]) : 1e9;
+    int nodes = argc > 1 ? (int)strtol(argv[1], NULL, 10) : 121;
+    int steps = argc > 2 ? (int)strtol(argv[2], NULL, 10) : 10;
+    int repeat = argc > 3 ? (int)strtol(argv[3], NULL, 10) : 5;
+    double k = argc > 4 ? strtod(argv[4], NULL) : 1e9;
     if (nodes < 2 || steps < 1 || repeat < 1 || !(k > 0)) {
         fprintf(stderr, "usage: bench_seabed NODES [STEPS] [REPEAT] [STIFFNESS]\n");
         return 1;
@@ -77,14 +82,16 @@ int main(int argc, char **argv)
     int its = 0, first = 0;
     double *s_at = malloc(sizeof(double) * (size_t)nodes);
     double *xz = malloc(sizeof(double) * 2 * (size_t)nodes);
-    if (!s_at || !xz) return 1;
-    for (int r = 0; r < repeat; r++) {
+    int rc = s_at && xz ? 0 : 1;
+    for (int r = 0; r < repeat && rc == 0; r++) {
         double t0 = study_now();
         mf_solver *s = mf_solver_alloc(m, &err);
         t_setup = fmin(t_setup, study_now() - t0);
         if (!s || mf_solver_steps(s, &err) != MF_OK) {
             fprintf(stderr, "bench_seabed: %s\n", s ? s->failure.reason : err.message);
-            return 1;
+            mf_solver_free(s);
+            rc = 1;
+            break;
         }
         t_solve = fmin(t_solve, study_now() - t0);
         t_newton = fmin(t_newton, s->newton_seconds);
@@ -110,13 +117,14 @@ int main(int argc, char **argv)
     /* The closed form: solve and sample, repeated until it has run a tenth of a second. */
     mf_catenary_laid laid;
     double t_closed = INFINITY, sink = 0.0;
-    for (int r = 0; r < 5; r++) {
+    for (int r = 0; r < 5 && rc == 0; r++) {
         int reps = 0;
         double t0 = study_now(), t1 = t0;
-        while (t1 - t0 < 0.02) {
+        while (t1 - t0 < 0.02 && rc == 0) {
             if (closed_form(k, nodes, s_at, xz, &laid) != 0) {
                 fprintf(stderr, "bench_seabed: no laid catenary\n");
-                return 1;
+                rc = 1;
+                break;
             }
             sink += xz[2 * (nodes - 1)];
             reps++;
@@ -124,13 +132,14 @@ int main(int argc, char **argv)
         }
         t_closed = fmin(t_closed, (t1 - t0) / reps);
     }
-    double Tref = hypot(laid.H, laid.VF);
-    printf("%d %d %g %d %d %.4g %.4g %.4g %.4g %.4g %.3g %.3g\n", nodes, steps, k, its, first,
-           1e3 * t_setup, 1e3 * t_solve, 1e3 * t_newton, 1e6 * t_closed, t_solve / t_closed,
-           fabs(T / Tref - 1), dpos);
-    if (!(sink == sink)) return 1; /* keeps the closed form's loop */
+    double Tref = rc == 0 ? hypot(laid.H, laid.VF) : NAN;
+    if (rc == 0)
+        printf("%d %d %g %d %d %.4g %.4g %.4g %.4g %.4g %.3g %.3g\n", nodes, steps, k, its, first,
+               1e3 * t_setup, 1e3 * t_solve, 1e3 * t_newton, 1e6 * t_closed, t_solve / t_closed,
+               fabs(T / Tref - 1), dpos);
+    if (!(sink == sink)) rc = 1; /* keeps the closed form's loop */
     free(s_at);
     free(xz);
     mf_model_free(m);
-    return 0;
+    return rc;
 }
