@@ -613,8 +613,7 @@ static void laid_line_steps_should_stay_within_their_iteration_bounds(void **sta
             double err = fabs(T / hypot(ref.H, ref.VF) - 1);
             print_message("k = %g, %d nodes: the first step %d Newton iterations, the later ones "
                           "at most %d; fairlead tension %.9g (laid catenary %.9g, %.2e)\n",
-                          k, nodes[i], s->steps[0].iterations, later, T, hypot(ref.H, ref.VF),
-                          err);
+                          k, nodes[i], s->steps[0].iterations, later, T, hypot(ref.H, ref.VF), err);
             assert_true(s->steps[0].iterations <= (k > 1e8 ? 24 : 8));
             assert_true(later <= (k > 1e8 ? 10 : 8));
             assert_true(err <= within[ik][i]);

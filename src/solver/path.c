@@ -257,8 +257,7 @@ static int seabed_continuation(mf_solver *s, double lf, int *iterations, double 
              * as a step. */
             jump = sqrt(jump);
             patient = 1;
-            if (rc == MF_ENOMEM || rc == MF_ESINGULAR || !(jump > 3.0) || !(jump * kj < kn))
-                break;
+            if (rc == MF_ENOMEM || rc == MF_ESINGULAR || !(jump > 3.0) || !(jump * kj < kn)) break;
             memcpy(s->U, Uk, sizeof(double) * (size_t)n);
             rc = MF_OK;
         }
