@@ -163,8 +163,8 @@ static void classify_failure(mf_solver *s, const mf_path *pa, double done)
  * band of the step's weight (below load factor 1 the model's band, a tenth of the full weight's
  * penetration, would put every resting point in or next to the rounded kink). The stiffness
  * grows tenfold a stage, a hundredfold and more after stages that took at most
- * SEABED_QUICK_STAGE iterations; a stage that fails is tried again from the last one with the
- * square root of its jump, and without giving up on a cycle (as many iterations as a step). */
+ * SEABED_QUICK_STAGE iterations; a stage that fails is tried again from the last one without
+ * giving up on a cycle (as many iterations as a step), then with the square root of its jump. */
 #define SEABED_STAGE_TOL 1e-4
 #define SEABED_STAGE_ITERATIONS 8
 #define SEABED_QUICK_STAGE 2
@@ -172,13 +172,14 @@ static void classify_failure(mf_solver *s, const mf_path *pa, double done)
 
 /* One stage of the continuation below the model's stiffness, at the stiffness in force: Newton
  * from s->U to the residual tol, in at most cap iterations; with impatient, given up as soon as
- * two iterations have not halved the residual (Newton cycling between contact states, which the
- * line search's monotonicity test accepts step by step). Adds its iterations to *iterations. */
+ * three iterations have not halved the residual (Newton cycling between contact states, which
+ * the line search's monotonicity test accepts step by step: three states in turn for 60
+ * iterations on the laid line). Adds its iterations to *iterations. */
 static int seabed_stage(mf_solver *s, double lf, double tol, int cap, int impatient,
                         int *iterations, double *residual, char *why, size_t whylen)
 {
     mf_newton *w = s->nw;
-    double before[2] = {INFINITY, INFINITY}; /* the residual two and one iterations back */
+    double back[3] = {INFINITY, INFINITY, INFINITY}; /* the residual 3, 2 and 1 iterations ago */
     for (int it = 1;; it++) {
         if (mf_newton_evaluate(w, &s->p, s->U, lf, &w->J) != MF_OK) {
             snprintf(why, whylen, "non-finite residual");
@@ -187,13 +188,14 @@ static int seabed_stage(mf_solver *s, double lf, double tol, int cap, int impati
         }
         *residual = w->norm;
         if (w->norm <= tol) return MF_OK;
-        if (it > cap || (impatient && w->norm > 0.5 * before[0])) {
+        if (it > cap || (impatient && w->norm > 0.5 * back[0])) {
             snprintf(why, whylen, "the residual stopped falling at %.3g", w->norm);
             s->failure.kind = "diverged";
             return MF_RETRY;
         }
-        before[0] = before[1];
-        before[1] = w->norm;
+        back[0] = back[1];
+        back[1] = back[2];
+        back[2] = w->norm;
         int rc = mf_newton_iterate(w, &s->p, s->U, tol, it, why, whylen, &s->failure.kind);
         ++*iterations;
         if (rc != MF_OK) return rc;
@@ -253,11 +255,14 @@ static int seabed_continuation(mf_solver *s, double lf, int *iterations, double 
                 if (it <= SEABED_QUICK_STAGE) jump = fmin(10 * jump, SEABED_JUMP_MAX);
                 continue;
             }
-            /* A smaller jump from the last stage, while it is a different one, and as patient
-             * as a step. */
-            jump = sqrt(jump);
+            /* Again from the last stage: the same one as patiently as a step, then smaller
+             * jumps, while they make a different stage. */
+            if (rc == MF_ENOMEM || rc == MF_ESINGULAR) break;
+            if (patient || kn >= k) { /* the model's stiffness: solved as patiently as a step */
+                jump = sqrt(jump);
+                if (!(jump > 3.0) || !(jump * kj < kn)) break;
+            }
             patient = 1;
-            if (rc == MF_ENOMEM || rc == MF_ESINGULAR || !(jump > 3.0) || !(jump * kj < kn)) break;
             memcpy(s->U, Uk, sizeof(double) * (size_t)n);
             rc = MF_OK;
         }
