@@ -171,11 +171,12 @@ static void classify_failure(mf_solver *s, const mf_path *pa, double done)
 #define SEABED_JUMP_MAX 1e4
 
 /* One stage of the continuation below the model's stiffness, at the stiffness in force: Newton
- * from s->U to the residual tol, in at most cap iterations; with impatient, given up as soon as
- * three iterations have not halved the residual (Newton cycling between contact states, which
- * the line search's monotonicity test accepts step by step: three states in turn for 60
- * iterations on the laid line). Adds its iterations to *iterations. */
-static int seabed_stage(mf_solver *s, double lf, double tol, int cap, int impatient,
+ * from s->U to the residual tol, in at most cap iterations; with *impatient set, given up as
+ * soon as three iterations have not halved the residual (Newton cycling between contact states,
+ * which the line search's monotonicity test accepts step by step: three states in turn for 60
+ * iterations on the laid line). On failure *impatient stays set only when it gave up so (or
+ * at the cap). Adds its iterations to *iterations. */
+static int seabed_stage(mf_solver *s, double lf, double tol, int cap, int *impatient,
                         int *iterations, double *residual, char *why, size_t whylen)
 {
     mf_newton *w = s->nw;
@@ -188,17 +189,20 @@ static int seabed_stage(mf_solver *s, double lf, double tol, int cap, int impati
         }
         *residual = w->norm;
         if (w->norm <= tol) return MF_OK;
-        if (it > cap || (impatient && w->norm > 0.5 * back[0])) {
+        if (it > cap || (*impatient && w->norm > 0.5 * back[0])) {
             snprintf(why, whylen, "the residual stopped falling at %.3g", w->norm);
             s->failure.kind = "diverged";
-            return MF_RETRY;
+            return MF_RETRY; /* *impatient stays set: it gave up */
         }
         back[0] = back[1];
         back[1] = back[2];
         back[2] = w->norm;
         int rc = mf_newton_iterate(w, &s->p, s->U, tol, it, why, whylen, &s->failure.kind);
         ++*iterations;
-        if (rc != MF_OK) return rc;
+        if (rc != MF_OK) {
+            *impatient = 0; /* Newton failed, which more patience would not change */
+            return rc;
+        }
     }
 }
 
@@ -234,18 +238,20 @@ static int seabed_continuation(mf_solver *s, double lf, int *iterations, double 
         if (sink == 0 && s->nstep == 0) memcpy(s->U, s->nw->Usave, sizeof(double) * (size_t)n);
         if (sink) mf_initial_seabed_scale(&s->p, k / k0, s->U);
         double kj = k0, jump = 10.0;
-        int patient = 0; /* the stage retried after an impatient one failed */
+        int patient = 0; /* the stage retried after an impatient one gave up */
         /* The first stage, from a shape that is no equilibrium yet, as patient as a step. */
         seabed_stage_stiffness(s, kj, lf);
-        rc = seabed_stage(s, lf, tol, first_cap, 0, iterations, residual, why, whylen);
+        int gave_up = 0;
+        rc = seabed_stage(s, lf, tol, first_cap, &gave_up, iterations, residual, why, whylen);
         while (rc == MF_OK && kj < k) {
             memcpy(Uk, s->U, sizeof(double) * (size_t)n);
             double kn = fmin(jump * kj, k);
             int it = 0;
             seabed_stage_stiffness(s, kn, lf);
+            gave_up = !patient;
             if (kn < k)
                 rc = seabed_stage(s, lf, tol, patient ? first_cap : SEABED_STAGE_ITERATIONS,
-                                  !patient, &it, residual, why, whylen);
+                                  &gave_up, &it, residual, why, whylen);
             else
                 rc = mf_solver_newton(s, lf, &it, residual, why, whylen);
             *iterations += it;
@@ -255,10 +261,11 @@ static int seabed_continuation(mf_solver *s, double lf, int *iterations, double 
                 if (it <= SEABED_QUICK_STAGE) jump = fmin(10 * jump, SEABED_JUMP_MAX);
                 continue;
             }
-            /* Again from the last stage: the same one as patiently as a step, then smaller
-             * jumps, while they make a different stage. */
+            /* Again from the last stage: the same one as patiently as a step when it gave up on
+             * a cycle, else (Newton failed: the same start would fail the same way) a smaller
+             * jump, while that makes a different stage. */
             if (rc == MF_ENOMEM || rc == MF_ESINGULAR) break;
-            if (patient || kn >= k) { /* the model's stiffness: solved as patiently as a step */
+            if (!gave_up || kn >= k) { /* failed as patiently as a step (the model's stiffness) */
                 jump = sqrt(jump);
                 if (!(jump > 3.0) || !(jump * kj < kn)) break;
             }
