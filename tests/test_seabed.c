@@ -546,7 +546,7 @@ static void touchdown_should_be_one_point_near_the_laid_catenarys_at_any_node_co
 
 /* The laid line above on even nodes with the default 10 load steps: every node count from 41
  * to 641 solves with at most one cut-back in at most 55 Newton iterations, no step after the
- * first taking more than 12 (measured: 28 ... 45 in all, the first step 5 ... 23, the others 2
+ * first taking more than 12 (measured: 28 ... 43 in all, the first step 5 ... 21, the others 2
  * ... 10, no cut-back; 28 ... 73, 5 ... 50 and two cut-backs before the continuation's stages
  * were solved loosely). Before the seabed continuation's start sank to the soft seabed's
  * penetration, 41 nodes took 351 (330 and ten cut-backs in the first step). */
@@ -575,7 +575,7 @@ static void laid_line_should_solve_in_few_iterations_at_any_node_count(void **st
 /* The laid line's cost step by step (docs/accuracy.md "Touchdowns"), on even nodes with the
  * default 10 load steps, in Newton iterations as the steps report them (the seabed stiffness
  * continuation's and every retry's included). At k = 1e9 the first step fails at the model's
- * stiffness and runs the continuation: at most 26 iterations (measured 23, 21, 11, 5 at 41, 121,
+ * stiffness and runs the continuation: at most 26 iterations (measured 21, 19, 11, 5 at 41, 121,
  * 241, 641 nodes; 50, 28, 26, 5 before its stages were solved loosely and its jumps adapted),
  * every later step at most 10 (measured 2 ... 4, and 9 in the second step at 241 nodes, as
  * before). At k = 1e5 Newton converges at the model's stiffness from the laid catenary: every
