@@ -163,8 +163,8 @@ static void classify_failure(mf_solver *s, const mf_path *pa, double done)
  * band of the step's weight (below load factor 1 the model's band, a tenth of the full weight's
  * penetration, would put every resting point in or next to the rounded kink). The stiffness
  * grows tenfold a stage, a hundredfold and more after stages that took at most
- * SEABED_QUICK_STAGE iterations; a stage that fails is tried again from the last one without
- * giving up on a cycle (as many iterations as a step), then with the square root of its jump. */
+ * SEABED_QUICK_STAGE iterations. From the last stage, a stage that gave up on a cycle is tried
+ * again as patiently as a step, one whose Newton failed with the square root of its jump. */
 #define SEABED_STAGE_TOL 1e-4
 #define SEABED_STAGE_ITERATIONS 8
 #define SEABED_QUICK_STAGE 2
