@@ -207,10 +207,12 @@ static void segmented_line_should_meet_the_tolerance(void **state)
 
 /* examples/payout.yaml with a tolerance and no positions (41 even nodes to start): 150 m paid
  * out to 180 m while the fairlead moves from (120, 50) to (140, 50), then to (160, 50), on a
- * k = 1e7 bed; the touchdown moves 20 m. At each stage's end the fairlead tension against the
- * laid catenary to a fairlead w/k higher, within the tolerance 1e-6 (the bed's layer sqrt(H/k)
- * = 2 cm is below what moves it). */
-static void payout_should_meet_the_tolerance_at_every_stage_end(void **state)
+ * k = 1e7 bed; the touchdown moves 85.3 -> 125.7 -> 91.1. At every recorded step, not only at
+ * the stage ends (the loop checks and refines at each), the fairlead tension against the laid
+ * catenary of that step's length, fairlead and load factor, to a fairlead w/k higher, within the
+ * tolerance 1e-6 (the bed's layer sqrt(H/k) = 2 cm is below what moves it), and one touchdown,
+ * within 5 cm at full load. */
+static void payout_should_meet_the_tolerance_at_every_step(void **state)
 {
     (void)state;
     const char *yaml = "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
@@ -221,37 +223,42 @@ static void payout_should_meet_the_tolerance_at_every_stage_end(void **state)
                        "stages:\n"
                        "  - {steps: 4, set: {rod.length: 180, ends.end.position: [140, 0, 50]}}\n"
                        "  - {steps: 4, set: {ends.end.position: [160, 0, 50]}}\n";
-    const double ends[3][2] = {{150, 120}, {180, 140}, {180, 160}}; /* L, X at each stage end */
+    /* L and X at each stage's start and end (stage 0: the loads ramp, the ends stay) */
+    const double from[3][2] = {{150, 120}, {150, 120}, {180, 140}};
+    const double to[3][2] = {{150, 120}, {180, 140}, {180, 160}};
     mf_solution_info in;
     mf_solver_handle *s = solve(yaml, &in);
     assert_true(in.adapt_met);
-    int stage = 0;
+    assert_int_equal(in.nsteps, 2 + 4 + 4);
+    double worst = 0.0, worst_td = 0.0;
     for (int k = 0; k < in.nsteps; k++) {
-        mf_step_info st, next;
+        mf_step_info st;
         assert_int_equal(mf_solver_step(s, k, &st, NULL), MF_OK);
-        if (k + 1 < in.nsteps) {
-            assert_int_equal(mf_solver_step(s, k + 1, &next, NULL), MF_OK);
-            if (next.stage == st.stage) continue;
-        }
-        if (stage >= 3) { /* more stage ends than the model has: the count below fails */
-            stage++;
-            break;
-        }
-        double Lk = ends[stage][0], Xk = ends[stage][1];
+        assert_true(st.stage >= 0 && st.stage < 3);
+        double tau = st.stage == 0 ? 1.0 : st.stage_parameter, lf = st.load_factor;
+        double Lk = from[st.stage][0] + tau * (to[st.stage][0] - from[st.stage][0]);
+        double Xk = from[st.stage][1] + tau * (to[st.stage][1] - from[st.stage][1]);
         mf_catenary_laid ref;
-        assert_int_equal(mf_catenary_laid_solve(Lk, 100, 1e7, Xk, 50 + 100 / 1e7, &ref), 0);
+        assert_int_equal(mf_catenary_laid_solve(Lk, 100 * lf, 1e7, Xk, 50 + 100 * lf / 1e7, &ref),
+                         0);
         double T = hypot(st.reaction_end[0], st.reaction_end[2]), Tref = hypot(ref.H, ref.VF);
         double td[8];
         int ntd = mf_solver_touchdowns(s, k, td, 8, NULL);
-        print_message("  stage %d end: fairlead tension %.10g against %.10g (%.2e), touchdown "
-                      "%.4f against %.4f\n",
-                      stage, T, Tref, T / Tref - 1, ntd ? td[0] : NAN, ref.LB);
+        print_message("  stage %d step %d (L %.1f, X %.1f, load %.2f): fairlead tension %.10g "
+                      "against %.10g (%.2e), touchdown %.4f against %.4f\n",
+                      st.stage, st.step, Lk, Xk, lf, T, Tref, T / Tref - 1, ntd ? td[0] : NAN,
+                      ref.LB);
         assert_int_equal(ntd, 1);
-        mf_assert_rel(T, Tref, 1e-6, 1.0, "fairlead tension at a stage end");
-        mf_assert_close(td[0], ref.LB, 0.05, "touchdown at a stage end");
-        stage++;
+        worst = fmax(worst, fabs(T / Tref - 1));
+        mf_assert_rel(T, Tref, 1e-6, 1.0, "fairlead tension at a step");
+        /* (the touchdown rule reads the full weight's resting penetration and curvature:
+         * at the static ramp's half load it is 6 cm off whatever the nodes) */
+        if (lf < 1.0) continue;
+        worst_td = fmax(worst_td, fabs(td[0] - ref.LB));
+        mf_assert_close(td[0], ref.LB, 0.05, "touchdown at a step");
     }
-    assert_int_equal(stage, 3);
+    print_message("  every step: fairlead tension within %.2e, touchdown within %.4f m\n", worst,
+                  worst_td);
     mf_solver_destroy(s);
 }
 
@@ -429,7 +436,7 @@ int main(void)
         cmocka_unit_test(laid_catenary_soft_bed_should_meet_the_tolerance),
         cmocka_unit_test(cantilever_should_meet_the_tolerance),
         cmocka_unit_test(segmented_line_should_meet_the_tolerance),
-        cmocka_unit_test(payout_should_meet_the_tolerance_at_every_stage_end),
+        cmocka_unit_test(payout_should_meet_the_tolerance_at_every_step),
         cmocka_unit_test(clump_should_meet_the_tolerance),
         cmocka_unit_test(clamped_riser_should_meet_the_tolerance),
         cmocka_unit_test(laid_line_should_report_one_touchdown_at_any_node_count),

@@ -1,5 +1,5 @@
 /* Adaptive nodes (adapt.h, docs/accuracy.md "Adaptive nodes"): solve, estimate (estimate.c) at
- * the end of every stage, and while an estimate exceeds discretization.tolerance, place a new
+ * every recorded step, and while an estimate exceeds discretization.tolerance, place a new
  * node set that equidistributes a monitor of the solutions (the local surplus of their positions
  * and tensions over a cubic through the neighbouring nodes), the line's features kept as nodes,
  * and solve again. */
@@ -133,11 +133,12 @@ static int interval_of(const double *x, int n, double v)
     return lo;
 }
 
-/* The steps the tolerance is checked at: the last of each stage (the static steps' last at
- * full load, then each stage's end). */
+/* The steps the tolerance is checked at: every recorded one (the static load steps and each
+ * stage's), so that the nodes follow a touchdown wherever it goes during a stage, not only where
+ * it ends (docs/accuracy.md "Adaptive nodes"). */
 static int checked(const mf_solver *s, int k)
 {
-    return k == s->nstep - 1 || s->steps[k + 1].stage != s->steps[k].stage;
+    return k >= 0 && k < s->nstep;
 }
 
 /* The largest estimate of each quantity over the checked steps into est (NAN where none is a
@@ -406,7 +407,7 @@ int mf_adapt_solve(mf_solver **sp, mf_error *err)
         if (pass == MF_ADAPT_MAX_PASSES) {
             if (none)
                 snprintf(rep.note, sizeof rep.note,
-                         "no honest error estimate at a stage's end on %d nodes after %d passes "
+                         "no honest error estimate at a recorded step on %d nodes after %d passes "
                          "(a coarse level failed or was too small)",
                          n, pass);
             else

@@ -1,6 +1,6 @@
 /* Adaptive nodes (docs/accuracy.md, "Adaptive nodes"): with discretization.tolerance, the model
  * solved on successive node sets, each equidistributing a monitor of the last solution, until
- * the error estimate of every stage's last step meets the tolerance or a cap is reached. */
+ * the error estimate of every recorded step meets the tolerance or a cap is reached. */
 #ifndef MF_ADAPT_H
 #define MF_ADAPT_H
 
