@@ -63,26 +63,30 @@ static double spacing_over(const mf_solver_handle *s, int step, double a, double
 }
 
 /* The laid catenary (issue 14: L = 150, w = 100, EA = 1e7, anchor on the seabed at the origin,
- * fairlead at (120, 0, 50)) from 41 even nodes with tolerance 1e-7. The penalty bed carries the
- * laid part w/k below its surface: the reference is the laid catenary to a fairlead w/k higher.
- * Touchdown to 0.05 m, fairlead tension to 1e-7, and the spacing at the touchdown finer than
- * over the suspended span near the fairlead. */
-static void laid_case(double k)
+ * fairlead at (120, 0, 50), or the same turned by `turn` degrees about z: (120 cos, 120 sin,
+ * 50), a 3D model) from 41 even nodes with tolerance 1e-7. The penalty bed carries the laid part
+ * w/k below its surface: the reference is the laid catenary to a fairlead w/k higher. Touchdown
+ * to 0.05 m, fairlead tension to 1e-7, and the spacing at the touchdown finer than over the
+ * suspended span near the fairlead. */
+static void laid_case(double k, double turn)
 {
-    const double L = 150, w = 100, EA = 1e7, X = 120, Z = 50;
+    const double L = 150, w = 100, EA = 1e7, X = 120, Z = 50, pi = 3.14159265358979323846;
+    const double c = cos(turn * pi / 180), sn = sin(turn * pi / 180);
     char yaml[1024];
     snprintf(yaml, sizeof yaml,
              "rod: {length: %g, EI: 0, EA: %g, weight: %g}\n"
-             "ends: {start: {position: [0, 0, 0]}, end: {position: [%g, 0, %g]}}\n"
+             "ends: {start: {position: [0, 0, 0]}, end: {position: [%.17g, %.17g, %g]}}\n"
              "seabed: {z: 0, stiffness: %g}\n"
              "discretization: {nodes: 41, tolerance: 1e-7}\n"
              "analysis: {steps: 1}\n",
-             L, EA, w, X, Z, k);
+             L, EA, w, X * c, X * sn, Z, k);
     mf_catenary_laid ref;
     assert_int_equal(mf_catenary_laid_solve(L, w, EA, X, Z + w / k, &ref), 0);
     mf_solution_info in;
     mf_solver_handle *s = solve(yaml, &in), *fine = NULL;
     if (k < 1e8) {
+        /* graded to 2 mm at the anchor and where the soft bed moves the touchdown (0.23 m past
+         * the rigid bed's at k = 1e5, falling as its layer sqrt(H / k)) */
         char graded[1024];
         mf_solution_info fin;
         snprintf(graded, sizeof graded,
@@ -92,7 +96,7 @@ static void laid_case(double k)
                  "discretization: {nodes: 301, refine: [{s: 0, spacing: 0.002}, "
                  "{s: %.6f, spacing: 0.002}]}\n"
                  "analysis: {steps: 1}\n",
-                 L, EA, w, X, Z, k, ref.LB + 0.23);
+                 L, EA, w, X, Z, k, ref.LB + 0.23 * sqrt(1e5 / k));
         fine = solve(graded, &fin);
     }
     assert_true(in.adapt_passes >= 1);
@@ -103,10 +107,12 @@ static void laid_case(double k)
     int ntd = mf_solver_touchdowns(s, last, td, 8, NULL);
     assert_int_equal(ntd, 1);
     assert_int_equal(mf_solver_reactions(s, last, r0, r1, NULL), MF_OK);
-    double T = sqrt(r1[0] * r1[0] + r1[2] * r1[2]), Tref = hypot(ref.H, ref.VF);
-    print_message("  k = %g: touchdown %.6f (analytic %.6f), fairlead tension %.10g (%.10g, "
-                  "%.2e)\n",
-                  k, td[0], ref.LB, T, Tref, T / Tref - 1);
+    double T = sqrt(r1[0] * r1[0] + r1[1] * r1[1] + r1[2] * r1[2]), Tref = hypot(ref.H, ref.VF);
+    print_message("  k = %g, turned %g degrees: touchdown %.6f (analytic %.6f), fairlead tension "
+                  "%.10g (%.10g, %.2e)\n",
+                  k, turn, td[0], ref.LB, T, Tref, T / Tref - 1);
+    /* the fairlead's force in the vertical plane through it */
+    mf_assert_close(r1[0] * sn - r1[1] * c, 0.0, 1e-9 * T, "fairlead force out of its plane");
     if (fine) {
         /* A soft bed is another model than the rigid one: the line bends onto it over
          * sqrt(H / k) (0.13 m at k = 1e5), which moves the touchdown by 0.23 m and the fairlead
@@ -135,13 +141,30 @@ static void laid_case(double k)
 static void laid_catenary_stiff_bed_should_meet_the_tolerance(void **state)
 {
     (void)state;
-    laid_case(1e9);
+    laid_case(1e9, 0);
 }
 
 static void laid_catenary_soft_bed_should_meet_the_tolerance(void **state)
 {
     (void)state;
-    laid_case(1e5);
+    laid_case(1e5, 0);
+}
+
+/* Issue 14's validation, k from 1e5 to 1e9: the beds between. */
+static void laid_catenary_should_meet_the_tolerance_on_every_bed(void **state)
+{
+    (void)state;
+    laid_case(1e6, 0);
+    laid_case(1e7, 0);
+    laid_case(1e8, 0);
+}
+
+/* The same line in 3D: the fairlead at (120 cos 30, 120 sin 30, 50). */
+static void laid_catenary_in_3d_should_meet_the_tolerance(void **state)
+{
+    (void)state;
+    laid_case(1e9, 30);
+    laid_case(1e5, 30);
 }
 
 /* A clamped cantilever under a dead tip load P L^2 / EI = 5 (the elastica,
@@ -375,7 +398,7 @@ static void laid_line_should_report_one_touchdown_at_any_node_count(void **state
 }
 
 /* The keys' rules: a tolerance with a positions list, not above 0, not below what Newton's
- * tolerance leaves, on a system: refused with the place. */
+ * tolerance leaves, with friction through a change of length: refused with the place. */
 static void contradictory_tolerances_should_be_refused(void **state)
 {
     (void)state;
@@ -389,6 +412,9 @@ static void contradictory_tolerances_should_be_refused(void **state)
         BASE "discretization: {tolerance: .nan}\n",
         BASE "discretization: {tolerance: 1e-12}\n",
         BASE "discretization: {tolerance: 2}\n",
+        BASE "seabed: {z: -1, stiffness: 1e5, friction: 0.3}\n"
+             "discretization: {tolerance: 1e-6}\n"
+             "stages: [{steps: 2, set: {rod.length: 12}}]\n",
     };
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
         mf_error err;
@@ -434,6 +460,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(laid_catenary_stiff_bed_should_meet_the_tolerance),
         cmocka_unit_test(laid_catenary_soft_bed_should_meet_the_tolerance),
+        cmocka_unit_test(laid_catenary_should_meet_the_tolerance_on_every_bed),
+        cmocka_unit_test(laid_catenary_in_3d_should_meet_the_tolerance),
         cmocka_unit_test(cantilever_should_meet_the_tolerance),
         cmocka_unit_test(segmented_line_should_meet_the_tolerance),
         cmocka_unit_test(payout_should_meet_the_tolerance_at_every_step),

@@ -263,7 +263,8 @@ int mf_rule_disc_check(const mf_checker *c, const char *path, const void *base)
 
 /* discretization.tolerance (solver/adapt.c): a relative error in (0, 1) that the error estimate
  * can see (above its floor of 10 times analysis.tolerance), on a one-line model whose nodes the
- * loop may place (not a positions list) and whose estimate exists (no seabed friction). */
+ * loop may place (not a positions list) and whose estimate exists (not seabed friction through a
+ * change of length). */
 static int check_tolerance(const mf_checker *c, const char *section, const char *path,
                            const void *base)
 {
@@ -293,11 +294,15 @@ static int check_tolerance(const mf_checker *c, const char *section, const char 
                          "the nodes, positions lists them by hand (nodes and refine give the "
                          "starting set)",
                          path);
-    if (c->m->seabed.present && c->m->seabed.friction > 0)
-        return mf_broken(c, path,
-                         "%s needs the error estimate, which seabed friction does not have (its "
-                         "force depends on a slip held at the fine nodes only)",
-                         path);
+    /* Friction's estimate reads the slip reference from the step before, on the same node
+     * set: a stage that changes the length moves the set under it (solver/estimate.c). */
+    for (int k = 0; c->m->seabed.present && c->m->seabed.friction > 0 && k < c->m->nstage; k++)
+        for (int j = 0; j < c->m->stage[k].nset; j++)
+            if (!strcmp(c->m->stage[k].set[j].path, "rod.length"))
+                return mf_broken(c, path,
+                                 "%s needs the error estimate, which seabed friction does not "
+                                 "have through a change of length (stages.%d sets rod.length)",
+                                 path, k);
     return MF_OK;
 }
 const mf_key_hooks mf_hooks_tolerance = {.check = check_tolerance};

@@ -28,6 +28,11 @@
  * finer, Newton's corrections reach rounding before its residual does (a stiff contact, a
  * hook's kink). */
 #define MIN_SPACING 1e-6
+/* A bending layer, next to an attachment, a point load or a clamped end of a rod with EI > 0:
+ * the spacing within LAYER_SPAN layer lengths sqrt(EI / T) of it is at most 1/LAYER_NODES of
+ * one (layer_spacing). */
+#define LAYER_SPAN 3.0
+#define LAYER_NODES 4.0
 /* A pass converges when its estimate is below STALL times the last pass's. */
 #define STALL 0.5
 
@@ -191,6 +196,43 @@ static void fill_gap(const double *x, const double *H, int nx, double a, double 
     out[(*n)++] = e;
 }
 
+/* The spacings H on the intervals of grid x[0 .. n-1] (base length) capped in the bending layers
+ * of the checked steps: at an attachment, a point load or a clamped end where the rod has
+ * EI > 0, the solution turns over l = sqrt(EI / T) (T the step's tension there); until the
+ * spacing resolves l the surplus there does not fall as h^ORDER, and the estimate stalls (the
+ * trawl's hook: a 0.85 m spacing in its 0.62 m layer, the tension's estimate 1e-3 over three
+ * passes). */
+static void layer_spacing(const mf_solver *s, const double *x, int n, double *H)
+{
+    const mf_model *b = s->base;
+    double Lb = b->rod.length;
+    int nf = b->nattach + b->npoint + 2;
+    for (int f = 0; f < nf; f++) {
+        double sf;
+        if (f < b->nattach)
+            sf = b->attach[f].s;
+        else if (f < b->nattach + b->npoint)
+            sf = b->point[f - b->nattach].s;
+        else if (f == nf - 2 ? b->start.has_tangent : b->end.has_tangent)
+            sf = f == nf - 2 ? 0.0 : Lb;
+        else
+            continue;
+        double EI = b->prop[mf_model_segment_at(b, sf)].EI, l = HUGE_VAL;
+        if (!(EI > 0.0)) continue;
+        for (int k = 0; k < s->nstep; k++) {
+            const mf_fields *fd = &s->steps[k].nodes;
+            if (!checked(s, k) || fd->n < 5) continue;
+            int i = interval_of(fd->s, fd->n, sf / Lb * fd->s[fd->n - 1]);
+            double T = fmax(fabs(fd->tension[i]), fabs(fd->tension[i + 1]));
+            if (T > 0.0) l = fmin(l, sqrt(EI / T));
+        }
+        if (!isfinite(l)) continue;
+        for (int j = 0; j + 1 < n; j++)
+            if (x[j + 1] > sf - LAYER_SPAN * l && x[j] < sf + LAYER_SPAN * l)
+                H[j] = fmin(H[j], fmax(l / LAYER_NODES, MIN_SPACING * Lb));
+    }
+}
+
 /* The next node set of s (base model positions, base length) into *out, its count; 0 when it
  * cannot be made (too few nodes to read a monitor), -1 out of memory. ratio = estimate over
  * tolerance (> 1). */
@@ -238,13 +280,17 @@ static int next_nodes(const mf_solver *s, double ratio, double tol, int coarsen,
         top = fmax(top, fmax(H[j], Q[j]));
     if (!(top > 0) || !isfinite(top)) goto done;
     double calib = isfinite(ratio) ? ratio * tol / top : 1.0;
-    int nk = mf_estimate_kinks(b, NULL, 0);
+    /* The points where the trial field, smooth across them, misses a jump: a cable's slope at
+     * its kinks (mf_estimate_kinks), a stiff rod's shear at an attachment or a point load (its
+     * tension there, λ + EI κ², converged at order 1 or below on the trawl's hook). */
+    int nk = b->nattach + b->npoint;
     double *kink = nk > 0 ? malloc(sizeof(double) * (size_t)nk) : NULL;
     if (nk > 0 && !kink) goto fail;
-    mf_estimate_kinks(b, kink, nk);
+    for (int a = 0; a < nk; a++)
+        kink[a] = a < b->nattach ? b->attach[a].s : b->point[a - b->nattach].s;
     for (int j = 0; j + 1 < n; j++) {
         double h = x[j + 1] - x[j];
-        /* next to a cable's kink (within two spacings) the error falls as the spacing */
+        /* next to a kink (within two spacings) the error falls as the spacing */
         int order1 = 0;
         for (int q = 0; q < nk && !order1; q++)
             order1 = kink[q] > x[j] - 2.0 * h && kink[q] < x[j + 1] + 2.0 * h;
@@ -256,6 +302,7 @@ static int next_nodes(const mf_solver *s, double ratio, double tol, int coarsen,
         H[j] = fmax(H[j], fmin(h, MIN_SPACING * Lb));
     }
     free(kink);
+    layer_spacing(s, x, n, H);
     /* Graded: neighbouring spacings differ by at most the ratio refine.c grades by, i.e. the
      * spacing grows at most linearly with slope (ratio - 1) away from where it is smallest. */
     for (int pass = 0; pass < 2; pass++)

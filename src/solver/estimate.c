@@ -9,6 +9,7 @@
 #include "basis/pim.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -126,6 +127,46 @@ int mf_estimate_carry(const mf_problem *pf, const double *Uf, const mf_problem *
     return MF_OK;
 }
 
+/* Seabed friction on a coarse level p of step st (mf_estimate_step): the fine problem's
+ * coefficient and regularization, and its slip reference at p's own quadrature points, read from
+ * the previous recorded step's fine solution (the fine level's reference is that state at its
+ * points, path.c; a step cut back slipped from a sub-step instead, nearly the same). MF_OK (also
+ * when no friction acts: none, or the static stage, which is frictionless), MF_RETRY when the
+ * previous state is not on the problem in force (a stage that changes the length: its node set
+ * moved), MF_ENOMEM. */
+static int level_friction(const mf_solver *s, const mf_step *st, mf_problem *p)
+{
+    const mf_problem *pf = &s->p;
+    if (!(pf->m->seabed.present && pf->friction > 0.0)) return MF_OK;
+    p->friction = pf->friction;
+    p->slip_eps = pf->slip_eps;
+    if (st->stage == 0) return MF_OK;
+    ptrdiff_t k = st - s->steps;
+    if (k < 1 || k >= s->nstep || st->stage > s->base->nstage) return MF_RETRY;
+    const mf_step *prev = &s->steps[k - 1];
+    const mf_stage *sg = &s->base->stage[st->stage - 1];
+    for (int j = 0; j < sg->nset; j++)
+        if (!strcmp(sg->set[j].path, "rod.length")) return MF_RETRY;
+    if (!prev->U || prev->nnodes != pf->basis->nnodes || prev->nU < pf->lay.ndof) return MF_RETRY;
+    int nq = p->table.nq;
+    mf_eval *e = malloc(sizeof *e);
+    free(p->friction_ref);
+    p->friction_ref = malloc(sizeof(double[3]) * (size_t)(nq > 0 ? nq : 1));
+    if (!e || !p->friction_ref) {
+        free(e);
+        return MF_ENOMEM;
+    }
+    for (int iq = 0; iq < nq; iq++) {
+        mf_field f;
+        mf_eval_inside(pf->basis, p->table.q[iq].s, e);
+        mf_field_at(pf, e, prev->U, &f);
+        for (int c = 0; c < 3; c++)
+            p->friction_ref[iq][c] = f.r[0][c] + pf->origin[c] - p->origin[c];
+    }
+    free(e);
+    return MF_OK;
+}
+
 /* Solves s's model on the nodes at[0..nc-1] at step st's load factor, its held components where
  * the step's solution (state Ufine of problem pf) holds them, warm-started from that solution.
  * l->ok = 1 when it converged. MF_OK or MF_ENOMEM. */
@@ -160,6 +201,8 @@ static int solve_level(mf_solver *s, const mf_step *st, const mf_problem *pf, co
     p->seabed_k = pf->seabed_k;
     p->seabed_band = pf->seabed_band;
     p->zb = pf->zb;
+    int fr = level_friction(s, st, p);
+    if (fr != MF_OK) return fr == MF_ENOMEM ? fr : MF_OK;
     l->c.m = l->m;
     l->c.nstep = 1; /* a warm start: the first step's extra iterations do not apply */
     l->c.U = malloc(sizeof(double) * (size_t)(p->lay.ndof > 0 ? p->lay.ndof : 1));
@@ -254,8 +297,7 @@ int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
     est[0] = est[1] = est[2] = NAN;
     const mf_problem *pf = &s->p;
     int n = pf->basis->nnodes;
-    /* Friction's force depends on a slip reference held at the fine quadrature points only. */
-    if ((pf->m->seabed.present && pf->friction > 0.0) || st->nodes.n != n || !st->U) return MF_OK;
+    if (st->nodes.n != n || !st->U) return MF_OK; /* (seabed friction: level_friction) */
     const double(*R)[3] = (const double(*)[3])st->reaction;
     level l1, l2;
     memset(&l1, 0, sizeof l1);

@@ -9,8 +9,9 @@
 /* The estimated relative errors of step st's position (over the line's length), tension (over
  * the largest |T| at the nodes) and reactions (over the largest reaction component) into
  * est[0..2]; NAN where no honest estimate exists (a coarse solve failed, too few nodes, seabed
- * friction, differences at rounding level). On the problem in force; st's node fields are
- * computed (fine). MF_OK, or MF_ENOMEM. */
+ * friction in a stage that changes the length, differences at rounding level). Under friction
+ * st is one of s's steps (its slip is from the step before). On the problem in force; st's node
+ * fields are computed (fine). MF_OK, or MF_ENOMEM. */
 int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3]);
 
 /* A cable's kinks inside its segments: the point loads and attachments where EI = 0, whose
