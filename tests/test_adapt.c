@@ -349,6 +349,74 @@ static void clamped_riser_should_meet_the_tolerance(void **state)
     mf_solver_destroy(s);
 }
 
+#define SNAG                                                                                       \
+    "rod: {length: 202, EI: 0, EA: 1.0e7, weight: 100}\n"                                          \
+    "ends: {start: {position: [-100, 0, 0]}, end: {position: [100, 0, 0]}}\n"                      \
+    "seabed: {z: 0, stiffness: 1.0e5}\n"
+
+/* The vertical hook force of the snag lifted to h, solved statically on 101 nodes graded to
+ * h_hook at the hook and to 5 h_hook over 2 m about each touchdown of the rigid bed's laid
+ * catenary (the soft bed moves it by its layer sqrt(H / k), 0.4 m at h = 10). */
+static double graded_hook_force(double h, double h_hook)
+{
+    mf_catenary_laid laid;
+    assert_int_equal(mf_catenary_laid_solve(101, 100, 1e7, 100, h, &laid), 0);
+    char yaml[4096], refine[2048];
+    int len = snprintf(refine, sizeof refine, "{s: 101, spacing: %g}", h_hook);
+    for (int i = 0; i < 9; i++) {
+        double s = laid.LB - 1.0 + 0.25 * i;
+        len += snprintf(refine + len, sizeof refine - (size_t)len,
+                        ", {s: %.4f, spacing: %g}, {s: %.4f, spacing: %g}", s, 5 * h_hook,
+                        202 - s, 5 * h_hook);
+    }
+    snprintf(yaml, sizeof yaml,
+             SNAG "attachments: [{s: 101, position: [0, 0, %g]}]\n"
+                  "discretization: {nodes: 101, refine: [%s]}\n"
+                  "analysis: {steps: 1}\n",
+             h, refine);
+    mf_solution_info in;
+    mf_solver_handle *s = solve(yaml, &in);
+    double F[3];
+    assert_int_equal(mf_solver_attachment_reaction(s, in.nsteps - 1, 0, F, NULL), MF_OK);
+    mf_solver_destroy(s);
+    return F[2];
+}
+
+/* The snag of examples/snag.yaml (issue 14's validation: a cable on a k = 1e5 bed hooked at
+ * mid-span and lifted from 2 to 10 m) in 4 steps (h = 2, 4, 6, 8, 10) from 101 even nodes with tolerance 1e-4: met, and the
+ * hook force at h = 2, 6, 10 within 1e-4 of the graded reference. With EI = 0 the cable kinks
+ * at the hook, an error of first order in the spacing there (tests/test_seabed.c): the
+ * reference is extrapolated from 1 mm and 0.5 mm (2 F(0.5) - F(1)), the two within 1e-4.
+ * Measured: 1167 nodes in 4 passes, the hook force 5.6e-5, 3e-6, 2e-6 off. The rigid bed's
+ * analytic force (docs/formulation.md §13.4) is printed: the soft bed moves it by 5e-4 at h = 2. */
+static void snag_should_meet_the_tolerance_at_every_height(void **state)
+{
+    (void)state;
+    const char *yaml = SNAG "attachments: [{s: 101, position: [0, 0, 2]}]\n"
+                            "discretization: {nodes: 101, tolerance: 1.0e-4}\n"
+                            "analysis: {steps: 1}\n"
+                            "stages: [{steps: 4, set: {attachments.0.position: [0, 0, 10]}}]\n";
+    mf_solution_info in;
+    mf_solver_handle *s = solve(yaml, &in);
+    assert_true(in.adapt_met);
+    assert_int_equal(in.nsteps, 5);
+    const int steps[3] = {0, 2, 4};
+    for (int i = 0; i < 3; i++) {
+        double h = 2.0 + 2.0 * steps[i], F[3];
+        assert_int_equal(mf_solver_attachment_reaction(s, steps[i], 0, F, NULL), MF_OK);
+        double f1 = graded_hook_force(h, 0.001), f2 = graded_hook_force(h, 0.0005);
+        double ref = 2.0 * f2 - f1;
+        mf_catenary_laid laid;
+        assert_int_equal(mf_catenary_laid_solve(101, 100, 1e7, 100, h, &laid), 0);
+        print_message("  h = %g: hook force %.6f against %.6f (%.2e; graded 1 mm %.6f, 0.5 mm "
+                      "%.6f; rigid bed %.4f)\n",
+                      h, F[2], ref, F[2] / ref - 1, f1, f2, 2 * laid.VF);
+        mf_assert_rel(f2, f1, 1e-4, 1.0, "the graded references agree");
+        mf_assert_rel(F[2], ref, 1e-4, 1.0, "hook force");
+    }
+    mf_solver_destroy(s);
+}
+
 /* Issue 14, item 4: a laid cable's micrometre ripples near its touchdown are not lift-offs (a
  * sinking cable with nothing pulling it up cannot leave the bed and come back, seabed.c): the
  * laid line of the issue on even nodes, k = 1e9, reports one touchdown at every node count (on
@@ -467,6 +535,7 @@ int main(void)
         cmocka_unit_test(payout_should_meet_the_tolerance_at_every_step),
         cmocka_unit_test(clump_should_meet_the_tolerance),
         cmocka_unit_test(clamped_riser_should_meet_the_tolerance),
+        cmocka_unit_test(snag_should_meet_the_tolerance_at_every_height),
         cmocka_unit_test(laid_line_should_report_one_touchdown_at_any_node_count),
         cmocka_unit_test(contradictory_tolerances_should_be_refused),
         cmocka_unit_test(advance_should_refuse_a_tolerance),
