@@ -57,4 +57,22 @@ seabed: {z: -100}
 YAML
 expect_exit 1 "$MFROD" check "$TMP/sys.yaml"
 expect_grep 'sys.yaml:11:.*: error: lines.0.discretization.tolerance is for a one-line model' "$TMP/err" "a system refuses it"
+# seabed friction has its estimate: accepted and met on a sliding laid line; through a change
+# of length (the estimate's slip reference would be on a moved node set) refused with its place
+cat >"$TMP/fric.yaml" <<'YAML'
+rod: {length: 150, EA: 1.0e7, weight: 100}
+ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}
+seabed: {z: 0, stiffness: 1.0e5, friction: 0.3}
+discretization: {nodes: 41, tolerance: 1.0e-5}
+analysis: {steps: 1}
+stages: [{steps: 2, set: {ends.end.position: [118, 10, 50]}}]
+YAML
+expect_exit 0 "$MFROD" solve "$TMP/fric.yaml" -o "$TMP/of"
+expect_grep '^    adaptive nodes     [0-9]+ nodes in [0-9]+ passes: error estimate .* <= tolerance 1e-05$' "$TMP/out" "friction adapts"
+if python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); assert all(s["error_estimate"]["position"] is not None for s in r["steps"]), r["steps"]' "$TMP/of/result.json"
+then ok; else bad "friction: every step has its estimate"; fi
+printf 'stages: [{steps: 2, set: {rod.length: 160}}]\n' >"$TMP/len.yaml"
+sed '/^stages/d' "$TMP/fric.yaml" >>"$TMP/len.yaml"
+expect_exit 1 "$MFROD" check "$TMP/len.yaml"
+expect_grep 'len.yaml:5:.*: error: discretization.tolerance needs the error estimate, which seabed friction does not have through a change of length \(stages.0 sets rod.length\)' "$TMP/err" "friction through a change of length"
 finish
