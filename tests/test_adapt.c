@@ -63,26 +63,30 @@ static double spacing_over(const mf_solver_handle *s, int step, double a, double
 }
 
 /* The laid catenary (issue 14: L = 150, w = 100, EA = 1e7, anchor on the seabed at the origin,
- * fairlead at (120, 0, 50)) from 41 even nodes with tolerance 1e-7. The penalty bed carries the
- * laid part w/k below its surface: the reference is the laid catenary to a fairlead w/k higher.
- * Touchdown to 0.05 m, fairlead tension to 1e-7, and the spacing at the touchdown finer than
- * over the suspended span near the fairlead. */
-static void laid_case(double k)
+ * fairlead at (120, 0, 50), or the same turned by `turn` degrees about z: (120 cos, 120 sin,
+ * 50), a 3D model) from 41 even nodes with tolerance 1e-7. The penalty bed carries the laid part
+ * w/k below its surface: the reference is the laid catenary to a fairlead w/k higher. Touchdown
+ * to 0.05 m, fairlead tension to 1e-7, and the spacing at the touchdown finer than over the
+ * suspended span near the fairlead. */
+static void laid_case(double k, double turn)
 {
-    const double L = 150, w = 100, EA = 1e7, X = 120, Z = 50;
+    const double L = 150, w = 100, EA = 1e7, X = 120, Z = 50, pi = 3.14159265358979323846;
+    const double c = cos(turn * pi / 180), sn = sin(turn * pi / 180);
     char yaml[1024];
     snprintf(yaml, sizeof yaml,
              "rod: {length: %g, EI: 0, EA: %g, weight: %g}\n"
-             "ends: {start: {position: [0, 0, 0]}, end: {position: [%g, 0, %g]}}\n"
+             "ends: {start: {position: [0, 0, 0]}, end: {position: [%.17g, %.17g, %g]}}\n"
              "seabed: {z: 0, stiffness: %g}\n"
              "discretization: {nodes: 41, tolerance: 1e-7}\n"
              "analysis: {steps: 1}\n",
-             L, EA, w, X, Z, k);
+             L, EA, w, X * c, X * sn, Z, k);
     mf_catenary_laid ref;
     assert_int_equal(mf_catenary_laid_solve(L, w, EA, X, Z + w / k, &ref), 0);
     mf_solution_info in;
     mf_solver_handle *s = solve(yaml, &in), *fine = NULL;
     if (k < 1e8) {
+        /* graded to 2 mm at the anchor and where the soft bed moves the touchdown (0.23 m past
+         * the rigid bed's at k = 1e5, falling as its layer sqrt(H / k)) */
         char graded[1024];
         mf_solution_info fin;
         snprintf(graded, sizeof graded,
@@ -92,7 +96,7 @@ static void laid_case(double k)
                  "discretization: {nodes: 301, refine: [{s: 0, spacing: 0.002}, "
                  "{s: %.6f, spacing: 0.002}]}\n"
                  "analysis: {steps: 1}\n",
-                 L, EA, w, X, Z, k, ref.LB + 0.23);
+                 L, EA, w, X, Z, k, ref.LB + 0.23 * sqrt(1e5 / k));
         fine = solve(graded, &fin);
     }
     assert_true(in.adapt_passes >= 1);
@@ -103,10 +107,12 @@ static void laid_case(double k)
     int ntd = mf_solver_touchdowns(s, last, td, 8, NULL);
     assert_int_equal(ntd, 1);
     assert_int_equal(mf_solver_reactions(s, last, r0, r1, NULL), MF_OK);
-    double T = sqrt(r1[0] * r1[0] + r1[2] * r1[2]), Tref = hypot(ref.H, ref.VF);
-    print_message("  k = %g: touchdown %.6f (analytic %.6f), fairlead tension %.10g (%.10g, "
-                  "%.2e)\n",
-                  k, td[0], ref.LB, T, Tref, T / Tref - 1);
+    double T = sqrt(r1[0] * r1[0] + r1[1] * r1[1] + r1[2] * r1[2]), Tref = hypot(ref.H, ref.VF);
+    print_message("  k = %g, turned %g degrees: touchdown %.6f (analytic %.6f), fairlead tension "
+                  "%.10g (%.10g, %.2e)\n",
+                  k, turn, td[0], ref.LB, T, Tref, T / Tref - 1);
+    /* the fairlead's force in the vertical plane through it */
+    mf_assert_close(r1[0] * sn - r1[1] * c, 0.0, 1e-9 * T, "fairlead force out of its plane");
     if (fine) {
         /* A soft bed is another model than the rigid one: the line bends onto it over
          * sqrt(H / k) (0.13 m at k = 1e5), which moves the touchdown by 0.23 m and the fairlead
@@ -135,13 +141,30 @@ static void laid_case(double k)
 static void laid_catenary_stiff_bed_should_meet_the_tolerance(void **state)
 {
     (void)state;
-    laid_case(1e9);
+    laid_case(1e9, 0);
 }
 
 static void laid_catenary_soft_bed_should_meet_the_tolerance(void **state)
 {
     (void)state;
-    laid_case(1e5);
+    laid_case(1e5, 0);
+}
+
+/* Issue 14's validation, k from 1e5 to 1e9: the beds between. */
+static void laid_catenary_should_meet_the_tolerance_on_every_bed(void **state)
+{
+    (void)state;
+    laid_case(1e6, 0);
+    laid_case(1e7, 0);
+    laid_case(1e8, 0);
+}
+
+/* The same line in 3D: the fairlead at (120 cos 30, 120 sin 30, 50). */
+static void laid_catenary_in_3d_should_meet_the_tolerance(void **state)
+{
+    (void)state;
+    laid_case(1e9, 30);
+    laid_case(1e5, 30);
 }
 
 /* A clamped cantilever under a dead tip load P L^2 / EI = 5 (the elastica,
@@ -207,10 +230,12 @@ static void segmented_line_should_meet_the_tolerance(void **state)
 
 /* examples/payout.yaml with a tolerance and no positions (41 even nodes to start): 150 m paid
  * out to 180 m while the fairlead moves from (120, 50) to (140, 50), then to (160, 50), on a
- * k = 1e7 bed; the touchdown moves 20 m. At each stage's end the fairlead tension against the
- * laid catenary to a fairlead w/k higher, within the tolerance 1e-6 (the bed's layer sqrt(H/k)
- * = 2 cm is below what moves it). */
-static void payout_should_meet_the_tolerance_at_every_stage_end(void **state)
+ * k = 1e7 bed; the touchdown moves 85.3 -> 125.7 -> 91.1. At every recorded step, not only at
+ * the stage ends (the loop checks and refines at each), the fairlead tension against the laid
+ * catenary of that step's length, fairlead and load factor, to a fairlead w/k higher, within the
+ * tolerance 1e-6 (the bed's layer sqrt(H/k) = 2 cm is below what moves it), and one touchdown,
+ * within 5 cm at full load. */
+static void payout_should_meet_the_tolerance_at_every_step(void **state)
 {
     (void)state;
     const char *yaml = "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
@@ -221,37 +246,42 @@ static void payout_should_meet_the_tolerance_at_every_stage_end(void **state)
                        "stages:\n"
                        "  - {steps: 4, set: {rod.length: 180, ends.end.position: [140, 0, 50]}}\n"
                        "  - {steps: 4, set: {ends.end.position: [160, 0, 50]}}\n";
-    const double ends[3][2] = {{150, 120}, {180, 140}, {180, 160}}; /* L, X at each stage end */
+    /* L and X at each stage's start and end (stage 0: the loads ramp, the ends stay) */
+    const double from[3][2] = {{150, 120}, {150, 120}, {180, 140}};
+    const double to[3][2] = {{150, 120}, {180, 140}, {180, 160}};
     mf_solution_info in;
     mf_solver_handle *s = solve(yaml, &in);
     assert_true(in.adapt_met);
-    int stage = 0;
+    assert_int_equal(in.nsteps, 2 + 4 + 4);
+    double worst = 0.0, worst_td = 0.0;
     for (int k = 0; k < in.nsteps; k++) {
-        mf_step_info st, next;
+        mf_step_info st;
         assert_int_equal(mf_solver_step(s, k, &st, NULL), MF_OK);
-        if (k + 1 < in.nsteps) {
-            assert_int_equal(mf_solver_step(s, k + 1, &next, NULL), MF_OK);
-            if (next.stage == st.stage) continue;
-        }
-        if (stage >= 3) { /* more stage ends than the model has: the count below fails */
-            stage++;
-            break;
-        }
-        double Lk = ends[stage][0], Xk = ends[stage][1];
+        assert_true(st.stage >= 0 && st.stage < 3);
+        double tau = st.stage == 0 ? 1.0 : st.stage_parameter, lf = st.load_factor;
+        double Lk = from[st.stage][0] + tau * (to[st.stage][0] - from[st.stage][0]);
+        double Xk = from[st.stage][1] + tau * (to[st.stage][1] - from[st.stage][1]);
         mf_catenary_laid ref;
-        assert_int_equal(mf_catenary_laid_solve(Lk, 100, 1e7, Xk, 50 + 100 / 1e7, &ref), 0);
+        assert_int_equal(mf_catenary_laid_solve(Lk, 100 * lf, 1e7, Xk, 50 + 100 * lf / 1e7, &ref),
+                         0);
         double T = hypot(st.reaction_end[0], st.reaction_end[2]), Tref = hypot(ref.H, ref.VF);
         double td[8];
         int ntd = mf_solver_touchdowns(s, k, td, 8, NULL);
-        print_message("  stage %d end: fairlead tension %.10g against %.10g (%.2e), touchdown "
-                      "%.4f against %.4f\n",
-                      stage, T, Tref, T / Tref - 1, ntd ? td[0] : NAN, ref.LB);
+        print_message("  stage %d step %d (L %.1f, X %.1f, load %.2f): fairlead tension %.10g "
+                      "against %.10g (%.2e), touchdown %.4f against %.4f\n",
+                      st.stage, st.step, Lk, Xk, lf, T, Tref, T / Tref - 1, ntd ? td[0] : NAN,
+                      ref.LB);
         assert_int_equal(ntd, 1);
-        mf_assert_rel(T, Tref, 1e-6, 1.0, "fairlead tension at a stage end");
-        mf_assert_close(td[0], ref.LB, 0.05, "touchdown at a stage end");
-        stage++;
+        worst = fmax(worst, fabs(T / Tref - 1));
+        mf_assert_rel(T, Tref, 1e-6, 1.0, "fairlead tension at a step");
+        /* (the touchdown rule reads the full weight's resting penetration and curvature:
+         * at the static ramp's half load it is 6 cm off whatever the nodes) */
+        if (lf < 1.0) continue;
+        worst_td = fmax(worst_td, fabs(td[0] - ref.LB));
+        mf_assert_close(td[0], ref.LB, 0.05, "touchdown at a step");
     }
-    assert_int_equal(stage, 3);
+    print_message("  every step: fairlead tension within %.2e, touchdown within %.4f m\n", worst,
+                  worst_td);
     mf_solver_destroy(s);
 }
 
@@ -319,6 +349,74 @@ static void clamped_riser_should_meet_the_tolerance(void **state)
     mf_solver_destroy(s);
 }
 
+#define SNAG                                                                                       \
+    "rod: {length: 202, EI: 0, EA: 1.0e7, weight: 100}\n"                                          \
+    "ends: {start: {position: [-100, 0, 0]}, end: {position: [100, 0, 0]}}\n"                      \
+    "seabed: {z: 0, stiffness: 1.0e5}\n"
+
+/* The vertical hook force of the snag lifted to h, solved statically on 101 nodes graded to
+ * h_hook at the hook and to 5 h_hook over 2 m about each touchdown of the rigid bed's laid
+ * catenary (the soft bed moves it by its layer sqrt(H / k), 0.4 m at h = 10). */
+static double graded_hook_force(double h, double h_hook)
+{
+    mf_catenary_laid laid;
+    assert_int_equal(mf_catenary_laid_solve(101, 100, 1e7, 100, h, &laid), 0);
+    char yaml[4096], refine[2048];
+    int len = snprintf(refine, sizeof refine, "{s: 101, spacing: %g}", h_hook);
+    for (int i = 0; i < 9; i++) {
+        double s = laid.LB - 1.0 + 0.25 * i;
+        len += snprintf(refine + len, sizeof refine - (size_t)len,
+                        ", {s: %.4f, spacing: %g}, {s: %.4f, spacing: %g}", s, 5 * h_hook,
+                        202 - s, 5 * h_hook);
+    }
+    snprintf(yaml, sizeof yaml,
+             SNAG "attachments: [{s: 101, position: [0, 0, %g]}]\n"
+                  "discretization: {nodes: 101, refine: [%s]}\n"
+                  "analysis: {steps: 1}\n",
+             h, refine);
+    mf_solution_info in;
+    mf_solver_handle *s = solve(yaml, &in);
+    double F[3];
+    assert_int_equal(mf_solver_attachment_reaction(s, in.nsteps - 1, 0, F, NULL), MF_OK);
+    mf_solver_destroy(s);
+    return F[2];
+}
+
+/* The snag of examples/snag.yaml (issue 14's validation: a cable on a k = 1e5 bed hooked at
+ * mid-span and lifted from 2 to 10 m) in 4 steps (h = 2, 4, 6, 8, 10) from 101 even nodes with tolerance 1e-4: met, and the
+ * hook force at h = 2, 6, 10 within 1e-4 of the graded reference. With EI = 0 the cable kinks
+ * at the hook, an error of first order in the spacing there (tests/test_seabed.c): the
+ * reference is extrapolated from 1 mm and 0.5 mm (2 F(0.5) - F(1)), the two within 1e-4.
+ * Measured: 1167 nodes in 4 passes, the hook force 5.6e-5, 3e-6, 2e-6 off. The rigid bed's
+ * analytic force (docs/formulation.md §13.4) is printed: the soft bed moves it by 5e-4 at h = 2. */
+static void snag_should_meet_the_tolerance_at_every_height(void **state)
+{
+    (void)state;
+    const char *yaml = SNAG "attachments: [{s: 101, position: [0, 0, 2]}]\n"
+                            "discretization: {nodes: 101, tolerance: 1.0e-4}\n"
+                            "analysis: {steps: 1}\n"
+                            "stages: [{steps: 4, set: {attachments.0.position: [0, 0, 10]}}]\n";
+    mf_solution_info in;
+    mf_solver_handle *s = solve(yaml, &in);
+    assert_true(in.adapt_met);
+    assert_int_equal(in.nsteps, 5);
+    const int steps[3] = {0, 2, 4};
+    for (int i = 0; i < 3; i++) {
+        double h = 2.0 + 2.0 * steps[i], F[3];
+        assert_int_equal(mf_solver_attachment_reaction(s, steps[i], 0, F, NULL), MF_OK);
+        double f1 = graded_hook_force(h, 0.001), f2 = graded_hook_force(h, 0.0005);
+        double ref = 2.0 * f2 - f1;
+        mf_catenary_laid laid;
+        assert_int_equal(mf_catenary_laid_solve(101, 100, 1e7, 100, h, &laid), 0);
+        print_message("  h = %g: hook force %.6f against %.6f (%.2e; graded 1 mm %.6f, 0.5 mm "
+                      "%.6f; rigid bed %.4f)\n",
+                      h, F[2], ref, F[2] / ref - 1, f1, f2, 2 * laid.VF);
+        mf_assert_rel(f2, f1, 1e-4, 1.0, "the graded references agree");
+        mf_assert_rel(F[2], ref, 1e-4, 1.0, "hook force");
+    }
+    mf_solver_destroy(s);
+}
+
 /* Issue 14, item 4: a laid cable's micrometre ripples near its touchdown are not lift-offs (a
  * sinking cable with nothing pulling it up cannot leave the bed and come back, seabed.c): the
  * laid line of the issue on even nodes, k = 1e9, reports one touchdown at every node count (on
@@ -368,7 +466,7 @@ static void laid_line_should_report_one_touchdown_at_any_node_count(void **state
 }
 
 /* The keys' rules: a tolerance with a positions list, not above 0, not below what Newton's
- * tolerance leaves, on a system: refused with the place. */
+ * tolerance leaves, with friction through a change of length: refused with the place. */
 static void contradictory_tolerances_should_be_refused(void **state)
 {
     (void)state;
@@ -382,6 +480,9 @@ static void contradictory_tolerances_should_be_refused(void **state)
         BASE "discretization: {tolerance: .nan}\n",
         BASE "discretization: {tolerance: 1e-12}\n",
         BASE "discretization: {tolerance: 2}\n",
+        BASE "seabed: {z: -1, stiffness: 1e5, friction: 0.3}\n"
+             "discretization: {tolerance: 1e-6}\n"
+             "stages: [{steps: 2, set: {rod.length: 12}}]\n",
     };
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
         mf_error err;
@@ -427,11 +528,14 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(laid_catenary_stiff_bed_should_meet_the_tolerance),
         cmocka_unit_test(laid_catenary_soft_bed_should_meet_the_tolerance),
+        cmocka_unit_test(laid_catenary_should_meet_the_tolerance_on_every_bed),
+        cmocka_unit_test(laid_catenary_in_3d_should_meet_the_tolerance),
         cmocka_unit_test(cantilever_should_meet_the_tolerance),
         cmocka_unit_test(segmented_line_should_meet_the_tolerance),
-        cmocka_unit_test(payout_should_meet_the_tolerance_at_every_stage_end),
+        cmocka_unit_test(payout_should_meet_the_tolerance_at_every_step),
         cmocka_unit_test(clump_should_meet_the_tolerance),
         cmocka_unit_test(clamped_riser_should_meet_the_tolerance),
+        cmocka_unit_test(snag_should_meet_the_tolerance_at_every_height),
         cmocka_unit_test(laid_line_should_report_one_touchdown_at_any_node_count),
         cmocka_unit_test(contradictory_tolerances_should_be_refused),
         cmocka_unit_test(advance_should_refuse_a_tolerance),
