@@ -360,9 +360,7 @@ static int point_stability(mf_solver *s, mf_stability *st, int *full)
 /* Where a failure of step `step` is: the stage, the step, the last point's load factor. */
 static void failure_at(mf_solver *s, const mf_path *pa, const mf_arc *a, int step)
 {
-    s->failure.stage = pa->stage;
-    s->failure.step = step;
-    s->failure.load_factor = pa->stage == 0 && !pa->warm ? a->tau0 : 1.0;
+    mf_solver_fail_at(s, pa->stage, step, pa->stage == 0 && !pa->warm ? a->tau0 : 1.0, NULL);
 }
 
 /* The failure of a point after every cut of the arc length: the state back at the last point. */

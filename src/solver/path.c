@@ -531,14 +531,11 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
         if (rc == MF_EINPUT) {
             /* A key moved on the way through a value the rules refuse (a tangent through zero,
              * a length rounding to zero): the steps so far stand, this one fails, honestly. */
-            s->failure.stage = pa->stage;
-            s->failure.step = step;
-            s->failure.load_factor = lf;
+            mf_solver_fail_at(s, pa->stage, step, lf, "invalid_state");
             snprintf(s->failure.reason, sizeof s->failure.reason,
                      "the stage moves the model "
                      "through an invalid state: %.400s",
                      err ? err->message : "invalid model");
-            s->failure.kind = "invalid_state";
             rc = MF_ENOCONVERGE;
             break;
         }
@@ -695,9 +692,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
         cutbacks++;
         inc *= 0.5;
         if (inc < s->min_increment * full) {
-            s->failure.stage = pa->stage;
-            s->failure.step = step;
-            s->failure.load_factor = lf;
+            mf_solver_fail_at(s, pa->stage, step, lf, NULL);
             snprintf(s->failure.reason, sizeof s->failure.reason,
                      "%s; the increment was cut %d times, down to %.3g of a step", why,
                      cutbacks - 1, 2 * inc / full);

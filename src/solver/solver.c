@@ -152,6 +152,14 @@ int mf_solver_slack(const mf_solver *s, char *why, size_t len)
     return 0;
 }
 
+void mf_solver_fail_at(mf_solver *s, int stage, int step, double lf, const char *kind)
+{
+    s->failure.stage = stage;
+    s->failure.step = step;
+    s->failure.load_factor = lf;
+    if (kind) s->failure.kind = kind;
+}
+
 mf_solver *mf_solver_alloc(const mf_model *m, mf_error *err)
 {
     if (check_solvable(m, err) != MF_OK) return NULL;

@@ -198,6 +198,10 @@ int mf_solver_next(mf_solver *s, int *finished, mf_error *err);
  * point load, no current). 1 with the reason in why, or 0. */
 int mf_solver_slack(const mf_solver *s, char *why, size_t len);
 
+/* Where the run failed: s->failure's stage, step and load factor, and its kind (kept as it is when
+ * kind is NULL: a Newton message's). The reason and s->converged are the caller's. */
+void mf_solver_fail_at(mf_solver *s, int stage, int step, double lf, const char *kind);
+
 /* Newton at a fixed load factor from the current state. iterations and residual are returned. */
 int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual, char *why,
                      size_t whylen);

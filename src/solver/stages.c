@@ -18,10 +18,7 @@ static int check_final(mf_solver *s)
     if (k < 0 || mf_record_stable(s, k) != 0 || s->base->analysis.allow_unstable) return MF_OK;
     const mf_step *st = &s->steps[k];
     s->converged = 0;
-    s->failure.stage = st->stage;
-    s->failure.step = st->step;
-    s->failure.load_factor = st->load_factor;
-    s->failure.kind = "unstable_equilibrium";
+    mf_solver_fail_at(s, st->stage, st->step, st->load_factor, "unstable_equilibrium");
     snprintf(s->failure.reason, sizeof s->failure.reason,
              "the last equilibrium is unstable (lowest eigenvalue %.3g, %d negative): a small "
              "disturbance makes the rod jump to another shape; analysis.allow_unstable: true "
@@ -83,10 +80,7 @@ int mf_solver_next(mf_solver *s, int *finished, mf_error *err)
         if (mf_solver_slack(s, s->failure.reason, sizeof s->failure.reason)) {
             /* No shape to solve for (solver.h): said so before any step. */
             s->converged = 0;
-            s->failure.stage = 0;
-            s->failure.step = 1;
-            s->failure.load_factor = 0.0;
-            s->failure.kind = "slack";
+            mf_solver_fail_at(s, 0, 1, 0.0, "slack");
             c->finished = *finished = 1;
             return MF_ENOCONVERGE;
         }
@@ -130,10 +124,8 @@ int mf_solver_next(mf_solver *s, int *finished, mf_error *err)
     }
     if (begun && rc == MF_ENOCONVERGE) {
         /* No tangent to start arc length from (mf_arc_begin's message says where). */
-        s->failure.stage = c->stage;
-        s->failure.step = k;
-        s->failure.load_factor = s->nstep > 0 ? s->steps[s->nstep - 1].load_factor : 0.0;
-        s->failure.kind = "singular_tangent";
+        mf_solver_fail_at(s, c->stage, k, s->nstep > 0 ? s->steps[s->nstep - 1].load_factor : 0.0,
+                          "singular_tangent");
         snprintf(s->failure.reason, sizeof s->failure.reason, "%.480s",
                  err ? err->message : "no tangent to the path");
     }
