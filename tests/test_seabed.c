@@ -11,6 +11,7 @@
 #include "model/model.h"
 #include "physics/problem.h"
 #include "physics/seabed.h"
+#include "solver/record.h"
 #include "solver/solver.h"
 
 #include <math.h>
@@ -489,7 +490,7 @@ static void touchdowns_should_ignore_lift_offs_shorter_than_the_local_spacing(vo
     mf_basis *bc = mf_basis_alloc(6, coarse, 0), *bg = mf_basis_alloc(5, graded, 0);
     assert_non_null(bc);
     assert_non_null(bg);
-    mf_touchdown_rule rule = {0.0, 0.0, 0.0, bc, NULL, 0.0, NULL};
+    mf_touchdown_rule rule = {0.0, 0.0, 0.0, bc, NULL, 0.0, NULL, NULL, 0};
     assert_int_equal(mf_seabed_touchdowns(&rule, N, s, z, td, 8), 1);
     mf_assert_close(td[0], 7.025, 1e-12, "the lift-off at s = 7 (coarse nodes)");
     rule.nodes = bg;
@@ -643,12 +644,55 @@ static void touchdown_rule_should_see_through_a_ripple_to_the_parabola(void **st
         spacing[k] = 5.0 * k;
     mf_basis *b = mf_basis_alloc(21, spacing, 0);
     assert_non_null(b);
-    mf_touchdown_rule rule = {0.0, resting, 0.0, b, T, w, NULL};
+    mf_touchdown_rule rule = {0.0, resting, 0.0, b, T, w, NULL, NULL, 0};
     assert_int_equal(mf_seabed_touchdowns(&rule, N, s, z, td, 8), 1);
     mf_assert_close(td[0], 40.0, 2e-3, "the parabola's vertex");
     rule.tension = NULL;
     assert_true(mf_seabed_touchdowns(&rule, N, s, z, td, 8) > 1);
     mf_basis_free(b);
+}
+
+/* A recorded step's touchdown reads as the step was solved, whatever came after it: the
+ * pay-out example's first static step (half its weight) against the same line of half the weight
+ * solved at once, and its full-load step against the line alone; the stages after them change
+ * the length (the node set scales) and must not move these readings (the half-load one was
+ * read with the full weight's penetration and the final node set's spacing: 2.2 cm off). */
+static void earlier_steps_touchdowns_should_read_as_they_were_solved(void **state)
+{
+    (void)state;
+    static const char fmt[] = "rod: {length: 150, EI: 0, EA: 1.0e7, weight: %g}\n"
+                              "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
+                              "seabed: {z: 0, stiffness: 1.0e7}\n"
+                              "discretization: {nodes: 121}\n"
+                              "analysis: {steps: %d}\n"
+                              "%s"
+                              "output: {samples: 601}\n";
+    char staged[1024], half[1024], full[1024];
+    snprintf(staged, sizeof staged, fmt, 100.0, 2,
+             "stages:\n  - {steps: 4, set: {rod.length: 180, ends.end.position: [140, 0, 50]}}\n");
+    snprintf(half, sizeof half, fmt, 50.0, 1, "");
+    snprintf(full, sizeof full, fmt, 100.0, 1, "");
+    mf_solver *s = mf_test_solve(staged), *h = mf_test_solve(half), *f = mf_test_solve(full);
+    assert_true(s->converged && h->converged && f->converged);
+    assert_int_equal(mf_record_complete(s), MF_OK);
+    assert_int_equal(mf_record_complete(h), MF_OK);
+    assert_int_equal(mf_record_complete(f), MF_OK);
+    double ts[2][8], th[8], tf[8];
+    assert_int_equal(mf_result_touchdowns(s, 0, ts[0], 8), 1);
+    assert_int_equal(mf_result_touchdowns(s, 1, ts[1], 8), 1);
+    assert_int_equal(mf_result_touchdowns(h, h->nstep - 1, th, 8), 1);
+    assert_int_equal(mf_result_touchdowns(f, f->nstep - 1, tf, 8), 1);
+    print_message("touchdowns: half load %.6f (the half-weight line %.6f), full load %.6f (the "
+                  "line alone %.6f)\n",
+                  ts[0][0], th[0], ts[1][0], tf[0]);
+    /* The half-weight line rounds its contact over a tenth of its own w/k, the half-load step
+     * over the full weight's (the model's): the shapes differ by that band, 5e-7 m, the
+     * touchdowns by 6e-6 m. */
+    mf_assert_close(ts[0][0], th[0], 1e-4, "half-load step against the half-weight line");
+    mf_assert_close(ts[1][0], tf[0], 1e-9, "full-load step against the line alone");
+    mf_solver_free(s);
+    mf_solver_free(h);
+    mf_solver_free(f);
 }
 
 int main(void)
@@ -665,6 +709,7 @@ int main(void)
         cmocka_unit_test(touchdown_rule_should_see_through_a_ripple_to_the_parabola),
         cmocka_unit_test(laid_line_should_solve_in_few_iterations_at_any_node_count),
         cmocka_unit_test(laid_line_steps_should_stay_within_their_iteration_bounds),
+        cmocka_unit_test(earlier_steps_touchdowns_should_read_as_they_were_solved),
     };
     /* MF_TEST_FILTER=midpoint* runs only the tests matching it. */
     if (getenv("MF_TEST_FILTER")) cmocka_set_test_filter(getenv("MF_TEST_FILTER"));

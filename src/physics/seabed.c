@@ -4,6 +4,7 @@
 #include "physics/seabed.h"
 #include "physics/loads.h"
 #include "physics/fields.h"
+#include "basis/pim.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -78,12 +79,22 @@ double mf_seabed_resting_penetration(const mf_model *m)
     return m->seabed.present && m->seabed.stiffness > 0 ? w / m->seabed.stiffness : 0.0;
 }
 
+/* The node spacing at s that the rule counts (mf_touchdown_rule), else fallback. */
+static double rule_spacing(const mf_touchdown_rule *rule, double s, double fallback)
+{
+    if (rule->node_s && rule->nnode > 1) {
+        int I = mf_interval(rule->nnode, rule->node_s, s);
+        return rule->node_s[I + 1] - rule->node_s[I];
+    }
+    return rule->nodes ? mf_basis_spacing(rule->nodes, s) : fallback;
+}
+
 /* The least rise above the seabed that the interpolant resolves at point i, w h^2 / (8 T)
  * (mf_touchdown_rule); 0 without the tension and weight. */
 static double resolved_rise(const mf_touchdown_rule *rule, const double *s, int i)
 {
     if (!rule->tension || !(rule->weight > 0.0) || !(rule->tension[i] > 0.0)) return 0.0;
-    double h = rule->nodes ? mf_basis_spacing(rule->nodes, s[i]) : rule->gap;
+    double h = rule_spacing(rule, s[i], rule->gap);
     return rule->weight * h * h / (8.0 * rule->tension[i]);
 }
 
@@ -139,7 +150,7 @@ int mf_seabed_touchdowns(const mf_touchdown_rule *rule, int n, const double *s, 
     /* cross[] alternates between leaving and entering contact; drop short gaps. */
     int count = 0;
     for (int k = 0; k < nc; k++) {
-        double gap = rule->nodes ? mf_basis_spacing(rule->nodes, cross[k]) : rule->gap;
+        double gap = rule_spacing(rule, cross[k], rule->gap);
         if (!into[k] && k + 1 < nc &&
             (cross[k + 1] - cross[k] < gap ||
              (rule->model && !can_lift(rule->model, cross[k], cross[k + 1])))) {

@@ -51,6 +51,10 @@ typedef struct {
     double weight;
     const mf_model *model; /* when not NULL, a lift-off the line cannot make is not one
                               (mf_seabed_touchdowns) */
+    const double *node_s;  /* when not NULL (nnode of them), the node set whose spacing counts,
+                              instead of `nodes`: a recorded step's own, read after a stage
+                              changed the length */
+    int nnode;
 } mf_touchdown_rule;
 
 /* Where the line through the points (s[i], z[i]), i < n, in order of s, comes into or out of

@@ -110,8 +110,9 @@ static int unresolved_layer(const mf_problem *pf, const mf_step *st)
     }
     if (!m->seabed.present || !(pf->seabed_k > 0.0)) return 0;
     double td[64];
-    mf_touchdown_rule rule = {m->seabed.z, mf_seabed_resting_penetration(m), 0.0, pf->basis,
-                              f->tension, fabs(mf_line_weight(m)), m};
+    double lf = st->load_factor > 0.0 && st->load_factor < 1.0 ? st->load_factor : 1.0;
+    mf_touchdown_rule rule = {m->seabed.z, lf * mf_seabed_resting_penetration(m), 0.0, pf->basis,
+                              f->tension, lf * fabs(mf_line_weight(m)), m, NULL, 0};
     int ntd = mf_seabed_touchdowns(&rule, f->n, f->s, f->z, td, 64);
     for (int j = 0; j < ntd && j < 64; j++) {
         int i = 0;
