@@ -85,6 +85,20 @@ mf_solver *mf_test_solve_model(const mf_model *m)
     return s;
 }
 
+void mf_test_pinned_column(char *buf, size_t len, double P, double Q, const char *rest)
+{
+    char load[128] = "";
+    if (Q != 0.0)
+        snprintf(load, sizeof load, "point_loads: [{s: 0.5, force: [0, 0, %.17g]}]\n", Q);
+    snprintf(buf, len,
+             "rod: {length: 1, EI: 1, EA: .inf}\n"
+             "ends:\n"
+             "  start: {position: [0, 0, 0], fixed: xz}\n"
+             "  end: {position: [1, 0, 0], fixed: z, force: [%.17g, 0, 0]}\n"
+             "%s%s",
+             -P, load, rest);
+}
+
 mf_solver *mf_test_solve(const char *yaml)
 {
     mf_model *m = mf_test_model(yaml, 0, NULL);

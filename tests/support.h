@@ -33,6 +33,12 @@ mf_solver *mf_test_solve(const char *yaml);
  * reads), and a solver of a model, solved (the test fails unless every step converged; the last
  * equilibrium may be unstable: the model is solved with analysis.allow_unstable). */
 mf_model *mf_test_model(const char *yaml, int nset, const char *const *sets);
+
+/* The pinned column of the stability and path-following tests into buf: L = EI = 1, EA = .inf,
+ * pinned at s = 0 and on a roller along x at s = 1 under the axial end load P (along -x), with
+ * a mid-span lateral load Q along +z unless Q is 0, then `rest` (discretization, analysis,
+ * stages: YAML lines). */
+void mf_test_pinned_column(char *buf, size_t len, double P, double Q, const char *rest);
 mf_solver *mf_test_solve_model(const mf_model *m);
 
 /* The solver's band s->J, assembled at s->U and load factor lf (with the end conditions when

@@ -83,17 +83,13 @@ static double reference_Q(const reference *r, double z)
 static mf_solver_handle *snap_column(const char *control, int nodes, double q_end, int *rc,
                                      mf_model_handle **mh)
 {
-    char yaml[1024];
-    snprintf(yaml, sizeof yaml,
-             "rod: {length: 1, EI: 1, EA: .inf}\n"
-             "ends:\n"
-             "  start: {position: [0, 0, 0], fixed: xz}\n"
-             "  end: {position: [1, 0, 0], fixed: z, force: [%.17g, 0, 0]}\n"
-             "point_loads: [{s: 0.5, force: [0, 0, %.17g]}]\n"
+    char rest[512], yaml[1024];
+    snprintf(rest, sizeof rest,
              "discretization: {nodes: %d}\n"
              "analysis: {control: %s}\n"
              "stages: [{steps: 10, set: {point_loads.0.force: [0, 0, %.17g]}}]\n",
-             -1.5 * PI * PI, Q0, nodes, control, q_end);
+             nodes, control, q_end);
+    mf_test_pinned_column(yaml, sizeof yaml, 1.5 * PI * PI, Q0, rest);
     mf_error err;
     *mh = mf_model_from_string(yaml, "snap.yaml", &err);
     assert_non_null(*mh);

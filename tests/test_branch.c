@@ -59,17 +59,10 @@ static void stage_parameter_should_be_each_stage_fraction(void **state)
  * analysis.allow_unstable, so MF_OK means the last equilibrium is stable. */
 static mf_solver *pinned_column_on(double ratio, double Q, int steps, int nodes, int *rc)
 {
-    char load[128] = "", yaml[512];
-    if (Q != 0.0)
-        snprintf(load, sizeof load, "point_loads: [{s: 0.5, force: [0, 0, %.17g]}]\n", Q);
-    snprintf(yaml, sizeof yaml,
-             "rod: {length: 1, EI: 1, EA: .inf}\n"
-             "ends:\n"
-             "  start: {position: [0, 0, 0], fixed: xz}\n"
-             "  end: {position: [1, 0, 0], fixed: z, force: [%.17g, 0, 0]}\n"
-             "%sdiscretization: {nodes: %d}\n"
-             "analysis: {steps: %d}\n",
-             -ratio * PI * PI, load, nodes, steps);
+    char rest[128], yaml[512];
+    snprintf(rest, sizeof rest, "discretization: {nodes: %d}\nanalysis: {steps: %d}\n", nodes,
+             steps);
+    mf_test_pinned_column(yaml, sizeof yaml, ratio * PI * PI, Q, rest);
     mf_model *m = mf_test_model(yaml, 0, NULL);
     mf_error err;
     mf_solver *s = mf_solver_alloc(m, &err);
@@ -321,13 +314,9 @@ static void unstable_last_step_should_fail_unless_allowed(void **state)
     (void)state;
     for (int allow = 0; allow < 2; allow++) {
         char yaml[512];
-        snprintf(yaml, sizeof yaml,
-                 "rod: {length: 1, EI: 1, EA: .inf}\n"
-                 "ends:\n"
-                 "  start: {position: [0, 0, 0], fixed: xz}\n"
-                 "  end: {position: [1, 0, 0], fixed: z, force: [%.17g, 0, 0]}\n"
-                 "analysis: {control: load, allow_unstable: %s}\n",
-                 -1.5 * PI * PI, allow ? "true" : "false");
+        mf_test_pinned_column(yaml, sizeof yaml, 1.5 * PI * PI, 0.0,
+                              allow ? "analysis: {control: load, allow_unstable: true}\n"
+                                    : "analysis: {control: load, allow_unstable: false}\n");
         mf_error err;
         mf_model_handle *m = mf_model_from_string(yaml, "column.yaml", &err);
         assert_non_null(m);

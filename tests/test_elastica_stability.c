@@ -119,16 +119,10 @@ static void column_against_the_reference(int n, const double *ratios, int count)
 {
     double rc = crossing_ratio();
     for (int r = 0; r < count; r++) {
-        char yaml[512];
-        snprintf(yaml, sizeof yaml,
-                 "rod: {length: 1, EI: 1, EA: .inf}\n"
-                 "ends:\n"
-                 "  start: {position: [0, 0, 0], fixed: xz}\n"
-                 "  end: {position: [1, 0, 0], fixed: z, force: [%.17g, 0, 0]}\n"
-                 "point_loads: [{s: 0.5, force: [0, 0, 1.0e-3]}]\n"
-                 "discretization: {nodes: %d}\n"
-                 "analysis: {allow_unstable: true}\n",
-                 -ratios[r] * PI * PI, n);
+        char rest[128], yaml[512];
+        snprintf(rest, sizeof rest,
+                 "discretization: {nodes: %d}\nanalysis: {allow_unstable: true}\n", n);
+        mf_test_pinned_column(yaml, sizeof yaml, ratios[r] * PI * PI, 1.0e-3, rest);
         mf_solver *s = mf_test_solve(yaml);
         assert_true(s->converged);
         assert_true(s->nstep <= 60); /* 10 load steps and the points arc length adds */

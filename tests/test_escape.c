@@ -238,14 +238,10 @@ static void column_from_stable_start_should_not_escape(void **state)
     (void)state;
     for (int load = 0; load < 2; load++) {
         char yaml[512];
-        snprintf(yaml, sizeof yaml,
-                 "rod: {length: 1, EI: 1, EA: .inf}\n"
-                 "ends:\n"
-                 "  start: {position: [0, 0, 0], fixed: xz}\n"
-                 "  end: {position: [1, 0, 0], fixed: z, force: [%.17g, 0, 0]}\n"
-                 "discretization: {nodes: 41}\n"
-                 "analysis: {steps: 1%s}\n",
-                 -1.5 * PI * PI, load ? ", control: load" : "");
+        mf_test_pinned_column(yaml, sizeof yaml, 1.5 * PI * PI, 0.0,
+                              load ? "discretization: {nodes: 41}\n"
+                                     "analysis: {steps: 1, control: load}\n"
+                                   : "discretization: {nodes: 41}\nanalysis: {steps: 1}\n");
         int rc;
         mf_solver *s = run(mf_test_model(yaml, 0, NULL), &rc);
         assert_int_equal(s->nstep, 1);

@@ -69,16 +69,13 @@ static pinned_result solve_pinned(double p_over_pcr, int nodes, mf_solver **keep
 {
     char yaml[2048];
     double P = p_over_pcr * PI * PI, imperfection = 0.01 * PI * PI;
-    snprintf(yaml, sizeof yaml,
-             "rod: {length: 1, EI: 1, EA: .inf}\n"
-             "ends:\n"
-             "  start: {position: [0, 0, 0], fixed: xz}\n"
-             "  end: {position: [1, 0, 0], fixed: z, force: [%.17g, 0, 0]}\n"
-             "point_loads: [{s: 0.5, force: [0, 0, %.17g]}]\n"
+    char rest[256];
+    snprintf(rest, sizeof rest,
              "discretization: {nodes: %d}\n"
              "analysis: {steps: 20}\n"
              "stages: [{steps: 1, set: {point_loads.0.force: [0, 0, 0]}}]\n",
-             -P, imperfection, nodes);
+             nodes);
+    mf_test_pinned_column(yaml, sizeof yaml, P, imperfection, rest);
     mf_solver *s = mf_test_solve(yaml);
     const mf_fields *f = &last_step(s)->nodes;
     int n = f->n - 1;
