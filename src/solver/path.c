@@ -1,4 +1,5 @@
-/* Load steps with automatic cut-back and increment regrowth, the seabed stiffness continuation,
+/* Load steps with automatic cut-back and increment regrowth (the seabed stiffness continuation is
+ * seabed_start.c's),
  * the classification of a failure (docs/formulation.md §9, docs/reliability.md) and the stable
  * branch: a sub-step that lands on an unstable equilibrium from a stable one is cut back until
  * the crossing is bracketed, classified (bifurcation or limit point) and, at a bifurcation, left
@@ -10,7 +11,6 @@
 #include "solver/newton.h"
 #include "solver/record.h"
 #include "physics/hessian.h"
-#include "physics/loads.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -150,138 +150,6 @@ static void classify_failure(mf_solver *s, const mf_path *pa, double done)
                  "or buckling; load control cannot follow it)",
                  now.margin / best);
     }
-}
-
-/* A stiff seabed (issue 4): a point that touches down during an iteration sees no contact
- * stiffness in the tangent, so Newton drives it as deep as the step takes it, where a penetration
- * of w/k already carries the whole weight, and the damping rejects the step (or Newton cycles
- * between contact states). A continuation from a soft seabed (static penetration 1e-5 L) raising
- * the stiffness reaches it through states that differ by penetrations and by the few points near
- * the touchdown that change contact (docs/accuracy.md "Touchdowns" has the iterations it takes).
- * The stages below the model's stiffness only lead to the answer: each is solved to
- * SEABED_STAGE_TOL, not the tolerance, in at most SEABED_STAGE_ITERATIONS, and with the rounding
- * band of the step's weight (below load factor 1 the model's band, a tenth of the full weight's
- * penetration, would put every resting point in or next to the rounded kink). The stiffness
- * grows tenfold a stage, a hundredfold and more after stages that took at most
- * SEABED_QUICK_STAGE iterations. From the last stage, a stage that gave up on a cycle is tried
- * again as patiently as a step, one whose Newton failed with the square root of its jump. */
-#define SEABED_STAGE_TOL 1e-4
-#define SEABED_STAGE_ITERATIONS 8
-#define SEABED_QUICK_STAGE 2
-#define SEABED_JUMP_MAX 1e4
-
-/* One stage of the continuation below the model's stiffness, at the stiffness in force: Newton
- * from s->U to the residual tol, in at most cap iterations; with *impatient set, given up as
- * soon as three iterations have not halved the residual (Newton cycling between contact states,
- * which the line search's monotonicity test accepts step by step: three states in turn for 60
- * iterations on the laid line). On failure *impatient stays set only when it gave up so (or
- * at the cap). Adds its iterations to *iterations. */
-static int seabed_stage(mf_solver *s, double lf, double tol, int cap, int *impatient,
-                        int *iterations, double *residual, char *why, size_t whylen)
-{
-    mf_newton *w = s->nw;
-    double back[3] = {INFINITY, INFINITY, INFINITY}; /* the residual 3, 2 and 1 iterations ago */
-    for (int it = 1;; it++) {
-        if (mf_newton_evaluate(w, &s->p, s->U, lf, &w->J) != MF_OK) {
-            snprintf(why, whylen, "non-finite residual");
-            s->failure.kind = "non_finite";
-            return MF_RETRY;
-        }
-        *residual = w->norm;
-        if (w->norm <= tol) return MF_OK;
-        if (it > cap || (*impatient && w->norm > 0.5 * back[0])) {
-            snprintf(why, whylen, "the residual stopped falling at %.3g", w->norm);
-            s->failure.kind = "diverged";
-            return MF_RETRY; /* *impatient stays set: it gave up */
-        }
-        back[0] = back[1];
-        back[1] = back[2];
-        back[2] = w->norm;
-        int rc = mf_newton_iterate(w, &s->p, s->U, tol, it, why, whylen, &s->failure.kind);
-        ++*iterations;
-        if (rc != MF_OK) {
-            *impatient = 0; /* Newton failed, which more patience would not change */
-            return rc;
-        }
-    }
-}
-
-/* The seabed at stiffness kj for a stage of the continuation at load factor lf: below the
- * model's stiffness, the rounding band of the step's weight. */
-static void seabed_stage_stiffness(mf_solver *s, double kj, double lf)
-{
-    mf_problem_seabed_stiffness(&s->p, kj);
-    if (kj < s->m->seabed.stiffness && lf > 0.0 && lf < 1.0) s->p.seabed_band *= lf;
-}
-
-/* Starts from U; MF_RETRY when the continuation fails (the caller cuts the increment back). */
-static int seabed_continuation(mf_solver *s, double lf, int *iterations, double *residual,
-                               char *why, size_t whylen)
-{
-    const mf_model *m = s->m;
-    double k = m->seabed.stiffness, w = fabs(mf_line_weight(m));
-    double k0 = w > 0 ? 1e5 * w / s->p.L : 1e-4 * k;
-    if (!m->seabed.present || !(k > 10 * k0)) return MF_RETRY;
-    int rc = MF_RETRY, n = s->p.lay.ndof;
-    double tol = fmax(m->analysis.tolerance, SEABED_STAGE_TOL);
-    int first_cap = m->analysis.max_iterations;
-    if (s->nstep == 0 && !s->warm && !m->analysis.max_iterations_given)
-        first_cap *= MF_FIRST_ITERATIONS;
-    double *Uk = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1)); /* the last stage's state */
-    if (!Uk) return MF_ENOMEM;
-    /* From the initial shape (the first step), the resting nodes first sink to the soft
-     * seabed's penetration (a start in the rounded kink of the contact law fails the line
-     * search); when that continuation fails (a node set whose rounding floor it meets at the
-     * soft stiffness), it is tried again as the state stands. From a converged step, and going
-     * up from k0, each converged state is a closer start than any scaling of it. */
-    for (int sink = s->nstep == 0; sink >= 0 && rc != MF_OK && rc != MF_ENOMEM; sink--) {
-        if (sink == 0 && s->nstep == 0) memcpy(s->U, s->nw->Usave, sizeof(double) * (size_t)n);
-        if (sink) mf_initial_seabed_scale(&s->p, k / k0, s->U);
-        double kj = k0, jump = 10.0;
-        int patient = 0; /* the stage retried after an impatient one gave up */
-        /* The first stage, from a shape that is no equilibrium yet, as patient as a step. */
-        seabed_stage_stiffness(s, kj, lf);
-        int gave_up = 0;
-        rc = seabed_stage(s, lf, tol, first_cap, &gave_up, iterations, residual, why, whylen);
-        while (rc == MF_OK && kj < k) {
-            memcpy(Uk, s->U, sizeof(double) * (size_t)n);
-            double kn = fmin(jump * kj, k);
-            int it = 0;
-            seabed_stage_stiffness(s, kn, lf);
-            gave_up = !patient;
-            if (kn < k)
-                rc = seabed_stage(s, lf, tol, patient ? first_cap : SEABED_STAGE_ITERATIONS,
-                                  &gave_up, &it, residual, why, whylen);
-            else
-                rc = mf_solver_newton(s, lf, &it, residual, why, whylen);
-            *iterations += it;
-            if (rc == MF_OK) {
-                kj = kn;
-                patient = 0;
-                if (it <= SEABED_QUICK_STAGE) jump = fmin(10 * jump, SEABED_JUMP_MAX);
-                continue;
-            }
-            /* Again from the last stage: the same one as patiently as a step when it gave up on
-             * a cycle, else (Newton failed: the same start would fail the same way) a smaller
-             * jump, while that makes a different stage. */
-            if (rc == MF_ENOMEM || rc == MF_ESINGULAR) break;
-            if (!gave_up || kn >= k) { /* failed as patiently as a step (the model's stiffness) */
-                jump = sqrt(jump);
-                if (!(jump > 3.0) || !(jump * kj < kn)) break;
-            }
-            patient = 1;
-            memcpy(s->U, Uk, sizeof(double) * (size_t)n);
-            rc = MF_OK;
-        }
-        if (rc != MF_OK) {
-            size_t len = strlen(why);
-            snprintf(why + len, whylen - len,
-                     " (seabed stiffness continuation, from k = %.3g of %.3g)", kj, k);
-        }
-    }
-    free(Uk);
-    mf_problem_seabed_stiffness(&s->p, k);
-    return rc;
 }
 
 /* Stability of the state s->U on the problem in force: 1, 0, or -1 (not known). A taut rod is
@@ -554,7 +422,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
         rc = mf_solver_newton(s, lf, &it, &resid, why, sizeof why);
         if (rc == MF_RETRY && s->m->seabed.present) {
             memcpy(s->U, Usave, sizeof(double) * (size_t)n);
-            rc = seabed_continuation(s, lf, &it, &resid, why, sizeof why);
+            rc = mf_path_seabed_continuation(s, lf, &it, &resid, why, sizeof why);
         }
         s->newton_seconds += wall_seconds() - t0;
         total_it += it;

@@ -13,6 +13,14 @@
  * as it was); another negative code. */
 int mf_path_apply(mf_solver *s, const mf_path *pa, double tau, double *lf, mf_error *err);
 
+/* A load step's Newton at load factor lf on a stiff seabed, through a continuation of the seabed's
+ * stiffness from soft (seabed_start.c), from s->U (the first step: the initial shape's
+ * penetration first scaled to the soft bed). *iterations gets every Newton iteration it took.
+ * MF_OK; MF_RETRY when it fails (why filled; the caller cuts the increment back), or when the
+ * model has no seabed stiff enough to need it; MF_ENOMEM. */
+int mf_path_seabed_continuation(mf_solver *s, double lf, int *iterations, double *residual,
+                                char *why, size_t whylen);
+
 /* What mf_path_advance returns under analysis.control auto at a limit point. */
 #define MF_PATH_ARC 2
 
