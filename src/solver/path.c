@@ -527,6 +527,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
             if (it > QUICK_NEWTON) successes = 0;
             continue;
         }
+        if (rc == MF_ENOMEM) break;
         if (inc_landing > 0.0 && inc > full / (double)(1 << CROSSING_LEVELS)) {
             /* Newton failed while the crossing is bracketed: a smaller sub-step from the stable
              * state (past a fold close ahead, Newton from it has nothing to converge to). */
