@@ -255,6 +255,36 @@ static void describe(const mf_system *y, int i, char *buf, size_t len)
 /* ---- Newton ---------------------------------------------------------------------------------
  */
 
+/* The damped iteration's trust region: a correction that would move a free point or a body's
+ * origin farther than MOVE_CAP of the shortest line, or turn a body by more than TURN_CAP rad,
+ * is scaled down to that (directions kept). A slack line's small stiffness makes the Newton
+ * correction of a buoyant buoy tens of metres long, farther than a line's own Newton can follow
+ * in one move: every halving of it then failed the line (soak seed 15). */
+#define MOVE_CAP 0.1
+#define TURN_CAP 0.1
+static void cap_move(const mf_system *y, double *dq)
+{
+    double Lmin = INFINITY, worst = 1.0;
+    for (int l = 0; l < y->nline; l++)
+        Lmin = fmin(Lmin, y->base->line[l].rod.length);
+    if (!isfinite(Lmin)) return;
+    for (int t = 0; t < y->npt + y->nbody; t++) {
+        int base = t < y->npt ? 3 * t : 3 * y->npt + 6 * (t - y->npt);
+        double move = 0.0, turn = 0.0;
+        for (int k = 0; k < y->nfree; k++) {
+            int c = y->free_index[k] - base;
+            if (c < 0 || c >= (t < y->npt ? 3 : 6)) continue;
+            if (c < 3) move += dq[k] * dq[k];
+            else turn = fmax(turn, fabs(dq[k]));
+        }
+        move = sqrt(move);
+        if (move > MOVE_CAP * Lmin) worst = fmin(worst, MOVE_CAP * Lmin / move);
+        if (turn > TURN_CAP) worst = fmin(worst, TURN_CAP / turn);
+    }
+    for (int k = 0; worst < 1.0 && k < y->nfree; k++)
+        dq[k] *= worst;
+}
+
 int mf_system_newton(mf_system *y, double lf, int *iterations, int *line_iterations,
                      double *residual_out, char *why, size_t whylen, const char **kind)
 {
@@ -303,6 +333,7 @@ int mf_system_newton(mf_system *y, double lf, int *iterations, int *line_iterati
             *kind = "singular_tangent";
             return MF_ENOCONVERGE;
         }
+        cap_move(y, dq);
         /* Damped: the whole correction, else halves, while the residual does not fall. */
         int accepted = 0;
         for (int half = 0; half <= 6 && !accepted; half++) {

@@ -42,9 +42,11 @@ print("ok")
 PY
   then ok; else bad "seed $s (exit $rc):"; sed 's/^/  /' "$TMP/check$s" | tail -3 >&2; fi
 done
-# Most of these systems have an equilibrium mfrod finds (some legs go slack past their way
+# Most of these systems (10 of 16) have an equilibrium mfrod finds (some legs go slack past their way
 # down to the seabed, which a frictionless seabed cannot hold straight: exit 2, honestly).
 total=$(echo $seeds | wc -w)
-if [ "$converged" -ge $((total / 2)) ]; then ok; else bad "only $converged of $total converged"; fi
+need=$((total / 2))
+[ "$total" -eq 16 ] && need=10   # the full set: what converges today stays converged
+if [ "$converged" -ge "$need" ]; then ok; else bad "only $converged of $total converged"; fi
 echo "converged: $converged of $total"
 finish
