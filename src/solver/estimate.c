@@ -32,8 +32,6 @@
  * tenfold, as path.c's, stalled at the rounding floor on the 81-node laid line's 41-node level
  * (at k = 6.7e8 of 1e9); threefold reaches k. */
 #define STIFFEN 3.0
-/* The most Newton iterations of a coarse level's solve from the finer solution. */
-#define LEVEL_ITERATIONS 12
 /* A layer narrower than LAYER_NODES spacings is not resolved (unresolved_layer). */
 #define LAYER_NODES 0.5
 /* The fewest nodes a coarse level may have: below it the coarse solution is not a
@@ -274,10 +272,6 @@ static int solve_level(mf_solver *s, const mf_step *st, const mf_problem *pf, co
     if (fr != MF_OK) return fr == MF_ENOMEM ? fr : MF_OK;
     l->c.m = l->m;
     l->c.nstep = 1; /* a warm start: the first step's extra iterations do not apply */
-    /* From the finer solution a level converges in a few iterations or not at all (a seabed's
-     * penalty misfit at the touchdown): a failing attempt stops early and the next is tried. */
-    if (l->m->analysis.max_iterations > LEVEL_ITERATIONS)
-        l->m->analysis.max_iterations = LEVEL_ITERATIONS;
     l->c.U = malloc(sizeof(double) * (size_t)(p->lay.ndof > 0 ? p->lay.ndof : 1));
     l->c.nw = mf_newton_alloc(p);
     if (!l->c.U || !l->c.nw || mf_estimate_carry(pf, Ufine, p, l->c.U) != MF_OK) return MF_ENOMEM;
