@@ -141,6 +141,39 @@ print("ok")
 PY
 if grep -q '^ok$' "$TMP/buoy.out"; then ok; else bad "the MoorDyn buoy:"; sed 's/^/  /' "$TMP/buoy.out" >&2; fi
 
+# A von Mises truss of two rods pushed through its limit (docs/systems.md, "auto and
+# snap-through"; tests/test_system_arc.c checks the path against the closed form): under the
+# default auto, exit 0, the summary's snap-through line at the limit 381.087 N / 1000 N, and the
+# step it lands on marked in result.json, below the anchors.
+cat >"$TMP/truss.yaml" <<'Y'
+points:
+  left: {position: [-10, 0, 0], fixed: xyz}
+  right: {position: [10, 0, 0], fixed: xyz}
+  apex: {position: [0, 0, 1], fixed: y, force: [0, 0, -1000]}
+lines:
+  - name: a
+    rod: {length: 10.04987562112089, EI: 1.0e5, EA: 1.0e6, weight: 0}
+    ends: {start: {point: left}, end: {point: apex}}
+  - name: b
+    rod: {length: 10.04987562112089, EI: 1.0e5, EA: 1.0e6, weight: 0}
+    ends: {start: {point: right}, end: {point: apex}}
+Y
+expect_exit 0 "$MFROD" solve "$TMP/truss.yaml" -o "$TMP/truss"
+expect_grep '^  snap-through: limit point at load factor 0\.3810[0-9]*; from step [0-9]+ to step [0-9]+' "$TMP/out" "the system's snap-through line"
+if python3 - "$TMP/truss/result.json" <<'PY'
+import json, sys
+steps = json.load(open(sys.argv[1]))["steps"]
+snaps = [(k, s["snap_through"]) for k, s in enumerate(steps) if "snap_through" in s]
+assert len(snaps) == 1, snaps
+k, snap = snaps[0]
+frm = steps[snap["from_step"] - 1]
+assert frm["stable"] and steps[k]["stable"], (frm["stable"], steps[k]["stable"])
+assert frm["points"]["apex"]["position"][2] > 0 > steps[k]["points"]["apex"]["position"][2]
+assert 0.3809 < snap["load_factor"] <= 0.381088, snap
+assert steps[-1]["load_factor"] == 1 and steps[-1]["stable"]
+PY
+then ok; else bad "the truss's snap-through record"; fi
+
 # A line end on a body that does not exist: exit 1, the place, nothing written.
 sed 's/body: platform, offset: \[20/body: platfrom, offset: [20/' "$TMP/spread.yaml" >"$TMP/bad.yaml"
 expect_exit 1 "$MFROD" solve "$TMP/bad.yaml" -o "$TMP/bad"
