@@ -6,6 +6,7 @@
 #include "solver/adapt.h"
 #include "solver/estimate.h"
 #include "solver/record.h"
+#include "basis/pim.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -124,20 +125,6 @@ static int step_monitor(const mf_solver *s, const mf_step *st, double *eta)
     return 0;
 }
 
-/* The index of the interval of the sorted points x[0 .. n-1] that holds v. */
-static int interval_of(const double *x, int n, double v)
-{
-    int lo = 0, hi = n - 1;
-    while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
-        if (x[mid] <= v)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    return lo;
-}
-
 /* The steps the tolerance is checked at: every recorded one (the static load steps and each
  * stage's), so that the nodes follow a touchdown wherever it goes during a stage, not only where
  * it ends (docs/accuracy.md "Adaptive nodes"). */
@@ -176,7 +163,7 @@ static void fill_gap(const double *x, const double *H, int nx, double a, double 
                      double *out, int *n)
 {
     /* The integral of 1/H from a to e, piecewise. */
-    int j0 = interval_of(x, nx, a);
+    int j0 = mf_interval(nx, x, a);
     double total = 0.0;
     for (int j = j0; j < nx - 1 && x[j] < e; j++)
         total += (fmin(x[j + 1], e) - fmax(x[j], a)) / H[j];
@@ -222,7 +209,7 @@ static void layer_spacing(const mf_solver *s, const double *x, int n, double *H)
         for (int k = 0; k < s->nstep; k++) {
             const mf_fields *fd = &s->steps[k].nodes;
             if (!checked(s, k) || fd->n < 5) continue;
-            int i = interval_of(fd->s, fd->n, sf / Lb * fd->s[fd->n - 1]);
+            int i = mf_interval(fd->n, fd->s, sf / Lb * fd->s[fd->n - 1]);
             double T = fmax(fabs(fd->tension[i]), fabs(fd->tension[i + 1]));
             if (T > 0.0) l = fmin(l, sqrt(EI / T));
         }
@@ -265,7 +252,7 @@ static int next_nodes(const mf_solver *s, double ratio, double tol, int coarsen,
         double Lk = st->nodes.s[m - 1];
         for (int j = 0; j + 1 < n; j++) {
             double mid = 0.5 * (x[j] + x[j + 1]) / Lb * Lk;
-            int i = interval_of(st->nodes.s, m, mid);
+            int i = mf_interval(m, st->nodes.s, mid);
             H[j] = fmax(H[j], r[2 * i]);
             Q[j] = fmax(Q[j], r[2 * i + 1]);
         }
