@@ -190,13 +190,10 @@ int mf_result_touchdowns(const mf_solver *s, int k, double *td, int max)
     const mf_step *st = mf_record_at(s, k);
     if (!m->seabed.present || !st) return 0;
     const mf_fields *fd = st->samples.n ? &st->samples : &st->nodes;
-    /* Lift-offs shorter than the local node spacing are the rounding ripples of a laid line. The
-     * weight, and the penetration it rests at, are the step's: a static step below full load
-     * carries its load factor of them. */
-    double lf = st->load_factor > 0.0 && st->load_factor < 1.0 ? st->load_factor : 1.0;
-    mf_touchdown_rule rule = {m->seabed.z, lf * mf_seabed_resting_penetration(m), 0.0,
-                              run.problem->basis, fd->tension, lf * fabs(mf_line_weight(m)), m,
-                              st->nodes.s, st->nodes.n};
+    /* Lift-offs shorter than the local node spacing are the rounding ripples of a laid line; the
+     * step as it was solved (its load factor, its node set). */
+    mf_touchdown_rule rule =
+        mf_touchdown_rule_of(m, st->load_factor, fd->tension, st->nodes.s, st->nodes.n);
     return mf_seabed_touchdowns(&rule, fd->n, fd->s, fd->z, td, max);
 }
 

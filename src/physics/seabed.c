@@ -79,6 +79,15 @@ double mf_seabed_resting_penetration(const mf_model *m)
     return m->seabed.present && m->seabed.stiffness > 0 ? w / m->seabed.stiffness : 0.0;
 }
 
+mf_touchdown_rule mf_touchdown_rule_of(const mf_model *m, double lf, const double *tension,
+                                       const double *node_s, int nnode)
+{
+    double f = lf > 0.0 && lf < 1.0 ? lf : 1.0;
+    mf_touchdown_rule rule = {m->seabed.z, f * mf_seabed_resting_penetration(m), 0.0, NULL,
+                              tension, f * fabs(mf_line_weight(m)), m, node_s, nnode};
+    return rule;
+}
+
 /* The node spacing at s that the rule counts (mf_touchdown_rule), else fallback. */
 static double rule_spacing(const mf_touchdown_rule *rule, double s, double fallback)
 {

@@ -57,6 +57,13 @@ typedef struct {
     int nnode;
 } mf_touchdown_rule;
 
+/* The rule a solved line's touchdowns are read by: m's seabed level, the weight and the resting
+ * penetration times the load factor lf the line was solved at (a static step below full load
+ * carries that share of them), the line's tension at the points, and the spacing of the nodes
+ * node_s[0 .. nnode-1] it was solved on (a recorded step's own, whatever node set came after). */
+mf_touchdown_rule mf_touchdown_rule_of(const mf_model *m, double lf, const double *tension,
+                                       const double *node_s, int nnode);
+
 /* Where the line through the points (s[i], z[i]), i < n, in order of s, comes into or out of
  * contact (linear between points): up to max arc lengths into td; returns the count. */
 int mf_seabed_touchdowns(const mf_touchdown_rule *rule, int n, const double *s, const double *z,

@@ -110,9 +110,8 @@ static int unresolved_layer(const mf_problem *pf, const mf_step *st)
     }
     if (!m->seabed.present || !(pf->seabed_k > 0.0)) return 0;
     double td[64];
-    double lf = st->load_factor > 0.0 && st->load_factor < 1.0 ? st->load_factor : 1.0;
-    mf_touchdown_rule rule = {m->seabed.z, lf * mf_seabed_resting_penetration(m), 0.0, pf->basis,
-                              f->tension, lf * fabs(mf_line_weight(m)), m, NULL, 0};
+    mf_touchdown_rule rule = mf_touchdown_rule_of(m, st->load_factor, f->tension,
+                                                  pf->basis->node_s, pf->basis->nnodes);
     int ntd = mf_seabed_touchdowns(&rule, f->n, f->s, f->z, td, 64);
     for (int j = 0; j < ntd && j < 64; j++) {
         int i = 0;
