@@ -5,17 +5,8 @@
 # (bench/run.sh, which rewrites the file, keeps it as it was and then calls this).
 # Usage: bench/bench_seabed.sh [BUILD_DIR] [REPEAT]   (default build/, the fastest of 10)
 set -euo pipefail
-cd "$(dirname "$0")/.."
-build=${1:-build}
-repeat=${2:-10}
-bin=$build/bench_seabed
-[ -x "$bin" ] || { echo "build first: make" >&2; exit 1; }
-out=docs/benchmarks.md
-data=$(mktemp)
-sec=$(mktemp)
-trap 'rm -f "$data" "$sec" "$out.tmp"' EXIT
-cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')
-load=$(cut -d' ' -f1 /proc/loadavg)
+source "$(dirname "$0")/bench_section.sh"
+bench_setup bench_seabed 10 "$@"
 for steps in 10 1; do
   for n in 41 121 241 641; do
     "$bin" "$n" "$steps" "$repeat" | tee -a "$data" >&2
@@ -56,13 +47,5 @@ done
   echo "answer by three orders of magnitude wherever it applies (a uniform line, EI = 0, a flat"
   echo "frictionless bed, no other load)."
 } >"$sec"
-if grep -q '^## Seabed line against its closed form' "$out"; then
-  awk -v secfile="$sec" '
-    /^## Seabed line against its closed form/ { while ((getline l < secfile) > 0) print l; skip = 1; next }
-    skip && /^## / { skip = 0; print ""; }
-    !skip { print }' "$out" >"$out.tmp"
-else
-  { cat "$out"; echo; cat "$sec"; } >"$out.tmp"
-fi
-mv "$out.tmp" "$out"
+bench_put_section "Seabed line against its closed form"
 echo "wrote $out (seabed line section)" >&2

@@ -4,16 +4,8 @@
 # when it is there, else appends it (bench/run.sh, which rewrites the file, does not know it).
 # Usage: bench/bench_segments.sh [BUILD_DIR] [REPEAT]   (default build/, 20 solves a point)
 set -euo pipefail
-cd "$(dirname "$0")/.."
-build=${1:-build}
-repeat=${2:-20}
-bin=$build/bench_segments
-[ -x "$bin" ] || { echo "build first: make" >&2; exit 1; }
-out=docs/benchmarks.md
-data=$(mktemp)
-sec=$(mktemp)
-trap 'rm -f "$data" "$sec" "$out.tmp"' EXIT
-cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')
+source "$(dirname "$0")/bench_section.sh"
+bench_setup bench_segments 20 "$@"
 for n in 101 401 1601; do
   "$bin" "$n" "$repeat" | tee -a "$data" >&2
 done
@@ -25,9 +17,10 @@ done
   echo "(0, 0, 0) to (460, 0, 100), and of a uniform line of the same length between the same points"
   echo "(the mean weight, 272 N/m, EA 1.2e8), in 2 load steps, on even nodes. The two lines' solves"
   echo "alternate; each number is the fastest of $repeat (set-up, solve, one iteration's parts each timed"
-  echo "on its own). Machine: $cpu, one thread, load average $(cut -d' ' -f1 /proc/loadavg) when measured."
+  echo "on its own). Machine: $cpu, one thread, load average $load when measured."
   echo "*solve* includes the record"
-  echo "of each step (fields, stability); *iteration* is the time inside Newton over the iterations;"
+  echo "of each step (fields, stability, and the error estimate: two coarser solves a step, most of"
+  echo "*solve* beyond *iteration*); *iteration* is the time inside Newton over the iterations;"
   echo "*assemble* and *factor* one assembly of residual and tangent and one banded factorization at"
   echo "the solution."
   echo
@@ -57,14 +50,5 @@ done
   echo "uniform line's answer but only a start for the segmented one (the piecewise catenary would"
   echo "be its answer at EI = 0)."
 } >"$sec"
-if grep -q '^## Segmented lines' "$out"; then
-  # The section replaced, the sections after it kept.
-  awk -v secfile="$sec" '
-    /^## Segmented lines/ { while ((getline l < secfile) > 0) print l; skip = 1; next }
-    skip && /^## / { skip = 0; print ""; }
-    !skip { print }' "$out" >"$out.tmp"
-else
-  { cat "$out"; echo; cat "$sec"; } >"$out.tmp"
-fi
-mv "$out.tmp" "$out"
+bench_put_section "Segmented lines"
 echo "wrote $out (segmented lines section)" >&2

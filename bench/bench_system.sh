@@ -4,17 +4,8 @@
 # when it is there, else appends it.
 # Usage: bench/bench_system.sh [BUILD_DIR] [REPEAT]   (default build/, the fastest of 5)
 set -euo pipefail
-cd "$(dirname "$0")/.."
-build=${1:-build}
-repeat=${2:-5}
-bin=$build/bench_system
-[ -x "$bin" ] || { echo "build first: make" >&2; exit 1; }
-out=docs/benchmarks.md
-data=$(mktemp)
-sec=$(mktemp)
-trap 'rm -f "$data" "$sec" "$out.tmp"' EXIT
-cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')
-load=$(cut -d' ' -f1 /proc/loadavg)
+source "$(dirname "$0")/bench_section.sh"
+bench_setup bench_system 5 "$@"
 for n in 3 6 12 24 48; do
   for t in 1 2; do
     OMP_NUM_THREADS=$t OMP_WAIT_POLICY=passive "$bin" "$n" "$repeat" | tee -a "$data" >&2
@@ -60,15 +51,7 @@ done
   echo ""
   echo "![cost of systems](system-cost.png)"
 } >"$sec"
-if grep -q '^## Systems' "$out"; then
-  awk -v secfile="$sec" '
-    /^## Systems/ { while ((getline l < secfile) > 0) print l; skip = 1; next }
-    skip && /^## / { skip = 0; print ""; }
-    !skip { print }' "$out" >"$out.tmp"
-else
-  { cat "$out"; echo; cat "$sec"; } >"$out.tmp"
-fi
-mv "$out.tmp" "$out"
+bench_put_section "Systems"
 if command -v gnuplot >/dev/null; then
   awk '$8 == 1' "$data" >"$data.1"
   awk '$8 == 2' "$data" >"$data.2"
