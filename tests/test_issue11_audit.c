@@ -91,7 +91,8 @@ static void straight_column_at_2_541_pcr_should_be_unstable_on_641_nodes(void **
         }
 }
 
-/* ---- a laid cable pushed past its lateral Euler load, 121 and 801 nodes ----------------------- */
+/* ---- a laid cable pushed past its lateral Euler load, 121 and 801 nodes -----------------------
+ */
 
 static void laid_cable_pushed_should_be_unstable_at_121_and_801_nodes(void **state)
 {
@@ -130,7 +131,8 @@ static void laid_cable_pushed_should_be_unstable_at_121_and_801_nodes(void **sta
     }
 }
 
-/* ---- the flagpole under 20 load steps --------------------------------------------------------- */
+/* ---- the flagpole under 20 load steps ---------------------------------------------------------
+ */
 
 static void flagpole_under_20_steps_should_stay_on_its_stable_branch(void **state)
 {
@@ -159,14 +161,15 @@ static void flagpole_under_20_steps_should_stay_on_its_stable_branch(void **stat
             assert_true(s->steps[k].nodes.z[40] > 0.0);
         }
         double z = last(s)->nodes.z[40];
-        print_message("flagpole, 20 steps, %.3f Pcr: tip %.9f, shooting %.9f (%.2e)\n",
-                      ratios[i], z, ref.z_end, z - ref.z_end);
+        print_message("flagpole, 20 steps, %.3f Pcr: tip %.9f, shooting %.9f (%.2e)\n", ratios[i],
+                      z, ref.z_end, z - ref.z_end);
         mf_assert_close(z, ref.z_end, 1e-6, "flagpole's tip deflection");
         mf_solver_free(s);
     }
 }
 
-/* ---- the spool far from the origin ------------------------------------------------------------- */
+/* ---- the spool far from the origin -------------------------------------------------------------
+ */
 
 static void spool_far_from_the_origin_should_match_the_one_at_it(void **state)
 {
@@ -213,7 +216,8 @@ static void spool_far_from_the_origin_should_match_the_one_at_it(void **state)
     }
 }
 
-/* ---- the slack catenary started straight, chord 33 -------------------------------------------- */
+/* ---- the slack catenary started straight, chord 33 --------------------------------------------
+ */
 
 static void slack_catenary_started_straight_should_not_end_compressed_with_exit_0(void **state)
 {
@@ -221,7 +225,8 @@ static void slack_catenary_started_straight_should_not_end_compressed_with_exit_
     const char *yaml = "rod: {length: 100, EI: 0, EA: 1.0e7, weight: 100}\n"
                        "ends: {start: {position: [0, 0, 0]}, end: {position: [33, 0, 0]}}\n"
                        "discretization: {nodes: 41}\n";
-    const char *straight[] = {"analysis.initial=straight"}, *catenary[] = {"analysis.initial=catenary"};
+    const char *straight[] = {"analysis.initial=straight"},
+               *catenary[] = {"analysis.initial=catenary"};
     int rc, rc_ref;
     mf_solver *ref = run(yaml, 1, catenary, &rc_ref);
     assert_int_equal(rc_ref, MF_OK);

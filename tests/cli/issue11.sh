@@ -1,0 +1,83 @@
+# Issue 11's examples through the command line (docs/issue11-audit.md): what `mfrod solve` does
+# with the models the issue names, where no other command-line test runs them.
+source "$(dirname "$0")/lib.sh"
+
+# The pinned column (L = EI = 1, EA = .inf) with Q = 0.01 at mid-span under 1.2 Pcr and the
+# default 10 steps. Plain load control lands step 9 on the branch deflected against Q (the
+# issue's +0.0041 at step 8, -0.0023 at step 9) and ends unstable: exit 2. The default control
+# keeps the stable branch: every step stable and deflected with Q, exit 0.
+cat >"$TMP/column.yaml" <<'Y'
+rod: {length: 1, EI: 1, EA: .inf}
+ends:
+  start: {position: [0, 0, 0], fixed: xz}
+  end: {position: [1, 0, 0], fixed: z, force: [-11.843525281307231, 0, 0]}
+point_loads: [{s: 0.5, force: [0, 0, 0.01]}]
+discretization: {nodes: 41}
+Y
+expect_exit 0 "$MFROD" solve "$TMP/column.yaml" -o "$TMP/auto" --quiet
+expect_exit 2 "$MFROD" solve "$TMP/column.yaml" -o "$TMP/load" --quiet --set analysis.control=load
+if python3 - "$TMP/auto/result.json" "$TMP/load/result.json" <<'PY'
+import json, sys
+a, l = (json.load(open(p)) for p in sys.argv[1:3])
+mid = lambda s: s["nodes"]["z"][20]
+assert a["converged"] is True and len(a["steps"]) == 10
+assert all(s["stable"] and mid(s) > 0 for s in a["steps"]), [mid(s) for s in a["steps"]]
+assert l["failure"]["kind"] == "unstable_equilibrium", l["failure"]
+assert mid(l["steps"][7]) > 0 and mid(l["steps"][8]) < 0 and not l["steps"][8]["stable"]
+# the first 8 steps are the same equilibria either way
+for k in range(8):
+    assert abs(mid(a["steps"][k]) - mid(l["steps"][k])) < 1e-9, k
+PY
+then ok; else bad "column with Q = 0.01: stable branch under auto, wrong branch under load"; fi
+
+# A lazy wave whose buoyancy is a rod.load table, resting on a seabed, solved without staging
+# the buoyancy (it used to diverge at 1/1024 of the first step): exit 0, every step stable, a
+# touchdown, and the reactions carry the net weight the seabed does not (never more).
+cat >"$TMP/lazy.yaml" <<'Y'
+rod:
+  length: 1400
+  EI: 0
+  EA: 6.0e8
+  weight: 900
+  load: {s: [0, 699.9995, 700.0005, 949.9995, 950.0005, 1400],
+         value: [[0,0,0], [0,0,0], [0,0,1600], [0,0,1600], [0,0,0], [0,0,0]]}
+ends: {start: {position: [0, 0, 0]}, end: {position: [1000, 0, 500]}}
+seabed: {z: 0, stiffness: 1.0e9}
+discretization: {nodes: 113}
+Y
+expect_exit 0 "$MFROD" solve "$TMP/lazy.yaml" -o "$TMP/lazy" --quiet
+if python3 - "$TMP/lazy/result.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+st = d["steps"]
+assert d["converged"] is True and all(s["stable"] for s in st)
+r = st[-1]["reactions"]
+assert abs(r["start"][0] + r["end"][0]) < 1e-8 * abs(r["end"][0])   # no horizontal load
+net = 900 * 1400 - 1600 * 250
+assert 0 < r["start"][2] + r["end"][2] < net
+assert min(st[-1]["nodes"]["z"]) > -0.01                              # on the bed, not through it
+PY
+then ok; else bad "lazy wave with a load table"; fi
+
+# A cable end sliding along x (fixed: yz, EI = 0), pulled by H = 3000 N: the default start
+# (initial: auto) solves it, the end where the elastic catenary puts it,
+# x = 2 (H/w) asinh(wL / 2H) + H L / EA (the ends level: V = wL/2 at each).
+cat >"$TMP/slide.yaml" <<'Y'
+rod: {length: 100, EI: 0, EA: 1.0e7, weight: 100}
+ends:
+  start: {position: [0, 0, 0]}
+  end: {position: [80, 0, 0], fixed: yz, force: [3000, 0, 0]}
+discretization: {nodes: 41}
+Y
+expect_exit 0 "$MFROD" solve "$TMP/slide.yaml" -o "$TMP/slide" --quiet
+if python3 - "$TMP/slide/result.json" <<'PY'
+import json, math, sys
+d = json.load(open(sys.argv[1]))
+s = d["steps"][-1]
+x = 2 * 30.0 * math.asinh(5000.0 / 3000.0) + 3000.0 * 100 / 1e7
+assert s["stable"] and abs(s["nodes"]["x"][-1] - x) < 1e-7 * 100, (s["nodes"]["x"][-1], x)
+assert abs(s["reactions"]["end"][2] - 5000) < 1e-6 and abs(s["reactions"]["start"][0] + 3000) < 1e-6
+PY
+then ok; else bad "sliding cable end under initial: auto"; fi
+
+finish
