@@ -15,6 +15,7 @@
  * - a 12 m spool (EI = 2e7) clamped at both ends, at (5e5, 0, −1500) and at the origin, on 41,
  *   81 and 161 nodes: solved at both places with the same reactions, and the reactions balance
  *   the weight, each to 1e-9 of the load scale;
+ * - fem on 81 nodes (the issue's 21 N of imbalance on 44.6 N): reactions + loads to 1e-9;
  * - the slack catenary (chord 33 of L = 100) started straight: whatever the run does it is not
  *   exit 0 on an unstable line (the issue's T = −6.7 MN, exit 0): either it ends stable on the
  *   hanging catenary (the same reactions as from the catenary start) or it reports
@@ -216,6 +217,47 @@ static void spool_far_from_the_origin_should_match_the_one_at_it(void **state)
     }
 }
 
+/* ---- fem on 81 nodes: the reactions carry the loads -------------------------------------------
+ */
+
+/* The issue's "fem on 81 nodes leaves 21 N of imbalance on 44.6 N of load" (its model not given):
+ * a light line with bending stiffness and a point load, 44.6 N in all, and a hanging riser
+ * clamped vertically at its hang-off; Σ reactions + Σ loads = 0 to 1e-9 of the load. */
+static void fem_on_81_nodes_should_balance_its_loads(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *yaml;
+        double load; /* the total downward load */
+    } cases[] = {
+        {"rod: {length: 100, EI: 10, EA: 1.0e7, weight: 0.346}\n"
+         "ends: {start: {position: [0, 0, 0]}, end: {position: [80, 0, 10]}}\n"
+         "point_loads: [{s: 30, force: [0, 0, -10]}]\n"
+         "discretization: {method: fem, nodes: 81}\n",
+         0.346 * 100 + 10},
+        {"rod: {length: 50, EI: 1000, EA: 1.0e8, weight: 0.892}\n"
+         "ends: {start: {position: [0, 0, 0], tangent: [0, 0, -1]}, end: {position: [30, 0, "
+         "-40]}}\n"
+         "discretization: {method: fem, nodes: 81}\n",
+         0.892 * 50},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof *cases; k++) {
+        int rc;
+        mf_solver *s = run(cases[k].yaml, 0, NULL, &rc);
+        assert_int_equal(rc, MF_OK);
+        const mf_step *st = last(s);
+        double worst = 0.0;
+        for (int c = 0; c < 3; c++) {
+            double total = st->reaction[0][c] + st->reaction[1][c] - (c == 2 ? cases[k].load : 0.0);
+            worst = fmax(worst, fabs(total) / cases[k].load);
+        }
+        print_message("fem, 81 nodes, case %zu: imbalance %.2e of %.4g N\n", k, worst,
+                      cases[k].load);
+        mf_assert_close(worst, 0.0, 1e-9, "fem: reactions + loads");
+        mf_solver_free(s);
+    }
+}
+
 /* ---- the slack catenary started straight, chord 33 --------------------------------------------
  */
 
@@ -258,6 +300,7 @@ int main(void)
         cmocka_unit_test(laid_cable_pushed_should_be_unstable_at_121_and_801_nodes),
         cmocka_unit_test(flagpole_under_20_steps_should_stay_on_its_stable_branch),
         cmocka_unit_test(spool_far_from_the_origin_should_match_the_one_at_it),
+        cmocka_unit_test(fem_on_81_nodes_should_balance_its_loads),
         cmocka_unit_test(slack_catenary_started_straight_should_not_end_compressed_with_exit_0),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
