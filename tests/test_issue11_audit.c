@@ -53,7 +53,7 @@ static const mf_step *last(const mf_solver *s)
     return &s->steps[s->nstep - 1];
 }
 
-/* ---- the straight column past Pcr at 641 nodes, every method, planar and 3D ------------------ */
+/* ---- the straight column past Pcr at 641 nodes, every method, planar and 3D --------------- */
 
 static void straight_column_at_2_541_pcr_should_be_unstable_on_641_nodes(void **state)
 {
@@ -92,8 +92,7 @@ static void straight_column_at_2_541_pcr_should_be_unstable_on_641_nodes(void **
         }
 }
 
-/* ---- a laid cable pushed past its lateral Euler load, 121 and 801 nodes -----------------------
- */
+/* ---- a laid cable pushed past its lateral Euler load, 121 and 801 nodes ------------------- */
 
 static void laid_cable_pushed_should_be_unstable_at_121_and_801_nodes(void **state)
 {
@@ -132,8 +131,11 @@ static void laid_cable_pushed_should_be_unstable_at_121_and_801_nodes(void **sta
     }
 }
 
-/* ---- the flagpole under 20 load steps ---------------------------------------------------------
- */
+/* ---- the flagpole under 20 load steps ---------------------------------------------------- */
+
+static const char FLAGPOLE_20[] = "rod: {length: 1, EI: 1, EA: .inf}\n"
+                                  "ends: {start: {position: [0, 0, 0], tangent: [1, 0, 0]}}\n"
+                                  "discretization: {nodes: 41}\nanalysis: {steps: 20}\n";
 
 static void flagpole_under_20_steps_should_stay_on_its_stable_branch(void **state)
 {
@@ -144,17 +146,12 @@ static void flagpole_under_20_steps_should_stay_on_its_stable_branch(void **stat
         double P = ratios[i] * 0.25 * PI * PI;
         mf_column ref;
         assert_int_equal(mf_column_solve(MF_COLUMN_FLAGPOLE, P, Q, 50, &ref), MF_OK);
-        char yaml[512];
-        snprintf(yaml, sizeof yaml,
-                 "rod: {length: 1, EI: 1, EA: .inf}\n"
-                 "ends:\n"
-                 "  start: {position: [0, 0, 0], tangent: [1, 0, 0]}\n"
-                 "  end: {force: [%.17g, 0, %.17g]}\n"
-                 "discretization: {nodes: 41}\n"
-                 "analysis: {steps: 20}\n",
-                 -P, Q);
+        /* The clamp along +x at the origin, the free tip loaded by (-P, 0, Q). */
+        char force[128];
+        snprintf(force, sizeof force, "ends.end.force=[%.17g, 0, %.17g]", -P, Q);
+        const char *sets[] = {force};
         int rc;
-        mf_solver *s = run(yaml, 0, NULL, &rc);
+        mf_solver *s = run(FLAGPOLE_20, 1, sets, &rc);
         assert_int_equal(rc, MF_OK);
         assert_int_equal(s->nstep, 20);
         for (int k = 0; k < s->nstep; k++) {
@@ -169,8 +166,7 @@ static void flagpole_under_20_steps_should_stay_on_its_stable_branch(void **stat
     }
 }
 
-/* ---- the spool far from the origin -------------------------------------------------------------
- */
+/* ---- the spool far from the origin ------------------------------------------------------- */
 
 static void spool_far_from_the_origin_should_match_the_one_at_it(void **state)
 {
@@ -217,8 +213,7 @@ static void spool_far_from_the_origin_should_match_the_one_at_it(void **state)
     }
 }
 
-/* ---- fem on 81 nodes: the reactions carry the loads -------------------------------------------
- */
+/* ---- fem on 81 nodes: the reactions carry the loads -------------------------------------- */
 
 /* The issue's "fem on 81 nodes leaves 21 N of imbalance on 44.6 N of load" (its model not given):
  * a light line with bending stiffness and a point load, 44.6 N in all, and a hanging riser
@@ -258,8 +253,7 @@ static void fem_on_81_nodes_should_balance_its_loads(void **state)
     }
 }
 
-/* ---- the slack catenary started straight, chord 33 --------------------------------------------
- */
+/* ---- the slack catenary started straight, chord 33 --------------------------------------- */
 
 static void slack_catenary_started_straight_should_not_end_compressed_with_exit_0(void **state)
 {
