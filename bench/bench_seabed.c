@@ -8,7 +8,8 @@
  * table into docs/benchmarks.md.
  * usage: bench_seabed NODES [STEPS] [REPEAT] [STIFFNESS]
  * prints: nodes steps stiffness iterations first_step_iterations setup_ms solve_ms newton_ms
- *         closed_us ratio fairlead_tension_error position_error
+ *         closed_us ratio fairlead_tension_error position_error later_step_iterations
+ * (later_step_iterations: the most any step after the first took; 0 with one step)
  * (solve_ms: set-up and steps; newton_ms: the time inside Newton; ratio: solve over closed) */
 #include "study_common.h" /* the clocks */
 
@@ -79,7 +80,7 @@ int main(int argc, char **argv)
         return 1;
     }
     double t_solve = INFINITY, t_setup = INFINITY, t_newton = INFINITY, T = NAN, dpos = 0.0;
-    int its = 0, first = 0;
+    int its = 0, first = 0, later = 0;
     double *s_at = malloc(sizeof(double) * (size_t)nodes);
     double *xz = malloc(sizeof(double) * 2 * (size_t)nodes);
     int rc = s_at && xz ? 0 : 1;
@@ -97,6 +98,9 @@ int main(int argc, char **argv)
         t_newton = fmin(t_newton, s->newton_seconds);
         its = s->total_iterations;
         first = s->steps[0].iterations;
+        later = 0;
+        for (int j = 1; j < s->nstep; j++)
+            if (s->steps[j].iterations > later) later = s->steps[j].iterations;
         const mf_step *st = &s->steps[s->nstep - 1];
         T = hypot(st->reaction[1][0], st->reaction[1][2]);
         /* The nodes' positions against the closed form's at the same arc lengths. */
@@ -134,9 +138,9 @@ int main(int argc, char **argv)
     }
     double Tref = rc == 0 ? hypot(laid.H, laid.VF) : NAN;
     if (rc == 0)
-        printf("%d %d %g %d %d %.4g %.4g %.4g %.4g %.4g %.3g %.3g\n", nodes, steps, k, its, first,
-               1e3 * t_setup, 1e3 * t_solve, 1e3 * t_newton, 1e6 * t_closed, t_solve / t_closed,
-               fabs(T / Tref - 1), dpos);
+        printf("%d %d %g %d %d %.4g %.4g %.4g %.4g %.4g %.3g %.3g %d\n", nodes, steps, k, its,
+               first, 1e3 * t_setup, 1e3 * t_solve, 1e3 * t_newton, 1e6 * t_closed,
+               t_solve / t_closed, fabs(T / Tref - 1), dpos, later);
     if (!(sink == sink)) rc = 1; /* keeps the closed form's loop */
     free(s_at);
     free(xz);

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The "Seabed line against its closed form" section of docs/benchmarks.md (issue 14,
-# "Performance"): bench_seabed on the issue's laid line at 41, 121, 241 and 641 even nodes, with
+# "Performance"): bench_seabed on the issue's laid line at 41, 121, 241, 481 and 641 even nodes, with
 # the default 10 load steps and with one. Replaces the section when it is there, else appends it
 # (bench/run.sh, which rewrites the file, keeps it as it was and then calls this).
 # Usage: bench/bench_seabed.sh [BUILD_DIR] [REPEAT]   (default build/, the fastest of 10)
@@ -8,7 +8,7 @@ set -euo pipefail
 source "$(dirname "$0")/bench_section.sh"
 bench_setup bench_seabed 10 "$@"
 for steps in 10 1; do
-  for n in 41 121 241 641; do
+  for n in 41 121 241 481 641; do
     "$bin" "$n" "$steps" "$repeat" | tee -a "$data" >&2
   done
 done
@@ -24,13 +24,15 @@ done
   echo "bed) and its shape sampled at the same nodes. The fastest of $repeat solves, and of five"
   echo "batches of closed forms; machine: $cpu, one thread, load average $load when measured (other"
   echo "jobs shared it). *Newton its* are all the iterations of the solve, the seabed stiffness"
-  echo "continuation's included (docs/accuracy.md \"Touchdowns\"); *in Newton* is the time inside"
-  echo "them; *tension* and *positions* the fairlead tension's relative difference and the nodes'"
-  echo "largest distance from the closed form."
+  echo "continuation's included (docs/accuracy.md \"Touchdowns\"), then in brackets the first step's"
+  echo "and the most any later step took; *in Newton* is the time inside them; *tension* and"
+  echo "*positions* the fairlead tension's relative difference and the nodes' largest distance from"
+  echo "the closed form."
   echo
-  echo "| load steps | nodes | Newton its (first step) | set-up ms | solve ms | in Newton ms | closed form µs | solve / closed form | tension | positions m |"
+  echo "| load steps | nodes | Newton its (first step; later at most) | set-up ms | solve ms | in Newton ms | closed form µs | solve / closed form | tension | positions m |"
   echo "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
-  awk '{ printf "| %d | %d | %d (%d) | %.3g | %.3g | %.3g | %.3g | %.0f | %.2g | %.2g |\n", $2, $1, $4, $5, $6, $7, $8, $9, $10, $11, $12 }' "$data"
+  awk '{ later = $2 > 1 ? sprintf("; %d", $13) : ""
+         printf "| %d | %d | %d (%d%s) | %.3g | %.3g | %.3g | %.3g | %.0f | %.2g | %.2g |\n", $2, $1, $4, $5, later, $6, $7, $8, $9, $10, $11, $12 }' "$data"
   echo
   echo "The closed form costs microseconds (a scalar root for the horizontal tension, then one"
   echo "catenary evaluation a node); a solve costs hundreds to thousands of times that: it assembles"
@@ -42,10 +44,13 @@ done
   echo "loaded machine, less the closed form's share) 16.5, 34.5, 87.5 and 96 ms against 9.0, 35, 70"
   echo "and 95.5 ms. The time falls with the iterations at 41 and 241 nodes, not at 121: the count"
   echo "does not weigh an iteration's line search, which evaluates up to 12 residuals (all 12 where"
-  echo "it fails, as the first attempt at the model's stiffness and some stages do). The closed form"
-  echo "is the cheaper"
-  echo "answer by three orders of magnitude wherever it applies (a uniform line, EI = 0, a flat"
-  echo "frictionless bed, no other load)."
+  echo "it fails, as the first attempt at the model's stiffness and some stages do). The first step"
+  echo "stays the dear one: the issue's 8 iterations a step hold from the second step on (at most 9,"
+  echo "the second step at 241 nodes) but not in the first at 41, 121 and 481 nodes; what was tried"
+  echo "against it and measured (a contact-aware Newton, a shrinking smoothed penalty, looser stages,"
+  echo "impatient first attempts) is in docs/accuracy.md \"Touchdowns\". The closed form is the"
+  echo "cheaper answer by three orders of magnitude wherever it applies (a uniform line, EI = 0, a"
+  echo "flat frictionless bed, no other load)."
 } >"$sec"
 bench_put_section "Seabed line against its closed form"
 echo "wrote $out (seabed line section)" >&2

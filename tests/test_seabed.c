@@ -576,27 +576,29 @@ static void laid_line_should_solve_in_few_iterations_at_any_node_count(void **st
 /* The laid line's cost step by step (docs/accuracy.md "Touchdowns"), on even nodes with the
  * default 10 load steps, in Newton iterations as the steps report them (the seabed stiffness
  * continuation's and every retry's included). At k = 1e9 the first step fails at the model's
- * stiffness and runs the continuation: at most 26 iterations (measured 21, 19, 11, 5 at 41, 121,
- * 241, 641 nodes; 50, 28, 26, 5 before its stages were solved loosely and its jumps adapted),
- * every later step at most 10 (measured 2 ... 4, and 9 in the second step at 241 nodes, as
- * before). At k = 1e5 Newton converges at the model's stiffness from the laid catenary: every
- * step at most 8 (measured 4 ... 6 the first, 2 ... 4 the others). Not the issue's 8 at k = 1e9:
- * each of the continuation's stages takes 2 to 4 iterations for the points near the touchdown
- * that change contact. The fairlead tension against the laid catenary of a fairlead w/k higher
- * (the resting part sinks w/k), to what the node count resolves (measured at 1e9: 2.7e-5,
- * 7.2e-6, 6.0e-6, 4.6e-7); at 1e5 the reference itself is off by the soft bed's rounded
- * touchdown, about 2e-5 (measured 6.9e-5, 2.7e-6, 1.3e-5, 1.8e-5). */
+ * stiffness and runs the continuation: at most 23 iterations (measured 21, 19, 11, 21, 5 at 41,
+ * 121, 241, 481, 641 nodes; 50, 28, 26, -, 5 before its stages were solved loosely and its jumps
+ * adapted), every later step at most 10 (measured 2 ... 4, and 9 in the second step at 241
+ * nodes, as before). At k = 1e5 Newton converges at the model's stiffness from the laid
+ * catenary: every step at most 8 (measured 3 ... 6 the first, 2 ... 4 the others). Not the
+ * issue's 8 at k = 1e9: each of the continuation's stages takes 2 to 4 iterations for the points
+ * near the touchdown that change contact (docs/accuracy.md "Touchdowns": what else was tried).
+ * The fairlead tension against the laid catenary of a fairlead w/k higher (the resting part
+ * sinks w/k), to what the node count resolves (measured at 1e9: 2.7e-5, 7.2e-6, 6.0e-6,
+ * 6.4e-7, 4.6e-7); at 1e5 the reference itself is off by the soft bed's rounded touchdown,
+ * about 2e-5 (measured 6.9e-5, 2.7e-6, 1.3e-5, 1.6e-5, 1.8e-5). */
 static void laid_line_steps_should_stay_within_their_iteration_bounds(void **state)
 {
     (void)state;
-    const int nodes[] = {41, 121, 241, 641};
+    const int nodes[] = {41, 121, 241, 481, 641};
     const double ks[] = {1e9, 1e5};
-    const double within[2][4] = {{5e-5, 1.5e-5, 1.2e-5, 1e-6}, {1.4e-4, 4e-5, 4e-5, 4e-5}};
+    const double within[2][5] = {{5e-5, 1.5e-5, 1.2e-5, 1.3e-6, 1e-6},
+                                 {1.4e-4, 4e-5, 4e-5, 4e-5, 4e-5}};
     for (int ik = 0; ik < 2; ik++) {
         double k = ks[ik];
         mf_catenary_laid ref;
         assert_int_equal(mf_catenary_laid_solve(150, 100, 1e7, 120, 50 + 100 / k, &ref), 0);
-        for (int i = 0; i < 4; i++) {
+        for (int i = 0; i < 5; i++) {
             char yaml[512];
             snprintf(yaml, sizeof yaml,
                      "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
@@ -615,7 +617,7 @@ static void laid_line_steps_should_stay_within_their_iteration_bounds(void **sta
             print_message("k = %g, %d nodes: the first step %d Newton iterations, the later ones "
                           "at most %d; fairlead tension %.9g (laid catenary %.9g, %.2e)\n",
                           k, nodes[i], s->steps[0].iterations, later, T, hypot(ref.H, ref.VF), err);
-            assert_true(s->steps[0].iterations <= (k > 1e8 ? 26 : 8));
+            assert_true(s->steps[0].iterations <= (k > 1e8 ? 23 : 8));
             assert_true(later <= (k > 1e8 ? 10 : 8));
             assert_true(err <= within[ik][i]);
             mf_solver_free(s);
