@@ -195,6 +195,7 @@ typedef struct {
     const double *A, *B;
     double *U;
     double lf1; /* the load factor of the start */
+    double *td; /* a laid span's touchdown (arc length) goes here */
 } span;
 
 static int in_span(const span *sp, double s)
@@ -227,6 +228,7 @@ static int laid_span(const span *sp)
     mf_catenary hang = {
         .L0 = sp->Ls - laid.LB, .w = w, .EA = line_EA(m), .law = MF_LAW_HOOKE, .H = H, .Va = 0};
     double pen = w / m->seabed.stiffness, dir = from_a ? 1.0 : -1.0;
+    *sp->td = from_a ? sp->s0 + laid.LB : sp->s0 + sp->Ls - laid.LB;
     const mf_basis *b = sp->p->basis;
     for (int j = 0; j < b->nnodes; j++) {
         double s = b->node_s[j];
@@ -558,10 +560,14 @@ static int catenary(const mf_problem *p, const mf_model *m, double lf1, double *
     s_at[n - 1] = m->rod.length;
     at[n - 1] = m->end.position;
     for (int k = 0; k + 1 < n; k++) {
-        span sp = {p, m, s_at[k], s_at[k + 1] - s_at[k], w, at[k], at[k + 1], U, lf1};
+        double td = NAN;
+        span sp = {p, m, s_at[k], s_at[k + 1] - s_at[k], w, at[k], at[k + 1], U, lf1, &td};
         if (dragged_span(&sp) != 0 && segmented_span(&sp) != 0 && laid_span(&sp) != 0 &&
             hanging_span(&sp) != 0)
             straight_span(&sp);
+        /* A laid span's touchdown as the nodes can carry it (seabed_profile.c). */
+        int its = 0;
+        if (td == td) mf_initial_seabed_profile(p, lf1, td, U, &its);
     }
     return MF_OK;
 }

@@ -8,6 +8,13 @@
 /* Fills U[ndof] for the first load factor lf1 (the catenary carries lf1 of the weight). */
 int mf_initial_state(const mf_problem *p, const mf_model *m, double lf1, double *U, mf_error *err);
 
+/* The heights and slopes of U's nodes around a laid line's touchdown at arc length td, as the
+ * nodes carry it on the problem's seabed under lf of the weight (seabed_profile.c): the vertical
+ * equilibrium there with the rest of U held, solved through a stiffness continuation. 0 (U
+ * changed), or -1 (U as it was: a soft seabed needs none, or it did not converge); the local
+ * Newton iterations into *its. */
+int mf_initial_seabed_profile(const mf_problem *p, double lf, double td, double *U, int *its);
+
 /* Which initial shape `auto` resolves to for this model. */
 mf_initial mf_initial_resolve(const mf_model *m);
 

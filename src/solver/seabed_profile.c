@@ -1,0 +1,204 @@
+/* The laid start's touchdown solved on the nodes (initial.h, docs/accuracy.md "Touchdowns"): the
+ * laid catenary puts every point before its touchdown on the seabed, but near the touchdown's
+ * jump in curvature the trial functions ripple by far more than the resting penetration w/k,
+ * and the discrete line there rests on the bed at some Gauss points and hovers at others (on
+ * even nodes: the two inner points of each of the last four or five intervals rest, the nodes
+ * rise tenfold an interval towards the touchdown). A start without that pattern is outside
+ * Newton's reach on a stiff bed. The pattern is found on a small problem of its own: the
+ * vertical equilibrium of the nodes around the touchdown (their heights and slopes, the rest of
+ * the line and every tension held at the laid catenary's), by the same stiffness continuation
+ * the stepper runs on the whole line (seabed_start.c), each stage a dense Newton of a few dozen
+ * unknowns. */
+#include "solver/initial.h"
+#include "physics/fields.h"
+#include "physics/loads.h"
+#include "physics/seabed.h"
+
+#include <math.h>
+#include <string.h>
+
+#define BEFORE 8        /* intervals of the window before the touchdown */
+#define AFTER 8         /* and after it */
+#define WINDOW (2 * (BEFORE + AFTER + 2)) /* its unknowns at most: a height and a slope a node */
+#define STAGE_ITERATIONS 40
+#define SOFT 1e5        /* the first stage's stiffness, times w / L (seabed_start.c's k0) */
+
+typedef struct {
+    mf_problem q; /* the problem, its seabed at the stage's stiffness (a shallow copy) */
+    double lf;    /* the load factor of the start */
+    int j0, j1;   /* the window's nodes */
+    int m;        /* its unknowns: 2 (j1 - j0 + 1) */
+    int zc;
+} window;
+
+/* The window's unknown of vector slot `slot` (a node's position 2j or slope 2j + 1), or -1. */
+static int local_of(const window *wd, int slot)
+{
+    if (slot >= 2 * wd->q.basis->nnodes) return -1;
+    int j = slot / 2;
+    return j >= wd->j0 && j <= wd->j1 ? 2 * (j - wd->j0) + slot % 2 : -1;
+}
+
+static double *unknown(const window *wd, double *U, int i)
+{
+    return &U[wd->q.lay.vec_dof[2 * (wd->j0 + i / 2) + i % 2] + wd->zc];
+}
+
+/* The vertical equations of the window's slots at U (the assembler's terms, mf_assemble, with
+ * the tensions held) into R, their derivatives in the window's unknowns into J. */
+static void evaluate(const window *wd, const double *U, double *R, double J[][WINDOW])
+{
+    const mf_problem *q = &wd->q;
+    const mf_table *t = &q->table;
+    int zc = wd->zc;
+    memset(R, 0, sizeof(double) * (size_t)wd->m);
+    for (int i = 0; i < wd->m; i++)
+        memset(J[i], 0, sizeof(double) * (size_t)wd->m);
+    for (int iq = 0; iq < t->nq; iq++) {
+        const mf_qpoint *qp = &t->q[iq];
+        int row[MF_EVAL_MAX], any = 0;
+        for (int e = 0; e < qp->ntest; e++) {
+            row[e] = local_of(wd, t->test_slot[qp->test + e]);
+            any |= row[e] >= 0;
+        }
+        if (!any) continue;
+        mf_field f;
+        mf_field_at_qpoint(q, iq, U, &f);
+        double z = f.r[0][zc], EI = q->m->prop[qp->seg].EI, contact = 0.0, w = qp->w;
+        const double *ql = q->qload ? q->qload[iq] : q->qconst;
+        double qz = wd->lf * ql[zc];
+        if (z < q->zb) qz += mf_seabed_reaction(q, z, &contact);
+        for (int e = 0; e < qp->ntest; e++) {
+            if (row[e] < 0) continue;
+            const double *v = t->test[qp->test + e];
+            R[row[e]] += w * (EI * f.r[2][zc] * v[2] + f.lambda * f.r[1][zc] * v[1] - qz * v[0]);
+            for (int k = 0; k < qp->ntrial; k++) {
+                int col = local_of(wd, t->trial_slot[qp->trial + k]);
+                if (col < 0) continue;
+                const double *tr = t->trial[qp->trial + k];
+                J[row[e]][col] +=
+                    w * (EI * tr[2] * v[2] + f.lambda * tr[1] * v[1] + contact * tr[0] * v[0]);
+            }
+        }
+    }
+}
+
+/* Solves J x = b in place (partial pivoting); 0, or -1 when J is singular. */
+static int dense_solve(int m, double J[][WINDOW], double *b)
+{
+    for (int c = 0; c < m; c++) {
+        int piv = c;
+        for (int r = c + 1; r < m; r++)
+            if (fabs(J[r][c]) > fabs(J[piv][c])) piv = r;
+        if (!(fabs(J[piv][c]) > 0.0)) return -1;
+        if (piv != c) {
+            for (int k = 0; k < m; k++) {
+                double tmp = J[c][k];
+                J[c][k] = J[piv][k];
+                J[piv][k] = tmp;
+            }
+            double tmp = b[c];
+            b[c] = b[piv];
+            b[piv] = tmp;
+        }
+        for (int r = c + 1; r < m; r++) {
+            double f = J[r][c] / J[c][c];
+            if (f == 0.0) continue;
+            for (int k = c; k < m; k++)
+                J[r][k] -= f * J[c][k];
+            b[r] -= f * b[c];
+        }
+    }
+    for (int c = m - 1; c >= 0; c--) {
+        for (int k = c + 1; k < m; k++)
+            b[c] -= J[c][k] * b[k];
+        b[c] /= J[c][c];
+    }
+    return 0;
+}
+
+/* The residual's size: forces over the load scale, a slope's equation also over the spacing. */
+static double norm_of(const window *wd, const double *R)
+{
+    double F = wd->lf * wd->q.load_scale, h = wd->q.L / (wd->q.basis->nnodes - 1), n = 0.0;
+    if (wd->j1 > wd->j0)
+        h = (wd->q.basis->node_s[wd->j1] - wd->q.basis->node_s[wd->j0]) / (wd->j1 - wd->j0);
+    for (int i = 0; i < wd->m; i++)
+        n = fmax(n, fabs(R[i]) / (F * (i % 2 ? h : 1.0)));
+    return n;
+}
+
+/* Newton with backtracking on the window at the stiffness in force, to tol; the iterations into
+ * *its. 0, or -1 when it does not get there. */
+static int stage(const window *wd, double *U, double tol, int *its)
+{
+    double R[WINDOW], d[WINDOW], back[WINDOW], J[WINDOW][WINDOW];
+    evaluate(wd, U, R, J);
+    double norm = norm_of(wd, R);
+    for (int it = 0; it < STAGE_ITERATIONS; it++) {
+        if (!(norm > tol)) return norm == norm ? 0 : -1;
+        for (int i = 0; i < wd->m; i++) {
+            d[i] = -R[i];
+            back[i] = *unknown(wd, U, i);
+        }
+        if (dense_solve(wd->m, J, d) != 0) return -1;
+        ++*its;
+        double alpha = 1.0, trial = INFINITY;
+        for (int ls = 0; ls < 30; ls++, alpha *= 0.5) {
+            for (int i = 0; i < wd->m; i++)
+                *unknown(wd, U, i) = back[i] + alpha * d[i];
+            evaluate(wd, U, R, J);
+            trial = norm_of(wd, R);
+            if (trial < (1.0 - 1e-4 * alpha) * norm) break;
+        }
+        if (!(trial < norm)) return -1;
+        norm = trial;
+    }
+    return norm <= tol ? 0 : -1;
+}
+
+int mf_initial_seabed_profile(const mf_problem *p, double lf, double td, double *U, int *its)
+{
+    const mf_model *m = p->m;
+    const mf_basis *b = p->basis;
+    double k = p->seabed_k, w = fabs(mf_line_weight(m)), k0 = SOFT * w / p->L;
+    *its = 0;
+    if (!m->seabed.present || !(w > 0.0) || !(k > 10.0 * k0) || !(lf > 0.0) || b->nnodes < 4 ||
+        b->nvec != 2 * b->nnodes)
+        return -1;
+    window wd = {*p, lf, 0, 0, 0, p->d - 1};
+    int jt = 0;
+    while (jt + 2 < b->nnodes && b->node_s[jt + 1] <= td)
+        jt++;
+    wd.j0 = jt - BEFORE > 1 ? jt - BEFORE : 1;
+    wd.j1 = jt + AFTER < b->nnodes - 2 ? jt + AFTER : b->nnodes - 2;
+    wd.m = 2 * (wd.j1 - wd.j0 + 1);
+    if (wd.m < 2 || wd.m > WINDOW) return -1;
+    /* Nothing in the window that its equations leave out: a held point or a point load. */
+    double a = b->node_s[wd.j0 - 1], z = b->node_s[wd.j1 + 1];
+    for (int i = 0; i < m->nattach; i++)
+        if (m->attach[i].s >= a && m->attach[i].s <= z) return -1;
+    for (int i = 0; i < m->npoint; i++)
+        if (m->point[i].s >= a && m->point[i].s <= z) return -1;
+    double saved[WINDOW];
+    for (int i = 0; i < wd.m; i++)
+        saved[i] = *unknown(&wd, U, i);
+    /* From the soft seabed's penetration (the resting nodes sunk to it), tenfold a stage. */
+    for (int i = 0; i < wd.m; i += 2) {
+        double *zi = unknown(&wd, U, i);
+        if (*zi < p->zb) *zi = p->zb - (p->zb - *zi) * k / k0;
+    }
+    double tol = 0.1 * m->analysis.tolerance;
+    int rc = 0;
+    for (double kj = k0; rc == 0; kj = fmin(10.0 * kj, k)) {
+        mf_problem_seabed_stiffness(&wd.q, kj);
+        if (kj < k && lf < 1.0) wd.q.seabed_band *= lf;
+        if (kj >= k) wd.q.seabed_band = p->seabed_band;
+        rc = stage(&wd, U, tol, its);
+        if (kj >= k) break;
+    }
+    if (rc != 0)
+        for (int i = 0; i < wd.m; i++)
+            *unknown(&wd, U, i) = saved[i];
+    return rc;
+}
