@@ -9,6 +9,7 @@
 #include "analytic/analytic.h"
 #include "io/result.h"
 #include "model/model.h"
+#include "physics/fields.h"
 #include "physics/problem.h"
 #include "physics/seabed.h"
 #include "solver/record.h"
@@ -546,11 +547,12 @@ static void touchdown_should_be_one_point_near_the_laid_catenarys_at_any_node_co
 }
 
 /* The laid line above on even nodes with the default 10 load steps: every node count from 41
- * to 641 solves with at most one cut-back in at most 55 Newton iterations, no step after the
- * first taking more than 12 (measured: 28 ... 43 in all, the first step 5 ... 21, the others 2
- * ... 10, no cut-back; 28 ... 73, 5 ... 50 and two cut-backs before the continuation's stages
- * were solved loosely). Before the seabed continuation's start sank to the soft seabed's
- * penetration, 41 nodes took 351 (330 and ten cut-backs in the first step). */
+ * to 641 solves without a cut-back in at most 36 Newton iterations, the first step in at most 4,
+ * no step after it taking more than 12 (measured: 23 ... 30 in all, the first step 2, the others
+ * 2 ... 10, no cut-back; 28 ... 43, the first step 5 ... 21, before the start carried the
+ * touchdown solved on its nodes (seabed_profile.c); 28 ... 73, 5 ... 50 and two cut-backs before
+ * the continuation's stages were solved loosely). Before the seabed continuation's start sank to
+ * the soft seabed's penetration, 41 nodes took 351 (330 and ten cut-backs in the first step). */
 static void laid_line_should_solve_in_few_iterations_at_any_node_count(void **state)
 {
     (void)state;
@@ -566,23 +568,24 @@ static void laid_line_should_solve_in_few_iterations_at_any_node_count(void **st
                       "%d cut-backs\n",
                       nodes[i], s->total_iterations, s->steps[0].iterations, worst, cut);
         assert_int_equal(s->nstep, 10);
-        assert_true(s->total_iterations <= 55);
+        assert_true(s->total_iterations <= 36);
+        assert_true(s->steps[0].iterations <= 4);
         assert_true(worst <= 12);
-        assert_true(cut <= 1);
+        assert_int_equal(cut, 0);
         mf_solver_free(s);
     }
 }
 
 /* The laid line's cost step by step (docs/accuracy.md "Touchdowns"), on even nodes with the
  * default 10 load steps, in Newton iterations as the steps report them (the seabed stiffness
- * continuation's and every retry's included). At k = 1e9 the first step fails at the model's
- * stiffness and runs the continuation: at most 23 iterations (measured 21, 19, 11, 21, 5 at 41,
- * 121, 241, 481, 641 nodes; 50, 28, 26, -, 5 before its stages were solved loosely and its jumps
- * adapted), every later step at most 10 (measured 2 ... 4, and 9 in the second step at 241
- * nodes, as before). At k = 1e5 Newton converges at the model's stiffness from the laid
- * catenary: every step at most 8 (measured 3 ... 6 the first, 2 ... 4 the others). Not the
- * issue's 8 at k = 1e9: each of the continuation's stages takes 2 to 4 iterations for the points
- * near the touchdown that change contact (docs/accuracy.md "Touchdowns": what else was tried).
+ * continuation's and every retry's included). At k = 1e9 the start carries the touchdown solved
+ * on its nodes (seabed_profile.c) and the first step converges at the model's stiffness: at most
+ * 4 iterations (measured 2 at every node count; 21, 19, 11, 21, 5 at 41, 121, 241, 481, 641
+ * nodes when it failed there and ran the stiffness continuation, 50, 28, 26, -, 5 before the
+ * continuation's stages were solved loosely), every later step at most 10 (measured 2 ... 4,
+ * and 9 in the second step at 241 nodes, as before: docs/accuracy.md "Touchdowns"). At k = 1e5
+ * (soft: the start as the laid catenary has it) every step at most 8 (measured 3 ... 6 the
+ * first, 2 ... 4 the others).
  * The fairlead tension against the laid catenary of a fairlead w/k higher (the resting part
  * sinks w/k), to what the node count resolves (measured at 1e9: 2.7e-5, 7.2e-6, 6.0e-6,
  * 6.4e-7, 4.6e-7); at 1e5 the reference itself is off by the soft bed's rounded touchdown,
@@ -617,11 +620,68 @@ static void laid_line_steps_should_stay_within_their_iteration_bounds(void **sta
             print_message("k = %g, %d nodes: the first step %d Newton iterations, the later ones "
                           "at most %d; fairlead tension %.9g (laid catenary %.9g, %.2e)\n",
                           k, nodes[i], s->steps[0].iterations, later, T, hypot(ref.H, ref.VF), err);
-            assert_true(s->steps[0].iterations <= (k > 1e8 ? 23 : 8));
+            assert_true(s->steps[0].iterations <= (k > 1e8 ? 4 : 8));
             assert_true(later <= (k > 1e8 ? 10 : 8));
             assert_true(err <= within[ik][i]);
             mf_solver_free(s);
         }
+    }
+}
+
+/* The laid start's touchdown solved on its nodes (seabed_profile.c), against the converged line
+ * on the same nodes (the issue-14 line, k = 1e9, one load step): at every Gauss point from 20 m
+ * before the laid catenary's touchdown to 10 m past it, the start is in contact where the
+ * converged line is, and the nodes there stand within 1 % (+ 1e-8 m) of the converged heights
+ * (measured: at 41 nodes the hovering nodes at 2.03e-7 ... 1.5658e-3 m, the start's 2.03e-7 ...
+ * 1.5622e-3; the laid catenary alone had them all at the resting -1e-7, and Gauss points up to
+ * 9.2 mm below the bed). Newton then converges in 2 iterations. */
+static void laid_start_should_carry_the_touchdown_the_nodes_make(void **state)
+{
+    (void)state;
+    const int nodes[] = {41, 121, 241};
+    mf_catenary_laid ref;
+    assert_int_equal(mf_catenary_laid_solve(150, 100, 1e7, 120, 50 + 1e-7, &ref), 0);
+    for (int i = 0; i < 3; i++) {
+        char yaml[512];
+        snprintf(yaml, sizeof yaml,
+                 "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
+                 "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
+                 "seabed: {z: 0, stiffness: 1.0e9}\n"
+                 "discretization: {nodes: %d}\nanalysis: {steps: 1}\n",
+                 nodes[i]);
+        mf_model *m = mf_test_model(yaml, 0, NULL);
+        mf_error err;
+        mf_solver *s = mf_solver_alloc(m, &err);
+        assert_non_null(s);
+        const mf_problem *p = &s->p;
+        int n = p->lay.ndof, zc = p->d - 1, differ = 0;
+        double *U0 = malloc(sizeof(double) * (size_t)n), worst = 0.0;
+        assert_non_null(U0);
+        memcpy(U0, s->U, sizeof(double) * (size_t)n);
+        assert_int_equal(mf_solver_steps(s, &err), MF_OK);
+        double a = ref.LB - 20.0, b = ref.LB + 10.0;
+        for (int iq = 0; iq < p->table.nq; iq++) {
+            if (p->table.q[iq].s < a || p->table.q[iq].s > b) continue;
+            mf_field f0, f1;
+            mf_field_at_qpoint(p, iq, U0, &f0);
+            mf_field_at_qpoint(p, iq, s->U, &f1);
+            differ += (f0.r[0][zc] < p->zb) != (f1.r[0][zc] < p->zb);
+        }
+        for (int j = 0; j < p->basis->nnodes; j++) {
+            double sj = p->basis->node_s[j];
+            if (sj < a || sj > ref.LB) continue;
+            double z0 = U0[p->lay.vec_dof[2 * j] + zc], z1 = s->U[p->lay.vec_dof[2 * j] + zc];
+            worst = fmax(worst, fabs(z0 - z1) / (0.01 * fabs(z1 - p->zb) + 1e-8));
+        }
+        print_message("%d nodes: %d Gauss points in another contact state than converged, node "
+                      "heights within %.2f of the bound, the step in %d Newton iterations\n",
+                      nodes[i], differ, worst, s->steps[0].iterations);
+        assert_int_equal(differ, 0);
+        assert_true(worst <= 1.0);
+        assert_true(s->steps[0].iterations <= 3);
+        free(U0);
+        mf_solver_free(s);
+        mf_model_free(m);
     }
 }
 
@@ -711,6 +771,7 @@ int main(void)
         cmocka_unit_test(touchdown_rule_should_see_through_a_ripple_to_the_parabola),
         cmocka_unit_test(laid_line_should_solve_in_few_iterations_at_any_node_count),
         cmocka_unit_test(laid_line_steps_should_stay_within_their_iteration_bounds),
+        cmocka_unit_test(laid_start_should_carry_the_touchdown_the_nodes_make),
         cmocka_unit_test(earlier_steps_touchdowns_should_read_as_they_were_solved),
     };
     /* MF_TEST_FILTER=midpoint* runs only the tests matching it. */
