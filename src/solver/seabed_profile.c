@@ -132,7 +132,7 @@ static double norm_of(const window *wd, const double *R)
  * *its. 0, or -1 when it does not get there. */
 static int stage(const window *wd, double *U, double tol, int *its)
 {
-    double R[WINDOW], d[WINDOW], back[WINDOW], J[WINDOW][WINDOW];
+    double R[WINDOW] = {0}, d[WINDOW] = {0}, back[WINDOW] = {0}, J[WINDOW][WINDOW] = {{0}};
     evaluate(wd, U, R, J);
     double norm = norm_of(wd, R);
     for (int it = 0; it < STAGE_ITERATIONS; it++) {
@@ -144,12 +144,13 @@ static int stage(const window *wd, double *U, double tol, int *its)
         if (dense_solve(wd->m, J, d) != 0) return -1;
         ++*its;
         double alpha = 1.0, trial = INFINITY;
-        for (int ls = 0; ls < 30; ls++, alpha *= 0.5) {
+        for (int ls = 0; ls < 30; ls++) {
             for (int i = 0; i < wd->m; i++)
                 *unknown(wd, U, i) = back[i] + alpha * d[i];
             evaluate(wd, U, R, J);
             trial = norm_of(wd, R);
             if (trial < (1.0 - 1e-4 * alpha) * norm) break;
+            alpha *= 0.5;
         }
         if (!(trial < norm)) return -1;
         norm = trial;
@@ -180,7 +181,7 @@ int mf_initial_seabed_profile(const mf_problem *p, double lf, double td, double 
         if (m->attach[i].s >= a && m->attach[i].s <= z) return -1;
     for (int i = 0; i < m->npoint; i++)
         if (m->point[i].s >= a && m->point[i].s <= z) return -1;
-    double saved[WINDOW];
+    double saved[WINDOW] = {0};
     for (int i = 0; i < wd.m; i++)
         saved[i] = *unknown(&wd, U, i);
     /* From the soft seabed's penetration (the resting nodes sunk to it), tenfold a stage. */
@@ -190,12 +191,14 @@ int mf_initial_seabed_profile(const mf_problem *p, double lf, double td, double 
     }
     double tol = 0.1 * m->analysis.tolerance;
     int rc = 0;
-    for (double kj = k0; rc == 0; kj = fmin(10.0 * kj, k)) {
+    double kj = k0;
+    while (rc == 0) {
         mf_problem_seabed_stiffness(&wd.q, kj);
         if (kj < k && lf < 1.0) wd.q.seabed_band *= lf;
         if (kj >= k) wd.q.seabed_band = p->seabed_band;
         rc = stage(&wd, U, tol, its);
         if (kj >= k) break;
+        kj = fmin(10.0 * kj, k);
     }
     if (rc != 0)
         for (int i = 0; i < wd.m; i++)
