@@ -14,6 +14,7 @@
 #include "physics/loads.h"
 #include "physics/seabed.h"
 
+#include <lapacke.h>
 #include <math.h>
 #include <string.h>
 
@@ -83,38 +84,11 @@ static void evaluate(const window *wd, const double *U, double *R, double J[][WI
     }
 }
 
-/* Solves J x = b in place (partial pivoting); 0, or -1 when J is singular. */
+/* Solves J x = b in place (LAPACK's LU); 0, or -1 when J is singular. */
 static int dense_solve(int m, double J[][WINDOW], double *b)
 {
-    for (int c = 0; c < m; c++) {
-        int piv = c;
-        for (int r = c + 1; r < m; r++)
-            if (fabs(J[r][c]) > fabs(J[piv][c])) piv = r;
-        if (!(fabs(J[piv][c]) > 0.0)) return -1;
-        if (piv != c) {
-            for (int k = 0; k < m; k++) {
-                double tmp = J[c][k];
-                J[c][k] = J[piv][k];
-                J[piv][k] = tmp;
-            }
-            double tmp = b[c];
-            b[c] = b[piv];
-            b[piv] = tmp;
-        }
-        for (int r = c + 1; r < m; r++) {
-            double f = J[r][c] / J[c][c];
-            if (f == 0.0) continue;
-            for (int k = c; k < m; k++)
-                J[r][k] -= f * J[c][k];
-            b[r] -= f * b[c];
-        }
-    }
-    for (int c = m - 1; c >= 0; c--) {
-        for (int k = c + 1; k < m; k++)
-            b[c] -= J[c][k] * b[k];
-        b[c] /= J[c][c];
-    }
-    return 0;
+    lapack_int ipiv[WINDOW];
+    return LAPACKE_dgesv_work(LAPACK_ROW_MAJOR, m, 1, &J[0][0], WINDOW, ipiv, b, 1) == 0 ? 0 : -1;
 }
 
 /* The residual's size: forces over the load scale, a slope's equation also over the spacing. */
