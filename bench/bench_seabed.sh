@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The "Seabed line against its closed form" section of docs/benchmarks.md (issue 14,
-# "Performance"): bench_seabed on the issue's laid line at 41, 121, 241 and 641 even nodes, with
+# "Performance"): bench_seabed on the issue's laid line at 41, 121, 241, 481 and 641 even nodes, with
 # the default 10 load steps and with one. Replaces the section when it is there, else appends it
 # (bench/run.sh, which rewrites the file, keeps it as it was and then calls this).
 # Usage: bench/bench_seabed.sh [BUILD_DIR] [REPEAT]   (default build/, the fastest of 10)
@@ -8,7 +8,7 @@ set -euo pipefail
 source "$(dirname "$0")/bench_section.sh"
 bench_setup bench_seabed 10 "$@"
 for steps in 10 1; do
-  for n in 41 121 241 641; do
+  for n in 41 121 241 481 641; do
     "$bin" "$n" "$steps" "$repeat" | tee -a "$data" >&2
   done
 done
@@ -24,13 +24,15 @@ done
   echo "bed) and its shape sampled at the same nodes. The fastest of $repeat solves, and of five"
   echo "batches of closed forms; machine: $cpu, one thread, load average $load when measured (other"
   echo "jobs shared it). *Newton its* are all the iterations of the solve, the seabed stiffness"
-  echo "continuation's included (docs/accuracy.md \"Touchdowns\"); *in Newton* is the time inside"
-  echo "them; *tension* and *positions* the fairlead tension's relative difference and the nodes'"
-  echo "largest distance from the closed form."
+  echo "continuation's included (docs/accuracy.md \"Touchdowns\"), then in brackets the first step's"
+  echo "and the most any later step took; *in Newton* is the time inside them; *tension* and"
+  echo "*positions* the fairlead tension's relative difference and the nodes' largest distance from"
+  echo "the closed form."
   echo
-  echo "| load steps | nodes | Newton its (first step) | set-up ms | solve ms | in Newton ms | closed form µs | solve / closed form | tension | positions m |"
+  echo "| load steps | nodes | Newton its (first step; later at most) | set-up ms | solve ms | in Newton ms | closed form µs | solve / closed form | tension | positions m |"
   echo "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
-  awk '{ printf "| %d | %d | %d (%d) | %.3g | %.3g | %.3g | %.3g | %.0f | %.2g | %.2g |\n", $2, $1, $4, $5, $6, $7, $8, $9, $10, $11, $12 }' "$data"
+  awk '{ later = $2 > 1 ? sprintf("; %d", $13) : ""
+         printf "| %d | %d | %d (%d%s) | %.3g | %.3g | %.3g | %.3g | %.0f | %.2g | %.2g |\n", $2, $1, $4, $5, later, $6, $7, $8, $9, $10, $11, $12 }' "$data"
   echo
   echo "The closed form costs microseconds (a scalar root for the horizontal tension, then one"
   echo "catenary evaluation a node); a solve costs hundreds to thousands of times that: it assembles"
@@ -42,10 +44,17 @@ done
   echo "loaded machine, less the closed form's share) 16.5, 34.5, 87.5 and 96 ms against 9.0, 35, 70"
   echo "and 95.5 ms. The time falls with the iterations at 41 and 241 nodes, not at 121: the count"
   echo "does not weigh an iteration's line search, which evaluates up to 12 residuals (all 12 where"
-  echo "it fails, as the first attempt at the model's stiffness and some stages do). The closed form"
-  echo "is the cheaper"
-  echo "answer by three orders of magnitude wherever it applies (a uniform line, EI = 0, a flat"
-  echo "frictionless bed, no other load)."
+  echo "it fails, as the first attempt at the model's stiffness and some stages do). Since the laid"
+  echo "start carries the touchdown solved on its nodes (docs/accuracy.md \"Touchdowns\"), the first"
+  echo "step takes 2 iterations at every node count and the continuation no longer runs here: before"
+  echo "it, the first step took 21, 19, 11, 21 and 5 iterations with 10 load steps and 22, 19, 7, 4"
+  echo "and 5 with one, at 41, 121, 241, 481 and 641 nodes. In CPU time (user seconds of"
+  echo "\`bench_seabed N STEPS 20\`: 20 solves and the closed form's batches, about 0.1 s; the two builds"
+  echo "run side by side on this loaded machine), before → after: 10 steps 0.22 → 0.17, 0.55 → 0.45,"
+  echo "1.13 → 0.66, 2.35 → 1.18, 2.48 → 2.41; one step 0.18 → 0.08, 0.24 → 0.08, 0.23 → 0.11,"
+  echo "0.25 → 0.15, 0.61 → 0.38. The set-up includes that profile, a dense Newton of at most 36"
+  echo "unknowns a stage. The closed form is the cheaper answer by two to three orders of magnitude"
+  echo "wherever it applies (a uniform line, EI = 0, a flat frictionless bed, no other load)."
 } >"$sec"
 bench_put_section "Seabed line against its closed form"
 echo "wrote $out (seabed line section)" >&2
