@@ -155,12 +155,213 @@ static void load_control_should_stop_at_the_limit(void **state)
     mf_system_free(y);
 }
 
+/* ---- a later stage of loads ----------------------------------------------------------------
+ * The same truss with 100 N on the apex in the static stage and a stage that raises it to
+ * 1000 N in `steps` steps: the stage parameter tau is the unknown of arc length there, the apex
+ * load 100 + 900 tau. */
+
+static const double F_STATIC = 100.0;
+
+static mf_system *run_staged(const char *control, int steps, const char *stage_key,
+                             const char *stage_value, int *rc)
+{
+    char yaml[2048], tail[256];
+    truss_yaml(yaml, sizeof yaml, control);
+    char *at = strstr(yaml, "force: [0, 0, -1000]");
+    assert_non_null(at);
+    memcpy(at, "force: [0, 0, -100] ", 20); /* as wide as it was */
+    snprintf(tail, sizeof tail, "stages:\n  - steps: %d\n    set: {%s: %s}\n", steps, stage_key,
+             stage_value);
+    strcat(yaml, tail);
+    mf_model *m = mf_test_model(yaml, 0, NULL);
+    mf_error err = {0};
+    mf_system *y = mf_system_alloc(m, &err);
+    assert_non_null(y);
+    *rc = mf_system_run(y, &err);
+    mf_model_free(m);
+    return y;
+}
+
+/* The apex load at step k: the static stage's load factor of 100 N, then 100 + 900 tau. */
+static double staged_load(const mf_sys_step *st)
+{
+    return st->stage == 0 ? st->load_factor * F_STATIC
+                          : F_STATIC + st->stage_parameter * (F_END - F_STATIC);
+}
+
+/* The closed form's limit F* = max F(z) over 0 < z < 1 (golden section to 1e-12 in z). */
+static double truss_limit(void)
+{
+    double a = 0.0, b = 1.0, g = 0.5 * (sqrt(5.0) - 1.0);
+    while (b - a > 1e-12) {
+        double c = b - g * (b - a), d = a + g * (b - a);
+        if (truss_force(c) > truss_force(d)) b = d; else a = c;
+    }
+    return truss_force(0.5 * (a + b));
+}
+
+/* The inverted truss's apex at F = 1000 N (bisection on F(z) = 1000 below -1). */
+static double inverted_apex(void)
+{
+    double lo = -3.0, hi = -1.0;
+    for (int i = 0; i < 200; i++) {
+        double mid = 0.5 * (lo + hi);
+        if (truss_force(mid) > F_END) lo = mid; else hi = mid;
+    }
+    return lo;
+}
+
+/* The staged path against F(z): every step within 1e-8 of F_END, the stage's parameter falling
+ * somewhere and its load factor 1, the end at tau = 1 on the inverted truss; *top the largest
+ * load before the snap. */
+static void check_staged_path(const mf_system *y, const char *how, double *top)
+{
+    int apex = 3 * 2 + 2, falls = 0, unstable = 0;
+    double worst = 0.0, Fstar = truss_limit();
+    *top = -INFINITY;
+    for (int k = 0; k < y->nstep; k++) {
+        const mf_sys_step *st = &y->steps[k];
+        double z = st->q[apex], F = staged_load(st);
+        worst = fmax(worst, fabs(F - truss_force(z)) / F_END);
+        if (z > 0.0) *top = fmax(*top, F);
+        unstable += st->stable == 0;
+        if (st->stage == 1) {
+            mf_assert_close(st->load_factor, 1.0, 0.0, "a later stage's load factor");
+            falls += k > 0 && st->stage_parameter < y->steps[k - 1].stage_parameter;
+        }
+    }
+    const mf_sys_step *end = &y->steps[y->nstep - 1];
+    print_message("staged truss by %s: %d steps (%d unstable, tau falling at %d), largest load "
+                  "before the snap %.6f N (F* %.6f), worst |F - F(z)| %.2e of F, apex at %.10f "
+                  "(closed form %.10f)\n",
+                  how, y->nstep, unstable, falls, *top, Fstar, worst, end->q[apex],
+                  inverted_apex());
+    assert_true(worst <= 1e-8);
+    assert_true(falls >= 1 && unstable >= 3);
+    assert_true(*top <= Fstar * (1.0 + 1e-9));
+    assert_int_equal(end->stage, 1);
+    mf_assert_close(end->stage_parameter, 1.0, 0.0, "the stage's end");
+    assert_int_equal(end->stable, 1);
+    mf_assert_rel(end->q[apex], inverted_apex(), 1e-8, 1.0, "the inverted truss's apex");
+}
+
+static void arc_length_should_follow_a_later_stage_of_loads(void **state)
+{
+    (void)state;
+    int rc;
+    mf_system *y = run_staged("arc_length", 10, "points.apex.force", "[0, 0, -1000]", &rc);
+    assert_int_equal(rc, MF_OK);
+    double top;
+    check_staged_path(y, "arc length", &top);
+    assert_true(top >= 0.95 * truss_limit()); /* up to the limit, over it on the path */
+    mf_system_free(y);
+}
+
+/* Under auto, load control in the stage up to its limit, then arc length: one snap-through, in
+ * stage 1, its limit (the stage parameter load control last converged at, 40 stage steps)
+ * within 1e-4 of F* and not past it, from a stable step on the upright side to one inverted. */
+static void auto_should_snap_through_in_a_later_stage(void **state)
+{
+    (void)state;
+    int rc;
+    mf_system *y = run_staged("auto", 40, "points.apex.force", "[0, 0, -1000]", &rc);
+    assert_int_equal(rc, MF_OK);
+    double top;
+    check_staged_path(y, "auto", &top);
+    int snaps = 0, at = -1;
+    for (int k = 0; k < y->nstep; k++)
+        if (y->steps[k].snap_from > 0) {
+            snaps++;
+            at = k;
+        }
+    assert_int_equal(snaps, 1);
+    const mf_sys_step *to = &y->steps[at], *from = &y->steps[to->snap_from - 1];
+    double Fsnap = F_STATIC + to->snap_load_factor * (F_END - F_STATIC), Fstar = truss_limit();
+    print_message("auto, stage 1: snap-through at stage parameter %.8f (%.6f N, F* %.6f N, "
+                  "%.2e below) from stage %d step %d (z %.4f) to stage %d step %d (z %.4f)\n",
+                  to->snap_load_factor, Fsnap, Fstar, (Fstar - Fsnap) / Fstar, from->stage,
+                  from->step, from->q[3 * 2 + 2], to->stage, to->step, to->q[3 * 2 + 2]);
+    assert_int_equal(to->stage, 1);
+    assert_int_equal(from->stage, 1);
+    assert_int_equal(from->stable, 1);
+    assert_int_equal(to->stable, 1);
+    assert_true(from->q[3 * 2 + 2] > 0.0 && to->q[3 * 2 + 2] < 0.0);
+    mf_assert_close(to->snap_load_factor, from->stage_parameter, 0.0, "the limit's parameter");
+    assert_true(to->stage_parameter >= to->snap_load_factor);
+    assert_true(Fsnap <= Fstar * (1.0 + 1e-9) && Fsnap >= Fstar * (1.0 - 1e-4));
+    mf_system_free(y);
+}
+
+/* Load control in the stage stops at its limit (exit 2), as in the static stage. */
+static void load_control_should_stop_at_a_later_stage_limit(void **state)
+{
+    (void)state;
+    int rc;
+    mf_system *y = run_staged("load", 10, "points.apex.force", "[0, 0, -1000]", &rc);
+    assert_int_equal(rc, MF_ENOCONVERGE);
+    assert_int_equal(y->failure.stage, 1);
+    for (int k = 0; k < y->nstep; k++)
+        assert_true(staged_load(&y->steps[k]) <= truss_limit() * (1.0 + 1e-9));
+    print_message("staged truss by load control: %d steps, stopped at stage %d step %d: %s\n",
+                  y->nstep, y->failure.stage, y->failure.step, y->failure.reason);
+    mf_system_free(y);
+}
+
+/* The limit of the truss of half-span a: max over 0 < z < 1 of -2 EA (l/L - 1) z / l,
+ * l = sqrt(a^2 + z^2) (golden section to 1e-12 in z). */
+static double span_limit(double a)
+{
+    double lo = 0.0, hi = 1.0, g = 0.5 * (sqrt(5.0) - 1.0), L = sqrt(101.0);
+    double F = 0.0;
+    while (hi - lo > 1e-12) {
+        double c = hi - g * (hi - lo), d = lo + g * (hi - lo);
+        double lc = sqrt(a * a + c * c), ld = sqrt(a * a + d * d);
+        double Fc = -2.0 * EA * (lc / L - 1.0) * c / lc, Fd = -2.0 * EA * (ld / L - 1.0) * d / ld;
+        if (Fc > Fd) hi = d; else lo = c;
+        F = fmax(Fc, Fd);
+    }
+    return F;
+}
+
+/* A stage that moves the right anchor out by 8 cm under 100 N: the truss flattens (its rise
+ * 1 m -> 0.445 m) and its limit falls below the load at the stage parameter tau* where
+ * span_limit(10 + 0.04 tau*) = 100 N: a snap-through under prescribed motion. Arc length does
+ * not follow a stage of positions: under auto the limit is reported as one (exit 2,
+ * limit_point, the reason says why), at the last state load control converged, within 1/1024
+ * of a stage step below tau*. */
+static void auto_should_refuse_a_limit_in_a_stage_of_positions(void **state)
+{
+    (void)state;
+    int rc;
+    mf_system *y = run_staged("auto", 10, "points.right.position", "[10.08, 0, 0]", &rc);
+    double lo = 0.0, hi = 1.0; /* tau*, by bisection */
+    for (int i = 0; i < 60; i++) {
+        double mid = 0.5 * (lo + hi);
+        if (span_limit(10.0 + 0.04 * mid) > F_STATIC) lo = mid; else hi = mid;
+    }
+    print_message("anchor moved out under auto: exit %d, %d steps, stage %d step %d at stage "
+                  "parameter %.8f (the closed form's limit %.8f), %s: %s\n",
+                  rc, y->nstep, y->failure.stage, y->failure.step, y->fail_parameter, lo,
+                  y->failure.kind ? y->failure.kind : "-", y->failure.reason);
+    assert_int_equal(rc, MF_ENOCONVERGE);
+    assert_int_equal(y->failure.stage, 1);
+    assert_string_equal(y->failure.kind, "limit_point");
+    assert_non_null(strstr(y->failure.reason, "arc length follows a later stage only when"));
+    assert_true(y->fail_parameter <= lo + 1e-9 && y->fail_parameter >= lo - 0.1 / 1024.0);
+    assert_true(y->nstep > 10); /* the static steps and the stage's before the limit */
+    mf_system_free(y);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(arc_length_should_follow_the_truss_through_its_snap),
         cmocka_unit_test(load_control_should_stop_at_the_limit),
         cmocka_unit_test(auto_should_snap_through_by_arc_length),
+        cmocka_unit_test(arc_length_should_follow_a_later_stage_of_loads),
+        cmocka_unit_test(auto_should_snap_through_in_a_later_stage),
+        cmocka_unit_test(load_control_should_stop_at_a_later_stage_limit),
+        cmocka_unit_test(auto_should_refuse_a_limit_in_a_stage_of_positions),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -435,6 +435,7 @@ static int advance(mf_system *y, int stage, int step, double lf0, double lf1, do
             char message[512];
             snprintf(message, sizeof message, "%s; the increment was cut down to %.3g of a step",
                      why, 2 * inc);
+            y->fail_parameter = tau0 + done * (tau1 - tau0);
             mf_system_fail(y, stage, step, lf0 + done * (lf1 - lf0), kind, message);
             return MF_ENOCONVERGE;
         }
@@ -644,8 +645,13 @@ int mf_system_run(mf_system *y, mf_error *err)
         rc = mf_system_begin_stage(y, g + 1, err);
         y->skip_bordered = 0;
         int ns = y->base->stage[g].steps;
-        for (int k = 1; k <= ns && rc == MF_OK; k++)
+        /* A stage of loads alone by arc length (system_arc.c); any other, load-controlled. */
+        int arc = rc == MF_OK && control == MF_CONTROL_ARC_LENGTH && y->nfree > 0 &&
+                  mf_system_stage_of_loads(y, g + 1);
+        if (arc) rc = mf_system_arc_stage(y, g + 1, err);
+        for (int k = 1; !arc && k <= ns && rc == MF_OK; k++)
             rc = advance(y, g + 1, k, 1.0, 1.0, (double)(k - 1) / ns, (double)k / ns, err);
+        if (rc == MF_ENOCONVERGE && control == MF_CONTROL_AUTO) rc = mf_system_arc_resume(y, err);
     }
     if (rc == MF_OK && y->nstep > 0 && y->steps[y->nstep - 1].stable == 0 &&
         !y->base->analysis.allow_unstable) {

@@ -31,7 +31,8 @@ typedef struct {
     double (*end_force)[2][3]; /* [nline]: the force each line exerts where its ends are held */
     int snap_from;             /* on the step a snap-through lands on: 1 + the 0-based index of
                                   the last stable step before the limit (0: none) */
-    double snap_load_factor;   /* the limit's load factor */
+    double snap_load_factor;   /* the limit's load factor (static stage) or stage parameter (a
+                                  later stage of loads, whose load factor is 1) */
 } mf_sys_step;
 
 /* A line's own keys in the stage in force (system_stages.c), as a stage of that line. */
@@ -85,6 +86,8 @@ typedef struct mf_system {
     mf_sys_step *steps;
     int converged;
     mf_failure failure;
+    double fail_parameter; /* the stage parameter of the last converged state when a load or
+                              stage step failed (its load factor is failure.load_factor) */
     mf_progress_fn progress;
     void *progress_ctx;
     int total_iterations;

@@ -1,9 +1,10 @@
-/* A system's static stage by arc length (analysis.control: arc_length; docs/systems.md "Arc
- * length"): the load factor of the forces on the points and bodies is an unknown beside the free
- * coordinates, and each step goes a length ds along the path in (q / L, lf), predicted along the
- * tangent (A dq/dlf = -dG/dlf at the converged state) and corrected on the hyperplane normal to
- * it by the bordered Newton (system_bordered.c). The load factor may fall past a limit point and
- * rise again; the stage ends with a step at lf = 1 exactly. */
+/* A system's path by arc length (analysis.control: arc_length; docs/systems.md "Arc length"):
+ * the parameter of the forces on the points and bodies is an unknown beside the free
+ * coordinates, and each step goes a length ds along the path in (q / L, p), predicted along the
+ * tangent (A dq/dp = -dG/dp at the converged state) and corrected on the hyperplane normal to
+ * it by the bordered Newton (system_bordered.c). p is the load factor in the static stage and
+ * the stage parameter in a later stage that changes only those forces (the forces linear in
+ * it). p may fall past a limit point and rise again; the stage ends with a step at p = 1. */
 #include "solver/system_impl.h"
 
 #include <math.h>
@@ -53,60 +54,115 @@ static int tangent(mf_system *y, double Lref, const double *prev_q, double prev_
     return MF_OK;
 }
 
-int mf_system_arc_static(mf_system *y, double lf_start, mf_error *err)
+int mf_system_stage_of_loads(const mf_system *y, int g)
 {
-    int nq = y->nq, steps = y->base->analysis.steps, rc = MF_OK;
+    if (g < 1 || g > y->base->nstage) return 0;
+    const mf_stage *st = &y->base->stage[g - 1];
+    for (int j = 0; j < st->nset; j++) {
+        const char *path = st->set[j].path;
+        size_t n = strlen(path);
+        if (strncmp(path, "points.", 7) != 0 && strncmp(path, "bodies.", 7) != 0) return 0;
+        if (n < 7 + 6 || strcmp(path + n - 6, ".force") != 0) return 0;
+    }
+    return st->nset > 0;
+}
+
+/* Stage g of loads written as the static stage is: y->applied the change of the forces over
+ * the stage and y->weight the weights plus their values at its start, so that G = lines +
+ * tau applied + weight and the stage parameter tau takes the load factor's place (y->m the
+ * model at the stage's start; mf_system_apply puts the stage's own back). */
+static int loads_of_stage(mf_system *y, int g, mf_error *err)
+{
+    int nq = y->nq;
+    double *end = malloc(sizeof(double) * (size_t)(nq > 0 ? nq : 1));
+    if (!end) return mf_error_set(err, MF_ENOMEM, "out of memory");
+    int rc = mf_system_apply(y, g, 1.0, err);
+    if (rc == MF_OK) {
+        memcpy(end, y->applied, sizeof(double) * (size_t)nq);
+        rc = mf_system_apply(y, g, 0.0, err);
+    }
+    for (int i = 0; rc == MF_OK && i < nq; i++) {
+        y->weight[i] += y->applied[i];
+        y->applied[i] = end[i] - y->applied[i];
+    }
+    free(end);
+    return rc;
+}
+
+/* The steps of stage `stage` recorded so far. */
+static int steps_in_stage(const mf_system *y, int stage)
+{
+    int n = 0;
+    for (int k = 0; k < y->nstep; k++)
+        n += y->steps[k].stage == stage;
+    return n;
+}
+
+/* The path of stage `stage` (0, or a stage of loads written by loads_of_stage) by arc length in
+ * its parameter p, each converged point a step, the last at p = 1: from the start (p_start 0:
+ * in the static stage the first step by load control; in a later stage from the state it
+ * begins in), or from the converged state at p_start, recorded first. */
+static int arc_path(mf_system *y, int stage, double p_start, mf_error *err)
+{
+    int nq = y->nq, rc = MF_OK;
+    int steps = stage == 0 ? y->base->analysis.steps : y->base->stage[stage - 1].steps;
     double Lref = length_scale(y);
     double *buf = calloc(4 * (size_t)(nq > 0 ? nq : 1), sizeof(double));
     if (!buf) return MF_ENOMEM;
     double *tq = buf, *prev_q = buf + nq, *q_p = buf + 2 * nq, *n = buf + 3 * nq;
     double lf = 0.0, prev_l = 1.0, ds0 = 1.0 / steps, ds = ds0, tl = 1.0;
-    int step = 0;
     char why[400] = "";
     const char *kind = "diverged";
-    /* The first step by load control, as the load steps take it (the lines balanced where they
-     * were put, the forces on the points and bodies at ds0): its converged linearization gives
-     * the first tangent. */
     int it = 0;
     double resid = 0.0;
-    rc = mf_system_apply(y, 0, 0.0, err); /* the applied forces and weights of the model */
+    /* The load factor a step records: the stage parameter's in the static stage, 1 after. */
+#define LOAD_OF(p) (stage == 0 ? (p) : 1.0)
+    /* Static stage from the start: the applied forces and weights of the model, and the first
+     * step by load control, as the load steps take it (the lines balanced where they were put,
+     * the forces on the points and bodies at ds0); its converged linearization gives the first
+     * tangent. Otherwise from a converged state (auto, after load control; a later stage's
+     * start): linearized there again. */
+    if (stage == 0) rc = mf_system_apply(y, 0, 0.0, err);
     if (rc != MF_OK) {
         free(buf);
         return rc;
     }
-    /* From a converged state (auto, after load control): linearized there again. */
-    lf = lf_start > 0.0 ? lf_start : ds0;
+    lf = p_start > 0.0 || stage > 0 ? p_start : ds0;
     rc = mf_system_bordered(y, lf, NULL, &it, &resid, why, sizeof why, &kind);
     if (rc != MF_OK) {
-        mf_system_fail(y, 0, y->nstep + 1, lf_start, kind, why);
+        mf_system_fail(y, stage, steps_in_stage(y, stage) + 1, LOAD_OF(lf), kind, why);
         free(buf);
         return rc;
     }
     y->total_iterations += it;
     /* The first step, or the state handed over (the last stable one before the limit, as a
-     * one-line auto records it). */
-    step = lf_start > 0.0 ? y->nstep + 1 : 1;
-    rc = mf_system_record(y, 0, step, lf, lf, it, it * y->nline, resid);
+     * one-line auto records it); a later stage's start is its last stage's last step. */
+    int step = steps_in_stage(y, stage);
+    const mf_sys_step *prev = y->nstep > 0 ? &y->steps[y->nstep - 1] : NULL;
+    int again = prev && prev->stage == stage && prev->stage_parameter == lf;
+    if (lf > 0.0 && !again) rc = mf_system_record(y, stage, ++step, LOAD_OF(lf), lf, it, it * y->nline,
+                                        resid);
     if (rc != MF_OK || !(lf < 1.0)) {
         free(buf);
         return rc;
     }
     mf_system_tangent(y, 1, y->A);
-    /* The snap-through: the largest load factor before it falls (the limit), the last stable
-     * step before it, and the first stable step after it at or past that load. */
+    /* The snap-through: the largest parameter before it falls (the limit), the last stable
+     * step before it, and the first stable step after it at or past that parameter. */
     double lf_top = lf;
-    int folded = 0, from = -1;
+    int folded = 0, from = -1, first = step;
     while (rc == MF_OK) {
-        if (step >= ARC_CAP * steps) {
+        if (step - first >= ARC_CAP * steps) {
             snprintf(why, sizeof why,
-                     "arc length took %d steps without reaching the full load (load factor %.4g)",
-                     step, lf);
-            mf_system_fail(y, 0, step + 1, lf, "diverged", why);
+                     "arc length took %d steps without reaching the %s (%s %.4g)", step - first,
+                     stage == 0 ? "full load" : "stage's end", stage == 0 ? "load factor" :
+                     "stage parameter", lf);
+            mf_system_fail(y, stage, step + 1, LOAD_OF(lf), "diverged", why);
             rc = MF_ENOCONVERGE;
             break;
         }
         if (tangent(y, Lref, prev_q, prev_l, tq, &tl) != MF_OK) {
-            mf_system_fail(y, 0, step + 1, lf, "singular_tangent",
+            mf_system_fail(y, stage, step + 1, LOAD_OF(lf), "singular_tangent",
                            "the system's tangent is singular along the arc-length path");
             rc = MF_ENOCONVERGE;
             break;
@@ -115,7 +171,7 @@ int mf_system_arc_static(mf_system *y, double lf_start, mf_error *err)
         for (int l = 0; l < y->nline; l++)
             memcpy(y->Ustep[l], y->line[l]->U,
                    sizeof(double) * (size_t)y->line[l]->p.lay.ndof);
-        /* The last step lands on lf = 1 by load control once the path would pass it. */
+        /* The last step lands on p = 1 by load control once the path would pass it. */
         int last = tl > 0.0 && lf + ds * tl >= 1.0 - 1e-12;
         it = 0;
         mf_system_arc arc = {q_p, n, 0.0, tl, 0.0};
@@ -140,7 +196,7 @@ int mf_system_arc_static(mf_system *y, double lf_start, mf_error *err)
                 char message[512];
                 snprintf(message, sizeof message,
                          "%s; arc length cut its step down to %.3g of the first", why, ds / ds0);
-                mf_system_fail(y, 0, step + 1, lf, kind, message);
+                mf_system_fail(y, stage, step + 1, LOAD_OF(lf), kind, message);
                 rc = MF_ENOCONVERGE;
                 break;
             }
@@ -151,7 +207,7 @@ int mf_system_arc_static(mf_system *y, double lf_start, mf_error *err)
         }
         if (rc != MF_OK) break;
         if (!last && arc.lf > 1.0) {
-            /* Past the full load: back, and land on it by load control. */
+            /* Past the end: back, and land on it by load control. */
             mf_system_restore_step(y);
             ds = (1.0 - lf) / tl;
             rc = mf_system_bordered(y, lf, NULL, &it, &resid, why, sizeof why, &kind);
@@ -169,8 +225,7 @@ int mf_system_arc_static(mf_system *y, double lf_start, mf_error *err)
         }
         lf = lf_new;
         lf_top = folded ? lf_top : fmax(lf_top, lf);
-        step++;
-        rc = mf_system_record(y, 0, step, lf, lf, it, it * y->nline, resid);
+        rc = mf_system_record(y, stage, ++step, LOAD_OF(lf), lf, it, it * y->nline, resid);
         if (rc == MF_OK && folded && from >= 0 && lf >= lf_top &&
             y->steps[y->nstep - 1].stable == 1) {
             y->steps[y->nstep - 1].snap_from = from + 1;
@@ -182,17 +237,42 @@ int mf_system_arc_static(mf_system *y, double lf_start, mf_error *err)
         /* The converged linearization is the next tangent's (the record leaves it). */
         mf_system_tangent(y, 1, y->A);
     }
+#undef LOAD_OF
     free(buf);
     return rc;
+}
+
+int mf_system_arc_static(mf_system *y, double lf_start, mf_error *err)
+{
+    return arc_path(y, 0, lf_start, err);
+}
+
+/* Stage g of loads from the converged state at tau (its start: 0), then the stage's own model
+ * back in force: where the path got to (1, or the last converged point after a failure). */
+static int arc_stage_from(mf_system *y, int g, double tau, mf_error *err)
+{
+    int rc = loads_of_stage(y, g, err);
+    if (rc != MF_OK) return rc;
+    rc = arc_path(y, g, tau, err);
+    double at = y->nstep > 0 && y->steps[y->nstep - 1].stage == g
+                    ? y->steps[y->nstep - 1].stage_parameter
+                    : tau;
+    int back = mf_system_apply(y, g, at, err);
+    return rc != MF_OK ? rc : back;
+}
+
+int mf_system_arc_stage(mf_system *y, int g, mf_error *err)
+{
+    return arc_stage_from(y, g, 0.0, err);
 }
 
 #define LIMIT_FRACTION 0.1 /* the least stiffness below this of the path's largest: a limit */
 
 int mf_system_arc_resume(mf_system *y, mf_error *err)
 {
-    double lf = y->failure.load_factor;
-    if (y->failure.stage != 0 || !(lf > 0.0) || y->nstep == 0 || y->nfree == 0)
-        return MF_ENOCONVERGE;
+    int g = y->failure.stage;
+    double lf = g == 0 ? y->failure.load_factor : y->fail_parameter;
+    if (!(lf > 0.0 || g > 0) || y->nstep == 0 || y->nfree == 0) return MF_ENOCONVERGE;
     double best = 0.0;
     for (int k = 0; k < y->nstep; k++)
         if (y->steps[k].stable == 1 && isfinite(y->steps[k].lowest))
@@ -205,17 +285,27 @@ int mf_system_arc_resume(mf_system *y, mf_error *err)
     free(force);
     if (rc != MF_OK) return rc;
     if (!(stable == 1 && lowest < LIMIT_FRACTION * best)) return MF_ENOCONVERGE;
+    if (g > 0 && !mf_system_stage_of_loads(y, g)) {
+        /* A limit ahead in a stage that moves positions or a line's keys: refused, said so. */
+        size_t len = strlen(y->failure.reason);
+        snprintf(y->failure.reason + len, sizeof y->failure.reason - len,
+                 " (a limit point ahead at stage parameter %.6g: arc length follows a later "
+                 "stage only when it changes nothing but forces on points and bodies)",
+                 lf);
+        y->failure.kind = "limit_point";
+        return MF_ENOCONVERGE;
+    }
     /* Load control's failure is answered by arc length, or replaced by its own. */
     char was[sizeof y->failure.reason];
     snprintf(was, sizeof was, "%s", y->failure.reason);
     memset(&y->failure, 0, sizeof y->failure);
     y->converged = 1;
-    rc = mf_system_arc_static(y, lf, err);
+    rc = g == 0 ? arc_path(y, 0, lf, err) : arc_stage_from(y, g, lf, err);
     if (rc == MF_ENOCONVERGE) {
         size_t len = strlen(y->failure.reason);
         snprintf(y->failure.reason + len, sizeof y->failure.reason - len,
-                 " (arc length from load factor %.6g, where load control stopped: %.200s)", lf,
-                 was);
+                 " (arc length from %s %.6g, where load control stopped: %.200s)",
+                 g == 0 ? "load factor" : "stage parameter", lf, was);
     }
     return rc;
 }

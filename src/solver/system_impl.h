@@ -60,12 +60,22 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
  * lf_start after the steps recorded so far. */
 int mf_system_arc_static(mf_system *y, double lf_start, mf_error *err);
 
-/* Under analysis.control auto, after the static stage's load control failed (y->failure set,
- * the state the last converged one): when the least stiffness of the free coordinates there
- * fell below a tenth of the largest along the path, a limit point is ahead and the rest of the
- * stage is followed by arc length from that state (the failure cleared; a snap-through marked
- * on the step it lands on). MF_OK, or MF_ENOCONVERGE with the failure (load control's when arc
- * length was not tried), or another code. */
+/* Whether stage g (1-based) changes nothing but forces on points and bodies (points.NAME.force,
+ * bodies.NAME.force): a stage arc length can follow, in its stage parameter (system_arc.c). */
+int mf_system_stage_of_loads(const mf_system *y, int g);
+
+/* Stage g of loads by arc length in its stage parameter from its start (begun: the stage's
+ * model in force at the end, each converged point a step, the last at parameter 1). */
+int mf_system_arc_stage(mf_system *y, int g, mf_error *err);
+
+/* Under analysis.control auto, after a stage's load control failed (y->failure set, the state
+ * the last converged one, at y->fail_parameter): when the least stiffness of the free
+ * coordinates there fell below a tenth of the largest along the path, a limit point is ahead and
+ * the rest of the stage is followed by arc length from that state (the failure cleared; a
+ * snap-through marked on the step it lands on), in the static stage or a later stage of loads;
+ * a later stage of anything else keeps the failure, kind limit_point, its reason saying why.
+ * MF_OK, or MF_ENOCONVERGE with the failure (load control's when arc length was not tried), or
+ * another code. */
 int mf_system_arc_resume(mf_system *y, mf_error *err);
 
 /* The record and the stepper's pieces the arc-length stepper shares (system.c). */
