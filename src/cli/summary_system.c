@@ -73,10 +73,14 @@ void mf_cli_print_system(const mf_model_handle *m, const mf_solver_handle *s, co
         }
         for (int k = 0; k < in.nsteps; k++) {
             mf_step_info sk;
-            if (mf_solver_step(s, k, &sk, NULL) == MF_OK && sk.snap_through)
+            if (mf_solver_step(s, k, &sk, NULL) == MF_OK && sk.snap_through && sk.stage == 0)
                 printf("  snap-through: limit point at load factor %.6g; from step %d to step %d "
                        "(arc length over the unstable part)\n",
                        sk.snap_stage_parameter, sk.snap_from_step + 1, k + 1);
+            else if (sk.snap_through) /* a later stage of loads: its parameter's limit */
+                printf("  snap-through: limit point at stage %d parameter %.6g; from step %d to "
+                       "step %d (arc length over the unstable part)\n",
+                       sk.stage, sk.snap_stage_parameter, sk.snap_from_step + 1, k + 1);
         }
         if (in.unstable_steps > 0)
             printf("  WARNING: %d of %d equilibria are UNSTABLE: \"stable\": false in "

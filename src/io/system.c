@@ -64,6 +64,9 @@ static void write_step(const mf_system *y, const mf_sys_step *st, FILE *f)
     number_or_null(f, st->lowest);
     if (st->snap_from > 0) {
         fprintf(f, ", \"snap_through\": {\"from_step\": %d, \"load_factor\": ", st->snap_from);
+        /* A later stage's limit is of its parameter (its load factor is 1). */
+        mf_result_json_number(f, st->stage == 0 ? st->snap_load_factor : st->load_factor);
+        fputs(", \"stage_parameter\": ", f);
         mf_result_json_number(f, st->snap_load_factor);
         fputc('}', f);
     }

@@ -174,6 +174,31 @@ assert steps[-1]["load_factor"] == 1 and steps[-1]["stable"]
 PY
 then ok; else bad "the truss's snap-through record"; fi
 
+# The same truss with 100 N on it in the static stage and a stage raising it to 1000 N: under
+# auto the stage's limit is handed to arc length in its parameter (tau* = (381.087 - 100) / 900
+# = 0.31232), the summary names the stage, the record has the stage parameter.
+sed 's/force: \[0, 0, -1000\]/force: [0, 0, -100]/' "$TMP/truss.yaml" >"$TMP/truss2.yaml"
+printf 'stages:\n  - steps: 10\n    set: {points.apex.force: [0, 0, -1000]}\n' >>"$TMP/truss2.yaml"
+expect_exit 0 "$MFROD" solve "$TMP/truss2.yaml" -o "$TMP/truss2"
+expect_grep '^  snap-through: limit point at stage 1 parameter 0\.312[0-9]*; from step [0-9]+ to step [0-9]+' "$TMP/out" "a later stage's snap-through line"
+if python3 - "$TMP/truss2/result.json" <<'PY'
+import json, sys
+steps = json.load(open(sys.argv[1]))["steps"]
+snaps = [(k, s["snap_through"]) for k, s in enumerate(steps) if "snap_through" in s]
+assert len(snaps) == 1, snaps
+k, snap = snaps[0]
+frm = steps[snap["from_step"] - 1]
+assert steps[k]["stage"] == 1 and frm["stage"] == 1 and frm["stable"] and steps[k]["stable"]
+assert frm["points"]["apex"]["position"][2] > 0 > steps[k]["points"]["apex"]["position"][2]
+assert snap["load_factor"] == 1 and 0.3117 < snap["stage_parameter"] <= 0.312319, snap
+assert snap["stage_parameter"] == frm["stage_parameter"], (snap, frm["stage_parameter"])
+assert steps[-1]["stage_parameter"] == 1 and steps[-1]["stable"]
+PY
+then ok; else bad "the staged truss's snap-through record"; fi
+# Under load control the stage stops at its limit: exit 2, stage 1.
+expect_exit 2 "$MFROD" solve "$TMP/truss2.yaml" -o "$TMP/truss3" --quiet --set analysis.control=load
+expect_grep 'stage 1' "$TMP/err" "the stage's limit stops load control"
+
 # A line end on a body that does not exist: exit 1, the place, nothing written.
 sed 's/body: platform, offset: \[20/body: platfrom, offset: [20/' "$TMP/spread.yaml" >"$TMP/bad.yaml"
 expect_exit 1 "$MFROD" solve "$TMP/bad.yaml" -o "$TMP/bad"
