@@ -587,6 +587,11 @@ static int initial_line(mf_system *y, int l, mf_error *err)
     return rc;
 }
 
+int mf_system_start_line(mf_system *y, int l, mf_error *err)
+{
+    return initial_line(y, l, err);
+}
+
 int mf_system_run(mf_system *y, mf_error *err)
 {
     int rc = MF_OK;
@@ -637,9 +642,18 @@ int mf_system_run(mf_system *y, mf_error *err)
     int n = y->base->analysis.steps;
     int control = y->base->analysis.control;
     if (control == MF_CONTROL_ARC_LENGTH) rc = mf_system_arc_static(y, 0.0, err);
-    for (int k = 1; control != MF_CONTROL_ARC_LENGTH && k <= n && rc == MF_OK; k++)
+    for (int k = 1; control != MF_CONTROL_ARC_LENGTH && k <= n && rc == MF_OK; k++) {
         rc = advance(y, 0, k, (double)(k - 1) / n, (double)k / n, (double)(k - 1) / n,
                      (double)k / n, err);
+        /* A slack line's start on the seabed: balanced on a soft seabed first (system_stages.c),
+         * then the step again. */
+        if (rc == MF_ENOCONVERGE && k == 1 &&
+            mf_system_seabed_start(y, y->failure.load_factor) == MF_OK) {
+            memset(&y->failure, 0, sizeof y->failure);
+            y->converged = 1;
+            rc = advance(y, 0, k, 0.0, 1.0 / n, 0.0, 1.0 / n, err);
+        }
+    }
     if (rc == MF_ENOCONVERGE && control == MF_CONTROL_AUTO) rc = mf_system_arc_resume(y, err);
     for (int g = 0; g < y->base->nstage && rc == MF_OK; g++) {
         rc = mf_system_begin_stage(y, g + 1, err);

@@ -78,6 +78,19 @@ int mf_system_arc_stage(mf_system *y, int g, mf_error *err);
  * another code. */
 int mf_system_arc_resume(mf_system *y, mf_error *err);
 
+/* Line l balanced where it is attached by the one-line stepper, as a line's start is
+ * (system.c: in its vertical plane first when it lies in one, then in 3D). */
+int mf_system_start_line(mf_system *y, int l, mf_error *err);
+
+/* After the static stage's first step failed from a start where a line attached to a free point
+ * or body is longer than its way down to the seabed, along it and up (its laid part in
+ * compression, no equilibrium near it to follow; system_stages.c): those lines' seabed made soft
+ * (a penetration under their weight as deep as they are long), the system balanced at load
+ * factor lf, the stiffness raised tenfold a stage back to the model's, each balanced. MF_OK with
+ * the system balanced on the model's seabed, else MF_ENOCONVERGE with the state back at the
+ * last converged step (nothing to soften: no such line). */
+int mf_system_seabed_start(mf_system *y, double lf);
+
 /* The record and the stepper's pieces the arc-length stepper shares (system.c). */
 int mf_system_record(mf_system *y, int stage, int step, double lf, double tau, int its,
                      int line_its, double resid);

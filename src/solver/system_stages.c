@@ -2,9 +2,12 @@
  * bodies' held coordinates and applied forces read from it, and the keys of a line of the system
  * (lines.N.rod.length: a pay-out) handed to that line's own stepper, which remaps its nodes;
  * and a failed run's record and the return to the last converged step. */
+#include "physics/loads.h"
+#include "physics/seabed.h"
 #include "solver/path.h"
 #include "solver/system_impl.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -185,4 +188,113 @@ void mf_system_restore_step(mf_system *y)
     y->lin_valid = 0;
     memcpy(y->q, y->qstep, sizeof(double) * (size_t)y->nq);
     mf_system_hold_lines(y);
+}
+
+/* ---- a slack line's start on the seabed (system_impl.h) -------------------------------------- */
+
+#define SOFT_STAGES 20 /* stages at most */
+#define RATIO 10.0     /* the stiffness's change a stage */
+
+/* Whether line l is longer than its way down to the seabed, along it and up again, from where
+ * the system holds its ends now: its laid part then is in compression. */
+static int slack_on_seabed(const mf_system *y, int l)
+{
+    const mf_model *lm = &y->base->line[l];
+    if (!lm->seabed.present || !(lm->seabed.stiffness > 0.0)) return 0;
+    double r[2][3];
+    for (int e = 0; e < 2; e++)
+        mf_system_end_position(y, l, e, r[e]);
+    double way = fabs(r[0][2] - lm->seabed.z) + fabs(r[1][2] - lm->seabed.z) +
+                 hypot(r[1][0] - r[0][0], r[1][1] - r[0][1]);
+    return lm->rod.length > way;
+}
+
+/* Whether end e of line l is attached to a point or body with a free coordinate. */
+static int end_is_free(const mf_system *y, int l, int e)
+{
+    const mf_end *end = e == 0 ? &y->base->line[l].start : &y->base->line[l].end;
+    int base = end->attach_kind == MF_ATTACH_POINT  ? 3 * end->attach_index
+               : end->attach_kind == MF_ATTACH_BODY ? 3 * y->npt + 6 * end->attach_index
+                                                     : -1;
+    int n = end->attach_kind == MF_ATTACH_POINT ? 3 : 6;
+    for (int c = 0; base >= 0 && c < n; c++)
+        if (y->free_[base + c]) return 1;
+    return 0;
+}
+
+/* Line l started again where the system holds its ends, as a line's start is, on a seabed of
+ * stiffness k (the seabed of its solver then k). */
+static int soft_line_start(mf_system *y, int l, double k)
+{
+    mf_solver *s = y->line[l];
+    double k0 = s->m->seabed.stiffness, r0[2][3];
+    memcpy(r0[0], s->m->start.position, sizeof r0[0]);
+    memcpy(r0[1], s->m->end.position, sizeof r0[1]);
+    /* Its model where its ends are now (the step's sub-steps may have moved them). */
+    mf_system_end_position(y, l, 0, s->m->start.position);
+    mf_system_end_position(y, l, 1, s->m->end.position);
+    mf_error err = {0};
+    s->m->seabed.stiffness = k;
+    mf_problem_seabed_stiffness(&s->p, k);
+    int rc = mf_system_start_line(y, l, &err);
+    s->m->seabed.stiffness = k0;
+    memcpy(s->m->start.position, r0[0], sizeof r0[0]);
+    memcpy(s->m->end.position, r0[1], sizeof r0[1]);
+    mf_problem_seabed_stiffness(&s->p, k);
+    y->pred_ok[l] = 0;
+    return rc;
+}
+
+int mf_system_seabed_start(mf_system *y, double lf)
+{
+    int *soft = calloc((size_t)y->nline, sizeof(int)), any = 0;
+    double *k_soft = calloc((size_t)y->nline, sizeof(double));
+    if (!soft || !k_soft) {
+        free(soft);
+        free(k_soft);
+        return MF_ENOMEM;
+    }
+    /* The soft seabed: its penetration under the line's weight as deep as the line is long
+     * (nothing holds the laid part straight in compression, and the line can lift off). */
+    for (int l = 0; l < y->nline; l++) {
+        soft[l] = slack_on_seabed(y, l) && (end_is_free(y, l, 0) || end_is_free(y, l, 1));
+        if (!soft[l]) continue;
+        const mf_model *lm = &y->base->line[l];
+        double w = fabs(mf_line_weight(lm));
+        k_soft[l] = fmin(lm->seabed.stiffness, w > 0.0 ? w / lm->rod.length : 1e-5 *
+                                                         lm->seabed.stiffness);
+        any = 1;
+    }
+    int rc = any ? MF_OK : MF_ENOCONVERGE;
+    for (int l = 0; rc == MF_OK && l < y->nline; l++)
+        if (soft[l]) rc = soft_line_start(y, l, k_soft[l]);
+    char why[400];
+    const char *kind = "diverged";
+    /* From the soft seabed up to the model's, a factor RATIO a stage: each stage balanced. */
+    for (int stage = 0; rc == MF_OK; stage++) {
+        int top = 1;
+        for (int l = 0; l < y->nline; l++) {
+            if (!soft[l]) continue;
+            double k0 = y->base->line[l].seabed.stiffness;
+            double k = fmin(k_soft[l] * pow(RATIO, stage), k0);
+            top = top && k >= k0;
+            mf_problem_seabed_stiffness(&y->line[l]->p, k);
+            y->pred_ok[l] = 0;
+        }
+        y->lin_valid = 0;
+        int it = 0, line_it = 0;
+        double resid = 0.0;
+        rc = mf_system_newton(y, lf, &it, &line_it, &resid, why, sizeof why, &kind);
+        y->total_iterations += it;
+        if (rc != MF_OK || top) break;
+        if (stage >= SOFT_STAGES) rc = MF_ENOCONVERGE;
+    }
+    /* The model's seabed in any case; on failure the state the start was in. */
+    for (int l = 0; l < y->nline; l++)
+        if (soft[l]) mf_problem_seabed_stiffness(&y->line[l]->p, y->base->line[l].seabed.stiffness);
+    if (rc != MF_OK) mf_system_restore_step(y);
+    y->lin_valid = 0;
+    free(soft);
+    free(k_soft);
+    return rc;
 }

@@ -199,6 +199,84 @@ then ok; else bad "the staged truss's snap-through record"; fi
 expect_exit 2 "$MFROD" solve "$TMP/truss2.yaml" -o "$TMP/truss3" --quiet --set analysis.control=load
 expect_grep 'stage 1' "$TMP/err" "the stage's limit stops load control"
 
+# A buoy of 107 kN net buoyancy between an anchor leg and a fixed fairlead (soak seed 15's, the
+# platform left out), started 25 m down with the anchor leg longer than its way down to the
+# seabed, along it and up: its laid part in compression, the first load step fails; the leg
+# started again on a soft seabed, the stiffness raised back (docs/systems.md, "Robustness").
+# Both legs end off the seabed: the buoy's place against two elastic catenaries (Irvine's
+# closed form, solved here) to 1e-8 of the legs' length.
+cat >"$TMP/buoy2.yaml" <<'Y'
+points:
+  anchor: {position: [213.286, 35.5602, -50], fixed: xyz}
+  fairlead: {position: [5.90441, 0, -10], fixed: xyz}
+  buoy: {position: [108.115, 0, -25], mass: 3626.5, volume: 14.1823}
+lines:
+  - name: lower
+    rod: {segments: [{length: 143.689, EA: 1e+08, EI: 0, weight: 400}]}
+    ends: {start: {point: anchor}, end: {point: buoy}}
+    seabed: {z: -50, stiffness: 1e5}
+  - name: upper
+    rod: {segments: [{length: 143.689, EA: 1e+08, EI: 0, weight: 120}]}
+    ends: {start: {point: buoy}, end: {point: fairlead}}
+discretization: {nodes: 31}
+Y
+expect_exit 0 "$MFROD" solve "$TMP/buoy2.yaml" -o "$TMP/buoy2" --quiet
+"$PY" - "$TMP/buoy2/result.json" >"$TMP/buoy2.out" 2>&1 <<'PY'
+import json, math, sys
+EA, L, B = 1e8, 143.689, (1025.0 * 14.1823 - 3626.5) * 9.80665
+legs = [((213.286, 35.5602, -50.0), 400.0), ((5.90441, 0.0, -10.0), 120.0)]  # fixed end, weight
+def newton(f, x):
+    """Newton with a finite-difference Jacobian and halving, to a residual of 1e-12."""
+    n = len(x)
+    for _ in range(100):
+        r = f(x)
+        if max(abs(v) for v in r) < 1e-12:
+            return x
+        J = []
+        for j in range(n):
+            xp = list(x); xp[j] += 1e-7 * max(1.0, abs(x[j]))
+            J.append([(a - b) / (xp[j] - x[j]) for a, b in zip(f(xp), r)])
+        M = [[J[j][i] for j in range(n)] + [-r[i]] for i in range(n)]
+        for c in range(n):
+            p = max(range(c, n), key=lambda i: abs(M[i][c])); M[c], M[p] = M[p], M[c]
+            for i in range(c + 1, n):
+                m = M[i][c] / M[c][c]
+                M[i] = [a - m * b for a, b in zip(M[i], M[c])]
+        d = [0.0] * n
+        for i in reversed(range(n)):
+            d[i] = (M[i][n] - sum(M[i][k] * d[k] for k in range(i + 1, n))) / M[i][i]
+        lam = 1.0
+        while True:
+            xn = [a + lam * b for a, b in zip(x, d)]
+            if max(abs(v) for v in f(xn)) < max(abs(v) for v in r) or lam < 1e-3:
+                break
+            lam *= 0.5
+        x = xn
+    raise RuntimeError("no convergence")
+def span(H, V, w):
+    """The elastic catenary's horizontal and vertical span, V the vertical tension at its start."""
+    x = H * L / EA + H / w * (math.asinh((V + w * L) / H) - math.asinh(V / H))
+    z = (w * L * L / 2 + V * L) / EA + H / w * (math.hypot(1, (V + w * L) / H) - math.hypot(1, V / H))
+    return x, z
+guess = [[3.1e4, 2.1e4], [3.1e4, 1.2e4]]
+def residual(P):
+    f = [0.0, 0.0, B]
+    for (a, w), g in zip(legs, guess):
+        d = [P[c] - a[c] for c in range(3)]
+        h = math.hypot(d[0], d[1])
+        g[:] = newton(lambda u: [s - t for s, t in zip(span(u[0], u[1], w), (h, d[2]))], g)
+        H, V = g
+        f = [f[0] - H * d[0] / h, f[1] - H * d[1] / h, f[2] - (V + w * L)]
+    return [v / B for v in f]
+buoy = json.load(open(sys.argv[1]))["steps"][-1]["points"]["buoy"]
+P = newton(residual, [127.7, 20.9, 61.8])
+err = max(abs(a - b) for a, b in zip(buoy["position"], P))
+assert err <= 1e-8 * L, (buoy["position"], P)
+assert abs(buoy["force"][2] + B) <= 1e-8 * B, (buoy["force"], B)
+print("ok", err)
+PY
+if grep -q '^ok' "$TMP/buoy2.out"; then ok; else bad "the buoy on a slack leg:"; sed 's/^/  /' "$TMP/buoy2.out" >&2; fi
+
 # A line end on a body that does not exist: exit 1, the place, nothing written.
 sed 's/body: platform, offset: \[20/body: platfrom, offset: [20/' "$TMP/spread.yaml" >"$TMP/bad.yaml"
 expect_exit 1 "$MFROD" solve "$TMP/bad.yaml" -o "$TMP/bad"
