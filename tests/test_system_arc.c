@@ -307,48 +307,241 @@ static void load_control_should_stop_at_a_later_stage_limit(void **state)
     mf_system_free(y);
 }
 
-/* The limit of the truss of half-span a: max over 0 < z < 1 of -2 EA (l/L - 1) z / l,
- * l = sqrt(a^2 + z^2) (golden section to 1e-12 in z). */
-static double span_limit(double a)
+/* The force F(z) of the truss of half-span a and rods of length Lr, and its limit: the largest
+ * over 0 < z < 1 (golden section to 1e-12 in z). */
+static double truss_force_of(double z, double a, double Lr)
 {
-    double lo = 0.0, hi = 1.0, g = 0.5 * (sqrt(5.0) - 1.0), L = sqrt(101.0);
-    double F = 0.0;
+    double l = sqrt(a * a + z * z);
+    return -2.0 * EA * (l / Lr - 1.0) * z / l;
+}
+
+static double truss_limit_of(double a, double Lr)
+{
+    double lo = 0.0, hi = 1.0, g = 0.5 * (sqrt(5.0) - 1.0);
     while (hi - lo > 1e-12) {
         double c = hi - g * (hi - lo), d = lo + g * (hi - lo);
-        double lc = sqrt(a * a + c * c), ld = sqrt(a * a + d * d);
-        double Fc = -2.0 * EA * (lc / L - 1.0) * c / lc, Fd = -2.0 * EA * (ld / L - 1.0) * d / ld;
-        if (Fc > Fd) hi = d; else lo = c;
-        F = fmax(Fc, Fd);
+        if (truss_force_of(c, a, Lr) > truss_force_of(d, a, Lr)) hi = d; else lo = c;
     }
-    return F;
+    return truss_force_of(0.5 * (lo + hi), a, Lr);
+}
+
+/* The stage parameter where the limit of the truss made by (a(tau), Lr(tau)) falls to 100 N. */
+static double limit_parameter(double a0, double da, double L0, double dL)
+{
+    double lo = 0.0, hi = 1.0;
+    for (int i = 0; i < 60; i++) {
+        double mid = 0.5 * (lo + hi);
+        if (truss_limit_of(a0 + da * mid, L0 + dL * mid) > F_STATIC) lo = mid; else hi = mid;
+    }
+    return lo;
 }
 
 /* A stage that moves the right anchor out by 8 cm under 100 N: the truss flattens (its rise
- * 1 m -> 0.445 m) and its limit falls below the load at the stage parameter tau* where
- * span_limit(10 + 0.04 tau*) = 100 N: a snap-through under prescribed motion. Arc length does
- * not follow a stage of positions: under auto the limit is reported as one (exit 2,
- * limit_point, the reason says why), at the last state load control converged, within 1/1024
- * of a stage step below tau*. */
-static void auto_should_refuse_a_limit_in_a_stage_of_positions(void **state)
+ * 1 m -> 0.445 m) and its limit falls below the load at tau* (the closed form's truss of
+ * half-span 10 + 0.04 tau). Arc length follows the stage's path over the limit, the anchor
+ * moving back in along it; but on this path the apex never comes over to the inverted side
+ * (that equilibrium is on another branch): under auto the path goes back past the stage's
+ * start by more than the stage, and the run stops there, limit_point (exit 2), every point of
+ * the path recorded on the closed form's F(z; a(tau)) = 100 N, the limit where load control last
+ * converged within 1/1024 of a stage step below tau*. */
+static void auto_should_stop_where_a_stage_of_positions_leaves_its_path(void **state)
 {
     (void)state;
     int rc;
     mf_system *y = run_staged("auto", 10, "points.right.position", "[10.08, 0, 0]", &rc);
-    double lo = 0.0, hi = 1.0; /* tau*, by bisection */
-    for (int i = 0; i < 60; i++) {
-        double mid = 0.5 * (lo + hi);
-        if (span_limit(10.0 + 0.04 * mid) > F_STATIC) lo = mid; else hi = mid;
+    double tau_star = limit_parameter(10.0, 0.04, sqrt(101.0), 0.0), worst = 0.0, low = 1.0;
+    int falls = 0;
+    for (int k = 0; k < y->nstep; k++) {
+        const mf_sys_step *st = &y->steps[k];
+        if (st->stage != 1) continue;
+        double tau = st->stage_parameter, z = st->q[3 * 2 + 2];
+        worst = fmax(worst, fabs(truss_force_of(z, 10.0 + 0.04 * tau, sqrt(101.0)) - F_STATIC) /
+                                F_END);
+        worst = fmax(worst, fabs(st->q[3 * 2] - 0.04 * tau) / 10.0); /* the apex mid-span */
+        low = fmin(low, tau);
+        falls += st->stage_parameter < y->steps[k - 1].stage_parameter;
     }
-    print_message("anchor moved out under auto: exit %d, %d steps, stage %d step %d at stage "
-                  "parameter %.8f (the closed form's limit %.8f), %s: %s\n",
-                  rc, y->nstep, y->failure.stage, y->failure.step, y->fail_parameter, lo,
+    print_message("anchor moved out under auto: exit %d, %d steps (tau falling at %d, down to "
+                  "%.3f), worst |F(z; a) - 100 N| %.2e of F, load control's last at %.8f (the "
+                  "closed form's limit %.8f); %s: %s\n",
+                  rc, y->nstep, falls, low, worst, y->fail_parameter, tau_star,
+                  y->failure.kind ? y->failure.kind : "-", y->failure.reason);
+    assert_int_equal(rc, MF_ENOCONVERGE);
+    assert_int_equal(y->failure.stage, 1);
+    assert_string_equal(y->failure.kind, "limit_point");
+    assert_non_null(strstr(y->failure.reason, "finds no stable equilibrium on the path"));
+    assert_true(y->fail_parameter <= tau_star + 1e-9 &&
+                y->fail_parameter >= tau_star - 0.1 / 1024.0);
+    assert_true(worst <= 1e-8);
+    assert_true(falls >= 3 && low >= -1.0 && low < 0.0);
+    mf_system_free(y);
+}
+
+/* A stage that pays the rods in from sqrt(101) to 10.01 m under 100 N (a line's keys: its node
+ * set is remapped): the limit falls to the load at tau*, and arc length does not follow such a
+ * stage: under auto the limit ends it, limit_point, the reason saying why, load control's last
+ * state within 1/1024 of a step of tau*. */
+static void auto_should_refuse_arc_length_in_a_pay_out(void **state)
+{
+    (void)state;
+    int rc;
+    mf_system *y = run_staged("auto", 10, "lines.0.rod.length", "10.01, lines.1.rod.length: 10.01",
+                              &rc);
+    double tau_star = limit_parameter(10.0, 0.0, sqrt(101.0), 10.01 - sqrt(101.0));
+    print_message("rods paid in under auto: exit %d, stage %d step %d at stage parameter %.8f "
+                  "(the closed form's limit %.8f), %s: %s\n",
+                  rc, y->failure.stage, y->failure.step, y->fail_parameter, tau_star,
                   y->failure.kind ? y->failure.kind : "-", y->failure.reason);
     assert_int_equal(rc, MF_ENOCONVERGE);
     assert_int_equal(y->failure.stage, 1);
     assert_string_equal(y->failure.kind, "limit_point");
     assert_non_null(strstr(y->failure.reason, "arc length follows a later stage only when"));
-    assert_true(y->fail_parameter <= lo + 1e-9 && y->fail_parameter >= lo - 0.1 / 1024.0);
-    assert_true(y->nstep > 10); /* the static steps and the stage's before the limit */
+    assert_true(y->fail_parameter <= tau_star + 1e-9 &&
+                y->fail_parameter >= tau_star - 0.1 / 1024.0);
+    mf_system_free(y);
+}
+
+/* ---- a snap-through under prescribed motion -------------------------------------------------
+ * The truss's apex hung from a soft spring, a third rod c (10 m, EA 3000 N: 300 N/m, less than
+ * the truss's negative stiffness at the top, 993 N/m) down to a point P that a stage lowers from
+ * -9.5 (c stretched by 0.5 m: the static stage balances the truss under its 150 N or so) to
+ * -15.5 in 20 steps: P(tau) = -9.5 - 6 tau. (An unloaded start, P at -9, does not converge: with
+ * no force anywhere the system's residual scale is 1 N, below what the lines resolve.) The apex
+ * at z balances
+ *   F(z) = EA_c ((z - P) / 10 - 1),  so  P(z) = z - 10 - F(z) / 300,
+ * which falls with z, turns where F'(z) = 300 N/m (a limit of the prescribed motion), rises,
+ * and turns again: a snap-through that displacement control through a soft spring makes, on one
+ * connected path that arc length follows from P's start to its end, the truss inverted. */
+static mf_system *run_spring(const char *control, int *rc)
+{
+    char yaml[3072];
+    snprintf(yaml, sizeof yaml,
+             "points:\n"
+             "  left: {position: [-10, 0, 0], fixed: xyz}\n"
+             "  right: {position: [10, 0, 0], fixed: xyz}\n"
+             "  apex: {position: [0, 0, 1], fixed: y}\n"
+             "  P: {position: [0, 0, -9.5], fixed: xyz}\n"
+             "lines:\n"
+             "  - name: a\n"
+             "    rod: {length: %.17g, EI: 1.0e5, EA: %g, weight: 0}\n"
+             "    ends: {start: {point: left}, end: {point: apex}}\n"
+             "  - name: b\n"
+             "    rod: {length: %.17g, EI: 1.0e5, EA: %g, weight: 0}\n"
+             "    ends: {start: {point: right}, end: {point: apex}}\n"
+             "  - name: c\n"
+             "    rod: {length: 10, EI: 10, EA: 3000, weight: 0}\n"
+             "    ends: {start: {point: apex}, end: {point: P}}\n"
+             "analysis: {control: %s}\n"
+             "stages:\n"
+             "  - steps: 20\n"
+             "    set: {points.P.position: [0, 0, -15.5]}\n",
+             sqrt(101.0), EA, sqrt(101.0), EA, control);
+    mf_model *m = mf_test_model(yaml, 0, NULL);
+    mf_error err = {0};
+    mf_system *y = mf_system_alloc(m, &err);
+    assert_non_null(y);
+    *rc = mf_system_run(y, &err);
+    mf_model_free(m);
+    return y;
+}
+
+static double spring_P(double z)
+{
+    return z - 10.0 - truss_force(z) / 300.0;
+}
+
+/* The closed form's first limit of P: where dP/dz = 0 on the upright side, 0 < z < z*
+ * (bisection on the central difference of F), and the end: P(z) = -15.5 below the anchors. */
+static void spring_closed_form(double *tau_star, double *z_end)
+{
+    double lo = 0.0, hi = 0.5764;
+    for (int i = 0; i < 60; i++) {
+        double mid = 0.5 * (lo + hi), h = 1e-6;
+        double dP = (spring_P(mid + h) - spring_P(mid - h)) / (2 * h);
+        if (dP < 0.0) lo = mid; else hi = mid; /* dP/dz < 0 nearer 0, where F' > 300 */
+    }
+    *tau_star = (spring_P(0.5 * (lo + hi)) + 9.5) / -6.0;
+    lo = -3.0, hi = -0.6;
+    for (int i = 0; i < 200; i++) {
+        double mid = 0.5 * (lo + hi);
+        if (spring_P(mid) < -15.5) lo = mid; else hi = mid;
+    }
+    *z_end = 0.5 * (lo + hi);
+}
+
+/* The spring's path: every step's P on the closed form's P(z), within 1e-8 of the span; tau
+ * falling somewhere; the end at tau = 1 on the inverted truss; *top the largest tau before the
+ * snap. */
+static void check_spring_path(const mf_system *y, const char *how, double *top)
+{
+    double tau_star, z_end, worst = 0.0;
+    spring_closed_form(&tau_star, &z_end);
+    int falls = 0, unstable = 0;
+    *top = -INFINITY;
+    for (int k = 0; k < y->nstep; k++) {
+        const mf_sys_step *st = &y->steps[k];
+        if (st->stage != 1) continue;
+        double tau = st->stage_parameter, z = st->q[3 * 2 + 2];
+        worst = fmax(worst, fabs(spring_P(z) - (-9.5 - 6.0 * tau)) / 20.0);
+        if (z > 0.0) *top = fmax(*top, tau);
+        falls += tau < y->steps[k - 1].stage_parameter;
+        unstable += st->stable == 0;
+    }
+    const mf_sys_step *end = &y->steps[y->nstep - 1];
+    print_message("spring-driven truss by %s: %d steps (%d unstable, tau falling at %d), largest "
+                  "tau before the snap %.8f (closed form's limit %.8f), worst |P - P(z)| %.2e of "
+                  "the span, apex at %.10f (closed form %.10f)\n",
+                  how, y->nstep, unstable, falls, *top, tau_star, worst, end->q[3 * 2 + 2], z_end);
+    assert_true(worst <= 1e-8);
+    assert_true(falls >= 1 && unstable >= 1);
+    assert_true(*top <= tau_star + 1e-9);
+    assert_int_equal(end->stage, 1);
+    mf_assert_close(end->stage_parameter, 1.0, 0.0, "the stage's end");
+    assert_int_equal(end->stable, 1);
+    mf_assert_rel(end->q[3 * 2 + 2], z_end, 1e-8, 1.0, "the inverted truss's apex");
+}
+
+static void arc_length_should_follow_a_snap_through_under_prescribed_motion(void **state)
+{
+    (void)state;
+    int rc;
+    mf_system *y = run_spring("arc_length", &rc);
+    if (rc != MF_OK) print_message("spring by arc length: %s\n", y->failure.reason);
+    assert_int_equal(rc, MF_OK);
+    double top;
+    check_spring_path(y, "arc length", &top);
+    mf_system_free(y);
+}
+
+/* Under auto: load control up to the limit of P's motion, arc length over it, one snap-through
+ * record, its stage parameter within 1e-4 of the closed form's limit and not past it. */
+static void auto_should_snap_through_under_prescribed_motion(void **state)
+{
+    (void)state;
+    int rc;
+    mf_system *y = run_spring("auto", &rc);
+    assert_int_equal(rc, MF_OK);
+    double top, tau_star, z_end;
+    check_spring_path(y, "auto", &top);
+    spring_closed_form(&tau_star, &z_end);
+    int snaps = 0, at = -1;
+    for (int k = 0; k < y->nstep; k++)
+        if (y->steps[k].snap_from > 0) {
+            snaps++;
+            at = k;
+        }
+    assert_int_equal(snaps, 1);
+    const mf_sys_step *to = &y->steps[at], *from = &y->steps[to->snap_from - 1];
+    print_message("auto, spring: snap-through at stage parameter %.8f (closed form %.8f, %.2e "
+                  "below) from stage %d step %d (z %.4f) to stage %d step %d (z %.4f)\n",
+                  to->snap_load_factor, tau_star, tau_star - to->snap_load_factor, from->stage,
+                  from->step, from->q[3 * 2 + 2], to->stage, to->step, to->q[3 * 2 + 2]);
+    assert_int_equal(to->stage, 1);
+    assert_int_equal(from->stable, 1);
+    assert_int_equal(to->stable, 1);
+    assert_true(from->q[3 * 2 + 2] > 0.0 && to->q[3 * 2 + 2] < 0.0);
+    assert_true(to->snap_load_factor <= tau_star + 1e-9 &&
+                to->snap_load_factor >= tau_star - 1e-4);
     mf_system_free(y);
 }
 
@@ -361,7 +554,10 @@ int main(void)
         cmocka_unit_test(arc_length_should_follow_a_later_stage_of_loads),
         cmocka_unit_test(auto_should_snap_through_in_a_later_stage),
         cmocka_unit_test(load_control_should_stop_at_a_later_stage_limit),
-        cmocka_unit_test(auto_should_refuse_a_limit_in_a_stage_of_positions),
+        cmocka_unit_test(auto_should_stop_where_a_stage_of_positions_leaves_its_path),
+        cmocka_unit_test(auto_should_refuse_arc_length_in_a_pay_out),
+        cmocka_unit_test(arc_length_should_follow_a_snap_through_under_prescribed_motion),
+        cmocka_unit_test(auto_should_snap_through_under_prescribed_motion),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -3,8 +3,9 @@
  * coordinates, and each step goes a length ds along the path in (q / L, p), predicted along the
  * tangent (A dq/dp = -dG/dp at the converged state) and corrected on the hyperplane normal to
  * it by the bordered Newton (system_bordered.c). p is the load factor in the static stage and
- * the stage parameter in a later stage that changes only those forces (the forces linear in
- * it). p may fall past a limit point and rise again; the stage ends with a step at p = 1. */
+ * the stage parameter in a later stage that changes only those forces and the held positions of
+ * points and bodies (both linear in it: the held coordinates move with p along the path). p may
+ * fall past a limit point and rise again; the stage ends with a step at p = 1. */
 #include "solver/system_impl.h"
 
 #include <math.h>
@@ -27,17 +28,22 @@ static double length_scale(const mf_system *y)
     return L > 0.0 ? L : 1.0;
 }
 
-/* The unit tangent (tq on the free coordinates, zero elsewhere; tl) at the converged state whose
- * tangent A y->A holds, oriented along the last one (dot > 0; at the start, lf rising).
- * MF_OK or MF_ESINGULAR. */
-static int tangent(mf_system *y, double Lref, const double *prev_q, double prev_l, double *tq,
-                   double *tl)
+/* The unit tangent (tq on the free coordinates, the held ones' motion dh, or zero, on the
+ * others; tl) at the converged state whose tangent A y->A holds, oriented along the last one
+ * (dot > 0; at the start, lf rising): A_ff dq/dp = -dG/dp = -(the applied forces' change + A_fh
+ * dh). The norm is of the free coordinates and p. MF_OK or MF_ESINGULAR. */
+static int tangent(mf_system *y, double Lref, const double *dh, const double *prev_q,
+                   double prev_l, double *tq, double *tl)
 {
     double *b = y->work + (size_t)y->nq * y->nq + 2 * (size_t)y->nq;
-    for (int k = 0; k < y->nfree; k++)
+    for (int k = 0; k < y->nfree; k++) {
         b[k] = -y->applied[y->free_index[k]];
+        for (int j = 0; dh && j < y->nq; j++)
+            b[k] -= y->A[(size_t)y->free_index[k] * y->nq + j] * dh[j];
+    }
     if (mf_system_solve_free(y, y->A, b) != MF_OK) return MF_ESINGULAR;
-    memset(tq, 0, sizeof(double) * (size_t)y->nq);
+    for (int i = 0; i < y->nq; i++)
+        tq[i] = dh ? dh[i] : 0.0;
     double norm = 1.0;
     for (int k = 0; k < y->nfree; k++) {
         tq[y->free_index[k]] = b[k];
@@ -62,28 +68,41 @@ int mf_system_stage_of_loads(const mf_system *y, int g)
         const char *path = st->set[j].path;
         size_t n = strlen(path);
         if (strncmp(path, "points.", 7) != 0 && strncmp(path, "bodies.", 7) != 0) return 0;
-        if (n < 7 + 6 || strcmp(path + n - 6, ".force") != 0) return 0;
+        int force = n >= 7 + 6 && strcmp(path + n - 6, ".force") == 0;
+        int position = n >= 7 + 9 && strcmp(path + n - 9, ".position") == 0;
+        if (!force && !position) return 0;
     }
     return st->nset > 0;
 }
 
-/* Stage g of loads written as the static stage is: y->applied the change of the forces over
- * the stage and y->weight the weights plus their values at its start, so that G = lines +
- * tau applied + weight and the stage parameter tau takes the load factor's place (y->m the
- * model at the stage's start; mf_system_apply puts the stage's own back). */
-static int loads_of_stage(mf_system *y, int g, mf_error *err)
+/* Stage g of loads and positions written as the static stage is, at its parameter tau: y->applied
+ * the change of the forces over the stage and y->weight the weights plus their values at its
+ * start, so that G = lines + tau applied + weight and the stage parameter takes the load
+ * factor's place; dh[nq] the held coordinates' change over the stage (zero on free ones), *moves
+ * whether any is not zero. y->m the model at tau; mf_system_apply puts the stage's own back. */
+static int stage_as_path(mf_system *y, int g, double tau, double *dh, int *moves, mf_error *err)
 {
     int nq = y->nq;
-    double *end = malloc(sizeof(double) * (size_t)(nq > 0 ? nq : 1));
+    size_t n = (size_t)(nq > 0 ? nq : 1);
+    double *end = malloc(sizeof(double) * 3 * n), *q_end = end + n, *start = end + 2 * n;
     if (!end) return mf_error_set(err, MF_ENOMEM, "out of memory");
     int rc = mf_system_apply(y, g, 1.0, err);
     if (rc == MF_OK) {
         memcpy(end, y->applied, sizeof(double) * (size_t)nq);
+        memcpy(q_end, y->q, sizeof(double) * (size_t)nq);
         rc = mf_system_apply(y, g, 0.0, err);
     }
+    if (rc == MF_OK) {
+        memcpy(start, y->applied, sizeof(double) * (size_t)nq);
+        for (int i = 0; i < nq; i++)
+            dh[i] = y->free_[i] ? 0.0 : q_end[i] - y->q[i];
+        rc = mf_system_apply(y, g, tau, err);
+    }
+    *moves = 0;
     for (int i = 0; rc == MF_OK && i < nq; i++) {
-        y->weight[i] += y->applied[i];
-        y->applied[i] = end[i] - y->applied[i];
+        y->weight[i] += start[i];
+        y->applied[i] = end[i] - start[i];
+        *moves |= dh[i] != 0.0;
     }
     free(end);
     return rc;
@@ -98,11 +117,12 @@ static int steps_in_stage(const mf_system *y, int stage)
     return n;
 }
 
-/* The path of stage `stage` (0, or a stage of loads written by loads_of_stage) by arc length in
+/* The path of stage `stage` (0, or a later one written by stage_as_path) by arc length in
  * its parameter p, each converged point a step, the last at p = 1: from the start (p_start 0:
  * in the static stage the first step by load control; in a later stage from the state it
- * begins in), or from the converged state at p_start, recorded first. */
-static int arc_path(mf_system *y, int stage, double p_start, mf_error *err)
+ * begins in), or from the converged state at p_start, recorded first. dh: the held
+ * coordinates' motion per unit of p (a stage of positions), or NULL. */
+static int arc_path(mf_system *y, int stage, double p_start, const double *dh, mf_error *err)
 {
     int nq = y->nq, rc = MF_OK;
     int steps = stage == 0 ? y->base->analysis.steps : y->base->stage[stage - 1].steps;
@@ -161,7 +181,7 @@ static int arc_path(mf_system *y, int stage, double p_start, mf_error *err)
             rc = MF_ENOCONVERGE;
             break;
         }
-        if (tangent(y, Lref, prev_q, prev_l, tq, &tl) != MF_OK) {
+        if (tangent(y, Lref, dh, prev_q, prev_l, tq, &tl) != MF_OK) {
             mf_system_fail(y, stage, step + 1, LOAD_OF(lf), "singular_tangent",
                            "the system's tangent is singular along the arc-length path");
             rc = MF_ENOCONVERGE;
@@ -174,13 +194,17 @@ static int arc_path(mf_system *y, int stage, double p_start, mf_error *err)
         /* The last step lands on p = 1 by load control once the path would pass it. */
         int last = tl > 0.0 && lf + ds * tl >= 1.0 - 1e-12;
         it = 0;
-        mf_system_arc arc = {q_p, n, 0.0, tl, 0.0};
+        mf_system_arc arc = {q_p, n, 0.0, tl, 0.0, dh, 0.0};
         if (last) {
+            /* The held coordinates where p = 1 puts them. */
+            for (int i = 0; dh && i < nq; i++)
+                y->q[i] += (1.0 - lf) * dh[i];
+            if (dh) mf_system_hold_lines(y);
             rc = mf_system_bordered(y, 1.0, NULL, &it, &resid, why, sizeof why, &kind);
         } else {
             for (int i = 0; i < nq; i++) {
                 q_p[i] = y->q[i] + ds * tq[i];
-                n[i] = tq[i] / (Lref * Lref);
+                n[i] = y->free_[i] ? tq[i] / (Lref * Lref) : 0.0;
             }
             arc.lf_p = arc.lf = lf + ds * tl;
             memcpy(y->q, q_p, sizeof(double) * (size_t)nq);
@@ -215,6 +239,20 @@ static int arc_path(mf_system *y, int stage, double p_start, mf_error *err)
             continue;
         }
         double lf_new = last ? 1.0 : arc.lf;
+        if (lf_new < -1.0 && y->base->analysis.control == MF_CONTROL_AUTO) {
+            /* Back past the stage's start by more than the whole stage instead of coming back
+             * (in the static stage, the loads reversed beyond their full value): the
+             * equilibrium the system jumps to at the limit is not on this path. */
+            mf_system_restore_step(y);
+            snprintf(why, sizeof why,
+                     "arc length over the limit at %s %.6g finds no stable equilibrium on the "
+                     "path (it went back to %s %.3g)",
+                     stage == 0 ? "load factor" : "stage parameter", lf_top,
+                     stage == 0 ? "load factor" : "stage parameter", lf_new);
+            mf_system_fail(y, stage, step + 1, LOAD_OF(lf), "limit_point", why);
+            rc = MF_ENOCONVERGE;
+            break;
+        }
         for (int i = 0; i < nq; i++)
             prev_q[i] = tq[i];
         prev_l = tl;
@@ -244,16 +282,20 @@ static int arc_path(mf_system *y, int stage, double p_start, mf_error *err)
 
 int mf_system_arc_static(mf_system *y, double lf_start, mf_error *err)
 {
-    return arc_path(y, 0, lf_start, err);
+    return arc_path(y, 0, lf_start, NULL, err);
 }
 
-/* Stage g of loads from the converged state at tau (its start: 0), then the stage's own model
- * back in force: where the path got to (1, or the last converged point after a failure). */
+/* Stage g of loads and positions from the converged state at tau (its start: 0), then the
+ * stage's own model back in force where the path got to (1, or the last converged point after a
+ * failure). */
 static int arc_stage_from(mf_system *y, int g, double tau, mf_error *err)
 {
-    int rc = loads_of_stage(y, g, err);
-    if (rc != MF_OK) return rc;
-    rc = arc_path(y, g, tau, err);
+    double *dh = malloc(sizeof(double) * (size_t)(y->nq > 0 ? y->nq : 1));
+    if (!dh) return mf_error_set(err, MF_ENOMEM, "out of memory");
+    int moves = 0, rc = stage_as_path(y, g, tau, dh, &moves, err);
+    if (rc == MF_OK) rc = arc_path(y, g, tau, moves ? dh : NULL, err);
+    free(dh);
+    if (rc != MF_OK && rc != MF_ENOCONVERGE) return rc;
     double at = y->nstep > 0 && y->steps[y->nstep - 1].stage == g
                     ? y->steps[y->nstep - 1].stage_parameter
                     : tau;
@@ -286,11 +328,12 @@ int mf_system_arc_resume(mf_system *y, mf_error *err)
     if (rc != MF_OK) return rc;
     if (!(stable == 1 && lowest < LIMIT_FRACTION * best)) return MF_ENOCONVERGE;
     if (g > 0 && !mf_system_stage_of_loads(y, g)) {
-        /* A limit ahead in a stage that moves positions or a line's keys: refused, said so. */
+        /* A limit ahead in a stage of a line's keys (a pay-out) or others: refused, said so. */
         size_t len = strlen(y->failure.reason);
         snprintf(y->failure.reason + len, sizeof y->failure.reason - len,
                  " (a limit point ahead at stage parameter %.6g: arc length follows a later "
-                 "stage only when it changes nothing but forces on points and bodies)",
+                 "stage only when it changes nothing but the forces and positions of points "
+                 "and bodies)",
                  lf);
         y->failure.kind = "limit_point";
         return MF_ENOCONVERGE;
@@ -300,7 +343,7 @@ int mf_system_arc_resume(mf_system *y, mf_error *err)
     snprintf(was, sizeof was, "%s", y->failure.reason);
     memset(&y->failure, 0, sizeof y->failure);
     y->converged = 1;
-    rc = g == 0 ? arc_path(y, 0, lf, err) : arc_stage_from(y, g, lf, err);
+    rc = g == 0 ? arc_path(y, 0, lf, NULL, err) : arc_stage_from(y, g, lf, err);
     if (rc == MF_ENOCONVERGE) {
         size_t len = strlen(y->failure.reason);
         snprintf(y->failure.reason + len, sizeof y->failure.reason - len,

@@ -126,6 +126,10 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
             double *b = qn; /* scratch until qn is filled below */
             for (int k = 0; k < y->nfree; k++)
                 b[k] = -y->applied[y->free_index[k]];
+            if (arc->dh) /* a stage of positions: the lines' response to the held ones' motion */
+                for (int k = 0; k < y->nfree; k++)
+                    for (int j = 0; j < y->nq; j++)
+                        b[k] -= y->A[(size_t)y->free_index[k] * y->nq + j] * arc->dh[j];
             singular = mf_system_solve_free(y, y->A, b) != MF_OK;
             double c = arc->n_lf * (lf - arc->lf_p), na = 0.0, nbb = arc->n_lf;
             for (int i = 0; i < y->nq; i++)
@@ -140,6 +144,7 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
                     dq[k] += dlf * b[k];
                 lf += dlf;
                 arc->lf = lf;
+                arc->dlf = dlf;
             } else
                 singular = 1;
         }
@@ -154,6 +159,8 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
         memcpy(qn, y->q, sizeof(double) * (size_t)y->nq);
         for (int k = 0; k < y->nfree; k++)
             qn[y->free_index[k]] += dq[k];
+        for (int j = 0; arc && arc->dh && j < y->nq; j++)
+            qn[j] += arc->dlf * arc->dh[j]; /* the held coordinates with the stage parameter */
         /* Each line: its own correction and its response to where its ends go. */
         for (int l = 0; l < y->nline; l++) {
             mf_solver *s = y->line[l];

@@ -45,6 +45,9 @@ typedef struct {
     const double *n;   /* [nq], zero on held coordinates */
     double lf_p, n_lf;
     double lf; /* in: the predictor's; out: the corrected load factor */
+    const double *dh; /* [nq] or NULL: the held coordinates' motion per unit of lf (a stage of
+                         positions; zero on free coordinates), moved with lf's corrections */
+    double dlf;       /* out: the last iteration's correction of lf */
 } mf_system_arc;
 
 /* One Newton of the whole system at load factor lf (system_bordered.c): every line's unknowns
@@ -60,20 +63,23 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
  * lf_start after the steps recorded so far. */
 int mf_system_arc_static(mf_system *y, double lf_start, mf_error *err);
 
-/* Whether stage g (1-based) changes nothing but forces on points and bodies (points.NAME.force,
- * bodies.NAME.force): a stage arc length can follow, in its stage parameter (system_arc.c). */
+/* Whether stage g (1-based) changes nothing but the forces and positions of points and bodies
+ * (points.NAME.force, .position; bodies.NAME.force, .position): a stage arc length can follow,
+ * in its stage parameter (system_arc.c), both linear in it. */
 int mf_system_stage_of_loads(const mf_system *y, int g);
 
-/* Stage g of loads by arc length in its stage parameter from its start (begun: the stage's
- * model in force at the end, each converged point a step, the last at parameter 1). */
+/* Stage g of loads and positions by arc length in its stage parameter from its start (begun:
+ * the stage's model in force at the end, each converged point a step, the last at parameter
+ * 1). */
 int mf_system_arc_stage(mf_system *y, int g, mf_error *err);
 
 /* Under analysis.control auto, after a stage's load control failed (y->failure set, the state
  * the last converged one, at y->fail_parameter): when the least stiffness of the free
  * coordinates there fell below a tenth of the largest along the path, a limit point is ahead and
  * the rest of the stage is followed by arc length from that state (the failure cleared; a
- * snap-through marked on the step it lands on), in the static stage or a later stage of loads;
- * a later stage of anything else keeps the failure, kind limit_point, its reason saying why.
+ * snap-through marked on the step it lands on), in the static stage or a later stage of loads
+ * and positions; a later stage of anything else keeps the failure, kind limit_point, its reason
+ * saying why.
  * MF_OK, or MF_ENOCONVERGE with the failure (load control's when arc length was not tried), or
  * another code. */
 int mf_system_arc_resume(mf_system *y, mf_error *err);
