@@ -165,14 +165,14 @@ static const double F_STATIC = 100.0;
 static mf_system *run_staged(const char *control, int steps, const char *stage_key,
                              const char *stage_value, int *rc)
 {
-    char yaml[2048], tail[256];
+    char yaml[2048];
     truss_yaml(yaml, sizeof yaml, control);
     char *at = strstr(yaml, "force: [0, 0, -1000]");
     assert_non_null(at);
     memcpy(at, "force: [0, 0, -100] ", 20); /* as wide as it was */
-    snprintf(tail, sizeof tail, "stages:\n  - steps: %d\n    set: {%s: %s}\n", steps, stage_key,
-             stage_value);
-    strcat(yaml, tail);
+    size_t len = strlen(yaml);
+    snprintf(yaml + len, sizeof yaml - len, "stages:\n  - steps: %d\n    set: {%s: %s}\n", steps,
+             stage_key, stage_value);
     mf_model *m = mf_test_model(yaml, 0, NULL);
     mf_error err = {0};
     mf_system *y = mf_system_alloc(m, &err);
@@ -245,6 +245,27 @@ static void check_staged_path(const mf_system *y, const char *how, double *top)
     mf_assert_rel(end->q[apex], inverted_apex(), 1e-8, 1.0, "the inverted truss's apex");
 }
 
+/* The one snap-through of y, in stage 1: from a stable step there on the upright side to a
+ * stable one inverted (*from the step before the limit). */
+static const mf_sys_step *the_snap(const mf_system *y, const mf_sys_step **from)
+{
+    int snaps = 0, at = -1;
+    for (int k = 0; k < y->nstep; k++)
+        if (y->steps[k].snap_from > 0) {
+            snaps++;
+            at = k;
+        }
+    assert_int_equal(snaps, 1);
+    const mf_sys_step *to = &y->steps[at];
+    *from = &y->steps[to->snap_from - 1];
+    assert_int_equal(to->stage, 1);
+    assert_int_equal((*from)->stage, 1);
+    assert_int_equal((*from)->stable, 1);
+    assert_int_equal(to->stable, 1);
+    assert_true((*from)->q[3 * 2 + 2] > 0.0 && to->q[3 * 2 + 2] < 0.0);
+    return to;
+}
+
 static void arc_length_should_follow_a_later_stage_of_loads(void **state)
 {
     (void)state;
@@ -268,24 +289,12 @@ static void auto_should_snap_through_in_a_later_stage(void **state)
     assert_int_equal(rc, MF_OK);
     double top;
     check_staged_path(y, "auto", &top);
-    int snaps = 0, at = -1;
-    for (int k = 0; k < y->nstep; k++)
-        if (y->steps[k].snap_from > 0) {
-            snaps++;
-            at = k;
-        }
-    assert_int_equal(snaps, 1);
-    const mf_sys_step *to = &y->steps[at], *from = &y->steps[to->snap_from - 1];
+    const mf_sys_step *from, *to = the_snap(y, &from);
     double Fsnap = F_STATIC + to->snap_load_factor * (F_END - F_STATIC), Fstar = truss_limit();
     print_message("auto, stage 1: snap-through at stage parameter %.8f (%.6f N, F* %.6f N, "
                   "%.2e below) from stage %d step %d (z %.4f) to stage %d step %d (z %.4f)\n",
                   to->snap_load_factor, Fsnap, Fstar, (Fstar - Fsnap) / Fstar, from->stage,
                   from->step, from->q[3 * 2 + 2], to->stage, to->step, to->q[3 * 2 + 2]);
-    assert_int_equal(to->stage, 1);
-    assert_int_equal(from->stage, 1);
-    assert_int_equal(from->stable, 1);
-    assert_int_equal(to->stable, 1);
-    assert_true(from->q[3 * 2 + 2] > 0.0 && to->q[3 * 2 + 2] < 0.0);
     mf_assert_close(to->snap_load_factor, from->stage_parameter, 0.0, "the limit's parameter");
     assert_true(to->stage_parameter >= to->snap_load_factor);
     assert_true(Fsnap <= Fstar * (1.0 + 1e-9) && Fsnap >= Fstar * (1.0 - 1e-4));
@@ -524,22 +533,11 @@ static void auto_should_snap_through_under_prescribed_motion(void **state)
     double top, tau_star, z_end;
     check_spring_path(y, "auto", &top);
     spring_closed_form(&tau_star, &z_end);
-    int snaps = 0, at = -1;
-    for (int k = 0; k < y->nstep; k++)
-        if (y->steps[k].snap_from > 0) {
-            snaps++;
-            at = k;
-        }
-    assert_int_equal(snaps, 1);
-    const mf_sys_step *to = &y->steps[at], *from = &y->steps[to->snap_from - 1];
+    const mf_sys_step *from, *to = the_snap(y, &from);
     print_message("auto, spring: snap-through at stage parameter %.8f (closed form %.8f, %.2e "
                   "below) from stage %d step %d (z %.4f) to stage %d step %d (z %.4f)\n",
                   to->snap_load_factor, tau_star, tau_star - to->snap_load_factor, from->stage,
                   from->step, from->q[3 * 2 + 2], to->stage, to->step, to->q[3 * 2 + 2]);
-    assert_int_equal(to->stage, 1);
-    assert_int_equal(from->stable, 1);
-    assert_int_equal(to->stable, 1);
-    assert_true(from->q[3 * 2 + 2] > 0.0 && to->q[3 * 2 + 2] < 0.0);
     assert_true(to->snap_load_factor <= tau_star + 1e-9 &&
                 to->snap_load_factor >= tau_star - 1e-4);
     mf_system_free(y);

@@ -158,21 +158,28 @@ lines:
     rod: {length: 10.04987562112089, EI: 1.0e5, EA: 1.0e6, weight: 0}
     ends: {start: {point: right}, end: {point: apex}}
 Y
-expect_exit 0 "$MFROD" solve "$TMP/truss.yaml" -o "$TMP/truss"
-expect_grep '^  snap-through: limit point at load factor 0\.3810[0-9]*; from step [0-9]+ to step [0-9]+' "$TMP/out" "the system's snap-through line"
-if python3 - "$TMP/truss/result.json" <<'PY'
+# The one snap-through record of result.json $1 in stage $2: from a stable step on the upright
+# side to a stable inverted one, its limit's load factor and stage parameter in [$3, $4] (the
+# load factor 1 in a later stage), the run ending stable at the stage's end.
+check_snap() {
+  python3 - "$@" <<'PY'
 import json, sys
 steps = json.load(open(sys.argv[1]))["steps"]
+stage, lo, hi = int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
 snaps = [(k, s["snap_through"]) for k, s in enumerate(steps) if "snap_through" in s]
 assert len(snaps) == 1, snaps
 k, snap = snaps[0]
 frm = steps[snap["from_step"] - 1]
-assert frm["stable"] and steps[k]["stable"], (frm["stable"], steps[k]["stable"])
+assert steps[k]["stage"] == stage and frm["stage"] == stage and frm["stable"] and steps[k]["stable"]
 assert frm["points"]["apex"]["position"][2] > 0 > steps[k]["points"]["apex"]["position"][2]
-assert 0.3809 < snap["load_factor"] <= 0.381088, snap
-assert steps[-1]["load_factor"] == 1 and steps[-1]["stable"]
+assert lo < snap["stage_parameter"] <= hi and snap["stage_parameter"] == frm["stage_parameter"], snap
+assert snap["load_factor"] == (snap["stage_parameter"] if stage == 0 else 1), snap
+assert steps[-1]["stage_parameter"] == 1 and steps[-1]["stable"]
 PY
-then ok; else bad "the truss's snap-through record"; fi
+}
+expect_exit 0 "$MFROD" solve "$TMP/truss.yaml" -o "$TMP/truss"
+expect_grep '^  snap-through: limit point at load factor 0\.3810[0-9]*; from step [0-9]+ to step [0-9]+' "$TMP/out" "the system's snap-through line"
+if check_snap "$TMP/truss/result.json" 0 0.3809 0.381088; then ok; else bad "the truss's snap-through record"; fi
 
 # The same truss with 100 N on it in the static stage and a stage raising it to 1000 N: under
 # auto the stage's limit is handed to arc length in its parameter (tau* = (381.087 - 100) / 900
@@ -181,20 +188,7 @@ sed 's/force: \[0, 0, -1000\]/force: [0, 0, -100]/' "$TMP/truss.yaml" >"$TMP/tru
 printf 'stages:\n  - steps: 10\n    set: {points.apex.force: [0, 0, -1000]}\n' >>"$TMP/truss2.yaml"
 expect_exit 0 "$MFROD" solve "$TMP/truss2.yaml" -o "$TMP/truss2"
 expect_grep '^  snap-through: limit point at stage 1 parameter 0\.312[0-9]*; from step [0-9]+ to step [0-9]+' "$TMP/out" "a later stage's snap-through line"
-if python3 - "$TMP/truss2/result.json" <<'PY'
-import json, sys
-steps = json.load(open(sys.argv[1]))["steps"]
-snaps = [(k, s["snap_through"]) for k, s in enumerate(steps) if "snap_through" in s]
-assert len(snaps) == 1, snaps
-k, snap = snaps[0]
-frm = steps[snap["from_step"] - 1]
-assert steps[k]["stage"] == 1 and frm["stage"] == 1 and frm["stable"] and steps[k]["stable"]
-assert frm["points"]["apex"]["position"][2] > 0 > steps[k]["points"]["apex"]["position"][2]
-assert snap["load_factor"] == 1 and 0.3117 < snap["stage_parameter"] <= 0.312319, snap
-assert snap["stage_parameter"] == frm["stage_parameter"], (snap, frm["stage_parameter"])
-assert steps[-1]["stage_parameter"] == 1 and steps[-1]["stable"]
-PY
-then ok; else bad "the staged truss's snap-through record"; fi
+if check_snap "$TMP/truss2/result.json" 1 0.3117 0.312319; then ok; else bad "the staged truss's snap-through record"; fi
 # Under load control the stage stops at its limit: exit 2, stage 1.
 expect_exit 2 "$MFROD" solve "$TMP/truss2.yaml" -o "$TMP/truss3" --quiet --set analysis.control=load
 expect_grep 'stage 1' "$TMP/err" "the stage's limit stops load control"
