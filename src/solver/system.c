@@ -645,8 +645,7 @@ int mf_system_run(mf_system *y, mf_error *err)
     for (int k = 1; control != MF_CONTROL_ARC_LENGTH && k <= n && rc == MF_OK; k++) {
         rc = advance(y, 0, k, (double)(k - 1) / n, (double)k / n, (double)(k - 1) / n,
                      (double)k / n, err);
-        /* A slack line's start on the seabed: balanced on a soft seabed first (system_stages.c),
-         * then the step again. */
+        /* A slack line's start on the seabed: a soft seabed first, then the step again. */
         if (rc == MF_ENOCONVERGE && k == 1 &&
             mf_system_seabed_start(y, y->failure.load_factor) == MF_OK) {
             memset(&y->failure, 0, sizeof y->failure);
@@ -659,9 +658,9 @@ int mf_system_run(mf_system *y, mf_error *err)
         rc = mf_system_begin_stage(y, g + 1, err);
         y->skip_bordered = 0;
         int ns = y->base->stage[g].steps;
-        /* A stage of loads alone by arc length (system_arc.c); any other, load-controlled. */
+        /* A stage of forces and positions by arc length (system_arc.c); others by load. */
         int arc = rc == MF_OK && control == MF_CONTROL_ARC_LENGTH && y->nfree > 0 &&
-                  mf_system_stage_of_loads(y, g + 1);
+                  mf_system_stage_arc_ok(y, g + 1);
         if (arc) rc = mf_system_arc_stage(y, g + 1, err);
         for (int k = 1; !arc && k <= ns && rc == MF_OK; k++)
             rc = advance(y, g + 1, k, 1.0, 1.0, (double)(k - 1) / ns, (double)k / ns, err);

@@ -32,7 +32,7 @@ typedef struct {
     int snap_from;             /* on the step a snap-through lands on: 1 + the 0-based index of
                                   the last stable step before the limit (0: none) */
     double snap_load_factor;   /* the limit's load factor (static stage) or stage parameter (a
-                                  later stage of loads, whose load factor is 1) */
+                                  later stage, whose load factor is 1) */
 } mf_sys_step;
 
 /* A line's own keys in the stage in force (system_stages.c), as a stage of that line. */

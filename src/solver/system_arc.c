@@ -60,7 +60,7 @@ static int tangent(mf_system *y, double Lref, const double *dh, const double *pr
     return MF_OK;
 }
 
-int mf_system_stage_of_loads(const mf_system *y, int g)
+int mf_system_stage_arc_ok(const mf_system *y, int g)
 {
     if (g < 1 || g > y->base->nstage) return 0;
     const mf_stage *st = &y->base->stage[g - 1];
@@ -327,7 +327,7 @@ int mf_system_arc_resume(mf_system *y, mf_error *err)
     free(force);
     if (rc != MF_OK) return rc;
     if (!(stable == 1 && lowest < LIMIT_FRACTION * best)) return MF_ENOCONVERGE;
-    if (g > 0 && !mf_system_stage_of_loads(y, g)) {
+    if (g > 0 && !mf_system_stage_arc_ok(y, g)) {
         /* A limit ahead in a stage of a line's keys (a pay-out) or others: refused, said so. */
         size_t len = strlen(y->failure.reason);
         snprintf(y->failure.reason + len, sizeof y->failure.reason - len,

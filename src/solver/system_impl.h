@@ -66,7 +66,7 @@ int mf_system_arc_static(mf_system *y, double lf_start, mf_error *err);
 /* Whether stage g (1-based) changes nothing but the forces and positions of points and bodies
  * (points.NAME.force, .position; bodies.NAME.force, .position): a stage arc length can follow,
  * in its stage parameter (system_arc.c), both linear in it. */
-int mf_system_stage_of_loads(const mf_system *y, int g);
+int mf_system_stage_arc_ok(const mf_system *y, int g);
 
 /* Stage g of loads and positions by arc length in its stage parameter from its start (begun:
  * the stage's model in force at the end, each converged point a step, the last at parameter
