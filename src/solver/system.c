@@ -435,6 +435,7 @@ static int advance(mf_system *y, int stage, int step, double lf0, double lf1, do
             char message[512];
             snprintf(message, sizeof message, "%s; the increment was cut down to %.3g of a step",
                      why, 2 * inc);
+            y->fail_parameter = tau0 + done * (tau1 - tau0);
             mf_system_fail(y, stage, step, lf0 + done * (lf1 - lf0), kind, message);
             return MF_ENOCONVERGE;
         }
@@ -586,6 +587,11 @@ static int initial_line(mf_system *y, int l, mf_error *err)
     return rc;
 }
 
+int mf_system_start_line(mf_system *y, int l, mf_error *err)
+{
+    return initial_line(y, l, err);
+}
+
 int mf_system_run(mf_system *y, mf_error *err)
 {
     int rc = MF_OK;
@@ -636,16 +642,29 @@ int mf_system_run(mf_system *y, mf_error *err)
     int n = y->base->analysis.steps;
     int control = y->base->analysis.control;
     if (control == MF_CONTROL_ARC_LENGTH) rc = mf_system_arc_static(y, 0.0, err);
-    for (int k = 1; control != MF_CONTROL_ARC_LENGTH && k <= n && rc == MF_OK; k++)
+    for (int k = 1; control != MF_CONTROL_ARC_LENGTH && k <= n && rc == MF_OK; k++) {
         rc = advance(y, 0, k, (double)(k - 1) / n, (double)k / n, (double)(k - 1) / n,
                      (double)k / n, err);
+        /* A slack line's start on the seabed: a soft seabed first, then the step again. */
+        if (rc == MF_ENOCONVERGE && k == 1 &&
+            mf_system_seabed_start(y, y->failure.load_factor) == MF_OK) {
+            memset(&y->failure, 0, sizeof y->failure);
+            y->converged = 1;
+            rc = advance(y, 0, k, 0.0, 1.0 / n, 0.0, 1.0 / n, err);
+        }
+    }
     if (rc == MF_ENOCONVERGE && control == MF_CONTROL_AUTO) rc = mf_system_arc_resume(y, err);
     for (int g = 0; g < y->base->nstage && rc == MF_OK; g++) {
         rc = mf_system_begin_stage(y, g + 1, err);
         y->skip_bordered = 0;
         int ns = y->base->stage[g].steps;
-        for (int k = 1; k <= ns && rc == MF_OK; k++)
+        /* A stage of forces and positions by arc length (system_arc.c); others by load. */
+        int arc = rc == MF_OK && control == MF_CONTROL_ARC_LENGTH && y->nfree > 0 &&
+                  mf_system_stage_arc_ok(y, g + 1);
+        if (arc) rc = mf_system_arc_stage(y, g + 1, err);
+        for (int k = 1; !arc && k <= ns && rc == MF_OK; k++)
             rc = advance(y, g + 1, k, 1.0, 1.0, (double)(k - 1) / ns, (double)k / ns, err);
+        if (rc == MF_ENOCONVERGE && control == MF_CONTROL_AUTO) rc = mf_system_arc_resume(y, err);
     }
     if (rc == MF_OK && y->nstep > 0 && y->steps[y->nstep - 1].stable == 0 &&
         !y->base->analysis.allow_unstable) {

@@ -45,6 +45,9 @@ typedef struct {
     const double *n;   /* [nq], zero on held coordinates */
     double lf_p, n_lf;
     double lf; /* in: the predictor's; out: the corrected load factor */
+    const double *dh; /* [nq] or NULL: the held coordinates' motion per unit of lf (a stage of
+                         positions; zero on free coordinates), moved with lf's corrections */
+    double dlf;       /* out: the last iteration's correction of lf */
 } mf_system_arc;
 
 /* One Newton of the whole system at load factor lf (system_bordered.c): every line's unknowns
@@ -60,13 +63,39 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
  * lf_start after the steps recorded so far. */
 int mf_system_arc_static(mf_system *y, double lf_start, mf_error *err);
 
-/* Under analysis.control auto, after the static stage's load control failed (y->failure set,
- * the state the last converged one): when the least stiffness of the free coordinates there
- * fell below a tenth of the largest along the path, a limit point is ahead and the rest of the
- * stage is followed by arc length from that state (the failure cleared; a snap-through marked
- * on the step it lands on). MF_OK, or MF_ENOCONVERGE with the failure (load control's when arc
- * length was not tried), or another code. */
+/* Whether stage g (1-based) changes nothing but the forces and positions of points and bodies
+ * (points.NAME.force, .position; bodies.NAME.force, .position): a stage arc length can follow,
+ * in its stage parameter (system_arc.c), both linear in it. */
+int mf_system_stage_arc_ok(const mf_system *y, int g);
+
+/* Stage g of loads and positions by arc length in its stage parameter from its start (begun:
+ * the stage's model in force at the end, each converged point a step, the last at parameter
+ * 1). */
+int mf_system_arc_stage(mf_system *y, int g, mf_error *err);
+
+/* Under analysis.control auto, after a stage's load control failed (y->failure set, the state
+ * the last converged one, at y->fail_parameter): when the least stiffness of the free
+ * coordinates there fell below a tenth of the largest along the path, a limit point is ahead and
+ * the rest of the stage is followed by arc length from that state (the failure cleared; a
+ * snap-through marked on the step it lands on), in the static stage or a later stage of loads
+ * and positions; a later stage of anything else keeps the failure, kind limit_point, its reason
+ * saying why.
+ * MF_OK, or MF_ENOCONVERGE with the failure (load control's when arc length was not tried), or
+ * another code. */
 int mf_system_arc_resume(mf_system *y, mf_error *err);
+
+/* Line l balanced where it is attached by the one-line stepper, as a line's start is
+ * (system.c: in its vertical plane first when it lies in one, then in 3D). */
+int mf_system_start_line(mf_system *y, int l, mf_error *err);
+
+/* After the static stage's first step failed from a start where a line attached to a free point
+ * or body is longer than its way down to the seabed, along it and up (its laid part in
+ * compression, no equilibrium near it to follow; system_stages.c): those lines' seabed made soft
+ * (a penetration under their weight as deep as they are long), the system balanced at load
+ * factor lf, the stiffness raised tenfold a stage back to the model's, each balanced. MF_OK with
+ * the system balanced on the model's seabed, else MF_ENOCONVERGE with the state back at the
+ * last converged step (nothing to soften: no such line). */
+int mf_system_seabed_start(mf_system *y, double lf);
 
 /* The record and the stepper's pieces the arc-length stepper shares (system.c). */
 int mf_system_record(mf_system *y, int stage, int step, double lf, double tau, int its,
