@@ -204,6 +204,87 @@ static void test_negative_count(void **state)
             }
 }
 
+/* The straight state's check with its mode (as straight(), through mf_stability_mode). */
+static mf_stability straight_mode(double P, int spatial, int n, double **phi, mf_problem *p,
+                                  mf_model **m)
+{
+    char yaml[2048];
+    column_yaml(yaml, sizeof yaml, P, 0, spatial, "lrpim", n);
+    *m = mf_test_model(yaml, 0, NULL);
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    assert_int_equal(mf_problem_init(p, *m, &err), MF_OK);
+    double *U = calloc((size_t)p->lay.ndof, sizeof(double));
+    *phi = malloc(sizeof(double) * (size_t)p->lay.ndof);
+    assert_non_null(U);
+    assert_non_null(*phi);
+    for (int j = 0; j < p->basis->nnodes; j++) {
+        U[p->lay.vec_dof[2 * j]] = p->basis->node_s[j];
+        U[p->lay.vec_dof[2 * j + 1]] = 1.0;
+    }
+    for (int k = 0; k < p->basis->nscal; k++)
+        U[p->lay.scal_dof[k]] = -P;
+    mf_stability st;
+    assert_int_equal(mf_stability_mode(p, U, &st, *phi), MF_OK);
+    free(U);
+    return st;
+}
+
+/* The reported lowest eigenvalue is the lowest when it is not the first mode's: the straight
+ * pinned column at r Pcr has μ_k = π⁴ (k⁴ - r k²) (EI = L = 1, modes sin kπs, double in 3D), so
+ * that at 6 Pcr the lowest is k = 2 (-8π⁴; -5π⁴ for k = 1), at 11 Pcr k = 2 again (-28π⁴ against
+ * -18π⁴ for k = 3), at 14 Pcr k = 3 (-45π⁴ against -40π⁴). Over μ_ref = π⁴ (1 + r): at every node
+ * count from 21 to 641, planar and 3D, the lowest to 1e-5 (the discrete pencil is that close),
+ * the count (k² < r, twice in 3D) exactly, and the mode sin kπs (in 3D any combination of y and
+ * z) to 1e-4 of its largest. */
+static void test_lowest_is_the_lowest(void **state)
+{
+    (void)state;
+    const double r[3] = {6.0, 11.0, 14.0};
+    const int kmin[3] = {2, 2, 3};
+    const int n[6] = {21, 41, 81, 161, 321, 641};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 6; j++)
+            for (int spatial = 0; spatial < 2; spatial++) {
+                mf_problem p;
+                mf_model *m;
+                double *phi;
+                mf_stability st = straight_mode(r[i] * PI * PI, spatial, n[j], &phi, &p, &m);
+                double k = kmin[i], want = (k * k * k * k - r[i] * k * k) / (1.0 + r[i]);
+                int count = 0;
+                for (int q = 1; q * q < r[i]; q++)
+                    count += spatial ? 2 : 1;
+                /* The mode against sin kπs: the least-squares amplitude of each lateral
+                 * component, then the largest misfit. */
+                double a[2] = {0, 0}, ss = 0.0, err = 0.0;
+                for (int jn = 0; jn < p.basis->nnodes; jn++) {
+                    double sk = sin(k * PI * p.basis->node_s[jn]);
+                    const double *v = phi + p.lay.vec_dof[2 * jn];
+                    for (int c = 1; c < p.d; c++)
+                        a[c - 1] += v[c] * sk;
+                    ss += sk * sk;
+                }
+                for (int jn = 0; jn < p.basis->nnodes; jn++) {
+                    double sk = sin(k * PI * p.basis->node_s[jn]);
+                    const double *v = phi + p.lay.vec_dof[2 * jn];
+                    for (int c = 1; c < p.d; c++)
+                        err = fmax(err, fabs(v[c] - a[c - 1] / ss * sk));
+                    err = fmax(err, fabs(v[0]));
+                }
+                print_message("r %.0f, %3d nodes, %s: lowest %.8f (continuum %.8f, k = %.0f), "
+                              "%d negative; mode - sin k pi s %.2e\n",
+                              r[i], n[j], spatial ? "3D" : "planar", st.lowest, want, k,
+                              st.negative, err);
+                mf_assert_rel(st.lowest, want, 1e-5, 0.0,
+                              "lowest / continuum");
+                assert_int_equal(st.negative, count);
+                assert_true(err < 1e-4);
+                free(phi);
+                mf_problem_free(&p);
+                mf_model_free(m);
+            }
+}
+
 /* The mode of the straight pinned column at 1.5 Pcr: sin(πs/L) in z, nothing axial. */
 static void test_mode(void **state)
 {
@@ -362,6 +443,7 @@ int main(void)
         cmocka_unit_test(test_lowest_eigenvalue),
         cmocka_unit_test(test_negative_count),
         cmocka_unit_test(test_mode),
+        cmocka_unit_test(test_lowest_is_the_lowest),
         cmocka_unit_test(test_margin_falls_to_zero),
         cmocka_unit_test(test_stable_shapes),
         cmocka_unit_test(test_elastica),

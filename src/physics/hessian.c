@@ -23,7 +23,12 @@
 #define MARGIN_TOL 1e-4 /* fewer once it settles to this (relative) */
 #define LOWEST_ITS 30   /* at most this many for the lowest eigenvalue of the pencil, */
 #define LOWEST_TOL 1e-9 /* fewer once its Rayleigh quotient settles to this (relative) */
-#define BRACKETS 60     /* shifts tried below an indefinite pencil's lowest eigenvalue */
+#define BRACKETS 60     /* shifts tried below an indefinite pencil's lowest eigenvalue, */
+#define BRACKET_FIRST 1e-3 /* the first BRACKET_FIRST μ_ref below σ, then by powers of four */
+#define LOWEST_CERT 1e-5   /* the lowest eigenvalue certified to this (relative) by a Sturm */
+#define LOWEST_FLOOR 1e-9  /* count, or to this in units of μ_ref near zero; */
+#define BISECT_SHRINK 1e-2 /* each round of bisection narrows the bracket's relative width so */
+#define POLISH_ITS 3       /* iterations from the certificate's factor, for the mode */
 
 /* Half-bandwidth of the trial-trial coupling. */
 static int bandwidth(const mf_problem *p)
@@ -172,30 +177,96 @@ static int factor_at(const mf_symband *H, const mf_symband *M, double sigma, mf_
     return MF_OK;
 }
 
+/* A start for inverse iteration with a component on every mode: a fixed pseudo-random sequence
+ * in [-1, 1) (xorshift64; the same numbers every run). A smooth start such as 1 + sin(i) has
+ * almost nothing on some smooth modes (the pinned column's antisymmetric k = 2), so that the
+ * iteration settles on the next one up before the lowest has grown. */
+static void random_start(double *x, int n, unsigned round)
+{
+    unsigned long long v = 0x9E3779B97F4A7C15ull ^ (0xD1B54A32D192ED03ull * (round + 1u));
+    for (int i = 0; i < n; i++) {
+        v ^= v << 13;
+        v ^= v >> 7;
+        v ^= v << 17;
+        x[i] = (double)(v >> 11) * 0x1p-52 - 1.0;
+    }
+}
+
+/* The number of eigenvalues of (H, M) at or below shift into *negative; when there are none, the
+ * factor of H - shift M replaces *F (the shift is a new lower bound to iterate from). */
+static int count_below(const mf_symband *H, const mf_symband *M, double shift, mf_symband *F,
+                       int *negative)
+{
+    mf_symband G = {0, 0, 0, NULL};
+    int rc = factor_at(H, M, shift, &G, negative, NULL);
+    if (rc == MF_OK && *negative == 0) {
+        mf_symband_free(F);
+        *F = G;
+    } else
+        mf_symband_free(&G);
+    return rc;
+}
+
 /* The lowest mode x (B-normalized) and eigenvalue of (H, M), knowing that H - σM has `negative`
- * eigenvalues below σ and F is its factor: when none, inverse iteration with F; else with the
- * factor at a shift below all of them, found by stepping down from σ by powers of four of |σ|:
- * the first shift below them lies within a factor of four of the lowest, so that inverse
- * iteration converges in a few steps even when the next eigenvalue is close (a column just past
- * its critical load on 2001 nodes: a shift at -μ_ref converged at 0.92 a step). */
+ * eigenvalues below σ and F is its factor. A lower bound lo (no eigenvalue below it) is σ when
+ * there are none, else a shift found by stepping down from σ by powers of four of |σ|. Inverse
+ * iteration from lo gives a Rayleigh quotient ρ, an upper bound of the lowest; the Sturm count at
+ * ρ - δ (δ = LOWEST_CERT relative, LOWEST_FLOOR μ_ref absolute) certifies it: zero eigenvalues
+ * below ρ - δ put the lowest in (ρ - δ, ρ]. A count above zero means the iteration settled on a
+ * higher mode (or had not converged): the bracket (lo, ρ - δ) is narrowed by bisection on the
+ * count, to a width a hundred times smaller each round, and the iteration started again from its
+ * new lower end, where the lowest mode dominates. Every step costs one band factor, O(n kd²): a
+ * stable state takes two (the check's and the certificate's) and the inverse iterations. */
 static int lowest_mode(const mf_symband *H, const mf_symband *M, mf_symband *F, int negative,
                        double sigma, double mu_ref, double *x, double *mu)
 {
-    for (int i = 0; i < H->n; i++)
-        x[i] = 1.0 + 0.5 * sin(1.7 * i);
-    double shift = sigma, step = fabs(sigma) > 0 ? fabs(sigma) : 1e-6 * mu_ref;
+    double lo = sigma, hi = HUGE_VAL, step = fmax(fabs(sigma), BRACKET_FIRST * mu_ref);
     for (int k = 0; negative > 0 && k < BRACKETS; k++) {
-        shift = sigma - step;
+        hi = lo;
+        lo = sigma - step;
         step *= 4.0;
-        mf_symband_free(F);
-        int rc = factor_at(H, M, shift, F, &negative, NULL);
+        int rc = count_below(H, M, lo, F, &negative);
         if (rc != MF_OK) return rc;
     }
     if (negative > 0) { /* below -4^BRACKETS |σ|: nothing physical; the bound stays */
-        *mu = shift;
+        random_start(x, H->n, 0);
+        *mu = lo;
         return MF_OK;
     }
-    return mf_symband_lowest(M, F, shift, LOWEST_ITS, LOWEST_TOL, x, mu);
+    double width = 1.0;
+    for (unsigned round = 0;; round++) {
+        double rho = NAN;
+        random_start(x, H->n, round);
+        int rc = mf_symband_lowest(M, F, lo, LOWEST_ITS, LOWEST_TOL, x, &rho);
+        if (rc != MF_OK) return rc;
+        if (!(rho >= lo)) rho = lo; /* no quotient (x'Mx = 0): the bound */
+        double delta = LOWEST_CERT * fabs(rho) + LOWEST_FLOOR * mu_ref, below = rho - delta;
+        if (below <= lo || hi - lo <= delta) {
+            *mu = fmin(rho, hi);
+            return MF_OK;
+        }
+        rc = count_below(H, M, below, F, &negative);
+        if (rc != MF_OK) return rc;
+        if (negative == 0) {
+            /* Certified. F is now the factor at ρ - δ, just below the lowest: a few iterations
+             * more from x converge the mode by δ / (gap to the next) each. */
+            rc = mf_symband_lowest(M, F, below, POLISH_ITS, LOWEST_TOL, x, &rho);
+            *mu = rho >= below ? rho : below;
+            return rc;
+        }
+        hi = fmin(hi, below);
+        width *= BISECT_SHRINK;
+        double target = fmax(width * fmax(fabs(lo), fabs(hi)), delta);
+        while (hi - lo > target) {
+            double c = 0.5 * (lo + hi);
+            rc = count_below(H, M, c, F, &negative);
+            if (rc != MF_OK) return rc;
+            if (negative == 0)
+                lo = c;
+            else
+                hi = c;
+        }
+    }
 }
 
 /* phi = x scaled to max |x| = 1 over the position unknowns, that entry positive; tension and held
