@@ -262,6 +262,96 @@ static void column_from_stable_start_should_not_escape(void **state)
     }
 }
 
+/* The elastic catenary from the origin with the vertical force Va at the anchor given, its H the
+ * one that puts the end at horizontal distance X (x(L) grows with H at a fixed Va). */
+static mf_catenary catenary_with_Va(double Va, double X)
+{
+    mf_catenary c = {.L0 = 100, .w = 100, .EA = 1e7, .law = MF_LAW_HOOKE, .H = 0, .Va = Va};
+    double lo = log(1e-3), hi = log(1e9), x, z, T;
+    for (int it = 0; it < 200; it++) {
+        c.H = exp(0.5 * (lo + hi));
+        mf_catenary_eval(&c, 100, &x, &z, &T);
+        if (x > X) hi = log(c.H); else lo = log(c.H);
+    }
+    c.H = exp(0.5 * (lo + hi));
+    return c;
+}
+
+/* The same with H given, Va the one that puts the end at height Z (z(L) grows with Va). */
+static mf_catenary catenary_with_H(double H, double Z)
+{
+    mf_catenary c = {.L0 = 100, .w = 100, .EA = 1e7, .law = MF_LAW_HOOKE, .H = H, .Va = 0};
+    double lo = -1e4 - 1e6, hi = 1e6, x, z, T;
+    for (int it = 0; it < 200; it++) {
+        c.Va = 0.5 * (lo + hi);
+        mf_catenary_eval(&c, 100, &x, &z, &T);
+        if (z > Z) hi = c.Va; else lo = c.Va;
+    }
+    return c;
+}
+
+/* A cable (EI = 0, L = 100, w = 100, EA = 1e7, 41 nodes) held at the origin with its other end on
+ * a rail, under the default `initial: auto` (a straight start has a singular first tangent):
+ * the sliding end carries no force along its rail but the one applied, which is the catenary's
+ * condition there. A vertical rail (planar `fixed: x`, 3D `fixed: xy` off the x-z plane) puts
+ * the catenary's lowest point at the end (Va = -wL, or -(wL + 1000) pulled down by 1000 N); a
+ * rail along y brings the end into the x-z plane (y = 0, the catenary to (60, -10)); a rail
+ * along x pulled by 3000 N gives H = 3000. Each against the elastic catenary: the end's
+ * position to 1e-7 L, the start's reaction to 1e-7 of the weight; each stable, exit 0. */
+static void sliding_end_on_any_rail_should_hang_as_the_catenary_says(void **state)
+{
+    (void)state;
+    const double wL = 1e4, X3 = sqrt(60.0 * 60.0 + 40.0 * 40.0);
+    struct {
+        const char *end;
+        mf_catenary ref;
+        double dir[2];  /* the catenary's horizontal direction (x, y) */
+        double y_end;   /* where the end's y settles */
+    } cases[5] = {
+        {"{position: [80, 0, -10], fixed: x}", catenary_with_Va(-wL, 80), {1, 0}, 0},
+        {"{position: [60, 40, -10], fixed: xy}", catenary_with_Va(-wL, X3), {60 / X3, 40 / X3},
+         40},
+        {"{position: [80, 0, -10], fixed: x, force: [0, 0, -1000]}",
+         catenary_with_Va(-wL - 1000, 80), {1, 0}, 0},
+        {"{position: [60, 40, -10], fixed: xz}", {.H = 0.0}, {1, 0}, 0},
+        {"{position: [80, 0, -10], fixed: z, force: [3000, 0, 0]}", catenary_with_H(3000, -10),
+         {1, 0}, 0},
+    };
+    assert_int_equal(mf_catenary_solve(100, 100, 1e7, MF_LAW_HOOKE, 60, -10, &cases[3].ref), 0);
+    for (int k = 0; k < 5; k++) {
+        char yaml[1024];
+        snprintf(yaml, sizeof yaml,
+                 "rod: {length: 100, EI: 0, EA: 1.0e7, weight: 100}\n"
+                 "ends:\n  start: {position: [0, 0, 0]}\n  end: %s\n"
+                 "discretization: {nodes: 41}\n",
+                 cases[k].end);
+        int rc;
+        mf_solver *s = run(mf_test_model(yaml, 0, NULL), &rc);
+        if (rc != MF_OK) print_error("%s: %s: %s\n", cases[k].end, s->failure.kind, s->failure.reason);
+        assert_int_equal(rc, MF_OK);
+        const mf_step *st = last(s);
+        assert_int_equal(st->stable, 1);
+        const mf_fields *f = &st->nodes;
+        const mf_catenary *c = &cases[k].ref;
+        double x, z, T;
+        mf_catenary_eval(c, 100, &x, &z, &T);
+        double ex = f->x[f->n - 1], ey = f->y[f->n - 1], ez = f->z[f->n - 1];
+        double pos = fmax(fmax(fabs(ex - x * cases[k].dir[0]), fabs(ez - z)),
+                          fabs(ey - (cases[k].y_end ? x * cases[k].dir[1] : 0.0)));
+        print_message("rail %s: end [%.9f, %.9f, %.9f] (catenary [%.9f, %.9f, %.9f]), H %.6f "
+                      "(%.6f), start reaction z %.6f (%.6f)\n",
+                      cases[k].end, ex, ey, ez, x * cases[k].dir[0],
+                      cases[k].y_end ? x * cases[k].dir[1] : 0.0, z,
+                      hypot(st->reaction[0][0], st->reaction[0][1]), c->H, st->reaction[0][2],
+                      -c->Va);
+        mf_assert_close(pos / 100.0, 0.0, 1e-7, "the end against the catenary");
+        mf_assert_rel(st->reaction[0][0], -c->H * cases[k].dir[0], 1e-7, wL, "start reaction x");
+        mf_assert_rel(st->reaction[0][1], -c->H * cases[k].dir[1], 1e-7, wL, "start reaction y");
+        mf_assert_rel(st->reaction[0][2], -c->Va, 1e-7, wL, "start reaction z");
+        mf_solver_free(s);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -270,6 +360,7 @@ int main(void)
         cmocka_unit_test(weightless_slack_cable_should_say_so),
         cmocka_unit_test(taut_cable_should_be_untouched),
         cmocka_unit_test(column_from_stable_start_should_not_escape),
+        cmocka_unit_test(sliding_end_on_any_rail_should_hang_as_the_catenary_says),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

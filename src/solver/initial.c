@@ -7,6 +7,7 @@
 #include "physics/drag.h"
 #include "physics/law.h"
 #include "physics/loads.h"
+#include "physics/problem.h"
 
 #include <math.h>
 #include <string.h>
@@ -33,14 +34,34 @@ static int has_drag(const mf_model *m)
     return 0;
 }
 
+/* Whether a cable has one end held in every direction of the model and the other on a rail (held
+ * in some directions, free in the rest: along x or y on the bed, or up and down a vertical rail,
+ * in any orientation; in a planar model y does not count). Straight, such a cable has no
+ * transverse stiffness where the chord is not along its forces, and its first tangent is
+ * singular; its given position is a fair guess of where the end slides to (docs/model-format.md
+ * `analysis.initial`). */
+static int sliding_cable(const mf_model *m)
+{
+    if (m->rod.EI > 0.0) return 0;
+    unsigned all = mf_model_is_planar(m) ? (MF_FIX_X | MF_FIX_Z) : 7u;
+    const mf_end *e[2] = {&m->start, &m->end};
+    unsigned held[2];
+    for (int k = 0; k < 2; k++)
+        held[k] = e[k]->has_position ? e[k]->fixed & all : 0u;
+    for (int k = 0; k < 2; k++)
+        if (held[k] == all && held[1 - k] != 0u && held[1 - k] != all) return 1;
+    return 0;
+}
+
 mf_initial mf_initial_resolve(const mf_model *m)
 {
     if (m->analysis.initial != MF_INITIAL_AUTO) return m->analysis.initial;
     /* A cable with an end that slides (held in z, free along the bed, pulled by its force):
      * straight, it would have no transverse stiffness where the force is not along it, and its
      * first tangent is singular; its given position is a fair guess of where it slides to. */
-    int sliding = !(m->rod.EI > 0.0) && held_z(&m->start) && held_z(&m->end) &&
-                  (fully_held(&m->start) || fully_held(&m->end));
+    int sliding = (!(m->rod.EI > 0.0) && held_z(&m->start) && held_z(&m->end) &&
+                   (fully_held(&m->start) || fully_held(&m->end))) ||
+                  sliding_cable(m);
     if ((sliding || (fully_held(&m->start) && fully_held(&m->end))) &&
         (mf_line_weight(m) != 0.0 || has_drag(m))) {
         double dx = m->end.position[0] - m->start.position[0];
