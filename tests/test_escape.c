@@ -126,6 +126,57 @@ static void slack_catenary_started_straight_should_end_hanging(void **state)
     }
 }
 
+/* The issue's slack catenary: the same line with its ends 33 apart (a stretch of 0.33 started
+ * straight: compressed by 6.7 MN, 80 negative eigenvalues on 41 nodes), and 40, 50 apart, on
+ * 161 nodes (41 leave the deep sag's H 1.7e-6 from Irvine's at 33 apart, 161 5e-10):
+ * the start is escaped (along its least unstable mode, the compressed string's smoothest, where
+ * the eigenvalue nearest zero is a stable stretch mode's; at 33 apart Newton from the
+ * perturbed line fails at every amplitude and the escape is the model's catenary start), every
+ * step stable, exit 0, and the last step hangs as Irvine's catenary: H to 1e-8, positions to
+ * 1e-8 L, and as the same model started from the catenary to 1e-9. */
+static void slack_catenary_of_the_issue_should_be_escaped(void **state)
+{
+    (void)state;
+    static const double chord[] = {33, 40, 50};
+    for (int k = 0; k < 3; k++) {
+        mf_catenary ref;
+        assert_int_equal(mf_catenary_solve(100, 100, 1e7, MF_LAW_HOOKE, chord[k], 0, &ref), 0);
+        int rc;
+        mf_solver *s = run(cable(chord[k], 100, 161, "analysis: {initial: straight}\n"), &rc);
+        int rc_cat;
+        mf_solver *c = run(cable(chord[k], 100, 161, "analysis: {initial: catenary}\n"), &rc_cat);
+        assert_int_equal(rc_cat, MF_OK);
+        if (rc != MF_OK) print_error("%g apart: %s: %s\n", chord[k], s->failure.kind, s->failure.reason);
+        assert_int_equal(rc, MF_OK);
+        const mf_escape *e = &s->steps[0].escape;
+        assert_true(e->present);
+        assert_true(e->lowest < 0.0 && e->negative > 0);
+        for (int i = 0; i < s->nstep; i++)
+            assert_int_equal(s->steps[i].stable, 1);
+        const mf_step *st = last(s);
+        const mf_fields *f = &st->nodes, *g = &last(c)->nodes;
+        double pos = 0.0, same = 0.0;
+        for (int j = 0; j < f->n; j++) {
+            double x, z, T;
+            mf_catenary_eval(&ref, f->s[j], &x, &z, &T);
+            pos = fmax(pos, hypot(f->x[j] - x, f->z[j] - z) / 100.0);
+            same = fmax(same, hypot(f->x[j] - g->x[j], f->z[j] - g->z[j]) / 100.0);
+        }
+        print_message("%g apart, started straight: escaped from lowest %.4g (%d negative), "
+                      "amplitude %.4g L; H %.9f (Irvine %.9f), positions %.2e L, against the "
+                      "catenary start %.2e L\n",
+                      chord[k], e->lowest, e->negative, e->amplitude, -st->reaction[0][0], ref.H,
+                      pos, same);
+        mf_assert_rel(-st->reaction[0][0], ref.H, 1e-8, 0.0, "H against Irvine's catenary");
+        mf_assert_close(pos, 0.0, 1e-8, "positions against Irvine's catenary");
+        mf_assert_close(same, 0.0, 1e-9, "against the catenary start");
+        mf_assert_rel(-st->reaction[0][0], -last(c)->reaction[0][0], 1e-9, 1e4,
+                      "H against the catenary start");
+        mf_solver_free(s);
+        mf_solver_free(c);
+    }
+}
+
 /* The same under analysis.control: load: plain load control leaves the start alone, and the run
  * ends as before on the compressed line, unstable_equilibrium. */
 static void load_control_should_not_escape(void **state)
@@ -360,6 +411,7 @@ int main(void)
         cmocka_unit_test(weightless_slack_cable_should_say_so),
         cmocka_unit_test(taut_cable_should_be_untouched),
         cmocka_unit_test(column_from_stable_start_should_not_escape),
+        cmocka_unit_test(slack_catenary_of_the_issue_should_be_escaped),
         cmocka_unit_test(sliding_end_on_any_rail_should_hang_as_the_catenary_says),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -29,6 +29,8 @@
 #define LOWEST_FLOOR 1e-9  /* count, or to this in units of μ_ref near zero; */
 #define BISECT_SHRINK 1e-2 /* each round of bisection narrows the bracket's relative width so */
 #define POLISH_ITS 3       /* iterations from the certificate's factor, for the mode */
+#define BISECTIONS 60      /* at most this many halvings of the least unstable one's bracket, */
+#define LEAST_WIDTH 1e-2   /* to this width relative to its upper end */
 
 /* Half-bandwidth of the trial-trial coupling. */
 static int bandwidth(const mf_problem *p)
@@ -324,20 +326,59 @@ int mf_stability_check(const mf_problem *p, const double *U, mf_stability *out)
     return mf_stability_mode(p, U, out, NULL);
 }
 
+/* A shift just above the highest eigenvalue below σ, μ_N (N = `negative` of them), into *shift:
+ * σ - 4ᵏ · BRACKET_FIRST μ_ref for the first k with fewer than N below it is a lower end lo
+ * (count N - 1 at most), σ the upper end hi (count N); bisection on the count narrows (lo, hi] to
+ * a relative width LEAST_WIDTH around μ_N. Then the eigenvalue nearest hi is μ_N (or one as close
+ * to it as the bracket). MF_OK, MF_ENOMEM. */
+static int above_highest_negative(const mf_symband *H, const mf_symband *M, double sigma,
+                                  double mu_ref, int negative, double *shift)
+{
+    mf_symband G = {0, 0, 0, NULL};
+    double hi = sigma, lo = sigma, step = fmax(fabs(sigma), BRACKET_FIRST * mu_ref);
+    int count = negative, rc = MF_OK;
+    for (int k = 0; count >= negative && k < BRACKETS && rc == MF_OK; k++) {
+        hi = lo;
+        lo = sigma - step;
+        step *= 4.0;
+        mf_symband_free(&G);
+        rc = factor_at(H, M, lo, &G, &count, NULL);
+    }
+    for (int k = 0; rc == MF_OK && k < BISECTIONS && hi - lo > LEAST_WIDTH * fabs(hi); k++) {
+        double c = 0.5 * (lo + hi);
+        mf_symband_free(&G);
+        rc = factor_at(H, M, c, &G, &count, NULL);
+        if (count >= negative)
+            hi = c;
+        else
+            lo = c;
+    }
+    mf_symband_free(&G);
+    *shift = hi;
+    return rc;
+}
+
 int mf_stability_mode_nearest(const mf_problem *p, const double *U, double *mu, double *phi)
 {
     mf_symband H, M, F = {0, 0, 0, NULL};
     double scale = 0.0, rho = NAN;
     int rc = mf_hessian_assemble(p, U, &H, &M, &scale), negative = 0;
     if (rc != MF_OK) return rc;
-    double sigma = -MF_STABILITY_TOL * scale;
+    double sigma = -MF_STABILITY_TOL * scale, shift = sigma;
     double *x = malloc(sizeof(double) * (size_t)(H.n > 0 ? H.n : 1));
     rc = x ? factor_at(&H, &M, sigma, &F, &negative, NULL) : MF_ENOMEM;
-    /* Shift-invert at σ: the iteration goes to the eigenvalue nearest σ, whatever the factor's
-     * inertia (M is positive definite, so x'Mx stays positive). */
+    /* Unstable: the least unstable mode, from a shift just above its eigenvalue (the eigenvalue
+     * nearest σ itself may be a stable one: the stretch of a string compressed to a third). */
+    if (rc == MF_OK && negative > 0) {
+        rc = above_highest_negative(&H, &M, sigma, scale, negative, &shift);
+        mf_symband_free(&F);
+        if (rc == MF_OK) rc = factor_at(&H, &M, shift, &F, &negative, NULL);
+    }
+    /* Shift-invert: the iteration goes to the eigenvalue nearest the shift, whatever the
+     * factor's inertia (M is positive definite, so x'Mx stays positive). */
     for (int i = 0; rc == MF_OK && i < H.n; i++)
         x[i] = 1.0 + 0.5 * sin(1.7 * i);
-    if (rc == MF_OK) rc = mf_symband_lowest(&M, &F, sigma, LOWEST_ITS, LOWEST_TOL, x, &rho);
+    if (rc == MF_OK) rc = mf_symband_lowest(&M, &F, shift, LOWEST_ITS, LOWEST_TOL, x, &rho);
     if (rc == MF_OK) {
         *mu = rho / scale;
         mode_out(p, x, phi);

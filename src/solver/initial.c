@@ -611,6 +611,16 @@ int mf_initial_state(const mf_problem *p, const mf_model *m, double lf1, double 
     return rc;
 }
 
+int mf_initial_catenary(const mf_problem *p, const mf_model *m, double lf1, double *U)
+{
+    if (!m->start.has_position || !m->end.has_position || !(mf_line_weight(m) != 0.0))
+        return MF_RETRY;
+    memset(U, 0, sizeof(double) * (size_t)p->lay.ndof);
+    int rc = catenary(p, m, lf1, U, NULL);
+    copy_joint_slopes(p, U);
+    return rc;
+}
+
 void mf_initial_seabed_scale(const mf_problem *p, double ratio, double *U)
 {
     if (!p->m->seabed.present || !(ratio > 0.0)) return;

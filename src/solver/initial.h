@@ -8,6 +8,10 @@
 /* Fills U[ndof] for the first load factor lf1 (the catenary carries lf1 of the weight). */
 int mf_initial_state(const mf_problem *p, const mf_model *m, double lf1, double *U, mf_error *err);
 
+/* The catenary start whatever analysis.initial says (an unstable start's last escape, path.c):
+ * MF_OK, or MF_RETRY when the model has no weight or an end without a position. */
+int mf_initial_catenary(const mf_problem *p, const mf_model *m, double lf1, double *U);
+
 /* Which initial shape `auto` resolves to for this model. */
 mf_initial mf_initial_resolve(const mf_model *m);
 

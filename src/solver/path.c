@@ -234,6 +234,37 @@ static int switch_branch(mf_solver *s, double lf, const double *Ub, const double
     return MF_RETRY;
 }
 
+/* The unstable start's last escape, when the perturbations along its least unstable mode did not
+ * reach a stable state (a slack line compressed to a third of its length: Newton from the
+ * perturbed line, whose tension unknowns are still the compression's, fails or falls back): the
+ * model's catenary start (both ends held, with weight), converged at lf. MF_OK when that is a
+ * stable equilibrium (s->U, *st, *full; *amp the largest distance of a node from Ub over L);
+ * else s->U is Ub again and MF_RETRY. */
+static int escape_to_catenary(mf_solver *s, double lf, const double *Ub, mf_stability *st,
+                              int *full, double *amp, int *iterations, double *resid, char *why,
+                              size_t whylen)
+{
+    int n = s->p.lay.ndof, it = 0;
+    if (mf_initial_catenary(&s->p, s->m, lf, s->U) == MF_OK) {
+        int rc = mf_solver_newton(s, lf, &it, resid, why, whylen);
+        *iterations += it;
+        if (rc == MF_OK && state_stability(s, st, full) == 1) {
+            double far = 0.0;
+            for (int j = 0; j < s->p.basis->nnodes; j++) {
+                const double *r = s->U + s->p.lay.vec_dof[2 * j], *rb = Ub + s->p.lay.vec_dof[2 * j];
+                double d2 = 0.0;
+                for (int c = 0; c < s->p.d; c++)
+                    d2 += (r[c] - rb[c]) * (r[c] - rb[c]);
+                far = fmax(far, sqrt(d2));
+            }
+            *amp = far / s->p.L;
+            return MF_OK;
+        }
+    }
+    memcpy(s->U, Ub, sizeof(double) * (size_t)n);
+    return MF_RETRY;
+}
+
 /* An unstable start (docs/stability.md "Unstable starts"): the first sub-step of the static
  * stage, at tau (load factor lf), converged from the initial shape (in Usave) onto the unstable
  * equilibrium s->U, its check *esc. When the unloaded model does not hold the initial shape in a
@@ -273,9 +304,10 @@ static int escape_start(mf_solver *s, const mf_path *pa, double tau, double lf,
         if (from_stable) *mu_start = full0 ? st0.lowest : INFINITY;
     }
     int rc = mf_path_apply(s, pa, tau, &lf0, &ignore);
-    if (rc == MF_OK && !from_stable && mf_stability_mode_nearest(&s->p, Ub, &mu, phi) == MF_OK &&
-        mu < 0.0 &&
-        switch_branch(s, lf, Ub, phi, st, full, &a, iterations, resid, why, whylen) == MF_OK) {
+    if (rc == MF_OK && !from_stable &&
+        ((mf_stability_mode_nearest(&s->p, Ub, &mu, phi) == MF_OK && mu < 0.0 &&
+          switch_branch(s, lf, Ub, phi, st, full, &a, iterations, resid, why, whylen) == MF_OK) ||
+         escape_to_catenary(s, lf, Ub, st, full, &a, iterations, resid, why, whylen) == MF_OK)) {
         *escape = (mf_escape){1, tau, esc->lowest, esc->negative, a};
     } else
         memcpy(s->U, Ub, sizeof(double) * (size_t)n);
