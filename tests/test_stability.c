@@ -8,6 +8,9 @@
 
 #include "solver/solver.h"
 #include "physics/hessian.h"
+#include "io/result.h"
+
+#include <cjson/cJSON.h>
 
 #include <math.h>
 #include <stdio.h>
@@ -285,6 +288,56 @@ static void test_lowest_is_the_lowest(void **state)
             }
 }
 
+/* result.json's steps carry the mode of an unstable step's lowest eigenvalue at the nodes, model
+ * axes: the pinned column at 6 Pcr on 21 nodes, the k = 2 mode sin 2πs in z to 1e-4 of its
+ * largest (and nothing along x or y); a stable step (0.5 Pcr) has no "mode". */
+static void test_mode_in_the_result(void **state)
+{
+    (void)state;
+    const double r[2] = {6.0, 0.5};
+    for (int k = 0; k < 2; k++) {
+        mf_solver *s = column(r[k] * PI * PI, 0, 0, "lrpim", 21);
+        char *text = NULL;
+        size_t len = 0;
+        FILE *out = open_memstream(&text, &len);
+        assert_non_null(out);
+        mf_result_write_steps(s, out);
+        fclose(out);
+        cJSON *doc = cJSON_Parse(text);
+        assert_non_null(doc);
+        cJSON *mode = cJSON_GetObjectItem(cJSON_GetArrayItem(doc, 0), "mode");
+        if (k == 1) {
+            assert_null(mode);
+        } else {
+            assert_non_null(mode);
+            int n = cJSON_GetArraySize(mode);
+            assert_int_equal(n, 21);
+            double a = 0.0, ss = 0.0, err = 0.0, other = 0.0;
+            for (int j = 0; j < n; j++) {
+                double sk = sin(2.0 * PI * s->p.basis->node_s[j]);
+                a += cJSON_GetArrayItem(cJSON_GetArrayItem(mode, j), 2)->valuedouble * sk;
+                ss += sk * sk;
+            }
+            for (int j = 0; j < n; j++) {
+                cJSON *v = cJSON_GetArrayItem(mode, j);
+                double sk = sin(2.0 * PI * s->p.basis->node_s[j]);
+                err = fmax(err, fabs(cJSON_GetArrayItem(v, 2)->valuedouble - a / ss * sk));
+                other = fmax(other, fabs(cJSON_GetArrayItem(v, 0)->valuedouble));
+                other = fmax(other, fabs(cJSON_GetArrayItem(v, 1)->valuedouble));
+            }
+            print_message("result mode at 6 Pcr, 21 nodes: amplitude %.6f, misfit to sin 2 pi s "
+                          "%.2e, x and y %.2e\n",
+                          a / ss, err, other);
+            assert_true(fabs(a / ss) > 0.9);
+            assert_true(err < 1e-4);
+            assert_true(other < 1e-4);
+        }
+        cJSON_Delete(doc);
+        free(text);
+        mf_solver_free(s);
+    }
+}
+
 /* The mode of the straight pinned column at 1.5 Pcr: sin(πs/L) in z, nothing axial. */
 static void test_mode(void **state)
 {
@@ -444,6 +497,7 @@ int main(void)
         cmocka_unit_test(test_negative_count),
         cmocka_unit_test(test_mode),
         cmocka_unit_test(test_lowest_is_the_lowest),
+        cmocka_unit_test(test_mode_in_the_result),
         cmocka_unit_test(test_margin_falls_to_zero),
         cmocka_unit_test(test_stable_shapes),
         cmocka_unit_test(test_elastica),

@@ -6,6 +6,7 @@
 #include "io/history.h"
 #include "io/outdir.h"
 #include "io/vtk.h"
+#include "physics/hessian.h"
 #include "physics/loads.h"
 #include "physics/seabed.h"
 #include "solver/record.h"
@@ -197,6 +198,29 @@ int mf_result_touchdowns(const mf_solver *s, int k, double *td, int max)
     return mf_seabed_touchdowns(&rule, fd->n, fd->s, fd->z, td, max);
 }
 
+/* The mode of an unstable step's lowest eigenvalue (docs/stability.md), at its nodes in model
+ * axes, scaled to a largest component of 1: `"mode": [[x, y, z], ...]`. Nothing when the step
+ * is not unstable or its node set is not the problem's (a stage that changed the length). */
+static void json_mode(const mf_solver *s, const mf_step *st, FILE *f)
+{
+    const mf_problem *p = &s->p;
+    if (st->stable != 0 || st->nnodes != p->basis->nnodes) return;
+    double *phi = malloc(sizeof(double) * (size_t)(p->lay.ndof > 0 ? p->lay.ndof : 1));
+    mf_stability stab;
+    if (phi && mf_stability_mode(p, st->U, &stab, phi) == MF_OK) {
+        fputs(",\n   \"mode\": [", f);
+        for (int j = 0; j < p->basis->nnodes; j++) {
+            double v[3] = {0, 0, 0};
+            for (int c = 0; c < p->d; c++)
+                v[p->axis[c]] = phi[p->lay.vec_dof[2 * j] + c];
+            if (j) fputs(", ", f);
+            mf_result_json_array(f, v, 3);
+        }
+        fputc(']', f);
+    }
+    free(phi);
+}
+
 void mf_result_write_steps(const mf_solver *s, FILE *f)
 {
     mf_run_view run;
@@ -224,6 +248,7 @@ void mf_result_write_steps(const mf_solver *s, FILE *f)
             fprintf(f, ", \"negative_eigenvalues\": %d", st->negative);
         else
             fputs(", \"negative_eigenvalues\": null", f);
+        json_mode(s, st, f);
         fputs(", ", f);
         json_estimate(f, st->error_estimate);
         if (st->critical.kind != MF_CRITICAL_NONE) {
