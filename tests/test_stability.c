@@ -259,18 +259,18 @@ static void test_lowest_is_the_lowest(void **state)
                     count += spatial ? 2 : 1;
                 /* The mode against sin kπs: the least-squares amplitude of each lateral
                  * component, then the largest misfit. */
-                double a[2] = {0, 0}, ss = 0.0, err = 0.0;
+                double a[3] = {0, 0, 0}, ss = 0.0, err = 0.0;
                 for (int jn = 0; jn < p.basis->nnodes; jn++) {
                     double sk = sin(k * PI * p.basis->node_s[jn]);
                     const double *v = phi + p.lay.vec_dof[2 * jn];
-                    for (int c = 1; c < p.d; c++)
+                    for (int c = 1; c < p.d && c < 3; c++)
                         a[c - 1] += v[c] * sk;
                     ss += sk * sk;
                 }
                 for (int jn = 0; jn < p.basis->nnodes; jn++) {
                     double sk = sin(k * PI * p.basis->node_s[jn]);
                     const double *v = phi + p.lay.vec_dof[2 * jn];
-                    for (int c = 1; c < p.d; c++)
+                    for (int c = 1; c < p.d && c < 3; c++)
                         err = fmax(err, fabs(v[c] - a[c - 1] / ss * sk));
                     err = fmax(err, fabs(v[0]));
                 }
