@@ -126,6 +126,57 @@ static void slack_catenary_started_straight_should_end_hanging(void **state)
     }
 }
 
+/* The issue's slack catenary: the same line with its ends 33 apart (a stretch of 0.33 started
+ * straight: compressed by 6.7 MN, 80 negative eigenvalues on 41 nodes), and 40, 50 apart, on
+ * 161 nodes (41 leave the deep sag's H 1.7e-6 from Irvine's at 33 apart, 161 5e-10):
+ * the start is escaped (along its least unstable mode, the compressed string's smoothest, where
+ * the eigenvalue nearest zero is a stable stretch mode's; at 33 apart Newton from the
+ * perturbed line fails at every amplitude and the escape is the model's catenary start), every
+ * step stable, exit 0, and the last step hangs as Irvine's catenary: H to 1e-8, positions to
+ * 1e-8 L, and as the same model started from the catenary to 1e-9. */
+static void slack_catenary_of_the_issue_should_be_escaped(void **state)
+{
+    (void)state;
+    static const double chord[] = {33, 40, 50};
+    for (int k = 0; k < 3; k++) {
+        mf_catenary ref;
+        assert_int_equal(mf_catenary_solve(100, 100, 1e7, MF_LAW_HOOKE, chord[k], 0, &ref), 0);
+        int rc;
+        mf_solver *s = run(cable(chord[k], 100, 161, "analysis: {initial: straight}\n"), &rc);
+        int rc_cat;
+        mf_solver *c = run(cable(chord[k], 100, 161, "analysis: {initial: catenary}\n"), &rc_cat);
+        assert_int_equal(rc_cat, MF_OK);
+        if (rc != MF_OK) print_error("%g apart: %s: %s\n", chord[k], s->failure.kind, s->failure.reason);
+        assert_int_equal(rc, MF_OK);
+        const mf_escape *e = &s->steps[0].escape;
+        assert_true(e->present);
+        assert_true(e->lowest < 0.0 && e->negative > 0);
+        for (int i = 0; i < s->nstep; i++)
+            assert_int_equal(s->steps[i].stable, 1);
+        const mf_step *st = last(s);
+        const mf_fields *f = &st->nodes, *g = &last(c)->nodes;
+        double pos = 0.0, same = 0.0;
+        for (int j = 0; j < f->n; j++) {
+            double x, z, T;
+            mf_catenary_eval(&ref, f->s[j], &x, &z, &T);
+            pos = fmax(pos, hypot(f->x[j] - x, f->z[j] - z) / 100.0);
+            same = fmax(same, hypot(f->x[j] - g->x[j], f->z[j] - g->z[j]) / 100.0);
+        }
+        print_message("%g apart, started straight: escaped from lowest %.4g (%d negative), "
+                      "amplitude %.4g L; H %.9f (Irvine %.9f), positions %.2e L, against the "
+                      "catenary start %.2e L\n",
+                      chord[k], e->lowest, e->negative, e->amplitude, -st->reaction[0][0], ref.H,
+                      pos, same);
+        mf_assert_rel(-st->reaction[0][0], ref.H, 1e-8, 0.0, "H against Irvine's catenary");
+        mf_assert_close(pos, 0.0, 1e-8, "positions against Irvine's catenary");
+        mf_assert_close(same, 0.0, 1e-9, "against the catenary start");
+        mf_assert_rel(-st->reaction[0][0], -last(c)->reaction[0][0], 1e-9, 1e4,
+                      "H against the catenary start");
+        mf_solver_free(s);
+        mf_solver_free(c);
+    }
+}
+
 /* The same under analysis.control: load: plain load control leaves the start alone, and the run
  * ends as before on the compressed line, unstable_equilibrium. */
 static void load_control_should_not_escape(void **state)
@@ -262,6 +313,96 @@ static void column_from_stable_start_should_not_escape(void **state)
     }
 }
 
+/* The elastic catenary from the origin with the vertical force Va at the anchor given, its H the
+ * one that puts the end at horizontal distance X (x(L) grows with H at a fixed Va). */
+static mf_catenary catenary_with_Va(double Va, double X)
+{
+    mf_catenary c = {.L0 = 100, .w = 100, .EA = 1e7, .law = MF_LAW_HOOKE, .H = 0, .Va = Va};
+    double lo = log(1e-3), hi = log(1e9), x, z, T;
+    for (int it = 0; it < 200; it++) {
+        c.H = exp(0.5 * (lo + hi));
+        mf_catenary_eval(&c, 100, &x, &z, &T);
+        if (x > X) hi = log(c.H); else lo = log(c.H);
+    }
+    c.H = exp(0.5 * (lo + hi));
+    return c;
+}
+
+/* The same with H given, Va the one that puts the end at height Z (z(L) grows with Va). */
+static mf_catenary catenary_with_H(double H, double Z)
+{
+    mf_catenary c = {.L0 = 100, .w = 100, .EA = 1e7, .law = MF_LAW_HOOKE, .H = H, .Va = 0};
+    double lo = -1e4 - 1e6, hi = 1e6, x, z, T;
+    for (int it = 0; it < 200; it++) {
+        c.Va = 0.5 * (lo + hi);
+        mf_catenary_eval(&c, 100, &x, &z, &T);
+        if (z > Z) hi = c.Va; else lo = c.Va;
+    }
+    return c;
+}
+
+/* A cable (EI = 0, L = 100, w = 100, EA = 1e7, 41 nodes) held at the origin with its other end on
+ * a rail, under the default `initial: auto` (a straight start has a singular first tangent):
+ * the sliding end carries no force along its rail but the one applied, which is the catenary's
+ * condition there. A vertical rail (planar `fixed: x`, 3D `fixed: xy` off the x-z plane) puts
+ * the catenary's lowest point at the end (Va = -wL, or -(wL + 1000) pulled down by 1000 N); a
+ * rail along y brings the end into the x-z plane (y = 0, the catenary to (60, -10)); a rail
+ * along x pulled by 3000 N gives H = 3000. Each against the elastic catenary: the end's
+ * position to 1e-7 L, the start's reaction to 1e-7 of the weight; each stable, exit 0. */
+static void sliding_end_on_any_rail_should_hang_as_the_catenary_says(void **state)
+{
+    (void)state;
+    const double wL = 1e4, X3 = sqrt(60.0 * 60.0 + 40.0 * 40.0);
+    struct {
+        const char *end;
+        mf_catenary ref;
+        double dir[2];  /* the catenary's horizontal direction (x, y) */
+        double y_end;   /* where the end's y settles */
+    } cases[5] = {
+        {"{position: [80, 0, -10], fixed: x}", catenary_with_Va(-wL, 80), {1, 0}, 0},
+        {"{position: [60, 40, -10], fixed: xy}", catenary_with_Va(-wL, X3), {60 / X3, 40 / X3},
+         40},
+        {"{position: [80, 0, -10], fixed: x, force: [0, 0, -1000]}",
+         catenary_with_Va(-wL - 1000, 80), {1, 0}, 0},
+        {"{position: [60, 40, -10], fixed: xz}", {.H = 0.0}, {1, 0}, 0},
+        {"{position: [80, 0, -10], fixed: z, force: [3000, 0, 0]}", catenary_with_H(3000, -10),
+         {1, 0}, 0},
+    };
+    assert_int_equal(mf_catenary_solve(100, 100, 1e7, MF_LAW_HOOKE, 60, -10, &cases[3].ref), 0);
+    for (int k = 0; k < 5; k++) {
+        char yaml[1024];
+        snprintf(yaml, sizeof yaml,
+                 "rod: {length: 100, EI: 0, EA: 1.0e7, weight: 100}\n"
+                 "ends:\n  start: {position: [0, 0, 0]}\n  end: %s\n"
+                 "discretization: {nodes: 41}\n",
+                 cases[k].end);
+        int rc;
+        mf_solver *s = run(mf_test_model(yaml, 0, NULL), &rc);
+        if (rc != MF_OK) print_error("%s: %s: %s\n", cases[k].end, s->failure.kind, s->failure.reason);
+        assert_int_equal(rc, MF_OK);
+        const mf_step *st = last(s);
+        assert_int_equal(st->stable, 1);
+        const mf_fields *f = &st->nodes;
+        const mf_catenary *c = &cases[k].ref;
+        double x, z, T;
+        mf_catenary_eval(c, 100, &x, &z, &T);
+        double ex = f->x[f->n - 1], ey = f->y[f->n - 1], ez = f->z[f->n - 1];
+        double pos = fmax(fmax(fabs(ex - x * cases[k].dir[0]), fabs(ez - z)),
+                          fabs(ey - (cases[k].y_end ? x * cases[k].dir[1] : 0.0)));
+        print_message("rail %s: end [%.9f, %.9f, %.9f] (catenary [%.9f, %.9f, %.9f]), H %.6f "
+                      "(%.6f), start reaction z %.6f (%.6f)\n",
+                      cases[k].end, ex, ey, ez, x * cases[k].dir[0],
+                      cases[k].y_end ? x * cases[k].dir[1] : 0.0, z,
+                      hypot(st->reaction[0][0], st->reaction[0][1]), c->H, st->reaction[0][2],
+                      -c->Va);
+        mf_assert_close(pos / 100.0, 0.0, 1e-7, "the end against the catenary");
+        mf_assert_rel(st->reaction[0][0], -c->H * cases[k].dir[0], 1e-7, wL, "start reaction x");
+        mf_assert_rel(st->reaction[0][1], -c->H * cases[k].dir[1], 1e-7, wL, "start reaction y");
+        mf_assert_rel(st->reaction[0][2], -c->Va, 1e-7, wL, "start reaction z");
+        mf_solver_free(s);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -270,6 +411,8 @@ int main(void)
         cmocka_unit_test(weightless_slack_cable_should_say_so),
         cmocka_unit_test(taut_cable_should_be_untouched),
         cmocka_unit_test(column_from_stable_start_should_not_escape),
+        cmocka_unit_test(slack_catenary_of_the_issue_should_be_escaped),
+        cmocka_unit_test(sliding_end_on_any_rail_should_hang_as_the_catenary_says),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -15,6 +15,10 @@ int mf_initial_state(const mf_problem *p, const mf_model *m, double lf1, double 
  * Newton iterations into *its. */
 int mf_initial_seabed_profile(const mf_problem *p, double lf, double td, double *U, int *its);
 
+/* The catenary start whatever analysis.initial says (an unstable start's last escape, path.c):
+ * MF_OK, or MF_RETRY when the model has no weight or an end without a position. */
+int mf_initial_catenary(const mf_problem *p, const mf_model *m, double lf1, double *U);
+
 /* Which initial shape `auto` resolves to for this model. */
 mf_initial mf_initial_resolve(const mf_model *m);
 
