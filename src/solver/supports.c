@@ -40,6 +40,14 @@ int mf_solver_linearize_ends(mf_solver *s, double lf, mf_end_linearization *out,
             int col = row[i] - w->J.kl + k;
             saved[i * width + k] = col >= 0 && col < n ? *mf_band_at(&w->J, row[i], col) : 0.0;
         }
+    if (out->rows) {
+        memset(out->rows, 0, sizeof(double) * 6 * (size_t)n);
+        for (int i = 0; i < 6; i++)
+            for (int k = 0; held[i] && k < width; k++) {
+                int col = row[i] - w->J.kl + k;
+                if (col >= 0 && col < n) out->rows[(size_t)i * n + col] = saved[i * width + k];
+            }
+    }
     mf_apply_ends(p, s->U, w->R, &w->J, w->reaction);
     w->norm = mf_newton_residual_norm(w, w->R);
     out->norm = w->norm;

@@ -315,6 +315,7 @@ void mf_system_free(mf_system *y)
     free(y->endf);
     free(y->dreac);
     free(y->lin_q);
+    mf_system_chord_free(y);
     steps_free(y);
     free(y->q);
     free(y->qsave);

@@ -88,6 +88,8 @@ typedef struct mf_system {
     mf_progress_fn progress;
     void *progress_ctx;
     int total_iterations;
+    struct mf_line_chord *chord; /* [nline] the last linearization of each line kept for the
+                                    simplified corrections (system_bordered.c) */
 } mf_system;
 
 /* A system solver for model m (nline > 0; copied): each line solved at the given positions of
@@ -120,6 +122,9 @@ typedef struct {
     double norm;         /* the line's scaled residual norm at the state */
     double *dU;          /* [6 n] or NULL */
     double *dU0;         /* [n] or NULL */
+    double *rows;        /* [6 n] or NULL: the held components' rows of the tangent before the
+                            end conditions (zero rows for the others): the supports' forces'
+                            change is rows times a change of the state */
 } mf_end_linearization;
 
 int mf_solver_linearize_ends(mf_solver *s, double lf, mf_end_linearization *out, mf_error *err);

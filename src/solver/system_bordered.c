@@ -1,9 +1,10 @@
 /* One Newton of the whole system (system_impl.h): every line's unknowns and the free coordinates
- * of the points and bodies corrected together, by a bordered band solve. Each line's band is
- * factored once an iteration; the same LU gives its own correction, its response to its ends'
- * moves and its condensed end stiffness; the border's correction comes from the dense system of
- * the free coordinates; then each line takes its correction plus its response to the move
- * (docs/systems.md "How it is solved"). */
+ * of the points and bodies corrected together, by a bordered band solve. A linearization factors
+ * each line's band; the same LU gives its own correction, its response to its ends' moves and
+ * its condensed end stiffness; the border's correction comes from the dense system of the free
+ * coordinates; then each line takes its correction plus its response to the move
+ * (docs/systems.md "How it is solved"). Between linearizations, simplified corrections reuse the
+ * last one (its LU, responses and end stiffness) with each line's residual alone. */
 #include "solver/newton.h"
 #include "solver/system_impl.h"
 
@@ -11,6 +12,132 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* A simplified correction is kept while it shrinks the merit at least this much; else the
+ * lines are linearized again (from before it, when it did not shrink the merit at all). */
+#define CHORD_RATE 0.25
+
+/* A line's last linearization, kept for the simplified corrections. */
+struct mf_line_chord {
+    mf_band J;    /* the factored tangent with the end conditions (swapped with the line's own) */
+    double *rows; /* [6 n] the held rows before the end conditions */
+    int n;
+};
+
+void mf_system_chord_free(mf_system *y)
+{
+    for (int l = 0; y->chord && l < y->nline; l++) {
+        mf_band_free(&y->chord[l].J);
+        free(y->chord[l].rows);
+    }
+    free(y->chord);
+    y->chord = NULL;
+}
+
+/* x = A^-1 b (b overwritten) with A's factors (mf_band_factor: equilibrated, then LAPACK's band
+ * LU): dgbtrs's loops for one right-hand side, without its BLAS calls per column, which cost a
+ * line's simplified correction more than the arithmetic. */
+static void band_solve1(const mf_band *A, double *b)
+{
+    int n = A->n, kl = A->kl, kv = A->kl + A->ku;
+    size_t ld = (size_t)A->ldab;
+    for (int i = 0; i < n; i++)
+        b[i] *= A->r[i];
+    for (int j = 0; kl > 0 && j < n - 1; j++) {
+        int lm = kl < n - 1 - j ? kl : n - 1 - j, p = A->ipiv[j] - 1;
+        double t = b[p];
+        if (p != j) {
+            b[p] = b[j];
+            b[j] = t;
+        }
+        const double *l = A->ab + kv + 1 + (size_t)j * ld;
+        for (int i = 0; i < lm; i++)
+            b[j + 1 + i] -= t * l[i];
+    }
+    for (int j = n - 1; j >= 0; j--) {
+        const double *u = A->ab + (size_t)j * ld + kv - j; /* u[i] = U(i, j) */
+        double t = b[j] /= u[j];
+        for (int i = j - kv > 0 ? j - kv : 0; i < j; i++)
+            b[i] -= t * u[i];
+    }
+    for (int i = 0; i < n; i++)
+        b[i] *= A->c[i];
+}
+
+/* Each line's store sized for its unknowns: MF_OK or MF_ENOMEM. */
+static int chord_ready(mf_system *y)
+{
+    if (!y->chord) y->chord = calloc((size_t)y->nline, sizeof *y->chord);
+    if (!y->chord) return MF_ENOMEM;
+    for (int l = 0; l < y->nline; l++) {
+        struct mf_line_chord *ch = &y->chord[l];
+        int n = y->line[l]->p.lay.ndof;
+        if (ch->n == n && ch->rows) continue;
+        free(ch->rows);
+        ch->rows = malloc(sizeof(double) * 6 * (size_t)n);
+        ch->n = ch->rows ? n : 0;
+        if (!ch->rows) return MF_ENOMEM;
+    }
+    return MF_OK;
+}
+
+/* Each line's residual at its state and its correction by its last linearization's LU: the
+ * norm, the supports' forces and their change with the correction, as linearize_lines. */
+static int chord_lines(mf_system *y, double lf, double (*dreac)[6], char *why, size_t whylen)
+{
+    int *status = y->status;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic) if (y->nline >= 4)
+#endif
+    for (int l = 0; l < y->nline; l++) {
+        mf_solver *s = y->line[l];
+        mf_newton *w = s->nw;
+        struct mf_line_chord *ch = &y->chord[l];
+        int n = s->p.lay.ndof;
+        y->pred_ok[l] = 0;
+        status[l] = n == ch->n && n == ch->J.n ? mf_newton_evaluate(w, &s->p, s->U, lf, NULL) : MF_EINTERNAL;
+        if (status[l] != MF_OK) {
+            snprintf(y->why[l], sizeof y->why[l], "line %s: the line's residual is not finite",
+                     y->base->line[l].name);
+            continue;
+        }
+        double *v = y->dU0[l];
+        for (int i = 0; i < n; i++)
+            v[i] = -w->R[i];
+        band_solve1(&ch->J, v);
+        for (int i = 0; i < 6; i++) {
+            const double *r = ch->rows + (size_t)i * n;
+            double acc = 0.0;
+            for (int k = 0; k < n; k++)
+                acc += r[k] * v[k];
+            dreac[l][i] = acc;
+        }
+        y->linenorm[l] = w->norm;
+        for (int e = 0; e < 2; e++) {
+            for (int c = 0; c < 3; c++)
+                y->endf[l][e][c] = 0.0;
+            for (int c = 0; c < s->p.d; c++)
+                y->endf[l][e][s->p.axis[c]] = -w->reaction[e][c];
+        }
+    }
+    for (int l = 0; l < y->nline; l++)
+        if (status[l] != MF_OK) {
+            snprintf(why, whylen, "%s", y->why[l]);
+            return MF_ENOCONVERGE;
+        }
+    return MF_OK;
+}
+
+/* The lines' largest residual and the border's at the lines' state (y->endf): the merit's
+ * pieces. */
+static void norms(mf_system *y, double lf, double *nl, double *nb)
+{
+    mf_system_residual(y, lf, 1, y->G);
+    *nb = mf_system_free_norm(y, y->G);
+    *nl = 0.0;
+    for (int l = 0; l < y->nline; l++)
+        if (!(y->linenorm[l] <= *nl)) *nl = y->linenorm[l];
+}
 
 /* Linearizes every line at its state: its residual norm, its supports' forces (y->endf), their
  * change with the line's own correction (dreaction), the end stiffness and responses. */
@@ -23,9 +150,23 @@ static int linearize_lines(mf_system *y, double lf, double (*dreac)[6], char *wh
     for (int l = 0; l < y->nline; l++) {
         mf_solver *s = y->line[l];
         mf_error err = {0};
-        mf_end_linearization lin = {.dU = y->dUdr[l], .dU0 = y->dU0[l]};
+        struct mf_line_chord *ch = &y->chord[l];
+        mf_end_linearization lin = {.dU = y->dUdr[l], .dU0 = y->dU0[l], .rows = ch->rows};
         status[l] = mf_solver_linearize_ends(s, lf, &lin, &err);
         y->pred_ok[l] = 0;
+        if (status[l] == MF_OK) {
+            /* The factors kept: the line's band and the store's trade places. */
+            mf_band *J = &s->nw->J;
+            if (ch->J.n != J->n || ch->J.kl != J->kl || ch->J.ku != J->ku || !ch->J.ab) {
+                mf_band_free(&ch->J);
+                if (mf_band_init(&ch->J, J->n, J->kl, J->ku) != MF_OK) status[l] = MF_ENOMEM;
+            }
+            if (status[l] == MF_OK) {
+                mf_band t = ch->J;
+                ch->J = *J;
+                *J = t;
+            }
+        }
         if (status[l] != MF_OK) {
             snprintf(y->why[l], sizeof y->why[l], "line %s: %.200s", y->base->line[l].name,
                      err.message);
@@ -58,7 +199,7 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
     double (*dreac)[6] = y->dreac;
     double (*saved)[2][3] = malloc(sizeof *saved * (size_t)y->nline);
     if (!y->lin_q) y->lin_q = malloc(sizeof(double) * (size_t)(y->nq > 0 ? y->nq : 1));
-    if (!saved || !y->lin_q) {
+    if (!saved || !y->lin_q || chord_ready(y) != MF_OK) {
         free(saved);
         return MF_ENOMEM;
     }
@@ -69,18 +210,57 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
     for (int l = 0; reuse && l < y->nline; l++)
         reuse = y->pred_ok[l];
     y->lin_valid = 0;
-    double *dq = y->work + (size_t)y->nq * y->nq, *qn = dq + y->nq;
-    double best = INFINITY;
-    int rc = MF_OK, stalled = 0;
+    double *dq = y->work + (size_t)y->nq * y->nq, *qn = dq + y->nq, *qb = qn + y->nq;
+    double best = INFINITY, prev = INFINITY, lf_back = lf;
+    /* have: a linearization's factors are kept (y->chord); chord: the last correction was a
+     * simplified one (from them, at another state); newton: the corrections from a
+     * linearization of their own state, which max_iterations bounds. Arc length's corrector is
+     * Newton's alone: its step control reads the iterations as Newton's. */
+    int rc = MF_OK, stalled = 0, have = reuse, chord = 0, newton = 0;
     mf_system_hold_lines(y);
     for (int it = 0;; it++) {
-        if (!(it == 0 && reuse)) rc = linearize_lines(y, y->lf, dreac, why, whylen);
+        int fresh = it == 0 && reuse; /* the linearization in hand is of this state */
+        if (!fresh && have && !arc) {
+            rc = chord_lines(y, y->lf, dreac, why, whylen);
+        } else if (!fresh) {
+            rc = linearize_lines(y, y->lf, dreac, why, whylen);
+            have = fresh = rc == MF_OK;
+        }
         if (rc != MF_OK) break;
         if (it == 0) mf_system_set_scales(y, lf);
-        mf_system_residual(y, lf, 1, y->G);
-        double nb = mf_system_free_norm(y, y->G), nl = 0.0;
-        for (int l = 0; l < y->nline; l++)
-            if (!(y->linenorm[l] <= nl)) nl = y->linenorm[l];
+        double nl, nb;
+        norms(y, lf, &nl, &nb);
+        double merit = fmax(nl / tol, nb / tolb);
+        int counted = 0;
+        if (chord && !(merit <= CHORD_RATE * prev)) {
+            /* The simplified correction did not contract enough: a linearization here, or back
+             * where it was computed when it did not lower the merit at all (that state's
+             * iteration is then Newton's, as without simplified corrections). */
+            if (!(merit < prev)) {
+                for (int l = 0; l < y->nline; l++)
+                    memcpy(y->line[l]->U, y->Uback[l],
+                           sizeof(double) * (size_t)y->line[l]->p.lay.ndof);
+                memcpy(y->q, qb, sizeof(double) * (size_t)y->nq);
+                lf = lf_back;
+                if (arc) arc->lf = lf;
+                mf_system_hold_lines(y);
+                counted = 1;
+            }
+            rc = linearize_lines(y, y->lf, dreac, why, whylen);
+            if (rc != MF_OK) break;
+            fresh = 1;
+            norms(y, lf, &nl, &nb);
+            merit = fmax(nl / tol, nb / tolb);
+        }
+        if (nl <= tol && nb <= tolb && !fresh) {
+            /* Converged by the residuals: the linearization of this state, which the record's
+             * stiffness and the next step's predictor are made of. */
+            rc = linearize_lines(y, y->lf, dreac, why, whylen);
+            if (rc != MF_OK) break;
+            fresh = 1;
+            norms(y, lf, &nl, &nb);
+            merit = fmax(nl / tol, nb / tolb);
+        }
         *residual_out = nb;
         if (nl <= tol && nb <= tolb) {
             for (int l = 0; l < y->nline; l++)
@@ -89,7 +269,6 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
             y->lin_valid = 1;
             break;
         }
-        double merit = fmax(nl / tol, nb / tolb);
         if (!isfinite(merit)) {
             snprintf(why, whylen, "a non-finite residual");
             *kind = "non_finite";
@@ -97,16 +276,26 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
             break;
         }
         /* Newton's quadratic convergence, or nothing: a merit that stops falling hands the step
-         * to the damped iteration (system_newton.c). */
-        stalled = merit < 0.5 * best ? 0 : stalled + 1;
+         * to the damped iteration (system_newton.c). A contracting simplified correction is
+         * progress (it is not a stall); one that was taken back is counted already. */
+        if (!counted) stalled = merit < 0.5 * best ? 0 : stalled + (chord ? 0 : 1);
         best = fmin(best, merit);
-        if (it >= maxit || stalled >= 3) {
+        if (newton >= maxit || it >= 3 * maxit || stalled >= 3) {
             snprintf(why, whylen,
                      "the system's Newton did not converge in %d iterations (lines' residual "
                      "%.3g, points' and bodies' %.3g)",
                      it, nl, nb);
             rc = MF_ENOCONVERGE;
             break;
+        }
+        chord = !fresh;
+        newton += fresh;
+        prev = merit;
+        if (chord) {
+            for (int l = 0; l < y->nline; l++)
+                memcpy(y->Uback[l], y->line[l]->U, sizeof(double) * (size_t)y->line[l]->p.lay.ndof);
+            memcpy(qb, y->q, sizeof(double) * (size_t)y->nq);
+            lf_back = lf;
         }
         /* The border's equation with the lines' corrections in it: G + dG/dU dU0 + A dq = 0. */
         mf_system_tangent(y, 1, y->A);

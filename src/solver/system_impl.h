@@ -53,6 +53,7 @@ typedef struct {
  * the load factor is an unknown too, held to arc's hyperplane (lf is then unused). */
 int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterations,
                        double *residual, char *why, size_t whylen, const char **kind);
+void mf_system_chord_free(mf_system *y); /* what mf_system_bordered keeps between calls */
 
 /* The static stage by arc length in the load factor of the forces on the points and bodies
  * (analysis.control: arc_length; system_arc.c), each converged point a step, the last at lf 1:
