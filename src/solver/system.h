@@ -88,8 +88,8 @@ typedef struct mf_system {
     mf_progress_fn progress;
     void *progress_ctx;
     int total_iterations;
-    struct mf_line_chord *chord; /* [nline] the last linearization of each line kept for the
-                                    simplified corrections (system_bordered.c) */
+    struct mf_system_chord *chord; /* the lines' last linearization kept for the simplified
+                                      corrections, and the predictor's (system_bordered.c) */
 } mf_system;
 
 /* A system solver for model m (nline > 0; copied): each line solved at the given positions of

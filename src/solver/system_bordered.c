@@ -17,19 +17,33 @@
  * lines are linearized again (from before it, when it did not shrink the merit at all). */
 #define CHORD_RATE 0.25
 
-/* A line's last linearization, kept for the simplified corrections. */
-struct mf_line_chord {
+/* A line's last linearization, kept for the simplified corrections, and the second-order term
+ * of its predictor. */
+struct line_chord {
     mf_band J;    /* the factored tangent with the end conditions (swapped with the line's own) */
     double *rows; /* [6 n] the held rows before the end conditions */
+    double *dU;   /* [n] the last predicted step's converged state less its tangent prediction */
+    double *Ut;   /* [n] this step's tangent prediction */
     int n;
+};
+
+struct mf_system_chord {
+    struct line_chord *line; /* [nline] */
+    double *dq, *qt;         /* [nq] as dU and Ut, of the coordinates */
+    double lf;               /* the load factor of the last converged state */
+    double h;                /* the load step dU and dq were made over */
+    int valid;               /* dU and dq are of the step that ended at the last converged state */
 };
 
 void mf_system_chord_free(mf_system *y)
 {
-    for (int l = 0; y->chord && l < y->nline; l++) {
-        mf_band_free(&y->chord[l].J);
-        free(y->chord[l].rows);
+    if (!y->chord) return;
+    for (int l = 0; y->chord->line && l < y->nline; l++) {
+        mf_band_free(&y->chord->line[l].J);
+        free(y->chord->line[l].rows);
     }
+    free(y->chord->line);
+    free(y->chord->dq);
     free(y->chord);
     y->chord = NULL;
 }
@@ -67,16 +81,25 @@ static void band_solve1(const mf_band *A, double *b)
 /* Each line's store sized for its unknowns: MF_OK or MF_ENOMEM. */
 static int chord_ready(mf_system *y)
 {
-    if (!y->chord) y->chord = calloc((size_t)y->nline, sizeof *y->chord);
-    if (!y->chord) return MF_ENOMEM;
+    if (!y->chord) {
+        y->chord = calloc(1, sizeof *y->chord);
+        if (!y->chord) return MF_ENOMEM;
+        y->chord->line = calloc((size_t)y->nline, sizeof *y->chord->line);
+        y->chord->dq = malloc(sizeof(double) * 2 * (size_t)(y->nq > 0 ? y->nq : 1));
+        if (!y->chord->line || !y->chord->dq) return MF_ENOMEM;
+        y->chord->qt = y->chord->dq + y->nq;
+    }
     for (int l = 0; l < y->nline; l++) {
-        struct mf_line_chord *ch = &y->chord[l];
+        struct line_chord *ch = &y->chord->line[l];
         int n = y->line[l]->p.lay.ndof;
         if (ch->n == n && ch->rows) continue;
         free(ch->rows);
-        ch->rows = malloc(sizeof(double) * 6 * (size_t)n);
+        ch->rows = malloc(sizeof(double) * 8 * (size_t)n);
         ch->n = ch->rows ? n : 0;
         if (!ch->rows) return MF_ENOMEM;
+        ch->dU = ch->rows + 6 * (size_t)n;
+        ch->Ut = ch->dU + n;
+        y->chord->valid = 0;
     }
     return MF_OK;
 }
@@ -92,7 +115,7 @@ static int chord_lines(mf_system *y, double lf, double (*dreac)[6], char *why, s
     for (int l = 0; l < y->nline; l++) {
         mf_solver *s = y->line[l];
         mf_newton *w = s->nw;
-        struct mf_line_chord *ch = &y->chord[l];
+        struct line_chord *ch = &y->chord->line[l];
         int n = s->p.lay.ndof;
         y->pred_ok[l] = 0;
         status[l] = n == ch->n && n == ch->J.n ? mf_newton_evaluate(w, &s->p, s->U, lf, NULL) : MF_EINTERNAL;
@@ -150,7 +173,7 @@ static int linearize_lines(mf_system *y, double lf, double (*dreac)[6], char *wh
     for (int l = 0; l < y->nline; l++) {
         mf_solver *s = y->line[l];
         mf_error err = {0};
-        struct mf_line_chord *ch = &y->chord[l];
+        struct line_chord *ch = &y->chord->line[l];
         mf_end_linearization lin = {.dU = y->dUdr[l], .dU0 = y->dU0[l], .rows = ch->rows};
         status[l] = mf_solver_linearize_ends(s, lf, &lin, &err);
         y->pred_ok[l] = 0;
@@ -185,6 +208,37 @@ static int linearize_lines(mf_system *y, double lf, double (*dreac)[6], char *wh
             return status[l] == MF_ENOMEM ? MF_ENOMEM : MF_ENOCONVERGE;
         }
     return MF_OK;
+}
+
+/* After the tangent predictor from the last converged state (y->q and the lines' states where it
+ * put them): its tangent prediction kept, and the last step's miss of its own added, scaled to
+ * this step (h^2), when the load steps go on in one direction and the miss is small against the
+ * predictor's move: the predictor is then of second order. */
+static void second_order(mf_system *y, double lf)
+{
+    struct mf_system_chord *c = y->chord;
+    double h = lf - c->lf, rho = c->h != 0.0 ? h / c->h : 0.0;
+    int use = c->valid && rho > 0.0 && rho <= 2.0;
+    for (int l = 0; l < y->nline; l++) {
+        struct line_chord *ch = &c->line[l];
+        const double *U = y->line[l]->U, *cs = y->line[l]->nw->colscale;
+        double move = 0.0, miss = 0.0;
+        for (int i = 0; i < ch->n; i++) {
+            move = fmax(move, fabs((U[i] - y->Uback[l][i]) * cs[i]));
+            miss = fmax(miss, fabs(ch->dU[i] * cs[i]));
+        }
+        use = use && rho * rho * miss <= 0.5 * move;
+        memcpy(ch->Ut, U, sizeof(double) * (size_t)ch->n);
+    }
+    memcpy(c->qt, y->q, sizeof(double) * (size_t)y->nq);
+    if (!use) return;
+    for (int l = 0; l < y->nline; l++) {
+        struct line_chord *ch = &c->line[l];
+        for (int i = 0; i < ch->n; i++)
+            y->line[l]->U[i] += rho * rho * ch->dU[i];
+    }
+    for (int k = 0; k < y->nfree; k++)
+        y->q[y->free_index[k]] += rho * rho * c->dq[y->free_index[k]];
 }
 
 int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterations,
@@ -263,6 +317,18 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
         }
         *residual_out = nb;
         if (nl <= tol && nb <= tolb) {
+            struct mf_system_chord *c = y->chord;
+            /* The tangent predictor's miss, for the next step's. */
+            c->valid = reuse && !arc;
+            for (int l = 0; c->valid && l < y->nline; l++) {
+                struct line_chord *ch = &c->line[l];
+                for (int i = 0; i < ch->n; i++)
+                    ch->dU[i] = y->line[l]->U[i] - ch->Ut[i];
+            }
+            for (int i = 0; c->valid && i < y->nq; i++)
+                c->dq[i] = y->q[i] - c->qt[i];
+            c->h = lf - c->lf;
+            c->lf = lf;
             for (int l = 0; l < y->nline; l++)
                 y->pred_ok[l] = 1;
             memcpy(y->lin_q, y->q, sizeof(double) * (size_t)y->nq);
@@ -291,7 +357,7 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
         chord = !fresh;
         newton += fresh;
         prev = merit;
-        if (chord) {
+        if (chord || (it == 0 && reuse)) { /* where to go back to; the predictor's start */
             for (int l = 0; l < y->nline; l++)
                 memcpy(y->Uback[l], y->line[l]->U, sizeof(double) * (size_t)y->line[l]->p.lay.ndof);
             memcpy(qb, y->q, sizeof(double) * (size_t)y->nq);
@@ -364,6 +430,7 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
                 }
         }
         memcpy(y->q, qn, sizeof(double) * (size_t)y->nq);
+        if (it == 0 && reuse) second_order(y, lf);
         mf_system_hold_lines(y);
         *iterations = it + 1;
     }
