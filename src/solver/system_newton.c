@@ -225,46 +225,6 @@ double mf_system_free_norm(const mf_system *y, const double *G)
     return m;
 }
 
-/* Solves M X = B (row-major, n x n and n x nrhs; both overwritten): 0, or nonzero when a pivot
- * is exactly zero (dgesv's info). Gaussian elimination with partial pivoting up to SMALL
- * unknowns, where LAPACK's call costs more than the arithmetic; dgesv beyond. */
-#define SMALL 16
-static int dense_solve(int n, int nrhs, double *M, double *B, int *ipiv)
-{
-    if (n > SMALL) return (int)LAPACKE_dgesv(LAPACK_ROW_MAJOR, n, nrhs, M, n, ipiv, B, nrhs);
-    for (int k = 0; k < n; k++) {
-        int p = k;
-        for (int i = k + 1; i < n; i++)
-            if (fabs(M[(size_t)i * n + k]) > fabs(M[(size_t)p * n + k])) p = i;
-        if (!(fabs(M[(size_t)p * n + k]) > 0.0)) return k + 1;
-        for (int j = 0; p != k && j < n; j++) {
-            double t = M[(size_t)k * n + j];
-            M[(size_t)k * n + j] = M[(size_t)p * n + j];
-            M[(size_t)p * n + j] = t;
-        }
-        for (int j = 0; p != k && j < nrhs; j++) {
-            double t = B[(size_t)k * nrhs + j];
-            B[(size_t)k * nrhs + j] = B[(size_t)p * nrhs + j];
-            B[(size_t)p * nrhs + j] = t;
-        }
-        for (int i = k + 1; i < n; i++) {
-            double f = M[(size_t)i * n + k] / M[(size_t)k * n + k];
-            for (int j = k + 1; j < n; j++)
-                M[(size_t)i * n + j] -= f * M[(size_t)k * n + j];
-            for (int j = 0; j < nrhs; j++)
-                B[(size_t)i * nrhs + j] -= f * B[(size_t)k * nrhs + j];
-        }
-    }
-    for (int k = n - 1; k >= 0; k--)
-        for (int j = 0; j < nrhs; j++) {
-            double v = B[(size_t)k * nrhs + j];
-            for (int i = k + 1; i < n; i++)
-                v -= M[(size_t)k * n + i] * B[(size_t)i * nrhs + j];
-            B[(size_t)k * nrhs + j] = v / M[(size_t)k * n + k];
-        }
-    return 0;
-}
-
 /* Solves A_ff x = b (b overwritten) on the free coordinates. MF_OK or MF_ESINGULAR. */
 int mf_system_solve_free(mf_system *y, const double *A, double *b)
 {
@@ -273,7 +233,8 @@ int mf_system_solve_free(mf_system *y, const double *A, double *b)
     for (int r = 0; r < nf; r++)
         for (int c = 0; c < nf; c++)
             M[(size_t)r * nf + c] = A[(size_t)y->free_index[r] * y->nq + y->free_index[c]];
-    if (dense_solve(nf, 1, M, b, y->ipiv) != 0) return MF_ESINGULAR;
+    lapack_int info = LAPACKE_dgesv(LAPACK_ROW_MAJOR, nf, 1, M, nf, y->ipiv, b, 1);
+    if (info != 0) return MF_ESINGULAR;
     for (int i = 0; i < nf; i++)
         if (!isfinite(b[i])) return MF_ESINGULAR;
     return MF_OK;
@@ -472,7 +433,7 @@ int mf_system_stiffness(mf_system *y, double *force, double *stiffness, double *
                 for (int j = 0; j < n; j++)
                     rhs[(size_t)r * n + j] = B[(size_t)others[r] * nq + base + j];
             }
-            int info = dense_solve(no, n, Bo, rhs, y->ipiv);
+            lapack_int info = LAPACKE_dgesv(LAPACK_ROW_MAJOR, no, n, Bo, no, y->ipiv, rhs, n);
             for (int i = 0; i < n; i++)
                 for (int j = 0; j < n; j++) {
                     double v = 0.0;
