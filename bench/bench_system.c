@@ -1,10 +1,11 @@
 /* Cost of a system against its lines solved alone (issue 13, "Performance"): a platform held in
  * heave, roll and pitch on N catenary legs of 41 nodes (700 m, 1300 N/m, anchors 600 m out at
  * 200 m depth), pulled by 100 kN, against one such leg solved as a one-line model between its
- * anchor and its fairlead. Both are timed without the fields, stability checks and error
+ * anchor and its fairlead, planar as a one-line model of it is (2D), and the same in 3D, as a
+ * system's leg is solved. Both are timed without the fields, stability checks and error
  * estimates their records compute when read. bench/bench_system.sh runs it over N and threads.
  * usage: bench_system N [REPEAT] [NODES]   prints: N nodes one_line_ms system_ms ratio_to_N_lines
- *        outer_iterations line_iterations_per_line threads */
+ *        outer_iterations line_iterations_per_line threads one_line_3d_ms ratio_to_N_3d_lines */
 #include "study_common.h" /* the clocks */
 
 #include "model/model.h"
@@ -67,14 +68,16 @@ int main(int argc, char **argv)
              "discretization: {nodes: %d}\n",
              nodes);
     mf_model *m1 = mf_model_parse(one, strlen(one), "one", 0, NULL, &err);
+    mf_model *m3 = m1 ? mf_model_copy(m1) : NULL;
+    if (m3) m3->force_3d = 1; /* the unknowns and band of a system's leg */
     char *text = system_text(n, nodes);
     mf_model *ms = text ? mf_model_parse(text, strlen(text), "system", 0, NULL, &err) : NULL;
     free(text);
-    if (!m1 || !ms) {
+    if (!m1 || !m3 || !ms) {
         fprintf(stderr, "bench_system: %s\n", err.message);
         return 1;
     }
-    double t_one = INFINITY, t_sys = INFINITY;
+    double t_one = INFINITY, t_one3 = INFINITY, t_sys = INFINITY;
     int outer = 0, line_its = 0;
     for (int r = 0; r < repeat; r++) {
         double t0 = study_now();
@@ -84,6 +87,14 @@ int main(int argc, char **argv)
             return 1;
         }
         t_one = fmin(t_one, study_now() - t0);
+        mf_solver_free(s);
+        t0 = study_now();
+        s = mf_solver_alloc(m3, &err);
+        if (!s || s->p.d != 3 || mf_solver_steps(s, &err) != MF_OK) {
+            fprintf(stderr, "bench_system: one line in 3D: %s\n", err.message);
+            return 1;
+        }
+        t_one3 = fmin(t_one3, study_now() - t0);
         mf_solver_free(s);
         t0 = study_now();
         mf_system *y = mf_system_alloc(ms, &err);
@@ -102,9 +113,11 @@ int main(int argc, char **argv)
 #ifdef _OPENMP
     threads = omp_get_max_threads();
 #endif
-    printf("%d %d %.4g %.4g %.3f %d %.1f %d\n", n, nodes, 1e3 * t_one, 1e3 * t_sys,
-           t_sys / (n * t_one), outer, (double)line_its / n, threads);
+    printf("%d %d %.4g %.4g %.3f %d %.1f %d %.4g %.3f\n", n, nodes, 1e3 * t_one, 1e3 * t_sys,
+           t_sys / (n * t_one), outer, (double)line_its / n, threads, 1e3 * t_one3,
+           t_sys / (n * t_one3));
     mf_model_free(m1);
+    mf_model_free(m3);
     mf_model_free(ms);
     return 0;
 }

@@ -94,60 +94,13 @@ static int chord_ready(mf_system *y)
         int n = y->line[l]->p.lay.ndof;
         if (ch->n == n && ch->rows) continue;
         free(ch->rows);
-        ch->rows = malloc(sizeof(double) * 8 * (size_t)n);
+        ch->rows = malloc(sizeof(double) * 8 * (size_t)(n > 0 ? n : 1));
         ch->n = ch->rows ? n : 0;
         if (!ch->rows) return MF_ENOMEM;
         ch->dU = ch->rows + 6 * (size_t)n;
         ch->Ut = ch->dU + n;
         y->chord->valid = 0;
     }
-    return MF_OK;
-}
-
-/* Each line's residual at its state and its correction by its last linearization's LU: the
- * norm, the supports' forces and their change with the correction, as linearize_lines. */
-static int chord_lines(mf_system *y, double lf, double (*dreac)[6], char *why, size_t whylen)
-{
-    int *status = y->status;
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic) if (y->nline >= 4)
-#endif
-    for (int l = 0; l < y->nline; l++) {
-        mf_solver *s = y->line[l];
-        mf_newton *w = s->nw;
-        struct line_chord *ch = &y->chord->line[l];
-        int n = s->p.lay.ndof;
-        y->pred_ok[l] = 0;
-        status[l] = n == ch->n && n == ch->J.n ? mf_newton_evaluate(w, &s->p, s->U, lf, NULL) : MF_EINTERNAL;
-        if (status[l] != MF_OK) {
-            snprintf(y->why[l], sizeof y->why[l], "line %s: the line's residual is not finite",
-                     y->base->line[l].name);
-            continue;
-        }
-        double *v = y->dU0[l];
-        for (int i = 0; i < n; i++)
-            v[i] = -w->R[i];
-        band_solve1(&ch->J, v);
-        for (int i = 0; i < 6; i++) {
-            const double *r = ch->rows + (size_t)i * n;
-            double acc = 0.0;
-            for (int k = 0; k < n; k++)
-                acc += r[k] * v[k];
-            dreac[l][i] = acc;
-        }
-        y->linenorm[l] = w->norm;
-        for (int e = 0; e < 2; e++) {
-            for (int c = 0; c < 3; c++)
-                y->endf[l][e][c] = 0.0;
-            for (int c = 0; c < s->p.d; c++)
-                y->endf[l][e][s->p.axis[c]] = -w->reaction[e][c];
-        }
-    }
-    for (int l = 0; l < y->nline; l++)
-        if (status[l] != MF_OK) {
-            snprintf(why, whylen, "%s", y->why[l]);
-            return MF_ENOCONVERGE;
-        }
     return MF_OK;
 }
 
@@ -162,45 +115,88 @@ static void norms(mf_system *y, double lf, double *nl, double *nb)
         if (!(y->linenorm[l] <= *nl)) *nl = y->linenorm[l];
 }
 
-/* Linearizes every line at its state: its residual norm, its supports' forces (y->endf), their
- * change with the line's own correction (dreaction), the end stiffness and responses. */
-static int linearize_lines(mf_system *y, double lf, double (*dreac)[6], char *why, size_t whylen)
+/* Linearizes line l at its state: its residual norm, its supports' forces (y->endf), their change
+ * with the line's own correction (dreac), the end stiffness and responses; the factors kept. */
+static int line_linearize(mf_system *y, int l, double lf, double dreac[6])
+{
+    mf_solver *s = y->line[l];
+    mf_error err = {0};
+    struct line_chord *ch = &y->chord->line[l];
+    mf_end_linearization lin = {.dU = y->dUdr[l], .dU0 = y->dU0[l], .rows = ch->rows};
+    int rc = mf_solver_linearize_ends(s, lf, &lin, &err);
+    if (rc == MF_OK) {
+        /* The factors kept: the line's band and the store's trade places. */
+        mf_band *J = &s->nw->J;
+        if (ch->J.n != J->n || ch->J.kl != J->kl || ch->J.ku != J->ku || !ch->J.ab) {
+            mf_band_free(&ch->J);
+            if (mf_band_init(&ch->J, J->n, J->kl, J->ku) != MF_OK) return MF_ENOMEM;
+        }
+        mf_band t = ch->J;
+        ch->J = *J;
+        *J = t;
+    }
+    if (rc != MF_OK) {
+        snprintf(y->why[l], sizeof y->why[l], "line %s: %.200s", y->base->line[l].name,
+                 err.message);
+        return rc == MF_ENOMEM ? MF_ENOMEM : MF_ENOCONVERGE;
+    }
+    memcpy(y->lineK[l], lin.K, sizeof lin.K);
+    memcpy(dreac, lin.dreaction, sizeof lin.dreaction);
+    y->linenorm[l] = lin.norm;
+    for (int e = 0; e < 2; e++)
+        for (int c = 0; c < 3; c++)
+            y->endf[l][e][c] = -lin.reaction[3 * e + c];
+    return MF_OK;
+}
+
+/* Line l's residual at its state and its correction by its last linearization's LU: the norm,
+ * the supports' forces and their change with the correction, as line_linearize (which it is
+ * where the line's unknowns changed in number since). */
+static int line_simplified(mf_system *y, int l, double lf, double dreac[6])
+{
+    mf_solver *s = y->line[l];
+    mf_newton *w = s->nw;
+    struct line_chord *ch = &y->chord->line[l];
+    int n = s->p.lay.ndof;
+    if (n != ch->n || n != ch->J.n) return line_linearize(y, l, lf, dreac);
+    if (mf_newton_evaluate(w, &s->p, s->U, lf, NULL) != MF_OK) {
+        snprintf(y->why[l], sizeof y->why[l], "line %s: the line's residual is not finite",
+                 y->base->line[l].name);
+        return MF_ENOCONVERGE;
+    }
+    double *v = y->dU0[l];
+    for (int i = 0; i < n; i++)
+        v[i] = -w->R[i];
+    band_solve1(&ch->J, v);
+    for (int i = 0; i < 6; i++) {
+        const double *r = ch->rows + (size_t)i * n;
+        double acc = 0.0;
+        for (int k = 0; k < n; k++)
+            acc += r[k] * v[k];
+        dreac[i] = acc;
+    }
+    y->linenorm[l] = w->norm;
+    for (int e = 0; e < 2; e++) {
+        for (int c = 0; c < 3; c++)
+            y->endf[l][e][c] = 0.0;
+        for (int c = 0; c < s->p.d; c++)
+            y->endf[l][e][s->p.axis[c]] = -w->reaction[e][c];
+    }
+    return MF_OK;
+}
+
+/* Every line linearized at its state (simplified 0), or corrected by its kept linearization
+ * (1), side by side: MF_OK, else the first failing line's code and why. */
+static int lines_pass(mf_system *y, double lf, int simplified, char *why, size_t whylen)
 {
     int *status = y->status;
 #ifdef _OPENMP
 #pragma omp parallel for schedule(dynamic) if (y->nline >= 4)
 #endif
     for (int l = 0; l < y->nline; l++) {
-        mf_solver *s = y->line[l];
-        mf_error err = {0};
-        struct line_chord *ch = &y->chord->line[l];
-        mf_end_linearization lin = {.dU = y->dUdr[l], .dU0 = y->dU0[l], .rows = ch->rows};
-        status[l] = mf_solver_linearize_ends(s, lf, &lin, &err);
         y->pred_ok[l] = 0;
-        if (status[l] == MF_OK) {
-            /* The factors kept: the line's band and the store's trade places. */
-            mf_band *J = &s->nw->J;
-            if (ch->J.n != J->n || ch->J.kl != J->kl || ch->J.ku != J->ku || !ch->J.ab) {
-                mf_band_free(&ch->J);
-                if (mf_band_init(&ch->J, J->n, J->kl, J->ku) != MF_OK) status[l] = MF_ENOMEM;
-            }
-            if (status[l] == MF_OK) {
-                mf_band t = ch->J;
-                ch->J = *J;
-                *J = t;
-            }
-        }
-        if (status[l] != MF_OK) {
-            snprintf(y->why[l], sizeof y->why[l], "line %s: %.200s", y->base->line[l].name,
-                     err.message);
-            continue;
-        }
-        memcpy(y->lineK[l], lin.K, sizeof lin.K);
-        memcpy(dreac[l], lin.dreaction, sizeof lin.dreaction);
-        y->linenorm[l] = lin.norm;
-        for (int e = 0; e < 2; e++)
-            for (int c = 0; c < 3; c++)
-                y->endf[l][e][c] = -lin.reaction[3 * e + c];
+        status[l] = simplified ? line_simplified(y, l, lf, y->dreac[l])
+                               : line_linearize(y, l, lf, y->dreac[l]);
     }
     for (int l = 0; l < y->nline; l++)
         if (status[l] != MF_OK) {
@@ -275,9 +271,9 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
     for (int it = 0;; it++) {
         int fresh = it == 0 && reuse; /* the linearization in hand is of this state */
         if (!fresh && have && !arc) {
-            rc = chord_lines(y, y->lf, dreac, why, whylen);
+            rc = lines_pass(y, y->lf, 1, why, whylen);
         } else if (!fresh) {
-            rc = linearize_lines(y, y->lf, dreac, why, whylen);
+            rc = lines_pass(y, y->lf, 0, why, whylen);
             have = fresh = rc == MF_OK;
         }
         if (rc != MF_OK) break;
@@ -300,7 +296,7 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
                 mf_system_hold_lines(y);
                 counted = 1;
             }
-            rc = linearize_lines(y, y->lf, dreac, why, whylen);
+            rc = lines_pass(y, y->lf, 0, why, whylen);
             if (rc != MF_OK) break;
             fresh = 1;
             norms(y, lf, &nl, &nb);
@@ -309,7 +305,7 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
         if (nl <= tol && nb <= tolb && !fresh) {
             /* Converged by the residuals: the linearization of this state, which the record's
              * stiffness and the next step's predictor are made of. */
-            rc = linearize_lines(y, y->lf, dreac, why, whylen);
+            rc = lines_pass(y, y->lf, 0, why, whylen);
             if (rc != MF_OK) break;
             fresh = 1;
             norms(y, lf, &nl, &nb);
