@@ -5,7 +5,8 @@
  * system's leg is solved. Both are timed without the fields, stability checks and error
  * estimates their records compute when read. bench/bench_system.sh runs it over N and threads.
  * usage: bench_system N [REPEAT] [NODES]   prints: N nodes one_line_ms system_ms ratio_to_N_lines
- *        outer_iterations line_iterations_per_line threads one_line_3d_ms ratio_to_N_3d_lines */
+ *        outer_iterations line_iterations_per_line threads one_line_3d_ms ratio_to_N_3d_lines
+ *        clock (cpu: the process's CPU time, on one thread; wall: the wall clock, on more) */
 #include "study_common.h" /* the clocks */
 
 #include "model/model.h"
@@ -77,45 +78,48 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_system: %s\n", err.message);
         return 1;
     }
+    int threads = 1;
+#ifdef _OPENMP
+    threads = omp_get_max_threads();
+#endif
+    /* On one thread the process's CPU time, which other jobs on a shared machine do not stretch
+     * the way they stretch the wall clock; on more, the wall clock. */
+    double (*now)(void) = threads == 1 ? study_cpu_now : study_now;
     double t_one = INFINITY, t_one3 = INFINITY, t_sys = INFINITY;
     int outer = 0, line_its = 0;
     for (int r = 0; r < repeat; r++) {
-        double t0 = study_now();
+        double t0 = now();
         mf_solver *s = mf_solver_alloc(m1, &err);
         if (!s || mf_solver_steps(s, &err) != MF_OK) {
             fprintf(stderr, "bench_system: one line: %s\n", err.message);
             return 1;
         }
-        t_one = fmin(t_one, study_now() - t0);
+        t_one = fmin(t_one, now() - t0);
         mf_solver_free(s);
-        t0 = study_now();
+        t0 = now();
         s = mf_solver_alloc(m3, &err);
         if (!s || s->p.d != 3 || mf_solver_steps(s, &err) != MF_OK) {
             fprintf(stderr, "bench_system: one line in 3D: %s\n", err.message);
             return 1;
         }
-        t_one3 = fmin(t_one3, study_now() - t0);
+        t_one3 = fmin(t_one3, now() - t0);
         mf_solver_free(s);
-        t0 = study_now();
+        t0 = now();
         mf_system *y = mf_system_alloc(ms, &err);
         if (!y || mf_system_run(y, &err) != MF_OK) {
             fprintf(stderr, "bench_system: system: %s\n", y ? y->failure.reason : err.message);
             return 1;
         }
-        t_sys = fmin(t_sys, study_now() - t0);
+        t_sys = fmin(t_sys, now() - t0);
         outer = y->total_iterations;
         line_its = 0;
         for (int l = 0; l < y->nline; l++)
             line_its += y->line[l]->total_iterations;
         mf_system_free(y);
     }
-    int threads = 1;
-#ifdef _OPENMP
-    threads = omp_get_max_threads();
-#endif
-    printf("%d %d %.4g %.4g %.3f %d %.1f %d %.4g %.3f\n", n, nodes, 1e3 * t_one, 1e3 * t_sys,
+    printf("%d %d %.4g %.4g %.3f %d %.1f %d %.4g %.3f %s\n", n, nodes, 1e3 * t_one, 1e3 * t_sys,
            t_sys / (n * t_one), outer, (double)line_its / n, threads, 1e3 * t_one3,
-           t_sys / (n * t_one3));
+           t_sys / (n * t_one3), threads == 1 ? "cpu" : "wall");
     mf_model_free(m1);
     mf_model_free(m3);
     mf_model_free(ms);

@@ -3,6 +3,7 @@
 # legs of 41 nodes, one thread and two (OpenMP), and docs/system-cost.png. Replaces the section
 # when it is there, else appends it.
 # Usage: bench/bench_system.sh [BUILD_DIR] [REPEAT]   (default build/, the fastest of 5)
+# One-thread rows are timed in the process's CPU time, two-thread rows in wall time (bench_system.c).
 set -euo pipefail
 source "$(dirname "$0")/bench_section.sh"
 bench_setup bench_system 5 "$@"
@@ -21,8 +22,9 @@ done
   echo "and its fairlead (the same node count and load steps): planar, as mfrod solves such a model"
   echo "(205 unknowns, band 19 + 19), and *one line 3D* the same leg with the unknowns and band of a"
   echo "system's leg (287 unknowns, band 27 + 27). All without what their records compute when read"
-  echo "(fields, stability checks, error estimates). The fastest of $repeat; machine: $cpu,"
-  echo "load average $load when measured (other jobs shared it)."
+  echo "(fields, stability checks, error estimates). The fastest of $repeat, on one thread in the"
+  echo "process's CPU time (other jobs on a shared machine stretch the wall clock far more), on two"
+  echo "in wall time; machine: $cpu, load average $load when measured (other jobs shared it)."
   echo
   echo "| legs | threads | one line ms | one line 3D ms | system ms | system / (legs × one line) | system / (legs × one line 3D) | system iterations |"
   echo "|---:|---:|---:|---:|---:|---:|---:|---:|"
@@ -31,7 +33,9 @@ done
   range() { awk -v t="$1" -v c="$2" '$8 == t { print $c }' "$data" | sort -g | sed -n '1p;$p' | paste -sd' ' | awk '{ printf "%.1f to %.1f", $1, $2 }'; }
   echo "On one thread a system costs $(range 1 5) times its legs solved alone as planar lines, and"
   echo "$(range 1 10) times its legs solved alone in 3D ($(range 2 5) and $(range 2 10) on two threads);"
-  echo "before the simplified corrections below it was 2.2 to 3.4 times the planar lines."
+  echo "before the simplified corrections below (measured the same way, on one thread) it was 3.3"
+  echo "to 3.8 times the planar lines and 2.0 to 2.2 times the 3D ones (2.5 and 1.5 at 48 legs,"
+  echo "whose steps took two linearizations, not three)."
   echo "Where it goes:"
   echo "- Each leg is first solved alone at the points' and bodies' starting positions (planar, in"
   echo "  one adaptive load step, then confirmed in 3D): about a sixth of the system's time."
@@ -55,8 +59,11 @@ done
   echo "- The coupling itself (the dense solve of the free coordinates, the body's kinematics) is"
   echo "  below 1 %."
   echo ""
-  echo "Two OpenMP threads move and linearize the legs side by side (the threads-2 rows; on this"
-  echo "shared two-core machine the second thread may have been busy)."
+  echo "Two OpenMP threads move and linearize the legs side by side (the threads-2 rows)."
+  if awk -v l="$load" -v c="$(nproc)" 'BEGIN { exit !(l > c) }'; then
+    echo "Here the load average ($load) was above the machine's $(nproc) cores: the second thread"
+    echo "found no free core, and those rows measure the other jobs, not what a second thread buys."
+  fi
   echo ""
   echo "![cost of systems](system-cost.png)"
 } >"$sec"
