@@ -1,9 +1,10 @@
 /* One Newton of the whole system (system_impl.h): every line's unknowns and the free coordinates
- * of the points and bodies corrected together, by a bordered band solve. Each line's band is
- * factored once an iteration; the same LU gives its own correction, its response to its ends'
- * moves and its condensed end stiffness; the border's correction comes from the dense system of
- * the free coordinates; then each line takes its correction plus its response to the move
- * (docs/systems.md "How it is solved"). */
+ * of the points and bodies corrected together, by a bordered band solve. A linearization factors
+ * each line's band; the same LU gives its own correction, its response to its ends' moves and
+ * its condensed end stiffness; the border's correction comes from the dense system of the free
+ * coordinates; then each line takes its correction plus its response to the move
+ * (docs/systems.md "How it is solved"). Between linearizations, simplified corrections reuse the
+ * last one (its LU, responses and end stiffness) with each line's residual alone. */
 #include "solver/newton.h"
 #include "solver/system_impl.h"
 
@@ -12,31 +13,190 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Linearizes every line at its state: its residual norm, its supports' forces (y->endf), their
- * change with the line's own correction (dreaction), the end stiffness and responses. */
-static int linearize_lines(mf_system *y, double lf, double (*dreac)[6], char *why, size_t whylen)
+/* A simplified correction is kept while it shrinks the merit at least this much; else the
+ * lines are linearized again (from before it, when it did not shrink the merit at all). */
+#define CHORD_RATE 0.25
+
+/* A line's last linearization, kept for the simplified corrections, and the second-order term
+ * of its predictor. */
+struct line_chord {
+    mf_band J;    /* the factored tangent with the end conditions (swapped with the line's own) */
+    double *rows; /* [6 n] the held rows before the end conditions */
+    double *dU;   /* [n] the last predicted step's converged state less its tangent prediction */
+    double *Ut;   /* [n] this step's tangent prediction */
+    int n;
+};
+
+struct mf_system_chord {
+    struct line_chord *line; /* [nline] */
+    double *dq, *qt;         /* [nq] as dU and Ut, of the coordinates */
+    double lf;               /* the load factor of the last converged state */
+    double h;                /* the load step dU and dq were made over */
+    int valid;               /* dU and dq are of the step that ended at the last converged state */
+};
+
+void mf_system_chord_free(mf_system *y)
+{
+    if (!y->chord) return;
+    for (int l = 0; y->chord->line && l < y->nline; l++) {
+        mf_band_free(&y->chord->line[l].J);
+        free(y->chord->line[l].rows);
+    }
+    free(y->chord->line);
+    free(y->chord->dq);
+    free(y->chord);
+    y->chord = NULL;
+}
+
+/* x = A^-1 b (b overwritten) with A's factors (mf_band_factor: equilibrated, then LAPACK's band
+ * LU): dgbtrs's loops for one right-hand side, without its BLAS calls per column, which cost a
+ * line's simplified correction more than the arithmetic. */
+static void band_solve1(const mf_band *A, double *b)
+{
+    int n = A->n, kl = A->kl, kv = A->kl + A->ku;
+    size_t ld = (size_t)A->ldab;
+    for (int i = 0; i < n; i++)
+        b[i] *= A->r[i];
+    for (int j = 0; kl > 0 && j < n - 1; j++) {
+        int lm = kl < n - 1 - j ? kl : n - 1 - j, p = A->ipiv[j] - 1;
+        double t = b[p];
+        if (p != j) {
+            b[p] = b[j];
+            b[j] = t;
+        }
+        const double *l = A->ab + kv + 1 + (size_t)j * ld;
+        for (int i = 0; i < lm; i++)
+            b[j + 1 + i] -= t * l[i];
+    }
+    for (int j = n - 1; j >= 0; j--) {
+        const double *u = A->ab + (size_t)j * ld + kv - j; /* u[i] = U(i, j) */
+        double t = b[j] /= u[j];
+        for (int i = j - kv > 0 ? j - kv : 0; i < j; i++)
+            b[i] -= t * u[i];
+    }
+    for (int i = 0; i < n; i++)
+        b[i] *= A->c[i];
+}
+
+/* Each line's store sized for its unknowns: MF_OK or MF_ENOMEM. */
+static int chord_ready(mf_system *y)
+{
+    if (!y->chord) {
+        y->chord = calloc(1, sizeof *y->chord);
+        if (!y->chord) return MF_ENOMEM;
+        y->chord->line = calloc((size_t)y->nline, sizeof *y->chord->line);
+        y->chord->dq = malloc(sizeof(double) * 2 * (size_t)(y->nq > 0 ? y->nq : 1));
+        if (!y->chord->line || !y->chord->dq) return MF_ENOMEM;
+        y->chord->qt = y->chord->dq + y->nq;
+    }
+    for (int l = 0; l < y->nline; l++) {
+        struct line_chord *ch = &y->chord->line[l];
+        int n = y->line[l]->p.lay.ndof;
+        if (ch->n == n && ch->rows) continue;
+        free(ch->rows);
+        ch->rows = malloc(sizeof(double) * 8 * (size_t)(n > 0 ? n : 1));
+        ch->n = ch->rows ? n : 0;
+        if (!ch->rows) return MF_ENOMEM;
+        ch->dU = ch->rows + 6 * (size_t)n;
+        ch->Ut = ch->dU + n;
+        y->chord->valid = 0;
+    }
+    return MF_OK;
+}
+
+/* The lines' largest residual and the border's at the lines' state (y->endf): the merit's
+ * pieces. */
+static void norms(mf_system *y, double lf, double *nl, double *nb)
+{
+    mf_system_residual(y, lf, 1, y->G);
+    *nb = mf_system_free_norm(y, y->G);
+    *nl = 0.0;
+    for (int l = 0; l < y->nline; l++)
+        if (!(y->linenorm[l] <= *nl)) *nl = y->linenorm[l];
+}
+
+/* Linearizes line l at its state: its residual norm, its supports' forces (y->endf), their change
+ * with the line's own correction (dreac), the end stiffness and responses; the factors kept. */
+static int line_linearize(mf_system *y, int l, double lf, double dreac[6])
+{
+    mf_solver *s = y->line[l];
+    mf_error err = {0};
+    struct line_chord *ch = &y->chord->line[l];
+    mf_end_linearization lin = {.dU = y->dUdr[l], .dU0 = y->dU0[l], .rows = ch->rows};
+    int rc = mf_solver_linearize_ends(s, lf, &lin, &err);
+    if (rc == MF_OK) {
+        /* The factors kept: the line's band and the store's trade places. */
+        mf_band *J = &s->nw->J;
+        if (ch->J.n != J->n || ch->J.kl != J->kl || ch->J.ku != J->ku || !ch->J.ab) {
+            mf_band_free(&ch->J);
+            if (mf_band_init(&ch->J, J->n, J->kl, J->ku) != MF_OK) return MF_ENOMEM;
+        }
+        mf_band t = ch->J;
+        ch->J = *J;
+        *J = t;
+    }
+    if (rc != MF_OK) {
+        snprintf(y->why[l], sizeof y->why[l], "line %s: %.200s", y->base->line[l].name,
+                 err.message);
+        return rc == MF_ENOMEM ? MF_ENOMEM : MF_ENOCONVERGE;
+    }
+    memcpy(y->lineK[l], lin.K, sizeof lin.K);
+    memcpy(dreac, lin.dreaction, sizeof lin.dreaction);
+    y->linenorm[l] = lin.norm;
+    for (int e = 0; e < 2; e++)
+        for (int c = 0; c < 3; c++)
+            y->endf[l][e][c] = -lin.reaction[3 * e + c];
+    return MF_OK;
+}
+
+/* Line l's residual at its state and its correction by its last linearization's LU: the norm,
+ * the supports' forces and their change with the correction, as line_linearize (which it is
+ * where the line's unknowns changed in number since). */
+static int line_simplified(mf_system *y, int l, double lf, double dreac[6])
+{
+    mf_solver *s = y->line[l];
+    mf_newton *w = s->nw;
+    struct line_chord *ch = &y->chord->line[l];
+    int n = s->p.lay.ndof;
+    if (n != ch->n || n != ch->J.n) return line_linearize(y, l, lf, dreac);
+    if (mf_newton_evaluate(w, &s->p, s->U, lf, NULL) != MF_OK) {
+        snprintf(y->why[l], sizeof y->why[l], "line %s: the line's residual is not finite",
+                 y->base->line[l].name);
+        return MF_ENOCONVERGE;
+    }
+    double *v = y->dU0[l];
+    for (int i = 0; i < n; i++)
+        v[i] = -w->R[i];
+    band_solve1(&ch->J, v);
+    for (int i = 0; i < 6; i++) {
+        const double *r = ch->rows + (size_t)i * n;
+        double acc = 0.0;
+        for (int k = 0; k < n; k++)
+            acc += r[k] * v[k];
+        dreac[i] = acc;
+    }
+    y->linenorm[l] = w->norm;
+    for (int e = 0; e < 2; e++) {
+        for (int c = 0; c < 3; c++)
+            y->endf[l][e][c] = 0.0;
+        for (int c = 0; c < s->p.d; c++)
+            y->endf[l][e][s->p.axis[c]] = -w->reaction[e][c];
+    }
+    return MF_OK;
+}
+
+/* Every line linearized at its state (simplified 0), or corrected by its kept linearization
+ * (1), side by side: MF_OK, else the first failing line's code and why. */
+static int lines_pass(mf_system *y, double lf, int simplified, char *why, size_t whylen)
 {
     int *status = y->status;
 #ifdef _OPENMP
 #pragma omp parallel for schedule(dynamic) if (y->nline >= 4)
 #endif
     for (int l = 0; l < y->nline; l++) {
-        mf_solver *s = y->line[l];
-        mf_error err = {0};
-        mf_end_linearization lin = {.dU = y->dUdr[l], .dU0 = y->dU0[l]};
-        status[l] = mf_solver_linearize_ends(s, lf, &lin, &err);
         y->pred_ok[l] = 0;
-        if (status[l] != MF_OK) {
-            snprintf(y->why[l], sizeof y->why[l], "line %s: %.200s", y->base->line[l].name,
-                     err.message);
-            continue;
-        }
-        memcpy(y->lineK[l], lin.K, sizeof lin.K);
-        memcpy(dreac[l], lin.dreaction, sizeof lin.dreaction);
-        y->linenorm[l] = lin.norm;
-        for (int e = 0; e < 2; e++)
-            for (int c = 0; c < 3; c++)
-                y->endf[l][e][c] = -lin.reaction[3 * e + c];
+        status[l] = simplified ? line_simplified(y, l, lf, y->dreac[l])
+                               : line_linearize(y, l, lf, y->dreac[l]);
     }
     for (int l = 0; l < y->nline; l++)
         if (status[l] != MF_OK) {
@@ -44,6 +204,37 @@ static int linearize_lines(mf_system *y, double lf, double (*dreac)[6], char *wh
             return status[l] == MF_ENOMEM ? MF_ENOMEM : MF_ENOCONVERGE;
         }
     return MF_OK;
+}
+
+/* After the tangent predictor from the last converged state (y->q and the lines' states where it
+ * put them): its tangent prediction kept, and the last step's miss of its own added, scaled to
+ * this step (h^2), when the load steps go on in one direction and the miss is small against the
+ * predictor's move: the predictor is then of second order. */
+static void second_order(mf_system *y, double lf)
+{
+    struct mf_system_chord *c = y->chord;
+    double h = lf - c->lf, rho = c->h != 0.0 ? h / c->h : 0.0;
+    int use = c->valid && rho > 0.0 && rho <= 2.0;
+    for (int l = 0; l < y->nline; l++) {
+        struct line_chord *ch = &c->line[l];
+        const double *U = y->line[l]->U, *cs = y->line[l]->nw->colscale;
+        double move = 0.0, miss = 0.0;
+        for (int i = 0; i < ch->n; i++) {
+            move = fmax(move, fabs((U[i] - y->Uback[l][i]) * cs[i]));
+            miss = fmax(miss, fabs(ch->dU[i] * cs[i]));
+        }
+        use = use && rho * rho * miss <= 0.5 * move;
+        memcpy(ch->Ut, U, sizeof(double) * (size_t)ch->n);
+    }
+    memcpy(c->qt, y->q, sizeof(double) * (size_t)y->nq);
+    if (!use) return;
+    for (int l = 0; l < y->nline; l++) {
+        struct line_chord *ch = &c->line[l];
+        for (int i = 0; i < ch->n; i++)
+            y->line[l]->U[i] += rho * rho * ch->dU[i];
+    }
+    for (int k = 0; k < y->nfree; k++)
+        y->q[y->free_index[k]] += rho * rho * c->dq[y->free_index[k]];
 }
 
 int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterations,
@@ -58,7 +249,7 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
     double (*dreac)[6] = y->dreac;
     double (*saved)[2][3] = malloc(sizeof *saved * (size_t)y->nline);
     if (!y->lin_q) y->lin_q = malloc(sizeof(double) * (size_t)(y->nq > 0 ? y->nq : 1));
-    if (!saved || !y->lin_q) {
+    if (!saved || !y->lin_q || chord_ready(y) != MF_OK) {
         free(saved);
         return MF_ENOMEM;
     }
@@ -69,27 +260,77 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
     for (int l = 0; reuse && l < y->nline; l++)
         reuse = y->pred_ok[l];
     y->lin_valid = 0;
-    double *dq = y->work + (size_t)y->nq * y->nq, *qn = dq + y->nq;
-    double best = INFINITY;
-    int rc = MF_OK, stalled = 0;
+    double *dq = y->work + (size_t)y->nq * y->nq, *qn = dq + y->nq, *qb = qn + y->nq;
+    double best = INFINITY, prev = INFINITY, lf_back = lf;
+    /* have: a linearization's factors are kept (y->chord); chord: the last correction was a
+     * simplified one (from them, at another state); newton: the corrections from a
+     * linearization of their own state, which max_iterations bounds. Arc length's corrector is
+     * Newton's alone: its step control reads the iterations as Newton's. */
+    int rc = MF_OK, stalled = 0, have = reuse, chord = 0, newton = 0;
     mf_system_hold_lines(y);
     for (int it = 0;; it++) {
-        if (!(it == 0 && reuse)) rc = linearize_lines(y, y->lf, dreac, why, whylen);
+        int fresh = it == 0 && reuse; /* the linearization in hand is of this state */
+        if (!fresh && have && !arc) {
+            rc = lines_pass(y, y->lf, 1, why, whylen);
+        } else if (!fresh) {
+            rc = lines_pass(y, y->lf, 0, why, whylen);
+            have = fresh = rc == MF_OK;
+        }
         if (rc != MF_OK) break;
         if (it == 0) mf_system_set_scales(y, lf);
-        mf_system_residual(y, lf, 1, y->G);
-        double nb = mf_system_free_norm(y, y->G), nl = 0.0;
-        for (int l = 0; l < y->nline; l++)
-            if (!(y->linenorm[l] <= nl)) nl = y->linenorm[l];
+        double nl, nb;
+        norms(y, lf, &nl, &nb);
+        double merit = fmax(nl / tol, nb / tolb);
+        int counted = 0;
+        if (chord && !(merit <= CHORD_RATE * prev)) {
+            /* The simplified correction did not contract enough: a linearization here, or back
+             * where it was computed when it did not lower the merit at all (that state's
+             * iteration is then Newton's, as without simplified corrections). */
+            if (!(merit < prev)) {
+                for (int l = 0; l < y->nline; l++)
+                    memcpy(y->line[l]->U, y->Uback[l],
+                           sizeof(double) * (size_t)y->line[l]->p.lay.ndof);
+                memcpy(y->q, qb, sizeof(double) * (size_t)y->nq);
+                lf = lf_back;
+                if (arc) arc->lf = lf;
+                mf_system_hold_lines(y);
+                counted = 1;
+            }
+            rc = lines_pass(y, y->lf, 0, why, whylen);
+            if (rc != MF_OK) break;
+            fresh = 1;
+            norms(y, lf, &nl, &nb);
+            merit = fmax(nl / tol, nb / tolb);
+        }
+        if (nl <= tol && nb <= tolb && !fresh) {
+            /* Converged by the residuals: the linearization of this state, which the record's
+             * stiffness and the next step's predictor are made of. */
+            rc = lines_pass(y, y->lf, 0, why, whylen);
+            if (rc != MF_OK) break;
+            fresh = 1;
+            norms(y, lf, &nl, &nb);
+            merit = fmax(nl / tol, nb / tolb);
+        }
         *residual_out = nb;
         if (nl <= tol && nb <= tolb) {
+            struct mf_system_chord *c = y->chord;
+            /* The tangent predictor's miss, for the next step's. */
+            c->valid = reuse && !arc;
+            for (int l = 0; c->valid && l < y->nline; l++) {
+                struct line_chord *ch = &c->line[l];
+                for (int i = 0; i < ch->n; i++)
+                    ch->dU[i] = y->line[l]->U[i] - ch->Ut[i];
+            }
+            for (int i = 0; c->valid && i < y->nq; i++)
+                c->dq[i] = y->q[i] - c->qt[i];
+            c->h = lf - c->lf;
+            c->lf = lf;
             for (int l = 0; l < y->nline; l++)
                 y->pred_ok[l] = 1;
             memcpy(y->lin_q, y->q, sizeof(double) * (size_t)y->nq);
             y->lin_valid = 1;
             break;
         }
-        double merit = fmax(nl / tol, nb / tolb);
         if (!isfinite(merit)) {
             snprintf(why, whylen, "a non-finite residual");
             *kind = "non_finite";
@@ -97,16 +338,26 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
             break;
         }
         /* Newton's quadratic convergence, or nothing: a merit that stops falling hands the step
-         * to the damped iteration (system_newton.c). */
-        stalled = merit < 0.5 * best ? 0 : stalled + 1;
+         * to the damped iteration (system_newton.c). A contracting simplified correction is
+         * progress (it is not a stall); one that was taken back is counted already. */
+        if (!counted) stalled = merit < 0.5 * best ? 0 : stalled + (chord ? 0 : 1);
         best = fmin(best, merit);
-        if (it >= maxit || stalled >= 3) {
+        if (newton >= maxit || it >= 3 * maxit || stalled >= 3) {
             snprintf(why, whylen,
                      "the system's Newton did not converge in %d iterations (lines' residual "
                      "%.3g, points' and bodies' %.3g)",
                      it, nl, nb);
             rc = MF_ENOCONVERGE;
             break;
+        }
+        chord = !fresh;
+        newton += fresh;
+        prev = merit;
+        if (chord || (it == 0 && reuse)) { /* where to go back to; the predictor's start */
+            for (int l = 0; l < y->nline; l++)
+                memcpy(y->Uback[l], y->line[l]->U, sizeof(double) * (size_t)y->line[l]->p.lay.ndof);
+            memcpy(qb, y->q, sizeof(double) * (size_t)y->nq);
+            lf_back = lf;
         }
         /* The border's equation with the lines' corrections in it: G + dG/dU dU0 + A dq = 0. */
         mf_system_tangent(y, 1, y->A);
@@ -182,6 +433,7 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
                 }
         }
         memcpy(y->q, qn, sizeof(double) * (size_t)y->nq);
+        if (it == 0 && reuse) second_order(y, lf);
         mf_system_hold_lines(y);
         *iterations = it + 1;
     }
