@@ -6,6 +6,7 @@
 #include "solver/adapt.h"
 #include "solver/estimate.h"
 #include "solver/record.h"
+#include "physics/seabed.h"
 #include "basis/pim.h"
 
 #include <math.h>
@@ -34,6 +35,20 @@
  * one (layer_spacing). */
 #define LAYER_SPAN 3.0
 #define LAYER_NODES 4.0
+/* A contact transition (a touchdown): the spacing within TD_SPAN layer lengths l (a cable's
+ * sqrt(T / k), mf_estimate_contact_layer) of it, and one spacing more (where the next pass may
+ * find it), is at most l / TD_NODES. The touchdown is read where the line leaves the band its
+ * nodes resolve, and comes out behind by about half the spacing there whatever the bed (on the
+ * laid line of k = 1e5, 0.20, 0.11, 0.06, 0.03 m at spacings of 0.5, 0.26, 0.13, 0.065 m; at
+ * k = 1e9, 0.3 to 0.5 of it): l / 2 places it to a quarter of its own layer. */
+#define TD_SPAN 3.0
+#define TD_NODES 2.0
+/* An end resting on the bed (mf_estimate_resting) whose vertical reaction is off by more than
+ * the aim: the spacing within REST_SPAN layer lengths of it at most a REST_NODES-th of one, and
+ * below that refined as order 2 (measured: 6e-5 N at l / 5, 7e-7 N at l / 10, order 4 to 6
+ * once resolved; 0.06, 0.02, 0.004 N at 4, 1.5 and 0.8 l, where it creeps). */
+#define REST_SPAN 3.0
+#define REST_NODES 4.0
 /* A pass converges when its estimate is below STALL times the last pass's. */
 #define STALL 0.5
 
@@ -220,6 +235,90 @@ static void layer_spacing(const mf_solver *s, const double *x, int n, double *H)
     }
 }
 
+/* The touchdowns of checked step k (its own arc length) into td, their layer lengths into ell
+ * and the step's spacing there into h; their count (0 without a seabed). */
+static int step_touchdowns(const mf_solver *s, int k, double *td, double *ell, double *h, int max)
+{
+    const mf_step *st = &s->steps[k];
+    const mf_fields *f = &st->nodes;
+    double kb = s->base->seabed.stiffness;
+    if (!s->m->seabed.present || !(kb > 0.0) || f->n < 5) return 0;
+    mf_touchdown_rule rule = mf_touchdown_rule_of(s->m, st->load_factor, f->tension, f->s, f->n);
+    int nt = mf_seabed_touchdowns(&rule, f->n, f->s, f->z, td, max);
+    if (nt > max) nt = max;
+    for (int j = 0; j < nt; j++) {
+        int i = mf_interval(f->n, f->s, td[j]);
+        double t = (td[j] - f->s[i]) / (f->s[i + 1] - f->s[i]);
+        double T = f->tension[i] + t * (f->tension[i + 1] - f->tension[i]);
+        double EI = s->m->prop[mf_model_segment_at(s->m, td[j] / f->s[f->n - 1] * s->p.L)].EI;
+        ell[j] = mf_estimate_contact_layer(EI, T, kb);
+        h[j] = f->s[i + 1] - f->s[i];
+    }
+    return nt;
+}
+
+/* The spacing a touchdown of layer length l is to have (TD_NODES), never below MIN_SPACING. */
+static double touchdown_spacing(double l, double L)
+{
+    return fmax(l / TD_NODES, MIN_SPACING * L);
+}
+
+/* Whether every checked step's touchdowns have the spacing touchdown_spacing (with the slack of
+ * equidistribution): until they do, the loop goes on (issue 14, item 4: a touchdown located to
+ * its layer; the estimate has no touchdown component). */
+static int touchdowns_resolved(const mf_solver *s)
+{
+    for (int k = 0; k < s->nstep; k++) {
+        double td[16], ell[16], h[16];
+        int nt = checked(s, k) ? step_touchdowns(s, k, td, ell, h, 16) : 0;
+        for (int j = 0; j < nt; j++)
+            if (h[j] > 1.5 * touchdown_spacing(ell[j], s->steps[k].nodes.s[s->steps[k].nodes.n - 1]))
+                return 0;
+    }
+    return 1;
+}
+
+/* The spacings H on the intervals of grid x[0 .. n-1] (base length) capped at the contact
+ * transitions of the checked steps: about each touchdown (TD_SPAN, TD_NODES), and at an end
+ * resting on the bed whose vertical reaction's error (mf_estimate_resting) is above the aim
+ * (REST_SPAN, REST_NODES). */
+static void bed_spacing(const mf_solver *s, const double *x, int n, double *H, double tol)
+{
+    double Lb = s->base->rod.length;
+    for (int k = 0; k < s->nstep; k++) {
+        if (!checked(s, k)) continue;
+        const mf_step *st = &s->steps[k];
+        double Lk = st->nodes.s[st->nodes.n - 1], td[16], ell[16], h[16], lo[18], hi[18], cap[18];
+        int nt = step_touchdowns(s, k, td, ell, h, 16), nc = 0;
+        for (int j = 0; j < nt; j++) {
+            double w = TD_SPAN * ell[j] + h[j];
+            lo[nc] = (td[j] - w) / Lk * Lb;
+            hi[nc] = (td[j] + w) / Lk * Lb;
+            cap[nc++] = fmax(touchdown_spacing(ell[j], Lb), h[j] / Lk * Lb / REFINE_MAX);
+        }
+        mf_resting rest[2];
+        int nr = st->nodes.n >= 5 ? mf_estimate_resting(&s->p, st, rest, 2) : 0;
+        double rscale = 0.0;
+        for (int e = 0; e < st->nsupport; e++)
+            for (int q = 0; q < 3; q++)
+                rscale = fmax(rscale, fabs(st->reaction[e][q]));
+        for (int j = 0; j < nr && j < 2 && rscale > 0.0; j++) {
+            double e = fabs(st->reaction[rest[j].support][2] - rest[j].vertical) / rscale;
+            if (!(e > AIM * tol)) continue;
+            const mf_fields *f = &st->nodes;
+            double hs = rest[j].support == 0 ? f->s[1] - f->s[0] : f->s[f->n - 1] - f->s[f->n - 2];
+            double want = fmin(rest[j].layer / REST_NODES, hs * sqrt(AIM * tol / e));
+            double w = REST_SPAN * rest[j].layer + hs, at = rest[j].s / Lk * Lb;
+            lo[nc] = at - w / Lk * Lb;
+            hi[nc] = at + w / Lk * Lb;
+            cap[nc++] = fmax(fmax(want, hs / REFINE_MAX), MIN_SPACING * Lb);
+        }
+        for (int c = 0; c < nc; c++)
+            for (int j = 0; j + 1 < n; j++)
+                if (x[j + 1] > lo[c] && x[j] < hi[c]) H[j] = fmin(H[j], cap[c]);
+    }
+}
+
 /* The next node set of s (base model positions, base length) into *out, its count; 0 when it
  * cannot be made (too few nodes to read a monitor), -1 out of memory. ratio = estimate over
  * tolerance (> 1). */
@@ -290,6 +389,7 @@ static int next_nodes(const mf_solver *s, double ratio, double tol, int coarsen,
     }
     free(kink);
     layer_spacing(s, x, n, H);
+    bed_spacing(s, x, n, H, tol);
     /* Graded: neighbouring spacings differ by at most the ratio refine.c grades by, i.e. the
      * spacing grows at most linearly with slope (ratio - 1) away from where it is smallest. */
     for (int pass = 0; pass < 2; pass++)
@@ -414,20 +514,24 @@ int mf_adapt_solve(mf_solver **sp, mf_error *err)
         double est[3];
         int none = worst_estimate(s, est);
         double ratio = none ? HUGE_VAL : largest(est) / tol;
-        if (s == best || ratio <= best_ratio) { /* (no estimate twice: the finer) */
+        /* A pass whose touchdowns are not yet resolved does not meet the tolerance: it ranks as
+         * just above it (a met pass is kept before it). */
+        int resolved = touchdowns_resolved(s);
+        double rank = resolved ? ratio : fmax(ratio, 1.0 + 1e-9);
+        if (s == best || rank <= best_ratio) { /* (no estimate twice: the finer) */
             if (best != s) mf_solver_free(best);
             best = s;
-            best_ratio = ratio;
+            best_ratio = rank;
             memcpy(best_est, est, sizeof est);
         }
-        rep.met = ratio <= 1.0;
+        rep.met = ratio <= 1.0 && resolved;
         if (rep.met) break;
         /* Without an estimate (a coarse level of a stiff seabed failed), the monitor alone
          * refines, by the most a pass grows, until there is one. Converging: the estimate fell
          * by STALL since the pass before (or none before); a pass coarsens only then. Two passes
          * without that: refining does not reach it (an error that does not fall with the
          * spacing, the tension next to a hook's kink). */
-        int converging = !(ratio > STALL * last_ratio);
+        int converging = !(ratio > STALL * last_ratio) || ratio <= 1.0;
         stalled = converging ? 0 : stalled + 1;
         if (isfinite(ratio)) last_ratio = ratio;
         int n = s->p.basis->nnodes;

@@ -79,10 +79,7 @@ int mf_estimate_kinks(const mf_model *m, double *at, int max)
     return n;
 }
 
-/* The width of the layer at a line's contact transition: a cable's sqrt(T / k) (its tangent
- * turns onto the bed over that length), a rod's shorter of its bending length sqrt(EI / T) and
- * the beam-on-foundation length (EI / k)^(1/4). */
-static double contact_layer(double EI, double T, double k)
+double mf_estimate_contact_layer(double EI, double T, double k)
 {
     T = fabs(T);
     if (EI > 0.0) return fmin(T > 0 ? sqrt(EI / T) : INFINITY, pow(EI / k, 0.25));
@@ -119,7 +116,7 @@ static int unresolved_layer(const mf_problem *pf, const mf_step *st)
             i++;
         double EI = m->prop[mf_model_segment_at(m, td[j])].EI;
         double T = 0.5 * (f->tension[i] + f->tension[i + 1]);
-        if (LAYER_NODES * (f->s[i + 1] - f->s[i]) > contact_layer(EI, T, pf->seabed_k)) return 1;
+        if (LAYER_NODES * (f->s[i + 1] - f->s[i]) > mf_estimate_contact_layer(EI, T, pf->seabed_k)) return 1;
     }
     return 0;
 }
@@ -424,18 +421,36 @@ int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
         for (int e = 0; e < st->nsupport; e++)
             for (int c = 0; c < 3; c++)
                 rscale = fmax(rscale, fabs(st->reaction[e][c]));
-        differences(&l1.finer, &l1.f, R, (const double(*)[3])l1.reaction, st->nsupport, pf->L,
-                    tscale, rscale, d1);
+        /* A resting end's vertical reaction is left out of the levels' differences (they do not
+         * measure it: mf_estimate_resting) and estimated against its first integral. */
+        mf_resting rest[2];
+        int nrest = mf_estimate_resting(pf, st, rest, 2);
+        double r0[MF_MAX_SUPPORTS][3], r1[MF_MAX_SUPPORTS][3], r2[MF_MAX_SUPPORTS][3], er = 0.0;
+        memcpy(r0, R, sizeof(double[3]) * (size_t)st->nsupport);
+        memcpy(r1, l1.reaction, sizeof r1);
+        for (int j = 0; j < nrest && j < 2; j++) {
+            int e = rest[j].support;
+            er = fmax(er, fabs(R[e][2] - rest[j].vertical));
+            r0[e][2] = r1[e][2] = 0.0;
+        }
+        differences(&l1.finer, &l1.f, (const double(*)[3])r0, (const double(*)[3])r1,
+                    st->nsupport, pf->L, tscale, rscale, d1);
         rc = coarse_level(s, st, &l1.c.p, l1.c.U, (const double(*)[3])l1.reaction, &l2, &n2);
-        if (rc == MF_OK && l2.ok)
-            differences(&l2.finer, &l2.f, (const double(*)[3])l1.reaction,
-                        (const double(*)[3])l2.reaction, st->nsupport, pf->L, tscale, rscale, d2);
+        if (rc == MF_OK && l2.ok) {
+            memcpy(r2, l2.reaction, sizeof r2);
+            for (int j = 0; j < nrest && j < 2; j++)
+                r2[rest[j].support][2] = 0.0;
+            differences(&l2.finer, &l2.f, (const double(*)[3])r1, (const double(*)[3])r2,
+                        st->nsupport, pf->L, tscale, rscale, d2);
+        }
         /* Order 1 at a cable's kink or an unresolved layer: no second difference. */
         int order1 = mf_estimate_kinks(s->m, NULL, 0) > 0 || unresolved_layer(pf, st);
+        double floor = fmax(FLOOR_TOL * s->m->analysis.tolerance, FLOOR_MIN);
         for (int q = 0; q < 3; q++)
             est[q] = richardson(d1[q], order1 ? NAN : d2[q], (n - 1.0) / (n1 - 1.0),
-                                n2 > 0 ? (n1 - 1.0) / (n2 - 1.0) : 2.0,
-                                fmax(FLOOR_TOL * s->m->analysis.tolerance, FLOOR_MIN));
+                                n2 > 0 ? (n1 - 1.0) / (n2 - 1.0) : 2.0, floor);
+        er = rscale > 0 ? er / rscale : 0.0;
+        if (er > floor) est[2] = isnan(est[2]) ? er : fmax(est[2], er);
     }
     level_free(&l2);
     level_free(&l1);

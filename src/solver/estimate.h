@@ -27,4 +27,29 @@ int mf_estimate_kinks(const mf_model *m, double *at, int max);
  * levels' warm start, and the adaptive passes' (adapt.c). MF_OK or MF_ENOMEM. */
 int mf_estimate_carry(const mf_problem *pf, const double *Uf, const mf_problem *p, double *U);
 
+/* The width of the layer at a line's contact transition: a cable's sqrt(T / k) (its tangent
+ * turns onto the bed over that length), a rod's shorter of its bending length sqrt(EI / T) and
+ * the beam-on-foundation length (EI / k)^(1/4). */
+double mf_estimate_contact_layer(double EI, double T, double k);
+
+/* An end resting on the seabed: a held end (every component, no force applied) of a cable's
+ * segment whose line lies on a frictionless flat bed next to it, from its first contact on for
+ * 15 layer lengths sqrt(H / k) to rest, with nothing but the weight and the bed acting between
+ * (estimate_bed.c). Its vertical reaction depends on how the nodes resolve that layer, and creeps
+ * with the spacing there until they do, so that coarser levels do not measure its error; the
+ * first integral of the cable's balance gives it instead: with H constant, the integral of the
+ * stretch nu(T) dT from H at rest to the end's tension is the integral of the weight less the
+ * bed's reaction over the height, from the resting level to the end's. */
+typedef struct {
+    int support;     /* 0 the start, 1 the end */
+    double s;        /* its arc length */
+    double layer;    /* sqrt(H / k) */
+    double vertical; /* the reaction's z component that the first integral gives */
+} mf_resting;
+
+/* The resting ends of step st, solved on problem p (its seabed in force), into out[0 .. max-1];
+ * their count (0 without a seabed, under friction outside the static stage, or where the end's
+ * vertical force is not small against H: the reference would then carry H's error). */
+int mf_estimate_resting(const mf_problem *p, const mf_step *st, mf_resting *out, int max);
+
 #endif
