@@ -64,11 +64,14 @@ static double spacing_over(const mf_solver_handle *s, int step, double a, double
 
 /* The laid catenary (issue 14: L = 150, w = 100, EA = 1e7, anchor on the seabed at the origin,
  * fairlead at (120, 0, 50), or the same turned by `turn` degrees about z: (120 cos, 120 sin,
- * 50), a 3D model) from 41 even nodes with tolerance 1e-7. The penalty bed carries the laid part
+ * 50), a 3D model) from 41 even nodes with tolerance tol. The penalty bed carries the laid part
  * w/k below its surface: the reference is the laid catenary to a fairlead w/k higher. Touchdown
- * to 0.05 m, fairlead tension to 1e-7, and the spacing at the touchdown finer than over the
- * suspended span near the fairlead. */
-static void laid_case(double k, double turn)
+ * to 0.05 m and to half its layer sqrt(H / k), fairlead tension to tol, the anchor's vertical
+ * reaction (the line's weight on the bed's layer next to it, w sqrt(H / k)) to tol of the largest
+ * reaction against the same model on nodes graded at the anchor and the touchdown to an eighth of
+ * the layer (at most 2 mm), and the spacing at the touchdown finer than over the suspended span
+ * near the fairlead. */
+static void laid_case(double k, double turn, double tol)
 {
     const double L = 150, w = 100, EA = 1e7, X = 120, Z = 50, pi = 3.14159265358979323846;
     const double c = cos(turn * pi / 180), sn = sin(turn * pi / 180);
@@ -77,59 +80,62 @@ static void laid_case(double k, double turn)
              "rod: {length: %g, EI: 0, EA: %g, weight: %g}\n"
              "ends: {start: {position: [0, 0, 0]}, end: {position: [%.17g, %.17g, %g]}}\n"
              "seabed: {z: 0, stiffness: %g}\n"
-             "discretization: {nodes: 41, tolerance: 1e-7}\n"
+             "discretization: {nodes: 41, tolerance: %g}\n"
              "analysis: {steps: 1}\n",
-             L, EA, w, X * c, X * sn, Z, k);
+             L, EA, w, X * c, X * sn, Z, k, tol);
     mf_catenary_laid ref;
     assert_int_equal(mf_catenary_laid_solve(L, w, EA, X, Z + w / k, &ref), 0);
     mf_solution_info in;
     mf_solver_handle *s = solve(yaml, &in), *fine = NULL;
-    if (k < 1e8) {
-        /* graded to 2 mm at the anchor and where the soft bed moves the touchdown (0.23 m past
-         * the rigid bed's at k = 1e5, falling as its layer sqrt(H / k)) */
-        char graded[1024];
-        mf_solution_info fin;
-        snprintf(graded, sizeof graded,
-                 "rod: {length: %g, EI: 0, EA: %g, weight: %g}\n"
-                 "ends: {start: {position: [0, 0, 0]}, end: {position: [%g, 0, %g]}}\n"
-                 "seabed: {z: 0, stiffness: %g}\n"
-                 "discretization: {nodes: 301, refine: [{s: 0, spacing: 0.002}, "
-                 "{s: %.6f, spacing: 0.002}]}\n"
-                 "analysis: {steps: 1}\n",
-                 L, EA, w, X, Z, k, ref.LB + 0.23 * sqrt(1e5 / k));
-        fine = solve(graded, &fin);
-    }
+    /* graded at the anchor and where the soft bed moves the touchdown (0.23 m past the rigid
+     * bed's at k = 1e5, falling as its layer sqrt(H / k)) */
+    double layer = sqrt(ref.H / k), h = fmin(0.002, layer / 8);
+    char graded[1024];
+    mf_solution_info fin;
+    snprintf(graded, sizeof graded,
+             "rod: {length: %g, EI: 0, EA: %g, weight: %g}\n"
+             "ends: {start: {position: [0, 0, 0]}, end: {position: [%g, 0, %g]}}\n"
+             "seabed: {z: 0, stiffness: %g}\n"
+             "discretization: {nodes: 301, refine: [{s: 0, spacing: %g}, "
+             "{s: %.6f, spacing: %g}]}\n"
+             "analysis: {steps: 1}\n",
+             L, EA, w, X, Z, k, h, ref.LB + 0.23 * sqrt(1e5 / k), h);
+    fine = solve(graded, &fin);
     assert_true(in.adapt_passes >= 1);
     assert_true(in.adapt_met);
-    assert_true(in.adapt_estimate <= 1e-7);
+    assert_true(in.adapt_estimate <= tol);
     int last = in.nsteps - 1;
     double td[8], r0[3], r1[3];
     int ntd = mf_solver_touchdowns(s, last, td, 8, NULL);
     assert_int_equal(ntd, 1);
     assert_int_equal(mf_solver_reactions(s, last, r0, r1, NULL), MF_OK);
     double T = sqrt(r1[0] * r1[0] + r1[1] * r1[1] + r1[2] * r1[2]), Tref = hypot(ref.H, ref.VF);
-    print_message("  k = %g, turned %g degrees: touchdown %.6f (analytic %.6f), fairlead tension "
-                  "%.10g (%.10g, %.2e)\n",
-                  k, turn, td[0], ref.LB, T, Tref, T / Tref - 1);
+    print_message("  k = %g, turned %g degrees, tolerance %g: touchdown %.6f (analytic %.6f), "
+                  "fairlead tension %.10g (%.10g, %.2e)\n",
+                  k, turn, tol, td[0], ref.LB, T, Tref, T / Tref - 1);
     /* the fairlead's force in the vertical plane through it */
     mf_assert_close(r1[0] * sn - r1[1] * c, 0.0, 1e-9 * T, "fairlead force out of its plane");
-    if (fine) {
+    double ftd[8], f0[3], f1[3];
+    assert_int_equal(mf_solver_touchdowns(fine, 0, ftd, 8, NULL), 1);
+    assert_int_equal(mf_solver_reactions(fine, 0, f0, f1, NULL), MF_OK);
+    double rscale = fmax(fabs(r1[2]), hypot(r1[0], r1[1]));
+    print_message("  the graded reference: touchdown %.6f, tension %.10g; the anchor's vertical "
+                  "reaction %.8f against %.8f (%.2e of the largest)\n",
+                  ftd[0], hypot(f1[0], f1[2]), r0[2], f0[2], fabs(r0[2] - f0[2]) / rscale);
+    mf_assert_close(r0[2], f0[2], tol * rscale, "the anchor's vertical reaction");
+    if (k < 1e8) {
         /* A soft bed is another model than the rigid one: the line bends onto it over
          * sqrt(H / k) (0.13 m at k = 1e5), which moves the touchdown by 0.23 m and the fairlead
-         * tension by 1.7e-5. The reference is then the same model on graded nodes, converged
-         * (its spacing 2 mm at the anchor and the touchdown). */
-        double ftd[8], f0[3], f1[3];
-        assert_int_equal(mf_solver_touchdowns(fine, 0, ftd, 8, NULL), 1);
-        assert_int_equal(mf_solver_reactions(fine, 0, f0, f1, NULL), MF_OK);
-        print_message("  against the rigid bed: touchdown %+.3f, tension %.2e; the graded "
-                      "reference: touchdown %.6f, tension %.10g\n",
-                      td[0] - ref.LB, T / Tref - 1, ftd[0], hypot(f1[0], f1[2]));
+         * tension by 1.7e-5. The reference is then the graded model. */
+        print_message("  against the rigid bed: touchdown %+.3f, tension %.2e\n", td[0] - ref.LB,
+                      T / Tref - 1);
         mf_assert_close(fabs(td[0] - ref.LB), 0.0, 3.0 * sqrt(ref.H / k), "the bed's layer");
         Tref = hypot(f1[0], f1[2]);
         ref.LB = ftd[0];
     }
     mf_assert_close(td[0], ref.LB, 0.05, "touchdown s");
-    mf_assert_rel(T, Tref, 1e-7, 1.0, "fairlead tension");
+    mf_assert_close(td[0], ftd[0], 0.5 * layer, "touchdown to half its layer");
+    mf_assert_rel(T, Tref, tol, 1.0, "fairlead tension");
     double near = spacing_over(s, last, ref.LB - 1.0, ref.LB + 1.0);
     double far = spacing_over(s, last, 120.0, 150.0);
     print_message("  spacing at the touchdown %.4g, near the fairlead %.4g\n", near, far);
@@ -141,30 +147,44 @@ static void laid_case(double k, double turn)
 static void laid_catenary_stiff_bed_should_meet_the_tolerance(void **state)
 {
     (void)state;
-    laid_case(1e9, 0);
+    laid_case(1e9, 0, 1e-7);
 }
 
 static void laid_catenary_soft_bed_should_meet_the_tolerance(void **state)
 {
     (void)state;
-    laid_case(1e5, 0);
+    laid_case(1e5, 0, 1e-7);
 }
 
 /* Issue 14's validation, k from 1e5 to 1e9: the beds between. */
 static void laid_catenary_should_meet_the_tolerance_on_every_bed(void **state)
 {
     (void)state;
-    laid_case(1e6, 0);
-    laid_case(1e7, 0);
-    laid_case(1e8, 0);
+    laid_case(1e6, 0, 1e-7);
+    laid_case(1e7, 0, 1e-7);
+    laid_case(1e8, 0, 1e-7);
 }
 
 /* The same line in 3D: the fairlead at (120 cos 30, 120 sin 30, 50). */
 static void laid_catenary_in_3d_should_meet_the_tolerance(void **state)
 {
     (void)state;
-    laid_case(1e9, 30);
-    laid_case(1e5, 30);
+    laid_case(1e9, 30, 1e-7);
+    laid_case(1e5, 30, 1e-7);
+}
+
+/* Issue 14's validation at coarser tolerances, where the estimate had missed the anchor's
+ * vertical reaction (its error 3.3e-6 of the largest reaction on the soft bed's 251 nodes adapted
+ * to 1e-6, estimated 8.4e-8) and the touchdown was 0.1 m off: k = 1e5, 1e7, 1e9 at 1e-5 and
+ * 1e-6. */
+static void laid_catenary_should_meet_coarser_tolerances(void **state)
+{
+    (void)state;
+    const double k[3] = {1e5, 1e7, 1e9};
+    for (int i = 0; i < 3; i++) {
+        laid_case(k[i], 0, 1e-5);
+        laid_case(k[i], 0, 1e-6);
+    }
 }
 
 /* A clamped cantilever under a dead tip load P L^2 / EI = 5 (the elastica,
@@ -530,6 +550,7 @@ int main(void)
         cmocka_unit_test(laid_catenary_soft_bed_should_meet_the_tolerance),
         cmocka_unit_test(laid_catenary_should_meet_the_tolerance_on_every_bed),
         cmocka_unit_test(laid_catenary_in_3d_should_meet_the_tolerance),
+        cmocka_unit_test(laid_catenary_should_meet_coarser_tolerances),
         cmocka_unit_test(cantilever_should_meet_the_tolerance),
         cmocka_unit_test(segmented_line_should_meet_the_tolerance),
         cmocka_unit_test(payout_should_meet_the_tolerance_at_every_step),

@@ -5,8 +5,8 @@
  * tolerance far below the error measured; a solved reference's own estimate must be below a tenth
  * of the error it measures (or null: below its floor). The effectivity estimate / true error must
  * lie in [0.5, 5] for the position, the tension and the reactions wherever the true error is
- * above 1e-9 (MEASURABLE), on every case but the laid lines, whose bounds are [0.5, 12],
- * [0.5, 150] and [0.5, 6] (LAID_UPPER, and why); below 1e-9 the estimate must be below 1e-8 or
+ * above 1e-9 (MEASURABLE), on every case but the laid lines' position and tension on even
+ * nodes, whose bounds are [0.5, 12] and [0.5, 150] (LAID_UPPER, and why); below 1e-9 the estimate must be below 1e-8 or
  * null. Run with the argument "slow" (ctest test_estimate_slow, label slow): the finer lazy
  * wave. */
 #include "support.h"
@@ -386,44 +386,59 @@ static void riser_estimate_should_be_within_0_5_to_5_of_the_true_error(void **st
 }
 
 /* The laid line of tests/test_seabed.c (anchor on the seabed, fairlead at (120, 50), L0 = 150,
- * w = 100, EA = 1e7) on even nodes, against the same model adapted to 1e-8 (572 and 922 nodes
- * graded to the touchdown and the anchor; test_adapt.c checks such a set against the
- * closed-form laid catenary). */
+ * w = 100, EA = 1e7) at k = 1e5, 1e7, 1e9 on even nodes and on nodes adapted to 1e-5 and 1e-6,
+ * against the same model adapted to 1e-8 (568, 799 and 816 nodes graded to the touchdown and
+ * the anchor; test_adapt.c checks such sets against the closed-form laid catenary and nodes
+ * graded to an eighth of the bed's layer). */
 static const char LAID[] = "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
                            "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
                            "seabed: {z: 0, stiffness: %g}\n"
                            "discretization: {%%s}\n"
                            "analysis: {steps: 1}\n";
 
-static void laid_cases(double k, int n, const int *nodes)
+/* On even nodes the position and the tension are NOT within [0.5, 5]: the touchdown's penalty
+ * layer sqrt(T / k) (0.13 m at k = 1e5, 1.3 mm at 1e9) is unresolved at these spacings (0.9 to
+ * 3.8 m), so the estimate takes order 1 (estimate.c, unresolved_layer), and the true error does
+ * not fall regularly with the spacing (k = 1e5, tension: 5.6e-5, 1.5e-6, 3.6e-6 on 41, 81, 161
+ * nodes), while the coarse levels' differences follow the worse of their own: the estimate is
+ * never below half the error, but up to 125 times it (the tension on 81 nodes). The bound
+ * stated here is the measured one with a margin: [0.5, 12] for the position, [0.5, 150] for the
+ * tension. The reactions, whose largest error is the anchor's vertical reaction (estimated
+ * against the first integral of the cable's balance, mf_estimate_resting), are within
+ * [0.5, 5]; and so is every component on the adapted sets (docs/accuracy.md, "Error
+ * estimate"). */
+static const double LAID_UPPER[3] = {12, 150, 5};
+
+static void laid_cases(double k, int n, const int *nodes, int na, const double *tols)
 {
     char fmt[1024], what[64];
     snprintf(fmt, sizeof fmt, LAID, k);
     snprintf(what, sizeof what, "laid catenary, k = %g", k);
     mf_solver *r = solve_disc(fmt, "nodes: 41, tolerance: 1e-8");
+    upper = LAID_UPPER;
     for (int i = 0; i < n; i++)
         solved_case(what, fmt, nodes[i], r);
+    upper = FIVE;
+    for (int i = 0; i < na; i++) {
+        char disc[64], w2[96];
+        snprintf(disc, sizeof disc, "nodes: 41, tolerance: %g", tols[i]);
+        snprintf(w2, sizeof w2, "%s adapted %g", what, tols[i]);
+        mf_solver *s = solve_disc(fmt, disc);
+        solved_compare(w2, s, r);
+        mf_solver_free(s);
+    }
     mf_solver_free(r);
 }
 
-/* NOT within [0.5, 5]: the touchdown's penalty layer sqrt(T / k) (0.13 m at k = 1e5, 1.3 mm at
- * 1e9) is unresolved at these spacings (0.9 to 3.8 m), so the estimate takes order 1
- * (estimate.c, unresolved_layer), and the true error does not fall regularly with the spacing
- * (k = 1e5, tension: 5.6e-5, 1.5e-6, 3.6e-6 on 41, 81, 161 nodes), while the coarse levels'
- * differences follow the worse of their own: the estimate is never below half the error, but up
- * to 125 times it (the tension on 81 nodes). The bound stated here is the measured one with a
- * margin: [0.5, 12] for the position, [0.5, 150] for the tension, [0.5, 6] for the reactions
- * (docs/accuracy.md, "Error estimate"). */
-static const double LAID_UPPER[3] = {12, 150, 6};
 
 static void laid_line_estimate_should_be_at_least_half_the_true_error(void **state)
 {
     (void)state;
     const int nodes[] = {41, 81, 161};
-    upper = LAID_UPPER;
-    laid_cases(1e5, 3, nodes);
-    laid_cases(1e9, 3, nodes);
-    upper = FIVE;
+    const double tols[] = {1e-5, 1e-6};
+    laid_cases(1e5, 3, nodes, 2, tols);
+    laid_cases(1e7, 3, nodes, 2, tols);
+    laid_cases(1e9, 3, nodes, 2, tols);
     end_cases();
 }
 

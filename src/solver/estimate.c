@@ -425,12 +425,14 @@ int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
          * measure it: mf_estimate_resting) and estimated against its first integral. */
         mf_resting rest[2];
         int nrest = mf_estimate_resting(pf, st, rest, 2);
-        double r0[MF_MAX_SUPPORTS][3], r1[MF_MAX_SUPPORTS][3], r2[MF_MAX_SUPPORTS][3], er = 0.0;
+        double r0[MF_MAX_SUPPORTS][3], r1[MF_MAX_SUPPORTS][3], r2[MF_MAX_SUPPORTS][3];
+        double er = 0.0, et = 0.0;
         memcpy(r0, R, sizeof(double[3]) * (size_t)st->nsupport);
         memcpy(r1, l1.reaction, sizeof r1);
         for (int j = 0; j < nrest && j < 2; j++) {
             int e = rest[j].support;
             er = fmax(er, fabs(R[e][2] - rest[j].vertical));
+            et = fmax(et, fabs(st->nodes.tension[e == 0 ? 0 : n - 1] - rest[j].tension));
             r0[e][2] = r1[e][2] = 0.0;
         }
         differences(&l1.finer, &l1.f, (const double(*)[3])r0, (const double(*)[3])r1,
@@ -449,8 +451,15 @@ int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
         for (int q = 0; q < 3; q++)
             est[q] = richardson(d1[q], order1 ? NAN : d2[q], (n - 1.0) / (n1 - 1.0),
                                 n2 > 0 ? (n1 - 1.0) / (n2 - 1.0) : 2.0, floor);
+        /* The resting ends' vertical reaction against its reference, above the floor; where it
+         * and every difference are below, the floor (the levels were solved: an error below what
+         * the estimate sees, not a failure, which a null of every component would read as,
+         * adapt.c). */
         er = rscale > 0 ? er / rscale : 0.0;
-        if (er > floor) est[2] = isnan(est[2]) ? er : fmax(est[2], er);
+        if (nrest > 0 && isnan(est[0]) && isnan(est[1]) && isnan(est[2])) er = fmax(er, floor);
+        if (nrest > 0 && er >= floor) est[2] = isnan(est[2]) ? er : fmax(est[2], er);
+        et = tscale > 0 ? et / tscale : 0.0;
+        if (et > floor) est[1] = isnan(est[1]) ? et : fmax(est[1], et);
     }
     level_free(&l2);
     level_free(&l1);

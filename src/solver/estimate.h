@@ -45,6 +45,8 @@ typedef struct {
     double s;        /* its arc length */
     double layer;    /* sqrt(H / k) */
     double vertical; /* the reaction's z component that the first integral gives */
+    double tension;  /* and the tension there (the end's tension carries the vertical reaction's
+                        error times the slope, and the slope's) */
 } mf_resting;
 
 /* The resting ends of step st, solved on problem p (its seabed in force), into out[0 .. max-1];

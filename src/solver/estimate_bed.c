@@ -136,7 +136,7 @@ int mf_estimate_resting(const mf_problem *p, const mf_step *st, mf_resting *out,
         double Ta = tension_from(p->law, pr->EA, H, W), V = sqrt(fmax(Ta * Ta - H * H, 0.0));
         if (!(V < STEEP * H)) continue;
         if (count < max)
-            out[count] = (mf_resting){e, f->s[i0], ell, za > zr ? V : -V};
+            out[count] = (mf_resting){e, f->s[i0], ell, za > zr ? V : -V, Ta};
         count++;
     }
     return count;

@@ -27,11 +27,18 @@ assert e and max(e) <= 1e-6 and "note" not in a, a
 PY
 then ok; else bad "result.json's adapt"; fi
 
-# not met: a tolerance of 1e-12 (Newton's at 1e-13) is past what the passes reach: exit 0, the
-# WARNING line, "met": false and the reason
-expect_exit 0 "$MFROD" solve "$TMP/laid.yaml" -o "$TMP/o2" --set analysis.tolerance=1e-13 \
-    --set discretization.tolerance=1e-12
-expect_grep '^  WARNING: tolerance 1e-12 NOT MET: error estimate .* after [0-9]+ passes \(.*\); "met": false in result.json$' "$TMP/out" "the summary's warning"
+# not met: a clump's kink on a cable (its error falls as the spacing there) at a tolerance of
+# 1e-9 (Newton's at 1e-11) is past what the passes reach: exit 0, the WARNING line, "met": false
+# and the reason
+cat >"$TMP/clump.yaml" <<'YAML'
+rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}
+ends: {start: {position: [0, 0, 0]}, end: {position: [100, 0, 20]}}
+point_loads: [{s: 60, force: [0, 0, -20000]}]
+discretization: {nodes: 21, tolerance: 1.0e-9}
+analysis: {steps: 2, tolerance: 1.0e-11}
+YAML
+expect_exit 0 "$MFROD" solve "$TMP/clump.yaml" -o "$TMP/o2"
+expect_grep '^  WARNING: tolerance 1e-09 NOT MET: error estimate .* after [0-9]+ passes \(.*\); "met": false in result.json$' "$TMP/out" "the summary's warning"
 if python3 -c 'import json,sys; a=json.load(open(sys.argv[1]))["adapt"]; assert a["met"] is False and a["note"] and a["passes"] >= 2, a' "$TMP/o2/result.json"
 then ok; else bad "not met: the flag and the note"; fi
 
