@@ -86,14 +86,12 @@ double mf_estimate_contact_layer(double EI, double T, double k)
     return sqrt(T / k);
 }
 
-/* Whether step st's solution has a layer its nodes do not resolve (the spacing there more than
- * twice the layer's width): a clamp's bending layer sqrt(EI / T), or a contact transition
- * (contact_layer). The error there does not fall at the order of the smooth spans until the
- * spacing resolves it, and the coarse levels read an order the fine level does not have
- * (measured: a laid line with k = 1e5 on 161 even nodes, sqrt(T / k) = 0.13 m for a spacing of
- * 0.94 m, read order 4.6 and estimated the tension 44 times low; the 21-node riser clamped
- * at 37 degrees, its layer 3.5 m for a spacing of 10 m, 4 times low). */
-static int unresolved_layer(const mf_problem *pf, const mf_step *st)
+/* Whether step st's solution has a clamp's bending layer sqrt(EI / T) its nodes do not resolve
+ * (the spacing there more than twice the layer's width). The error there does not fall at the
+ * order of the smooth spans until the spacing resolves it, and the coarse levels read an order
+ * the fine level does not have (the 21-node riser clamped at 37 degrees, its layer 3.5 m for a
+ * spacing of 10 m, estimated 4 times low): order 1. */
+static int unresolved_clamp(const mf_problem *pf, const mf_step *st)
 {
     const mf_model *m = pf->m;
     const mf_fields *f = &st->nodes;
@@ -105,20 +103,53 @@ static int unresolved_layer(const mf_problem *pf, const mf_step *st)
             LAYER_NODES * mf_basis_spacing(pf->basis, s) > sqrt(EI / T))
             return 1;
     }
+    return 0;
+}
+
+/* The contact transitions of step st that its nodes do not resolve (the node interval more than
+ * twice the layer's width, mf_estimate_contact_layer): each touchdown, and each resting end
+ * (rest[0 .. nrest-1]); their places into c, layers into l and the node spacing there into h
+ * (at most max); their count. Until the nodes resolve such a layer the error does not fall
+ * regularly with the spacing, and the coarse levels, no better resolved, follow the worse of
+ * their own errors (a laid line with k = 1e5 on 161 even nodes read order 4.6 and estimated the
+ * tension 44 times low; at order 1, on 81 nodes, 125 times high). A rod's unresolved touchdown
+ * (EI > 0) sets *stiff instead: order 1. */
+static int unresolved_contacts(const mf_problem *pf, const mf_step *st, const mf_resting *rest,
+                               int nrest, double *c, double *l, double *h, int max, int *stiff)
+{
+    const mf_model *m = pf->m;
+    const mf_fields *f = &st->nodes;
+    int nw = 0;
+    *stiff = 0;
     if (!m->seabed.present || !(pf->seabed_k > 0.0)) return 0;
     double td[64];
     mf_touchdown_rule rule = mf_touchdown_rule_of(m, st->load_factor, f->tension,
                                                   pf->basis->node_s, pf->basis->nnodes);
     int ntd = mf_seabed_touchdowns(&rule, f->n, f->s, f->z, td, 64);
-    for (int j = 0; j < ntd && j < 64; j++) {
-        int i = 0;
-        while (i + 2 < f->n && f->s[i + 1] < td[j])
-            i++;
+    for (int j = 0; j < ntd && j < 64 && nw < max; j++) {
+        int i = mf_interval(f->n, f->s, td[j]);
         double EI = m->prop[mf_model_segment_at(m, td[j])].EI;
-        double T = 0.5 * (f->tension[i] + f->tension[i + 1]);
-        if (LAYER_NODES * (f->s[i + 1] - f->s[i]) > mf_estimate_contact_layer(EI, T, pf->seabed_k)) return 1;
+        double T = 0.5 * (f->tension[i] + f->tension[i + 1]), hi = f->s[i + 1] - f->s[i];
+        double lj = mf_estimate_contact_layer(EI, T, pf->seabed_k);
+        if (!(LAYER_NODES * hi > lj)) continue;
+        if (EI > 0.0) {
+            /* a rod's (the lazy wave's): order 1, as a clamp's (the layered level was
+             * measured on cables only, and read the 253-node lazy wave's tension half low) */
+            *stiff = 1;
+            continue;
+        }
+        c[nw] = td[j];
+        l[nw] = lj;
+        h[nw++] = hi;
     }
-    return 0;
+    for (int j = 0; j < nrest && nw < max; j++) {
+        double hi = rest[j].support == 0 ? f->s[1] - f->s[0] : f->s[f->n - 1] - f->s[f->n - 2];
+        if (!(LAYER_NODES * hi > rest[j].layer)) continue;
+        c[nw] = rest[j].s;
+        l[nw] = rest[j].layer;
+        h[nw++] = hi;
+    }
+    return nw;
 }
 
 /* A coarse solution: its problem, state and workspace, its fields at its nodes and its
@@ -308,6 +339,7 @@ static void differences(const mf_fields *a, const mf_fields *b, const double (*r
 {
     double dp = 0.0, dt = 0.0, dr = 0.0;
     for (int i = 0; i < a->n && i < b->n; i++) {
+        if (!isfinite(a->s[i])) continue; /* (a point left out, layered_estimate) */
         double dx = a->x[i] - b->x[i], dy = a->y[i] - b->y[i], dz = a->z[i] - b->z[i];
         dp = fmax(dp, sqrt(dx * dx + dy * dy + dz * dz));
         dt = fmax(dt, fabs(a->tension[i] - b->tension[i]));
@@ -403,6 +435,202 @@ static int coarse_level(mf_solver *s, const mf_step *st, const mf_problem *pf, c
     return rc;
 }
 
+/* The nodes s[0 .. n-1] with the layers of the windows (c, l, h)[0 .. nw-1] resolved: nodes
+ * from a quarter of the layer l at c, growing by LAYERED_RATIO up to the spacing h, within
+ * LAYERED_SPAN spacings h of c, none nearer than an eighth of the layer to another; into *at
+ * (caller frees), their count; -1 out of memory. */
+#define LAYERED_RATIO 1.2
+#define LAYERED_SPAN 2.0
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static int layered(const double *s, int n, const double *c, const double *l, const double *h,
+                   int nw, double **at)
+{
+    int cap = n + 2;
+    double tiny = HUGE_VAL;
+    for (int w = 0; w < nw; w++) {
+        cap += 2 * (int)ceil(log(LAYERED_SPAN * 4.0 * h[w] / l[w] + 1.0) / log(LAYERED_RATIO)) +
+               2 * (int)ceil(4.0 * LAYERED_SPAN) + 4;
+        tiny = fmin(tiny, 0.125 * l[w]);
+    }
+    double *x = malloc(sizeof(double) * (size_t)cap);
+    if (!x) return -1;
+    memcpy(x, s, sizeof(double) * (size_t)n);
+    int m = n;
+    for (int w = 0; w < nw; w++)
+        for (int side = -1; side <= 1; side += 2) {
+            double d = side < 0 ? 0.25 * l[w] : 0.0, dx = 0.25 * l[w];
+            while (d < LAYERED_SPAN * h[w] && m < cap) {
+                double p = c[w] + side * d;
+                int i = mf_interval(n, s, p);
+                /* not nearer than half the graded spacing to a node already there, nor where
+                 * that spacing reaches half the interval's (a jump of the spacing next to a
+                 * node, 30-fold, failed the level's Newton) */
+                double gap = fmax(0.5 * dx, tiny);
+                if (p > s[0] && p < s[n - 1] && p - s[i] >= gap && s[i + 1] - p >= gap &&
+                    dx < 0.5 * (s[i + 1] - s[i]))
+                    x[m++] = p;
+                d += dx;
+                dx = fmin(LAYERED_RATIO * dx, h[w]);
+            }
+        }
+    qsort(x, (size_t)m, sizeof(double), cmp_double);
+    /* two windows' nodes may fall together: one of them */
+    int k = 1;
+    for (int i = 1; i < m; i++)
+        if (x[i] - x[k - 1] >= tiny || i == m - 1) x[k++] = x[i];
+    x[k - 1] = s[n - 1];
+    *at = x;
+    return k;
+}
+
+/* Richardson's estimate of the solution U of problem p (reactions R) into est, from its two
+ * coarser levels (coarse_level), order 1 when order1; the resting ends' vertical reactions left
+ * out of the differences. *ok when the first level was solved. sc: L, tscale, rscale. */
+static int levels_estimate(mf_solver *s, const mf_step *st, const mf_problem *p, const double *U,
+                           const double (*R)[3], int order1, const mf_resting *rest, int nrest,
+                           const double sc[3], double floor, double est[3], int *ok)
+{
+    level l1, l2;
+    int n = p->basis->nnodes, n1 = 0, n2 = 0, rc = coarse_level(s, st, p, U, R, &l1, &n1);
+    memset(&l2, 0, sizeof l2);
+    *ok = rc == MF_OK && l1.ok;
+    est[0] = est[1] = est[2] = NAN;
+    if (*ok) {
+        double r0[MF_MAX_SUPPORTS][3], r1[MF_MAX_SUPPORTS][3], r2[MF_MAX_SUPPORTS][3];
+        double d1[3], d2[3] = {NAN, NAN, NAN};
+        memcpy(r0, R, sizeof(double[3]) * (size_t)st->nsupport);
+        memcpy(r1, l1.reaction, sizeof r1);
+        for (int j = 0; j < nrest; j++)
+            r0[rest[j].support][2] = r1[rest[j].support][2] = 0.0;
+        differences(&l1.finer, &l1.f, (const double(*)[3])r0, (const double(*)[3])r1,
+                    st->nsupport, sc[0], sc[1], sc[2], d1);
+        rc = coarse_level(s, st, &l1.c.p, l1.c.U, (const double(*)[3])l1.reaction, &l2, &n2);
+        if (rc == MF_OK && l2.ok) {
+            memcpy(r2, l2.reaction, sizeof r2);
+            for (int j = 0; j < nrest; j++)
+                r2[rest[j].support][2] = 0.0;
+            differences(&l2.finer, &l2.f, (const double(*)[3])r1, (const double(*)[3])r2,
+                        st->nsupport, sc[0], sc[1], sc[2], d2);
+        }
+        for (int q = 0; q < 3; q++)
+            est[q] = richardson(d1[q], order1 ? NAN : d2[q], (n - 1.0) / (n1 - 1.0),
+                                n2 > 0 ? (n1 - 1.0) / (n2 - 1.0) : 2.0, floor);
+    }
+    level_free(&l2);
+    level_free(&l1);
+    return rc;
+}
+
+/* The node set of the level below one of n nodes at s (next_level), with the layers of the
+ * windows (c, l, h)[0 .. nw-1] resolved (layered); its count into *nc (0: none). MF_OK or
+ * MF_ENOMEM. */
+static int layered_level(const mf_model *m, int n, const double *s, const double *c,
+                         const double *l, const double *h, int nw, double **plain, int *np,
+                         double **at, int *nc)
+{
+    *at = NULL;
+    *nc = 0;
+    *np = next_level(m, n, s, LEVEL_RATIO, 0, plain);
+    if (*np < 0) return MF_ENOMEM;
+    if (*np == 0) return MF_OK;
+    *nc = layered(*plain, *np, c, l, h, nw, at);
+    return *nc < 0 ? MF_ENOMEM : MF_OK;
+}
+
+/* Where a contact layer is not resolved (unresolved_contacts): the step's solution against the
+ * same nodes with the layers resolved (layered, level A), whose difference at the step's nodes
+ * is the layers' part of the error, plus the spans' part: Richardson's from A and the step's
+ * two coarser levels with the same layer nodes added (B, C), whose differences are then the
+ * spans' alone. *ok when A and B were solved. */
+static int layered_estimate(mf_solver *s, const mf_step *st, const double *c, const double *l,
+                            const double *h, int nw, int order1, const mf_resting *rest,
+                            int nrest, const double sc[3], double floor, double est[3], int *ok)
+{
+    const mf_problem *pf = &s->p;
+    const double(*R)[3] = (const double(*)[3])st->reaction;
+    int n = pf->basis->nnodes, n1 = 0, n2 = 0, nb = 0, nc = 0;
+    double *at = NULL, *p1 = NULL, *p2 = NULL, *bt = NULL, *ct = NULL;
+    *ok = 0;
+    level la, lb, lc;
+    memset(&la, 0, sizeof la);
+    memset(&lb, 0, sizeof lb);
+    memset(&lc, 0, sizeof lc);
+    int na = layered(pf->basis->node_s, n, c, l, h, nw, &at), rc = MF_OK;
+    if (na < 0) return MF_ENOMEM;
+    rc = solve_level(s, st, pf, st->U, R, na, at, 1, &la);
+    if (rc == MF_OK && la.ok)
+        rc = layered_level(s->m, n, pf->basis->node_s, c, l, h, nw, &p1, &n1, &bt, &nb);
+    if (rc == MF_OK && nb > 0)
+        rc = solve_level(s, st, &la.c.p, la.c.U, (const double(*)[3])la.reaction, nb, bt, 1, &lb);
+    if (rc == MF_OK && nb > 0 && !lb.ok) {
+        /* from the step's solution instead (the 161-node laid line on k = 1e9 fails from A's),
+         * compared with A all the same */
+        level_free(&lb);
+        rc = solve_level(s, st, pf, st->U, R, nb, bt, 1, &lb);
+        if (rc == MF_OK && lb.ok) {
+            mf_fields_free(&lb.finer);
+            rc = mf_record_fields(&la.c.p, la.c.U, st->load_factor,
+                                  (const double(*)[3])la.reaction, nb, lb.c.p.basis->node_s,
+                                  &lb.finer);
+            lb.ok = rc == MF_OK;
+            if (rc != MF_ENOMEM) rc = MF_OK;
+        }
+    }
+    if (rc == MF_OK && lb.ok)
+        rc = layered_level(s->m, n1, p1, c, l, h, nw, &p2, &n2, &ct, &nc);
+    if (rc == MF_OK && nc > 0)
+        rc = solve_level(s, st, &lb.c.p, lb.c.U, (const double(*)[3])lb.reaction, nc, ct, 1, &lc);
+    if (rc == MF_OK && lb.ok) {
+        double r0[MF_MAX_SUPPORTS][3], ra[MF_MAX_SUPPORTS][3], rb[MF_MAX_SUPPORTS][3];
+        double rcc[MF_MAX_SUPPORTS][3], d[3], d1[3], d2[3] = {NAN, NAN, NAN};
+        memcpy(r0, R, sizeof(double[3]) * (size_t)st->nsupport);
+        memcpy(ra, la.reaction, sizeof ra);
+        memcpy(rb, lb.reaction, sizeof rb);
+        memcpy(rcc, lc.reaction, sizeof rcc);
+        for (int j = 0; j < nrest; j++) {
+            int e = rest[j].support;
+            r0[e][2] = ra[e][2] = rb[e][2] = rcc[e][2] = 0.0;
+        }
+        /* At the step's own nodes only: between them, inside an unresolved layer, its recovered
+         * tension integrates the bed's reaction of an interpolant that dips through the bed (at
+         * k = 1e9 by far more than w / k), which is not what its nodes report. */
+        for (int i = 0; i < la.finer.n; i++) {
+            double si = la.finer.s[i];
+            int j = mf_interval(n, pf->basis->node_s, si);
+            if (si != pf->basis->node_s[j] && si != pf->basis->node_s[j + 1])
+                la.finer.s[i] = NAN;
+        }
+        differences(&la.finer, &la.f, (const double(*)[3])r0, (const double(*)[3])ra,
+                    st->nsupport, sc[0], sc[1], sc[2], d);
+        differences(&lb.finer, &lb.f, (const double(*)[3])ra, (const double(*)[3])rb,
+                    st->nsupport, sc[0], sc[1], sc[2], d1);
+        if (lc.ok)
+            differences(&lc.finer, &lc.f, (const double(*)[3])rb, (const double(*)[3])rcc,
+                        st->nsupport, sc[0], sc[1], sc[2], d2);
+        *ok = 1;
+        for (int q = 0; q < 3; q++) {
+            double e = richardson(d1[q], order1 ? NAN : d2[q], (n - 1.0) / (n1 - 1.0),
+                                  n2 > 0 ? (n1 - 1.0) / (n2 - 1.0) : 2.0, floor);
+            double a = d[q] > floor ? d[q] : NAN;
+            est[q] = isnan(a) ? e : isnan(e) ? a : a + e;
+        }
+    }
+    free(at);
+    free(p1);
+    free(p2);
+    free(bt);
+    free(ct);
+    level_free(&lc);
+    level_free(&lb);
+    level_free(&la);
+    return rc;
+}
+
 int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
 {
     est[0] = est[1] = est[2] = NAN;
@@ -410,58 +638,43 @@ int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
     int n = pf->basis->nnodes;
     if (st->nodes.n != n || !st->U) return MF_OK; /* (seabed friction: level_friction) */
     const double(*R)[3] = (const double(*)[3])st->reaction;
-    level l1, l2;
-    memset(&l1, 0, sizeof l1);
-    memset(&l2, 0, sizeof l2);
-    int n1 = 0, n2 = 0, rc = coarse_level(s, st, pf, st->U, R, &l1, &n1);
-    if (rc == MF_OK && l1.ok) {
-        double tscale = 0.0, rscale = 0.0, d1[3], d2[3] = {NAN, NAN, NAN};
-        for (int i = 0; i < n; i++)
-            tscale = fmax(tscale, fabs(st->nodes.tension[i]));
-        for (int e = 0; e < st->nsupport; e++)
-            for (int c = 0; c < 3; c++)
-                rscale = fmax(rscale, fabs(st->reaction[e][c]));
-        /* A resting end's vertical reaction is left out of the levels' differences (they do not
-         * measure it: mf_estimate_resting) and estimated against its first integral. */
-        mf_resting rest[2];
-        int nrest = mf_estimate_resting(pf, st, rest, 2);
-        double r0[MF_MAX_SUPPORTS][3], r1[MF_MAX_SUPPORTS][3], r2[MF_MAX_SUPPORTS][3];
-        double er = 0.0, et = 0.0;
-        memcpy(r0, R, sizeof(double[3]) * (size_t)st->nsupport);
-        memcpy(r1, l1.reaction, sizeof r1);
-        for (int j = 0; j < nrest && j < 2; j++) {
-            int e = rest[j].support;
-            er = fmax(er, fabs(R[e][2] - rest[j].vertical));
-            et = fmax(et, fabs(st->nodes.tension[e == 0 ? 0 : n - 1] - rest[j].tension));
-            r0[e][2] = r1[e][2] = 0.0;
-        }
-        differences(&l1.finer, &l1.f, (const double(*)[3])r0, (const double(*)[3])r1,
-                    st->nsupport, pf->L, tscale, rscale, d1);
-        rc = coarse_level(s, st, &l1.c.p, l1.c.U, (const double(*)[3])l1.reaction, &l2, &n2);
-        if (rc == MF_OK && l2.ok) {
-            memcpy(r2, l2.reaction, sizeof r2);
-            for (int j = 0; j < nrest && j < 2; j++)
-                r2[rest[j].support][2] = 0.0;
-            differences(&l2.finer, &l2.f, (const double(*)[3])r1, (const double(*)[3])r2,
-                        st->nsupport, pf->L, tscale, rscale, d2);
-        }
-        /* Order 1 at a cable's kink or an unresolved layer: no second difference. */
-        int order1 = mf_estimate_kinks(s->m, NULL, 0) > 0 || unresolved_layer(pf, st);
-        double floor = fmax(FLOOR_TOL * s->m->analysis.tolerance, FLOOR_MIN);
-        for (int q = 0; q < 3; q++)
-            est[q] = richardson(d1[q], order1 ? NAN : d2[q], (n - 1.0) / (n1 - 1.0),
-                                n2 > 0 ? (n1 - 1.0) / (n2 - 1.0) : 2.0, floor);
-        /* The resting ends' vertical reaction against its reference, above the floor; where it
-         * and every difference are below, the floor (the levels were solved: an error below what
-         * the estimate sees, not a failure, which a null of every component would read as,
-         * adapt.c). */
-        er = rscale > 0 ? er / rscale : 0.0;
-        if (nrest > 0 && isnan(est[0]) && isnan(est[1]) && isnan(est[2])) er = fmax(er, floor);
-        if (nrest > 0 && er >= floor) est[2] = isnan(est[2]) ? er : fmax(est[2], er);
-        et = tscale > 0 ? et / tscale : 0.0;
-        if (et > floor) est[1] = isnan(est[1]) ? et : fmax(est[1], et);
+    double sc[3] = {pf->L, 0.0, 0.0};
+    for (int i = 0; i < n; i++)
+        sc[1] = fmax(sc[1], fabs(st->nodes.tension[i]));
+    for (int e = 0; e < st->nsupport; e++)
+        for (int c = 0; c < 3; c++)
+            sc[2] = fmax(sc[2], fabs(st->reaction[e][c]));
+    double floor = fmax(FLOOR_TOL * s->m->analysis.tolerance, FLOOR_MIN);
+    /* A resting end's vertical reaction is left out of the levels' differences (they do not
+     * measure it: mf_estimate_resting) and estimated against its first integral. */
+    mf_resting rest[2];
+    int nrest = mf_estimate_resting(pf, st, rest, 2), ok = 0, rc = MF_OK;
+    if (nrest > 2) nrest = 2;
+    /* Order 1 at a cable's kink or a clamp's unresolved layer: no second difference. */
+    int order1 = mf_estimate_kinks(s->m, NULL, 0) > 0 || unresolved_clamp(pf, st);
+    double c[16], l[16], h[16];
+    int stiff = 0, nw = unresolved_contacts(pf, st, rest, nrest, c, l, h, 16, &stiff);
+    order1 = order1 || stiff;
+    if (nw > 0)
+        rc = layered_estimate(s, st, c, l, h, nw, order1, rest, nrest, sc, floor, est, &ok);
+    if (rc == MF_OK && !ok)
+        rc = levels_estimate(s, st, pf, st->U, R, order1 || nw > 0, rest, nrest, sc, floor, est,
+                             &ok);
+    if (rc != MF_OK || !ok) return rc;
+    /* The resting ends' vertical reaction (and tension) against the first integral, above the
+     * floor; where it and every difference are below, the floor (the levels were solved: an
+     * error below what the estimate sees, not a failure, which a null of every component would
+     * read as, adapt.c). */
+    double er = 0.0, et = 0.0;
+    for (int j = 0; j < nrest; j++) {
+        int e = rest[j].support;
+        er = fmax(er, fabs(R[e][2] - rest[j].vertical));
+        et = fmax(et, fabs(st->nodes.tension[e == 0 ? 0 : n - 1] - rest[j].tension));
     }
-    level_free(&l2);
-    level_free(&l1);
+    er = sc[2] > 0 ? er / sc[2] : 0.0;
+    if (nrest > 0 && isnan(est[0]) && isnan(est[1]) && isnan(est[2])) er = fmax(er, floor);
+    if (nrest > 0 && er >= floor) est[2] = isnan(est[2]) ? er : fmax(est[2], er);
+    et = sc[1] > 0 ? et / sc[1] : 0.0;
+    if (et > floor) est[1] = isnan(est[1]) ? et : fmax(est[1], et);
     return rc;
 }
