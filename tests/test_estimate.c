@@ -5,8 +5,7 @@
  * tolerance far below the error measured; a solved reference's own estimate must be below a tenth
  * of the error it measures (or null: below its floor). The effectivity estimate / true error must
  * lie in [0.5, 5] for the position, the tension and the reactions wherever the true error is
- * above 1e-9 (MEASURABLE), on every case but the laid lines' position and tension on even
- * nodes, whose bounds are [0.5, 12] and [0.5, 150] (LAID_UPPER, and why); below 1e-9 the estimate must be below 1e-8 or
+ * above 1e-9 (MEASURABLE), on every case; below 1e-9 the estimate must be below 1e-8 or
  * null. Run with the argument "slow" (ctest test_estimate_slow, label slow): the finer lazy
  * wave. */
 #include "support.h"
@@ -60,9 +59,9 @@ static void true_errors(const mf_step *st, double L, ref_fn at, void *ctx, const
 #define NULL_BOUND 1e-8
 #define MEASURABLE 1e-9
 
-/* The effectivity's upper bound per component: 5 on every case but the laid lines (below). */
-static const double FIVE[3] = {5, 5, 5};
-static const double *upper = FIVE;
+/* The effectivity's bounds, on every case. */
+#define LOWER 0.5
+#define UPPER 5.0
 
 /* Every case of a test is printed before the test fails (bad: a bound was broken). */
 static int bad;
@@ -74,7 +73,7 @@ static void end_cases(void)
 }
 
 /* Checks and prints the effectivities of step st's estimate against the true errors e: within
- * [0.5, upper], or null with a true error below NULL_BOUND; below MEASURABLE no ratio means
+ * [LOWER, UPPER], or null with a true error below NULL_BOUND; below MEASURABLE no ratio means
  * anything and the estimate must be small or null. */
 static void check_effectivity(const char *what, int nodes, const mf_step *st, const double e[3])
 {
@@ -83,8 +82,8 @@ static void check_effectivity(const char *what, int nodes, const mf_step *st, co
         print_message("%-34s %4d nodes  %-9s estimate %.3e  true %.3e  effectivity %.2f\n", what,
                       nodes, NAME[q], est, e[q], eff);
         char w[160];
-        snprintf(w, sizeof w, "%s, %d nodes: %s effectivity in [0.5, %g]", what, nodes, NAME[q],
-                 upper[q]);
+        snprintf(w, sizeof w, "%s, %d nodes: %s effectivity in [%g, %g]", what, nodes, NAME[q],
+                 LOWER, UPPER);
         if (e[q] < MEASURABLE) {
             if (!isnan(est)) mf_assert_close(est, 0.0, NULL_BOUND, w);
             continue;
@@ -97,7 +96,7 @@ static void check_effectivity(const char *what, int nodes, const mf_step *st, co
             }
             continue;
         }
-        if (!(eff >= 0.5 && eff <= upper[q])) {
+        if (!(eff >= LOWER && eff <= UPPER)) {
             print_error("%s: %g\n", w, eff);
             bad = 1;
         }
@@ -396,18 +395,11 @@ static const char LAID[] = "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
                            "discretization: {%%s}\n"
                            "analysis: {steps: 1}\n";
 
-/* On even nodes the position and the tension are NOT within [0.5, 5]: the touchdown's penalty
- * layer sqrt(T / k) (0.13 m at k = 1e5, 1.3 mm at 1e9) is unresolved at these spacings (0.9 to
- * 3.8 m), so the estimate takes order 1 (estimate.c, unresolved_layer), and the true error does
- * not fall regularly with the spacing (k = 1e5, tension: 5.6e-5, 1.5e-6, 3.6e-6 on 41, 81, 161
- * nodes), while the coarse levels' differences follow the worse of their own: the estimate is
- * never below half the error, but up to 125 times it (the tension on 81 nodes). The bound
- * stated here is the measured one with a margin: [0.5, 12] for the position, [0.5, 150] for the
- * tension. The reactions, whose largest error is the anchor's vertical reaction (estimated
- * against the first integral of the cable's balance, mf_estimate_resting), are within
- * [0.5, 5]; and so is every component on the adapted sets (docs/accuracy.md, "Error
- * estimate"). */
-static const double LAID_UPPER[3] = {12, 150, 5};
+/* Within [0.5, 5] too (before, on even nodes, up to 10 and 125 times the position's and the
+ * tension's error, and the anchor's vertical reaction missed on adapted sets, 0.03): the anchor's
+ * vertical reaction and tension are estimated against the first integral of the cable's balance
+ * (mf_estimate_resting), an unresolved contact layer against the same nodes with it resolved
+ * (estimate.c, layered_estimate). */
 
 static void laid_cases(double k, int n, const int *nodes, int na, const double *tols)
 {
@@ -415,10 +407,8 @@ static void laid_cases(double k, int n, const int *nodes, int na, const double *
     snprintf(fmt, sizeof fmt, LAID, k);
     snprintf(what, sizeof what, "laid catenary, k = %g", k);
     mf_solver *r = solve_disc(fmt, "nodes: 41, tolerance: 1e-8");
-    upper = LAID_UPPER;
     for (int i = 0; i < n; i++)
         solved_case(what, fmt, nodes[i], r);
-    upper = FIVE;
     for (int i = 0; i < na; i++) {
         char disc[64], w2[96];
         snprintf(disc, sizeof disc, "nodes: 41, tolerance: %g", tols[i]);
@@ -431,7 +421,7 @@ static void laid_cases(double k, int n, const int *nodes, int na, const double *
 }
 
 
-static void laid_line_estimate_should_be_at_least_half_the_true_error(void **state)
+static void laid_line_estimate_should_be_within_0_5_to_5_of_the_true_error(void **state)
 {
     (void)state;
     const int nodes[] = {41, 81, 161};
@@ -525,7 +515,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(clump_estimate_should_be_within_0_5_to_5_of_the_true_error),
         cmocka_unit_test(buckled_column_estimate_should_be_within_0_5_to_5_of_the_true_error),
         cmocka_unit_test(riser_estimate_should_be_within_0_5_to_5_of_the_true_error),
-        cmocka_unit_test(laid_line_estimate_should_be_at_least_half_the_true_error),
+        cmocka_unit_test(laid_line_estimate_should_be_within_0_5_to_5_of_the_true_error),
         cmocka_unit_test(lazy_wave_estimate_should_be_within_0_5_to_5_of_the_true_error),
         cmocka_unit_test(summary_extremes_should_be_flagged_where_the_estimate_says_unresolved),
     };

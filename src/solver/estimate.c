@@ -467,12 +467,10 @@ static int layered(const double *s, int n, const double *c, const double *l, con
             while (d < LAYERED_SPAN * h[w] && m < cap) {
                 double p = c[w] + side * d;
                 int i = mf_interval(n, s, p);
-                /* not nearer than half the graded spacing to a node already there, nor where
-                 * that spacing reaches half the interval's (a jump of the spacing next to a
-                 * node, 30-fold, failed the level's Newton) */
+                /* not nearer than half the graded spacing to a node already there (a jump of
+                 * the spacing next to a node, 30-fold, failed the level's Newton) */
                 double gap = fmax(0.5 * dx, tiny);
-                if (p > s[0] && p < s[n - 1] && p - s[i] >= gap && s[i + 1] - p >= gap &&
-                    dx < 0.5 * (s[i + 1] - s[i]))
+                if (p > s[0] && p < s[n - 1] && p - s[i] >= gap && s[i + 1] - p >= gap)
                     x[m++] = p;
                 d += dx;
                 dx = fmin(LAYERED_RATIO * dx, h[w]);
@@ -542,6 +540,23 @@ static int layered_level(const mf_model *m, int n, const double *s, const double
     return *nc < 0 ? MF_ENOMEM : MF_OK;
 }
 
+/* Level l on the nodes at[0 .. nc-1] solved again from the step's solution, when it failed
+ * from the finer level's (a laid line on k = 1e7 and 1e9 at 161 nodes), and compared with the
+ * finer level all the same. MF_OK or MF_ENOMEM. */
+static int retry_level(mf_solver *s, const mf_step *st, const level *finer, int nc,
+                       const double *at, level *l)
+{
+    level_free(l);
+    int rc = solve_level(s, st, &s->p, st->U, (const double(*)[3])st->reaction, nc, at, 1, l);
+    if (rc != MF_OK || !l->ok) return rc;
+    mf_fields_free(&l->finer);
+    rc = mf_record_fields(&finer->c.p, finer->c.U, st->load_factor,
+                          (const double(*)[3])finer->reaction, nc, l->c.p.basis->node_s,
+                          &l->finer);
+    l->ok = rc == MF_OK;
+    return rc == MF_ENOMEM ? rc : MF_OK;
+}
+
 /* Where a contact layer is not resolved (unresolved_contacts): the step's solution against the
  * same nodes with the layers resolved (layered, level A), whose difference at the step's nodes
  * is the layers' part of the error, plus the spans' part: Richardson's from A and the step's
@@ -567,24 +582,13 @@ static int layered_estimate(mf_solver *s, const mf_step *st, const double *c, co
         rc = layered_level(s->m, n, pf->basis->node_s, c, l, h, nw, &p1, &n1, &bt, &nb);
     if (rc == MF_OK && nb > 0)
         rc = solve_level(s, st, &la.c.p, la.c.U, (const double(*)[3])la.reaction, nb, bt, 1, &lb);
-    if (rc == MF_OK && nb > 0 && !lb.ok) {
-        /* from the step's solution instead (the 161-node laid line on k = 1e9 fails from A's),
-         * compared with A all the same */
-        level_free(&lb);
-        rc = solve_level(s, st, pf, st->U, R, nb, bt, 1, &lb);
-        if (rc == MF_OK && lb.ok) {
-            mf_fields_free(&lb.finer);
-            rc = mf_record_fields(&la.c.p, la.c.U, st->load_factor,
-                                  (const double(*)[3])la.reaction, nb, lb.c.p.basis->node_s,
-                                  &lb.finer);
-            lb.ok = rc == MF_OK;
-            if (rc != MF_ENOMEM) rc = MF_OK;
-        }
-    }
+    if (rc == MF_OK && nb > 0 && !lb.ok) rc = retry_level(s, st, &la, nb, bt, &lb);
     if (rc == MF_OK && lb.ok)
         rc = layered_level(s->m, n1, p1, c, l, h, nw, &p2, &n2, &ct, &nc);
     if (rc == MF_OK && nc > 0)
         rc = solve_level(s, st, &lb.c.p, lb.c.U, (const double(*)[3])lb.reaction, nc, ct, 1, &lc);
+    if (rc == MF_OK && nc > 0 && !lc.ok)
+        rc = retry_level(s, st, &lb, nc, ct, &lc);
     if (rc == MF_OK && lb.ok) {
         double r0[MF_MAX_SUPPORTS][3], ra[MF_MAX_SUPPORTS][3], rb[MF_MAX_SUPPORTS][3];
         double rcc[MF_MAX_SUPPORTS][3], d[3], d1[3], d2[3] = {NAN, NAN, NAN};
@@ -613,9 +617,15 @@ static int layered_estimate(mf_solver *s, const mf_step *st, const double *c, co
             differences(&lc.finer, &lc.f, (const double(*)[3])rb, (const double(*)[3])rcc,
                         st->nsupport, sc[0], sc[1], sc[2], d2);
         *ok = 1;
+        double r1 = (n - 1.0) / (n1 - 1.0);
         for (int q = 0; q < 3; q++) {
-            double e = richardson(d1[q], order1 ? NAN : d2[q], (n - 1.0) / (n1 - 1.0),
+            double e = richardson(d1[q], order1 ? NAN : d2[q], r1,
                                   n2 > 0 ? (n1 - 1.0) / (n2 - 1.0) : 2.0, floor);
+            /* Without C the spans' order is not read: they are smooth on A and B (their layers
+             * resolved alike), so the lowest order the methods show on smooth solutions, 2
+             * (docs/methods.md), not a kink's 1 (the 161-node laid line on k = 1e7, whose C
+             * failed: the position 9 times its error at order 1, 4.2 at order 2) */
+            if (!lc.ok && !order1 && isfinite(e)) e = d1[q] / (r1 * r1 - 1.0);
             double a = d[q] > floor ? d[q] : NAN;
             est[q] = isnan(a) ? e : isnan(e) ? a : a + e;
         }
