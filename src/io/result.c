@@ -9,7 +9,6 @@
 #include "physics/loads.h"
 #include "physics/seabed.h"
 #include "solver/record.h"
-#include "solver/estimate.h"
 
 #include <errno.h>
 #include <math.h>
@@ -180,12 +179,6 @@ void mf_result_summary(const mf_solver *s, mf_summary *sum)
         if (isfinite(e) && h > 0)
             sum->min_bend_radius_resolved = 10.0 * e * run.problem->L / (h * h) <=
                                             MF_RESOLVED_CURVATURE / sum->min_bend_radius;
-        /* within two spacings of a cable's kink (estimate.h): its curvature is no field the
-         * smooth trial field resolves, whatever the estimate */
-        double kink[MF_MAX_ATTACHMENTS + 64];
-        int nk = mf_estimate_kinks(run.model, kink, MF_MAX_ATTACHMENTS + 64);
-        for (int j = 0; j < nk && j < MF_MAX_ATTACHMENTS + 64 && h > 0; j++)
-            if (fabs(kink[j] - sum->min_bend_radius_s) <= 2.0 * h) sum->min_bend_radius_resolved = 0;
     }
 }
 

@@ -664,6 +664,10 @@ int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
     int order1 = mf_estimate_kinks(s->m, NULL, 0) > 0 || unresolved_clamp(pf, st);
     double c[16], l[16], h[16];
     int stiff = 0, nw = unresolved_contacts(pf, st, rest, nrest, c, l, h, 16, &stiff);
+    /* (with a kink or a clamp's layer, order 1 as before: on the snag, its hook a kink between
+     * two touchdowns, the layered estimate led the adaptive passes to a node set whose stage
+     * diverged) */
+    if (order1) nw = 0;
     order1 = order1 || stiff;
     if (nw > 0)
         rc = layered_estimate(s, st, c, l, h, nw, order1, rest, nrest, sc, floor, est, &ok);
