@@ -213,6 +213,14 @@ void mf_result_write_steps(const mf_solver *s, FILE *f)
         fprintf(f, ", \"iterations\": %d, \"cutbacks\": %d, \"residual\": ", st->iterations,
                 st->cutbacks);
         mf_result_json_number(f, st->residual);
+        for (int b = 0; b < 2; b++) {
+            double v = b ? st->balance_moment : st->balance;
+            fputs(b ? ", \"balance_moment\": " : ", \"balance\": ", f);
+            if (isfinite(v))
+                mf_result_json_number(f, v);
+            else
+                fputs("null", f);
+        }
         fprintf(f, ", \"stable\": %s",
                 st->stable < 0 ? "null" : st->stable ? "true" : "false");
         fputs(", \"lowest_eigenvalue\": ", f);

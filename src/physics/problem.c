@@ -200,6 +200,42 @@ static void build_end(mf_problem *p, const mf_end *e, int node, int index)
     }
 }
 
+/* The tension the held points impose on an extensible line pulled taut between them: over each
+ * span between two supports held in every direction, EA times the stretch of its chord beyond
+ * its length (its compliance the integral of ds/EA over the segments), the largest of them; 0
+ * when no span is stretched. A taut line's rows carry forces of that size whatever its weight
+ * (issue 11: T/(wL) = 1e7 stalled at a residual of 2e-6 of wL, the rounding of 1e9 N). */
+static double held_tension(const mf_problem *p)
+{
+    int order[MF_MAX_SUPPORTS], n = 0;
+    unsigned all = (1u << p->d) - 1u;
+    const double *sn = p->basis->node_s;
+    for (int e = 0; e < p->nsupport; e++) {
+        if ((p->end[e].fixed & all) != all) continue;
+        int k = n++;
+        while (k > 0 && sn[p->end[order[k - 1]].node] > sn[p->end[e].node]) {
+            order[k] = order[k - 1];
+            k--;
+        }
+        order[k] = e;
+    }
+    double T = 0.0;
+    for (int i = 1; i < n; i++) {
+        const mf_end_bc *a = &p->end[order[i - 1]], *b = &p->end[order[i]];
+        double s0 = sn[a->node], s1 = sn[b->node], chord = 0.0, compliance = 0.0;
+        for (int c = 0; c < p->d; c++)
+            chord += (b->target[c] - a->target[c]) * (b->target[c] - a->target[c]);
+        chord = sqrt(chord);
+        for (int k = 0; k < p->m->nprop; k++) {
+            const mf_segprops *g = &p->m->prop[k];
+            double lo = fmax(g->s0, s0), hi = fmin(g->s1, s1);
+            if (hi > lo && isfinite(g->EA) && g->EA > 0.0) compliance += (hi - lo) / g->EA;
+        }
+        if (compliance > 0.0 && chord > s1 - s0) T = fmax(T, (chord - (s1 - s0)) / compliance);
+    }
+    return T;
+}
+
 static void band_of(mf_problem *p)
 {
     const mf_table *t = &p->table;
@@ -331,6 +367,7 @@ int mf_problem_refresh(mf_problem *p, mf_error *err)
     scale = hypot(scale, drag);
     double bend = p->EI / (p->L * p->L);
     p->load_scale = scale > bend ? scale : bend;
+    p->load_scale = fmax(p->load_scale, held_tension(p));
     if (!(p->load_scale > 0.0))
         p->load_scale = isfinite(p->EA) ? p->EA : 1.0; /* displacement only */
     p->zb = m->seabed.z - p->origin[p->d - 1];

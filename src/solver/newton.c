@@ -12,6 +12,8 @@
 #define RCOND_SUSPECT 1e-12 /* below it, a failed line search means a singular tangent */
 #define FLOOR_STEP 1e-8
 #define FLOOR_RESIDUAL 1e-6 /* the largest scaled residual accepted at the rounding floor */
+#define BALANCE_TOL 1e-9    /* a converged state's net force (moment) over the load scale (x L) */
+#define BALANCE_EXTRA 3     /* iterations a converged but unbalanced state may take to balance */
 
 static void vectors_free(mf_newton *w)
 {
@@ -22,7 +24,8 @@ static void vectors_free(mf_newton *w)
     free(w->Usave);
     free(w->rowscale);
     free(w->colscale);
-    w->R = w->dU = w->Ut = w->Ut2 = w->Usave = w->rowscale = w->colscale = NULL;
+    free(w->Rraw);
+    w->R = w->dU = w->Ut = w->Ut2 = w->Usave = w->rowscale = w->colscale = w->Rraw = NULL;
     w->cap = 0;
 }
 
@@ -92,7 +95,9 @@ int mf_newton_set(mf_newton *w, const mf_problem *p)
         w->Usave = malloc(bytes);
         w->rowscale = malloc(bytes);
         w->colscale = malloc(bytes);
-        if (!w->R || !w->dU || !w->Ut || !w->Ut2 || !w->Usave || !w->rowscale || !w->colscale) {
+        w->Rraw = malloc(bytes);
+        if (!w->R || !w->dU || !w->Ut || !w->Ut2 || !w->Usave || !w->rowscale || !w->colscale ||
+            !w->Rraw) {
             vectors_free(w);
             return MF_ENOMEM;
         }
@@ -177,6 +182,71 @@ int mf_newton_evaluate(mf_newton *w, const mf_problem *p, const double *U, doubl
     int rc = evaluate_into(w, p, U, lf, w->R, J);
     if (rc != MF_OK) return MF_RETRY;
     w->norm = mf_newton_residual_norm(w, w->R);
+    return MF_OK;
+}
+
+/* m += r x f, component space: in the plane (x, z) the one moment, about y, in m[0]. */
+static void add_moment(int d, const double *r, const double *f, double wgt, double m[3])
+{
+    if (d == 2) {
+        m[0] += wgt * (r[1] * f[0] - r[0] * f[1]);
+        return;
+    }
+    m[0] += wgt * (r[1] * f[2] - r[2] * f[1]);
+    m[1] += wgt * (r[2] * f[0] - r[0] * f[2]);
+    m[2] += wgt * (r[0] * f[1] - r[1] * f[0]);
+}
+
+int mf_newton_balance(mf_newton *w, const mf_problem *p, const double *U, double lf)
+{
+    int d = p->d, zc = d - 1;
+    double F[3] = {0, 0, 0}, M[3] = {0, 0, 0};
+    if (mf_assemble(p, U, lf, w->Rraw, NULL) != MF_OK) return MF_RETRY;
+    /* The supports: a held component's row is the support's force (mf_apply_ends); a clamp's
+     * slope rows are its reaction to the slope, whose moment is r' x (that row). */
+    for (int e = 0; e < p->nsupport; e++) {
+        const mf_end_bc *b = &p->end[e];
+        const double *r = U + p->lay.vec_dof[2 * b->node], *r1 = U + p->lay.vec_dof[2 * b->node + 1];
+        double f[3] = {0, 0, 0};
+        for (int c = 0; c < d; c++)
+            if (b->fixed & (1u << c)) f[c] = w->Rraw[p->lay.vec_dof[2 * b->node] + c];
+        for (int c = 0; c < d; c++)
+            F[c] += f[c];
+        add_moment(d, r, f, 1.0, M);
+        if (b->clamp) add_moment(d, r1, w->Rraw + p->lay.vec_dof[2 * b->node + 1], 1.0, M);
+    }
+    /* Point loads and end forces (p->point_force: dead, applied at lf). */
+    for (int i = 0; i < p->npoint; i++) {
+        mf_field f;
+        mf_field_at(p, &p->point_eval[i], U, &f);
+        for (int c = 0; c < d; c++)
+            F[c] += lf * p->point_force[i][c];
+        add_moment(d, f.r[0], p->point_force[i], lf, M);
+    }
+    /* The distributed load at every quadrature point, with the friction the assembler adds. */
+    int seabed = p->m->seabed.present;
+    for (int iq = 0; iq < p->table.nq; iq++) {
+        mf_field f;
+        double q[3], wq = p->table.q[iq].w;
+        mf_field_at_qpoint(p, iq, U, &f);
+        mf_field_load_at_qpoint(p, iq, U, lf, q);
+        if (seabed && f.r[0][zc] < p->zb) {
+            double contact, dfric[3][3];
+            double normal = mf_seabed_reaction(p, f.r[0][zc], &contact);
+            mf_seabed_friction(p, iq, f.r[0], normal, contact, q, dfric);
+        }
+        for (int c = 0; c < d; c++)
+            F[c] += wq * q[c];
+        add_moment(d, f.r[0], q, wq, M);
+    }
+    double scale = p->load_scale > 0 ? p->load_scale : 1.0, fb = 0.0, mb = 0.0;
+    for (int c = 0; c < 3; c++) {
+        fb = fmax(fb, fabs(F[c]) / scale);
+        mb = fmax(mb, fabs(M[c]) / (scale * p->L));
+    }
+    if (!isfinite(fb) || !isfinite(mb)) return MF_RETRY;
+    w->balance = fb;
+    w->balance_moment = mb;
     return MF_OK;
 }
 
@@ -283,6 +353,45 @@ double mf_solver_residual_norm(const mf_solver *s, const double *R)
     return mf_newton_residual_norm(s->nw, R);
 }
 
+/* Whether the state s->U balances (issue 11, item 3): its net force within BALANCE_TOL of the
+ * load scale, and its net moment within BALANCE_TOL of the load scale times L where the
+ * discretization balances moments exactly. 1, 0, or -1 (non-finite). */
+static int balanced(mf_solver *s, double lf)
+{
+    mf_newton *w = s->nw;
+    const mf_discretization *disc = &s->p.m->disc;
+    if (mf_newton_balance(w, &s->p, s->U, lf) != MF_OK) return -1;
+    /* The quartic weight is no partition of unity: its equations do not contain the global
+     * balance, which it meets to its discretization error only (docs/formulation.md §8). */
+    if (disc->method == MF_METHOD_LRPIM && disc->test == MF_TEST_QUARTIC) return 1;
+    /* Bubnov-Galerkin (fem, rpim): a rigid rotation of the shape is a test function, so the
+     * moments balance to rounding; the Petrov-Galerkin LRPIM balances them to its
+     * discretization error (reported, not required). */
+    int moments = disc->method != MF_METHOD_LRPIM;
+    return w->balance <= BALANCE_TOL && (!moments || w->balance_moment <= BALANCE_TOL);
+}
+
+/* The failure of a state whose residual converged (or reached the rounding floor) without the
+ * rod balancing. */
+static int unbalanced(mf_solver *s, double norm, char *why, size_t whylen)
+{
+    const mf_newton *w = s->nw;
+    snprintf(why, whylen,
+             "the residual reached %.3g but the rod's forces balance only to %.3g of the load "
+             "scale (moments %.3g; required %g): rounding of the positions, amplified by the "
+             "node spacing, is above the balance on %d nodes (fewer nodes resolve it)",
+             norm, w->balance, w->balance_moment, BALANCE_TOL, s->p.basis->nnodes);
+    s->failure.kind = "precision_floor";
+    return MF_RETRY;
+}
+
+static int non_finite(mf_solver *s, char *why, size_t whylen)
+{
+    snprintf(why, whylen, "non-finite residual");
+    s->failure.kind = "non_finite";
+    return MF_RETRY;
+}
+
 int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual, char *why,
                      size_t whylen)
 {
@@ -301,11 +410,17 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
         s->failure.kind = "non_finite";
         return MF_RETRY;
     }
+    int extra = 0; /* iterations past a converged residual whose state did not balance */
     for (int it = 1;; it++) {
         double norm = w->norm;
         *residual = norm;
-        if (norm <= tol) return MF_OK;
+        if (it == 1 && norm <= tol) {
+            int b = balanced(s, lf);
+            if (b) return b > 0 ? MF_OK : non_finite(s, why, whylen);
+            extra++;
+        }
         if (it > maxit) {
+            if (extra) return unbalanced(s, norm, why, whylen);
             snprintf(why, whylen, "Newton did not converge in %d iterations (residual %.3g)", maxit,
                      norm);
             s->failure.kind = "diverged";
@@ -325,9 +440,12 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
         if (norm <= tol ||
             (norm <= FLOOR_RESIDUAL && ((alpha == 1.0 && n1 <= tol && n0 <= 1e3 * tol) || stalled))) {
             *residual = norm;
-            return MF_OK;
-        }
-        if (stalled || (alpha == 1.0 && n1 <= tol && n0 <= 1e3 * tol)) {
+            int b = balanced(s, lf);
+            if (b) return b > 0 ? MF_OK : non_finite(s, why, whylen);
+            /* Converged but unbalanced: a few more iterations (the residual's max norm may
+             * hide a sum), unless the corrections are already at rounding level. */
+            if (stalled || extra++ >= BALANCE_EXTRA) return unbalanced(s, norm, why, whylen);
+        } else if (stalled || (alpha == 1.0 && n1 <= tol && n0 <= 1e3 * tol)) {
             /* Corrections at rounding level, the residual far above the tolerance: the
              * discretization is beyond double precision (a spacing far finer than the rest). */
             snprintf(why, whylen,
@@ -337,10 +455,7 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
             s->failure.kind = "diverged";
             return MF_RETRY;
         }
-        if (mf_newton_evaluate(w, &s->p, s->U, lf, &w->J) != MF_OK) {
-            snprintf(why, whylen, "non-finite residual");
-            s->failure.kind = "non_finite";
-            return MF_RETRY;
-        }
+        if (mf_newton_evaluate(w, &s->p, s->U, lf, &w->J) != MF_OK)
+            return non_finite(s, why, whylen);
     }
 }

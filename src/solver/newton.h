@@ -25,6 +25,11 @@ struct mf_newton {
     double n0;    /* step norm of the last Newton correction */
     double n1;    /* step norm of its simplified correction at the accepted point */
     double alpha; /* the line search's accepted fraction */
+    /* The whole rod's balance at the last converged state (mf_newton_balance): the largest
+     * component of the net force over the load scale, and of the net moment about the problem's
+     * origin over the load scale times L. */
+    double balance, balance_moment;
+    double *Rraw; /* the residual before end conditions, for the balance */
     /* Scratch for the callers that linearize a line's supports (supports.c), kept between calls:
      * the hot path of a system's iteration allocates nothing. */
     double *scratch;
@@ -52,6 +57,13 @@ int mf_newton_evaluate(mf_newton *w, const mf_problem *p, const double *U, doubl
  * (singular tangent) or MF_RETRY (line search failed) with why and *kind filled. */
 int mf_newton_iterate(mf_newton *w, const mf_problem *p, double *U, double tol, int it,
                       char *why, size_t whylen, const char **kind);
+
+/* The whole rod's force and moment balance at state U, load factor lf: the supports' reactions
+ * (and a clamp's reaction moment), the point and end forces and the distributed loads as the
+ * assembler applies them (dead load, seabed reaction and friction, current drag), integrated by
+ * the problem's quadrature; moments about the problem's origin. Sets w->balance and
+ * w->balance_moment. MF_OK or MF_RETRY (non-finite). */
+int mf_newton_balance(mf_newton *w, const mf_problem *p, const double *U, double lf);
 
 /* The scaled residual norm of R (mf_solver_residual_norm). */
 double mf_newton_residual_norm(const mf_newton *w, const double *R);

@@ -432,6 +432,11 @@ int mf_record_add(mf_solver *s, int stage, int step, double lf, double tau, int 
     st->iterations = iterations;
     st->cutbacks = cutbacks;
     st->residual = residual;
+    st->balance = st->balance_moment = NAN;
+    if (mf_newton_balance(s->nw, &s->p, s->U, lf) == MF_OK) {
+        st->balance = s->nw->balance;
+        st->balance_moment = s->nw->balance_moment;
+    }
     st->nsupport = s->p.nsupport;
     for (int e = 0; e < MF_MAX_SUPPORTS; e++)
         for (int c = 0; c < 3; c++)

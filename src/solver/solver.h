@@ -55,6 +55,9 @@ typedef struct {
     int iterations;        /* Newton iterations, all sub-steps included */
     int cutbacks;          /* sub-steps that failed and were retried smaller */
     double residual;       /* final scaled residual norm */
+    double balance;        /* the whole rod's net force over the load scale (newton.h) */
+    double balance_moment; /* its net moment about the model's reference point, over the load
+                              scale times L; NAN (both) when not evaluated */
     int nsupport;
     double reaction[MF_MAX_SUPPORTS][3]; /* force of each support on the rod, model axes: start,
                                             end, then the attachments */
