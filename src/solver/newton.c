@@ -13,6 +13,7 @@
 #define FLOOR_STEP 1e-8
 #define FLOOR_RESIDUAL 1e-6 /* the largest scaled residual accepted at the rounding floor */
 #define BALANCE_TOL 1e-9    /* a converged state's net force (moment) over the load scale (x L) */
+#define START_ROUNDING 1e-3 /* a start's residual, over the tolerance, accepted without iterating */
 #define BALANCE_EXTRA 3     /* iterations a converged but unbalanced state may take to balance */
 
 static void vectors_free(mf_newton *w)
@@ -414,7 +415,10 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
     for (int it = 1;; it++) {
         double norm = w->norm;
         *residual = norm;
-        if (it == 1 && norm <= tol) {
+        /* The start's own residual within the tolerance: accepted only at rounding level, else
+         * one iteration is taken (a load far below the load scale, as the weight of a line
+         * held taut at 1e9 T/(wL), would otherwise leave the start's shape as the answer). */
+        if (it == 1 && norm <= START_ROUNDING * tol) {
             int b = balanced(s, lf);
             if (b) return b > 0 ? MF_OK : non_finite(s, why, whylen);
             extra++;
