@@ -26,7 +26,9 @@ static void vectors_free(mf_newton *w)
     free(w->rowscale);
     free(w->colscale);
     free(w->Rraw);
+    free(w->Ustart);
     w->R = w->dU = w->Ut = w->Ut2 = w->Usave = w->rowscale = w->colscale = w->Rraw = NULL;
+    w->Ustart = NULL;
     w->cap = 0;
 }
 
@@ -97,8 +99,9 @@ int mf_newton_set(mf_newton *w, const mf_problem *p)
         w->rowscale = malloc(bytes);
         w->colscale = malloc(bytes);
         w->Rraw = malloc(bytes);
+        w->Ustart = malloc(bytes);
         if (!w->R || !w->dU || !w->Ut || !w->Ut2 || !w->Usave || !w->rowscale || !w->colscale ||
-            !w->Rraw) {
+            !w->Rraw || !w->Ustart) {
             vectors_free(w);
             return MF_ENOMEM;
         }
@@ -393,36 +396,15 @@ static int non_finite(mf_solver *s, char *why, size_t whylen)
     return MF_RETRY;
 }
 
-int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual, char *why,
-                     size_t whylen)
+/* Newton from the state w holds the residual and tangent of, to a balanced convergence. */
+static int newton_loop(mf_solver *s, double lf, int maxit, double tol, int *iterations,
+                       double *residual, char *why, size_t whylen)
 {
     mf_newton *w = s->nw;
-    int maxit = s->m->analysis.max_iterations;
-    /* The first increment starts from an approximate shape (docs/formulation.md §13), not from
-     * an equilibrium: it may need more iterations than any later one (a segmented line with
-     * bending stiffness laid on a seabed took 47), and cutting the increment does not bring the
-     * start closer. */
-    if (s->nstep == 0 && !s->warm && !s->m->analysis.max_iterations_given)
-        maxit *= MF_FIRST_ITERATIONS;
-    double tol = s->m->analysis.tolerance;
-    *iterations = 0;
-    if (mf_newton_evaluate(w, &s->p, s->U, lf, &w->J) != MF_OK) {
-        snprintf(why, whylen, "non-finite residual or stretch out of the law's range");
-        s->failure.kind = "non_finite";
-        return MF_RETRY;
-    }
     int extra = 0; /* iterations past a converged residual whose state did not balance */
     for (int it = 1;; it++) {
         double norm = w->norm;
         *residual = norm;
-        /* The start's own residual within the tolerance: accepted only at rounding level, else
-         * one iteration is taken (a load far below the load scale, as the weight of a line
-         * held taut at 1e9 T/(wL), would otherwise leave the start's shape as the answer). */
-        if (it == 1 && norm <= START_ROUNDING * tol) {
-            int b = balanced(s, lf);
-            if (b) return b > 0 ? MF_OK : non_finite(s, why, whylen);
-            extra++;
-        }
         if (it > maxit) {
             if (extra) return unbalanced(s, norm, why, whylen);
             snprintf(why, whylen, "Newton did not converge in %d iterations (residual %.3g)", maxit,
@@ -462,4 +444,47 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
         if (mf_newton_evaluate(w, &s->p, s->U, lf, &w->J) != MF_OK)
             return non_finite(s, why, whylen);
     }
+}
+
+int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual, char *why,
+                     size_t whylen)
+{
+    mf_newton *w = s->nw;
+    int maxit = s->m->analysis.max_iterations;
+    /* The first increment starts from an approximate shape (docs/formulation.md §13), not from
+     * an equilibrium: it may need more iterations than any later one (a segmented line with
+     * bending stiffness laid on a seabed took 47), and cutting the increment does not bring the
+     * start closer. */
+    if (s->nstep == 0 && !s->warm && !s->m->analysis.max_iterations_given)
+        maxit *= MF_FIRST_ITERATIONS;
+    double tol = s->m->analysis.tolerance;
+    *iterations = 0;
+    if (mf_newton_evaluate(w, &s->p, s->U, lf, &w->J) != MF_OK) {
+        snprintf(why, whylen, "non-finite residual or stretch out of the law's range");
+        s->failure.kind = "non_finite";
+        return MF_RETRY;
+    }
+    *residual = w->norm;
+    if (!(w->norm <= tol)) return newton_loop(s, lf, maxit, tol, iterations, residual, why, whylen);
+    /* The start's own residual within the tolerance: accepted at once at rounding level; else
+     * one iteration is taken first (a load far below the load scale, as the weight of a line
+     * held taut at T/(wL) = 1e9, would otherwise leave the start's shape as the answer), and
+     * the start, if it balances, is kept should that iteration fail (a straight rod held at its
+     * length: its tension is indeterminate, its tangent singular). */
+    int b = balanced(s, lf);
+    if (b < 0) return non_finite(s, why, whylen);
+    if (b && w->norm <= START_ROUNDING * tol) return MF_OK;
+    if (!b) return newton_loop(s, lf, maxit, tol, iterations, residual, why, whylen);
+    int n = s->p.lay.ndof;
+    double norm0 = w->norm;
+    const char *kind = s->failure.kind;
+    memcpy(w->Ustart, s->U, sizeof(double) * (size_t)n);
+    if (newton_loop(s, lf, maxit, tol, iterations, residual, why, whylen) == MF_OK) return MF_OK;
+    memcpy(s->U, w->Ustart, sizeof(double) * (size_t)n);
+    s->failure.kind = kind;
+    *iterations = 0;
+    *residual = norm0;
+    if (mf_newton_evaluate(w, &s->p, s->U, lf, NULL) != MF_OK || balanced(s, lf) <= 0)
+        return non_finite(s, why, whylen);
+    return MF_OK;
 }

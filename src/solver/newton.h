@@ -29,7 +29,8 @@ struct mf_newton {
      * component of the net force over the load scale, and of the net moment about the problem's
      * origin over the load scale times L. */
     double balance, balance_moment;
-    double *Rraw; /* the residual before end conditions, for the balance */
+    double *Rraw;   /* the residual before end conditions, for the balance */
+    double *Ustart; /* a balanced start kept while Newton tries to improve on it */
     /* Scratch for the callers that linearize a line's supports (supports.c), kept between calls:
      * the hot path of a system's iteration allocates nothing. */
     double *scratch;

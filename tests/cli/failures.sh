@@ -91,6 +91,26 @@ expect_exit 2 "$MFROD" solve "$SRC/fuzz/regressions/solve/stage-tangent-through-
 expect_grep '\(invalid_state\): the stage moves the model through an invalid state: ends.start.tangent must not be zero' "$TMP/err" "invalid-state message"
 check_failure invalid invalid_state 2
 
+# precision_floor: a 3 mm rod (EI/L^2 = 111 N) on 161 nodes converges its residual, but the
+# rounding of its positions leaves its forces unbalanced above 1e-9 of the load scale; on 41
+# nodes it balances, and every step says by how much.
+cat >"$TMP/floor.yaml" <<'Y'
+rod: {length: 0.003, EI: 1.0e-3, EA: 1.0e4}
+ends:
+  start: {position: [0, 0, 0], tangent: [1, 0, 0]}
+  end: {position: [0.0025, 0, 0.001]}
+discretization: {nodes: 161}
+Y
+expect_exit 2 "$MFROD" solve "$TMP/floor.yaml" -o "$TMP/floor" --quiet
+expect_grep "\(precision_floor\): the residual reached .* but the rod's forces balance only to .* of the load scale .*fewer nodes" "$TMP/err" "precision-floor message"
+check_failure floor precision_floor 0
+expect_exit 0 "$MFROD" solve "$TMP/floor.yaml" -o "$TMP/floor41" --quiet --set discretization.nodes=41
+if python3 -c "
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert all(s['balance'] <= 1e-9 and s['balance_moment'] is not None for s in d['steps'])
+" "$TMP/floor41/result.json"; then ok; else bad "floor41: balance of every step"; fi
+
 # A shallow arch (an extensible rod pinned at both ends, pushed 5 % shorter, buckled upwards),
 # then pressed down by a point load. Off-centre, the arch snaps through at a limit point; at the
 # centre, it first passes an asymmetric bifurcation (the symmetric path goes on, unstable), then
