@@ -438,7 +438,7 @@ class Solver(_Handle):
         newton_iterations, failure_stage/step/load_factor, max_tension(_s, _step),
         min_bend_radius(_s, _step), unstable_steps, failure_kind (None, or the failure's class:
         "diverged", "singular_tangent", "limit_point", "unstable_path", "non_finite",
-        "invalid_state") and error_estimate (a dict of position, tension, reactions: the
+        "invalid_state", "precision_floor") and error_estimate (a dict of position, tension, reactions: the
         estimated relative errors, the largest over the steps, None where not known)."""
         err, out = _Error(), _SolutionInfo()
         if _lib.mf_solver_info(self._handle(), ctypes.byref(out), ctypes.byref(err)) != OK:

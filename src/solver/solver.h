@@ -89,7 +89,8 @@ typedef struct {
  * zero: the load cannot grow further this way), "unstable_path" (the path went through a
  * bifurcation: the last equilibrium was unstable), "non_finite" (a non-finite value or a
  * stretch outside the law's range), "invalid_state" (a stage moved a key through a value the
- * rules refuse), "unstable_equilibrium" (every step converged, the last one is unstable). */
+ * rules refuse), "unstable_equilibrium" (every step converged, the last one is unstable),
+ * "precision_floor" (the residual converged, the rod's balance did not: newton.c). */
 typedef struct {
     int stage, step;
     double load_factor;
