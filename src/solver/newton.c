@@ -205,6 +205,7 @@ int mf_newton_balance(mf_newton *w, const mf_problem *p, const double *U, double
 {
     int d = p->d, zc = d - 1;
     double F[3] = {0, 0, 0}, M[3] = {0, 0, 0};
+    if (d != 2 && d != 3) return MF_EINTERNAL; /* by construction; bounds the loops below */
     if (mf_assemble(p, U, lf, w->Rraw, NULL) != MF_OK) return MF_RETRY;
     /* The supports: a held component's row is the support's force (mf_apply_ends); a clamp's
      * slope rows are its reaction to the slope, whose moment is r' x (that row). */
