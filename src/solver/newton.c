@@ -27,8 +27,10 @@ static void vectors_free(mf_newton *w)
     free(w->colscale);
     free(w->Rraw);
     free(w->Ustart);
+    free(w->Ubal);
     w->R = w->dU = w->Ut = w->Ut2 = w->Usave = w->rowscale = w->colscale = w->Rraw = NULL;
-    w->Ustart = NULL;
+    w->Ustart = w->Ubal = NULL;
+    w->balance_n = 0;
     w->cap = 0;
 }
 
@@ -100,8 +102,9 @@ int mf_newton_set(mf_newton *w, const mf_problem *p)
         w->colscale = malloc(bytes);
         w->Rraw = malloc(bytes);
         w->Ustart = malloc(bytes);
+        w->Ubal = malloc(bytes);
         if (!w->R || !w->dU || !w->Ut || !w->Ut2 || !w->Usave || !w->rowscale || !w->colscale ||
-            !w->Rraw || !w->Ustart) {
+            !w->Rraw || !w->Ustart || !w->Ubal) {
             vectors_free(w);
             return MF_ENOMEM;
         }
@@ -112,6 +115,7 @@ int mf_newton_set(mf_newton *w, const mf_problem *p)
         if (mf_band_init(&w->J, n, p->kl, p->ku)) return MF_ENOMEM;
     }
     w->n = n;
+    w->balance_n = 0; /* another problem: its balance is to be evaluated again */
     w->kl = p->kl;
     w->ku = p->ku;
     row_scales(w, p);
@@ -234,7 +238,8 @@ int mf_newton_balance(mf_newton *w, const mf_problem *p, const double *U, double
         mf_field f;
         double q[3], wq = p->table.q[iq].w;
         mf_field_at_qpoint(p, iq, U, &f);
-        mf_field_load_at_qpoint(p, iq, U, lf, q);
+        mf_field_load(p, p->table.q[iq].s, p->table.q[iq].seg, lf,
+                      mf_field_load_needs_shape(p) ? &f : NULL, q);
         if (seabed && f.r[0][zc] < p->zb) {
             double contact, dfric[3][3];
             double normal = mf_seabed_reaction(p, f.r[0][zc], &contact);
@@ -249,10 +254,23 @@ int mf_newton_balance(mf_newton *w, const mf_problem *p, const double *U, double
         fb = fmax(fb, fabs(F[c]) / scale);
         mb = fmax(mb, fabs(M[c]) / (scale * p->L));
     }
+    w->balance_n = 0;
     if (!isfinite(fb) || !isfinite(mb)) return MF_RETRY;
     w->balance = fb;
     w->balance_moment = mb;
+    if (U != w->Ubal) memcpy(w->Ubal, U, sizeof(double) * (size_t)p->lay.ndof);
+    w->balance_lf = lf;
+    w->balance_n = p->lay.ndof;
     return MF_OK;
+}
+
+int mf_newton_balance_of(mf_newton *w, const mf_problem *p, const double *U, double lf)
+{
+    int n = p->lay.ndof;
+    if (w->balance_n == n && w->balance_lf == lf &&
+        !memcmp(w->Ubal, U, sizeof(double) * (size_t)n))
+        return MF_OK;
+    return mf_newton_balance(w, p, U, lf);
 }
 
 /* "node 3 (s = 1.5), slope z" for an unknown's index. */

@@ -31,6 +31,9 @@ struct mf_newton {
     double balance, balance_moment;
     double *Rraw;   /* the residual before end conditions, for the balance */
     double *Ustart; /* a balanced start kept while Newton tries to improve on it */
+    double *Ubal;   /* the state the balance is of, at load factor balance_lf */
+    double balance_lf;
+    int balance_n; /* its unknowns; 0: no balance evaluated */
     /* Scratch for the callers that linearize a line's supports (supports.c), kept between calls:
      * the hot path of a system's iteration allocates nothing. */
     double *scratch;
@@ -65,6 +68,10 @@ int mf_newton_iterate(mf_newton *w, const mf_problem *p, double *U, double tol, 
  * the problem's quadrature; moments about the problem's origin. Sets w->balance and
  * w->balance_moment. MF_OK or MF_RETRY (non-finite). */
 int mf_newton_balance(mf_newton *w, const mf_problem *p, const double *U, double lf);
+
+/* The same, reusing the last evaluation when it was of this very state and load factor (the
+ * record of a step the Newton iteration has just checked). */
+int mf_newton_balance_of(mf_newton *w, const mf_problem *p, const double *U, double lf);
 
 /* The scaled residual norm of R (mf_solver_residual_norm). */
 double mf_newton_residual_norm(const mf_newton *w, const double *R);

@@ -433,7 +433,7 @@ int mf_record_add(mf_solver *s, int stage, int step, double lf, double tau, int 
     st->cutbacks = cutbacks;
     st->residual = residual;
     st->balance = st->balance_moment = NAN;
-    if (mf_newton_balance(s->nw, &s->p, s->U, lf) == MF_OK) {
+    if (mf_newton_balance_of(s->nw, &s->p, s->U, lf) == MF_OK) {
         st->balance = s->nw->balance;
         st->balance_moment = s->nw->balance_moment;
     }
