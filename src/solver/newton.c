@@ -12,6 +12,9 @@
 #define RCOND_SUSPECT 1e-12 /* below it, a failed line search means a singular tangent */
 #define FLOOR_STEP 1e-8
 #define FLOOR_RESIDUAL 1e-6 /* the largest scaled residual accepted at the rounding floor */
+#define BALANCE_TOL 1e-9    /* a converged state's net force (moment) over the load scale (x L) */
+#define START_ROUNDING 1e-3 /* a start's residual, over the tolerance, accepted without iterating */
+#define BALANCE_EXTRA 3     /* iterations a converged but unbalanced state may take to balance */
 
 static void vectors_free(mf_newton *w)
 {
@@ -22,7 +25,12 @@ static void vectors_free(mf_newton *w)
     free(w->Usave);
     free(w->rowscale);
     free(w->colscale);
-    w->R = w->dU = w->Ut = w->Ut2 = w->Usave = w->rowscale = w->colscale = NULL;
+    free(w->Rraw);
+    free(w->Ustart);
+    free(w->Ubal);
+    w->R = w->dU = w->Ut = w->Ut2 = w->Usave = w->rowscale = w->colscale = w->Rraw = NULL;
+    w->Ustart = w->Ubal = NULL;
+    w->balance_n = 0;
     w->cap = 0;
 }
 
@@ -92,7 +100,11 @@ int mf_newton_set(mf_newton *w, const mf_problem *p)
         w->Usave = malloc(bytes);
         w->rowscale = malloc(bytes);
         w->colscale = malloc(bytes);
-        if (!w->R || !w->dU || !w->Ut || !w->Ut2 || !w->Usave || !w->rowscale || !w->colscale) {
+        w->Rraw = malloc(bytes);
+        w->Ustart = malloc(bytes);
+        w->Ubal = malloc(bytes);
+        if (!w->R || !w->dU || !w->Ut || !w->Ut2 || !w->Usave || !w->rowscale || !w->colscale ||
+            !w->Rraw || !w->Ustart || !w->Ubal) {
             vectors_free(w);
             return MF_ENOMEM;
         }
@@ -103,6 +115,7 @@ int mf_newton_set(mf_newton *w, const mf_problem *p)
         if (mf_band_init(&w->J, n, p->kl, p->ku)) return MF_ENOMEM;
     }
     w->n = n;
+    w->balance_n = 0; /* another problem: its balance is to be evaluated again */
     w->kl = p->kl;
     w->ku = p->ku;
     row_scales(w, p);
@@ -178,6 +191,86 @@ int mf_newton_evaluate(mf_newton *w, const mf_problem *p, const double *U, doubl
     if (rc != MF_OK) return MF_RETRY;
     w->norm = mf_newton_residual_norm(w, w->R);
     return MF_OK;
+}
+
+/* m += r x f, component space: in the plane (x, z) the one moment, about y, in m[0]. */
+static void add_moment(int d, const double *r, const double *f, double wgt, double m[3])
+{
+    if (d == 2) {
+        m[0] += wgt * (r[1] * f[0] - r[0] * f[1]);
+        return;
+    }
+    m[0] += wgt * (r[1] * f[2] - r[2] * f[1]);
+    m[1] += wgt * (r[2] * f[0] - r[0] * f[2]);
+    m[2] += wgt * (r[0] * f[1] - r[1] * f[0]);
+}
+
+int mf_newton_balance(mf_newton *w, const mf_problem *p, const double *U, double lf)
+{
+    int d = p->d, zc = d - 1;
+    double F[3] = {0, 0, 0}, M[3] = {0, 0, 0};
+    if (d != 2 && d != 3) return MF_EINTERNAL; /* by construction; bounds the loops below */
+    if (mf_assemble(p, U, lf, w->Rraw, NULL) != MF_OK) return MF_RETRY;
+    /* The supports: a held component's row is the support's force (mf_apply_ends); a clamp's
+     * slope rows are its reaction to the slope, whose moment is r' x (that row). */
+    for (int e = 0; e < p->nsupport; e++) {
+        const mf_end_bc *b = &p->end[e];
+        const double *r = U + p->lay.vec_dof[2 * b->node], *r1 = U + p->lay.vec_dof[2 * b->node + 1];
+        double f[3] = {0, 0, 0};
+        for (int c = 0; c < d; c++)
+            if (b->fixed & (1u << c)) f[c] = w->Rraw[p->lay.vec_dof[2 * b->node] + c];
+        for (int c = 0; c < d; c++)
+            F[c] += f[c];
+        add_moment(d, r, f, 1.0, M);
+        if (b->clamp) add_moment(d, r1, w->Rraw + p->lay.vec_dof[2 * b->node + 1], 1.0, M);
+    }
+    /* Point loads and end forces (p->point_force: dead, applied at lf). */
+    for (int i = 0; i < p->npoint; i++) {
+        mf_field f;
+        mf_field_at(p, &p->point_eval[i], U, &f);
+        for (int c = 0; c < d; c++)
+            F[c] += lf * p->point_force[i][c];
+        add_moment(d, f.r[0], p->point_force[i], lf, M);
+    }
+    /* The distributed load at every quadrature point, with the friction the assembler adds. */
+    int seabed = p->m->seabed.present;
+    for (int iq = 0; iq < p->table.nq; iq++) {
+        mf_field f;
+        double q[3], wq = p->table.q[iq].w;
+        mf_field_at_qpoint(p, iq, U, &f);
+        mf_field_load(p, p->table.q[iq].s, p->table.q[iq].seg, lf,
+                      mf_field_load_needs_shape(p) ? &f : NULL, q);
+        if (seabed && f.r[0][zc] < p->zb) {
+            double contact, dfric[3][3];
+            double normal = mf_seabed_reaction(p, f.r[0][zc], &contact);
+            mf_seabed_friction(p, iq, f.r[0], normal, contact, q, dfric);
+        }
+        for (int c = 0; c < d; c++)
+            F[c] += wq * q[c];
+        add_moment(d, f.r[0], q, wq, M);
+    }
+    double scale = p->load_scale > 0 ? p->load_scale : 1.0, fb = 0.0, mb = 0.0;
+    for (int c = 0; c < 3; c++) {
+        fb = fmax(fb, fabs(F[c]) / scale);
+        mb = fmax(mb, fabs(M[c]) / (scale * p->L));
+    }
+    w->balance_n = 0;
+    if (!isfinite(fb) || !isfinite(mb)) return MF_RETRY;
+    w->balance = fb;
+    w->balance_moment = mb;
+    if (U != w->Ubal) memcpy(w->Ubal, U, sizeof(double) * (size_t)p->lay.ndof);
+    w->balance_lf = lf;
+    w->balance_n = p->lay.ndof;
+    return MF_OK;
+}
+
+int mf_newton_balance_of(mf_newton *w, const mf_problem *p, const double *U, double lf)
+{
+    int n = p->lay.ndof;
+    if (w->balance_n == n && w->balance_lf == lf &&
+        !memcmp(w->Ubal, U, sizeof(double) * (size_t)n))
+        return MF_OK;
+    return mf_newton_balance(w, p, U, lf);
 }
 
 /* "node 3 (s = 1.5), slope z" for an unknown's index. */
@@ -283,29 +376,56 @@ double mf_solver_residual_norm(const mf_solver *s, const double *R)
     return mf_newton_residual_norm(s->nw, R);
 }
 
-int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual, char *why,
-                     size_t whylen)
+/* Whether the state s->U balances (issue 11, item 3): its net force within BALANCE_TOL of the
+ * load scale, and its net moment within BALANCE_TOL of the load scale times L where the
+ * discretization balances moments exactly. 1, 0, or -1 (non-finite). */
+static int balanced(mf_solver *s, double lf)
 {
     mf_newton *w = s->nw;
-    int maxit = s->m->analysis.max_iterations;
-    /* The first increment starts from an approximate shape (docs/formulation.md §13), not from
-     * an equilibrium: it may need more iterations than any later one (a segmented line with
-     * bending stiffness laid on a seabed took 47), and cutting the increment does not bring the
-     * start closer. */
-    if (s->nstep == 0 && !s->warm && !s->m->analysis.max_iterations_given)
-        maxit *= MF_FIRST_ITERATIONS;
-    double tol = s->m->analysis.tolerance;
-    *iterations = 0;
-    if (mf_newton_evaluate(w, &s->p, s->U, lf, &w->J) != MF_OK) {
-        snprintf(why, whylen, "non-finite residual or stretch out of the law's range");
-        s->failure.kind = "non_finite";
-        return MF_RETRY;
-    }
+    const mf_discretization *disc = &s->p.m->disc;
+    if (mf_newton_balance(w, &s->p, s->U, lf) != MF_OK) return -1;
+    /* The quartic weight is no partition of unity: its equations do not contain the global
+     * balance, which it meets to its discretization error only (docs/formulation.md §8). */
+    if (disc->method == MF_METHOD_LRPIM && disc->test == MF_TEST_QUARTIC) return 1;
+    /* Bubnov-Galerkin (fem, rpim): a rigid rotation of the shape is a test function, so the
+     * moments balance to rounding; the Petrov-Galerkin LRPIM balances them to its
+     * discretization error (reported, not required). */
+    int moments = disc->method != MF_METHOD_LRPIM;
+    return w->balance <= BALANCE_TOL && (!moments || w->balance_moment <= BALANCE_TOL);
+}
+
+/* The failure of a state whose residual converged (or reached the rounding floor) without the
+ * rod balancing. */
+static int unbalanced(mf_solver *s, double norm, char *why, size_t whylen)
+{
+    const mf_newton *w = s->nw;
+    snprintf(why, whylen,
+             "the residual reached %.3g but the rod's forces balance only to %.3g of the load "
+             "scale (moments %.3g; required %g): rounding of the positions, amplified by the "
+             "node spacing, is above the balance on %d nodes (fewer nodes resolve it)",
+             norm, w->balance, w->balance_moment, BALANCE_TOL, s->p.basis->nnodes);
+    s->failure.kind = "precision_floor";
+    return MF_RETRY;
+}
+
+static int non_finite(mf_solver *s, char *why, size_t whylen)
+{
+    snprintf(why, whylen, "non-finite residual");
+    s->failure.kind = "non_finite";
+    return MF_RETRY;
+}
+
+/* Newton from the state w holds the residual and tangent of, to a balanced convergence. */
+static int newton_loop(mf_solver *s, double lf, int maxit, double tol, int *iterations,
+                       double *residual, char *why, size_t whylen)
+{
+    mf_newton *w = s->nw;
+    int extra = 0; /* iterations past a converged residual whose state did not balance */
     for (int it = 1;; it++) {
         double norm = w->norm;
         *residual = norm;
-        if (norm <= tol) return MF_OK;
         if (it > maxit) {
+            if (extra) return unbalanced(s, norm, why, whylen);
             snprintf(why, whylen, "Newton did not converge in %d iterations (residual %.3g)", maxit,
                      norm);
             s->failure.kind = "diverged";
@@ -325,9 +445,12 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
         if (norm <= tol ||
             (norm <= FLOOR_RESIDUAL && ((alpha == 1.0 && n1 <= tol && n0 <= 1e3 * tol) || stalled))) {
             *residual = norm;
-            return MF_OK;
-        }
-        if (stalled || (alpha == 1.0 && n1 <= tol && n0 <= 1e3 * tol)) {
+            int b = balanced(s, lf);
+            if (b) return b > 0 ? MF_OK : non_finite(s, why, whylen);
+            /* Converged but unbalanced: a few more iterations (the residual's max norm may
+             * hide a sum), unless the corrections are already at rounding level. */
+            if (stalled || extra++ >= BALANCE_EXTRA) return unbalanced(s, norm, why, whylen);
+        } else if (stalled || (alpha == 1.0 && n1 <= tol && n0 <= 1e3 * tol)) {
             /* Corrections at rounding level, the residual far above the tolerance: the
              * discretization is beyond double precision (a spacing far finer than the rest). */
             snprintf(why, whylen,
@@ -337,10 +460,50 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
             s->failure.kind = "diverged";
             return MF_RETRY;
         }
-        if (mf_newton_evaluate(w, &s->p, s->U, lf, &w->J) != MF_OK) {
-            snprintf(why, whylen, "non-finite residual");
-            s->failure.kind = "non_finite";
-            return MF_RETRY;
-        }
+        if (mf_newton_evaluate(w, &s->p, s->U, lf, &w->J) != MF_OK)
+            return non_finite(s, why, whylen);
     }
+}
+
+int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual, char *why,
+                     size_t whylen)
+{
+    mf_newton *w = s->nw;
+    int maxit = s->m->analysis.max_iterations;
+    /* The first increment starts from an approximate shape (docs/formulation.md §13), not from
+     * an equilibrium: it may need more iterations than any later one (a segmented line with
+     * bending stiffness laid on a seabed took 47), and cutting the increment does not bring the
+     * start closer. */
+    if (s->nstep == 0 && !s->warm && !s->m->analysis.max_iterations_given)
+        maxit *= MF_FIRST_ITERATIONS;
+    double tol = s->m->analysis.tolerance;
+    *iterations = 0;
+    if (mf_newton_evaluate(w, &s->p, s->U, lf, &w->J) != MF_OK) {
+        snprintf(why, whylen, "non-finite residual or stretch out of the law's range");
+        s->failure.kind = "non_finite";
+        return MF_RETRY;
+    }
+    *residual = w->norm;
+    if (!(w->norm <= tol)) return newton_loop(s, lf, maxit, tol, iterations, residual, why, whylen);
+    /* The start's own residual within the tolerance: accepted at once at rounding level; else
+     * one iteration is taken first (a load far below the load scale, as the weight of a line
+     * held taut at T/(wL) = 1e9, would otherwise leave the start's shape as the answer), and
+     * the start, if it balances, is kept should that iteration fail (a straight rod held at its
+     * length: its tension is indeterminate, its tangent singular). */
+    int b = balanced(s, lf);
+    if (b < 0) return non_finite(s, why, whylen);
+    if (b && w->norm <= START_ROUNDING * tol) return MF_OK;
+    if (!b) return newton_loop(s, lf, maxit, tol, iterations, residual, why, whylen);
+    int n = s->p.lay.ndof;
+    double norm0 = w->norm;
+    const char *kind = s->failure.kind;
+    memcpy(w->Ustart, s->U, sizeof(double) * (size_t)n);
+    if (newton_loop(s, lf, maxit, tol, iterations, residual, why, whylen) == MF_OK) return MF_OK;
+    memcpy(s->U, w->Ustart, sizeof(double) * (size_t)n);
+    s->failure.kind = kind;
+    *iterations = 0;
+    *residual = norm0;
+    if (mf_newton_evaluate(w, &s->p, s->U, lf, NULL) != MF_OK || balanced(s, lf) <= 0)
+        return non_finite(s, why, whylen);
+    return MF_OK;
 }

@@ -55,6 +55,9 @@ typedef struct {
     int iterations;        /* Newton iterations, all sub-steps included */
     int cutbacks;          /* sub-steps that failed and were retried smaller */
     double residual;       /* final scaled residual norm */
+    double balance;        /* the whole rod's net force over the load scale (newton.h) */
+    double balance_moment; /* its net moment about the model's reference point, over the load
+                              scale times L; NAN (both) when not evaluated */
     int nsupport;
     double reaction[MF_MAX_SUPPORTS][3]; /* force of each support on the rod, model axes: start,
                                             end, then the attachments */
@@ -86,7 +89,8 @@ typedef struct {
  * zero: the load cannot grow further this way), "unstable_path" (the path went through a
  * bifurcation: the last equilibrium was unstable), "non_finite" (a non-finite value or a
  * stretch outside the law's range), "invalid_state" (a stage moved a key through a value the
- * rules refuse), "unstable_equilibrium" (every step converged, the last one is unstable). */
+ * rules refuse), "unstable_equilibrium" (every step converged, the last one is unstable),
+ * "precision_floor" (the residual converged, the rod's balance did not: newton.c). */
 typedef struct {
     int stage, step;
     double load_factor;
