@@ -8,6 +8,7 @@
 #include "solver/newton.h"
 #include "solver/record.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -24,13 +25,16 @@ static mf_solver *run(const char *yaml, int *rc)
     return s;
 }
 
-/* Every recorded step's balance is known and within 1e-9 (the moment too when asked). */
+/* Every recorded step's balance is known and within 1e-9, or the rounding floor 16 eps n^3 where
+ * that is larger (the moment too when asked). */
 static void assert_steps_balanced(const mf_solver *s, int moments, const char *what)
 {
     assert_true(s->nstep > 0);
+    double n = s->p.basis->nnodes, tol = fmax(1e-9, 16 * DBL_EPSILON * (s->p.EI > 0 ? n * n * n : n));
+    assert_true(mf_newton_balance_tolerance(s) == tol);
     for (int k = 0; k < s->nstep; k++) {
         const mf_step *st = &s->steps[k];
-        if (!(st->balance <= 1e-9) || (moments && !(st->balance_moment <= 1e-9)))
+        if (!(st->balance <= tol) || (moments && !(st->balance_moment <= tol)))
             fail_msg("%s: step %d balance %.3g, moment %.3g", what, k, st->balance,
                      st->balance_moment);
     }
@@ -136,13 +140,14 @@ static void small_rod_should_balance_or_fail_honestly(void **state)
             const mf_step *st = &s->steps[s->nstep - 1];
             for (int c = 0; c < 3; c++)
                 mf_assert_close(st->reaction[0][c] + st->reaction[1][c], 0.0,
-                                1e-9 * s->p.load_scale, "equal and opposite reactions");
+                                mf_newton_balance_tolerance(s) * s->p.load_scale,
+                                "equal and opposite reactions");
         } else {
             assert_int_equal(rc, MF_ENOCONVERGE);
             assert_string_equal(s->failure.kind, "precision_floor");
             assert_non_null(strstr(s->failure.reason, "fewer nodes"));
             for (int k = 0; k < s->nstep; k++)
-                assert_true(s->steps[k].balance <= 1e-9);
+                assert_true(s->steps[k].balance <= mf_newton_balance_tolerance(s));
             print_message("3 mm rod, %d nodes: %s\n", nodes[i], s->failure.reason);
         }
         mf_solver_free(s);

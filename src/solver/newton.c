@@ -3,6 +3,7 @@
  * one load factor. The linear solve is the banded LU of linalg/band.c. */
 #include "solver/newton.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,6 +14,7 @@
 #define FLOOR_STEP 1e-8
 #define FLOOR_RESIDUAL 1e-6 /* the largest scaled residual accepted at the rounding floor */
 #define BALANCE_TOL 1e-9    /* a converged state's net force (moment) over the load scale (x L) */
+#define ROUNDING_BALANCE 16 /* the balance's rounding floor, in eps n^3 (n^1 for a cable) */
 #define START_ROUNDING 1e-3 /* a start's residual, over the tolerance, accepted without iterating */
 #define BALANCE_EXTRA 3     /* iterations a converged but unbalanced state may take to balance */
 
@@ -376,6 +378,22 @@ double mf_solver_residual_norm(const mf_solver *s, const double *R)
     return mf_newton_residual_norm(s->nw, R);
 }
 
+/* The net force (moment) over the load scale a converged state may leave: 1e-9, or the rounding
+ * floor of the balance where that is larger. The stored positions carry a relative rounding of
+ * eps, which the equations of a rod (EI > 0, fourth order) amplify by n^3 over n nodes, a
+ * cable's by n (measured: one ulp moved at every node of a 3 mm rod shifts its balance by
+ * 12 eps n^3 at 321 and 641 nodes; a 12 m spool of EI 2e7 on 161 nodes stalls at 2.5 eps n^3).
+ * Past about 150 nodes of a stiff rod that floor is above 1e-9, and no Newton iteration in double
+ * precision lowers it; a state whose imbalance exceeds it is not converged (the issue's 2 % on
+ * a cantilever on 321 nodes is 1e4 times above it). A way point of a load step (path.c) may
+ * leave more. */
+double mf_newton_balance_tolerance(const mf_solver *s)
+{
+    double n = s->p.basis->nnodes, amplified = s->p.EI > 0.0 ? n * n * n : n;
+    double tol = fmax(BALANCE_TOL, ROUNDING_BALANCE * DBL_EPSILON * amplified);
+    return s->balance_tol > tol ? s->balance_tol : tol;
+}
+
 /* Whether the state s->U balances (issue 11, item 3): its net force within BALANCE_TOL of the
  * load scale, and its net moment within BALANCE_TOL of the load scale times L where the
  * discretization balances moments exactly. 1, 0, or -1 (non-finite). */
@@ -391,7 +409,8 @@ static int balanced(mf_solver *s, double lf)
      * moments balance to rounding; the Petrov-Galerkin LRPIM balances them to its
      * discretization error (reported, not required). */
     int moments = disc->method != MF_METHOD_LRPIM;
-    return w->balance <= BALANCE_TOL && (!moments || w->balance_moment <= BALANCE_TOL);
+    double tol = mf_newton_balance_tolerance(s);
+    return w->balance <= tol && (!moments || w->balance_moment <= tol);
 }
 
 /* The failure of a state whose residual converged (or reached the rounding floor) without the
@@ -403,7 +422,8 @@ static int unbalanced(mf_solver *s, double norm, char *why, size_t whylen)
              "the residual reached %.3g but the rod's forces balance only to %.3g of the load "
              "scale (moments %.3g; required %g): rounding of the positions, amplified by the "
              "node spacing, is above the balance on %d nodes (fewer nodes resolve it)",
-             norm, w->balance, w->balance_moment, BALANCE_TOL, s->p.basis->nnodes);
+             norm, w->balance, w->balance_moment,
+             mf_newton_balance_tolerance(s), s->p.basis->nnodes);
     s->failure.kind = "precision_floor";
     return MF_RETRY;
 }

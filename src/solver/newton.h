@@ -69,6 +69,10 @@ int mf_newton_iterate(mf_newton *w, const mf_problem *p, double *U, double tol, 
  * w->balance_moment. MF_OK or MF_RETRY (non-finite). */
 int mf_newton_balance(mf_newton *w, const mf_problem *p, const double *U, double lf);
 
+/* The net force (moment) over the load scale a converged state of s may leave: 1e-9, or the
+ * rounding floor 16 eps n^3 of a rod's n nodes (n for a cable) where that is larger. */
+double mf_newton_balance_tolerance(const mf_solver *s);
+
 /* The same, reusing the last evaluation when it was of this very state and load factor (the
  * record of a step the Newton iteration has just checked). */
 int mf_newton_balance_of(mf_newton *w, const mf_problem *p, const double *U, double lf);

@@ -20,6 +20,7 @@
 
 #define QUICK_NEWTON 5      /* iterations of a sub-step easy enough to try a larger one */
 #define LIMIT_FRACTION 0.02 /* a least stiffness this far below the path's largest: limit point */
+#define WAYPOINT_BALANCE 1e-6 /* a sub-step short of the step's end: net force over load scale */
 #define CROSSING_LEVELS 8   /* halvings of a step that bracket a stable-to-unstable crossing */
 #define MAX_CROSSINGS 3     /* crossings handled in one step; past them the path goes on as is */
 #define BIFURCATION_RATIO 1e-3 /* |φ·∂R/∂τ| / (max|φ| Σ|∂R/∂τ|) below it: a bifurcation */
@@ -451,11 +452,17 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
         }
         int it = 0;
         double t0 = wall_seconds();
+        /* A sub-step short of the step's end is a way point, not a result: near a critical
+         * state the rounding floor of a stiff rod's balance can pass the recorded steps' 1e-9
+         * there (a 12 m spool, EI = 2e7, on 161 nodes at 0.054 of its weight), and cutting the
+         * increment does not lower it. Way points are held to 1e-6; the step's end to 1e-9. */
+        s->balance_tol = tau < tau1 - 1e-14 ? WAYPOINT_BALANCE : 0.0;
         rc = mf_solver_newton(s, lf, &it, &resid, why, sizeof why);
         if (rc == MF_RETRY && s->m->seabed.present) {
             memcpy(s->U, Usave, sizeof(double) * (size_t)n);
             rc = mf_path_seabed_continuation(s, lf, &it, &resid, why, sizeof why);
         }
+        s->balance_tol = 0.0;
         s->newton_seconds += wall_seconds() - t0;
         total_it += it;
         s->total_iterations += it;

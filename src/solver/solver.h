@@ -152,6 +152,9 @@ typedef struct mf_solver {
     mf_progress_fn progress;
     void *progress_ctx;
     double min_increment; /* smallest load-factor sub-step, as a fraction of a step */
+    double balance_tol;   /* the net force (moment) over the load scale a converged state may
+                           * leave; 0: the recorded steps' 1e-9 (newton.c). A load step's
+                           * intermediate sub-steps, never recorded, are held to less (path.c) */
     int total_iterations;
     double newton_seconds; /* wall time spent in Newton iterations (benchmarks) */
     mf_cursor cursor;      /* where mf_solver_next stands */

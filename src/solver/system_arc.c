@@ -84,8 +84,9 @@ static int stage_as_path(mf_system *y, int g, double tau, double *dh, int *moves
 {
     int nq = y->nq;
     size_t n = (size_t)(nq > 0 ? nq : 1);
-    double *end = malloc(sizeof(double) * 3 * n), *q_end = end + n, *start = end + 2 * n;
+    double *end = malloc(sizeof(double) * 3 * n);
     if (!end) return mf_error_set(err, MF_ENOMEM, "out of memory");
+    double *q_end = end + n, *start = end + 2 * n;
     int rc = mf_system_apply(y, g, 1.0, err);
     if (rc == MF_OK) {
         memcpy(end, y->applied, sizeof(double) * (size_t)nq);

@@ -91,9 +91,10 @@ expect_exit 2 "$MFROD" solve "$SRC/fuzz/regressions/solve/stage-tangent-through-
 expect_grep '\(invalid_state\): the stage moves the model through an invalid state: ends.start.tangent must not be zero' "$TMP/err" "invalid-state message"
 check_failure invalid invalid_state 2
 
-# precision_floor: a 3 mm rod (EI/L^2 = 111 N) on 161 nodes converges its residual, but the
-# rounding of its positions leaves its forces unbalanced above 1e-9 of the load scale; on 41
-# nodes it balances, and every step says by how much.
+# The balance check: a 3 mm rod (EI/L^2 = 111 N) balances its forces to 1e-9 of the load scale
+# on 41 nodes; on 161 its positions' rounding, amplified by the node spacing, leaves more (2.7e-9),
+# within the rounding floor 16 eps n^3 (1.5e-8) that a converged step may leave (newton.c): exit
+# 0, every step saying by how much. (A step above the floor fails as precision_floor.)
 cat >"$TMP/floor.yaml" <<'Y'
 rod: {length: 0.003, EI: 1.0e-3, EA: 1.0e4}
 ends:
@@ -101,9 +102,14 @@ ends:
   end: {position: [0.0025, 0, 0.001]}
 discretization: {nodes: 161}
 Y
-expect_exit 2 "$MFROD" solve "$TMP/floor.yaml" -o "$TMP/floor" --quiet
-expect_grep "\(precision_floor\): the residual reached .* but the rod's forces balance only to .* of the load scale .*fewer nodes" "$TMP/err" "precision-floor message"
-check_failure floor precision_floor 0
+expect_exit 0 "$MFROD" solve "$TMP/floor.yaml" -o "$TMP/floor" --quiet
+if python3 -c "
+import json, sys
+d = json.load(open(sys.argv[1]))
+floor = max(1e-9, 16 * 2.220446049250313e-16 * 161 ** 3)
+assert all(s['balance'] <= floor for s in d['steps']), [s['balance'] for s in d['steps']]
+assert max(s['balance'] for s in d['steps']) > 1e-10  # the rounding is visible: the check reads it
+" "$TMP/floor/result.json"; then ok; else bad "floor: balance of every step within the rounding floor"; fi
 expect_exit 0 "$MFROD" solve "$TMP/floor.yaml" -o "$TMP/floor41" --quiet --set discretization.nodes=41
 if python3 -c "
 import json, sys
