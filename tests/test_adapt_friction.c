@@ -59,14 +59,15 @@ static void true_errors(const mf_solver *c, const mf_solver *f, int k, double e[
 }
 
 /* The effectivity (estimate over true error) at every step of the drag, where friction acts
- * (stage 2), with friction and without: the position's within [0.5, 5]; the tension's and the
- * reactions' within [0.25, 5], as without friction: on 101 nodes the coarse levels are not yet
- * in the asymptotic range next to the hook's kink (measured with friction: position
- * 0.91 .. 1.73, tension 0.37 .. 1.44, reactions 0.33 .. 1.15; without: 1.38 .. 2.02,
- * 0.31 .. 1.74, 0.31 .. 1.49). On 201 nodes against 1601 (docs/accuracy.md): position
- * 0.99 .. 1.18 and reactions 1.13 .. 1.31 with friction, its tension 0.40 .. 0.58 (the
- * estimate is of the step, given the fine solution's slip history; the history's own error is
- * not in it). The coarse levels slipping from nothing instead (no reference) gave 300 to 1e5. */
+ * (stage 2), with friction and without: each within [0.5, 5]. With friction the tension is the
+ * interpolated field's, off next to the hook's kink by 3 to 13 % at every spacing (the hook
+ * node's neighbour, from 101 to 1601 nodes): the estimate compares that node with the first
+ * integral from 4 spacings out and leaves the kink's few spacings out of the coarse levels'
+ * differences (estimate_bed.c). Measured on 101 nodes against 801, with friction: position
+ * 1.01 .. 2.34, tension 1.21 .. 3.75, reactions 1.03 .. 1.57; without: 2.01 .. 2.55,
+ * 1.26 .. 2.28, 1.17 .. 1.98. On 201 against 1601 (docs/accuracy.md) the tension 1.12 .. 1.38
+ * with friction, 0.96 .. 1.54 without. The coarse levels slipping from nothing instead (no
+ * reference) gave 300 to 1e5. */
 static void friction_estimate_should_follow_the_true_error(void **state)
 {
     (void)state;
@@ -97,8 +98,8 @@ static void friction_estimate_should_follow_the_true_error(void **state)
     }
     for (int m = 0; m < 2; m++) {
         assert_true(low[m][0] >= 0.5 && high[m][0] <= 5.0);
-        assert_true(low[m][1] >= 0.25 && high[m][1] <= 5.0);
-        assert_true(low[m][2] >= 0.25 && high[m][2] <= 5.0);
+        assert_true(low[m][1] >= 0.5 && high[m][1] <= 5.0);
+        assert_true(low[m][2] >= 0.5 && high[m][2] <= 5.0);
     }
 }
 

@@ -55,30 +55,6 @@ static int is_kept(const mf_model *m, double s)
     return 0;
 }
 
-/* With a cable's kink (mf_estimate_kinks) the estimate takes order 1: the error there falls as
- * the spacing next to it while the smooth spans fall faster, so the coarsest level's difference
- * comes from the spans and reads an order the kink does not have (on an adapted set, an
- * estimate 130 times too small). */
-int mf_estimate_kinks(const mf_model *m, double *at, int max)
-{
-    int n = 0;
-    for (int j = 0; j < m->npoint; j++) {
-        double s = m->point[j].s;
-        if (s > 0 && s < m->rod.length && m->prop[mf_model_segment_at(m, s)].EI == 0.0) {
-            if (n < max) at[n] = s;
-            n++;
-        }
-    }
-    for (int a = 0; a < m->nattach; a++) {
-        double s = m->attach[a].s;
-        if (m->prop[mf_model_segment_at(m, s)].EI == 0.0) {
-            if (n < max) at[n] = s;
-            n++;
-        }
-    }
-    return n;
-}
-
 double mf_estimate_contact_layer(double EI, double T, double k)
 {
     T = fabs(T);
@@ -328,6 +304,7 @@ static int solve_level(mf_solver *s, const mf_step *st, const mf_problem *pf, co
         rc = mf_record_fields(pf, Ufine, st->load_factor, Rfine, nc, p->basis->node_s, &l->finer);
     if (rc == MF_ENOMEM) return rc;
     l->ok = rc == MF_OK;
+    if (l->ok && p->friction_ref) mf_estimate_kink_window(s->m, p->basis, &l->finer, &l->f);
     return MF_OK;
 }
 
@@ -679,7 +656,9 @@ int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
      * floor; where it and every difference are below, the floor (the levels were solved: an
      * error below what the estimate sees, not a failure, which a null of every component would
      * read as, adapt.c). */
-    double er = 0.0, et = 0.0;
+    /* (friction's tension next to a cable's kink, which the levels leave out: its own part) */
+    double er = 0.0, et = 0.0, ek = mf_estimate_kink_tension(pf, st, sc[1]);
+    if (ek > floor) est[1] = isnan(est[1]) ? ek : est[1] + ek;
     for (int j = 0; j < nrest; j++) {
         int e = rest[j].support;
         er = fmax(er, fabs(R[e][2] - rest[j].vertical));

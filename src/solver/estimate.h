@@ -32,6 +32,14 @@ int mf_estimate_carry(const mf_problem *pf, const double *Uf, const mf_problem *
  * the beam-on-foundation length (EI / k)^(1/4). */
 double mf_estimate_contact_layer(double EI, double T, double k);
 
+/* Seabed friction's tension next to a cable's kink (estimate_bed.c): the finer level's tension
+ * f taken as the coarse level's c (on the coarse basis b) within a few of b's spacings of a
+ * kink; and the step's nodes next to a kink against the tension extrapolated from outside, over
+ * tscale (0 where friction does not act). */
+void mf_estimate_kink_window(const mf_model *m, const mf_basis *b, mf_fields *f,
+                             const mf_fields *c);
+double mf_estimate_kink_tension(const mf_problem *p, const mf_step *st, double tscale);
+
 /* An end resting on the seabed: a held end (every component, no force applied) of a cable's
  * segment whose line lies on a frictionless flat bed next to it, from its first contact on for
  * 15 layer lengths sqrt(H / k) to rest, with nothing but the weight and the bed acting between

@@ -1,10 +1,13 @@
 /* The vertical reaction of an end resting on the seabed (estimate.h, mf_estimate_resting;
  * docs/accuracy.md "An end resting on the bed"), from the first integral of a cable's balance on a
  * frictionless flat bed: where nothing but the weight and the bed's normal reaction acts, the
- * horizontal force H is constant and the tension is a function of the height alone. */
+ * horizontal force H is constant and the tension is a function of the height alone; and a cable's
+ * kinks (mf_estimate_kinks), with friction's tension next to them. */
 #include "solver/estimate.h"
 #include "physics/law.h"
 #include "physics/seabed.h"
+#include "basis/pim.h"
+#include "basis/table.h"
 
 #include <math.h>
 #include <string.h>
@@ -140,4 +143,90 @@ int mf_estimate_resting(const mf_problem *p, const mf_step *st, mf_resting *out,
         count++;
     }
     return count;
+}
+
+/* With a cable's kink (mf_estimate_kinks) the estimate takes order 1: the error there falls as
+ * the spacing next to it while the smooth spans fall faster, so the coarsest level's difference
+ * comes from the spans and reads an order the kink does not have (on an adapted set, an
+ * estimate 130 times too small). */
+int mf_estimate_kinks(const mf_model *m, double *at, int max)
+{
+    int n = 0;
+    for (int j = 0; j < m->npoint; j++) {
+        double s = m->point[j].s;
+        if (s > 0 && s < m->rod.length && m->prop[mf_model_segment_at(m, s)].EI == 0.0) {
+            if (n < max) at[n] = s;
+            n++;
+        }
+    }
+    for (int a = 0; a < m->nattach; a++) {
+        double s = m->attach[a].s;
+        if (m->prop[mf_model_segment_at(m, s)].EI == 0.0) {
+            if (n < max) at[n] = s;
+            n++;
+        }
+    }
+    return n;
+}
+
+/* With friction acting a cable's tension is the interpolated field's (docs/accuracy.md, "Seabed
+ * friction"), smooth across a kink: within a few spacings of the kink it is off by a part of the
+ * kink that no spacing reduces (the snag's hook node's neighbour 3 to 13 % low over its drag,
+ * at 101 as at 1601 nodes). Two parts of the estimate follow. The coarse levels' differences
+ * leave out KINK_WINDOW of their spacings about a kink (each level's own offset there, against
+ * the finer level's between its nodes: a difference of no error of the step's nodes, the snag's
+ * tension estimate 0.28 of its largest tension from 401 to 3201 nodes, 30 to 500 times its
+ * error) ... */
+#define KINK_WINDOW 3.0
+/* ... and the step's own node next to a kink is compared with the tension the first integral of
+ * a suspended cable's balance (dT/dz = w / nu(T): weight alone) carries up to it from a node
+ * KINK_FAR spacings out on the same side (at 3201 nodes the 4th neighbour is within 0.1 % of the
+ * converged tension), or the farthest of them still off the bed. */
+#define KINK_FAR 4
+
+static int friction_acts(const mf_problem *p, int stage)
+{
+    return p->m->seabed.present && p->friction > 0.0 && stage != 0;
+}
+
+void mf_estimate_kink_window(const mf_model *m, const mf_basis *b, mf_fields *f, const mf_fields *c)
+{
+    double at[16];
+    int nk = mf_estimate_kinks(m, at, 16);
+    for (int i = 0; i < f->n && i < c->n; i++)
+        for (int k = 0; k < nk && k < 16; k++)
+            if (fabs(f->s[i] - at[k]) < KINK_WINDOW * mf_basis_spacing(b, f->s[i]))
+                f->tension[i] = c->tension[i];
+}
+
+double mf_estimate_kink_tension(const mf_problem *p, const mf_step *st, double tscale)
+{
+    const mf_model *m = p->m;
+    const mf_fields *f = &st->nodes;
+    double at[16], e = 0.0, level = p->zb + p->origin[p->d - 1];
+    if (!friction_acts(p, st->stage) || !(tscale > 0.0)) return 0.0;
+    int nk = mf_estimate_kinks(m, at, 16);
+    for (int k = 0; k < nk && k < 16; k++) {
+        int j = mf_interval(f->n, f->s, at[k]);
+        if (f->s[j + 1] == at[k]) j++;
+        for (int side = -1; side <= 1; side += 2) {
+            int i1 = f->s[j] == at[k] ? j + side : side < 0 ? j : j + 1, far = -1;
+            for (int q = 1; q < KINK_FAR; q++) {
+                int i = i1 + side * q;
+                if (i < 0 || i >= f->n || !(f->z[i] > level)) break;
+                far = i;
+            }
+            if (far < 0 || !(f->z[i1] > level) ||
+                loaded(m, fmin(f->s[i1], f->s[far]), fmax(f->s[i1], f->s[far])))
+                continue;
+            const mf_segprops *pr = &m->prop[mf_model_segment_at(m, f->s[i1])];
+            double w = st->load_factor * pr->weight, dz = f->z[i1] - f->z[far];
+            double t = f->tension[far] +
+                       w * dz / mf_law_stretch_of_tension(p->law, pr->EA, f->tension[far]);
+            t = f->tension[far] +
+                w * dz / mf_law_stretch_of_tension(p->law, pr->EA, 0.5 * (t + f->tension[far]));
+            e = fmax(e, fabs(f->tension[i1] - t));
+        }
+    }
+    return e / tscale;
 }
