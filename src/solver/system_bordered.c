@@ -48,36 +48,6 @@ void mf_system_chord_free(mf_system *y)
     y->chord = NULL;
 }
 
-/* x = A^-1 b (b overwritten) with A's factors (mf_band_factor: equilibrated, then LAPACK's band
- * LU): dgbtrs's loops for one right-hand side, without its BLAS calls per column, which cost a
- * line's simplified correction more than the arithmetic. */
-static void band_solve1(const mf_band *A, double *b)
-{
-    int n = A->n, kl = A->kl, kv = A->kl + A->ku;
-    size_t ld = (size_t)A->ldab;
-    for (int i = 0; i < n; i++)
-        b[i] *= A->r[i];
-    for (int j = 0; kl > 0 && j < n - 1; j++) {
-        int lm = kl < n - 1 - j ? kl : n - 1 - j, p = A->ipiv[j] - 1;
-        double t = b[p];
-        if (p != j) {
-            b[p] = b[j];
-            b[j] = t;
-        }
-        const double *l = A->ab + kv + 1 + (size_t)j * ld;
-        for (int i = 0; i < lm; i++)
-            b[j + 1 + i] -= t * l[i];
-    }
-    for (int j = n - 1; j >= 0; j--) {
-        const double *u = A->ab + (size_t)j * ld + kv - j; /* u[i] = U(i, j) */
-        double t = b[j] /= u[j];
-        for (int i = j - kv > 0 ? j - kv : 0; i < j; i++)
-            b[i] -= t * u[i];
-    }
-    for (int i = 0; i < n; i++)
-        b[i] *= A->c[i];
-}
-
 /* Each line's store sized for its unknowns: MF_OK or MF_ENOMEM. */
 static int chord_ready(mf_system *y)
 {
@@ -167,7 +137,11 @@ static int line_simplified(mf_system *y, int l, double lf, double dreac[6])
     double *v = y->dU0[l];
     for (int i = 0; i < n; i++)
         v[i] = -w->R[i];
-    band_solve1(&ch->J, v);
+    if (mf_band_solve(&ch->J, v) != MF_OK) {
+        snprintf(y->why[l], sizeof y->why[l], "line %s: the band solve's arguments are wrong",
+                 y->base->line[l].name);
+        return MF_ENOCONVERGE;
+    }
     for (int i = 0; i < 6; i++) {
         const double *r = ch->rows + (size_t)i * n;
         double acc = 0.0;
