@@ -75,15 +75,18 @@ analysis: {steps: 5}
 YAML
 }
 
-best() { # model dir: the best wall time of $REPEAT solves (default 9), seconds
+best() { # model dir: the least CPU time (user + system) of $REPEAT solves (default 9), seconds
+    # (CPU time, not wall: on a machine shared with other jobs the wall time measures the load)
     python3 - "$mfrod" "$1" "$2" "${REPEAT:-9}" <<'PY'
-import subprocess, sys, time
+import os, subprocess, sys
 best = 1e9
 for _ in range(int(sys.argv[4])):
-    t = time.perf_counter()
-    subprocess.run([sys.argv[1], "solve", sys.argv[2], "-o", sys.argv[3], "--quiet"],
-                   check=True, stdout=subprocess.DEVNULL)
-    best = min(best, time.perf_counter() - t)
+    p = subprocess.Popen([sys.argv[1], "solve", sys.argv[2], "-o", sys.argv[3], "--quiet"],
+                         stdout=subprocess.DEVNULL)
+    _, status, use = os.wait4(p.pid, 0)
+    if status != 0:
+        sys.exit("mfrod solve failed")
+    best = min(best, use.ru_utime + use.ru_stime)
 print("%.4f" % best)
 PY
 }

@@ -319,6 +319,21 @@ static void bed_spacing(const mf_solver *s, const double *x, int n, double *H, d
     }
 }
 
+/* The estimates of s's checked steps (their nodes computed): in full (recorded) when full, else
+ * the preview (mf_estimate_preview) in their error_estimate, the full one still pending. MF_OK
+ * or MF_ENOMEM. */
+static int estimate_pass(mf_solver *s, int full, double tol)
+{
+    int rc = MF_OK;
+    for (int k = 0; k < s->nstep && rc == MF_OK; k++) {
+        mf_step *st = &s->steps[k];
+        if (!checked(s, k) || !(st->pending & MF_RECORD_ESTIMATE)) continue;
+        rc = full ? mf_record_complete_step(s, k, MF_RECORD_ESTIMATE)
+                  : mf_estimate_preview(s, st, tol, st->error_estimate);
+    }
+    return rc;
+}
+
 /* The next node set of s (base model positions, base length) into *out, its count; 0 when it
  * cannot be made (too few nodes to read a monitor), -1 out of memory. ratio = estimate over
  * tolerance (> 1). */
@@ -507,16 +522,20 @@ int mf_adapt_solve(mf_solver **sp, mf_error *err)
         /* Only what the check and the monitor read (the stepper completed every step before a
          * stage changed the problem; the kept pass's other parts are computed when read). */
         for (int k = 0; k < s->nstep && rc == MF_OK; k++)
-            if (checked(s, k))
-                rc = mf_record_complete_step(s, k, MF_RECORD_NODES | MF_RECORD_ESTIMATE);
+            if (checked(s, k)) rc = mf_record_complete_step(s, k, MF_RECORD_NODES);
+        if (rc != MF_OK) break;
+        /* A pass whose touchdowns are not yet resolved does not meet the tolerance whatever its
+         * estimate: its next nodes are spaced by the preview (no layered level, the estimate's
+         * dearest part), the full estimate left pending (computed if this pass is kept). */
+        int resolved = touchdowns_resolved(s);
+        rc = estimate_pass(s, resolved, tol);
         if (rc != MF_OK) break;
         rep.passes = pass;
         double est[3];
         int none = worst_estimate(s, est);
         double ratio = none ? HUGE_VAL : largest(est) / tol;
-        /* A pass whose touchdowns are not yet resolved does not meet the tolerance: it ranks as
-         * just above it (a met pass is kept before it). */
-        int resolved = touchdowns_resolved(s);
+        /* A pass whose touchdowns are not yet resolved ranks as just above the tolerance (a met
+         * pass is kept before it). */
         double rank = resolved ? ratio : fmax(ratio, 1.0 + 1e-9);
         if (s == best || rank <= best_ratio) { /* (no estimate twice: the finer) */
             if (best != s) mf_solver_free(best);
@@ -614,6 +633,12 @@ int mf_adapt_solve(mf_solver **sp, mf_error *err)
     }
     if (s != best) mf_solver_free(s);
     *sp = s = best;
+    /* The kept pass's estimate in full (a previewed pass kept: a later one failed or stalled). */
+    if (rc == MF_OK && s->nstep > 0 && (s->steps[s->nstep - 1].pending & MF_RECORD_ESTIMATE)) {
+        rc = estimate_pass(s, 1, tol);
+        if (rc != MF_OK) rc = mf_error_set(err, rc, "out of memory");
+        worst_estimate(s, best_est);
+    }
     rep.nodes = s->p.basis->nnodes;
     memcpy(rep.estimate, best_est, sizeof best_est);
     s->adapt = rep;

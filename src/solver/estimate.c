@@ -618,7 +618,11 @@ static int layered_estimate(mf_solver *s, const mf_step *st, const double *c, co
     return rc;
 }
 
-int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
+/* mf_estimate_step, and with layers = 0 mf_estimate_preview: no layered level (the plain levels
+ * at order 1 where a contact layer is unresolved, as when the layered level fails), and none at
+ * all where the parts read without them already pass `above` (> 0). */
+static int estimate_step(mf_solver *s, const mf_step *st, int layers, double above,
+                         double est[3])
 {
     est[0] = est[1] = est[2] = NAN;
     const mf_problem *pf = &s->p;
@@ -633,41 +637,54 @@ int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
             sc[2] = fmax(sc[2], fabs(st->reaction[e][c]));
     double floor = fmax(FLOOR_TOL * s->m->analysis.tolerance, FLOOR_MIN);
     /* A resting end's vertical reaction is left out of the levels' differences (they do not
-     * measure it: mf_estimate_resting) and estimated against its first integral. */
+     * measure it: mf_estimate_resting) and estimated against its first integral (er, and its
+     * tension et); friction's tension next to a cable's kink, which the levels leave out, has
+     * its own part (ek). */
     mf_resting rest[2];
     int nrest = mf_estimate_resting(pf, st, rest, 2), ok = 0, rc = MF_OK;
     if (nrest > 2) nrest = 2;
-    /* Order 1 at a cable's kink or a clamp's unresolved layer: no second difference. */
-    int order1 = mf_estimate_kinks(s->m, NULL, 0) > 0 || unresolved_clamp(pf, st);
-    double c[16], l[16], h[16];
-    int stiff = 0, nw = unresolved_contacts(pf, st, rest, nrest, c, l, h, 16, &stiff);
-    /* (with a kink or a clamp's layer, order 1 as before: on the snag, its hook a kink between
-     * two touchdowns, the layered estimate led the adaptive passes to a node set whose stage
-     * diverged) */
-    if (order1) nw = 0;
-    order1 = order1 || stiff;
-    if (nw > 0)
-        rc = layered_estimate(s, st, c, l, h, nw, order1, rest, nrest, sc, floor, est, &ok);
-    if (rc == MF_OK && !ok)
-        rc = levels_estimate(s, st, pf, st->U, R, order1 || nw > 0, rest, nrest, sc, floor, est,
-                             &ok);
-    if (rc != MF_OK || !ok) return rc;
-    /* The resting ends' vertical reaction (and tension) against the first integral, above the
-     * floor; where it and every difference are below, the floor (the levels were solved: an
-     * error below what the estimate sees, not a failure, which a null of every component would
-     * read as, adapt.c). */
-    /* (friction's tension next to a cable's kink, which the levels leave out: its own part) */
     double er = 0.0, et = 0.0, ek = mf_estimate_kink_tension(pf, st, sc[1]);
-    if (ek > floor) est[1] = isnan(est[1]) ? ek : est[1] + ek;
     for (int j = 0; j < nrest; j++) {
         int e = rest[j].support;
         er = fmax(er, fabs(R[e][2] - rest[j].vertical));
         et = fmax(et, fabs(st->nodes.tension[e == 0 ? 0 : n - 1] - rest[j].tension));
     }
     er = sc[2] > 0 ? er / sc[2] : 0.0;
+    et = sc[1] > 0 ? et / sc[1] : 0.0;
+    if (layers || !(above > 0.0) || !(fmax(er, fmax(et, ek)) > above)) {
+        /* Order 1 at a cable's kink or a clamp's unresolved layer: no second difference. */
+        int order1 = mf_estimate_kinks(s->m, NULL, 0) > 0 || unresolved_clamp(pf, st);
+        double c[16], l[16], h[16];
+        int stiff = 0, nw = unresolved_contacts(pf, st, rest, nrest, c, l, h, 16, &stiff);
+        int unresolved = nw > 0;
+        /* (with a kink or a clamp's layer, order 1 as before: on the snag, its hook a kink
+         * between two touchdowns, the layered estimate led the adaptive passes to a node set
+         * whose stage diverged) */
+        if (order1 || !layers) nw = 0;
+        order1 = order1 || stiff;
+        if (nw > 0)
+            rc = layered_estimate(s, st, c, l, h, nw, order1, rest, nrest, sc, floor, est, &ok);
+        if (rc == MF_OK && !ok)
+            rc = levels_estimate(s, st, pf, st->U, R, order1 || unresolved, rest, nrest, sc,
+                                 floor, est, &ok);
+        if (rc != MF_OK || !ok) return rc;
+    }
+    /* The parts of the first integral and the kink above the floor; where they and every
+     * difference are below, the floor (the levels were solved: an error below what the estimate
+     * sees, not a failure, which a null of every component would read as, adapt.c). */
+    if (ek > floor) est[1] = isnan(est[1]) ? ek : est[1] + ek;
     if (nrest > 0 && isnan(est[0]) && isnan(est[1]) && isnan(est[2])) er = fmax(er, floor);
     if (nrest > 0 && er >= floor) est[2] = isnan(est[2]) ? er : fmax(est[2], er);
-    et = sc[1] > 0 ? et / sc[1] : 0.0;
     if (et > floor) est[1] = isnan(est[1]) ? et : fmax(est[1], et);
     return rc;
+}
+
+int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
+{
+    return estimate_step(s, st, 1, 0.0, est);
+}
+
+int mf_estimate_preview(mf_solver *s, const mf_step *st, double above, double est[3])
+{
+    return estimate_step(s, st, 0, above, est);
 }
