@@ -319,9 +319,9 @@ static void bed_spacing(const mf_solver *s, const double *x, int n, double *H, d
     }
 }
 
-/* The estimates of s's checked steps (their nodes computed): in full (recorded) when full, else
- * the preview (mf_estimate_preview) in their error_estimate, the full one still pending. MF_OK
- * or MF_ENOMEM. */
+/* The estimates of s's checked steps (their nodes computed): recorded when full (previews where
+ * s->estimate_preview says), else the preview (mf_estimate_preview) in their error_estimate, the
+ * full one still pending. MF_OK or MF_ENOMEM. */
 static int estimate_pass(mf_solver *s, int full, double tol)
 {
     int rc = MF_OK;
@@ -330,6 +330,34 @@ static int estimate_pass(mf_solver *s, int full, double tol)
         if (!checked(s, k) || !(st->pending & MF_RECORD_ESTIMATE)) continue;
         rc = full ? mf_record_complete_step(s, k, MF_RECORD_ESTIMATE)
                   : mf_estimate_preview(s, st, tol, st->error_estimate);
+    }
+    return rc;
+}
+
+/* Whether a checked step of s has a preview for its estimate (it cannot meet the tolerance). */
+static int previewed(const mf_solver *s)
+{
+    for (int k = 0; k < s->nstep; k++)
+        if (checked(s, k) && s->steps[k].previewed) return 1;
+    return 0;
+}
+
+/* The kept pass s's previews replaced: by the estimate where the step is on the problem in
+ * force (still pending), else by none (NAN: the problem it was solved on is gone). MF_OK or
+ * MF_ENOMEM. */
+static int unpreview(mf_solver *s)
+{
+    int rc = MF_OK;
+    s->estimate_preview = 0.0;
+    for (int k = 0; k < s->nstep && rc == MF_OK; k++) {
+        mf_step *st = &s->steps[k];
+        if (!st->previewed) continue;
+        if (st->pending & MF_RECORD_ESTIMATE) {
+            rc = mf_record_complete_step(s, k, MF_RECORD_ESTIMATE);
+        } else {
+            st->error_estimate[0] = st->error_estimate[1] = st->error_estimate[2] = NAN;
+            st->previewed = 0;
+        }
     }
     return rc;
 }
@@ -475,6 +503,7 @@ static mf_solver *solver_on(const mf_solver *s, double *at, int n, mf_error *err
     if (t) {
         t->progress = s->progress;
         t->progress_ctx = s->progress_ctx;
+        t->estimate_preview = s->estimate_preview;
     }
     return t;
 }
@@ -501,6 +530,7 @@ int mf_adapt_solve(mf_solver **sp, mf_error *err)
     mf_solver *s = *sp;
     if (!s->base->disc.has_tolerance) return mf_solver_steps(s, err);
     double tol = s->base->disc.tolerance;
+    s->estimate_preview = tol; /* (until the kept pass is known: unpreview) */
     int rc = mf_solver_steps(s, err);
     mf_adapt_report rep;
     memset(&rep, 0, sizeof rep);
@@ -511,6 +541,7 @@ int mf_adapt_solve(mf_solver **sp, mf_error *err)
         rep.nodes = s->p.basis->nnodes;
         snprintf(rep.note, sizeof rep.note, "the solve on the starting nodes failed");
         s->adapt = rep;
+        if (unpreview(s) != MF_OK) return mf_error_set(err, MF_ENOMEM, "out of memory");
         return rc;
     }
     /* The kept solve: the smallest estimate so far (a pass may come out worse than the one
@@ -526,10 +557,13 @@ int mf_adapt_solve(mf_solver **sp, mf_error *err)
         if (rc != MF_OK) break;
         /* A pass whose touchdowns are not yet resolved does not meet the tolerance whatever its
          * estimate: its next nodes are spaced by the preview (no layered level, the estimate's
-         * dearest part), the full estimate left pending (computed if this pass is kept). */
+         * dearest part), the full estimate left pending (computed if this pass is kept). The
+         * steps completed before a stage changed the problem have had theirs (previewed where
+         * their own touchdown layer is unresolved: s->estimate_preview). */
         int resolved = touchdowns_resolved(s);
         rc = estimate_pass(s, resolved, tol);
         if (rc != MF_OK) break;
+        resolved = resolved && !previewed(s);
         rep.passes = pass;
         double est[3];
         int none = worst_estimate(s, est);
@@ -633,12 +667,11 @@ int mf_adapt_solve(mf_solver **sp, mf_error *err)
     }
     if (s != best) mf_solver_free(s);
     *sp = s = best;
-    /* The kept pass's estimate in full (a previewed pass kept: a later one failed or stalled). */
-    if (rc == MF_OK && s->nstep > 0 && (s->steps[s->nstep - 1].pending & MF_RECORD_ESTIMATE)) {
-        rc = estimate_pass(s, 1, tol);
-        if (rc != MF_OK) rc = mf_error_set(err, rc, "out of memory");
-        worst_estimate(s, best_est);
-    }
+    /* The kept pass's estimates honest (a previewed pass kept: a later one failed or
+     * stalled). */
+    int up = unpreview(s);
+    if (up != MF_OK && rc == MF_OK) rc = mf_error_set(err, up, "out of memory");
+    worst_estimate(s, best_est);
     rep.nodes = s->p.basis->nnodes;
     memcpy(rep.estimate, best_est, sizeof best_est);
     s->adapt = rep;

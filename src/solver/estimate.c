@@ -679,12 +679,29 @@ static int estimate_step(mf_solver *s, const mf_step *st, int layers, double abo
     return rc;
 }
 
+/* Marks step st of s (when it is one of s's) previewed or not. */
+static void mark_preview(mf_solver *s, const mf_step *st, int previewed)
+{
+    ptrdiff_t k = st - s->steps;
+    if (k >= 0 && k < s->nstep) s->steps[k].previewed = previewed;
+}
+
 int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
 {
-    return estimate_step(s, st, 1, 0.0, est);
+    /* On an adaptive pass, a step whose touchdown layer is unresolved cannot meet the
+     * tolerance (adapt.c): the preview. */
+    int preview = 0;
+    if (s->estimate_preview > 0.0 && st->nodes.n == s->p.basis->nnodes && st->U) {
+        double c[16], l[16], h[16];
+        int stiff = 0, nw = unresolved_contacts(&s->p, st, NULL, 0, c, l, h, 16, &stiff);
+        preview = nw > 0 || stiff;
+    }
+    mark_preview(s, st, preview);
+    return estimate_step(s, st, !preview, preview ? s->estimate_preview : 0.0, est);
 }
 
 int mf_estimate_preview(mf_solver *s, const mf_step *st, double above, double est[3])
 {
+    mark_preview(s, st, 1);
     return estimate_step(s, st, 0, above, est);
 }

@@ -13,6 +13,8 @@
  * st is one of s's steps (its slip is from the step before). On the problem in force; st's node
  * fields are computed (fine). MF_OK, or MF_ENOMEM. */
 int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3]);
+/* (On an adaptive pass, s->estimate_preview > 0, a step whose touchdown layer is unresolved gets
+ * mf_estimate_preview's instead; either sets st->previewed when st is one of s's steps.) */
 
 /* A cheaper estimate, for an adaptive pass already known not to meet its tolerance (its
  * touchdowns unresolved, adapt.c): mf_estimate_step without the layered level where a contact

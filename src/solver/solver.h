@@ -82,6 +82,8 @@ typedef struct {
     int nU;      /* capacity of U */
     unsigned pending; /* what is not computed yet: MF_RECORD_STABILITY (stable, margin),
                          _NODES, _SAMPLES (record.h) */
+    int previewed; /* error_estimate is an adaptive pass's preview (mf_estimate_preview), not an
+                      honest estimate (solver/adapt.c) */
 } mf_step;
 
 /* Failure classes (docs/reliability.md): "diverged" (Newton's iterations or line search),
@@ -165,6 +167,9 @@ typedef struct mf_solver {
     int reusable;
     int warm; /* the static stage starts from another solve's equilibrium (mf_solver_warm_start) */
     mf_adapt_report adapt; /* solver/adapt.c's, when it made this solver's node set */
+    double estimate_preview; /* > 0 on an adaptive pass (adapt.c), its tolerance: a step whose
+                                touchdown layer the nodes do not resolve is estimated by
+                                mf_estimate_preview (solver/estimate.h) */
 } mf_solver;
 
 /* Discretizes the model (copied) and sets the initial state. */
