@@ -10,6 +10,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static mf_solver_handle *solve(const char *yaml, mf_solution_info *in)
@@ -517,6 +518,57 @@ static void contradictory_tolerances_should_be_refused(void **state)
     }
 }
 
+/* The passes before the last space their nodes by a cheaper preview of the estimate where their
+ * touchdown layer is unresolved (adapt.c; the laid line's 3 of 4 passes at k = 1e9, 2 of 3 at
+ * k = 1e5): the estimate the loop reports and the kept solve records is still the estimate of
+ * its node set, the same as a solve of the model on those nodes given as positions reports. */
+static void reported_estimate_should_be_the_final_nodes_own(void **state)
+{
+    (void)state;
+    const double ks[2] = {1e9, 1e5};
+    for (int c = 0; c < 2; c++) {
+        char model[512], yaml[1024];
+        snprintf(model, sizeof model,
+                 "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
+                 "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
+                 "seabed: {z: 0, stiffness: %g}\n"
+                 "analysis: {steps: 1}\n",
+                 ks[c]);
+        snprintf(yaml, sizeof yaml, "%sdiscretization: {nodes: 41, tolerance: 1e-7}\n", model);
+        mf_solution_info in, fin;
+        mf_solver_handle *s = solve(yaml, &in);
+        assert_true(in.adapt_met && in.adapt_passes >= 3);
+        mf_field_view v;
+        assert_int_equal(mf_solver_nodes(s, 0, &v, NULL), MF_OK);
+        size_t cap = strlen(model) + 64 + 26 * (size_t)v.n, len = 0;
+        char *given = malloc(cap);
+        assert_non_null(given);
+        len += (size_t)snprintf(given, cap, "%sdiscretization: {nodes: %d, positions: [", model,
+                                v.n);
+        for (int i = 0; i < v.n; i++)
+            len += (size_t)snprintf(given + len, cap - len, i ? ", %.17g" : "%.17g", v.s[i]);
+        snprintf(given + len, cap - len, "]}\n");
+        mf_solver_handle *f = solve(given, &fin);
+        free(given);
+        assert_int_equal(fin.nodes, in.nodes);
+        for (int q = 0; q < 3; q++) {
+            print_message("  k = %g, component %d: reported %.6g, on the final nodes %.6g\n",
+                          ks[c], q, in.error_estimate[q], fin.error_estimate[q]);
+            assert_int_equal(isnan(in.error_estimate[q]), isnan(fin.error_estimate[q]));
+            if (!isnan(fin.error_estimate[q]))
+                mf_assert_rel(in.error_estimate[q], fin.error_estimate[q], 1e-6, 1e-300,
+                              "the reported estimate");
+        }
+        /* the loop's own figure is the largest of them */
+        double top = 0.0;
+        for (int q = 0; q < 3; q++)
+            if (isfinite(fin.error_estimate[q])) top = fmax(top, fin.error_estimate[q]);
+        mf_assert_rel(in.adapt_estimate, top, 1e-6, 1e-300, "the loop's estimate");
+        mf_solver_destroy(f);
+        mf_solver_destroy(s);
+    }
+}
+
 /* mf_solver_advance solves step by step: it refuses a model with a tolerance (the loop adapts
  * whole solves), and the solver solves it whole afterwards. */
 static void advance_should_refuse_a_tolerance(void **state)
@@ -560,6 +612,7 @@ int main(void)
         cmocka_unit_test(laid_line_should_report_one_touchdown_at_any_node_count),
         cmocka_unit_test(contradictory_tolerances_should_be_refused),
         cmocka_unit_test(advance_should_refuse_a_tolerance),
+        cmocka_unit_test(reported_estimate_should_be_the_final_nodes_own),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

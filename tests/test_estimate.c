@@ -432,6 +432,55 @@ static void laid_line_estimate_should_be_within_0_5_to_5_of_the_true_error(void 
     end_cases();
 }
 
+/* The preview (mf_estimate_preview: adapt.c's passes that cannot meet their tolerance) of the
+ * laid line on k = 1e9 and 41 even nodes, whose touchdown and resting layers the nodes do not
+ * resolve: with the resting end's first integral above `above` it is that part alone, the
+ * estimate's own (the same number: it dominates there), with no coarse level solved (position
+ * and tension null); with above = 0 the plain levels' at order 1, a number for every quantity.
+ * Each marks the step previewed; on an adaptive pass (estimate_preview > 0) mf_estimate_step
+ * previews the unresolved step, and not the same line on nodes that resolve it (the k = 1e5
+ * line adapted to 1e-7). */
+static void preview_should_skip_what_cannot_decide(void **state)
+{
+    (void)state;
+    char fmt[1024];
+    snprintf(fmt, sizeof fmt, LAID, 1e9);
+    mf_solver *s = solve_nodes(fmt, 41);
+    mf_step *st = &s->steps[s->nstep - 1];
+    double full[3], cut[3], plain[3];
+    assert_int_equal(mf_estimate_step(s, st, full), MF_OK);
+    assert_int_equal(st->previewed, 0);
+    assert_int_equal(mf_estimate_preview(s, st, 1e-7, cut), MF_OK);
+    assert_int_equal(st->previewed, 1);
+    assert_int_equal(mf_estimate_preview(s, st, 0.0, plain), MF_OK);
+    for (int q = 0; q < 3; q++)
+        print_message("  %s: estimate %.3g, preview above 1e-7 %.3g, above 0 %.3g\n", NAME[q],
+                      full[q], cut[q], plain[q]);
+    assert_true(isnan(cut[0]) && isnan(cut[1]));
+    assert_true(full[2] > 1e-4);
+    mf_assert_rel(cut[2], full[2], 1e-12, 0.0, "the resting end's part");
+    for (int q = 0; q < 3; q++)
+        assert_true(isfinite(plain[q]) && plain[q] > 0.0);
+    s->estimate_preview = 1e-7;
+    double again[3];
+    st->previewed = 0;
+    assert_int_equal(mf_estimate_step(s, st, again), MF_OK);
+    assert_int_equal(st->previewed, 1);
+    mf_assert_rel(again[2], cut[2], 1e-12, 0.0, "an adaptive pass's estimate");
+    mf_solver_free(s);
+    char soft[1024];
+    snprintf(soft, sizeof soft, LAID, 1e5);
+    s = solve_disc(soft, "nodes: 41, tolerance: 1e-7");
+    st = &s->steps[s->nstep - 1];
+    assert_int_equal(st->previewed, 0);
+    s->estimate_preview = 1e-7;
+    assert_int_equal(mf_estimate_step(s, st, again), MF_OK);
+    assert_int_equal(st->previewed, 0);
+    for (int q = 0; q < 3; q++)
+        assert_int_equal(isnan(again[q]), isnan(st->error_estimate[q]));
+    mf_solver_free(s);
+}
+
 /* An example file solved with the --set overrides sets[0..nset-1]: plainly, or adapted when
  * they give a tolerance. */
 static mf_solver *solve_example(const char *path, int nset, const char *const *sets)
@@ -518,6 +567,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(laid_line_estimate_should_be_within_0_5_to_5_of_the_true_error),
         cmocka_unit_test(lazy_wave_estimate_should_be_within_0_5_to_5_of_the_true_error),
         cmocka_unit_test(summary_extremes_should_be_flagged_where_the_estimate_says_unresolved),
+        cmocka_unit_test(preview_should_skip_what_cannot_decide),
     };
     const struct CMUnitTest slow[] = {
         cmocka_unit_test(finer_lazy_wave_estimate_should_be_within_0_5_to_5_of_the_true_error),
