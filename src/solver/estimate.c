@@ -620,7 +620,7 @@ static int layered_estimate(mf_solver *s, const mf_step *st, const double *c, co
 
 /* mf_estimate_step, and with layers = 0 mf_estimate_preview: no layered level (the plain levels
  * at order 1 where a contact layer is unresolved, as when the layered level fails), and none at
- * all where the parts read without them already pass `above` (> 0). */
+ * all in its place where the parts read without levels already pass `above` (> 0). */
 static int estimate_step(mf_solver *s, const mf_step *st, int layers, double above,
                          double est[3])
 {
@@ -651,24 +651,27 @@ static int estimate_step(mf_solver *s, const mf_step *st, int layers, double abo
     }
     er = sc[2] > 0 ? er / sc[2] : 0.0;
     et = sc[1] > 0 ? et / sc[1] : 0.0;
-    if (layers || !(above > 0.0) || !(fmax(er, fmax(et, ek)) > above)) {
-        /* Order 1 at a cable's kink or a clamp's unresolved layer: no second difference. */
-        int order1 = mf_estimate_kinks(s->m, NULL, 0) > 0 || unresolved_clamp(pf, st);
-        double c[16], l[16], h[16];
-        int stiff = 0, nw = unresolved_contacts(pf, st, rest, nrest, c, l, h, 16, &stiff);
-        int unresolved = nw > 0;
-        /* (with a kink or a clamp's layer, order 1 as before: on the snag, its hook a kink
-         * between two touchdowns, the layered estimate led the adaptive passes to a node set
-         * whose stage diverged) */
-        if (order1 || !layers) nw = 0;
-        order1 = order1 || stiff;
-        if (nw > 0)
-            rc = layered_estimate(s, st, c, l, h, nw, order1, rest, nrest, sc, floor, est, &ok);
-        if (rc == MF_OK && !ok)
-            rc = levels_estimate(s, st, pf, st->U, R, order1 || unresolved, rest, nrest, sc,
-                                 floor, est, &ok);
-        if (rc != MF_OK || !ok) return rc;
-    }
+    /* Order 1 at a cable's kink or a clamp's unresolved layer: no second difference. */
+    int order1 = mf_estimate_kinks(s->m, NULL, 0) > 0 || unresolved_clamp(pf, st);
+    double c[16], l[16], h[16];
+    int stiff = 0, nw = unresolved_contacts(pf, st, rest, nrest, c, l, h, 16, &stiff);
+    int unresolved = nw > 0;
+    /* (with a kink or a clamp's layer, order 1 as before: on the snag, its hook a kink between
+     * two touchdowns, the layered estimate led the adaptive passes to a node set whose stage
+     * diverged) */
+    if (order1) nw = 0;
+    order1 = order1 || stiff;
+    /* The preview: where the layered level would be solved, none when the parts without levels
+     * already pass `above` (elsewhere the levels' estimate is the estimate, and spaces the next
+     * nodes: the snag's kink, order 1, above its resting ends' part), the plain levels else. */
+    int skip = !layers && nw > 0 && above > 0.0 && fmax(er, fmax(et, ek)) > above;
+    if (!layers) nw = 0;
+    if (nw > 0)
+        rc = layered_estimate(s, st, c, l, h, nw, order1, rest, nrest, sc, floor, est, &ok);
+    if (rc == MF_OK && !ok && !skip)
+        rc = levels_estimate(s, st, pf, st->U, R, order1 || unresolved, rest, nrest, sc, floor,
+                             est, &ok);
+    if (rc != MF_OK || (!ok && !skip)) return rc;
     /* The parts of the first integral and the kink above the floor; where they and every
      * difference are below, the floor (the levels were solved: an error below what the estimate
      * sees, not a failure, which a null of every component would read as, adapt.c). */

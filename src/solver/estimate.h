@@ -19,9 +19,9 @@ int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3]);
 /* A cheaper estimate, for an adaptive pass already known not to meet its tolerance (its
  * touchdowns unresolved, adapt.c): mf_estimate_step without the layered level where a contact
  * layer is unresolved (the dearest part: on a stiff seabed its levels go through the stiffness
- * continuation), the plain coarse levels at order 1 there; and where the parts that need no
+ * continuation), the plain coarse levels at order 1 there; or, where the parts that need no
  * coarse level (a resting end's first integral, friction's tension next to a kink) already
- * pass `above` (> 0; 0: never), those parts alone. Not an honest estimate where a layer is
+ * pass `above` (> 0; 0: never), those parts alone in its place. Not an honest estimate where a layer is
  * unresolved, nor a bound: what the pass's next nodes are spaced by (docs/accuracy.md
  * "Adaptive nodes"). MF_OK, or MF_ENOMEM. */
 int mf_estimate_preview(mf_solver *s, const mf_step *st, double above, double est[3]);
