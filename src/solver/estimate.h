@@ -13,6 +13,18 @@
  * st is one of s's steps (its slip is from the step before). On the problem in force; st's node
  * fields are computed (fine). MF_OK, or MF_ENOMEM. */
 int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3]);
+/* (On an adaptive pass, s->estimate_preview > 0, a step whose touchdown layer is unresolved gets
+ * mf_estimate_preview's instead; either sets st->previewed when st is one of s's steps.) */
+
+/* A cheaper estimate, for an adaptive pass already known not to meet its tolerance (its
+ * touchdowns unresolved, adapt.c): mf_estimate_step without the layered level where a contact
+ * layer is unresolved (the dearest part: on a stiff seabed its levels go through the stiffness
+ * continuation), the plain coarse levels at order 1 there; or, where the parts that need no
+ * coarse level (a resting end's first integral, friction's tension next to a kink) already
+ * pass `above` (> 0; 0: never), those parts alone in its place. Not an honest estimate where a layer is
+ * unresolved, nor a bound: what the pass's next nodes are spaced by (docs/accuracy.md
+ * "Adaptive nodes"). MF_OK, or MF_ENOMEM. */
+int mf_estimate_preview(mf_solver *s, const mf_step *st, double above, double est[3]);
 
 /* A cable's kinks inside its segments: the point loads and attachments where EI = 0, whose
  * slope the trial field does not split (a joint's it does, docs/formulation.md "Segments"), so
