@@ -79,6 +79,8 @@ char *mf_api_system_json(const mf_solver_handle *h, mf_error *e);
 void mf_api_system_free(mf_solver_handle *h);
 /* The refusal of a one-line accessor given a system: MF_EINPUT naming fn. */
 int mf_api_not_for_system(mf_error *e, const char *fn);
+/* The adaptive passes' report (a line's, or a system's: system_adapt.c) as info's adapt_*. */
+void mf_api_adapt_info(const mf_adapt_report *a, mf_solution_info *info);
 
 /* Frees a solver handle and its solver (NULL is ignored). */
 void mf_api_solver_free(mf_solver_handle *h);

@@ -232,16 +232,7 @@ int mf_solver_info(const mf_solver_handle *h, mf_solution_info *info, mf_error *
         info->min_bend_radius_resolved = sum.min_bend_radius_resolved;
     }
     info->failure_kind = failed_step(h) ? (s->failure.kind ? s->failure.kind : "diverged") : NULL;
-    info->adapt_passes = s->adapt.passes;
-    info->adapt_met = s->adapt.met;
-    info->adapt_tolerance = s->adapt.tolerance;
-    info->adapt_estimate = NAN;
-    for (int q = 0; q < 3; q++)
-        if (isfinite(s->adapt.estimate[q]))
-            info->adapt_estimate = isnan(info->adapt_estimate)
-                                       ? s->adapt.estimate[q]
-                                       : fmax(info->adapt_estimate, s->adapt.estimate[q]);
-    info->adapt_note = s->adapt.passes && !s->adapt.met ? s->adapt.note : NULL;
+    mf_api_adapt_info(&s->adapt, info);
     return MF_OK;
 }
 

@@ -18,6 +18,19 @@ int mf_api_not_for_system(mf_error *e, const char *fn)
                        "mf_solver_line(s, l)");
 }
 
+void mf_api_adapt_info(const mf_adapt_report *a, mf_solution_info *info)
+{
+    info->adapt_passes = a->passes;
+    info->adapt_met = a->met;
+    info->adapt_tolerance = a->tolerance;
+    info->adapt_estimate = NAN;
+    for (int q = 0; q < 3; q++)
+        if (isfinite(a->estimate[q]))
+            info->adapt_estimate = isnan(info->adapt_estimate) ? a->estimate[q]
+                                                               : fmax(info->adapt_estimate, a->estimate[q]);
+    info->adapt_note = a->passes && !a->met ? a->note : NULL;
+}
+
 mf_solver_handle *mf_api_system_create(const mf_model_handle *m, mf_error *e)
 {
     mf_solver_handle *h = calloc(1, sizeof *h);
@@ -70,10 +83,14 @@ static int lines_complete(const mf_solver_handle *h, mf_error *e)
 
 int mf_api_system_solve(mf_solver_handle *h, mf_error *e)
 {
+    /* With discretization.tolerance the kept pass's system replaces the first (its lines are
+     * other solvers: the views follow). */
+    int rc = mf_system_adapt_run(&h->sys, e);
     mf_system *y = h->sys;
-    int rc = mf_system_run(y, e);
-    for (int l = 0; l < y->nline; l++)
+    for (int l = 0; l < y->nline; l++) {
+        h->lines[l].s = y->line[l];
         h->lines[l].solved = 1;
+    }
     if (rc == MF_ENOCONVERGE) {
         const mf_failure *f = &y->failure;
         int unstable = f->kind && !strcmp(f->kind, "unstable_equilibrium");
@@ -95,6 +112,8 @@ int mf_api_system_info(const mf_solver_handle *h, mf_solution_info *info, mf_err
     for (int q = 0; q < 3; q++)
         info->error_estimate[q] = NAN;
     info->max_tension_resolved = info->min_bend_radius_resolved = -1;
+    /* The adaptive passes (system_adapt.c): the worst line's estimate, every line's nodes. */
+    mf_api_adapt_info(&y->adapt, info);
     for (int l = 0; l < y->nline; l++) {
         const mf_solver *s = y->line[l];
         info->nodes += s->p.basis->nnodes;

@@ -70,6 +70,10 @@ void mf_cli_print_system(const mf_model_handle *m, const mf_solver_handle *s, co
                    e.end_angle);
             printf("         %-10s maximum tension %.6g at s = %.6g (stage %d step %d)\n", "",
                    li.max_tension, li.max_tension_s, at.stage, at.step);
+            if (li.adapt_passes > 0) /* discretization.tolerance: the line's kept nodes */
+                printf("         %-10s adaptive nodes %d: error estimate %.2g %s tolerance %.2g\n",
+                       "", li.nodes, li.adapt_estimate, li.adapt_met ? "<=" : "NOT MET,",
+                       li.adapt_tolerance);
         }
         for (int k = 0; k < in.nsteps; k++) {
             mf_step_info sk;
@@ -82,6 +86,15 @@ void mf_cli_print_system(const mf_model_handle *m, const mf_solver_handle *s, co
                        "step %d (arc length over the unstable part)\n",
                        sk.stage, sk.snap_stage_parameter, sk.snap_from_step + 1, k + 1);
         }
+        if (in.adapt_passes > 0 && in.adapt_met)
+            printf("  adaptive nodes: %d in all after %d pass%s, every line's error estimate <= "
+                   "its tolerance (the largest %.2g)\n",
+                   in.nodes, in.adapt_passes, in.adapt_passes == 1 ? "" : "es", in.adapt_estimate);
+        else if (in.adapt_passes > 0)
+            printf("  WARNING: tolerance %.2g NOT MET: error estimate %.2g on %d nodes after %d "
+                   "pass%s (%s); \"met\": false in result.json\n",
+                   in.adapt_tolerance, in.adapt_estimate, in.nodes, in.adapt_passes,
+                   in.adapt_passes == 1 ? "" : "es", in.adapt_note);
         if (in.unstable_steps > 0)
             printf("  WARNING: %d of %d equilibria are UNSTABLE: \"stable\": false in "
                    "result.json\n",

@@ -115,7 +115,7 @@ static void json_estimate(FILE *f, const double e[3])
 
 /* ,"adapt": {"passes", "nodes", "tolerance", "error_estimate", "met", "note"} (solver/adapt.h):
  * the node loop of discretization.tolerance; note only when not met. */
-static void json_adapt(FILE *f, const mf_adapt_report *a)
+void mf_result_json_adapt(FILE *f, const mf_adapt_report *a)
 {
     fprintf(f, ",\n \"adapt\": {\"passes\": %d, \"nodes\": %d, \"tolerance\": ", a->passes,
             a->nodes);
@@ -350,7 +350,7 @@ int mf_result_write_json(const mf_solver *s, FILE *f)
         mf_result_json_string(f, fl->reason);
         fputc('}', f);
     }
-    if (s->adapt.passes > 0) json_adapt(f, &s->adapt);
+    if (s->adapt.passes > 0) mf_result_json_adapt(f, &s->adapt);
     if (run.nstep > 0) {
         mf_summary sum;
         mf_result_summary(s, &sum);

@@ -18,6 +18,10 @@ void mf_result_write_steps(const mf_solver *s, FILE *f);
 void mf_result_json_number(FILE *f, double v);
 void mf_result_json_array(FILE *f, const double *v, int n);
 
+/* ,"adapt": {"passes", "nodes", "tolerance", "error_estimate", "met", "note"}: the adaptive
+ * passes' report (a line's, or a system's whole), note only when not met. */
+void mf_result_json_adapt(FILE *f, const mf_adapt_report *a);
+
 /* s as a JSON string, quoted and escaped. */
 void mf_result_json_string(FILE *f, const char *s);
 

@@ -143,6 +143,7 @@ int mf_system_write_json(const mf_system *y, FILE *f)
         mf_result_json_string(f, fl->reason);
         fputc('}', f);
     }
+    if (y->adapt.passes > 0) mf_result_json_adapt(f, &y->adapt); /* every line's nodes */
     if (y->nstep > 0) {
         fputs(",\n \"summary\": {\"lines\": [", f);
         for (int l = 0; l < y->nline; l++) {
@@ -180,6 +181,7 @@ int mf_system_write_json(const mf_system *y, FILE *f)
         }
         fputs("\"steps\": ", f);
         mf_result_write_steps(y->line[l], f);
+        if (y->line[l]->adapt.passes > 0) mf_result_json_adapt(f, &y->line[l]->adapt);
         fputc('}', f);
     }
     fputs("]}\n", f);

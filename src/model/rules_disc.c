@@ -261,10 +261,44 @@ int mf_rule_disc_check(const mf_checker *c, const char *path, const void *base)
     return MF_OK;
 }
 
-/* discretization.tolerance (solver/adapt.c): a relative error in (0, 1) that the error estimate
- * can see (above its floor of 10 times analysis.tolerance), on a one-line model whose nodes the
- * loop may place (not a positions list) and whose estimate exists (not seabed friction through a
- * change of length). */
+/* Whether stage key `path` changes the length of a line: rod.length, or a segment's length (a
+ * pay-out of the last one); with prefix "lines.N." for line N of a system. */
+static int changes_length(const char *path, const char *prefix)
+{
+    size_t n = strlen(prefix);
+    if (strncmp(path, prefix, n) != 0) return 0;
+    path += n;
+    if (!strcmp(path, "rod.length")) return 1;
+    const char *tail = strrchr(path, '.');
+    return !strncmp(path, "rod.segments.", 13) && tail && !strcmp(tail, ".length");
+}
+
+/* Whether a stage of m changes the length of a line with seabed friction that has a tolerance:
+ * the one-line model itself, or a line of a system (the stage's index and key into *stage, *key). */
+static int friction_through_length(const mf_model *m, int *stage, const char **key)
+{
+    int nl = m->system ? m->nline : 1;
+    for (int l = 0; l < nl; l++) {
+        const mf_model *ln = m->system ? &m->line[l] : m;
+        if (!ln->seabed.present || !(ln->seabed.friction > 0) || !ln->disc.has_tolerance) continue;
+        char prefix[32] = "";
+        if (m->system) snprintf(prefix, sizeof prefix, "lines.%d.", l);
+        for (int k = 0; k < m->nstage; k++)
+            for (int j = 0; j < m->stage[k].nset; j++)
+                if (changes_length(m->stage[k].set[j].path, prefix)) {
+                    *stage = k;
+                    *key = m->stage[k].set[j].path;
+                    return 1;
+                }
+    }
+    return 0;
+}
+
+/* discretization.tolerance (solver/adapt.c; on a system, solver/system_adapt.c: the system's,
+ * copied into each line without a discretization of its own, or a line's own): a relative error
+ * in (0, 1) that the error estimate can see (above its floor of 10 times analysis.tolerance),
+ * whose nodes the loop may place (not a positions list) and whose estimate exists (not seabed
+ * friction through a change of length). */
 static int check_tolerance(const mf_checker *c, const char *section, const char *path,
                            const void *base)
 {
@@ -283,11 +317,6 @@ static int check_tolerance(const mf_checker *c, const char *section, const char 
                          "convergence leaves: the error estimate cannot see it (lower "
                          "analysis.tolerance)",
                          path, got, floor_);
-    if (c->m->system || c->m->line_disc) /* a system's, or a line's own */
-        return mf_broken(c, path,
-                         "%s is for a one-line model: a system's lines are not adapted (give "
-                         "each line its nodes, positions or refine)",
-                         path);
     if (d->positions)
         return mf_broken(c, path,
                          "%s and discretization.positions are exclusive: the tolerance places "
@@ -295,14 +324,16 @@ static int check_tolerance(const mf_checker *c, const char *section, const char 
                          "starting set)",
                          path);
     /* Friction's estimate reads the slip reference from the step before, on the same node
-     * set: a stage that changes the length moves the set under it (solver/estimate.c). */
-    for (int k = 0; c->m->seabed.present && c->m->seabed.friction > 0 && k < c->m->nstage; k++)
-        for (int j = 0; j < c->m->stage[k].nset; j++)
-            if (!strcmp(c->m->stage[k].set[j].path, "rod.length"))
-                return mf_broken(c, path,
-                                 "%s needs the error estimate, which seabed friction does not "
-                                 "have through a change of length (stages.%d sets rod.length)",
-                                 path, k);
+     * set: a stage that changes the length moves the set under it (solver/estimate.c). (A
+     * line's own tolerance is checked on the line, which has no stages: the system's check
+     * sees it, copied or not.) */
+    int k = 0;
+    const char *key = NULL;
+    if (friction_through_length(c->m, &k, &key))
+        return mf_broken(c, path,
+                         "%s needs the error estimate, which seabed friction does not have "
+                         "through a change of length (stages.%d sets %s)",
+                         path, k, key);
     return MF_OK;
 }
 const mf_key_hooks mf_hooks_tolerance = {.check = check_tolerance};

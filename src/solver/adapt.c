@@ -619,3 +619,18 @@ int mf_adapt_solve(mf_solver **sp, mf_error *err)
     s->adapt = rep;
     return rc;
 }
+
+/* ---- for a system's lines (solver/system_adapt.c): the loop's check and placement of one line
+ */
+
+double mf_adapt_ratio(const mf_solver *s, double tol, double est[3], int *resolved)
+{
+    int none = worst_estimate(s, est);
+    *resolved = touchdowns_resolved(s);
+    return none ? HUGE_VAL : largest(est) / tol;
+}
+
+int mf_adapt_next_nodes(const mf_solver *s, double ratio, double tol, int coarsen, double **out)
+{
+    return next_nodes(s, ratio, tol, coarsen, out);
+}

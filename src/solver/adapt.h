@@ -17,4 +17,19 @@
  * filled. */
 int mf_adapt_solve(mf_solver **sp, mf_error *err);
 
+/* One line of a system adapted as a pass of mf_adapt_solve adapts a one-line model
+ * (solver/system_adapt.c). Both read s's recorded steps, whose nodes and estimates the caller has
+ * completed (mf_record_complete_step with MF_RECORD_NODES | MF_RECORD_ESTIMATE). */
+
+/* The largest estimate of each quantity over s's recorded steps into est (NAN where none is a
+ * number); returns the largest of them over tol, HUGE_VAL when a step has no estimate at all.
+ * *resolved: whether every step's touchdowns have the spacing their layer asks for. */
+double mf_adapt_ratio(const mf_solver *s, double tol, double est[3], int *resolved);
+
+/* The next node set of s (base positions over the base length, the features kept as nodes) for
+ * an estimate of ratio times tol, coarsening allowed when coarsen; into *out (malloc'd), its
+ * count; 0 when no monitor can be read (fewer than 5 nodes), MF_ADAPT_MAX_NODES + 1 past the
+ * cap (*out NULL), -1 out of memory. */
+int mf_adapt_next_nodes(const mf_solver *s, double ratio, double tol, int coarsen, double **out);
+
 #endif

@@ -93,6 +93,8 @@ typedef struct mf_system {
     int total_iterations;
     struct mf_system_chord *chord; /* the lines' last linearization kept for the simplified
                                       corrections, and the predictor's (system_bordered.c) */
+    mf_adapt_report adapt; /* system_adapt.c's, when it made the lines' node sets (passes 0:
+                              no line has a tolerance) */
 } mf_system;
 
 /* A system solver for model m (nline > 0; copied): each line solved at the given positions of
@@ -105,6 +107,15 @@ void mf_system_free(mf_system *y);
  * lines' own loads applied from the start), then every stage. MF_OK, MF_ENOCONVERGE (y->failure
  * says where and why; the converged steps kept), or another negative code with err filled. */
 int mf_system_run(mf_system *y, mf_error *err);
+
+/* mf_system_run, and with discretization.tolerance (the system's, copied into each line without
+ * a discretization of its own, or a line's own) the adaptive passes (system_adapt.c): while a
+ * line's error estimate misses its tolerance at a recorded step, that line gets a new node set
+ * (adapt.c's placement) and the whole system is solved again. *yp is replaced by the system of
+ * the kept pass (the smallest worst estimate; the others freed), its adapt report and each
+ * adapted line's filled (met = 0 with a note when a cap was reached, a line's estimate stalled
+ * or a finer pass failed). The return code is the kept solve's, as mf_system_run's. */
+int mf_system_adapt_run(mf_system **yp, mf_error *err);
 
 /* A line's two supports at its state (supports.c): the tangent at load factor lf assembled, the
  * held components' rows kept, the end conditions applied and the band factored. Then:
