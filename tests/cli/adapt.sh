@@ -48,22 +48,49 @@ expect_grep 'discretization.tolerance must be > 0 \(got 0\)' "$TMP/err" "a zero 
 printf 'rod: {length: 100, EA: 1e7, weight: 10}\nends: {start: {position: [0, 0, 0]}, end: {position: [80, 0, 20]}}\ndiscretization:\n  positions: [0, 50, 100]\n  tolerance: 1.0e-6\n' >"$TMP/both.yaml"
 expect_exit 1 "$MFROD" check "$TMP/both.yaml"
 expect_grep 'both.yaml:5:14: error: discretization.tolerance and discretization.positions are exclusive' "$TMP/err" "tolerance with positions"
+# a system adapts every line (docs/accuracy.md "Adaptive nodes of a system"): the system's
+# tolerance, or a line's own; the summary's lines and result.json's adapt, the system's and each
+# line's; a line's own positions with it are refused as on a one-line model
 cat >"$TMP/sys.yaml" <<'YAML'
 points:
   anchor: {position: [-300, 0, -100], fixed: xyz}
+  buoy: {position: [-150, 0, -60], mass: 200, volume: 3.0}
 bodies:
   platform: {position: [0, 0, 0, 0, 0, 0], fixed: [x, y, z, roll, pitch, yaw]}
 lines:
-  - name: leg
-    rod: {length: 350, EA: 7.5e8, weight: 1100}
+  - name: lower
+    rod: {length: 180, EA: 1.0e8, weight: 300}
+    ends: {start: {point: anchor}, end: {point: buoy}}
+  - name: upper
+    rod: {length: 180, EA: 1.0e8, weight: 300}
     ends:
-      start: {point: anchor}
+      start: {point: buoy}
       end: {body: platform, offset: [-20, 0, -10]}
-    discretization: {nodes: 31, tolerance: 1.0e-6}
-seabed: {z: -100}
+    discretization: {nodes: 11, tolerance: 1.0e-7}
+discretization: {nodes: 11, tolerance: 1.0e-6}
+analysis: {steps: 2}
 YAML
-expect_exit 1 "$MFROD" check "$TMP/sys.yaml"
-expect_grep 'sys.yaml:11:.*: error: lines.0.discretization.tolerance is for a one-line model' "$TMP/err" "a system refuses it"
+expect_exit 0 "$MFROD" solve "$TMP/sys.yaml" -o "$TMP/os"
+expect_grep '^  adaptive nodes: [0-9]+ in all after [0-9]+ passes, every line.s error estimate <= its tolerance' "$TMP/out" "the system's summary line"
+expect_grep '^ +adaptive nodes [0-9]+: error estimate .* <= tolerance 1e-07$' "$TMP/out" "a line's own tolerance in the summary"
+if python3 - "$TMP/os/result.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+a = r["adapt"]
+assert a["met"] is True and a["passes"] >= 2, a
+lines = {l["name"]: l for l in r["lines"]}
+assert a["nodes"] == sum(l["nodes"] for l in r["lines"]), a
+assert lines["lower"]["adapt"]["tolerance"] == 1e-6 and lines["upper"]["adapt"]["tolerance"] == 1e-7
+for l in r["lines"]:
+    la = l["adapt"]
+    assert la["met"] is True and la["nodes"] == l["nodes"] > 11, la
+    e = [v for v in la["error_estimate"].values() if v is not None]
+    assert e and max(e) <= la["tolerance"], la
+PY
+then ok; else bad "a system's adapt in result.json"; fi
+printf 'points:\n  a: {position: [-300, 0, -100], fixed: xyz}\n  b: {position: [0, 0, 0], fixed: xyz}\nlines:\n  - name: leg\n    rod: {length: 350, EA: 7.5e8, weight: 1100}\n    ends: {start: {point: a}, end: {point: b}}\n    discretization: {positions: [0, 100, 350], tolerance: 1.0e-6}\n' >"$TMP/sysp.yaml"
+expect_exit 1 "$MFROD" check "$TMP/sysp.yaml"
+expect_grep 'sysp.yaml:8:.*: error: lines.0.discretization.tolerance and discretization.positions are exclusive' "$TMP/err" "a line's tolerance with its positions"
 # seabed friction has its estimate: accepted and met on a sliding laid line; through a change
 # of length (the estimate's slip reference would be on a moved node set) refused with its place
 cat >"$TMP/fric.yaml" <<'YAML'

@@ -1,0 +1,349 @@
+/* Adaptive nodes of a system (src/solver/system_adapt.c, docs/accuracy.md "Adaptive nodes of a
+ * system"): discretization.tolerance on a system adapts every line until each line's error
+ * estimate meets it at every recorded step. Checked against closed forms of src/analytic that
+ * use no solver code: a three-leg spread of elastic catenaries (the body's pose and the fairlead
+ * tensions, mf_ref_body_equilibrium), a free buoy between two catenaries (the piecewise catenary
+ * with the buoy's point force, mf_segcat_solve), and a spread lying on the seabed (the touchdown
+ * against the laid catenary, to the penalty's length scale). Each line's estimate against its own
+ * true error: the elastic catenary between the ends where the system put them. */
+#include "support.h"
+
+#include "analytic/analytic.h"
+#include "analytic/mooring.h"
+#include "analytic/segcat.h"
+#include "io/result.h"
+#include "solver/record.h"
+#include "solver/system.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+#define TOL 1e-7
+
+/* The system of YAML text, adapted; the test fails unless every step converged and the
+ * tolerance was met. */
+static mf_system *adapted(const char *yaml)
+{
+    mf_model *m = mf_test_model(yaml, 0, NULL);
+    mf_error err = {0};
+    mf_system *y = mf_system_alloc(m, &err);
+    mf_model_free(m);
+    if (!y) fprintf(stderr, "alloc: %s\n", err.message);
+    assert_non_null(y);
+    int rc = mf_system_adapt_run(&y, &err);
+    if (rc != MF_OK) fprintf(stderr, "run: %s %s\n", err.message, y->failure.reason);
+    assert_int_equal(rc, MF_OK);
+    fprintf(stderr, "  %d passes, %d nodes in all, estimate %.3g %.3g %.3g, met %d%s%s\n",
+            y->adapt.passes, y->adapt.nodes, y->adapt.estimate[0], y->adapt.estimate[1],
+            y->adapt.estimate[2], y->adapt.met, y->adapt.met ? "" : ": ", y->adapt.note);
+    assert_true(y->adapt.met);
+    assert_true(y->adapt.passes >= 2);
+    return y;
+}
+
+/* Line l's true error at its last step against the elastic catenary of its own length, weight
+ * and EA between the ends where the system put them (position over L, tension over the largest
+ * |T|, reactions over the largest reaction component, as the estimate's), and the effectivity
+ * of its estimate: within [0.5, 5] where the true error is above 1e-9, else the estimate below
+ * 1e-8 or null. The line lies in the vertical plane of its ends. */
+static void line_effectivity(mf_system *y, int l, double L, double w, double EA)
+{
+    mf_solver *s = y->line[l];
+    int k = s->nstep - 1;
+    assert_int_equal(mf_record_complete_step(s, k, MF_RECORD_NODES | MF_RECORD_ESTIMATE), MF_OK);
+    const mf_step *st = &s->steps[k];
+    const mf_fields *f = &st->nodes;
+    int n = f->n;
+    double A[3] = {f->x[0], f->y[0], f->z[0]}, B[3] = {f->x[n - 1], f->y[n - 1], f->z[n - 1]};
+    double X = hypot(B[0] - A[0], B[1] - A[1]), e[2] = {(B[0] - A[0]) / X, (B[1] - A[1]) / X};
+    mf_catenary c;
+    assert_int_equal(mf_catenary_solve(L, w, EA, MF_LAW_HOOKE, X, B[2] - A[2], &c), MF_OK);
+    double dp = 0.0, dt = 0.0, tmax = 0.0;
+    for (int i = 0; i < n; i++) {
+        double xh, zv, T;
+        mf_catenary_eval(&c, f->s[i], &xh, &zv, &T);
+        double r[3] = {A[0] + xh * e[0], A[1] + xh * e[1], A[2] + zv};
+        dp = fmax(dp, sqrt(pow(f->x[i] - r[0], 2) + pow(f->y[i] - r[1], 2) + pow(f->z[i] - r[2], 2)));
+        dt = fmax(dt, fabs(f->tension[i] - T));
+        tmax = fmax(tmax, fabs(f->tension[i]));
+    }
+    /* The supports' force on the line: at the start minus the internal force there, at the end
+     * the internal force (H e_h + V e_z). */
+    double Vb = c.Va + w * L, R[2][3] = {{-c.H * e[0], -c.H * e[1], -c.Va},
+                                         {c.H * e[0], c.H * e[1], Vb}};
+    double dr = 0.0, rmax = 0.0;
+    for (int j = 0; j < 2; j++)
+        for (int q = 0; q < 3; q++) {
+            dr = fmax(dr, fabs(st->reaction[j][q] - R[j][q]));
+            rmax = fmax(rmax, fabs(st->reaction[j][q]));
+        }
+    double truth[3] = {dp / L, dt / tmax, dr / rmax};
+    static const char *what[3] = {"position", "tension", "reactions"};
+    for (int q = 0; q < 3; q++) {
+        double est = st->error_estimate[q];
+        fprintf(stderr, "    line %d (%d nodes) %-9s estimate %.3g true %.3g effectivity %.3g\n",
+                l, n, what[q], est, truth[q], est / truth[q]);
+        assert_true(truth[q] <= TOL);
+        if (truth[q] > 1e-9) {
+            assert_true(isfinite(est));
+            assert_true(est / truth[q] >= 0.5 && est / truth[q] <= 5.0);
+        } else {
+            assert_true(isnan(est) || est < 1e-8);
+        }
+    }
+}
+
+/* ---- a three-leg spread of elastic catenaries (suspended) ------------------------------------ */
+
+#define SPREAD_L 700.0
+#define SPREAD_W 1300.0
+#define SPREAD_EA 7.5e8
+
+static void spread_text(char *buf, size_t n, int nodes, int steps, const char *seabed, double L,
+                        double w, double EA, double ra, double za, double rf, double zf,
+                        const double F[6])
+{
+    int at = snprintf(buf, n, "points:\n");
+    for (int i = 0; i < 3; i++) {
+        double t = 2.0 * PI * i / 3.0;
+        at += snprintf(buf + at, n - (size_t)at,
+                       "  a%d: {position: [%.17g, %.17g, %.17g], fixed: xyz}\n", i + 1,
+                       ra * cos(t), ra * sin(t), za);
+    }
+    at += snprintf(buf + at, n - (size_t)at,
+                   "bodies:\n  platform:\n    position: [0, 0, 0, 0, 0, 0]\n"
+                   "    fixed: [z, roll, pitch]\n"
+                   "    force: [%.17g, %.17g, %.17g, %.17g, %.17g, %.17g]\nlines:\n",
+                   F[0], F[1], F[2], F[3], F[4], F[5]);
+    for (int i = 0; i < 3; i++) {
+        double t = 2.0 * PI * i / 3.0;
+        at += snprintf(buf + at, n - (size_t)at,
+                       "  - name: leg%d\n"
+                       "    rod: {segments: [{length: %.17g, EA: %.17g, weight: %.17g}]}\n"
+                       "    ends: {start: {point: a%d}, end: {body: platform, offset: [%.17g, "
+                       "%.17g, %.17g]}}\n",
+                       i + 1, L, EA, w, i + 1, rf * cos(t), rf * sin(t), zf);
+    }
+    snprintf(buf + at, n - (size_t)at,
+             "%sdiscretization: {nodes: %d, tolerance: %g}\nanalysis: {steps: %d}\n", seabed,
+             nodes, TOL, steps);
+}
+
+static void spread_reference(double L, double w, double EA, int seabed, double ra, double za,
+                             double rf, double zf, const double F[6], mf_ref_body_state *s)
+{
+    mf_ref_body b;
+    memset(&b, 0, sizeof b);
+    b.nline = 3;
+    for (int i = 0; i < 3; i++) {
+        double t = 2.0 * PI * i / 3.0;
+        b.line[i] = (mf_ref_line){L, w, EA, seabed};
+        b.anchor[i][0] = ra * cos(t);
+        b.anchor[i][1] = ra * sin(t);
+        b.anchor[i][2] = za;
+        b.offset[i][0] = rf * cos(t);
+        b.offset[i][1] = rf * sin(t);
+        b.offset[i][2] = zf;
+    }
+    memcpy(b.force, F, sizeof b.force);
+    b.fixed = MF_DOF_Z | MF_DOF_ROLL | MF_DOF_PITCH;
+    const double q0[6] = {0, 0, 0, 0, 0, 0};
+    assert_int_equal(mf_ref_body_equilibrium(&b, q0, s), MF_OK);
+}
+
+/* The platform's pose (metres over the 20 m fairlead radius, radians) and the fairlead tensions
+ * (relative) against the reference: the worst of each. */
+static void pose_and_tensions(const mf_system *y, const mf_ref_body_state *r, double *pose,
+                              double *tension)
+{
+    const mf_sys_step *st = &y->steps[y->nstep - 1];
+    const double *q = st->q + 9; /* after the three anchors */
+    *pose = *tension = 0.0;
+    for (int k = 0; k < 6; k++)
+        *pose = fmax(*pose, fabs(q[k] - r->q[k]) * (k < 3 ? 1.0 / 20.0 : 1.0));
+    for (int l = 0; l < 3; l++) {
+        const double *f = st->end_force[l][1];
+        double T = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+        *tension = fmax(*tension, fabs(T - r->line[l].tension_fairlead) / r->line[l].tension_fairlead);
+    }
+}
+
+/* From 11 nodes a leg (an error of 1e-4 there) to the tolerance: the pose and the fairlead
+ * tensions within a few times it of the closed form, each leg's estimate effective. */
+static void spread_should_meet_the_tolerance_against_the_closed_form(void **state)
+{
+    (void)state;
+    const double F[6] = {4.0e5, 1.5e5, 0, 0, 0, 3.0e6};
+    char yaml[8192];
+    spread_text(yaml, sizeof yaml, 11, 2, "", SPREAD_L, SPREAD_W, SPREAD_EA, 600, -200, 20, -10, F);
+    mf_ref_body_state r;
+    spread_reference(SPREAD_L, SPREAD_W, SPREAD_EA, 0, 600, -200, 20, -10, F, &r);
+    mf_system *y = adapted(yaml);
+    double pose, tension;
+    pose_and_tensions(y, &r, &pose, &tension);
+    fprintf(stderr, "  spread: pose %.3g (of the 20 m radius), fairlead tension %.3g\n", pose,
+            tension);
+    assert_true(pose <= 3 * TOL);
+    assert_true(tension <= 3 * TOL);
+    int nodes = 0;
+    for (int l = 0; l < 3; l++) {
+        const mf_adapt_report *a = &y->line[l]->adapt;
+        assert_true(a->passes == y->adapt.passes && a->met && a->tolerance == TOL);
+        assert_int_equal(a->nodes, y->line[l]->p.basis->nnodes);
+        assert_true(a->nodes > 11);
+        nodes += a->nodes;
+        /* every recorded step of every leg within the tolerance */
+        for (int k = 0; k < y->line[l]->nstep; k++)
+            for (int q = 0; q < 3; q++) {
+                double e = y->line[l]->steps[k].error_estimate[q];
+                assert_true(isnan(e) || e <= TOL);
+            }
+        line_effectivity(y, l, SPREAD_L, SPREAD_W, SPREAD_EA);
+    }
+    assert_int_equal(nodes, y->adapt.nodes);
+    mf_system_free(y);
+
+    /* The same on the starting nodes alone is off by far more: the test can fail. */
+    mf_model *m = mf_test_model(yaml, 0, NULL);
+    mf_error err = {0};
+    mf_system *c = mf_system_alloc(m, &err);
+    mf_model_free(m);
+    assert_non_null(c);
+    assert_int_equal(mf_system_run(c, &err), MF_OK);
+    pose_and_tensions(c, &r, &pose, &tension);
+    fprintf(stderr, "  on 11 nodes: pose %.3g, fairlead tension %.3g\n", pose, tension);
+    assert_true(fmax(pose, tension) > 30 * TOL);
+    mf_system_free(c);
+}
+
+/* ---- a free buoy between two catenaries --------------------------------------------------------
+ */
+
+#define BUOY_W 300.0
+#define BUOY_EA 1.0e8
+#define BUOY_L1 150.0
+#define BUOY_L2 220.0
+#define BUOY_F 2.0e4 /* net buoyancy, N */
+
+/* The buoy (a free point) joins a 150 m line from the anchor and a 220 m line to a fixed
+ * fairlead 300 m away: the system's buoy and fairlead tension against the piecewise catenary of
+ * the whole 370 m with the buoy's point force at s = 150, each line's estimate against the
+ * catenary between its solved ends. */
+static void buoy_should_meet_the_tolerance_against_the_piecewise_catenary(void **state)
+{
+    (void)state;
+    const double g = 9.80665, rho = 1025.0, volume = 2.5;
+    double mass = (rho * volume * g - BUOY_F) / g; /* (rho V - m) g = BUOY_F */
+    char yaml[4096];
+    snprintf(yaml, sizeof yaml,
+             "points:\n"
+             "  anchor: {position: [0, 0, -100], fixed: xyz}\n"
+             "  buoy: {position: [130, 0, -50], mass: %.17g, volume: %.17g}\n"
+             "  fairlead: {position: [300, 0, 0], fixed: xyz}\n"
+             "lines:\n"
+             "  - name: lower\n"
+             "    rod: {segments: [{length: %g, EA: %g, weight: %g}]}\n"
+             "    ends: {start: {point: anchor}, end: {point: buoy}}\n"
+             "  - name: upper\n"
+             "    rod: {segments: [{length: %g, EA: %g, weight: %g}]}\n"
+             "    ends: {start: {point: buoy}, end: {point: fairlead}}\n"
+             "discretization: {nodes: 11, tolerance: %g}\n"
+             "analysis: {steps: 2}\n",
+             mass, volume, BUOY_L1, BUOY_EA, BUOY_W, BUOY_L2, BUOY_EA, BUOY_W, TOL);
+    const double Ls[2] = {BUOY_L1, BUOY_L2}, ws[2] = {BUOY_W, BUOY_W}, EAs[2] = {BUOY_EA, BUOY_EA};
+    const double sp[1] = {BUOY_L1}, Fp[1] = {BUOY_F};
+    mf_segcat_line line = {2, Ls, ws, EAs, 1, sp, Fp};
+    mf_segcat ref;
+    assert_int_equal(mf_segcat_solve(&line, 300.0, 100.0, &ref), MF_OK);
+    double xb, zb, Tf;
+    assert_int_equal(mf_segcat_eval(&line, &ref, BUOY_L1, &xb, &zb, NULL), MF_OK);
+    assert_int_equal(mf_segcat_eval(&line, &ref, BUOY_L1 + BUOY_L2, NULL, NULL, &Tf), MF_OK);
+    mf_system *y = adapted(yaml);
+    const mf_sys_step *st = &y->steps[y->nstep - 1];
+    const double *b = st->q + 3; /* the buoy, the second point */
+    double L = BUOY_L1 + BUOY_L2;
+    double db = sqrt(pow(b[0] - xb, 2) + b[1] * b[1] + pow(b[2] - (zb - 100.0), 2)) / L;
+    const double *f = st->end_force[1][1];
+    double T = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    fprintf(stderr, "  buoy at (%.9g, %.3g, %.9g), reference (%.9g, 0, %.9g): %.3g of L; fairlead "
+            "tension %.9g against %.9g (%.3g)\n",
+            b[0], b[1], b[2], xb, zb - 100.0, db, T, Tf, fabs(T - Tf) / Tf);
+    assert_true(db <= 3 * TOL);
+    assert_true(fabs(T - Tf) / Tf <= 3 * TOL);
+    for (int l = 0; l < 2; l++)
+        line_effectivity(y, l, Ls[l], BUOY_W, BUOY_EA);
+    mf_system_free(y);
+}
+
+/* ---- a spread lying on the seabed ------------------------------------------------------------- */
+
+/* Short legs (150 m, w 100, EA 1e7, anchors 140 m out and 50 m down, fairleads 20 m out at the
+ * surface) on a bed of k = 1e7, the platform pushed 2 kN along x: the tolerance's passes resolve
+ * every touchdown (the spacing there half its layer sqrt(H/k), about 1.2 cm). The touchdowns
+ * against the laid catenary on a rigid bed within 3 layers (the penalty itself moves them by
+ * about one), the pose and fairlead tensions to what the penalty's sinking w/k leaves. */
+static void laid_spread_should_locate_its_touchdowns_to_the_penalty_layer(void **state)
+{
+    (void)state;
+    const double F[6] = {2.0e3, 0, 0, 0, 0, 0}, L = 150, w = 100, EA = 1e7, k = 1e6;
+    char yaml[8192];
+    spread_text(yaml, sizeof yaml, 41, 1, "seabed: {z: -50, stiffness: 1.0e6}\n", L, w, EA, 140,
+                -50, 20, 0, F);
+    mf_ref_body_state r;
+    spread_reference(L, w, EA, 1, 140, -50, 20, 0, F, &r);
+    mf_system *y = adapted(yaml);
+    double pose, tension;
+    pose_and_tensions(y, &r, &pose, &tension);
+    fprintf(stderr, "  laid spread: pose %.3g (of the 20 m radius), fairlead tension %.3g\n",
+            pose, tension);
+    assert_true(pose <= 1e-5);
+    assert_true(tension <= 1e-5);
+    for (int l = 0; l < 3; l++) {
+        mf_solver *s = y->line[l];
+        double td[4];
+        assert_int_equal(mf_result_touchdowns(s, s->nstep - 1, td, 4), 1);
+        double layer = sqrt(r.line[l].H / k);
+        fprintf(stderr, "    leg %d (%d nodes): touchdown %.6f, reference %.6f (%.2f layers of "
+                "%.4f m)\n",
+                l + 1, s->p.basis->nnodes, td[0], r.line[l].LB, fabs(td[0] - r.line[l].LB) / layer,
+                layer);
+        assert_true(r.line[l].regime == MF_REF_TOUCHDOWN);
+        assert_true(fabs(td[0] - r.line[l].LB) <= 3.0 * layer);
+    }
+    mf_system_free(y);
+
+    /* On the 41 starting nodes (3.75 m apart) the touchdowns are decimetres off: the test can
+     * fail. */
+    mf_model *m = mf_test_model(yaml, 0, NULL);
+    mf_error err = {0};
+    mf_system *c = mf_system_alloc(m, &err);
+    mf_model_free(m);
+    assert_non_null(c);
+    assert_int_equal(mf_system_run(c, &err), MF_OK);
+    double worst = 0.0;
+    for (int l = 0; l < 3; l++) {
+        double td[4] = {NAN};
+        mf_solver *s = c->line[l];
+        assert_int_equal(mf_record_complete_step(s, s->nstep - 1, MF_RECORD_NODES), MF_OK);
+        int nt = mf_result_touchdowns(s, s->nstep - 1, td, 4);
+        double off = fabs(td[0] - r.line[l].LB) / sqrt(r.line[l].H / k);
+        fprintf(stderr, "  on 41 nodes: leg %d %d touchdown%s, the first %.3g layers off\n", l + 1,
+                nt, nt == 1 ? "" : "s", nt > 0 ? off : NAN);
+        worst = fmax(worst, nt == 1 ? off : HUGE_VAL); /* (not one: not located) */
+    }
+    assert_true(worst > 3.0);
+    mf_system_free(c);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(spread_should_meet_the_tolerance_against_the_closed_form),
+        cmocka_unit_test(buoy_should_meet_the_tolerance_against_the_piecewise_catenary),
+        cmocka_unit_test(laid_spread_should_locate_its_touchdowns_to_the_penalty_layer),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
