@@ -338,12 +338,55 @@ static void laid_spread_should_locate_its_touchdowns_to_the_penalty_layer(void *
     mf_system_free(c);
 }
 
+/* The rules: the system's tolerance is every line's without a discretization of its own, a
+ * line's own section replaces it whole; a line's tolerance with its positions, and the system's
+ * on a line with seabed friction when the system has stages, are refused with their place. */
+static void tolerance_should_reach_the_lines_by_the_rules(void **state)
+{
+    (void)state;
+#define SYS                                                                                        \
+    "points:\n  a: {position: [0, 0, 0], fixed: xyz}\n  b: {position: [120, 0, 50], fixed: xyz}\n" \
+    "lines:\n"                                                                                     \
+    "  - name: one\n    rod: {length: 150, EA: 1.0e7, weight: 100}\n"                               \
+    "    ends: {start: {point: a}, end: {point: b}}\n"                                             \
+    "  - name: two\n    rod: {length: 150, EA: 1.0e7, weight: 100}\n"                               \
+    "    ends: {start: {point: a}, end: {point: b}}\n"
+    const char *good = SYS "    discretization: {nodes: 31}\n"
+                           "discretization: {nodes: 21, tolerance: 1.0e-6}\n";
+    mf_error err = {0};
+    mf_model *m = mf_model_parse(good, strlen(good), "good.yaml", 0, NULL, &err);
+    if (!m) fprintf(stderr, "%s: %s\n", err.where, err.message);
+    assert_non_null(m);
+    assert_true(m->line[0].disc.has_tolerance && m->line[0].disc.tolerance == 1e-6);
+    assert_false(m->line[1].disc.has_tolerance);
+    mf_model_free(m);
+    const char *bad[] = {
+        SYS "    discretization: {positions: [0, 50, 150], tolerance: 1.0e-6}\n",
+        SYS "seabed: {z: 0, stiffness: 1.0e5, friction: 0.3}\n"
+            "discretization: {tolerance: 1.0e-6}\n"
+            "stages: [{steps: 2, set: {points.b.position: [118, 5, 50]}}]\n",
+    };
+    const char *want[] = {"lines.1.discretization.tolerance and discretization.positions",
+                          "a system's line with seabed friction (lines.0)"};
+    for (int k = 0; k < 2; k++) {
+        memset(&err, 0, sizeof err);
+        m = mf_model_parse(bad[k], strlen(bad[k]), "bad.yaml", 0, NULL, &err);
+        fprintf(stderr, "  %s: %s\n", err.where, err.message);
+        assert_null(m);
+        assert_int_equal(err.code, MF_EINPUT);
+        assert_non_null(strstr(err.where, "bad.yaml:"));
+        assert_non_null(strstr(err.message, want[k]));
+    }
+#undef SYS
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(spread_should_meet_the_tolerance_against_the_closed_form),
         cmocka_unit_test(buoy_should_meet_the_tolerance_against_the_piecewise_catenary),
         cmocka_unit_test(laid_spread_should_locate_its_touchdowns_to_the_penalty_layer),
+        cmocka_unit_test(tolerance_should_reach_the_lines_by_the_rules),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -261,36 +261,27 @@ int mf_rule_disc_check(const mf_checker *c, const char *path, const void *base)
     return MF_OK;
 }
 
-/* Whether stage key `path` changes the length of a line: rod.length, or a segment's length (a
- * pay-out of the last one); with prefix "lines.N." for line N of a system. */
-static int changes_length(const char *path, const char *prefix)
+/* Whether stage key `path` changes the line's length: rod.length, or a segment's length (a
+ * pay-out of the last one). */
+static int changes_length(const char *path)
 {
-    size_t n = strlen(prefix);
-    if (strncmp(path, prefix, n) != 0) return 0;
-    path += n;
     if (!strcmp(path, "rod.length")) return 1;
     const char *tail = strrchr(path, '.');
     return !strncmp(path, "rod.segments.", 13) && tail && !strcmp(tail, ".length");
 }
 
-/* Whether a stage of m changes the length of a line with seabed friction that has a tolerance:
- * the one-line model itself, or a line of a system (the stage's index and key into *stage, *key). */
+/* Whether a stage of one-line model m changes its length under seabed friction: the stage's
+ * index and key into *stage, *key. */
 static int friction_through_length(const mf_model *m, int *stage, const char **key)
 {
-    int nl = m->system ? m->nline : 1;
-    for (int l = 0; l < nl; l++) {
-        const mf_model *ln = m->system ? &m->line[l] : m;
-        if (!ln->seabed.present || !(ln->seabed.friction > 0) || !ln->disc.has_tolerance) continue;
-        char prefix[32] = "";
-        if (m->system) snprintf(prefix, sizeof prefix, "lines.%d.", l);
-        for (int k = 0; k < m->nstage; k++)
-            for (int j = 0; j < m->stage[k].nset; j++)
-                if (changes_length(m->stage[k].set[j].path, prefix)) {
-                    *stage = k;
-                    *key = m->stage[k].set[j].path;
-                    return 1;
-                }
-    }
+    if (!m->seabed.present || !(m->seabed.friction > 0)) return 0;
+    for (int k = 0; k < m->nstage; k++)
+        for (int j = 0; j < m->stage[k].nset; j++)
+            if (changes_length(m->stage[k].set[j].path)) {
+                *stage = k;
+                *key = m->stage[k].set[j].path;
+                return 1;
+            }
     return 0;
 }
 
@@ -298,7 +289,7 @@ static int friction_through_length(const mf_model *m, int *stage, const char **k
  * copied into each line without a discretization of its own, or a line's own): a relative error
  * in (0, 1) that the error estimate can see (above its floor of 10 times analysis.tolerance),
  * whose nodes the loop may place (not a positions list) and whose estimate exists (not seabed
- * friction through a change of length). */
+ * friction through a change of length, nor on a system's line in a stage). */
 static int check_tolerance(const mf_checker *c, const char *section, const char *path,
                            const void *base)
 {
@@ -324,12 +315,20 @@ static int check_tolerance(const mf_checker *c, const char *section, const char 
                          "starting set)",
                          path);
     /* Friction's estimate reads the slip reference from the step before, on the same node
-     * set: a stage that changes the length moves the set under it (solver/estimate.c). (A
-     * line's own tolerance is checked on the line, which has no stages: the system's check
-     * sees it, copied or not.) */
+     * set, and the stage from the line's model (solver/estimate.c): a stage that changes the
+     * length moves the set under it, and a system's line has no stages of its own. (A line's
+     * own tolerance is checked on the line, which has no stages: only the system's is seen.) */
+    for (int l = 0; c->m->system && c->m->nstage > 0 && l < c->m->nline; l++) {
+        const mf_model *ln = &c->m->line[l];
+        if (ln->seabed.present && ln->seabed.friction > 0 && ln->disc.has_tolerance)
+            return mf_broken(c, path,
+                             "%s needs the error estimate, which a system's line with seabed "
+                             "friction (lines.%d) does not have in a stage",
+                             path, l);
+    }
     int k = 0;
     const char *key = NULL;
-    if (friction_through_length(c->m, &k, &key))
+    if (!c->m->system && friction_through_length(c->m, &k, &key))
         return mf_broken(c, path,
                          "%s needs the error estimate, which seabed friction does not have "
                          "through a change of length (stages.%d sets %s)",
