@@ -38,9 +38,14 @@ static int total_nodes(const mf_system *y)
 }
 
 /* Every adapted line's estimates at every recorded step, and its standing into lp (lines without
- * a tolerance are met). MF_OK or a negative code. */
+ * a tolerance are met). The lines are independent given their recorded steps: estimated side by
+ * side (OpenMP), as the system moves them. MF_OK or a negative code. */
 static int check_lines(mf_system *y, line_pass *lp)
 {
+    int rc = MF_OK;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic) reduction(min : rc) if (y->nline >= 2)
+#endif
     for (int l = 0; l < y->nline; l++) {
         line_pass *a = &lp[l];
         a->est[0] = a->est[1] = a->est[2] = NAN;
@@ -48,14 +53,17 @@ static int check_lines(mf_system *y, line_pass *lp)
         a->resolved = a->met = 1;
         if (!(a->tol > 0.0)) continue;
         mf_solver *s = y->line[l];
-        for (int k = 0; k < s->nstep; k++) {
-            int rc = mf_record_complete_step(s, k, MF_RECORD_NODES | MF_RECORD_ESTIMATE);
-            if (rc != MF_OK) return rc;
+        int lrc = MF_OK;
+        for (int k = 0; k < s->nstep && lrc == MF_OK; k++)
+            lrc = mf_record_complete_step(s, k, MF_RECORD_NODES | MF_RECORD_ESTIMATE);
+        if (lrc != MF_OK) {
+            rc = lrc < rc ? lrc : rc; /* (the codes are negative) */
+            continue;
         }
         a->ratio = mf_adapt_ratio(s, a->tol, a->est, &a->resolved);
         a->met = a->ratio <= 1.0 && a->resolved;
     }
-    return MF_OK;
+    return rc;
 }
 
 /* A pass's rank: its worst line's ratio, a line whose touchdowns are not yet resolved ranking
