@@ -357,6 +357,7 @@ static void tolerance_should_reach_the_lines_by_the_rules(void **state)
     mf_model *m = mf_model_parse(good, strlen(good), "good.yaml", 0, NULL, &err);
     if (!m) fprintf(stderr, "%s: %s\n", err.where, err.message);
     assert_non_null(m);
+    if (!m) return;
     assert_true(m->line[0].disc.has_tolerance && m->line[0].disc.tolerance == 1e-6);
     assert_false(m->line[1].disc.has_tolerance);
     mf_model_free(m);
