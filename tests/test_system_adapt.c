@@ -44,6 +44,18 @@ static mf_system *adapted(const char *yaml)
     return y;
 }
 
+/* The same system solved on its starting nodes only (mf_system_run: no passes). */
+static mf_system *unadapted(const char *yaml)
+{
+    mf_model *m = mf_test_model(yaml, 0, NULL);
+    mf_error err = {0};
+    mf_system *c = mf_system_alloc(m, &err);
+    mf_model_free(m);
+    assert_non_null(c);
+    assert_int_equal(mf_system_run(c, &err), MF_OK);
+    return c;
+}
+
 /* Line l's true error at its last step against the elastic catenary of its own length, weight
  * and EA between the ends where the system put them (position over L, tension over the largest
  * |T|, reactions over the largest reaction component, as the estimate's), and the effectivity
@@ -207,12 +219,7 @@ static void spread_should_meet_the_tolerance_against_the_closed_form(void **stat
     mf_system_free(y);
 
     /* The same on the starting nodes alone is off by far more: the test can fail. */
-    mf_model *m = mf_test_model(yaml, 0, NULL);
-    mf_error err = {0};
-    mf_system *c = mf_system_alloc(m, &err);
-    mf_model_free(m);
-    assert_non_null(c);
-    assert_int_equal(mf_system_run(c, &err), MF_OK);
+    mf_system *c = unadapted(yaml);
     pose_and_tensions(c, &r, &pose, &tension);
     fprintf(stderr, "  on 11 nodes: pose %.3g, fairlead tension %.3g\n", pose, tension);
     assert_true(fmax(pose, tension) > 30 * TOL);
@@ -317,12 +324,7 @@ static void laid_spread_should_locate_its_touchdowns_to_the_penalty_layer(void *
 
     /* On the 41 starting nodes (3.75 m apart) the touchdowns are decimetres off: the test can
      * fail. */
-    mf_model *m = mf_test_model(yaml, 0, NULL);
-    mf_error err = {0};
-    mf_system *c = mf_system_alloc(m, &err);
-    mf_model_free(m);
-    assert_non_null(c);
-    assert_int_equal(mf_system_run(c, &err), MF_OK);
+    mf_system *c = unadapted(yaml);
     double worst = 0.0;
     for (int l = 0; l < 3; l++) {
         double td[4] = {NAN};
