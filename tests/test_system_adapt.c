@@ -12,6 +12,7 @@
 #include "analytic/mooring.h"
 #include "analytic/segcat.h"
 #include "io/result.h"
+#include "solver/adapt.h"
 #include "solver/record.h"
 #include "solver/system.h"
 
@@ -340,6 +341,40 @@ static void laid_spread_should_locate_its_touchdowns_to_the_penalty_layer(void *
     mf_system_free(c);
 }
 
+/* A tolerance the passes cannot reach: a 20 kN clump on a cable (its kink's error falls as the
+ * spacing there) at 1e-9. The run converges (MF_OK) and says so: not met, with the stalled line
+ * named, the system's and the line's report the kept pass's, its estimate above the tolerance. */
+static void unmet_tolerance_should_be_reported_with_its_reason(void **state)
+{
+    (void)state;
+    const char *yaml = "points:\n  a: {position: [0, 0, 0], fixed: xyz}\n"
+                       "  b: {position: [100, 0, 20], fixed: xyz}\n"
+                       "lines:\n  - name: clumped\n"
+                       "    rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
+                       "    ends: {start: {point: a}, end: {point: b}}\n"
+                       "    point_loads: [{s: 60, force: [0, 0, -20000]}]\n"
+                       "discretization: {nodes: 21, tolerance: 1.0e-9}\n"
+                       "analysis: {steps: 2, tolerance: 1.0e-11}\n";
+    mf_model *m = mf_test_model(yaml, 0, NULL);
+    mf_error err = {0};
+    mf_system *y = mf_system_alloc(m, &err);
+    mf_model_free(m);
+    assert_non_null(y);
+    assert_int_equal(mf_system_adapt_run(&y, &err), MF_OK);
+    const mf_adapt_report *a = &y->adapt, *la = &y->line[0]->adapt;
+    fprintf(stderr, "  %d passes, %d nodes, estimate %.3g: %s\n", a->passes, a->nodes,
+            fmax(a->estimate[0], fmax(a->estimate[1], a->estimate[2])), a->note);
+    assert_false(a->met);
+    assert_false(la->met);
+    assert_true(a->passes >= 3 && a->passes <= MF_ADAPT_MAX_PASSES);
+    assert_non_null(strstr(a->note, "line clumped"));
+    assert_string_equal(a->note, la->note);
+    assert_int_equal(a->nodes, y->line[0]->p.basis->nnodes);
+    assert_true(fmax(a->estimate[0], fmax(a->estimate[1], a->estimate[2])) > 1e-9);
+    assert_true(y->converged);
+    mf_system_free(y);
+}
+
 /* The rules: the system's tolerance is every line's without a discretization of its own, a
  * line's own section replaces it whole; a line's tolerance with its positions, and the system's
  * on a line with seabed friction when the system has stages, are refused with their place. */
@@ -389,6 +424,7 @@ int main(void)
         cmocka_unit_test(spread_should_meet_the_tolerance_against_the_closed_form),
         cmocka_unit_test(buoy_should_meet_the_tolerance_against_the_piecewise_catenary),
         cmocka_unit_test(laid_spread_should_locate_its_touchdowns_to_the_penalty_layer),
+        cmocka_unit_test(unmet_tolerance_should_be_reported_with_its_reason),
         cmocka_unit_test(tolerance_should_reach_the_lines_by_the_rules),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
