@@ -341,6 +341,44 @@ static void laid_spread_should_locate_its_touchdowns_to_the_penalty_layer(void *
     mf_system_free(c);
 }
 
+/* Stages: the fairlead moved out of the plane, then the upper line paid out 10 m. Every stage's
+ * steps are checked, and the last one agrees with the end state solved statically (itself
+ * adapted) to a few times the tolerance: the buoy's position over the lines' length. */
+static void staged_system_should_meet_the_tolerance_at_every_step(void **state)
+{
+    (void)state;
+    const char *fmt = "points:\n  anchor: {position: [0, 0, -100], fixed: xyz}\n"
+                      "  buoy: {position: [130, 0, -50], mass: 500, volume: 2.5}\n"
+                      "  fairlead: {position: %s, fixed: xyz}\n"
+                      "lines:\n  - name: lower\n"
+                      "    rod: {length: 150, EA: 1.0e8, weight: 300}\n"
+                      "    ends: {start: {point: anchor}, end: {point: buoy}}\n"
+                      "  - name: upper\n    rod: {length: %s, EA: 1.0e8, weight: 300}\n"
+                      "    ends: {start: {point: buoy}, end: {point: fairlead}}\n"
+                      "discretization: {nodes: 11, tolerance: 1.0e-7}\nanalysis: {steps: 2}\n%s";
+    char staged[2048], end[2048];
+    snprintf(staged, sizeof staged, fmt, "[300, 0, 0]", "220",
+             "stages:\n  - {steps: 2, set: {points.fairlead.position: [310, 20, 0]}}\n"
+             "  - {steps: 2, set: {lines.1.rod.length: 230}}\n");
+    snprintf(end, sizeof end, fmt, "[310, 20, 0]", "230", "");
+    mf_system *y = adapted(staged), *z = adapted(end);
+    assert_int_equal(y->nstep, 6);
+    for (int l = 0; l < 2; l++)
+        for (int k = 0; k < y->line[l]->nstep; k++)
+            for (int q = 0; q < 3; q++) {
+                double e = y->line[l]->steps[k].error_estimate[q];
+                assert_true(isnan(e) || e <= TOL);
+            }
+    const double *a = y->steps[y->nstep - 1].q + 3, *b = z->steps[z->nstep - 1].q + 3;
+    double d = sqrt(pow(a[0] - b[0], 2) + pow(a[1] - b[1], 2) + pow(a[2] - b[2], 2)) / 380.0;
+    fprintf(stderr, "  staged buoy (%.9g, %.9g, %.9g) against the static end state: %.3g of L\n",
+            a[0], a[1], a[2], d);
+    assert_true(d <= 3 * TOL);
+    assert_true(a[1] > 1.0); /* it moved out of the plane */
+    mf_system_free(y);
+    mf_system_free(z);
+}
+
 /* A tolerance the passes cannot reach: a 20 kN clump on a cable (its kink's error falls as the
  * spacing there) at 1e-9. The run converges (MF_OK) and says so: not met, with the stalled line
  * named, the system's and the line's report the kept pass's, its estimate above the tolerance. */
@@ -424,6 +462,7 @@ int main(void)
         cmocka_unit_test(spread_should_meet_the_tolerance_against_the_closed_form),
         cmocka_unit_test(buoy_should_meet_the_tolerance_against_the_piecewise_catenary),
         cmocka_unit_test(laid_spread_should_locate_its_touchdowns_to_the_penalty_layer),
+        cmocka_unit_test(staged_system_should_meet_the_tolerance_at_every_step),
         cmocka_unit_test(unmet_tolerance_should_be_reported_with_its_reason),
         cmocka_unit_test(tolerance_should_reach_the_lines_by_the_rules),
     };
