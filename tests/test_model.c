@@ -1135,13 +1135,6 @@ static int system_line_only(const char *pattern)
             strcmp(last, ".offset") == 0);
 }
 
-/* A key of a one-line model that a system refuses (discretization.tolerance: its lines are not
- * adapted): no system file can hold it. */
-static int one_line_only(const char *pattern)
-{
-    return strcmp(pattern, "lines.*.discretization.tolerance") == 0;
-}
-
 typedef struct {
     char pattern[320][160];
     const mf_key *key[320];
@@ -1224,9 +1217,7 @@ static void every_table_key_should_be_accepted_by_set_and_appear_in_check_output
     int tried = 0;
     for (int i = 0; i < keys.n; i++) {
         char path[160], pointer[170], set[400];
-        if (written_as_comment(keys.pattern[i]) || system_line_only(keys.pattern[i]) ||
-            one_line_only(keys.pattern[i]))
-            continue;
+        if (written_as_comment(keys.pattern[i]) || system_line_only(keys.pattern[i])) continue;
         first_item(keys.pattern[i], path, sizeof path);
         size_t k = 0;
         pointer[k++] = '/';

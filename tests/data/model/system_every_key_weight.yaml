@@ -1,5 +1,6 @@
 # The keys of a system that neither system_every_key.yaml nor system_every_key_held.yaml can
-# hold: a segment's weight, line 0 from a body to a point (tests/test_model.c).
+# hold: a segment's weight, line 0 from a body to a point, a line's own tolerance
+# (tests/test_model.c).
 points:
   "0": {position: [-300, 0, -150], fixed: xyz}
 bodies:
@@ -15,5 +16,6 @@ lines:
       end: {point: "0"}
     discretization:
       refine: [{s: 40, spacing: 0.5}]
+      tolerance: 1.0e-6
 stages:
   - {steps: 2, set: {points.0.position: [-310, 0, -150]}}
