@@ -261,10 +261,35 @@ int mf_rule_disc_check(const mf_checker *c, const char *path, const void *base)
     return MF_OK;
 }
 
-/* discretization.tolerance (solver/adapt.c): a relative error in (0, 1) that the error estimate
- * can see (above its floor of 10 times analysis.tolerance), on a one-line model whose nodes the
- * loop may place (not a positions list) and whose estimate exists (not seabed friction through a
- * change of length). */
+/* Whether stage key `path` changes the line's length: rod.length, or a segment's length (a
+ * pay-out of the last one). */
+static int changes_length(const char *path)
+{
+    if (!strcmp(path, "rod.length")) return 1;
+    const char *tail = strrchr(path, '.');
+    return !strncmp(path, "rod.segments.", 13) && tail && !strcmp(tail, ".length");
+}
+
+/* Whether a stage of one-line model m changes its length under seabed friction: the stage's
+ * index and key into *stage, *key. */
+static int friction_through_length(const mf_model *m, int *stage, const char **key)
+{
+    if (!m->seabed.present || !(m->seabed.friction > 0)) return 0;
+    for (int k = 0; k < m->nstage; k++)
+        for (int j = 0; j < m->stage[k].nset; j++)
+            if (changes_length(m->stage[k].set[j].path)) {
+                *stage = k;
+                *key = m->stage[k].set[j].path;
+                return 1;
+            }
+    return 0;
+}
+
+/* discretization.tolerance (solver/adapt.c; on a system, solver/system_adapt.c: the system's,
+ * copied into each line without a discretization of its own, or a line's own): a relative error
+ * in (0, 1) that the error estimate can see (above its floor of 10 times analysis.tolerance),
+ * whose nodes the loop may place (not a positions list) and whose estimate exists (not seabed
+ * friction through a change of length, nor on a system's line in a stage). */
 static int check_tolerance(const mf_checker *c, const char *section, const char *path,
                            const void *base)
 {
@@ -283,11 +308,6 @@ static int check_tolerance(const mf_checker *c, const char *section, const char 
                          "convergence leaves: the error estimate cannot see it (lower "
                          "analysis.tolerance)",
                          path, got, floor_);
-    if (c->m->system || c->m->line_disc) /* a system's, or a line's own */
-        return mf_broken(c, path,
-                         "%s is for a one-line model: a system's lines are not adapted (give "
-                         "each line its nodes, positions or refine)",
-                         path);
     if (d->positions)
         return mf_broken(c, path,
                          "%s and discretization.positions are exclusive: the tolerance places "
@@ -295,14 +315,24 @@ static int check_tolerance(const mf_checker *c, const char *section, const char 
                          "starting set)",
                          path);
     /* Friction's estimate reads the slip reference from the step before, on the same node
-     * set: a stage that changes the length moves the set under it (solver/estimate.c). */
-    for (int k = 0; c->m->seabed.present && c->m->seabed.friction > 0 && k < c->m->nstage; k++)
-        for (int j = 0; j < c->m->stage[k].nset; j++)
-            if (!strcmp(c->m->stage[k].set[j].path, "rod.length"))
-                return mf_broken(c, path,
-                                 "%s needs the error estimate, which seabed friction does not "
-                                 "have through a change of length (stages.%d sets rod.length)",
-                                 path, k);
+     * set, and the stage from the line's model (solver/estimate.c): a stage that changes the
+     * length moves the set under it, and a system's line has no stages of its own. (A line's
+     * own tolerance is checked on the line, which has no stages: only the system's is seen.) */
+    for (int l = 0; c->m->system && c->m->nstage > 0 && l < c->m->nline; l++) {
+        const mf_model *ln = &c->m->line[l];
+        if (ln->seabed.present && ln->seabed.friction > 0 && ln->disc.has_tolerance)
+            return mf_broken(c, path,
+                             "%s needs the error estimate, which a system's line with seabed "
+                             "friction (lines.%d) does not have in a stage",
+                             path, l);
+    }
+    int k = 0;
+    const char *key = NULL;
+    if (!c->m->system && friction_through_length(c->m, &k, &key))
+        return mf_broken(c, path,
+                         "%s needs the error estimate, which seabed friction does not have "
+                         "through a change of length (stages.%d sets %s)",
+                         path, k, key);
     return MF_OK;
 }
 const mf_key_hooks mf_hooks_tolerance = {.check = check_tolerance};
