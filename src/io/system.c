@@ -59,6 +59,12 @@ static void write_step(const mf_system *y, const mf_sys_step *st, FILE *f)
     fprintf(f, ", \"iterations\": %d, \"line_iterations\": %d, \"residual\": ", st->iterations,
             st->line_iterations);
     mf_result_json_number(f, st->residual);
+    fputs(", \"balance\": ", f);
+    number_or_null(f, st->balance);
+    if (y->nbody > 0) {
+        fputs(", \"balance_moment\": ", f);
+        number_or_null(f, st->balance_moment);
+    }
     fprintf(f, ", \"stable\": %s, \"lowest_eigenvalue\": ",
             st->stable < 0 ? "null" : st->stable ? "true" : "false");
     number_or_null(f, st->lowest);

@@ -260,6 +260,8 @@ int mf_newton_balance(mf_newton *w, const mf_problem *p, const double *U, double
     if (!isfinite(fb) || !isfinite(mb)) return MF_RETRY;
     w->balance = fb;
     w->balance_moment = mb;
+    memcpy(w->balance_force, F, sizeof F);
+    memcpy(w->balance_torque, M, sizeof M);
     if (U != w->Ubal) memcpy(w->Ubal, U, sizeof(double) * (size_t)p->lay.ndof);
     w->balance_lf = lf;
     w->balance_n = p->lay.ndof;

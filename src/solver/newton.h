@@ -29,6 +29,8 @@ struct mf_newton {
      * component of the net force over the load scale, and of the net moment about the problem's
      * origin over the load scale times L. */
     double balance, balance_moment;
+    double balance_force[3], balance_torque[3]; /* that net force and moment themselves,
+                                                   component space (a system's balance) */
     double *Rraw;   /* the residual before end conditions, for the balance */
     double *Ustart; /* a balanced start kept while Newton tries to improve on it */
     double *Ubal;   /* the state the balance is of, at load factor balance_lf */

@@ -372,6 +372,8 @@ int mf_system_record(mf_system *y, int stage, int step, double lf, double tau, i
     memcpy(st->end_force, y->endf, sizeof *st->end_force * (size_t)y->nline);
     int rc = mf_system_stiffness(y, st->force, st->stiffness, &st->lowest, &st->stable);
     if (rc != MF_OK) return rc;
+    /* The balance its Newton checked (the lines' own balances are kept: evaluated once). */
+    if (mf_system_balance(y, lf, &st->balance, &st->balance_moment) == MF_ENOMEM) return MF_ENOMEM;
     for (int l = 0; l < y->nline; l++) {
         mf_solver *s = y->line[l];
         /* The workspace's reactions at the line's state: mf_system_forces evaluated them. */

@@ -18,6 +18,11 @@ typedef struct {
     int iterations;         /* outer Newton iterations */
     int line_iterations;    /* the lines' Newton iterations within them */
     double residual;        /* the largest force imbalance on a free coordinate over the scale */
+    double balance;         /* the whole system's net force over its force scale, and the
+                               largest force left on a free coordinate (mf_system_balance) */
+    double balance_moment;  /* its net moment about the model's reference point over the force
+                               scale times the longest line, and the largest moment left on a
+                               free rotation over the force scale times the body's arm */
     int stable;             /* every line stable with its ends held, and the free coordinates'
                                stiffness positive definite; -1 not known */
     double lowest;          /* the lowest eigenvalue of the free coordinates' stiffness (its

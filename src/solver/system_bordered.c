@@ -240,7 +240,7 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
      * simplified one (from them, at another state); newton: the corrections from a
      * linearization of their own state, which max_iterations bounds. Arc length's corrector is
      * Newton's alone: its step control reads the iterations as Newton's. */
-    int rc = MF_OK, stalled = 0, have = reuse, chord = 0, newton = 0;
+    int rc = MF_OK, stalled = 0, have = reuse, chord = 0, newton = 0, extra = 0;
     mf_system_hold_lines(y);
     for (int it = 0;; it++) {
         int fresh = it == 0 && reuse; /* the linearization in hand is of this state */
@@ -286,7 +286,20 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
             merit = fmax(nl / tol, nb / tolb);
         }
         *residual_out = nb;
-        if (nl <= tol && nb <= tolb) {
+        int done = nl <= tol && nb <= tolb;
+        if (done) {
+            /* Converged by the residuals: the whole system balances, or a few more
+             * iterations, then a precision floor (system_newton.c). */
+            double fb, mb;
+            int b = mf_system_balanced(y, lf, &fb, &mb);
+            if (b < 0 || (b == 0 && extra >= MF_SYSTEM_BALANCE_EXTRA)) {
+                rc = mf_system_unbalanced(y, lf, nb, fb, mb, why, whylen, kind);
+                break;
+            }
+            extra += b == 0;
+            done = b > 0;
+        }
+        if (done) {
             struct mf_system_chord *c = y->chord;
             /* The tangent predictor's miss, for the next step's. */
             c->valid = reuse && !arc;
@@ -316,7 +329,7 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
          * progress (it is not a stall); one that was taken back is counted already. */
         if (!counted) stalled = merit < 0.5 * best ? 0 : stalled + (chord ? 0 : 1);
         best = fmin(best, merit);
-        if (newton >= maxit || it >= 3 * maxit || stalled >= 3) {
+        if (it >= 3 * maxit || (!extra && (newton >= maxit || stalled >= 3))) {
             snprintf(why, whylen,
                      "the system's Newton did not converge in %d iterations (lines' residual "
                      "%.3g, points' and bodies' %.3g)",

@@ -112,6 +112,26 @@ void mf_system_residual(mf_system *y, double lf, int all, double *G);
 void mf_system_tangent(mf_system *y, int all, double *A);
 void mf_system_set_scales(mf_system *y, double lf);
 double mf_system_free_norm(const mf_system *y, const double *G);
+
+/* The whole system's balance at its state (docs/systems.md, *Balance*): every external force on
+ * it summed (each line's loads, the reactions of what holds its ends in space and of the held
+ * coordinates, the forces applied on the points and bodies, the points' weight in water, the
+ * bodies' hydrostatic force), over the system's force scale, and the force left on each free
+ * coordinate; the same of moments about the mean of the lines' ends over the force scale times
+ * the longest line (a free rotation's over the force scale times the body's arm). The lines are
+ * at their current states with y->endf theirs. MF_OK, or MF_RETRY (non-finite). */
+int mf_system_balance(mf_system *y, double lf, double *force, double *moment);
+/* The bound on both: 1e-9, or the lines' own rounding floors (mf_newton_balance_tolerance) over
+ * the system's force scale where larger. */
+double mf_system_balance_bound(const mf_system *y, double lf);
+/* Whether the state balances within the bound (the moments only where bodies are): 1, 0, or -1
+ * (non-finite); *force and *moment (either may be NULL) the balance. */
+int mf_system_balanced(mf_system *y, double lf, double *force, double *moment);
+/* A converged residual whose state does not balance: MF_SYSTEM_BALANCE_EXTRA more iterations,
+ * then this failure (kind precision_floor, why saying by how much). MF_ENOCONVERGE. */
+#define MF_SYSTEM_BALANCE_EXTRA 3
+int mf_system_unbalanced(mf_system *y, double lf, double norm, double fb, double mb, char *why,
+                         size_t whylen, const char **kind);
 int mf_system_solve_free(mf_system *y, const double *A, double *b);
 
 #endif
