@@ -10,6 +10,7 @@
 
 #include "solver/system_impl.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -38,11 +39,13 @@ static const mf_sys_step *last(const mf_system *y)
     return &y->steps[y->nstep - 1];
 }
 
-/* Every recorded step within the bound, and finite. */
-static void assert_steps_balance(const mf_system *y, int moments)
+/* Every recorded step within the bound (1e-9, or the rounding floor `floor` where larger), and
+ * finite. */
+static void assert_steps_balance(const mf_system *y, int moments, double floor)
 {
     double bound = mf_system_balance_bound(y, 1.0);
-    assert_true(bound >= 1e-9 && bound < 1e-8);
+    if (floor > 1e-9) mf_assert_rel(bound, floor, 1e-9, 1.0, "the bound is the rounding floor");
+    else assert_true(bound >= 1e-9 && bound < 1.5e-9);
     for (int k = 0; k < y->nstep; k++) {
         const mf_sys_step *st = &y->steps[k];
         assert_true(isfinite(st->balance));
@@ -100,7 +103,7 @@ static void test_spread_balance(void **state)
         char yaml[4096];
         spread(yaml, sizeof yaml, method[k]);
         mf_system *y = run(yaml);
-        assert_steps_balance(y, 1);
+        assert_steps_balance(y, 1, 0.0);
         const mf_sys_step *st = last(y);
         double sx = 0.0, sy = 0.0, mz = 0.0;
         for (int a = 0; a < 3; a++) {
@@ -155,7 +158,7 @@ static void test_buoy_balance(void **state)
 {
     (void)state;
     mf_system *y = run(BUOY);
-    assert_steps_balance(y, 0);
+    assert_steps_balance(y, 0, 0.0);
     const mf_sys_step *st = last(y);
     double W = 300 * 1100.0 + 250 * 60.0, B = (RHO * BUOY_VOLUME - BUOY_MASS) * GRAV;
     for (int c = 0; c < 3; c++) {
@@ -269,7 +272,7 @@ static void test_no_applied_force(void **state)
         const double p0[3] = {0.02, 0.01, 0.005};
         tripod(yaml, sizeof yaml, cases[k].u, cases[k].o, 0.95, 0.0, p0);
         mf_system *y = run(yaml);
-        assert_steps_balance(y, 0);
+        assert_steps_balance(y, 0, 0.0);
         double got[6];
         tripod_answer(y, cases[k].u, cases[k].o, got);
         if (k == 0) memcpy(ref, got, sizeof ref);
@@ -295,15 +298,22 @@ static void test_no_applied_force(void **state)
 
     /* No force at all: lines of EI 1e5 N m^2 at their length, straight, meeting at p = 0: every
      * force vanishes, and the scale is the lines' bending scale, not a unit of force (it was 1
-     * N: the residual stalled at 0.016 N). Not far from the origin: there one ulp of the
-     * coordinates is EA eps |x| / L = 5e-4 N of force, above 1e-9 of that scale (docs/systems.md,
-     * Balance). */
-    for (int k = 0; k < 2; k++) {
+     * N: the residual stalled at 0.016 N). Its rounding floor, an ulp of the coordinates through
+     * the lines' EA/L, is above 1e-9 of that scale (docs/systems.md, Balance): 1.1e-6 here,
+     * 2.1e-3 1e5 m from the origin; the answer is the same to 1e-9 of the span. */
+    for (int k = 0; k < 3; k++) {
         char yaml[4096];
         const double p0[3] = {0, 0, 0};
         tripod(yaml, sizeof yaml, cases[k].u, cases[k].o, 1.0, 1.0e5, p0);
         mf_system *y = run(yaml);
-        assert_steps_balance(y, 0);
+        /* The floor: 16 ulps of the largest coordinate through the three lines' axial
+         * stiffness EA/L, over the bending scale EI/L^2 (all in the model's units). */
+        const double *o = cases[k].o;
+        double u = cases[k].u, span = 100.0 / u;
+        double X = fmax(fmax(fabs(o[0] / u) + span, fabs(o[1] / u)),
+                        fmax(fabs(o[1] / u + span), fabs(o[2] / u)));
+        double EAL = 1.0e9 / (100.0 / u), EIL2 = 1.0e5 / (100.0 * 100.0);
+        assert_steps_balance(y, 0, 16.0 * DBL_EPSILON * 3.0 * EAL * X / EIL2);
         double got[6];
         tripod_answer(y, cases[k].u, cases[k].o, got);
         for (int c = 0; c < 3; c++)

@@ -276,7 +276,8 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
             norms(y, lf, &nl, &nb);
             merit = fmax(nl / tol, nb / tolb);
         }
-        if (nl <= tol && nb <= tolb && !fresh) {
+        double tb = fmax(tolb, mf_system_rounding(y, lf)); /* at its rounding floor */
+        if (nl <= tol && nb <= tb && !fresh) {
             /* Converged by the residuals: the linearization of this state, which the record's
              * stiffness and the next step's predictor are made of. */
             rc = lines_pass(y, y->lf, 0, why, whylen);
@@ -286,7 +287,7 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
             merit = fmax(nl / tol, nb / tolb);
         }
         *residual_out = nb;
-        int done = nl <= tol && nb <= tolb;
+        int done = nl <= tol && nb <= tb;
         if (done) {
             /* Converged by the residuals: the whole system balances, or a few more
              * iterations, then a precision floor (system_newton.c). */

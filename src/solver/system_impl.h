@@ -121,8 +121,12 @@ double mf_system_free_norm(const mf_system *y, const double *G);
  * the longest line (a free rotation's over the force scale times the body's arm). The lines are
  * at their current states with y->endf theirs. MF_OK, or MF_RETRY (non-finite). */
 int mf_system_balance(mf_system *y, double lf, double *force, double *moment);
-/* The bound on both: 1e-9, or the lines' own rounding floors (mf_newton_balance_tolerance) over
- * the system's force scale where larger. */
+/* The rounding floor of the force on a coordinate over the system's force scale: the force an
+ * ulp of the largest coordinate makes through the lines' end stiffness, 16 times (far from the
+ * origin under no force it is above 1e-9; the convergence test takes it where larger). */
+double mf_system_rounding(const mf_system *y, double lf);
+/* The bound on both: 1e-9, or the system's rounding floor or the lines' own
+ * (mf_newton_balance_tolerance, over the system's force scale) where larger. */
 double mf_system_balance_bound(const mf_system *y, double lf);
 /* Whether the state balances within the bound (the moments only where bodies are): 1, 0, or -1
  * (non-finite); *force and *moment (either may be NULL) the balance. */

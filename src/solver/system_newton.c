@@ -5,6 +5,7 @@
 #include "solver/newton.h"
 #include "solver/system_impl.h"
 
+#include <float.h>
 #include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
@@ -266,6 +267,10 @@ void mf_system_set_scales(mf_system *y, double lf)
 /* ---- the whole system's balance -------------------------------------------------------------
  */
 
+/* The rounding floor of the force on a coordinate, in ulps of the largest coordinate times the
+ * lines' stiffness (as a line's, src/solver/newton.c, is in ulps of its positions). */
+#define ROUNDING_FORCE 16
+
 static void add_moment(const double r[3], const double r0[3], const double f[3], double M[3])
 {
     double d[3] = {r[0] - r0[0], r[1] - r0[1], r[2] - r0[2]}, m[3];
@@ -368,9 +373,27 @@ int mf_system_balance(mf_system *y, double lf, double *force_out, double *moment
     return rc;
 }
 
+double mf_system_rounding(const mf_system *y, double lf)
+{
+    double X = 0.0, K = 0.0;
+    for (int t = 0; t < y->npt + y->nbody; t++) {
+        const double *x = y->q + (t < y->npt ? 3 * t : 3 * y->npt + 6 * (t - y->npt));
+        for (int c = 0; c < 3; c++)
+            X = fmax(X, fabs(x[c]));
+    }
+    for (int l = 0; l < y->nline; l++) {
+        double k = 0.0;
+        for (int i = 0; i < 6; i++)
+            k = fmax(k, fabs(y->lineK[l][7 * i]));
+        K += k;
+    }
+
+    return ROUNDING_FORCE * DBL_EPSILON * K * X / force_scale(y, lf);
+}
+
 double mf_system_balance_bound(const mf_system *y, double lf)
 {
-    double F = force_scale(y, lf), b = 1e-9;
+    double F = force_scale(y, lf), b = fmax(1e-9, mf_system_rounding(y, lf));
     for (int l = 0; l < y->nline; l++)
         b = fmax(b, mf_newton_balance_tolerance(y->line[l]) * y->line[l]->p.load_scale / F);
     return b;
@@ -490,7 +513,7 @@ int mf_system_newton(mf_system *y, double lf, int *iterations, int *line_iterati
         mf_system_residual(y, lf, 1, y->G);
         double norm = mf_system_free_norm(y, y->G);
         *residual_out = norm;
-        if (norm <= tol) {
+        if (norm <= fmax(tol, mf_system_rounding(y, lf))) {
             /* Converged: the whole system balances, or a few more iterations (the largest
              * force on a coordinate may hide a sum), then a precision floor. */
             double fb, mb;
