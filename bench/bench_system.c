@@ -4,7 +4,9 @@
  * anchor and its fairlead, planar as a one-line model of it is (2D), and the same in 3D, as a
  * system's leg is solved. Both are timed without the fields, stability checks and error
  * estimates their records compute when read. bench/bench_system.sh runs it over N and threads.
- * usage: bench_system N [REPEAT] [NODES]   prints: N nodes one_line_ms system_ms ratio_to_N_lines
+ * With SEABED 1 every leg (and the one line) lies on a seabed at the anchors' depth (stiffness
+ * 1e5 N/m^2), and the last column counts the system's steps the damped iteration took.
+ * usage: bench_system N [REPEAT] [NODES] [SEABED]   prints: N nodes one_line_ms system_ms ratio_to_N_lines
  *        outer_iterations line_iterations_per_line threads one_line_3d_ms ratio_to_N_3d_lines
  *        clock (cpu: the process's CPU time, on one thread; wall: the wall clock, on more) */
 #include "study_common.h" /* the clocks */
@@ -23,7 +25,9 @@
 
 #define PI 3.14159265358979323846
 
-static char *system_text(int n, int nodes)
+static const char *seabed_text = "    seabed: {z: -200, stiffness: 1.0e5}\n";
+
+static char *system_text(int n, int nodes, int seabed)
 {
     size_t cap = 4096 + (size_t)n * 512;
     char *buf = malloc(cap);
@@ -45,8 +49,8 @@ static char *system_text(int n, int nodes)
                        "    rod: {segments: [{length: 700, EA: 7.5e8, weight: 1300}]}\n"
                        "    ends: {start: {point: a%d}, end: {body: platform, offset: [%.17g, "
                        "%.17g, -10]}}\n"
-                       "    discretization: {nodes: %d}\n",
-                       i, i, 20 * cos(t), 20 * sin(t), nodes);
+                       "    discretization: {nodes: %d}\n%s",
+                       i, i, 20 * cos(t), 20 * sin(t), nodes, seabed ? seabed_text : "");
     }
     return buf;
 }
@@ -54,7 +58,7 @@ static char *system_text(int n, int nodes)
 int main(int argc, char **argv)
 {
     int n = argc > 1 ? atoi(argv[1]) : 12, repeat = argc > 2 ? atoi(argv[2]) : 5;
-    int nodes = argc > 3 ? atoi(argv[3]) : 41;
+    int nodes = argc > 3 ? atoi(argv[3]) : 41, seabed = argc > 4 ? atoi(argv[4]) : 0;
     if (n < 1 || repeat < 1 || nodes < 2) {
         fprintf(stderr, "usage: bench_system N [REPEAT] [NODES]\n");
         return 1;
@@ -66,12 +70,12 @@ int main(int argc, char **argv)
     snprintf(one, sizeof one,
              "rod: {length: 700, EA: 7.5e8, weight: 1300}\n"
              "ends: {start: {position: [600, 0, -200]}, end: {position: [20, 0, -10]}}\n"
-             "discretization: {nodes: %d}\n",
-             nodes);
+             "discretization: {nodes: %d}\n%s",
+             nodes, seabed ? seabed_text + 4 : "");
     mf_model *m1 = mf_model_parse(one, strlen(one), "one", 0, NULL, &err);
     mf_model *m3 = m1 ? mf_model_copy(m1) : NULL;
     if (m3) m3->force_3d = 1; /* the unknowns and band of a system's leg */
-    char *text = system_text(n, nodes);
+    char *text = system_text(n, nodes, seabed);
     mf_model *ms = text ? mf_model_parse(text, strlen(text), "system", 0, NULL, &err) : NULL;
     free(text);
     if (!m1 || !m3 || !ms) {
@@ -86,7 +90,7 @@ int main(int argc, char **argv)
      * the way they stretch the wall clock; on more, the wall clock. */
     double (*now)(void) = threads == 1 ? study_cpu_now : study_now;
     double t_one = INFINITY, t_one3 = INFINITY, t_sys = INFINITY;
-    int outer = 0, line_its = 0;
+    int outer = 0, line_its = 0, damped = 0;
     for (int r = 0; r < repeat; r++) {
         double t0 = now();
         mf_solver *s = mf_solver_alloc(m1, &err);
@@ -112,14 +116,17 @@ int main(int argc, char **argv)
         }
         t_sys = fmin(t_sys, now() - t0);
         outer = y->total_iterations;
+        damped = y->damped_steps;
         line_its = 0;
         for (int l = 0; l < y->nline; l++)
             line_its += y->line[l]->total_iterations;
         mf_system_free(y);
     }
-    printf("%d %d %.4g %.4g %.3f %d %.1f %d %.4g %.3f %s\n", n, nodes, 1e3 * t_one, 1e3 * t_sys,
+    printf("%d %d %.4g %.4g %.3f %d %.1f %d %.4g %.3f %s", n, nodes, 1e3 * t_one, 1e3 * t_sys,
            t_sys / (n * t_one), outer, (double)line_its / n, threads, 1e3 * t_one3,
            t_sys / (n * t_one3), threads == 1 ? "cpu" : "wall");
+    if (seabed) printf(" %d", damped);
+    putchar('\n');
     mf_model_free(m1);
     mf_model_free(m3);
     mf_model_free(ms);

@@ -11,6 +11,8 @@
 #include <string.h>
 
 #define MIN_MOVE (1.0 / 64.0) /* smallest piece of an attachment's move a line is cut to */
+#define BORDERED_BACKOFF 8    /* most increments the damped iteration takes before the whole-system
+                                 Newton is tried again */
 
 /* ---- the lines ------------------------------------------------------------------------------
  */
@@ -415,12 +417,26 @@ static int advance(mf_system *y, int stage, int step, double lf0, double lf1, do
         its += it;
         line_its += it * y->nline;
         y->total_iterations += it;
-        /* Where the lines' response is far from linear over a step (a seabed contact moving),
-         * the next step goes to the damped iteration directly; a stage tries again. */
-        if (!y->skip_bordered) y->skip_bordered = rc == MF_ENOCONVERGE;
+        /* Where the lines' response is far from linear over an increment (a seabed contact
+         * moving), the whole-system Newton fails and the damped iteration takes it. A contact
+         * moves on some steps only, so the next increment tries it again; after k failures in a
+         * row the next 2^(k-1) increments (at most BORDERED_BACKOFF) go to the damped iteration
+         * directly, and a stage starts again from none. Skipping it for the rest of the stage
+         * after one failure cost 1.5 times as much on six laid legs (docs/systems.md). */
+        if (y->skip_bordered > 0) {
+            y->skip_bordered--;
+        } else if (rc == MF_ENOCONVERGE) {
+            y->bordered_backoff++;
+            if (y->bordered_backoff >= 2)
+                y->skip_bordered = y->bordered_backoff > 4 ? BORDERED_BACKOFF
+                                                           : 1 << (y->bordered_backoff - 1);
+        } else if (rc == MF_OK) {
+            y->bordered_backoff = 0;
+        }
         if (rc == MF_ENOCONVERGE) {
             mf_system_restore_step(y);
             it = 0;
+            y->damped_steps++;
             rc = mf_system_newton(y, lf, &it, &line_its, &resid, why, sizeof why, &kind);
             its += it;
             y->total_iterations += it;
@@ -659,7 +675,7 @@ int mf_system_run(mf_system *y, mf_error *err)
     if (rc == MF_ENOCONVERGE && control == MF_CONTROL_AUTO) rc = mf_system_arc_resume(y, err);
     for (int g = 0; g < y->base->nstage && rc == MF_OK; g++) {
         rc = mf_system_begin_stage(y, g + 1, err);
-        y->skip_bordered = 0;
+        y->skip_bordered = y->bordered_backoff = 0;
         int ns = y->base->stage[g].steps;
         /* A stage of forces and positions by arc length (system_arc.c); others by load. */
         int arc = rc == MF_OK && control == MF_CONTROL_ARC_LENGTH && y->nfree > 0 &&

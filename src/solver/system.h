@@ -72,7 +72,9 @@ typedef struct mf_system {
                              iteration starts from it instead of linearizing again */
     double *lin_q;        /* [nq] */
     double lf;            /* the load factor the lines are solved at */
-    int skip_bordered;    /* the whole-system Newton failed in this stage: damped from now on */
+    int skip_bordered;    /* increments left to the damped iteration before the whole-system
+                             Newton is tried again (system.c, advance) */
+    int bordered_backoff; /* its failures in a row (0: it converged last) */
     char (*why)[256];     /* [nline] why a line's last move failed */
     double (*endf)[2][3]; /* [nline] each line's force on its two attachments */
     double *applied;      /* [nq] the forces applied on each coordinate at full load: a point's
@@ -96,6 +98,8 @@ typedef struct mf_system {
     mf_progress_fn progress;
     void *progress_ctx;
     int total_iterations;
+    int damped_steps; /* the increments the damped iteration took (the whole-system Newton did not
+                         converge, or was skipped after it failed in the stage) */
     struct mf_system_chord *chord; /* the lines' last linearization kept for the simplified
                                       corrections, and the predictor's (system_bordered.c) */
 } mf_system;
