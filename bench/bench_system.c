@@ -57,8 +57,10 @@ static char *system_text(int n, int nodes, int seabed)
 
 int main(int argc, char **argv)
 {
-    int n = argc > 1 ? atoi(argv[1]) : 12, repeat = argc > 2 ? atoi(argv[2]) : 5;
-    int nodes = argc > 3 ? atoi(argv[3]) : 41, seabed = argc > 4 ? atoi(argv[4]) : 0;
+    int n = argc > 1 ? (int)strtol(argv[1], NULL, 10) : 12;
+    int repeat = argc > 2 ? (int)strtol(argv[2], NULL, 10) : 5;
+    int nodes = argc > 3 ? (int)strtol(argv[3], NULL, 10) : 41;
+    int seabed = argc > 4 ? (int)strtol(argv[4], NULL, 10) : 0;
     if (n < 1 || repeat < 1 || nodes < 2) {
         fprintf(stderr, "usage: bench_system N [REPEAT] [NODES]\n");
         return 1;

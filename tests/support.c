@@ -4,6 +4,7 @@
 #include "model/model.h"
 #include "physics/assemble.h"
 #include "solver/newton.h"
+#include "solver/system.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -143,4 +144,18 @@ int mf_test_tangent_against_differences(mf_solver *s, double lf, int ends, doubl
 double mf_test_order(double e1, double e2, int n1, int n2)
 {
     return log(e1 / e2) / log((double)(n2 - 1) / (double)(n1 - 1));
+}
+
+mf_system *mf_test_system(const char *yaml)
+{
+    mf_model *m = mf_test_model(yaml, 0, NULL);
+    mf_error err = {0};
+    mf_system *y = mf_system_alloc(m, &err);
+    if (!y) fprintf(stderr, "alloc: %s\n", err.message);
+    assert_non_null(y);
+    int rc = mf_system_run(y, &err);
+    if (rc != MF_OK) fprintf(stderr, "run: %s\n", y->failure.reason);
+    assert_int_equal(rc, MF_OK);
+    mf_model_free(m);
+    return y;
 }

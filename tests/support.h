@@ -48,4 +48,9 @@ mf_solver *mf_test_solve_model(const mf_model *m);
 int mf_test_tangent_against_differences(mf_solver *s, double lf, int ends, double h_abs,
                                         double h_rel, double tol, const char *what);
 
+/* A system (src/solver/system.h) of YAML text, run; the test fails unless it converged. The
+ * caller frees it (mf_system_free). */
+struct mf_system;
+struct mf_system *mf_test_system(const char *yaml);
+
 #endif

@@ -20,20 +20,6 @@
 #define GRAV 9.80665
 #define PI 3.14159265358979323846
 
-static mf_system *run(const char *yaml)
-{
-    mf_model *m = mf_test_model(yaml, 0, NULL);
-    mf_error err = {0};
-    mf_system *y = mf_system_alloc(m, &err);
-    if (!y) fprintf(stderr, "alloc: %s\n", err.message);
-    assert_non_null(y);
-    int rc = mf_system_run(y, &err);
-    if (rc != MF_OK) fprintf(stderr, "run: %s\n", y->failure.reason);
-    assert_int_equal(rc, MF_OK);
-    mf_model_free(m);
-    return y;
-}
-
 static const mf_sys_step *last(const mf_system *y)
 {
     return &y->steps[y->nstep - 1];
@@ -102,7 +88,7 @@ static void test_spread_balance(void **state)
     for (int k = 0; k < 2; k++) {
         char yaml[4096];
         spread(yaml, sizeof yaml, method[k]);
-        mf_system *y = run(yaml);
+        mf_system *y = mf_test_system(yaml);
         assert_steps_balance(y, 1, 0.0);
         const mf_sys_step *st = last(y);
         double sx = 0.0, sy = 0.0, mz = 0.0;
@@ -157,7 +143,7 @@ static const char BUOY[] = "points:\n"
 static void test_buoy_balance(void **state)
 {
     (void)state;
-    mf_system *y = run(BUOY);
+    mf_system *y = mf_test_system(BUOY);
     assert_steps_balance(y, 0, 0.0);
     const mf_sys_step *st = last(y);
     double W = 300 * 1100.0 + 250 * 60.0, B = (RHO * BUOY_VOLUME - BUOY_MASS) * GRAV;
@@ -174,7 +160,7 @@ static void test_buoy_balance(void **state)
 static void test_unbalanced_caught(void **state)
 {
     (void)state;
-    mf_system *y = run(BUOY);
+    mf_system *y = mf_test_system(BUOY);
     double fb, mb, bound = mf_system_balance_bound(y, 1.0);
     assert_int_equal(mf_system_balanced(y, 1.0, &fb, &mb), 1);
     /* A force left on the free buoy: 1e-6 of the force scale (the scale is 1 / y->scale). */
@@ -202,7 +188,7 @@ static void test_unbalanced_caught(void **state)
      * (|(20, 0, -10)| m). */
     char yaml[4096];
     spread(yaml, sizeof yaml, "lrpim");
-    y = run(yaml);
+    y = mf_test_system(yaml);
     assert_int_equal(mf_system_balanced(y, 1.0, &fb, &mb), 1);
     F = 1.0 / y->scale[9];
     double dm = 1e-6 * F * sqrt(500.0);
@@ -271,7 +257,7 @@ static void test_no_applied_force(void **state)
         char yaml[4096];
         const double p0[3] = {0.02, 0.01, 0.005};
         tripod(yaml, sizeof yaml, cases[k].u, cases[k].o, 0.95, 0.0, p0);
-        mf_system *y = run(yaml);
+        mf_system *y = mf_test_system(yaml);
         assert_steps_balance(y, 0, 0.0);
         double got[6];
         tripod_answer(y, cases[k].u, cases[k].o, got);
@@ -305,7 +291,7 @@ static void test_no_applied_force(void **state)
         char yaml[4096];
         const double p0[3] = {0, 0, 0};
         tripod(yaml, sizeof yaml, cases[k].u, cases[k].o, 1.0, 1.0e5, p0);
-        mf_system *y = run(yaml);
+        mf_system *y = mf_test_system(yaml);
         /* The floor: 16 ulps of the largest coordinate through the three lines' axial
          * stiffness EA/L, over the bending scale EI/L^2 (all in the model's units). */
         const double *o = cases[k].o;
