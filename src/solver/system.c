@@ -11,8 +11,7 @@
 #include <string.h>
 
 #define MIN_MOVE (1.0 / 64.0) /* smallest piece of an attachment's move a line is cut to */
-#define BORDERED_BACKOFF 8    /* most increments the damped iteration takes before the whole-system
-                                 Newton is tried again */
+#define BORDERED_BACKOFF 8    /* most increments skipped before the whole-system Newton again */
 
 /* ---- the lines ------------------------------------------------------------------------------
  */
@@ -417,19 +416,14 @@ static int advance(mf_system *y, int stage, int step, double lf0, double lf1, do
         its += it;
         line_its += it * y->nline;
         y->total_iterations += it;
-        /* Where the lines' response is far from linear over an increment (a seabed contact
-         * moving), the whole-system Newton fails and the damped iteration takes it. A contact
-         * moves on some steps only, so the next increment tries it again; after k failures in a
-         * row the next 2^(k-1) increments (at most BORDERED_BACKOFF) go to the damped iteration
-         * directly, and a stage starts again from none. Skipping it for the rest of the stage
-         * after one failure cost 1.5 times as much on six laid legs (docs/systems.md). */
+        /* A moving seabed contact fails the whole-system Newton on some increments only: after
+         * k failures in a row the next 2^(k-1) (at most BORDERED_BACKOFF) go to the damped
+         * iteration directly (docs/systems.md, Laid legs). */
         if (y->skip_bordered > 0) {
             y->skip_bordered--;
         } else if (rc == MF_ENOCONVERGE) {
-            y->bordered_backoff++;
-            if (y->bordered_backoff >= 2)
-                y->skip_bordered = y->bordered_backoff > 4 ? BORDERED_BACKOFF
-                                                           : 1 << (y->bordered_backoff - 1);
+            int k = ++y->bordered_backoff;
+            y->skip_bordered = k < 2 ? 0 : k > 4 ? BORDERED_BACKOFF : 1 << (k - 1);
         } else if (rc == MF_OK) {
             y->bordered_backoff = 0;
         }

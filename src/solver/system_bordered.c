@@ -290,7 +290,7 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
         int done = nl <= tol && nb <= tb;
         if (done) {
             /* Converged by the residuals: the whole system balances, or a few more
-             * iterations, then a precision floor (system_newton.c). */
+             * iterations, then a precision floor (system_balance.c). */
             double fb, mb;
             int b = mf_system_balanced(y, lf, &fb, &mb);
             if (b < 0 || (b == 0 && extra >= MF_SYSTEM_BALANCE_EXTRA)) {

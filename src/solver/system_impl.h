@@ -105,18 +105,19 @@ void mf_system_restore_step(mf_system *y); /* back to the last converged step */
 void mf_system_fail(mf_system *y, int stage, int step, double lf, const char *kind,
                     const char *why);
 
-/* The pieces both iterations share (system_newton.c): G, the force on every coordinate (with
- * the applied and hydrostatic forces when all); A = dG/dq (row-major); the residual's scales;
+/* The pieces both iterations share (system_newton.c; the scales system_balance.c's): G, the force
+ * on every coordinate (with the applied and hydrostatic forces when all); A = dG/dq (row-major);
+ * the residual's scales;
  * the scaled norm of G on the free coordinates; A_ff x = b on them (b overwritten). */
 void mf_system_residual(mf_system *y, double lf, int all, double *G);
 void mf_system_tangent(mf_system *y, int all, double *A);
 void mf_system_set_scales(mf_system *y, double lf);
 double mf_system_free_norm(const mf_system *y, const double *G);
 
-/* The whole system's balance at its state (docs/systems.md, *Balance*): every external force on
- * it summed (each line's loads, the reactions of what holds its ends in space and of the held
- * coordinates, the forces applied on the points and bodies, the points' weight in water, the
- * bodies' hydrostatic force), over the system's force scale, and the force left on each free
+/* The whole system's balance at its state (system_balance.c; docs/systems.md, *Balance*): every
+ * external force on it summed (each line's loads, the reactions of what holds its ends in space
+ * and of the held coordinates, the forces applied on the points and bodies, the points' weight in
+ * water, the bodies' hydrostatic force), over the system's force scale, and the force left on each free
  * coordinate; the same of moments about the mean of the lines' ends over the force scale times
  * the longest line (a free rotation's over the force scale times the body's arm). The lines are
  * at their current states with y->endf theirs. MF_OK, or MF_RETRY (non-finite). */
