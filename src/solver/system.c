@@ -11,6 +11,7 @@
 #include <string.h>
 
 #define MIN_MOVE (1.0 / 64.0) /* smallest piece of an attachment's move a line is cut to */
+#define BORDERED_BACKOFF 8    /* most increments skipped before the whole-system Newton again */
 
 /* ---- the lines ------------------------------------------------------------------------------
  */
@@ -372,6 +373,8 @@ int mf_system_record(mf_system *y, int stage, int step, double lf, double tau, i
     memcpy(st->end_force, y->endf, sizeof *st->end_force * (size_t)y->nline);
     int rc = mf_system_stiffness(y, st->force, st->stiffness, &st->lowest, &st->stable);
     if (rc != MF_OK) return rc;
+    /* The balance its Newton checked (the lines' own balances are kept: evaluated once). */
+    if (mf_system_balance(y, lf, &st->balance, &st->balance_moment) == MF_ENOMEM) return MF_ENOMEM;
     for (int l = 0; l < y->nline; l++) {
         mf_solver *s = y->line[l];
         /* The workspace's reactions at the line's state: mf_system_forces evaluated them. */
@@ -413,12 +416,21 @@ static int advance(mf_system *y, int stage, int step, double lf0, double lf1, do
         its += it;
         line_its += it * y->nline;
         y->total_iterations += it;
-        /* Where the lines' response is far from linear over a step (a seabed contact moving),
-         * the next step goes to the damped iteration directly; a stage tries again. */
-        if (!y->skip_bordered) y->skip_bordered = rc == MF_ENOCONVERGE;
+        /* A moving seabed contact fails the whole-system Newton on some increments only: after
+         * k failures in a row the next 2^(k-1) (at most BORDERED_BACKOFF) go to the damped
+         * iteration directly (docs/systems.md, Laid legs). */
+        if (y->skip_bordered > 0) {
+            y->skip_bordered--;
+        } else if (rc == MF_ENOCONVERGE) {
+            int k = ++y->bordered_backoff;
+            y->skip_bordered = k < 2 ? 0 : k > 4 ? BORDERED_BACKOFF : 1 << (k - 1);
+        } else if (rc == MF_OK) {
+            y->bordered_backoff = 0;
+        }
         if (rc == MF_ENOCONVERGE) {
             mf_system_restore_step(y);
             it = 0;
+            y->damped_steps++;
             rc = mf_system_newton(y, lf, &it, &line_its, &resid, why, sizeof why, &kind);
             its += it;
             y->total_iterations += it;
@@ -657,7 +669,7 @@ int mf_system_run(mf_system *y, mf_error *err)
     if (rc == MF_ENOCONVERGE && control == MF_CONTROL_AUTO) rc = mf_system_arc_resume(y, err);
     for (int g = 0; g < y->base->nstage && rc == MF_OK; g++) {
         rc = mf_system_begin_stage(y, g + 1, err);
-        y->skip_bordered = 0;
+        y->skip_bordered = y->bordered_backoff = 0;
         int ns = y->base->stage[g].steps;
         /* A stage of forces and positions by arc length (system_arc.c); others by load. */
         int arc = rc == MF_OK && control == MF_CONTROL_ARC_LENGTH && y->nfree > 0 &&

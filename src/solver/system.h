@@ -18,6 +18,11 @@ typedef struct {
     int iterations;         /* outer Newton iterations */
     int line_iterations;    /* the lines' Newton iterations within them */
     double residual;        /* the largest force imbalance on a free coordinate over the scale */
+    double balance;         /* the whole system's net force over its force scale, and the
+                               largest force left on a free coordinate (mf_system_balance) */
+    double balance_moment;  /* its net moment about the model's reference point over the force
+                               scale times the longest line, and the largest moment left on a
+                               free rotation over the force scale times the body's arm */
     int stable;             /* every line stable with its ends held, and the free coordinates'
                                stiffness positive definite; -1 not known */
     double lowest;          /* the lowest eigenvalue of the free coordinates' stiffness (its
@@ -67,7 +72,9 @@ typedef struct mf_system {
                              iteration starts from it instead of linearizing again */
     double *lin_q;        /* [nq] */
     double lf;            /* the load factor the lines are solved at */
-    int skip_bordered;    /* the whole-system Newton failed in this stage: damped from now on */
+    int skip_bordered;    /* increments left to the damped iteration before the whole-system
+                             Newton is tried again (system.c, advance) */
+    int bordered_backoff; /* its failures in a row (0: it converged last) */
     char (*why)[256];     /* [nline] why a line's last move failed */
     double (*endf)[2][3]; /* [nline] each line's force on its two attachments */
     double *applied;      /* [nq] the forces applied on each coordinate at full load: a point's
@@ -91,6 +98,8 @@ typedef struct mf_system {
     mf_progress_fn progress;
     void *progress_ctx;
     int total_iterations;
+    int damped_steps; /* the increments the damped iteration took (the whole-system Newton did not
+                         converge, or was skipped after it failed in the stage) */
     struct mf_system_chord *chord; /* the lines' last linearization kept for the simplified
                                       corrections, and the predictor's (system_bordered.c) */
     mf_adapt_report adapt; /* system_adapt.c's, when it made the lines' node sets (passes 0:

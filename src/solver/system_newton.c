@@ -184,36 +184,6 @@ void mf_system_tangent(mf_system *y, int all, double *A)
     }
 }
 
-/* The residual's force scale of each coordinate: the largest force in the system, times the
- * longest arm of its body for a rotation. */
-void mf_system_set_scales(mf_system *y, double lf)
-{
-    double F = 0.0;
-    for (int l = 0; l < y->nline; l++)
-        for (int e = 0; e < 2; e++)
-            for (int c = 0; c < 3; c++)
-                F = fmax(F, fabs(y->endf[l][e][c]));
-    for (int i = 0; i < y->nq; i++)
-        F = fmax(F, fabs(lf * y->applied[i] + y->weight[i]));
-    if (!(F > 0.0)) F = 1.0;
-    for (int i = 0; i < y->nq; i++)
-        y->scale[i] = 1.0 / F;
-    for (int b = 0; b < y->nbody; b++) {
-        double arm = 0.0;
-        for (int l = 0; l < y->nline; l++)
-            for (int e = 0; e < 2; e++) {
-                const mf_end *end = e == 0 ? &y->base->line[l].start : &y->base->line[l].end;
-                if (end->attach_kind == MF_ATTACH_BODY && end->attach_index == b)
-                    arm = fmax(arm, sqrt(end->offset[0] * end->offset[0] +
-                                         end->offset[1] * end->offset[1] +
-                                         end->offset[2] * end->offset[2]));
-            }
-        if (!(arm > 0.0)) arm = 1.0;
-        for (int k = 3; k < 6; k++)
-            y->scale[3 * y->npt + 6 * b + k] = 1.0 / (F * arm);
-    }
-}
-
 double mf_system_free_norm(const mf_system *y, const double *G)
 {
     double m = 0.0;
@@ -290,7 +260,7 @@ int mf_system_newton(mf_system *y, double lf, int *iterations, int *line_iterati
 {
     int maxit = y->m->analysis.max_iterations;
     double tol = 10.0 * y->m->analysis.tolerance;
-    int failed = -1;
+    int failed = -1, extra = 0;
     *iterations = 0;
     *kind = "diverged";
     y->lin_valid = 0;
@@ -305,7 +275,15 @@ int mf_system_newton(mf_system *y, double lf, int *iterations, int *line_iterati
         mf_system_residual(y, lf, 1, y->G);
         double norm = mf_system_free_norm(y, y->G);
         *residual_out = norm;
-        if (norm <= tol) return MF_OK;
+        if (norm <= fmax(tol, mf_system_rounding(y, lf))) {
+            /* Converged: the whole system balances, or a few more iterations (the largest
+             * force on a coordinate may hide a sum), then a precision floor. */
+            double fb, mb;
+            int b = mf_system_balanced(y, lf, &fb, &mb);
+            if (b > 0) return MF_OK;
+            if (b < 0 || extra++ >= MF_SYSTEM_BALANCE_EXTRA)
+                return mf_system_unbalanced(y, lf, norm, fb, mb, why, whylen, kind);
+        }
         if (it >= maxit) {
             snprintf(why, whylen,
                      "the points and bodies did not balance in %d iterations (force residual "
