@@ -19,6 +19,23 @@ int mf_initial_seabed_profile(const mf_problem *p, double lf, double td, double 
  * MF_OK, or MF_RETRY when the model has no weight or an end without a position. */
 int mf_initial_catenary(const mf_problem *p, const mf_model *m, double lf1, double *U);
 
+/* The bending continuation of the first step of a soft rod (start_soft.c, docs/stability.md
+ * "Soft starts"): from the start in s->U, Newton at load factor lf with every segment's EI raised
+ * until the start's compression is a quarter of its buckling load, then EI lowered back step by
+ * step, each step checked for stability and a bracketed crossing left along its critical mode.
+ * MF_OK (s->U the equilibrium at the model's EI), MF_RETRY (s->U the start again: no bending
+ * stiffness, a rod already stiff against its start's forces, friction, or the continuation
+ * failed, said in why), or MF_ENOMEM; the Newton iterations are added to *iterations. */
+struct mf_solver;
+int mf_initial_soft(struct mf_solver *s, double lf, int *iterations, double *residual, char *why,
+                    size_t whylen);
+
+/* The same as an unstable start's escape (path.c): from the initial shape (s->nw->Usave) to a
+ * stable equilibrium at lf, *amp the largest distance of a node from the unstable state Ub over
+ * L; else s->U is Ub again and MF_RETRY (or MF_ENOMEM). */
+int mf_initial_soft_escape(struct mf_solver *s, double lf, const double *Ub, double *amp,
+                           int *iterations, double *residual, char *why, size_t whylen);
+
 /* Which initial shape `auto` resolves to for this model. */
 mf_initial mf_initial_resolve(const mf_model *m);
 

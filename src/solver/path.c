@@ -308,7 +308,9 @@ static int escape_start(mf_solver *s, const mf_path *pa, double tau, double lf,
     if (rc == MF_OK && !from_stable &&
         ((mf_stability_mode_nearest(&s->p, Ub, &mu, phi) == MF_OK && mu < 0.0 &&
           switch_branch(s, lf, Ub, phi, st, full, &a, iterations, resid, why, whylen) == MF_OK) ||
-         escape_to_catenary(s, lf, Ub, st, full, &a, iterations, resid, why, whylen) == MF_OK)) {
+         escape_to_catenary(s, lf, Ub, st, full, &a, iterations, resid, why, whylen) == MF_OK ||
+         (mf_initial_soft_escape(s, lf, Ub, &a, iterations, resid, why, whylen) == MF_OK &&
+          state_stability(s, st, full) == 1))) {
         *escape = (mf_escape){1, tau, esc->lowest, esc->negative, a};
     } else
         memcpy(s->U, Ub, sizeof(double) * (size_t)n);
@@ -461,6 +463,12 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
         if (rc == MF_RETRY && s->m->seabed.present) {
             memcpy(s->U, Usave, sizeof(double) * (size_t)n);
             rc = mf_path_seabed_continuation(s, lf, &it, &resid, why, sizeof why);
+        }
+        if ((rc == MF_RETRY || rc == MF_ESINGULAR) && start && cutbacks == 0) {
+            /* A soft rod's first step: the bending continuation (start_soft.c). */
+            memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+            int soft = mf_initial_soft(s, lf, &it, &resid, why, sizeof why);
+            if (soft != MF_RETRY) rc = soft;
         }
         s->balance_tol = 0.0;
         s->newton_seconds += wall_seconds() - t0;
