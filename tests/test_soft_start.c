@@ -97,8 +97,7 @@ static int residual(const gsl_vector *uv, void *vp, gsl_vector *out)
     double L = g->L;
     gsl_vector_set(out, 0, (y[0] - g->end[0]) / L);
     gsl_vector_set(out, 1, (y[1] - g->end[1]) / L);
-    gsl_vector_set(out, 2,
-                   g->clamp[1] ? sin(y[2] - atan2(g->t[1][1], g->t[1][0])) : y[3] * L);
+    gsl_vector_set(out, 2, g->clamp[1] ? sin(y[2] - atan2(g->t[1][1], g->t[1][0])) : y[3] * L);
     return GSL_SUCCESS;
 }
 
@@ -123,7 +122,8 @@ static void shoot(const strip *g, const double u0[3], double R[2])
         status = gsl_multiroot_test_residual(sv->f, 1e-13);
     }
     if (status != GSL_SUCCESS)
-        fprintf(stderr, "shooting: status %d, residual [%.3g, %.3g, %.3g] from [%.6g, %.6g, %.6g]\n",
+        fprintf(stderr,
+                "shooting: status %d, residual [%.3g, %.3g, %.3g] from [%.6g, %.6g, %.6g]\n",
                 status, gsl_vector_get(sv->f, 0), gsl_vector_get(sv->f, 1),
                 gsl_vector_get(sv->f, 2), u0[0], u0[1], u0[2]);
     assert_int_equal(status, GSL_SUCCESS);
@@ -236,8 +236,9 @@ static void check_strip(const strip *g, const char *name, double R[2])
              * discretization's error: on 21 nodes 1e-5 for lrpim, 5e-4 for fem on the
              * clamped pair, 2e-6 for fem there on 81; it falls off with the node count). The
              * other branches of these elastica differ by tens of per cent. */
-            double tol = counts[k] > 81 ? 1e-6 : m == 0 ? (counts[k] == 81 ? 1e-6 : 5e-5)
-                                                        : (counts[k] == 81 ? 5e-6 : 1e-3);
+            double tol = counts[k] > 81 ? 1e-6
+                         : m == 0       ? (counts[k] == 81 ? 1e-6 : 5e-5)
+                                        : (counts[k] == 81 ? 5e-6 : 1e-3);
             mf_assert_close(e, 0.0, tol, "start reaction against the shooting solution");
             const double *r1 = s->steps[s->nstep - 1].reaction[1];
             for (int c = 0; c < 3; c++)
@@ -265,8 +266,8 @@ static void soft_strip_should_solve_without_staging(void **state)
                   {"far from the origin", 1.0, {2000.0, 0.0, -500.0}, 0.0},
                   {"turned 30 degrees about x (3D)", 1.0, {0, 0, 0}, 0.5235987755982988}};
     for (int k = 0; k < 3; k++) {
-        mf_solver *s = solve(strip_model(&g, "lrpim", 81, moved[k].scale, moved[k].at,
-                                         moved[k].turn));
+        mf_solver *s =
+            solve(strip_model(&g, "lrpim", 81, moved[k].scale, moved[k].at, moved[k].turn));
         double e = reaction_error(s, R, moved[k].turn);
         fprintf(stderr, "strip %s, 81 nodes (%dD): %.2e relative to the shooting solution\n",
                 moved[k].what, s->p.d, e);

@@ -464,7 +464,8 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
             memcpy(s->U, Usave, sizeof(double) * (size_t)n);
             rc = mf_path_seabed_continuation(s, lf, &it, &resid, why, sizeof why);
         }
-        if ((rc == MF_RETRY || rc == MF_ESINGULAR) && start && cutbacks == 0) {
+        if ((rc == MF_RETRY || rc == MF_ESINGULAR) && s->nstep == 0 && pa->stage == 0 &&
+            !pa->warm && cutbacks == 0) {
             /* A soft rod's first step: the bending continuation (start_soft.c). */
             memcpy(s->U, Usave, sizeof(double) * (size_t)n);
             int soft = mf_initial_soft(s, lf, &it, &resid, why, sizeof why);

@@ -23,8 +23,8 @@
 #include <string.h>
 
 #define PI 3.14159265358979323846
-#define SOFT_MARGIN 4.0      /* the raised rod's buckling estimate π² EI/L² over the compression */
-#define SOFT_RATIO 4.0       /* the largest factor EI falls by in one step of the continuation */
+#define SOFT_MARGIN 4.0 /* the raised rod's buckling estimate π² EI/L² over the compression */
+#define SOFT_RATIO 4.0  /* the largest factor EI falls by in one step of the continuation */
 #define SOFT_MIN_RATIO 1.001 /* a step cut below this: the continuation gives up */
 #define SOFT_BRACKET 1.01    /* a stable-to-unstable step this narrow brackets the crossing */
 #define SOFT_QUICK 5         /* Newton iterations of a step easy enough to grow the next */
@@ -161,8 +161,14 @@ int mf_initial_soft(struct mf_solver *s, double lf, int *iterations, double *res
     double f0 = start_factor(s);
     if (!(f0 >= SOFT_RATIO) || s->p.m != s->m || s->p.friction > 0.0) return MF_RETRY;
     int n = s->p.lay.ndof;
-    soft_run r = {s, mf_model_copy(s->m), malloc(sizeof(double) * 3 * (size_t)n), NULL,
-                  iterations, residual, why, whylen};
+    soft_run r = {s,
+                  mf_model_copy(s->m),
+                  malloc(sizeof(double) * 3 * (size_t)n),
+                  NULL,
+                  iterations,
+                  residual,
+                  why,
+                  whylen};
     if (!r.soft || !r.Uk) {
         mf_model_free(r.soft);
         free(r.Uk);
