@@ -30,9 +30,9 @@ struct mf_solver;
 int mf_initial_soft(struct mf_solver *s, double lf, int *iterations, double *residual, char *why,
                     size_t whylen);
 
-/* The same as an unstable start's escape (path.c): from the initial shape (s->nw->Usave) to a
- * stable equilibrium at lf, *amp the largest distance of a node from the unstable state Ub over
- * L; else s->U is Ub again and MF_RETRY (or MF_ENOMEM). */
+/* The same as an unstable start's escape (path.c): from the initial shape (s->nw->Usave) to an
+ * equilibrium at lf (its stability is the caller's to check), *amp the largest distance of a
+ * node from the unstable state Ub over L; else s->U is Ub again and MF_RETRY (or MF_ENOMEM). */
 int mf_initial_soft_escape(struct mf_solver *s, double lf, const double *Ub, double *amp,
                            int *iterations, double *residual, char *why, size_t whylen);
 

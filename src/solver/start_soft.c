@@ -118,11 +118,12 @@ static int descend(soft_run *r, double lf, double f0)
     int n = s->p.lay.ndof;
     double f = f0;
     memcpy(r->Uk, s->U, sizeof(double) * (size_t)n);
-    for (int raise = 0;; raise++, f *= 10.0) {
+    for (int raise = 0;; raise++) {
         memcpy(s->U, r->Uk, sizeof(double) * (size_t)n);
         if (set_factor(r, f) != MF_OK) return 0;
         if (newton(r, lf)) break;
         if (raise == SOFT_RAISES) return 0;
+        f *= 10.0;
     }
     int stable = stability(s) == 1;
     double ratio = SOFT_RATIO;
@@ -183,12 +184,13 @@ int mf_initial_soft(struct mf_solver *s, double lf, int *iterations, double *res
     s->p.m = s->m;
     int rc = mf_problem_refresh(&s->p, NULL);
     if (rc == MF_OK) rc = mf_newton_set(s->nw, &s->p);
-    if (!ok && U0) memcpy(s->U, U0, sizeof(double) * (size_t)n);
+    int room = U0 != NULL;
+    if (!ok && room) memcpy(s->U, U0, sizeof(double) * (size_t)n);
     free(U0);
     free(r.Uk);
     mf_model_free(r.soft);
     if (rc != MF_OK) return rc;
-    return ok ? MF_OK : U0 ? MF_RETRY : MF_ENOMEM;
+    return ok ? MF_OK : room ? MF_RETRY : MF_ENOMEM;
 }
 
 int mf_initial_soft_escape(struct mf_solver *s, double lf, const double *Ub, double *amp,
@@ -197,7 +199,7 @@ int mf_initial_soft_escape(struct mf_solver *s, double lf, const double *Ub, dou
     int n = s->p.lay.ndof;
     memcpy(s->U, s->nw->Usave, sizeof(double) * (size_t)n);
     int rc = mf_initial_soft(s, lf, iterations, residual, why, whylen);
-    if (rc == MF_OK && stability(s) == 1) {
+    if (rc == MF_OK) {
         double far = 0.0;
         for (int j = 0; j < s->p.basis->nnodes; j++) {
             const double *a = s->U + s->p.lay.vec_dof[2 * j], *b = Ub + s->p.lay.vec_dof[2 * j];
