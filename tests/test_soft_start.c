@@ -277,6 +277,34 @@ static void soft_strip_should_solve_without_staging(void **state)
     }
 }
 
+/* The strip from every start the model file offers (it failed from each before): the same
+ * equilibrium as the default's, to 1e-9, and one recorded step a load step. */
+static void soft_strip_should_solve_from_every_start(void **state)
+{
+    (void)state;
+    static const char *sets[5] = {"analysis.initial=straight", "analysis.initial=catenary",
+                                  "analysis.steps=40", "analysis.control=load",
+                                  "analysis.control=arc_length"};
+    const char *yaml = "rod: {length: 0.003, EI: 1.0e-6, EA: 1.0e4}\n"
+                       "ends:\n"
+                       "  start: {position: [0, 0, 0], tangent: [1, 0, 0]}\n"
+                       "  end: {position: [0.0025, 0, 0.001]}\n"
+                       "discretization: {nodes: 41}\n";
+    mf_solver *ref = solve(mf_test_model(yaml, 0, NULL));
+    const double *R = ref->steps[ref->nstep - 1].reaction[0];
+    for (int k = 0; k < 5; k++) {
+        mf_solver *s = solve(mf_test_model(yaml, 1, &sets[k]));
+        const double *r = s->steps[s->nstep - 1].reaction[0];
+        fprintf(stderr, "strip, %s: %d steps, start reaction [%.10g, %.3g, %.10g]\n", sets[k],
+                s->nstep, r[0], r[1], r[2]);
+        assert_int_equal(s->nstep, k == 2 ? 40 : 10);
+        for (int c = 0; c < 3; c++)
+            mf_assert_close(r[c], R[c], 1e-9 * hypot(R[0], R[2]), sets[k]);
+        mf_solver_free(s);
+    }
+    mf_solver_free(ref);
+}
+
 /* A longer soft strip: L = 1, EI = 1, EA = 1e4, ends 0.5 apart along x, clamped-clamped (it
  * ended on the straight, unstable equilibrium: exit 2 unstable_equilibrium) and pinned-pinned. */
 static void long_strip_should_solve_without_staging(void **state)
@@ -293,6 +321,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(soft_strip_should_solve_without_staging),
+        cmocka_unit_test(soft_strip_should_solve_from_every_start),
         cmocka_unit_test(long_strip_should_solve_without_staging),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -24,7 +24,7 @@ int mf_initial_catenary(const mf_problem *p, const mf_model *m, double lf1, doub
  * until the start's compression is a quarter of its buckling load, then EI lowered back step by
  * step, each step checked for stability and a bracketed crossing left along its critical mode.
  * MF_OK (s->U the equilibrium at the model's EI), MF_RETRY (s->U the start again: no bending
- * stiffness, a rod already stiff against its start's forces, friction, or the continuation
+ * stiffness, a start without a compression beyond what EI carries, friction, or the continuation
  * failed, said in why), or MF_ENOMEM; the Newton iterations are added to *iterations. */
 struct mf_solver;
 int mf_initial_soft(struct mf_solver *s, double lf, int *iterations, double *residual, char *why,

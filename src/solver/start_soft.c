@@ -43,8 +43,8 @@ typedef struct {
 } soft_run;
 
 /* The factor that makes the rod's smallest nonzero EI carry SOFT_MARGIN times the start's
- * largest axial force (its |λ|, or the load scale of its loads) as a buckling load; 0 when the
- * rod has no bending stiffness. */
+ * largest compression (-λ) as a buckling load; 0 when the rod has no bending stiffness or the
+ * start no compression (a failure under loads is the load steps' to cut back). */
 static double start_factor(const mf_solver *s)
 {
     const mf_problem *p = &s->p;
@@ -53,8 +53,7 @@ static double start_factor(const mf_solver *s)
         if (s->m->prop[k].EI > 0.0) EI = fmin(EI, s->m->prop[k].EI);
     if (!isfinite(EI)) return 0.0;
     for (int k = 0; k < p->basis->nscal; k++)
-        N = fmax(N, fabs(s->U[p->lay.scal_dof[k]]));
-    N = fmax(N, p->load_scale);
+        N = fmax(N, -s->U[p->lay.scal_dof[k]]);
     return SOFT_MARGIN * N * p->L * p->L / (PI * PI * EI);
 }
 
