@@ -121,7 +121,12 @@ static int descend(soft_run *r, double lf, double f0)
         memcpy(s->U, r->Uk, sizeof(double) * (size_t)n);
         if (set_factor(r, f) != MF_OK) return 0;
         if (newton(r, lf)) break;
-        if (raise == SOFT_RAISES) return 0;
+        if (raise == SOFT_RAISES) {
+            size_t len = strlen(r->why);
+            snprintf(r->why + len, r->whylen - len,
+                     " (bending continuation: no start at up to %.3g EI)", f);
+            return 0;
+        }
         f *= 10.0;
     }
     int stable = stability(s) == 1;
