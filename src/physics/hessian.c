@@ -31,6 +31,11 @@
 #define POLISH_ITS 3       /* iterations from the certificate's factor, for the mode */
 #define BISECTIONS 60      /* at most this many halvings of the least unstable one's bracket, */
 #define LEAST_WIDTH 1e-2   /* to this width relative to its upper end */
+#define CHORD_SHORT 1e-9   /* ends closer than this (x L) have no chord to turn about */
+#define CHORD_ALONG 1e-12  /* a free direction of an end this close to the chord's: along it */
+#define CHORD_LOAD 1e-14   /* a load's part across the chord, over the load scale: rounding */
+#define CHORD_DEFLECTION 1e-6 /* a shape this far off its chord (x L) turns about it */
+#define NEUTRAL_MATCH 0.99 /* |cos| of the lowest mode and the rotation: the mode is it */
 
 /* Half-bandwidth of the trial-trial coupling. */
 static int bandwidth(const mf_problem *p)
@@ -292,32 +297,194 @@ static void mode_out(const mf_problem *p, const double *x, double *phi)
         phi[i] /= big;
 }
 
-int mf_stability_mode(const mf_problem *p, const double *U, mf_stability *out, double *phi)
+/* The part of the vector f across the unit axis e: |f - (f.e) e|. */
+static double across(const double f[3], const double e[3])
+{
+    double fe = f[0] * e[0] + f[1] * e[1] + f[2] * e[2], m = 0.0;
+    for (int c = 0; c < 3; c++)
+        m += (f[c] - fe * e[c]) * (f[c] - fe * e[c]);
+    return sqrt(m);
+}
+
+static void cross3(const double a[3], const double b[3], double out[3])
+{
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* Whether component c of node j's position is held by a support. */
+static int held(const mf_problem *p, int j, int c)
+{
+    for (int e = 0; e < p->nsupport; e++)
+        if (p->end[e].node == j && (p->end[e].fixed & (1u << c))) return 1;
+    return 0;
+}
+
+int mf_chord_axis(const mf_problem *p, const double *U, double a[3], double e[3])
+{
+    if (p->d != 3 || p->nsupport != 2 || p->m->seabed.present || p->drag || p->friction > 0.0)
+        return 0;
+    const mf_end_bc *b0 = &p->end[0], *b1 = &p->end[1];
+    if (b0->clamp || b1->clamp) return 0;
+    const double *ra = U + p->lay.vec_dof[2 * b0->node], *rb = U + p->lay.vec_dof[2 * b1->node];
+    double len = 0.0;
+    for (int c = 0; c < 3; c++) {
+        a[c] = ra[c];
+        e[c] = rb[c] - ra[c];
+        len += e[c] * e[c];
+    }
+    len = sqrt(len);
+    if (!(len > CHORD_SHORT * p->L)) return 0;
+    for (int c = 0; c < 3; c++)
+        e[c] /= len;
+    for (int k = 0; k < 2; k++)
+        for (int c = 0; c < 3; c++)
+            if (!(p->end[k].fixed & (1u << c)) && fabs(fabs(e[c]) - 1.0) > CHORD_ALONG) return 0;
+    double scale = p->load_scale > 0.0 ? p->load_scale : 1.0, tol = CHORD_LOAD * scale;
+    for (int i = 0; i < p->npoint; i++)
+        if (across(p->point_force[i], e) > tol) return 0;
+    if (!p->qload) return across(p->qconst, e) * p->L <= tol;
+    for (int iq = 0; iq < p->table.nq; iq++)
+        if (across(p->qload[iq], e) * p->L > tol) return 0;
+    return 1;
+}
+
+/* The largest distance of a node from the chord's line, over L, and the gauge unknown into
+ * *pin: at the node farthest from the line, the position component where the rotation
+ * e x (r - a) is largest. */
+static double off_chord(const mf_problem *p, const double *U, const double a[3],
+                        const double e[3], int *pin)
+{
+    double far = 0.0, gfar[3] = {0, 0, 0};
+    int jfar = -1;
+    *pin = -1;
+    for (int j = 0; j < p->basis->nnodes; j++) {
+        const double *r = U + p->lay.vec_dof[2 * j];
+        double rel[3] = {r[0] - a[0], r[1] - a[1], r[2] - a[2]}, g[3];
+        cross3(e, rel, g);
+        double dist = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+        if (dist > far) {
+            far = dist;
+            jfar = j;
+            memcpy(gfar, g, sizeof gfar);
+        }
+    }
+    double big = 0.0;
+    for (int c = 0; jfar >= 0 && c < 3; c++)
+        if (fabs(gfar[c]) > big && !held(p, jfar, c)) {
+            big = fabs(gfar[c]);
+            *pin = p->lay.vec_dof[2 * jfar] + c;
+        }
+    return far / p->L;
+}
+
+int mf_chord_rotation(const mf_problem *p, const double *U, double *g)
+{
+    double a[3], e[3];
+    int pin;
+    if (!mf_chord_axis(p, U, a, e) || !(off_chord(p, U, a, e, &pin) > CHORD_DEFLECTION) || pin < 0)
+        return 0;
+    if (!g) return 1;
+    memset(g, 0, sizeof(double) * (size_t)p->lay.ndof);
+    for (int v = 0; v < p->basis->nvec; v++) {
+        int dof = p->lay.vec_dof[v], j = p->basis->vec_block[v];
+        if (dof < 0) continue;
+        /* Positions turn about the chord, slopes with it. */
+        int position = v < 2 * p->basis->nnodes && v % 2 == 0;
+        const double *u = U + dof;
+        double rel[3];
+        for (int c = 0; c < 3; c++)
+            rel[c] = position ? u[c] - a[c] : u[c];
+        cross3(e, rel, g + dof);
+        for (int c = 0; position && c < 3; c++)
+            if (held(p, j, c)) g[dof + c] = 0.0;
+    }
+    return 1;
+}
+
+int mf_chord_gauge(const mf_problem *p, const double *U)
+{
+    double a[3], e[3];
+    int pin;
+    if (!mf_chord_axis(p, U, a, e) || !(off_chord(p, U, a, e, &pin) > CHORD_DEFLECTION)) return -1;
+    return pin;
+}
+
+/* The check of the pencil with unknown `pin` (>= 0) also left out of the variation (the gauge
+ * of the rotation about the chord), the lowest mode into x, M x's weights of it left in M. */
+static int check_pencil(const mf_problem *p, const double *U, int pin, mf_stability *out,
+                        double *x, const double *g, double *match)
 {
     mf_symband H, M, F = {0, 0, 0, NULL};
     mf_stability res;
     int rc = mf_hessian_assemble(p, U, &H, &M, &res.scale);
     if (rc != MF_OK) return rc;
+    if (pin >= 0) remove_unknown(&H, &M, pin, REMOVED * res.scale);
     int n = H.n;
     double sigma = -MF_STABILITY_TOL * res.scale, mu = 0.0;
-    double *diag = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
-    double *x = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
-    rc = diag && x ? factor_at(&H, &M, sigma, &F, &res.negative, diag) : MF_ENOMEM;
+    double *diag = malloc(sizeof(double) * 2 * (size_t)(n > 0 ? n : 1));
+    rc = diag ? factor_at(&H, &M, sigma, &F, &res.negative, diag) : MF_ENOMEM;
     res.stable = rc == MF_OK && res.negative == 0;
     res.margin = -1.0;
+    res.neutral = 0;
+    res.neutral_value = NAN;
     if (rc == MF_OK && res.stable)
         rc = mf_symband_scaled_least(&F, diag, MARGIN_ITS, MARGIN_TOL, &res.margin);
     if (rc == MF_OK) rc = lowest_mode(&H, &M, &F, res.negative, sigma, res.scale, x, &mu);
+    if (rc == MF_OK && g && match) {
+        /* |cos| of the angle between the mode and the rotation, in M's inner product. */
+        double *Mg = diag + n, xg = 0.0, gg = 0.0, xx = 0.0;
+        mf_symband_apply(&M, g, Mg);
+        for (int i = 0; i < n; i++) {
+            xg += x[i] * Mg[i];
+            gg += g[i] * Mg[i];
+        }
+        mf_symband_apply(&M, x, Mg);
+        for (int i = 0; i < n; i++)
+            xx += x[i] * Mg[i];
+        *match = gg > 0.0 && xx > 0.0 ? fabs(xg) / sqrt(gg * xx) : 0.0;
+    }
     if (rc == MF_OK) {
         res.lowest = mu / res.scale;
-        if (phi) mode_out(p, x, phi);
         *out = res;
     }
     free(diag);
-    free(x);
     mf_symband_free(&F);
     mf_symband_free(&H);
     mf_symband_free(&M);
+    return rc;
+}
+
+int mf_stability_mode(const mf_problem *p, const double *U, mf_stability *out, double *phi)
+{
+    int n = p->lay.ndof;
+    double *x = malloc(sizeof(double) * 2 * (size_t)(n > 0 ? n : 1)), match = 0.0;
+    if (!x) return MF_ENOMEM;
+    double *g = x + n;
+    int rotates = mf_chord_rotation(p, U, g);
+    mf_stability res;
+    int rc = check_pencil(p, U, -1, &res, x, rotates ? g : NULL, &match);
+    /* The lowest mode is the rigid rotation of the shape about its chord (docs/stability.md
+     * "The rotation about the chord"): a symmetry, neutral, not an instability. The verdict is
+     * the pencil's on the variations that keep the gauge unknown (the rotation's largest
+     * component): every other variation differs from one of those by a rotation, which costs
+     * no energy. */
+    if (rc == MF_OK && rotates && match >= NEUTRAL_MATCH) {
+        int pin = mf_chord_gauge(p, U);
+        mf_stability gauged;
+        if (pin >= 0) rc = check_pencil(p, U, pin, &gauged, x, NULL, NULL);
+        if (pin >= 0 && rc == MF_OK) {
+            gauged.neutral = 1;
+            gauged.neutral_value = res.lowest;
+            res = gauged;
+        }
+    }
+    if (rc == MF_OK) {
+        if (phi) mode_out(p, x, phi);
+        *out = res;
+    }
+    free(x);
     return rc;
 }
 

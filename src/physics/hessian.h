@@ -17,6 +17,10 @@ typedef struct {
     int negative;  /* how many eigenvalues μ lie below σ (Sylvester's inertia): 0 when stable */
     double scale; /* μ_ref = EI (π/L)⁴ + T_ref (π/L)², T_ref the largest |λ| (force / length²
                      units of μ: EI κ⁴) */
+    int neutral;          /* 1: the lowest mode was the rigid rotation about the chord (a
+                             symmetry, mf_chord_rotation), left out of the verdict: the fields
+                             above are those of the variations that keep the gauge unknown */
+    double neutral_value; /* then: that mode's eigenvalue / μ_ref (zero to rounding) */
 } mf_stability;
 
 /* Relative tolerance τ of the criterion: eigenvalues above -τ μ_ref count as not negative
@@ -50,5 +54,24 @@ int mf_stability_mode(const mf_problem *p, const double *U, mf_stability *out, d
  * (its sign says whether the mode is unstable), phi as mf_stability_mode's. MF_OK, MF_ENOMEM or
  * MF_RETRY. */
 int mf_stability_mode_nearest(const mf_problem *p, const double *U, double *mu, double *phi);
+
+/* The rigid rotation about the chord (docs/stability.md "The rotation about the chord"): when the
+ * model is symmetric under a rotation about the line through its two ends' held points (3D, the
+ * ends pinned or sliding along that line only, unclamped, no other support, seabed, current or
+ * friction, every load along the line to rounding) and the shape U lies off that line (by more
+ * than 1e-6 L), the infinitesimal rotation of the shape about it, e x (r - r_start) for the
+ * positions and e x r' for the slopes, into g[p->lay.ndof] (g may be NULL), and 1; else 0. Such a
+ * state's tangent and Hessian are singular along g: the buckled shapes form a family. */
+int mf_chord_rotation(const mf_problem *p, const double *U, double *g);
+
+/* The axis of that symmetry at state U: the chord's start a and unit direction e (component
+ * space, relative to the problem's origin as the unknowns are), and 1; 0 when the model lacks the
+ * symmetry (whatever the shape). */
+int mf_chord_axis(const mf_problem *p, const double *U, double a[3], double e[3]);
+
+/* Its gauge: at the node farthest from the chord, the unknown (a position component) where that
+ * rotation is largest, or -1 when mf_chord_rotation says there is none. Holding it fixes the
+ * family's member. */
+int mf_chord_gauge(const mf_problem *p, const double *U);
 
 #endif

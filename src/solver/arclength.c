@@ -106,10 +106,14 @@ static int tangent(mf_solver *s, const mf_path *pa, mf_arc *a, double tau, doubl
     double lf, rcond;
     int rc = dR_dtau(s, pa, s->U, tau, a->rb, &lf, err);
     if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, s->U, lf, &s->nw->J);
+    /* A buckled shape that may turn about its chord: the tangent keeps its gauge unknown. */
+    mf_newton_gauge(s->nw, &s->p, s->U);
+    mf_newton_gauge_tangent(s->nw, &s->nw->J);
     if (rc == MF_OK) rc = mf_band_factor(&s->nw->J, &rcond);
     if (rc != MF_OK) return rc == MF_ENOMEM ? rc : MF_RETRY;
     for (int i = 0; i < a->n; i++)
         tn[i] = -a->rb[i];
+    mf_newton_gauge_rhs(s->nw, tn, 1, a->n);
     mf_band_solve(&s->nw->J, tn);
     double norm = sqrt(dot(a, tn, tn) + 1.0);
     if (!isfinite(norm)) return MF_RETRY;
@@ -133,6 +137,9 @@ static int correct(mf_solver *s, const mf_path *pa, mf_arc *a, const double *t, 
         s->U[i] = a->U0[i] + sigma * t[i];
     double ta = a->tau0 + sigma * t_tau;
     *iterations = 0;
+    /* The gauge of the rotation about the chord, from the predictor, held through the corrector
+     * (the tangent t has no component on it either). */
+    mf_newton_gauge(w, &s->p, s->U);
     for (int it = 0;; it++) {
         int rc = mf_path_apply(s, pa, ta, lf, err);
         if (rc == MF_OK) rc = mf_newton_evaluate(w, &s->p, s->U, *lf, &w->J);
@@ -158,6 +165,7 @@ static int correct(mf_solver *s, const mf_path *pa, mf_arc *a, const double *t, 
         memcpy(a->ra, w->R, sizeof(double) * (size_t)n);
         rc = dR_dtau(s, pa, s->U, ta, a->rb, lf, err);
         double rcond;
+        mf_newton_gauge_tangent(w, &w->J);
         if (rc == MF_OK) rc = mf_band_factor(&w->J, &rcond);
         if (rc == MF_ENOMEM) return rc;
         if (rc != MF_OK) {
@@ -169,6 +177,7 @@ static int correct(mf_solver *s, const mf_path *pa, mf_arc *a, const double *t, 
             a->ra[i] = -a->ra[i];
             a->rb[i] = -a->rb[i];
         }
+        mf_newton_gauge_rhs(w, a->ra, 2, n);
         mf_band_solve_many(&w->J, 2, a->ra, n); /* a->rb = a->ra + n: both at once */
         double g = -sigma + t_tau * (ta - a->tau0);
         for (int i = 0; i < n; i++)

@@ -2,6 +2,7 @@
  * workspace that allocates nothing per iteration, step or solve; mf_solver_newton drives it at
  * one load factor. The linear solve is the banded LU of linalg/band.c. */
 #include "solver/newton.h"
+#include "physics/hessian.h"
 
 #include <float.h>
 #include <math.h>
@@ -275,6 +276,32 @@ int mf_newton_balance_of(mf_newton *w, const mf_problem *p, const double *U, dou
     return mf_newton_balance(w, p, U, lf);
 }
 
+int mf_newton_gauge(mf_newton *w, const mf_problem *p, const double *U)
+{
+    int k = mf_chord_gauge(p, U);
+    w->gauge_on = k >= 0;
+    w->gauge = k >= 0 ? k : 0;
+    return w->gauge_on;
+}
+
+void mf_newton_gauge_tangent(const mf_newton *w, mf_band *J)
+{
+    if (!w->gauge_on) return;
+    int k = w->gauge;
+    double d = fabs(*mf_band_at(J, k, k));
+    mf_band_zero_row(J, k);
+    for (int i = k - J->ku > 0 ? k - J->ku : 0; i <= k + J->kl && i < J->n; i++)
+        *mf_band_at(J, i, k) = 0.0;
+    /* The diagonal's own size (the factorization equilibrates rows and columns anyway). */
+    *mf_band_at(J, k, k) = d > 0.0 ? d : 1.0;
+}
+
+void mf_newton_gauge_rhs(const mf_newton *w, double *b, int nrhs, int ldb)
+{
+    for (int r = 0; w->gauge_on && r < nrhs; r++)
+        b[(size_t)r * (size_t)ldb + (size_t)w->gauge] = 0.0;
+}
+
 /* "node 3 (s = 1.5), slope z" for an unknown's index. */
 static void describe_unknown(const mf_problem *p, int dof, char *buf, size_t len)
 {
@@ -302,6 +329,7 @@ int mf_newton_iterate(mf_newton *w, const mf_problem *p, double *U, double tol, 
     int n = w->n;
     double rcond;
     char where[128];
+    mf_newton_gauge_tangent(w, &w->J);
     int info = mf_band_factor(&w->J, &rcond);
     if (info != 0 || !(rcond > RCOND_MIN)) {
         describe_unknown(p, info > 0 ? info - 1 : w->J.min_pivot, where, sizeof where);
@@ -314,6 +342,7 @@ int mf_newton_iterate(mf_newton *w, const mf_problem *p, double *U, double tol, 
     }
     for (int i = 0; i < n; i++)
         w->dU[i] = -w->R[i];
+    mf_newton_gauge_rhs(w, w->dU, 1, n);
     mf_band_solve(&w->J, w->dU);
     /* Deuflhard's restricted monotonicity test, invariant under the scaling of the
      * equations: the simplified Newton correction J^-1 R(U + alpha dU), with the factors
@@ -327,6 +356,7 @@ int mf_newton_iterate(mf_newton *w, const mf_problem *p, double *U, double tol, 
             double rn = mf_newton_residual_norm(w, w->R);
             for (int i = 0; i < n; i++)
                 w->Ut2[i] = -w->R[i];
+            mf_newton_gauge_rhs(w, w->Ut2, 1, n);
             mf_band_solve(&w->J, w->Ut2);
             n1 = step_norm(w, w->Ut2);
             if (isfinite(n1) && (n1 <= (1.0 - 0.25 * alpha) * n0 || rn <= tol)) {
@@ -498,6 +528,7 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
         maxit *= MF_FIRST_ITERATIONS;
     double tol = s->m->analysis.tolerance;
     *iterations = 0;
+    mf_newton_gauge(w, &s->p, s->U);
     if (mf_newton_evaluate(w, &s->p, s->U, lf, &w->J) != MF_OK) {
         snprintf(why, whylen, "non-finite residual or stretch out of the law's range");
         s->failure.kind = "non_finite";

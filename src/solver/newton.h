@@ -38,6 +38,9 @@ struct mf_newton {
      * the hot path of a system's iteration allocates nothing. */
     double *scratch;
     size_t scratch_len;
+    /* The gauge of the rotation about the chord (docs/stability.md "The rotation about the
+     * chord"): while gauge_on, unknown `gauge` is held in every linear solve (mf_newton_gauge). */
+    int gauge_on, gauge;
 };
 
 /* w's scratch, grown to at least len doubles; NULL out of memory. */
@@ -76,6 +79,19 @@ double mf_newton_balance_tolerance(const mf_solver *s);
 /* The same, reusing the last evaluation when it was of this very state and load factor (the
  * record of a step the Newton iteration has just checked). */
 int mf_newton_balance_of(mf_newton *w, const mf_problem *p, const double *U, double lf);
+
+/* The gauge of a state whose tangent is singular along the rigid rotation of its shape about the
+ * chord between its held ends (a buckled column in 3D, physics/hessian.h mf_chord_rotation):
+ * sets w->gauge_on and w->gauge from the state U (the rotation's largest position component) and
+ * returns gauge_on. A bordered constraint: the correction keeps that unknown (δU_k = 0) and a
+ * Lagrange multiplier takes its equation, whose residual vanishes with the others' by the
+ * symmetry. Off (0) for any model without that symmetry, or a shape on its chord. */
+int mf_newton_gauge(mf_newton *w, const mf_problem *p, const double *U);
+
+/* With the gauge on: row and column `gauge` of J become the identity's (before its
+ * factorization), and entry `gauge` of right-hand sides b (nrhs of them, ldb apart) 0. */
+void mf_newton_gauge_tangent(const mf_newton *w, mf_band *J);
+void mf_newton_gauge_rhs(const mf_newton *w, double *b, int nrhs, int ldb);
 
 /* The scaled residual norm of R (mf_solver_residual_norm). */
 double mf_newton_residual_norm(const mf_newton *w, const double *R);
