@@ -27,6 +27,7 @@
 #define SWITCH_AMPLITUDE 1e-3  /* the first perturbation along the critical mode, times L; */
 #define SWITCH_TRIES 10        /* doubled this many times (both signs) until a stable state */
 #define PI 3.14159265358979323846
+#define PRECISION_CUTS 1       /* cut-backs of a step whose Newton ends at the balance's floor */
 
 static double wall_seconds(void)
 {
@@ -466,6 +467,14 @@ static void back_to(mf_solver *s, const mf_path *pa, double done, const double *
     memcpy(s->U, Usave, sizeof(double) * (size_t)s->p.lay.ndof);
 }
 
+/* Whether the failed attempt ended at the balance's rounding floor (failure kind
+ * precision_floor) for the second time in this step (*floors counts them). */
+static int precision_floor_again(const mf_solver *s, int *floors)
+{
+    if (!s->failure.kind || strcmp(s->failure.kind, "precision_floor")) return 0;
+    return ++*floors > PRECISION_CUTS;
+}
+
 /* One recorded step: Newton from the last converged state at tau0 to tau1, cut back on failure
  * down to min_increment of the step. */
 int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, double tau0,
@@ -480,7 +489,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
      * sub-step is checked, through a change of length too (its node set scales with it: a
      * cut-back goes back to the length of the state it restores). */
     int track = s->m->analysis.control == MF_CONTROL_AUTO && s->nstep > 0, crossings = 0;
-    int remaps = 0;
+    int remaps = 0, floors = 0;
     for (int k = 0; pa->stage > 0 && k < pa->st->nset; k++)
         if (!strcmp(pa->st->set[k].path, "rod.length")) remaps = 1;
     if (track) track = mf_record_stable(s, s->nstep - 1) == 1;
@@ -663,6 +672,18 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
             track = known_ok = 0;
             rc = MF_OK;
             continue;
+        }
+        if (precision_floor_again(s, &floors)) {
+            /* A rounding floor of the balance does not fall with the increment: one cut (its
+             * sub-step a way point, held to WAYPOINT_BALANCE) may pass it, more do not. */
+            back_to(s, pa, done, Usave, remaps);
+            mf_solver_fail_at(s, pa->stage, step, lf, NULL);
+            snprintf(s->failure.reason, sizeof s->failure.reason,
+                     "%s; a smaller increment does not lower that floor (cut %d times, not "
+                     "further)",
+                     why, cutbacks);
+            rc = MF_ENOCONVERGE;
+            break;
         }
         if (grew && need < (1 << 20)) need *= 2;
         grew = 0;

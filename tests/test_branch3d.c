@@ -1,0 +1,241 @@
+/* Branch switching of the perfect pinned column in 3D (issue 11, defect D4; docs/stability.md
+ * "The rotation about the chord"). Pinned at both ends, the straight column buckles at Pcr into a
+ * family of shapes, one in every plane through its pins: on the buckled branch the tangent and
+ * the second variation are singular along the rigid rotation of the shape about its chord. The
+ * path gauges that rotation (Newton and arc length hold one unknown, the stability check leaves
+ * the neutral mode out of its verdict) and must end on the planar elastica: its mid-span
+ * deflection against the planar model's on the same nodes and against the closed form
+ * (src/analytic/elastica.c), for lrpim, fem and rpim on 21, 81 and 161 nodes. A model without that
+ * symmetry is not gauged. And a step whose Newton ends at the balance's rounding floor
+ * (precision_floor) is not cut back further than once. */
+#include "support.h"
+
+#include "analytic/analytic.h"
+#include "physics/hessian.h"
+#include "solver/newton.h"
+#include "solver/solver.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+#define RATIO 1.5 /* P / Pcr */
+
+/* The perfect column at RATIO Pcr: in 3D (the end a roller on the x axis, fixed yz, and a
+ * point load of 1e-30 along y that makes the model spatial), or planar (x-z, fixed z). */
+static mf_solver *column(const char *method, int nodes, int spatial, int *rc)
+{
+    char yaml[768];
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: 1, EI: 1, EA: .inf}\n"
+             "ends:\n"
+             "  start: {position: [0, 0, 0], fixed: xyz}\n"
+             "  end: {position: [1, 0, 0], fixed: %s, force: [%.17g, 0, 0]}\n"
+             "%s"
+             "discretization: {method: %s, nodes: %d}\n",
+             spatial ? "yz" : "z", -RATIO * PI * PI,
+             spatial ? "point_loads: [{s: 0.3, force: [0, 1.0e-30, 0]}]\n" : "", method, nodes);
+    mf_model *m = mf_test_model(yaml, 0, NULL);
+    mf_error err;
+    mf_solver *s = mf_solver_alloc(m, &err);
+    mf_model_free(m);
+    assert_non_null(s);
+    *rc = mf_solver_run(s, &err);
+    return s;
+}
+
+/* The mid-span node's distance from the chord (the x axis) and, over the rod, the largest
+ * distance of a node from the plane through the chord and the mid-span node (*off). */
+static double mid_span(const mf_solver *s, double *off)
+{
+    const mf_fields *f = &s->steps[s->nstep - 1].nodes;
+    int mid = f->n / 2;
+    assert_true(fabs(f->s[mid] - 0.5) < 1e-12);
+    double y = f->y[mid], z = f->z[mid], d = hypot(y, z);
+    *off = 0.0;
+    for (int j = 0; j < f->n && d > 0.0; j++)
+        *off = fmax(*off, fabs(f->y[j] * z - f->z[j] * y) / d);
+    return d;
+}
+
+/* max |J v| (scaled rows) at s->U, load factor 1, by central differences of the residual, v
+ * scaled to max |v| = 1 over the position unknowns first (as mf_stability_mode's modes are). */
+static double directional_change(mf_solver *s, const double *v)
+{
+    int n = s->p.lay.ndof;
+    double big = 0.0, h = 1e-6, change = 0.0;
+    for (int j = 0; j < s->p.basis->nnodes; j++)
+        for (int c = 0; c < 3; c++)
+            big = fmax(big, fabs(v[s->p.lay.vec_dof[2 * j] + c]));
+    double *U = malloc(sizeof(double) * 2 * (size_t)n), *Rp = U + n;
+    assert_non_null(U);
+    memcpy(U, s->U, sizeof(double) * (size_t)n);
+    for (int i = 0; i < n; i++)
+        s->U[i] = U[i] + h * v[i] / big;
+    assert_int_equal(mf_newton_evaluate(s->nw, &s->p, s->U, 1.0, NULL), MF_OK);
+    memcpy(Rp, s->nw->R, sizeof(double) * (size_t)n);
+    for (int i = 0; i < n; i++)
+        s->U[i] = U[i] - h * v[i] / big;
+    assert_int_equal(mf_newton_evaluate(s->nw, &s->p, s->U, 1.0, NULL), MF_OK);
+    for (int i = 0; i < n; i++)
+        change = fmax(change, fabs(Rp[i] - s->nw->R[i]) * s->nw->rowscale[i] / (2.0 * h));
+    memcpy(s->U, U, sizeof(double) * (size_t)n);
+    free(U);
+    return change;
+}
+
+/* The 3D column switches at its bifurcation, stays on the stable buckled branch, ends planar and
+ * on the planar model's answer (1e-6) and the elastica's (1e-6; 2e-5 for fem on 21 nodes, whose
+ * own planar discretization error is 8e-6). Its last state's rotation about the chord is a
+ * symmetry of the residual (a finite difference along it moves the residual by rounding only)
+ * and the stability check counts it as neutral, not unstable. */
+static void perfect_column_in_3d_should_buckle_onto_the_planar_elastica(void **state)
+{
+    (void)state;
+    mf_elastica_pinned ref;
+    assert_int_equal(mf_elastica_pinned_solve(RATIO, &ref), MF_OK);
+    static const char *const methods[] = {"lrpim", "fem", "rpim"};
+    static const int counts[] = {21, 81, 161};
+    for (int im = 0; im < 3; im++)
+        for (int ic = 0; ic < 3; ic++) {
+            int rc, rc2;
+            mf_solver *s = column(methods[im], counts[ic], 1, &rc);
+            mf_solver *planar = column(methods[im], counts[ic], 0, &rc2);
+            assert_int_equal(rc2, MF_OK);
+            if (rc != MF_OK)
+                print_message("%s %d: %s: %s\n", methods[im], counts[ic], s->failure.kind,
+                              s->failure.reason);
+            assert_int_equal(rc, MF_OK);
+            int crossings = 0;
+            for (int k = 0; k < s->nstep; k++) {
+                assert_int_equal(s->steps[k].stable, 1);
+                const mf_critical *c = &s->steps[k].critical;
+                if (c->kind == MF_CRITICAL_NONE) continue;
+                crossings++;
+                assert_int_equal(c->kind, MF_CRITICAL_BIFURCATION);
+                assert_int_equal(c->switched, 1);
+                mf_assert_close(c->load_factor, 1.0 / RATIO, 1e-3, "the bifurcation");
+            }
+            assert_int_equal(crossings, 1);
+            double off, off2;
+            double d = mid_span(s, &off), d2 = mid_span(planar, &off2);
+            double tol = !strcmp(methods[im], "fem") && counts[ic] == 21 ? 2e-5 : 1e-6;
+            print_message("%-5s %3d nodes: mid-span %.10f (planar %.10f, elastica %.10f), "
+                          "off its plane %.1e\n",
+                          methods[im], counts[ic], d, d2, ref.deflection, off);
+            mf_assert_close(d, d2, 1e-6, "mid-span against the planar model");
+            mf_assert_close(d, ref.deflection, tol, "mid-span against the elastica");
+            assert_true(off < 1e-9);
+            /* The rotation about the chord: a symmetry of the residual, the neutral mode. */
+            int n = s->p.lay.ndof;
+            double *g = malloc(sizeof(double) * (size_t)n);
+            assert_non_null(g);
+            assert_int_equal(mf_chord_rotation(&s->p, s->U, g), 1);
+            assert_true(mf_chord_gauge(&s->p, s->U) >= 0);
+            /* J g by central differences of the residual, against the same for the lowest
+             * mode the second variation has otherwise (the buckling amplitude's): a symmetry
+             * leaves the residual unchanged to first order. */
+            double *phi = malloc(sizeof(double) * (size_t)n);
+            assert_non_null(phi);
+            mf_stability other;
+            assert_int_equal(mf_stability_mode(&s->p, s->U, &other, phi), MF_OK);
+            double turned = directional_change(s, g), bent = directional_change(s, phi);
+            print_message("      |J g| %.2e against |J phi| %.2e of the next mode\n", turned,
+                          bent);
+            assert_true(turned < 1e-6 * bent);
+            free(phi);
+            mf_stability st;
+            assert_int_equal(mf_stability_check(&s->p, s->U, &st), MF_OK);
+            print_message("      neutral %d (its eigenvalue %.2e), lowest otherwise %.6f\n",
+                          st.neutral, st.neutral_value, st.lowest);
+            assert_int_equal(st.neutral, 1);
+            assert_int_equal(st.stable, 1);
+            assert_true(fabs(st.neutral_value) < 1e-5);
+            assert_true(st.lowest > 1e-3);
+            free(g);
+            mf_solver_free(planar);
+            mf_solver_free(s);
+        }
+}
+
+/* No gauge without the symmetry: the imperfect 3D column (Q = 0.01 along (0, 1, 1)/√2 at
+ * mid-span) and a 3D catenary (weight across its chord) have no rotation about the chord, their
+ * checks no neutral mode; the straight column below Pcr lies on its chord (no rotation to fix). */
+static void models_without_the_symmetry_should_not_be_gauged(void **state)
+{
+    (void)state;
+    static const char *const yaml[] = {
+        "rod: {length: 1, EI: 1, EA: .inf}\n"
+        "ends: {start: {position: [0, 0, 0], fixed: xyz}, end: {position: [1, 0, 0], fixed: yz,"
+        " force: [-14.804406601634037, 0, 0]}}\n"
+        "point_loads: [{s: 0.5, force: [0, 0.0070710678118654752, 0.0070710678118654752]}]\n"
+        "discretization: {nodes: 21}\n",
+        "rod: {length: 100, EI: 10, EA: 1.0e7, weight: 100}\n"
+        "ends: {start: {position: [0, 0, 0]}, end: {position: [60, 50, 10]}}\n"
+        "discretization: {nodes: 21}\n",
+        "rod: {length: 1, EI: 1, EA: .inf}\n"
+        "ends: {start: {position: [0, 0, 0], fixed: xyz}, end: {position: [1, 0, 0], fixed: yz,"
+        " force: [-4.934802200544679, 0, 0]}}\n"
+        "point_loads: [{s: 0.3, force: [0, 1.0e-30, 0]}]\n"
+        "discretization: {nodes: 21}\n",
+    };
+    for (int k = 0; k < 3; k++) {
+        mf_model *m = mf_test_model(yaml[k], 0, NULL);
+        mf_error err;
+        mf_solver *s = mf_solver_alloc(m, &err);
+        mf_model_free(m);
+        assert_non_null(s);
+        assert_int_equal(mf_solver_run(s, &err), MF_OK);
+        assert_int_equal(s->p.d, 3);
+        double a[3], e[3];
+        assert_int_equal(mf_chord_axis(&s->p, s->U, a, e), k == 2);
+        assert_int_equal(mf_chord_rotation(&s->p, s->U, NULL), 0);
+        assert_int_equal(mf_chord_gauge(&s->p, s->U), -1);
+        mf_stability st;
+        assert_int_equal(mf_stability_check(&s->p, s->U, &st), MF_OK);
+        assert_int_equal(st.neutral, 0);
+        assert_int_equal(st.stable, 1);
+        mf_solver_free(s);
+    }
+}
+
+/* A cantilever (EI = 1, tip load 5) allowed 1 Newton iteration at the tolerance 1e-2: the
+ * iteration meets the residual's tolerance, not the balance (1e-9 of the load scale), and Newton
+ * ends precision_floor (the one quick way a model reaches that kind: a genuine rounding floor
+ * takes hundreds of nodes, and there the residual usually stalls first). Its way points (held to
+ * 1e-6) pass, each attempt at the step's end fails so: the step fails at the second, after one
+ * cut-back for it. Before, the stepper went on halving, 17 cut-backs and 550 Newton iterations
+ * for one recorded step, then failed in the next. */
+static void precision_floor_should_not_be_cut_back_again(void **state)
+{
+    (void)state;
+    mf_model *m = mf_test_model("rod: {length: 1, EI: 1, EA: 1.0e6}\n"
+                                "ends: {start: {position: [0, 0, 0], tangent: [1, 0, 0]}, end: "
+                                "{force: [0, 0, -5]}}\n"
+                                "discretization: {nodes: 21}\n"
+                                "analysis: {tolerance: 1.0e-2, max_iterations: 1}\n",
+                                0, NULL);
+    mf_error err;
+    mf_solver *s = mf_solver_alloc(m, &err);
+    mf_model_free(m);
+    assert_non_null(s);
+    assert_int_equal(mf_solver_run(s, &err), MF_ENOCONVERGE);
+    print_message("%s after %d Newton iterations: %s\n", s->failure.kind, s->total_iterations,
+                  s->failure.reason);
+    assert_string_equal(s->failure.kind, "precision_floor");
+    assert_non_null(strstr(s->failure.reason, "not further"));
+    assert_int_equal(s->nstep, 0);
+    mf_solver_free(s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(perfect_column_in_3d_should_buckle_onto_the_planar_elastica),
+        cmocka_unit_test(models_without_the_symmetry_should_not_be_gauged),
+        cmocka_unit_test(precision_floor_should_not_be_cut_back_again),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
