@@ -411,6 +411,57 @@ int mf_chord_gauge(const mf_problem *p, const double *U)
     return pin;
 }
 
+/* v turned about the unit axis e by the angle th (Rodrigues), in place. */
+static void turn(const double e[3], double th, double *v)
+{
+    double c = cos(th), sn = sin(th), ev = e[0] * v[0] + e[1] * v[1] + e[2] * v[2], x[3];
+    cross3(e, v, x);
+    for (int k = 0; k < 3; k++)
+        v[k] = v[k] * c + x[k] * sn + e[k] * ev * (1.0 - c);
+}
+
+/* The angle that turns v about e until its component c vanishes with the rotation e x v then
+ * largest in c (the component mf_chord_gauge holds), the least such in magnitude; INFINITY when
+ * none. (Q v)_c = A cos θ + B sin θ + C, A and B the parts of v across e and of e x v in c. */
+static double align_angle(const double e[3], const double v[3], int c)
+{
+    double ev = e[0] * v[0] + e[1] * v[1] + e[2] * v[2], x[3], best = INFINITY;
+    cross3(e, v, x); /* e x v = e x (v's part across e) */
+    double A = v[c] - ev * e[c], B = x[c], C = e[c] * ev, R = hypot(A, B);
+    if (!(R > 1e-12 * across(v, e)) || fabs(C) > R) return INFINITY;
+    double base = atan2(B, A), d = acos(-C / R);
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+        double th = remainder(base + sgn * d, 2.0 * PI), w[3] = {v[0], v[1], v[2]}, g[3];
+        turn(e, th, w);
+        cross3(e, w, g);
+        int top = fabs(g[1]) > fabs(g[0]) ? 1 : 0;
+        if (fabs(g[2]) > fabs(g[top])) top = 2;
+        if (top == c && fabs(th) < fabs(best)) best = th;
+    }
+    return best;
+}
+
+void mf_chord_align_mode(const mf_problem *p, const double *Ub, double *phi)
+{
+    double a[3], e[3], far = 0.0, best = INFINITY;
+    int jf = -1;
+    if (!mf_chord_axis(p, Ub, a, e)) return;
+    for (int j = 0; j < p->basis->nnodes; j++) {
+        double d = across(phi + p->lay.vec_dof[2 * j], e);
+        if (d > far) {
+            far = d;
+            jf = j;
+        }
+    }
+    for (int c = 0; jf >= 0 && c < 3; c++) {
+        double th = align_angle(e, phi + p->lay.vec_dof[2 * jf], c);
+        if (fabs(th) < fabs(best)) best = th;
+    }
+    if (!isfinite(best)) return;
+    for (int v = 0; v < p->basis->nvec; v++)
+        if (p->lay.vec_dof[v] >= 0) turn(e, best, phi + p->lay.vec_dof[v]);
+}
+
 /* The check of the pencil with unknown `pin` (>= 0) also left out of the variation (the gauge
  * of the rotation about the chord), the lowest mode into x, M x's weights of it left in M. */
 static int check_pencil(const mf_problem *p, const double *U, int pin, mf_stability *out,

@@ -74,4 +74,14 @@ int mf_chord_axis(const mf_problem *p, const double *U, double a[3], double e[3]
  * family's member. */
 int mf_chord_gauge(const mf_problem *p, const double *U);
 
+/* The critical mode phi (the unknowns' layout) of a bifurcation of the state Ub when the model
+ * is symmetric about its chord (mf_chord_axis: a straight column in 3D, whose critical mode is
+ * one of a family, each turn of it about the chord as critical): turned about the chord by the
+ * least angle that lays the mode, at the node farthest from the chord, in a coordinate plane
+ * through the chord; unchanged otherwise. The gauge (mf_chord_gauge of Ub + a phi: that node's
+ * component across the plane) then starts at its value in Ub, and a gauged Newton from there
+ * finds the buckled shape in that plane, not the straight rod held off its line by the
+ * gauge's multiplier. */
+void mf_chord_align_mode(const mf_problem *p, const double *Ub, double *phi);
+
 #endif

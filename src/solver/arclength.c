@@ -108,7 +108,7 @@ static int tangent(mf_solver *s, const mf_path *pa, mf_arc *a, double tau, doubl
     if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, s->U, lf, &s->nw->J);
     /* A buckled shape that may turn about its chord: the tangent keeps its gauge unknown. */
     mf_newton_gauge(s->nw, &s->p, s->U);
-    mf_newton_gauge_tangent(s->nw, &s->nw->J);
+    if (rc == MF_OK) mf_newton_gauge_tangent(s->nw, &s->nw->J);
     if (rc == MF_OK) rc = mf_band_factor(&s->nw->J, &rcond);
     if (rc != MF_OK) return rc == MF_ENOMEM ? rc : MF_RETRY;
     for (int i = 0; i < a->n; i++)
@@ -165,7 +165,7 @@ static int correct(mf_solver *s, const mf_path *pa, mf_arc *a, const double *t, 
         memcpy(a->ra, w->R, sizeof(double) * (size_t)n);
         rc = dR_dtau(s, pa, s->U, ta, a->rb, lf, err);
         double rcond;
-        mf_newton_gauge_tangent(w, &w->J);
+        if (rc == MF_OK) mf_newton_gauge_tangent(w, &w->J);
         if (rc == MF_OK) rc = mf_band_factor(&w->J, &rcond);
         if (rc == MF_ENOMEM) return rc;
         if (rc != MF_OK) {

@@ -26,7 +26,6 @@
 #define BIFURCATION_RATIO 1e-3 /* |φ·∂R/∂τ| / (max|φ| Σ|∂R/∂τ|) below it: a bifurcation */
 #define SWITCH_AMPLITUDE 1e-3  /* the first perturbation along the critical mode, times L; */
 #define SWITCH_TRIES 10        /* doubled this many times (both signs) until a stable state */
-#define PI 3.14159265358979323846
 #define PRECISION_CUTS 1       /* cut-backs of a step whose Newton ends at the balance's floor */
 
 static double wall_seconds(void)
@@ -210,75 +209,6 @@ static int crossing_kind(mf_solver *s, const mf_path *pa, double tau_a, double t
                                                   : MF_CRITICAL_LIMIT_POINT;
 }
 
-/* v turned about the unit axis e by the angle th (Rodrigues), in place. */
-static void turn(const double e[3], double th, double *v)
-{
-    double c = cos(th), sn = sin(th), ev = e[0] * v[0] + e[1] * v[1] + e[2] * v[2];
-    double x[3] = {e[1] * v[2] - e[2] * v[1], e[2] * v[0] - e[0] * v[2], e[0] * v[1] - e[1] * v[0]};
-    for (int k = 0; k < 3; k++)
-        v[k] = v[k] * c + x[k] * sn + e[k] * ev * (1.0 - c);
-}
-
-/* The angle that turns v about e until its component c vanishes with the rotation e x v then
- * largest in c (the component mf_chord_gauge holds), the least such in magnitude; INFINITY when
- * none. (Q v)_c = A cos θ + B sin θ + C, A and B the parts of v across e and of e x v in c. */
-static double align_angle(const double e[3], const double v[3], int c)
-{
-    double ev = e[0] * v[0] + e[1] * v[1] + e[2] * v[2], perp[3], x[3], best = INFINITY;
-    for (int k = 0; k < 3; k++)
-        perp[k] = v[k] - ev * e[k];
-    x[0] = e[1] * perp[2] - e[2] * perp[1];
-    x[1] = e[2] * perp[0] - e[0] * perp[2];
-    x[2] = e[0] * perp[1] - e[1] * perp[0];
-    double A = perp[c], B = x[c], C = e[c] * ev, R = hypot(A, B);
-    if (!(R > 1e-12 * sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2])) || fabs(C) > R)
-        return INFINITY;
-    double base = atan2(B, A), d = acos(-C / R);
-    for (int sgn = -1; sgn <= 1; sgn += 2) {
-        double th = remainder(base + sgn * d, 2.0 * PI), w[3] = {v[0], v[1], v[2]}, g[3];
-        turn(e, th, w);
-        g[0] = e[1] * w[2] - e[2] * w[1];
-        g[1] = e[2] * w[0] - e[0] * w[2];
-        g[2] = e[0] * w[1] - e[1] * w[0];
-        int top = fabs(g[1]) > fabs(g[0]) ? 1 : 0;
-        if (fabs(g[2]) > fabs(g[top])) top = 2;
-        if (top == c && fabs(th) < fabs(best)) best = th;
-    }
-    return best;
-}
-
-/* The critical mode phi of a bifurcation when the model is symmetric about the chord between its
- * held ends (physics/hessian.h mf_chord_axis: a straight column in 3D, whose critical mode is
- * one of a family, each turn of it about the chord as critical): turned about the chord by the
- * least angle that lays the mode, at the node farthest from the chord, in a coordinate plane
- * through the chord. The gauge of the rotation (mf_chord_gauge on Ub + a phi: that node's
- * component across the plane) then starts at its value in Ub, and the gauged Newton finds the
- * buckled shape in that plane, not the straight rod held off its line by the multiplier. */
-static void align_mode(const mf_solver *s, const double *Ub, double *phi)
-{
-    const mf_problem *p = &s->p;
-    double a[3], e[3], far = 0.0, best = INFINITY;
-    int jf = -1;
-    if (p->d != 3 || !mf_chord_axis(p, Ub, a, e)) return;
-    for (int j = 0; j < p->basis->nnodes; j++) {
-        const double *v = phi + p->lay.vec_dof[2 * j];
-        double ev = e[0] * v[0] + e[1] * v[1] + e[2] * v[2], d2 = 0.0;
-        for (int k = 0; k < 3; k++)
-            d2 += (v[k] - ev * e[k]) * (v[k] - ev * e[k]);
-        if (d2 > far) {
-            far = d2;
-            jf = j;
-        }
-    }
-    for (int c = 0; jf >= 0 && c < 3; c++) {
-        double th = align_angle(e, phi + p->lay.vec_dof[2 * jf], c);
-        if (fabs(th) < fabs(best)) best = th;
-    }
-    if (!isfinite(best)) return;
-    for (int v = 0; v < p->basis->nvec; v++)
-        if (p->lay.vec_dof[v] >= 0) turn(e, best, phi + p->lay.vec_dof[v]);
-}
-
 /* Branch switching at a bifurcation: from the unstable state Ub (at load factor lf) perturbed
  * along its critical mode phi by ±a, a = SWITCH_AMPLITUDE L doubled up to SWITCH_TRIES times,
  * Newton until it reaches a stable equilibrium (then MF_OK, s->U holds it, *st its check and
@@ -418,7 +348,7 @@ static int cross(mf_solver *s, const mf_path *pa, double done, double tau, doubl
     crit->load_factor = pa->stage == 0 && !pa->warm ? crit->tau : 1.0;
     crit->kind = crossing_kind(s, pa, done, tau, phi, work);
     crit->switched = 0;
-    if (crit->kind == MF_CRITICAL_BIFURCATION) align_mode(s, Ub, phi);
+    if (crit->kind == MF_CRITICAL_BIFURCATION) mf_chord_align_mode(&s->p, Ub, phi);
     if (crit->kind == MF_CRITICAL_BIFURCATION &&
         switch_branch(s, lf, Ub, phi, st, full, NULL, iterations, resid, why, whylen) == MF_OK) {
         crit->switched = 1;
