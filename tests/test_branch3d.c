@@ -23,6 +23,19 @@
 #define PI 3.14159265358979323846
 #define RATIO 1.5 /* P / Pcr */
 
+/* A solver of the model in YAML text, run (without analysis.allow_unstable: *rc MF_OK means
+ * the last equilibrium is stable). */
+static mf_solver *run_text(const char *yaml, int *rc)
+{
+    mf_model *m = mf_test_model(yaml, 0, NULL);
+    mf_error err;
+    mf_solver *s = mf_solver_alloc(m, &err);
+    mf_model_free(m);
+    assert_non_null(s);
+    *rc = mf_solver_run(s, &err);
+    return s;
+}
+
 /* The perfect column at RATIO Pcr: in 3D (the end a roller on the x axis, fixed yz, and a
  * point load of 1e-30 along y that makes the model spatial), or planar (x-z, fixed z). */
 static mf_solver *column(const char *method, int nodes, int spatial, int *rc)
@@ -37,13 +50,7 @@ static mf_solver *column(const char *method, int nodes, int spatial, int *rc)
              "discretization: {method: %s, nodes: %d}\n",
              spatial ? "yz" : "z", -RATIO * PI * PI,
              spatial ? "point_loads: [{s: 0.3, force: [0, 1.0e-30, 0]}]\n" : "", method, nodes);
-    mf_model *m = mf_test_model(yaml, 0, NULL);
-    mf_error err;
-    mf_solver *s = mf_solver_alloc(m, &err);
-    mf_model_free(m);
-    assert_non_null(s);
-    *rc = mf_solver_run(s, &err);
-    return s;
+    return run_text(yaml, rc);
 }
 
 /* The mid-span node's distance from the chord (the x axis) and, over the rod, the largest
@@ -121,7 +128,7 @@ static void perfect_column_in_3d_should_buckle_onto_the_planar_elastica(void **s
             assert_int_equal(crossings, 1);
             double off, off2;
             double d = mid_span(s, &off), d2 = mid_span(planar, &off2);
-            double tol = !strcmp(methods[im], "fem") && counts[ic] == 21 ? 2e-5 : 1e-6;
+            double tol = strcmp(methods[im], "fem") == 0 && counts[ic] == 21 ? 2e-5 : 1e-6;
             print_message("%-5s %3d nodes: mid-span %.10f (planar %.10f, elastica %.10f), "
                           "off its plane %.1e\n",
                           methods[im], counts[ic], d, d2, ref.deflection, off);
@@ -182,12 +189,9 @@ static void models_without_the_symmetry_should_not_be_gauged(void **state)
         "discretization: {nodes: 21}\n",
     };
     for (int k = 0; k < 3; k++) {
-        mf_model *m = mf_test_model(yaml[k], 0, NULL);
-        mf_error err;
-        mf_solver *s = mf_solver_alloc(m, &err);
-        mf_model_free(m);
-        assert_non_null(s);
-        assert_int_equal(mf_solver_run(s, &err), MF_OK);
+        int rc;
+        mf_solver *s = run_text(yaml[k], &rc);
+        assert_int_equal(rc, MF_OK);
         assert_int_equal(s->p.d, 3);
         double a[3], e[3];
         assert_int_equal(mf_chord_axis(&s->p, s->U, a, e), k == 2);
@@ -211,17 +215,14 @@ static void models_without_the_symmetry_should_not_be_gauged(void **state)
 static void precision_floor_should_not_be_cut_back_again(void **state)
 {
     (void)state;
-    mf_model *m = mf_test_model("rod: {length: 1, EI: 1, EA: 1.0e6}\n"
-                                "ends: {start: {position: [0, 0, 0], tangent: [1, 0, 0]}, end: "
-                                "{force: [0, 0, -5]}}\n"
-                                "discretization: {nodes: 21}\n"
-                                "analysis: {tolerance: 1.0e-2, max_iterations: 1}\n",
-                                0, NULL);
-    mf_error err;
-    mf_solver *s = mf_solver_alloc(m, &err);
-    mf_model_free(m);
-    assert_non_null(s);
-    assert_int_equal(mf_solver_run(s, &err), MF_ENOCONVERGE);
+    int rc;
+    mf_solver *s = run_text("rod: {length: 1, EI: 1, EA: 1.0e6}\n"
+                            "ends: {start: {position: [0, 0, 0], tangent: [1, 0, 0]}, end: "
+                            "{force: [0, 0, -5]}}\n"
+                            "discretization: {nodes: 21}\n"
+                            "analysis: {tolerance: 1.0e-2, max_iterations: 1}\n",
+                            &rc);
+    assert_int_equal(rc, MF_ENOCONVERGE);
     print_message("%s after %d Newton iterations: %s\n", s->failure.kind, s->total_iterations,
                   s->failure.reason);
     assert_string_equal(s->failure.kind, "precision_floor");

@@ -401,7 +401,7 @@ static void back_to(mf_solver *s, const mf_path *pa, double done, const double *
  * precision_floor) for the second time in this step (*floors counts them). */
 static int precision_floor_again(const mf_solver *s, int *floors)
 {
-    if (!s->failure.kind || strcmp(s->failure.kind, "precision_floor")) return 0;
+    if (!s->failure.kind || strcmp(s->failure.kind, "precision_floor") != 0) return 0;
     return ++*floors > PRECISION_CUTS;
 }
 
