@@ -462,8 +462,10 @@ void mf_chord_align_mode(const mf_problem *p, const double *Ub, double *phi)
         if (p->lay.vec_dof[v] >= 0) turn(e, best, phi + p->lay.vec_dof[v]);
 }
 
-/* The check of the pencil with unknown `pin` (>= 0) also left out of the variation (the gauge
- * of the rotation about the chord), the lowest mode into x, M x's weights of it left in M. */
+/* The check of the pencil into *out, with unknown `pin` (when >= 0) also left out of the
+ * variation (the gauge of the rotation about the chord), and its lowest mode into x[n]. With g
+ * (a rotation mode) and match, *match gets |cos| of the angle between that mode and g in M's
+ * inner product. MF_OK, MF_ENOMEM or MF_RETRY. */
 static int check_pencil(const mf_problem *p, const double *U, int pin, mf_stability *out,
                         double *x, const double *g, double *match)
 {
@@ -514,7 +516,7 @@ int mf_stability_mode(const mf_problem *p, const double *U, mf_stability *out, d
     if (!x) return MF_ENOMEM;
     double *g = x + n;
     int rotates = mf_chord_rotation(p, U, g);
-    mf_stability res;
+    mf_stability res = {0};
     int rc = check_pencil(p, U, -1, &res, x, rotates ? g : NULL, &match);
     /* The lowest mode is the rigid rotation of the shape about its chord (docs/stability.md
      * "The rotation about the chord"): a symmetry, neutral, not an instability. The verdict is
@@ -523,7 +525,7 @@ int mf_stability_mode(const mf_problem *p, const double *U, mf_stability *out, d
      * no energy. */
     if (rc == MF_OK && rotates && match >= NEUTRAL_MATCH) {
         int pin = mf_chord_gauge(p, U);
-        mf_stability gauged;
+        mf_stability gauged = res;
         if (pin >= 0) rc = check_pencil(p, U, pin, &gauged, x, NULL, NULL);
         if (pin >= 0 && rc == MF_OK) {
             gauged.neutral = 1;
