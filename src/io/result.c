@@ -256,6 +256,10 @@ void mf_result_write_steps(const mf_solver *s, FILE *f)
             fprintf(f, ", \"negative_eigenvalues\": %d", st->negative);
         else
             fputs(", \"negative_eigenvalues\": null", f);
+        if (isfinite(st->neutral)) { /* a symmetry's zero eigenvalue, left out of the verdict */
+            fputs(", \"neutral_eigenvalue\": ", f);
+            mf_result_json_number(f, st->neutral);
+        }
         json_mode(s, st, f);
         fputs(", ", f);
         json_estimate(f, st->error_estimate);

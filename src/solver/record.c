@@ -451,6 +451,7 @@ int mf_record_add(mf_solver *s, int stage, int step, double lf, double tau, int 
     st->margin = 0.0;
     st->lowest = NAN;
     st->negative = -1;
+    st->neutral = NAN;
     st->nnodes = s->p.basis->nnodes;
     st->nsamples = s->m->output.samples >= 2 ? s->m->output.samples : 0;
     for (int q = 0; q < 3; q++)
@@ -473,6 +474,7 @@ static int complete_step(mf_solver *s, mf_step *st, unsigned what)
         st->margin = rc == MF_OK ? stab.margin : 0.0;
         st->lowest = rc == MF_OK ? stab.lowest : NAN;
         st->negative = rc == MF_OK ? stab.negative : -1;
+        st->neutral = rc == MF_OK && stab.neutral ? stab.neutral_value : NAN;
         st->pending &= ~MF_RECORD_STABILITY;
     }
     int rc = MF_OK, ns = s->m->output.samples;
@@ -520,6 +522,7 @@ void mf_record_set_stability(mf_solver *s, int k, const mf_stability *stab)
     st->margin = stab->margin;
     st->lowest = stab->lowest;
     st->negative = stab->negative;
+    st->neutral = stab->neutral ? stab->neutral_value : NAN;
     st->pending &= ~MF_RECORD_STABILITY;
 }
 

@@ -68,6 +68,8 @@ typedef struct {
                       mass matrix over its physical scale (physics/hessian.h): independent of the
                       node count; NAN when not known */
     int negative;  /* the count of its negative eigenvalues; -1 when not known */
+    double neutral; /* the eigenvalue (over the same scale) of a rigid rotation about the chord
+                       left out of the verdict as a symmetry (physics/hessian.h); NAN: none */
     mf_critical critical; /* the last critical point passed in the step (kind NONE: none) */
     mf_snap snap;         /* set on the step that ends a snap-through */
     mf_escape escape;     /* set on the step whose start was escaped */
