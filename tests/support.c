@@ -61,6 +61,21 @@ mf_model *mf_test_model(const char *yaml, int nset, const char *const *sets)
     return m;
 }
 
+mf_solver *mf_test_run(const char *yaml, int nset, const char *const *sets, int *rc)
+{
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    mf_model *m = mf_test_model(yaml, nset, sets);
+    mf_solver *s = mf_solver_alloc(m, &err);
+    mf_model_free(m);
+    if (!s) {
+        print_error("solver: %s\n", err.message);
+        fail();
+    }
+    *rc = mf_solver_run(s, &err);
+    return s;
+}
+
 mf_solver *mf_test_solve_model(const mf_model *m)
 {
     mf_error err;

@@ -40,6 +40,11 @@ mf_model *mf_test_model(const char *yaml, int nset, const char *const *sets);
  * stages: YAML lines). */
 void mf_test_pinned_column(char *buf, size_t len, double P, double Q, const char *rest);
 mf_solver *mf_test_solve_model(const mf_model *m);
+/* The model of YAML text with nset --set overrides, solved as the command line solves it (no
+ * analysis.allow_unstable unless the model sets it): its exit code in *rc, the run's failure in
+ * the solver. The test fails unless the model reads and the solver allocates. The caller frees
+ * the solver. */
+mf_solver *mf_test_run(const char *yaml, int nset, const char *const *sets, int *rc);
 
 /* The solver's band s->J, assembled at s->U and load factor lf (with the end conditions when
  * ends), against central differences of the residual, entry by entry: within tol of the column's

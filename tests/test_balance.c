@@ -13,15 +13,19 @@
 #include <stdio.h>
 #include <string.h>
 
-static mf_solver *run(const char *yaml, int *rc)
+/* The model of YAML text with the --set override `set` ("key=value"), solved as the command
+ * line solves it: its exit code in *rc. */
+static mf_solver *run(const char *yaml, const char *set, int *rc)
 {
-    mf_error err;
-    memset(&err, 0, sizeof err);
-    mf_model *m = mf_test_model(yaml, 0, NULL);
-    mf_solver *s = mf_solver_alloc(m, &err);
-    mf_model_free(m);
-    assert_non_null(s);
-    *rc = mf_solver_run(s, &err);
+    return mf_test_run(yaml, 1, &set, rc);
+}
+
+/* The same, and the test fails unless it converged, saying the override and why. */
+static mf_solver *run_ok(const char *yaml, const char *set)
+{
+    int rc;
+    mf_solver *s = run(yaml, set, &rc);
+    if (rc != MF_OK) fail_msg("%s: %s: %s", set, s->failure.kind, s->failure.reason);
     return s;
 }
 
@@ -48,17 +52,15 @@ static void taut_lines_of_any_tension_should_match_the_elastic_catenary(void **s
 {
     (void)state;
     const double L = 100.0, X = 100.1, EA = 1e12, ratios[] = {1e3, 1e5, 1e7, 1e9};
+    static const char yaml[] =
+        "rod: {length: 100, EI: 0, EA: 1.0e12}\n"
+        "ends: {start: {position: [0, 0, 0]}, end: {position: [100.1, 0, 0]}}\n"
+        "discretization: {nodes: 41}\n";
     for (int i = 0; i < 4; i++) {
         double T0 = EA * (X / L - 1.0), w = T0 / (ratios[i] * L);
-        char yaml[512];
-        snprintf(yaml, sizeof yaml,
-                 "rod: {length: %.17g, EI: 0, EA: %.17g, weight: %.17g}\n"
-                 "ends: {start: {position: [0, 0, 0]}, end: {position: [%.17g, 0, 0]}}\n"
-                 "discretization: {nodes: 41}\n",
-                 L, EA, w, X);
-        int rc;
-        mf_solver *s = run(yaml, &rc);
-        if (rc != MF_OK) fail_msg("T/(wL) = %g: %s: %s", ratios[i], s->failure.kind, s->failure.reason);
+        char weight[64];
+        snprintf(weight, sizeof weight, "rod.weight=%.17g", w); /* T/(wL) = ratios[i] */
+        mf_solver *s = run_ok(yaml, weight);
         assert_int_equal(mf_record_complete(s), MF_OK);
         assert_steps_balanced(s, 0, "taut line");
         mf_catenary c;
@@ -92,17 +94,13 @@ static void stiff_cantilever_should_balance_at_every_node_count(void **state)
 {
     (void)state;
     const int nodes[] = {41, 161, 321, 641};
+    static const char yaml[] = "rod: {length: 1, EI: 1.0e7, EA: .inf}\n"
+                               "ends: {start: {position: [10, 0, 0], tangent: [1, 0, 0]}, end: "
+                               "{force: [0, 0, -100]}}\n";
     for (int i = 0; i < 4; i++) {
-        char yaml[512];
-        snprintf(yaml, sizeof yaml,
-                 "rod: {length: 1, EI: 1.0e7, EA: .inf}\n"
-                 "ends: {start: {position: [10, 0, 0], tangent: [1, 0, 0]}, end: {force: [0, 0, "
-                 "-100]}}\n"
-                 "discretization: {nodes: %d}\n",
-                 nodes[i]);
-        int rc;
-        mf_solver *s = run(yaml, &rc);
-        if (rc != MF_OK) fail_msg("%d nodes: %s: %s", nodes[i], s->failure.kind, s->failure.reason);
+        char n[48];
+        snprintf(n, sizeof n, "discretization.nodes=%d", nodes[i]);
+        mf_solver *s = run_ok(yaml, n);
         assert_steps_balanced(s, 1, "cantilever");
         const mf_step *st = &s->steps[s->nstep - 1];
         print_message("cantilever, %d nodes: start reaction [%.3g, %.12g], balance %.2g, moment "
@@ -124,16 +122,14 @@ static void small_rod_should_balance_or_fail_honestly(void **state)
 {
     (void)state;
     const int nodes[] = {41, 641};
+    static const char yaml[] = "rod: {length: 0.003, EI: 1.0e-3, EA: 1.0e4}\n"
+                               "ends: {start: {position: [0, 0, 0], tangent: [1, 0, 0]}, end: "
+                               "{position: [0.0025, 0, 0.001]}}\n";
     for (int i = 0; i < 2; i++) {
-        char yaml[512];
-        snprintf(yaml, sizeof yaml,
-                 "rod: {length: 0.003, EI: 1.0e-3, EA: 1.0e4}\n"
-                 "ends: {start: {position: [0, 0, 0], tangent: [1, 0, 0]}, end: {position: "
-                 "[0.0025, 0, 0.001]}}\n"
-                 "discretization: {nodes: %d}\n",
-                 nodes[i]);
+        char n[48];
+        snprintf(n, sizeof n, "discretization.nodes=%d", nodes[i]);
         int rc;
-        mf_solver *s = run(yaml, &rc);
+        mf_solver *s = run(yaml, n, &rc);
         if (i == 0) assert_int_equal(rc, MF_OK);
         if (rc == MF_OK) {
             assert_steps_balanced(s, 0, "3 mm rod");
@@ -161,20 +157,16 @@ static void small_rod_should_balance_or_fail_honestly(void **state)
 static void balance_should_find_a_force_it_is_not_told_about(void **state)
 {
     (void)state;
-    const char *methods[] = {"lrpim", "fem"};
+    const char *methods[] = {"lrpim", "fem"},
+               *set[] = {"discretization.method=lrpim", "discretization.method=fem"};
+    static const char yaml[] =
+        "rod: {segments: [{length: 100, EI: 10, EA: 1.0e7, weight: 50, diameter: 0.1}]}\n"
+        "point_loads: [{s: 30, force: [0, 0, -400]}]\n"
+        "ends: {start: {position: [0, 0, 0]}, end: {position: [80, 0, 20]}}\n"
+        "environment: {current: [0.8, 0, 0]}\n"
+        "discretization: {nodes: 41}\n";
     for (int i = 0; i < 2; i++) {
-        char yaml[768];
-        snprintf(yaml, sizeof yaml,
-                 "rod: {segments: [{length: 100, EI: 10, EA: 1.0e7, weight: 50, diameter: "
-                 "0.1}]}\n"
-                 "point_loads: [{s: 30, force: [0, 0, -400]}]\n"
-                 "ends: {start: {position: [0, 0, 0]}, end: {position: [80, 0, 20]}}\n"
-                 "environment: {current: [0.8, 0, 0]}\n"
-                 "discretization: {method: %s, nodes: 41}\n",
-                 methods[i]);
-        int rc;
-        mf_solver *s = run(yaml, &rc);
-        assert_int_equal(rc, MF_OK);
+        mf_solver *s = run_ok(yaml, set[i]);
         assert_int_equal(mf_record_complete(s), MF_OK);
         assert_steps_balanced(s, i == 1, methods[i]);
         const mf_step *st = &s->steps[s->nstep - 1];

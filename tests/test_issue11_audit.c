@@ -36,13 +36,7 @@
  * every recorded step's stability computed. */
 static mf_solver *run(const char *yaml, int nset, const char *const *sets, int *rc)
 {
-    mf_model *m = mf_test_model(yaml, nset, sets);
-    mf_error err;
-    memset(&err, 0, sizeof err);
-    mf_solver *s = mf_solver_alloc(m, &err);
-    mf_model_free(m);
-    assert_non_null(s);
-    *rc = mf_solver_run(s, &err);
+    mf_solver *s = mf_test_run(yaml, nset, sets, rc);
     assert_int_equal(mf_record_complete(s), MF_OK);
     return s;
 }
@@ -51,6 +45,16 @@ static const mf_step *last(const mf_solver *s)
 {
     assert_true(s->nstep > 0);
     return &s->steps[s->nstep - 1];
+}
+
+/* How far the two end reactions R and the downward load W are from balance: the largest
+ * component of |R[0] + R[1] - W e_z|, over scale. */
+static double imbalance(const double R[2][3], double W, double scale)
+{
+    double worst = 0.0;
+    for (int c = 0; c < 3; c++)
+        worst = fmax(worst, fabs(R[0][c] + R[1][c] - (c == 2 ? W : 0.0)) / scale);
+    return worst;
 }
 
 /* ---- the straight column past Pcr at 641 nodes, every method, planar and 3D --------------- */
@@ -194,22 +198,19 @@ static void spool_far_from_the_origin_should_match_the_one_at_it(void **state)
             memcpy(R[w], st->reaction, sizeof R[w]);
             mf_solver_free(s);
         }
-        double scale = 0.0, moved = 0.0, imbalance = 0.0;
+        double scale = 0.0, moved = 0.0, worst = 0.0;
         for (int e = 0; e < 2; e++)
             for (int c = 0; c < 3; c++)
                 scale = fmax(scale, fabs(R[0][e][c]));
         for (int w = 0; w < 2; w++)
-            for (int c = 0; c < 3; c++) {
-                double total = R[w][0][c] + R[w][1][c] - (c == 2 ? 1500.0 * 12.0 : 0.0);
-                imbalance = fmax(imbalance, fabs(total) / scale);
-            }
+            worst = fmax(worst, imbalance((const double(*)[3])R[w], 1500.0 * 12.0, scale));
         for (int e = 0; e < 2; e++)
             for (int c = 0; c < 3; c++)
                 moved = fmax(moved, fabs(R[1][e][c] - R[0][e][c]) / scale);
         print_message("spool, %d nodes: reactions moved by %.2e, imbalance %.2e of %.4g N\n",
-                      nodes[i], moved, imbalance, scale);
+                      nodes[i], moved, worst, scale);
         mf_assert_close(moved, 0.0, 1e-9, "reactions far from the origin against at it");
-        mf_assert_close(imbalance, 0.0, 1e-9, "reactions + weight");
+        mf_assert_close(worst, 0.0, 1e-9, "reactions + weight");
     }
 }
 
@@ -241,11 +242,7 @@ static void fem_on_81_nodes_should_balance_its_loads(void **state)
         mf_solver *s = run(cases[k].yaml, 0, NULL, &rc);
         assert_int_equal(rc, MF_OK);
         const mf_step *st = last(s);
-        double worst = 0.0;
-        for (int c = 0; c < 3; c++) {
-            double total = st->reaction[0][c] + st->reaction[1][c] - (c == 2 ? cases[k].load : 0.0);
-            worst = fmax(worst, fabs(total) / cases[k].load);
-        }
+        double worst = imbalance(st->reaction, cases[k].load, cases[k].load);
         print_message("fem, 81 nodes, case %zu: imbalance %.2e of %.4g N\n", k, worst,
                       cases[k].load);
         mf_assert_close(worst, 0.0, 1e-9, "fem: reactions + loads");

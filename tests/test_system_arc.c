@@ -17,37 +17,91 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const double EA = 1e6, F_END = 1000.0;
+static const double EA = 1e6, F_END = 1000.0, F_STATIC = 100.0;
+enum { APEX_X = 3 * 2, APEX_Z = 3 * 2 + 2 }; /* the apex's x and z among q */
+
+/* ---- the closed forms ----------------------------------------------------------------------
+ * The force F(z) of the truss of half-span a and rods of length Lr, and its limit: the largest
+ * over 0 < z < 1 (golden section to 1e-12 in z); the truss of the tests is a = 10, Lr = L. */
+static double truss_force_of(double z, double a, double Lr)
+{
+    double l = sqrt(a * a + z * z);
+    return -2.0 * EA * (l / Lr - 1.0) * z / l;
+}
 
 static double truss_force(double z)
 {
-    double l = sqrt(100.0 + z * z), L = sqrt(101.0);
-    return -2.0 * EA * (l / L - 1.0) * z / l;
+    return truss_force_of(z, 10.0, sqrt(101.0));
 }
 
-static void truss_yaml(char *buf, size_t n, const char *control)
+static double truss_limit_of(double a, double Lr)
 {
-    snprintf(buf, n,
-             "points:\n"
-             "  left: {position: [-10, 0, 0], fixed: xyz}\n"
-             "  right: {position: [10, 0, 0], fixed: xyz}\n"
-             "  apex: {position: [0, 0, 1], fixed: y, force: [0, 0, %g]}\n"
-             "lines:\n"
-             "  - name: a\n"
-             "    rod: {length: %.17g, EI: 1.0e5, EA: %g, weight: 0}\n"
-             "    ends: {start: {point: left}, end: {point: apex}}\n"
-             "  - name: b\n"
-             "    rod: {length: %.17g, EI: 1.0e5, EA: %g, weight: 0}\n"
-             "    ends: {start: {point: right}, end: {point: apex}}\n"
-             "analysis: {control: %s}\n",
-             -F_END, sqrt(101.0), EA, sqrt(101.0), EA, control);
+    double lo = 0.0, hi = 1.0, g = 0.5 * (sqrt(5.0) - 1.0);
+    while (hi - lo > 1e-12) {
+        double c = hi - g * (hi - lo), d = lo + g * (hi - lo);
+        if (truss_force_of(c, a, Lr) > truss_force_of(d, a, Lr)) hi = d; else lo = c;
+    }
+    return truss_force_of(0.5 * (lo + hi), a, Lr);
 }
 
-/* The truss under `control`, run; its exit code in *rc. */
-static mf_system *run_truss(const char *control, int *rc)
+static double truss_limit(void)
 {
-    char yaml[2048];
-    truss_yaml(yaml, sizeof yaml, control);
+    return truss_limit_of(10.0, sqrt(101.0));
+}
+
+/* The inverted truss's apex at F = 1000 N (bisection on F(z) = 1000 below -1). */
+static double inverted_apex(void)
+{
+    double lo = -3.0, hi = -1.0;
+    for (int i = 0; i < 200; i++) {
+        double mid = 0.5 * (lo + hi);
+        if (truss_force(mid) > F_END) lo = mid; else hi = mid;
+    }
+    return lo;
+}
+
+/* ---- the runs ------------------------------------------------------------------------------
+ * Every test runs the truss: under `control`, the apex under a dead load of `force` N (none
+ * when 0) or, with `spring`, hung from a third rod down to a point P (the last part of this
+ * file), and a later stage of `steps` steps that sets `set` ("key: value, ...") when steps > 0. */
+typedef struct {
+    const char *control;
+    double force;
+    int spring, steps;
+    const char *set;
+} truss_run;
+
+/* The run's system, its exit code in *rc. */
+static mf_system *run_truss(truss_run r, int *rc)
+{
+    char yaml[3072], apex[64] = "";
+    if (r.force != 0.0) snprintf(apex, sizeof apex, ", force: [0, 0, %g]", -r.force);
+    int len = snprintf(yaml, sizeof yaml,
+                       "points:\n"
+                       "  left: {position: [-10, 0, 0], fixed: xyz}\n"
+                       "  right: {position: [10, 0, 0], fixed: xyz}\n"
+                       "  apex: {position: [0, 0, 1], fixed: y%s}\n"
+                       "%s"
+                       "lines:\n"
+                       "  - name: a\n"
+                       "    rod: {length: %.17g, EI: 1.0e5, EA: %g, weight: 0}\n"
+                       "    ends: {start: {point: left}, end: {point: apex}}\n"
+                       "  - name: b\n"
+                       "    rod: {length: %.17g, EI: 1.0e5, EA: %g, weight: 0}\n"
+                       "    ends: {start: {point: right}, end: {point: apex}}\n"
+                       "%s"
+                       "analysis: {control: %s}\n",
+                       apex, r.spring ? "  P: {position: [0, 0, -9.5], fixed: xyz}\n" : "",
+                       sqrt(101.0), EA, sqrt(101.0), EA,
+                       r.spring ? "  - name: c\n"
+                                  "    rod: {length: 10, EI: 10, EA: 3000, weight: 0}\n"
+                                  "    ends: {start: {point: apex}, end: {point: P}}\n"
+                                : "",
+                       r.control);
+    assert_true(len > 0 && (size_t)len < sizeof yaml);
+    if (r.steps > 0)
+        snprintf(yaml + len, sizeof yaml - (size_t)len, "stages:\n  - steps: %d\n    set: {%s}\n",
+                 r.steps, r.set);
     mf_model *m = mf_test_model(yaml, 0, NULL);
     mf_error err = {0};
     mf_system *y = mf_system_alloc(m, &err);
@@ -57,17 +111,45 @@ static mf_system *run_truss(const char *control, int *rc)
     return y;
 }
 
+/* The one snap-through of y, in stage `stage`: from a stable step there on the upright side to
+ * a stable one inverted (*from the step before the limit). */
+static const mf_sys_step *the_snap(const mf_system *y, int stage, const mf_sys_step **from)
+{
+    int snaps = 0, at = -1;
+    for (int k = 0; k < y->nstep; k++)
+        if (y->steps[k].snap_from > 0) {
+            snaps++;
+            at = k;
+        }
+    assert_int_equal(snaps, 1);
+    const mf_sys_step *to = &y->steps[at];
+    *from = &y->steps[to->snap_from - 1];
+    assert_int_equal(to->stage, stage);
+    assert_int_equal((*from)->stage, stage);
+    assert_int_equal((*from)->stable, 1);
+    assert_int_equal(to->stable, 1);
+    assert_true((*from)->q[APEX_Z] > 0.0 && to->q[APEX_Z] < 0.0); /* over to the other side */
+    return to;
+}
+
+/* ---- the static stage ---------------------------------------------------------------------- */
+
+/* The truss under F = 1000 N in the static stage alone. */
+static truss_run alone(const char *control)
+{
+    return (truss_run){control, F_END, 0, 0, NULL};
+}
+
 /* The whole path of y against the closed form: every step's load within 1e-8 of F(z), the
  * stability flags where dF/dz says, up to the limit and down to the other one, and the end on
  * the inverted truss. */
 static void check_path(const mf_system *y, const char *how)
 {
-    int apex = 3 * 2 + 2; /* the apex's z among q */
-    double worst = 0.0, top = -INFINITY, bottom = INFINITY;
+    double worst = 0.0, top = -INFINITY, bottom = INFINITY, z_end = inverted_apex();
     int unstable = 0, wrong_stability = 0;
     for (int k = 0; k < y->nstep; k++) {
         const mf_sys_step *st = &y->steps[k];
-        double z = st->q[apex], F = st->load_factor * F_END;
+        double z = st->q[APEX_Z], F = st->load_factor * F_END;
         worst = fmax(worst, fabs(F - truss_force(z)) / F_END);
         if (z > 0.0) top = fmax(top, F); /* the first limit, before the snap */
         bottom = fmin(bottom, F);
@@ -76,31 +158,25 @@ static void check_path(const mf_system *y, const char *how)
         if (fabs(fabs(z) - 0.5764) > 0.01 && (st->stable == 1) != (dF < 0.0)) wrong_stability++;
         unstable += st->stable == 0;
     }
-    /* The end: the inverted truss at F = 1000 N (bisection on F(z) = 1000 below -1). */
-    double lo = -3.0, hi = -1.0;
-    for (int i = 0; i < 200; i++) {
-        double mid = 0.5 * (lo + hi);
-        if (truss_force(mid) > F_END) lo = mid; else hi = mid;
-    }
     const mf_sys_step *end = &y->steps[y->nstep - 1];
     print_message("truss by %s: %d steps (%d unstable), the load %.3f .. %.3f N (limit "
                   "+-381.087), worst |F - F(z)| %.2e of F, apex at %.10f (closed form %.10f)\n",
-                  how, y->nstep, unstable, top, bottom, worst, end->q[apex], lo);
+                  how, y->nstep, unstable, top, bottom, worst, end->q[APEX_Z], z_end);
     assert_true(worst <= 1e-8);
     assert_int_equal(wrong_stability, 0);
     assert_true(unstable >= 3);
     assert_true(top <= 381.0872 && top >= 0.98 * 381.087); /* up to the limit, never past it */
-    assert_true(bottom <= -0.98 * 381.087);                 /* and down to the other one */
+    assert_true(bottom <= -0.98 * 381.087);                /* and down to the other one */
     mf_assert_close(end->load_factor, 1.0, 0.0, "the last step at the full load");
     assert_int_equal(end->stable, 1);
-    mf_assert_rel(end->q[apex], lo, 1e-8, 1.0, "the inverted truss's apex");
+    mf_assert_rel(end->q[APEX_Z], z_end, 1e-8, 1.0, "the inverted truss's apex");
 }
 
 static void arc_length_should_follow_the_truss_through_its_snap(void **state)
 {
     (void)state;
     int rc;
-    mf_system *y = run_truss("arc_length", &rc);
+    mf_system *y = run_truss(alone("arc_length"), &rc);
     assert_int_equal(rc, MF_OK);
     check_path(y, "arc length");
     mf_system_free(y);
@@ -114,25 +190,15 @@ static void auto_should_snap_through_by_arc_length(void **state)
 {
     (void)state;
     int rc;
-    mf_system *y = run_truss("auto", &rc);
+    mf_system *y = run_truss(alone("auto"), &rc);
     assert_int_equal(rc, MF_OK);
     check_path(y, "auto");
     const double limit = 381.0871 / F_END; /* F(z*) at z* = 0.5764 */
-    int snaps = 0, at = -1;
-    for (int k = 0; k < y->nstep; k++)
-        if (y->steps[k].snap_from > 0) {
-            snaps++;
-            at = k;
-        }
-    assert_int_equal(snaps, 1);
-    const mf_sys_step *to = &y->steps[at], *from = &y->steps[to->snap_from - 1];
+    const mf_sys_step *from, *to = the_snap(y, 0, &from);
     print_message("auto: snap-through at load factor %.8f (F*/F %.8f) from step %d (z %.4f) "
                   "to step %d (z %.4f, load factor %.4f)\n",
-                  to->snap_load_factor, limit, to->snap_from, from->q[3 * 2 + 2], at + 1,
-                  to->q[3 * 2 + 2], to->load_factor);
-    assert_int_equal(from->stable, 1);
-    assert_int_equal(to->stable, 1);
-    assert_true(from->q[3 * 2 + 2] > 0.0 && to->q[3 * 2 + 2] < 0.0); /* over to the other side */
+                  to->snap_load_factor, limit, to->snap_from, from->q[APEX_Z],
+                  (int)(to - y->steps) + 1, to->q[APEX_Z], to->load_factor);
     assert_true(to->load_factor >= to->snap_load_factor);
     mf_assert_close(to->snap_load_factor, from->load_factor, 0.0, "the limit's load factor");
     assert_true(to->snap_load_factor <= limit + 1e-9);
@@ -145,7 +211,7 @@ static void load_control_should_stop_at_the_limit(void **state)
 {
     (void)state;
     int rc;
-    mf_system *y = run_truss("load", &rc);
+    mf_system *y = run_truss(alone("load"), &rc);
     assert_int_equal(rc, MF_ENOCONVERGE);
     assert_false(y->converged);
     for (int k = 0; k < y->nstep; k++)
@@ -160,27 +226,12 @@ static void load_control_should_stop_at_the_limit(void **state)
  * 1000 N in `steps` steps: the stage parameter tau is the unknown of arc length there, the apex
  * load 100 + 900 tau. */
 
-static const double F_STATIC = 100.0;
-
-static mf_system *run_staged(const char *control, int steps, const char *stage_key,
-                             const char *stage_value, int *rc)
+static truss_run staged(const char *control, int steps, const char *set)
 {
-    char yaml[2048];
-    truss_yaml(yaml, sizeof yaml, control);
-    char *at = strstr(yaml, "force: [0, 0, -1000]");
-    assert_non_null(at);
-    memcpy(at, "force: [0, 0, -100] ", 20); /* as wide as it was */
-    size_t len = strlen(yaml);
-    snprintf(yaml + len, sizeof yaml - len, "stages:\n  - steps: %d\n    set: {%s: %s}\n", steps,
-             stage_key, stage_value);
-    mf_model *m = mf_test_model(yaml, 0, NULL);
-    mf_error err = {0};
-    mf_system *y = mf_system_alloc(m, &err);
-    assert_non_null(y);
-    *rc = mf_system_run(y, &err);
-    mf_model_free(m);
-    return y;
+    return (truss_run){control, F_STATIC, 0, steps, set};
 }
+
+static const char RAISE[] = "points.apex.force: [0, 0, -1000]";
 
 /* The apex load at step k: the static stage's load factor of 100 N, then 100 + 900 tau. */
 static double staged_load(const mf_sys_step *st)
@@ -189,39 +240,17 @@ static double staged_load(const mf_sys_step *st)
                           : F_STATIC + st->stage_parameter * (F_END - F_STATIC);
 }
 
-/* The closed form's limit F* = max F(z) over 0 < z < 1 (golden section to 1e-12 in z). */
-static double truss_limit(void)
-{
-    double a = 0.0, b = 1.0, g = 0.5 * (sqrt(5.0) - 1.0);
-    while (b - a > 1e-12) {
-        double c = b - g * (b - a), d = a + g * (b - a);
-        if (truss_force(c) > truss_force(d)) b = d; else a = c;
-    }
-    return truss_force(0.5 * (a + b));
-}
-
-/* The inverted truss's apex at F = 1000 N (bisection on F(z) = 1000 below -1). */
-static double inverted_apex(void)
-{
-    double lo = -3.0, hi = -1.0;
-    for (int i = 0; i < 200; i++) {
-        double mid = 0.5 * (lo + hi);
-        if (truss_force(mid) > F_END) lo = mid; else hi = mid;
-    }
-    return lo;
-}
-
 /* The staged path against F(z): every step within 1e-8 of F_END, the stage's parameter falling
  * somewhere and its load factor 1, the end at tau = 1 on the inverted truss; *top the largest
  * load before the snap. */
 static void check_staged_path(const mf_system *y, const char *how, double *top)
 {
-    int apex = 3 * 2 + 2, falls = 0, unstable = 0;
+    int falls = 0, unstable = 0;
     double worst = 0.0, Fstar = truss_limit();
     *top = -INFINITY;
     for (int k = 0; k < y->nstep; k++) {
         const mf_sys_step *st = &y->steps[k];
-        double z = st->q[apex], F = staged_load(st);
+        double z = st->q[APEX_Z], F = staged_load(st);
         worst = fmax(worst, fabs(F - truss_force(z)) / F_END);
         if (z > 0.0) *top = fmax(*top, F);
         unstable += st->stable == 0;
@@ -234,7 +263,7 @@ static void check_staged_path(const mf_system *y, const char *how, double *top)
     print_message("staged truss by %s: %d steps (%d unstable, tau falling at %d), largest load "
                   "before the snap %.6f N (F* %.6f), worst |F - F(z)| %.2e of F, apex at %.10f "
                   "(closed form %.10f)\n",
-                  how, y->nstep, unstable, falls, *top, Fstar, worst, end->q[apex],
+                  how, y->nstep, unstable, falls, *top, Fstar, worst, end->q[APEX_Z],
                   inverted_apex());
     assert_true(worst <= 1e-8);
     assert_true(falls >= 1 && unstable >= 3);
@@ -242,35 +271,14 @@ static void check_staged_path(const mf_system *y, const char *how, double *top)
     assert_int_equal(end->stage, 1);
     mf_assert_close(end->stage_parameter, 1.0, 0.0, "the stage's end");
     assert_int_equal(end->stable, 1);
-    mf_assert_rel(end->q[apex], inverted_apex(), 1e-8, 1.0, "the inverted truss's apex");
-}
-
-/* The one snap-through of y, in stage 1: from a stable step there on the upright side to a
- * stable one inverted (*from the step before the limit). */
-static const mf_sys_step *the_snap(const mf_system *y, const mf_sys_step **from)
-{
-    int snaps = 0, at = -1;
-    for (int k = 0; k < y->nstep; k++)
-        if (y->steps[k].snap_from > 0) {
-            snaps++;
-            at = k;
-        }
-    assert_int_equal(snaps, 1);
-    const mf_sys_step *to = &y->steps[at];
-    *from = &y->steps[to->snap_from - 1];
-    assert_int_equal(to->stage, 1);
-    assert_int_equal((*from)->stage, 1);
-    assert_int_equal((*from)->stable, 1);
-    assert_int_equal(to->stable, 1);
-    assert_true((*from)->q[3 * 2 + 2] > 0.0 && to->q[3 * 2 + 2] < 0.0);
-    return to;
+    mf_assert_rel(end->q[APEX_Z], inverted_apex(), 1e-8, 1.0, "the inverted truss's apex");
 }
 
 static void arc_length_should_follow_a_later_stage_of_loads(void **state)
 {
     (void)state;
     int rc;
-    mf_system *y = run_staged("arc_length", 10, "points.apex.force", "[0, 0, -1000]", &rc);
+    mf_system *y = run_truss(staged("arc_length", 10, RAISE), &rc);
     assert_int_equal(rc, MF_OK);
     double top;
     check_staged_path(y, "arc length", &top);
@@ -285,16 +293,16 @@ static void auto_should_snap_through_in_a_later_stage(void **state)
 {
     (void)state;
     int rc;
-    mf_system *y = run_staged("auto", 40, "points.apex.force", "[0, 0, -1000]", &rc);
+    mf_system *y = run_truss(staged("auto", 40, RAISE), &rc);
     assert_int_equal(rc, MF_OK);
     double top;
     check_staged_path(y, "auto", &top);
-    const mf_sys_step *from, *to = the_snap(y, &from);
+    const mf_sys_step *from, *to = the_snap(y, 1, &from);
     double Fsnap = F_STATIC + to->snap_load_factor * (F_END - F_STATIC), Fstar = truss_limit();
     print_message("auto, stage 1: snap-through at stage parameter %.8f (%.6f N, F* %.6f N, "
                   "%.2e below) from stage %d step %d (z %.4f) to stage %d step %d (z %.4f)\n",
                   to->snap_load_factor, Fsnap, Fstar, (Fstar - Fsnap) / Fstar, from->stage,
-                  from->step, from->q[3 * 2 + 2], to->stage, to->step, to->q[3 * 2 + 2]);
+                  from->step, from->q[APEX_Z], to->stage, to->step, to->q[APEX_Z]);
     mf_assert_close(to->snap_load_factor, from->stage_parameter, 0.0, "the limit's parameter");
     assert_true(to->stage_parameter >= to->snap_load_factor);
     assert_true(Fsnap <= Fstar * (1.0 + 1e-9) && Fsnap >= Fstar * (1.0 - 1e-4));
@@ -306,7 +314,7 @@ static void load_control_should_stop_at_a_later_stage_limit(void **state)
 {
     (void)state;
     int rc;
-    mf_system *y = run_staged("load", 10, "points.apex.force", "[0, 0, -1000]", &rc);
+    mf_system *y = run_truss(staged("load", 10, RAISE), &rc);
     assert_int_equal(rc, MF_ENOCONVERGE);
     assert_int_equal(y->failure.stage, 1);
     for (int k = 0; k < y->nstep; k++)
@@ -314,24 +322,6 @@ static void load_control_should_stop_at_a_later_stage_limit(void **state)
     print_message("staged truss by load control: %d steps, stopped at stage %d step %d: %s\n",
                   y->nstep, y->failure.stage, y->failure.step, y->failure.reason);
     mf_system_free(y);
-}
-
-/* The force F(z) of the truss of half-span a and rods of length Lr, and its limit: the largest
- * over 0 < z < 1 (golden section to 1e-12 in z). */
-static double truss_force_of(double z, double a, double Lr)
-{
-    double l = sqrt(a * a + z * z);
-    return -2.0 * EA * (l / Lr - 1.0) * z / l;
-}
-
-static double truss_limit_of(double a, double Lr)
-{
-    double lo = 0.0, hi = 1.0, g = 0.5 * (sqrt(5.0) - 1.0);
-    while (hi - lo > 1e-12) {
-        double c = hi - g * (hi - lo), d = lo + g * (hi - lo);
-        if (truss_force_of(c, a, Lr) > truss_force_of(d, a, Lr)) hi = d; else lo = c;
-    }
-    return truss_force_of(0.5 * (lo + hi), a, Lr);
 }
 
 /* The stage parameter where the limit of the truss made by (a(tau), Lr(tau)) falls to 100 N. */
@@ -343,6 +333,20 @@ static double limit_parameter(double a0, double da, double L0, double dL)
         if (truss_limit_of(a0 + da * mid, L0 + dL * mid) > F_STATIC) lo = mid; else hi = mid;
     }
     return lo;
+}
+
+/* Where a stage that changes the truss under 100 N ended under auto: exit 2 in stage 1,
+ * limit_point, the reason saying `why`, and load control's last converged parameter within
+ * 1/1024 of a stage step (10 steps) below the closed form's tau* and not past it. */
+static void assert_stopped_at_the_limit(const mf_system *y, int rc, double tau_star,
+                                        const char *why)
+{
+    assert_int_equal(rc, MF_ENOCONVERGE);
+    assert_int_equal(y->failure.stage, 1);
+    assert_string_equal(y->failure.kind, "limit_point");
+    assert_non_null(strstr(y->failure.reason, why));
+    assert_true(y->fail_parameter <= tau_star + 1e-9 &&
+                y->fail_parameter >= tau_star - 0.1 / 1024.0);
 }
 
 /* A stage that moves the right anchor out by 8 cm under 100 N: the truss flattens (its rise
@@ -357,16 +361,16 @@ static void auto_should_stop_where_a_stage_of_positions_leaves_its_path(void **s
 {
     (void)state;
     int rc;
-    mf_system *y = run_staged("auto", 10, "points.right.position", "[10.08, 0, 0]", &rc);
+    mf_system *y = run_truss(staged("auto", 10, "points.right.position: [10.08, 0, 0]"), &rc);
     double tau_star = limit_parameter(10.0, 0.04, sqrt(101.0), 0.0), worst = 0.0, low = 1.0;
     int falls = 0;
     for (int k = 0; k < y->nstep; k++) {
         const mf_sys_step *st = &y->steps[k];
         if (st->stage != 1) continue;
-        double tau = st->stage_parameter, z = st->q[3 * 2 + 2];
+        double tau = st->stage_parameter, z = st->q[APEX_Z];
         worst = fmax(worst, fabs(truss_force_of(z, 10.0 + 0.04 * tau, sqrt(101.0)) - F_STATIC) /
                                 F_END);
-        worst = fmax(worst, fabs(st->q[3 * 2] - 0.04 * tau) / 10.0); /* the apex mid-span */
+        worst = fmax(worst, fabs(st->q[APEX_X] - 0.04 * tau) / 10.0); /* the apex mid-span */
         low = fmin(low, tau);
         falls += st->stage_parameter < y->steps[k - 1].stage_parameter;
     }
@@ -375,12 +379,7 @@ static void auto_should_stop_where_a_stage_of_positions_leaves_its_path(void **s
                   "closed form's limit %.8f); %s: %s\n",
                   rc, y->nstep, falls, low, worst, y->fail_parameter, tau_star,
                   y->failure.kind ? y->failure.kind : "-", y->failure.reason);
-    assert_int_equal(rc, MF_ENOCONVERGE);
-    assert_int_equal(y->failure.stage, 1);
-    assert_string_equal(y->failure.kind, "limit_point");
-    assert_non_null(strstr(y->failure.reason, "finds no stable equilibrium on the path"));
-    assert_true(y->fail_parameter <= tau_star + 1e-9 &&
-                y->fail_parameter >= tau_star - 0.1 / 1024.0);
+    assert_stopped_at_the_limit(y, rc, tau_star, "finds no stable equilibrium on the path");
     assert_true(worst <= 1e-8);
     assert_true(falls >= 3 && low >= -1.0 && low < 0.0);
     mf_system_free(y);
@@ -394,19 +393,14 @@ static void auto_should_refuse_arc_length_in_a_pay_out(void **state)
 {
     (void)state;
     int rc;
-    mf_system *y = run_staged("auto", 10, "lines.0.rod.length", "10.01, lines.1.rod.length: 10.01",
-                              &rc);
+    mf_system *y = run_truss(
+        staged("auto", 10, "lines.0.rod.length: 10.01, lines.1.rod.length: 10.01"), &rc);
     double tau_star = limit_parameter(10.0, 0.0, sqrt(101.0), 10.01 - sqrt(101.0));
     print_message("rods paid in under auto: exit %d, stage %d step %d at stage parameter %.8f "
                   "(the closed form's limit %.8f), %s: %s\n",
                   rc, y->failure.stage, y->failure.step, y->fail_parameter, tau_star,
                   y->failure.kind ? y->failure.kind : "-", y->failure.reason);
-    assert_int_equal(rc, MF_ENOCONVERGE);
-    assert_int_equal(y->failure.stage, 1);
-    assert_string_equal(y->failure.kind, "limit_point");
-    assert_non_null(strstr(y->failure.reason, "arc length follows a later stage only when"));
-    assert_true(y->fail_parameter <= tau_star + 1e-9 &&
-                y->fail_parameter >= tau_star - 0.1 / 1024.0);
+    assert_stopped_at_the_limit(y, rc, tau_star, "arc length follows a later stage only when");
     mf_system_free(y);
 }
 
@@ -421,37 +415,9 @@ static void auto_should_refuse_arc_length_in_a_pay_out(void **state)
  * which falls with z, turns where F'(z) = 300 N/m (a limit of the prescribed motion), rises,
  * and turns again: a snap-through that displacement control through a soft spring makes, on one
  * connected path that arc length follows from P's start to its end, the truss inverted. */
-static mf_system *run_spring(const char *control, int *rc)
+static truss_run spring(const char *control)
 {
-    char yaml[3072];
-    snprintf(yaml, sizeof yaml,
-             "points:\n"
-             "  left: {position: [-10, 0, 0], fixed: xyz}\n"
-             "  right: {position: [10, 0, 0], fixed: xyz}\n"
-             "  apex: {position: [0, 0, 1], fixed: y}\n"
-             "  P: {position: [0, 0, -9.5], fixed: xyz}\n"
-             "lines:\n"
-             "  - name: a\n"
-             "    rod: {length: %.17g, EI: 1.0e5, EA: %g, weight: 0}\n"
-             "    ends: {start: {point: left}, end: {point: apex}}\n"
-             "  - name: b\n"
-             "    rod: {length: %.17g, EI: 1.0e5, EA: %g, weight: 0}\n"
-             "    ends: {start: {point: right}, end: {point: apex}}\n"
-             "  - name: c\n"
-             "    rod: {length: 10, EI: 10, EA: 3000, weight: 0}\n"
-             "    ends: {start: {point: apex}, end: {point: P}}\n"
-             "analysis: {control: %s}\n"
-             "stages:\n"
-             "  - steps: 20\n"
-             "    set: {points.P.position: [0, 0, -15.5]}\n",
-             sqrt(101.0), EA, sqrt(101.0), EA, control);
-    mf_model *m = mf_test_model(yaml, 0, NULL);
-    mf_error err = {0};
-    mf_system *y = mf_system_alloc(m, &err);
-    assert_non_null(y);
-    *rc = mf_system_run(y, &err);
-    mf_model_free(m);
-    return y;
+    return (truss_run){control, 0.0, 1, 20, "points.P.position: [0, 0, -15.5]"};
 }
 
 static double spring_P(double z)
@@ -490,7 +456,7 @@ static void check_spring_path(const mf_system *y, const char *how, double *top)
     for (int k = 0; k < y->nstep; k++) {
         const mf_sys_step *st = &y->steps[k];
         if (st->stage != 1) continue;
-        double tau = st->stage_parameter, z = st->q[3 * 2 + 2];
+        double tau = st->stage_parameter, z = st->q[APEX_Z];
         worst = fmax(worst, fabs(spring_P(z) - (-9.5 - 6.0 * tau)) / 20.0);
         if (z > 0.0) *top = fmax(*top, tau);
         falls += tau < y->steps[k - 1].stage_parameter;
@@ -500,21 +466,21 @@ static void check_spring_path(const mf_system *y, const char *how, double *top)
     print_message("spring-driven truss by %s: %d steps (%d unstable, tau falling at %d), largest "
                   "tau before the snap %.8f (closed form's limit %.8f), worst |P - P(z)| %.2e of "
                   "the span, apex at %.10f (closed form %.10f)\n",
-                  how, y->nstep, unstable, falls, *top, tau_star, worst, end->q[3 * 2 + 2], z_end);
+                  how, y->nstep, unstable, falls, *top, tau_star, worst, end->q[APEX_Z], z_end);
     assert_true(worst <= 1e-8);
     assert_true(falls >= 1 && unstable >= 1);
     assert_true(*top <= tau_star + 1e-9);
     assert_int_equal(end->stage, 1);
     mf_assert_close(end->stage_parameter, 1.0, 0.0, "the stage's end");
     assert_int_equal(end->stable, 1);
-    mf_assert_rel(end->q[3 * 2 + 2], z_end, 1e-8, 1.0, "the inverted truss's apex");
+    mf_assert_rel(end->q[APEX_Z], z_end, 1e-8, 1.0, "the inverted truss's apex");
 }
 
 static void arc_length_should_follow_a_snap_through_under_prescribed_motion(void **state)
 {
     (void)state;
     int rc;
-    mf_system *y = run_spring("arc_length", &rc);
+    mf_system *y = run_truss(spring("arc_length"), &rc);
     if (rc != MF_OK) print_message("spring by arc length: %s\n", y->failure.reason);
     assert_int_equal(rc, MF_OK);
     double top;
@@ -528,16 +494,16 @@ static void auto_should_snap_through_under_prescribed_motion(void **state)
 {
     (void)state;
     int rc;
-    mf_system *y = run_spring("auto", &rc);
+    mf_system *y = run_truss(spring("auto"), &rc);
     assert_int_equal(rc, MF_OK);
     double top, tau_star, z_end;
     check_spring_path(y, "auto", &top);
     spring_closed_form(&tau_star, &z_end);
-    const mf_sys_step *from, *to = the_snap(y, &from);
+    const mf_sys_step *from, *to = the_snap(y, 1, &from);
     print_message("auto, spring: snap-through at stage parameter %.8f (closed form %.8f, %.2e "
                   "below) from stage %d step %d (z %.4f) to stage %d step %d (z %.4f)\n",
                   to->snap_load_factor, tau_star, tau_star - to->snap_load_factor, from->stage,
-                  from->step, from->q[3 * 2 + 2], to->stage, to->step, to->q[3 * 2 + 2]);
+                  from->step, from->q[APEX_Z], to->stage, to->step, to->q[APEX_Z]);
     assert_true(to->snap_load_factor <= tau_star + 1e-9 &&
                 to->snap_load_factor >= tau_star - 1e-4);
     mf_system_free(y);

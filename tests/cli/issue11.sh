@@ -2,6 +2,14 @@
 # with the models the issue names, where no other command-line test runs them.
 source "$(dirname "$0")/lib.sh"
 
+# solved NAME WHAT: `mfrod solve $TMP/NAME.yaml` exits 0 and the Python on stdin passes on its
+# result.json (d: the document; json, math and sys imported); `bad WHAT` otherwise.
+solved() {
+  expect_exit 0 "$MFROD" solve "$TMP/$1.yaml" -o "$TMP/$1" --quiet
+  if python3 -c 'import json, math, sys; d = json.load(open(sys.argv[1])); exec(sys.stdin.read())' \
+    "$TMP/$1/result.json"; then ok; else bad "$2"; fi
+}
+
 # The pinned column (L = EI = 1, EA = .inf) with Q = 0.01 at mid-span under 1.2 Pcr and the
 # default 10 steps. Plain load control lands step 9 on the branch deflected against Q (the
 # issue's +0.0041 at step 8, -0.0023 at step 9) and ends unstable: exit 2. The default control
@@ -45,10 +53,7 @@ ends: {start: {position: [0, 0, 0]}, end: {position: [1000, 0, 500]}}
 seabed: {z: 0, stiffness: 1.0e9}
 discretization: {nodes: 113}
 Y
-expect_exit 0 "$MFROD" solve "$TMP/lazy.yaml" -o "$TMP/lazy" --quiet
-if python3 - "$TMP/lazy/result.json" <<'PY'
-import json, sys
-d = json.load(open(sys.argv[1]))
+solved lazy "lazy wave with a load table" <<'PY'
 st = d["steps"]
 assert d["converged"] is True and all(s["stable"] for s in st)
 r = st[-1]["reactions"]
@@ -57,7 +62,6 @@ net = 900 * 1400 - 1600 * 250
 assert 0 < r["start"][2] + r["end"][2] < net
 assert min(st[-1]["nodes"]["z"]) > -0.01                              # on the bed, not through it
 PY
-then ok; else bad "lazy wave with a load table"; fi
 
 # A cable end sliding along x (fixed: yz, EI = 0), pulled by H = 3000 N: the default start
 # (initial: auto) solves it, the end where the elastic catenary puts it,
@@ -69,15 +73,11 @@ ends:
   end: {position: [80, 0, 0], fixed: yz, force: [3000, 0, 0]}
 discretization: {nodes: 41}
 Y
-expect_exit 0 "$MFROD" solve "$TMP/slide.yaml" -o "$TMP/slide" --quiet
-if python3 - "$TMP/slide/result.json" <<'PY'
-import json, math, sys
-d = json.load(open(sys.argv[1]))
+solved slide "sliding cable end under initial: auto" <<'PY'
 s = d["steps"][-1]
 x = 2 * 30.0 * math.asinh(5000.0 / 3000.0) + 3000.0 * 100 / 1e7
 assert s["stable"] and abs(s["nodes"]["x"][-1] - x) < 1e-7 * 100, (s["nodes"]["x"][-1], x)
 assert abs(s["reactions"]["end"][2] - 5000) < 1e-6 and abs(s["reactions"]["start"][0] + 3000) < 1e-6
 PY
-then ok; else bad "sliding cable end under initial: auto"; fi
 
 finish
