@@ -83,7 +83,10 @@ mf_solver *mf_test_solve_model(const mf_model *m)
     /* The helpers solve for equilibria, stable or not: the run's final-stability decision
      * (exit 2 unless analysis.allow_unstable) is tested apart (test_stability.c, failures.sh). */
     mf_model *allowed = mf_model_copy(m);
-    if (!allowed) fail();
+    if (!allowed) {
+        fail();
+        return NULL; /* fail() does not return; the analyzer does not know it */
+    }
     allowed->analysis.allow_unstable = 1;
     mf_solver *s = mf_solver_alloc(allowed, &err);
     mf_model_free(allowed);

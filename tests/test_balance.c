@@ -13,19 +13,22 @@
 #include <stdio.h>
 #include <string.h>
 
-/* The model of YAML text with the --set override `set` ("key=value"), solved as the command
- * line solves it: its exit code in *rc. */
-static mf_solver *run(const char *yaml, const char *set, int *rc)
+/* The model of YAML text with key set to value (a --set override), solved as the command line
+ * solves it: its exit code in *rc. */
+static mf_solver *run(const char *yaml, const char *key, double value, int *rc)
 {
-    return mf_test_run(yaml, 1, &set, rc);
+    char set[96];
+    snprintf(set, sizeof set, "%s=%.17g", key, value);
+    const char *sets[] = {set};
+    return mf_test_run(yaml, 1, sets, rc);
 }
 
-/* The same, and the test fails unless it converged, saying the override and why. */
-static mf_solver *run_ok(const char *yaml, const char *set)
+/* The same, and the test fails unless it converged, saying the value and why. */
+static mf_solver *run_ok(const char *yaml, const char *key, double value)
 {
     int rc;
-    mf_solver *s = run(yaml, set, &rc);
-    if (rc != MF_OK) fail_msg("%s: %s: %s", set, s->failure.kind, s->failure.reason);
+    mf_solver *s = run(yaml, key, value, &rc);
+    if (rc != MF_OK) fail_msg("%s = %g: %s: %s", key, value, s->failure.kind, s->failure.reason);
     return s;
 }
 
@@ -58,9 +61,7 @@ static void taut_lines_of_any_tension_should_match_the_elastic_catenary(void **s
         "discretization: {nodes: 41}\n";
     for (int i = 0; i < 4; i++) {
         double T0 = EA * (X / L - 1.0), w = T0 / (ratios[i] * L);
-        char weight[64];
-        snprintf(weight, sizeof weight, "rod.weight=%.17g", w); /* T/(wL) = ratios[i] */
-        mf_solver *s = run_ok(yaml, weight);
+        mf_solver *s = run_ok(yaml, "rod.weight", w); /* T/(wL) = ratios[i] */
         assert_int_equal(mf_record_complete(s), MF_OK);
         assert_steps_balanced(s, 0, "taut line");
         mf_catenary c;
@@ -98,9 +99,7 @@ static void stiff_cantilever_should_balance_at_every_node_count(void **state)
                                "ends: {start: {position: [10, 0, 0], tangent: [1, 0, 0]}, end: "
                                "{force: [0, 0, -100]}}\n";
     for (int i = 0; i < 4; i++) {
-        char n[48];
-        snprintf(n, sizeof n, "discretization.nodes=%d", nodes[i]);
-        mf_solver *s = run_ok(yaml, n);
+        mf_solver *s = run_ok(yaml, "discretization.nodes", nodes[i]);
         assert_steps_balanced(s, 1, "cantilever");
         const mf_step *st = &s->steps[s->nstep - 1];
         print_message("cantilever, %d nodes: start reaction [%.3g, %.12g], balance %.2g, moment "
@@ -126,10 +125,8 @@ static void small_rod_should_balance_or_fail_honestly(void **state)
                                "ends: {start: {position: [0, 0, 0], tangent: [1, 0, 0]}, end: "
                                "{position: [0.0025, 0, 0.001]}}\n";
     for (int i = 0; i < 2; i++) {
-        char n[48];
-        snprintf(n, sizeof n, "discretization.nodes=%d", nodes[i]);
         int rc;
-        mf_solver *s = run(yaml, n, &rc);
+        mf_solver *s = run(yaml, "discretization.nodes", nodes[i], &rc);
         if (i == 0) assert_int_equal(rc, MF_OK);
         if (rc == MF_OK) {
             assert_steps_balanced(s, 0, "3 mm rod");
@@ -166,7 +163,9 @@ static void balance_should_find_a_force_it_is_not_told_about(void **state)
         "environment: {current: [0.8, 0, 0]}\n"
         "discretization: {nodes: 41}\n";
     for (int i = 0; i < 2; i++) {
-        mf_solver *s = run_ok(yaml, set[i]);
+        int rc;
+        mf_solver *s = mf_test_run(yaml, 1, set + i, &rc);
+        assert_int_equal(rc, MF_OK);
         assert_int_equal(mf_record_complete(s), MF_OK);
         assert_steps_balanced(s, i == 1, methods[i]);
         const mf_step *st = &s->steps[s->nstep - 1];

@@ -111,6 +111,17 @@ static mf_system *run_truss(truss_run r, int *rc)
     return y;
 }
 
+/* The run r, which must exit `want` (its failure said if not). */
+static mf_system *ran(truss_run r, int want)
+{
+    int rc;
+    mf_system *y = run_truss(r, &rc);
+    if (rc != want)
+        print_error("under %s: exit %d (want %d): %s\n", r.control, rc, want, y->failure.reason);
+    assert_int_equal(rc, want);
+    return y;
+}
+
 /* The one snap-through of y, in stage `stage`: from a stable step there on the upright side to
  * a stable one inverted (*from the step before the limit). */
 static const mf_sys_step *the_snap(const mf_system *y, int stage, const mf_sys_step **from)
@@ -175,9 +186,7 @@ static void check_path(const mf_system *y, const char *how)
 static void arc_length_should_follow_the_truss_through_its_snap(void **state)
 {
     (void)state;
-    int rc;
-    mf_system *y = run_truss(alone("arc_length"), &rc);
-    assert_int_equal(rc, MF_OK);
+    mf_system *y = ran(alone("arc_length"), MF_OK);
     check_path(y, "arc length");
     mf_system_free(y);
 }
@@ -189,9 +198,7 @@ static void arc_length_should_follow_the_truss_through_its_snap(void **state)
 static void auto_should_snap_through_by_arc_length(void **state)
 {
     (void)state;
-    int rc;
-    mf_system *y = run_truss(alone("auto"), &rc);
-    assert_int_equal(rc, MF_OK);
+    mf_system *y = ran(alone("auto"), MF_OK);
     check_path(y, "auto");
     const double limit = 381.0871 / F_END; /* F(z*) at z* = 0.5764 */
     const mf_sys_step *from, *to = the_snap(y, 0, &from);
@@ -210,9 +217,7 @@ static void auto_should_snap_through_by_arc_length(void **state)
 static void load_control_should_stop_at_the_limit(void **state)
 {
     (void)state;
-    int rc;
-    mf_system *y = run_truss(alone("load"), &rc);
-    assert_int_equal(rc, MF_ENOCONVERGE);
+    mf_system *y = ran(alone("load"), MF_ENOCONVERGE);
     assert_false(y->converged);
     for (int k = 0; k < y->nstep; k++)
         assert_true(y->steps[k].load_factor * F_END <= 381.0872);
@@ -277,9 +282,7 @@ static void check_staged_path(const mf_system *y, const char *how, double *top)
 static void arc_length_should_follow_a_later_stage_of_loads(void **state)
 {
     (void)state;
-    int rc;
-    mf_system *y = run_truss(staged("arc_length", 10, RAISE), &rc);
-    assert_int_equal(rc, MF_OK);
+    mf_system *y = ran(staged("arc_length", 10, RAISE), MF_OK);
     double top;
     check_staged_path(y, "arc length", &top);
     assert_true(top >= 0.95 * truss_limit()); /* up to the limit, over it on the path */
@@ -292,9 +295,7 @@ static void arc_length_should_follow_a_later_stage_of_loads(void **state)
 static void auto_should_snap_through_in_a_later_stage(void **state)
 {
     (void)state;
-    int rc;
-    mf_system *y = run_truss(staged("auto", 40, RAISE), &rc);
-    assert_int_equal(rc, MF_OK);
+    mf_system *y = ran(staged("auto", 40, RAISE), MF_OK);
     double top;
     check_staged_path(y, "auto", &top);
     const mf_sys_step *from, *to = the_snap(y, 1, &from);
@@ -313,9 +314,7 @@ static void auto_should_snap_through_in_a_later_stage(void **state)
 static void load_control_should_stop_at_a_later_stage_limit(void **state)
 {
     (void)state;
-    int rc;
-    mf_system *y = run_truss(staged("load", 10, RAISE), &rc);
-    assert_int_equal(rc, MF_ENOCONVERGE);
+    mf_system *y = ran(staged("load", 10, RAISE), MF_ENOCONVERGE);
     assert_int_equal(y->failure.stage, 1);
     for (int k = 0; k < y->nstep; k++)
         assert_true(staged_load(&y->steps[k]) <= truss_limit() * (1.0 + 1e-9));
@@ -479,10 +478,7 @@ static void check_spring_path(const mf_system *y, const char *how, double *top)
 static void arc_length_should_follow_a_snap_through_under_prescribed_motion(void **state)
 {
     (void)state;
-    int rc;
-    mf_system *y = run_truss(spring("arc_length"), &rc);
-    if (rc != MF_OK) print_message("spring by arc length: %s\n", y->failure.reason);
-    assert_int_equal(rc, MF_OK);
+    mf_system *y = ran(spring("arc_length"), MF_OK);
     double top;
     check_spring_path(y, "arc length", &top);
     mf_system_free(y);
@@ -493,9 +489,7 @@ static void arc_length_should_follow_a_snap_through_under_prescribed_motion(void
 static void auto_should_snap_through_under_prescribed_motion(void **state)
 {
     (void)state;
-    int rc;
-    mf_system *y = run_truss(spring("auto"), &rc);
-    assert_int_equal(rc, MF_OK);
+    mf_system *y = ran(spring("auto"), MF_OK);
     double top, tau_star, z_end;
     check_spring_path(y, "auto", &top);
     spring_closed_form(&tau_star, &z_end);
