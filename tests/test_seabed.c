@@ -276,7 +276,9 @@ static void laid_line_error_should_shrink_as_the_seabed_stiffens(void **state)
     assert_non_null(yaml);
     double last_tf = INFINITY, last_td = INFINITY;
     print_message("        k   fairlead tension error   touchdown error (m)   (%d nodes)\n", n);
-    for (double k = 1e5; k <= 1e9 * 1.01; k *= 10) {
+    static const double ks[] = {1e5, 1e6, 1e7, 1e8, 1e9};
+    for (int ik = 0; ik < 5; ik++) {
+        double k = ks[ik];
         sprintf(yaml,
                 "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
                 "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
@@ -465,6 +467,7 @@ static void trawl_example_should_be_a_staged_3d_snag_with_friction(void **state)
     if (!m) {
         print_error("%s: %s\n", err.where, err.message);
         fail();
+        return; /* fail() does not return; the analyzer does not know it */
     }
     assert_int_equal(m->nattach, 1);
     assert_int_equal(m->nstage, 2);
@@ -507,18 +510,48 @@ static void touchdowns_should_ignore_lift_offs_shorter_than_the_local_spacing(vo
     mf_basis_free(bg);
 }
 
-/* The issue-14 laid line (L = 150, w = 100, EA = 1e7, k = 1e9, fairlead at (120, 0, 50)) on n
- * even nodes with the default load steps, solved. */
-static mf_solver *laid_line(int n)
+/* The issue-14 laid line (L = 150, w = 100, EA = 1e7, fairlead at (120, 0, 50)) on a seabed of
+ * stiffness k, on n even nodes with the default load steps, solved once: the three tests below
+ * read the same solves (41, 121 and 641 nodes at k = 1e9 in two or three of them), which stay
+ * solved until the group's end (free_laid_lines). The tests only read them. */
+static struct {
+    double k;
+    int n;
+    mf_solver *s;
+} laid[16];
+static int nlaid;
+
+static const mf_solver *laid_line_on(double k, int n)
 {
+    for (int i = 0; i < nlaid; i++)
+        if (laid[i].k == k && laid[i].n == n) return laid[i].s;
+    assert_true(nlaid < (int)(sizeof laid / sizeof *laid));
     char yaml[512];
     snprintf(yaml, sizeof yaml,
              "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
              "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
-             "seabed: {z: 0, stiffness: 1.0e9}\n"
+             "seabed: {z: 0, stiffness: %g}\n"
              "discretization: {nodes: %d}\n",
-             n);
-    return mf_test_solve(yaml);
+             k, n);
+    mf_solver *s = mf_test_solve(yaml);
+    laid[nlaid].k = k;
+    laid[nlaid].n = n;
+    laid[nlaid++].s = s;
+    return s;
+}
+
+static const mf_solver *laid_line(int n)
+{
+    return laid_line_on(1e9, n);
+}
+
+static int free_laid_lines(void **state)
+{
+    (void)state;
+    for (int i = 0; i < nlaid; i++)
+        mf_solver_free(laid[i].s);
+    nlaid = 0;
+    return 0;
 }
 
 /* The touchdown of the solved laid line on even nodes (the issue-14 line: L = 150, w = 100,
@@ -534,7 +567,7 @@ static void touchdown_should_be_one_point_near_the_laid_catenarys_at_any_node_co
     const int nodes[] = {41, 121, 321};
     const double within[] = {0.6, 0.5, 0.2}; /* measured 0.47, 0.38, 0.11 */
     for (int i = 0; i < 3; i++) {
-        mf_solver *s = laid_line(nodes[i]);
+        const mf_solver *s = laid_line(nodes[i]);
         double td[8];
         int ntd = mf_result_touchdowns(s, s->nstep - 1, td, 8);
         print_message("%d nodes: %d touchdown(s), first at %.4f (analytic %.4f, error %.3f)\n",
@@ -542,7 +575,6 @@ static void touchdown_should_be_one_point_near_the_laid_catenarys_at_any_node_co
                       ntd > 0 ? td[0] - ref.LB : NAN);
         assert_int_equal(ntd, 1);
         assert_true(fabs(td[0] - ref.LB) <= within[i]);
-        mf_solver_free(s);
     }
 }
 
@@ -558,7 +590,7 @@ static void laid_line_should_solve_in_few_iterations_at_any_node_count(void **st
     (void)state;
     const int nodes[] = {41, 81, 121, 201, 321, 641};
     for (int i = 0; i < 6; i++) {
-        mf_solver *s = laid_line(nodes[i]);
+        const mf_solver *s = laid_line(nodes[i]);
         int worst = 0, cut = 0;
         for (int k = 0; k < s->nstep; k++) {
             if (k > 0 && s->steps[k].iterations > worst) worst = s->steps[k].iterations;
@@ -572,7 +604,6 @@ static void laid_line_should_solve_in_few_iterations_at_any_node_count(void **st
         assert_true(s->steps[0].iterations <= 4);
         assert_true(worst <= 12);
         assert_int_equal(cut, 0);
-        mf_solver_free(s);
     }
 }
 
@@ -602,14 +633,7 @@ static void laid_line_steps_should_stay_within_their_iteration_bounds(void **sta
         mf_catenary_laid ref;
         assert_int_equal(mf_catenary_laid_solve(150, 100, 1e7, 120, 50 + 100 / k, &ref), 0);
         for (int i = 0; i < 5; i++) {
-            char yaml[512];
-            snprintf(yaml, sizeof yaml,
-                     "rod: {length: 150, EI: 0, EA: 1.0e7, weight: 100}\n"
-                     "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
-                     "seabed: {z: 0, stiffness: %g}\n"
-                     "discretization: {nodes: %d}\n",
-                     k, nodes[i]);
-            mf_solver *s = mf_test_solve(yaml);
+            const mf_solver *s = laid_line_on(k, nodes[i]);
             assert_int_equal(s->nstep, 10);
             int later = 0;
             for (int j = 1; j < s->nstep; j++)
@@ -623,7 +647,6 @@ static void laid_line_steps_should_stay_within_their_iteration_bounds(void **sta
             assert_true(s->steps[0].iterations <= (k > 1e8 ? 4 : 8));
             assert_true(later <= (k > 1e8 ? 10 : 8));
             assert_true(err <= within[ik][i]);
-            mf_solver_free(s);
         }
     }
 }
@@ -776,5 +799,5 @@ int main(void)
     };
     /* MF_TEST_FILTER=midpoint* runs only the tests matching it. */
     if (getenv("MF_TEST_FILTER")) cmocka_set_test_filter(getenv("MF_TEST_FILTER"));
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return cmocka_run_group_tests(tests, NULL, free_laid_lines);
 }
