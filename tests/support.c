@@ -1,8 +1,10 @@
 /* Shared helpers for the cmocka tests (tests/support.h). */
 #include "support.h"
 
+#include "io/result.h"
 #include "model/model.h"
 #include "physics/assemble.h"
+#include "physics/seabed.h"
 #include "solver/newton.h"
 
 #include <math.h>
@@ -161,4 +163,19 @@ int mf_test_tangent_against_differences(mf_solver *s, double lf, int ends, doubl
 double mf_test_order(double e1, double e2, int n1, int n2)
 {
     return log(e1 / e2) / log((double)(n2 - 1) / (double)(n1 - 1));
+}
+
+int mf_test_touchdowns_in(mf_solver *s, double a, double b, double ds, double *td, int max)
+{
+    int n = (int)ceil((b - a) / ds) + 1;
+    double *at = malloc(sizeof(double) * (size_t)n);
+    assert_non_null(at);
+    for (int i = 0; i < n; i++)
+        at[i] = a + (b - a) * i / (n - 1);
+    mf_fields f;
+    assert_int_equal(mf_solver_fields(s, n, at, &f), MF_OK);
+    int ntd = mf_touchdowns(&f, s->m->seabed.z, mf_seabed_resting_penetration(s->m), 0.0, td, max);
+    mf_fields_free(&f);
+    free(at);
+    return ntd;
 }

@@ -53,4 +53,9 @@ mf_solver *mf_test_run(const char *yaml, int nset, const char *const *sets, int 
 int mf_test_tangent_against_differences(mf_solver *s, double lf, int ends, double h_abs,
                                         double h_rel, double tol, const char *what);
 
+/* The touchdowns of the converged state of s within [a, b], located on a grid of spacing ds on
+ * the solution (the trial field itself, not the output samples): their count, at most max of
+ * their arc lengths in td. */
+int mf_test_touchdowns_in(mf_solver *s, double a, double b, double ds, double *td, int max);
+
 #endif

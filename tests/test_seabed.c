@@ -70,23 +70,6 @@ static char *yaml_list(const double *s, int n)
     return buf;
 }
 
-/* The touchdowns of the converged state within [a, b], located on a grid of spacing ds on the
- * solution (the trial field itself, not the output samples): count, arc lengths into td. */
-static int touchdowns_in(mf_solver *s, double a, double b, double ds, double *td, int max)
-{
-    int n = (int)ceil((b - a) / ds) + 1;
-    double *at = malloc(sizeof(double) * (size_t)n);
-    assert_non_null(at);
-    for (int i = 0; i < n; i++)
-        at[i] = a + (b - a) * i / (n - 1);
-    mf_fields f;
-    assert_int_equal(mf_solver_fields(s, n, at, &f), MF_OK);
-    int ntd = mf_touchdowns(&f, s->m->seabed.z, mf_seabed_resting_penetration(s->m), 0.0, td, max);
-    mf_fields_free(&f);
-    free(at);
-    return ntd;
-}
-
 static double x_at(mf_solver *s, double at)
 {
     mf_fields f;
@@ -225,7 +208,7 @@ static void midpoint_lift_should_match_the_analytic_table_on_graded_nodes(void *
                         1e-8 * ref.hook, "horizontal reactions balance");
         double td[8];
         if (ref.laid) {
-            int ntd = touchdowns_in(s, ref.s_td - 1.0, ref.s_td + 1.0, 1e-4, td, 8);
+            int ntd = mf_test_touchdowns_in(s, ref.s_td - 1.0, ref.s_td + 1.0, 1e-4, td, 8);
             assert_int_equal(ntd, 1);
             double dist = -x_at(s, td[0]);
             double tol = 0.4 * h_td + 2.5 * sqrt(ref.H / k);
@@ -235,7 +218,8 @@ static void midpoint_lift_should_match_the_analytic_table_on_graded_nodes(void *
             snprintf(what, sizeof what, "touchdown at h = %g", h);
             mf_assert_close(dist, ref.touchdown, tol, what);
             /* The other half's touchdown mirrors it. */
-            assert_int_equal(touchdowns_in(s, 201 - ref.s_td, 203 - ref.s_td, 1e-4, td + 1, 7), 1);
+            assert_int_equal(
+                mf_test_touchdowns_in(s, 201 - ref.s_td, 203 - ref.s_td, 1e-4, td + 1, 7), 1);
             mf_assert_close(x_at(s, td[1]), ref.touchdown, tol, "mirrored touchdown");
             assert_true(dist > last_td); /* outward as the hook rises */
             last_td = dist;
@@ -243,7 +227,7 @@ static void midpoint_lift_should_match_the_analytic_table_on_graded_nodes(void *
             /* Lifted off: no contact anywhere but at the anchors themselves. */
             print_message("%4g   %5d   %-11.4f (%-10.4f)   %-10.4f (%-10.4f)   lifted off\n", h, n,
                           H, ref.H, hook, ref.hook);
-            assert_int_equal(touchdowns_in(s, 0.5, 201.5, 0.01, td, 8), 0);
+            assert_int_equal(mf_test_touchdowns_in(s, 0.5, 201.5, 0.01, td, 8), 0);
             assert_true(ref.Va > 0);
         }
         mf_solver_free(s);
@@ -290,7 +274,7 @@ static void laid_line_error_should_shrink_as_the_seabed_stiffens(void **state)
         const mf_step *st = &s->steps[s->nstep - 1];
         double tf = hypot(st->reaction[1][0], st->reaction[1][2]);
         double td[4];
-        assert_int_equal(touchdowns_in(s, ref.LB - 2.0, ref.LB + 2.0, 1e-4, td, 4), 1);
+        assert_int_equal(mf_test_touchdowns_in(s, ref.LB - 2.0, ref.LB + 2.0, 1e-4, td, 4), 1);
         double e_tf = fabs(tf / TF - 1), e_td = fabs(td[0] - ref.LB);
         print_message("%9.0e   %.3e                %.3e\n", k, e_tf, e_td);
         assert_true(e_tf <= 1e-3);
