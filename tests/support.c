@@ -1,8 +1,10 @@
 /* Shared helpers for the cmocka tests (tests/support.h). */
 #include "support.h"
 
+#include "io/result.h"
 #include "model/model.h"
 #include "physics/assemble.h"
+#include "physics/seabed.h"
 #include "solver/newton.h"
 #include "solver/system.h"
 
@@ -62,6 +64,21 @@ mf_model *mf_test_model(const char *yaml, int nset, const char *const *sets)
     return m;
 }
 
+mf_solver *mf_test_run(const char *yaml, int nset, const char *const *sets, int *rc)
+{
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    mf_model *m = mf_test_model(yaml, nset, sets);
+    mf_solver *s = mf_solver_alloc(m, &err);
+    mf_model_free(m);
+    if (!s) {
+        print_error("solver: %s\n", err.message);
+        fail();
+    }
+    *rc = mf_solver_run(s, &err);
+    return s;
+}
+
 mf_solver *mf_test_solve_model(const mf_model *m)
 {
     mf_error err;
@@ -69,7 +86,10 @@ mf_solver *mf_test_solve_model(const mf_model *m)
     /* The helpers solve for equilibria, stable or not: the run's final-stability decision
      * (exit 2 unless analysis.allow_unstable) is tested apart (test_stability.c, failures.sh). */
     mf_model *allowed = mf_model_copy(m);
-    if (!allowed) fail();
+    if (!allowed) {
+        fail();
+        return NULL; /* fail() does not return; the analyzer does not know it */
+    }
     allowed->analysis.allow_unstable = 1;
     mf_solver *s = mf_solver_alloc(allowed, &err);
     mf_model_free(allowed);
@@ -158,4 +178,19 @@ mf_system *mf_test_system(const char *yaml)
     assert_int_equal(rc, MF_OK);
     mf_model_free(m);
     return y;
+}
+
+int mf_test_touchdowns_in(mf_solver *s, double a, double b, double ds, double *td, int max)
+{
+    int n = (int)ceil((b - a) / ds) + 1;
+    double *at = malloc(sizeof(double) * (size_t)n);
+    assert_non_null(at);
+    for (int i = 0; i < n; i++)
+        at[i] = a + (b - a) * i / (n - 1);
+    mf_fields f;
+    assert_int_equal(mf_solver_fields(s, n, at, &f), MF_OK);
+    int ntd = mf_touchdowns(&f, s->m->seabed.z, mf_seabed_resting_penetration(s->m), 0.0, td, max);
+    mf_fields_free(&f);
+    free(at);
+    return ntd;
 }
