@@ -301,22 +301,6 @@ static void set_should_reach_an_entry(void **state)
 /* ---- why it matters: the laid catenary's touchdown -------------------------------------------
  */
 
-/* The touchdowns of the converged state within [a, b] on a grid of spacing ds. */
-static int touchdowns_in(mf_solver *s, double a, double b, double ds, double *td, int max)
-{
-    int n = (int)ceil((b - a) / ds) + 1;
-    double *at = malloc(sizeof(double) * (size_t)n);
-    assert_non_null(at);
-    for (int i = 0; i < n; i++)
-        at[i] = a + (b - a) * i / (n - 1);
-    mf_fields f;
-    assert_int_equal(mf_solver_fields(s, n, at, &f), MF_OK);
-    int ntd = mf_touchdowns(&f, s->m->seabed.z, mf_seabed_resting_penetration(s->m), 0.0, td, max);
-    mf_fields_free(&f);
-    free(at);
-    return ntd;
-}
-
 typedef struct {
     int nodes, ntd;
     double e_tf, e_td;
@@ -340,7 +324,7 @@ static laid_run laid(const char *disc, const mf_catenary_laid *ref)
     double tf = hypot(st->reaction[1][0], st->reaction[1][2]);
     r.e_tf = fabs(tf / hypot(ref->H, ref->VF) - 1);
     double td[8];
-    r.ntd = touchdowns_in(s, 0.5 * ref->LB, 0.5 * (ref->LB + 150), 1e-3, td, 8);
+    r.ntd = mf_test_touchdowns_in(s, 0.5 * ref->LB, 0.5 * (ref->LB + 150), 1e-3, td, 8);
     r.e_td = r.ntd >= 1 ? fabs(td[0] - ref->LB) : INFINITY;
     mf_solver_free(s);
     return r;
