@@ -63,6 +63,39 @@ assert 0 < r["start"][2] + r["end"][2] < net
 assert min(st[-1]["nodes"]["z"]) > -0.01                              # on the bed, not through it
 PY
 
+# The perfect pinned column in 3D at 1.5 Pcr (a roller on the x axis, fixed: yz; a point load of
+# 1e-30 along y makes it spatial): it buckles at Pcr into a family turned about its chord. The
+# default control switches at the bifurcation, holds that rotation (docs/stability.md, *The
+# rotation about the chord*) and ends on the planar elastica, stable, with the rotation's zero
+# eigenvalue reported apart. The elastica: P/Pcr = (2K(k)/pi)^2, mid-span 2k/sqrt(P/EI).
+cat >"$TMP/column3d.yaml" <<'Y'
+rod: {length: 1, EI: 1, EA: .inf}
+ends:
+  start: {position: [0, 0, 0], fixed: xyz}
+  end: {position: [1, 0, 0], fixed: yz, force: [-14.804406601634037, 0, 0]}
+point_loads: [{s: 0.3, force: [0, 1.0e-30, 0]}]
+discretization: {nodes: 41}
+Y
+solved column3d "perfect 3D column: the buckled branch by branch switching" <<'PY'
+def K(k):
+    a, b = 1.0, math.sqrt(1 - k * k)
+    for _ in range(40): a, b = (a + b) / 2, math.sqrt(a * b)
+    return math.pi / (2 * a)
+lo, hi = 0.0, 0.99
+for _ in range(200):
+    k = (lo + hi) / 2
+    if (2 * K(k) / math.pi) ** 2 < 1.5: lo = k
+    else: hi = k
+P = 1.5 * math.pi ** 2
+ref = 2 * k / math.sqrt(P)
+s = d["steps"][-1]
+mid = math.hypot(s["nodes"]["y"][20], s["nodes"]["z"][20])
+assert s["stable"] and abs(mid - ref) < 1e-6, (mid, ref)
+assert abs(s["neutral_eigenvalue"]) < 1e-5 and s["lowest_eigenvalue"] > 0.05, s
+bif = [t["critical"] for t in d["steps"] if "critical" in t]
+assert len(bif) == 1 and bif[0]["kind"] == "bifurcation" and abs(bif[0]["stage_parameter"] - 2 / 3) < 1e-3, bif
+PY
+
 # A cable end sliding along x (fixed: yz, EI = 0), pulled by H = 3000 N: the default start
 # (initial: auto) solves it, the end where the elastic catenary puts it,
 # x = 2 (H/w) asinh(wL / 2H) + H L / EA (the ends level: V = wL/2 at each).
