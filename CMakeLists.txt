@@ -122,6 +122,9 @@ if(CMOCKA_FOUND)
   # The error estimate's heavy effectivity cases (tests/test_estimate.c, argument "slow").
   add_test(NAME test_estimate_slow COMMAND test_estimate slow)
   set_tests_properties(test_estimate_slow PROPERTIES LABELS slow)
+  # The laid line's Newton table with the stage at every node count (tests/test_seabed_newton.c).
+  add_test(NAME test_seabed_newton_slow COMMAND test_seabed_newton slow)
+  set_tests_properties(test_seabed_newton_slow PROPERTIES LABELS slow)
 endif()
 # Command-line tests: the program as users and the acceptance checks run it.
 file(GLOB MFROD_CLI_TESTS CONFIGURE_DEPENDS tests/cli/*.sh)

@@ -242,14 +242,16 @@ static int laid_span(const span *sp)
     const double *A = from_a ? sp->A : sp->B, *B = from_a ? sp->B : sp->A;
     double dx = B[0] - A[0], dy = B[1] - A[1], X = sqrt(dx * dx + dy * dy), Z = B[2] - zb;
     mf_catenary_laid laid;
-    if (!(X > tol) || mf_catenary_laid_solve(sp->Ls, sp->w, line_EA(m), X, Z, &laid) != 0 ||
+    mf_bending_layer bl; /* a rod's touchdown layer (seabed_profile.c) */
+    if (!(X > tol) ||
+        mf_initial_laid_bending(sp->Ls, sp->w, line_EA(m), m->rod.EI, X, Z, &laid, &bl) != 0 ||
         !(laid.LB > 0))
         return -1;
     double eh[3] = {dx / X, dy / X, 0.0}, H = laid.H, w = sp->w;
     mf_catenary hang = {
         .L0 = sp->Ls - laid.LB, .w = w, .EA = line_EA(m), .law = MF_LAW_HOOKE, .H = H, .Va = 0};
     double pen = w / m->seabed.stiffness, dir = from_a ? 1.0 : -1.0;
-    *sp->td = from_a ? sp->s0 + laid.LB : sp->s0 + sp->Ls - laid.LB;
+    *sp->td = from_a ? sp->s0 + laid.LB - bl.lambda : sp->s0 + sp->Ls - laid.LB + bl.lambda;
     const mf_basis *b = sp->p->basis;
     for (int j = 0; j < b->nnodes; j++) {
         double s = b->node_s[j];
@@ -272,8 +274,10 @@ static int laid_span(const span *sp)
             r[c] = A[c] + x * eh[c];
             r1[c] = dir * nu * H / T * eh[c];
         }
-        r[2] = A[2] + z;
-        r1[2] = dir * nu * V / T;
+        double dz, dz1;
+        mf_initial_bending_layer_at(&bl, sa, &dz, &dz1);
+        r[2] = A[2] + z + dz;
+        r1[2] = dir * (nu * V / T + dz1);
         put_span_node(sp, j, r, r1);
     }
     for (int k = 0; k < b->nscal; k++) {

@@ -3,6 +3,7 @@
 #ifndef MF_INITIAL_H
 #define MF_INITIAL_H
 
+#include "analytic/analytic.h"
 #include "physics/problem.h"
 
 /* Fills U[ndof] for the first load factor lf1 (the catenary carries lf1 of the weight). */
@@ -14,6 +15,19 @@ int mf_initial_state(const mf_problem *p, const mf_model *m, double lf1, double 
  * changed), or -1 (U as it was: a soft seabed needs none, or it did not converge); the local
  * Newton iterations into *its. */
 int mf_initial_seabed_profile(const mf_problem *p, double lf, double td, double *U, int *its);
+
+/* The laid catenary of a rod of bending stiffness EI (seabed_profile.c): the cable's laid
+ * catenary (mf_catenary_laid_solve) from a bed raised by the touchdown's boundary layer, h =
+ * w EI / (2 H^2), into *laid, and the layer (its lift-off lambda = sqrt(EI/H) before the laid
+ * length bl->LB) into *bl; with EI = 0, or a layer that does not fit, the cable's and no layer.
+ * 0, or -1 when the cable has no laid catenary. And the layer's height and slope (in the
+ * unstretched arc length sa from the laid end) to add to the laid catenary's at sa. */
+typedef struct {
+    double h, lambda, kappa, LB;
+} mf_bending_layer;
+int mf_initial_laid_bending(double Ls, double w, double EA, double EI, double X, double Z,
+                            mf_catenary_laid *laid, mf_bending_layer *bl);
+void mf_initial_bending_layer_at(const mf_bending_layer *bl, double sa, double *dz, double *dz1);
 
 /* The catenary start whatever analysis.initial says (an unstable start's last escape, path.c):
  * MF_OK, or MF_RETRY when the model has no weight or an end without a position. */

@@ -428,7 +428,14 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
     while (done < tau1 - 1e-14) {
         double tau = done + inc > tau1 ? tau1 : done + inc;
         memcpy(Usave, s->U, sizeof(double) * (size_t)n);
+        /* The analytic start of the converged state, for the laid line's predictor. */
+        double *laid = (done > 0.0 || pa->stage > 0) && !remaps
+                           ? mf_path_seabed_shape(s, pa->stage == 0 && !pa->warm ? done : 1.0)
+                           : NULL;
         rc = mf_path_apply(s, pa, tau, &lf, err);
+        if (rc == MF_OK && s->p.lay.ndof != n)
+            rc = mf_error_set(err, MF_EINTERNAL, "the unknowns changed in number");
+        if (rc != MF_OK) free(laid);
         if (rc == MF_EINPUT) {
             /* A key moved on the way through a value the rules refuse (a tangent through zero,
              * a length rounding to zero): the steps so far stand, this one fails, honestly. */
@@ -440,16 +447,17 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
             rc = MF_ENOCONVERGE;
             break;
         }
-        if (rc == MF_OK && s->p.lay.ndof != n)
-            rc = mf_error_set(err, MF_EINTERNAL, "the unknowns changed in number");
         if (rc != MF_OK) break;
         /* Seabed friction acts in the stages, against the slip since the last converged state
          * (the static solution is frictionless: it has no history to slip from). */
         if (pa->stage > 0 && s->p.friction > 0.0 &&
             mf_problem_friction_reference(&s->p, s->U) != MF_OK) {
             rc = MF_ENOMEM;
+            free(laid); /* NULL: no predictor under friction */
             break;
         }
+        int predicted = mf_path_seabed_predict(s, lf, laid) == MF_OK;
+        free(laid);
         int it = 0;
         double t0 = wall_seconds();
         /* A sub-step short of the step's end is a way point, not a result: near a critical
@@ -458,6 +466,12 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
          * increment does not lower it. Way points are held to 1e-6; the step's end to 1e-9. */
         s->balance_tol = tau < tau1 - 1e-14 ? WAYPOINT_BALANCE : 0.0;
         rc = mf_solver_newton(s, lf, &it, &resid, why, sizeof why);
+        if (rc == MF_RETRY && predicted) { /* again from the converged state */
+            int again = 0;
+            memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+            rc = mf_solver_newton(s, lf, &again, &resid, why, sizeof why);
+            it += again;
+        }
         if (rc == MF_RETRY && s->m->seabed.present) {
             memcpy(s->U, Usave, sizeof(double) * (size_t)n);
             rc = mf_path_seabed_continuation(s, lf, &it, &resid, why, sizeof why);

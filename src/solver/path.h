@@ -21,6 +21,14 @@ int mf_path_apply(mf_solver *s, const mf_path *pa, double tau, double *lf, mf_er
 int mf_path_seabed_continuation(mf_solver *s, double lf, int *iterations, double *residual,
                                 char *why, size_t whylen);
 
+/* The laid line's predictor (seabed_start.c): the analytic start (initial.h, mf_initial_catenary)
+ * of the model in force at load factor lf, allocated (the caller frees it), or NULL when the
+ * model has no seabed, has friction, or starts otherwise; and s->U moved by that start's change
+ * from `before` (the start of the state s->U converged at) to the model in force at lf: MF_OK,
+ * or MF_RETRY (s->U unchanged). */
+double *mf_path_seabed_shape(const mf_solver *s, double lf);
+int mf_path_seabed_predict(mf_solver *s, double lf, const double *before);
+
 /* What mf_path_advance returns under analysis.control auto at a limit point. */
 #define MF_PATH_ARC 2
 

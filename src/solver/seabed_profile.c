@@ -179,3 +179,56 @@ int mf_initial_seabed_profile(const mf_problem *p, double lf, double td, double 
             *unknown(&wd, U, i) = saved[i];
     return rc;
 }
+
+/* The bending rod's touchdown (issue 14, item 4): a rod of bending stiffness EI laid under
+ * horizontal tension H cannot take the cable's jump in curvature, from 0 on the bed to w/H off
+ * it. Over the bending length lambda = sqrt(EI/H) past its lift-off the equation
+ * EI z'''' - H z'' = -w with z, z' and z'' continuous there gives z'' = (w/H)(1 - e^(-xi/lambda))
+ * (xi from the lift-off), whose far field is the catenary's parabola with its vertex lambda past
+ * the lift-off and raised by h = (w/H) lambda^2 / 2 = w EI / (2 H^2): the suspended rod hangs as
+ * the cable would from a bed h higher, and the layer's own part is -2h e^(-xi/lambda). At the
+ * first of 10 load steps of the issue's rod (EI = 1e4, a tenth of the weight) h is 1.7 m and
+ * lambda 7.7 m: the cable's start is that far off where its contact is decided. The raise is
+ * taken from the cable's H: with the raised bed's own H (lower, so h higher) the fixed point
+ * overshoots where slopes in the layer are not small (at that step 3.25 m, where the H of the
+ * converged rod on 81 nodes is the cable's from a bed about 1.2 m higher; the cable's H gives
+ * 1.74 m, and at full load 0.175 m for about 0.16). */
+
+int mf_initial_laid_bending(double Ls, double w, double EA, double EI, double X, double Z,
+                            mf_catenary_laid *laid, mf_bending_layer *bl)
+{
+    memset(bl, 0, sizeof *bl);
+    if (mf_catenary_laid_solve(Ls, w, EA, X, Z, laid) != 0) return -1;
+    if (!(EI > 0.0) || !(w > 0.0) || !(laid->H > 0.0)) return 0;
+    mf_catenary_laid c = *laid;
+    double h = w * EI / (2.0 * c.H * c.H);
+    if (!(h < 0.5 * Z) || mf_catenary_laid_solve(Ls, w, EA, X, Z - h, &c) != 0 || !(c.H > 0.0))
+        return 0;
+    /* The vertex's curvature the raised cable's, and the layer's length the one that makes
+     * height, slope and curvature vanish at the lift-off with that raise: kappa lambda^2 = 2h
+     * (sqrt(EI/H) with H between the cable's and the raised one's). */
+    double kappa = w / c.H, lambda = sqrt(2.0 * h / kappa);
+    /* Only a layer that fits: on the bed before it, and a slope small across it. */
+    if (!(lambda < 0.5 * c.LB) || !(kappa * lambda < 1.0) || !(c.LB + lambda < Ls)) return 0;
+    *laid = c;
+    bl->h = h;
+    bl->lambda = lambda;
+    bl->kappa = kappa;
+    bl->LB = c.LB;
+    return 0;
+}
+
+void mf_initial_bending_layer_at(const mf_bending_layer *bl, double sa, double *dz, double *dz1)
+{
+    *dz = *dz1 = 0.0;
+    double xi = sa - (bl->LB - bl->lambda);
+    if (!(bl->lambda > 0.0) || !(xi > 0.0)) return;
+    double e = exp(-xi / bl->lambda), h = bl->h;
+    *dz = h - 2.0 * h * e;
+    *dz1 = 2.0 * h / bl->lambda * e;
+    if (sa <= bl->LB) { /* the cable rests here: the parabola mirrored about its vertex */
+        double u = bl->LB - sa;
+        *dz += 0.5 * bl->kappa * u * u;
+        *dz1 -= bl->kappa * u;
+    }
+}

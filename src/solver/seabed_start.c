@@ -141,3 +141,41 @@ int mf_path_seabed_continuation(mf_solver *s, double lf, int *iterations, double
     mf_problem_seabed_stiffness(&s->p, k);
     return rc;
 }
+
+/* The laid line's predictor (issue 14, item 4; docs/accuracy.md "Touchdowns"). A load step or a
+ * stage's sub-step that starts from the last converged state keeps its contact set, while what
+ * the step changes is mostly where the line lifts off: a fairlead moved 1 m out lifts about a
+ * metre of line, which Newton's first correction, the resting points held by the bed's
+ * stiffness, takes as a metre of stretch instead (a hundredfold tension), and the stiff bed
+ * then needs the continuation. The analytic start (the laid catenary with its touchdown solved
+ * on the nodes, initial.c and seabed_profile.c) knows how the touchdown moves: the predictor is
+ * the converged state plus the change of that start between the two states of the step, so
+ * that what the nodes add to the analytic shape (the bending's boundary layer, the touchdown's
+ * discrete pattern) is carried along. */
+double *mf_path_seabed_shape(const mf_solver *s, double lf)
+{
+    const mf_model *m = s->m;
+    if (!m->seabed.present || s->p.friction > 0.0 || !(lf > 0.0) ||
+        mf_initial_resolve(m) != MF_INITIAL_CATENARY)
+        return NULL;
+    int n = s->p.lay.ndof;
+    double *C = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+    if (C && mf_initial_catenary(&s->p, m, lf, C) != MF_OK) {
+        free(C);
+        return NULL;
+    }
+    return C;
+}
+
+int mf_path_seabed_predict(mf_solver *s, double lf, const double *before)
+{
+    double *after = before ? mf_path_seabed_shape(s, lf) : NULL;
+    if (!after) return MF_RETRY;
+    int n = s->p.lay.ndof, rc = MF_OK;
+    for (int i = 0; i < n; i++)
+        if (!isfinite(after[i] - before[i])) rc = MF_RETRY;
+    for (int i = 0; i < n && rc == MF_OK; i++)
+        s->U[i] += after[i] - before[i];
+    free(after);
+    return rc;
+}

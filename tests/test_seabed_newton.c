@@ -1,0 +1,177 @@
+/* Newton's cost on the issue-14 laid line (issue 14, item 4; docs/accuracy.md "Touchdowns"):
+ * L = 150, w = 100 N/m, EA = 1e7, anchor on the seabed at the origin, fairlead at (120, 0, 50),
+ * on even nodes, the seabed's stiffness k from 1e5 to 1e9, the default 10 load steps and then a
+ * stage moving the fairlead 10 m out to (130, 0, 50) in 10 steps. Each step starts from the laid
+ * line's predictor (seabed_start.c: the last converged state moved by the change of the analytic
+ * laid start) and must take at most 8 Newton iterations, without a cut-back; the answer, at the
+ * end of the static steps and of the stage, against mfrod's closed-form laid catenary
+ * (src/analytic, to a fairlead w/k higher: the resting part sinks w/k), within what the node
+ * count resolves. The full table (the stage at every node count, 100 s) runs with the argument
+ * "slow"; the plain run has the static steps everywhere and the stage at 41 and 81 nodes. */
+#include "support.h"
+
+#include "analytic/analytic.h"
+#include "solver/initial.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int slow_run; /* the argument "slow": the stage at every node count */
+
+static const int node_counts[] = {41, 81, 121, 161, 321, 641};
+#define NCOUNTS 6
+static const double stiffnesses[] = {1e5, 1e7, 1e9};
+#define NSTIFF 3
+
+/* The laid line on n even nodes at seabed stiffness k and bending stiffness EI, solved: the
+ * default 10 load steps, and with `stage` the fairlead moved to (130, 0, 50) in 10 more. */
+static mf_solver *laid_line(int n, double k, double EI, int stage)
+{
+    char yaml[768];
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: 150, EI: %g, EA: 1.0e7, weight: 100}\n"
+             "ends: {start: {position: [0, 0, 0]}, end: {position: [120, 0, 50]}}\n"
+             "seabed: {z: 0, stiffness: %g}\n"
+             "discretization: {nodes: %d}\n%s",
+             EI, k, n,
+             stage ? "stages:\n  - {steps: 10, set: {ends.end.position: [130, 0, 50]}}\n" : "");
+    return mf_test_solve(yaml);
+}
+
+/* The most Newton iterations a step of s took, and its cut-backs in all. */
+static int worst_step(const mf_solver *s, int *cutbacks)
+{
+    int worst = 0;
+    *cutbacks = 0;
+    for (int j = 0; j < s->nstep; j++) {
+        if (s->steps[j].iterations > worst) worst = s->steps[j].iterations;
+        *cutbacks += s->steps[j].cutbacks;
+    }
+    return worst;
+}
+
+/* The fairlead's reaction in recorded step j against the laid catenary to (X, 50 + w/k): the
+ * horizontal and the vertical force, relative to the fairlead tension. */
+static double fairlead_error(const mf_solver *s, int j, double X, double k)
+{
+    mf_catenary_laid ref;
+    assert_int_equal(mf_catenary_laid_solve(150, 100, 1e7, X, 50 + 100 / k, &ref), 0);
+    const double *r = s->steps[j].reaction[1];
+    double T = hypot(ref.H, ref.VF);
+    return fmax(fabs(r[0] - ref.H), fabs(r[2] - ref.VF)) / T;
+}
+
+/* What the node count resolves of the fairlead's force (measured with the predictor, static and
+ * staged: at k = 1e9 2.7e-5 at 41 nodes, 7e-6 at 121, below 1e-6 from 321 on; at k = 1e5 the
+ * reference itself is off by the soft bed's rounded touchdown, up to 7e-5). */
+static double resolved(int n, double k)
+{
+    double tol = n <= 41 ? 6e-5 : n <= 161 ? 2e-5 : 4e-6;
+    return k < 1e6 ? fmax(tol, 1.5e-4) : k < 1e8 ? fmax(tol, 2e-5) : tol;
+}
+
+/* The static steps (the default 10 load steps) on every node count and stiffness, EI = 0: at
+ * most 8 Newton iterations a step (measured 2 ... 5; before the predictor the steps after the
+ * first took up to 10 at some node counts), no cut-back, and the full-load answer. */
+static void static_steps_should_take_at_most_8_iterations(void **state)
+{
+    (void)state;
+    for (int ik = 0; ik < NSTIFF; ik++)
+        for (int i = 0; i < NCOUNTS; i++) {
+            double k = stiffnesses[ik];
+            mf_solver *s = laid_line(node_counts[i], k, 0.0, 0);
+            int cut, worst = worst_step(s, &cut);
+            double err = fairlead_error(s, s->nstep - 1, 120, k);
+            print_message("k = %.0e, %3d nodes: %2d Newton iterations, at most %d a step, %d "
+                          "cut-backs; fairlead force within %.2e of the laid catenary\n",
+                          k, node_counts[i], s->total_iterations, worst, cut, err);
+            assert_int_equal(s->nstep, 10);
+            assert_true(worst <= 8);
+            assert_int_equal(cut, 0);
+            assert_true(err <= resolved(node_counts[i], k));
+            mf_solver_free(s);
+        }
+}
+
+/* The stage moving the fairlead 10 m out, EI = 0: every step at most 8 Newton iterations
+ * (measured 2 or 3; before the predictor 5 ... 11 at k = 1e5 and 7 ... 52 at k = 1e7 and 1e9,
+ * where each step after the first Newton failure ran the stiffness continuation), and the
+ * staged answer the laid catenary to (130, 50): without friction the state has no memory. */
+static void stage_moving_the_fairlead_should_take_at_most_8_iterations(void **state)
+{
+    (void)state;
+    for (int ik = 0; ik < NSTIFF; ik++)
+        for (int i = 0; i < NCOUNTS; i++) {
+            if (!slow_run && node_counts[i] > 81) continue;
+            double k = stiffnesses[ik];
+            mf_solver *s = laid_line(node_counts[i], k, 0.0, 1);
+            int cut, worst = worst_step(s, &cut);
+            double err = fairlead_error(s, s->nstep - 1, 130, k);
+            print_message("k = %.0e, %3d nodes, staged: %2d Newton iterations, at most %d a step, "
+                          "%d cut-backs; fairlead force within %.2e of the laid catenary\n",
+                          k, node_counts[i], s->total_iterations, worst, cut, err);
+            assert_int_equal(s->nstep, 20);
+            assert_true(worst <= 8);
+            assert_int_equal(cut, 0);
+            assert_true(err <= resolved(node_counts[i], k));
+            mf_solver_free(s);
+        }
+}
+
+/* The layer's start on its own (seabed_profile.c): with EI = 0 none; with bending, the rod
+ * lifts off lambda = sqrt(EI/H) before the raised cable's vertex, where its height, slope and
+ * curvature are the bed's (0, 0, 0), and a few lambda past it the layer's part has decayed to the
+ * raise h: the cable's parabola from a bed h higher. */
+static void bending_layer_should_meet_the_bed_and_fade_into_the_raised_catenary(void **state)
+{
+    (void)state;
+    mf_catenary_laid cable, rod;
+    mf_bending_layer bl;
+    assert_int_equal(mf_initial_laid_bending(150, 100, 1e7, 0.0, 120, 50, &cable, &bl), 0);
+    assert_true(bl.lambda == 0.0 && bl.h == 0.0);
+    assert_int_equal(mf_initial_laid_bending(150, 10, 1e7, 1e4, 120, 50, &rod, &bl), 0);
+    mf_catenary_laid plain;
+    assert_int_equal(mf_catenary_laid_solve(150, 10, 1e7, 120, 50, &plain), 0);
+    /* The raise from the cable's H, the layer's length from the raised bed's. */
+    mf_assert_rel(bl.h, 10 * 1e4 / (2 * plain.H * plain.H), 1e-12, 0, "h = w EI / (2 H^2)");
+    mf_assert_rel(bl.kappa, 10 / rod.H, 1e-12, 0, "the raised cable's curvature w / H");
+    mf_assert_rel(bl.lambda, sqrt(1e4 * rod.H) / plain.H, 1e-12, 0, "lambda^2 = 2 h / kappa");
+    assert_true(rod.H < plain.H && rod.LB > plain.LB);
+    double s0 = bl.LB - bl.lambda, dz, dz1, dzp, dz1p, d = 1e-4;
+    /* Before the lift-off nothing; at it height and slope 0 (the cable's own is 0 there). */
+    mf_initial_bending_layer_at(&bl, s0 - 1.0, &dz, &dz1);
+    assert_true(dz == 0.0 && dz1 == 0.0);
+    mf_initial_bending_layer_at(&bl, s0 + 1e-9, &dz, &dz1);
+    mf_assert_close(dz, 0.0, 1e-9, "height at the lift-off");
+    mf_assert_close(dz1, 0.0, 1e-9, "slope at the lift-off");
+    /* Curvature 0 at the lift-off, by differences of the slope. */
+    mf_initial_bending_layer_at(&bl, s0 + d, &dzp, &dz1p);
+    mf_assert_close(dz1p / d, 0.0, 1e-3 * bl.kappa, "curvature at the lift-off");
+    /* The slope is the height's derivative (central differences, before and past the vertex,
+     * s0 + lambda, where the layer's curvature jumps by the cable's: their sum is smooth). */
+    for (int i = 0; i < 6; i++) {
+        double sa = s0 + (0.5 * i + 0.25) * bl.lambda, zm, zp, sl, ignore;
+        mf_initial_bending_layer_at(&bl, sa - d, &zm, &ignore);
+        mf_initial_bending_layer_at(&bl, sa + d, &zp, &ignore);
+        mf_initial_bending_layer_at(&bl, sa, &dz, &sl);
+        mf_assert_close(sl, (zp - zm) / (2 * d), 1e-6, "the layer's slope");
+    }
+    /* Twenty lambda on, the raise alone (the layer's part 2 h e^-20). */
+    mf_initial_bending_layer_at(&bl, s0 + 20 * bl.lambda, &dz, &dz1);
+    mf_assert_close(dz, bl.h, 1e-8 * bl.h, "far from the lift-off: the raise");
+}
+
+int main(int argc, char **argv)
+{
+    slow_run = argc > 1 && !strcmp(argv[1], "slow");
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(bending_layer_should_meet_the_bed_and_fade_into_the_raised_catenary),
+        cmocka_unit_test(static_steps_should_take_at_most_8_iterations),
+        cmocka_unit_test(stage_moving_the_fairlead_should_take_at_most_8_iterations),
+    };
+    /* MF_TEST_FILTER=static* runs only the tests matching it. */
+    if (getenv("MF_TEST_FILTER")) cmocka_set_test_filter(getenv("MF_TEST_FILTER"));
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
