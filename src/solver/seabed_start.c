@@ -167,15 +167,46 @@ double *mf_path_seabed_shape(const mf_solver *s, double lf)
     return C;
 }
 
+/* Whether the analytic start is the line's own laid catenary: one uniform span between its ends,
+ * nothing on it (no attachment, point load, segment, further load or current). */
+static int plain_line(const mf_model *m)
+{
+    const mf_current *u = &m->env.current;
+    const double *q = m->rod.load.uniform;
+    return m->nattach == 0 && m->npoint == 0 && m->nprop == 1 && m->rod.load.n == 0 &&
+           q[0] == 0.0 && q[1] == 0.0 && q[2] == 0.0 && u->n == 0 && u->uniform[0] == 0.0 &&
+           u->uniform[1] == 0.0 && u->uniform[2] == 0.0;
+}
+
 int mf_path_seabed_predict(mf_solver *s, double lf, const double *before)
 {
-    double *after = before ? mf_path_seabed_shape(s, lf) : NULL;
-    if (!after) return MF_RETRY;
-    int n = s->p.lay.ndof, rc = MF_OK;
-    for (int i = 0; i < n; i++)
-        if (!isfinite(after[i] - before[i])) rc = MF_RETRY;
-    for (int i = 0; i < n && rc == MF_OK; i++)
-        s->U[i] += after[i] - before[i];
-    free(after);
+    double *fresh = before ? mf_path_seabed_shape(s, lf) : NULL;
+    if (!fresh) return MF_RETRY;
+    int n = s->p.lay.ndof;
+    double *moved = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+    int rc = moved ? MF_OK : MF_RETRY;
+    for (int i = 0; i < n && rc == MF_OK; i++) {
+        moved[i] = s->U[i] + (fresh[i] - before[i]);
+        if (!isfinite(moved[i])) rc = MF_RETRY;
+    }
+    /* On a plain line the analytic start itself: where the touchdown crosses a node, the
+     * converged state's discrete pattern moved by the start's change sits an interval off (41
+     * nodes took 19 to 38 iterations in half the stage's steps from it, 2 or 3 from the fresh
+     * start; the bending rod on 41 and 121 nodes 25 to 30 in a few steps, 3 from it). A line
+     * the start describes less well (a snag, a buoyed segment) takes, of the two, the start of
+     * smaller residual. */
+    double r_fresh = INFINITY, r_moved = INFINITY;
+    if (rc == MF_OK && mf_newton_evaluate(s->nw, &s->p, fresh, lf, NULL) == MF_OK)
+        r_fresh = s->nw->norm;
+    if (rc == MF_OK && plain_line(s->m) && isfinite(r_fresh))
+        r_moved = INFINITY;
+    else if (rc == MF_OK && mf_newton_evaluate(s->nw, &s->p, moved, lf, NULL) == MF_OK)
+        r_moved = s->nw->norm;
+    if (rc == MF_OK && (isfinite(r_fresh) || isfinite(r_moved)))
+        memcpy(s->U, r_fresh < r_moved ? fresh : moved, sizeof(double) * (size_t)n);
+    else
+        rc = MF_RETRY;
+    free(fresh);
+    free(moved);
     return rc;
 }
