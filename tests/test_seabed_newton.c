@@ -72,27 +72,36 @@ static double resolved(int n, double k)
     return k < 1e6 ? fmax(tol, 1.5e-4) : k < 1e8 ? fmax(tol, 2e-5) : tol;
 }
 
+/* The cable's table, the static steps alone or with the stage (the stage at 41 nodes only
+ * unless slow_run): every step at most 8 iterations, no cut-back, and the fairlead's force. */
+static void cable_steps_should_take_at_most_8_iterations(int stage)
+{
+    for (int ik = 0; ik < NSTIFF; ik++)
+        for (int i = 0; i < NCOUNTS; i++) {
+            if (stage && !slow_run && node_counts[i] > 41) continue;
+            double k = stiffnesses[ik];
+            mf_solver *s = laid_line(node_counts[i], k, 0.0, stage);
+            int cut, worst = worst_step(s, &cut);
+            double err = fairlead_error(s, s->nstep - 1, stage ? 130 : 120, k);
+            print_message("k = %.0e, %3d nodes%s: %2d Newton iterations, at most %d a step, %d "
+                          "cut-backs; fairlead force within %.2e of the laid catenary\n",
+                          k, node_counts[i], stage ? ", staged" : "", s->total_iterations, worst,
+                          cut, err);
+            assert_int_equal(s->nstep, stage ? 20 : 10);
+            assert_true(worst <= 8);
+            assert_int_equal(cut, 0);
+            assert_true(err <= resolved(node_counts[i], k));
+            mf_solver_free(s);
+        }
+}
+
 /* The static steps (the default 10 load steps) on every node count and stiffness, EI = 0: at
  * most 8 Newton iterations a step (measured 2 ... 5; before the predictor the steps after the
  * first took up to 10 at some node counts), no cut-back, and the full-load answer. */
 static void static_steps_should_take_at_most_8_iterations(void **state)
 {
     (void)state;
-    for (int ik = 0; ik < NSTIFF; ik++)
-        for (int i = 0; i < NCOUNTS; i++) {
-            double k = stiffnesses[ik];
-            mf_solver *s = laid_line(node_counts[i], k, 0.0, 0);
-            int cut, worst = worst_step(s, &cut);
-            double err = fairlead_error(s, s->nstep - 1, 120, k);
-            print_message("k = %.0e, %3d nodes: %2d Newton iterations, at most %d a step, %d "
-                          "cut-backs; fairlead force within %.2e of the laid catenary\n",
-                          k, node_counts[i], s->total_iterations, worst, cut, err);
-            assert_int_equal(s->nstep, 10);
-            assert_true(worst <= 8);
-            assert_int_equal(cut, 0);
-            assert_true(err <= resolved(node_counts[i], k));
-            mf_solver_free(s);
-        }
+    cable_steps_should_take_at_most_8_iterations(0);
 }
 
 /* The stage moving the fairlead 10 m out, EI = 0: every step at most 8 Newton iterations
@@ -102,22 +111,7 @@ static void static_steps_should_take_at_most_8_iterations(void **state)
 static void stage_moving_the_fairlead_should_take_at_most_8_iterations(void **state)
 {
     (void)state;
-    for (int ik = 0; ik < NSTIFF; ik++)
-        for (int i = 0; i < NCOUNTS; i++) {
-            if (!slow_run && node_counts[i] > 41) continue;
-            double k = stiffnesses[ik];
-            mf_solver *s = laid_line(node_counts[i], k, 0.0, 1);
-            int cut, worst = worst_step(s, &cut);
-            double err = fairlead_error(s, s->nstep - 1, 130, k);
-            print_message("k = %.0e, %3d nodes, staged: %2d Newton iterations, at most %d a step, "
-                          "%d cut-backs; fairlead force within %.2e of the laid catenary\n",
-                          k, node_counts[i], s->total_iterations, worst, cut, err);
-            assert_int_equal(s->nstep, 20);
-            assert_true(worst <= 8);
-            assert_int_equal(cut, 0);
-            assert_true(err <= resolved(node_counts[i], k));
-            mf_solver_free(s);
-        }
+    cable_steps_should_take_at_most_8_iterations(1);
 }
 
 /* The rod with bending stiffness (EI = 1e4) on the same table: the stage's steps at most 8 (measured

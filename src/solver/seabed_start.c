@@ -149,9 +149,10 @@ int mf_path_seabed_continuation(mf_solver *s, double lf, int *iterations, double
  * stiffness, takes as a metre of stretch instead (a hundredfold tension), and the stiff bed
  * then needs the continuation. The analytic start (the laid catenary with its touchdown solved
  * on the nodes, initial.c and seabed_profile.c) knows how the touchdown moves: the predictor is
- * the converged state plus the change of that start between the two states of the step, so
- * that what the nodes add to the analytic shape (the bending's boundary layer, the touchdown's
- * discrete pattern) is carried along. */
+ * that start of the step's own state, or (below: on a line the start describes less well) the
+ * converged state plus the change of that start between the two states of the step, which
+ * carries along what the nodes add to the analytic shape. Newton failing from it, the stepper
+ * tries the converged state again (path.c). */
 double *mf_path_seabed_shape(const mf_solver *s, double lf)
 {
     const mf_model *m = s->m;
