@@ -63,13 +63,15 @@ static double fairlead_error(const mf_solver *s, int j, double X, double k)
     return fmax(fabs(r[0] - ref.H), fabs(r[2] - ref.VF)) / T;
 }
 
-/* What the node count resolves of the fairlead's force (measured with the predictor, static and
- * staged: at k = 1e9 2.7e-5 at 41 nodes, 7e-6 at 121, below 1e-6 from 321 on; at k = 1e5 the
- * reference itself is off by the soft bed's rounded touchdown, up to 7e-5). */
+/* What the node count resolves of the fairlead's force, the larger of its horizontal and
+ * vertical error over the tension (measured, static and staged: at k = 1e7 and 1e9 2.4e-5 ...
+ * 5.8e-5 on 41 and 81 nodes, 6.3e-6 on 121 and 161, 2.5e-7 from 321 on; at k = 1e5 the
+ * reference itself is off by the soft bed's rounded touchdown: 6.7e-5 on 41 nodes, then 2.4e-6
+ * ... 1.8e-5). */
 static double resolved(int n, double k)
 {
-    double tol = n <= 41 ? 6e-5 : n <= 161 ? 2e-5 : 4e-6;
-    return k < 1e6 ? fmax(tol, 1.5e-4) : k < 1e8 ? fmax(tol, 2e-5) : tol;
+    double tol = n <= 81 ? 8e-5 : n <= 161 ? 1e-5 : 1e-6;
+    return k < 1e6 ? fmax(tol, 3e-5) : tol;
 }
 
 /* The cable's table, the static steps alone or with the stage (the stage at 41 nodes only
@@ -120,7 +122,7 @@ static void stage_moving_the_fairlead_should_take_at_most_8_iterations(void **st
  * the first static steps (a tenth of the weight, where the bending length is 7.7 m) take 10 ... 19
  * at k = 1e7 and 15 ... 58 at 1e9, the later ones up to 11 and 23: bounded here as measured, 60
  * and 25. The answer against the finest node count's (641), within what the coarse ones resolve
- * (measured 1.1e-4 at 41 nodes, at most 1.5e-5 from 81 on). */
+ * (measured 1.1e-4 at 41 nodes, at most 2.3e-5 from 81 on). */
 static void bending_rod_steps_should_stay_within_their_bounds(void **state)
 {
     (void)state;

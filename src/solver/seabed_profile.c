@@ -30,6 +30,7 @@ typedef struct {
     int j0, j1;   /* the window's nodes */
     int m;        /* its unknowns: 2 (j1 - j0 + 1) */
     int zc;
+    int iq0, iq1; /* the quadrature points [iq0, iq1) that hold all the window's test slots */
 } window;
 
 /* The window's unknown of vector slot `slot` (a node's position 2j or slope 2j + 1), or -1. */
@@ -55,7 +56,7 @@ static void evaluate(const window *wd, const double *U, double *R, double J[][WI
     memset(R, 0, sizeof(double) * (size_t)wd->m);
     for (int i = 0; i < wd->m; i++)
         memset(J[i], 0, sizeof(double) * (size_t)wd->m);
-    for (int iq = 0; iq < t->nq; iq++) {
+    for (int iq = wd->iq0; iq < wd->iq1; iq++) {
         const mf_qpoint *qp = &t->q[iq];
         int row[MF_EVAL_MAX], any = 0;
         for (int e = 0; e < qp->ntest; e++) {
@@ -141,7 +142,7 @@ int mf_initial_seabed_profile(const mf_problem *p, double lf, double td, double 
     if (!m->seabed.present || !(w > 0.0) || !(k > 10.0 * k0) || !(lf > 0.0) || b->nnodes < 4 ||
         b->nvec != 2 * b->nnodes)
         return -1;
-    window wd = {*p, lf, 0, 0, 0, p->d - 1};
+    window wd = {*p, lf, 0, 0, 0, p->d - 1, 0, p->table.nq};
     int jt = 0;
     while (jt + 2 < b->nnodes && b->node_s[jt + 1] <= td)
         jt++;
@@ -149,6 +150,22 @@ int mf_initial_seabed_profile(const mf_problem *p, double lf, double td, double 
     wd.j1 = jt + AFTER < b->nnodes - 2 ? jt + AFTER : b->nnodes - 2;
     wd.m = 2 * (wd.j1 - wd.j0 + 1);
     if (wd.m < 2 || wd.m > WINDOW) return -1;
+    /* Each evaluation visits only the quadrature points between the first and the last that
+     * test a slot of the window (on 121 nodes the whole line's took a third of a solve's time
+     * once the predictor ran the profile at every step). */
+    int first = -1, last = -1;
+    for (int iq = 0; iq < p->table.nq; iq++) {
+        const mf_qpoint *qp = &p->table.q[iq];
+        for (int e = 0; e < qp->ntest; e++)
+            if (local_of(&wd, p->table.test_slot[qp->test + e]) >= 0) {
+                if (first < 0) first = iq;
+                last = iq;
+                break;
+            }
+    }
+    if (first < 0) return -1;
+    wd.iq0 = first;
+    wd.iq1 = last + 1;
     /* Nothing in the window that its equations leave out: a held point or a point load. */
     double a = b->node_s[wd.j0 - 1], z = b->node_s[wd.j1 + 1];
     for (int i = 0; i < m->nattach; i++)

@@ -142,32 +142,6 @@ int mf_path_seabed_continuation(mf_solver *s, double lf, int *iterations, double
     return rc;
 }
 
-/* The laid line's predictor (issue 14, item 4; docs/accuracy.md "Touchdowns"). A load step or a
- * stage's sub-step that starts from the last converged state keeps its contact set, while what
- * the step changes is mostly where the line lifts off: a fairlead moved 1 m out lifts about a
- * metre of line, which Newton's first correction, the resting points held by the bed's
- * stiffness, takes as a metre of stretch instead (a hundredfold tension), and the stiff bed
- * then needs the continuation. The analytic start (the laid catenary with its touchdown solved
- * on the nodes, initial.c and seabed_profile.c) knows how the touchdown moves: the predictor is
- * that start of the step's own state, or (below: on a line the start describes less well) the
- * converged state plus the change of that start between the two states of the step, which
- * carries along what the nodes add to the analytic shape. Newton failing from it, the stepper
- * tries the converged state again (path.c). */
-double *mf_path_seabed_shape(const mf_solver *s, double lf)
-{
-    const mf_model *m = s->m;
-    if (!m->seabed.present || s->p.friction > 0.0 || !(lf > 0.0) ||
-        mf_initial_resolve(m) != MF_INITIAL_CATENARY)
-        return NULL;
-    int n = s->p.lay.ndof;
-    double *C = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
-    if (C && mf_initial_catenary(&s->p, m, lf, C) != MF_OK) {
-        free(C);
-        return NULL;
-    }
-    return C;
-}
-
 /* Whether the analytic start is the line's own laid catenary: one uniform span between its ends,
  * nothing on it (no attachment, point load, segment, further load or current). */
 static int plain_line(const mf_model *m)
@@ -179,9 +153,48 @@ static int plain_line(const mf_model *m)
            u->uniform[1] == 0.0 && u->uniform[2] == 0.0;
 }
 
+/* The laid line's predictor (issue 14, item 4; docs/accuracy.md "Touchdowns"). A load step or a
+ * stage's sub-step that starts from the last converged state keeps its contact set, while what
+ * the step changes is mostly where the line lifts off: a fairlead moved 1 m out lifts about a
+ * metre of line, which Newton's first correction, the resting points held by the bed's
+ * stiffness, takes as a metre of stretch instead (a hundredfold tension), and the stiff bed
+ * then needs the continuation. The analytic start (the laid catenary with its touchdown solved
+ * on the nodes, initial.c and seabed_profile.c) knows how the touchdown moves: the predictor is
+ * that start of the step's own state, or (below: on a line the start describes less well) the
+ * converged state plus the change of that start between the two states of the step, which
+ * carries along what the nodes add to the analytic shape. Newton failing from it, the stepper
+ * tries the converged state again (path.c). */
+/* The analytic start of the model in force at lf (allocated), or NULL; a plain line's converged
+ * state stands for its own start when `marker` (the predictor does not read it). */
+static double *analytic_start(const mf_solver *s, double lf, int marker)
+{
+    const mf_model *m = s->m;
+    if (!m->seabed.present || s->p.friction > 0.0 || !(lf > 0.0) ||
+        mf_initial_resolve(m) != MF_INITIAL_CATENARY)
+        return NULL;
+    int n = s->p.lay.ndof;
+    double *C = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+    /* A plain line's predictor needs no start of the converged state (it is the new state's
+     * start alone): the state itself stands for it. */
+    if (C && marker && plain_line(m)) {
+        memcpy(C, s->U, sizeof(double) * (size_t)n);
+        return C;
+    }
+    if (C && mf_initial_catenary(&s->p, m, lf, C) != MF_OK) {
+        free(C);
+        return NULL;
+    }
+    return C;
+}
+
+double *mf_path_seabed_shape(const mf_solver *s, double lf)
+{
+    return analytic_start(s, lf, 1);
+}
+
 int mf_path_seabed_predict(mf_solver *s, double lf, const double *before)
 {
-    double *fresh = before ? mf_path_seabed_shape(s, lf) : NULL;
+    double *fresh = before ? analytic_start(s, lf, 0) : NULL;
     if (!fresh) return MF_RETRY;
     int n = s->p.lay.ndof;
     double *moved = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
