@@ -6,8 +6,8 @@
  * laid start) and must take at most 8 Newton iterations, without a cut-back; the answer, at the
  * end of the static steps and of the stage, against mfrod's closed-form laid catenary
  * (src/analytic, to a fairlead w/k higher: the resting part sinks w/k), within what the node
- * count resolves. The full table (the stage at every node count, 100 s) runs with the argument
- * "slow"; the plain run has the static steps everywhere and the stage at 41 nodes. */
+ * count resolves. The full table (the stage at every node count, about 100 s) runs with the argument
+ * "slow"; the plain run has the static steps everywhere and the stage at 41 nodes on the stiff bed. */
 #include "support.h"
 
 #include "analytic/analytic.h"
@@ -37,7 +37,17 @@ static mf_solver *laid_line(int n, double k, double EI, int stage)
              "discretization: {nodes: %d}\n%s",
              EI, k, n,
              stage ? "stages:\n  - {steps: 10, set: {ends.end.position: [130, 0, 50]}}\n" : "");
-    return mf_test_solve(yaml);
+    /* The steps alone: what a record computes when read (fields, stability, error estimates)
+     * is not what is measured here, and takes most of a full run's time. */
+    mf_model *m = mf_test_model(yaml, 0, NULL);
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    mf_solver *s = mf_solver_alloc(m, &err);
+    mf_model_free(m);
+    assert_non_null(s);
+    if (mf_solver_steps(s, &err) != MF_OK) print_error("steps: %s\n", s->failure.reason);
+    assert_true(s->converged);
+    return s;
 }
 
 /* The most Newton iterations a step of s took, and its cut-backs in all. */
@@ -74,14 +84,14 @@ static double resolved(int n, double k)
     return k < 1e6 ? fmax(tol, 3e-5) : tol;
 }
 
-/* The cable's table, the static steps alone or with the stage (the stage at 41 nodes only
- * unless slow_run): every step at most 8 iterations, no cut-back, and the fairlead's force. */
+/* The cable's table, the static steps alone or with the stage (the stage at 41 nodes and
+ * k = 1e9 only unless slow_run): every step at most 8 iterations, no cut-back, and the fairlead's force. */
 static void cable_steps_should_take_at_most_8_iterations(int stage)
 {
     for (int ik = 0; ik < NSTIFF; ik++)
         for (int i = 0; i < NCOUNTS; i++) {
-            if (stage && !slow_run && node_counts[i] > 41) continue;
             double k = stiffnesses[ik];
+            if (stage && !slow_run && (node_counts[i] > 41 || k < 1e9)) continue;
             mf_solver *s = laid_line(node_counts[i], k, 0.0, stage);
             int cut, worst = worst_step(s, &cut);
             double err = fairlead_error(s, s->nstep - 1, stage ? 130 : 120, k);
