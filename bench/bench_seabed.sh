@@ -55,6 +55,17 @@ done
   echo "0.25 → 0.15, 0.61 → 0.38. The set-up includes that profile, a dense Newton of at most 36"
   echo "unknowns a stage. The closed form is the cheaper answer by two to three orders of magnitude"
   echo "wherever it applies (a uniform line, EI = 0, a flat frictionless bed, no other load)."
+  echo
+  echo "**The laid line's predictor** (docs/accuracy.md \"Touchdowns\"): every load step after the"
+  echo "first now starts from the step's own laid start, its touchdown solved on the nodes, so every"
+  echo "later step takes 2 iterations (before it: up to 9 here, 7 to 23 at 141, 181, 201, 241, 361,"
+  echo "401 and 561 nodes). The predictor costs about 0.9 ms a step at any node count, the window's"
+  echo "stiffness continuation (a dense Newton per decade of k): measured on an idle machine before"
+  echo "→ after it, 10 steps 6.4 → 12.8 ms at 41 nodes, 21 → 28 ms at 121 and 65 → 51 ms at 321"
+  echo "(the table's earlier rows were taken at load 7, not comparable). So the time falls with the"
+  echo "iterations from about 200 nodes on and rises below; a stage moving the fairlead gains most"
+  echo "(121 nodes: 254 → 40 iterations for its 20 steps). Not done: reusing the last step's window"
+  echo "pattern, which would take the predictor's continuation away."
 } >"$sec"
 bench_put_section "Seabed line against its closed form"
 echo "wrote $out (seabed line section)" >&2
