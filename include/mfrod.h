@@ -339,6 +339,9 @@ typedef struct {
     double escape_lowest;
     int escape_negative;
     double escape_amplitude;
+    /* How the start was left: 0 a perturbation along the mode, 1 the catenary start, 2 the
+     * continuation in EI of a soft rod (docs/stability.md "Soft starts"). */
+    int escape_by;
 } mf_step_info;
 
 /* Fills info with converged step `step` (0 .. nsteps - 1). Returns MF_OK, or MF_EINPUT for a

@@ -303,6 +303,7 @@ int mf_solver_step(const mf_solver_handle *h, int step, mf_step_info *info, mf_e
     info->escape_lowest = st->escape.lowest;
     info->escape_negative = st->escape.negative;
     info->escape_amplitude = st->escape.amplitude;
+    info->escape_by = st->escape.by;
     return MF_OK;
 }
 

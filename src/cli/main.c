@@ -210,11 +210,17 @@ static void print_summary(const mf_model_handle *m, const mf_solver_handle *s, c
         }
         for (int k = 0; k < in.nsteps; k++) {
             mf_step_info sn = step_info(s, k), a;
-            if (sn.escaped_start)
+            if (sn.escaped_start && sn.escape_by == 0)
                 printf("  unstable start left: the initial shape converged to an unstable "
                        "equilibrium (%d negative eigenvalues); a perturbation along a mode "
                        "(amplitude %.3g L) reached stage %d step %d\n",
                        sn.escape_negative, sn.escape_amplitude, sn.stage, sn.step);
+            else if (sn.escaped_start)
+                printf("  unstable start left: the initial shape converged to an unstable "
+                       "equilibrium (%d negative eigenvalues); %s reached stage %d step %d\n",
+                       sn.escape_negative,
+                       sn.escape_by == 1 ? "the catenary start" : "a continuation in EI",
+                       sn.stage, sn.step);
             if (!sn.snap_through) continue;
             a = step_info(s, sn.snap_from_step);
             printf("  snap-through: limit point at stage %d parameter %.6g; from stage %d step %d "

@@ -278,7 +278,8 @@ void mf_result_write_steps(const mf_solver *s, FILE *f)
             mf_result_json_number(f, st->escape.lowest);
             fprintf(f, ", \"negative_eigenvalues\": %d, \"amplitude\": ", st->escape.negative);
             mf_result_json_number(f, st->escape.amplitude);
-            fputc('}', f);
+            static const char *const by[] = {"mode", "catenary", "bending_continuation"};
+            fprintf(f, ", \"by\": \"%s\"}", by[st->escape.by]);
         }
         if (st->snap.present) {
             fprintf(f, ",\n   \"snap_through\": {\"from_step\": %d, \"to_step\": %d, "

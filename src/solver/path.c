@@ -305,14 +305,21 @@ static int escape_start(mf_solver *s, const mf_path *pa, double tau, double lf,
         from_stable = state_stability(s, &st0, &full0) == 1;
         if (from_stable) *mu_start = full0 ? st0.lowest : INFINITY;
     }
-    int rc = mf_path_apply(s, pa, tau, &lf0, &ignore);
-    if (rc == MF_OK && !from_stable &&
-        ((mf_stability_mode_nearest(&s->p, Ub, &mu, phi) == MF_OK && mu < 0.0 &&
-          switch_branch(s, lf, Ub, phi, st, full, &a, iterations, resid, why, whylen) == MF_OK) ||
-         escape_to_catenary(s, lf, Ub, st, full, &a, iterations, resid, why, whylen) == MF_OK ||
-         (mf_initial_soft_escape(s, lf, Ub, &a, iterations, resid, why, whylen) == MF_OK &&
-          state_stability(s, st, full) == 1))) {
-        *escape = (mf_escape){1, tau, esc->lowest, esc->negative, a};
+    int rc = mf_path_apply(s, pa, tau, &lf0, &ignore), by = -1;
+    /* In this order: along the least unstable mode, the catenary start, the continuation in EI. */
+    if (rc == MF_OK && !from_stable) {
+        if (mf_stability_mode_nearest(&s->p, Ub, &mu, phi) == MF_OK && mu < 0.0 &&
+            switch_branch(s, lf, Ub, phi, st, full, &a, iterations, resid, why, whylen) == MF_OK)
+            by = MF_ESCAPE_MODE;
+        else if (escape_to_catenary(s, lf, Ub, st, full, &a, iterations, resid, why, whylen) ==
+                 MF_OK)
+            by = MF_ESCAPE_CATENARY;
+        else if (mf_initial_soft_escape(s, lf, Ub, &a, iterations, resid, why, whylen) == MF_OK &&
+                 state_stability(s, st, full) == 1)
+            by = MF_ESCAPE_BENDING;
+    }
+    if (by >= 0) {
+        *escape = (mf_escape){1, tau, esc->lowest, esc->negative, a, by};
     } else
         memcpy(s->U, Ub, sizeof(double) * (size_t)n);
     if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, s->U, lf, NULL);

@@ -44,8 +44,12 @@ typedef struct {
     double lowest;    /* the unstable equilibrium's lowest eigenvalue (μ_min / μ_ref) */
     int negative;     /* and its count of negative ones */
     double amplitude; /* the perturbation along the mode (max |φ| = 1) that reached the stable
-                         one, over L, signed */
+                         one, over L, signed; by the catenary start or the continuation the largest distance
+                         of a node from the unstable state, over L */
+    int by;           /* how it was left: MF_ESCAPE_MODE, _CATENARY or _BENDING */
 } mf_escape;
+
+enum { MF_ESCAPE_MODE, MF_ESCAPE_CATENARY, MF_ESCAPE_BENDING };
 
 typedef struct {
     int stage, step; /* stage 0: the static load steps */

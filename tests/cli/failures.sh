@@ -267,6 +267,7 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 e = d["steps"][0]["escaped_start"]
 assert e["lowest_eigenvalue"] < 0 and e["negative_eigenvalues"] > 0, e
+assert e["by"] == "mode", e                                 # along its least unstable mode
 assert all(s["stable"] for s in d["steps"]) and "escaped_start" not in d["steps"][1]
 assert min(d["steps"][-1]["nodes"]["tension"]) > 0       # hanging, not compressed
 assert min(d["steps"][-1]["nodes"]["z"]) < -20

@@ -96,6 +96,41 @@ bif = [t["critical"] for t in d["steps"] if "critical" in t]
 assert len(bif) == 1 and bif[0]["kind"] == "bifurcation" and abs(bif[0]["stage_parameter"] - 2 / 3) < 1e-3, bif
 PY
 
+# A soft strip held shorter than its length (D7; docs/stability.md, *Soft starts*): L = EI = 1,
+# clamped along x at both ends 0.5 apart, no load. Started straight it is compressed far past its
+# buckling load; the start's continuation in EI reaches the buckled shape with no staging. The
+# inextensible clamped elastica: d/L = 2E(k)/K(k) - 1, P = EI (4K(k)/L)^2 (EA = 1e6 moves it by
+# about 1e-4).
+cat >"$TMP/strip.yaml" <<'Y'
+rod: {length: 1, EI: 1, EA: 1.0e6}
+ends:
+  start: {position: [0, 0, 0], tangent: [1, 0, 0]}
+  end: {position: [0.5, 0, 0], tangent: [1, 0, 0]}
+discretization: {nodes: 41}
+Y
+solved strip "soft clamped strip: no staging, the clamped elastica" <<'PY'
+def KE(k):
+    a, b, c, s, p = 1.0, math.sqrt(1 - k * k), k, 0.0, 1.0
+    s = c * c / 2
+    for _ in range(40):
+        a, b, c = (a + b) / 2, math.sqrt(a * b), (a - b) / 2
+        p *= 2
+        s += p * c * c / 2
+    K = math.pi / (2 * a)
+    return K, K * (1 - s)
+lo, hi = 0.0, 0.9999
+for _ in range(200):
+    k = (lo + hi) / 2
+    K, E = KE(k)
+    if 2 * E / K - 1 > 0.5: lo = k
+    else: hi = k
+P = (4 * K) ** 2
+st = d["steps"][-1]
+assert st["stable"], st["lowest_eigenvalue"]
+assert abs(st["reactions"]["start"][0] - P) < 1e-3 * P, (st["reactions"]["start"], P)
+assert abs(st["reactions"]["end"][0] + P) < 1e-3 * P
+PY
+
 # A cable end sliding along x (fixed: yz, EI = 0), pulled by H = 3000 N: the default start
 # (initial: auto) solves it, the end where the elastic catenary puts it,
 # x = 2 (H/w) asinh(wL / 2H) + H L / EA (the ends level: V = wL/2 at each).
