@@ -120,8 +120,9 @@ int mf_system_balance(mf_system *y, double lf, double *force_out, double *moment
     int nq = y->nq, rc = MF_OK;
     double F = force_scale(y, lf), Fn[3] = {0, 0, 0}, Mn[3] = {0, 0, 0}, r0[3] = {0, 0, 0};
     double Lm = 0.0, fb = 0.0, mb = 0.0;
-    double *G = malloc(sizeof(double) * 2 * (size_t)(nq > 0 ? nq : 1)), *Gl = G + nq;
+    double *G = malloc(sizeof(double) * 2 * (size_t)(nq > 0 ? nq : 1));
     if (!G) return MF_ENOMEM;
+    double *Gl = G + nq;
     /* The reference point: the mean of the lines' ends, inside the model wherever it is. */
     for (int l = 0; l < y->nline; l++) {
         Lm = fmax(Lm, y->line[l]->m->rod.length);
@@ -184,7 +185,7 @@ int mf_system_balance(mf_system *y, double lf, double *force_out, double *moment
     mf_system_residual(y, lf, 0, Gl);
     for (int t = 0; t < y->npt + y->nbody && rc == MF_OK; t++) {
         int body = t >= y->npt, o = body ? 3 * y->npt + 6 * (t - y->npt) : 3 * t;
-        double a[6];
+        double a[6] = {0, 0, 0, 0, 0, 0};
         for (int k = 0; k < (body ? 6 : 3); k++) {
             int i = o + k;
             a[k] = G[i] - Gl[i] + (y->free_[i] ? 0.0 : -G[i]);
