@@ -326,6 +326,17 @@ static int check_tolerance(const mf_checker *c, const char *section, const char 
                              "friction (lines.%d) does not have in a stage",
                              path, l);
     }
+    /* A line's own discretization replaces the system's whole: a tolerance no line takes
+     * would adapt nothing, silently. */
+    int reached = 0;
+    for (int l = 0; c->m->system && l < c->m->nline; l++)
+        reached |= c->m->line[l].disc.has_tolerance;
+    if (c->m->system && c->m->nline > 0 && !reached)
+        return mf_broken(c, path,
+                         "%s reaches no line: every line gives its own discretization, which "
+                         "replaces the system's whole (give the lines to adapt "
+                         "lines.N.discretization.tolerance)",
+                         path);
     int k = 0;
     const char *key = NULL;
     if (!c->m->system && friction_through_length(c->m, &k, &key))

@@ -91,6 +91,11 @@ then ok; else bad "a system's adapt in result.json"; fi
 printf 'points:\n  a: {position: [-300, 0, -100], fixed: xyz}\n  b: {position: [0, 0, 0], fixed: xyz}\nlines:\n  - name: leg\n    rod: {length: 350, EA: 7.5e8, weight: 1100}\n    ends: {start: {point: a}, end: {point: b}}\n    discretization: {positions: [0, 100, 350], tolerance: 1.0e-6}\n' >"$TMP/sysp.yaml"
 expect_exit 1 "$MFROD" check "$TMP/sysp.yaml"
 expect_grep 'sysp.yaml:8:.*: error: lines.0.discretization.tolerance and discretization.positions are exclusive' "$TMP/err" "a line's tolerance with its positions"
+# a system's tolerance that no line takes (each gives its own discretization) would adapt
+# nothing: refused, at its place
+printf 'points:\n  a: {position: [-300, 0, -100], fixed: xyz}\n  b: {position: [0, 0, 0], fixed: xyz}\nlines:\n  - name: leg\n    rod: {length: 350, EA: 7.5e8, weight: 1100}\n    ends: {start: {point: a}, end: {point: b}}\n    discretization: {nodes: 21}\ndiscretization: {tolerance: 1.0e-6}\n' >"$TMP/sysn.yaml"
+expect_exit 1 "$MFROD" check "$TMP/sysn.yaml"
+expect_grep 'sysn.yaml:9:.*: error: discretization.tolerance reaches no line' "$TMP/err" "a system's tolerance no line takes"
 # seabed friction has its estimate: accepted and met on a sliding laid line; through a change
 # of length (the estimate's slip reference would be on a moved node set) refused with its place
 cat >"$TMP/fric.yaml" <<'YAML'
