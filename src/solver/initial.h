@@ -5,6 +5,7 @@
 
 #include "analytic/analytic.h"
 #include "physics/problem.h"
+#include "solver/solver.h"
 
 /* Fills U[ndof] for the first load factor lf1 (the catenary carries lf1 of the weight). */
 int mf_initial_state(const mf_problem *p, const mf_model *m, double lf1, double *U, mf_error *err);
@@ -15,6 +16,18 @@ int mf_initial_state(const mf_problem *p, const mf_model *m, double lf1, double 
  * changed), or -1 (U as it was: a soft seabed needs none, or it did not converge); the local
  * Newton iterations into *its. */
 int mf_initial_seabed_profile(const mf_problem *p, double lf, double td, double *U, int *its);
+
+/* The node at or before arc length td, short of the last interval (the node a touchdown at td
+ * belongs to). */
+int mf_initial_touchdown_node(const mf_basis *b, double td);
+
+/* The same on U, the catenary at lf without it, from the last profile pat (a load step's or
+ * sub-step's predictor, seabed_start.c): the window starts from pat's heights and slopes moved
+ * with the touchdown, Newton at the seabed's stiffness (no continuation); failing that, or
+ * without pat (n = 0, another basis), mf_initial_seabed_profile. pat becomes this profile (n = 0
+ * when none was found). Same returns. */
+int mf_initial_seabed_profile_from(const mf_problem *p, double lf, double td,
+                                   mf_seabed_pattern *pat, double *U, int *its);
 
 /* The laid catenary of a rod of bending stiffness EI (seabed_profile.c): the cable's laid
  * catenary (mf_catenary_laid_solve) from a bed raised by the touchdown's boundary layer, h =

@@ -21,7 +21,10 @@
 #define BEFORE 8        /* intervals of the window before the touchdown */
 #define AFTER 8         /* and after it */
 #define WINDOW (2 * (BEFORE + AFTER + 2)) /* its unknowns at most: a height and a slope a node */
+_Static_assert(WINDOW <= MF_SEABED_PATTERN, "a profile's pattern fits mf_seabed_pattern");
 #define STAGE_ITERATIONS 40
+#define SEARCHES 30     /* a stage's line search: trial steps at most */
+#define WARM_ITERATIONS 6 /* from the last profile (the predictor's), full steps only */
 #define SOFT 1e5        /* the first stage's stiffness, times w / L (seabed_start.c's k0) */
 
 typedef struct {
@@ -47,14 +50,15 @@ static double *unknown(const window *wd, double *U, int i)
 }
 
 /* The vertical equations of the window's slots at U (the assembler's terms, mf_assemble, with
- * the tensions held) into R, their derivatives in the window's unknowns into J. */
-static void evaluate(const window *wd, const double *U, double *R, double J[][WINDOW])
+ * the tensions held) into R, their derivatives in the window's unknowns into J unless NULL (a
+ * line search's trial needs only R: the derivatives cost most of an evaluation). */
+static void evaluate(const window *wd, const double *U, double *R, double (*J)[WINDOW])
 {
     const mf_problem *q = &wd->q;
     const mf_table *t = &q->table;
     int zc = wd->zc;
     memset(R, 0, sizeof(double) * (size_t)wd->m);
-    for (int i = 0; i < wd->m; i++)
+    for (int i = 0; J && i < wd->m; i++)
         memset(J[i], 0, sizeof(double) * (size_t)wd->m);
     for (int iq = wd->iq0; iq < wd->iq1; iq++) {
         const mf_qpoint *qp = &t->q[iq];
@@ -74,7 +78,7 @@ static void evaluate(const window *wd, const double *U, double *R, double J[][WI
             if (row[e] < 0) continue;
             const double *v = t->test[qp->test + e];
             R[row[e]] += w * (EI * f.r[2][zc] * v[2] + f.lambda * f.r[1][zc] * v[1] - qz * v[0]);
-            for (int k = 0; k < qp->ntrial; k++) {
+            for (int k = 0; J && k < qp->ntrial; k++) {
                 int col = local_of(wd, t->trial_slot[qp->trial + k]);
                 if (col < 0) continue;
                 const double *tr = t->trial[qp->trial + k];
@@ -103,14 +107,15 @@ static double norm_of(const window *wd, const double *R)
     return n;
 }
 
-/* Newton with backtracking on the window at the stiffness in force, to tol; the iterations into
- * *its. 0, or -1 when it does not get there. */
-static int stage(const window *wd, double *U, double tol, int *its)
+/* Newton on the window at the stiffness in force, to tol in at most cap iterations, each step
+ * halved at most searches - 1 times until it lowers the residual; the iterations into *its. 0,
+ * or -1 when it does not get there. */
+static int stage(const window *wd, double *U, double tol, int cap, int searches, int *its)
 {
     double R[WINDOW] = {0}, d[WINDOW] = {0}, back[WINDOW] = {0}, J[WINDOW][WINDOW] = {{0}};
     evaluate(wd, U, R, J);
     double norm = norm_of(wd, R);
-    for (int it = 0; it < STAGE_ITERATIONS; it++) {
+    for (int it = 0; it < cap; it++) {
         if (!(norm > tol)) return norm == norm ? 0 : -1;
         for (int i = 0; i < wd->m; i++) {
             d[i] = -R[i];
@@ -118,34 +123,66 @@ static int stage(const window *wd, double *U, double tol, int *its)
         }
         if (dense_solve(wd->m, J, d) != 0) return -1;
         ++*its;
+        /* The full step with the derivatives (it is taken most of the time), a shorter one with
+         * the residual alone and then its derivatives. */
         double alpha = 1.0, trial = INFINITY;
-        for (int ls = 0; ls < 30; ls++) {
+        for (int ls = 0; ls < searches; ls++) {
             for (int i = 0; i < wd->m; i++)
                 *unknown(wd, U, i) = back[i] + alpha * d[i];
-            evaluate(wd, U, R, J);
+            evaluate(wd, U, R, ls == 0 ? J : NULL);
             trial = norm_of(wd, R);
             if (trial < (1.0 - 1e-4 * alpha) * norm) break;
             alpha *= 0.5;
         }
         if (!(trial < norm)) return -1;
+        if (alpha < 1.0) evaluate(wd, U, R, J);
         norm = trial;
     }
     return norm <= tol ? 0 : -1;
 }
 
-int mf_initial_seabed_profile(const mf_problem *p, double lf, double td, double *U, int *its)
+/* The stiffness continuation on the window from kj up to the problem's seabed: the resting
+ * nodes sunk to kj's penetration, then a stage at kj and at every tenfold stiffness. */
+static int continuation(window *wd, const mf_problem *p, double kj, double *U, int *its)
+{
+    double k = p->seabed_k, lf = wd->lf;
+    for (int i = 0; i < wd->m; i += 2) {
+        double *zi = unknown(wd, U, i);
+        if (*zi < p->zb) *zi = p->zb - (p->zb - *zi) * k / kj;
+    }
+    double tol = 0.1 * p->m->analysis.tolerance;
+    int rc = 0;
+    while (rc == 0) {
+        mf_problem_seabed_stiffness(&wd->q, kj);
+        if (kj < k && lf < 1.0) wd->q.seabed_band *= lf;
+        if (kj >= k) wd->q.seabed_band = p->seabed_band;
+        rc = stage(wd, U, tol, STAGE_ITERATIONS, SEARCHES, its);
+        if (kj >= k) break;
+        kj = fmin(10.0 * kj, k);
+    }
+    return rc;
+}
+
+int mf_initial_touchdown_node(const mf_basis *b, double td)
+{
+    int jt = 0;
+    while (jt + 2 < b->nnodes && b->node_s[jt + 1] <= td)
+        jt++;
+    return jt;
+}
+
+/* The window around the touchdown at td (its seabed the problem's), or -1 when the profile does
+ * not apply (a soft seabed, too few nodes, a held point or point load in it). */
+static int window_at(const mf_problem *p, double lf, double td, window *out)
 {
     const mf_model *m = p->m;
     const mf_basis *b = p->basis;
     double k = p->seabed_k, w = fabs(mf_line_weight(m)), k0 = SOFT * w / p->L;
-    *its = 0;
     if (!m->seabed.present || !(w > 0.0) || !(k > 10.0 * k0) || !(lf > 0.0) || b->nnodes < 4 ||
         b->nvec != 2 * b->nnodes)
         return -1;
     window wd = {*p, lf, 0, 0, 0, p->d - 1, 0, p->table.nq};
-    int jt = 0;
-    while (jt + 2 < b->nnodes && b->node_s[jt + 1] <= td)
-        jt++;
+    int jt = mf_initial_touchdown_node(b, td);
     wd.j0 = jt - BEFORE > 1 ? jt - BEFORE : 1;
     wd.j1 = jt + AFTER < b->nnodes - 2 ? jt + AFTER : b->nnodes - 2;
     wd.m = 2 * (wd.j1 - wd.j0 + 1);
@@ -172,28 +209,79 @@ int mf_initial_seabed_profile(const mf_problem *p, double lf, double td, double 
         if (m->attach[i].s >= a && m->attach[i].s <= z) return -1;
     for (int i = 0; i < m->npoint; i++)
         if (m->point[i].s >= a && m->point[i].s <= z) return -1;
+    *out = wd;
+    return 0;
+}
+
+int mf_initial_seabed_profile(const mf_problem *p, double lf, double td, double *U, int *its)
+{
+    double w = fabs(mf_line_weight(p->m)), k0 = SOFT * w / p->L;
+    window wd;
+    *its = 0;
+    if (window_at(p, lf, td, &wd) != 0) return -1;
     double saved[WINDOW] = {0};
     for (int i = 0; i < wd.m; i++)
         saved[i] = *unknown(&wd, U, i);
-    /* From the soft seabed's penetration (the resting nodes sunk to it), tenfold a stage. */
-    for (int i = 0; i < wd.m; i += 2) {
-        double *zi = unknown(&wd, U, i);
-        if (*zi < p->zb) *zi = p->zb - (p->zb - *zi) * k / k0;
-    }
-    double tol = 0.1 * m->analysis.tolerance;
-    int rc = 0;
-    double kj = k0;
-    while (rc == 0) {
-        mf_problem_seabed_stiffness(&wd.q, kj);
-        if (kj < k && lf < 1.0) wd.q.seabed_band *= lf;
-        if (kj >= k) wd.q.seabed_band = p->seabed_band;
-        rc = stage(&wd, U, tol, its);
-        if (kj >= k) break;
-        kj = fmin(10.0 * kj, k);
-    }
+    int rc = continuation(&wd, p, k0, U, its);
     if (rc != 0)
         for (int i = 0; i < wd.m; i++)
             *unknown(&wd, U, i) = saved[i];
+    return rc;
+}
+
+/* The window's heights and slopes less the catenary's (saved) into pat. */
+static void keep_pattern(const window *wd, double *U, const double *saved, double td,
+                         mf_seabed_pattern *pat)
+{
+    pat->n = wd->m;
+    pat->j0 = wd->j0;
+    pat->nnodes = wd->q.basis->nnodes;
+    pat->td = td;
+    for (int i = 0; i < wd->m; i++)
+        pat->dz[i] = *unknown(wd, U, i) - saved[i];
+}
+
+/* From the last profile (the laid line's predictor, seabed_start.c): the pattern belongs to the
+ * touchdown, so node j starts from pat's node j - dj, dj the nodes the touchdown moved, as the
+ * catenary there plus pat's difference from its own (the heights and slopes the nodes add to
+ * the analytic shape, the discrete resting pattern among them). A converged state's difference
+ * from its catenary does not serve: it holds the whole line's tensions, not the catenary's the
+ * window holds, and Newton from it at the bed's stiffness took 8 to 10 iterations on 41 nodes,
+ * failing in a third of the steps. From the last profile, full Newton steps (any that does not
+ * lower the residual gives up: the line search would crawl along the contact law's kinks for a
+ * hundred evaluations): on 121 nodes 1 to 4 iterations where the continuation took 16 to 22; on
+ * 41 nodes, where the touchdown's interval is 3.75 m, the first step raises the residual at
+ * every load step (the nodes by the touchdown, off the bed, are off by far more than a
+ * penetration; so are a linear extrapolation from the two last profiles and a continuation
+ * from k/1000 or k/10 from it), and the continuation runs as before. */
+int mf_initial_seabed_profile_from(const mf_problem *p, double lf, double td,
+                                   mf_seabed_pattern *pat, double *U, int *its)
+{
+    window wd;
+    double saved[WINDOW] = {0};
+    *its = 0;
+    int rc = window_at(p, lf, td, &wd);
+    for (int i = 0; rc == 0 && i < wd.m; i++)
+        saved[i] = *unknown(&wd, U, i);
+    const mf_basis *b = p->basis;
+    if (rc == 0 && pat->n > 0 && pat->nnodes == b->nnodes && pat->n <= WINDOW) {
+        int dj = mf_initial_touchdown_node(b, td) - mf_initial_touchdown_node(b, pat->td);
+        for (int i = 0; i < wd.m; i++) {
+            int src = i + 2 * (wd.j0 - dj - pat->j0);
+            if (src >= 0 && src < pat->n) *unknown(&wd, U, i) += pat->dz[src];
+        }
+        if (stage(&wd, U, 0.1 * p->m->analysis.tolerance, WARM_ITERATIONS, 1, its) == 0) {
+            keep_pattern(&wd, U, saved, td, pat);
+            return 0;
+        }
+        for (int i = 0; i < wd.m; i++)
+            *unknown(&wd, U, i) = saved[i];
+    }
+    int more = 0;
+    if (rc == 0) rc = mf_initial_seabed_profile(p, lf, td, U, &more);
+    *its += more;
+    if (rc == 0) keep_pattern(&wd, U, saved, td, pat);
+    else pat->n = 0;
     return rc;
 }
 

@@ -164,39 +164,69 @@ static int plain_line(const mf_model *m)
  * converged state plus the change of that start between the two states of the step, which
  * carries along what the nodes add to the analytic shape. Newton failing from it, the stepper
  * tries the converged state again (path.c). */
-/* The analytic start of the model in force at lf (allocated), or NULL; a plain line's converged
- * state stands for its own start when `marker` (the predictor does not read it). */
-static double *analytic_start(const mf_solver *s, double lf, int marker)
+/* The laid touchdown (arc length) of a plain line at lf as the analytic start puts it (initial.c's
+ * laid span: the cable's laid length, less a bending rod's layer), NAN when it hangs free. */
+static double laid_touchdown(const mf_model *m, double lf)
+{
+    const double *A = m->start.position, *B = m->end.position;
+    double zb = m->seabed.z, tol = 1e-6 * m->rod.length, Ls = m->rod.length;
+    int from_a = A[2] <= zb + tol && B[2] > zb + tol, from_b = B[2] <= zb + tol && A[2] > zb + tol;
+    if (!from_a && !from_b) return NAN;
+    if (from_b) {
+        const double *t = A;
+        A = B;
+        B = t;
+    }
+    double X = hypot(B[0] - A[0], B[1] - A[1]), w = lf * mf_line_weight(m);
+    mf_catenary_laid laid;
+    mf_bending_layer bl;
+    if (!(w > 0.0) || !(X > tol) ||
+        mf_initial_laid_bending(Ls, w, m->prop[0].EA, m->rod.EI, X, B[2] - zb, &laid, &bl) != 0 ||
+        !(laid.LB > 0))
+        return NAN;
+    return from_a ? laid.LB - bl.lambda : Ls - laid.LB + bl.lambda;
+}
+
+/* The analytic start of the model in force at lf (allocated), or NULL. A plain line's comes
+ * without its touchdown's profile (the predictor solves that from the converged state's
+ * pattern), and one value past the unknowns, its touchdown (NAN when it hangs free). */
+static double *analytic_start(const mf_solver *s, double lf)
 {
     const mf_model *m = s->m;
     if (!m->seabed.present || s->p.friction > 0.0 || !(lf > 0.0) ||
         mf_initial_resolve(m) != MF_INITIAL_CATENARY)
         return NULL;
-    int n = s->p.lay.ndof;
-    double *C = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
-    /* A plain line's predictor needs no start of the converged state (it is the new state's
-     * start alone): the state itself stands for it. */
-    if (C && marker && plain_line(m)) {
-        memcpy(C, s->U, sizeof(double) * (size_t)n);
-        return C;
-    }
-    if (C && mf_initial_catenary(&s->p, m, lf, C) != MF_OK) {
+    int n = s->p.lay.ndof, plain = plain_line(m);
+    double *C = malloc(sizeof(double) * (size_t)(n + 1));
+    /* The catenary alone: on a problem whose seabed is soft the profile declines (initial.h). */
+    mf_problem q = s->p;
+    if (plain) q.seabed_k = 0.0;
+    if (C && mf_initial_catenary(&q, m, lf, C) != MF_OK) {
         free(C);
         return NULL;
     }
+    if (C) C[n] = plain ? laid_touchdown(m, lf) : NAN;
     return C;
 }
 
 double *mf_path_seabed_shape(const mf_solver *s, double lf)
 {
-    return analytic_start(s, lf, 1);
+    return analytic_start(s, lf);
 }
 
 int mf_path_seabed_predict(mf_solver *s, double lf, const double *before)
 {
-    double *fresh = before ? analytic_start(s, lf, 0) : NULL;
+    double *fresh = before ? analytic_start(s, lf) : NULL;
     if (!fresh) return MF_RETRY;
-    int n = s->p.lay.ndof;
+    int n = s->p.lay.ndof, plain = plain_line(s->m), its = 0;
+    /* A plain line's touchdown profile from the last one (seabed_profile.c): Newton at the
+     * bed's stiffness, where the continuation from the soft bed took 16 to 22 iterations. It
+     * serves when it was the profile of the converged state's start (the same touchdown),
+     * not one left by an earlier run of the solver. */
+    mf_seabed_pattern *pat = &s->seabed_pattern;
+    if (!(pat->td == before[n])) pat->n = 0;
+    if (plain && fresh[n] == fresh[n])
+        mf_initial_seabed_profile_from(&s->p, lf, fresh[n], pat, fresh, &its);
     double *moved = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
     int rc = moved ? MF_OK : MF_RETRY;
     for (int i = 0; i < n && rc == MF_OK; i++) {
@@ -210,11 +240,14 @@ int mf_path_seabed_predict(mf_solver *s, double lf, const double *before)
      * the start describes less well (a snag, a buoyed segment) takes, of the two, the start of
      * smaller residual. */
     double r_fresh = INFINITY, r_moved = INFINITY;
-    if (rc == MF_OK && mf_newton_evaluate(s->nw, &s->p, fresh, lf, NULL) == MF_OK)
+    if (plain) { /* no choice to make: Newton's first evaluation checks it */
+        r_fresh = 0.0;
+        for (int i = 0; i < n; i++)
+            if (!isfinite(fresh[i])) r_fresh = INFINITY;
+    } else if (rc == MF_OK && mf_newton_evaluate(s->nw, &s->p, fresh, lf, NULL) == MF_OK) {
         r_fresh = s->nw->norm;
-    if (rc == MF_OK && plain_line(s->m) && isfinite(r_fresh))
-        r_moved = INFINITY;
-    else if (rc == MF_OK && mf_newton_evaluate(s->nw, &s->p, moved, lf, NULL) == MF_OK)
+    }
+    if (rc == MF_OK && !plain && mf_newton_evaluate(s->nw, &s->p, moved, lf, NULL) == MF_OK)
         r_moved = s->nw->norm;
     if (rc == MF_OK && (isfinite(r_fresh) || isfinite(r_moved)))
         memcpy(s->U, r_fresh < r_moved ? fresh : moved, sizeof(double) * (size_t)n);

@@ -14,6 +14,16 @@ typedef struct {
     double *lambda, *stretch, *moment; /* λ, ν = |r'|, bending moment EI κ */
 } mf_fields;
 
+/* The laid line predictor's last touchdown profile (seabed_start.c, seabed_profile.c): the
+ * heights and slopes its window's nodes j0 .. added to the analytic start (n of them, 0: none),
+ * on a basis of nnodes, for the touchdown td. */
+#define MF_SEABED_PATTERN 40
+typedef struct {
+    int n, j0, nnodes;
+    double td;
+    double dz[MF_SEABED_PATTERN];
+} mf_seabed_pattern;
+
 /* A critical point the path passed within a step (path.c): where the lowest eigenvalue of the
  * energy's second variation crossed zero from a stable equilibrium. */
 enum { MF_CRITICAL_NONE = 0, MF_CRITICAL_BIFURCATION, MF_CRITICAL_LIMIT_POINT };
@@ -172,6 +182,7 @@ typedef struct mf_solver {
     double estimate_preview; /* > 0 on an adaptive pass (adapt.c), its tolerance: a step whose
                                 touchdown layer the nodes do not resolve is estimated by
                                 mf_estimate_preview (solver/estimate.h) */
+    mf_seabed_pattern seabed_pattern; /* the predictor's last touchdown profile */
 } mf_solver;
 
 /* Discretizes the model (copied) and sets the initial state. */
