@@ -49,6 +49,36 @@ static double *unknown(const window *wd, double *U, int i)
     return &U[wd->q.lay.vec_dof[2 * (wd->j0 + i / 2) + i % 2] + wd->zc];
 }
 
+/* The height z, z' and z'' and the tension unknown at quadrature point qp: mf_field_at_qpoint's
+ * sums (physics/fields.c, the heights relative to the support's first) for the vertical
+ * component alone, which the window's equations read (the whole field took half a profile's
+ * time). */
+static void vertical_at(const mf_problem *q, const mf_qpoint *qp, const double *U, int zc,
+                        double r[3], double *lambda)
+{
+    const mf_table *t = &q->table;
+    const int *slot = t->trial_slot + qp->trial;
+    double z0 = 0.0, a0 = 0.0, a1 = 0.0, a2 = 0.0, lam = 0.0;
+    for (int j = 0; j < qp->ntrial; j++)
+        if (slot[j] % 2 == 0) {
+            z0 = U[q->lay.vec_dof[slot[j]] + zc];
+            break;
+        }
+    for (int j = 0; j < qp->ntrial; j++) {
+        const double *N = t->trial[qp->trial + j];
+        double x = U[q->lay.vec_dof[slot[j]] + zc] - (slot[j] % 2 == 0 ? z0 : 0.0);
+        a0 += N[0] * x;
+        a1 += N[1] * x;
+        a2 += N[2] * x;
+    }
+    for (int k = 0; k < qp->nlam; k++)
+        lam += t->lam[qp->lam + k] * U[q->lay.scal_dof[t->lam_slot[qp->lam + k]]];
+    r[0] = a0 + z0;
+    r[1] = a1;
+    r[2] = a2;
+    *lambda = lam;
+}
+
 /* The vertical equations of the window's slots at U (the assembler's terms, mf_assemble, with
  * the tensions held) into R, their derivatives in the window's unknowns into J unless NULL (a
  * line search's trial needs only R: the derivatives cost most of an evaluation). */
@@ -68,32 +98,39 @@ static void evaluate(const window *wd, const double *U, double *R, double (*J)[W
             any |= row[e] >= 0;
         }
         if (!any) continue;
-        mf_field f;
-        mf_field_at_qpoint(q, iq, U, &f);
-        double z = f.r[0][zc], EI = q->m->prop[qp->seg].EI, contact = 0.0, w = qp->w;
+        double r[3], lambda;
+        vertical_at(q, qp, U, zc, r, &lambda);
+        double z = r[0], EI = q->m->prop[qp->seg].EI, contact = 0.0, w = qp->w;
         const double *ql = q->qload ? q->qload[iq] : q->qconst;
         double qz = wd->lf * ql[zc];
         if (z < q->zb) qz += mf_seabed_reaction(q, z, &contact);
+        int col[MF_EVAL_MAX];
+        for (int k = 0; J && k < qp->ntrial; k++)
+            col[k] = local_of(wd, t->trial_slot[qp->trial + k]);
         for (int e = 0; e < qp->ntest; e++) {
             if (row[e] < 0) continue;
             const double *v = t->test[qp->test + e];
-            R[row[e]] += w * (EI * f.r[2][zc] * v[2] + f.lambda * f.r[1][zc] * v[1] - qz * v[0]);
+            R[row[e]] += w * (EI * r[2] * v[2] + lambda * r[1] * v[1] - qz * v[0]);
             for (int k = 0; J && k < qp->ntrial; k++) {
-                int col = local_of(wd, t->trial_slot[qp->trial + k]);
-                if (col < 0) continue;
+                if (col[k] < 0) continue;
                 const double *tr = t->trial[qp->trial + k];
-                J[row[e]][col] +=
-                    w * (EI * tr[2] * v[2] + f.lambda * tr[1] * v[1] + contact * tr[0] * v[0]);
+                J[row[e]][col[k]] +=
+                    w * (EI * tr[2] * v[2] + lambda * tr[1] * v[1] + contact * tr[0] * v[0]);
             }
         }
     }
 }
 
-/* Solves J x = b in place (LAPACK's LU); 0, or -1 when J is singular. */
+/* Solves J x = b in place (LAPACK's LU); 0, or -1 when J is singular. The rows of J are the
+ * columns of its transpose: LU of that, then the transposed solve (the row-major interface
+ * copied J both ways at every iteration). */
 static int dense_solve(int m, double J[][WINDOW], double *b)
 {
     lapack_int ipiv[WINDOW];
-    return LAPACKE_dgesv_work(LAPACK_ROW_MAJOR, m, 1, &J[0][0], WINDOW, ipiv, b, 1) == 0 ? 0 : -1;
+    if (LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, m, m, &J[0][0], WINDOW, ipiv) != 0) return -1;
+    return LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'T', m, 1, &J[0][0], WINDOW, ipiv, b, m) == 0
+               ? 0
+               : -1;
 }
 
 /* The residual's size: forces over the load scale, a slope's equation also over the spacing. */
@@ -142,7 +179,9 @@ static int stage(const window *wd, double *U, double tol, int cap, int searches,
 }
 
 /* The stiffness continuation on the window from kj up to the problem's seabed: the resting
- * nodes sunk to kj's penetration, then a stage at kj and at every tenfold stiffness. */
+ * nodes sunk to kj's penetration, then a stage at kj and at every tenfold stiffness (a
+ * hundredfold after quick stages, as the whole line's, took 11 ms for the 41 nodes' 10 steps
+ * against 6.5: the longer jumps fail and are taken again tenfold). */
 static int continuation(window *wd, const mf_problem *p, double kj, double *U, int *its)
 {
     double k = p->seabed_k, lf = wd->lf;
