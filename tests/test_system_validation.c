@@ -16,20 +16,6 @@
 
 #define PI 3.14159265358979323846
 
-static mf_system *solve_text(const char *yaml)
-{
-    mf_model *m = mf_test_model(yaml, 0, NULL);
-    mf_error err = {0};
-    mf_system *y = mf_system_alloc(m, &err);
-    if (!y) fprintf(stderr, "alloc: %s\n", err.message);
-    assert_non_null(y);
-    int rc = mf_system_run(y, &err);
-    if (rc != MF_OK) fprintf(stderr, "run: %s\n", y->failure.reason);
-    assert_int_equal(rc, MF_OK);
-    mf_model_free(m);
-    return y;
-}
-
 /* Legs of L, w, EA from anchors at radius ra, depth za, to fairleads at radius rf, zf on a body
  * held in z, roll and pitch, with force F (6): as YAML and as the reference's body. */
 typedef struct {
@@ -128,7 +114,7 @@ static void test_suspended_spread_against_closed_form(void **state)
     spread_reference(&c, &r);
     for (int l = 0; l < 3; l++)
         assert_int_equal(r.line[l].regime, MF_REF_SUSPENDED);
-    mf_system *y = solve_text(yaml);
+    mf_system *y = mf_test_system(yaml);
     assert_true(fabs(y->steps[y->nstep - 1].q[9]) > 1.0); /* it moved */
     compare(y, &r, 1e-7, 1e-7, 1e-6, "suspended spread, 61 nodes");
     mf_system_free(y);
@@ -146,7 +132,7 @@ static void test_laid_spread_against_closed_form(void **state)
     spread_text(&c, yaml, sizeof yaml);
     mf_ref_body_state r;
     spread_reference(&c, &r);
-    mf_system *y = solve_text(yaml);
+    mf_system *y = mf_test_system(yaml);
     compare(y, &r, 2e-5, 2e-5, 1e-2, "laid spread, 201 nodes, k 1e7");
     mf_system_free(y);
 }
@@ -165,7 +151,7 @@ static void test_moordyn_round_trip(void **state)
                      MF_OK);
     assert_int_equal(mf_moordyn_translate(text, len, "spread3.dat", &yaml, &err), MF_OK);
     free(text);
-    mf_system *y = solve_text(yaml);
+    mf_system *y = mf_test_system(yaml);
     free(yaml);
     spread_case c = {.L = 850, .w = 1279, .EA = 7.5e8, .ra = 800, .za = -200, .rf = 20,
                      .zf = -10, .F = {5.0e5, 0, 0, 0, 0, 0}, .seabed = 1};
