@@ -194,3 +194,37 @@ int mf_test_touchdowns_in(mf_solver *s, double a, double b, double ds, double *t
     free(at);
     return ntd;
 }
+
+void mf_test_spread(char *buf, size_t n, const double pose[6], const char *fixed,
+                    const char *method, int nodes, int steps)
+{
+    int at = snprintf(buf, n,
+                      "points:\n"
+                      "  a1: {position: [800, 0, -200], fixed: xyz}\n"
+                      "  a2: {position: [-400, 692.8203230275509, -200], fixed: xyz}\n"
+                      "  a3: {position: [-400, -692.8203230275509, -200], fixed: xyz}\n"
+                      "bodies:\n"
+                      "  platform:\n"
+                      "    position: [%.17g, %.17g, %.17g, %.17g, %.17g, %.17g]\n"
+                      "%s%s%s"
+                      "    force: [1.5e6, 0.4e6, 0, 0, 0, 8.0e6]\n"
+                      "    stiffness: [[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,3.0e7,0,0,0],"
+                      "[0,0,0,4.0e9,0,0],[0,0,0,0,4.0e9,0],[0,0,0,0,0,0]]\n",
+                      pose[0], pose[1], pose[2], pose[3], pose[4], pose[5],
+                      fixed ? "    fixed: " : "", fixed ? fixed : "", fixed ? "\n" : "");
+    if (steps > 0) at += snprintf(buf + at, n - (size_t)at, "analysis: {steps: %d}\n", steps);
+    at += snprintf(buf + at, n - (size_t)at, "lines:\n");
+    for (int i = 0; i < 3; i++) {
+        double th = 2.0 * 3.14159265358979323846 * i / 3.0;
+        at += snprintf(buf + at, n - (size_t)at,
+                       "  - name: leg%d\n"
+                       "    rod: {segments: [{length: 850, EA: 7.5e8, weight: 1300}]}\n"
+                       "    ends: {start: {point: a%d}, end: {body: platform, offset: [%.17g, "
+                       "%.17g, -10]}}\n"
+                       "    seabed: {z: -200, stiffness: 1.0e5}\n"
+                       "    discretization: {%s%s%snodes: %d}\n",
+                       i + 1, i + 1, 20 * cos(th), 20 * sin(th), method ? "method: " : "",
+                       method ? method : "", method ? ", " : "", nodes);
+    }
+    assert_true(at > 0 && (size_t)at < n);
+}

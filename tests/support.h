@@ -58,6 +58,15 @@ int mf_test_tangent_against_differences(mf_solver *s, double lf, int ends, doubl
 struct mf_system;
 struct mf_system *mf_test_system(const char *yaml);
 
+/* The three-leg spread of the system tests into buf: anchors 800 m out at z = -200 (a1, a2, a3),
+ * legs of chain (850 m, EA 7.5e8, 1300 N/m) on a seabed of 1e5 N/m/m to fairleads 20 m out and
+ * 10 m down on a platform at `pose` (6), held in `fixed` (a YAML list, or NULL for none), with a
+ * hydrostatic stiffness in heave, roll and pitch and the force [1.5e6, 0.4e6, 0, 0, 0, 8e6];
+ * the legs on `nodes` nodes of `method` (NULL: the default), `steps` load steps (0: the
+ * default). */
+void mf_test_spread(char *buf, size_t n, const double pose[6], const char *fixed,
+                    const char *method, int nodes, int steps);
+
 /* The touchdowns of the converged state of s within [a, b], located on a grid of spacing ds on
  * the solution (the trial field itself, not the output samples): their count, at most max of
  * their arc lengths in td. */

@@ -17,20 +17,6 @@
 #define RHO 1025.0
 #define G 9.80665
 
-static mf_system *solve_system(const char *yaml, int expect_ok)
-{
-    mf_model *m = mf_test_model(yaml, 0, NULL);
-    mf_error err = {0};
-    mf_system *y = mf_system_alloc(m, &err);
-    if (!y) fprintf(stderr, "alloc: %s\n", err.message);
-    assert_non_null(y);
-    int rc = mf_system_run(y, &err);
-    if (expect_ok && rc != MF_OK) fprintf(stderr, "run: %s\n", y->failure.reason);
-    if (expect_ok) assert_int_equal(rc, MF_OK);
-    mf_model_free(m);
-    return y;
-}
-
 static const mf_sys_step *last(const mf_system *y)
 {
     return &y->steps[y->nstep - 1];
@@ -66,7 +52,7 @@ static void test_buoy_against_piecewise_catenary(void **state)
     (void)state;
     char yaml[2048];
     buoy_yaml(yaml, sizeof yaml, 0, 0, 0, 0.0, 41);
-    mf_system *y = solve_system(yaml, 1);
+    mf_system *y = mf_test_system(yaml);
     double L[2] = {300, 250}, w[2] = {1100, 60}, EA[2] = {6.0e8, 5.0e7};
     double s_pt[1] = {300}, F[1] = {(RHO * 9.0 - 2000.0) * G};
     mf_segcat_line line = {2, L, w, EA, 1, s_pt, F};
@@ -98,7 +84,7 @@ static void test_global_balance(void **state)
     (void)state;
     char yaml[2048];
     buoy_yaml(yaml, sizeof yaml, 0, 0, 0, 0.0, 81);
-    mf_system *y = solve_system(yaml, 1);
+    mf_system *y = mf_test_system(yaml);
     const mf_sys_step *st = last(y);
     double sum[3] = {0, 0, 0}, weight = 300 * 1100 + 250 * 60;
     for (int l = 0; l < 2; l++)
@@ -123,7 +109,7 @@ static void test_far_from_origin(void **state)
     char a[2048], b[2048];
     buoy_yaml(a, sizeof a, 0, 0, 0, 0.0, 41);
     buoy_yaml(b, sizeof b, 1.0e5, -2.0e5, -3000.0, 0.0, 41);
-    mf_system *ya = solve_system(a, 1), *yb = solve_system(b, 1);
+    mf_system *ya = mf_test_system(a), *yb = mf_test_system(b);
     const mf_sys_step *sa = last(ya), *sb = last(yb);
     mf_assert_close(sb->q[6] - 1.0e5, sa->q[6], 1e-7, "buoy x, moved");
     mf_assert_close(sb->q[8] + 3000.0, sa->q[8], 1e-7, "buoy z, moved");
@@ -139,12 +125,12 @@ static void test_EI_to_zero(void **state)
     (void)state;
     char yaml[2048];
     buoy_yaml(yaml, sizeof yaml, 0, 0, 0, 0.0, 61);
-    mf_system *y0 = solve_system(yaml, 1);
+    mf_system *y0 = mf_test_system(yaml);
     double prev = INFINITY;
     const double EIs[3] = {1.0e5, 1.0e3, 1.0e1};
     for (int k = 0; k < 3; k++) {
         buoy_yaml(yaml, sizeof yaml, 0, 0, 0, EIs[k], 61);
-        mf_system *y = solve_system(yaml, 1);
+        mf_system *y = mf_test_system(yaml);
         double d = hypot(last(y)->q[6] - last(y0)->q[6], last(y)->q[8] - last(y0)->q[8]);
         fprintf(stderr, "EI %g: buoy %.3g m from the cable's\n", EIs[k], d);
         assert_true(d < prev);
@@ -164,7 +150,7 @@ static void test_point_stiffness_against_differences(void **state)
     (void)state;
     char yaml[2048];
     buoy_yaml(yaml, sizeof yaml, 0, 0, 0, 0.0, 41);
-    mf_system *y = solve_system(yaml, 1);
+    mf_system *y = mf_test_system(yaml);
     const mf_sys_step *st = last(y);
     const double *K = st->stiffness + 18; /* the third point's */
     double q[3] = {st->q[6], st->q[7], st->q[8]}, h = 1e-3;
@@ -184,7 +170,7 @@ static void test_point_stiffness_against_differences(void **state)
             char rest[2048];
             snprintf(rest, sizeof rest, "%s", eol + 1);
             snprintf(at, sizeof held - (size_t)(at - held), "%.*s%s", n, line, rest);
-            mf_system *z = solve_system(held, 1);
+            mf_system *z = mf_test_system(held);
             memcpy(f[sgn], last(z)->force + 6, sizeof f[sgn]);
             mf_system_free(z);
         }
@@ -199,45 +185,13 @@ static void test_point_stiffness_against_differences(void **state)
     mf_system_free(y);
 }
 
-/* A three-leg spread with a body free in x, y and yaw and hydrostatic stiffness in heave, roll
- * and pitch, at a pose of its own; legs of chain on a seabed. */
-static void spread_yaml(char *buf, size_t n, const double pose[6], const char *fixed)
-{
-    int at = snprintf(buf, n,
-                      "points:\n"
-                      "  a1: {position: [800, 0, -200], fixed: xyz}\n"
-                      "  a2: {position: [-400, 692.8203230275509, -200], fixed: xyz}\n"
-                      "  a3: {position: [-400, -692.8203230275509, -200], fixed: xyz}\n"
-                      "bodies:\n"
-                      "  platform:\n"
-                      "    position: [%.17g, %.17g, %.17g, %.17g, %.17g, %.17g]\n"
-                      "    fixed: %s\n"
-                      "    force: [1.5e6, 0.4e6, 0, 0, 0, 8.0e6]\n"
-                      "    stiffness: [[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,3.0e7,0,0,0],"
-                      "[0,0,0,4.0e9,0,0],[0,0,0,0,4.0e9,0],[0,0,0,0,0,0]]\n"
-                      "lines:\n",
-                      pose[0], pose[1], pose[2], pose[3], pose[4], pose[5], fixed);
-    static const char *const name[3] = {"a1", "a2", "a3"};
-    for (int i = 0; i < 3; i++) {
-        double th = 2.0 * 3.14159265358979323846 * i / 3.0;
-        at += snprintf(buf + at, n - (size_t)at,
-                       "  - name: leg%d\n"
-                       "    rod: {segments: [{length: 850, EA: 7.5e8, weight: 1300}]}\n"
-                       "    ends: {start: {point: %s}, end: {body: platform, offset: [%.17g, "
-                       "%.17g, -10]}}\n"
-                       "    seabed: {z: -200, stiffness: 1.0e5}\n"
-                       "    discretization: {nodes: 41}\n",
-                       i + 1, name[i], 20 * cos(th), 20 * sin(th));
-    }
-}
-
 static void test_body_stiffness_against_differences(void **state)
 {
     (void)state;
     char yaml[8192];
     const double pose0[6] = {0, 0, 0, 0, 0, 0};
-    spread_yaml(yaml, sizeof yaml, pose0, "[]");
-    mf_system *y = solve_system(yaml, 1);
+    mf_test_spread(yaml, sizeof yaml, pose0, "[]", NULL, 41, 0);
+    mf_system *y = mf_test_system(yaml);
     const mf_sys_step *st = last(y);
     assert_int_equal(st->stable, 1);
     /* The offset the load gives: down-wind and turned by the moment. */
@@ -254,8 +208,8 @@ static void test_body_stiffness_against_differences(void **state)
             memcpy(p, q, sizeof p);
             p[j] += sgn ? h : -h;
             char held[8192];
-            spread_yaml(held, sizeof held, p, "[x, y, z, roll, pitch, yaw]");
-            mf_system *z = solve_system(held, 1);
+            mf_test_spread(held, sizeof held, p, "[x, y, z, roll, pitch, yaw]", NULL, 41, 0);
+            mf_system *z = mf_test_system(held);
             memcpy(f[sgn], last(z)->force + 9, sizeof f[sgn]);
             mf_system_free(z);
         }
@@ -279,10 +233,10 @@ static void test_stage_offsets_against_static(void **state)
     (void)state;
     char yaml[8192];
     const double pose0[6] = {0, 0, 0, 0, 0, 0};
-    spread_yaml(yaml, sizeof yaml, pose0, "[x, y, z, roll, pitch, yaw]");
+    mf_test_spread(yaml, sizeof yaml, pose0, "[x, y, z, roll, pitch, yaw]", NULL, 41, 0);
     strcat(yaml, "stages:\n  - steps: 3\n    set: {bodies.platform.position: [30, -15, 0, 0, 0, "
                  "0.05]}\n");
-    mf_system *y = solve_system(yaml, 1);
+    mf_system *y = mf_test_system(yaml);
     assert_int_equal(y->nstep, 10 + 3);
     for (int k = 1; k <= 3; k++) {
         const mf_sys_step *st = &y->steps[10 + k - 1];
@@ -291,8 +245,8 @@ static void test_stage_offsets_against_static(void **state)
         for (int c = 0; c < 6; c++)
             mf_assert_close(st->q[9 + c], p[c], 1e-12, "staged pose");
         char held[8192];
-        spread_yaml(held, sizeof held, p, "[x, y, z, roll, pitch, yaw]");
-        mf_system *z = solve_system(held, 1);
+        mf_test_spread(held, sizeof held, p, "[x, y, z, roll, pitch, yaw]", NULL, 41, 0);
+        mf_system *z = mf_test_system(held);
         for (int c = 0; c < 6; c++)
             mf_assert_rel(st->force[9 + c], last(z)->force[9 + c], 1e-8, 1e5, "force at the offset");
         mf_system_free(z);
@@ -308,13 +262,13 @@ static void test_payout_stage_against_static(void **state)
     char yaml[4096], longer[4096];
     buoy_yaml(yaml, sizeof yaml, 0, 0, 0, 0.0, 41);
     strcat(yaml, "stages:\n  - steps: 4\n    set: {lines.1.rod.segments.0.length: 280}\n");
-    mf_system *y = solve_system(yaml, 1);
+    mf_system *y = mf_test_system(yaml);
     assert_int_equal(y->nstep, 14);
     buoy_yaml(longer, sizeof longer, 0, 0, 0, 0.0, 41);
     char *at = strstr(longer, "length: 250");
     assert_non_null(at);
     memcpy(at, "length: 280", 11);
-    mf_system *z = solve_system(longer, 1);
+    mf_system *z = mf_test_system(longer);
     const mf_sys_step *a = last(y), *b = last(z);
     for (int c = 6; c < 9; c++)
         mf_assert_close(a->q[c], b->q[c], 1e-6, "buoy after the pay-out");

@@ -47,36 +47,7 @@ static void assert_steps_balance(const mf_system *y, int moments, double floor)
 #define FY 0.4e6
 #define MZ 8.0e6
 
-/* Three legs of chain on a seabed from anchors 800 m out to a platform free in x, y and yaw,
- * with a hydrostatic stiffness in heave, roll and pitch; `method` the legs' discretization. */
-static void spread(char *buf, size_t n, const char *method)
-{
-    int at = snprintf(buf, n,
-                      "points:\n"
-                      "  a0: {position: [800, 0, -200], fixed: xyz}\n"
-                      "  a1: {position: [-400, 692.8203230275509, -200], fixed: xyz}\n"
-                      "  a2: {position: [-400, -692.8203230275509, -200], fixed: xyz}\n"
-                      "bodies:\n"
-                      "  platform:\n"
-                      "    position: [0, 0, 0, 0, 0, 0]\n"
-                      "    force: [%g, %g, 0, 0, 0, %g]\n"
-                      "    stiffness: [[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,3.0e7,0,0,0],"
-                      "[0,0,0,4.0e9,0,0],[0,0,0,0,4.0e9,0],[0,0,0,0,0,0]]\n"
-                      "analysis: {steps: 4}\n"
-                      "lines:\n",
-                      FX, FY, MZ);
-    for (int i = 0; i < 3; i++) {
-        double th = 2.0 * PI * i / 3.0;
-        at += snprintf(buf + at, n - (size_t)at,
-                       "  - name: leg%d\n"
-                       "    rod: {segments: [{length: 850, EA: 7.5e8, weight: 1300}]}\n"
-                       "    ends: {start: {point: a%d}, end: {body: platform, offset: [%.17g, "
-                       "%.17g, -10]}}\n"
-                       "    seabed: {z: -200, stiffness: 1.0e5}\n"
-                       "    discretization: {method: %s, nodes: 31}\n",
-                       i, i, 20 * cos(th), 20 * sin(th), method);
-    }
-}
+static const double ORIGIN[6] = {0, 0, 0, 0, 0, 0};
 
 /* The anchors take the applied force on the platform horizontally (the legs' loads, weight and
  * seabed, are vertical), and about the vertical through the origin the anchors' moment is the
@@ -87,7 +58,7 @@ static void test_spread_balance(void **state)
     static const char *const method[2] = {"lrpim", "fem"};
     for (int k = 0; k < 2; k++) {
         char yaml[4096];
-        spread(yaml, sizeof yaml, method[k]);
+        mf_test_spread(yaml, sizeof yaml, ORIGIN, NULL, method[k], 31, 4);
         mf_system *y = mf_test_system(yaml);
         assert_steps_balance(y, 1, 0.0);
         const mf_sys_step *st = last(y);
@@ -187,7 +158,7 @@ static void test_unbalanced_caught(void **state)
     /* A moment left on the platform: its yaw's residual, 1e-6 of the force scale times its arm
      * (|(20, 0, -10)| m). */
     char yaml[4096];
-    spread(yaml, sizeof yaml, "lrpim");
+    mf_test_spread(yaml, sizeof yaml, ORIGIN, NULL, "lrpim", 31, 4);
     y = mf_test_system(yaml);
     assert_int_equal(mf_system_balanced(y, 1.0, &fb, &mb), 1);
     F = 1.0 / y->scale[9];
