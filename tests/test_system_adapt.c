@@ -24,9 +24,9 @@
 #define PI 3.14159265358979323846
 #define TOL 1e-7
 
-/* The system of YAML text, adapted; the test fails unless every step converged and the
- * tolerance was met. */
-static mf_system *adapted(const char *yaml)
+/* The system of YAML text, adapted, each pass from the pass before (cold 0, the default) or
+ * from the start (cold 1); the test fails unless every step converged. */
+static mf_system *adapted_from(const char *yaml, int cold)
 {
     mf_model *m = mf_test_model(yaml, 0, NULL);
     mf_error err = {0};
@@ -34,9 +34,18 @@ static mf_system *adapted(const char *yaml)
     mf_model_free(m);
     if (!y) fprintf(stderr, "alloc: %s\n", err.message);
     assert_non_null(y);
+    y->adapt_cold = cold;
     int rc = mf_system_adapt_run(&y, &err);
     if (rc != MF_OK) fprintf(stderr, "run: %s %s\n", err.message, y->failure.reason);
     assert_int_equal(rc, MF_OK);
+    return y;
+}
+
+/* The system of YAML text, adapted; the test fails unless every step converged and the
+ * tolerance was met. */
+static mf_system *adapted(const char *yaml)
+{
+    mf_system *y = adapted_from(yaml, 0);
     fprintf(stderr, "  %d passes, %d nodes in all, estimate %.3g %.3g %.3g, met %d%s%s\n",
             y->adapt.passes, y->adapt.nodes, y->adapt.estimate[0], y->adapt.estimate[1],
             y->adapt.estimate[2], y->adapt.met, y->adapt.met ? "" : ": ", y->adapt.note);
@@ -236,17 +245,12 @@ static void spread_should_meet_the_tolerance_against_the_closed_form(void **stat
 #define BUOY_L2 220.0
 #define BUOY_F 2.0e4 /* net buoyancy, N */
 
-/* The buoy (a free point) joins a 150 m line from the anchor and a 220 m line to a fixed
- * fairlead 300 m away: the system's buoy and fairlead tension against the piecewise catenary of
- * the whole 370 m with the buoy's point force at s = 150, each line's estimate against the
- * catenary between its solved ends. */
-static void buoy_should_meet_the_tolerance_against_the_piecewise_catenary(void **state)
+/* The buoy system's YAML text. */
+static void buoy_text(char *yaml, size_t size)
 {
-    (void)state;
     const double g = 9.80665, rho = 1025.0, volume = 2.5;
     double mass = (rho * volume * g - BUOY_F) / g; /* (rho V - m) g = BUOY_F */
-    char yaml[4096];
-    snprintf(yaml, sizeof yaml,
+    snprintf(yaml, size,
              "points:\n"
              "  anchor: {position: [0, 0, -100], fixed: xyz}\n"
              "  buoy: {position: [130, 0, -50], mass: %.17g, volume: %.17g}\n"
@@ -261,6 +265,17 @@ static void buoy_should_meet_the_tolerance_against_the_piecewise_catenary(void *
              "discretization: {nodes: 11, tolerance: %g}\n"
              "analysis: {steps: 2}\n",
              mass, volume, BUOY_L1, BUOY_EA, BUOY_W, BUOY_L2, BUOY_EA, BUOY_W, TOL);
+}
+
+/* The buoy (a free point) joins a 150 m line from the anchor and a 220 m line to a fixed
+ * fairlead 300 m away: the system's buoy and fairlead tension against the piecewise catenary of
+ * the whole 370 m with the buoy's point force at s = 150, each line's estimate against the
+ * catenary between its solved ends. */
+static void buoy_should_meet_the_tolerance_against_the_piecewise_catenary(void **state)
+{
+    (void)state;
+    char yaml[4096];
+    buoy_text(yaml, sizeof yaml);
     const double Ls[2] = {BUOY_L1, BUOY_L2}, ws[2] = {BUOY_W, BUOY_W}, EAs[2] = {BUOY_EA, BUOY_EA};
     const double sp[1] = {BUOY_L1}, Fp[1] = {BUOY_F};
     mf_segcat_line line = {2, Ls, ws, EAs, 1, sp, Fp};
@@ -379,6 +394,68 @@ static void staged_system_should_meet_the_tolerance_at_every_step(void **state)
     mf_system_free(z);
 }
 
+/* ---- passes from the pass before --------------------------------------------------------------
+ */
+
+/* The adaptive solve of YAML text with each pass started from the pass before (the default) and
+ * with each from the system's start (mf_system.adapt_cold): the same passes and node sets, the
+ * kept pass's points and bodies within agree (metres over `length`, radians) and its lines' end
+ * forces within agree of the largest; every pass after the first warm, and fewer Newton
+ * iterations in all (the outer ones and the lines' own) than the cold passes took. */
+static void warm_should_match_cold(const char *name, const char *yaml, double length,
+                                   double agree)
+{
+    mf_system *w = adapted_from(yaml, 0), *c = adapted_from(yaml, 1);
+    assert_int_equal(w->adapt.passes, c->adapt.passes);
+    assert_int_equal(w->adapt.met, c->adapt.met);
+    assert_int_equal(w->nstep, c->nstep);
+    for (int l = 0; l < w->nline; l++)
+        assert_int_equal(w->line[l]->p.basis->nnodes, c->line[l]->p.basis->nnodes);
+    double dq = 0.0, df = 0.0, fmax_ = 0.0;
+    for (int k = 0; k < w->nstep; k++) {
+        const mf_sys_step *a = &w->steps[k], *b = &c->steps[k];
+        for (int i = 0; i < w->nq; i++) {
+            int rot = i >= 3 * w->npt && (i - 3 * w->npt) % 6 >= 3;
+            dq = fmax(dq, fabs(a->q[i] - b->q[i]) / (rot ? 1.0 : length));
+        }
+        for (int l = 0; l < w->nline; l++)
+            for (int e = 0; e < 2; e++)
+                for (int j = 0; j < 3; j++) {
+                    df = fmax(df, fabs(a->end_force[l][e][j] - b->end_force[l][e][j]));
+                    fmax_ = fmax(fmax_, fabs(b->end_force[l][e][j]));
+                }
+    }
+    int wt = w->adapt_work[0] + w->adapt_work[1], ct = c->adapt_work[0] + c->adapt_work[1];
+    fprintf(stderr,
+            "  %s: %d passes (%d warm), %d nodes; iterations warm %d + %d, cold %d + %d (%.2f); "
+            "the warm result off the cold one by %.3g (positions), %.3g (end forces)\n",
+            name, w->adapt.passes, w->adapt_work[2], w->adapt.nodes, w->adapt_work[0],
+            w->adapt_work[1], c->adapt_work[0], c->adapt_work[1], (double)wt / ct, dq,
+            df / fmax_);
+    assert_int_equal(w->adapt_work[2], w->adapt.passes - 1);
+    assert_int_equal(c->adapt_work[2], 0);
+    assert_true(dq <= agree);
+    assert_true(df <= agree * fmax_);
+    assert_true(wt < ct);
+    mf_system_free(w);
+    mf_system_free(c);
+}
+
+static void warm_passes_should_match_cold_ones_in_fewer_iterations(void **state)
+{
+    (void)state;
+    const double F[6] = {4.0e5, 1.5e5, 0, 0, 0, 3.0e6};
+    char yaml[8192];
+    spread_text(yaml, sizeof yaml, 11, 2, "", SPREAD_L, SPREAD_W, SPREAD_EA, 600, -200, 20, -10, F);
+    warm_should_match_cold("spread", yaml, SPREAD_L, 1e-9);
+    buoy_text(yaml, sizeof yaml);
+    warm_should_match_cold("buoy", yaml, BUOY_L1 + BUOY_L2, 1e-9);
+    const double G[6] = {2.0e3, 0, 0, 0, 0, 0};
+    spread_text(yaml, sizeof yaml, 41, 1, "seabed: {z: -50, stiffness: 1.0e6}\n", 150, 100, 1e7,
+                140, -50, 20, 0, G);
+    warm_should_match_cold("laid spread", yaml, 150, 1e-9);
+}
+
 /* A tolerance the passes cannot reach: a 20 kN clump on a cable (its kink's error falls as the
  * spacing there) at 1e-9. The run converges (MF_OK) and says so: not met, with the stalled line
  * named, the system's and the line's report the kept pass's, its estimate above the tolerance. */
@@ -463,6 +540,7 @@ int main(void)
         cmocka_unit_test(buoy_should_meet_the_tolerance_against_the_piecewise_catenary),
         cmocka_unit_test(laid_spread_should_locate_its_touchdowns_to_the_penalty_layer),
         cmocka_unit_test(staged_system_should_meet_the_tolerance_at_every_step),
+        cmocka_unit_test(warm_passes_should_match_cold_ones_in_fewer_iterations),
         cmocka_unit_test(unmet_tolerance_should_be_reported_with_its_reason),
         cmocka_unit_test(tolerance_should_reach_the_lines_by_the_rules),
     };

@@ -104,6 +104,10 @@ typedef struct mf_system {
                                       corrections, and the predictor's (system_bordered.c) */
     mf_adapt_report adapt; /* system_adapt.c's, when it made the lines' node sets (passes 0:
                               no line has a tolerance) */
+    int adapt_cold;        /* system_adapt.c: every pass from the initial guess (the warm
+                              start off: tests, benchmarks) */
+    int adapt_work[3];     /* system_adapt.c, over every pass: the outer Newton iterations, the
+                              lines' own, and the passes started from the pass before */
 } mf_system;
 
 /* A system solver for model m (nline > 0; copied): each line solved at the given positions of

@@ -5,10 +5,14 @@
  * while one misses its tolerance that line gets the node set a one-line pass would place for it
  * (adapt.c), and the system is solved again. A line's error moves the points and bodies it
  * holds, and they move the other lines' ends: only a whole solve has every line's estimate of the
- * same equilibrium, so each pass is one. */
+ * same equilibrium, so each pass is one. A pass after the first starts each step from the pass
+ * before's (its points and bodies, its lines' states carried over by arc length) where the path
+ * does not matter (warm_possible), else from the system's start. */
 #include "solver/adapt.h"
+#include "solver/estimate.h"
 #include "solver/record.h"
 #include "solver/system.h"
+#include "solver/system_impl.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -121,6 +125,123 @@ static mf_model *next_model(const mf_system *y, const line_pass *lp, int pass, c
     return m;
 }
 
+/* ---- a pass from the pass before ------------------------------------------------------------
+ */
+
+/* Whether the next pass can start each step from y's (docs/accuracy.md "Adaptive nodes of a
+ * system"): the static stage alone, each recorded step a load step's (at k / n: no arc length's
+ * points, no snap-through), no line under seabed friction (its slip depends on the path), every
+ * line's state recorded at each. The equilibrium at a load factor is then one whatever the path
+ * to it, and the step's of the pass before is a start next to it. */
+static int warm_possible(const mf_system *y)
+{
+    const mf_model *m = y->base;
+    int n = m->analysis.steps;
+    if (y->adapt_cold || m->nstage > 0 || n < 1 || y->nstep != n) return 0;
+    for (int k = 0; k < n; k++) {
+        const mf_sys_step *st = &y->steps[k];
+        if (st->stage != 0 || st->step != k + 1 || st->snap_from ||
+            st->load_factor != (double)(k + 1) / n)
+            return 0;
+    }
+    for (int l = 0; l < y->nline; l++) {
+        const mf_solver *s = y->line[l];
+        const mf_seabed *bed = &m->line[l].seabed;
+        if ((bed->present && bed->friction > 0) || s->nstep != n) return 0;
+        for (int k = 0; k < n; k++)
+            if (!s->steps[k].U || s->steps[k].nU < s->p.lay.ndof) return 0;
+    }
+    return 1;
+}
+
+/* Step k of y again on t's node sets (the same model but the lines' nodes): the points and bodies
+ * where y's step put them, each line's state carried over to its new nodes by arc length
+ * (mf_estimate_carry), then the damped iteration at the step's load factor (mf_system_newton:
+ * each line balanced at its held ends by its own Newton first, which the carried state, not an
+ * equilibrium of the new nodes, needs; the whole-system Newton from it took up to 25 iterations
+ * on a laid line's moved touchdown), and the step recorded. MF_OK, MF_ENOCONVERGE, or another
+ * negative code. */
+static int warm_step(mf_system *t, const mf_system *y, int k, mf_error *err)
+{
+    const mf_sys_step *st = &y->steps[k];
+    int rc = mf_system_apply(t, 0, st->stage_parameter, err);
+    if (rc != MF_OK) return rc;
+    memcpy(t->q, st->q, sizeof(double) * (size_t)t->nq);
+    for (int l = 0; l < t->nline; l++) {
+        mf_solver *s = t->line[l];
+        rc = mf_estimate_carry(&y->line[l]->p, y->line[l]->steps[k].U, &s->p, s->U);
+        if (rc != MF_OK) return mf_error_set(err, rc, "out of memory");
+        t->pred_ok[l] = 0;
+        memcpy(t->Ustep[l], s->U, sizeof(double) * (size_t)s->p.lay.ndof);
+    }
+    t->lin_valid = 0;
+    mf_system_hold_lines(t);
+    memcpy(t->qstep, t->q, sizeof(double) * (size_t)t->nq);
+    int its = 0, line_its = 0;
+    double resid = 0.0;
+    char why[400] = "";
+    const char *kind = "diverged";
+    t->damped_steps++;
+    rc = mf_system_newton(t, st->load_factor, &its, &line_its, &resid, why, sizeof why, &kind);
+    t->total_iterations += its;
+    if (rc != MF_OK) return rc;
+    if (t->progress) t->progress(t->progress_ctx, 0, st->step, 0, its, resid, 1);
+    return mf_system_record(t, 0, st->step, st->load_factor, st->stage_parameter, its, line_its,
+                            resid);
+}
+
+/* t's solve from y's steps (warm_possible(y)): MF_OK with every step recorded and the last one
+ * stable (or unstable allowed), MF_ENOCONVERGE when one did not converge or the last is unstable
+ * (the caller then solves a fresh system from the start, which says why), or another code. */
+static int warm_run(mf_system *t, const mf_system *y, mf_error *err)
+{
+    t->lf = 1.0;
+    for (int k = 0; k < y->nstep; k++) {
+        int rc = warm_step(t, y, k, err);
+        if (rc != MF_OK) return rc;
+    }
+    if (t->steps[t->nstep - 1].stable == 0 && !t->base->analysis.allow_unstable)
+        return MF_ENOCONVERGE;
+    return MF_OK;
+}
+
+/* What solve y cost, added to work (mf_system.adapt_work): its outer iterations, and the lines'
+ * own: their starts' (the one-line stepper's) and those within the system's steps. */
+static void count_work(const mf_system *y, int work[3])
+{
+    work[0] += y->total_iterations;
+    for (int l = 0; l < y->nline; l++)
+        work[1] += y->line[l]->total_iterations;
+    for (int k = 0; k < y->nstep; k++)
+        work[1] += y->steps[k].line_iterations;
+}
+
+/* The solve of a pass on model m: from y's steps where it can, else (or when that fails) from
+ * the start as mf_system_run. *tp the new system (NULL when m cannot be discretized, scratch
+ * saying why); the solve's code. */
+static int solve_pass(const mf_system *y, const mf_model *m, mf_system **tp, mf_error *scratch,
+                      int work[3])
+{
+    int warm = warm_possible(y);
+    for (int attempt = warm ? 0 : 1; attempt < 2; attempt++) {
+        mf_system *t = mf_system_alloc(m, scratch);
+        *tp = t;
+        if (!t) return scratch->code ? scratch->code : MF_EINPUT;
+        t->progress = y->progress;
+        t->progress_ctx = y->progress_ctx;
+        t->adapt_cold = y->adapt_cold;
+        int rc = attempt == 0 ? warm_run(t, y, scratch) : mf_system_run(t, scratch);
+        if (attempt == 0 && rc == MF_OK) work[2]++;
+        if (attempt == 1 || rc != MF_ENOCONVERGE) return rc;
+        count_work(t, work); /* (a warm start that failed, counted: from the start) */
+        mf_system_free(t);
+        *tp = NULL;
+        memset(scratch, 0, sizeof *scratch);
+    }
+    return MF_EINPUT; /* (not reached) */
+}
+
+
 /* The adapt reports of the kept pass: the system's (every line's nodes, the worst estimate) and
  * each adapted line's own. */
 static void report(mf_system *y, const line_pass *lp, int passes, double tol, int met,
@@ -173,6 +294,9 @@ int mf_system_adapt_run(mf_system **yp, mf_error *err)
         }
     }
     int rc = mf_system_run(y, err);
+    int work[3] = {0, 0, 0};
+    count_work(y, work);
+    memcpy(y->adapt_work, work, sizeof work);
     if (!any) {
         free(lp);
         free(kept);
@@ -237,14 +361,10 @@ int mf_system_adapt_run(mf_system **yp, mf_error *err)
         }
         mf_error scratch;
         memset(&scratch, 0, sizeof scratch);
-        mf_system *t = mf_system_alloc(m, &scratch);
+        mf_system *t = NULL;
+        int trc = solve_pass(y, m, &t, &scratch, work);
         mf_model_free(m);
-        int trc = scratch.code ? scratch.code : MF_EINPUT;
-        if (t) {
-            t->progress = y->progress;
-            t->progress_ctx = y->progress_ctx;
-            trc = mf_system_run(t, &scratch);
-        }
+        if (t) count_work(t, work);
         if (trc == MF_ENOMEM) {
             mf_system_free(t);
             rc = mf_error_set(err, MF_ENOMEM, "out of memory");
@@ -268,6 +388,7 @@ int mf_system_adapt_run(mf_system **yp, mf_error *err)
     }
     if (y != best) mf_system_free(y);
     *yp = best;
+    memcpy(best->adapt_work, work, sizeof work);
     if (rc == MF_OK) report(best, kept, passes, tol, met, note);
     free(lp);
     free(kept);
