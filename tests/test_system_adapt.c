@@ -54,16 +54,22 @@ static mf_system *adapted(const char *yaml)
     return y;
 }
 
-/* The same system solved on its starting nodes only (mf_system_run: no passes). */
-static mf_system *unadapted(const char *yaml)
+/* The system of model m (freed) solved from its start (mf_system_run: no passes). */
+static mf_system *solved(mf_model *m)
 {
-    mf_model *m = mf_test_model(yaml, 0, NULL);
+    assert_non_null(m);
     mf_error err = {0};
     mf_system *c = mf_system_alloc(m, &err);
     mf_model_free(m);
     assert_non_null(c);
     assert_int_equal(mf_system_run(c, &err), MF_OK);
     return c;
+}
+
+/* The same system solved on its starting nodes only. */
+static mf_system *unadapted(const char *yaml)
+{
+    return solved(mf_test_model(yaml, 0, NULL));
 }
 
 /* Line l's true error at its last step against the elastic catenary of its own length, weight
@@ -456,6 +462,90 @@ static void warm_passes_should_match_cold_ones_in_fewer_iterations(void **state)
     warm_should_match_cold("laid spread", yaml, 150, 1e-9);
 }
 
+/* ---- the points' and bodies' estimate -----------------------------------------------------------
+ */
+
+/* System y solved again from its start with every line's node intervals split in `split`
+ * (mf_system_run, cold): a reference (split^p times more accurate at order p) for y's error. */
+static mf_system *finer(const mf_system *y, int split)
+{
+    mf_model *m = mf_model_copy(y->base);
+    assert_non_null(m);
+    for (int l = 0; l < y->nline; l++) {
+        const mf_basis *b = y->line[l]->p.basis;
+        int n = (b->nnodes - 1) * split + 1;
+        double *at = malloc(sizeof(double) * (size_t)n);
+        assert_non_null(at);
+        for (int i = 0; i + 1 < b->nnodes; i++)
+            for (int j = 0; j < split; j++)
+                at[i * split + j] = b->node_s[i] + (b->node_s[i + 1] - b->node_s[i]) * j / split;
+        at[n - 1] = b->node_s[b->nnodes - 1];
+        mf_system_line_nodes(m, l, at, n);
+    }
+    return solved(m);
+}
+
+/* The estimate of the three coordinates at o of y at step k (their norm) against their true
+ * error, y's difference from the finer run f: the effectivity within [0.5, 5] where the true
+ * error is above `floor`, else the estimate null or below 10 floor. Returns the true error. */
+static double position_effectivity(const char *what, const mf_system *y, const mf_system *f,
+                                   int k, int o, double floor)
+{
+    const double *e = y->q_estimate + (size_t)k * y->nq + o;
+    double est = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]), truth = 0.0;
+    for (int i = 0; i < 3; i++)
+        truth += pow(y->steps[k].q[o + i] - f->steps[k].q[o + i], 2);
+    truth = sqrt(truth);
+    fprintf(stderr, "    step %d %-22s estimate %.3g true %.3g effectivity %.3g\n", k + 1, what,
+            est, truth, est / truth);
+    if (truth > floor) {
+        assert_true(isfinite(est));
+        assert_true(est / truth >= 0.5 && est / truth <= 5.0);
+    } else {
+        assert_true(isnan(est) || est < 10 * floor);
+    }
+    return truth;
+}
+
+/* The spread's platform (its translation, metres, and its yaw) and the buoy at every step:
+ * effective against a run on 4 times the nodes, itself checked against the closed forms (its
+ * error below a fifth of the adapted run's, so that it is a reference for it). */
+static void positions_estimate_should_be_effective_against_a_finer_run(void **state)
+{
+    (void)state;
+    const double F[6] = {4.0e5, 1.5e5, 0, 0, 0, 3.0e6};
+    char yaml[8192];
+    spread_text(yaml, sizeof yaml, 11, 2, "", SPREAD_L, SPREAD_W, SPREAD_EA, 600, -200, 20, -10, F);
+    mf_system *y = adapted(yaml), *f = finer(y, 4);
+    assert_non_null(y->q_estimate);
+    assert_int_equal(f->nstep, y->nstep);
+    for (int k = 0; k < y->nstep; k++) {
+        /* the anchors are held: no error */
+        for (int i = 0; i < 9; i++)
+            assert_true(y->q_estimate[(size_t)k * y->nq + i] == 0.0);
+        position_effectivity("platform translation", y, f, k, 9, 1e-9);
+        position_effectivity("platform rotation", y, f, k, 12, 1e-11);
+    }
+    mf_ref_body_state r;
+    spread_reference(SPREAD_L, SPREAD_W, SPREAD_EA, 0, 600, -200, 20, -10, F, &r);
+    double pose_y, pose_f, tension;
+    pose_and_tensions(y, &r, &pose_y, &tension);
+    pose_and_tensions(f, &r, &pose_f, &tension);
+    fprintf(stderr, "  the pose against the closed form: adapted %.3g, finer %.3g\n", pose_y,
+            pose_f);
+    assert_true(pose_f <= 0.2 * pose_y);
+    mf_system_free(f);
+    mf_system_free(y);
+
+    buoy_text(yaml, sizeof yaml);
+    y = adapted(yaml);
+    f = finer(y, 4);
+    for (int k = 0; k < y->nstep; k++)
+        position_effectivity("buoy", y, f, k, 3, 1e-9);
+    mf_system_free(f);
+    mf_system_free(y);
+}
+
 /* A tolerance the passes cannot reach: a 20 kN clump on a cable (its kink's error falls as the
  * spacing there) at 1e-9. The run converges (MF_OK) and says so: not met, with the stalled line
  * named, the system's and the line's report the kept pass's, its estimate above the tolerance. */
@@ -541,6 +631,7 @@ int main(void)
         cmocka_unit_test(laid_spread_should_locate_its_touchdowns_to_the_penalty_layer),
         cmocka_unit_test(staged_system_should_meet_the_tolerance_at_every_step),
         cmocka_unit_test(warm_passes_should_match_cold_ones_in_fewer_iterations),
+        cmocka_unit_test(positions_estimate_should_be_effective_against_a_finer_run),
         cmocka_unit_test(unmet_tolerance_should_be_reported_with_its_reason),
         cmocka_unit_test(tolerance_should_reach_the_lines_by_the_rules),
     };

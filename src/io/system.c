@@ -49,6 +49,29 @@ void mf_system_line_end(const mf_sys_step *st, int l, int e, double *tension, do
     *angle = angle_of(st->end_force[l][e]);
 }
 
+/* The norm of the error estimates e[0 .. 2] of a point's position or a body's translation or
+ * rotation (NAN where one is). */
+static double estimate_norm(const double *e)
+{
+    return sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+}
+
+/* ,"error_estimate": {"position": m[, "rotation": rad]} of the thing whose coordinates start at
+ * o at step st (y->q_estimate, the kept adaptive pass's; null where none): a free point's or a
+ * body's. */
+static void json_position_estimate(const mf_system *y, const mf_sys_step *st, int o, int body,
+                                   FILE *f)
+{
+    const double *e = y->q_estimate + (size_t)(st - y->steps) * (size_t)y->nq + o;
+    fputs(", \"error_estimate\": {\"position\": ", f);
+    number_or_null(f, estimate_norm(e));
+    if (body) {
+        fputs(", \"rotation\": ", f);
+        number_or_null(f, estimate_norm(e + 3));
+    }
+    fputc('}', f);
+}
+
 static void write_step(const mf_system *y, const mf_sys_step *st, FILE *f)
 {
     const mf_model *m = y->base;
@@ -88,6 +111,7 @@ static void write_step(const mf_system *y, const mf_sys_step *st, FILE *f)
         if ((m->syspoint[i].fixed & 7u) != 7u) {
             fputs(", \"stiffness\": ", f);
             matrix(f, st->stiffness + at, 3);
+            if (y->q_estimate) json_position_estimate(y, st, 3 * i, 0, f);
         }
         fputc('}', f);
         at += 9;
@@ -103,6 +127,7 @@ static void write_step(const mf_system *y, const mf_sys_step *st, FILE *f)
         mf_result_json_array(f, st->force + o, 6);
         fputs(", \"stiffness\": ", f);
         matrix(f, st->stiffness + at, 6);
+        if (y->q_estimate) json_position_estimate(y, st, o, 1, f);
         fputc('}', f);
         at += 36;
     }

@@ -708,3 +708,13 @@ int mf_estimate_preview(mf_solver *s, const mf_step *st, double above, double es
     mark_preview(s, st, 1);
     return estimate_step(s, st, 0, above, est);
 }
+
+int mf_estimate_level_nodes(const mf_model *m, int n, const double *s, double **at)
+{
+    return next_level(m, n, s, LEVEL_RATIO, 0, at);
+}
+
+double mf_estimate_richardson(double d1, double d2, double r1, double r2, double floor)
+{
+    return richardson(d1, d2, r1, r2, floor);
+}

@@ -39,6 +39,18 @@ int mf_estimate_kinks(const mf_model *m, double *at, int max);
  * levels' warm start, and the adaptive passes' (adapt.c). MF_OK or MF_ENOMEM. */
 int mf_estimate_carry(const mf_problem *pf, const double *Uf, const mf_problem *p, double *U);
 
+/* The node set of the coarse level below one of n nodes at s[0 .. n-1] on line model m, as the
+ * estimate's (LEVEL_RATIO times coarser in each gap between m's joints, attachments and point
+ * loads, a graded set keeping its grading) into *at (the caller frees): its count, 0 when it
+ * would have fewer than 4 nodes, -1 out of memory. The system's estimate of its points' and
+ * bodies' positions solves the whole system on such levels (system_estimate.c). */
+int mf_estimate_level_nodes(const mf_model *m, int n, const double *s, double **at);
+/* Richardson's estimate of the finest of three solutions' error from d1 = |u_h - u_H1| and
+ * d2 = |u_H1 - u_H2| (NAN: none; order 1 then), the node counts' ratios H1 / h = r1 and
+ * H2 / H1 = r2: the order the three show, within [1, 7], order 1 where d2 <= d1; NAN where
+ * d1 <= floor. */
+double mf_estimate_richardson(double d1, double d2, double r1, double r2, double floor);
+
 /* The width of the layer at a line's contact transition: a cable's sqrt(T / k) (its tangent
  * turns onto the bed over that length), a rod's shorter of its bending length sqrt(EI / T) and
  * the beam-on-foundation length (EI / k)^(1/4). */

@@ -329,6 +329,7 @@ void mf_system_free(mf_system *y)
     free(y->applied);
     free(y->weight);
     free(y->scale);
+    free(y->q_estimate); /* (system_estimate.c) */
     free(y->work);
     free(y->ipiv);
     mf_system_stages_free(y);

@@ -108,6 +108,9 @@ typedef struct mf_system {
                               start off: tests, benchmarks) */
     int adapt_work[3];     /* system_adapt.c, over every pass: the outer Newton iterations, the
                               lines' own, and the passes started from the pass before */
+    double *q_estimate;    /* [nstep * nq] or NULL: each recorded step's estimated error of
+                              every coordinate (system_estimate.c; 0 on held ones, NAN where
+                              none), made for the kept pass of the adaptive passes */
 } mf_system;
 
 /* A system solver for model m (nline > 0; copied): each line solved at the given positions of
@@ -129,6 +132,19 @@ int mf_system_run(mf_system *y, mf_error *err);
  * adapted line's filled (met = 0 with a note when a cap was reached, a line's estimate stalled
  * or a finer pass failed). The return code is the kept solve's, as mf_system_run's. */
 int mf_system_adapt_run(mf_system **yp, mf_error *err);
+
+/* Line l of system model m on the nodes at[0 .. n-1] (taken) from now on, its own
+ * discretization without a tolerance (system_adapt.c). */
+void mf_system_line_nodes(mf_model *m, int l, double *at, int n);
+
+/* The error estimate of y's points' and bodies' coordinates at each recorded step of its static
+ * stage into y->q_estimate (system_estimate.c; docs/accuracy.md "Adaptive nodes of a system"):
+ * the lines' end-force errors through the inverse of the system's stiffness, each line's read
+ * with its ends held where the step put them, on the estimate's coarse level of its nodes and on
+ * the level below that (mf_estimate_level_nodes), by Richardson's extrapolation with the order
+ * its three solutions show. 0 on held coordinates; NAN where a line has no honest estimate, in
+ * a later stage, or with a line under seabed friction. MF_OK or MF_ENOMEM. */
+int mf_system_estimate(mf_system *y, mf_error *err);
 
 /* A line's two supports at its state (supports.c): the tangent at load factor lf assembled, the
  * held components' rows kept, the end conditions applied and the band factored. Then:

@@ -108,36 +108,42 @@ static mf_model *next_model(const mf_system *y, const line_pass *lp, int pass, c
                          y->base->line[l].name, MF_ADAPT_MAX_NODES);
             return NULL;
         }
-        /* The line's own discretization from now on: these nodes, no tolerance (the loop holds
-         * it), nothing to grade. */
-        mf_discretization *d = &m->line[l].disc;
-        free(d->positions);
-        d->positions = at;
-        d->nodes = n;
-        d->nodes_given = 1;
-        d->refine_nodes = n;
-        free(d->refine);
-        d->refine = NULL;
-        d->nrefine = 0;
-        d->has_tolerance = 0;
-        m->line[l].line_disc = 1;
+        mf_system_line_nodes(m, l, at, n);
     }
     return m;
+}
+
+void mf_system_line_nodes(mf_model *m, int l, double *at, int n)
+{
+    /* The line's own discretization from now on: these nodes, no tolerance (the loop holds it),
+     * nothing to grade. */
+    mf_discretization *d = &m->line[l].disc;
+    free(d->positions);
+    d->positions = at;
+    d->nodes = n;
+    d->nodes_given = 1;
+    d->refine_nodes = n;
+    free(d->refine);
+    d->refine = NULL;
+    d->nrefine = 0;
+    d->has_tolerance = 0;
+    m->line[l].line_disc = 1;
 }
 
 /* ---- a pass from the pass before ------------------------------------------------------------
  */
 
-/* Whether the next pass can start each step from y's (docs/accuracy.md "Adaptive nodes of a
- * system"): the static stage alone, each recorded step a load step's (at k / n: no arc length's
- * points, no snap-through), no line under seabed friction (its slip depends on the path), every
- * line's state recorded at each. The equilibrium at a load factor is then one whatever the path
- * to it, and the step's of the pass before is a start next to it. */
+/* Whether every recorded step of y can be solved again from y's own on other node sets
+ * (docs/accuracy.md "Adaptive nodes of a system"): the static stage alone, each step a load
+ * step's (at k / n: no arc length's points, no snap-through), no line under seabed friction (its
+ * slip depends on the path), every line's state recorded at each. The equilibrium at a load
+ * factor is then one whatever the path to it, and the step's of the pass before is a start next
+ * to it. */
 static int warm_possible(const mf_system *y)
 {
     const mf_model *m = y->base;
     int n = m->analysis.steps;
-    if (y->adapt_cold || m->nstage > 0 || n < 1 || y->nstep != n) return 0;
+    if (m->nstage > 0 || n < 1 || y->nstep != n) return 0;
     for (int k = 0; k < n; k++) {
         const mf_sys_step *st = &y->steps[k];
         if (st->stage != 0 || st->step != k + 1 || st->snap_from ||
@@ -190,9 +196,10 @@ static int warm_step(mf_system *t, const mf_system *y, int k, mf_error *err)
                             resid);
 }
 
-/* t's solve from y's steps (warm_possible(y)): MF_OK with every step recorded and the last one
- * stable (or unstable allowed), MF_ENOCONVERGE when one did not converge or the last is unstable
- * (the caller then solves a fresh system from the start, which says why), or another code. */
+/* t (allocated on y's model but the lines' nodes, no step yet) solved at each of y's steps
+ * (warm_possible(y)) from y's state there: MF_OK, MF_ENOCONVERGE (a step did not converge, or
+ * the last is unstable when that is not allowed: the caller then solves from the start, which
+ * says why), or another negative code with err filled. */
 static int warm_run(mf_system *t, const mf_system *y, mf_error *err)
 {
     t->lf = 1.0;
@@ -216,13 +223,13 @@ static void count_work(const mf_system *y, int work[3])
         work[1] += y->steps[k].line_iterations;
 }
 
-/* The solve of a pass on model m: from y's steps where it can, else (or when that fails) from
- * the start as mf_system_run. *tp the new system (NULL when m cannot be discretized, scratch
- * saying why); the solve's code. */
+/* The solve of a pass on model m: from y's steps where it can (warm_run), else (or
+ * when that fails) from the start as mf_system_run. *tp the new system (NULL when m cannot be
+ * discretized, scratch saying why); the solve's code. */
 static int solve_pass(const mf_system *y, const mf_model *m, mf_system **tp, mf_error *scratch,
                       int work[3])
 {
-    int warm = warm_possible(y);
+    int warm = !y->adapt_cold && warm_possible(y);
     for (int attempt = warm ? 0 : 1; attempt < 2; attempt++) {
         mf_system *t = mf_system_alloc(m, scratch);
         *tp = t;
@@ -240,7 +247,6 @@ static int solve_pass(const mf_system *y, const mf_model *m, mf_system **tp, mf_
     }
     return MF_EINPUT; /* (not reached) */
 }
-
 
 /* The adapt reports of the kept pass: the system's (every line's nodes, the worst estimate) and
  * each adapted line's own. */
@@ -390,6 +396,8 @@ int mf_system_adapt_run(mf_system **yp, mf_error *err)
     *yp = best;
     memcpy(best->adapt_work, work, sizeof work);
     if (rc == MF_OK) report(best, kept, passes, tol, met, note);
+    /* The points' and bodies' own estimate, of the kept pass. */
+    if (rc == MF_OK && mf_system_estimate(best, err) == MF_ENOMEM) rc = MF_ENOMEM;
     free(lp);
     free(kept);
     return rc;
