@@ -483,6 +483,15 @@ MF_API const char *mf_solver_connection_name(const mf_solver_handle *s, int inde
 MF_API int mf_solver_connection(const mf_solver_handle *s, int step, int index,
                                 mf_connection_info *info, mf_error *err);
 
+/* The estimated discretization error of point or body `index` at converged step `step`, of a
+ * system solved with discretization.tolerance (the kept pass's; docs/accuracy.md "Adaptive nodes
+ * of a system"): estimate[0] that of a point's position or a body's translation (the model's
+ * length unit), estimate[1] that of a body's rotation (rad; NAN for a point); 0 where held, NAN
+ * where there is none (no tolerance, a later stage's step). MF_OK, or MF_EINPUT as
+ * mf_solver_connection (and for a NULL estimate). */
+MF_API int mf_solver_connection_estimate(const mf_solver_handle *s, int step, int index,
+                                         double estimate[2], mf_error *err);
+
 /* Where line `line` is held at converged step `step`: the force it exerts on what holds each
  * end (its point, body or support), global axes; the tension there (the force's magnitude) and
  * the angle of its pull below the horizontal (degrees). */

@@ -285,6 +285,24 @@ int mf_solver_connection(const mf_solver_handle *h, int step, int index,
     return MF_OK;
 }
 
+int mf_solver_connection_estimate(const mf_solver_handle *h, int step, int index,
+                                  double estimate[2], mf_error *err)
+{
+    mf_error scratch;
+    if (!estimate) return BAD_ARGUMENT(mf_api_error_of(err, &scratch), "estimate is NULL");
+    estimate[0] = estimate[1] = NAN;
+    mf_connection_info info;
+    int rc = mf_solver_connection(h, step, index, &info, err);
+    const mf_system *y = rc == MF_OK ? h->sys : NULL;
+    if (!y || !y->q_estimate) return rc;
+    int body = index >= y->npt, o = body ? 3 * y->npt + 6 * (index - y->npt) : 3 * index;
+    for (int g = 0; g < 1 + body; g++) {
+        const double *e = y->q_estimate + (size_t)step * y->nq + o + 3 * g;
+        estimate[g] = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+    }
+    return MF_OK;
+}
+
 int mf_solver_line_ends(const mf_solver_handle *h, int step, int line, mf_line_ends_info *info,
                         mf_error *err)
 {

@@ -14,8 +14,10 @@
 #include "io/result.h"
 #include "solver/adapt.h"
 #include "solver/record.h"
+#include "io/system.h"
 #include "solver/system.h"
 
+#include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -507,6 +509,40 @@ static double position_effectivity(const char *what, const mf_system *y, const m
     return truth;
 }
 
+/* result.json of y: each step's error_estimate of thing `name` (a point's or a body's, "points"
+ * or "bodies") the norms of y->q_estimate's at o (position, and a body's rotation), a held
+ * point none. */
+static void written_estimates(mf_system *y, const char *kind, const char *name, int o)
+{
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    assert_non_null(f);
+    assert_int_equal(mf_system_write_json(y, f), MF_OK);
+    fclose(f);
+    cJSON *doc = cJSON_Parse(text);
+    assert_non_null(doc);
+    cJSON *steps = cJSON_GetObjectItem(doc, "steps");
+    assert_int_equal(cJSON_GetArraySize(steps), y->nstep);
+    for (int k = 0; k < y->nstep; k++) {
+        cJSON *step = cJSON_GetArrayItem(steps, k), *things = cJSON_GetObjectItem(step, kind);
+        cJSON *e = cJSON_GetObjectItem(cJSON_GetObjectItem(things, name), "error_estimate");
+        assert_non_null(e);
+        for (int g = 0; g < (strcmp(kind, "bodies") ? 1 : 2); g++) {
+            const double *q = y->q_estimate + (size_t)k * y->nq + o + 3 * g;
+            double want = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+            cJSON *v = cJSON_GetObjectItem(e, g ? "rotation" : "position");
+            assert_true(cJSON_IsNumber(v));
+            assert_true(fabs(v->valuedouble - want) <= 1e-12 * want);
+        }
+        cJSON *anchor = cJSON_GetObjectItem(cJSON_GetObjectItem(step, "points"), "a1");
+        if (!strcmp(kind, "bodies")) /* (the spread's anchors, held) */
+            assert_null(cJSON_GetObjectItem(anchor, "error_estimate"));
+    }
+    cJSON_Delete(doc);
+    free(text);
+}
+
 /* The spread's platform (its translation, metres, and its yaw) and the buoy at every step:
  * effective against a run on 4 times the nodes, itself checked against the closed forms (its
  * error below a fifth of the adapted run's, so that it is a reference for it). */
@@ -534,6 +570,7 @@ static void positions_estimate_should_be_effective_against_a_finer_run(void **st
     fprintf(stderr, "  the pose against the closed form: adapted %.3g, finer %.3g\n", pose_y,
             pose_f);
     assert_true(pose_f <= 0.2 * pose_y);
+    written_estimates(y, "bodies", "platform", 9);
     mf_system_free(f);
     mf_system_free(y);
 
@@ -542,6 +579,7 @@ static void positions_estimate_should_be_effective_against_a_finer_run(void **st
     f = finer(y, 4);
     for (int k = 0; k < y->nstep; k++)
         position_effectivity("buoy", y, f, k, 3, 1e-9);
+    written_estimates(y, "points", "buoy", 3);
     mf_system_free(f);
     mf_system_free(y);
 }

@@ -55,6 +55,13 @@ void mf_cli_print_system(const mf_model_handle *m, const mf_solver_handle *s, co
             printf("\n           %-10s stiffness (diagonal) ", "");
             numbers(diag, c.dof);
             printf("\n");
+            /* discretization.tolerance: its position's estimated error (the kept pass's) */
+            double e[2];
+            if (mf_solver_connection_estimate(s, last, i, e, NULL) != MF_OK || !isfinite(e[0]))
+                continue;
+            printf("           %-10s error estimate %.2g (position)", "", e[0]);
+            if (c.dof == 6) printf(", %.2g rad (rotation)", e[1]);
+            printf("\n");
         }
         for (int l = 0; l < nl; l++) {
             mf_line_ends_info e;
