@@ -309,6 +309,50 @@ static void buoy_should_meet_the_tolerance_against_the_piecewise_catenary(void *
     mf_system_free(y);
 }
 
+/* ---- the points' and bodies' true error ------------------------------------------------------
+ */
+
+/* System y solved again from its start with every line's node intervals split in `split`
+ * (mf_system_run, cold): a reference (split^p times more accurate at order p) for y's error. */
+static mf_system *finer(const mf_system *y, int split)
+{
+    mf_model *m = mf_model_copy(y->base);
+    assert_non_null(m);
+    for (int l = 0; l < y->nline; l++) {
+        const mf_basis *b = y->line[l]->p.basis;
+        int n = (b->nnodes - 1) * split + 1;
+        double *at = malloc(sizeof(double) * (size_t)n);
+        assert_non_null(at);
+        for (int i = 0; i + 1 < b->nnodes; i++)
+            for (int j = 0; j < split; j++)
+                at[i * split + j] = b->node_s[i] + (b->node_s[i + 1] - b->node_s[i]) * j / split;
+        at[n - 1] = b->node_s[b->nnodes - 1];
+        mf_system_line_nodes(m, l, at, n);
+    }
+    return solved(m);
+}
+
+/* The estimate of the three coordinates at o of y at step k (their norm) against their true
+ * error, y's difference from the finer run f: the effectivity within [0.5, 5] where the true
+ * error is above `floor`, else the estimate null or below 10 floor. */
+static void position_effectivity(const char *what, const mf_system *y, const mf_system *f,
+                                   int k, int o, double floor)
+{
+    const double *e = y->q_estimate + (size_t)k * y->nq + o;
+    double est = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]), truth = 0.0;
+    for (int i = 0; i < 3; i++)
+        truth += pow(y->steps[k].q[o + i] - f->steps[k].q[o + i], 2);
+    truth = sqrt(truth);
+    fprintf(stderr, "    step %d %-22s estimate %.3g true %.3g effectivity %.3g\n", k + 1, what,
+            est, truth, est / truth);
+    if (truth > floor) {
+        assert_true(isfinite(est));
+        assert_true(est / truth >= 0.5 && est / truth <= 5.0);
+    } else {
+        assert_true(isnan(est) || est < 10 * floor);
+    }
+}
+
 /* ---- a spread lying on the seabed ------------------------------------------------------------- */
 
 /* Short legs (150 m, w 100, EA 1e7, anchors 140 m out and 50 m down, fairleads 20 m out at the
@@ -344,6 +388,12 @@ static void laid_spread_should_locate_its_touchdowns_to_the_penalty_layer(void *
         assert_true(r.line[l].regime == MF_REF_TOUCHDOWN);
         assert_true(fabs(td[0] - r.line[l].LB) <= 3.0 * layer);
     }
+    /* The platform's estimate against a run on twice the nodes (its yaw, by symmetry, at
+     * rounding level): effective where the touchdowns are resolved too. */
+    mf_system *f = finer(y, 2);
+    position_effectivity("platform translation", y, f, 0, 9, 1e-9);
+    position_effectivity("platform rotation", y, f, 0, 12, 1e-11);
+    mf_system_free(f);
     mf_system_free(y);
 
     /* On the 41 starting nodes (3.75 m apart) the touchdowns are decimetres off: the test can
@@ -466,48 +516,6 @@ static void warm_passes_should_match_cold_ones_in_fewer_iterations(void **state)
 
 /* ---- the points' and bodies' estimate -----------------------------------------------------------
  */
-
-/* System y solved again from its start with every line's node intervals split in `split`
- * (mf_system_run, cold): a reference (split^p times more accurate at order p) for y's error. */
-static mf_system *finer(const mf_system *y, int split)
-{
-    mf_model *m = mf_model_copy(y->base);
-    assert_non_null(m);
-    for (int l = 0; l < y->nline; l++) {
-        const mf_basis *b = y->line[l]->p.basis;
-        int n = (b->nnodes - 1) * split + 1;
-        double *at = malloc(sizeof(double) * (size_t)n);
-        assert_non_null(at);
-        for (int i = 0; i + 1 < b->nnodes; i++)
-            for (int j = 0; j < split; j++)
-                at[i * split + j] = b->node_s[i] + (b->node_s[i + 1] - b->node_s[i]) * j / split;
-        at[n - 1] = b->node_s[b->nnodes - 1];
-        mf_system_line_nodes(m, l, at, n);
-    }
-    return solved(m);
-}
-
-/* The estimate of the three coordinates at o of y at step k (their norm) against their true
- * error, y's difference from the finer run f: the effectivity within [0.5, 5] where the true
- * error is above `floor`, else the estimate null or below 10 floor. Returns the true error. */
-static double position_effectivity(const char *what, const mf_system *y, const mf_system *f,
-                                   int k, int o, double floor)
-{
-    const double *e = y->q_estimate + (size_t)k * y->nq + o;
-    double est = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]), truth = 0.0;
-    for (int i = 0; i < 3; i++)
-        truth += pow(y->steps[k].q[o + i] - f->steps[k].q[o + i], 2);
-    truth = sqrt(truth);
-    fprintf(stderr, "    step %d %-22s estimate %.3g true %.3g effectivity %.3g\n", k + 1, what,
-            est, truth, est / truth);
-    if (truth > floor) {
-        assert_true(isfinite(est));
-        assert_true(est / truth >= 0.5 && est / truth <= 5.0);
-    } else {
-        assert_true(isnan(est) || est < 10 * floor);
-    }
-    return truth;
-}
 
 /* result.json of y: each step's error_estimate of thing `name` (a point's or a body's, "points"
  * or "bodies") the norms of y->q_estimate's at o (position, and a body's rotation), a held
