@@ -17,6 +17,17 @@ static void numbers(const double *v, int n)
     printf("]");
 }
 
+/* With discretization.tolerance: point or body i's estimated position error at step k (the kept
+ * pass's), when there is one. */
+static void print_estimate(const mf_solver_handle *s, int k, int i, int dof)
+{
+    double e[2];
+    if (mf_solver_connection_estimate(s, k, i, e, NULL) != MF_OK || !isfinite(e[0])) return;
+    printf("           %-10s error estimate %.2g (position)", "", e[0]);
+    if (dof == 6) printf(", %.2g rad (rotation)", e[1]);
+    printf("\n");
+}
+
 void mf_cli_print_system(const mf_model_handle *m, const mf_solver_handle *s, const char *dir)
 {
     mf_model_properties mp;
@@ -55,13 +66,7 @@ void mf_cli_print_system(const mf_model_handle *m, const mf_solver_handle *s, co
             printf("\n           %-10s stiffness (diagonal) ", "");
             numbers(diag, c.dof);
             printf("\n");
-            /* discretization.tolerance: its position's estimated error (the kept pass's) */
-            double e[2];
-            if (mf_solver_connection_estimate(s, last, i, e, NULL) != MF_OK || !isfinite(e[0]))
-                continue;
-            printf("           %-10s error estimate %.2g (position)", "", e[0]);
-            if (c.dof == 6) printf(", %.2g rad (rotation)", e[1]);
-            printf("\n");
+            print_estimate(s, last, i, c.dof);
         }
         for (int l = 0; l < nl; l++) {
             mf_line_ends_info e;

@@ -163,13 +163,14 @@ int mf_system_estimate(mf_system *y, mf_error *err)
     if (y->nstep == 0 || y->nq == 0) return MF_OK;
     int nl = y->nline;
     y->q_estimate = malloc(sizeof(double) * (size_t)y->nstep * (size_t)y->nq);
-    int *n1 = calloc((size_t)(2 * nl), sizeof(int)), *n2 = n1 + nl;
+    int *n1 = calloc(2 * (size_t)nl, sizeof(int));
     double(*f1)[2][3] = malloc(sizeof *f1 * (size_t)nl);
     if (!y->q_estimate || !n1 || !f1) {
         free(n1);
         free(f1);
         return mf_error_set(err, MF_ENOMEM, "out of memory");
     }
+    int *n2 = n1 + nl;
     for (size_t i = 0; i < (size_t)y->nstep * (size_t)y->nq; i++)
         y->q_estimate[i] = y->free_[i % (size_t)y->nq] ? NAN : 0.0;
     /* The static stage's steps (a later stage's model is not the base's); a line under seabed
