@@ -1,6 +1,6 @@
 /* The system solver (system.h): the lines' solvers, the coordinates of the points and bodies,
  * and the stepper of the system's load steps and stages. The outer Newton, its tangent and the
- * stiffness matrices are system_newton.c's. */
+ * stiffness matrices are system_newton.c's; a line's start is system_start.c's. */
 #include "solver/newton.h"
 #include "solver/record.h"
 #include "solver/system_impl.h"
@@ -456,155 +456,6 @@ static int advance(mf_system *y, int stage, int step, double lf0, double lf1, do
     return mf_system_record(y, stage, step, lf1, tau1, its, line_its, resid);
 }
 
-/* Whether v lies in the vertical plane of the horizontal unit e (its component across is 0). */
-static int in_plane(const double v[3], const double e[2])
-{
-    double across = -e[1] * v[0] + e[0] * v[1];
-    return fabs(across) <= 1e-12 * (fabs(v[0]) + fabs(v[1]) + fabs(v[2]));
-}
-
-/* A point p of the plane through a with horizontal unit e, written in the x-z plane through a. */
-static void to_plane(const double p[3], const double a[3], const double e[2], double out[3])
-{
-    out[0] = a[0] + e[0] * (p[0] - a[0]) + e[1] * (p[1] - a[1]);
-    out[1] = 0.0;
-    out[2] = p[2];
-}
-
-static void vector_to_plane(double v[3], const double e[2])
-{
-    double h = e[0] * v[0] + e[1] * v[1];
-    v[0] = h;
-    v[1] = 0.0;
-}
-
-/* The one-line stepper on *ps; when it fails, again from the start in other numbers of load steps
- * (a laid line on coarse nodes fails for one geometry and not its neighbours: which node sits
- * at the touchdown when). The steps are the line's own start, not recorded. */
-static int solve_retrying(mf_solver **ps, mf_error *err)
-{
-    /* One step first: the stepper's cut-back and regrowth make it adaptive, and a line's start
-     * needs no intermediate equilibria; then the model's own steps, then others. */
-    int own = (*ps)->base->analysis.steps, rc = MF_ENOCONVERGE;
-    const int tries[] = {1, own, 5, 20, 3, 40};
-    for (int k = 0; k < (int)(sizeof tries / sizeof tries[0]); k++) {
-        int seen = 0;
-        for (int j = 0; j < k; j++)
-            seen |= tries[j] == tries[k];
-        if (seen) continue;
-        mf_solver *s = *ps;
-        if (s->base->analysis.steps != tries[k] || s->nstep > 0 || !s->converged) {
-            mf_model *m = mf_model_copy(s->base);
-            if (!m) return MF_ENOMEM;
-            m->analysis.steps = tries[k];
-            mf_solver *t = mf_solver_alloc(m, err);
-            mf_model_free(m);
-            if (!t) return MF_ENOCONVERGE;
-            mf_solver_free(s);
-            *ps = s = t;
-        }
-        rc = mf_solver_steps(s, err);
-        if (rc != MF_ENOCONVERGE) return rc;
-    }
-    return rc;
-}
-
-/* Line l balanced where it is attached, by the one-line stepper. A line whose ends, loads and
- * supports lie in one vertical plane is solved in that plane first, as a planar model (the
- * planar solver is the one-line models' own, and the more robust start on a seabed), its state
- * turned into the plane's place in 3D; Newton in 3D then only confirms it. */
-static int initial_line(mf_system *y, int l, mf_error *err)
-{
-    mf_solver *s = y->line[l];
-    const mf_model *lm = s->m;
-    const double *a = lm->start.position, *b = lm->end.position;
-    double h = hypot(b[0] - a[0], b[1] - a[1]);
-    int planar = h > 1e-9 * lm->rod.length && lm->env.current.n == 0 &&
-                 !(fabs(lm->env.current.uniform[0]) + fabs(lm->env.current.uniform[1]) > 0.0) &&
-                 lm->rod.load.n == 0 && s->p.d == 3;
-    double e[2] = {planar ? (b[0] - a[0]) / h : 1.0, planar ? (b[1] - a[1]) / h : 0.0};
-    for (int i = 0; planar && i < lm->npoint; i++)
-        planar = in_plane(lm->point[i].force, e);
-    for (int i = 0; planar && i < lm->nattach; i++) {
-        const double *p = lm->attach[i].position;
-        double d[3] = {p[0] - a[0], p[1] - a[1], 0.0};
-        planar = in_plane(d, e);
-    }
-    planar = planar && in_plane(lm->rod.load.uniform, e) && !lm->start.has_tangent &&
-             !lm->end.has_tangent;
-    if (planar) {
-        mf_model *pm = mf_model_copy(lm);
-        mf_solver *ps = NULL;
-        if (pm) {
-            pm->force_3d = 0;
-            to_plane(lm->start.position, a, e, pm->start.position);
-            to_plane(lm->end.position, a, e, pm->end.position);
-            vector_to_plane(pm->start.force, e);
-            vector_to_plane(pm->end.force, e);
-            vector_to_plane(pm->rod.load.uniform, e);
-            for (int i = 0; i < pm->npoint; i++)
-                vector_to_plane(pm->point[i].force, e);
-            for (int i = 0; i < pm->nattach; i++)
-                to_plane(lm->attach[i].position, a, e, pm->attach[i].position);
-            mf_error perr = {0};
-            ps = mf_model_is_planar(pm) ? mf_solver_alloc(pm, &perr) : NULL;
-            mf_model_free(pm);
-        }
-        int ok = ps && solve_retrying(&ps, err) == MF_OK && ps->p.d == 2 &&
-                 ps->p.basis->nvec == s->p.basis->nvec &&
-                 ps->p.basis->nscal == s->p.basis->nscal;
-        if (ok) {
-            for (int v = 0; v < s->p.basis->nvec; v++) {
-                const double *u2 = ps->U + ps->p.lay.vec_dof[v];
-                double *u3 = s->U + s->p.lay.vec_dof[v];
-                if (s->p.lay.vec_dof[v] < 0 || ps->p.lay.vec_dof[v] < 0) continue;
-                u3[0] = u2[0] * e[0];
-                u3[1] = u2[0] * e[1];
-                u3[2] = u2[1];
-            }
-            for (int k = 0; k < s->p.basis->nscal; k++)
-                s->U[s->p.lay.scal_dof[k]] = ps->U[ps->p.lay.scal_dof[k]];
-            int it = 0;
-            double resid = 0.0;
-            char why[256];
-            s->warm = 1;
-            ok = mf_solver_newton(s, 1.0, &it, &resid, why, sizeof why) == MF_OK;
-            s->warm = 0;
-        }
-        if (ps) s->total_iterations += ps->total_iterations; /* the line's start, counted */
-        mf_solver_free(ps);
-        if (ok) return MF_OK;
-        /* Else from the start, in 3D. */
-        memcpy(s->U, s->U0, sizeof(double) * (size_t)s->p.lay.ndof);
-    }
-    int rc = mf_solver_steps(s, err);
-    if (rc == MF_OK) mf_record_clear(s);
-    if (rc != MF_ENOCONVERGE) return rc;
-    /* Other load steps, on a solver of its own (the system's keeps its place), its state
-     * taken over. */
-    mf_solver *t = mf_solver_alloc(s->base, err);
-    if (!t) return rc;
-    int trc = solve_retrying(&t, err);
-    s->total_iterations += t->total_iterations;
-    if (trc == MF_OK && t->p.lay.ndof == s->p.lay.ndof) {
-        memcpy(s->U, t->U, sizeof(double) * (size_t)s->p.lay.ndof);
-        mf_record_clear(s);
-        int it = 0;
-        double resid = 0.0;
-        char why[256];
-        s->warm = 1;
-        if (mf_solver_newton(s, 1.0, &it, &resid, why, sizeof why) == MF_OK) rc = MF_OK;
-        s->warm = 0;
-    }
-    mf_solver_free(t);
-    return rc;
-}
-
-int mf_system_start_line(mf_system *y, int l, mf_error *err)
-{
-    return initial_line(y, l, err);
-}
-
 int mf_system_run(mf_system *y, mf_error *err)
 {
     int rc = MF_OK;
@@ -617,7 +468,7 @@ int mf_system_run(mf_system *y, mf_error *err)
 #endif
     for (int l = 0; l < y->nline; l++) {
         mf_error lerr = {0};
-        y->status[l] = initial_line(y, l, &lerr);
+        y->status[l] = mf_system_start_line(y, l, &lerr);
         if (y->status[l] != MF_OK && y->status[l] != MF_ENOCONVERGE)
             snprintf(y->why[l], sizeof y->why[l], "%.250s", lerr.message);
     }

@@ -86,7 +86,7 @@ int mf_system_arc_stage(mf_system *y, int g, mf_error *err);
 int mf_system_arc_resume(mf_system *y, mf_error *err);
 
 /* Line l balanced where it is attached by the one-line stepper, as a line's start is
- * (system.c: in its vertical plane first when it lies in one, then in 3D). */
+ * (system_start.c: in its vertical plane first when it lies in one, then in 3D). */
 int mf_system_start_line(mf_system *y, int l, mf_error *err);
 
 /* After the static stage's first step failed from a start where a line attached to a free point
