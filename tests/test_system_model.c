@@ -468,7 +468,7 @@ static void reader_should_refuse_what_a_system_does_not_allow(void **state)
          "lines.0.ends.end: a line of a system is held at each end: give point, body or position"},
         {PTS BODY LINE "      start: {point: a, tangent: [1, 0, 0]}\n      end: {body: b}\n",
          "model.yaml:9:34",
-         "lines.0.ends.start.tangent: not available: a line end on a point or a body is pinned"},
+         "lines.0.ends.start.tangent: not available: a line end on a point is pinned"},
         {PTS BODY LINE "      start: {point: a, fixed: xz}\n      end: {body: b}\n",
          "model.yaml:9:25",
          "lines.0.ends.start.fixed: an end on a point is held where it is "

@@ -1,6 +1,7 @@
 /* The results of a system (README "Systems"): result.json with each step's points, bodies and
- * line-end forces and each line's own steps; history.csv of the points and bodies; and per line
- * its one-line files (step CSVs, VTK) in lines/NAME/, gathered for ParaView by system.pvd. */
+ * line-end forces (and a clamped end's moment) and each line's own steps; history.csv of the
+ * points and bodies; and per line its one-line files (step CSVs, VTK) in lines/NAME/, gathered
+ * for ParaView by system.pvd. */
 #include "io/system.h"
 #include "io/outdir.h"
 #include "io/result.h"
@@ -119,6 +120,13 @@ static void write_step(const mf_system *y, const mf_sys_step *st, FILE *f)
             mf_result_json_number(f, T);
             fprintf(f, ", \"%s_angle\": ", e ? "end" : "start");
             mf_result_json_number(f, a);
+            /* An end clamped to a body: the clamp's moment on the body (global axes; its force
+             * at the end's offset adds its own moment, in the body's "force"). */
+            const mf_end *end = e ? &m->line[l].end : &m->line[l].start;
+            if (end->attach_kind == MF_ATTACH_BODY && end->has_tangent && st->end_moment) {
+                fprintf(f, ", \"%s_moment\": ", e ? "end" : "start");
+                mf_result_json_array(f, st->end_moment[l][e], 3);
+            }
         }
         fputc('}', f);
     }

@@ -325,11 +325,14 @@ int mf_rule_end_check(const mf_checker *c, const char *path, const void *base)
                          "%s: only an end of a line of a system (lines.N.ends) is attached to a "
                          "point or a body",
                          key);
-    if (e->has_tangent) {
+    /* A clamp is to a body (its tangent in the body's axes, turning with it); a point has no
+     * rotation to clamp a tangent to. */
+    if (e->has_tangent && e->attach_kind == MF_ATTACH_POINT) {
         snprintf(key, sizeof key, "%s.tangent", path);
         return mf_broken(c, key,
-                         "%s: not available: a line end on a point or a body is pinned (its "
-                         "tangent rotates freely)",
+                         "%s: not available: a line end on a point is pinned (a point has no "
+                         "rotation to clamp its tangent to; a body's end takes a tangent, in the "
+                         "body's axes)",
                          key);
     }
     return MF_OK;

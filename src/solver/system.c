@@ -57,15 +57,22 @@ void mf_system_hold_lines(mf_system *y)
         for (int e = 0; e < 2; e++)
             mf_system_end_position(y, l, e, r[e]);
         set_targets(y->line[l], r);
+        if (y->clamp && y->clamp[l]) {
+            double t[2][3];
+            mf_system_clamp_dirs_at(y, y->q, l, t);
+            mf_system_clamp_hold(y, l, t);
+        }
     }
 }
 
-/* Moves line l's held ends from `from` to `to` and re-balances it: the whole move, else in
- * halves down to MIN_MOVE. MF_OK with the line at `to`, else MF_ENOCONVERGE with the line back
- * where it was (its state and targets), why filled. */
-static int line_move(mf_system *y, int l, double from[2][3], double to[2][3],
-                     int *iterations, char *why, size_t whylen)
+/* Moves line l's held ends from `from` to `to` (and its clamps to a body from tangents tf to
+ * tt) and re-balances it: the whole move, else in halves down to MIN_MOVE. MF_OK with the line at
+ * `to`, else MF_ENOCONVERGE with the line back where it was (its state and targets), why
+ * filled. */
+static int line_move(mf_system *y, int l, double from[2][3], double to[2][3], double tf[2][3],
+                     double tt[2][3], int *iterations, char *why, size_t whylen)
 {
+    int clamped = y->clamp && y->clamp[l];
     mf_solver *s = y->line[l];
     int n = s->p.lay.ndof;
     double *U0 = y->Uback[l];
@@ -83,6 +90,7 @@ static int line_move(mf_system *y, int l, double from[2][3], double to[2][3],
                 for (int i = 0; i < n; i++)
                     s->U[i] += d * v[i];
             }
+        if (clamped) mf_system_clamp_predict(y, l, tf, tt, s->U);
         y->pred_ok[l] = 0;
     }
     while (done < 1.0 - 1e-14) {
@@ -91,6 +99,12 @@ static int line_move(mf_system *y, int l, double from[2][3], double to[2][3],
             for (int c = 0; c < 3; c++)
                 r[e][c] = from[e][c] + t * (to[e][c] - from[e][c]);
         set_targets(s, r);
+        if (clamped) {
+            double tm[2][3];
+            for (int e = 0; e < 2; e++)
+                mf_system_clamp_slerp(tf[e], tt[e], t, tm[e]);
+            mf_system_clamp_hold(y, l, tm);
+        }
         double *Usave = s->nw->Usave;
         memcpy(Usave, s->U, sizeof(double) * (size_t)n);
         int it = 0;
@@ -106,6 +120,7 @@ static int line_move(mf_system *y, int l, double from[2][3], double to[2][3],
         if (inc < MIN_MOVE) {
             memcpy(s->U, U0, sizeof(double) * (size_t)n);
             set_targets(s, from);
+            if (clamped) mf_system_clamp_hold(y, l, tf);
             return MF_ENOCONVERGE;
         }
     }
@@ -115,10 +130,13 @@ static int line_move(mf_system *y, int l, double from[2][3], double to[2][3],
 int mf_system_lines_move(mf_system *y, const double *q_new, int *iterations, char *why,
                          size_t whylen, int *failed_line)
 {
-    double (*from)[2][3] = malloc(sizeof *from * (size_t)y->nline);
+    double (*from)[2][3] = malloc(sizeof *from * 2 * (size_t)y->nline);
     if (!from) return MF_ENOMEM;
-    for (int l = 0; l < y->nline; l++)
+    double (*tfrom)[2][3] = from + y->nline; /* the clamps' directions */
+    for (int l = 0; l < y->nline; l++) {
         line_targets(y->line[l], from[l]);
+        mf_system_clamp_dirs_now(y, l, tfrom[l]);
+    }
     memcpy(y->qsave, y->q, sizeof(double) * (size_t)y->nq);
     if (q_new != y->q) memcpy(y->q, q_new, sizeof(double) * (size_t)y->nq);
     /* The lines are independent given where their ends go: moved side by side (OpenMP). */
@@ -128,12 +146,13 @@ int mf_system_lines_move(mf_system *y, const double *q_new, int *iterations, cha
 #pragma omp parallel for schedule(dynamic) reduction(+ : total) if (y->nline >= 2)
 #endif
     for (int l = 0; l < y->nline; l++) {
-        double to[2][3];
+        double to[2][3], tto[2][3];
         char lwhy[256] = "";
         int it = 0;
         for (int e = 0; e < 2; e++)
             mf_system_end_position(y, l, e, to[e]);
-        status[l] = line_move(y, l, from[l], to, &it, lwhy, sizeof lwhy);
+        mf_system_clamp_dirs_at(y, y->q, l, tto);
+        status[l] = line_move(y, l, from[l], to, tfrom[l], tto, &it, lwhy, sizeof lwhy);
         if (status[l] != MF_OK) memcpy(y->why[l], lwhy, sizeof lwhy);
         total += it;
     }
@@ -150,6 +169,7 @@ int mf_system_lines_move(mf_system *y, const double *q_new, int *iterations, cha
             mf_solver *s = y->line[k];
             memcpy(s->U, y->Uback[k], sizeof(double) * (size_t)s->p.lay.ndof);
             set_targets(s, from[k]);
+            if (y->clamp && y->clamp[k]) mf_system_clamp_hold(y, k, tfrom[k]);
         }
         memcpy(y->q, y->qsave, sizeof(double) * (size_t)y->nq);
     }
@@ -237,9 +257,10 @@ mf_system *mf_system_alloc(const mf_model *m, mf_error *err)
     y->why = calloc(nl, sizeof *y->why);
     y->linenorm = calloc(nl, sizeof(double));
     y->endf = calloc(nl, sizeof *y->endf);
+    y->endm = calloc(nl, sizeof *y->endm);
     y->dreac = calloc(nl, sizeof *y->dreac);
-    if (!y->dreac || !y->line || !y->Uback || !y->Ustep || !y->dUdr || !y->dU0 || !y->lineK || !y->pred_ok ||
-        !y->status || !y->why || !y->linenorm || !y->endf) {
+    if (!y->endm || !y->dreac || !y->line || !y->Uback || !y->Ustep || !y->dUdr || !y->dU0 ||
+        !y->lineK || !y->pred_ok || !y->status || !y->why || !y->linenorm || !y->endf) {
         mf_error_set(err, MF_ENOMEM, "out of memory");
         mf_system_free(y);
         return NULL;
@@ -258,6 +279,7 @@ mf_system *mf_system_alloc(const mf_model *m, mf_error *err)
         /* Its own start is load control; the system's path is the system's (system_arc.c). */
         if (lm->analysis.control == MF_CONTROL_ARC_LENGTH) lm->analysis.control = MF_CONTROL_AUTO;
         lm->nstage = 0;
+        mf_system_clamp_model(m, l, lm); /* a clamp to a body: its tangent in model axes */
         mf_error lerr = {0};
         y->line[l] = mf_solver_alloc(lm, &lerr);
         mf_model_free(lm);
@@ -273,6 +295,8 @@ mf_system *mf_system_alloc(const mf_model *m, mf_error *err)
         if (!y->Uback[l] || !y->Ustep[l] || !y->dUdr[l] || !y->dU0[l])
             rc = mf_error_set(err, MF_ENOMEM, "out of memory");
     }
+    if (rc == MF_OK && mf_system_clamp_alloc(y) != MF_OK)
+        rc = mf_error_set(err, MF_ENOMEM, "out of memory");
     if (rc != MF_OK) {
         mf_system_free(y);
         return NULL;
@@ -287,6 +311,7 @@ static void steps_free(mf_system *y)
         free(y->steps[k].force);
         free(y->steps[k].stiffness);
         free(y->steps[k].end_force);
+        free(y->steps[k].end_moment);
     }
     free(y->steps);
     y->steps = NULL;
@@ -314,6 +339,8 @@ void mf_system_free(mf_system *y)
     free(y->Uback);
     free(y->lineK);
     free(y->endf);
+    free(y->endm);
+    mf_system_clamp_free(y);
     free(y->dreac);
     free(y->lin_q);
     mf_system_chord_free(y);
@@ -359,7 +386,9 @@ int mf_system_record(mf_system *y, int stage, int step, double lf, double tau, i
     if (!st->force) st->force = malloc(sizeof(double) * nq);
     if (!st->stiffness) st->stiffness = malloc(sizeof(double) * nk);
     if (!st->end_force) st->end_force = malloc(sizeof *st->end_force * (size_t)y->nline);
-    if (!st->q || !st->force || !st->stiffness || !st->end_force) return MF_ENOMEM;
+    if (!st->end_moment) st->end_moment = malloc(sizeof *st->end_moment * (size_t)y->nline);
+    if (!st->q || !st->force || !st->stiffness || !st->end_force || !st->end_moment)
+        return MF_ENOMEM;
     st->stage = stage;
     st->step = step;
     st->load_factor = lf;
@@ -373,6 +402,7 @@ int mf_system_record(mf_system *y, int stage, int step, double lf, double tau, i
     memcpy(st->end_force, y->endf, sizeof *st->end_force * (size_t)y->nline);
     int rc = mf_system_stiffness(y, st->force, st->stiffness, &st->lowest, &st->stable);
     if (rc != MF_OK) return rc;
+    memcpy(st->end_moment, y->endm, sizeof *st->end_moment * (size_t)y->nline);
     /* The balance its Newton checked (the lines' own balances are kept: evaluated once). */
     if (mf_system_balance(y, lf, &st->balance, &st->balance_moment) == MF_ENOMEM) return MF_ENOMEM;
     for (int l = 0; l < y->nline; l++) {

@@ -34,6 +34,8 @@ typedef struct {
                                -d(force)/d(its coordinates) with the other free coordinates
                                re-balanced (condensed) */
     double (*end_force)[2][3]; /* [nline]: the force each line exerts where its ends are held */
+    double (*end_moment)[2][3]; /* [nline]: the moment a line end clamped to a body exerts on it
+                                   (global axes; zero at any other end) */
     int snap_from;             /* on the step a snap-through lands on: 1 + the 0-based index of
                                   the last stable step before the limit (0: none) */
     double snap_load_factor;   /* the limit's load factor (static stage) or stage parameter (a
@@ -77,6 +79,11 @@ typedef struct mf_system {
     int bordered_backoff; /* its failures in a row (0: it converged last) */
     char (*why)[256];     /* [nline] why a line's last move failed */
     double (*endf)[2][3]; /* [nline] each line's force on its two attachments */
+    double (*endm)[2][3]; /* [nline] each line's moment on its two attachments: an end clamped to
+                             a body (system_clamp.c), else zero */
+    struct mf_line_clamp **clamp; /* [nline] a line's ends clamped to a body: their directions,
+                                     moments and the linearization's rotation part; NULL for a
+                                     line with none */
     double *applied;      /* [nq] the forces applied on each coordinate at full load: a point's
                              force, a body's force and moment (raised by the load steps) */
     double *weight;       /* [nq] a point's weight in water, (rho V - m) g along z: there from

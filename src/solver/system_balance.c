@@ -176,6 +176,8 @@ int mf_system_balance(mf_system *y, double lf, double *force_out, double *moment
             for (int c = 0; c < 3; c++)
                 Fn[c] += y->endf[l][e][c];
             add_moment(r, r0, y->endf[l][e], Mn);
+            for (int c = 0; c < 3; c++) /* a clamp's moment on its body (zero elsewhere) */
+                Mn[c] += y->endm[l][e][c];
         }
     }
     /* The points and bodies: what acts on them besides the lines (applied, weight, hydrostatic:

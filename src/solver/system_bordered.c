@@ -94,6 +94,9 @@ static int line_linearize(mf_system *y, int l, double lf, double dreac[6])
     struct line_chord *ch = &y->chord->line[l];
     mf_end_linearization lin = {.dU = y->dUdr[l], .dU0 = y->dU0[l], .rows = ch->rows};
     int rc = mf_solver_linearize_ends(s, lf, &lin, &err);
+    /* An end clamped to a body: its moments and rotations, with the LU before it is kept. */
+    if (rc == MF_OK && mf_system_clamp_linearize(y, l, lf, lin.K, y->dUdr[l], y->dU0[l]) != MF_OK)
+        rc = mf_error_set(&err, MF_ENOCONVERGE, "its clamp's linearization failed");
     if (rc == MF_OK) {
         /* The factors kept: the line's band and the store's trade places. */
         mf_band *J = &s->nw->J;
@@ -128,7 +131,9 @@ static int line_simplified(mf_system *y, int l, double lf, double dreac[6])
     mf_newton *w = s->nw;
     struct line_chord *ch = &y->chord->line[l];
     int n = s->p.lay.ndof;
-    if (n != ch->n || n != ch->J.n) return line_linearize(y, l, lf, dreac);
+    /* A clamp to a body is linearized each time (its moments' rows are not kept). */
+    if (n != ch->n || n != ch->J.n || (y->clamp && y->clamp[l]))
+        return line_linearize(y, l, lf, dreac);
     if (mf_newton_evaluate(w, &s->p, s->U, lf, NULL) != MF_OK) {
         snprintf(y->why[l], sizeof y->why[l], "line %s: the line's residual is not finite",
                  y->base->line[l].name);
@@ -221,7 +226,7 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
     *iterations = 0;
     *kind = "diverged";
     double (*dreac)[6] = y->dreac;
-    double (*saved)[2][3] = malloc(sizeof *saved * (size_t)y->nline);
+    double (*saved)[2][3] = malloc(sizeof *saved * 2 * (size_t)y->nline); /* endf, endm */
     if (!y->lin_q) y->lin_q = malloc(sizeof(double) * (size_t)(y->nq > 0 ? y->nq : 1));
     if (!saved || !y->lin_q || chord_ready(y) != MF_OK) {
         free(saved);
@@ -350,12 +355,19 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
         /* The border's equation with the lines' corrections in it: G + dG/dU dU0 + A dq = 0. */
         mf_system_tangent(y, 1, y->A);
         memcpy(saved, y->endf, sizeof *saved * (size_t)y->nline);
-        for (int l = 0; l < y->nline; l++)
+        memcpy(saved + y->nline, y->endm, sizeof *saved * (size_t)y->nline);
+        for (int l = 0; l < y->nline; l++) {
+            double dm[6];
+            mf_system_clamp_dmoment(y, l, dm);
             for (int e = 0; e < 2; e++)
-                for (int c = 0; c < 3; c++)
+                for (int c = 0; c < 3; c++) {
                     y->endf[l][e][c] -= dreac[l][3 * e + c];
+                    y->endm[l][e][c] -= dm[3 * e + c];
+                }
+        }
         mf_system_residual(y, lf, 1, y->G);
         memcpy(y->endf, saved, sizeof *saved * (size_t)y->nline);
+        memcpy(y->endm, saved + y->nline, sizeof *saved * (size_t)y->nline);
         for (int k = 0; k < y->nfree; k++)
             dq[k] = -y->G[y->free_index[k]];
         int singular = mf_system_solve_free(y, y->A, dq) != MF_OK;
@@ -419,6 +431,12 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
                     for (int i = 0; i < n; i++)
                         s->U[i] += dr * v[i];
                 }
+            if (y->clamp && y->clamp[l]) { /* and to where its clamps turn */
+                double t0[2][3], t1[2][3];
+                mf_system_clamp_dirs_at(y, y->q, l, t0);
+                mf_system_clamp_dirs_at(y, qn, l, t1);
+                mf_system_clamp_predict(y, l, t0, t1, s->U);
+            }
         }
         memcpy(y->q, qn, sizeof(double) * (size_t)y->nq);
         if (it == 0 && reuse) second_order(y, lf);

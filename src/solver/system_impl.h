@@ -139,4 +139,39 @@ int mf_system_unbalanced(mf_system *y, double lf, double norm, double fb, double
                          size_t whylen, const char **kind);
 int mf_system_solve_free(mf_system *y, const double *A, double *b);
 
+/* Line ends clamped to a body (system_clamp.c; docs/systems.md, "Clamped ends"). The line's
+ * `tangent` is in the body's axes; its solver holds the end's tangent along R(body) tangent, and
+ * the clamp's moment on the rod M = r' x Q (Q the slope rows of the residual before the end
+ * conditions) acts on the body as -M (y->endm). */
+int mf_system_end_clamped(const mf_system *y, int l, int e);
+/* lm (line l of system model m, copied for its solver): its clamped ends' tangents in model
+ * axes at the bodies' given positions. */
+void mf_system_clamp_model(const mf_model *m, int l, mf_model *lm);
+int mf_system_clamp_alloc(mf_system *y); /* after the lines: MF_OK or MF_ENOMEM */
+void mf_system_clamp_free(mf_system *y);
+/* The clamp directions of line l's ends (model axes; zero where not clamped): at coordinates q,
+ * or as its solver holds them now. */
+void mf_system_clamp_dirs_at(const mf_system *y, const double *q, int l, double t[2][3]);
+void mf_system_clamp_dirs_now(const mf_system *y, int l, double t[2][3]);
+/* Holds line l's clamped ends along t (its end conditions' frames and its model's tangents). */
+void mf_system_clamp_hold(mf_system *y, int l, double t[2][3]);
+/* The rotation vector from unit t0 to unit t1 (across both), and t0 turned a fraction f of it. */
+void mf_system_clamp_turn(const double t0[3], const double t1[3], double phi[3]);
+void mf_system_clamp_slerp(const double t0[3], const double t1[3], double f, double out[3]);
+/* U += the linear response of line l to its clamps turning from t0 to t1 (when known). */
+void mf_system_clamp_predict(const mf_system *y, int l, double t0[2][3], double t1[2][3],
+                             double *U);
+/* At line l's state: its clamps' moments (y->endm) from its residual; and with the LU that
+ * mf_solver_linearize_ends left in its workspace, its 12 x 12 end stiffness (K6 the forces'
+ * part, dU the positions' responses), its responses to the clamps' rotations and, with dU0, the
+ * moments' change with its own correction. MF_OK (nothing to do for a line without a clamp to a
+ * body), MF_ENOCONVERGE, MF_ENOMEM. */
+int mf_system_clamp_moments(mf_system *y, int l, double lf);
+int mf_system_clamp_linearize(mf_system *y, int l, double lf, const double K6[36],
+                              const double *dU, const double *dU0);
+/* Line l's 12 x 12 d(support forces, moments)/d(end positions, clamp rotations): the clamp's, or
+ * its 6 x 6 lineK with zeros. */
+void mf_system_line_K12(const mf_system *y, int l, double K[144]);
+void mf_system_clamp_dmoment(const mf_system *y, int l, double dm[6]);
+
 #endif

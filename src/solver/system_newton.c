@@ -30,6 +30,12 @@ static int line_forces(mf_system *y, int with_K, char *why, size_t whylen)
             status[l] = MF_ENOCONVERGE;
             continue;
         }
+        if (!with_K && mf_system_clamp_moments(y, l, y->lf) != MF_OK) {
+            snprintf(y->why[l], sizeof y->why[l], "line %s: non-finite residual",
+                     y->base->line[l].name);
+            status[l] = MF_ENOCONVERGE;
+            continue;
+        }
         if (with_K) {
             mf_error err = {0};
             mf_end_linearization lin = {.dU = y->dUdr[l]};
@@ -42,6 +48,15 @@ static int line_forces(mf_system *y, int with_K, char *why, size_t whylen)
                 continue;
             }
             memcpy(y->lineK[l], lin.K, sizeof lin.K);
+            /* An end clamped to a body: the moments and the rotations' part, same LU. */
+            rc = mf_system_clamp_linearize(y, l, y->lf, lin.K, y->dUdr[l], NULL);
+            if (rc != MF_OK) {
+                y->pred_ok[l] = 0;
+                snprintf(y->why[l], sizeof y->why[l], "line %s: its clamp's linearization failed",
+                         y->base->line[l].name);
+                status[l] = rc == MF_ENOMEM ? rc : MF_ENOCONVERGE;
+                continue;
+            }
         }
         for (int e = 0; e < 2; e++) {
             for (int c = 0; c < 3; c++)
@@ -59,11 +74,15 @@ static int line_forces(mf_system *y, int with_K, char *why, size_t whylen)
 }
 
 /* The coordinates an end of line l moves with: their first index, how many (3 a point, 6 a
- * body; 0 held in space), and for a body its arm R o and the arm's derivatives dR/dθk o. */
+ * body; 0 held in space), and for a body its arm R o and the arm's derivatives dR/dθk o; for an
+ * end clamped to the body, the axes its angles turn about (the clamp turns by axes . dθ). */
 typedef struct {
-    int base, n;
+    int base, n, clamp;
     double arm[3], darm[3][3]; /* darm[k]: d(arm)/d(angle k) */
+    double axes[3][3];         /* axes[i][k]: component i of the axis angle k turns about */
 } attach_frame;
+
+static void angle_axes(const double ang[3], double T[3][3]);
 
 static attach_frame frame_of(const mf_system *y, int l, int e)
 {
@@ -87,6 +106,8 @@ static attach_frame frame_of(const mf_system *y, int l, int e)
                     f.darm[k][i] += dR[k][i][j] * end->offset[j];
             }
         }
+        f.clamp = mf_system_end_clamped(y, l, e);
+        if (f.clamp) angle_axes(y->q + f.base + 3, f.axes);
     }
     return f;
 }
@@ -114,7 +135,7 @@ void mf_system_residual(mf_system *y, double lf, int all, double *G)
                 double m[3];
                 cross(f.arm, fe, m);
                 for (int c = 0; c < 3; c++)
-                    G[f.base + 3 + c] += m[c];
+                    G[f.base + 3 + c] += m[c] + y->endm[l][e][c]; /* a clamp's moment */
             }
         }
     if (!all) return;
@@ -137,21 +158,28 @@ void mf_system_tangent(mf_system *y, int all, double *A)
     memset(A, 0, sizeof(double) * (size_t)nq * (size_t)nq);
     for (int l = 0; l < y->nline; l++) {
         attach_frame fr[2] = {frame_of(y, l, 0), frame_of(y, l, 1)};
-        const double *K = y->lineK[l];
+        /* The line's d(support forces, moments)/d(end positions, clamp rotations), 12 x 12. */
+        double K[144];
+        mf_system_line_K12(y, l, K);
         for (int e = 0; e < 2; e++) {
             if (fr[e].n == 0) continue;
-            /* df_e/dq = -sum_e' K[e][e'] J_e', J_e' = [I | darm] on e''s coordinates. */
+            /* (df_e, dm_e)/dq = -sum_e' K[e][e'] J_e', J_e' = [I | darm] on e''s coordinates
+             * for its position, [0 | axes] for its clamp's rotation. */
             for (int e2 = 0; e2 < 2; e2++) {
                 if (fr[e2].n == 0) continue;
                 for (int col = 0; col < fr[e2].n; col++) {
-                    double Jc[3];
-                    for (int j = 0; j < 3; j++)
-                        Jc[j] = col < 3 ? (j == col) : fr[e2].darm[col - 3][j];
-                    double df[3];
+                    double du[12] = {0};
+                    for (int j = 0; j < 3; j++) {
+                        du[3 * e2 + j] = col < 3 ? (j == col) : fr[e2].darm[col - 3][j];
+                        if (fr[e2].clamp && col >= 3) du[6 + 3 * e2 + j] = fr[e2].axes[j][col - 3];
+                    }
+                    double df[3], dm[3];
                     for (int i = 0; i < 3; i++) {
-                        df[i] = 0.0;
-                        for (int j = 0; j < 3; j++)
-                            df[i] -= K[6 * (3 * e + i) + 3 * e2 + j] * Jc[j];
+                        df[i] = dm[i] = 0.0;
+                        for (int j = 0; j < 12; j++) {
+                            df[i] -= K[12 * (3 * e + i) + j] * du[j];
+                            dm[i] -= K[12 * (6 + 3 * e + i) + j] * du[j];
+                        }
                     }
                     int c = fr[e2].base + col;
                     for (int i = 0; i < 3; i++)
@@ -160,7 +188,7 @@ void mf_system_tangent(mf_system *y, int all, double *A)
                         double m[3];
                         cross(fr[e].arm, df, m);
                         for (int i = 0; i < 3; i++)
-                            A[(size_t)(fr[e].base + 3 + i) * nq + c] += m[i];
+                            A[(size_t)(fr[e].base + 3 + i) * nq + c] += m[i] + dm[i];
                     }
                 }
             }

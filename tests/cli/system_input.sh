@@ -44,7 +44,7 @@ bad_ name 10:19 "lines.0.ends.end.body: no body named 'platfrom'" "$head"'      
 bad_ both 9:25 'give one of point, body or position \(got point and position\)' "$head"'      start: {point: a, position: [0, 0, 0]}
       end: {body: b}
 '
-bad_ tangent 9:34 'not available: a line end on a point or a body is pinned' "$head"'      start: {point: a, tangent: [1, 0, 0]}
+bad_ tangent 9:34 'not available: a line end on a point is pinned' "$head"'      start: {point: a, tangent: [1, 0, 0]}
       end: {body: b}
 '
 bad_ rod_and_lines 11:6 'a model has either rod \(one line\) or lines \(a system\), not both' "$head"'      start: {point: a}
