@@ -437,6 +437,61 @@ static void clamp_on_a_point_should_be_refused_where_it_is_written(void **state)
     mf_model_free(m);
 }
 
+/* ---- adaptive nodes on clamped lines ---------------------------------------------------------
+ */
+
+/* The legs of the stiffness test on a body free in x, y and yaw that the applied force turns
+ * (from step to step, and on by a stage): each line's error estimate at every recorded step is
+ * of that step's clamp (src/solver/estimate.c, its coarse levels clamped along the step's own
+ * slope), so every line meets discretization.tolerance = 1e-6 (with the last clamp at every step
+ * the clamped legs' estimate stalled at 3e-3). */
+static void adapt_should_meet_its_tolerance_on_lines_clamped_to_a_turning_body(void **state)
+{
+    (void)state;
+    const char *yaml =
+        "points:\n"
+        "  anchor: {position: [-60, 0, -40], fixed: xyz}\n"
+        "  clump: {position: [-30, 2, -20], mass: 500}\n"
+        "bodies:\n"
+        "  b: {position: [0, 0, 0, 0.1, -0.05, 0.2], fixed: [z, roll, pitch], "
+        "force: [2e3, 1e3, 0, 0, 0, 5e3]}\n"
+        "analysis: {steps: 4}\n"
+        "discretization: {tolerance: 1e-6}\n"
+        "lines:\n"
+        "  - name: a\n"
+        "    rod: {length: 52, EI: 1e5, EA: 1e7, weight: 100}\n"
+        "    ends:\n"
+        "      start: {body: b, offset: [5, 0, -2], tangent: [0.8, 0, -0.6]}\n"
+        "      end: {position: [45, 5, -35]}\n"
+        "  - name: b\n"
+        "    rod: {length: 30, EI: 1e5, EA: 1e7, weight: 100}\n"
+        "    ends:\n"
+        "      start: {body: b, offset: [-5, 1, -2], tangent: [-1, 0, -0.5]}\n"
+        "      end: {point: clump}\n"
+        "  - name: c\n"
+        "    rod: {length: 35.5, EI: 1e5, EA: 1e7, weight: 100}\n"
+        "    ends: {start: {point: anchor}, end: {point: clump}}\n"
+        "stages:\n"
+        "  - steps: 4\n"
+        "    set: {bodies.b.force: [8e3, 2e3, 0, 0, 0, 2e4]}\n";
+    mf_model *m = mf_test_model(yaml, 0, NULL);
+    mf_error err = {0};
+    mf_system *y = mf_system_alloc(m, &err);
+    mf_model_free(m);
+    assert_non_null(y);
+    int rc = mf_system_adapt_run(&y, &err);
+    if (rc != MF_OK) print_error("run: %s %s\n", err.message, y->failure.reason);
+    assert_int_equal(rc, MF_OK);
+    const mf_adapt_report *a = &y->adapt;
+    if (!a->met) print_error("not met: %s\n", a->note);
+    assert_true(a->met);
+    for (int q = 0; q < 3; q++)
+        assert_true(!(a->estimate[q] > 1e-6));
+    /* the body turned: the clamps' directions changed from step to step */
+    assert_true(fabs(y->steps[0].q[6 + 5] - last(y)->q[6 + 5]) > 0.01); /* seen 0.019 */
+    mf_system_free(y);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -444,6 +499,7 @@ int main(void)
         cmocka_unit_test(body_should_turn_against_its_clamped_line_as_the_beam_formula),
         cmocka_unit_test(body_stiffness_should_be_the_differences_of_the_solved_system),
         cmocka_unit_test(clamp_on_a_point_should_be_refused_where_it_is_written),
+        cmocka_unit_test(adapt_should_meet_its_tolerance_on_lines_clamped_to_a_turning_body),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

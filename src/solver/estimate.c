@@ -259,6 +259,16 @@ static int solve_level(mf_solver *s, const mf_step *st, const mf_problem *pf, co
     l->m->disc.positions = pos;
     l->m->disc.nodes = nc;
     l->m->disc.nodes_given = 1;
+    /* A clamp along the step's own slope there (the model holds the last one: a system's body
+     * turns a clamp from step to step, docs/systems.md "Clamped ends"). */
+    for (int e = 0; e < 2 && e < pf->nsupport; e++) {
+        mf_end *me = e ? &l->m->end : &l->m->start;
+        if (!me->has_tangent || !pf->end[e].clamp) continue;
+        const double *r1 = Ufine + pf->lay.vec_dof[2 * pf->end[e].node + 1];
+        memset(me->tangent, 0, sizeof me->tangent);
+        for (int c = 0; c < pf->d; c++)
+            me->tangent[pf->axis[c]] = r1[c];
+    }
     mf_problem *p = &l->c.p;
     if (mf_problem_init_dim(p, l->m, pf->d, &err) != MF_OK) {
         mf_model_free(l->m);
