@@ -1,11 +1,13 @@
 /* Line ends clamped to a body (docs/systems.md, "Clamped ends"; src/solver/system_clamp.c): the
  * end's tangent is given in the body's axes and turns with it, and the clamp's moment acts on the
  * body. Checked against closed forms: a cantilever hung from a held, turned body under a tip load
- * across it (small deflection PL^3/3EI, and the moment on the body from the line's equilibrium);
- * a body free in yaw held only by a clamped line pinned at its far end (rotational stiffness
- * 3EI(a+L)^2/L^3 with the clamp an arm a from the body's origin); the body's condensed 6 x 6
- * stiffness against central differences of the solved system; and a clamp on a point refused
- * where it is written. */
+ * across it (small deflection PL^3/3EI, and the moment on the body from the line's equilibrium),
+ * also with the body and the clamp turned by a stage; a body free in yaw held only by a clamped
+ * line pinned or clamped at its far end (rotational stiffness 3EI(a+L)^2/L^3, or 4EI/L +
+ * 12EIa/L^2 + 12EIa^2/L^3, with the clamp an arm a from the body's origin); the body's condensed
+ * 6 x 6 stiffness against central differences of the solved system; each by the whole-system
+ * Newton and by the damped iteration; a clamp on a point refused where it is written; and
+ * adaptive nodes on legs clamped to a turning body. result.json's clamp moment with the first. */
 #include "support.h"
 
 #include "io/system.h"
@@ -231,7 +233,7 @@ static void cantilever_should_follow_the_body_it_is_clamped_to(void **state)
 
 /* Body b free in yaw only, its one restraint a weightless line clamped to it at offset (a, 0, 0)
  * along its x axis and held at (a + L, 0, 0), pinned there (far = 0) or clamped along x (1),
- * under the applied moment Mz. Small rotation (theta ~ 1e-4: the chord's stretch and the cubic
+ * under the applied moment Mz (or the same line reversed: its end clamped at (-a, 0, 0)). Small rotation (theta ~ 1e-4: the chord's stretch and the cubic
  * terms are ~ theta^2): the clamp turns by theta and moves by a theta across the line, so the
  * beam's end stiffness (clamped-pinned: V = 3EI/L^3 (v + L th), M = 3EI/L^2 (v + L th);
  * clamped-clamped: V = 12EI/L^3 v + 6EI/L^2 th, M = 6EI/L^2 v + 4EI/L th) gives the body's
@@ -249,11 +251,17 @@ static void body_should_turn_against_its_clamped_line_as_the_beam_formula(void *
     static const double arm[] = {0.0, 2.0};
     for (int far = 0; far < 2; far++)
         for (int k = 0; k < 2; k++)
-            for (int run = 0; run < 3; run++) { /* fem, lrpim, fem by the damped iteration */
-                int mth = run == 1, damped = run == 2;
+            /* fem, lrpim, fem by the damped iteration, and fem with the line reversed (its end
+             * clamped to the body at offset (-a, 0, 0), its start held at -(a + L)) */
+            for (int run = 0; run < 4; run++) {
+                int mth = run == 1, damped = run == 2, rev = run == 3;
                 double a = arm[k], kr = rotational_stiffness(a, far), theta = 1e-4;
                 double Mz = kr * theta;
-                char yaml[2048];
+                char yaml[2048], clamp[96], held[96];
+                snprintf(clamp, sizeof clamp, "{body: b, offset: [%g, 0, 0], tangent: [1, 0, 0]}",
+                         rev ? -a : a);
+                snprintf(held, sizeof held, "{position: [%.17g, 0, 0]%s}", rev ? -(a + RL) : a + RL,
+                         far ? ", tangent: [1, 0, 0]" : "");
                 snprintf(yaml, sizeof yaml,
                          "bodies:\n"
                          "  b: {position: [0, 0, 0, 0, 0, 0], fixed: [x, y, z, roll, pitch], "
@@ -264,34 +272,37 @@ static void body_should_turn_against_its_clamped_line_as_the_beam_formula(void *
                          "    rod: {length: %g, EI: %g, EA: %g, weight: 0}\n"
                          "    discretization: {method: %s, nodes: 21}\n"
                          "    ends:\n"
-                         "      start: {body: b, offset: [%g, 0, 0], tangent: [1, 0, 0]}\n"
-                         "      end: {position: [%.17g, 0, 0]%s}\n",
-                         Mz, RL, REI, REA, mth ? "lrpim" : "fem", a, a + RL,
-                         far ? ", tangent: [1, 0, 0]" : "");
+                         "      start: %s\n"
+                         "      end: %s\n",
+                         Mz, RL, REI, REA, mth ? "lrpim" : "fem", rev ? held : clamp,
+                         rev ? clamp : held);
                 mf_system *y = solve(yaml, damped);
                 const mf_sys_step *st = last(y);
-                char what[128];
-                snprintf(what, sizeof what, "arm %g, far end %s, %s%s: yaw", a,
+                char what[192], how[96];
+                snprintf(how, sizeof how, "arm %g, far end %s, %s%s%s", a,
                          far ? "clamped" : "pinned", mth ? "lrpim" : "fem",
-                         damped ? " damped" : "");
+                         damped ? " damped" : "", rev ? " reversed" : "");
+                snprintf(what, sizeof what, "%s: yaw", how);
                 /* to 1e-5 of itself (theta^2 = 1e-8, the discretization's; seen 3.3e-7) */
                 mf_assert_rel(st->q[5], theta, 1e-5, 0.0, what);
                 /* the condensed stiffness in yaw (the others held: not condensed), to 1e-5 (seen
                  * 1.0e-6) */
-                snprintf(what, sizeof what, "arm %g, far end %s, %s%s: yaw stiffness", a,
-                         far ? "clamped" : "pinned", mth ? "lrpim" : "fem",
-                         damped ? " damped" : "");
+                snprintf(what, sizeof what, "%s: yaw stiffness", how);
                 mf_assert_rel(st->stiffness[35], kr, 1e-5, 0.0, what);
                 /* the line's moment on the body balances Mz: the clamp's, and its force's at
                  * the arm turned by the yaw */
-                const double *f = st->end_force[0][0];
-                double th = st->q[5];
-                double mz = st->end_moment[0][0][2] + a * (cos(th) * f[1] - sin(th) * f[0]);
+                const double *f = st->end_force[0][rev];
+                double th = st->q[5], ax = rev ? -a : a;
+                double mz = st->end_moment[0][rev][2] + ax * (cos(th) * f[1] - sin(th) * f[0]);
                 /* to the Newtons' bound on the yaw's residual: 10 x analysis.tolerance of the
                  * force scale times the arm (y->scale) */
                 double mtol = 1e-9 / y->scale[5];
-                mf_assert_close(mz, -Mz, mtol, "the clamp's moment and force balance Mz");
-                mf_assert_close(st->force[5], -Mz, mtol, "the lines' moment on the body");
+                snprintf(what, sizeof what, "%s: the clamp's moment and force balance Mz", how);
+                mf_assert_close(mz, -Mz, mtol, what);
+                snprintf(what, sizeof what, "%s: the lines' moment on the body", how);
+                mf_assert_close(st->force[5], -Mz, mtol, what);
+                for (int c = 0; c < 3; c++) /* none at the end held in space */
+                    assert_true(st->end_moment[0][!rev][c] == 0.0);
                 mf_system_free(y);
             }
 }
