@@ -61,7 +61,7 @@ void mf_system_clamp_model(const mf_model *m, int l, mf_model *lm)
 
 int mf_system_clamp_alloc(mf_system *y)
 {
-    y->clamp = calloc((size_t)y->nline, sizeof *y->clamp);
+    y->clamp = calloc((size_t)y->nline, sizeof(struct mf_line_clamp *));
     if (!y->clamp) return MF_ENOMEM;
     for (int l = 0; l < y->nline; l++) {
         int any = 0;
