@@ -400,9 +400,9 @@ int mf_system_record(mf_system *y, int stage, int step, double lf, double tau, i
     st->snap_load_factor = 0.0;
     memcpy(st->q, y->q, sizeof(double) * (size_t)y->nq);
     memcpy(st->end_force, y->endf, sizeof *st->end_force * (size_t)y->nline);
+    memcpy(st->end_moment, y->endm, sizeof *st->end_moment * (size_t)y->nline);
     int rc = mf_system_stiffness(y, st->force, st->stiffness, &st->lowest, &st->stable);
     if (rc != MF_OK) return rc;
-    memcpy(st->end_moment, y->endm, sizeof *st->end_moment * (size_t)y->nline);
     /* The balance its Newton checked (the lines' own balances are kept: evaluated once). */
     if (mf_system_balance(y, lf, &st->balance, &st->balance_moment) == MF_ENOMEM) return MF_ENOMEM;
     for (int l = 0; l < y->nline; l++) {
