@@ -26,9 +26,9 @@ static const mf_sys_step *last(const mf_system *y)
 }
 
 /* The system of YAML text run by the whole-system Newton (the test fails where an increment went
- * to the damped iteration), or by the damped iteration alone (damped); the test fails unless it
- * converged. */
-static mf_system *solve(const char *yaml, int damped)
+ * to the damped iteration: how 0), by the damped iteration alone (1), or with its adaptive
+ * passes (2: mf_system_adapt_run); the test fails unless it converged. */
+static mf_system *solve(const char *yaml, int how)
 {
     mf_model *m = mf_test_model(yaml, 0, NULL);
     mf_error err = {0};
@@ -36,11 +36,11 @@ static mf_system *solve(const char *yaml, int damped)
     mf_model_free(m);
     if (!y) print_error("alloc: %s\n", err.message);
     assert_non_null(y);
-    if (damped) y->skip_bordered = 1 << 30;
-    int rc = mf_system_run(y, &err);
-    if (rc != MF_OK) print_error("run: %s\n", y->failure.reason);
+    if (how == 1) y->skip_bordered = 1 << 30;
+    int rc = how == 2 ? mf_system_adapt_run(&y, &err) : mf_system_run(y, &err);
+    if (rc != MF_OK) print_error("run: %s %s\n", err.message, y->failure.reason);
     assert_int_equal(rc, MF_OK);
-    if (!damped) assert_int_equal(y->damped_steps, 0);
+    if (how == 0) assert_int_equal(y->damped_steps, 0);
     return y;
 }
 
@@ -485,14 +485,7 @@ static void adapt_should_meet_its_tolerance_on_lines_clamped_to_a_turning_body(v
         "stages:\n"
         "  - steps: 4\n"
         "    set: {bodies.b.force: [8e3, 2e3, 0, 0, 0, 2e4]}\n";
-    mf_model *m = mf_test_model(yaml, 0, NULL);
-    mf_error err = {0};
-    mf_system *y = mf_system_alloc(m, &err);
-    mf_model_free(m);
-    assert_non_null(y);
-    int rc = mf_system_adapt_run(&y, &err);
-    if (rc != MF_OK) print_error("run: %s %s\n", err.message, y->failure.reason);
-    assert_int_equal(rc, MF_OK);
+    mf_system *y = solve(yaml, 2);
     const mf_adapt_report *a = &y->adapt;
     if (!a->met) print_error("not met: %s\n", a->note);
     assert_true(a->met);
