@@ -1,13 +1,14 @@
 /* The error estimate of a system's points and bodies (system.h mf_system_estimate;
  * docs/accuracy.md "Adaptive nodes of a system"). A line's discretization error is an error of
  * the force it puts on what holds its ends, and the points and bodies move under it: with
- * e_F the lines' end-force errors at the solved positions (their sum on every coordinate e_G),
- * the positions' error is delta q = K^-1 e_G, K the system's stiffness (-dG/dq) on the free
- * coordinates. Each line's e_F is read as its own estimate is (estimate.c): the line alone on
- * the estimate's coarse level of its nodes and on the level below that, its ends held where the
- * step put them, and Richardson's extrapolation of its end forces with the order its three
- * solutions show. Line by line, so that lines converging at other rates, whose errors push a
- * body opposite ways, are each extrapolated at their own. */
+ * e_F the lines' end-force errors at the solved positions (with a clamp's moment error on a
+ * body; their sum on every coordinate e_G), the positions' error is delta q = K^-1 e_G, K the
+ * system's stiffness (-dG/dq) on the free coordinates. Each line's e_F is read as its own
+ * estimate is (estimate.c): the line alone on the estimate's coarse level of its nodes and on
+ * the level below that, its ends held where the step put them, and Richardson's extrapolation
+ * of its end forces with the order its three solutions show. Line by line, so that lines
+ * converging at other rates, whose errors push a body opposite ways, are each extrapolated at
+ * their own. */
 #include "solver/estimate.h"
 #include "solver/system_impl.h"
 
@@ -94,11 +95,18 @@ static int coarse_at(mf_system *c, const mf_system *y, int k, const mf_system *f
 }
 
 /* Line l's end-force error at y's step k into e[2][3] (the force it exerts on its ends, fine
- * less exact), from its end forces on the two coarse levels (f1, f2; f2 NULL: order 1) and the
- * node counts n, n1, n2. 0 when it has no honest estimate (below the floor), 1 when it has. */
+ * less exact) and its clamps' moment error into em[2][3] (zero without a clamp), from its end
+ * forces on the two coarse levels (f1, f2; f2 NULL: order 1), its clamps' moments on the first
+ * (m1; the forces' order) and the node counts n, n1, n2. 0 when it has no honest estimate (below
+ * the floor), 1 when it has. */
 static int line_force_error(const mf_system *y, int k, int l, const double (*f1)[3],
-                            const double (*f2)[3], int n, int n1, int n2, double e[2][3])
+                            const double (*f2)[3], const double (*m1)[3], int n, int n1, int n2,
+                            double e[2][3], double em[2][3])
 {
+    const double(*m0)[3] = (const double(*)[3])y->steps[k].end_moment[l];
+    for (int j = 0; j < 2; j++)
+        for (int c = 0; c < 3; c++)
+            em[j][c] = m0[j][c] - m1[j][c];
     const double(*f0)[3] = (const double(*)[3])y->steps[k].end_force[l];
     double d1 = 0.0, d2 = 0.0, scale = 0.0;
     for (int j = 0; j < 2; j++)
@@ -112,11 +120,16 @@ static int line_force_error(const mf_system *y, int k, int l, const double (*f1)
     double est = mf_estimate_richardson(d1, f2 ? sqrt(d2) : NAN, (n - 1.0) / (n1 - 1.0),
                                         f2 ? (n1 - 1.0) / (n2 - 1.0) : 2.0,
                                         FLOOR_TOL * y->base->analysis.tolerance * scale);
-    if (!isfinite(est)) return d1 == 0.0 ? 1 : 0; /* (no difference at all: none to carry) */
+    if (!isfinite(est)) { /* (no difference at all: none to carry) */
+        memset(em, 0, sizeof(double[2][3]));
+        return d1 == 0.0;
+    }
     /* f_h - f_H1 = (1 - r^p) (f_h - f): the error is -(f_h - f_H1) / (r^p - 1) */
     for (int j = 0; j < 2; j++)
-        for (int c = 0; c < 3; c++)
+        for (int c = 0; c < 3; c++) {
             e[j][c] *= -est / d1;
+            em[j][c] *= -est / d1;
+        }
     return 1;
 }
 
@@ -128,20 +141,23 @@ static int step_estimate(mf_system *y, int k, mf_system *c1, mf_system *c2, cons
 {
     int rc = coarse_at(c1, y, k, y);
     if (rc != MF_OK) return rc;
+    double(*m1)[2][3] = f1 + y->nline; /* (the clamps' moments) */
     memcpy(f1, c1->endf, sizeof *f1 * (size_t)y->nline);
+    memcpy(m1, c1->endm, sizeof *m1 * (size_t)y->nline);
     mf_system_tangent(c1, 1, c1->A);
     if (c2 && coarse_at(c2, y, k, c1) != MF_OK) c2 = NULL; /* (order 1) */
     int honest = 1;
     for (int l = 0; l < y->nline; l++) {
-        double e[2][3];
+        double e[2][3] = {{0}}, em[2][3] = {{0}};
         int nl = y->line[l]->p.basis->nnodes;
         const double(*g2)[3] = c2 && n2[l] > 0 ? (const double(*)[3])c2->endf[l] : NULL;
         if (n1[l] == 0)
             honest = 0; /* (a line of 5 nodes or fewer: no level) */
         else
-            honest &= line_force_error(y, k, l, (const double(*)[3])f1[l], g2, nl, n1[l],
-                                       n2[l], e);
+            honest &= line_force_error(y, k, l, (const double(*)[3])f1[l], g2,
+                                       (const double(*)[3])m1[l], nl, n1[l], n2[l], e, em);
         memcpy(c1->endf[l], e, sizeof e); /* (the errors in the forces' place) */
+        memcpy(c1->endm[l], em, sizeof em);
     }
     double *q = y->q_estimate + (size_t)k * y->nq, *G = malloc(sizeof(double) * 2 * (size_t)y->nq);
     if (!G) return MF_ENOMEM;
@@ -164,7 +180,7 @@ int mf_system_estimate(mf_system *y, mf_error *err)
     int nl = y->nline;
     y->q_estimate = malloc(sizeof(double) * (size_t)y->nstep * (size_t)y->nq);
     int *n1 = calloc(2 * (size_t)nl, sizeof(int));
-    double(*f1)[2][3] = malloc(sizeof *f1 * (size_t)nl);
+    double(*f1)[2][3] = malloc(sizeof *f1 * 2 * (size_t)nl); /* (forces, moments) */
     if (!y->q_estimate || !n1 || !f1) {
         free(n1);
         free(f1);
