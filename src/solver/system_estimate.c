@@ -94,43 +94,44 @@ static int coarse_at(mf_system *c, const mf_system *y, int k, const mf_system *f
     return rc == MF_OK ? MF_OK : rc == MF_ENOMEM ? rc : MF_ENOCONVERGE;
 }
 
-/* Line l's end-force error at y's step k into e[2][3] (the force it exerts on its ends, fine
- * less exact) and its clamps' moment error into em[2][3] (zero without a clamp), from its end
- * forces on the two coarse levels (f1, f2; f2 NULL: order 1), its clamps' moments on the first
- * (m1; the forces' order) and the node counts n, n1, n2. 0 when it has no honest estimate (below
- * the floor), 1 when it has. */
-static int line_force_error(const mf_system *y, int k, int l, const double (*f1)[3],
-                            const double (*f2)[3], const double (*m1)[3], int n, int n1, int n2,
-                            double e[2][3], double em[2][3])
+/* The error of a line's six end loads a0 (its two ends' forces, or a clamp's moments), fine
+ * less exact, into e, from the same on the two coarse levels (a1, a2; a2 NULL: order 1), the
+ * levels' ratios r1, r2: -(a0 - a1) / (r1^p - 1) (a0 - a1 = (1 - r1^p)(a0 - exact)), p the
+ * order the three show. 0 when a difference is there without an honest estimate (below the
+ * floor), 1 else (none at all: e zero). */
+static int loads_error(const double *a0, const double *a1, const double *a2, double r1,
+                       double r2, double tol, double e[6])
 {
-    const double(*m0)[3] = (const double(*)[3])y->steps[k].end_moment[l];
-    for (int j = 0; j < 2; j++)
-        for (int c = 0; c < 3; c++)
-            em[j][c] = m0[j][c] - m1[j][c];
-    const double(*f0)[3] = (const double(*)[3])y->steps[k].end_force[l];
     double d1 = 0.0, d2 = 0.0, scale = 0.0;
-    for (int j = 0; j < 2; j++)
-        for (int c = 0; c < 3; c++) {
-            e[j][c] = f0[j][c] - f1[j][c];
-            d1 += e[j][c] * e[j][c];
-            if (f2) d2 += pow(f1[j][c] - f2[j][c], 2);
-            scale = fmax(scale, fabs(f0[j][c]));
-        }
-    d1 = sqrt(d1);
-    double est = mf_estimate_richardson(d1, f2 ? sqrt(d2) : NAN, (n - 1.0) / (n1 - 1.0),
-                                        f2 ? (n1 - 1.0) / (n2 - 1.0) : 2.0,
-                                        FLOOR_TOL * y->base->analysis.tolerance * scale);
-    if (!isfinite(est)) { /* (no difference at all: none to carry) */
-        memset(em, 0, sizeof(double[2][3]));
-        return d1 == 0.0;
+    for (int i = 0; i < 6; i++) {
+        e[i] = a0[i] - a1[i];
+        d1 += e[i] * e[i];
+        if (a2) d2 += (a1[i] - a2[i]) * (a1[i] - a2[i]);
+        scale = fmax(scale, fabs(a0[i]));
     }
-    /* f_h - f_H1 = (1 - r^p) (f_h - f): the error is -(f_h - f_H1) / (r^p - 1) */
-    for (int j = 0; j < 2; j++)
-        for (int c = 0; c < 3; c++) {
-            e[j][c] *= -est / d1;
-            em[j][c] *= -est / d1;
-        }
-    return 1;
+    d1 = sqrt(d1);
+    double est = mf_estimate_richardson(d1, a2 ? sqrt(d2) : NAN, r1, r2, FLOOR_TOL * tol * scale);
+    for (int i = 0; i < 6; i++)
+        e[i] = isfinite(est) ? -e[i] * est / d1 : 0.0;
+    return isfinite(est) || d1 == 0.0;
+}
+
+/* Line l's end-force error at y's step k into e[2][3] (the force it exerts on its ends, fine
+ * less exact) and its clamps' moment error into em[2][3] (zero without a clamp), each at the
+ * order its own three solutions show, from the same on the two coarse levels (f1, m1; f2, m2
+ * NULL: order 1) and the node counts n, n1, n2. 0 when it has no honest estimate, 1 when it
+ * has. */
+static int line_force_error(const mf_system *y, int k, int l, const double (*f1)[3],
+                            const double (*m1)[3], const double (*f2)[3], const double (*m2)[3],
+                            int n, int n1, int n2, double e[2][3], double em[2][3])
+{
+    double r1 = (n - 1.0) / (n1 - 1.0), r2 = f2 ? (n1 - 1.0) / (n2 - 1.0) : 2.0;
+    double tol = y->base->analysis.tolerance;
+    int fe = loads_error(y->steps[k].end_force[l][0], f1[0], f2 ? f2[0] : NULL, r1, r2, tol,
+                         e[0]);
+    int me = loads_error(y->steps[k].end_moment[l][0], m1[0], m2 ? m2[0] : NULL, r1, r2, tol,
+                         em[0]);
+    return fe && me;
 }
 
 /* Step k's estimate into y->q_estimate + k nq: the lines' end-force errors e_G on the free
@@ -150,13 +151,16 @@ static int step_estimate(mf_system *y, int k, mf_system *c1, mf_system *c2, cons
     for (int l = 0; l < y->nline; l++) {
         double e[2][3] = {{0}}, em[2][3] = {{0}};
         int nl = y->line[l]->p.basis->nnodes;
-        const double(*g2)[3] = c2 && n2[l] > 0 ? (const double(*)[3])c2->endf[l] : NULL;
+        int two = c2 && n2[l] > 0;
         if (n1[l] == 0)
             honest = 0; /* (a line of 5 nodes or fewer: no level) */
         else
-            honest &= line_force_error(y, k, l, (const double(*)[3])f1[l], g2,
-                                       (const double(*)[3])m1[l], nl, n1[l], n2[l], e, em);
-        memcpy(c1->endf[l], e, sizeof e); /* (the errors in the forces' place) */
+            honest &= line_force_error(y, k, l, (const double(*)[3])f1[l],
+                                       (const double(*)[3])m1[l],
+                                       two ? (const double(*)[3])c2->endf[l] : NULL,
+                                       two ? (const double(*)[3])c2->endm[l] : NULL, nl, n1[l],
+                                       n2[l], e, em);
+        memcpy(c1->endf[l], e, sizeof e); /* (the errors in the loads' place) */
         memcpy(c1->endm[l], em, sizeof em);
     }
     double *q = y->q_estimate + (size_t)k * y->nq, *G = malloc(sizeof(double) * 2 * (size_t)y->nq);
