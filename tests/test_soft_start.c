@@ -18,6 +18,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multiroots.h>
 #include <gsl/gsl_odeiv2.h>
+#include <gsl/gsl_sf_ellint.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -44,6 +45,7 @@ typedef struct {
 static double stretch(const shoot_par *p, double theta, double w)
 {
     const strip *g = p->g;
+    if (isinf(g->EA)) return 1.0; /* inextensible */
     double T = p->F[0] * cos(theta) + p->F[1] * sin(theta), nu = 1.0 + T / g->EA;
     for (int k = 0; k < 20; k++) {
         double k1 = w / (nu * nu);
@@ -155,11 +157,13 @@ static mf_model *strip_model(const strip *g, const char *method, int nodes, doub
             snprintf(ends[k], sizeof ends[k], "{position: [%.17g, %.17g, %.17g]}", p[0], p[1],
                      p[2]);
     }
+    char EA[32] = ".inf";
+    if (!isinf(g->EA)) snprintf(EA, sizeof EA, "%.17g", g->EA);
     snprintf(yaml, sizeof yaml,
-             "rod: {length: %.17g, EI: %.17g, EA: %.17g}\n"
+             "rod: {length: %.17g, EI: %.17g, EA: %s}\n"
              "ends:\n  start: %s\n  end: %s\n"
              "discretization: {method: %s, nodes: %d}\n",
-             g->L * scale, g->EI * scale * scale, g->EA, ends[0], ends[1], method, nodes);
+             g->L * scale, g->EI * scale * scale, EA, ends[0], ends[1], method, nodes);
     return mf_test_model(yaml, 0, NULL);
 }
 
@@ -207,15 +211,15 @@ static double reaction_error(const mf_solver *s, const double R[2], double turn)
     return sqrt(d / w);
 }
 
-/* The strip at 21, 81 and 321 nodes, lrpim and fem, against the shooting reference (started
- * from the 321-node lrpim solve); each solve exit 0 and stable. */
-static void check_strip(const strip *g, const char *name, double R[2])
+/* The strip at 321, 81 and 21 nodes (the first ncounts of them), lrpim and fem, against the
+ * shooting reference (started from the 321-node lrpim solve); each solve exit 0 and stable. */
+static void check_strip(const strip *g, const char *name, int ncounts, double R[2])
 {
     static const int counts[3] = {321, 81, 21};
     static const char *methods[2] = {"lrpim", "fem"};
     double origin[3] = {0, 0, 0};
     for (int m = 0; m < 2; m++)
-        for (int k = 0; k < 3; k++) {
+        for (int k = 0; k < ncounts; k++) {
             mf_solver *s = solve(strip_model(g, methods[m], counts[k], 1.0, origin, 0.0));
             if (m == 0 && k == 0) {
                 double u[3];
@@ -256,7 +260,7 @@ static void soft_strip_should_solve_without_staging(void **state)
     (void)state;
     strip g = {0.003, 1e-6, 1e4, {1, 0}, {{1, 0}, {1, 0}}, {0.0025, 0.001}};
     double R[2];
-    check_strip(&g, "strip", R);
+    check_strip(&g, "strip", 3, R);
     mf_assert_rel(R[0], 1.50198, 1e-5, 0.0, "the branch the staged solve found (x)");
     mf_assert_rel(R[1], 0.79831, 1e-5, 0.0, "the branch the staged solve found (z)");
     struct {
@@ -313,8 +317,55 @@ static void long_strip_should_solve_without_staging(void **state)
     strip cc = {1.0, 1.0, 1e6, {1, 1}, {{1, 0}, {1, 0}}, {0.5, 0.0}};
     strip pp = {1.0, 1.0, 1e6, {0, 0}, {{1, 0}, {1, 0}}, {0.5, 0.0}};
     double R[2];
-    check_strip(&cc, "clamped-clamped", R);
-    check_strip(&pp, "pinned-pinned", R);
+    check_strip(&cc, "clamped-clamped", 3, R);
+    check_strip(&pp, "pinned-pinned", 3, R);
+}
+
+/* The inextensible elastica's modulus k between ends d = L (2E(k)/K(k) - 1) apart (the
+ * fundamental shape, clamped-clamped or pinned-pinned), by bisection; K(k) into *K. */
+static double elastica_modulus(double d_over_L, double *K)
+{
+    double lo = 0.0, hi = 0.999999;
+    for (int it = 0; it < 200; it++) {
+        double k = 0.5 * (lo + hi);
+        double Kk = gsl_sf_ellint_Kcomp(k, GSL_PREC_DOUBLE), Ek = gsl_sf_ellint_Ecomp(k, GSL_PREC_DOUBLE);
+        if (2.0 * Ek / Kk - 1.0 > d_over_L)
+            lo = k;
+        else
+            hi = k;
+    }
+    *K = gsl_sf_ellint_Kcomp(0.5 * (lo + hi), GSL_PREC_DOUBLE);
+    return 0.5 * (lo + hi);
+}
+
+/* The inextensible strips (EA = .inf): their straight start carries no compression for the
+ * continuation in EI to scale from (it exited 2 singular_tangent); the continuation runs on a
+ * stand-in EA and ends on the model itself (start_soft.c). The audit's 3 mm strip and the L = 1
+ * clamped-clamped and pinned-pinned strips, 321 and 81 nodes, lrpim and fem, against the
+ * inextensible shooting solution; the L = 1 pair's shooting also against the closed form, P =
+ * EI (4K/L)² clamped, EI (2K/L)² pinned, along the chord (no force across it). */
+static void inextensible_strip_should_solve_without_staging(void **state)
+{
+    (void)state;
+    strip g = {0.003, 1e-6, INFINITY, {1, 0}, {{1, 0}, {1, 0}}, {0.0025, 0.001}};
+    double R[2];
+    check_strip(&g, "inextensible strip", 2, R);
+    /* Stiffer than the extensible strip's [1.50198, 0.79831] by about its strain, 1e-4 ... 1e-3
+     * (the same branch, not another). */
+    mf_assert_rel(R[0], 1.50198, 2e-3, 0.0, "the extensible strip's branch (x)");
+    mf_assert_rel(R[1], 0.79831, 2e-3, 0.0, "the extensible strip's branch (z)");
+    strip cc = {1.0, 1.0, INFINITY, {1, 1}, {{1, 0}, {1, 0}}, {0.5, 0.0}};
+    strip pp = {1.0, 1.0, INFINITY, {0, 0}, {{1, 0}, {1, 0}}, {0.5, 0.0}};
+    double K;
+    elastica_modulus(0.5, &K);
+    check_strip(&cc, "inextensible clamped-clamped", 2, R);
+    fprintf(stderr, "clamped-clamped: shooting %.12g, closed form %.12g\n", R[0], 16 * K * K);
+    mf_assert_rel(R[0], 16.0 * K * K, 1e-9, 0.0, "clamped-clamped against the closed form");
+    mf_assert_close(R[1], 0.0, 1e-9 * K * K, "clamped-clamped: no force across the chord");
+    check_strip(&pp, "inextensible pinned-pinned", 2, R);
+    fprintf(stderr, "pinned-pinned: shooting %.12g, closed form %.12g\n", R[0], 4 * K * K);
+    mf_assert_rel(R[0], 4.0 * K * K, 1e-9, 0.0, "pinned-pinned against the closed form");
+    mf_assert_close(R[1], 0.0, 1e-9 * K * K, "pinned-pinned: no force across the chord");
 }
 
 int main(void)
@@ -323,6 +374,7 @@ int main(void)
         cmocka_unit_test(soft_strip_should_solve_without_staging),
         cmocka_unit_test(soft_strip_should_solve_from_every_start),
         cmocka_unit_test(long_strip_should_solve_without_staging),
+        cmocka_unit_test(inextensible_strip_should_solve_without_staging),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

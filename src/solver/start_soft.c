@@ -11,11 +11,22 @@
  * (ends held along their common axis: a perfect bifurcation) the step is cut back until the
  * crossing is bracketed, and the state is perturbed along its critical mode onto the buckled
  * branch, as path.c does along a load path. The first mode to buckle is the lowest, so the path
- * ends on the fundamental shape. */
+ * ends on the fundamental shape.
+ *
+ * An inextensible rod (EA = .inf) has no such start: its straight shape between ends closer
+ * than its length violates the constraint |r'| = 1 and carries no compression, and the
+ * continuation in EI alone would be no help, since without loads the inextensible elastica's
+ * shape does not depend on EI at all (its forces scale with it; Newton's iterates from the
+ * straight start are the same at every EI). So its continuation runs on a stand-in axial
+ * stiffness, SOFT_STAND times the load scale (the strip of the audit: 1.1e4 against the
+ * extensible model's 1e4): the start compressed by that EA, EI raised and lowered back as above
+ * to the model's, and from that extensible equilibrium, whose stretch differs from 1 by about
+ * |T|/EA (1e-4), one Newton solve on the model itself (EA = .inf). */
 #include "solver/initial.h"
 #include "solver/newton.h"
 #include "solver/record.h"
 #include "physics/hessian.h"
+#include "physics/law.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -30,10 +41,14 @@
 #define SOFT_QUICK 5         /* Newton iterations of a step easy enough to grow the next */
 #define SOFT_TRIES 10        /* perturbations along the critical mode, 1e-3 L doubled */
 #define SOFT_RAISES 3        /* tenfold raises of the first EI when its Newton fails */
+#define SOFT_STAND 1e5       /* an inextensible rod's stand-in EA over the load scale */
+#define SOFT_STIFFEN 100.0   /* the stand-in's rise per step when the jump to .inf fails */
+#define SOFT_STIFFENINGS 3   /* such rises before the continuation gives up */
 
 typedef struct {
     mf_solver *s;
     mf_model *soft; /* the model with EI scaled (s->p.m while the continuation runs) */
+    double stand;   /* > 0: the EA that stands in for an inextensible segment's (.inf) */
     double *Uk;     /* the last converged state of the continuation */
     double *phi;    /* a critical mode */
     int *iterations;
@@ -57,14 +72,19 @@ static double start_factor(const mf_solver *s)
     return SOFT_MARGIN * N * p->L * p->L / (PI * PI * EI);
 }
 
-/* The problem in force with every segment's EI times f (f = 1: the model itself). */
+/* The problem in force with every segment's EI times f and an inextensible one's EA r->stand
+ * (f = 1 without a stand-in: the model itself). */
 static int set_factor(soft_run *r, double f)
 {
     mf_solver *s = r->s;
-    for (int k = 0; k < s->m->nprop; k++)
+    for (int k = 0; k < s->m->nprop; k++) {
         r->soft->prop[k].EI = f * s->m->prop[k].EI;
+        if (isinf(s->m->prop[k].EA))
+            r->soft->prop[k].EA = r->stand > 0.0 ? r->stand : s->m->prop[k].EA;
+    }
     r->soft->rod.EI = f * s->m->rod.EI;
-    s->p.m = f == 1.0 ? s->m : r->soft;
+    if (isinf(s->m->rod.EA)) r->soft->rod.EA = r->stand > 0.0 ? r->stand : s->m->rod.EA;
+    s->p.m = f == 1.0 && !(r->stand > 0.0) ? s->m : r->soft;
     int rc = mf_problem_refresh(&s->p, NULL);
     return rc == MF_OK ? mf_newton_set(s->nw, &s->p) : rc;
 }
@@ -160,14 +180,80 @@ static int descend(soft_run *r, double lf, double f0)
     return 1;
 }
 
+/* An inextensible rod's stand-in EA (start_soft.c's head): SOFT_STAND times the load scale, or 0
+ * when every segment is extensible. */
+static double stand_in(const mf_solver *s)
+{
+    for (int k = 0; k < s->m->nprop; k++)
+        if (isinf(s->m->prop[k].EA)) return SOFT_STAND * s->p.load_scale;
+    return 0.0;
+}
+
+/* The start U's tension unknowns of the inextensible segments as the stand-in EA gives them:
+ * from the stretch |r'| at the node nearest each (a straight start's is uniform, d/L between
+ * held ends). */
+static void stand_in_tensions(const mf_solver *s, double EA, double *U)
+{
+    const mf_problem *p = &s->p;
+    const mf_basis *b = p->basis;
+    int j = 0;
+    for (int k = 0; k < b->nscal; k++) {
+        if (!isinf(s->m->prop[b->scal_seg[k]].EA)) continue;
+        double at = b->scal_s[k], nu = 0.0;
+        if (at < b->node_s[j]) j = 0;
+        while (j + 1 < b->nnodes && fabs(b->node_s[j + 1] - at) <= fabs(b->node_s[j] - at))
+            j++;
+        const double *r1 = U + p->lay.vec_dof[2 * j + 1];
+        for (int c = 0; c < p->d; c++)
+            nu += r1[c] * r1[c];
+        U[p->lay.scal_dof[k]] = mf_law_lambda_of_stretch(s->m->rod.law, EA, sqrt(nu));
+    }
+}
+
+/* From the stand-in's equilibrium at the model's EI to the model itself (EA = .inf): Newton
+ * there; should it fail, again after the stand-in is raised SOFT_STIFFEN-fold (up to
+ * SOFT_STIFFENINGS times). 1 when s->U is the model's equilibrium, 0 otherwise. */
+static int harden(soft_run *r, double lf)
+{
+    mf_solver *s = r->s;
+    int n = s->p.lay.ndof;
+    for (int k = 0;; k++) {
+        double was = r->stand;
+        memcpy(r->Uk, s->U, sizeof(double) * (size_t)n);
+        r->stand = 0.0;
+        if (set_factor(r, 1.0) != MF_OK) return 0;
+        if (newton(r, lf)) return 1;
+        memcpy(s->U, r->Uk, sizeof(double) * (size_t)n);
+        r->stand = was * SOFT_STIFFEN;
+        if (k == SOFT_STIFFENINGS || set_factor(r, 1.0) != MF_OK || !newton(r, lf)) {
+            size_t len = strlen(r->why);
+            snprintf(r->why + len, r->whylen - len,
+                     " (bending continuation: no inextensible state from the stand-in EA %.3g)",
+                     was);
+            return 0;
+        }
+    }
+}
+
 int mf_initial_soft(struct mf_solver *s, double lf, int *iterations, double *residual, char *why,
                     size_t whylen)
 {
-    double f0 = start_factor(s);
-    if (!(f0 >= SOFT_RATIO) || s->p.m != s->m || s->p.friction > 0.0) return MF_RETRY;
+    if (s->p.m != s->m || s->p.friction > 0.0) return MF_RETRY;
     int n = s->p.lay.ndof;
+    double *U0 = malloc(sizeof(double) * (size_t)n);
+    if (!U0) return MF_ENOMEM;
+    memcpy(U0, s->U, sizeof(double) * (size_t)n);
+    double stand = stand_in(s);
+    if (stand > 0.0) stand_in_tensions(s, stand, s->U);
+    double f0 = start_factor(s);
+    if (!(f0 >= SOFT_RATIO)) {
+        memcpy(s->U, U0, sizeof(double) * (size_t)n);
+        free(U0);
+        return MF_RETRY;
+    }
     soft_run r = {s,
                   mf_model_copy(s->m),
+                  stand,
                   malloc(sizeof(double) * 3 * (size_t)n),
                   NULL,
                   iterations,
@@ -175,26 +261,25 @@ int mf_initial_soft(struct mf_solver *s, double lf, int *iterations, double *res
                   why,
                   whylen};
     if (!r.soft || !r.Uk) {
+        memcpy(s->U, U0, sizeof(double) * (size_t)n);
+        free(U0);
         mf_model_free(r.soft);
         free(r.Uk);
         return MF_ENOMEM;
     }
     r.phi = r.Uk + 2 * n;
-    double *U0 = malloc(sizeof(double) * (size_t)n);
-    int ok = U0 != NULL;
-    if (ok) memcpy(U0, s->U, sizeof(double) * (size_t)n);
-    ok = ok && descend(&r, lf, f0);
+    int ok = descend(&r, lf, f0);
+    if (ok && r.stand > 0.0) ok = harden(&r, lf);
     /* Back to the model itself, and on failure to the start. */
     s->p.m = s->m;
     int rc = mf_problem_refresh(&s->p, NULL);
     if (rc == MF_OK) rc = mf_newton_set(s->nw, &s->p);
-    int room = U0 != NULL;
-    if (!ok && room) memcpy(s->U, U0, sizeof(double) * (size_t)n);
+    if (!ok) memcpy(s->U, U0, sizeof(double) * (size_t)n);
     free(U0);
     free(r.Uk);
     mf_model_free(r.soft);
     if (rc != MF_OK) return rc;
-    return ok ? MF_OK : room ? MF_RETRY : MF_ENOMEM;
+    return ok ? MF_OK : MF_RETRY;
 }
 
 int mf_initial_soft_escape(struct mf_solver *s, double lf, const double *Ub, double *amp,

@@ -100,15 +100,18 @@ PY
 # clamped along x at both ends 0.5 apart, no load. Started straight it is compressed far past its
 # buckling load; the start's continuation in EI reaches the buckled shape with no staging. The
 # inextensible clamped elastica: d/L = 2E(k)/K(k) - 1, P = EI (4K(k)/L)^2 (EA = 1e6 moves it by
-# about 1e-4).
-cat >"$TMP/strip.yaml" <<'Y'
-rod: {length: 1, EI: 1, EA: 1.0e6}
+# about 1e-4, hence 1e-3; the inextensible strip, EA = .inf, whose straight start carries no
+# compression, is held to 1e-6).
+for EA in 1.0e6 .inf; do
+name=strip$([ "$EA" = .inf ] && echo _inextensible)
+cat >"$TMP/$name.yaml" <<Y
+rod: {length: 1, EI: 1, EA: $EA}
 ends:
   start: {position: [0, 0, 0], tangent: [1, 0, 0]}
   end: {position: [0.5, 0, 0], tangent: [1, 0, 0]}
 discretization: {nodes: 41}
 Y
-solved strip "soft clamped strip: no staging, the clamped elastica" <<'PY'
+TOL=$([ "$EA" = .inf ] && echo 1e-6 || echo 1e-3) solved "$name" "soft clamped strip (EA $EA): no staging, the clamped elastica" <<'PY'
 def KE(k):
     a, b, c, s, p = 1.0, math.sqrt(1 - k * k), k, 0.0, 1.0
     s = c * c / 2
@@ -127,9 +130,12 @@ for _ in range(200):
 P = (4 * K) ** 2
 st = d["steps"][-1]
 assert st["stable"], st["lowest_eigenvalue"]
-assert abs(st["reactions"]["start"][0] - P) < 1e-3 * P, (st["reactions"]["start"], P)
-assert abs(st["reactions"]["end"][0] + P) < 1e-3 * P
+import os
+tol = float(os.environ["TOL"])
+assert abs(st["reactions"]["start"][0] - P) < tol * P, (st["reactions"]["start"], P)
+assert abs(st["reactions"]["end"][0] + P) < tol * P
 PY
+done
 
 # A cable end sliding along x (fixed: yz, EI = 0), pulled by H = 3000 N: the default start
 # (initial: auto) solves it, the end where the elastic catenary puts it,
