@@ -6,11 +6,14 @@
  * the neutral mode out of its verdict) and must end on the planar elastica: its mid-span
  * deflection against the planar model's on the same nodes and against the closed form
  * (src/analytic/elastica.c), for lrpim, fem and rpim on 21, 81 and 161 nodes. A model without that
- * symmetry is not gauged. And a step whose Newton ends at the balance's rounding floor
- * (precision_floor) is not cut back further than once. */
+ * symmetry is not gauged; one with a small load across the chord (a near symmetry, Q = 1e-9 ...
+ * 1e-3) buckles in the load's plane, on the imperfect column's shooting solution. And a step
+ * whose Newton ends at the balance's rounding floor (precision_floor) is not cut back further
+ * than once. */
 #include "support.h"
 
 #include "analytic/analytic.h"
+#include "analytic/beam_column.h"
 #include "physics/hessian.h"
 #include "solver/newton.h"
 #include "solver/solver.h"
@@ -167,6 +170,68 @@ static void perfect_column_in_3d_should_buckle_onto_the_planar_elastica(void **s
         }
 }
 
+/* The near symmetry (docs/stability.md "A near symmetry"): the 3D column with a mid-span load Q
+ * along (0, 1, 1)/√2, Q = 1e-9, 1e-6 and 1e-3 (of EI/L²; 7e-11 ... 7e-5 of the load scale).
+ * The rotation about the chord costs only the load's torque, 1e-10 of the bending stiffness at
+ * Q = 1e-9: with Q = 1e-9 the tangent's pivot ratio fell to 1e-14 on the buckled branch and the
+ * run ended diverged (lrpim on 21 and 81 nodes, the arc-length corrector at step 16), while at
+ * every angle of the shape the torque is below the tolerance. Now every step is stable, the
+ * buckled shape lies in the load's plane (its mid-span off it by 1e-8 of its deflection at
+ * most), deflected along the load, and its mid-span deflection and end position match the
+ * planar imperfect column's shooting solution (mf_column_solve, independent of the rod solver)
+ * to 1e-6 and 2e-6 (fem on 21 nodes: 2e-5 and 1e-4, its discretization error; 161 nodes are
+ * not asserted, docs/issue11-audit.md D4). */
+static void imperfect_column_in_3d_should_buckle_in_its_load_plane(void **state)
+{
+    (void)state;
+    static const double loads[] = {1e-9, 1e-6, 1e-3};
+    static const char *const methods[] = {"lrpim", "fem", "rpim"};
+    static const int counts[] = {21, 81};
+    for (int iq = 0; iq < 3; iq++) {
+        double Q = loads[iq], q = Q / sqrt(2.0);
+        mf_column ref;
+        assert_int_equal(mf_column_solve(MF_COLUMN_PINNED, RATIO * PI * PI, Q, 50, &ref), MF_OK);
+        for (int im = 0; im < 3; im++)
+            for (int ic = 0; ic < 2; ic++) {
+                char yaml[768];
+                snprintf(yaml, sizeof yaml,
+                         "rod: {length: 1, EI: 1, EA: .inf}\n"
+                         "ends:\n"
+                         "  start: {position: [0, 0, 0], fixed: xyz}\n"
+                         "  end: {position: [1, 0, 0], fixed: yz, force: [%.17g, 0, 0]}\n"
+                         "point_loads: [{s: 0.5, force: [0, %.17g, %.17g]}]\n"
+                         "discretization: {method: %s, nodes: %d}\n",
+                         -RATIO * PI * PI, q, q, methods[im], counts[ic]);
+                int rc;
+                mf_solver *s = run_text(yaml, &rc);
+                if (rc != MF_OK)
+                    print_message("Q %g %s %d: %s: %s\n", Q, methods[im], counts[ic],
+                                  s->failure.kind, s->failure.reason);
+                assert_int_equal(rc, MF_OK);
+                double a[3], e[3];
+                assert_int_equal(mf_chord_near(&s->p, s->U, a, e), 1);
+                for (int k = 0; k < s->nstep; k++)
+                    assert_int_equal(s->steps[k].stable, 1);
+                const mf_fields *f = &s->steps[s->nstep - 1].nodes;
+                int mid = f->n / 2;
+                assert_true(fabs(f->s[mid] - 0.5) < 1e-12);
+                double y = f->y[mid], z = f->z[mid], d = hypot(y, z);
+                double along = (y + z) / sqrt(2.0), across = fabs(y - z) / sqrt(2.0);
+                int coarse = strcmp(methods[im], "fem") == 0 && counts[ic] == 21;
+                print_message("Q %.0e %-5s %2d nodes: mid-span %.10f (shooting %.10f), end x "
+                              "%.10f (%.10f), off the load's plane %.1e, %d iterations\n",
+                              Q, methods[im], counts[ic], d, ref.z_mid, f->x[f->n - 1],
+                              ref.x_end, across / d, s->total_iterations);
+                assert_true(along > 0.0);
+                assert_true(across <= 1e-8 * d);
+                mf_assert_close(d, ref.z_mid, coarse ? 2e-5 : 1e-6, "mid-span against shooting");
+                mf_assert_close(f->x[f->n - 1], ref.x_end, coarse ? 1e-4 : 2e-6,
+                                "end position against shooting");
+                mf_solver_free(s);
+            }
+    }
+}
+
 /* No gauge without the symmetry: the imperfect 3D column (Q = 0.01 along (0, 1, 1)/√2 at
  * mid-span) and a 3D catenary (weight across its chord) have no rotation about the chord, their
  * checks no neutral mode; the straight column below Pcr lies on its chord (no rotation to fix). */
@@ -195,6 +260,7 @@ static void models_without_the_symmetry_should_not_be_gauged(void **state)
         assert_int_equal(s->p.d, 3);
         double a[3], e[3];
         assert_int_equal(mf_chord_axis(&s->p, s->U, a, e), k == 2);
+        assert_int_equal(mf_chord_near(&s->p, s->U, a, e), 0); /* Q = 0.01: 7e-4 of the scale */
         assert_int_equal(mf_chord_rotation(&s->p, s->U, NULL), 0);
         assert_int_equal(mf_chord_gauge(&s->p, s->U), -1);
         mf_stability st;
@@ -235,6 +301,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(perfect_column_in_3d_should_buckle_onto_the_planar_elastica),
+        cmocka_unit_test(imperfect_column_in_3d_should_buckle_in_its_load_plane),
         cmocka_unit_test(models_without_the_symmetry_should_not_be_gauged),
         cmocka_unit_test(precision_floor_should_not_be_cut_back_again),
     };

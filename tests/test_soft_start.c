@@ -328,7 +328,8 @@ static double elastica_modulus(double d_over_L, double *K)
     double lo = 0.0, hi = 0.999999;
     for (int it = 0; it < 200; it++) {
         double k = 0.5 * (lo + hi);
-        double Kk = gsl_sf_ellint_Kcomp(k, GSL_PREC_DOUBLE), Ek = gsl_sf_ellint_Ecomp(k, GSL_PREC_DOUBLE);
+        double Kk = gsl_sf_ellint_Kcomp(k, GSL_PREC_DOUBLE),
+               Ek = gsl_sf_ellint_Ecomp(k, GSL_PREC_DOUBLE);
         if (2.0 * Ek / Kk - 1.0 > d_over_L)
             lo = k;
         else

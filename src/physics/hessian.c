@@ -34,6 +34,7 @@
 #define CHORD_SHORT 1e-9   /* ends closer than this (x L) have no chord to turn about */
 #define CHORD_ALONG 1e-12  /* a free direction of an end this close to the chord's: along it */
 #define CHORD_LOAD 1e-14   /* a load's part across the chord, over the load scale: rounding */
+#define CHORD_NEAR 1e-4    /* ... up to this: an imperfection that nearly keeps the symmetry */
 #define CHORD_DEFLECTION 1e-6 /* a shape this far off its chord (x L) turns about it */
 #define NEUTRAL_MATCH 0.99 /* |cos| of the lowest mode and the rotation: the mode is it */
 
@@ -321,7 +322,10 @@ static int held(const mf_problem *p, int j, int c)
     return 0;
 }
 
-int mf_chord_axis(const mf_problem *p, const double *U, double a[3], double e[3])
+/* The chord's axis as mf_chord_axis's when the supports allow the rotation about it; *lateral
+ * the largest part of a load across it, over the load scale (a distributed one's times L). */
+static int chord_axis(const mf_problem *p, const double *U, double a[3], double e[3],
+                      double *lateral)
 {
     if (p->d != 3 || p->nsupport != 2 || p->m->seabed.present || p->drag || p->friction > 0.0)
         return 0;
@@ -341,13 +345,26 @@ int mf_chord_axis(const mf_problem *p, const double *U, double a[3], double e[3]
     for (int k = 0; k < 2; k++)
         for (int c = 0; c < 3; c++)
             if (!(p->end[k].fixed & (1u << c)) && fabs(fabs(e[c]) - 1.0) > CHORD_ALONG) return 0;
-    double scale = p->load_scale > 0.0 ? p->load_scale : 1.0, tol = CHORD_LOAD * scale;
+    double big = 0.0;
     for (int i = 0; i < p->npoint; i++)
-        if (across(p->point_force[i], e) > tol) return 0;
-    if (!p->qload) return across(p->qconst, e) * p->L <= tol;
-    for (int iq = 0; iq < p->table.nq; iq++)
-        if (across(p->qload[iq], e) * p->L > tol) return 0;
+        big = fmax(big, across(p->point_force[i], e));
+    if (!p->qload) big = fmax(big, across(p->qconst, e) * p->L);
+    for (int iq = 0; p->qload && iq < p->table.nq; iq++)
+        big = fmax(big, across(p->qload[iq], e) * p->L);
+    *lateral = big / (p->load_scale > 0.0 ? p->load_scale : 1.0);
     return 1;
+}
+
+int mf_chord_axis(const mf_problem *p, const double *U, double a[3], double e[3])
+{
+    double lateral;
+    return chord_axis(p, U, a, e, &lateral) && lateral <= CHORD_LOAD;
+}
+
+int mf_chord_near(const mf_problem *p, const double *U, double a[3], double e[3])
+{
+    double lateral;
+    return chord_axis(p, U, a, e, &lateral) && lateral > CHORD_LOAD && lateral <= CHORD_NEAR;
 }
 
 /* The largest distance of a node from the chord's line, over L, and the gauge unknown into
@@ -379,11 +396,19 @@ static double off_chord(const mf_problem *p, const double *U, const double a[3],
     return far / p->L;
 }
 
-int mf_chord_rotation(const mf_problem *p, const double *U, double *g)
+/* The axis of the symmetry (near: of the near symmetry) at U; 1 when the model has it. */
+static int axis_of(const mf_problem *p, const double *U, int near, double a[3], double e[3])
+{
+    return near ? mf_chord_near(p, U, a, e) : mf_chord_axis(p, U, a, e);
+}
+
+/* mf_chord_rotation for the symmetry (near = 0) or the near symmetry (near = 1). */
+static int rotation_of(const mf_problem *p, const double *U, int near, double *g)
 {
     double a[3], e[3];
     int pin;
-    if (!mf_chord_axis(p, U, a, e) || !(off_chord(p, U, a, e, &pin) > CHORD_DEFLECTION) || pin < 0)
+    if (!axis_of(p, U, near, a, e) || !(off_chord(p, U, a, e, &pin) > CHORD_DEFLECTION) ||
+        pin < 0)
         return 0;
     if (!g) return 1;
     memset(g, 0, sizeof(double) * (size_t)p->lay.ndof);
@@ -403,12 +428,28 @@ int mf_chord_rotation(const mf_problem *p, const double *U, double *g)
     return 1;
 }
 
-int mf_chord_gauge(const mf_problem *p, const double *U)
+int mf_chord_rotation(const mf_problem *p, const double *U, double *g)
+{
+    return rotation_of(p, U, 0, g);
+}
+
+static int gauge_of(const mf_problem *p, const double *U, int near)
 {
     double a[3], e[3];
     int pin;
-    if (!mf_chord_axis(p, U, a, e) || !(off_chord(p, U, a, e, &pin) > CHORD_DEFLECTION)) return -1;
+    if (!axis_of(p, U, near, a, e) || !(off_chord(p, U, a, e, &pin) > CHORD_DEFLECTION))
+        return -1;
     return pin;
+}
+
+int mf_chord_gauge(const mf_problem *p, const double *U)
+{
+    return gauge_of(p, U, 0);
+}
+
+int mf_chord_near_gauge(const mf_problem *p, const double *U)
+{
+    return gauge_of(p, U, 1);
 }
 
 /* v turned about the unit axis e by the angle th (Rodrigues), in place. */
@@ -418,6 +459,52 @@ static void turn(const double e[3], double th, double *v)
     cross3(e, v, x);
     for (int k = 0; k < 3; k++)
         v[k] = v[k] * c + x[k] * sn + e[k] * ev * (1.0 - c);
+}
+
+/* Adds load f (times w) at v, relative to the chord's start, to the work's A and B. */
+static void work_terms(const double e[3], const double v[3], const double f[3], double w,
+                       double *A, double *B)
+{
+    double x[3], fe = f[0] * e[0] + f[1] * e[1] + f[2] * e[2];
+    double ve = v[0] * e[0] + v[1] * e[1] + v[2] * e[2];
+    cross3(e, v, x);
+    *A += w * (f[0] * v[0] + f[1] * v[1] + f[2] * v[2] - fe * ve);
+    *B += w * (f[0] * x[0] + f[1] * x[1] + f[2] * x[2]);
+}
+
+int mf_chord_turn(const mf_problem *p, double *U, double *angle)
+{
+    double a[3], e[3], A = 0.0, B = 0.0;
+    *angle = 0.0;
+    if (!mf_chord_near(p, U, a, e)) return 0;
+    /* The loads' work on the shape turned by θ about the chord (dead loads; the internal energy
+     * does not change): W(θ) = A cos θ + B sin θ + const, largest at θ = atan2(B, A). */
+    for (int i = 0; i < p->npoint; i++) {
+        mf_field f;
+        mf_field_at(p, &p->point_eval[i], U, &f);
+        double v[3] = {f.r[0][0] - a[0], f.r[0][1] - a[1], f.r[0][2] - a[2]};
+        work_terms(e, v, p->point_force[i], 1.0, &A, &B);
+    }
+    for (int iq = 0; iq < p->table.nq; iq++) {
+        mf_field f;
+        mf_field_at_qpoint(p, iq, U, &f);
+        double v[3] = {f.r[0][0] - a[0], f.r[0][1] - a[1], f.r[0][2] - a[2]};
+        work_terms(e, v, p->qload ? p->qload[iq] : p->qconst, p->table.q[iq].w, &A, &B);
+    }
+    if (!(hypot(A, B) > 0.0)) return 0;
+    double th = *angle = atan2(B, A);
+    for (int v = 0; v < p->basis->nvec; v++) {
+        int dof = p->lay.vec_dof[v], j = p->basis->vec_block[v];
+        if (dof < 0) continue;
+        int position = v < 2 * p->basis->nnodes && v % 2 == 0;
+        double *u = U + dof, was[3] = {u[0], u[1], u[2]};
+        for (int c = 0; position && c < 3; c++)
+            u[c] -= a[c];
+        turn(e, th, u);
+        for (int c = 0; position && c < 3; c++)
+            u[c] = held(p, j, c) ? was[c] : u[c] + a[c];
+    }
+    return 1;
 }
 
 /* The angle that turns v about e until its component c vanishes with the rotation e x v then
@@ -515,16 +602,18 @@ int mf_stability_mode(const mf_problem *p, const double *U, mf_stability *out, d
     double *x = malloc(sizeof(double) * 2 * (size_t)(n > 0 ? n : 1)), match = 0.0;
     if (!x) return MF_ENOMEM;
     double *g = x + n;
-    int rotates = mf_chord_rotation(p, U, g);
+    int rotates = mf_chord_rotation(p, U, g), near = !rotates && rotation_of(p, U, 1, g);
     mf_stability res = {0};
-    int rc = check_pencil(p, U, -1, &res, x, rotates ? g : NULL, &match);
+    int rc = check_pencil(p, U, -1, &res, x, rotates || near ? g : NULL, &match);
     /* The lowest mode is the rigid rotation of the shape about its chord (docs/stability.md
      * "The rotation about the chord"): a symmetry, neutral, not an instability. The verdict is
      * the pencil's on the variations that keep the gauge unknown (the rotation's largest
      * component): every other variation differs from one of those by a rotation, which costs
-     * no energy. */
-    if (rc == MF_OK && rotates && match >= NEUTRAL_MATCH) {
-        int pin = mf_chord_gauge(p, U);
+     * no energy. Under a near symmetry (mf_chord_near) the same while the rotation's own
+     * eigenvalue is within the criterion's tolerance, where the check cannot resolve its sign. */
+    if (rc == MF_OK && (rotates || (near && fabs(res.lowest) <= MF_STABILITY_TOL)) &&
+        match >= NEUTRAL_MATCH) {
+        int pin = gauge_of(p, U, near);
         mf_stability gauged = res;
         if (pin >= 0) rc = check_pencil(p, U, pin, &gauged, x, NULL, NULL);
         if (pin >= 0 && rc == MF_OK) {

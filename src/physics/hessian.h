@@ -74,6 +74,19 @@ int mf_chord_axis(const mf_problem *p, const double *U, double a[3], double e[3]
  * family's member. */
 int mf_chord_gauge(const mf_problem *p, const double *U);
 
+/* The near symmetry (docs/stability.md "A near symmetry"): the model is mf_chord_axis's but for
+ * loads across the chord above rounding and at most 1e-4 of the load scale (a small
+ * imperfection: the rotation about the chord is all but free, the tangent all but singular along
+ * it). The axis as mf_chord_axis's, and 1; else 0. Its gauge, as mf_chord_gauge's. */
+int mf_chord_near(const mf_problem *p, const double *U, double a[3], double e[3]);
+int mf_chord_near_gauge(const mf_problem *p, const double *U);
+
+/* Under a near symmetry: U turned rigidly about the chord to the angle at which the loads' work
+ * is largest (dead loads: the energy's minimum over the turns of the shape; the plane the
+ * imperfection sets), that angle (rad) into *angle, and 1; 0 (U unchanged, *angle 0) without
+ * one or when no load lies across. */
+int mf_chord_turn(const mf_problem *p, double *U, double *angle);
+
 /* The critical mode phi (the unknowns' layout) of a bifurcation of the state Ub when the model
  * is symmetric about its chord (mf_chord_axis: a straight column in 3D, whose critical mode is
  * one of a family, each turn of it about the chord as critical): turned about the chord by the

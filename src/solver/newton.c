@@ -18,6 +18,8 @@
 #define ROUNDING_BALANCE 16 /* the balance's rounding floor, in eps n^3 (n^1 for a cable) */
 #define START_ROUNDING 1e-3 /* a start's residual, over the tolerance, accepted without iterating */
 #define BALANCE_EXTRA 3     /* iterations a converged but unbalanced state may take to balance */
+#define NEAR_TURNS 6        /* turns of a near symmetry's shape to its loads' plane, at most */
+#define NEAR_ANGLE 1e-9     /* a turn this small (rad): the shape is in that plane */
 
 static void vectors_free(mf_newton *w)
 {
@@ -304,6 +306,77 @@ void mf_newton_gauge_rhs(const mf_newton *w, double *b, int nrhs, int ldb)
         b[(size_t)r * (size_t)ldb + (size_t)w->gauge] = 0.0;
 }
 
+/* The scaled residual's norm over every row but the gauge's. */
+static double off_gauge_norm(const mf_newton *w)
+{
+    double m = 0.0;
+    for (int i = 0; i < w->n; i++) {
+        double v = i == w->gauge ? 0.0 : fabs(w->R[i] * w->rowscale[i]);
+        if (!(v <= m)) m = v;
+    }
+    return m;
+}
+
+/* Newton from s->U at lf with unknown `pin` held (the rotation about the chord gauged), to
+ * the tolerance on every row but the pin's, or to the rounding floor (corrections below
+ * FLOOR_STEP, those rows below FLOOR_RESIDUAL): 1 then, *off their norm at s->U, whose residual
+ * w holds. The iterations add to *it. */
+static int gauged_solve(mf_solver *s, double lf, double tol, int pin, int *it, double *off)
+{
+    mf_newton *w = s->nw;
+    char why[256];
+    const char *kind = NULL;
+    int ok = 0;
+    w->gauge_on = 1;
+    w->gauge = pin;
+    for (int k = 0; k < s->m->analysis.max_iterations; k++) {
+        if (mf_newton_evaluate(w, &s->p, s->U, lf, &w->J) != MF_OK) break;
+        if ((ok = (*off = off_gauge_norm(w)) <= tol)) break;
+        if (mf_newton_iterate(w, &s->p, s->U, tol, ++*it, why, sizeof why, &kind) != MF_OK) break;
+        if (w->n0 <= FLOOR_STEP) { /* corrections at rounding: as converged as it gets */
+            ok = (*off = off_gauge_norm(w)) <= FLOOR_RESIDUAL;
+            break;
+        }
+    }
+    w->gauge_on = 0;
+    w->gauge = 0;
+    return ok;
+}
+
+/* A near symmetry (mf_chord_near, docs/stability.md "A near symmetry": a column that would turn
+ * freely about its chord but for a small load across it, whose tangent is singular along that
+ * turn to within the load's torque, 1e-10 of its bending stiffness for Q = 1e-9): from a start
+ * off the chord, Newton with the rotation gauged as under the symmetry itself, to the tolerance
+ * on every row but the gauge's (which carries the torque of the loads across the chord at the
+ * held angle); then the shape turned rigidly to the angle where those loads' work is largest
+ * (mf_chord_turn) and gauged Newton again, until a turn is below NEAR_ANGLE and the gauge's row
+ * within the tolerance too (*settled = 1: s->U is an equilibrium in the loads' plane, with no
+ * ungauged iteration, whose correction along the all but free turn would be the torque's
+ * rounding over that stiffness; and with Q = 1e-9 every angle is within the tolerance, the
+ * turn alone picks the plane), or NEAR_TURNS turns are spent (the caller's Newton goes on from
+ * the last). On a failed gauged solve s->U is the start again. The iterations taken. */
+static int near_gauged(mf_solver *s, double lf, double tol, int *settled)
+{
+    mf_newton *w = s->nw;
+    int n = s->p.lay.ndof, pin = mf_chord_near_gauge(&s->p, s->U), it = 0;
+    double off = 0.0, angle = INFINITY;
+    *settled = 0;
+    if (pin < 0) return 0;
+    memcpy(w->Ustart, s->U, sizeof(double) * (size_t)n);
+    for (int turn = 0;; turn++) {
+        if (pin < 0 || !gauged_solve(s, lf, tol, pin, &it, &off)) {
+            memcpy(s->U, w->Ustart, sizeof(double) * (size_t)n);
+            return it;
+        }
+        if (fabs(angle) <= NEAR_ANGLE && w->norm <= fmax(tol, off)) {
+            *settled = 1;
+            return it;
+        }
+        if (turn == NEAR_TURNS || !mf_chord_turn(&s->p, s->U, &angle)) return it;
+        pin = mf_chord_near_gauge(&s->p, s->U);
+    }
+}
+
 /* "node 3 (s = 1.5), slope z" for an unknown's index. */
 static void describe_unknown(const mf_problem *p, int dof, char *buf, size_t len)
 {
@@ -517,8 +590,8 @@ static int newton_loop(mf_solver *s, double lf, int maxit, double tol, int *iter
     }
 }
 
-int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual, char *why,
-                     size_t whylen)
+static int solver_newton(mf_solver *s, double lf, int *iterations, double *residual, char *why,
+                         size_t whylen)
 {
     mf_newton *w = s->nw;
     int maxit = s->m->analysis.max_iterations;
@@ -559,4 +632,20 @@ int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual,
     if (mf_newton_evaluate(w, &s->p, s->U, lf, NULL) != MF_OK || balanced(s, lf) <= 0)
         return non_finite(s, why, whylen);
     return MF_OK;
+}
+
+int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual, char *why,
+                     size_t whylen)
+{
+    int settled, near = near_gauged(s, lf, s->m->analysis.tolerance, &settled);
+    if (settled) {
+        *iterations = near;
+        *residual = s->nw->norm;
+        int b = balanced(s, lf);
+        if (b < 0) return non_finite(s, why, whylen);
+        if (b) return MF_OK;
+    }
+    int rc = solver_newton(s, lf, iterations, residual, why, whylen);
+    *iterations += near;
+    return rc;
 }

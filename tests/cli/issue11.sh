@@ -38,6 +38,26 @@ for k in range(8):
 PY
 then ok; else bad "column with Q = 0.01: stable branch under auto, wrong branch under load"; fi
 
+# The same column in 3D at 1.5 Pcr (the end a roller on the x axis) with Q = 1e-9 at mid-span
+# along (0, 1, 1)/sqrt 2: a near symmetry about the chord (it ended diverged). Exit 0, every step
+# stable, buckled in the load's plane and along the load, the mid-span deflection the elastica's
+# k/K = 0.3942879028 (the imperfection moves it by 1e-12) within 1e-6 on 21 nodes.
+cat >"$TMP/column3d.yaml" <<'Y'
+rod: {length: 1, EI: 1, EA: .inf}
+ends:
+  start: {position: [0, 0, 0], fixed: xyz}
+  end: {position: [1, 0, 0], fixed: yz, force: [-14.804406601634037, 0, 0]}
+point_loads: [{s: 0.5, force: [0, 7.0710678118654752e-10, 7.0710678118654752e-10]}]
+discretization: {nodes: 21}
+Y
+solved column3d "3D column with Q = 1e-9 across its chord: the stable branch in the load's plane" <<'PY'
+st = d["steps"]
+assert d["converged"] is True and len(st) == 10 and all(s["stable"] for s in st)
+y, z = st[-1]["nodes"]["y"][10], st[-1]["nodes"]["z"][10]
+assert y > 0 and abs(y - z) < 1e-8 * math.hypot(y, z), (y, z)
+assert abs(math.hypot(y, z) - 0.3942879028) < 1e-6, math.hypot(y, z)
+PY
+
 # A lazy wave whose buoyancy is a rod.load table, resting on a seabed, solved without staging
 # the buoyancy (it used to diverge at 1/1024 of the first step): exit 0, every step stable, a
 # touchdown, and the reactions carry the net weight the seabed does not (never more).
