@@ -179,20 +179,21 @@ static void perfect_column_in_3d_should_buckle_onto_the_planar_elastica(void **s
  * buckled shape lies in the load's plane (its mid-span off it by 1e-8 of its deflection at
  * most), deflected along the load, and its mid-span deflection and end position match the
  * planar imperfect column's shooting solution (mf_column_solve, independent of the rod solver)
- * to 1e-6 and 2e-6 (fem on 21 nodes: 2e-5 and 1e-4, its discretization error; 161 nodes are
- * not asserted, docs/issue11-audit.md D4). */
+ * to 1e-6 and 2e-6 (fem on 21 nodes: 2e-5 and 1e-4, its discretization error), on 21, 81 and
+ * 161 nodes (at 161 the rotation's computed eigenvalue is rounding, ±5e-5 μ_ref: the verdict
+ * leaves it out because the load's torque holds the turn). */
 static void imperfect_column_in_3d_should_buckle_in_its_load_plane(void **state)
 {
     (void)state;
     static const double loads[] = {1e-9, 1e-6, 1e-3};
     static const char *const methods[] = {"lrpim", "fem", "rpim"};
-    static const int counts[] = {21, 81};
+    static const int counts[] = {21, 81, 161};
     for (int iq = 0; iq < 3; iq++) {
         double Q = loads[iq], q = Q / sqrt(2.0);
         mf_column ref;
         assert_int_equal(mf_column_solve(MF_COLUMN_PINNED, RATIO * PI * PI, Q, 50, &ref), MF_OK);
         for (int im = 0; im < 3; im++)
-            for (int ic = 0; ic < 2; ic++) {
+            for (int ic = 0; ic < 3; ic++) {
                 char yaml[768];
                 snprintf(yaml, sizeof yaml,
                          "rod: {length: 1, EI: 1, EA: .inf}\n"

@@ -396,20 +396,20 @@ static double off_chord(const mf_problem *p, const double *U, const double a[3],
     return far / p->L;
 }
 
-/* The axis of the symmetry (near: of the near symmetry) at U; 1 when the model has it. */
-static int axis_of(const mf_problem *p, const double *U, int near, double a[3], double e[3])
+/* The axis of the symmetry (near: of the near symmetry) at U and its gauge unknown (-1 when
+ * the model has none, or the shape lies on its chord). */
+static int gauge_of(const mf_problem *p, const double *U, int near, double a[3], double e[3])
 {
-    return near ? mf_chord_near(p, U, a, e) : mf_chord_axis(p, U, a, e);
+    int pin = -1;
+    if (!(near ? mf_chord_near(p, U, a, e) : mf_chord_axis(p, U, a, e))) return -1;
+    return off_chord(p, U, a, e, &pin) > CHORD_DEFLECTION ? pin : -1;
 }
 
 /* mf_chord_rotation for the symmetry (near = 0) or the near symmetry (near = 1). */
 static int rotation_of(const mf_problem *p, const double *U, int near, double *g)
 {
     double a[3], e[3];
-    int pin;
-    if (!axis_of(p, U, near, a, e) || !(off_chord(p, U, a, e, &pin) > CHORD_DEFLECTION) ||
-        pin < 0)
-        return 0;
+    if (gauge_of(p, U, near, a, e) < 0) return 0;
     if (!g) return 1;
     memset(g, 0, sizeof(double) * (size_t)p->lay.ndof);
     for (int v = 0; v < p->basis->nvec; v++) {
@@ -433,23 +433,16 @@ int mf_chord_rotation(const mf_problem *p, const double *U, double *g)
     return rotation_of(p, U, 0, g);
 }
 
-static int gauge_of(const mf_problem *p, const double *U, int near)
-{
-    double a[3], e[3];
-    int pin;
-    if (!axis_of(p, U, near, a, e) || !(off_chord(p, U, a, e, &pin) > CHORD_DEFLECTION))
-        return -1;
-    return pin;
-}
-
 int mf_chord_gauge(const mf_problem *p, const double *U)
 {
-    return gauge_of(p, U, 0);
+    double a[3], e[3];
+    return gauge_of(p, U, 0, a, e);
 }
 
 int mf_chord_near_gauge(const mf_problem *p, const double *U)
 {
-    return gauge_of(p, U, 1);
+    double a[3], e[3];
+    return gauge_of(p, U, 1, a, e);
 }
 
 /* v turned about the unit axis e by the angle th (Rodrigues), in place. */
@@ -472,25 +465,33 @@ static void work_terms(const double e[3], const double v[3], const double f[3], 
     *B += w * (f[0] * x[0] + f[1] * x[1] + f[2] * x[2]);
 }
 
+/* Under a near symmetry (else 0): the loads' work on U turned by θ about the chord (dead loads;
+ * the internal energy does not change), W(θ) = A cos θ + B sin θ + const, and 1. */
+static int load_work(const mf_problem *p, const double *U, double a[3], double e[3], double *A,
+                     double *B)
+{
+    *A = *B = 0.0;
+    if (!mf_chord_near(p, U, a, e)) return 0;
+    for (int i = 0; i < p->npoint + p->table.nq; i++) {
+        mf_field f;
+        int iq = i - p->npoint;
+        if (iq < 0)
+            mf_field_at(p, &p->point_eval[i], U, &f);
+        else
+            mf_field_at_qpoint(p, iq, U, &f);
+        double v[3] = {f.r[0][0] - a[0], f.r[0][1] - a[1], f.r[0][2] - a[2]};
+        const double *q = iq < 0 ? p->point_force[i] : p->qload ? p->qload[iq] : p->qconst;
+        work_terms(e, v, q, iq < 0 ? 1.0 : p->table.q[iq].w, A, B);
+    }
+    return 1;
+}
+
 int mf_chord_turn(const mf_problem *p, double *U, double *angle)
 {
-    double a[3], e[3], A = 0.0, B = 0.0;
+    double a[3], e[3], A, B;
     *angle = 0.0;
-    if (!mf_chord_near(p, U, a, e)) return 0;
-    /* The loads' work on the shape turned by θ about the chord (dead loads; the internal energy
-     * does not change): W(θ) = A cos θ + B sin θ + const, largest at θ = atan2(B, A). */
-    for (int i = 0; i < p->npoint; i++) {
-        mf_field f;
-        mf_field_at(p, &p->point_eval[i], U, &f);
-        double v[3] = {f.r[0][0] - a[0], f.r[0][1] - a[1], f.r[0][2] - a[2]};
-        work_terms(e, v, p->point_force[i], 1.0, &A, &B);
-    }
-    for (int iq = 0; iq < p->table.nq; iq++) {
-        mf_field f;
-        mf_field_at_qpoint(p, iq, U, &f);
-        double v[3] = {f.r[0][0] - a[0], f.r[0][1] - a[1], f.r[0][2] - a[2]};
-        work_terms(e, v, p->qload ? p->qload[iq] : p->qconst, p->table.q[iq].w, &A, &B);
-    }
+    /* W largest at θ = atan2(B, A). */
+    if (!load_work(p, U, a, e, &A, &B)) return 0;
     if (!(hypot(A, B) > 0.0)) return 0;
     double th = *angle = atan2(B, A);
     for (int v = 0; v < p->basis->nvec; v++) {
@@ -609,11 +610,14 @@ int mf_stability_mode(const mf_problem *p, const double *U, mf_stability *out, d
      * "The rotation about the chord"): a symmetry, neutral, not an instability. The verdict is
      * the pencil's on the variations that keep the gauge unknown (the rotation's largest
      * component): every other variation differs from one of those by a rotation, which costs
-     * no energy. Under a near symmetry (mf_chord_near) the same while the rotation's own
-     * eigenvalue is within the criterion's tolerance, where the check cannot resolve its sign. */
-    if (rc == MF_OK && (rotates || (near && fabs(res.lowest) <= MF_STABILITY_TOL)) &&
+     * no energy. Under a near symmetry (mf_chord_near) the same when the loads' torque holds
+     * the turn (A of load_work > 0: the shape on their side), whatever the rotation's computed
+     * eigenvalue (±5e-5 μ_ref of rounding at 161 nodes, Q = 1e-9), or while that is small. */
+    double a[3], e[3], A = 0.0, B;
+    if (near) load_work(p, U, a, e, &A, &B);
+    if (rc == MF_OK && (rotates || (near && (A > 0.0 || fabs(res.lowest) <= MF_STABILITY_TOL))) &&
         match >= NEUTRAL_MATCH) {
-        int pin = gauge_of(p, U, near);
+        int pin = gauge_of(p, U, near, a, e);
         mf_stability gauged = res;
         if (pin >= 0) rc = check_pencil(p, U, pin, &gauged, x, NULL, NULL);
         if (pin >= 0 && rc == MF_OK) {
