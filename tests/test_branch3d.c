@@ -228,9 +228,73 @@ static void imperfect_column_in_3d_should_buckle_in_its_load_plane(void **state)
                 mf_assert_close(d, ref.z_mid, coarse ? 2e-5 : 1e-6, "mid-span against shooting");
                 mf_assert_close(f->x[f->n - 1], ref.x_end, coarse ? 1e-4 : 2e-6,
                                 "end position against shooting");
+                mf_stability st; /* the turn left out: the load's torque holds it */
+                assert_int_equal(mf_stability_check(&s->p, s->U, &st), MF_OK);
+                assert_int_equal(st.stable, 1);
+                assert_int_equal(st.neutral, 1);
+                assert_true(st.lowest > 1e-2);
                 mf_solver_free(s);
             }
     }
+}
+
+/* The near symmetry's other side: the column of Q = 1e-3 (81 nodes) in equilibrium deflected
+ * against its load (the stable state under -Q, re-converged under +Q with the turn gauged: at
+ * the turn of π the torque vanishes, an equilibrium). The load's torque now turns it away, so
+ * the check does not leave the turn out: unstable, its eigenvalue about -Q d (-1e-5 μ_ref,
+ * resolved), while the same state under -Q is stable with the turn left out. */
+static mf_solver *column_q(double q, int *rc)
+{
+    char yaml[768];
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: 1, EI: 1, EA: .inf}\n"
+             "ends: {start: {position: [0, 0, 0], fixed: xyz}, end: {position: [1, 0, 0], fixed: "
+             "yz, force: [%.17g, 0, 0]}}\n"
+             "point_loads: [{s: 0.5, force: [0, %.17g, %.17g]}]\n"
+             "discretization: {nodes: 81}\n",
+             -RATIO * PI * PI, q, q);
+    return run_text(yaml, rc);
+}
+
+static void column_against_its_load_should_be_unstable(void **state)
+{
+    (void)state;
+    int rc, n;
+    mf_solver *minus = column_q(-1e-3 / sqrt(2.0), &rc), *plus = column_q(1e-3 / sqrt(2.0), &rc);
+    assert_int_equal(rc, MF_OK);
+    n = plus->p.lay.ndof;
+    assert_int_equal(minus->p.lay.ndof, n);
+    memcpy(plus->U, minus->U, sizeof(double) * (size_t)n);
+    mf_newton *w = plus->nw;
+    char why[256];
+    const char *kind = NULL;
+    w->gauge = mf_chord_near_gauge(&plus->p, plus->U);
+    assert_true(w->gauge >= 0);
+    w->gauge_on = 1;
+    for (int it = 1; it <= 20; it++) {
+        assert_int_equal(mf_newton_evaluate(w, &plus->p, plus->U, 1.0, &w->J), MF_OK);
+        if (w->norm <= 1e-10) break;
+        assert_int_equal(mf_newton_iterate(w, &plus->p, plus->U, 1e-10, it, why, sizeof why, &kind),
+                         MF_OK);
+        if (w->n0 <= 1e-8) break; /* corrections at rounding */
+    }
+    w->gauge_on = 0;
+    print_message("against the load: residual %.2e\n", w->norm);
+    assert_true(w->norm <= 1e-8); /* the rounding floor, 7e-10 */
+    const double *r = plus->U + plus->p.lay.vec_dof[2 * 40];
+    assert_true(r[1] < -0.2 && r[2] < -0.2); /* against the load along (0, 1, 1) */
+    mf_stability st;
+    assert_int_equal(mf_stability_check(&plus->p, plus->U, &st), MF_OK);
+    print_message("against the load: stable %d, neutral %d, lowest %.3e\n", st.stable, st.neutral,
+                  st.lowest);
+    assert_int_equal(st.stable, 0);
+    assert_int_equal(st.neutral, 0);
+    assert_true(st.lowest < -MF_STABILITY_TOL && st.lowest > -1e-3);
+    assert_int_equal(mf_stability_check(&minus->p, minus->U, &st), MF_OK);
+    assert_int_equal(st.stable, 1);
+    assert_int_equal(st.neutral, 1);
+    mf_solver_free(minus);
+    mf_solver_free(plus);
 }
 
 /* No gauge without the symmetry: the imperfect 3D column (Q = 0.01 along (0, 1, 1)/√2 at
@@ -303,6 +367,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(perfect_column_in_3d_should_buckle_onto_the_planar_elastica),
         cmocka_unit_test(imperfect_column_in_3d_should_buckle_in_its_load_plane),
+        cmocka_unit_test(column_against_its_load_should_be_unstable),
         cmocka_unit_test(models_without_the_symmetry_should_not_be_gauged),
         cmocka_unit_test(precision_floor_should_not_be_cut_back_again),
     };
