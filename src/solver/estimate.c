@@ -676,7 +676,14 @@ static int estimate_step(mf_solver *s, const mf_step *st, int layers, double abo
      * difference are below, the floor (the levels were solved: an error below what the estimate
      * sees, not a failure, which a null of every component would read as, adapt.c). */
     if (ek > floor) est[1] = isnan(est[1]) ? ek : est[1] + ek;
-    if (nrest > 0 && isnan(est[0]) && isnan(est[1]) && isnan(est[2])) er = fmax(er, floor);
+    if (ok && isnan(est[0]) && isnan(est[1]) && isnan(est[2])) {
+        /* Every difference below the floor on solved levels (a straight column's exact state):
+         * the floor is the estimate, not "none". */
+        if (nrest > 0)
+            er = fmax(er, floor);
+        else
+            est[0] = floor;
+    }
     if (nrest > 0 && er >= floor) est[2] = isnan(est[2]) ? er : fmax(est[2], er);
     if (et > floor) est[1] = isnan(est[1]) ? et : fmax(est[1], et);
     return rc;
