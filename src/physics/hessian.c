@@ -63,8 +63,12 @@ static int add_density(const mf_problem *p, const double *U, mf_symband *H, mf_s
 {
     const mf_table *t = &p->table;
     int d = p->d, zc = d - 1;
-    /* The inextensible rod's penalty: far above its bending stiffness EI/h² (h the local node
-     * spacing) and its tension. */
+    /* The inextensible rod's penalty: far above the stiffness of the lowest modes, bending
+     * EI (π/L)² and tension, so that they keep t·δr' = 0 to 1/PENALTY. Not EI/h² (h the local
+     * spacing): that made H's condition grow like PENALTY (L/h)⁴, and at h = L/625 rounding
+     * moved the lowest eigenvalue of a buckled column by 10 % and more (docs/accuracy.md
+     * "Adaptive nodes"). Finer modes need no more: a penalty above |λ| keeps their stretch
+     * term positive, and their own eigenvalues lie far above the lowest. */
     double lmax = 0.0;
     for (int k = 0; k < p->basis->nscal; k++)
         lmax = fmax(lmax, fabs(U[p->lay.scal_dof[k]]));
@@ -86,8 +90,7 @@ static int add_density(const mf_problem *p, const double *U, mf_symband *H, mf_s
         for (int c = 0; c < d; c++)
             tv[c] = r1[c] / nu;
         *lam_max = fmax(*lam_max, fabs(lam));
-        double h = mf_basis_spacing(p->basis, q->s);
-        double scale = fmax(seg->EI / (h * h), lmax);
+        double k = PI / p->L, scale = fmax(seg->EI * k * k, lmax);
         double penalty = PENALTY * (scale > 0 ? scale : 1.0);
         double stretch = dg > 0 ? 2.0 * nu2 / dg : penalty;
         double contact;
