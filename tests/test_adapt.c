@@ -7,6 +7,7 @@
 #include "analytic/analytic.h"
 #include "analytic/segcat.h"
 #include "mfrod.h"
+#include "model/model.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -595,6 +596,169 @@ static void advance_should_refuse_a_tolerance(void **state)
     mf_model_destroy(m);
 }
 
+/* The adaptive loop's grading (mf_model_grade_*, src/model/refine.c): spacings H wanted on ten
+ * intervals of [0, 1], 0.1 but 0.1 / 16 on the sixth, make nodes whose neighbouring intervals
+ * differ by at most exp((ratio - 1) w) (w = ∫ ds / h over one interval, h of slope ratio - 1),
+ * never wider than w times H where H is least, and as many as ∫ ds / h rounds to, that integral
+ * against the midpoint rule on h(x) = min_j H_j + (ratio - 1) dist(x, interval j) to 1e-6. The
+ * loop once graded on the old intervals' midpoints: a jump of 3.5 beside the fine interval. */
+static void grading_should_not_jump_where_the_wanted_spacing_does(void **state)
+{
+    (void)state;
+    enum { NX = 11, MAX = 400 };
+    double x[NX], H[NX], g[NX], out[MAX], c = MF_REFINE_RATIO - 1.0;
+    for (int i = 0; i < NX; i++) {
+        x[i] = 0.1 * i;
+        H[i] = i == 5 ? 0.1 / 16 : 0.1;
+    }
+    mf_model_grade_spacing(x, H, NX, g);
+    double total = mf_model_grade_count(x, H, g, NX, 0.0, 1.0), midpoint = 0.0;
+    enum { M = 200000 };
+    for (int k = 0; k < M; k++) {
+        double s = (k + 0.5) / M, h = HUGE_VAL;
+        for (int j = 0; j + 1 < NX; j++) {
+            double d = s < x[j] ? x[j] - s : s > x[j + 1] ? s - x[j + 1] : 0.0;
+            h = fmin(h, H[j] + c * d);
+        }
+        midpoint += 1.0 / M / h;
+    }
+    int n = mf_model_grade_fill(x, H, g, NX, 0.0, 1.0, 1, out);
+    double w = total / n, worst = 1.0;
+    print_message("  ∫ ds / h %.9f (midpoint rule %.9f), %d intervals\n", total, midpoint, n);
+    assert_true(fabs(total - midpoint) < 1e-6 * midpoint);
+    assert_int_equal(n, (int)lround(total));
+    assert_true(fabs(out[n - 1] - 1.0) < 1e-15);
+    for (int i = 0; i < n; i++) {
+        double a = i ? out[i - 1] : 0.0, h = out[i] - a;
+        assert_true(h > 0.0);
+        if (a >= 0.5 - 1e-12 && out[i] <= 0.6 + 1e-12) assert_true(h <= w * H[5] * (1 + 1e-12));
+        if (i > 0) {
+            double before = a - (i > 1 ? out[i - 2] : 0.0), r = fmax(h / before, before / h);
+            worst = fmax(worst, r);
+        }
+    }
+    print_message("  largest ratio of neighbouring intervals %.6f (bound %.6f)\n", worst,
+                  exp(c * w));
+    assert_true(worst <= exp(c * w) * (1 + 1e-9));
+}
+
+/* Issue 14: examples/snap_through.yaml (the buckled pinned column pushed through at mid-span,
+ * docs/stability.md "Arc length and snap-through") with discretization.tolerance 1e-6 against
+ * the same model on 321 even nodes. Its adapted nodes were once exactly mirror-symmetric, yet
+ * steps of stage 1 before the limit point came out unstable with lowest eigenvalues off by 100 %:
+ * the stability check's inextensibility penalty, scaled by the finest spacing, put rounding into
+ * them (src/physics/hessian.c, docs/accuracy.md "Adaptive nodes"). Here: the limit load to 1e-6
+ * of the shooting reference Q* = -8.218209146902 (tests/test_arclength.c, mf_column_limit), the
+ * mid-span deflection (to 1e-6 L) and the start's vertical reaction (to 1e-6 relative) at the
+ * last step before the limit against the even run's, the lowest eigenvalue of every load-controlled step of stage 1 (the same
+ * stage parameters in both runs) to 1e-4 relative of the even run's, and one unbroken unstable
+ * stretch in stage 1 (stable, unstable, stable: no spurious unstable step before the limit), each
+ * step's eigenvalue count in step with its verdict. */
+#define SNAP_Q0 0.1
+#define SNAP_QEND -12.3273137
+#define SNAP_QSTAR -8.218209146902
+
+typedef struct {
+    int limit_step;      /* the last step of stage 1 before the limit point */
+    double limit_tau;    /* the limit point's stage parameter */
+    double lowest[7];    /* the lowest eigenvalue at stage 1 steps 1 .. 6 (index 1 .. 6) */
+    double tau[7];       /* their stage parameters */
+    int stretches;       /* stable -> unstable changes along stage 1 */
+    int unstable, steps; /* unstable steps of stage 1, and its steps */
+} snap_path;
+
+static double snap_mid_z(const mf_solver_handle *s, int k)
+{
+    mf_field_view v;
+    assert_int_equal(mf_solver_nodes(s, k, &v, NULL), MF_OK);
+    for (int i = 0; i < v.n; i++)
+        if (fabs(v.s[i] - 0.5) < 1e-12) return v.z[i];
+    fail(); /* every node set holds the load's point */
+    return NAN;
+}
+
+static mf_solver_handle *snap_solve(const char *set, snap_path *p)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/examples/snap_through.yaml", MFROD_SOURCE_DIR);
+    const char *sets[1] = {set};
+    mf_error err;
+    mf_model_handle *m = mf_model_open_set(path, 1, sets, &err);
+    if (!m) print_message("%s\n", err.message);
+    assert_non_null(m);
+    mf_solver_handle *s = mf_solver_create(m, &err);
+    assert_non_null(s);
+    assert_int_equal(mf_solver_solve(s, &err), MF_OK);
+    mf_model_destroy(m);
+    memset(p, 0, sizeof *p);
+    p->limit_step = -1;
+    p->limit_tau = NAN;
+    int n = mf_solver_nsteps(s, &err), was_stable = 1;
+    for (int k = 0; k < n; k++) {
+        mf_step_info in;
+        assert_int_equal(mf_solver_step(s, k, &in, &err), MF_OK);
+        if (in.stage != 1) continue;
+        p->steps++;
+        assert_true(in.stable == 0 || in.stable == 1);
+        /* the count in step with the verdict and the eigenvalue's sign */
+        assert_int_equal(in.negative_eigenvalues > 0, !in.stable);
+        assert_int_equal(in.lowest_eigenvalue < 0.0, !in.stable);
+        if (!in.stable) p->unstable++;
+        if (was_stable && !in.stable) p->stretches++;
+        was_stable = in.stable;
+        if (in.critical == 2 && isnan(p->limit_tau)) {
+            p->limit_tau = in.critical_stage_parameter;
+            p->limit_step = k - 1;
+        }
+        if (in.step <= 6) {
+            p->lowest[in.step] = in.lowest_eigenvalue;
+            p->tau[in.step] = in.stage_parameter;
+        }
+    }
+    assert_true(p->limit_step >= 0);
+    return s;
+}
+
+static void snap_through_should_follow_the_even_path_on_adapted_nodes(void **state)
+{
+    (void)state;
+    snap_path a, e;
+    mf_solver_handle *sa = snap_solve("discretization.tolerance=1e-6", &a);
+    mf_solver_handle *se = snap_solve("discretization.nodes=321", &e);
+    mf_solution_info in;
+    assert_int_equal(mf_solver_info(sa, &in, NULL), MF_OK);
+    double Qa = SNAP_Q0 + a.limit_tau * (SNAP_QEND - SNAP_Q0);
+    double Qe = SNAP_Q0 + e.limit_tau * (SNAP_QEND - SNAP_Q0);
+    double za = snap_mid_z(sa, a.limit_step), ze = snap_mid_z(se, e.limit_step);
+    mf_step_info ia, ie;
+    assert_int_equal(mf_solver_step(sa, a.limit_step, &ia, NULL), MF_OK);
+    assert_int_equal(mf_solver_step(se, e.limit_step, &ie, NULL), MF_OK);
+    const double *ra = ia.reaction_start, *re = ie.reaction_start;
+    print_message("  adapted: %d nodes in %d passes (met %d); limit load %.10f, even %.10f, "
+                  "shooting %.10f; at the step before it z(L/2) %.9f vs %.9f, Rz %.9f vs %.9f; "
+                  "stage 1: %d of %d steps unstable (even %d of %d) in %d stretch(es)\n",
+                  in.nodes, in.adapt_passes, in.adapt_met, Qa, Qe, SNAP_QSTAR, za, ze, ra[2],
+                  re[2], a.unstable, a.steps, e.unstable, e.steps, a.stretches);
+    assert_true(in.adapt_met && in.adapt_passes >= 2);
+    assert_true(fabs(Qa - SNAP_QSTAR) < 1e-6 * fabs(SNAP_QSTAR));
+    assert_true(fabs(Qe - SNAP_QSTAR) < 1e-6 * fabs(SNAP_QSTAR));
+    /* the step before the limit is at the same stage parameter in both runs (load control) */
+    assert_true(fabs(a.tau[6] - e.tau[6]) < 1e-15);
+    assert_true(fabs(ia.stage_parameter - ie.stage_parameter) < 1e-9);
+    assert_true(fabs(za - ze) < 1e-6); /* L = 1: the tolerance's position error */
+    assert_true(fabs(ra[2] - re[2]) < 1e-6 * fabs(re[2]));
+    for (int k = 1; k <= 6; k++) {
+        print_message("  stage 1 step %d (%.2f): lowest eigenvalue %.7f, even %.7f\n", k,
+                      a.tau[k], a.lowest[k], e.lowest[k]);
+        assert_true(fabs(a.tau[k] - e.tau[k]) < 1e-15);
+        assert_true(fabs(a.lowest[k] - e.lowest[k]) < 1e-4 * fabs(e.lowest[k]));
+    }
+    assert_int_equal(a.stretches, 1);
+    assert_int_equal(e.stretches, 1);
+    mf_solver_destroy(sa);
+    mf_solver_destroy(se);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -613,6 +777,8 @@ int main(void)
         cmocka_unit_test(contradictory_tolerances_should_be_refused),
         cmocka_unit_test(advance_should_refuse_a_tolerance),
         cmocka_unit_test(reported_estimate_should_be_the_final_nodes_own),
+        cmocka_unit_test(grading_should_not_jump_where_the_wanted_spacing_does),
+        cmocka_unit_test(snap_through_should_follow_the_even_path_on_adapted_nodes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -263,3 +263,100 @@ int mf_model_min_intervals(const mf_model *m)
     int terms = m->disc.polynomial + 1, nmin = (terms + 1) / 2 + 1;
     return (nmin < 3 ? 3 : nmin) - 1;
 }
+
+/* ---- a spacing wanted per interval, graded and filled (the adaptive loop's node sets, adapt.c) */
+
+/* h on interval j of the grid at s: the least of the interval's own spacing and of the two lines
+ * growing from its ends' node values g (mf_model_grade_spacing). */
+static double graded_at(const double *x, const double *H, const double *g, int j, double s)
+{
+    double c = MF_REFINE_RATIO - 1.0;
+    return fmin(H[j], fmin(g[j] + c * (s - x[j]), g[j + 1] + c * (x[j + 1] - s)));
+}
+
+void mf_model_grade_spacing(const double *x, const double *H, int n, double *g)
+{
+    double c = MF_REFINE_RATIO - 1.0;
+    for (int i = 0; i < n; i++)
+        g[i] = fmin(i > 0 ? H[i - 1] : HUGE_VAL, i + 1 < n ? H[i] : HUGE_VAL);
+    for (int i = 1; i < n; i++)
+        g[i] = fmin(g[i], g[i - 1] + c * (x[i] - x[i - 1]));
+    for (int i = n - 2; i >= 0; i--)
+        g[i] = fmin(g[i], g[i + 1] + c * (x[i + 1] - x[i]));
+}
+
+/* The pieces of interval j within [a, e] on which h is linear: the ends and the crossings of
+ * graded_at's three lines inside, into b (sorted); their count. */
+static int linear_pieces(const double *x, const double *H, const double *g, int j, double a,
+                         double e, double b[5])
+{
+    double c = MF_REFINE_RATIO - 1.0, lo = fmax(x[j], a), hi = fmin(x[j + 1], e);
+    double cross[3] = {x[j] + (H[j] - g[j]) / c, x[j + 1] - (H[j] - g[j + 1]) / c,
+                       0.5 * (x[j] + x[j + 1] + (g[j + 1] - g[j]) / c)};
+    int n = 0;
+    b[n++] = lo;
+    for (int k = 0; k < 3; k++)
+        if (cross[k] > lo && cross[k] < hi) {
+            int i = n++;
+            while (i > 1 && b[i - 1] > cross[k]) {
+                b[i] = b[i - 1];
+                i--;
+            }
+            b[i] = cross[k];
+        }
+    b[n++] = hi;
+    return n;
+}
+
+/* ∫ ds / h over [p0, p1] for h linear from h0 to h1 there. */
+static double piece_integral(double p0, double p1, double h0, double h1)
+{
+    double d = h1 - h0;
+    return fabs(d) > 1e-12 * h0 ? (p1 - p0) * log(h1 / h0) / d : (p1 - p0) / (0.5 * (h0 + h1));
+}
+
+/* The point of [p0, p1] (h linear from h0 to h1) up to which ∫ ds / h is t. */
+static double piece_point(double p0, double p1, double h0, double h1, double t)
+{
+    double d = h1 - h0, slope = d / (p1 - p0);
+    return fabs(d) > 1e-12 * h0 ? p0 + h0 * expm1(slope * t) / slope : p0 + t * 0.5 * (h0 + h1);
+}
+
+double mf_model_grade_count(const double *x, const double *H, const double *g, int n, double a,
+                            double e)
+{
+    double total = 0.0, b[5];
+    for (int j = 0; j < n - 1 && x[j] < e; j++) {
+        if (x[j + 1] <= a) continue;
+        int np = linear_pieces(x, H, g, j, a, e, b);
+        for (int k = 0; k + 1 < np; k++)
+            total += piece_integral(b[k], b[k + 1], graded_at(x, H, g, j, b[k]),
+                                    graded_at(x, H, g, j, b[k + 1]));
+    }
+    return total;
+}
+
+int mf_model_grade_fill(const double *x, const double *H, const double *g, int n, double a,
+                        double e, int least, double *out)
+{
+    double total = mf_model_grade_count(x, H, g, n, a, e), b[5];
+    int k = (int)lround(total), made = 1, count = 0;
+    if (k < least) k = least;
+    if (k < 1) k = 1;
+    double want = total / k, acc = 0.0;
+    for (int j = 0; j < n - 1 && x[j] < e && made < k; j++) {
+        if (x[j + 1] <= a) continue;
+        int np = linear_pieces(x, H, g, j, a, e, b);
+        for (int q = 0; q + 1 < np && made < k; q++) {
+            double h0 = graded_at(x, H, g, j, b[q]), h1 = graded_at(x, H, g, j, b[q + 1]);
+            double piece = piece_integral(b[q], b[q + 1], h0, h1);
+            while (made < k && acc + piece >= made * want) {
+                out[count++] = piece_point(b[q], b[q + 1], h0, h1, made * want - acc);
+                made++;
+            }
+            acc += piece;
+        }
+    }
+    out[count++] = e;
+    return count;
+}
