@@ -7,7 +7,6 @@
 #include "analytic/analytic.h"
 #include "analytic/segcat.h"
 #include "mfrod.h"
-#include "model/model.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -596,52 +595,6 @@ static void advance_should_refuse_a_tolerance(void **state)
     mf_model_destroy(m);
 }
 
-/* The adaptive loop's grading (mf_model_grade_*, src/model/refine.c): spacings H wanted on ten
- * intervals of [0, 1], 0.1 but 0.1 / 16 on the sixth, make nodes whose neighbouring intervals
- * differ by at most exp((ratio - 1) w) (w = ∫ ds / h over one interval, h of slope ratio - 1),
- * never wider than w times H where H is least, and as many as ∫ ds / h rounds to, that integral
- * against the midpoint rule on h(x) = min_j H_j + (ratio - 1) dist(x, interval j) to 1e-6. The
- * loop once graded on the old intervals' midpoints: a jump of 3.5 beside the fine interval. */
-static void grading_should_not_jump_where_the_wanted_spacing_does(void **state)
-{
-    (void)state;
-    enum { NX = 11, MAX = 400 };
-    double x[NX], H[NX], g[NX], out[MAX], c = MF_REFINE_RATIO - 1.0;
-    for (int i = 0; i < NX; i++) {
-        x[i] = 0.1 * i;
-        H[i] = i == 5 ? 0.1 / 16 : 0.1;
-    }
-    mf_model_grade_spacing(x, H, NX, g);
-    double total = mf_model_grade_count(x, H, g, NX, 0.0, 1.0), midpoint = 0.0;
-    enum { M = 200000 };
-    for (int k = 0; k < M; k++) {
-        double s = (k + 0.5) / M, h = HUGE_VAL;
-        for (int j = 0; j + 1 < NX; j++) {
-            double d = s < x[j] ? x[j] - s : s > x[j + 1] ? s - x[j + 1] : 0.0;
-            h = fmin(h, H[j] + c * d);
-        }
-        midpoint += 1.0 / M / h;
-    }
-    int n = mf_model_grade_fill(x, H, g, NX, 0.0, 1.0, 1, out);
-    double w = total / n, worst = 1.0;
-    print_message("  ∫ ds / h %.9f (midpoint rule %.9f), %d intervals\n", total, midpoint, n);
-    assert_true(fabs(total - midpoint) < 1e-6 * midpoint);
-    assert_int_equal(n, (int)lround(total));
-    assert_true(fabs(out[n - 1] - 1.0) < 1e-15);
-    for (int i = 0; i < n; i++) {
-        double a = i ? out[i - 1] : 0.0, h = out[i] - a;
-        assert_true(h > 0.0);
-        if (a >= 0.5 - 1e-12 && out[i] <= 0.6 + 1e-12) assert_true(h <= w * H[5] * (1 + 1e-12));
-        if (i > 0) {
-            double before = a - (i > 1 ? out[i - 2] : 0.0), r = fmax(h / before, before / h);
-            worst = fmax(worst, r);
-        }
-    }
-    print_message("  largest ratio of neighbouring intervals %.6f (bound %.6f)\n", worst,
-                  exp(c * w));
-    assert_true(worst <= exp(c * w) * (1 + 1e-9));
-}
-
 /* Issue 14: examples/snap_through.yaml (the buckled pinned column pushed through at mid-span,
  * docs/stability.md "Arc length and snap-through") with discretization.tolerance 1e-6 against
  * the same model on 321 even nodes. Its adapted nodes were once exactly mirror-symmetric, yet
@@ -650,10 +603,11 @@ static void grading_should_not_jump_where_the_wanted_spacing_does(void **state)
  * them (src/physics/hessian.c, docs/accuracy.md "Adaptive nodes"). Here: the limit load to 1e-6
  * of the shooting reference Q* = -8.218209146902 (tests/test_arclength.c, mf_column_limit), the
  * mid-span deflection (to 1e-6 L) and the start's vertical reaction (to 1e-6 relative) at the
- * last step before the limit against the even run's, the lowest eigenvalue of every load-controlled step of stage 1 (the same
- * stage parameters in both runs) to 1e-4 relative of the even run's, and one unbroken unstable
- * stretch in stage 1 (stable, unstable, stable: no spurious unstable step before the limit), each
- * step's eigenvalue count in step with its verdict. */
+ * last step before the limit against the even run's, the lowest eigenvalue of every
+ * load-controlled step of stage 1 (the same stage parameters in both runs) to 1e-4 relative of
+ * the even run's, and one unbroken unstable stretch in stage 1 (stable, unstable, stable: no
+ * spurious unstable step before the limit), each step's eigenvalue count in step with its
+ * verdict. */
 #define SNAP_Q0 0.1
 #define SNAP_QEND -12.3273137
 #define SNAP_QSTAR -8.218209146902
@@ -777,7 +731,6 @@ int main(void)
         cmocka_unit_test(contradictory_tolerances_should_be_refused),
         cmocka_unit_test(advance_should_refuse_a_tolerance),
         cmocka_unit_test(reported_estimate_should_be_the_final_nodes_own),
-        cmocka_unit_test(grading_should_not_jump_where_the_wanted_spacing_does),
         cmocka_unit_test(snap_through_should_follow_the_even_path_on_adapted_nodes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

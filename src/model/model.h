@@ -348,19 +348,6 @@ double *mf_model_refined_nodes(const mf_model *m, int least_intervals, int max_n
 double *mf_model_feature_nodes(const mf_model *m, int *count);
 /* The fewest node intervals a segment may have (lrpim, rpim: enough for its supports; fem 1). */
 int mf_model_min_intervals(const mf_model *m);
-/* A node set from the spacings H[0 .. n-2] wanted on the intervals of grid x[0 .. n-1] (refine.c;
- * the adaptive loop's, solver/adapt.c): the spacing h(x) = min over intervals j of H[j] +
- * (MF_REFINE_RATIO - 1) dist(x, interval j), the largest nowhere above H whose slope is at most
- * ratio - 1 (refine.c's grading), so that neighbouring intervals of the nodes differ by about
- * exp(ratio - 1) = 1.22 at most and no node set jumps in spacing where H does. grade_spacing
- * puts h at the grid's nodes into g[0 .. n-1]; grade_count is ∫ ds / h over [a, e]; grade_fill
- * writes the nodes of the gap (a, e] into out (e last), round(∫ ds / h) intervals of equal
- * ∫ ds / h and at least `least`, and returns their count. */
-void mf_model_grade_spacing(const double *x, const double *H, int n, double *g);
-double mf_model_grade_count(const double *x, const double *H, const double *g, int n, double a,
-                            double e);
-int mf_model_grade_fill(const double *x, const double *H, const double *g, int n, double a,
-                        double e, int least, double *out);
 
 /* After rod.length changed from L_old (a stage's pay-out or haul-in): graded nodes keep their
  * grading, every discretization.positions entry scaled with the length, the last one exactly L. */

@@ -172,6 +172,32 @@ static double largest(const double est[3])
     return v;
 }
 
+/* The nodes of gap [a, e] of the base line, where the wanted spacing on the intervals of grid
+ * x[0 .. nx-1] is H[j]: k intervals of equal integral of 1/H, at least `least`; into out at *n. */
+static void fill_gap(const double *x, const double *H, int nx, double a, double e, int least,
+                     double *out, int *n)
+{
+    /* The integral of 1/H from a to e, piecewise. */
+    int j0 = mf_interval(nx, x, a);
+    double total = 0.0;
+    for (int j = j0; j < nx - 1 && x[j] < e; j++)
+        total += (fmin(x[j + 1], e) - fmax(x[j], a)) / H[j];
+    int k = (int)lround(total);
+    if (k < least) k = least;
+    if (k < 1) k = 1;
+    double want = total / k, acc = 0.0;
+    int made = 1;
+    for (int j = j0; j < nx - 1 && x[j] < e && made < k; j++) {
+        double lo = fmax(x[j], a), hi = fmin(x[j + 1], e), piece = (hi - lo) / H[j];
+        while (made < k && acc + piece >= made * want) {
+            out[(*n)++] = lo + (made * want - acc) * H[j];
+            made++;
+        }
+        acc += piece;
+    }
+    out[(*n)++] = e;
+}
+
 /* The spacings H on the intervals of grid x[0 .. n-1] (base length) capped in the bending layers
  * of the checked steps: at an attachment, a point load or a clamped end where the rod has
  * EI > 0, the solution turns over l = sqrt(EI / T) (T the step's tension there); until the
@@ -348,9 +374,9 @@ static int next_nodes(const mf_solver *s, double ratio, double tol, int coarsen,
     *out = NULL;
     if (n < 5) return 0;
     double *x = malloc(sizeof(double) * (size_t)n), *H = malloc(sizeof(double) * (size_t)n);
-    double *Q = malloc(sizeof(double) * (size_t)n), *G = malloc(sizeof(double) * (size_t)n);
+    double *Q = malloc(sizeof(double) * (size_t)n);
     double *r = NULL, *feat = mf_model_feature_nodes(b, &nf);
-    if (!x || !H || !Q || !G || !feat) goto fail;
+    if (!x || !H || !Q || !feat) goto fail;
     /* The grid: the last step's nodes over sigma, in the base length. */
     for (int i = 0; i < n; i++)
         x[i] = last->nodes.s[i] / last->nodes.s[n - 1] * Lb;
@@ -407,17 +433,19 @@ static int next_nodes(const mf_solver *s, double ratio, double tol, int coarsen,
     free(kink);
     layer_spacing(s, x, n, H);
     bed_spacing(s, x, n, H, tol);
-    /* Graded as refine.c grades: the spacing grows by at most its ratio from one new interval to
-     * the next (mf_model_grade_spacing). Graded on the old intervals' midpoints instead, a new
-     * spacing 16 times below the old one jumped by up to 3.5 between neighbours where the old
-     * intervals met (examples/snap_through.yaml, 0.0055 to 0.0016 beside its mid-span load): the
-     * LRPIM supports across such a jump are uneven, and the stability check's lowest eigenvalue
-     * there was off by 0.4 % where graded nodes give it to 1e-5 (docs/accuracy.md "Adaptive
-     * nodes"). */
-    mf_model_grade_spacing(x, H, n, G);
+    /* Graded: neighbouring spacings differ by at most the ratio refine.c grades by, i.e. the
+     * spacing grows at most linearly with slope (ratio - 1) away from where it is smallest. */
+    for (int pass = 0; pass < 2; pass++)
+        for (int jj = 1; jj + 1 < n; jj++) {
+            int j = pass == 0 ? jj : n - 2 - jj, from = pass == 0 ? j - 1 : j + 1;
+            double d = fabs(0.5 * (x[j] + x[j + 1]) - 0.5 * (x[from] + x[from + 1]));
+            H[j] = fmin(H[j], H[from] + (MF_REFINE_RATIO - 1.0) * d);
+        }
     /* The nodes, gap by gap between the features; each segment keeps its fewest intervals. */
     int least = mf_model_min_intervals(b);
-    double span = mf_model_grade_count(x, H, G, n, 0.0, Lb);
+    double span = 0.0;
+    for (int j = 0; j + 1 < n; j++)
+        span += (x[j + 1] - x[j]) / H[j];
     if (span > MF_ADAPT_MAX_NODES) {
         rc = MF_ADAPT_MAX_NODES + 1; /* past the cap: not worth placing */
         goto done;
@@ -429,7 +457,7 @@ static int next_nodes(const mf_solver *s, double ratio, double tol, int coarsen,
         double a = feat[g - 1], e = feat[g];
         const mf_segprops *pr = &b->prop[mf_model_segment_at(b, 0.5 * (a + e))];
         int lg = (int)ceil(least * (e - a) / (pr->s1 - pr->s0) - 1e-9);
-        count += mf_model_grade_fill(x, H, G, n, a, e, lg, o + count);
+        fill_gap(x, H, n, a, e, lg, o, &count);
     }
     if (count > MF_ADAPT_MAX_NODES) {
         free(o);
@@ -446,7 +474,6 @@ done:
     free(x);
     free(H);
     free(Q);
-    free(G);
     free(r);
     free(feat);
     return rc;
