@@ -32,8 +32,6 @@
  * tenfold, as path.c's, stalled at the rounding floor on the 81-node laid line's 41-node level
  * (at k = 6.7e8 of 1e9); threefold reaches k. */
 #define STIFFEN 3.0
-/* A layer narrower than LAYER_NODES spacings is not resolved (unresolved_layer). */
-#define LAYER_NODES 0.5
 /* The fewest nodes a coarse level may have: below it the coarse solution is not a
  * discretization of the same problem in any useful sense. */
 #define MIN_NODES 4
@@ -53,79 +51,6 @@ static int is_kept(const mf_model *m, double s)
     for (int j = 0; j < m->npoint; j++)
         if (m->point[j].s == s) return 1;
     return 0;
-}
-
-double mf_estimate_contact_layer(double EI, double T, double k)
-{
-    T = fabs(T);
-    if (EI > 0.0) return fmin(T > 0 ? sqrt(EI / T) : INFINITY, pow(EI / k, 0.25));
-    return sqrt(T / k);
-}
-
-/* Whether step st's solution has a clamp's bending layer sqrt(EI / T) its nodes do not resolve
- * (the spacing there more than twice the layer's width). The error there does not fall at the
- * order of the smooth spans until the spacing resolves it, and the coarse levels read an order
- * the fine level does not have (the 21-node riser clamped at 37 degrees, its layer 3.5 m for a
- * spacing of 10 m, estimated 4 times low): order 1. */
-static int unresolved_clamp(const mf_problem *pf, const mf_step *st)
-{
-    const mf_model *m = pf->m;
-    const mf_fields *f = &st->nodes;
-    for (int k = 0; k < pf->nsupport; k++) {
-        const mf_end_bc *e = &pf->end[k];
-        double s = pf->basis->node_s[e->node], EI = m->prop[mf_model_segment_at(m, s)].EI;
-        double T = fabs(f->tension[e->node]);
-        if (e->clamp && EI > 0.0 && T > 0.0 &&
-            LAYER_NODES * mf_basis_spacing(pf->basis, s) > sqrt(EI / T))
-            return 1;
-    }
-    return 0;
-}
-
-/* The contact transitions of step st that its nodes do not resolve (the node interval more than
- * twice the layer's width, mf_estimate_contact_layer): each touchdown, and each resting end
- * (rest[0 .. nrest-1]); their places into c, layers into l and the node spacing there into h
- * (at most max); their count. Until the nodes resolve such a layer the error does not fall
- * regularly with the spacing, and the coarse levels, no better resolved, follow the worse of
- * their own errors (a laid line with k = 1e5 on 161 even nodes read order 4.6 and estimated the
- * tension 44 times low; at order 1, on 81 nodes, 125 times high). A rod's unresolved touchdown
- * (EI > 0) sets *stiff instead: order 1. */
-static int unresolved_contacts(const mf_problem *pf, const mf_step *st, const mf_resting *rest,
-                               int nrest, double *c, double *l, double *h, int max, int *stiff)
-{
-    const mf_model *m = pf->m;
-    const mf_fields *f = &st->nodes;
-    int nw = 0;
-    *stiff = 0;
-    if (!m->seabed.present || !(pf->seabed_k > 0.0)) return 0;
-    double td[64];
-    mf_touchdown_rule rule = mf_touchdown_rule_of(m, st->load_factor, f->tension,
-                                                  pf->basis->node_s, pf->basis->nnodes);
-    int ntd = mf_seabed_touchdowns(&rule, f->n, f->s, f->z, td, 64);
-    for (int j = 0; j < ntd && j < 64 && nw < max; j++) {
-        int i = mf_interval(f->n, f->s, td[j]);
-        double EI = m->prop[mf_model_segment_at(m, td[j])].EI;
-        double T = 0.5 * (f->tension[i] + f->tension[i + 1]), hi = f->s[i + 1] - f->s[i];
-        double lj = mf_estimate_contact_layer(EI, T, pf->seabed_k);
-        if (!(LAYER_NODES * hi > lj)) continue;
-        if (EI > 0.0) {
-            /* a rod's (the lazy wave's): order 1, as a clamp's (the layered level was
-             * measured on cables only, and read the 253-node lazy wave's tension half low) */
-            *stiff = 1;
-            continue;
-        }
-        c[nw] = td[j];
-        l[nw] = lj;
-        h[nw++] = hi;
-    }
-    for (int j = 0; j < nrest && nw < max; j++) {
-        double hi = rest[j].support == 0 ? f->s[1] - f->s[0] : f->s[f->n - 1] - f->s[f->n - 2];
-        if (!(LAYER_NODES * hi > rest[j].layer)) continue;
-        c[nw] = rest[j].s;
-        l[nw] = rest[j].layer;
-        h[nw++] = hi;
-    }
-    return nw;
 }
 
 /* A coarse solution: its problem, state and workspace, its fields at its nodes and its
@@ -534,11 +459,11 @@ static int retry_level(mf_solver *s, const mf_step *st, const level *finer, int 
     return rc == MF_ENOMEM ? rc : MF_OK;
 }
 
-/* Where a contact layer is not resolved (unresolved_contacts): the step's solution against the
- * same nodes with the layers resolved (layered, level A), whose difference at the step's nodes
- * is the layers' part of the error, plus the spans' part: Richardson's from A and the step's
- * two coarser levels with the same layer nodes added (B, C), whose differences are then the
- * spans' alone. *ok when A and B were solved. */
+/* Where a contact layer is not resolved (mf_estimate_unresolved_contacts): the step's solution
+ * against the same nodes with the layers resolved (layered, level A), whose difference at the
+ * step's nodes is the layers' part of the error, plus the spans' part: Richardson's from A and
+ * the step's two coarser levels with the same layer nodes added (B, C), whose differences are
+ * then the spans' alone. *ok when A and B were solved. */
 static int layered_estimate(mf_solver *s, const mf_step *st, const double *c, const double *l,
                             const double *h, int nw, int order1, const mf_resting *rest,
                             int nrest, const double sc[3], double floor, double est[3], int *ok)
@@ -652,9 +577,10 @@ static int estimate_step(mf_solver *s, const mf_step *st, int layers, double abo
     er = sc[2] > 0 ? er / sc[2] : 0.0;
     et = sc[1] > 0 ? et / sc[1] : 0.0;
     /* Order 1 at a cable's kink or a clamp's unresolved layer: no second difference. */
-    int order1 = mf_estimate_kinks(s->m, NULL, 0) > 0 || unresolved_clamp(pf, st);
+    int order1 = mf_estimate_kinks(s->m, NULL, 0) > 0 || mf_estimate_unresolved_clamp(pf, st);
     double c[16], l[16], h[16];
-    int stiff = 0, nw = unresolved_contacts(pf, st, rest, nrest, c, l, h, 16, &stiff);
+    int stiff = 0,
+        nw = mf_estimate_unresolved_contacts(pf, st, rest, nrest, c, l, h, 16, &stiff);
     int unresolved = nw > 0;
     /* (with a kink or a clamp's layer, order 1 as before: on the snag, its hook a kink between
      * two touchdowns, the layered estimate led the adaptive passes to a node set whose stage
@@ -703,7 +629,8 @@ int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3])
     int preview = 0;
     if (s->estimate_preview > 0.0 && st->nodes.n == s->p.basis->nnodes && st->U) {
         double c[16], l[16], h[16];
-        int stiff = 0, nw = unresolved_contacts(&s->p, st, NULL, 0, c, l, h, 16, &stiff);
+        int stiff = 0,
+            nw = mf_estimate_unresolved_contacts(&s->p, st, NULL, 0, c, l, h, 16, &stiff);
         preview = nw > 0 || stiff;
     }
     mark_preview(s, st, preview);

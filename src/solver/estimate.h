@@ -21,8 +21,8 @@ int mf_estimate_step(mf_solver *s, const mf_step *st, double est[3]);
  * layer is unresolved (the dearest part: on a stiff seabed its levels go through the stiffness
  * continuation), the plain coarse levels at order 1 there; or, where the parts that need no
  * coarse level (a resting end's first integral, friction's tension next to a kink) already
- * pass `above` (> 0; 0: never), those parts alone in its place. Not an honest estimate where a layer is
- * unresolved, nor a bound: what the pass's next nodes are spaced by (docs/accuracy.md
+ * pass `above` (> 0; 0: never), those parts alone in its place. Not an honest estimate where a
+ * layer is unresolved, nor a bound: what the pass's next nodes are spaced by (docs/accuracy.md
  * "Adaptive nodes"). MF_OK, or MF_ENOMEM. */
 int mf_estimate_preview(mf_solver *s, const mf_step *st, double above, double est[3]);
 
@@ -44,6 +44,19 @@ int mf_estimate_carry(const mf_problem *pf, const double *Uf, const mf_problem *
  * the beam-on-foundation length (EI / k)^(1/4). */
 double mf_estimate_contact_layer(double EI, double T, double k);
 
+/* An end resting on the seabed (below, mf_estimate_resting). */
+typedef struct mf_resting mf_resting;
+
+/* Layers step st's nodes (solved on problem pf, its node fields computed) do not resolve
+ * (estimate_layers.c): whether a clamp's bending layer sqrt(EI / T) is narrower than half the
+ * spacing there; and the contact transitions so (each touchdown, each resting end rest[0 ..
+ * nrest-1]), their places into c, layers into l, node spacings into h (at most max), their count,
+ * a rod's (EI > 0) touchdown setting *stiff instead (order 1). */
+int mf_estimate_unresolved_clamp(const mf_problem *pf, const mf_step *st);
+int mf_estimate_unresolved_contacts(const mf_problem *pf, const mf_step *st, const mf_resting *rest,
+                                    int nrest, double *c, double *l, double *h, int max,
+                                    int *stiff);
+
 /* Seabed friction's tension next to a cable's kink (estimate_bed.c): the finer level's tension
  * f taken as the coarse level's c (on the coarse basis b) within a few of b's spacings of a
  * kink; and the step's nodes next to a kink against the tension extrapolated from outside, over
@@ -60,14 +73,14 @@ double mf_estimate_kink_tension(const mf_problem *p, const mf_step *st, double t
  * first integral of the cable's balance gives it instead: with H constant, the integral of the
  * stretch nu(T) dT from H at rest to the end's tension is the integral of the weight less the
  * bed's reaction over the height, from the resting level to the end's. */
-typedef struct {
+struct mf_resting {
     int support;     /* 0 the start, 1 the end */
     double s;        /* its arc length */
     double layer;    /* sqrt(H / k) */
     double vertical; /* the reaction's z component that the first integral gives */
     double tension;  /* and the tension there (the end's tension carries the vertical reaction's
                         error times the slope, and the slope's) */
-} mf_resting;
+};
 
 /* The resting ends of step st, solved on problem p (its seabed in force), into out[0 .. max-1];
  * their count (0 without a seabed, under friction outside the static stage, or where the end's
