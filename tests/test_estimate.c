@@ -3,9 +3,9 @@
  * segcat for the segmented and the clump lines, the shooting solution of the imperfect pinned
  * column), the same model on 8 (n - 1) + 1 nodes, or the same model on nodes adapted to a
  * tolerance far below the error measured; a solved reference's own estimate must be below a tenth
- * of the error it measures (or null: below its floor). The effectivity estimate / true error must
- * lie in [0.5, 5] for the position, the tension and the reactions wherever the true error is
- * above 1e-9 (MEASURABLE), on every case; below 1e-9 the estimate must be below 1e-8 or
+ * of the error it measures (or null, or the floor: below what it sees). The effectivity estimate /
+ * true error must lie in [0.5, 5] for the position, the tension and the reactions wherever the true
+ * error is above 1e-9 (MEASURABLE), on every case; below 1e-9 the estimate must be below 1e-8 or
  * null. Run with the argument "slow" (ctest test_estimate_slow, label slow): the finer lazy
  * wave. */
 #include "support.h"
@@ -154,17 +154,18 @@ static void solved_at(void *ctx, double s, double r[3], double *T)
 }
 
 /* The last step of s against the last step of reference r, whose own estimate must be below a
- * tenth of each measurable error. */
+ * tenth of each measurable error, or null, or the floor (10 times Newton's tolerance: where
+ * every difference is below it, estimate.c reports it, an error below what it sees). */
 static void solved_compare(const char *what, mf_solver *s, mf_solver *r)
 {
     const mf_step *st = &s->steps[s->nstep - 1], *rt = &r->steps[r->nstep - 1];
-    double e[3];
+    double e[3], floor = fmax(10.0 * r->m->analysis.tolerance, 1e-13);
     true_errors(st, s->p.L, solved_at, r, (const double(*)[3])rt->reaction, e);
     for (int q = 0; q < 3; q++) {
         print_message("  reference %d nodes: %s estimate %.2e\n", r->p.basis->nnodes, NAME[q],
                       rt->error_estimate[q]);
-        if (isfinite(rt->error_estimate[q]) && e[q] >= MEASURABLE &&
-            !(rt->error_estimate[q] < 0.1 * e[q])) {
+        if (isfinite(rt->error_estimate[q]) && rt->error_estimate[q] > floor &&
+            e[q] >= MEASURABLE && !(rt->error_estimate[q] < 0.1 * e[q])) {
             print_error("reference's own estimate not below a tenth of the error %.2e\n", e[q]);
             bad = 1;
         }
@@ -346,6 +347,32 @@ static void buckled_column_estimate_should_be_within_0_5_to_5_of_the_true_error(
         mf_solver_free(s);
     }
     end_cases();
+}
+
+/* A straight column's exact state (the pinned column at 0.5 Pcr, no lateral load: straight, its
+ * tension -P everywhere, on every level): every difference of the coarse levels is below the
+ * floor, 10 times Newton's tolerance. The estimate is that floor for the position, not null in
+ * every component, which the adaptive loop reads as a failed estimate (examples/snap_through.yaml
+ * at tolerance 1e-6, its first static steps all but straight, ended NOT MET so); the true error
+ * is rounding. */
+static void straight_column_estimate_should_be_the_floor_not_none(void **state)
+{
+    (void)state;
+    double P = 0.5 * PI * PI;
+    char fmt[1024];
+    snprintf(fmt, sizeof fmt, COLUMN, -P, 0.0);
+    mf_solver *s = solve_nodes(fmt, 21);
+    const mf_step *st = &s->steps[s->nstep - 1];
+    double floor = fmax(10.0 * s->m->analysis.tolerance, 1e-13), worst = 0.0;
+    for (int i = 0; i < st->nodes.n; i++)
+        worst = fmax(worst, fmax(fabs(st->nodes.z[i]), fabs(st->nodes.tension[i] + P) / P));
+    print_message("  straight column: estimate %.3g %.3g %.3g, floor %.3g, true error %.3g\n",
+                  st->error_estimate[0], st->error_estimate[1], st->error_estimate[2], floor,
+                  worst);
+    assert_true(st->error_estimate[0] == floor);
+    assert_true(isnan(st->error_estimate[1]) && isnan(st->error_estimate[2]));
+    assert_true(worst < floor);
+    mf_solver_free(s);
 }
 
 /* ---- the same model on finer nodes -------------------------------------------------------- */
@@ -563,6 +590,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(segmented_line_estimate_should_be_within_0_5_to_5_of_the_true_error),
         cmocka_unit_test(clump_estimate_should_be_within_0_5_to_5_of_the_true_error),
         cmocka_unit_test(buckled_column_estimate_should_be_within_0_5_to_5_of_the_true_error),
+        cmocka_unit_test(straight_column_estimate_should_be_the_floor_not_none),
         cmocka_unit_test(riser_estimate_should_be_within_0_5_to_5_of_the_true_error),
         cmocka_unit_test(laid_line_estimate_should_be_within_0_5_to_5_of_the_true_error),
         cmocka_unit_test(lazy_wave_estimate_should_be_within_0_5_to_5_of_the_true_error),
