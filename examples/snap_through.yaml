@@ -4,7 +4,9 @@
 # to 7e-7 on 41 nodes); under the default analysis.control: auto, arc length takes over there and
 # follows the path over the fold and through its unstable part, back along a falling then rising
 # stage parameter, to the stable branch buckled to -z (docs/stability.md, "Arc length and
-# snap-through"; its history figure is docs/snap_through.png).
+# snap-through"; its history figure is docs/snap_through.png). With --set
+# discretization.tolerance=1e-6 the nodes adapt (123 in 3 passes) and the path is the even nodes'
+# (docs/accuracy.md "Adaptive nodes": the limit load to 1e-8, no unstable step before it).
 title: Buckled column pushed through at mid-span
 rod: {length: 1, EI: 1, EA: .inf}
 ends:

@@ -114,4 +114,22 @@ printf 'stages: [{steps: 2, set: {rod.length: 160}}]\n' >"$TMP/len.yaml"
 sed '/^stages/d' "$TMP/fric.yaml" >>"$TMP/len.yaml"
 expect_exit 1 "$MFROD" check "$TMP/len.yaml"
 expect_grep 'len.yaml:5:.*: error: discretization.tolerance needs the error estimate, which seabed friction does not have through a change of length \(stages.0 sets rod.length\)' "$TMP/err" "friction through a change of length"
+# the snap-through adapted (examples/snap_through.yaml, issue 14): met, the limit point where the
+# shooting reference has it (Q* = -8.2182091469 at stage parameter (Q* - 0.1) / (-12.4273137),
+# 0.669349), and stage 1's unstable steps one unbroken stretch past the limit, each with its
+# negative eigenvalue (the stability check's rounding once put unstable steps before it)
+expect_exit 0 "$MFROD" solve "$SRC/examples/snap_through.yaml" --set discretization.tolerance=1e-6 -o "$TMP/os"
+expect_grep '^    adaptive nodes     [0-9]+ nodes in [0-9]+ passes: error estimate .* <= tolerance 1e-06$' "$TMP/out" "the snap-through adapts"
+expect_grep '^  snap-through: limit point at stage 1 parameter 0\.66934[89]' "$TMP/out" "the snap-through's limit point"
+if python3 - "$TMP/os/result.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+st = [s for s in r["steps"] if s["stage"] == 1]
+flags = "".join("s" if s["stable"] else "u" for s in st)
+assert flags.strip("s") and set(flags.strip("s")) == {"u"}, flags
+assert flags.startswith("s" * 7), flags
+for s in st:
+    assert (s["negative_eigenvalues"] > 0) == (not s["stable"]) == (s["lowest_eigenvalue"] < 0), s
+PY
+then ok; else bad "the adapted snap-through's stable and unstable steps"; fi
 finish
