@@ -14,8 +14,10 @@
 #include "io/result.h"
 #include "solver/adapt.h"
 #include "solver/record.h"
+#include "io/system.h"
 #include "solver/system.h"
 
+#include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,9 +26,9 @@
 #define PI 3.14159265358979323846
 #define TOL 1e-7
 
-/* The system of YAML text, adapted; the test fails unless every step converged and the
- * tolerance was met. */
-static mf_system *adapted(const char *yaml)
+/* The system of YAML text, adapted, each pass from the pass before (cold 0, the default) or
+ * from the start (cold 1); the test fails unless every step converged. */
+static mf_system *adapted_from(const char *yaml, int cold)
 {
     mf_model *m = mf_test_model(yaml, 0, NULL);
     mf_error err = {0};
@@ -34,9 +36,18 @@ static mf_system *adapted(const char *yaml)
     mf_model_free(m);
     if (!y) fprintf(stderr, "alloc: %s\n", err.message);
     assert_non_null(y);
+    y->adapt_cold = cold;
     int rc = mf_system_adapt_run(&y, &err);
     if (rc != MF_OK) fprintf(stderr, "run: %s %s\n", err.message, y->failure.reason);
     assert_int_equal(rc, MF_OK);
+    return y;
+}
+
+/* The system of YAML text, adapted; the test fails unless every step converged and the
+ * tolerance was met. */
+static mf_system *adapted(const char *yaml)
+{
+    mf_system *y = adapted_from(yaml, 0);
     fprintf(stderr, "  %d passes, %d nodes in all, estimate %.3g %.3g %.3g, met %d%s%s\n",
             y->adapt.passes, y->adapt.nodes, y->adapt.estimate[0], y->adapt.estimate[1],
             y->adapt.estimate[2], y->adapt.met, y->adapt.met ? "" : ": ", y->adapt.note);
@@ -45,16 +56,22 @@ static mf_system *adapted(const char *yaml)
     return y;
 }
 
-/* The same system solved on its starting nodes only (mf_system_run: no passes). */
-static mf_system *unadapted(const char *yaml)
+/* The system of model m (freed) solved from its start (mf_system_run: no passes). */
+static mf_system *solved(mf_model *m)
 {
-    mf_model *m = mf_test_model(yaml, 0, NULL);
+    assert_non_null(m);
     mf_error err = {0};
     mf_system *c = mf_system_alloc(m, &err);
     mf_model_free(m);
     assert_non_null(c);
     assert_int_equal(mf_system_run(c, &err), MF_OK);
     return c;
+}
+
+/* The same system solved on its starting nodes only. */
+static mf_system *unadapted(const char *yaml)
+{
+    return solved(mf_test_model(yaml, 0, NULL));
 }
 
 /* Line l's true error at its last step against the elastic catenary of its own length, weight
@@ -236,17 +253,12 @@ static void spread_should_meet_the_tolerance_against_the_closed_form(void **stat
 #define BUOY_L2 220.0
 #define BUOY_F 2.0e4 /* net buoyancy, N */
 
-/* The buoy (a free point) joins a 150 m line from the anchor and a 220 m line to a fixed
- * fairlead 300 m away: the system's buoy and fairlead tension against the piecewise catenary of
- * the whole 370 m with the buoy's point force at s = 150, each line's estimate against the
- * catenary between its solved ends. */
-static void buoy_should_meet_the_tolerance_against_the_piecewise_catenary(void **state)
+/* The buoy system's YAML text. */
+static void buoy_text(char *yaml, size_t size)
 {
-    (void)state;
     const double g = 9.80665, rho = 1025.0, volume = 2.5;
     double mass = (rho * volume * g - BUOY_F) / g; /* (rho V - m) g = BUOY_F */
-    char yaml[4096];
-    snprintf(yaml, sizeof yaml,
+    snprintf(yaml, size,
              "points:\n"
              "  anchor: {position: [0, 0, -100], fixed: xyz}\n"
              "  buoy: {position: [130, 0, -50], mass: %.17g, volume: %.17g}\n"
@@ -261,6 +273,17 @@ static void buoy_should_meet_the_tolerance_against_the_piecewise_catenary(void *
              "discretization: {nodes: 11, tolerance: %g}\n"
              "analysis: {steps: 2}\n",
              mass, volume, BUOY_L1, BUOY_EA, BUOY_W, BUOY_L2, BUOY_EA, BUOY_W, TOL);
+}
+
+/* The buoy (a free point) joins a 150 m line from the anchor and a 220 m line to a fixed
+ * fairlead 300 m away: the system's buoy and fairlead tension against the piecewise catenary of
+ * the whole 370 m with the buoy's point force at s = 150, each line's estimate against the
+ * catenary between its solved ends. */
+static void buoy_should_meet_the_tolerance_against_the_piecewise_catenary(void **state)
+{
+    (void)state;
+    char yaml[4096];
+    buoy_text(yaml, sizeof yaml);
     const double Ls[2] = {BUOY_L1, BUOY_L2}, ws[2] = {BUOY_W, BUOY_W}, EAs[2] = {BUOY_EA, BUOY_EA};
     const double sp[1] = {BUOY_L1}, Fp[1] = {BUOY_F};
     mf_segcat_line line = {2, Ls, ws, EAs, 1, sp, Fp};
@@ -284,6 +307,50 @@ static void buoy_should_meet_the_tolerance_against_the_piecewise_catenary(void *
     for (int l = 0; l < 2; l++)
         line_effectivity(y, l, Ls[l], BUOY_W, BUOY_EA);
     mf_system_free(y);
+}
+
+/* ---- the points' and bodies' true error ------------------------------------------------------
+ */
+
+/* System y solved again from its start with every line's node intervals split in `split`
+ * (mf_system_run, cold): a reference (split^p times more accurate at order p) for y's error. */
+static mf_system *finer(const mf_system *y, int split)
+{
+    mf_model *m = mf_model_copy(y->base);
+    assert_non_null(m);
+    for (int l = 0; l < y->nline; l++) {
+        const mf_basis *b = y->line[l]->p.basis;
+        int n = (b->nnodes - 1) * split + 1;
+        double *at = malloc(sizeof(double) * (size_t)n);
+        assert_non_null(at);
+        for (int i = 0; i + 1 < b->nnodes; i++)
+            for (int j = 0; j < split; j++)
+                at[i * split + j] = b->node_s[i] + (b->node_s[i + 1] - b->node_s[i]) * j / split;
+        at[n - 1] = b->node_s[b->nnodes - 1];
+        mf_system_line_nodes(m, l, at, n);
+    }
+    return solved(m);
+}
+
+/* The estimate of the three coordinates at o of y at step k (their norm) against their true
+ * error, y's difference from the finer run f: the effectivity within [0.5, 5] where the true
+ * error is above `floor`, else the estimate null or below 10 floor. */
+static void position_effectivity(const char *what, const mf_system *y, const mf_system *f,
+                                   int k, int o, double floor)
+{
+    const double *e = y->q_estimate + (size_t)k * y->nq + o;
+    double est = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]), truth = 0.0;
+    for (int i = 0; i < 3; i++)
+        truth += pow(y->steps[k].q[o + i] - f->steps[k].q[o + i], 2);
+    truth = sqrt(truth);
+    fprintf(stderr, "    step %d %-22s estimate %.3g true %.3g effectivity %.3g\n", k + 1, what,
+            est, truth, est / truth);
+    if (truth > floor) {
+        assert_true(isfinite(est));
+        assert_true(est / truth >= 0.5 && est / truth <= 5.0);
+    } else {
+        assert_true(isnan(est) || est < 10 * floor);
+    }
 }
 
 /* ---- a spread lying on the seabed ------------------------------------------------------------- */
@@ -321,6 +388,12 @@ static void laid_spread_should_locate_its_touchdowns_to_the_penalty_layer(void *
         assert_true(r.line[l].regime == MF_REF_TOUCHDOWN);
         assert_true(fabs(td[0] - r.line[l].LB) <= 3.0 * layer);
     }
+    /* The platform's estimate against a run on twice the nodes (its yaw, by symmetry, at
+     * rounding level): effective where the touchdowns are resolved too. */
+    mf_system *f = finer(y, 2);
+    position_effectivity("platform translation", y, f, 0, 9, 1e-9);
+    position_effectivity("platform rotation", y, f, 0, 12, 1e-11);
+    mf_system_free(f);
     mf_system_free(y);
 
     /* On the 41 starting nodes (3.75 m apart) the touchdowns are decimetres off: the test can
@@ -377,6 +450,146 @@ static void staged_system_should_meet_the_tolerance_at_every_step(void **state)
     assert_true(a[1] > 1.0); /* it moved out of the plane */
     mf_system_free(y);
     mf_system_free(z);
+}
+
+/* ---- passes from the pass before --------------------------------------------------------------
+ */
+
+/* The adaptive solve of YAML text with each pass started from the pass before (the default) and
+ * with each from the system's start (mf_system.adapt_cold): the same passes and node sets, the
+ * kept pass's points and bodies within agree (metres over `length`, radians) and its lines' end
+ * forces within agree of the largest; every pass after the first warm, and fewer Newton
+ * iterations in all (the outer ones and the lines' own) than the cold passes took. */
+static void warm_should_match_cold(const char *name, const char *yaml, double length,
+                                   double agree)
+{
+    mf_system *w = adapted_from(yaml, 0), *c = adapted_from(yaml, 1);
+    assert_int_equal(w->adapt.passes, c->adapt.passes);
+    assert_int_equal(w->adapt.met, c->adapt.met);
+    assert_int_equal(w->nstep, c->nstep);
+    for (int l = 0; l < w->nline; l++)
+        assert_int_equal(w->line[l]->p.basis->nnodes, c->line[l]->p.basis->nnodes);
+    double dq = 0.0, df = 0.0, fmax_ = 0.0;
+    for (int k = 0; k < w->nstep; k++) {
+        const mf_sys_step *a = &w->steps[k], *b = &c->steps[k];
+        for (int i = 0; i < w->nq; i++) {
+            int rot = i >= 3 * w->npt && (i - 3 * w->npt) % 6 >= 3;
+            dq = fmax(dq, fabs(a->q[i] - b->q[i]) / (rot ? 1.0 : length));
+        }
+        for (int l = 0; l < w->nline; l++)
+            for (int e = 0; e < 2; e++)
+                for (int j = 0; j < 3; j++) {
+                    df = fmax(df, fabs(a->end_force[l][e][j] - b->end_force[l][e][j]));
+                    fmax_ = fmax(fmax_, fabs(b->end_force[l][e][j]));
+                }
+    }
+    int wt = w->adapt_work[0] + w->adapt_work[1], ct = c->adapt_work[0] + c->adapt_work[1];
+    fprintf(stderr,
+            "  %s: %d passes (%d warm), %d nodes; iterations warm %d + %d, cold %d + %d (%.2f); "
+            "the warm result off the cold one by %.3g (positions), %.3g (end forces)\n",
+            name, w->adapt.passes, w->adapt_work[2], w->adapt.nodes, w->adapt_work[0],
+            w->adapt_work[1], c->adapt_work[0], c->adapt_work[1], (double)wt / ct, dq,
+            df / fmax_);
+    assert_int_equal(w->adapt_work[2], w->adapt.passes - 1);
+    assert_int_equal(c->adapt_work[2], 0);
+    assert_true(dq <= agree);
+    assert_true(df <= agree * fmax_);
+    assert_true(wt < ct);
+    mf_system_free(w);
+    mf_system_free(c);
+}
+
+static void warm_passes_should_match_cold_ones_in_fewer_iterations(void **state)
+{
+    (void)state;
+    const double F[6] = {4.0e5, 1.5e5, 0, 0, 0, 3.0e6};
+    char yaml[8192];
+    spread_text(yaml, sizeof yaml, 11, 2, "", SPREAD_L, SPREAD_W, SPREAD_EA, 600, -200, 20, -10, F);
+    warm_should_match_cold("spread", yaml, SPREAD_L, 1e-9);
+    buoy_text(yaml, sizeof yaml);
+    warm_should_match_cold("buoy", yaml, BUOY_L1 + BUOY_L2, 1e-9);
+    const double G[6] = {2.0e3, 0, 0, 0, 0, 0};
+    spread_text(yaml, sizeof yaml, 41, 1, "seabed: {z: -50, stiffness: 1.0e6}\n", 150, 100, 1e7,
+                140, -50, 20, 0, G);
+    warm_should_match_cold("laid spread", yaml, 150, 1e-9);
+}
+
+/* ---- the points' and bodies' estimate -----------------------------------------------------------
+ */
+
+/* result.json of y: each step's error_estimate of thing `name` (a point's or a body's, "points"
+ * or "bodies") the norms of y->q_estimate's at o (position, and a body's rotation), a held
+ * point none. */
+static void written_estimates(mf_system *y, const char *kind, const char *name, int o)
+{
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    assert_non_null(f);
+    assert_int_equal(mf_system_write_json(y, f), MF_OK);
+    fclose(f);
+    cJSON *doc = cJSON_Parse(text);
+    assert_non_null(doc);
+    cJSON *steps = cJSON_GetObjectItem(doc, "steps");
+    assert_int_equal(cJSON_GetArraySize(steps), y->nstep);
+    for (int k = 0; k < y->nstep; k++) {
+        cJSON *step = cJSON_GetArrayItem(steps, k), *things = cJSON_GetObjectItem(step, kind);
+        cJSON *e = cJSON_GetObjectItem(cJSON_GetObjectItem(things, name), "error_estimate");
+        assert_non_null(e);
+        for (int g = 0; g < (strcmp(kind, "bodies") ? 1 : 2); g++) {
+            const double *q = y->q_estimate + (size_t)k * y->nq + o + 3 * g;
+            double want = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+            cJSON *v = cJSON_GetObjectItem(e, g ? "rotation" : "position");
+            assert_true(cJSON_IsNumber(v));
+            assert_true(fabs(v->valuedouble - want) <= 1e-12 * want);
+        }
+        cJSON *anchor = cJSON_GetObjectItem(cJSON_GetObjectItem(step, "points"), "a1");
+        if (!strcmp(kind, "bodies")) /* (the spread's anchors, held) */
+            assert_null(cJSON_GetObjectItem(anchor, "error_estimate"));
+    }
+    cJSON_Delete(doc);
+    free(text);
+}
+
+/* The spread's platform (its translation, metres, and its yaw) and the buoy at every step:
+ * effective against a run on 4 times the nodes, itself checked against the closed forms (its
+ * error below a fifth of the adapted run's, so that it is a reference for it). */
+static void positions_estimate_should_be_effective_against_a_finer_run(void **state)
+{
+    (void)state;
+    const double F[6] = {4.0e5, 1.5e5, 0, 0, 0, 3.0e6};
+    char yaml[8192];
+    spread_text(yaml, sizeof yaml, 11, 2, "", SPREAD_L, SPREAD_W, SPREAD_EA, 600, -200, 20, -10, F);
+    mf_system *y = adapted(yaml), *f = finer(y, 4);
+    assert_non_null(y->q_estimate);
+    assert_int_equal(f->nstep, y->nstep);
+    for (int k = 0; k < y->nstep; k++) {
+        /* the anchors are held: no error */
+        for (int i = 0; i < 9; i++)
+            assert_true(y->q_estimate[(size_t)k * y->nq + i] == 0.0);
+        position_effectivity("platform translation", y, f, k, 9, 1e-9);
+        position_effectivity("platform rotation", y, f, k, 12, 1e-11);
+    }
+    mf_ref_body_state r;
+    spread_reference(SPREAD_L, SPREAD_W, SPREAD_EA, 0, 600, -200, 20, -10, F, &r);
+    double pose_y, pose_f, tension;
+    pose_and_tensions(y, &r, &pose_y, &tension);
+    pose_and_tensions(f, &r, &pose_f, &tension);
+    fprintf(stderr, "  the pose against the closed form: adapted %.3g, finer %.3g\n", pose_y,
+            pose_f);
+    assert_true(pose_f <= 0.2 * pose_y);
+    written_estimates(y, "bodies", "platform", 9);
+    mf_system_free(f);
+    mf_system_free(y);
+
+    buoy_text(yaml, sizeof yaml);
+    y = adapted(yaml);
+    f = finer(y, 4);
+    for (int k = 0; k < y->nstep; k++)
+        position_effectivity("buoy", y, f, k, 3, 1e-9);
+    written_estimates(y, "points", "buoy", 3);
+    mf_system_free(f);
+    mf_system_free(y);
 }
 
 /* A tolerance the passes cannot reach: a 20 kN clump on a cable (its kink's error falls as the
@@ -463,6 +676,8 @@ int main(void)
         cmocka_unit_test(buoy_should_meet_the_tolerance_against_the_piecewise_catenary),
         cmocka_unit_test(laid_spread_should_locate_its_touchdowns_to_the_penalty_layer),
         cmocka_unit_test(staged_system_should_meet_the_tolerance_at_every_step),
+        cmocka_unit_test(warm_passes_should_match_cold_ones_in_fewer_iterations),
+        cmocka_unit_test(positions_estimate_should_be_effective_against_a_finer_run),
         cmocka_unit_test(unmet_tolerance_should_be_reported_with_its_reason),
         cmocka_unit_test(tolerance_should_reach_the_lines_by_the_rules),
     };
