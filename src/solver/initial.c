@@ -2,6 +2,7 @@
  * weight, or the elastic catenary of src/analytic through both held ends, with r, r' and λ at every
  * node. */
 #include "solver/initial.h"
+#include "solver/seabed_rod.h"
 #include "analytic/analytic.h"
 #include "analytic/segcat.h"
 #include "physics/drag.h"
@@ -251,13 +252,31 @@ static int laid_span(const span *sp)
     mf_catenary hang = {
         .L0 = sp->Ls - laid.LB, .w = w, .EA = line_EA(m), .law = MF_LAW_HOOKE, .H = H, .Va = 0};
     double pen = w / m->seabed.stiffness, dir = from_a ? 1.0 : -1.0;
-    *sp->td = from_a ? sp->s0 + laid.LB - bl.lambda : sp->s0 + sp->Ls - laid.LB + bl.lambda;
+    /* A bending rod: its own laid elastica where it solves (seabed_rod.c), else the layer. */
+    mf_laid_rod rod;
+    int bent = m->rod.EI > 0.0 &&
+               mf_laid_rod_solve(sp->Ls, w, line_EA(m), m->rod.law, m->rod.EI, X, Z, &rod) == 0;
+    double lift = bent ? rod.s0 : laid.LB - bl.lambda;
+    *sp->td = from_a ? sp->s0 + lift : sp->s0 + sp->Ls - lift;
     const mf_basis *b = sp->p->basis;
     for (int j = 0; j < b->nnodes; j++) {
         double s = b->node_s[j];
         if (!in_span(sp, s)) continue;
         double sa = from_a ? s - sp->s0 : sp->s0 + sp->Ls - s; /* from the laid end */
         double r[3], r1[3], T, V, x, z;
+        if (bent) {
+            double th, k;
+            mf_laid_rod_at(&rod, sa, &x, &z, &th, &k, &T);
+            double nu = mf_law_stretch_of_tension(m->rod.law, line_EA(m), T);
+            for (int c = 0; c < 3; c++) {
+                r[c] = A[c] + x * eh[c];
+                r1[c] = dir * nu * cos(th) * eh[c];
+            }
+            r[2] = zb + z - (sa <= rod.s0 ? pen : 0.0);
+            r1[2] = dir * nu * sin(th);
+            put_span_node(sp, j, r, r1);
+            continue;
+        }
         if (sa <= laid.LB) {
             x = sa * mf_law_stretch_of_tension(m->rod.law, line_EA(m), H);
             z = zb - pen - A[2];
@@ -284,8 +303,14 @@ static int laid_span(const span *sp)
         double s = b->scal_s[k];
         if (!in_span(sp, s)) continue;
         double sa = from_a ? s - sp->s0 : sp->s0 + sp->Ls - s;
-        double T = sa <= laid.LB ? H : hypot(H, w * (sa - laid.LB));
-        sp->U[sp->p->lay.scal_dof[k]] = mf_law_lambda_of_tension(m->rod.law, slot_EA(sp->p, k), T);
+        double T = sa <= laid.LB ? H : hypot(H, w * (sa - laid.LB)), bend = 0.0;
+        if (bent) { /* the multiplier of a bending rod: T - EI kappa^2 (docs/formulation.md §2) */
+            double x, z, th, kr;
+            mf_laid_rod_at(&rod, sa, &x, &z, &th, &kr, &T);
+            bend = m->rod.EI * kr * kr;
+        }
+        sp->U[sp->p->lay.scal_dof[k]] =
+            mf_law_lambda_of_tension(m->rod.law, slot_EA(sp->p, k), T) - bend;
     }
     return 0;
 }

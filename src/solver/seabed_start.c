@@ -3,6 +3,7 @@
 #include "solver/path.h"
 #include "solver/initial.h"
 #include "solver/newton.h"
+#include "solver/seabed_rod.h"
 #include "physics/loads.h"
 
 #include <math.h>
@@ -184,7 +185,12 @@ static double laid_touchdown(const mf_model *m, double lf)
         mf_initial_laid_bending(Ls, w, m->prop[0].EA, m->rod.EI, X, B[2] - zb, &laid, &bl) != 0 ||
         !(laid.LB > 0))
         return NAN;
-    return from_a ? laid.LB - bl.lambda : Ls - laid.LB + bl.lambda;
+    double lift = laid.LB - bl.lambda;
+    mf_laid_rod rod; /* the bending rod's own lift-off where initial.c's laid span takes it */
+    if (m->rod.EI > 0.0 &&
+        mf_laid_rod_solve(Ls, w, m->prop[0].EA, m->rod.law, m->rod.EI, X, B[2] - zb, &rod) == 0)
+        lift = rod.s0;
+    return from_a ? lift : Ls - lift;
 }
 
 /* The analytic start of the model in force at lf (allocated), or NULL. A plain line's comes
