@@ -254,22 +254,28 @@ int mf_laid_rod_solve(double Ls, double w, double EA, mf_law law, double EI, dou
     r->s0 = p[2];
     r->n = n;
     r->ds = (Ls - p[2]) / n;
-    double nuH = mf_law_stretch_of_tension(law, EA, p[0]), px = 0.0, pz = 0.0;
+    double nuH = mf_law_stretch_of_tension(law, EA, p[0]), px = 0.0, pz = 0.0, pdx = 0.0, pdz = 0.0;
     for (int i = 0; i <= n; i++) {
         double V = p[1] + w * i * r->ds, c = cos(th[i]), s = sin(th[i]);
         r->th[i] = th[i];
         r->k[i] = i == 0 || i == n ? 0.0 : (th[i + 1] - th[i - 1]) / (2.0 * r->ds);
         r->T[i] = p[0] * c + V * s;
         double nu = mf_law_stretch_of_tension(law, EA, r->T[i]);
+        /* The trapezoid rule with its end correction (h^2 / 12 of the derivatives' jump: what
+         * the Hermite interpolant below integrates to), which telescopes to the plain rule's end
+         * (the curvature vanishes at both ends) and keeps the interpolant's curvature smooth. */
+        double dx = -nu * s * r->k[i], dz = nu * c * r->k[i], h = r->ds;
         if (i == 0) {
             r->x[0] = p[2] * nuH;
             r->z[0] = 0.0;
         } else {
-            r->x[i] = r->x[i - 1] + 0.5 * r->ds * (px + nu * c);
-            r->z[i] = r->z[i - 1] + 0.5 * r->ds * (pz + nu * s);
+            r->x[i] = r->x[i - 1] + 0.5 * h * (px + nu * c) + h * h / 12.0 * (pdx - dx);
+            r->z[i] = r->z[i - 1] + 0.5 * h * (pz + nu * s) + h * h / 12.0 * (pdz - dz);
         }
         px = nu * c;
         pz = nu * s;
+        pdx = dx;
+        pdz = dz;
     }
     return 0;
 }
