@@ -126,14 +126,15 @@ static void stage_moving_the_fairlead_should_take_at_most_8_iterations(void **st
     cable_steps_should_take_at_most_8_iterations(1);
 }
 
-/* The rod with bending stiffness (EI = 1e4) on the same table: the stage's steps at most 8 (measured
- * 3 to 5; before the predictor and the bending layer 5 ... 61), and on the soft bed (k = 1e5)
- * every step (measured 7 or 8 the first, before 10 ... 13). NOT the issue's 8 on stiffer beds:
- * the first static steps (a tenth of the weight, where the bending length is 7.7 m) take 10 ... 19
- * at k = 1e7 and 15 ... 58 at 1e9, the later ones up to 11 and 23: bounded here as measured, 60
- * and 25. The answer against the finest node count's (641), within what the coarse ones resolve
- * (measured 1.1e-4 at 41 nodes, at most 2.3e-5 from 81 on). */
-static void bending_rod_steps_should_stay_within_their_bounds(void **state)
+/* The rod with bending stiffness (EI = 1e4) on the same table: every step at most 8 Newton
+ * iterations, the first static one (a tenth of the weight, where the bending length is 7.7 m)
+ * included. Measured: at k = 1e7 and 1e9 the first step 2, the later ones 2 or 3, from the laid
+ * rod's start (seabed_rod.c, tests/test_seabed_rod.c); before it, from the cable's laid start
+ * with its bending layer, the first step took 10 ... 19 at k = 1e7 and 15 ... 58 at 1e9, the
+ * later static ones up to 11 and 23. On the soft bed (k = 1e5) 4 to 6 (before: 7 or 8 the
+ * first, and 10 ... 13 without the layer). The answer against the finest node count's (641),
+ * within what the coarse ones resolve (measured 1.1e-4 at 41 nodes, at most 1.6e-5 from 81 on). */
+static void bending_rod_steps_should_take_at_most_8_iterations(void **state)
 {
     (void)state;
     for (int ik = 0; ik < NSTIFF; ik++) {
@@ -157,8 +158,9 @@ static void bending_rod_steps_should_stay_within_their_bounds(void **state)
                           "fairlead tension %.4f (641 nodes: %.4f, %.1e)\n",
                           k, node_counts[i], first, later, staged, cut, T, Tref, err);
             assert_true(staged <= 8);
-            assert_true(first <= (k < 1e6 ? 8 : 60));
-            assert_true(later <= (k < 1e6 ? 8 : 25));
+            assert_true(first <= 8);
+            assert_true(later <= 8);
+            assert_int_equal(cut, 0);
             assert_true(err <= (node_counts[i] <= 41 ? 2e-4 : 4e-5));
             mf_solver_free(s);
         }
@@ -215,7 +217,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(bending_layer_should_meet_the_bed_and_fade_into_the_raised_catenary),
         cmocka_unit_test(static_steps_should_take_at_most_8_iterations),
         cmocka_unit_test(stage_moving_the_fairlead_should_take_at_most_8_iterations),
-        cmocka_unit_test(bending_rod_steps_should_stay_within_their_bounds),
+        cmocka_unit_test(bending_rod_steps_should_take_at_most_8_iterations),
     };
     /* MF_TEST_FILTER=static* runs only the tests matching it. */
     if (getenv("MF_TEST_FILTER")) cmocka_set_test_filter(getenv("MF_TEST_FILTER"));

@@ -8,8 +8,9 @@
  * conditions by ghost points), the end's position by the trapezoid rule. Newton: the angles'
  * Jacobian is tridiagonal, the three scalars' columns are taken by differences, and the bordered
  * system is solved by the Schur complement of the tridiagonal block (O(n) an iteration).
- * The linearized rod's bending length sqrt(EI/H) is the scale: the grid resolves it by about 8
- * points, or declines (a short length is the boundary layer's of mf_initial_laid_bending). */
+ * The linearized rod's bending length sqrt(EI/H) is the scale: the grid resolves it by about 16
+ * points (with 8 the stiff beds' first steps took up to 7 iterations from it, with 16 at most 2),
+ * or declines (a short length is the boundary layer's of mf_initial_laid_bending). */
 #include "solver/seabed_rod.h"
 #include "solver/initial.h"
 #include "physics/law.h"
@@ -17,7 +18,7 @@
 #include <math.h>
 #include <string.h>
 
-#define PER_LENGTH 8.0    /* grid points per bending length */
+#define PER_LENGTH 16.0   /* grid points per bending length */
 #define MIN_GRID 64
 #define ITERATIONS 40
 #define SEARCHES 30
