@@ -292,7 +292,9 @@ static void keep_pattern(const window *wd, double *U, const double *saved, doubl
  * 41 nodes, where the touchdown's interval is 3.75 m, the first step raises the residual at
  * every load step (the nodes by the touchdown, off the bed, are off by far more than a
  * penetration; so are a linear extrapolation from the two last profiles and a continuation
- * from k/1000 or k/10 from it), and the continuation runs as before. */
+ * from k/1000 or k/10 from it, or from it with its penetrations scaled by the load factor: 11
+ * to 21 iterations, as many as from the catenary), and the continuation runs as before; where
+ * the touchdown stays that still the predictor does without the profile (seabed_start.c). */
 int mf_initial_seabed_profile_from(const mf_problem *p, double lf, double td,
                                    mf_seabed_pattern *pat, double *U, int *its)
 {

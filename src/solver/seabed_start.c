@@ -220,11 +220,31 @@ double *mf_path_seabed_shape(const mf_solver *s, double lf)
     return analytic_start(s, lf);
 }
 
+/* Whether a plain line's step keeps its touchdown where the converged state has it: in the same
+ * interval of the nodes, moved less than TOUCHDOWN_STILL of it (the static load steps of the
+ * laid line, whose touchdown moves 8.5 mm a step: 0.23 % of the interval on 41 nodes, 0.45 % on
+ * 81, 0.68 % on 121). The converged state then holds the step's discrete contact pattern, and
+ * Newton from it takes 3 iterations on 41 and 81 nodes (2 from the fresh start), where the
+ * fresh start's profile (a continuation of about 16 dense iterations: the warm start from the
+ * last profile fails there) cost more than the solve. On finer nodes, where the same move is a
+ * larger share of the interval, the converged state took 4 and 5 (121, 161) and 10 (241). */
+#define TOUCHDOWN_STILL 0.005
+static int touchdown_still(const mf_solver *s, double td_before, double td)
+{
+    const mf_basis *b = s->p.basis;
+    if (!(td == td) || !(td_before == td_before)) return 0;
+    int jt = mf_initial_touchdown_node(b, td);
+    return jt == mf_initial_touchdown_node(b, td_before) &&
+           fabs(td - td_before) < TOUCHDOWN_STILL * (b->node_s[jt + 1] - b->node_s[jt]);
+}
+
 int mf_path_seabed_predict(mf_solver *s, double lf, const double *before)
 {
+    int n = s->p.lay.ndof, plain = plain_line(s->m), its = 0;
+    if (before && plain && touchdown_still(s, before[n], laid_touchdown(s->m, lf)))
+        return MF_RETRY; /* from the converged state */
     double *fresh = before ? analytic_start(s, lf) : NULL;
     if (!fresh) return MF_RETRY;
-    int n = s->p.lay.ndof, plain = plain_line(s->m), its = 0;
     /* A plain line's touchdown profile from the last one (seabed_profile.c): Newton at the
      * bed's stiffness, where the continuation from the soft bed took 16 to 22 iterations. It
      * serves when it was the profile of the converged state's start (the same touchdown),
