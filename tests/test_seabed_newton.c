@@ -210,6 +210,34 @@ static void bending_layer_should_meet_the_bed_and_fade_into_the_raised_catenary(
     mf_assert_close(dz, bl.h, 1e-8 * bl.h, "far from the lift-off: the raise");
 }
 
+/* mf_solver_reset forgets the predictor's last touchdown profile (solver.h's seabed_pattern):
+ * after it the same static steps (121 nodes, k = 1e9, where the predictor solves a profile at
+ * every step) take the same iterations to the same reactions as the first run. */
+static void reset_should_forget_the_last_touchdown_profile(void **state)
+{
+    (void)state;
+    mf_solver *s = laid_line(121, 1e9, 0.0, 0);
+    int its[10];
+    double H[10];
+    assert_int_equal(s->nstep, 10);
+    assert_true(s->seabed_pattern.n > 0);
+    for (int j = 0; j < 10; j++) {
+        its[j] = s->steps[j].iterations;
+        H[j] = s->steps[j].reaction[1][0];
+    }
+    assert_int_equal(mf_solver_reset(s), MF_OK);
+    assert_int_equal(s->seabed_pattern.n, 0);
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    assert_int_equal(mf_solver_steps(s, &err), MF_OK);
+    assert_int_equal(s->nstep, 10);
+    for (int j = 0; j < 10; j++) {
+        assert_int_equal(s->steps[j].iterations, its[j]);
+        mf_assert_rel(s->steps[j].reaction[1][0], H[j], 1e-12, 0, "the fairlead's H again");
+    }
+    mf_solver_free(s);
+}
+
 int main(int argc, char **argv)
 {
     slow_run = argc > 1 && !strcmp(argv[1], "slow");
@@ -218,6 +246,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(static_steps_should_take_at_most_8_iterations),
         cmocka_unit_test(stage_moving_the_fairlead_should_take_at_most_8_iterations),
         cmocka_unit_test(bending_rod_steps_should_take_at_most_8_iterations),
+        cmocka_unit_test(reset_should_forget_the_last_touchdown_profile),
     };
     /* MF_TEST_FILTER=static* runs only the tests matching it. */
     if (getenv("MF_TEST_FILTER")) cmocka_set_test_filter(getenv("MF_TEST_FILTER"));

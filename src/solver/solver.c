@@ -247,6 +247,7 @@ int mf_solver_reset(mf_solver *s)
     s->min_increment = 1.0 / 1024.0;
     s->total_iterations = 0;
     s->newton_seconds = 0.0;
+    memset(&s->seabed_pattern, 0, sizeof s->seabed_pattern); /* the predictor's last profile */
     double *v0 = s->cursor.v0;
     mf_arc_free(s->cursor.arc);
     memset(&s->cursor, 0, sizeof s->cursor);
