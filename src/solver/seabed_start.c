@@ -241,7 +241,10 @@ static int touchdown_still(const mf_solver *s, double td_before, double td)
 int mf_path_seabed_predict(mf_solver *s, double lf, const double *before)
 {
     int n = s->p.lay.ndof, plain = plain_line(s->m), its = 0;
-    if (before && plain && touchdown_still(s, before[n], laid_touchdown(s->m, lf)))
+    /* Not the first step of a warm start: its `before` is the start of the model in force (the
+     * state came from another model's solve), so its touchdown says nothing of the state's. */
+    int from_own = !(s->warm && s->nstep == 0);
+    if (before && plain && from_own && touchdown_still(s, before[n], laid_touchdown(s->m, lf)))
         return MF_RETRY; /* from the converged state */
     double *fresh = before ? analytic_start(s, lf) : NULL;
     if (!fresh) return MF_RETRY;
