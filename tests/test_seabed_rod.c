@@ -122,12 +122,26 @@ static void laid_rod_should_match_the_finite_rod_on_a_stiff_bed(void **state)
     mf_solver_free(s);
 }
 
+/* No laid state, no answer: a rod that cannot reach its fairlead (X = 145, Z = 50 on L = 150),
+ * one drawn clear of the bed (X = 140: the cable has no laid catenary there, it would lift its
+ * laid end), a fairlead not above the bed, and no bending stiffness all return -1. */
+static void laid_rod_should_decline_where_it_has_no_laid_state(void **state)
+{
+    (void)state;
+    assert_int_equal(mf_laid_rod_solve(150, 100, 1e7, MF_LAW_HOOKE, 1e4, 145, 50, &rod), -1);
+    assert_int_equal(mf_laid_rod_solve(150, 100, 1e7, MF_LAW_HOOKE, 1e4, 140, 50, &rod), -1);
+    assert_int_equal(mf_laid_rod_solve(150, 100, 1e7, MF_LAW_HOOKE, 1e4, 120, 0, &rod), -1);
+    assert_int_equal(mf_laid_rod_solve(150, 100, 1e7, MF_LAW_HOOKE, 0.0, 120, 50, &rod), -1);
+    assert_int_equal(mf_laid_rod_solve(150, 100, 1e7, MF_LAW_HOOKE, NAN, 120, 50, &rod), -1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(laid_rod_should_balance_its_suspended_part),
         cmocka_unit_test(laid_rod_should_tend_to_the_bending_layer_as_EI_vanishes),
         cmocka_unit_test(laid_rod_should_match_the_finite_rod_on_a_stiff_bed),
+        cmocka_unit_test(laid_rod_should_decline_where_it_has_no_laid_state),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
