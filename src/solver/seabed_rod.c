@@ -221,19 +221,20 @@ static int rod_solve(double Ls, double w, double EA, mf_law law, double EI, doub
     r->law = law;
     if (!(EI > 0.0) || !(w > 0.0) || !(Z > 0.0) || !(X > 0.0)) return -1;
     rod_problem pb = {w, X, Z, 0};
-    double p[3], th[MF_LAID_ROD_GRID + 1];
+    double p[3] = {0}, th[MF_LAID_ROD_GRID + 1] = {0};
     if (guess(r, w, X, Z, th, p, &pb.n) != 0) return -1;
     int n = pb.n, m = n + 1, M = n + 4;
     static _Thread_local double ws[3 * (MF_LAID_ROD_GRID + 1) * 3 + 4 * (MF_LAID_ROD_GRID + 1) +
                                    2 * (MF_LAID_ROD_GRID + 4)];
-    double R[MF_LAID_ROD_GRID + 4], d[MF_LAID_ROD_GRID + 4], tt[MF_LAID_ROD_GRID + 1];
+    double R[MF_LAID_ROD_GRID + 4], d[MF_LAID_ROD_GRID + 4], tt[MF_LAID_ROD_GRID + 1] = {0};
     residual(r, &pb, th, p, R, NULL, NULL);
     double norm = max_abs(R, M);
     int ok = 0;
     for (int it = 0; it < ITERATIONS && !ok; it++) {
         if (correction(r, &pb, th, p, R, d, ws) != 0) return -1;
         double alpha = 1.0, trial = INFINITY, q[3];
-        for (int ls = 0; ls < SEARCHES; ls++, alpha *= 0.5) {
+        for (int ls = 0; ls < SEARCHES; ls++) {
+            if (ls > 0) alpha *= 0.5;
             for (int i = 0; i < m; i++)
                 tt[i] = th[i] - alpha * d[i];
             for (int j = 0; j < 3; j++)
