@@ -238,6 +238,23 @@ static void reset_should_forget_the_last_touchdown_profile(void **state)
     mf_solver_free(s);
 }
 
+/* Where the touchdown stays still (the static steps move it 8.5 mm: 0.23 % of the interval on
+ * 41 nodes) the predictor starts from the converged state and solves no touchdown profile
+ * (seabed_start.c: the profile's continuation cost more than the solve there), and the later
+ * steps take at most 3 iterations (measured 3); on 121 nodes (0.68 %) it solves the profile. */
+static void predictor_should_skip_the_profile_where_the_touchdown_stays_still(void **state)
+{
+    (void)state;
+    mf_solver *s = laid_line(41, 1e9, 0.0, 0);
+    int cut, worst = worst_step(s, &cut);
+    assert_int_equal(s->seabed_pattern.n, 0);
+    assert_true(worst <= 3);
+    mf_solver_free(s);
+    s = laid_line(121, 1e9, 0.0, 0);
+    assert_true(s->seabed_pattern.n > 0);
+    mf_solver_free(s);
+}
+
 int main(int argc, char **argv)
 {
     slow_run = argc > 1 && !strcmp(argv[1], "slow");
@@ -247,6 +264,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(stage_moving_the_fairlead_should_take_at_most_8_iterations),
         cmocka_unit_test(bending_rod_steps_should_take_at_most_8_iterations),
         cmocka_unit_test(reset_should_forget_the_last_touchdown_profile),
+        cmocka_unit_test(predictor_should_skip_the_profile_where_the_touchdown_stays_still),
     };
     /* MF_TEST_FILTER=static* runs only the tests matching it. */
     if (getenv("MF_TEST_FILTER")) cmocka_set_test_filter(getenv("MF_TEST_FILTER"));
