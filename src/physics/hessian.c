@@ -31,11 +31,6 @@
 #define POLISH_ITS 3       /* iterations from the certificate's factor, for the mode */
 #define BISECTIONS 60      /* at most this many halvings of the least unstable one's bracket, */
 #define LEAST_WIDTH 1e-2   /* to this width relative to its upper end */
-#define CHORD_SHORT 1e-9   /* ends closer than this (x L) have no chord to turn about */
-#define CHORD_ALONG 1e-12  /* a free direction of an end this close to the chord's: along it */
-#define CHORD_LOAD 1e-14   /* a load's part across the chord, over the load scale: rounding */
-#define CHORD_NEAR 1e-4    /* ... up to this: an imperfection that nearly keeps the symmetry */
-#define CHORD_DEFLECTION 1e-6 /* a shape this far off its chord (x L) turns about it */
 #define NEUTRAL_MATCH 0.99 /* |cos| of the lowest mode and the rotation: the mode is it */
 
 /* Half-bandwidth of the trial-trial coupling. */
@@ -301,258 +296,6 @@ static void mode_out(const mf_problem *p, const double *x, double *phi)
         phi[i] /= big;
 }
 
-/* The part of the vector f across the unit axis e: |f - (f.e) e|. */
-static double across(const double f[3], const double e[3])
-{
-    double fe = f[0] * e[0] + f[1] * e[1] + f[2] * e[2], m = 0.0;
-    for (int c = 0; c < 3; c++)
-        m += (f[c] - fe * e[c]) * (f[c] - fe * e[c]);
-    return sqrt(m);
-}
-
-static void cross3(const double a[3], const double b[3], double out[3])
-{
-    out[0] = a[1] * b[2] - a[2] * b[1];
-    out[1] = a[2] * b[0] - a[0] * b[2];
-    out[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-/* Whether component c of node j's position is held by a support. */
-static int held(const mf_problem *p, int j, int c)
-{
-    for (int e = 0; e < p->nsupport; e++)
-        if (p->end[e].node == j && (p->end[e].fixed & (1u << c))) return 1;
-    return 0;
-}
-
-/* The chord's axis as mf_chord_axis's when the supports allow the rotation about it; *lateral
- * the largest part of a load across it, over the load scale (a distributed one's times L). */
-static int chord_axis(const mf_problem *p, const double *U, double a[3], double e[3],
-                      double *lateral)
-{
-    if (p->d != 3 || p->nsupport != 2 || p->m->seabed.present || p->drag || p->friction > 0.0)
-        return 0;
-    const mf_end_bc *b0 = &p->end[0], *b1 = &p->end[1];
-    if (b0->clamp || b1->clamp) return 0;
-    const double *ra = U + p->lay.vec_dof[2 * b0->node], *rb = U + p->lay.vec_dof[2 * b1->node];
-    double len = 0.0;
-    for (int c = 0; c < 3; c++) {
-        a[c] = ra[c];
-        e[c] = rb[c] - ra[c];
-        len += e[c] * e[c];
-    }
-    len = sqrt(len);
-    if (!(len > CHORD_SHORT * p->L)) return 0;
-    for (int c = 0; c < 3; c++)
-        e[c] /= len;
-    for (int k = 0; k < 2; k++)
-        for (int c = 0; c < 3; c++)
-            if (!(p->end[k].fixed & (1u << c)) && fabs(fabs(e[c]) - 1.0) > CHORD_ALONG) return 0;
-    double big = 0.0;
-    for (int i = 0; i < p->npoint; i++)
-        big = fmax(big, across(p->point_force[i], e));
-    if (!p->qload) big = fmax(big, across(p->qconst, e) * p->L);
-    for (int iq = 0; p->qload && iq < p->table.nq; iq++)
-        big = fmax(big, across(p->qload[iq], e) * p->L);
-    *lateral = big / (p->load_scale > 0.0 ? p->load_scale : 1.0);
-    return 1;
-}
-
-int mf_chord_axis(const mf_problem *p, const double *U, double a[3], double e[3])
-{
-    double lateral;
-    return chord_axis(p, U, a, e, &lateral) && lateral <= CHORD_LOAD;
-}
-
-int mf_chord_near(const mf_problem *p, const double *U, double a[3], double e[3])
-{
-    double lateral;
-    return chord_axis(p, U, a, e, &lateral) && lateral > CHORD_LOAD && lateral <= CHORD_NEAR;
-}
-
-/* The largest distance of a node from the chord's line, over L, and the gauge unknown into
- * *pin: at the node farthest from the line, the position component where the rotation
- * e x (r - a) is largest. */
-static double off_chord(const mf_problem *p, const double *U, const double a[3],
-                        const double e[3], int *pin)
-{
-    double far = 0.0, gfar[3] = {0, 0, 0};
-    int jfar = -1;
-    *pin = -1;
-    for (int j = 0; j < p->basis->nnodes; j++) {
-        const double *r = U + p->lay.vec_dof[2 * j];
-        double rel[3] = {r[0] - a[0], r[1] - a[1], r[2] - a[2]}, g[3];
-        cross3(e, rel, g);
-        double dist = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-        if (dist > far) {
-            far = dist;
-            jfar = j;
-            memcpy(gfar, g, sizeof gfar);
-        }
-    }
-    double big = 0.0;
-    for (int c = 0; jfar >= 0 && c < 3; c++)
-        if (fabs(gfar[c]) > big && !held(p, jfar, c)) {
-            big = fabs(gfar[c]);
-            *pin = p->lay.vec_dof[2 * jfar] + c;
-        }
-    return far / p->L;
-}
-
-/* The axis of the symmetry (near: of the near symmetry) at U and its gauge unknown (-1 when
- * the model has none, or the shape lies on its chord). */
-static int gauge_of(const mf_problem *p, const double *U, int near, double a[3], double e[3])
-{
-    int pin = -1;
-    if (!(near ? mf_chord_near(p, U, a, e) : mf_chord_axis(p, U, a, e))) return -1;
-    return off_chord(p, U, a, e, &pin) > CHORD_DEFLECTION ? pin : -1;
-}
-
-/* mf_chord_rotation for the symmetry (near = 0) or the near symmetry (near = 1). */
-static int rotation_of(const mf_problem *p, const double *U, int near, double *g)
-{
-    double a[3], e[3];
-    if (gauge_of(p, U, near, a, e) < 0) return 0;
-    if (!g) return 1;
-    memset(g, 0, sizeof(double) * (size_t)p->lay.ndof);
-    for (int v = 0; v < p->basis->nvec; v++) {
-        int dof = p->lay.vec_dof[v], j = p->basis->vec_block[v];
-        if (dof < 0) continue;
-        /* Positions turn about the chord, slopes with it. */
-        int position = v < 2 * p->basis->nnodes && v % 2 == 0;
-        const double *u = U + dof;
-        double rel[3];
-        for (int c = 0; c < 3; c++)
-            rel[c] = position ? u[c] - a[c] : u[c];
-        cross3(e, rel, g + dof);
-        for (int c = 0; position && c < 3; c++)
-            if (held(p, j, c)) g[dof + c] = 0.0;
-    }
-    return 1;
-}
-
-int mf_chord_rotation(const mf_problem *p, const double *U, double *g)
-{
-    return rotation_of(p, U, 0, g);
-}
-
-int mf_chord_gauge(const mf_problem *p, const double *U)
-{
-    double a[3], e[3];
-    return gauge_of(p, U, 0, a, e);
-}
-
-int mf_chord_near_gauge(const mf_problem *p, const double *U)
-{
-    double a[3], e[3];
-    return gauge_of(p, U, 1, a, e);
-}
-
-/* v turned about the unit axis e by the angle th (Rodrigues), in place. */
-static void turn(const double e[3], double th, double *v)
-{
-    double c = cos(th), sn = sin(th), ev = e[0] * v[0] + e[1] * v[1] + e[2] * v[2], x[3];
-    cross3(e, v, x);
-    for (int k = 0; k < 3; k++)
-        v[k] = v[k] * c + x[k] * sn + e[k] * ev * (1.0 - c);
-}
-
-/* Adds load f (times w) at v, relative to the chord's start, to the work's A and B. */
-static void work_terms(const double e[3], const double v[3], const double f[3], double w,
-                       double *A, double *B)
-{
-    double x[3], fe = f[0] * e[0] + f[1] * e[1] + f[2] * e[2];
-    double ve = v[0] * e[0] + v[1] * e[1] + v[2] * e[2];
-    cross3(e, v, x);
-    *A += w * (f[0] * v[0] + f[1] * v[1] + f[2] * v[2] - fe * ve);
-    *B += w * (f[0] * x[0] + f[1] * x[1] + f[2] * x[2]);
-}
-
-/* Under a near symmetry (else 0): the loads' work on U turned by θ about the chord (dead loads;
- * the internal energy does not change), W(θ) = A cos θ + B sin θ + const, and 1. */
-static int load_work(const mf_problem *p, const double *U, double a[3], double e[3], double *A,
-                     double *B)
-{
-    *A = *B = 0.0;
-    if (!mf_chord_near(p, U, a, e)) return 0;
-    for (int i = 0; i < p->npoint + p->table.nq; i++) {
-        mf_field f;
-        int iq = i - p->npoint;
-        if (iq < 0)
-            mf_field_at(p, &p->point_eval[i], U, &f);
-        else
-            mf_field_at_qpoint(p, iq, U, &f);
-        double v[3] = {f.r[0][0] - a[0], f.r[0][1] - a[1], f.r[0][2] - a[2]};
-        const double *q = iq < 0 ? p->point_force[i] : p->qload ? p->qload[iq] : p->qconst;
-        work_terms(e, v, q, iq < 0 ? 1.0 : p->table.q[iq].w, A, B);
-    }
-    return 1;
-}
-
-int mf_chord_turn(const mf_problem *p, double *U, double *angle)
-{
-    double a[3], e[3], A, B;
-    *angle = 0.0;
-    /* W largest at θ = atan2(B, A). */
-    if (!load_work(p, U, a, e, &A, &B)) return 0;
-    if (!(hypot(A, B) > 0.0)) return 0;
-    double th = *angle = atan2(B, A);
-    for (int v = 0; v < p->basis->nvec; v++) {
-        int dof = p->lay.vec_dof[v], j = p->basis->vec_block[v];
-        if (dof < 0) continue;
-        int position = v < 2 * p->basis->nnodes && v % 2 == 0;
-        double *u = U + dof, was[3] = {u[0], u[1], u[2]};
-        for (int c = 0; position && c < 3; c++)
-            u[c] -= a[c];
-        turn(e, th, u);
-        for (int c = 0; position && c < 3; c++)
-            u[c] = held(p, j, c) ? was[c] : u[c] + a[c];
-    }
-    return 1;
-}
-
-/* The angle that turns v about e until its component c vanishes with the rotation e x v then
- * largest in c (the component mf_chord_gauge holds), the least such in magnitude; INFINITY when
- * none. (Q v)_c = A cos θ + B sin θ + C, A and B the parts of v across e and of e x v in c. */
-static double align_angle(const double e[3], const double v[3], int c)
-{
-    double ev = e[0] * v[0] + e[1] * v[1] + e[2] * v[2], x[3], best = INFINITY;
-    cross3(e, v, x); /* e x v = e x (v's part across e) */
-    double A = v[c] - ev * e[c], B = x[c], C = e[c] * ev, R = hypot(A, B);
-    if (!(R > 1e-12 * across(v, e)) || fabs(C) > R) return INFINITY;
-    double base = atan2(B, A), d = acos(-C / R);
-    for (int sgn = -1; sgn <= 1; sgn += 2) {
-        double th = remainder(base + sgn * d, 2.0 * PI), w[3] = {v[0], v[1], v[2]}, g[3];
-        turn(e, th, w);
-        cross3(e, w, g);
-        int top = fabs(g[1]) > fabs(g[0]) ? 1 : 0;
-        if (fabs(g[2]) > fabs(g[top])) top = 2;
-        if (top == c && fabs(th) < fabs(best)) best = th;
-    }
-    return best;
-}
-
-void mf_chord_align_mode(const mf_problem *p, const double *Ub, double *phi)
-{
-    double a[3], e[3], far = 0.0, best = INFINITY;
-    int jf = -1;
-    if (!mf_chord_axis(p, Ub, a, e)) return;
-    for (int j = 0; j < p->basis->nnodes; j++) {
-        double d = across(phi + p->lay.vec_dof[2 * j], e);
-        if (d > far) {
-            far = d;
-            jf = j;
-        }
-    }
-    for (int c = 0; jf >= 0 && c < 3; c++) {
-        double th = align_angle(e, phi + p->lay.vec_dof[2 * jf], c);
-        if (fabs(th) < fabs(best)) best = th;
-    }
-    if (!isfinite(best)) return;
-    for (int v = 0; v < p->basis->nvec; v++)
-        if (p->lay.vec_dof[v] >= 0) turn(e, best, phi + p->lay.vec_dof[v]);
-}
-
 /* The check of the pencil into *out, with unknown `pin` (when >= 0) also left out of the
  * variation (the gauge of the rotation about the chord), and its lowest mode into x[n]. With g
  * (a rotation mode) and match, *match gets |cos| of the angle between that mode and g in M's
@@ -606,7 +349,7 @@ int mf_stability_mode(const mf_problem *p, const double *U, mf_stability *out, d
     double *x = malloc(sizeof(double) * 2 * (size_t)(n > 0 ? n : 1)), match = 0.0;
     if (!x) return MF_ENOMEM;
     double *g = x + n;
-    int rotates = mf_chord_rotation(p, U, g), near = !rotates && rotation_of(p, U, 1, g);
+    int rotates = mf_chord_rotation(p, U, g), near = !rotates && mf_chord_rotation_of(p, U, 1, g);
     mf_stability res = {0};
     int rc = check_pencil(p, U, -1, &res, x, rotates || near ? g : NULL, &match);
     /* The lowest mode is the rigid rotation of the shape about its chord (docs/stability.md
@@ -617,10 +360,10 @@ int mf_stability_mode(const mf_problem *p, const double *U, mf_stability *out, d
      * the turn (A of load_work > 0: the shape on their side), whatever the rotation's computed
      * eigenvalue (±5e-5 μ_ref of rounding at 161 nodes, Q = 1e-9), or while that is small. */
     double a[3], e[3], A = 0.0, B;
-    if (near) load_work(p, U, a, e, &A, &B);
+    if (near) mf_chord_load_work(p, U, a, e, &A, &B);
     if (rc == MF_OK && (rotates || (near && (A > 0.0 || fabs(res.lowest) <= MF_STABILITY_TOL))) &&
         match >= NEUTRAL_MATCH) {
-        int pin = gauge_of(p, U, near, a, e);
+        int pin = mf_chord_gauge_of(p, U, near, a, e);
         mf_stability gauged = res;
         if (pin >= 0) rc = check_pencil(p, U, pin, &gauged, x, NULL, NULL);
         if (pin >= 0 && rc == MF_OK) {
