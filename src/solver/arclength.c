@@ -47,6 +47,7 @@ struct mf_arc {
     double *ra, *rb, *rp; /* work: K a = -R, K b = -q; the new tangent while a fold is located */
     double *Ua;          /* the accepted point, kept while a fold is located */
     double *tn;          /* a new tangent */
+    double *keep;        /* the state arc_apply puts back after the problem changed under it */
     double ds, ds_max, ds_min;
     int points, cap;
     int stable;          /* the last point's stability (1, 0, -1) */
@@ -67,9 +68,32 @@ void mf_arc_free(mf_arc *a)
 
 int mf_arc_possible(const mf_solver *s, const mf_path *pa)
 {
+    const mf_model *m = s->m;
     for (int k = 0; pa->stage > 0 && k < pa->st->nset; k++)
-        if (!strcmp(pa->st->set[k].path, "rod.length")) return 0;
+        if (!strcmp(pa->st->set[k].path, "rod.length") &&
+            !((m->nprop <= 1 || m->disc.positions) && m->nattach == 0 && m->disc.nrefine == 0))
+            return 0;
     return !(s->p.friction > 0.0);
+}
+
+/* The problem of path pa at tau put in force with the state U. In a stage that changes
+ * rod.length, mf_path_apply rebuilds the node set at the new length and carries s->U over to it
+ * (a fresh allocation: a pointer to the old s->U dies); the path's unknowns are the nodal values
+ * node by node (the same count, every node moving continuously with the length: the nodes of
+ * mf_arc_possible's lines), so the state is put back as given. U may be s->U. */
+static int arc_apply(mf_solver *s, const mf_path *pa, mf_arc *a, double tau, const double *U,
+                     double *lf, mf_error *err)
+{
+    size_t bytes = sizeof(double) * (size_t)a->n;
+    if (U == s->U) {
+        memcpy(a->keep, U, bytes);
+        U = a->keep;
+    }
+    int rc = mf_path_apply(s, pa, tau, lf, err);
+    if (rc == MF_OK && s->p.lay.ndof != a->n)
+        rc = mf_error_set(err, MF_EINTERNAL, "the unknowns changed in number");
+    if (rc == MF_OK) memmove(s->U, U, bytes);
+    return rc;
 }
 
 static double dot(const mf_arc *a, const double *x, const double *y)
@@ -81,22 +105,29 @@ static double dot(const mf_arc *a, const double *x, const double *y)
 }
 
 /* q = ∂R/∂τ at state U into q (central difference; the residuals are those of the end
- * conditions too, so moving held targets count), the problem left at tau with *lf. */
-static int dR_dtau(mf_solver *s, const mf_path *pa, const double *U, double tau, double *q,
-                   double *lf, mf_error *err)
+ * conditions too, so moving held targets count), the problem left at tau with *lf and s->U = U.
+ * In a stage that changes rod.length the difference is taken at the same nodal values on the
+ * node sets of tau ± h: what the stage does to the equations of the path's unknowns (arc_apply).
+ * U may be s->U. */
+static int dR_dtau(mf_solver *s, const mf_path *pa, mf_arc *a, const double *U, double tau,
+                   double *q, double *lf, mf_error *err)
 {
     int n = s->p.lay.ndof;
     double h = ARC_DTAU, l;
-    int rc = mf_path_apply(s, pa, tau + h, &l, err);
-    if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, U, l, NULL);
+    if (U == s->U) {
+        memcpy(a->keep, U, sizeof(double) * (size_t)n);
+        U = a->keep;
+    }
+    int rc = arc_apply(s, pa, a, tau + h, U, &l, err);
+    if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, s->U, l, NULL);
     if (rc != MF_OK) return rc;
     memcpy(q, s->nw->R, sizeof(double) * (size_t)n);
-    rc = mf_path_apply(s, pa, tau - h, &l, err);
-    if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, U, l, NULL);
+    rc = arc_apply(s, pa, a, tau - h, U, &l, err);
+    if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, s->U, l, NULL);
     if (rc != MF_OK) return rc;
     for (int i = 0; i < n; i++)
         q[i] = (q[i] - s->nw->R[i]) / (2.0 * h);
-    return mf_path_apply(s, pa, tau, lf, err);
+    return arc_apply(s, pa, a, tau, U, lf, err);
 }
 
 /* The unit tangent (tn, *tn_tau) at s->U, tau (the problem in force there), with t_τ >= 0. */
@@ -104,7 +135,7 @@ static int tangent(mf_solver *s, const mf_path *pa, mf_arc *a, double tau, doubl
                    double *tn_tau, mf_error *err)
 {
     double lf, rcond;
-    int rc = dR_dtau(s, pa, s->U, tau, a->rb, &lf, err);
+    int rc = dR_dtau(s, pa, a, s->U, tau, a->rb, &lf, err);
     if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, s->U, lf, &s->nw->J);
     /* A buckled shape that may turn about its chord: the tangent keeps its gauge unknown. */
     mf_newton_gauge(s->nw, &s->p, s->U);
@@ -141,7 +172,7 @@ static int correct(mf_solver *s, const mf_path *pa, mf_arc *a, const double *t, 
      * (the tangent t has no component on it either). */
     mf_newton_gauge(w, &s->p, s->U);
     for (int it = 0;; it++) {
-        int rc = mf_path_apply(s, pa, ta, lf, err);
+        int rc = arc_apply(s, pa, a, ta, s->U, lf, err);
         if (rc == MF_OK) rc = mf_newton_evaluate(w, &s->p, s->U, *lf, &w->J);
         if (rc == MF_ENOMEM || rc == MF_EINTERNAL) return rc;
         if (rc != MF_OK) {
@@ -163,7 +194,7 @@ static int correct(mf_solver *s, const mf_path *pa, mf_arc *a, const double *t, 
             return MF_RETRY;
         }
         memcpy(a->ra, w->R, sizeof(double) * (size_t)n);
-        rc = dR_dtau(s, pa, s->U, ta, a->rb, lf, err);
+        rc = dR_dtau(s, pa, a, s->U, ta, a->rb, lf, err);
         double rcond;
         if (rc == MF_OK) mf_newton_gauge_tangent(w, &w->J);
         if (rc == MF_OK) rc = mf_band_factor(&w->J, &rcond);
@@ -259,8 +290,7 @@ static int locate_fold(mf_solver *s, const mf_path *pa, mf_arc *a, double f_hi, 
         if (best < 1e-12) break;
     }
     *lf_fold = pa->stage == 0 && !pa->warm ? *tau_fold : 1.0;
-    memcpy(s->U, a->Ua, sizeof(double) * (size_t)a->n);
-    int rc = mf_path_apply(s, pa, tau_acc, &lf, err);
+    int rc = arc_apply(s, pa, a, tau_acc, a->Ua, &lf, err);
     return rc == MF_ENOMEM ? rc : MF_OK;
 }
 
@@ -278,7 +308,7 @@ int mf_arc_begin(mf_solver *s, const mf_path *pa, double tau, int nsteps, mf_arc
 {
     int n = s->p.lay.ndof;
     mf_arc *a = calloc(1, sizeof *a);
-    double *buf = malloc(sizeof(double) * 8 * (size_t)(n > 0 ? n : 1));
+    double *buf = malloc(sizeof(double) * 9 * (size_t)(n > 0 ? n : 1));
     if (!a || !buf) {
         free(a);
         free(buf);
@@ -293,6 +323,7 @@ int mf_arc_begin(mf_solver *s, const mf_path *pa, double tau, int nsteps, mf_arc
     a->rp = buf + 5 * n;
     a->Ua = buf + 6 * n;
     a->tn = buf + 7 * n;
+    a->keep = buf + 8 * n;
     /* The norm: every unknown in its unit (colscale), the tension unknowns left out (they follow
      * the shape), a mean over the rest. */
     for (int i = 0; i < n; i++)
@@ -382,8 +413,7 @@ static int arc_failed(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int 
              "%s; the arc length was cut %d times, down to %.3g of the first (from stage "
              "parameter %.6g)",
              why, cutbacks, a->ds / (a->ds_min / ARC_MIN_FRACTION), a->tau0);
-    memcpy(s->U, a->U0, sizeof(double) * (size_t)a->n);
-    mf_path_apply(s, pa, a->tau0, &lf, err);
+    arc_apply(s, pa, a, a->tau0, a->U0, &lf, err);
     return MF_ENOCONVERGE;
 }
 
@@ -424,7 +454,7 @@ int mf_arc_advance(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int *do
             double f = (end - a->tau0) / (tau - a->tau0);
             for (int i = 0; i < n; i++)
                 s->U[i] = a->U0[i] + f * (s->U[i] - a->U0[i]);
-            rc = mf_path_apply(s, pa, end, &lf, err);
+            rc = arc_apply(s, pa, a, end, s->U, &lf, err);
             if (rc == MF_OK) rc = mf_solver_newton(s, lf, &it, &resid, why, sizeof why);
             total += it;
             if (rc == MF_OK) {
@@ -443,8 +473,7 @@ int mf_arc_advance(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int *do
                 rc = oriented_tangent(s, pa, a, tau, &tn_tau, err);
                 if (rc == MF_ENOMEM) return rc;
                 have_tangent = rc == MF_OK;
-                memcpy(s->U, a->Ua, sizeof(double) * (size_t)n);
-                rc = mf_path_apply(s, pa, tau, &lf, err);
+                rc = arc_apply(s, pa, a, tau, a->Ua, &lf, err);
                 if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, s->U, lf, NULL);
                 if (rc == MF_ENOMEM || rc == MF_EINTERNAL) return rc;
                 if (rc != MF_OK) return arc_failed(s, pa, a, step, cutbacks, why, err);

@@ -124,10 +124,8 @@ static void classify_failure(mf_solver *s, const mf_path *pa, double done)
     /* Before the first sub-step converged, the state is the starting shape, not an equilibrium:
      * nothing to say. */
     if (pa->stage == 0 && !(done > 0.0)) return;
-    /* A stage that changes the length rebuilt the node set for the failed attempt: the state
-     * at done is not the current node set's (left unclassified). */
-    for (int k = 0; pa->stage > 0 && k < pa->st->nset; k++)
-        if (!strcmp(pa->st->set[k].path, "rod.length")) return;
+    /* A stage that changes the length: the caller has put the model back at done's length
+     * (back_to), so the apply below keeps the state at done on its own node set. */
     if (mf_path_apply(s, pa, done, &lf, &ignore) != MF_OK) return;
     if (mf_record_complete(s) != MF_OK) return; /* the margins of the steps so far */
     mf_stability now;
