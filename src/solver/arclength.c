@@ -66,13 +66,24 @@ void mf_arc_free(mf_arc *a)
     free(a);
 }
 
+/* Whether stage key `path` changes the line's length: rod.length or a segment's length. */
+static int changes_length(const char *path)
+{
+    const char *tail = strrchr(path, '.');
+    return !strcmp(path, "rod.length") ||
+           (!strncmp(path, "rod.segments.", 13) && tail && !strcmp(tail, ".length"));
+}
+
 int mf_arc_possible(const mf_solver *s, const mf_path *pa)
 {
     const mf_model *m = s->m;
+    /* Nodes that move continuously with the length: evenly spread over one segment, or graded
+     * positions scaled with it (mf_model_scale_positions); not the per-segment counts of several
+     * segments (they jump), attachments' or refinement's nodes. */
+    int continuous = (m->nprop <= 1 || m->disc.positions) && m->nattach == 0 &&
+                     m->disc.nrefine == 0;
     for (int k = 0; pa->stage > 0 && k < pa->st->nset; k++)
-        if (!strcmp(pa->st->set[k].path, "rod.length") &&
-            !((m->nprop <= 1 || m->disc.positions) && m->nattach == 0 && m->disc.nrefine == 0))
-            return 0;
+        if (changes_length(pa->st->set[k].path) && !continuous) return 0;
     return !(s->p.friction > 0.0);
 }
 

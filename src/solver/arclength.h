@@ -9,9 +9,11 @@
 
 typedef struct mf_arc mf_arc;
 
-/* Whether path pa can be followed by arc length: not through a stage that changes rod.length
- * (its node set changes under the path) nor on a seabed with friction (the path's history is
- * the friction's). 1 or 0. */
+/* Whether path pa can be followed by arc length: not on a seabed with friction (the path's
+ * history is the friction's), and through a stage that changes rod.length only for a line whose
+ * nodes all move continuously with the length (one segment or graded positions, no attachment,
+ * no refinement: the path's unknowns are then the nodal values node by node, on the node set of
+ * each τ). 1 or 0. */
 int mf_arc_possible(const mf_solver *s, const mf_path *pa);
 
 /* Starts the continuation of path pa from the converged state s->U at tau (the problem in force
