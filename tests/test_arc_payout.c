@@ -190,15 +190,29 @@ static double reference_tau(const reference *r, double z)
     return tau;
 }
 
+/* The column under `control` on `nodes` nodes, evenly spread, or when nodes < 0 on -nodes graded
+ * positions (s = ξ - sin(2πξ)/(4π): half the mean spacing at the ends, 1.5 times it at
+ * mid-span, mid-span a node), through `stages`. */
 static mf_solver_handle *payout_column(const char *control, int nodes, const char *stages, int *rc,
                                        mf_model_handle **mh)
 {
-    char rest[768], yaml[1280];
+    char disc[2048], rest[3072], yaml[3584];
+    int k = snprintf(disc, sizeof disc, "{nodes: %d}", nodes);
+    if (nodes < 0) {
+        k = snprintf(disc, sizeof disc, "{positions: [");
+        for (int i = 0; i < -nodes; i++) {
+            double xi = (double)i / (-nodes - 1);
+            double s = i == -nodes - 1 ? 1.0 : xi - sin(2.0 * PI * xi) / (4.0 * PI);
+            k += snprintf(disc + k, sizeof disc - (size_t)k, "%s%.17g", i ? ", " : "", s);
+        }
+        k += snprintf(disc + k, sizeof disc - (size_t)k, "]}");
+    }
+    assert_true(k < (int)sizeof disc);
     snprintf(rest, sizeof rest,
-             "discretization: {nodes: %d}\n"
+             "discretization: %s\n"
              "analysis: {control: %s}\n"
              "stages: %s\n",
-             nodes, control, stages);
+             disc, control, stages);
     mf_test_pinned_column(yaml, sizeof yaml, P_END, Q_BUCKLE, rest);
     mf_error err;
     *mh = mf_model_from_string(yaml, "payout.yaml", &err);
@@ -351,7 +365,8 @@ static void load_control_should_stop_reeling_in_at_the_limit(void **state)
  * point of the stage on the reference path to 1e-4 in τ at its deflection (the unstable part, τ
  * falling back past the stage's start to the second fold at τ = -0.265, and the far branch up to
  * θ0 = -1.6), (c) the stage ends stable on the far branch at τ = 1 and L = 0.9 with the
- * reference's deflection to 1e-5 L, exit 0, one snap-through record. */
+ * reference's deflection to 1e-5 L, exit 0, one snap-through record. On 41 and 81 even nodes and
+ * on 41 graded positions (scaled with the length: mf_model_scale_positions). */
 static void reeled_in_column_should_snap_through_to_the_far_branch(void **state)
 {
     (void)state;
@@ -377,7 +392,7 @@ static void reeled_in_column_should_snap_through_to_the_far_branch(void **state)
     static const struct {
         const char *control;
         int nodes;
-    } cases[] = {{"auto", 41}, {"arc_length", 41}, {"auto", 81}};
+    } cases[] = {{"auto", 41}, {"arc_length", 41}, {"auto", 81}, {"auto", -41}};
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         int rc;
         mf_model_handle *m;
@@ -393,13 +408,13 @@ static void reeled_in_column_should_snap_through_to_the_far_branch(void **state)
         mf_step_info last;
         assert_int_equal(mf_solver_step(s, t.n - 1, &last, &err), MF_OK);
         double z = mid_z(s, t.n - 1, 0.9);
-        print_message("%-10s %d nodes: rc %d, %d steps (%d with τ falling, %d limit points), "
+        print_message("%-10s %d nodes%s: rc %d, %d steps (%d with τ falling, %d limit points), "
                       "limit τ %.10f (error %.2e), %d points compared, largest τ error %.2e, %d "
                       "on the far branch, largest z error %.2e L; end τ %.17g, stable %d, z "
                       "%.10f (error %.2e)\n",
-                      cases[c].control, cases[c].nodes, rc, t.n, t.falling, t.folds, t.tau_limit,
-                      t.tau_limit - tau_star, t.compared, t.worst, t.far, t.worst_far,
-                      last.stage_parameter, last.stable, z, z - z_end);
+                      cases[c].control, abs(cases[c].nodes), cases[c].nodes < 0 ? " graded" : "",
+                      rc, t.n, t.falling, t.folds, t.tau_limit, t.tau_limit - tau_star, t.compared,
+                      t.worst, t.far, t.worst_far, last.stage_parameter, last.stable, z, z - z_end);
         assert_int_equal(rc, MF_OK);
         assert_int_equal(info.converged, 1);
         assert_true(fabs(t.tau_limit - tau_star) < 1e-4);
