@@ -384,23 +384,139 @@ static void auto_should_stop_where_a_stage_of_positions_leaves_its_path(void **s
     mf_system_free(y);
 }
 
-/* A stage that pays the rods in from sqrt(101) to 10.01 m under 100 N (a line's keys: its node
- * set is remapped): the limit falls to the load at tau*, and arc length does not follow such a
- * stage: under auto the limit ends it, limit_point, the reason saying why, load control's last
- * state within 1/1024 of a step of tau*. */
-static void auto_should_refuse_arc_length_in_a_pay_out(void **state)
+/* ---- a pay-in: a stage of the lines' keys --------------------------------------------------
+ * A stage that pays both rods in from sqrt(101) to 10.01 m (lines.N.rod.length: each line's
+ * node set is rebuilt at every stage parameter), the truss flattening, its apex load held at
+ * 100 N or raised to 1000 N with it. Arc length follows it (system_arc.c tau_linear: the model
+ * put in force at each corrected tau, dG/dtau a central difference with the lines balanced);
+ * the closed form is the truss of rods Lr(tau) = sqrt(101) + (10.01 - sqrt(101)) tau. Every
+ * point is compared with F(z; Lr(tau)) = the apex load, within 1e-8 of F_END, the apex at
+ * mid-span. */
+static const char PAY_IN[] = "lines.0.rod.length: 10.01, lines.1.rod.length: 10.01";
+static const char PAY_IN_RAISE[] =
+    "lines.0.rod.length: 10.01, lines.1.rod.length: 10.01, points.apex.force: [0, 0, -1000]";
+
+typedef struct {
+    int falls, unstable;
+    double worst, low, top, top_upright;
+} pay_in;
+
+/* The stage's points of y against the closed form, the apex load F0 + (F1 - F0) tau. */
+static pay_in check_pay_in(const mf_system *y, double F1)
+{
+    pay_in p = {0, 0, 0.0, 1.0, -INFINITY, -INFINITY};
+    double dL = 10.01 - sqrt(101.0);
+    for (int k = 0; k < y->nstep; k++) {
+        const mf_sys_step *st = &y->steps[k];
+        if (st->stage != 1) continue;
+        double tau = st->stage_parameter, z = st->q[APEX_Z];
+        double F = F_STATIC + tau * (F1 - F_STATIC);
+        p.worst = fmax(p.worst, fabs(truss_force_of(z, 10.0, sqrt(101.0) + dL * tau) - F) / F_END);
+        p.worst = fmax(p.worst, fabs(st->q[APEX_X]) / 10.0); /* the apex at mid-span */
+        p.low = fmin(p.low, tau);
+        p.top = fmax(p.top, tau);
+        if (z > 0.0) p.top_upright = fmax(p.top_upright, tau);
+        p.unstable += st->stable == 0;
+        p.falls += st->stage_parameter < y->steps[k - 1].stage_parameter;
+    }
+    return p;
+}
+
+/* Under 100 N the limit falls below the load at tau*: auto hands it to arc length, which follows
+ * the path over the limit (the rods paid out again along it, the apex falling); as with the
+ * anchor moved out the apex never comes over to the inverted side on this path, so the path
+ * goes back past the stage's start by more than the stage and the run stops there, limit_point
+ * (exit 2), load control's last within 1/1024 of a stage step below tau*, no point past it. */
+static void auto_should_follow_a_pay_in_over_its_limit(void **state)
 {
     (void)state;
     int rc;
-    mf_system *y = run_truss(
-        staged("auto", 10, "lines.0.rod.length: 10.01, lines.1.rod.length: 10.01"), &rc);
+    mf_system *y = run_truss(staged("auto", 10, PAY_IN), &rc);
     double tau_star = limit_parameter(10.0, 0.0, sqrt(101.0), 10.01 - sqrt(101.0));
-    print_message("rods paid in under auto: exit %d, stage %d step %d at stage parameter %.8f "
-                  "(the closed form's limit %.8f), %s: %s\n",
-                  rc, y->failure.stage, y->failure.step, y->fail_parameter, tau_star,
-                  y->failure.kind ? y->failure.kind : "-", y->failure.reason);
-    assert_stopped_at_the_limit(y, rc, tau_star, "arc length follows a later stage only when");
+    pay_in p = check_pay_in(y, F_STATIC);
+    print_message("rods paid in under auto: exit %d, %d steps (%d unstable, tau falling at %d, up "
+                  "to %.8f, down to %.3f), worst |F(z; Lr) - 100 N| %.2e of F, load control's "
+                  "last at %.8f (the closed form's limit %.8f); %s: %s\n",
+                  rc, y->nstep, p.unstable, p.falls, p.top, p.low, p.worst, y->fail_parameter,
+                  tau_star, y->failure.kind ? y->failure.kind : "-", y->failure.reason);
+    assert_stopped_at_the_limit(y, rc, tau_star, "finds no stable equilibrium on the path");
+    assert_true(p.worst <= 1e-8);
+    assert_true(p.top <= tau_star + 1e-9);
+    assert_true(p.falls >= 3 && p.unstable >= 3 && p.low >= -1.0 && p.low < 0.0);
     mf_system_free(y);
+}
+
+/* The inverted truss's apex under F with rods of Lr (bisection on F(z) = F below -1). */
+static double inverted_apex_of(double Lr, double F)
+{
+    double lo = -3.0, hi = -1.0;
+    for (int i = 0; i < 200; i++) {
+        double mid = 0.5 * (lo + hi);
+        if (truss_force_of(mid, 10.0, Lr) > F) lo = mid; else hi = mid;
+    }
+    return lo;
+}
+
+/* The stage parameter where the limit of the truss of rods Lr(tau) falls to the rising load
+ * 100 + 900 tau (bisection). */
+static double rising_limit_parameter(void)
+{
+    double lo = 0.0, hi = 1.0, dL = 10.01 - sqrt(101.0);
+    for (int i = 0; i < 60; i++) {
+        double mid = 0.5 * (lo + hi);
+        if (truss_limit_of(10.0, sqrt(101.0) + dL * mid) > F_STATIC + (F_END - F_STATIC) * mid)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+/* Raised to 1000 N as the rods are paid in (the closed form's limit at tau* = 0.2104, no upright
+ * point past it, under auto load control's last within 1/1024 of a step below it): under
+ * arc_length the path
+ * over the limit goes back to tau = -1.3 before it turns, comes round to the inverted side and
+ * on to the stage's end: every point on the closed form, unstable points between, the end at
+ * tau = 1 stable on the closed form's inverted apex (rods of 10.01 m under 1000 N) within 1e-8
+ * m, exit 0, one snap-through from the upright side. Under auto the same path is given up where
+ * it goes back past tau = -1 (docs/stability.md, *auto and snap-through*): limit_point, exit 2,
+ * its points on the closed form. */
+static void arc_length_should_follow_a_pay_in_under_a_rising_load(void **state)
+{
+    (void)state;
+    static const char *const controls[] = {"arc_length", "auto"};
+    double z_end = inverted_apex_of(10.01, F_END), tau_star = rising_limit_parameter();
+    print_message("closed form: limit at tau* = %.10f\n", tau_star);
+    for (int c = 0; c < 2; c++) {
+        mf_system *y = ran(staged(controls[c], 10, PAY_IN_RAISE), c ? MF_ENOCONVERGE : MF_OK);
+        pay_in p = check_pay_in(y, F_END);
+        const mf_sys_step *end = &y->steps[y->nstep - 1];
+        int snaps = 0;
+        for (int k = 0; k < y->nstep; k++)
+            snaps += y->steps[k].snap_from > 0;
+        print_message("rods paid in under a rising load, %s: %d steps (%d unstable, tau falling at "
+                      "%d, upright up to %.8f, down to %.3f), worst |F(z; Lr) - F| %.2e of F, %d "
+                      "snap-through, last apex at %.10f (closed form at the end %.10f)\n",
+                      controls[c], y->nstep, p.unstable, p.falls, p.top_upright, p.low, p.worst,
+                      snaps, end->q[APEX_Z], z_end);
+        assert_true(p.worst <= 1e-8);
+        assert_true(p.falls >= 3 && p.unstable >= 3);
+        assert_true(p.top_upright <= tau_star + 1e-9 && p.top_upright > tau_star - 0.1);
+        if (c == 1) {
+            assert_stopped_at_the_limit(y, MF_ENOCONVERGE, tau_star,
+                                        "finds no stable equilibrium on the path");
+            assert_true(p.low >= -1.0);
+            mf_system_free(y);
+            continue;
+        }
+        assert_true(p.low < -1.0);
+        assert_int_equal(end->stage, 1);
+        mf_assert_close(end->stage_parameter, 1.0, 0.0, "the stage's end");
+        assert_int_equal(end->stable, 1);
+        mf_assert_close(end->q[APEX_Z], z_end, 1e-8, "the inverted truss's apex");
+        assert_int_equal(snaps, 1);
+        mf_system_free(y);
+    }
 }
 
 /* ---- a snap-through under prescribed motion -------------------------------------------------
@@ -513,7 +629,8 @@ int main(void)
         cmocka_unit_test(auto_should_snap_through_in_a_later_stage),
         cmocka_unit_test(load_control_should_stop_at_a_later_stage_limit),
         cmocka_unit_test(auto_should_stop_where_a_stage_of_positions_leaves_its_path),
-        cmocka_unit_test(auto_should_refuse_arc_length_in_a_pay_out),
+        cmocka_unit_test(auto_should_follow_a_pay_in_over_its_limit),
+        cmocka_unit_test(arc_length_should_follow_a_pay_in_under_a_rising_load),
         cmocka_unit_test(arc_length_should_follow_a_snap_through_under_prescribed_motion),
         cmocka_unit_test(auto_should_snap_through_under_prescribed_motion),
     };

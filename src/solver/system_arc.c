@@ -4,8 +4,10 @@
  * tangent (A dq/dp = -dG/dp at the converged state) and corrected on the hyperplane normal to
  * it by the bordered Newton (system_bordered.c). p is the load factor in the static stage and
  * the stage parameter in a later stage that changes only those forces and the held positions of
- * points and bodies (both linear in it: the held coordinates move with p along the path). p may
- * fall past a limit point and rise again; the stage ends with a step at p = 1. */
+ * points and bodies (both linear in it: the held coordinates move with p along the path), or
+ * keys of its lines too (a pay-out: line_keys below). p may fall past a limit point and rise
+ * again; the stage ends with a step at p = 1. */
+#include "solver/arclength.h"
 #include "solver/system_impl.h"
 
 #include <math.h>
@@ -18,6 +20,8 @@
 #define ARC_GROW 1.5      /* ds after a quick corrector (at most QUICK iterations) */
 #define ARC_MAX 4.0       /* the largest ds, times the first */
 #define QUICK 4
+#define ARC_DTAU 1e-5     /* the central difference's half step in p of a stage of line keys */
+#define ARC_OUTER 8       /* a point's corrections with the model put in force again, at most */
 
 /* The length scale of the coordinates: the longest line. */
 static double length_scale(const mf_system *y)
@@ -60,13 +64,29 @@ static int tangent(mf_system *y, double Lref, const double *dh, const double *pr
     return MF_OK;
 }
 
+/* Whether stage g moves keys of its lines (lines.N.KEY; begun: y->lstage holds them). */
+static int line_keys(const mf_system *y, int g)
+{
+    const mf_stage *st = &y->base->stage[g - 1];
+    for (int j = 0; j < st->nset; j++)
+        if (!strncmp(st->set[j].path, "lines.", 6)) return 1;
+    return 0;
+}
+
 int mf_system_stage_arc_ok(const mf_system *y, int g)
 {
     if (g < 1 || g > y->base->nstage) return 0;
     const mf_stage *st = &y->base->stage[g - 1];
+    /* A line's keys: where the line's own arc length could follow them (its nodes move
+     * continuously with a change of length, no seabed friction: mf_arc_possible), every line's
+     * state is a smooth function of p at given ends, and the stage is followed as below. */
+    for (int l = 0; y->lstage && l < y->nline; l++)
+        if (y->lstage[l].st.nset > 0 && !mf_arc_possible(y->line[l], &y->lstage[l].path)) return 0;
+    if (line_keys(y, g) && !y->lstage) return 0;
     for (int j = 0; j < st->nset; j++) {
         const char *path = st->set[j].path;
         size_t n = strlen(path);
+        if (!strncmp(path, "lines.", 6)) continue;
         if (strncmp(path, "points.", 7) != 0 && strncmp(path, "bodies.", 7) != 0) return 0;
         int force = n >= 7 + 6 && strcmp(path + n - 6, ".force") == 0;
         int position = n >= 7 + 9 && strcmp(path + n - 9, ".position") == 0;
@@ -109,6 +129,94 @@ static int stage_as_path(mf_system *y, int g, double tau, double *dh, int *moves
     return rc;
 }
 
+/* Stage g of line keys at p = tau, written as the static stage is: the model in force at tau, every
+ * line balanced there at the points' and bodies' coordinates (the held ones where tau puts
+ * them), and y->applied, y->weight such that G(q, lf) = G_tau(q) + (lf - tau) dG/dp, dG/dp the
+ * central difference at the same free coordinates over tau ± ARC_DTAU of the whole force on
+ * each coordinate with the lines balanced (what the stage does to it: the lines' new lengths and
+ * node sets, the forces, the held coordinates). A corrector at the model of tau is then Newton
+ * on the path linearized in p about tau, and the model put in force again at the corrected p
+ * (ARC_OUTER) closes it on the path itself. MF_OK, MF_ENOCONVERGE (a line does not balance) or
+ * another code. */
+static int tau_linear(mf_system *y, int g, double tau, int balance, mf_error *err)
+{
+    int nq = y->nq, it = 0, failed = -1, stable = -1, rc = MF_OK;
+    size_t nk = (size_t)9 * (size_t)y->npt + (size_t)36 * (size_t)y->nbody + 1;
+    double *Gp = malloc(sizeof(double) * (4 * (size_t)nq + nk)), lowest = NAN;
+    if (!Gp) return mf_error_set(err, MF_ENOMEM, "out of memory");
+    double *Gm = Gp + nq, *force = Gp + 2 * nq, *q = Gp + 3 * nq, *K = Gp + 4 * nq;
+    char why[256];
+    memcpy(q, y->q, sizeof(double) * (size_t)nq);
+    /* At tau + h, tau - h, then tau itself: its lines balanced (their forces and end stiffness:
+     * the tangent) when `balance`, else as the model's remap leaves them, for a corrector. */
+    static const int sides[3] = {1, -1, 0};
+    for (int k = 0; k < 3 && rc == MF_OK; k++) {
+        int side = sides[k];
+        double *G = side > 0 ? Gp : side < 0 ? Gm : force;
+        memcpy(y->q, q, sizeof(double) * (size_t)nq);
+        rc = mf_system_apply(y, g, tau + side * ARC_DTAU, err);
+        if (side == 0 && !balance) break;
+        if (rc == MF_OK) rc = mf_system_lines_move(y, y->q, &it, why, sizeof why, &failed);
+        if (rc == MF_OK) rc = mf_system_stiffness(y, G, K, &lowest, &stable);
+        for (int i = 0; rc == MF_OK && i < nq; i++)
+            G[i] += y->applied[i] + y->weight[i];
+    }
+    for (int i = 0; rc == MF_OK && i < nq; i++) {
+        double d = (Gp[i] - Gm[i]) / (2.0 * ARC_DTAU);
+        y->weight[i] += y->applied[i] - tau * d;
+        y->applied[i] = d;
+    }
+    free(Gp);
+    return rc == MF_EINPUT ? MF_ENOCONVERGE : rc;
+}
+
+/* The corrector of a stage of line keys (tau_linear): the bordered Newton on the path linearized
+ * about the model's p, the model put in force again at the corrected p, until p stays (to
+ * 1e-10), at most ARC_OUTER times; arc->lf then the model's p. */
+static int line_keys_correct(mf_system *y, int g, mf_system_arc *arc, int *iterations,
+                             double *resid, char *why, size_t whylen, const char **kind,
+                             mf_error *err)
+{
+    double tau = arc->lf;
+    for (int k = 0;; k++) {
+        int rc = tau_linear(y, g, tau, 0, err), it = 0;
+        if (rc == MF_ENOCONVERGE) {
+            snprintf(why, whylen, "a line does not balance at stage parameter %.6g", tau);
+            *kind = "diverged";
+        }
+        if (rc != MF_OK) return rc;
+        arc->lf = tau;
+        rc = mf_system_bordered(y, 0.0, arc, &it, resid, why, whylen, kind);
+        *iterations += it;
+        if (rc != MF_OK) return rc;
+        if (fabs(arc->lf - tau) <= 1e-10) {
+            arc->lf = tau;
+            return MF_OK;
+        }
+        if (k + 1 >= ARC_OUTER) {
+            snprintf(why, whylen,
+                     "the stage parameter did not settle in %d corrections with the model put "
+                     "in force again (last change %.3g)",
+                     ARC_OUTER, arc->lf - tau);
+            *kind = "diverged";
+            return MF_ENOCONVERGE;
+        }
+        tau = arc->lf;
+    }
+}
+
+/* Back to the last converged step at p = lf: in a stage of line keys its model first (the lines'
+ * node sets are lf's), then applied and weight written about it again. */
+static int restore_at(mf_system *y, int g, int lk, double lf, mf_error *err)
+{
+    if (lk) {
+        int rc = mf_system_apply(y, g, lf, err);
+        if (rc != MF_OK) return rc;
+    }
+    mf_system_restore_step(y);
+    return lk ? tau_linear(y, g, lf, 1, err) : MF_OK;
+}
+
 /* The steps of stage `stage` recorded so far. */
 static int steps_in_stage(const mf_system *y, int stage)
 {
@@ -125,7 +233,7 @@ static int steps_in_stage(const mf_system *y, int stage)
  * coordinates' motion per unit of p (a stage of positions), or NULL. */
 static int arc_path(mf_system *y, int stage, double p_start, const double *dh, mf_error *err)
 {
-    int nq = y->nq, rc = MF_OK;
+    int nq = y->nq, rc = MF_OK, lk = stage > 0 && line_keys(y, stage);
     int steps = stage == 0 ? y->base->analysis.steps : y->base->stage[stage - 1].steps;
     double Lref = length_scale(y);
     double *buf = calloc(4 * (size_t)(nq > 0 ? nq : 1), sizeof(double));
@@ -168,6 +276,18 @@ static int arc_path(mf_system *y, int stage, double p_start, const double *dh, m
         return rc;
     }
     mf_system_tangent(y, 1, y->A);
+    /* A stage of line keys from a state handed over next to a limit (auto): the first step no
+     * longer than the last one recorded in the stage (the tangent's estimate of a step is far
+     * too long there; the truss paid in under 100 N jumped from its upright limit to the
+     * inverted side in one step of 1/steps). */
+    if (lk && y->nstep >= 2 && y->steps[y->nstep - 1].stage == stage &&
+        y->steps[y->nstep - 2].stage == stage) {
+        const mf_sys_step *a = &y->steps[y->nstep - 1], *b = &y->steps[y->nstep - 2];
+        double d = pow(a->stage_parameter - b->stage_parameter, 2);
+        for (int i = 0; i < nq; i++)
+            if (y->free_[i]) d += pow((a->q[i] - b->q[i]) / Lref, 2);
+        if (d > 0.0 && sqrt(d) < ds) ds = sqrt(d);
+    }
     /* The snap-through: the largest parameter before it falls (the limit), the last stable
      * step before it, and the first stable step after it at or past that parameter. */
     double lf_top = lf;
@@ -201,7 +321,9 @@ static int arc_path(mf_system *y, int stage, double p_start, const double *dh, m
             for (int i = 0; dh && i < nq; i++)
                 y->q[i] += (1.0 - lf) * dh[i];
             if (dh) mf_system_hold_lines(y);
-            rc = mf_system_bordered(y, 1.0, NULL, &it, &resid, why, sizeof why, &kind);
+            if (lk) rc = tau_linear(y, stage, 1.0, 1, err);
+            if (rc == MF_OK)
+                rc = mf_system_bordered(y, 1.0, NULL, &it, &resid, why, sizeof why, &kind);
         } else {
             for (int i = 0; i < nq; i++) {
                 q_p[i] = y->q[i] + ds * tq[i];
@@ -211,11 +333,13 @@ static int arc_path(mf_system *y, int stage, double p_start, const double *dh, m
             memcpy(y->q, q_p, sizeof(double) * (size_t)nq);
             y->lin_valid = 0;
             mf_system_hold_lines(y);
-            rc = mf_system_bordered(y, 0.0, &arc, &it, &resid, why, sizeof why, &kind);
+            rc = lk ? line_keys_correct(y, stage, &arc, &it, &resid, why, sizeof why, &kind, err)
+                    : mf_system_bordered(y, 0.0, &arc, &it, &resid, why, sizeof why, &kind);
         }
         y->total_iterations += it;
         if (rc == MF_ENOCONVERGE) {
-            mf_system_restore_step(y);
+            rc = restore_at(y, stage, lk, lf, err);
+            if (rc != MF_OK) break;
             ds *= 0.5;
             if (ds < ARC_MIN * ds0) {
                 char message[512];
@@ -233,9 +357,10 @@ static int arc_path(mf_system *y, int stage, double p_start, const double *dh, m
         if (rc != MF_OK) break;
         if (!last && arc.lf > 1.0) {
             /* Past the end: back, and land on it by load control. */
-            mf_system_restore_step(y);
+            rc = restore_at(y, stage, lk, lf, err);
             ds = (1.0 - lf) / tl;
-            rc = mf_system_bordered(y, lf, NULL, &it, &resid, why, sizeof why, &kind);
+            if (rc == MF_OK)
+                rc = mf_system_bordered(y, lf, NULL, &it, &resid, why, sizeof why, &kind);
             if (rc == MF_OK) mf_system_tangent(y, 1, y->A);
             continue;
         }
@@ -244,7 +369,10 @@ static int arc_path(mf_system *y, int stage, double p_start, const double *dh, m
             /* Back past the stage's start by more than the whole stage instead of coming back
              * (in the static stage, the loads reversed beyond their full value): the
              * equilibrium the system jumps to at the limit is not on this path. */
-            mf_system_restore_step(y);
+            if (restore_at(y, stage, lk, lf, err) == MF_ENOMEM) {
+                rc = MF_ENOMEM;
+                break;
+            }
             snprintf(why, sizeof why,
                      "arc length over the limit at %s %.6g finds no stable equilibrium on the "
                      "path (it went back to %s %.3g)",
@@ -273,6 +401,14 @@ static int arc_path(mf_system *y, int stage, double p_start, const double *dh, m
         }
         if (rc != MF_OK || last) break;
         if (it <= QUICK) ds = fmin(ARC_GROW * ds, ARC_MAX * ds0);
+        /* A stage of line keys: dG/dp at the new point (the lines linearized there again). */
+        if (lk) rc = tau_linear(y, stage, lf, 1, err);
+        if (rc == MF_ENOCONVERGE) {
+            mf_system_fail(y, stage, step + 1, LOAD_OF(lf), "diverged",
+                           "a line does not balance at the stage parameter of the last step");
+            break;
+        }
+        if (rc != MF_OK) break;
         /* The converged linearization is the next tangent's (the record leaves it). */
         mf_system_tangent(y, 1, y->A);
     }
@@ -293,7 +429,18 @@ static int arc_stage_from(mf_system *y, int g, double tau, mf_error *err)
 {
     double *dh = malloc(sizeof(double) * (size_t)(y->nq > 0 ? y->nq : 1));
     if (!dh) return mf_error_set(err, MF_ENOMEM, "out of memory");
-    int moves = 0, rc = stage_as_path(y, g, tau, dh, &moves, err);
+    int moves = 0, rc = MF_OK;
+    if (line_keys(y, g)) {
+        /* Keys of its lines: the model at each p (tau_linear), the held coordinates with it. */
+        rc = mf_system_apply(y, g, tau, err);
+        if (rc == MF_OK) rc = tau_linear(y, g, tau, 1, err);
+        if (rc == MF_ENOCONVERGE) {
+            char why[96];
+            snprintf(why, sizeof why, "a line does not balance at stage parameter %.6g", tau);
+            mf_system_fail(y, g, steps_in_stage(y, g) + 1, 1.0, "diverged", why);
+        }
+    } else
+        rc = stage_as_path(y, g, tau, dh, &moves, err);
     if (rc == MF_OK) rc = arc_path(y, g, tau, moves ? dh : NULL, err);
     free(dh);
     if (rc != MF_OK && rc != MF_ENOCONVERGE) return rc;

@@ -64,9 +64,10 @@ void mf_system_chord_free(mf_system *y); /* what mf_system_bordered keeps betwee
  * lf_start after the steps recorded so far. */
 int mf_system_arc_static(mf_system *y, double lf_start, mf_error *err);
 
-/* Whether stage g (1-based) changes nothing but the forces and positions of points and bodies
- * (points.NAME.force, .position; bodies.NAME.force, .position): a stage arc length can follow,
- * in its stage parameter (system_arc.c), both linear in it. */
+/* Whether stage g (1-based, begun) changes nothing but the forces and positions of points and
+ * bodies (points.NAME.force, .position; bodies.NAME.force, .position) and its lines' own keys
+ * where each such line's arc length could follow them (mf_arc_possible): a stage arc length can
+ * follow, in its stage parameter (system_arc.c). */
 int mf_system_stage_arc_ok(const mf_system *y, int g);
 
 /* Stage g of loads and positions by arc length in its stage parameter from its start (begun:
