@@ -172,14 +172,18 @@ static int tau_linear(mf_system *y, int g, double tau, int balance, mf_error *er
 
 /* The corrector of a stage of line keys (tau_linear): the bordered Newton on the path linearized
  * about the model's p, the model put in force again at the corrected p, until p stays (to
- * 1e-10), at most ARC_OUTER times; arc->lf then the model's p. */
+ * 1e-10), at most ARC_OUTER times; arc->lf then the model's p. The first time the lines are
+ * balanced at the predicted point (a start as load control's); after that they are left as the
+ * model's remap puts them, so that the bordered Newton iterates and converges past its
+ * tolerance (from lines balanced there it could accept the state as it stands, the force left
+ * on the points up to its tolerance: 5e-8 of the load on the truss paid in). */
 static int line_keys_correct(mf_system *y, int g, mf_system_arc *arc, int *iterations,
                              double *resid, char *why, size_t whylen, const char **kind,
                              mf_error *err)
 {
     double tau = arc->lf;
     for (int k = 0;; k++) {
-        int rc = tau_linear(y, g, tau, 0, err), it = 0;
+        int rc = tau_linear(y, g, tau, k == 0, err), it = 0;
         if (rc == MF_ENOCONVERGE) {
             snprintf(why, whylen, "a line does not balance at stage parameter %.6g", tau);
             *kind = "diverged";
