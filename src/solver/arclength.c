@@ -66,8 +66,7 @@ void mf_arc_free(mf_arc *a)
     free(a);
 }
 
-/* Whether stage key `path` changes the line's length: rod.length or a segment's length. */
-static int changes_length(const char *path)
+int mf_stage_key_changes_length(const char *path)
 {
     const char *tail = strrchr(path, '.');
     return !strcmp(path, "rod.length") ||
@@ -83,7 +82,7 @@ int mf_arc_possible(const mf_solver *s, const mf_path *pa)
     int continuous = (m->nprop <= 1 || m->disc.positions) && m->nattach == 0 &&
                      m->disc.nrefine == 0;
     for (int k = 0; pa->stage > 0 && k < pa->st->nset; k++)
-        if (changes_length(pa->st->set[k].path) && !continuous) return 0;
+        if (mf_stage_key_changes_length(pa->st->set[k].path) && !continuous) return 0;
     return !(s->p.friction > 0.0);
 }
 

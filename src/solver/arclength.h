@@ -16,6 +16,10 @@ typedef struct mf_arc mf_arc;
  * each τ). 1 or 0. */
 int mf_arc_possible(const mf_solver *s, const mf_path *pa);
 
+/* Whether stage key `path` changes the line's length (its node set with it): rod.length or a
+ * segment's length (rod.segments.N.length). 1 or 0. */
+int mf_stage_key_changes_length(const char *path);
+
 /* Starts the continuation of path pa from the converged state s->U at tau (the problem in force
  * there, its last recorded step), the stage having nsteps steps: the first arc length is that of
  * one step (1/nsteps in τ along the tangent), or the distance the last recorded step covered in

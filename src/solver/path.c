@@ -428,7 +428,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
     int track = s->m->analysis.control == MF_CONTROL_AUTO && s->nstep > 0, crossings = 0;
     int remaps = 0, floors = 0;
     for (int k = 0; pa->stage > 0 && k < pa->st->nset; k++)
-        if (!strcmp(pa->st->set[k].path, "rod.length")) remaps = 1;
+        if (mf_stage_key_changes_length(pa->st->set[k].path)) remaps = 1;
     if (track) track = mf_record_stable(s, s->nstep - 1) == 1;
     double mu_done = track ? s->steps[s->nstep - 1].lowest : NAN;
     /* Under auto a limit point hands the path to arc length (docs/stability.md). */
