@@ -1,17 +1,15 @@
 /* Equilibrium is checked, not assumed (issue 11, item 3): every converged step balances the whole
- * rod's forces (and, on the Bubnov-Galerkin methods, its moments) to 1e-9 of the load scale, or
- * it is not converged; taut lines of any T/(wL) solve (item 5), their tension and sag against
- * Irvine's elastic catenary. */
+ * rod's forces (and, on the Bubnov-Galerkin methods, its moments) to 1e-9 of the load scale at
+ * any node count (here up to 1281), or it is not converged; taut lines of any T/(wL) solve (item
+ * 5), their tension and sag against Irvine's elastic catenary. */
 #include "support.h"
 
 #include "analytic/analytic.h"
 #include "solver/newton.h"
 #include "solver/record.h"
 
-#include <float.h>
 #include <math.h>
 #include <stdio.h>
-#include <string.h>
 
 /* The model of YAML text with key set to value (a --set override), solved as the command line
  * solves it: its exit code in *rc. */
@@ -32,19 +30,18 @@ static mf_solver *run_ok(const char *yaml, const char *key, double value)
     return s;
 }
 
-/* Every recorded step's balance is known and within 1e-9, or the rounding floor 16 eps n^3 where
- * that is larger (the moment too when asked). */
+/* Every recorded step's balance is known and within 1e-9 (the moment too when asked), at any node
+ * count: the bound of a state the Newton iteration left with its low part is that, flat. */
 static void assert_steps_balanced(const mf_solver *s, int moments, const char *what)
 {
     assert_true(s->nstep > 0);
-    double n = s->p.basis->nnodes, tol = fmax(1e-9, 16 * DBL_EPSILON * (s->p.EI > 0 ? n * n * n : n));
-    assert_true(mf_newton_balance_tolerance(s) == tol);
     for (int k = 0; k < s->nstep; k++) {
         const mf_step *st = &s->steps[k];
-        if (!(st->balance <= tol) || (moments && !(st->balance_moment <= tol)))
+        if (!(st->balance <= 1e-9) || (moments && !(st->balance_moment <= 1e-9)))
             fail_msg("%s: step %d balance %.3g, moment %.3g", what, k, st->balance,
                      st->balance_moment);
     }
+    assert_true(mf_newton_balance_tolerance(s) == 1e-9);
 }
 
 /* A line of 100 m with EA = 1e12 between ends 100.1 m apart (T near 1e9 N) under a weight that
@@ -86,15 +83,16 @@ static void taut_lines_of_any_tension_should_match_the_elastic_catenary(void **s
     }
 }
 
-/* A stiff cantilever (EI = 1e7 on 1 m, 100 N at the tip, clamped at x = 10): on 41 … 641 nodes
- * every step balances, the start reaction is the load to 1e-9 of the load scale, and the clamp's
- * reaction moment closes the moment balance. Before the check, 641 nodes were accepted at a
- * residual floor of 7.8e-7 (an imbalance of 6.8e-10 of the scale that happened to be in bounds;
- * the check makes it a requirement). */
+/* A stiff cantilever (EI = 1e7 on 1 m, 100 N at the tip, clamped at x = 10): on 41 … 1281 nodes
+ * every step balances to 1e-9, the start reaction is the load to 1e-9 of the load scale, and the
+ * clamp's reaction moment closes the moment balance (balance 2.3e-12 at 1281 nodes,
+ * docs/reliability.md "The balance's rounding floor"). Before the state carried its low part,
+ * 641 nodes balanced to 1.3e-9 within a floor of 16 eps n^3 = 9e-7, and 1281 did not converge
+ * (the residual stalled at 5.6e-6, its corrections at the rounding of the positions). */
 static void stiff_cantilever_should_balance_at_every_node_count(void **state)
 {
     (void)state;
-    const int nodes[] = {41, 161, 321, 641};
+    const int nodes[] = {41, 161, 641, 1281};
     static const char yaml[] = "rod: {length: 1, EI: 1.0e7, EA: .inf}\n"
                                "ends: {start: {position: [10, 0, 0], tangent: [1, 0, 0]}, end: "
                                "{force: [0, 0, -100]}}\n";
@@ -112,12 +110,12 @@ static void stiff_cantilever_should_balance_at_every_node_count(void **state)
     }
 }
 
-/* A 3 mm rod (EI = 1e-3, EA = 1e4, clamped, its end moved to (2.5, 0, 1) mm): on 41 nodes the two
- * reactions are equal and opposite to 1e-9 of the load scale; on 641 the rounding of the
- * positions (about eps n^3 of EI/L^2 at the held rows) is far above 1e-9, and the run says so
- * rather than returning reactions off by 8e-8 of it: either every step balances, or it fails
- * with precision_floor. */
-static void small_rod_should_balance_or_fail_honestly(void **state)
+/* A 3 mm rod (EI = 1e-3, EA = 1e4, clamped, its end moved to (2.5, 0, 1) mm): on 41 and 641 nodes
+ * the two reactions are equal and opposite to 1e-9 of the load scale and every step balances to
+ * 1e-9. Before the state carried its low part, the rounding of its positions (about eps n^3 of
+ * EI/L^2 at the held rows) left 8.3e-8 of the load scale unbalanced on 641 nodes, accepted
+ * within a floor of 16 eps n^3 = 9e-7; now 3.9e-12. */
+static void small_rod_should_balance_at_641_nodes(void **state)
 {
     (void)state;
     const int nodes[] = {41, 641};
@@ -125,24 +123,17 @@ static void small_rod_should_balance_or_fail_honestly(void **state)
                                "ends: {start: {position: [0, 0, 0], tangent: [1, 0, 0]}, end: "
                                "{position: [0.0025, 0, 0.001]}}\n";
     for (int i = 0; i < 2; i++) {
-        int rc;
-        mf_solver *s = run(yaml, "discretization.nodes", nodes[i], &rc);
-        if (i == 0) assert_int_equal(rc, MF_OK);
-        if (rc == MF_OK) {
-            assert_steps_balanced(s, 0, "3 mm rod");
-            const mf_step *st = &s->steps[s->nstep - 1];
-            for (int c = 0; c < 3; c++)
-                mf_assert_close(st->reaction[0][c] + st->reaction[1][c], 0.0,
-                                mf_newton_balance_tolerance(s) * s->p.load_scale,
-                                "equal and opposite reactions");
-        } else {
-            assert_int_equal(rc, MF_ENOCONVERGE);
-            assert_string_equal(s->failure.kind, "precision_floor");
-            assert_non_null(strstr(s->failure.reason, "fewer nodes"));
-            for (int k = 0; k < s->nstep; k++)
-                assert_true(s->steps[k].balance <= mf_newton_balance_tolerance(s));
-            print_message("3 mm rod, %d nodes: %s\n", nodes[i], s->failure.reason);
-        }
+        mf_solver *s = run_ok(yaml, "discretization.nodes", nodes[i]);
+        assert_steps_balanced(s, 0, "3 mm rod");
+        const mf_step *st = &s->steps[s->nstep - 1];
+        print_message("3 mm rod, %d nodes: balance %.2g, reactions' sum [%.3g, %.3g, %.3g] N of "
+                      "a load scale %.4g N\n",
+                      nodes[i], st->balance, st->reaction[0][0] + st->reaction[1][0],
+                      st->reaction[0][1] + st->reaction[1][1],
+                      st->reaction[0][2] + st->reaction[1][2], s->p.load_scale);
+        for (int c = 0; c < 3; c++)
+            mf_assert_close(st->reaction[0][c] + st->reaction[1][c], 0.0, 1e-9 * s->p.load_scale,
+                            "equal and opposite reactions");
         mf_solver_free(s);
     }
 }
@@ -192,7 +183,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(taut_lines_of_any_tension_should_match_the_elastic_catenary),
         cmocka_unit_test(stiff_cantilever_should_balance_at_every_node_count),
-        cmocka_unit_test(small_rod_should_balance_or_fail_honestly),
+        cmocka_unit_test(small_rod_should_balance_at_641_nodes),
         cmocka_unit_test(balance_should_find_a_force_it_is_not_told_about),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -76,7 +76,8 @@ static void local_flush(const mf_problem *p, const local_tangent *L, mf_band *J)
     }
 }
 
-int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_band *J)
+int mf_assemble_lo(const mf_problem *p, const double *U, const double *lo, double lf, double *R,
+                   mf_band *J)
 {
     static _Thread_local local_tangent L;
     L.q = NULL;
@@ -98,7 +99,7 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
         const int *tslot = t->trial_slot + q->trial;
         double(*tr)[3] = t->trial + q->trial;
         mf_field f;
-        mf_field_at_qpoint(p, iq, U, &f);
+        mf_field_at_qpoint_lo(p, iq, U, lo, &f);
         const double *r = f.r[0], *r1 = f.r[1], *r2 = f.r[2];
         const mf_segprops *seg = &m->prop[q->seg];
         double EI = seg->EI, lam = f.lambda, g, dg;
@@ -192,8 +193,13 @@ int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_b
     return MF_OK;
 }
 
-void mf_apply_ends(const mf_problem *p, const double *U, double *R, mf_band *J,
-                   double (*reaction)[3])
+int mf_assemble(const mf_problem *p, const double *U, double lf, double *R, mf_band *J)
+{
+    return mf_assemble_lo(p, U, NULL, lf, R, J);
+}
+
+void mf_apply_ends_lo(const mf_problem *p, const double *U, const double *lo, double *R, mf_band *J,
+                      double (*reaction)[3])
 {
     int d = p->d;
     for (int e = 0; e < p->nsupport; e++) {
@@ -204,7 +210,7 @@ void mf_apply_ends(const mf_problem *p, const double *U, double *R, mf_band *J,
                 reaction[e][c] = c < d && (b->fixed & (1u << c)) ? R[vrow + c] : 0.0;
         for (int c = 0; c < d; c++) {
             if (!(b->fixed & (1u << c))) continue;
-            R[vrow + c] = U[vrow + c] - b->target[c];
+            R[vrow + c] = U[vrow + c] - b->target[c] + (lo ? lo[vrow + c] : 0.0);
             if (J) {
                 mf_band_zero_row(J, vrow + c);
                 *mf_band_at(J, vrow + c, vrow + c) = 1.0;
@@ -238,8 +244,14 @@ void mf_apply_ends(const mf_problem *p, const double *U, double *R, mf_band *J,
         for (int k = 1; k < d; k++) {
             double v = 0.0;
             for (int c = 0; c < d; c++)
-                v += b->n[k - 1][c] * U[srow + c];
+                v += b->n[k - 1][c] * (lo ? U[srow + c] + lo[srow + c] : U[srow + c]);
             R[srow + k] = v;
         }
     }
+}
+
+void mf_apply_ends(const mf_problem *p, const double *U, double *R, mf_band *J,
+                   double (*reaction)[3])
+{
+    mf_apply_ends_lo(p, U, NULL, R, J, reaction);
 }

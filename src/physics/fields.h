@@ -20,6 +20,12 @@ void mf_field_at(const mf_problem *p, const mf_eval *e, const double *U, mf_fiel
 /* The fields at quadrature point iq of the problem's table (r, r', r'' and λ). */
 void mf_field_at_qpoint(const mf_problem *p, int iq, const double *U, mf_field *f);
 
+/* The same at the state U + lo, a state held in two doubles per unknown (the solver's Newton
+ * iteration keeps the rounding of its updates in lo: solver/newton.h); lo NULL is U alone. Only
+ * the vector unknowns' low parts enter (docs/reliability.md "The balance's rounding floor"). */
+void mf_field_at_qpoint_lo(const mf_problem *p, int iq, const double *U, const double *lo,
+                           mf_field *f);
+
 /* What the post-processing reports at a point, model axes. */
 typedef struct {
     double r[3];      /* position */

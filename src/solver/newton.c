@@ -15,7 +15,7 @@
 #define FLOOR_STEP 1e-8
 #define FLOOR_RESIDUAL 1e-6 /* the largest scaled residual accepted at the rounding floor */
 #define BALANCE_TOL 1e-9    /* a converged state's net force (moment) over the load scale (x L) */
-#define ROUNDING_BALANCE 16 /* the balance's rounding floor, in eps n^3 (n^1 for a cable) */
+#define ROUNDING_BALANCE 16 /* without the low part: the balance's floor, eps n^3 (n for a cable) */
 #define START_ROUNDING 1e-3 /* a start's residual, over the tolerance, accepted without iterating */
 #define BALANCE_EXTRA 3     /* iterations a converged but unbalanced state may take to balance */
 
@@ -31,8 +31,12 @@ static void vectors_free(mf_newton *w)
     free(w->Rraw);
     free(w->Ustart);
     free(w->Ubal);
+    free(w->Ulo);
+    free(w->Uhi);
+    free(w->Utlo);
     w->R = w->dU = w->Ut = w->Ut2 = w->Usave = w->rowscale = w->colscale = w->Rraw = NULL;
-    w->Ustart = w->Ubal = NULL;
+    w->Ustart = w->Ubal = w->Ulo = w->Uhi = w->Utlo = NULL;
+    w->lo_on = 0;
     w->balance_n = 0;
     w->cap = 0;
 }
@@ -106,8 +110,11 @@ int mf_newton_set(mf_newton *w, const mf_problem *p)
         w->Rraw = malloc(bytes);
         w->Ustart = malloc(bytes);
         w->Ubal = malloc(bytes);
+        w->Ulo = malloc(bytes);
+        w->Uhi = malloc(bytes);
+        w->Utlo = malloc(bytes);
         if (!w->R || !w->dU || !w->Ut || !w->Ut2 || !w->Usave || !w->rowscale || !w->colscale ||
-            !w->Rraw || !w->Ustart || !w->Ubal) {
+            !w->Rraw || !w->Ustart || !w->Ubal || !w->Ulo || !w->Uhi || !w->Utlo) {
             vectors_free(w);
             return MF_ENOMEM;
         }
@@ -119,6 +126,7 @@ int mf_newton_set(mf_newton *w, const mf_problem *p)
     }
     w->n = n;
     w->balance_n = 0; /* another problem: its balance is to be evaluated again */
+    w->lo_on = 0;     /* and its state's low part is gone */
     w->kl = p->kl;
     w->ku = p->ku;
     row_scales(w, p);
@@ -177,20 +185,27 @@ static double step_norm(const mf_newton *w, const double *dU)
     return m;
 }
 
-/* Residual with end conditions at state U into R; J too when asked; the reactions kept. */
-static int evaluate_into(mf_newton *w, const mf_problem *p, const double *U, double lf, double *R,
-                         mf_band *J)
+/* The low part of state U: w->Ulo if it is of this very state, else NULL (U alone). */
+static const double *low_part(const mf_newton *w, const double *U)
 {
-    int rc = mf_assemble(p, U, lf, R, J);
+    if (!w->lo_on) return NULL;
+    return U == w->Uhi || !memcmp(U, w->Uhi, sizeof(double) * (size_t)w->n) ? w->Ulo : NULL;
+}
+
+/* Residual with end conditions at state U + lo into R; J too when asked; the reactions kept. */
+static int evaluate_into(mf_newton *w, const mf_problem *p, const double *U, const double *lo,
+                         double lf, double *R, mf_band *J)
+{
+    int rc = mf_assemble_lo(p, U, lo, lf, R, J);
     if (rc != MF_OK) return rc;
-    mf_apply_ends(p, U, R, J, w->reaction);
+    mf_apply_ends_lo(p, U, lo, R, J, w->reaction);
     return MF_OK;
 }
 
 int mf_newton_evaluate(mf_newton *w, const mf_problem *p, const double *U, double lf, mf_band *J)
 {
     w->lf = lf;
-    int rc = evaluate_into(w, p, U, lf, w->R, J);
+    int rc = evaluate_into(w, p, U, low_part(w, U), lf, w->R, J);
     if (rc != MF_OK) return MF_RETRY;
     w->norm = mf_newton_residual_norm(w, w->R);
     return MF_OK;
@@ -213,7 +228,7 @@ int mf_newton_balance(mf_newton *w, const mf_problem *p, const double *U, double
     int d = p->d, zc = d - 1;
     double F[3] = {0, 0, 0}, M[3] = {0, 0, 0};
     if (d != 2 && d != 3) return MF_EINTERNAL; /* by construction; bounds the loops below */
-    if (mf_assemble(p, U, lf, w->Rraw, NULL) != MF_OK) return MF_RETRY;
+    if (mf_assemble_lo(p, U, low_part(w, U), lf, w->Rraw, NULL) != MF_OK) return MF_RETRY;
     /* The supports: a held component's row is the support's force (mf_apply_ends); a clamp's
      * slope rows are its reaction to the slope, whose moment is r' x (that row). */
     for (int e = 0; e < p->nsupport; e++) {
@@ -325,6 +340,22 @@ static void describe_unknown(const mf_problem *p, int dof, char *buf, size_t len
     snprintf(buf, len, "unknown %d", dof);
 }
 
+/* The line search's trial state (w->Ut, w->Utlo) = (U, lo) + alpha dU, lo NULL as zero: each
+ * unknown's sum by Knuth's two-sum, its rounding error added to the low part, the pair then
+ * renormalized (|Utlo| at most half an ulp of Ut). Iterative refinement: the tangent is that of
+ * U, the residual that of U + lo, so the last iterations resolve the equilibrium below the
+ * rounding of the stored unknowns. */
+static void trial_state(mf_newton *w, const double *U, const double *lo, double alpha)
+{
+    for (int i = 0; i < w->n; i++) {
+        double a = U[i], b = alpha * w->dU[i], sum = a + b, bv = sum - a;
+        double err = (a - (sum - bv)) + (b - bv), low = (lo ? lo[i] : 0.0) + err;
+        double hi = sum + low;
+        w->Ut[i] = hi;
+        w->Utlo[i] = low - (hi - sum);
+    }
+}
+
 int mf_newton_iterate(mf_newton *w, const mf_problem *p, double *U, double tol, int it,
                       char *why, size_t whylen, const char **kind)
 {
@@ -351,10 +382,10 @@ int mf_newton_iterate(mf_newton *w, const mf_problem *p, double *U, double tol, 
      * already at hand, must be shorter than the Newton step (in unknown units). */
     double n0 = step_norm(w, w->dU), alpha = 1.0, n1 = INFINITY;
     int accepted = 0;
+    const double *lo = low_part(w, U);
     for (int ls = 0; ls < 12; ls++) {
-        for (int i = 0; i < n; i++)
-            w->Ut[i] = U[i] + alpha * w->dU[i];
-        if (evaluate_into(w, p, w->Ut, w->lf, w->R, NULL) == MF_OK) {
+        trial_state(w, U, lo, alpha);
+        if (evaluate_into(w, p, w->Ut, w->Utlo, w->lf, w->R, NULL) == MF_OK) {
             double rn = mf_newton_residual_norm(w, w->R);
             for (int i = 0; i < n; i++)
                 w->Ut2[i] = -w->R[i];
@@ -387,7 +418,7 @@ int mf_newton_iterate(mf_newton *w, const mf_problem *p, double *U, double tol, 
         /* At the rounding floor: the correction changes no unknown by more than rounding, and
          * no fraction of it can pass the monotonicity test. U stays; the caller's floor test
          * (stalled corrections, a residual below FLOOR_RESIDUAL) decides. */
-        if (evaluate_into(w, p, U, w->lf, w->R, NULL) == MF_OK) {
+        if (evaluate_into(w, p, U, lo, w->lf, w->R, NULL) == MF_OK) {
             w->norm = mf_newton_residual_norm(w, w->R);
             w->n1 = INFINITY;
             return MF_OK;
@@ -401,6 +432,10 @@ int mf_newton_iterate(mf_newton *w, const mf_problem *p, double *U, double tol, 
     /* w->R holds the residual of the accepted step (the line search's last evaluation): the
      * tangent is assembled there only if another iteration follows. */
     memcpy(U, w->Ut, sizeof(double) * (size_t)n);
+    memcpy(w->Uhi, w->Ut, sizeof(double) * (size_t)n);
+    memcpy(w->Ulo, w->Utlo, sizeof(double) * (size_t)n);
+    w->lo_on = 1;
+    w->balance_n = 0; /* the balance cached for U was of its old low part */
     w->norm = mf_newton_residual_norm(w, w->R);
     return MF_OK;
 }
@@ -410,19 +445,21 @@ double mf_solver_residual_norm(const mf_solver *s, const double *R)
     return mf_newton_residual_norm(s->nw, R);
 }
 
-/* The net force (moment) over the load scale a converged state may leave: 1e-9, or the rounding
- * floor of the balance where that is larger. The stored positions carry a relative rounding of
- * eps, which the equations of a rod (EI > 0, fourth order) amplify by n^3 over n nodes, a
- * cable's by n (measured: one ulp moved at every node of a 3 mm rod shifts its balance by
- * 12 eps n^3 at 321 and 641 nodes; a 12 m spool of EI 2e7 on 161 nodes stalls at 2.5 eps n^3).
- * Past about 150 nodes of a stiff rod that floor is above 1e-9, and no Newton iteration in double
- * precision lowers it; a state whose imbalance exceeds it is not converged (the issue's 2 % on
- * a cantilever on 321 nodes is 1e4 times above it). A way point of a load step (path.c) may
- * leave more. */
+/* The net force (moment) over the load scale a converged state may leave: 1e-9 where the state
+ * carries its low part (the Newton iteration's, Ulo: docs/reliability.md "The balance's rounding
+ * floor", measured at 1e-10 and below on up to 1281 nodes). A state without it (one no iteration
+ * of mf_newton_iterate produced: a system's line, an arc-length step) keeps the rounding floor of
+ * stored positions: their relative rounding eps, which the equations of a rod (EI > 0, fourth
+ * order) amplify by n^3 over n nodes, a cable's by n (one ulp moved at every node of a 3 mm rod
+ * shifted its balance by 12 eps n^3 at 321 and 641 nodes), 16 eps n^3 where that is larger. A
+ * way point of a load step (path.c) may leave more. */
 double mf_newton_balance_tolerance(const mf_solver *s)
 {
-    double n = s->p.basis->nnodes, amplified = s->p.EI > 0.0 ? n * n * n : n;
-    double tol = fmax(BALANCE_TOL, ROUNDING_BALANCE * DBL_EPSILON * amplified);
+    double tol = BALANCE_TOL;
+    if (!low_part(s->nw, s->U)) {
+        double n = s->p.basis->nnodes, amplified = s->p.EI > 0.0 ? n * n * n : n;
+        tol = fmax(tol, ROUNDING_BALANCE * DBL_EPSILON * amplified);
+    }
     return s->balance_tol > tol ? s->balance_tol : tol;
 }
 

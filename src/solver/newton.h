@@ -43,6 +43,12 @@ struct mf_newton {
     /* The gauge of the rotation about the chord (docs/stability.md "The rotation about the
      * chord"): while gauge_on, unknown `gauge` is held in every linear solve (mf_newton_gauge). */
     int gauge_on, gauge;
+    /* The state in two doubles (docs/reliability.md "The balance's rounding floor"): the
+     * iteration adds each correction to (U, Ulo) by an error-free sum, so that U + Ulo resolves
+     * the equilibrium below the rounding of U. Ulo belongs to the state Uhi while lo_on; a state
+     * that differs from Uhi (any other copy, a predictor, a cut-back) is evaluated without it. */
+    double *Ulo, *Uhi, *Utlo; /* low parts of the state and of the line search's trial */
+    int lo_on;
 };
 
 /* w's scratch, grown to at least len doubles; NULL out of memory. */
@@ -74,7 +80,8 @@ int mf_newton_iterate(mf_newton *w, const mf_problem *p, double *U, double tol, 
  * w->balance_moment. MF_OK or MF_RETRY (non-finite). */
 int mf_newton_balance(mf_newton *w, const mf_problem *p, const double *U, double lf);
 
-/* The net force (moment) over the load scale a converged state of s may leave: 1e-9, or the
+/* The net force (moment) over the load scale a converged state of s may leave: 1e-9 for the
+ * state the Newton iteration left (s->U with its low part w->Ulo); for any other state, the
  * rounding floor 16 eps n^3 of a rod's n nodes (n for a cable) where that is larger. */
 double mf_newton_balance_tolerance(const mf_solver *s);
 

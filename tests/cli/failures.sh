@@ -92,9 +92,9 @@ expect_grep '\(invalid_state\): the stage moves the model through an invalid sta
 check_failure invalid invalid_state 2
 
 # The balance check: a 3 mm rod (EI/L^2 = 111 N) balances its forces to 1e-9 of the load scale
-# on 41 nodes; on 161 its positions' rounding, amplified by the node spacing, leaves more (2.7e-9),
-# within the rounding floor 16 eps n^3 (1.5e-8) that a converged step may leave (newton.c): exit
-# 0, every step saying by how much. (A step above the floor fails as precision_floor.)
+# on 41 and on 161 nodes (where the rounding of positions held in one double left 3.4e-9, before
+# the Newton iteration kept their low part: newton.c): exit 0, every step saying by how much.
+# (A step above 1e-9 fails as precision_floor.)
 cat >"$TMP/floor.yaml" <<'Y'
 rod: {length: 0.003, EI: 1.0e-3, EA: 1.0e4}
 ends:
@@ -106,10 +106,8 @@ expect_exit 0 "$MFROD" solve "$TMP/floor.yaml" -o "$TMP/floor" --quiet
 if python3 -c "
 import json, sys
 d = json.load(open(sys.argv[1]))
-floor = max(1e-9, 16 * 2.220446049250313e-16 * 161 ** 3)
-assert all(s['balance'] <= floor for s in d['steps']), [s['balance'] for s in d['steps']]
-assert max(s['balance'] for s in d['steps']) > 1e-10  # the rounding is visible: the check reads it
-" "$TMP/floor/result.json"; then ok; else bad "floor: balance of every step within the rounding floor"; fi
+assert all(0 <= s['balance'] <= 1e-9 for s in d['steps']), [s['balance'] for s in d['steps']]
+" "$TMP/floor/result.json"; then ok; else bad "floor: balance of every step within 1e-9"; fi
 expect_exit 0 "$MFROD" solve "$TMP/floor.yaml" -o "$TMP/floor41" --quiet --set discretization.nodes=41
 if python3 -c "
 import json, sys
