@@ -447,16 +447,18 @@ double mf_solver_residual_norm(const mf_solver *s, const double *R)
 
 /* The net force (moment) over the load scale a converged state may leave: 1e-9 where the state
  * carries its low part (the Newton iteration's, Ulo: docs/reliability.md "The balance's rounding
- * floor", measured at 1e-10 and below on up to 1281 nodes). A state without it (one no iteration
- * of mf_newton_iterate produced: a system's line, an arc-length step) keeps the rounding floor of
- * stored positions: their relative rounding eps, which the equations of a rod (EI > 0, fourth
- * order) amplify by n^3 over n nodes, a cable's by n (one ulp moved at every node of a 3 mm rod
- * shifted its balance by 12 eps n^3 at 321 and 641 nodes), 16 eps n^3 where that is larger. A
- * way point of a load step (path.c) may leave more. */
+ * floor", measured at 1e-10 and below on up to 1281 nodes) and its residual met the tolerance.
+ * A state without it (one no iteration of mf_newton_iterate produced: a system's line, an
+ * arc-length step), or one accepted at the residual's floor (corrections that stopped shrinking
+ * above the tolerance: a tangent near singular, as on a column compressed far past buckling),
+ * keeps the rounding floor of stored positions: their relative rounding eps, which the equations
+ * of a rod (EI > 0, fourth order) amplify by n^3 over n nodes, a cable's by n (one ulp moved at
+ * every node of a 3 mm rod shifted its balance by 12 eps n^3 at 321 and 641 nodes), 16 eps n^3
+ * where that is larger. A way point of a load step (path.c) may leave more. */
 double mf_newton_balance_tolerance(const mf_solver *s)
 {
     double tol = BALANCE_TOL;
-    if (!low_part(s->nw, s->U)) {
+    if (s->nw->at_floor || !low_part(s->nw, s->U)) {
         double n = s->p.basis->nnodes, amplified = s->p.EI > 0.0 ? n * n * n : n;
         tol = fmax(tol, ROUNDING_BALANCE * DBL_EPSILON * amplified);
     }
@@ -470,6 +472,7 @@ static int balanced(mf_solver *s, double lf)
 {
     mf_newton *w = s->nw;
     const mf_discretization *disc = &s->p.m->disc;
+    w->at_floor = !(w->norm <= s->m->analysis.tolerance);
     if (mf_newton_balance(w, &s->p, s->U, lf) != MF_OK) return -1;
     /* The quartic weight is no partition of unity: its equations do not contain the global
      * balance, which it meets to its discretization error only (docs/formulation.md §8). */

@@ -49,6 +49,8 @@ struct mf_newton {
      * that differs from Uhi (any other copy, a predictor, a cut-back) is evaluated without it. */
     double *Ulo, *Uhi, *Utlo; /* low parts of the state and of the line search's trial */
     int lo_on;
+    int at_floor; /* the state last checked for balance was accepted at the residual's rounding
+                     floor, above the tolerance (mf_newton_balance_tolerance) */
 };
 
 /* w's scratch, grown to at least len doubles; NULL out of memory. */
@@ -81,8 +83,9 @@ int mf_newton_iterate(mf_newton *w, const mf_problem *p, double *U, double tol, 
 int mf_newton_balance(mf_newton *w, const mf_problem *p, const double *U, double lf);
 
 /* The net force (moment) over the load scale a converged state of s may leave: 1e-9 for the
- * state the Newton iteration left (s->U with its low part w->Ulo); for any other state, the
- * rounding floor 16 eps n^3 of a rod's n nodes (n for a cable) where that is larger. */
+ * state the Newton iteration left (s->U with its low part w->Ulo) with its residual within the
+ * tolerance; for any other state (one accepted at the residual's floor, too), the rounding floor
+ * 16 eps n^3 of a rod's n nodes (n for a cable) where that is larger. */
 double mf_newton_balance_tolerance(const mf_solver *s);
 
 /* The same, reusing the last evaluation when it was of this very state and load factor (the
