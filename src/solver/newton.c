@@ -31,14 +31,40 @@ static void vectors_free(mf_newton *w)
     free(w->Rraw);
     free(w->Ustart);
     free(w->Ubal);
+    w->R = w->dU = w->Ut = w->Ut2 = w->Usave = w->rowscale = w->colscale = w->Rraw = NULL;
+    w->Ustart = w->Ubal = NULL;
+    w->balance_n = 0;
+    w->cap = 0;
+}
+
+static void low_free(mf_newton *w)
+{
     free(w->Ulo);
     free(w->Uhi);
     free(w->Utlo);
-    w->R = w->dU = w->Ut = w->Ut2 = w->Usave = w->rowscale = w->colscale = w->Rraw = NULL;
-    w->Ustart = w->Ubal = w->Ulo = w->Uhi = w->Utlo = NULL;
-    w->lo_on = 0;
-    w->balance_n = 0;
-    w->cap = 0;
+    w->Ulo = w->Uhi = w->Utlo = NULL;
+    w->lo_on = w->lo_use = w->lo_cap = 0;
+}
+
+/* The low part's vectors, for a rod (EI > 0) only: a cable's equations, of second order, amplify
+ * the rounding of its positions by n, not n^3, and balance to 1e-9 without it (newton.h). */
+static int low_set(mf_newton *w, const mf_problem *p, int n)
+{
+    w->lo_on = 0; /* another problem: its state's low part is gone */
+    w->lo_use = p->EI > 0.0;
+    if (!w->lo_use || n <= w->lo_cap) return MF_OK;
+    low_free(w);
+    size_t bytes = sizeof(double) * (size_t)n;
+    w->Ulo = malloc(bytes);
+    w->Uhi = malloc(bytes);
+    w->Utlo = malloc(bytes);
+    if (!w->Ulo || !w->Uhi || !w->Utlo) {
+        low_free(w);
+        return MF_ENOMEM;
+    }
+    w->lo_use = 1;
+    w->lo_cap = n;
+    return MF_OK;
 }
 
 /* The spacing a node's equations are tested over: the mean of its two intervals (the one
@@ -110,11 +136,8 @@ int mf_newton_set(mf_newton *w, const mf_problem *p)
         w->Rraw = malloc(bytes);
         w->Ustart = malloc(bytes);
         w->Ubal = malloc(bytes);
-        w->Ulo = malloc(bytes);
-        w->Uhi = malloc(bytes);
-        w->Utlo = malloc(bytes);
         if (!w->R || !w->dU || !w->Ut || !w->Ut2 || !w->Usave || !w->rowscale || !w->colscale ||
-            !w->Rraw || !w->Ustart || !w->Ubal || !w->Ulo || !w->Uhi || !w->Utlo) {
+            !w->Rraw || !w->Ustart || !w->Ubal) {
             vectors_free(w);
             return MF_ENOMEM;
         }
@@ -126,7 +149,7 @@ int mf_newton_set(mf_newton *w, const mf_problem *p)
     }
     w->n = n;
     w->balance_n = 0; /* another problem: its balance is to be evaluated again */
-    w->lo_on = 0;     /* and its state's low part is gone */
+    if (low_set(w, p, n) != MF_OK) return MF_ENOMEM;
     w->kl = p->kl;
     w->ku = p->ku;
     row_scales(w, p);
@@ -147,6 +170,7 @@ void mf_newton_free(mf_newton *w)
 {
     if (!w) return;
     vectors_free(w);
+    low_free(w);
     mf_band_free(&w->J);
     free(w->scratch);
     free(w);
@@ -347,6 +371,11 @@ static void describe_unknown(const mf_problem *p, int dof, char *buf, size_t len
  * rounding of the stored unknowns. */
 static void trial_state(mf_newton *w, const double *U, const double *lo, double alpha)
 {
+    if (!w->lo_use) {
+        for (int i = 0; i < w->n; i++)
+            w->Ut[i] = U[i] + alpha * w->dU[i];
+        return;
+    }
     for (int i = 0; i < w->n; i++) {
         double a = U[i], b = alpha * w->dU[i], sum = a + b, bv = sum - a;
         double err = (a - (sum - bv)) + (b - bv), low = (lo ? lo[i] : 0.0) + err;
@@ -385,7 +414,7 @@ int mf_newton_iterate(mf_newton *w, const mf_problem *p, double *U, double tol, 
     const double *lo = low_part(w, U);
     for (int ls = 0; ls < 12; ls++) {
         trial_state(w, U, lo, alpha);
-        if (evaluate_into(w, p, w->Ut, w->Utlo, w->lf, w->R, NULL) == MF_OK) {
+        if (evaluate_into(w, p, w->Ut, w->lo_use ? w->Utlo : NULL, w->lf, w->R, NULL) == MF_OK) {
             double rn = mf_newton_residual_norm(w, w->R);
             for (int i = 0; i < n; i++)
                 w->Ut2[i] = -w->R[i];
@@ -432,10 +461,12 @@ int mf_newton_iterate(mf_newton *w, const mf_problem *p, double *U, double tol, 
     /* w->R holds the residual of the accepted step (the line search's last evaluation): the
      * tangent is assembled there only if another iteration follows. */
     memcpy(U, w->Ut, sizeof(double) * (size_t)n);
-    memcpy(w->Uhi, w->Ut, sizeof(double) * (size_t)n);
-    memcpy(w->Ulo, w->Utlo, sizeof(double) * (size_t)n);
-    w->lo_on = 1;
-    w->balance_n = 0; /* the balance cached for U was of its old low part */
+    if (w->lo_use) {
+        memcpy(w->Uhi, w->Ut, sizeof(double) * (size_t)n);
+        memcpy(w->Ulo, w->Utlo, sizeof(double) * (size_t)n);
+        w->lo_on = 1;
+        w->balance_n = 0; /* the balance cached for U was of its old low part */
+    }
     w->norm = mf_newton_residual_norm(w, w->R);
     return MF_OK;
 }

@@ -49,6 +49,7 @@ struct mf_newton {
      * that differs from Uhi (any other copy, a predictor, a cut-back) is evaluated without it. */
     double *Ulo, *Uhi, *Utlo; /* low parts of the state and of the line search's trial */
     int lo_on;
+    int lo_use, lo_cap; /* whether the problem carries one (a rod, EI > 0), the vectors' size */
     int at_floor; /* the state last checked for balance was accepted at the residual's rounding
                      floor, above the tolerance (mf_newton_balance_tolerance) */
 };
