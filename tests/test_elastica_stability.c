@@ -143,11 +143,8 @@ static void column_against_the_reference(int n, const double *ratios, int count)
             print_message("  crossing located at %.5f Pcr\n", at);
             /* 1e-4 at 21 and 81 nodes; at 321 the lowest eigenvalue near zero jitters by about
              * 5e-4 from point to point (the state's error grows as the tangent turns singular),
-             * and the crossing lands 5e-3 late; at 641, 5e-2 … 1e-1 late, as the load's last
-             * digits fall (2.291, 2.295, 2.322 and 2.398 Pcr with the load moved by 0, -2.6e-6,
-             * 1.4e-6 and -1.6e-5 of itself; 2.328, 2.303, 2.336 for the first three since Newton
-             * keeps the state's low part, docs/reliability.md; see docs/stability.md). */
-            double tol = n > 400 ? 1e-1 : n > 100 ? 1e-2 : 1e-4;
+             * and the crossing lands 5e-3 late; at 641, 5e-2 late (docs/stability.md). */
+            double tol = n > 400 ? 6e-2 : n > 100 ? 1e-2 : 1e-4;
             mf_assert_close(at, rc, tol * rc, "the located crossing");
         }
         assert_int_equal(st->stable, mu > 0.0);
