@@ -126,14 +126,15 @@ static void stage_moving_the_fairlead_should_take_at_most_8_iterations(void **st
     cable_steps_should_take_at_most_8_iterations(1);
 }
 
-/* The rod with bending stiffness (EI = 1e4) on the same table: the stage's steps at most 8 (measured
- * 3 to 5; before the predictor and the bending layer 5 ... 61), and on the soft bed (k = 1e5)
- * every step (measured 7 or 8 the first, before 10 ... 13). NOT the issue's 8 on stiffer beds:
- * the first static steps (a tenth of the weight, where the bending length is 7.7 m) take 10 ... 19
- * at k = 1e7 and 15 ... 58 at 1e9, the later ones up to 11 and 23: bounded here as measured, 60
- * and 25. The answer against the finest node count's (641), within what the coarse ones resolve
- * (measured 1.1e-4 at 41 nodes, at most 2.3e-5 from 81 on). */
-static void bending_rod_steps_should_stay_within_their_bounds(void **state)
+/* The rod with bending stiffness (EI = 1e4) on the same table: every step at most 8 Newton
+ * iterations, the first static one (a tenth of the weight, where the bending length is 7.7 m)
+ * included. Measured: at k = 1e7 and 1e9 the first step 2, the later ones 2 or 3, from the laid
+ * rod's start (seabed_rod.c, tests/test_seabed_rod.c); before it, from the cable's laid start
+ * with its bending layer, the first step took 10 ... 19 at k = 1e7 and 15 ... 58 at 1e9, the
+ * later static ones up to 11 and 23. On the soft bed (k = 1e5) 4 to 6 (before: 7 or 8 the
+ * first, and 10 ... 13 without the layer). The answer against the finest node count's (641),
+ * within what the coarse ones resolve (measured 1.1e-4 at 41 nodes, at most 1.6e-5 from 81 on). */
+static void bending_rod_steps_should_take_at_most_8_iterations(void **state)
 {
     (void)state;
     for (int ik = 0; ik < NSTIFF; ik++) {
@@ -157,8 +158,9 @@ static void bending_rod_steps_should_stay_within_their_bounds(void **state)
                           "fairlead tension %.4f (641 nodes: %.4f, %.1e)\n",
                           k, node_counts[i], first, later, staged, cut, T, Tref, err);
             assert_true(staged <= 8);
-            assert_true(first <= (k < 1e6 ? 8 : 60));
-            assert_true(later <= (k < 1e6 ? 8 : 25));
+            assert_true(first <= 8);
+            assert_true(later <= 8);
+            assert_int_equal(cut, 0);
             assert_true(err <= (node_counts[i] <= 41 ? 2e-4 : 4e-5));
             mf_solver_free(s);
         }
@@ -208,6 +210,51 @@ static void bending_layer_should_meet_the_bed_and_fade_into_the_raised_catenary(
     mf_assert_close(dz, bl.h, 1e-8 * bl.h, "far from the lift-off: the raise");
 }
 
+/* mf_solver_reset forgets the predictor's last touchdown profile (solver.h's seabed_pattern):
+ * after it the same static steps (121 nodes, k = 1e9, where the predictor solves a profile at
+ * every step) take the same iterations to the same reactions as the first run. */
+static void reset_should_forget_the_last_touchdown_profile(void **state)
+{
+    (void)state;
+    mf_solver *s = laid_line(121, 1e9, 0.0, 0);
+    int its[10];
+    double H[10];
+    assert_int_equal(s->nstep, 10);
+    assert_true(s->seabed_pattern.n > 0);
+    for (int j = 0; j < 10; j++) {
+        its[j] = s->steps[j].iterations;
+        H[j] = s->steps[j].reaction[1][0];
+    }
+    assert_int_equal(mf_solver_reset(s), MF_OK);
+    assert_int_equal(s->seabed_pattern.n, 0);
+    mf_error err;
+    memset(&err, 0, sizeof err);
+    assert_int_equal(mf_solver_steps(s, &err), MF_OK);
+    assert_int_equal(s->nstep, 10);
+    for (int j = 0; j < 10; j++) {
+        assert_int_equal(s->steps[j].iterations, its[j]);
+        mf_assert_rel(s->steps[j].reaction[1][0], H[j], 1e-12, 0, "the fairlead's H again");
+    }
+    mf_solver_free(s);
+}
+
+/* Where the touchdown stays still (the static steps move it 8.5 mm: 0.23 % of the interval on
+ * 41 nodes) the predictor starts from the converged state and solves no touchdown profile
+ * (seabed_start.c: the profile's continuation cost more than the solve there), and the later
+ * steps take at most 3 iterations (measured 3); on 121 nodes (0.68 %) it solves the profile. */
+static void predictor_should_skip_the_profile_where_the_touchdown_stays_still(void **state)
+{
+    (void)state;
+    mf_solver *s = laid_line(41, 1e9, 0.0, 0);
+    int cut, worst = worst_step(s, &cut);
+    assert_int_equal(s->seabed_pattern.n, 0);
+    assert_true(worst <= 3);
+    mf_solver_free(s);
+    s = laid_line(121, 1e9, 0.0, 0);
+    assert_true(s->seabed_pattern.n > 0);
+    mf_solver_free(s);
+}
+
 int main(int argc, char **argv)
 {
     slow_run = argc > 1 && !strcmp(argv[1], "slow");
@@ -215,7 +262,9 @@ int main(int argc, char **argv)
         cmocka_unit_test(bending_layer_should_meet_the_bed_and_fade_into_the_raised_catenary),
         cmocka_unit_test(static_steps_should_take_at_most_8_iterations),
         cmocka_unit_test(stage_moving_the_fairlead_should_take_at_most_8_iterations),
-        cmocka_unit_test(bending_rod_steps_should_stay_within_their_bounds),
+        cmocka_unit_test(bending_rod_steps_should_take_at_most_8_iterations),
+        cmocka_unit_test(reset_should_forget_the_last_touchdown_profile),
+        cmocka_unit_test(predictor_should_skip_the_profile_where_the_touchdown_stays_still),
     };
     /* MF_TEST_FILTER=static* runs only the tests matching it. */
     if (getenv("MF_TEST_FILTER")) cmocka_set_test_filter(getenv("MF_TEST_FILTER"));
