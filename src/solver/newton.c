@@ -39,36 +39,6 @@ static void vectors_free(mf_newton *w)
     w->cap = 0;
 }
 
-static void low_free(mf_newton *w)
-{
-    free(w->Ulo);
-    free(w->Uhi);
-    free(w->Utlo);
-    w->Ulo = w->Uhi = w->Utlo = NULL;
-    w->lo_on = w->lo_use = w->lo_cap = 0;
-}
-
-/* The low part's vectors, for a rod (EI > 0) only: a cable's equations, of second order, amplify
- * the rounding of its positions by n, not n^3, and balance to 1e-9 without it (newton.h). */
-static int low_set(mf_newton *w, const mf_problem *p, int n)
-{
-    w->lo_on = 0; /* another problem: its state's low part is gone */
-    w->lo_use = p->EI > 0.0;
-    if (!w->lo_use || n <= w->lo_cap) return MF_OK;
-    low_free(w);
-    size_t bytes = sizeof(double) * (size_t)n;
-    w->Ulo = malloc(bytes);
-    w->Uhi = malloc(bytes);
-    w->Utlo = malloc(bytes);
-    if (!w->Ulo || !w->Uhi || !w->Utlo) {
-        low_free(w);
-        return MF_ENOMEM;
-    }
-    w->lo_use = 1;
-    w->lo_cap = n;
-    return MF_OK;
-}
-
 /* The spacing a node's equations are tested over: the mean of its two intervals (the one
  * interval at an end); L/(n - 1) on an even node set. */
 static double node_spacing(const mf_basis *b, int j)
@@ -151,7 +121,7 @@ int mf_newton_set(mf_newton *w, const mf_problem *p)
     }
     w->n = n;
     w->balance_n = 0; /* another problem: its balance is to be evaluated again */
-    if (low_set(w, p, n) != MF_OK) return MF_ENOMEM;
+    if (mf_newton_low_set(w, p, n) != MF_OK) return MF_ENOMEM;
     w->kl = p->kl;
     w->ku = p->ku;
     row_scales(w, p);
@@ -172,7 +142,7 @@ void mf_newton_free(mf_newton *w)
 {
     if (!w) return;
     vectors_free(w);
-    low_free(w);
+    mf_newton_low_free(w);
     mf_band_free(&w->J);
     free(w->scratch);
     free(w);
@@ -211,13 +181,6 @@ static double step_norm(const mf_newton *w, const double *dU)
     return m;
 }
 
-/* The low part of state U: w->Ulo if it is of this very state, else NULL (U alone). */
-static const double *low_part(const mf_newton *w, const double *U)
-{
-    if (!w->lo_on) return NULL;
-    return U == w->Uhi || !memcmp(U, w->Uhi, sizeof(double) * (size_t)w->n) ? w->Ulo : NULL;
-}
-
 /* Residual with end conditions at state U + lo into R; J too when asked; the reactions kept. */
 static int evaluate_into(mf_newton *w, const mf_problem *p, const double *U, const double *lo,
                          double lf, double *R, mf_band *J)
@@ -231,7 +194,7 @@ static int evaluate_into(mf_newton *w, const mf_problem *p, const double *U, con
 int mf_newton_evaluate(mf_newton *w, const mf_problem *p, const double *U, double lf, mf_band *J)
 {
     w->lf = lf;
-    int rc = evaluate_into(w, p, U, low_part(w, U), lf, w->R, J);
+    int rc = evaluate_into(w, p, U, mf_newton_low_part(w, U), lf, w->R, J);
     if (rc != MF_OK) return MF_RETRY;
     w->norm = mf_newton_residual_norm(w, w->R);
     return MF_OK;
@@ -254,7 +217,8 @@ int mf_newton_balance(mf_newton *w, const mf_problem *p, const double *U, double
     int d = p->d, zc = d - 1;
     double F[3] = {0, 0, 0}, M[3] = {0, 0, 0};
     if (d != 2 && d != 3) return MF_EINTERNAL; /* by construction; bounds the loops below */
-    if (mf_assemble_lo(p, U, low_part(w, U), lf, w->Rraw, NULL) != MF_OK) return MF_RETRY;
+    const double *lo = mf_newton_low_part(w, U);
+    if (mf_assemble_lo(p, U, lo, lf, w->Rraw, NULL) != MF_OK) return MF_RETRY;
     /* The supports: a held component's row is the support's force (mf_apply_ends); a clamp's
      * slope rows are its reaction to the slope, whose moment is r' x (that row). */
     for (int e = 0; e < p->nsupport; e++) {
@@ -437,27 +401,6 @@ static void describe_unknown(const mf_problem *p, int dof, char *buf, size_t len
     snprintf(buf, len, "unknown %d", dof);
 }
 
-/* The line search's trial state (w->Ut, w->Utlo) = (U, lo) + alpha dU, lo NULL as zero: each
- * unknown's sum by Knuth's two-sum, its rounding error added to the low part, the pair then
- * renormalized (|Utlo| at most half an ulp of Ut). Iterative refinement: the tangent is that of
- * U, the residual that of U + lo, so the last iterations resolve the equilibrium below the
- * rounding of the stored unknowns. */
-static void trial_state(mf_newton *w, const double *U, const double *lo, double alpha)
-{
-    if (!w->lo_use) {
-        for (int i = 0; i < w->n; i++)
-            w->Ut[i] = U[i] + alpha * w->dU[i];
-        return;
-    }
-    for (int i = 0; i < w->n; i++) {
-        double a = U[i], b = alpha * w->dU[i], sum = a + b, bv = sum - a;
-        double err = (a - (sum - bv)) + (b - bv), low = (lo ? lo[i] : 0.0) + err;
-        double hi = sum + low;
-        w->Ut[i] = hi;
-        w->Utlo[i] = low - (hi - sum);
-    }
-}
-
 int mf_newton_iterate(mf_newton *w, const mf_problem *p, double *U, double tol, int it,
                       char *why, size_t whylen, const char **kind)
 {
@@ -484,9 +427,9 @@ int mf_newton_iterate(mf_newton *w, const mf_problem *p, double *U, double tol, 
      * already at hand, must be shorter than the Newton step (in unknown units). */
     double n0 = step_norm(w, w->dU), alpha = 1.0, n1 = INFINITY;
     int accepted = 0;
-    const double *lo = low_part(w, U);
+    const double *lo = mf_newton_low_part(w, U);
     for (int ls = 0; ls < 12; ls++) {
-        trial_state(w, U, lo, alpha);
+        mf_newton_trial(w, U, lo, alpha);
         if (evaluate_into(w, p, w->Ut, w->lo_use ? w->Utlo : NULL, w->lf, w->R, NULL) == MF_OK) {
             double rn = mf_newton_residual_norm(w, w->R);
             for (int i = 0; i < n; i++)
@@ -562,7 +505,7 @@ double mf_solver_residual_norm(const mf_solver *s, const double *R)
 double mf_newton_balance_tolerance(const mf_solver *s)
 {
     double tol = BALANCE_TOL;
-    if (s->nw->at_floor || !low_part(s->nw, s->U)) {
+    if (s->nw->at_floor || !mf_newton_low_part(s->nw, s->U)) {
         double n = s->p.basis->nnodes, amplified = s->p.EI > 0.0 ? n * n * n : n;
         tol = fmax(tol, ROUNDING_BALANCE * DBL_EPSILON * amplified);
     }

@@ -106,6 +106,14 @@ int mf_newton_gauge(mf_newton *w, const mf_problem *p, const double *U);
 void mf_newton_gauge_tangent(const mf_newton *w, mf_band *J);
 void mf_newton_gauge_rhs(const mf_newton *w, double *b, int nrhs, int ldb);
 
+/* The state's low part (newton_low.c): its vectors sized for p's n unknowns when p is a rod
+ * (EI > 0; w->lo_use), freed; w->Ulo when U is the state it belongs to (w->Uhi), else NULL; the
+ * line search's trial (w->Ut, w->Utlo) = (U, lo) + alpha w->dU by an error-free sum. */
+int mf_newton_low_set(mf_newton *w, const mf_problem *p, int n);
+void mf_newton_low_free(mf_newton *w);
+const double *mf_newton_low_part(const mf_newton *w, const double *U);
+void mf_newton_trial(mf_newton *w, const double *U, const double *lo, double alpha);
+
 /* The scaled residual norm of R (mf_solver_residual_norm). */
 double mf_newton_residual_norm(const mf_newton *w, const double *R);
 

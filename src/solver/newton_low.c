@@ -1,0 +1,65 @@
+/* The Newton workspace's state in two doubles (newton.h, docs/reliability.md "The balance's
+ * rounding floor"): the low part's vectors, which state it belongs to, and the line search's
+ * trial by an error-free sum. */
+#include "solver/newton.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+void mf_newton_low_free(mf_newton *w)
+{
+    free(w->Ulo);
+    free(w->Uhi);
+    free(w->Utlo);
+    w->Ulo = w->Uhi = w->Utlo = NULL;
+    w->lo_on = w->lo_use = w->lo_cap = 0;
+}
+
+/* The low part's vectors, for a rod (EI > 0) only: a cable's equations, of second order, amplify
+ * the rounding of its positions by n, not n^3, and balance to 1e-9 without it (newton.h). */
+int mf_newton_low_set(mf_newton *w, const mf_problem *p, int n)
+{
+    w->lo_on = 0; /* another problem: its state's low part is gone */
+    w->lo_use = p->EI > 0.0;
+    if (!w->lo_use || n <= w->lo_cap) return MF_OK;
+    mf_newton_low_free(w);
+    size_t bytes = sizeof(double) * (size_t)n;
+    w->Ulo = malloc(bytes);
+    w->Uhi = malloc(bytes);
+    w->Utlo = malloc(bytes);
+    if (!w->Ulo || !w->Uhi || !w->Utlo) {
+        mf_newton_low_free(w);
+        return MF_ENOMEM;
+    }
+    w->lo_use = 1;
+    w->lo_cap = n;
+    return MF_OK;
+}
+
+/* The low part of state U: w->Ulo if it is of this very state, else NULL (U alone). */
+const double *mf_newton_low_part(const mf_newton *w, const double *U)
+{
+    if (!w->lo_on) return NULL;
+    return U == w->Uhi || !memcmp(U, w->Uhi, sizeof(double) * (size_t)w->n) ? w->Ulo : NULL;
+}
+
+/* The line search's trial state (w->Ut, w->Utlo) = (U, lo) + alpha dU, lo NULL as zero: each
+ * unknown's sum by Knuth's two-sum, its rounding error added to the low part, the pair then
+ * renormalized (|Utlo| at most half an ulp of Ut). Iterative refinement: the tangent is that of
+ * U, the residual that of U + lo, so the last iterations resolve the equilibrium below the
+ * rounding of the stored unknowns. */
+void mf_newton_trial(mf_newton *w, const double *U, const double *lo, double alpha)
+{
+    if (!w->lo_use) {
+        for (int i = 0; i < w->n; i++)
+            w->Ut[i] = U[i] + alpha * w->dU[i];
+        return;
+    }
+    for (int i = 0; i < w->n; i++) {
+        double a = U[i], b = alpha * w->dU[i], sum = a + b, bv = sum - a;
+        double err = (a - (sum - bv)) + (b - bv), low = (lo ? lo[i] : 0.0) + err;
+        double hi = sum + low;
+        w->Ut[i] = hi;
+        w->Utlo[i] = low - (hi - sum);
+    }
+}
