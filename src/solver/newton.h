@@ -43,6 +43,15 @@ struct mf_newton {
     /* The gauge of the rotation about the chord (docs/stability.md "The rotation about the
      * chord"): while gauge_on, unknown `gauge` is held in every linear solve (mf_newton_gauge). */
     int gauge_on, gauge;
+    /* The state in two doubles (docs/reliability.md "The balance's rounding floor"): the
+     * iteration adds each correction to (U, Ulo) by an error-free sum, so that U + Ulo resolves
+     * the equilibrium below the rounding of U. Ulo belongs to the state Uhi while lo_on; a state
+     * that differs from Uhi (any other copy, a predictor, a cut-back) is evaluated without it. */
+    double *Ulo, *Uhi, *Utlo; /* low parts of the state and of the line search's trial */
+    int lo_on;
+    int lo_use, lo_cap; /* whether the problem carries one (a rod, EI > 0), the vectors' size */
+    int at_floor; /* the state last checked for balance was accepted at the residual's rounding
+                     floor, above the tolerance (mf_newton_balance_tolerance) */
 };
 
 /* w's scratch, grown to at least len doubles; NULL out of memory. */
@@ -74,8 +83,10 @@ int mf_newton_iterate(mf_newton *w, const mf_problem *p, double *U, double tol, 
  * w->balance_moment. MF_OK or MF_RETRY (non-finite). */
 int mf_newton_balance(mf_newton *w, const mf_problem *p, const double *U, double lf);
 
-/* The net force (moment) over the load scale a converged state of s may leave: 1e-9, or the
- * rounding floor 16 eps n^3 of a rod's n nodes (n for a cable) where that is larger. */
+/* The net force (moment) over the load scale a converged state of s may leave: 1e-9 for the
+ * state the Newton iteration left (s->U with its low part w->Ulo) with its residual within the
+ * tolerance; for any other state (one accepted at the residual's floor, too), the rounding floor
+ * 16 eps n^3 of a rod's n nodes (n for a cable) where that is larger. */
 double mf_newton_balance_tolerance(const mf_solver *s);
 
 /* The same, reusing the last evaluation when it was of this very state and load factor (the
@@ -94,6 +105,14 @@ int mf_newton_gauge(mf_newton *w, const mf_problem *p, const double *U);
  * factorization), and entry `gauge` of right-hand sides b (nrhs of them, ldb apart) 0. */
 void mf_newton_gauge_tangent(const mf_newton *w, mf_band *J);
 void mf_newton_gauge_rhs(const mf_newton *w, double *b, int nrhs, int ldb);
+
+/* The state's low part (newton_low.c): its vectors sized for p's n unknowns when p is a rod
+ * (EI > 0; w->lo_use), freed; w->Ulo when U is the state it belongs to (w->Uhi), else NULL; the
+ * line search's trial (w->Ut, w->Utlo) = (U, lo) + alpha w->dU by an error-free sum. */
+int mf_newton_low_set(mf_newton *w, const mf_problem *p, int n);
+void mf_newton_low_free(mf_newton *w);
+const double *mf_newton_low_part(const mf_newton *w, const double *U);
+void mf_newton_trial(mf_newton *w, const double *U, const double *lo, double alpha);
 
 /* The scaled residual norm of R (mf_solver_residual_norm). */
 double mf_newton_residual_norm(const mf_newton *w, const double *R);
