@@ -16,6 +16,10 @@ int mf_sweep_main(int argc, char **argv);
 #include "mfrod.h"
 void mf_cli_print_system(const mf_model_handle *m, const mf_solver_handle *s, const char *dir);
 
+/* An error estimate as the summary prints it: "%.2g", or "none" when there is no honest one
+ * (not finite: every component below what the estimate can see, or none computed), into buf. */
+const char *mf_cli_estimate(double v, char buf[32]);
+
 /* 0 when everything printed on standard output reached it; else 1, the reason on standard
  * error (a full disk, a closed pipe: the output is not what was meant, so the exit says so). */
 int mf_cli_stdout_status(void);

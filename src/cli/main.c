@@ -138,6 +138,7 @@ static mf_step_info step_info(const mf_solver_handle *s, int k)
 
 static void print_summary(const mf_model_handle *m, const mf_solver_handle *s, const char *dir)
 {
+    char eb[32]; /* an error estimate printed (mf_cli_estimate) */
     mf_model_properties mp;
     mf_solution_info in;
     mf_model_info(m, &mp, NULL);
@@ -165,15 +166,15 @@ static void print_summary(const mf_model_handle *m, const mf_solver_handle *s, c
         }
         printf("\n");
         if (in.adapt_passes > 0 && in.adapt_met)
-            printf("    adaptive nodes     %d nodes in %d pass%s: error estimate %.2g <= "
+            printf("    adaptive nodes     %d nodes in %d pass%s: error estimate %s <= "
                    "tolerance %.2g\n",
                    in.nodes, in.adapt_passes, in.adapt_passes == 1 ? "" : "es",
-                   in.adapt_estimate, in.adapt_tolerance);
+                   mf_cli_estimate(in.adapt_estimate, eb), in.adapt_tolerance);
         else if (in.adapt_passes > 0)
-            printf("  WARNING: tolerance %.2g NOT MET: error estimate %.2g on %d nodes after %d "
+            printf("  WARNING: tolerance %.2g NOT MET: error estimate %s on %d nodes after %d "
                    "pass%s (%s); \"met\": false in result.json\n",
-                   in.adapt_tolerance, in.adapt_estimate, in.nodes, in.adapt_passes,
-                   in.adapt_passes == 1 ? "" : "es", in.adapt_note);
+                   in.adapt_tolerance, mf_cli_estimate(in.adapt_estimate, eb), in.nodes,
+                   in.adapt_passes, in.adapt_passes == 1 ? "" : "es", in.adapt_note);
         mf_step_info tmax = step_info(s, in.max_tension_step);
         printf("    maximum tension    %.6g at s = %.6g (stage %d step %d)%s\n", in.max_tension,
                in.max_tension_s, tmax.stage, tmax.step,

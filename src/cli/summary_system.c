@@ -6,6 +6,15 @@
 #include <math.h>
 #include <stdio.h>
 
+const char *mf_cli_estimate(double v, char buf[32])
+{
+    if (isfinite(v))
+        snprintf(buf, 32, "%.2g", v);
+    else
+        snprintf(buf, 32, "none");
+    return buf;
+}
+
 static void numbers(const double *v, int n)
 {
     double scale = 0.0;
@@ -30,6 +39,7 @@ static void print_estimate(const mf_solver_handle *s, int k, int i, int dof)
 
 void mf_cli_print_system(const mf_model_handle *m, const mf_solver_handle *s, const char *dir)
 {
+    char eb[32]; /* an error estimate printed (mf_cli_estimate) */
     mf_model_properties mp;
     mf_solution_info in;
     mf_model_info(m, &mp, NULL);
@@ -83,9 +93,9 @@ void mf_cli_print_system(const mf_model_handle *m, const mf_solver_handle *s, co
             printf("         %-10s maximum tension %.6g at s = %.6g (stage %d step %d)\n", "",
                    li.max_tension, li.max_tension_s, at.stage, at.step);
             if (li.adapt_passes > 0) /* discretization.tolerance: the line's kept nodes */
-                printf("         %-10s adaptive nodes %d: error estimate %.2g %s tolerance %.2g\n",
-                       "", li.nodes, li.adapt_estimate, li.adapt_met ? "<=" : "NOT MET,",
-                       li.adapt_tolerance);
+                printf("         %-10s adaptive nodes %d: error estimate %s %s tolerance %.2g\n",
+                       "", li.nodes, mf_cli_estimate(li.adapt_estimate, eb),
+                       li.adapt_met ? "<=" : "NOT MET,", li.adapt_tolerance);
         }
         for (int k = 0; k < in.nsteps; k++) {
             mf_step_info sk;
@@ -100,13 +110,14 @@ void mf_cli_print_system(const mf_model_handle *m, const mf_solver_handle *s, co
         }
         if (in.adapt_passes > 0 && in.adapt_met)
             printf("  adaptive nodes: %d in all after %d pass%s, every line's error estimate <= "
-                   "its tolerance (the largest %.2g)\n",
-                   in.nodes, in.adapt_passes, in.adapt_passes == 1 ? "" : "es", in.adapt_estimate);
+                   "its tolerance (the largest %s)\n",
+                   in.nodes, in.adapt_passes, in.adapt_passes == 1 ? "" : "es",
+                   mf_cli_estimate(in.adapt_estimate, eb));
         else if (in.adapt_passes > 0)
-            printf("  WARNING: tolerance %.2g NOT MET: error estimate %.2g on %d nodes after %d "
+            printf("  WARNING: tolerance %.2g NOT MET: error estimate %s on %d nodes after %d "
                    "pass%s (%s); \"met\": false in result.json\n",
-                   in.adapt_tolerance, in.adapt_estimate, in.nodes, in.adapt_passes,
-                   in.adapt_passes == 1 ? "" : "es", in.adapt_note);
+                   in.adapt_tolerance, mf_cli_estimate(in.adapt_estimate, eb), in.nodes,
+                   in.adapt_passes, in.adapt_passes == 1 ? "" : "es", in.adapt_note);
         if (in.unstable_steps > 0)
             printf("  WARNING: %d of %d equilibria are UNSTABLE: \"stable\": false in "
                    "result.json\n",
