@@ -592,6 +592,80 @@ static void positions_estimate_should_be_effective_against_a_finer_run(void **st
     mf_system_free(y);
 }
 
+/* A buoy on a vertical tether (89.95 m, w 300, EA 1e8; the buoy's net lift 45 kN): the cable hangs
+ * along its chord, a state every node set represents, so the coarse levels' end forces agree with
+ * the step's to below the estimate's floor (10 analysis.tolerance of the largest end force), what
+ * the levels' Newton convergence leaves. The buoy's estimate was NAN (null in result.json) at
+ * every step; it is the floor's size: a number, above the true error against a run on 4 times
+ * the nodes (rounding: nothing resolves it better) and below what the floor allows through the
+ * buoy's softest stiffness. */
+static void tether_below_the_floor_should_still_estimate_the_buoy(void **state)
+{
+    (void)state;
+    const char *yaml = "points:\n  anchor: {position: [0, 0, -100], fixed: xyz}\n"
+                       "  buoy: {position: [0, 0, -10], mass: 500, volume: 5}\n"
+                       "lines:\n  - name: tether\n"
+                       "    rod: {length: 89.95, EI: 0, EA: 1.0e8, weight: 300}\n"
+                       "    ends: {start: {point: anchor}, end: {point: buoy}}\n"
+                       "discretization: {nodes: 11, tolerance: 1.0e-6}\nanalysis: {steps: 2}\n";
+    mf_system *y = adapted_from(yaml, 0), *f = finer(y, 4);
+    assert_true(y->adapt.met);
+    assert_non_null(y->q_estimate);
+    const double lift = (1025.0 * 5.0 - 500.0) * 9.80665; /* N: the tether's top tension */
+    for (int k = 0; k < y->nstep; k++) {
+        const double *e = y->q_estimate + (size_t)k * y->nq + 3;
+        double est = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]), truth = 0.0;
+        for (int i = 0; i < 3; i++)
+            truth += pow(y->steps[k].q[3 + i] - f->steps[k].q[3 + i], 2);
+        truth = sqrt(truth);
+        /* the floor of the line's end forces through the buoy's softest direction (sideways, a
+         * pendulum stiffer than its bottom tension over its length) */
+        double lf = y->steps[k].load_factor, bound = 10.0 * y->base->analysis.tolerance * lf * lift;
+        double soft = lf * (lift - 300.0 * 89.95) / 90.0;
+        fprintf(stderr, "    step %d buoy estimate %.3g, true %.3g, the floor's bound %.3g\n",
+                k + 1, est, truth, 2.0 * bound / soft);
+        assert_true(isfinite(est));
+        assert_true(est >= truth);
+        assert_true(est > 0.0 && est <= 2.0 * bound / soft);
+    }
+    written_estimates(y, "points", "buoy", 3);
+    mf_system_free(f);
+    mf_system_free(y);
+}
+
+/* The spread of positions_estimate_should_be_effective_against_a_finer_run with a fourth line: a
+ * light tether (189.9 m, w 1, EA 1e8) from a point on the seabed below the platform's start to
+ * its keel, 10 m down, taut, tilted 10 degrees at the platform's offset. Its end forces agree on
+ * every level to below the floor (its own estimate is the floor, 1e-9), which made the platform's
+ * estimate NAN at every step; the tether counts with the floor, and the platform's estimate, the
+ * legs' errors, is effective against a run on 4 times the nodes. */
+static void a_line_below_the_floor_should_leave_the_platform_estimated(void **state)
+{
+    (void)state;
+    const double F[6] = {4.0e5, 1.5e5, 0, 0, 0, 3.0e6};
+    char legs[8192], yaml[9216];
+    spread_text(legs, sizeof legs, 11, 2, "", SPREAD_L, SPREAD_W, SPREAD_EA, 600, -200, 20, -10, F);
+    const char *disc = strstr(legs, "discretization:");
+    assert_non_null(disc);
+    int at = snprintf(yaml, sizeof yaml, "points:\n  t: {position: [0, 0, -200], fixed: xyz}\n%.*s",
+                      (int)(disc - legs) - 8, legs + 8);
+    snprintf(yaml + at, sizeof yaml - (size_t)at,
+             "  - name: tether\n    rod: {length: 189.9, EA: 1.0e8, weight: 1}\n"
+             "    ends: {start: {point: t}, end: {body: platform, offset: [0, 0, -10]}}\n%s", disc);
+    mf_system *y = adapted(yaml), *f = finer(y, 4);
+    assert_int_equal(y->nline, 4);
+    for (int k = 0; k < y->nstep; k++) {
+        for (int q = 0; q < 3; q++) /* the tether: every difference below the floor */
+            assert_true(isnan(y->line[3]->steps[k].error_estimate[q]) ||
+                        y->line[3]->steps[k].error_estimate[q] <= 1e-9);
+        position_effectivity("platform translation", y, f, k, 12, 1e-9);
+        position_effectivity("platform rotation", y, f, k, 15, 1e-11);
+    }
+    written_estimates(y, "bodies", "platform", 12);
+    mf_system_free(f);
+    mf_system_free(y);
+}
+
 /* A tolerance the passes cannot reach: a 20 kN clump on a cable (its kink's error falls as the
  * spacing there) at 1e-9. The run converges (MF_OK) and says so: not met, with the stalled line
  * named, the system's and the line's report the kept pass's, its estimate above the tolerance. */
@@ -678,6 +752,8 @@ int main(void)
         cmocka_unit_test(staged_system_should_meet_the_tolerance_at_every_step),
         cmocka_unit_test(warm_passes_should_match_cold_ones_in_fewer_iterations),
         cmocka_unit_test(positions_estimate_should_be_effective_against_a_finer_run),
+        cmocka_unit_test(tether_below_the_floor_should_still_estimate_the_buoy),
+        cmocka_unit_test(a_line_below_the_floor_should_leave_the_platform_estimated),
         cmocka_unit_test(unmet_tolerance_should_be_reported_with_its_reason),
         cmocka_unit_test(tolerance_should_reach_the_lines_by_the_rules),
     };

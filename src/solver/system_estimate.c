@@ -97,30 +97,38 @@ static int coarse_at(mf_system *c, const mf_system *y, int k, const mf_system *f
 /* The error of a line's six end loads a0 (its two ends' forces, or a clamp's moments), fine
  * less exact, into e, from the same on the two coarse levels (a1, a2; a2 NULL: order 1), the
  * levels' ratios r1, r2: -(a0 - a1) / (r1^p - 1) (a0 - a1 = (1 - r1^p)(a0 - exact)), p the
- * order the three show. 0 when a difference is there without an honest estimate (below the
- * floor), 1 else (none at all: e zero). */
+ * order the three show. A difference at or below the floor is what the levels' Newton
+ * convergence leaves, an error below what the estimate sees: the floor is its size (as a line's
+ * own estimate where every difference is below it, estimate.c), along the difference (along a0
+ * where the levels agree to the bit); loads that are zero on every level (a cable's moments)
+ * have none. 0 when a load is not finite (no honest estimate), 1 else. */
 static int loads_error(const double *a0, const double *a1, const double *a2, double r1,
                        double r2, double tol, double e[6])
 {
-    double d1 = 0.0, d2 = 0.0, scale = 0.0;
+    double d1 = 0.0, d2 = 0.0, scale = 0.0, norm = 0.0;
     for (int i = 0; i < 6; i++) {
         e[i] = a0[i] - a1[i];
         d1 += e[i] * e[i];
         if (a2) d2 += (a1[i] - a2[i]) * (a1[i] - a2[i]);
         scale = fmax(scale, fabs(a0[i]));
+        norm += a0[i] * a0[i];
     }
     d1 = sqrt(d1);
-    double est = mf_estimate_richardson(d1, a2 ? sqrt(d2) : NAN, r1, r2, FLOOR_TOL * tol * scale);
+    norm = sqrt(norm);
+    if (!isfinite(d1) || !isfinite(norm) || (a2 && !isfinite(d2))) return 0;
+    double floor = FLOOR_TOL * tol * scale;
+    double est = mf_estimate_richardson(d1, a2 ? sqrt(d2) : NAN, r1, r2, floor);
+    if (!isfinite(est)) est = floor; /* (at or below the floor) */
     for (int i = 0; i < 6; i++)
-        e[i] = isfinite(est) ? -e[i] * est / d1 : 0.0;
-    return isfinite(est) || d1 == 0.0;
+        e[i] = d1 > 0.0 ? -e[i] * est / d1 : norm > 0.0 ? -a0[i] * est / norm : 0.0;
+    return 1;
 }
 
 /* Line l's end-force error at y's step k into e[2][3] (the force it exerts on its ends, fine
  * less exact) and its clamps' moment error into em[2][3] (zero without a clamp), each at the
  * order its own three solutions show, from the same on the two coarse levels (f1, m1; f2, m2
- * NULL: order 1) and the node counts n, n1, n2. 0 when it has no honest estimate, 1 when it
- * has. */
+ * NULL: order 1) and the node counts n, n1, n2. 0 when it has no honest estimate (a load not
+ * finite), 1 when it has. */
 static int line_force_error(const mf_system *y, int k, int l, const double (*f1)[3],
                             const double (*m1)[3], const double (*f2)[3], const double (*m2)[3],
                             int n, int n1, int n2, double e[2][3], double em[2][3])
