@@ -96,6 +96,21 @@ static double directional_change(mf_solver *s, const double *v)
     return change;
 }
 
+/* The crossings s recorded, each asserted a bifurcation at load factor Pcr/P (1e-3), switched. */
+static int switched_crossings(const mf_solver *s)
+{
+    int crossings = 0;
+    for (int k = 0; k < s->nstep; k++) {
+        const mf_critical *c = &s->steps[k].critical;
+        if (c->kind == MF_CRITICAL_NONE) continue;
+        crossings++;
+        assert_int_equal(c->kind, MF_CRITICAL_BIFURCATION);
+        assert_int_equal(c->switched, 1);
+        mf_assert_close(c->load_factor, 1.0 / RATIO, 1e-3, "the bifurcation");
+    }
+    return crossings;
+}
+
 /* The 3D column switches at its bifurcation, stays on the stable buckled branch, ends planar and
  * on the planar model's answer (1e-6) and the elastica's (1e-6; 2e-5 for fem on 21 nodes, whose
  * own planar discretization error is 8e-6). Its last state's rotation about the chord is a
@@ -118,17 +133,9 @@ static void perfect_column_in_3d_should_buckle_onto_the_planar_elastica(void **s
                 print_message("%s %d: %s: %s\n", methods[im], counts[ic], s->failure.kind,
                               s->failure.reason);
             assert_int_equal(rc, MF_OK);
-            int crossings = 0;
-            for (int k = 0; k < s->nstep; k++) {
+            for (int k = 0; k < s->nstep; k++)
                 assert_int_equal(s->steps[k].stable, 1);
-                const mf_critical *c = &s->steps[k].critical;
-                if (c->kind == MF_CRITICAL_NONE) continue;
-                crossings++;
-                assert_int_equal(c->kind, MF_CRITICAL_BIFURCATION);
-                assert_int_equal(c->switched, 1);
-                mf_assert_close(c->load_factor, 1.0 / RATIO, 1e-3, "the bifurcation");
-            }
-            assert_int_equal(crossings, 1);
+            assert_int_equal(switched_crossings(s), 1);
             double off, off2;
             double d = mid_span(s, &off), d2 = mid_span(planar, &off2);
             double tol = strcmp(methods[im], "fem") == 0 && counts[ic] == 21 ? 2e-5 : 1e-6;
@@ -170,6 +177,58 @@ static void perfect_column_in_3d_should_buckle_onto_the_planar_elastica(void **s
         }
 }
 
+/* The 3D column with a mid-span load Q along (0, 1, 1)/√2 (a near symmetry for Q up to 1.4e-3),
+ * run under analysis.control (NULL: the default, auto). */
+static mf_solver *imperfect(double Q, const char *method, int nodes, const char *control, int *rc)
+{
+    char yaml[768];
+    double q = Q / sqrt(2.0);
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: 1, EI: 1, EA: .inf}\n"
+             "ends:\n"
+             "  start: {position: [0, 0, 0], fixed: xyz}\n"
+             "  end: {position: [1, 0, 0], fixed: yz, force: [%.17g, 0, 0]}\n"
+             "point_loads: [{s: 0.5, force: [0, %.17g, %.17g]}]\n"
+             "discretization: {method: %s, nodes: %d}\n"
+             "%s%s%s",
+             -RATIO * PI * PI, q, q, method, nodes, control ? "analysis: {control: " : "",
+             control ? control : "", control ? "}\n" : "");
+    return run_text(yaml, rc);
+}
+
+/* The imperfect column's run s (exit *rc) ends on the stable branch in the load's plane: every
+ * step stable, the shape deflected along the load and off its plane by at most 1e-8 of the
+ * deflection, the mid-span deflection and the end position against the planar shooting solution
+ * ref to tol_mid and tol_end, the last state stable with the turn left out. */
+static void assert_in_load_plane(mf_solver *s, int rc, const mf_column *ref, double tol_mid,
+                                 double tol_end, const char *what)
+{
+    if (rc != MF_OK) print_message("%s: %s: %s\n", what, s->failure.kind, s->failure.reason);
+    assert_int_equal(rc, MF_OK);
+    double a[3], e[3];
+    assert_int_equal(mf_chord_near(&s->p, s->U, a, e), 1);
+    for (int k = 0; k < s->nstep; k++)
+        assert_int_equal(s->steps[k].stable, 1);
+    const mf_fields *f = &s->steps[s->nstep - 1].nodes;
+    int mid = f->n / 2;
+    assert_true(fabs(f->s[mid] - 0.5) < 1e-12);
+    double y = f->y[mid], z = f->z[mid], d = hypot(y, z);
+    double along = (y + z) / sqrt(2.0), across = fabs(y - z) / sqrt(2.0);
+    print_message("%s: mid-span %.10f (shooting %.10f), end x %.10f (%.10f), off the load's "
+                  "plane %.1e, %d steps, %d iterations\n",
+                  what, d, ref->z_mid, f->x[f->n - 1], ref->x_end, across / d, s->nstep,
+                  s->total_iterations);
+    assert_true(along > 0.0);
+    assert_true(across <= 1e-8 * d);
+    mf_assert_close(d, ref->z_mid, tol_mid, "mid-span against shooting");
+    mf_assert_close(f->x[f->n - 1], ref->x_end, tol_end, "end position against shooting");
+    mf_stability st; /* the turn left out: the load's torque holds it */
+    assert_int_equal(mf_stability_check(&s->p, s->U, &st), MF_OK);
+    assert_int_equal(st.stable, 1);
+    assert_int_equal(st.neutral, 1);
+    assert_true(st.lowest > 1e-2);
+}
+
 /* The near symmetry (docs/stability.md "A near symmetry"): the 3D column with a mid-span load Q
  * along (0, 1, 1)/√2, Q = 1e-9, 1e-6 and 1e-3 (of EI/L²; 7e-11 ... 7e-5 of the load scale).
  * The rotation about the chord costs only the load's torque, 1e-10 of the bending stiffness at
@@ -189,53 +248,57 @@ static void imperfect_column_in_3d_should_buckle_in_its_load_plane(void **state)
     static const char *const methods[] = {"lrpim", "fem", "rpim"};
     static const int counts[] = {21, 81, 161};
     for (int iq = 0; iq < 3; iq++) {
-        double Q = loads[iq], q = Q / sqrt(2.0);
+        double Q = loads[iq];
         mf_column ref;
         assert_int_equal(mf_column_solve(MF_COLUMN_PINNED, RATIO * PI * PI, Q, 50, &ref), MF_OK);
         for (int im = 0; im < 3; im++)
             for (int ic = 0; ic < 3; ic++) {
-                char yaml[768];
-                snprintf(yaml, sizeof yaml,
-                         "rod: {length: 1, EI: 1, EA: .inf}\n"
-                         "ends:\n"
-                         "  start: {position: [0, 0, 0], fixed: xyz}\n"
-                         "  end: {position: [1, 0, 0], fixed: yz, force: [%.17g, 0, 0]}\n"
-                         "point_loads: [{s: 0.5, force: [0, %.17g, %.17g]}]\n"
-                         "discretization: {method: %s, nodes: %d}\n",
-                         -RATIO * PI * PI, q, q, methods[im], counts[ic]);
                 int rc;
-                mf_solver *s = run_text(yaml, &rc);
-                if (rc != MF_OK)
-                    print_message("Q %g %s %d: %s: %s\n", Q, methods[im], counts[ic],
-                                  s->failure.kind, s->failure.reason);
-                assert_int_equal(rc, MF_OK);
-                double a[3], e[3];
-                assert_int_equal(mf_chord_near(&s->p, s->U, a, e), 1);
-                for (int k = 0; k < s->nstep; k++)
-                    assert_int_equal(s->steps[k].stable, 1);
-                const mf_fields *f = &s->steps[s->nstep - 1].nodes;
-                int mid = f->n / 2;
-                assert_true(fabs(f->s[mid] - 0.5) < 1e-12);
-                double y = f->y[mid], z = f->z[mid], d = hypot(y, z);
-                double along = (y + z) / sqrt(2.0), across = fabs(y - z) / sqrt(2.0);
+                mf_solver *s = imperfect(Q, methods[im], counts[ic], NULL, &rc);
                 int coarse = strcmp(methods[im], "fem") == 0 && counts[ic] == 21;
-                print_message("Q %.0e %-5s %2d nodes: mid-span %.10f (shooting %.10f), end x "
-                              "%.10f (%.10f), off the load's plane %.1e, %d iterations\n",
-                              Q, methods[im], counts[ic], d, ref.z_mid, f->x[f->n - 1],
-                              ref.x_end, across / d, s->total_iterations);
-                assert_true(along > 0.0);
-                assert_true(across <= 1e-8 * d);
-                mf_assert_close(d, ref.z_mid, coarse ? 2e-5 : 1e-6, "mid-span against shooting");
-                mf_assert_close(f->x[f->n - 1], ref.x_end, coarse ? 1e-4 : 2e-6,
-                                "end position against shooting");
-                mf_stability st; /* the turn left out: the load's torque holds it */
-                assert_int_equal(mf_stability_check(&s->p, s->U, &st), MF_OK);
-                assert_int_equal(st.stable, 1);
-                assert_int_equal(st.neutral, 1);
-                assert_true(st.lowest > 1e-2);
+                char what[64];
+                snprintf(what, sizeof what, "Q %.0e %-5s %3d nodes", Q, methods[im], counts[ic]);
+                assert_in_load_plane(s, rc, &ref, coarse ? 2e-5 : 1e-6, coarse ? 1e-4 : 2e-6, what);
                 mf_solver_free(s);
             }
     }
+}
+
+/* The same under analysis.control: arc_length (lrpim, 21 and 81 nodes, Q = 1e-9 and 1e-6). The
+ * path turns from the all but straight rod to the buckled one within about Q^(2/3) of the load
+ * (1e-6 at Q = 1e-9), far below the reach of the guard's cuts of the arc length: its point past
+ * Pcr landed on the unstable, all but straight equilibrium, accepted as a crossing, and the run
+ * ended there (exit 2, unstable_equilibrium). Now that point is switched back to the path as
+ * load control's bifurcation is (one crossing, at Pcr/P = 2/3 to 1e-3, switched), the corrector
+ * holds the near symmetry's gauge and settles each point in the load's plane, and the run ends
+ * on the shooting solution (mid-span and end to 1e-6), every point stable. Under
+ * control: load the steps stay where they land (plain load control, docs/stability.md): the
+ * all but straight column, unstable, exit 2. */
+static void imperfect_column_under_arc_length_should_buckle_in_its_load_plane(void **state)
+{
+    (void)state;
+    static const double loads[] = {1e-9, 1e-6};
+    static const int counts[] = {21, 81};
+    for (int iq = 0; iq < 2; iq++) {
+        mf_column ref;
+        assert_int_equal(mf_column_solve(MF_COLUMN_PINNED, RATIO * PI * PI, loads[iq], 50, &ref),
+                         MF_OK);
+        for (int ic = 0; ic < 2; ic++) {
+            int rc;
+            mf_solver *s = imperfect(loads[iq], "lrpim", counts[ic], "arc_length", &rc);
+            char what[64];
+            snprintf(what, sizeof what, "arc length, Q %.0e, %2d nodes", loads[iq], counts[ic]);
+            assert_in_load_plane(s, rc, &ref, 1e-6, 1e-6, what);
+            assert_int_equal(switched_crossings(s), 1);
+            mf_solver_free(s);
+        }
+    }
+    int rc;
+    mf_solver *s = imperfect(1e-9, "lrpim", 21, "load", &rc);
+    assert_int_equal(rc, MF_ENOCONVERGE);
+    assert_string_equal(s->failure.kind, "unstable_equilibrium");
+    assert_int_equal(s->steps[s->nstep - 1].stable, 0);
+    mf_solver_free(s);
 }
 
 /* The near symmetry's other side: the column of Q = 1e-3 (81 nodes) in equilibrium deflected
@@ -367,6 +430,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(perfect_column_in_3d_should_buckle_onto_the_planar_elastica),
         cmocka_unit_test(imperfect_column_in_3d_should_buckle_in_its_load_plane),
+        cmocka_unit_test(imperfect_column_under_arc_length_should_buckle_in_its_load_plane),
         cmocka_unit_test(column_against_its_load_should_be_unstable),
         cmocka_unit_test(models_without_the_symmetry_should_not_be_gauged),
         cmocka_unit_test(precision_floor_should_not_be_cut_back_again),

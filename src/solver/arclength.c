@@ -15,6 +15,7 @@
 #include "solver/newton.h"
 #include "solver/path.h"
 #include "solver/record.h"
+#include "physics/chord.h"
 #include "physics/hessian.h"
 
 #include <math.h>
@@ -33,6 +34,9 @@
 #define ARC_FLOOR_STEP 1e-9
 #define ARC_GUARD 8          /* halvings of Δs that tell a jump to an unstable branch from a
                                 crossing on the path */
+/* A state switched to under a near symmetry that is turned by more than this (rad) from the
+ * loads' plane is settled in it. */
+#define NEAR_TURN 1e-6
 #define ARC_GUARDED 3        /* stable-to-unstable transitions so told, at most per path: past
                                 them the lowest eigenvalue is taken to hover at zero within its
                                 accuracy (the pinned elastica past its ends' crossing on 641
@@ -114,6 +118,30 @@ static double dot(const mf_arc *a, const double *x, const double *y)
     return v;
 }
 
+/* The gauge of the rotation about the chord at U (mf_newton_gauge), or under a near symmetry its
+ * gauge (mf_chord_near_gauge: the turn all but free, docs/stability.md "A near symmetry"): 1 for
+ * the near one, whose row then carries the loads' torque at the held angle; else 0. */
+static int arc_gauge(mf_newton *w, const mf_problem *p, const double *U)
+{
+    if (mf_newton_gauge(w, p, U)) return 0;
+    int k = mf_chord_near_gauge(p, U);
+    w->gauge_on = k >= 0;
+    w->gauge = k >= 0 ? k : 0;
+    return w->gauge_on;
+}
+
+/* The scaled residual's norm, without the gauge's row when near. */
+static double gauged_norm(const mf_newton *w, int near)
+{
+    if (!near) return w->norm;
+    double m = 0.0;
+    for (int i = 0; i < w->n; i++) {
+        double v = i == w->gauge ? 0.0 : fabs(w->R[i] * w->rowscale[i]);
+        if (!(v <= m)) m = v;
+    }
+    return m;
+}
+
 /* q = ∂R/∂τ at state U into q (central difference; the residuals are those of the end
  * conditions too, so moving held targets count), the problem left at tau with *lf and s->U = U.
  * In a stage that changes rod.length the difference is taken at the same nodal values on the
@@ -147,8 +175,9 @@ static int tangent(mf_solver *s, const mf_path *pa, mf_arc *a, double tau, doubl
     double lf, rcond;
     int rc = dR_dtau(s, pa, a, s->U, tau, a->rb, &lf, err);
     if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, s->U, lf, &s->nw->J);
-    /* A buckled shape that may turn about its chord: the tangent keeps its gauge unknown. */
-    mf_newton_gauge(s->nw, &s->p, s->U);
+    /* A buckled shape that may turn about its chord (or nearly): the tangent keeps its gauge
+     * unknown. */
+    arc_gauge(s->nw, &s->p, s->U);
     if (rc == MF_OK) mf_newton_gauge_tangent(s->nw, &s->nw->J);
     if (rc == MF_OK) rc = mf_band_factor(&s->nw->J, &rcond);
     if (rc != MF_OK) return rc == MF_ENOMEM ? rc : MF_RETRY;
@@ -179,8 +208,10 @@ static int correct(mf_solver *s, const mf_path *pa, mf_arc *a, const double *t, 
     double ta = a->tau0 + sigma * t_tau;
     *iterations = 0;
     /* The gauge of the rotation about the chord, from the predictor, held through the corrector
-     * (the tangent t has no component on it either). */
-    mf_newton_gauge(w, &s->p, s->U);
+     * (the tangent t has no component on it either). Under a near symmetry its row carries the
+     * loads' torque at the held angle: converged on the other rows, the point is then settled
+     * at its τ by Newton, which turns the shape to the loads' plane (mf_solver_newton). */
+    int near = arc_gauge(w, &s->p, s->U);
     for (int it = 0;; it++) {
         int rc = arc_apply(s, pa, a, ta, s->U, lf, err);
         if (rc == MF_OK) rc = mf_newton_evaluate(w, &s->p, s->U, *lf, &w->J);
@@ -194,8 +225,14 @@ static int correct(mf_solver *s, const mf_path *pa, mf_arc *a, const double *t, 
         *resid = w->norm;
         *tau = ta;
         /* The predictor meets the constraint exactly (the tangent is a unit vector). */
-        if (w->norm <= tol || (w->norm <= ARC_FLOOR_RESIDUAL && last <= ARC_FLOOR_STEP))
-            return MF_OK;
+        double norm = gauged_norm(w, near);
+        if (near && (norm <= tol || (norm <= ARC_FLOOR_RESIDUAL && last <= ARC_FLOOR_STEP))) {
+            int more = 0;
+            rc = mf_solver_newton(s, *lf, &more, resid, why, whylen);
+            *iterations += more;
+            return rc == MF_ENOMEM ? rc : rc == MF_OK ? MF_OK : MF_RETRY;
+        }
+        if (norm <= tol || (norm <= ARC_FLOOR_RESIDUAL && last <= ARC_FLOOR_STEP)) return MF_OK;
         if (it >= maxit) {
             snprintf(why, whylen,
                      "the arc-length corrector did not converge in %d iterations (residual %.3g)",
@@ -427,6 +464,82 @@ static int arc_failed(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int 
     return MF_ENOCONVERGE;
 }
 
+/* A point that landed unstable (s->U at tau, the problem in force there) from a stable one with
+ * no fold between, after the guard's cuts, under a near symmetry (docs/stability.md "A near
+ * symmetry"): the imperfect model's path has no crossing there; it turns from the all but
+ * straight rod to the buckled one within about Q^(2/3) of τ (1e-6 at Q = 1e-9), far below the
+ * cuts' reach, and the point is on the other, unstable branch. Back to the path as load control
+ * switches at a bifurcation: the state perturbed along its critical mode and settled in the
+ * loads' plane (mf_path_switch_branch). Found stable: the point is that state, *stable 1, *st
+ * and *full its check, and (unless landed, at the stage's end) its tangent into a->tn,
+ * *tn_tau, oriented toward τ increasing (the path's way there). Otherwise the point stays as it
+ * landed. MF_OK or MF_ENOMEM. */
+static int near_switch(mf_solver *s, const mf_path *pa, mf_arc *a, double tau, double *lf,
+                       int landed, mf_stability *st, int *full, int *stable, int *have_tangent,
+                       double *tn_tau, int *total, double *resid, char *why, size_t whylen,
+                       mf_error *err)
+{
+    int n = a->n;
+    double ax[3], e[3];
+    mf_stability mode, sw;
+    int full_sw = 0;
+    if (!mf_chord_near(&s->p, s->U, ax, e)) return MF_OK;
+    double *buf = malloc(sizeof(double) * 2 * (size_t)n);
+    if (!buf) return MF_ENOMEM;
+    double *phi = buf, *Ub = buf + n;
+    memcpy(Ub, s->U, sizeof(double) * (size_t)n);
+    double resid0 = *resid;
+    int rc = mf_stability_mode(&s->p, s->U, &mode, phi) == MF_OK ? MF_OK : MF_RETRY;
+    if (rc == MF_OK)
+        rc = mf_path_switch_branch(s, *lf, Ub, phi, &sw, &full_sw, NULL, total, resid, why, whylen);
+    double angle = 0.0;
+    if (rc == MF_OK) memcpy(Ub, s->U, sizeof(double) * (size_t)n);
+    if (rc == MF_OK && mf_chord_turn(&s->p, Ub, &angle) && fabs(angle) > NEAR_TURN) {
+        /* Reached off the loads' plane (by Newton past the gauge: at Q = 1e-9 on 81 nodes,
+         * deflected against the load, whose torque is below the check's resolution): turned to
+         * it and settled there (mf_solver_newton), else kept. */
+        int more = 0, full_t = 0;
+        double r = *resid;
+        mf_stability turned;
+        memcpy(phi, s->U, sizeof(double) * (size_t)n);
+        memcpy(s->U, Ub, sizeof(double) * (size_t)n);
+        int rt = mf_solver_newton(s, *lf, &more, &r, why, whylen);
+        *total += more;
+        if (rt == MF_OK && point_stability(s, &turned, &full_t) == 1) {
+            sw = turned;
+            full_sw = full_t;
+            *resid = r;
+        } else
+            memcpy(s->U, phi, sizeof(double) * (size_t)n);
+    }
+    free(buf);
+    if (rc == MF_ENOMEM) return rc;
+    if (rc == MF_OK) {
+        *st = sw;
+        *full = full_sw;
+        *stable = 1;
+        why[0] = '\0';
+        if (!landed) {
+            /* The new branch's tangent, toward τ increasing as the path's first. */
+            memcpy(a->Ua, s->U, sizeof(double) * (size_t)n);
+            double t_tau = a->t_tau;
+            memset(a->t, 0, sizeof(double) * (size_t)n);
+            a->t_tau = 1.0;
+            rc = oriented_tangent(s, pa, a, tau, tn_tau, err);
+            a->t_tau = t_tau;
+            if (rc == MF_ENOMEM) return rc;
+            *have_tangent = rc == MF_OK;
+            rc = arc_apply(s, pa, a, tau, a->Ua, lf, err);
+            if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, s->U, *lf, NULL);
+            if (rc == MF_ENOMEM || rc == MF_EINTERNAL) return rc;
+        }
+    } else
+        *resid = resid0;
+    /* The Newton workspace's last evaluation at the point, for its record. */
+    rc = mf_newton_evaluate(s->nw, &s->p, s->U, *lf, NULL);
+    return rc == MF_ENOMEM || rc == MF_EINTERNAL ? rc : MF_OK;
+}
+
 int mf_arc_advance(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int *done,
                    mf_error *err)
 {
@@ -497,22 +610,31 @@ int mf_arc_advance(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int *do
         cutbacks++;
         a->ds *= 0.5;
     }
+    int crossed = a->stable == 1 && stable == 0 && !(have_tangent && tn_tau * a->t_tau < 0.0);
+    double mu_b = full ? st.lowest : NAN;
+    int switched = 0;
+    if (crossed && s->nstep > 0) {
+        rc = near_switch(s, pa, a, tau, &lf, landed, &st, &full, &stable, &have_tangent, &tn_tau,
+                         &total, &resid, why, sizeof why, err);
+        if (rc != MF_OK) return rc;
+        switched = stable == 1;
+    }
     s->total_iterations += total;
     rc = mf_record_add(s, pa->stage, step, lf, tau, total, cutbacks, resid);
     if (rc != MF_OK) return rc;
     int k = s->nstep - 1;
     if (full) mf_record_set_stability(s, k, &st);
-    if (a->stable == 1 && stable == 0 && !(have_tangent && tn_tau * a->t_tau < 0.0) && k > 0) {
+    if (crossed && k > 0) {
         /* Stable to unstable with no fold between, after the guard's cuts: a crossing on the
-         * path, a bifurcation that arc length goes through (no branch switching here); its τ
-         * interpolated linearly in the lowest eigenvalue. */
-        double mu_a = s->steps[k - 1].lowest, mu_b = full ? st.lowest : NAN;
+         * path, a bifurcation that arc length goes through (no branch switching here, but under
+         * a near symmetry: near_switch); its τ interpolated linearly in the lowest eigenvalue. */
+        double mu_a = s->steps[k - 1].lowest;
         double f = isfinite(mu_a) && isfinite(mu_b) && mu_a > mu_b ? mu_a / (mu_a - mu_b) : 1.0;
         mf_critical *c = &s->steps[k].critical;
         c->kind = MF_CRITICAL_BIFURCATION;
         c->tau = a->tau0 + f * (tau - a->tau0);
         c->load_factor = pa->stage == 0 && !pa->warm ? c->tau : 1.0;
-        c->switched = 0;
+        c->switched = switched;
     }
     a->points++;
     a->stable = stable;

@@ -207,13 +207,10 @@ static int crossing_kind(mf_solver *s, const mf_path *pa, double tau_a, double t
                                                   : MF_CRITICAL_LIMIT_POINT;
 }
 
-/* Branch switching at a bifurcation: from the unstable state Ub (at load factor lf) perturbed
- * along its critical mode phi by ±a, a = SWITCH_AMPLITUDE L doubled up to SWITCH_TRIES times,
- * Newton until it reaches a stable equilibrium (then MF_OK, s->U holds it, *st its check and
- * *amp, when not NULL, a / L); else s->U is Ub again and MF_RETRY. */
-static int switch_branch(mf_solver *s, double lf, const double *Ub, const double *phi,
-                         mf_stability *st, int *full, double *amp, int *iterations, double *resid,
-                         char *why, size_t whylen)
+/* Branch switching at a bifurcation (path.h). */
+int mf_path_switch_branch(mf_solver *s, double lf, const double *Ub, const double *phi,
+                          mf_stability *st, int *full, double *amp, int *iterations, double *resid,
+                          char *why, size_t whylen)
 {
     int n = s->p.lay.ndof;
     for (int k = 0; k < SWITCH_TRIES; k++) {
@@ -271,7 +268,7 @@ static int escape_to_catenary(mf_solver *s, double lf, const double *Ub, mf_stab
  * stable equilibrium (a slack line started straight converges to the line compressed), no path
  * led there: the state is perturbed along its least unstable mode (the eigenvalue nearest zero
  * from below: the smoothest of a compressed string's, where the lowest is the finest the nodes
- * resolve) and re-converged as at a bifurcation (switch_branch). When that reaches a stable
+ * resolve) and re-converged as at a bifurcation (mf_path_switch_branch). When that reaches a stable
  * equilibrium, s->U holds it, *st and *full its check, and *escape says what was left;
  * otherwise s->U is as it came. *mu_start is the lowest eigenvalue of the relaxed unloaded state
  * when that is a stable equilibrium (INFINITY when decided by tension), NAN otherwise: the step
@@ -307,7 +304,8 @@ static int escape_start(mf_solver *s, const mf_path *pa, double tau, double lf,
     /* In this order: along the least unstable mode, the catenary start, the continuation in EI. */
     if (rc == MF_OK && !from_stable) {
         if (mf_stability_mode_nearest(&s->p, Ub, &mu, phi) == MF_OK && mu < 0.0 &&
-            switch_branch(s, lf, Ub, phi, st, full, &a, iterations, resid, why, whylen) == MF_OK)
+            mf_path_switch_branch(s, lf, Ub, phi, st, full, &a, iterations, resid, why, whylen) ==
+                MF_OK)
             by = MF_ESCAPE_MODE;
         else if (escape_to_catenary(s, lf, Ub, st, full, &a, iterations, resid, why, whylen) ==
                  MF_OK)
@@ -357,7 +355,8 @@ static int cross(mf_solver *s, const mf_path *pa, double done, double tau, doubl
     crit->switched = 0;
     if (crit->kind == MF_CRITICAL_BIFURCATION) mf_chord_align_mode(&s->p, Ub, phi);
     if (crit->kind == MF_CRITICAL_BIFURCATION &&
-        switch_branch(s, lf, Ub, phi, st, full, NULL, iterations, resid, why, whylen) == MF_OK) {
+        mf_path_switch_branch(s, lf, Ub, phi, st, full, NULL, iterations, resid, why, whylen) ==
+            MF_OK) {
         crit->switched = 1;
         *stable_now = 1;
     } else {

@@ -4,6 +4,7 @@
 #ifndef MF_PATH_H
 #define MF_PATH_H
 
+#include "physics/hessian.h"
 #include "solver/solver.h"
 
 /* Puts in force the state of path pa at tau: stage 0, the load factor and the held components'
@@ -28,6 +29,17 @@ int mf_path_seabed_continuation(mf_solver *s, double lf, int *iterations, double
  * or MF_RETRY (s->U unchanged). */
 double *mf_path_seabed_shape(const mf_solver *s, double lf);
 int mf_path_seabed_predict(mf_solver *s, double lf, const double *before);
+
+/* Branch switching at a bifurcation: from the unstable state Ub (at load factor lf, the problem
+ * in force there) perturbed along its critical mode phi by ±a, a = 1e-3 L doubled up to 10
+ * times, Newton (mf_solver_newton: under a near symmetry, gauged and turned to the loads' plane)
+ * until it reaches a stable equilibrium (then MF_OK, s->U holds it, *st and *full its check and
+ * *amp, when not NULL, a / L); else s->U is Ub again and MF_RETRY. Iterations add to
+ * *iterations. Load control's crossings (path.c) and arc length's under a near symmetry
+ * (arclength.c). */
+int mf_path_switch_branch(mf_solver *s, double lf, const double *Ub, const double *phi,
+                          mf_stability *st, int *full, double *amp, int *iterations, double *resid,
+                          char *why, size_t whylen);
 
 /* What mf_path_advance returns under analysis.control auto at a limit point. */
 #define MF_PATH_ARC 2
