@@ -10,6 +10,7 @@
  * and arc length from there, and marks the snap-through. */
 #include "support.h"
 
+#include "analytic/segcat.h"
 #include "solver/system.h"
 
 #include <math.h>
@@ -619,6 +620,145 @@ static void auto_should_snap_through_under_prescribed_motion(void **state)
     mf_system_free(y);
 }
 
+/* ---- heavy catenaries ----------------------------------------------------------------------
+ * Systems whose points and bodies move far under the lines' weights from where the model puts
+ * them: the static stage by arc length against load control (the same equilibria: the lines
+ * are elastic, the seabed frictionless), positions to 1e-8 of the longest line, angles to 1e-8,
+ * every line's end forces to 1e-8 of their size. The buoy's weight and buoyancy do not grow
+ * with the load factor (there is no applied force): its path is the one point where load
+ * control's first step puts it, 47 m below its start, and every step must stay there. */
+
+/* A line of chain (300 m, 1100 N/m) and rope (250 m, 60 N/m) from an anchor at the origin to a
+ * fairlead at (480, 0, 120), joined at a free buoy of 2 t and 9 m^3 started at (260, 0, 40) (the
+ * model of tests/test_system.c); solved under `control`. */
+static mf_system *buoy(const char *control)
+{
+    char yaml[2048];
+    snprintf(yaml, sizeof yaml,
+             "points:\n"
+             "  anchor: {position: [0, 0, 0], fixed: xyz}\n"
+             "  fairlead: {position: [480, 0, 120], fixed: xyz}\n"
+             "  buoy: {position: [260, 0, 40], mass: 2000, volume: 9}\n"
+             "lines:\n"
+             "  - name: chain\n"
+             "    rod: {segments: [{length: 300, EA: 6.0e8, EI: 0, weight: 1100}]}\n"
+             "    ends: {start: {point: anchor}, end: {point: buoy}}\n"
+             "    discretization: {nodes: 41}\n"
+             "  - name: rope\n"
+             "    rod: {segments: [{length: 250, EA: 5.0e7, EI: 0, weight: 60}]}\n"
+             "    ends: {start: {point: buoy}, end: {point: fairlead}}\n"
+             "    discretization: {nodes: 41}\n"
+             "analysis: {control: %s}\n",
+             control);
+    return mf_test_system(yaml);
+}
+
+/* The three-leg spread of tests/support.c (legs of 850 m, 1300 N/m, laid on the seabed; the
+ * platform free, pushed by 1.5 MN, 0.4 MN and 8 MN m) under `control`, the platform's force
+ * times `scale`. */
+static mf_system *spread(const char *control, double scale)
+{
+    char yaml[8192], force[160];
+    static const double ORIGIN[6] = {0, 0, 0, 0, 0, 0};
+    mf_test_spread(yaml, sizeof yaml, ORIGIN, NULL, NULL, 41, 0);
+    size_t len = strlen(yaml);
+    snprintf(yaml + len, sizeof yaml - len, "analysis: {control: %s}\n", control);
+    snprintf(force, sizeof force, "bodies.platform.force=[%.17g, %.17g, 0, 0, 0, %.17g]",
+             1.5e6 * scale, 0.4e6 * scale, 8.0e6 * scale);
+    const char *sets[1] = {force};
+    mf_model *m = mf_test_model(yaml, 1, sets);
+    mf_error err = {0};
+    mf_system *y = mf_system_alloc(m, &err);
+    assert_non_null(y);
+    int rc = mf_system_run(y, &err);
+    if (rc != MF_OK) print_error("spread under %s: %s\n", control, y->failure.reason);
+    assert_int_equal(rc, MF_OK);
+    mf_model_free(m);
+    return y;
+}
+
+/* Step a of system y against step b of system z (the same model): every coordinate (a body's
+ * angles, the last three of its six, to 1e-8; the rest to 1e-8 of L) and every line's end forces
+ * (1e-8 of the largest component at that end). */
+static void same_state(const mf_system *y, const mf_sys_step *a, const mf_system *z,
+                       const mf_sys_step *b, double L, const char *what)
+{
+    char where[160];
+    assert_int_equal(y->nq, z->nq);
+    for (int i = 0; i < y->nq; i++) {
+        int angle = 0;
+        for (int k = 0; k < y->nbody; k++)
+            angle |= i >= 3 * y->npt + 6 * k + 3 && i < 3 * y->npt + 6 * k + 6;
+        snprintf(where, sizeof where, "%s: coordinate %d", what, i);
+        mf_assert_close(a->q[i], b->q[i], angle ? 1e-8 : 1e-8 * L, where);
+    }
+    for (int l = 0; l < y->nline; l++)
+        for (int e = 0; e < 2; e++) {
+            const double *fa = a->end_force[l][e], *fb = b->end_force[l][e];
+            double size = fmax(fabs(fb[0]), fmax(fabs(fb[1]), fabs(fb[2])));
+            for (int j = 0; j < 3; j++) {
+                snprintf(where, sizeof where, "%s: line %d end %d force %d", what, l, e, j);
+                mf_assert_close(fa[j], fb[j], 1e-8 * size, where);
+            }
+        }
+}
+
+/* The buoy by arc length: every step where load control puts it, the last at load factor 1,
+ * and the buoy where the piecewise elastic catenary puts the joint (tests/test_system.c). */
+static void arc_length_should_hold_the_buoy_where_load_control_puts_it(void **state)
+{
+    (void)state;
+    mf_system *y = buoy("arc_length"), *z = buoy("load");
+    const mf_sys_step *ref = &z->steps[z->nstep - 1], *fin = &y->steps[y->nstep - 1];
+    assert_true(y->nstep >= 2);
+    assert_int_equal(fin->stage, 0);
+    mf_assert_close(fin->load_factor, 1.0, 0.0, "the last step's load factor");
+    for (int k = 0; k < y->nstep; k++) {
+        char what[64];
+        snprintf(what, sizeof what, "arc length step %d", k + 1);
+        same_state(y, &y->steps[k], z, ref, 300.0, what);
+        assert_int_equal(y->steps[k].stable, 1);
+    }
+    double L[2] = {300, 250}, w[2] = {1100, 60}, ea[2] = {6.0e8, 5.0e7};
+    double s_pt[1] = {300}, F[1] = {(1025.0 * 9.0 - 2000.0) * 9.80665};
+    mf_segcat_line line = {2, L, w, ea, 1, s_pt, F};
+    mf_segcat c;
+    double xb, zb, Tb;
+    assert_int_equal(mf_segcat_solve(&line, 480.0, 120.0, &c), MF_OK);
+    assert_int_equal(mf_segcat_eval(&line, &c, 300.0, &xb, &zb, &Tb), MF_OK);
+    print_message("buoy by arc length: %d steps, at (%.9f, %.9f) m; piecewise catenary (%.9f, "
+                  "%.9f)\n", y->nstep, fin->q[6], fin->q[8], xb, zb);
+    mf_assert_rel(fin->q[6], xb, 1e-8, 480.0, "buoy x against the piecewise catenary");
+    mf_assert_rel(fin->q[8], zb, 1e-8, 480.0, "buoy z against the piecewise catenary");
+    mf_assert_rel(hypot(fin->end_force[1][1][0], fin->end_force[1][1][2]), hypot(c.H, c.Vb),
+                  1e-8, 1.0, "fairlead tension against the piecewise catenary");
+    mf_system_free(y);
+    mf_system_free(z);
+}
+
+/* The spread by arc length: at load factor 1 as load control's, and at the step nearest 0.5 (a
+ * load factor no load step takes) as load control's of the platform's force times it. */
+static void arc_length_should_follow_the_spread_as_load_control(void **state)
+{
+    (void)state;
+    mf_system *y = spread("arc_length", 1.0), *z = spread("load", 1.0);
+    const mf_sys_step *fin = &y->steps[y->nstep - 1];
+    mf_assert_close(fin->load_factor, 1.0, 0.0, "the last step's load factor");
+    same_state(y, fin, z, &z->steps[z->nstep - 1], 850.0, "spread at load factor 1");
+    int mid = 0;
+    for (int k = 0; k < y->nstep; k++)
+        if (fabs(y->steps[k].load_factor - 0.5) < fabs(y->steps[mid].load_factor - 0.5)) mid = k;
+    double p = y->steps[mid].load_factor;
+    assert_true(p > 0.3 && p < 0.7 && fabs(p * 10.0 - round(p * 10.0)) > 1e-6);
+    mf_system *x = spread("load", p);
+    print_message("spread by arc length: %d steps; step %d at load factor %.9f against load "
+                  "control there\n", y->nstep, mid + 1, p);
+    same_state(y, &y->steps[mid], x, &x->steps[x->nstep - 1], 850.0, "spread mid-path");
+    mf_system_free(x);
+    mf_system_free(y);
+    mf_system_free(z);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -633,6 +773,8 @@ int main(void)
         cmocka_unit_test(arc_length_should_follow_a_pay_in_under_a_rising_load),
         cmocka_unit_test(arc_length_should_follow_a_snap_through_under_prescribed_motion),
         cmocka_unit_test(auto_should_snap_through_under_prescribed_motion),
+        cmocka_unit_test(arc_length_should_hold_the_buoy_where_load_control_puts_it),
+        cmocka_unit_test(arc_length_should_follow_the_spread_as_load_control),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -487,6 +487,12 @@ static int advance(mf_system *y, int stage, int step, double lf0, double lf1, do
     return mf_system_record(y, stage, step, lf1, tau1, its, line_its, resid);
 }
 
+int mf_system_advance(mf_system *y, int stage, int step, double lf0, double lf1, double tau0,
+                      double tau1, mf_error *err)
+{
+    return advance(y, stage, step, lf0, lf1, tau0, tau1, err);
+}
+
 int mf_system_run(mf_system *y, mf_error *err)
 {
     int rc = MF_OK;

@@ -252,16 +252,29 @@ static int arc_path(mf_system *y, int stage, double p_start, const double *dh, m
 #define LOAD_OF(p) (stage == 0 ? (p) : 1.0)
     /* Static stage from the start: the applied forces and weights of the model, and the first
      * step by load control, as the load steps take it (the lines balanced where they were put,
-     * the forces on the points and bodies at ds0); its converged linearization gives the first
-     * tangent. Otherwise from a converged state (auto, after load control; a later stage's
-     * start): linearized there again. */
+     * the forces on the points and bodies at ds0; the whole system's Newton, else the damped
+     * iteration, else a soft seabed first: mf_system_run's first step). A heavy catenary's
+     * points and bodies move far in it under their own weights and buoyancy (they do not grow
+     * with p): the whole system's Newton alone diverges there (the buoy of tests/test_system.c
+     * sinks 47 m). Its converged linearization gives the first tangent. Otherwise from a
+     * converged state (auto, after load control; a later stage's start): linearized there
+     * again. */
     if (stage == 0) rc = mf_system_apply(y, 0, 0.0, err);
+    int advanced = rc == MF_OK && stage == 0 && !(p_start > 0.0);
+    if (advanced) {
+        rc = mf_system_advance(y, 0, 1, 0.0, ds0, 0.0, ds0, err);
+        if (rc == MF_ENOCONVERGE && mf_system_seabed_start(y, y->failure.load_factor) == MF_OK) {
+            memset(&y->failure, 0, sizeof y->failure);
+            y->converged = 1;
+            rc = mf_system_advance(y, 0, 1, 0.0, ds0, 0.0, ds0, err);
+        }
+    }
     if (rc != MF_OK) {
         free(buf);
         return rc;
     }
     lf = p_start > 0.0 || stage > 0 ? p_start : ds0;
-    rc = mf_system_bordered(y, lf, NULL, &it, &resid, why, sizeof why, &kind);
+    if (!advanced) rc = mf_system_bordered(y, lf, NULL, &it, &resid, why, sizeof why, &kind);
     if (rc != MF_OK) {
         mf_system_fail(y, stage, steps_in_stage(y, stage) + 1, LOAD_OF(lf), kind, why);
         free(buf);

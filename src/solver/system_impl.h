@@ -103,6 +103,10 @@ int mf_system_seabed_start(mf_system *y, double lf);
 int mf_system_record(mf_system *y, int stage, int step, double lf, double tau, int its,
                      int line_its, double resid);
 void mf_system_restore_step(mf_system *y); /* back to the last converged step */
+/* One load step from the converged state at (lf0, tau0) to (lf1, tau1), recorded as step `step`:
+ * the whole system's Newton, else the damped iteration, the increment halved on failure. */
+int mf_system_advance(mf_system *y, int stage, int step, double lf0, double lf1, double tau0,
+                      double tau1, mf_error *err);
 void mf_system_fail(mf_system *y, int stage, int step, double lf, const char *kind,
                     const char *why);
 
