@@ -429,6 +429,11 @@ static int arc_path(mf_system *y, int stage, double p_start, const double *dh, m
         /* The converged linearization is the next tangent's (the record leaves it). */
         mf_system_tangent(y, 1, y->A);
     }
+    /* A failure on the way back (the restored state's linearization or its lines, the landing
+     * on p = 1) leaves the loop without its record: said where, as every other failure is. */
+    if (rc == MF_ENOCONVERGE && y->converged)
+        mf_system_fail(y, stage, step + 1, LOAD_OF(lf), kind,
+                       why[0] ? why : "a line does not balance at the last converged step");
 #undef LOAD_OF
     free(buf);
     return rc;
