@@ -72,6 +72,18 @@ typedef struct {
     const char *set;
 } truss_run;
 
+/* The system of yaml (with its --set overrides) run, its exit code in *rc. */
+static mf_system *run_system(const char *yaml, int nset, const char *const *sets, int *rc)
+{
+    mf_model *m = mf_test_model(yaml, nset, sets);
+    mf_error err = {0};
+    mf_system *y = mf_system_alloc(m, &err);
+    assert_non_null(y);
+    *rc = mf_system_run(y, &err);
+    mf_model_free(m);
+    return y;
+}
+
 /* The run's system, its exit code in *rc. */
 static mf_system *run_truss(truss_run r, int *rc)
 {
@@ -103,13 +115,7 @@ static mf_system *run_truss(truss_run r, int *rc)
     if (r.steps > 0)
         snprintf(yaml + len, sizeof yaml - (size_t)len, "stages:\n  - steps: %d\n    set: {%s}\n",
                  r.steps, r.set);
-    mf_model *m = mf_test_model(yaml, 0, NULL);
-    mf_error err = {0};
-    mf_system *y = mf_system_alloc(m, &err);
-    assert_non_null(y);
-    *rc = mf_system_run(y, &err);
-    mf_model_free(m);
-    return y;
+    return run_system(yaml, 0, NULL, rc);
 }
 
 /* The run r, which must exit `want` (its failure said if not). */
@@ -630,8 +636,9 @@ static void auto_should_snap_through_under_prescribed_motion(void **state)
 
 /* A line of chain (300 m, 1100 N/m) and rope (250 m, 60 N/m) from an anchor at the origin to a
  * fairlead at (480, 0, 120), joined at a free buoy of 2 t and 9 m^3 started at (260, 0, 40) (the
- * model of tests/test_system.c); solved under `control`. */
-static mf_system *buoy(const char *control)
+ * model of tests/test_system.c); solved under `control` with `stage` (a stages section, or ""),
+ * its exit code in *rc. buoy(): with none, and it must converge. */
+static mf_system *buoy_staged(const char *control, const char *stage, int *rc)
 {
     char yaml[2048];
     snprintf(yaml, sizeof yaml,
@@ -648,9 +655,18 @@ static mf_system *buoy(const char *control)
              "    rod: {segments: [{length: 250, EA: 5.0e7, EI: 0, weight: 60}]}\n"
              "    ends: {start: {point: buoy}, end: {point: fairlead}}\n"
              "    discretization: {nodes: 41}\n"
-             "analysis: {control: %s}\n",
-             control);
-    return mf_test_system(yaml);
+             "analysis: {control: %s}\n%s",
+             control, stage);
+    return run_system(yaml, 0, NULL, rc);
+}
+
+static mf_system *buoy(const char *control)
+{
+    int rc;
+    mf_system *y = buoy_staged(control, "", &rc);
+    if (rc != MF_OK) print_error("buoy under %s: %s\n", control, y->failure.reason);
+    assert_int_equal(rc, MF_OK);
+    return y;
 }
 
 /* The three-leg spread of tests/support.c (legs of 850 m, 1300 N/m, laid on the seabed; the
@@ -666,14 +682,10 @@ static mf_system *spread(const char *control, double scale)
     snprintf(force, sizeof force, "bodies.platform.force=[%.17g, %.17g, 0, 0, 0, %.17g]",
              1.5e6 * scale, 0.4e6 * scale, 8.0e6 * scale);
     const char *sets[1] = {force};
-    mf_model *m = mf_test_model(yaml, 1, sets);
-    mf_error err = {0};
-    mf_system *y = mf_system_alloc(m, &err);
-    assert_non_null(y);
-    int rc = mf_system_run(y, &err);
+    int rc;
+    mf_system *y = run_system(yaml, 1, sets, &rc);
     if (rc != MF_OK) print_error("spread under %s: %s\n", control, y->failure.reason);
     assert_int_equal(rc, MF_OK);
-    mf_model_free(m);
     return y;
 }
 
@@ -759,6 +771,45 @@ static void arc_length_should_follow_the_spread_as_load_control(void **state)
     mf_system_free(z);
 }
 
+/* The buoy's rope paid out 250 -> 280 m in a stage of 200 steps by arc length: where it ends, as
+ * load control (10 steps) does; where it fails, no step of the stage recorded off the path. Load
+ * control moves the buoy 2.6 m over the first tenth of the stage (263.79 -> 261.95 m in x,
+ * -7.29 -> -10.04 m in z); a step before 0.01 farther than 1 m from the stage's start is off it
+ * (arc length once recorded one at 4.8e-6 with the buoy 26 m away, at (290.29, -42.59) m). */
+static void arc_length_should_pay_out_the_buoy_on_load_controls_path(void **state)
+{
+    (void)state;
+    static const char PAY[] = "stages:\n  - steps: %d\n    set: {lines.1.rod.segments.0.length: "
+                              "280}\n";
+    char arcs[160], loads[160];
+    snprintf(arcs, sizeof arcs, PAY, 200);
+    snprintf(loads, sizeof loads, PAY, 10);
+    int rc, rl;
+    mf_system *y = buoy_staged("arc_length", arcs, &rc), *z = buoy_staged("load", loads, &rl);
+    assert_int_equal(rl, MF_OK);
+    const mf_sys_step *start = NULL;
+    int in_stage = 0;
+    for (int k = 0; k < y->nstep; k++) {
+        const mf_sys_step *st = &y->steps[k];
+        if (st->stage == 0) start = st;
+        if (st->stage != 1) continue;
+        in_stage++;
+        assert_non_null(start);
+        if (st->stage_parameter < 0.01)
+            mf_assert_close(hypot(st->q[6] - start->q[6], st->q[8] - start->q[8]), 0.0, 1.0,
+                            "a step near the stage's start: the buoy's move from it");
+    }
+    print_message("buoy paid out by arc length: exit %d, %d steps in the stage%s%s\n", rc,
+                  in_stage, rc == MF_OK ? "" : ": ", rc == MF_OK ? "" : y->failure.reason);
+    if (rc == MF_OK)
+        same_state(y, &y->steps[y->nstep - 1], z, &z->steps[z->nstep - 1], 300.0,
+                   "the buoy paid out");
+    else
+        assert_int_equal(y->failure.stage, 1);
+    mf_system_free(y);
+    mf_system_free(z);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -775,6 +826,7 @@ int main(void)
         cmocka_unit_test(auto_should_snap_through_under_prescribed_motion),
         cmocka_unit_test(arc_length_should_hold_the_buoy_where_load_control_puts_it),
         cmocka_unit_test(arc_length_should_follow_the_spread_as_load_control),
+        cmocka_unit_test(arc_length_should_pay_out_the_buoy_on_load_controls_path),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -22,6 +22,8 @@
 #define QUICK 4
 #define ARC_DTAU 1e-5     /* the central difference's half step in p of a stage of line keys */
 #define ARC_OUTER 8       /* a point's corrections with the model put in force again, at most */
+#define RESTORE_BALANCE 1e-4 /* the residual of a stage of line keys' step put back, at most (the
+                              * truss paid in: 2.6e-8, its linearization's; the buoy's rope: 0.36) */
 
 /* The length scale of the coordinates: the longest line. */
 static double length_scale(const mf_system *y)
@@ -210,15 +212,29 @@ static int line_keys_correct(mf_system *y, int g, mf_system_arc *arc, int *itera
 }
 
 /* Back to the last converged step at p = lf: in a stage of line keys its model first (the lines'
- * node sets are lf's), then applied and weight written about it again. */
-static int restore_at(mf_system *y, int g, int lk, double lf, mf_error *err)
+ * node sets are lf's), then applied and weight written about it again. There the state must
+ * balance again as it did: a heavy catenary paid out (the buoy's rope of tests/test_system.c,
+ * 250 -> 280 m) came back from a failed corrector with its lines rebalanced to a force of 1.2e5 N
+ * on the buoy that the converged step did not have, and the next Newton went from it to a
+ * spurious equilibrium 26 m away; such a return is a failure (why), not a start. */
+static int restore_at(mf_system *y, int g, int lk, double lf, char *why, size_t whylen,
+                      mf_error *err)
 {
     if (lk) {
         int rc = mf_system_apply(y, g, lf, err);
         if (rc != MF_OK) return rc;
     }
     mf_system_restore_step(y);
-    return lk ? tau_linear(y, g, lf, 1, err) : MF_OK;
+    int rc = lk ? tau_linear(y, g, lf, 1, err) : MF_OK;
+    if (rc != MF_OK || !lk) return rc;
+    mf_system_residual(y, lf, 1, y->G);
+    double norm = mf_system_free_norm(y, y->G);
+    if (norm <= RESTORE_BALANCE) return MF_OK;
+    snprintf(why, whylen,
+             "the last converged step of the stage does not balance again with its lines put back "
+             "(residual %.3g of the load scale): arc length cannot go back to it",
+             norm);
+    return MF_ENOCONVERGE;
 }
 
 /* The steps of stage `stage` recorded so far. */
@@ -355,7 +371,7 @@ static int arc_path(mf_system *y, int stage, double p_start, const double *dh, m
         }
         y->total_iterations += it;
         if (rc == MF_ENOCONVERGE) {
-            rc = restore_at(y, stage, lk, lf, err);
+            rc = restore_at(y, stage, lk, lf, why, sizeof why, err);
             if (rc != MF_OK) break;
             ds *= 0.5;
             if (ds < ARC_MIN * ds0) {
@@ -374,7 +390,7 @@ static int arc_path(mf_system *y, int stage, double p_start, const double *dh, m
         if (rc != MF_OK) break;
         if (!last && arc.lf > 1.0) {
             /* Past the end: back, and land on it by load control. */
-            rc = restore_at(y, stage, lk, lf, err);
+            rc = restore_at(y, stage, lk, lf, why, sizeof why, err);
             ds = (1.0 - lf) / tl;
             if (rc == MF_OK)
                 rc = mf_system_bordered(y, lf, NULL, &it, &resid, why, sizeof why, &kind);
@@ -386,7 +402,7 @@ static int arc_path(mf_system *y, int stage, double p_start, const double *dh, m
             /* Back past the stage's start by more than the whole stage instead of coming back
              * (in the static stage, the loads reversed beyond their full value): the
              * equilibrium the system jumps to at the limit is not on this path. */
-            if (restore_at(y, stage, lk, lf, err) == MF_ENOMEM) {
+            if (restore_at(y, stage, lk, lf, why, sizeof why, err) == MF_ENOMEM) {
                 rc = MF_ENOMEM;
                 break;
             }
