@@ -8,6 +8,7 @@
  * metres, in millimetres and 1e5 m from the origin. */
 #include "support.h"
 
+#include "solver/newton.h"
 #include "solver/system_impl.h"
 
 #include <float.h>
@@ -281,6 +282,64 @@ static void test_no_applied_force(void **state)
     }
 }
 
+/* ---- a system's rod lines at many nodes -----------------------------------------------------
+ */
+
+/* The buoy between two lines, each with bending stiffness, pulled sideways, at `nodes` nodes. */
+static void buoy_rod(char *buf, size_t n, int nodes)
+{
+    int at = snprintf(buf, n,
+                      "points:\n"
+                      "  anchor: {position: [0, 0, 0], fixed: xyz}\n"
+                      "  fairlead: {position: [480, 0, 120], fixed: xyz}\n"
+                      "  buoy: {position: [260, 0, 40], mass: 2000, volume: 9, "
+                      "force: [2.0e4, 1.0e4, 0]}\n"
+                      "analysis: {steps: 3}\n"
+                      "lines:\n"
+                      "  - name: chain\n"
+                      "    rod: {segments: [{length: 300, EA: 6.0e8, EI: 2.0e5, weight: 1100}]}\n"
+                      "    ends: {start: {point: anchor}, end: {point: buoy}}\n"
+                      "    discretization: {method: fem, nodes: %d}\n"
+                      "  - name: rope\n"
+                      "    rod: {segments: [{length: 250, EA: 5.0e7, EI: 1.0e4, weight: 60}]}\n"
+                      "    ends: {start: {point: buoy}, end: {point: fairlead}}\n"
+                      "    discretization: {method: fem, nodes: %d}\n",
+                      nodes, nodes);
+    assert_true(at > 0 && (size_t)at < n);
+}
+
+/* A system's rod lines carry their positions' low part through the whole-system Newton as a
+ * rod's own Newton does (newton.h; docs/reliability.md "The balance's rounding floor"): at 321
+ * and 641 nodes each line's bound is the flat 1e-9 of its load scale, not 16 eps n^3 (1.2e-7 and
+ * 9.4e-7, where the bordered Newton's lines had no low part), and each line and the system
+ * balance within it; the supports' pull is the lines' weight less the buoy's net buoyancy, plus
+ * the applied force. */
+static void test_rod_lines_balance(void **state)
+{
+    (void)state;
+    static const int nodes[2] = {321, 641};
+    for (int k = 0; k < 2; k++) {
+        char yaml[2048];
+        buoy_rod(yaml, sizeof yaml, nodes[k]);
+        mf_system *y = mf_test_system(yaml);
+        assert_steps_balance(y, 0, 0.0);
+        for (int l = 0; l < y->nline; l++) {
+            mf_solver *s = y->line[l];
+            assert_non_null(mf_newton_low_part(s->nw, s->U));
+            assert_true(mf_newton_balance_tolerance(s) == 1e-9);
+            assert_int_equal(mf_newton_balance(s->nw, &s->p, s->U, 1.0), MF_OK);
+            mf_assert_close(s->nw->balance, 0.0, 1e-9, "the line's net force");
+        }
+        const mf_sys_step *st = last(y);
+        double W = 300 * 1100.0 + 250 * 60.0, B = (RHO * BUOY_VOLUME - BUOY_MASS) * GRAV;
+        double want[3] = {2.0e4, 1.0e4, -(W - B)};
+        for (int c = 0; c < 3; c++)
+            mf_assert_close(st->force[c] + st->force[3 + c], want[c], 1e-9 * W,
+                            "supports' pull = applied - (W - B)");
+        mf_system_free(y);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -288,6 +347,7 @@ int main(void)
         cmocka_unit_test(test_buoy_balance),
         cmocka_unit_test(test_unbalanced_caught),
         cmocka_unit_test(test_no_applied_force),
+        cmocka_unit_test(test_rod_lines_balance),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -113,6 +113,8 @@ int mf_newton_low_set(mf_newton *w, const mf_problem *p, int n);
 void mf_newton_low_free(mf_newton *w);
 const double *mf_newton_low_part(const mf_newton *w, const double *U);
 void mf_newton_trial(mf_newton *w, const double *U, const double *lo, double alpha);
+/* (U, its low part) += d by the error-free sum, in place; U then the low part's state (Uhi). */
+void mf_newton_low_add(mf_newton *w, double *U, const double *d, int n);
 
 /* The scaled residual norm of R (mf_solver_residual_norm). */
 double mf_newton_residual_norm(const mf_newton *w, const double *R);

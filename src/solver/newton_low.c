@@ -43,6 +43,17 @@ const double *mf_newton_low_part(const mf_newton *w, const double *U)
     return U == w->Uhi || !memcmp(U, w->Uhi, sizeof(double) * (size_t)w->n) ? w->Ulo : NULL;
 }
 
+/* (hi, lo_out) = a + b + lo by Knuth's two-sum, the sum's rounding error added to the low part,
+ * the pair renormalized (|lo_out| at most half an ulp of hi). */
+static void add_pair(double a, double b, double lo, double *hi_out, double *lo_out)
+{
+    double sum = a + b, bv = sum - a;
+    double err = (a - (sum - bv)) + (b - bv), low = lo + err;
+    double hi = sum + low;
+    *hi_out = hi;
+    *lo_out = low - (hi - sum);
+}
+
 /* The line search's trial state (w->Ut, w->Utlo) = (U, lo) + alpha dU, lo NULL as zero: each
  * unknown's sum by Knuth's two-sum, its rounding error added to the low part, the pair then
  * renormalized (|Utlo| at most half an ulp of Ut). Iterative refinement: the tangent is that of
@@ -55,11 +66,25 @@ void mf_newton_trial(mf_newton *w, const double *U, const double *lo, double alp
             w->Ut[i] = U[i] + alpha * w->dU[i];
         return;
     }
-    for (int i = 0; i < w->n; i++) {
-        double a = U[i], b = alpha * w->dU[i], sum = a + b, bv = sum - a;
-        double err = (a - (sum - bv)) + (b - bv), low = (lo ? lo[i] : 0.0) + err;
-        double hi = sum + low;
-        w->Ut[i] = hi;
-        w->Utlo[i] = low - (hi - sum);
+    for (int i = 0; i < w->n; i++)
+        add_pair(U[i], alpha * w->dU[i], lo ? lo[i] : 0.0, &w->Ut[i], &w->Utlo[i]);
+}
+
+/* (U, lo) += d in place, by the same error-free sum: for an iteration that corrects the state
+ * itself (a system's bordered Newton, system_bordered.c). U's low part is w->Ulo if it is of U,
+ * else zero; afterwards U is the state w->Ulo belongs to. n: U's unknowns (w's, else a plain
+ * sum). */
+void mf_newton_low_add(mf_newton *w, double *U, const double *d, int n)
+{
+    if (!w->lo_use || n != w->n) {
+        for (int i = 0; i < n; i++)
+            U[i] += d[i];
+        return;
     }
+    const double *lo = mf_newton_low_part(w, U);
+    for (int i = 0; i < n; i++)
+        add_pair(U[i], d[i], lo ? lo[i] : 0.0, &U[i], &w->Ulo[i]);
+    memcpy(w->Uhi, U, sizeof(double) * (size_t)w->n);
+    w->lo_on = 1;
+    w->balance_n = 0; /* a balance cached for U was of its old low part */
 }

@@ -28,7 +28,8 @@ int mf_solver_linearize_ends(mf_solver *s, double lf, mf_end_linearization *out,
         }
     }
     w->lf = lf;
-    if (mf_assemble(p, s->U, lf, w->R, &w->J) != MF_OK)
+    const double *lo = mf_newton_low_part(w, s->U); /* the residual at U + lo (newton.h) */
+    if (mf_assemble_lo(p, s->U, lo, lf, w->R, &w->J) != MF_OK)
         return mf_error_set(err, MF_ENOCONVERGE, "the line's residual is not finite");
     int width = w->J.kl + w->J.ku + 1;
     /* The held rows (6 x width), then one column a held component and the own correction. */
@@ -48,7 +49,7 @@ int mf_solver_linearize_ends(mf_solver *s, double lf, mf_end_linearization *out,
                 if (col >= 0 && col < n) out->rows[(size_t)i * n + col] = saved[i * width + k];
             }
     }
-    mf_apply_ends(p, s->U, w->R, &w->J, w->reaction);
+    mf_apply_ends_lo(p, s->U, lo, w->R, &w->J, w->reaction);
     w->norm = mf_newton_residual_norm(w, w->R);
     out->norm = w->norm;
     for (int e = 0; e < 2; e++)

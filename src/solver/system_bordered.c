@@ -297,6 +297,8 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
             /* Converged by the residuals: the whole system balances, or a few more
              * iterations, then a precision floor (system_balance.c). */
             double fb, mb;
+            for (int l = 0; l < y->nline; l++)
+                y->line[l]->nw->at_floor = 0; /* its residual met the tolerance (newton.c) */
             int b = mf_system_balanced(y, lf, &fb, &mb);
             if (b < 0 || (b == 0 && extra >= MF_SYSTEM_BALANCE_EXTRA)) {
                 rc = mf_system_unbalanced(y, lf, nb, fb, mb, why, whylen, kind);
@@ -421,22 +423,24 @@ int mf_system_bordered(mf_system *y, double lf, mf_system_arc *arc, int *iterati
                 mf_system_end_position(y, l, e, r0[e]);
                 mf_system_end_position_at(y, qn, l, e, r1[e]);
             }
-            for (int i = 0; i < n; i++)
-                s->U[i] += y->dU0[l][i];
+            /* The step gathered in dU0 (made again before it is next read), then added to the
+             * state with its low part (a rod's: newton.h), as the line's own Newton does. */
+            double *step = y->dU0[l];
             for (int e = 0; e < 2; e++)
                 for (int c = 0; c < 3; c++) {
                     double dr = r1[e][c] - r0[e][c];
                     if (dr == 0.0) continue;
                     const double *v = y->dUdr[l] + (size_t)(3 * e + c) * n;
                     for (int i = 0; i < n; i++)
-                        s->U[i] += dr * v[i];
+                        step[i] += dr * v[i];
                 }
             if (y->clamp && y->clamp[l]) { /* and to where its clamps turn */
                 double t0[2][3], t1[2][3];
                 mf_system_clamp_dirs_at(y, y->q, l, t0);
                 mf_system_clamp_dirs_at(y, qn, l, t1);
-                mf_system_clamp_predict(y, l, t0, t1, s->U);
+                mf_system_clamp_predict(y, l, t0, t1, step);
             }
+            mf_newton_low_add(s->nw, s->U, step, n);
         }
         memcpy(y->q, qn, sizeof(double) * (size_t)y->nq);
         if (it == 0 && reuse) second_order(y, lf);
