@@ -495,8 +495,8 @@ double mf_solver_residual_norm(const mf_solver *s, const double *R)
 /* The net force (moment) over the load scale a converged state may leave: 1e-9 where the state
  * carries its low part (the Newton iteration's, Ulo: docs/reliability.md "The balance's rounding
  * floor", measured at 1e-10 and below on up to 1281 nodes) and its residual met the tolerance.
- * A state without it (one no iteration of mf_newton_iterate produced: a system's line, an
- * arc-length step), or one accepted at the residual's floor (corrections that stopped shrinking
+ * A state without it (one no iteration of mf_newton_iterate or the system's bordered Newton
+ * produced: an arc-length step), or one accepted at the residual's floor (corrections that stopped shrinking
  * above the tolerance: a tangent near singular, as on a column compressed far past buckling),
  * keeps the rounding floor of stored positions: their relative rounding eps, which the equations
  * of a rod (EI > 0, fourth order) amplify by n^3 over n nodes, a cable's by n (one ulp moved at
