@@ -771,11 +771,16 @@ static void arc_length_should_follow_the_spread_as_load_control(void **state)
     mf_system_free(z);
 }
 
-/* The buoy's rope paid out 250 -> 280 m in a stage of 200 steps by arc length: where it ends, as
- * load control (10 steps) does; where it fails, no step of the stage recorded off the path. Load
+/* The buoy's rope paid out 250 -> 280 m in a stage of 200 steps by arc length: it gets to the
+ * stage's end, where load control (10 steps) ends, every coordinate to 1e-8 of the rope's 280 m
+ * and every end force to 1e-8 (same_state), no step of the stage off the path on the way. Load
  * control moves the buoy 2.6 m over the first tenth of the stage (263.79 -> 261.95 m in x,
  * -7.29 -> -10.04 m in z); a step before 0.01 farther than 1 m from the stage's start is off it
- * (arc length once recorded one at 4.8e-6 with the buoy 26 m away, at (290.29, -42.59) m). */
+ * (arc length once recorded one at 4.8e-6 with the buoy 26 m away, at (290.29, -42.59) m). The
+ * stage's model put back at its end has the model's weights again: on the buoy only its own,
+ * (1025 kg/m^3 x 9 m^3 - 2000 kg) x 9.80665 m/s^2 = 70853.05 N up; its x component once kept
+ * the 1.2e5 N the stage's linearizations had written into it, so that a step put back after a
+ * failed corrector did not balance again (issue 13). */
 static void arc_length_should_pay_out_the_buoy_on_load_controls_path(void **state)
 {
     (void)state;
@@ -801,11 +806,16 @@ static void arc_length_should_pay_out_the_buoy_on_load_controls_path(void **stat
     }
     print_message("buoy paid out by arc length: exit %d, %d steps in the stage%s%s\n", rc,
                   in_stage, rc == MF_OK ? "" : ": ", rc == MF_OK ? "" : y->failure.reason);
-    if (rc == MF_OK)
-        same_state(y, &y->steps[y->nstep - 1], z, &z->steps[z->nstep - 1], 300.0,
-                   "the buoy paid out");
-    else
-        assert_int_equal(y->failure.stage, 1);
+    assert_int_equal(rc, MF_OK);
+    assert_true(in_stage >= 2);
+    const mf_sys_step *end = &y->steps[y->nstep - 1];
+    assert_int_equal(end->stage, 1);
+    mf_assert_close(end->stage_parameter, 1.0, 0.0, "the stage's last step");
+    same_state(y, end, z, &z->steps[z->nstep - 1], 280.0, "the buoy paid out");
+    static const double WEIGHT[3] = {0.0, 0.0, (1025.0 * 9.0 - 2000.0) * 9.80665};
+    for (int c = 0; c < 3; c++)
+        mf_assert_close(y->weight[6 + c], WEIGHT[c], 1e-9 * WEIGHT[2],
+                        "the buoy's weight in the model put back");
     mf_system_free(y);
     mf_system_free(z);
 }

@@ -22,8 +22,6 @@
 #define QUICK 4
 #define ARC_DTAU 1e-5     /* the central difference's half step in p of a stage of line keys */
 #define ARC_OUTER 8       /* a point's corrections with the model put in force again, at most */
-#define RESTORE_BALANCE 1e-4 /* the residual of a stage of line keys' step put back, at most (the
-                              * truss paid in: 2.6e-8, its linearization's; the buoy's rope: 0.36) */
 
 /* The length scale of the coordinates: the longest line. */
 static double length_scale(const mf_system *y)
@@ -213,10 +211,11 @@ static int line_keys_correct(mf_system *y, int g, mf_system_arc *arc, int *itera
 
 /* Back to the last converged step at p = lf: in a stage of line keys its model first (the lines'
  * node sets are lf's), then applied and weight written about it again. There the state must
- * balance again as it did: a heavy catenary paid out (the buoy's rope of tests/test_system.c,
- * 250 -> 280 m) came back from a failed corrector with its lines rebalanced to a force of 1.2e5 N
- * on the buoy that the converged step did not have, and the next Newton went from it to a
- * spurious equilibrium 26 m away; such a return is a failure (why), not a start. */
+ * balance again as it did, to the bordered Newton's tolerance on the points and bodies (10 x
+ * analysis.tolerance; the truss paid in comes back to 1e-11 of its load scale): else the return
+ * is a failure (why), not a start. (It was not so while read_model left the weights' horizontal
+ * components as the linearizations before had written them: the buoy's rope paid out 250 -> 280
+ * m came back with 1.2e5 N on the buoy, issue 13.) */
 static int restore_at(mf_system *y, int g, int lk, double lf, char *why, size_t whylen,
                       mf_error *err)
 {
@@ -229,7 +228,7 @@ static int restore_at(mf_system *y, int g, int lk, double lf, char *why, size_t 
     if (rc != MF_OK || !lk) return rc;
     mf_system_residual(y, lf, 1, y->G);
     double norm = mf_system_free_norm(y, y->G);
-    if (norm <= RESTORE_BALANCE) return MF_OK;
+    if (norm <= 10.0 * y->m->analysis.tolerance) return MF_OK;
     snprintf(why, whylen,
              "the last converged step of the stage does not balance again with its lines put back "
              "(residual %.3g of the load scale): arc length cannot go back to it",

@@ -12,10 +12,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The applied forces and held coordinates of the model in force. */
+/* The applied forces, weights and held coordinates of the model in force. y->weight is the
+ * model's alone, every component of it written again (an arc-length stage adds terms to it:
+ * system_arc.c; left in the components read_model did not write, they built up over a stage's
+ * linearizations, 1.2e5 N on the buoy paid out, issue 13). */
 static void read_model(mf_system *y)
 {
     const mf_model *m = y->m;
+    memset(y->weight, 0, sizeof(double) * (size_t)y->nq);
     for (int i = 0; i < y->npt; i++) {
         const mf_sys_point *pt = &m->syspoint[i];
         double g = m->env.gravity, rho = m->env.water_density;
