@@ -61,7 +61,7 @@ static void add_pair(double a, double b, double lo, double *hi_out, double *lo_o
  * rounding of the stored unknowns. */
 void mf_newton_trial(mf_newton *w, const double *U, const double *lo, double alpha)
 {
-    if (!w->lo_use) {
+    if (!w->lo_use || !w->Utlo) { /* a cable's, or no low part's vectors */
         for (int i = 0; i < w->n; i++)
             w->Ut[i] = U[i] + alpha * w->dU[i];
         return;
@@ -76,7 +76,7 @@ void mf_newton_trial(mf_newton *w, const double *U, const double *lo, double alp
  * sum). */
 void mf_newton_low_add(mf_newton *w, double *U, const double *d, int n)
 {
-    if (!w->lo_use || n != w->n) {
+    if (!w->lo_use || n != w->n || !w->Ulo || !w->Uhi) {
         for (int i = 0; i < n; i++)
             U[i] += d[i];
         return;
