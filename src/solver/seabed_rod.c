@@ -15,6 +15,7 @@
 #include "solver/initial.h"
 #include "physics/law.h"
 
+#include <lapacke.h>
 #include <math.h>
 #include <string.h>
 
@@ -99,46 +100,26 @@ static double max_abs(const double *R, int m)
 }
 
 /* Solves the tridiagonal system dA x = b in place for nrhs right-hand sides of length m (column
- * by column, stride m); 0, or -1 on a zero pivot. */
-static int thomas(int m, const double *dA, double *b, int nrhs, double *work)
+ * by column, stride m) by LAPACK's dgtsv (partial pivoting), dA's rows (sub, diagonal, super)
+ * copied into its three diagonals in work[3 m]; 0, or -1 when singular. */
+static int tridiagonal_solve(int m, const double *dA, double *b, int nrhs, double *work)
 {
-    double piv = dA[1];
-    if (piv == 0.0) return -1;
-    for (int c = 0; c < nrhs; c++)
-        b[c * m] /= piv;
-    for (int i = 1; i < m; i++) {
-        work[i] = dA[3 * (i - 1) + 2] / piv;
-        piv = dA[3 * i + 1] - dA[3 * i] * work[i];
-        if (piv == 0.0) return -1;
-        for (int c = 0; c < nrhs; c++)
-            b[c * m + i] = (b[c * m + i] - dA[3 * i] * b[c * m + i - 1]) / piv;
+    double *dl = work, *dg = dl + m, *du = dg + m;
+    for (int i = 0; i < m; i++) {
+        dg[i] = dA[3 * i + 1];
+        if (i + 1 < m) {
+            dl[i] = dA[3 * (i + 1)];
+            du[i] = dA[3 * i + 2];
+        }
     }
-    for (int i = m - 2; i >= 0; i--)
-        for (int c = 0; c < nrhs; c++)
-            b[c * m + i] -= work[i + 1] * b[c * m + i + 1];
-    return 0;
+    return LAPACKE_dgtsv_work(LAPACK_COL_MAJOR, m, nrhs, dl, dg, du, b, m) == 0 ? 0 : -1;
 }
 
-/* Solves the 3x3 system M x = b in place (Cramer); 0, or -1 when singular. */
+/* Solves the 3x3 system M x = b in place by LAPACK's dgesv; 0, or -1 when singular. */
 static int solve3(double M[3][3], double b[3])
 {
-    double det = M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
-                 M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
-                 M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
-    if (!(fabs(det) > 0.0) || !isfinite(det)) return -1;
-    double x[3];
-    for (int c = 0; c < 3; c++) {
-        double A[3][3];
-        memcpy(A, M, sizeof A);
-        for (int r = 0; r < 3; r++)
-            A[r][c] = b[r];
-        x[c] = (A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
-                A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
-                A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0])) /
-               det;
-    }
-    memcpy(b, x, sizeof x);
-    return 0;
+    lapack_int ipiv[3];
+    return LAPACKE_dgesv_work(LAPACK_ROW_MAJOR, 3, 1, &M[0][0], 3, ipiv, b, 1) == 0 ? 0 : -1;
 }
 
 /* One Newton correction d (th's n + 1 then the three scalars) of J d = R at (th, p). */
@@ -161,7 +142,7 @@ static int correction(const mf_laid_rod *r, const rod_problem *pb, const double 
             D[k][j] = (Rp[m + k] - R[m + k]) / h[j];
     }
     memcpy(B, R, sizeof(double) * (size_t)m);
-    if (thomas(m, dA, B, 4, work) != 0) return -1;
+    if (tridiagonal_solve(m, dA, B, 4, work) != 0) return -1;
     /* (D - C X) dp = R_border - C y, X = B's columns 1 .. 3, y its column 0. */
     double rhs[3];
     for (int k = 0; k < 3; k++) {
@@ -224,8 +205,9 @@ static int rod_solve(double Ls, double w, double EA, mf_law law, double EI, doub
     double p[3] = {0}, th[MF_LAID_ROD_GRID + 1] = {0};
     if (guess(r, w, X, Z, th, p, &pb.n) != 0) return -1;
     int n = pb.n, m = n + 1, M = n + 4;
+    /* correction's workspace: dA and C (3 m each), B (4 m), Rp (M), the diagonals (3 m) */
     static _Thread_local double ws[3 * (MF_LAID_ROD_GRID + 1) * 3 + 4 * (MF_LAID_ROD_GRID + 1) +
-                                   2 * (MF_LAID_ROD_GRID + 4)];
+                                   (MF_LAID_ROD_GRID + 4)];
     double R[MF_LAID_ROD_GRID + 4], d[MF_LAID_ROD_GRID + 4], tt[MF_LAID_ROD_GRID + 1] = {0};
     residual(r, &pb, th, p, R, NULL, NULL);
     double norm = max_abs(R, M);
