@@ -3,6 +3,7 @@
  * and gauge, the loads' work over the turns of the shape, and the critical mode laid in a plane.
  * Used by the stability check (hessian.c) and by the gauged Newton (solver/newton.c). */
 #include "physics/chord.h"
+#include "linalg/vec3.h"
 #include "physics/fields.h"
 
 #include <math.h>
@@ -22,13 +23,6 @@ static double across(const double f[3], const double e[3])
     for (int c = 0; c < 3; c++)
         m += (f[c] - fe * e[c]) * (f[c] - fe * e[c]);
     return sqrt(m);
-}
-
-static void cross3(const double a[3], const double b[3], double out[3])
-{
-    out[0] = a[1] * b[2] - a[2] * b[1];
-    out[1] = a[2] * b[0] - a[0] * b[2];
-    out[2] = a[0] * b[1] - a[1] * b[0];
 }
 
 /* Whether component c of node j's position is held by a support. */
@@ -96,7 +90,7 @@ static double off_chord(const mf_problem *p, const double *U, const double a[3],
     for (int j = 0; j < p->basis->nnodes; j++) {
         const double *r = U + p->lay.vec_dof[2 * j];
         double rel[3] = {r[0] - a[0], r[1] - a[1], r[2] - a[2]}, g[3];
-        cross3(e, rel, g);
+        mf_cross3(e, rel, g);
         double dist = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
         if (dist > far) {
             far = dist;
@@ -138,7 +132,7 @@ int mf_chord_rotation_of(const mf_problem *p, const double *U, int near, double 
         double rel[3];
         for (int c = 0; c < 3; c++)
             rel[c] = position ? u[c] - a[c] : u[c];
-        cross3(e, rel, g + dof);
+        mf_cross3(e, rel, g + dof);
         for (int c = 0; position && c < 3; c++)
             if (held(p, j, c)) g[dof + c] = 0.0;
     }
@@ -166,7 +160,7 @@ int mf_chord_near_gauge(const mf_problem *p, const double *U)
 static void turn(const double e[3], double th, double *v)
 {
     double c = cos(th), sn = sin(th), ev = e[0] * v[0] + e[1] * v[1] + e[2] * v[2], x[3];
-    cross3(e, v, x);
+    mf_cross3(e, v, x);
     for (int k = 0; k < 3; k++)
         v[k] = v[k] * c + x[k] * sn + e[k] * ev * (1.0 - c);
 }
@@ -177,7 +171,7 @@ static void work_terms(const double e[3], const double v[3], const double f[3], 
 {
     double x[3], fe = f[0] * e[0] + f[1] * e[1] + f[2] * e[2];
     double ve = v[0] * e[0] + v[1] * e[1] + v[2] * e[2];
-    cross3(e, v, x);
+    mf_cross3(e, v, x);
     *A += w * (f[0] * v[0] + f[1] * v[1] + f[2] * v[2] - fe * ve);
     *B += w * (f[0] * x[0] + f[1] * x[1] + f[2] * x[2]);
 }
@@ -231,14 +225,14 @@ int mf_chord_turn(const mf_problem *p, double *U, double *angle)
 static double align_angle(const double e[3], const double v[3], int c)
 {
     double ev = e[0] * v[0] + e[1] * v[1] + e[2] * v[2], x[3], best = INFINITY;
-    cross3(e, v, x); /* e x v = e x (v's part across e) */
+    mf_cross3(e, v, x); /* e x v = e x (v's part across e) */
     double A = v[c] - ev * e[c], B = x[c], C = e[c] * ev, R = hypot(A, B);
     if (!(R > 1e-12 * across(v, e)) || fabs(C) > R) return INFINITY;
     double base = atan2(B, A), d = acos(-C / R);
     for (int sgn = -1; sgn <= 1; sgn += 2) {
         double th = remainder(base + sgn * d, 2.0 * PI), w[3] = {v[0], v[1], v[2]}, g[3];
         turn(e, th, w);
-        cross3(e, w, g);
+        mf_cross3(e, w, g);
         int top = fabs(g[1]) > fabs(g[0]) ? 1 : 0;
         if (fabs(g[2]) > fabs(g[top])) top = 2;
         if (top == c && fabs(th) < fabs(best)) best = th;

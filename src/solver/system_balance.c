@@ -3,6 +3,7 @@
  * forces applied; the sum of every external force and moment on the system at a converged state,
  * and the bound it must meet. */
 #include "solver/newton.h"
+#include "linalg/vec3.h"
 #include "solver/system_impl.h"
 
 #include <float.h>
@@ -10,13 +11,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static void cross(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
 
 /* ---- the force scale -------------------------------------------------------------------------
  */
@@ -110,7 +104,7 @@ void mf_system_set_scales(mf_system *y, double lf)
 static void add_moment(const double r[3], const double r0[3], const double f[3], double M[3])
 {
     double d[3] = {r[0] - r0[0], r[1] - r0[1], r[2] - r0[2]}, m[3];
-    cross(d, f, m);
+    mf_cross3(d, f, m);
     for (int c = 0; c < 3; c++)
         M[c] += m[c];
 }

@@ -7,6 +7,7 @@
  * frame) and 12 outputs (the two supports' forces on the rod, then their moments), from the same
  * LU of the line's tangent and one more assembly of it before its end conditions. */
 #include "physics/assemble.h"
+#include "linalg/vec3.h"
 #include "solver/newton.h"
 #include "solver/system_impl.h"
 
@@ -28,13 +29,6 @@ struct mf_line_clamp {
     mf_band Jraw;     /* scratch: the tangent before the end conditions */
     int n;
 };
-
-static void cross(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
 
 static const mf_end *end_of(const mf_model *m, int l, int e)
 {
@@ -187,7 +181,7 @@ void mf_system_clamp_hold(mf_system *y, int l, double t[2][3])
         n0 = sqrt(n0);
         for (int c = 0; c < 3; c++)
             b->n[0][c] = v[c] / n0;
-        cross(b->t, b->n[0], b->n[1]);
+        mf_cross3(b->t, b->n[0], b->n[1]);
         /* The line's own model too: a restart or a refresh of its problem reads it there. */
         memcpy(e == 0 ? s->m->start.tangent : s->m->end.tangent, t[e], 3 * sizeof(double));
     }
@@ -196,7 +190,7 @@ void mf_system_clamp_hold(mf_system *y, int l, double t[2][3])
 void mf_system_clamp_turn(const double t0[3], const double t1[3], double phi[3])
 {
     double c[3];
-    cross(t0, t1, c);
+    mf_cross3(t0, t1, c);
     double sn = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
     double cs = t0[0] * t1[0] + t0[1] * t1[1] + t0[2] * t1[2];
     double k = sn > 0.0 ? atan2(sn, cs) / sn : 1.0;
@@ -215,7 +209,7 @@ void mf_system_clamp_slerp(const double t0[3], const double t1[3], double f, dou
     }
     /* Rodrigues: t0 turned by f a about phi / a (t0 is across the axis). */
     double k[3] = {phi[0] / a, phi[1] / a, phi[2] / a}, kt[3];
-    cross(k, t0, kt);
+    mf_cross3(k, t0, kt);
     for (int i = 0; i < 3; i++)
         out[i] = cos(f * a) * t0[i] + sin(f * a) * kt[i];
 }
@@ -255,7 +249,7 @@ static void moments(mf_system *y, int l)
             r1[p->axis[k]] = s->U[srow + k];
             Q[p->axis[k]] = c->Rraw[srow + k];
         }
-        cross(r1, Q, m);
+        mf_cross3(r1, Q, m);
         for (int i = 0; i < 3; i++) {
             c->M[e][i] = m[i];
             y->endm[l][e][i] = -m[i];
@@ -302,8 +296,8 @@ static void outputs_times(const mf_system *y, int l, const double *v, double dP[
             r1[p->axis[k]] = s->U[srow + k];
             Q[p->axis[k]] = c->Rraw[srow + k];
         }
-        cross(dr1, Q, a);
-        cross(r1, dQ, b);
+        mf_cross3(dr1, Q, a);
+        mf_cross3(r1, dQ, b);
         for (int i = 0; i < 3; i++)
             dP[6 + 3 * e + i] = a[i] + b[i];
     }
@@ -351,9 +345,9 @@ int mf_system_clamp_linearize(mf_system *y, int l, double lf, const double K6[36
             Q[k] = c->Rraw[srow + k];
             r1[k] = s->U[srow + k];
         }
-        cross(b->t, Q, tq);
-        cross(b->n[0], r1, nr[0]);
-        cross(b->n[1], r1, nr[1]);
+        mf_cross3(b->t, Q, tq);
+        mf_cross3(b->n[0], r1, nr[0]);
+        mf_cross3(b->n[1], r1, nr[1]);
         for (int j = 0; j < 3; j++) {
             /* component space is the model's axes in 3D: phi's component j is axis j's */
             int jc = 0;

@@ -3,6 +3,7 @@
  * bodies' kinematics, the damped Newton on the free coordinates, and, at convergence, the
  * condensed stiffness of each point and body and the system's stability (docs/systems.md). */
 #include "solver/newton.h"
+#include "linalg/vec3.h"
 #include "solver/system_impl.h"
 
 #include <lapacke.h>
@@ -112,13 +113,6 @@ static attach_frame frame_of(const mf_system *y, int l, int e)
     return f;
 }
 
-static void cross(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 /* G = the lines' force on each coordinate, plus lf times the applied forces and the bodies'
  * hydrostatic restoring force when `all`. */
 void mf_system_residual(mf_system *y, double lf, int all, double *G)
@@ -133,7 +127,7 @@ void mf_system_residual(mf_system *y, double lf, int all, double *G)
                 G[f.base + c] += fe[c];
             if (f.n == 6) {
                 double m[3];
-                cross(f.arm, fe, m);
+                mf_cross3(f.arm, fe, m);
                 for (int c = 0; c < 3; c++)
                     G[f.base + 3 + c] += m[c] + y->endm[l][e][c]; /* a clamp's moment */
             }
@@ -186,7 +180,7 @@ void mf_system_tangent(mf_system *y, int all, double *A)
                         A[(size_t)(fr[e].base + i) * nq + c] += df[i];
                     if (fr[e].n == 6) {
                         double m[3];
-                        cross(fr[e].arm, df, m);
+                        mf_cross3(fr[e].arm, df, m);
                         for (int i = 0; i < 3; i++)
                             A[(size_t)(fr[e].base + 3 + i) * nq + c] += m[i] + dm[i];
                     }
@@ -195,7 +189,7 @@ void mf_system_tangent(mf_system *y, int all, double *A)
             if (fr[e].n == 6) /* d(arm x f)/dθk, the arm's part: darm_k x f */
                 for (int k = 0; k < 3; k++) {
                     double m[3];
-                    cross(fr[e].darm[k], y->endf[l][e], m);
+                    mf_cross3(fr[e].darm[k], y->endf[l][e], m);
                     for (int i = 0; i < 3; i++)
                         A[(size_t)(fr[e].base + 3 + i) * nq + fr[e].base + 3 + k] += m[i];
                 }
