@@ -115,9 +115,10 @@ rm -f "$TMP/fifo.yaml"
 : >"$TMP/empty.yaml"
 refuse model-empty 'empty' "$MFROD" solve "$TMP/empty.yaml" -o "$TMP/o-empty" --quiet
 yes '# one comment line of a model file far too large to be one' | head -c 100000000 >"$TMP/huge.yaml"
-start=$(date +%s)
-refuse model-100MB 'larger than 64 MB' timeout 10 "$MFROD" solve "$TMP/huge.yaml" -o "$TMP/o-huge" --quiet
-[ $(($(date +%s) - start)) -le 10 ] && ok || bad "model-100MB: took more than 10 s"
+cpu_mark
+refuse model-100MB 'larger than 64 MB' timeout 60 "$MFROD" solve "$TMP/huge.yaml" -o "$TMP/o-huge" --quiet
+cpu_used
+[ "$cpu_s" -le 10 ] && ok || bad "model-100MB: took more than 10 s of CPU time"
 rm -f "$TMP/huge.yaml"
 # 1e6 nested brackets: refused by the text screen before libfyaml reads them (F7).
 head -c 1000000 /dev/zero | tr '\0' '[' >"$TMP/brackets.yaml"
@@ -131,10 +132,11 @@ refuse nested-set 'nests deeper' timeout 20 "$MFROD" solve "$TMP/good.yaml" \
 # 60 MB of '[' (within the 64 MB limit): refused within 5 s (0.2 s alone), at line 1 column 65 (F7; it cost
 # minutes and gigabytes while libfyaml saw the brackets first).
 head -c 60000000 /dev/zero | tr '\0' '[' >"$TMP/brackets60.yaml"
-start=$(date +%s)
-refuse nested-60MB '1:65: error: the YAML nests deeper than 64 levels' timeout 10 \
+cpu_mark
+refuse nested-60MB '1:65: error: the YAML nests deeper than 64 levels' timeout 60 \
   "$MFROD" solve "$TMP/brackets60.yaml" -o "$TMP/o-b60" --quiet
-[ $(($(date +%s) - start)) -le 5 ] && ok || bad "nested-60MB: took more than 5 s"
+cpu_used
+[ "$cpu_s" -le 5 ] && ok || bad "nested-60MB: took more than 5 s of CPU time"
 rm -f "$TMP/brackets60.yaml"
 # Brackets inside quotes and comments are text, not nesting.
 { printf '%s\n' "$good"; printf 'title: "%s"  # %s\n' "$(head -c 200 /dev/zero | tr '\0' '[')" \
@@ -145,9 +147,10 @@ expect_exit 0 "$MFROD" solve "$TMP/quoted-brackets.yaml" -o "$TMP/o-q" --quiet
 # (About 1 s in the release build; the sanitizers make composing 1.5 million values slow.)
 limit=10
 case $MFROD in *sanitize*) limit=60 ;; esac
-start=$(date +%s)
-refuse many-values 'more than 1500000 values' timeout $((limit + 10)) "$MFROD" solve "$TMP/values.yaml" -o "$TMP/o-n" --quiet
-[ $(($(date +%s) - start)) -le $limit ] && ok || bad "many-values: took more than $limit s"
+cpu_mark
+refuse many-values 'more than 1500000 values' timeout 60 "$MFROD" solve "$TMP/values.yaml" -o "$TMP/o-n" --quiet
+cpu_used
+[ "$cpu_s" -le $limit ] && ok || bad "many-values: took more than $limit s of CPU time"
 rm -f "$TMP/values.yaml"
 # A run that would record a million steps (15 min and 12 GB when it was accepted).
 refuse million-steps 'record 1000000 steps' "$MFROD" solve "$TMP/good.yaml" \

@@ -24,6 +24,19 @@ expect_grep() {
   if grep -qE -- "$1" "$2"; then ok; else bad "$3: /$1/ not in $(basename "$2"):"; head -5 "$2" | sed 's/^/  /' >&2; fi
 }
 
+# cpu_mark, then cpu_used: sets cpu_s to the CPU time (user + system, whole seconds rounded up)
+# of the commands run in between, their children included (mfrod under `timeout`). Time limits
+# on a machine shared with other jobs are set on it, not on the wall clock, which measures the
+# load. (`times` must run in this shell, not in a command substitution's subshell.)
+cpu_mark() { times >"$TMP/times0"; }
+cpu_used() {
+  times >"$TMP/times1"
+  cpu_s=$(awk 'FNR == 2 { t = 0; for (i = 1; i <= 2; i++) { split($i, a, /[ms]/); t += a[1] * 60 + a[2] }
+               c[FILENAME == ARGV[1] ? 0 : 1] = t }
+               END { d = c[1] - c[0]; printf "%d\n", (d == int(d)) ? d : int(d) + 1 }' \
+          "$TMP/times0" "$TMP/times1")
+}
+
 finish() {
   echo "$passed passed, $failed failed"
   [ "$failed" -eq 0 ]
