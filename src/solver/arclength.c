@@ -121,7 +121,7 @@ int mf_arc_begin(mf_solver *s, const mf_path *pa, double tau, int nsteps, mf_arc
 {
     int n = s->p.lay.ndof;
     mf_arc *a = calloc(1, sizeof *a);
-    double *buf = malloc(sizeof(double) * 9 * (size_t)(n > 0 ? n : 1));
+    double *buf = malloc(sizeof(double) * 10 * (size_t)(n > 0 ? n : 1));
     if (!a || !buf) {
         free(a);
         free(buf);
@@ -137,6 +137,7 @@ int mf_arc_begin(mf_solver *s, const mf_path *pa, double tau, int nsteps, mf_arc
     a->Ua = buf + 6 * n;
     a->tn = buf + 7 * n;
     a->keep = buf + 8 * n;
+    a->keep_lo = buf + 9 * n;
     /* The norm: every unknown in its unit (colscale), the tension unknowns left out (they follow
      * the shape), a mean over the rest. */
     for (int i = 0; i < n; i++)

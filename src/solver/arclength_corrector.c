@@ -18,6 +18,7 @@
 #define ARC_DTAU 1e-5        /* the central difference's half step in τ */
 #define ARC_FLOOR_RESIDUAL 1e-6 /* as Newton's: a stalled correction at rounding level */
 #define ARC_FLOOR_STEP 1e-9
+#define ARC_BALANCE_EXTRA 3 /* as Newton's: iterations a converged, unbalanced point may take */
 
 /* The problem of path pa at tau put in force with the state U. In a stage that changes
  * rod.length, mf_path_apply rebuilds the node set at the new length and carries s->U over to it
@@ -28,6 +29,9 @@ int mf_arc_apply(mf_solver *s, const mf_path *pa, mf_arc *a, double tau, const d
                  double *lf, mf_error *err)
 {
     size_t bytes = sizeof(double) * (size_t)a->n;
+    /* The state's low part too: a stage's mf_path_apply sets the Newton workspace afresh, which
+     * forgets it. */
+    int low = mf_newton_low_get(s->nw, U, a->keep_lo, a->n);
     if (U == s->U) {
         memcpy(a->keep, U, bytes);
         U = a->keep;
@@ -36,6 +40,7 @@ int mf_arc_apply(mf_solver *s, const mf_path *pa, mf_arc *a, double tau, const d
     if (rc == MF_OK && s->p.lay.ndof != a->n)
         rc = mf_error_set(err, MF_EINTERNAL, "the unknowns changed in number");
     if (rc == MF_OK) memmove(s->U, U, bytes);
+    if (rc == MF_OK && low) mf_newton_low_put(s->nw, s->U, a->keep_lo, a->n);
     return rc;
 }
 
@@ -122,6 +127,23 @@ static int tangent(mf_solver *s, const mf_path *pa, mf_arc *a, double tau, doubl
     return MF_OK;
 }
 
+/* Whether the corrector's state s->U at load factor lf balances, as a state of load control's
+ * Newton must (newton.c): the whole rod's net force within mf_newton_balance_tolerance of the
+ * load scale, and its net moment on the Bubnov-Galerkin methods (the quartic-weight LRPIM's
+ * equations do not contain the balance: not required); the bound is the flat 1e-9 for a state
+ * that carries its low part and met the tolerance (met), else the rounding floor 16 eps n^3.
+ * 1, 0, or -1 (non-finite). */
+static int balanced(mf_solver *s, double lf, int met)
+{
+    mf_newton *w = s->nw;
+    const mf_discretization *disc = &s->p.m->disc;
+    w->at_floor = !met;
+    if (mf_newton_balance(w, &s->p, s->U, lf) != MF_OK) return -1;
+    if (disc->method == MF_METHOD_LRPIM && disc->test == MF_TEST_QUARTIC) return 1;
+    double bound = mf_newton_balance_tolerance(s);
+    return w->balance <= bound && (disc->method == MF_METHOD_LRPIM || w->balance_moment <= bound);
+}
+
 /* The corrector from the last point along the tangent (t, t_tau) for the arc length sigma:
  * s->U and *tau get the point, the problem in force there and the Newton workspace's last
  * evaluation at it. MF_OK; MF_RETRY (did not converge: why set) or another negative code. */
@@ -132,6 +154,7 @@ int mf_arc_correct(mf_solver *s, const mf_path *pa, mf_arc *a, const double *t, 
     mf_newton *w = s->nw;
     int n = a->n, maxit = s->m->analysis.max_iterations;
     double tol = s->m->analysis.tolerance, last = INFINITY;
+    int extra = 0; /* iterations past a converged residual whose state did not balance */
     for (int i = 0; i < n; i++)
         s->U[i] = a->U0[i] + sigma * t[i];
     double ta = a->tau0 + sigma * t_tau;
@@ -161,7 +184,26 @@ int mf_arc_correct(mf_solver *s, const mf_path *pa, mf_arc *a, const double *t, 
             *iterations += more;
             return rc == MF_ENOMEM ? rc : rc == MF_OK ? MF_OK : MF_RETRY;
         }
-        if (norm <= tol || (norm <= ARC_FLOOR_RESIDUAL && last <= ARC_FLOOR_STEP)) return MF_OK;
+        int met = norm <= tol, floor = norm <= ARC_FLOOR_RESIDUAL && last <= ARC_FLOOR_STEP;
+        if (met || floor) {
+            int b = balanced(s, *lf, met);
+            if (b > 0) return MF_OK;
+            if (b < 0) {
+                snprintf(why, whylen, "non-finite balance at stage parameter %g", ta);
+                s->failure.kind = "non_finite";
+                return MF_RETRY;
+            }
+            if ((floor && !met) || extra++ >= ARC_BALANCE_EXTRA) {
+                snprintf(why, whylen,
+                         "the arc-length corrector's residual reached %.3g but the rod's forces "
+                         "balance only to %.3g of the load scale (moments %.3g; required %g) on "
+                         "%d nodes",
+                         norm, w->balance, w->balance_moment, mf_newton_balance_tolerance(s),
+                         s->p.basis->nnodes);
+                s->failure.kind = "precision_floor";
+                return MF_RETRY;
+            }
+        }
         if (it >= maxit) {
             snprintf(why, whylen,
                      "the arc-length corrector did not converge in %d iterations (residual %.3g)",
@@ -192,11 +234,15 @@ int mf_arc_correct(mf_solver *s, const mf_path *pa, mf_arc *a, const double *t, 
         double den = dot(a, t, a->rb) + t_tau, dtau = -(g + dot(a, t, a->ra)) / den;
         last = fabs(dtau);
         for (int i = 0; i < n; i++) {
-            double d = a->ra[i] + dtau * a->rb[i];
-            s->U[i] += d;
-            double v = fabs(d * w->colscale[i]);
+            w->dU[i] = a->ra[i] + dtau * a->rb[i];
+            double v = fabs(w->dU[i] * w->colscale[i]);
             if (!(v <= last)) last = v;
         }
+        /* The state in two doubles (newton.h), as load control's iteration keeps it: the
+         * correction added by an error-free sum, the residual then evaluated at U + its low
+         * part, the tangent at U, so that the point resolves the equilibrium below the rounding
+         * of U (τ, one number whose rounding the rows do not amplify, needs none). */
+        mf_newton_low_add(w, s->U, w->dU, n);
         ta += dtau;
         *iterations = it + 1;
         if (!isfinite(last) || last > 1.0) {

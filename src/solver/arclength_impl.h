@@ -15,6 +15,7 @@ struct mf_arc {
     double *Ua;          /* the accepted point, kept while a fold is located */
     double *tn;          /* a new tangent */
     double *keep;        /* the state mf_arc_apply puts back after the problem changed under it */
+    double *keep_lo;     /* and its low part (newton.h: the state in two doubles) */
     double ds, ds_max, ds_min;
     int points, cap;
     int stable;          /* the last point's stability (1, 0, -1) */

@@ -115,6 +115,10 @@ const double *mf_newton_low_part(const mf_newton *w, const double *U);
 void mf_newton_trial(mf_newton *w, const double *U, const double *lo, double alpha);
 /* (U, its low part) += d by the error-free sum, in place; U then the low part's state (Uhi). */
 void mf_newton_low_add(mf_newton *w, double *U, const double *d, int n);
+/* U's low part copied into lo (zeros if w holds none of U; 1 if it had one), and put back as U's
+ * after the problem was set again (mf_newton_set forgets it): arc length's mf_arc_apply. */
+int mf_newton_low_get(const mf_newton *w, const double *U, double *lo, int n);
+void mf_newton_low_put(mf_newton *w, const double *U, const double *lo, int n);
 
 /* The scaled residual norm of R (mf_solver_residual_norm). */
 double mf_newton_residual_norm(const mf_newton *w, const double *R);

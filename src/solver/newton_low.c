@@ -88,3 +88,25 @@ void mf_newton_low_add(mf_newton *w, double *U, const double *d, int n)
     w->lo_on = 1;
     w->balance_n = 0; /* a balance cached for U was of its old low part */
 }
+
+/* U's low part into lo (n values), zeros when w holds none of U: 1 when it had one. For a caller
+ * that puts the problem in force again under a state (arc length's mf_arc_apply: a stage's
+ * mf_newton_set forgets the low part) and the state back with mf_newton_low_put. */
+int mf_newton_low_get(const mf_newton *w, const double *U, double *lo, int n)
+{
+    const double *part = n == w->n ? mf_newton_low_part(w, U) : NULL;
+    for (int i = 0; i < n; i++)
+        lo[i] = part ? part[i] : 0.0;
+    return part != NULL;
+}
+
+/* lo made U's low part: (U, lo) the state in two doubles, as an iteration left it. Nothing for a
+ * problem without one (a cable) or of another size. */
+void mf_newton_low_put(mf_newton *w, const double *U, const double *lo, int n)
+{
+    if (!w->lo_use || n != w->n || !w->Ulo || !w->Uhi) return;
+    memcpy(w->Ulo, lo, sizeof(double) * (size_t)n);
+    memcpy(w->Uhi, U, sizeof(double) * (size_t)n);
+    w->lo_on = 1;
+    w->balance_n = 0; /* a balance cached for U was of another low part */
+}
