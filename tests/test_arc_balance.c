@@ -64,7 +64,9 @@ static double worst_balance(const mf_solver *s, int *at)
 
 /* Every step of the stage by arc length balances to 1e-9 at 321 and 641 nodes in each frame; the
  * same points (stage parameter to 1e-9), their reactions those of the metres frame to 1e-9 of
- * the load scale and their nodes to 1e-9 of L. Before the corrector carried the low part: BEFORE. */
+ * the load scale and their nodes to 1e-9 of L. Before the corrector carried the low part, the
+ * points balanced to 1.2e-8 ... 2.7e-8 on 321 nodes and 7.7e-8 ... 1.0e-7 on 641 (m, mm, moved);
+ * now 3.7e-11 ... 4.5e-11. */
 static void arc_length_points_should_balance_flat_in_every_frame(void **state)
 {
     (void)state;
@@ -82,7 +84,7 @@ static void arc_length_points_should_balance_flat_in_every_frame(void **state)
                 arc += s->steps[k].stage == 1;
             double worst = worst_balance(s, &at);
             print_message("%s: %d steps (%d in the arc-length stage), worst balance %.2g (step "
-                          "%d), bound %.2g\n",
+                          "%d), the last state's bound %.2g\n",
                           what, s->nstep, arc, worst, at, mf_newton_balance_tolerance(s));
             assert_true(arc >= 3);
             if (!(worst <= 1e-9)) fail_msg("%s: step %d balances to %.3g", what, at, worst);
