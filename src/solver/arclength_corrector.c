@@ -184,8 +184,8 @@ int mf_arc_correct(mf_solver *s, const mf_path *pa, mf_arc *a, const double *t, 
             *iterations += more;
             return rc == MF_ENOMEM ? rc : rc == MF_OK ? MF_OK : MF_RETRY;
         }
-        int met = norm <= tol, floor = norm <= ARC_FLOOR_RESIDUAL && last <= ARC_FLOOR_STEP;
-        if (met || floor) {
+        int met = norm <= tol, stalled = norm <= ARC_FLOOR_RESIDUAL && last <= ARC_FLOOR_STEP;
+        if (met || stalled) {
             int b = balanced(s, *lf, met);
             if (b > 0) return MF_OK;
             if (b < 0) {
@@ -193,7 +193,7 @@ int mf_arc_correct(mf_solver *s, const mf_path *pa, mf_arc *a, const double *t, 
                 s->failure.kind = "non_finite";
                 return MF_RETRY;
             }
-            if ((floor && !met) || extra++ >= ARC_BALANCE_EXTRA) {
+            if (!met || extra++ >= ARC_BALANCE_EXTRA) {
                 snprintf(why, whylen,
                          "the arc-length corrector's residual reached %.3g but the rod's forces "
                          "balance only to %.3g of the load scale (moments %.3g; required %g) on "

@@ -105,8 +105,10 @@ int mf_newton_low_get(const mf_newton *w, const double *U, double *lo, int n)
 void mf_newton_low_put(mf_newton *w, const double *U, const double *lo, int n)
 {
     if (!w->lo_use || n != w->n || !w->Ulo || !w->Uhi) return;
-    memcpy(w->Ulo, lo, sizeof(double) * (size_t)n);
-    memcpy(w->Uhi, U, sizeof(double) * (size_t)n);
+    size_t bytes = sizeof(double) * (size_t)n;
+    if (w->lo_on && !memcmp(w->Uhi, U, bytes) && !memcmp(w->Ulo, lo, bytes)) return; /* held */
+    memcpy(w->Ulo, lo, bytes);
+    memcpy(w->Uhi, U, bytes);
     w->lo_on = 1;
     w->balance_n = 0; /* a balance cached for U was of another low part */
 }
