@@ -127,23 +127,6 @@ static int tangent(mf_solver *s, const mf_path *pa, mf_arc *a, double tau, doubl
     return MF_OK;
 }
 
-/* Whether the corrector's state s->U at load factor lf balances, as a state of load control's
- * Newton must (newton.c): the whole rod's net force within mf_newton_balance_tolerance of the
- * load scale, and its net moment on the Bubnov-Galerkin methods (the quartic-weight LRPIM's
- * equations do not contain the balance: not required); the bound is the flat 1e-9 for a state
- * that carries its low part and met the tolerance (met), else the rounding floor 16 eps n^3.
- * 1, 0, or -1 (non-finite). */
-static int balanced(mf_solver *s, double lf, int met)
-{
-    mf_newton *w = s->nw;
-    const mf_discretization *disc = &s->p.m->disc;
-    w->at_floor = !met;
-    if (mf_newton_balance(w, &s->p, s->U, lf) != MF_OK) return -1;
-    if (disc->method == MF_METHOD_LRPIM && disc->test == MF_TEST_QUARTIC) return 1;
-    double bound = mf_newton_balance_tolerance(s);
-    return w->balance <= bound && (disc->method == MF_METHOD_LRPIM || w->balance_moment <= bound);
-}
-
 /* The corrector from the last point along the tangent (t, t_tau) for the arc length sigma:
  * s->U and *tau get the point, the problem in force there and the Newton workspace's last
  * evaluation at it. MF_OK; MF_RETRY (did not converge: why set) or another negative code. */
@@ -186,7 +169,7 @@ int mf_arc_correct(mf_solver *s, const mf_path *pa, mf_arc *a, const double *t, 
         }
         int met = norm <= tol, stalled = norm <= ARC_FLOOR_RESIDUAL && last <= ARC_FLOOR_STEP;
         if (met || stalled) {
-            int b = balanced(s, *lf, met);
+            int b = mf_newton_balanced(s, *lf, met);
             if (b > 0) return MF_OK;
             if (b < 0) {
                 snprintf(why, whylen, "non-finite balance at stage parameter %g", ta);

@@ -495,8 +495,8 @@ double mf_solver_residual_norm(const mf_solver *s, const double *R)
 /* The net force (moment) over the load scale a converged state may leave: 1e-9 where the state
  * carries its low part (the Newton iteration's, Ulo: docs/reliability.md "The balance's rounding
  * floor", measured at 1e-10 and below on up to 1281 nodes) and its residual met the tolerance.
- * A state without it (one no iteration of mf_newton_iterate or the system's bordered Newton
- * produced: an arc-length step), or one accepted at the residual's floor (corrections that stopped shrinking
+ * A state without it (one no iteration of mf_newton_iterate, the arc-length corrector or the
+ * system's bordered Newton produced), or one accepted at the residual's floor (corrections that stopped shrinking
  * above the tolerance: a tangent near singular, as on a column compressed far past buckling),
  * keeps the rounding floor of stored positions: their relative rounding eps, which the equations
  * of a rod (EI > 0, fourth order) amplify by n^3 over n nodes, a cable's by n (one ulp moved at
@@ -512,14 +512,15 @@ double mf_newton_balance_tolerance(const mf_solver *s)
     return s->balance_tol > tol ? s->balance_tol : tol;
 }
 
-/* Whether the state s->U balances (issue 11, item 3): its net force within BALANCE_TOL of the
- * load scale, and its net moment within BALANCE_TOL of the load scale times L where the
- * discretization balances moments exactly. 1, 0, or -1 (non-finite). */
-static int balanced(mf_solver *s, double lf)
+/* Whether the state s->U balances at load factor lf (issue 11, item 3): its net force within
+ * mf_newton_balance_tolerance of the load scale, and its net moment within it (times L) where
+ * the discretization balances moments exactly; met says whether its residual met the
+ * tolerance (else it is judged at the rounding floor). 1, 0, or -1 (non-finite). */
+int mf_newton_balanced(mf_solver *s, double lf, int met)
 {
     mf_newton *w = s->nw;
     const mf_discretization *disc = &s->p.m->disc;
-    w->at_floor = !(w->norm <= s->m->analysis.tolerance);
+    w->at_floor = !met;
     if (mf_newton_balance(w, &s->p, s->U, lf) != MF_OK) return -1;
     /* The quartic weight is no partition of unity: its equations do not contain the global
      * balance, which it meets to its discretization error only (docs/formulation.md §8). */
@@ -530,6 +531,12 @@ static int balanced(mf_solver *s, double lf)
     int moments = disc->method != MF_METHOD_LRPIM;
     double tol = mf_newton_balance_tolerance(s);
     return w->balance <= tol && (!moments || w->balance_moment <= tol);
+}
+
+/* The same for the state the Newton iteration left, judged by its last residual norm. */
+static int balanced(mf_solver *s, double lf)
+{
+    return mf_newton_balanced(s, lf, s->nw->norm <= s->m->analysis.tolerance);
 }
 
 /* The failure of a state whose residual converged (or reached the rounding floor) without the

@@ -89,6 +89,11 @@ int mf_newton_balance(mf_newton *w, const mf_problem *p, const double *U, double
  * 16 eps n^3 of a rod's n nodes (n for a cable) where that is larger. */
 double mf_newton_balance_tolerance(const mf_solver *s);
 
+/* Whether s->U balances at load factor lf within that bound (met: its residual met the
+ * tolerance): 1, 0, or -1 (non-finite). Load control's Newton and the arc-length corrector
+ * accept a state only then. */
+int mf_newton_balanced(mf_solver *s, double lf, int met);
+
 /* The same, reusing the last evaluation when it was of this very state and load factor (the
  * record of a step the Newton iteration has just checked). */
 int mf_newton_balance_of(mf_newton *w, const mf_problem *p, const double *U, double lf);
