@@ -21,8 +21,9 @@ if grep -q '^MFROD_SANITIZE:BOOL=ON' "$BUILD/CMakeCache.txt" 2>/dev/null; then
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 else
   count=${SOAK_COUNT:-450}
-  # A hang is caught at 45 s: the slowest model (seed 20261214, index 12: 2362 Newton iterations)
-  # takes 6 s alone and passed 20 s on a CI machine busy with clang-tidy beside it.
+  # A hang is caught at 45 s of CPU time (soak.py: RLIMIT_CPU, and 4 times it of wall clock):
+  # the slowest models (seed 20261214, index 58: 13867 Newton iterations on 43 nodes; index 12)
+  # take about 7 s alone; 45 s of wall clock was passed on a CI machine busy beside them.
   per_model=45
 fi
 seed=${SOAK_SEED:-20261214}

@@ -15,8 +15,12 @@ fi
 converged=0
 for s in $seeds; do
   "$PY" "$SRC/tests/soak/system_gen.py" "$s" >"$TMP/m$s.yaml"
-  timeout "$per_model" "$MFROD" solve "$TMP/m$s.yaml" -o "$TMP/o$s" --quiet >"$TMP/out$s" 2>"$TMP/err$s"
+  # The limit is per_model seconds of CPU time (ulimit -t), which the machine's load does not
+  # stretch, and four times that of wall clock; 124, 137 or 152 is a hang.
+  (ulimit -t "$per_model"; exec timeout $((4 * per_model)) "$MFROD" solve "$TMP/m$s.yaml" -o "$TMP/o$s" --quiet) \
+    >"$TMP/out$s" 2>"$TMP/err$s"
   rc=$?
+  case $rc in 124 | 137 | 152) bad "seed $s: hang: no exit within $per_model s of CPU time or $((4 * per_model)) s of wall clock"; continue ;; esac
   if [ "$rc" -ne 0 ] && [ "$rc" -ne 2 ]; then
     bad "seed $s: exit $rc"; sed 's/^/  /' "$TMP/err$s" | head -5 >&2; continue
   fi

@@ -32,6 +32,7 @@ import os
 import random
 import re
 import shutil
+import resource
 import signal
 import subprocess
 import sys
@@ -955,12 +956,29 @@ class Outcome:
         self.max_imbalance = 0.0
 
 
+# A run's limit is `timeout` seconds of CPU time (RLIMIT_CPU: SIGXCPU, then SIGKILL), which the
+# machine's load does not stretch, and WALL_FACTOR times it of wall clock (a run blocked, not
+# computing). A wall-clock limit alone failed models of 7 s CPU on a CI machine shared with
+# other jobs.
+WALL_FACTOR = 4.0
+
+
+def cpu_limit(seconds):
+    def set_limit():
+        lim = int(math.ceil(seconds))
+        resource.setrlimit(resource.RLIMIT_CPU, (lim, lim + 5))
+    return set_limit
+
+
 def run_mfrod(mfrod, path, out, use_json, timeout, extra=()):
     cmd = [mfrod, "solve", path, "-o", out, "--quiet"] + (["--json"] if use_json else []) + list(extra)
     t0 = time.time()
     try:
-        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=timeout)
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           timeout=WALL_FACTOR * timeout, preexec_fn=cpu_limit(timeout))
         rc, so, se = p.returncode, p.stdout, p.stderr
+        if rc in (-signal.SIGXCPU, -signal.SIGKILL):
+            rc = "timeout"
     except subprocess.TimeoutExpired as e:
         rc, so, se = "timeout", e.stdout or b"", e.stderr or b""
     return cmd, rc, so.decode("utf-8", "replace"), se.decode("utf-8", "replace"), time.time() - t0
@@ -997,7 +1015,7 @@ def check_model(m, mfrod, workdir, timeout, use_json, tol, retry=6.0):
     F = o.findings.append
     o.slow = None
     if rc == "timeout" and retry <= 1:
-        F("hang: no exit within %g s" % timeout)
+        F("hang: no exit within %g s of CPU time or %g s of wall clock" % (timeout, WALL_FACTOR * timeout))
         o.cls = "finding"
         return o
     if rc == "timeout":
