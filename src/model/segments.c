@@ -157,13 +157,20 @@ int mf_rule_segment_check(const mf_checker *c, const char *path, const void *bas
         return mf_broken(c, key, "%s needs a type (%s.type)", key, path);
     }
     if (g->type) {
+        snprintf(key, sizeof key, "%s.type", path);
+        /* The table is in metres, kilograms and newtons (docs/line-types.md, "Units: SI only"):
+         * in a model of other units its numbers would be silently wrong. */
+        if (c->m && c->m->units == MF_UNITS_CONSISTENT)
+            return mf_broken(c, key,
+                             "%s: the line-type table is in SI units (m, kg, N) and this model "
+                             "says units: consistent: give mass, diameter, EA, MBL and the drag "
+                             "coefficients explicitly",
+                             key);
         mf_error e;
         mf_line_type t;
         memset(&e, 0, sizeof e);
-        if (mf_line_type_lookup(g->type, g->nominal_diameter, g->grade, &t, &e) != MF_OK) {
-            snprintf(key, sizeof key, "%s.type", path);
+        if (mf_line_type_lookup(g->type, g->nominal_diameter, g->grade, &t, &e) != MF_OK)
             return mf_broken(c, key, "%s: %s", key, e.message);
-        }
     }
     if (g->has_weight && g->has_mass) {
         snprintf(key, sizeof key, "%s.mass", path);
