@@ -109,6 +109,36 @@ for k, gs in enumerate(leg['summary']['segments']):
          f'segment {k} MBL and utilization (1e-9)')
 need(leg['summary']['max_tension'] == max(gs['max_tension'] for gs in leg['summary']['segments']), 'line max = segments max')
 
+# ---- 1b. the leg on a frictionless seabed (k = 1e9): laid line at tension H from the anchor to the
+# touchdown s_td, then suspended; a point force on the laid part rests on the bed. Unknowns H and
+# s_td. The touchdown's kink lies inside an interval: first order (docs/validation-segments.md, 2).
+def laid(x, pl):
+    H, td = x; x0, s0, parts, joints = 0.0, 0.0, [], {}
+    for sg in segs:
+        s1 = s0 + sg['L']
+        x0 += (min(s1, td) - s0) * (1 + H / sg['EA']) if td > s0 else 0.0
+        if s1 > td:
+            parts.append(dict(sg, L=s1 - max(s0, td)))
+            for sp, f in pl:
+                if abs(sp - s1) < 1e-9 and sp > td: joints[len(parts) - 1] = f
+        s0 = s1
+    F, r = ref.shoot([H, 0, 0], [x0, 0, -200.0], parts, joints, None, 0.1)
+    return r[0] - 640, r[2] + 20
+for name, sets, pl, tol, meas in [
+        ('bare', ['point_loads.0={s: 150, force: [0, 0, 0]}'], [(650, P[1])], 1e-6, 'measured 2.3e-7'),
+        # KNOWN DEFICIENCY, kept at its measured level: the 43 kN clump resting on the bed at a
+        # joint pokes through between the quadrature points where the penalty acts (the node sinks
+        # 0.155 m at 238 nodes, 0.039 m at 1001) and the spike takes up line: H 1.1e-3 of T
+        # (2.9e-4 at 1001). On a rigid frictionless bed the clump changes nothing (the reference).
+        ('clump', [], [(150, P[0]), (650, P[1])], 2e-3, 'measured 1.1e-3')]:
+    x = solve('leg.yaml', 'seabed={z: -200, stiffness: 1.0e9}', *sets)
+    st = x['steps'][-1]
+    H, td = ref.newton2(lambda v: laid(v, pl), [-st['reactions']['start'][0], st['touchdown'][0]])
+    eH = abs(-st['reactions']['start'][0] - H) / 67000
+    dtd = st['touchdown'][0] - td
+    print(f'  laid leg ({name}), {x["nodes"]} nodes: H {eH:.1e} of T, touchdown {dtd:+.2f} m of {td:.2f}')
+    need(eH < tol and abs(dtd) < 3, f'laid leg ({name}) vs laid shooting (H {tol:g} of T, touchdown 3 m; {meas})')
+
 # ---- 2. the riser in a 3D current: cable reference (EI = 0), drag integral, balance ----
 cur = ref.table([0, -100, -300], [[0.3, 0.6, 0], [0.2, 0.4, 0.05], [0.0, 0.1, 0]])
 rs_ = [dict(L=300, EA=7e8, w=ref.wsub(160, .36), D=.36, cdn=1.2, cda=0.008),

@@ -106,3 +106,23 @@ def solve(r0, rL, segs, joints, cur, F0, h=0.1):
 def wsub(m, D):
     """submerged weight per length of mass m per length, volume-equivalent diameter D"""
     return (m - RHO * math.pi * D * D / 4) * G
+
+
+def newton2(f, x, rel=1e-7, tol=1e-10):
+    """Newton on two unknowns x (finite-difference Jacobian, steps rel |x_j|): f(x) = (e0, e1) -> 0"""
+    x = list(x)
+    for _ in range(12):
+        e = f(x)
+        if abs(e[0]) + abs(e[1]) < tol:
+            break
+        J = [[0.0, 0.0], [0.0, 0.0]]
+        for j in range(2):
+            xp = list(x)
+            dx = rel * max(abs(x[j]), 1.0)
+            xp[j] += dx
+            ep = f(xp)
+            J[0][j], J[1][j] = (ep[0] - e[0]) / dx, (ep[1] - e[1]) / dx
+        det = J[0][0] * J[1][1] - J[0][1] * J[1][0]
+        x[0] -= (J[1][1] * e[0] - J[0][1] * e[1]) / det
+        x[1] -= (-J[1][0] * e[0] + J[0][0] * e[1]) / det
+    return x
