@@ -640,8 +640,10 @@ static void auto_should_snap_through_under_prescribed_motion(void **state)
  * its exit code in *rc. buoy(): with none, and it must converge. */
 static mf_system *buoy_staged(const char *control, const char *stage, int *rc)
 {
-    char yaml[2048];
-    snprintf(yaml, sizeof yaml,
+    size_t n = strlen(stage) + 2048;
+    char *yaml = malloc(n);
+    assert_non_null(yaml);
+    snprintf(yaml, n,
              "points:\n"
              "  anchor: {position: [0, 0, 0], fixed: xyz}\n"
              "  fairlead: {position: [480, 0, 120], fixed: xyz}\n"
@@ -657,7 +659,9 @@ static mf_system *buoy_staged(const char *control, const char *stage, int *rc)
              "    discretization: {nodes: 41}\n"
              "analysis: {control: %s}\n%s",
              control, stage);
-    return run_system(yaml, 0, NULL, rc);
+    mf_system *y = run_system(yaml, 0, NULL, rc);
+    free(yaml);
+    return y;
 }
 
 static mf_system *buoy(const char *control)
@@ -690,10 +694,10 @@ static mf_system *spread(const char *control, double scale)
 }
 
 /* Step a of system y against step b of system z (the same model): every coordinate (a body's
- * angles, the last three of its six, to 1e-8; the rest to 1e-8 of L) and every line's end forces
- * (1e-8 of the largest component at that end). */
-static void same_state(const mf_system *y, const mf_sys_step *a, const mf_system *z,
-                       const mf_sys_step *b, double L, const char *what)
+ * angles, the last three of its six, to tol; the rest to tol of L) and every line's end forces
+ * (tol of the largest component at that end). */
+static void same_state_to(const mf_system *y, const mf_sys_step *a, const mf_system *z,
+                          const mf_sys_step *b, double L, double tol, const char *what)
 {
     char where[160];
     assert_int_equal(y->nq, z->nq);
@@ -702,7 +706,7 @@ static void same_state(const mf_system *y, const mf_sys_step *a, const mf_system
         for (int k = 0; k < y->nbody; k++)
             angle |= i >= 3 * y->npt + 6 * k + 3 && i < 3 * y->npt + 6 * k + 6;
         snprintf(where, sizeof where, "%s: coordinate %d", what, i);
-        mf_assert_close(a->q[i], b->q[i], angle ? 1e-8 : 1e-8 * L, where);
+        mf_assert_close(a->q[i], b->q[i], angle ? tol : tol * L, where);
     }
     for (int l = 0; l < y->nline; l++)
         for (int e = 0; e < 2; e++) {
@@ -710,9 +714,15 @@ static void same_state(const mf_system *y, const mf_sys_step *a, const mf_system
             double size = fmax(fabs(fb[0]), fmax(fabs(fb[1]), fabs(fb[2])));
             for (int j = 0; j < 3; j++) {
                 snprintf(where, sizeof where, "%s: line %d end %d force %d", what, l, e, j);
-                mf_assert_close(fa[j], fb[j], 1e-8 * size, where);
+                mf_assert_close(fa[j], fb[j], tol * size, where);
             }
         }
+}
+
+static void same_state(const mf_system *y, const mf_sys_step *a, const mf_system *z,
+                       const mf_sys_step *b, double L, const char *what)
+{
+    same_state_to(y, a, z, b, L, 1e-8, what);
 }
 
 /* The buoy by arc length: every step where load control puts it, the last at load factor 1,
@@ -738,8 +748,12 @@ static void arc_length_should_hold_the_buoy_where_load_control_puts_it(void **st
     double xb, zb, Tb;
     assert_int_equal(mf_segcat_solve(&line, 480.0, 120.0, &c), MF_OK);
     assert_int_equal(mf_segcat_eval(&line, &c, 300.0, &xb, &zb, &Tb), MF_OK);
-    print_message("buoy by arc length: %d steps, at (%.9f, %.9f) m; piecewise catenary (%.9f, "
-                  "%.9f)\n", y->nstep, fin->q[6], fin->q[8], xb, zb);
+    print_message("buoy by arc length: %d steps, %d iterations (load control: %d steps, %d "
+                  "iterations), at (%.9f, %.9f) m; piecewise catenary (%.9f, %.9f)\n",
+                  y->nstep, y->total_iterations, z->nstep, z->total_iterations, fin->q[6],
+                  fin->q[8], xb, zb);
+    /* No more steps or iterations than load control's (its path holds the buoy still). */
+    assert_true(y->nstep <= z->nstep && y->total_iterations <= z->total_iterations);
     mf_assert_rel(fin->q[6], xb, 1e-8, 480.0, "buoy x against the piecewise catenary");
     mf_assert_rel(fin->q[8], zb, 1e-8, 480.0, "buoy z against the piecewise catenary");
     mf_assert_rel(hypot(fin->end_force[1][1][0], fin->end_force[1][1][2]), hypot(c.H, c.Vb),
@@ -748,39 +762,54 @@ static void arc_length_should_hold_the_buoy_where_load_control_puts_it(void **st
     mf_system_free(z);
 }
 
-/* The spread by arc length: at load factor 1 as load control's, and at the step nearest 0.5 (a
- * load factor no load step takes) as load control's of the platform's force times it. */
+/* The spread by arc length: every step as load control's of the platform's force times its
+ * load factor (the seabed is frictionless: the equilibrium does not depend on the path), the
+ * last at load factor 1, some between load control's own load factors; and in no more than 20
+ * steps and 1.5 times load control's iterations (10 steps, 62 iterations). Before the tangent
+ * predictor, the load step where the whole system's Newton fails on a laid leg and the first
+ * step sized from the load step (system_arc.c), it took 42 steps and 240 iterations, its
+ * corrector halving the step wherever a touchdown moved. */
 static void arc_length_should_follow_the_spread_as_load_control(void **state)
 {
     (void)state;
     mf_system *y = spread("arc_length", 1.0), *z = spread("load", 1.0);
     const mf_sys_step *fin = &y->steps[y->nstep - 1];
     mf_assert_close(fin->load_factor, 1.0, 0.0, "the last step's load factor");
-    same_state(y, fin, z, &z->steps[z->nstep - 1], 850.0, "spread at load factor 1");
-    int mid = 0;
-    for (int k = 0; k < y->nstep; k++)
-        if (fabs(y->steps[k].load_factor - 0.5) < fabs(y->steps[mid].load_factor - 0.5)) mid = k;
-    double p = y->steps[mid].load_factor;
-    assert_true(p > 0.3 && p < 0.7 && fabs(p * 10.0 - round(p * 10.0)) > 1e-6);
-    mf_system *x = spread("load", p);
-    print_message("spread by arc length: %d steps; step %d at load factor %.9f against load "
-                  "control there\n", y->nstep, mid + 1, p);
-    same_state(y, &y->steps[mid], x, &x->steps[x->nstep - 1], 850.0, "spread mid-path");
-    mf_system_free(x);
+    print_message("spread by arc length: %d steps, %d iterations (%d damped); load control %d "
+                  "steps, %d iterations (%d damped)\n",
+                  y->nstep, y->total_iterations, y->damped_steps, z->nstep, z->total_iterations,
+                  z->damped_steps);
+    assert_true(y->nstep <= 20);
+    assert_true(y->total_iterations <= 1.5 * z->total_iterations);
+    int between = 0;
+    for (int k = 0; k < y->nstep; k++) {
+        double p = y->steps[k].load_factor;
+        char what[64];
+        snprintf(what, sizeof what, "spread at arc length's step %d, load factor %.9f", k + 1, p);
+        assert_true(p > 0.0 && p <= 1.0 && (k == 0 || p > y->steps[k - 1].load_factor));
+        between += fabs(p * 10.0 - round(p * 10.0)) > 1e-6;
+        mf_system *x = p == 1.0 ? z : spread("load", p);
+        same_state(y, &y->steps[k], x, &x->steps[x->nstep - 1], 850.0, what);
+        if (x != z) mf_system_free(x);
+    }
+    assert_true(between >= 2);
     mf_system_free(y);
     mf_system_free(z);
 }
 
-/* The buoy's rope paid out 250 -> 280 m in a stage of 200 steps by arc length: it gets to the
- * stage's end, where load control (10 steps) ends, every coordinate to 1e-8 of the rope's 280 m
- * and every end force to 1e-8 (same_state), no step of the stage off the path on the way. Load
- * control moves the buoy 2.6 m over the first tenth of the stage (263.79 -> 261.95 m in x,
- * -7.29 -> -10.04 m in z); a step before 0.01 farther than 1 m from the stage's start is off it
- * (arc length once recorded one at 4.8e-6 with the buoy 26 m away, at (290.29, -42.59) m). The
- * stage's model put back at its end has the model's weights again: on the buoy only its own,
- * (1025 kg/m^3 x 9 m^3 - 2000 kg) x 9.80665 m/s^2 = 70853.05 N up; its x component once kept
- * the 1.2e5 N the stage's linearizations had written into it, so that a step put back after a
- * failed corrector did not balance again (issue 13). */
+/* The buoy's rope paid out 250 -> 280 m in a stage of 200 steps by arc length: every step of
+ * the stage where load control puts the buoy with the rope at that step's length, 250 + 30 tau
+ * (the same expression the stage's model is made of: src/solver/system_stages.c), every
+ * coordinate to 1e-7 of the rope's 280 m and every end force to 1e-7 of its largest component
+ * (same_state_to); the last step at tau = 1 to 1e-8 of where load control's stage of 10 steps
+ * ends. Load control at each length is one run of as many stages of one load step as arc
+ * length recorded, each to the next length (the lines elastic, no seabed: the equilibrium at a
+ * length does not depend on the way to it). (Arc length once recorded a step at 4.8e-6 with the
+ * buoy 26 m off the path, at (290.29, -42.59) m: load control moves it 2.6 m over the first
+ * tenth of the stage.) The stage's model put back at its end has the model's weights again: on
+ * the buoy only its own, (1025 kg/m^3 x 9 m^3 - 2000 kg) x 9.80665 m/s^2 = 70853.05 N up; its x
+ * component once kept the 1.2e5 N the stage's linearizations had written into it, so that a
+ * step put back after a failed corrector did not balance again (issue 13). */
 static void arc_length_should_pay_out_the_buoy_on_load_controls_path(void **state)
 {
     (void)state;
@@ -792,22 +821,9 @@ static void arc_length_should_pay_out_the_buoy_on_load_controls_path(void **stat
     int rc, rl;
     mf_system *y = buoy_staged("arc_length", arcs, &rc), *z = buoy_staged("load", loads, &rl);
     assert_int_equal(rl, MF_OK);
-    const mf_sys_step *start = NULL;
-    int in_stage = 0;
-    for (int k = 0; k < y->nstep; k++) {
-        const mf_sys_step *st = &y->steps[k];
-        if (st->stage == 0) start = st;
-        if (st->stage != 1) continue;
-        in_stage++;
-        assert_non_null(start);
-        if (st->stage_parameter < 0.01)
-            mf_assert_close(hypot(st->q[6] - start->q[6], st->q[8] - start->q[8]), 0.0, 1.0,
-                            "a step near the stage's start: the buoy's move from it");
-    }
-    print_message("buoy paid out by arc length: exit %d, %d steps in the stage%s%s\n", rc,
-                  in_stage, rc == MF_OK ? "" : ": ", rc == MF_OK ? "" : y->failure.reason);
+    print_message("buoy paid out by arc length: exit %d%s%s\n", rc, rc == MF_OK ? "" : ": ",
+                  rc == MF_OK ? "" : y->failure.reason);
     assert_int_equal(rc, MF_OK);
-    assert_true(in_stage >= 2);
     const mf_sys_step *end = &y->steps[y->nstep - 1];
     assert_int_equal(end->stage, 1);
     mf_assert_close(end->stage_parameter, 1.0, 0.0, "the stage's last step");
@@ -816,6 +832,44 @@ static void arc_length_should_pay_out_the_buoy_on_load_controls_path(void **stat
     for (int c = 0; c < 3; c++)
         mf_assert_close(y->weight[6 + c], WEIGHT[c], 1e-9 * WEIGHT[2],
                         "the buoy's weight in the model put back");
+    /* Load control at every step's length: stage k of the chain ends at arc length's k-th step
+     * of the stage. */
+    int first = 0;
+    while (first < y->nstep && y->steps[first].stage != 1)
+        first++;
+    int in_stage = y->nstep - first;
+    assert_true(in_stage >= 2);
+    size_t cap = (size_t)in_stage * 96 + 16, at = 0;
+    char *chain = malloc(cap);
+    assert_non_null(chain);
+    at += (size_t)snprintf(chain, cap, "stages:\n");
+    for (int k = first; k < y->nstep; k++) {
+        assert_int_equal(y->steps[k].stage, 1);
+        double tau = y->steps[k].stage_parameter;
+        at += (size_t)snprintf(chain + at, cap - at,
+                               "  - steps: 1\n    set: {lines.1.rod.segments.0.length: %.17g}\n",
+                               250.0 + tau * (280.0 - 250.0));
+        assert_true(at < cap);
+    }
+    mf_system *x = buoy_staged("load", chain, &rl);
+    free(chain);
+    assert_int_equal(rl, MF_OK);
+    double worst = 0.0, moved = 0.0;
+    for (int k = first; k < y->nstep; k++) {
+        const mf_sys_step *a = &y->steps[k], *b = &x->steps[x->nstep - (y->nstep - k)];
+        char what[96];
+        assert_int_equal(b->stage, k - first + 1);
+        snprintf(what, sizeof what, "the buoy paid out, step %d of the stage at tau %.9f",
+                 k - first + 1, a->stage_parameter);
+        same_state_to(y, a, x, b, 280.0, 1e-7, what);
+        worst = fmax(worst, hypot(a->q[6] - b->q[6], a->q[8] - b->q[8]));
+        moved = fmax(moved, hypot(a->q[6] - y->steps[first - 1].q[6],
+                                  a->q[8] - y->steps[first - 1].q[8]));
+    }
+    print_message("buoy paid out: %d steps in the stage, each against load control at its "
+                  "length: the buoy within %.3g m (it moves %.3f m over the stage)\n",
+                  in_stage, worst, moved);
+    mf_system_free(x);
     mf_system_free(y);
     mf_system_free(z);
 }

@@ -447,17 +447,7 @@ static int advance(mf_system *y, int stage, int step, double lf0, double lf1, do
         its += it;
         line_its += it * y->nline;
         y->total_iterations += it;
-        /* A moving seabed contact fails the whole-system Newton on some increments only: after
-         * k failures in a row the next 2^(k-1) (at most BORDERED_BACKOFF) go to the damped
-         * iteration directly (docs/systems.md, Laid legs). */
-        if (y->skip_bordered > 0) {
-            y->skip_bordered--;
-        } else if (rc == MF_ENOCONVERGE) {
-            int k = ++y->bordered_backoff;
-            y->skip_bordered = k < 2 ? 0 : k > 4 ? BORDERED_BACKOFF : 1 << (k - 1);
-        } else if (rc == MF_OK) {
-            y->bordered_backoff = 0;
-        }
+        mf_system_backoff(y, y->skip_bordered > 0, rc);
         if (rc == MF_ENOCONVERGE) {
             mf_system_restore_step(y);
             it = 0;
@@ -485,6 +475,21 @@ static int advance(mf_system *y, int stage, int step, double lf0, double lf1, do
         }
     }
     return mf_system_record(y, stage, step, lf1, tau1, its, line_its, resid);
+}
+
+/* A moving seabed contact fails the whole-system Newton on some increments only: after k
+ * failures in a row the next 2^(k-1) (at most BORDERED_BACKOFF) go to the damped iteration
+ * directly (docs/systems.md, Laid legs). */
+void mf_system_backoff(mf_system *y, int skipped, int rc)
+{
+    if (skipped) {
+        y->skip_bordered--;
+    } else if (rc == MF_ENOCONVERGE) {
+        int k = ++y->bordered_backoff;
+        y->skip_bordered = k < 2 ? 0 : k > 4 ? BORDERED_BACKOFF : 1 << (k - 1);
+    } else if (rc == MF_OK) {
+        y->bordered_backoff = 0;
+    }
 }
 
 int mf_system_advance(mf_system *y, int stage, int step, double lf0, double lf1, double tau0,

@@ -6,7 +6,11 @@
  * the stage parameter in a later stage that changes only those forces and the held positions of
  * points and bodies (both linear in it: the held coordinates move with p along the path), or
  * keys of its lines too (a pay-out: line_keys below). p may fall past a limit point and rise
- * again; the stage ends with a step at p = 1. */
+ * again; the stage ends with a step at p = 1. The corrector's first iteration, from the
+ * converged state, is the tangent predictor with the lines' responses to their ends' moves; where
+ * the path rises steeply in p far from a limit (no limit ahead), a step whose whole-system
+ * Newton fails (a touchdown moving along a laid leg) is solved as load control solves a load
+ * step at the predicted p, and later ones by the same backoff as load control's. */
 #include "solver/arclength.h"
 #include "solver/system_impl.h"
 
@@ -21,6 +25,8 @@
 #define ARC_MAX 4.0       /* the largest ds, times the first */
 #define QUICK 4
 #define ARC_DTAU 1e-5     /* the central difference's half step in p of a stage of line keys */
+#define STEEP 0.5         /* the least tangent's p component of a step load control may solve, */
+#define STIFF 0.5         /* and the least stiffness's least fraction of its largest there */
 #define ARC_OUTER 8       /* a point's corrections with the model put in force again, at most */
 
 /* The length scale of the coordinates: the longest line. */
@@ -236,6 +242,56 @@ static int restore_at(mf_system *y, int g, int lk, double lf, char *why, size_t 
     return MF_ENOCONVERGE;
 }
 
+/* The point of a step solved as load control solves a load step (system.c, advance) at the
+ * predicted p, `target`: from the converged state at lf (the held coordinates moved with p), the
+ * damped iteration that keeps every line balanced (system_newton.c). The whole system's Newton on
+ * the hyperplane does not converge quadratically where a seabed contact moves along a laid leg
+ * during the step (docs/systems.md, *Laid legs*), and load control's step answers it there; the
+ * path rises steeply enough in p for a load step (the caller's test), and the equilibrium found
+ * is taken only within ds of the predicted point q_p (the path's point at that p, not another
+ * branch's). MF_OK, MF_ENOCONVERGE (why, kind) or another code. */
+static int load_corrector(mf_system *y, double lf, double target, const double *dh,
+                          const double *q_p, double Lref, double ds, int *iterations,
+                          double *resid, char *why, size_t whylen, const char **kind)
+{
+    mf_system_restore_step(y);
+    for (int i = 0; dh && i < y->nq; i++)
+        y->q[i] += (target - lf) * dh[i];
+    int it = 0, line_it = 0;
+    y->damped_steps++;
+    int rc = mf_system_newton(y, target, &it, &line_it, resid, why, whylen, kind);
+    *iterations += it;
+    if (rc != MF_OK) return rc;
+    double d = 0.0;
+    for (int k = 0; k < y->nfree; k++) {
+        int i = y->free_index[k];
+        d += pow((y->q[i] - q_p[i]) / Lref, 2);
+    }
+    if (!(sqrt(d) <= ds)) {
+        snprintf(why, whylen,
+                 "the load step's equilibrium at %.6g is %.3g from the predicted point, farther "
+                 "than the arc step %.3g",
+                 target, sqrt(d), ds);
+        *kind = "diverged";
+        return MF_ENOCONVERGE;
+    }
+    return MF_OK;
+}
+
+/* Whether the last step of stage `stage` is far from a limit: stable, its least stiffness of the
+ * free coordinates at least STIFF of the largest along the stage so far (a limit ahead shows as
+ * that stiffness falling: mf_system_arc_resume's test, LIMIT_FRACTION). */
+static int far_from_limit(const mf_system *y, int stage)
+{
+    const mf_sys_step *last = y->nstep > 0 ? &y->steps[y->nstep - 1] : NULL;
+    if (!last || last->stage != stage || last->stable != 1 || !isfinite(last->lowest)) return 0;
+    double best = 0.0;
+    for (int k = 0; k < y->nstep; k++)
+        if (y->steps[k].stage == stage && y->steps[k].stable == 1 && isfinite(y->steps[k].lowest))
+            best = fmax(best, y->steps[k].lowest);
+    return last->lowest >= STIFF * best;
+}
+
 /* The steps of stage `stage` recorded so far. */
 static int steps_in_stage(const mf_system *y, int stage)
 {
@@ -301,8 +357,8 @@ static int arc_path(mf_system *y, int stage, double p_start, const double *dh, m
     int step = steps_in_stage(y, stage);
     const mf_sys_step *prev = y->nstep > 0 ? &y->steps[y->nstep - 1] : NULL;
     int again = prev && prev->stage == stage && prev->stage_parameter == lf;
-    if (lf > 0.0 && !again) rc = mf_system_record(y, stage, ++step, LOAD_OF(lf), lf, it, it * y->nline,
-                                        resid);
+    if (lf > 0.0 && !again)
+        rc = mf_system_record(y, stage, ++step, LOAD_OF(lf), lf, it, it * y->nline, resid);
     if (rc != MF_OK || !(lf < 1.0)) {
         free(buf);
         return rc;
@@ -323,7 +379,7 @@ static int arc_path(mf_system *y, int stage, double p_start, const double *dh, m
     /* The snap-through: the largest parameter before it falls (the limit), the last stable
      * step before it, and the first stable step after it at or past that parameter. */
     double lf_top = lf;
-    int folded = 0, from = -1, first = step;
+    int folded = 0, from = -1, first = step, sized = 0;
     while (rc == MF_OK) {
         if (step - first >= ARC_CAP * steps) {
             snprintf(why, sizeof why,
@@ -340,6 +396,10 @@ static int arc_path(mf_system *y, int stage, double p_start, const double *dh, m
             rc = MF_ENOCONVERGE;
             break;
         }
+        /* From the stage's start, the first step as long along the tangent as a load step of
+         * 1/steps is in p (the length scale L can be short against the coordinates' motion). */
+        if (!sized && !(p_start > 0.0) && tl >= STEEP) ds = ds0 = ds0 / tl;
+        sized = 1;
         memcpy(y->qstep, y->q, sizeof(double) * (size_t)nq);
         for (int l = 0; l < y->nline; l++)
             memcpy(y->Ustep[l], y->line[l]->U,
@@ -347,8 +407,18 @@ static int arc_path(mf_system *y, int stage, double p_start, const double *dh, m
         /* The last step lands on p = 1 by load control once the path would pass it. */
         int last = tl > 0.0 && lf + ds * tl >= 1.0 - 1e-12;
         it = 0;
+        int predicted = 0; /* the corrector's first iteration was the predictor (not counted) */
         mf_system_arc arc = {q_p, n, 0.0, tl, 0.0, dh, 0.0};
-        if (last) {
+        double target = last ? 1.0 : lf + ds * tl, along = last ? (1.0 - lf) / tl : ds;
+        for (int i = 0; i < nq; i++)
+            q_p[i] = y->q[i] + along * tq[i];
+        /* A step load control may solve; the whole system's Newton skipped after it failed
+         * (backoff). */
+        int steep = !lk && tl >= STEEP && far_from_limit(y, stage);
+        int skip = steep && y->skip_bordered > 0;
+        if (skip) {
+            /* load control's step, below */
+        } else if (last) {
             /* The held coordinates where p = 1 puts them. */
             for (int i = 0; dh && i < nq; i++)
                 y->q[i] += (1.0 - lf) * dh[i];
@@ -357,16 +427,30 @@ static int arc_path(mf_system *y, int stage, double p_start, const double *dh, m
             if (rc == MF_OK)
                 rc = mf_system_bordered(y, 1.0, NULL, &it, &resid, why, sizeof why, &kind);
         } else {
-            for (int i = 0; i < nq; i++) {
-                q_p[i] = y->q[i] + ds * tq[i];
+            for (int i = 0; i < nq; i++)
                 n[i] = y->free_[i] ? tq[i] / (Lref * Lref) : 0.0;
+            arc.lf_p = arc.lf = target;
+            /* From the converged state at the predicted p, the corrector's first iteration is
+             * the tangent predictor itself, the lines' responses to their ends' moves with it
+             * (its linearization is the converged one: the correction lies along the tangent
+             * and keeps p). A stage of line keys or positions starts at the predicted point. */
+            if (lk || dh) {
+                memcpy(y->q, q_p, sizeof(double) * (size_t)nq);
+                y->lin_valid = 0;
+                mf_system_hold_lines(y);
             }
-            arc.lf_p = arc.lf = lf + ds * tl;
-            memcpy(y->q, q_p, sizeof(double) * (size_t)nq);
-            y->lin_valid = 0;
-            mf_system_hold_lines(y);
-            rc = lk ? line_keys_correct(y, stage, &arc, &it, &resid, why, sizeof why, &kind, err)
-                    : mf_system_bordered(y, 0.0, &arc, &it, &resid, why, sizeof why, &kind);
+            if (lk)
+                rc = line_keys_correct(y, stage, &arc, &it, &resid, why, sizeof why, &kind, err);
+            else
+                rc = mf_system_bordered(y, 0.0, &arc, &it, &resid, why, sizeof why, &kind);
+            predicted = !lk && !dh;
+        }
+        if (steep) mf_system_backoff(y, skip, rc);
+        if (steep && (skip || rc == MF_ENOCONVERGE)) {
+            rc = load_corrector(y, lf, target, dh, q_p, Lref, ds, &it, &resid, why, sizeof why,
+                                &kind);
+            if (rc == MF_OK) arc.lf = target;
+            predicted = 0;
         }
         y->total_iterations += it;
         if (rc == MF_ENOCONVERGE) {
@@ -432,7 +516,7 @@ static int arc_path(mf_system *y, int stage, double p_start, const double *dh, m
             from = -2; /* one snap-through recorded */
         }
         if (rc != MF_OK || last) break;
-        if (it <= QUICK) ds = fmin(ARC_GROW * ds, ARC_MAX * ds0);
+        if (it - predicted <= QUICK) ds = fmin(ARC_GROW * ds, ARC_MAX * ds0);
         /* A stage of line keys: dG/dp at the new point (the lines linearized there again). */
         if (lk) rc = tau_linear(y, stage, lf, 1, err);
         if (rc == MF_ENOCONVERGE) {

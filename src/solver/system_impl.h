@@ -109,6 +109,9 @@ int mf_system_advance(mf_system *y, int stage, int step, double lf0, double lf1,
                       double tau1, mf_error *err);
 void mf_system_fail(mf_system *y, int stage, int step, double lf, const char *kind,
                     const char *why);
+/* After a step's whole-system Newton (rc) or its skip (skipped): load control's backoff, the
+ * steps that go to the damped iteration directly after it failed in a row (system.c). */
+void mf_system_backoff(mf_system *y, int skipped, int rc);
 
 /* The pieces both iterations share (system_newton.c; the scales system_balance.c's): G, the force
  * on every coordinate (with the applied and hydrostatic forces when all); A = dG/dq (row-major);
