@@ -172,32 +172,6 @@ static double largest(const double est[3])
     return v;
 }
 
-/* The nodes of gap [a, e] of the base line, where the wanted spacing on the intervals of grid
- * x[0 .. nx-1] is H[j]: k intervals of equal integral of 1/H, at least `least`; into out at *n. */
-static void fill_gap(const double *x, const double *H, int nx, double a, double e, int least,
-                     double *out, int *n)
-{
-    /* The integral of 1/H from a to e, piecewise. */
-    int j0 = mf_interval(nx, x, a);
-    double total = 0.0;
-    for (int j = j0; j < nx - 1 && x[j] < e; j++)
-        total += (fmin(x[j + 1], e) - fmax(x[j], a)) / H[j];
-    int k = (int)lround(total);
-    if (k < least) k = least;
-    if (k < 1) k = 1;
-    double want = total / k, acc = 0.0;
-    int made = 1;
-    for (int j = j0; j < nx - 1 && x[j] < e && made < k; j++) {
-        double lo = fmax(x[j], a), hi = fmin(x[j + 1], e), piece = (hi - lo) / H[j];
-        while (made < k && acc + piece >= made * want) {
-            out[(*n)++] = lo + (made * want - acc) * H[j];
-            made++;
-        }
-        acc += piece;
-    }
-    out[(*n)++] = e;
-}
-
 /* The spacings H on the intervals of grid x[0 .. n-1] (base length) capped in the bending layers
  * of the checked steps: at an attachment, a point load or a clamped end where the rod has
  * EI > 0, the solution turns over l = sqrt(EI / T) (T the step's tension there); until the
@@ -365,7 +339,8 @@ static int unpreview(mf_solver *s)
 /* The next node set of s (base model positions, base length) into *out, its count; 0 when it
  * cannot be made (too few nodes to read a monitor), -1 out of memory. ratio = estimate over
  * tolerance (> 1). */
-static int next_nodes(const mf_solver *s, double ratio, double tol, int coarsen, double **out)
+static int next_nodes(const mf_solver *s, double ratio, double tol, int coarsen, int graded,
+                      double **out)
 {
     const mf_model *b = s->base;
     double Lb = b->rod.length;
@@ -375,7 +350,7 @@ static int next_nodes(const mf_solver *s, double ratio, double tol, int coarsen,
     if (n < 5) return 0;
     double *x = malloc(sizeof(double) * (size_t)n), *H = malloc(sizeof(double) * (size_t)n);
     double *Q = malloc(sizeof(double) * (size_t)n);
-    double *r = NULL, *feat = mf_model_feature_nodes(b, &nf);
+    double *r = NULL, *feat = mf_model_feature_nodes(b, &nf), *xs = NULL, *Hs = NULL;
     if (!x || !H || !Q || !feat) goto fail;
     /* The grid: the last step's nodes over sigma, in the base length. */
     for (int i = 0; i < n; i++)
@@ -433,19 +408,20 @@ static int next_nodes(const mf_solver *s, double ratio, double tol, int coarsen,
     free(kink);
     layer_spacing(s, x, n, H);
     bed_spacing(s, x, n, H, tol);
-    /* Graded: neighbouring spacings differ by at most the ratio refine.c grades by, i.e. the
-     * spacing grows at most linearly with slope (ratio - 1) away from where it is smallest. */
-    for (int pass = 0; pass < 2; pass++)
-        for (int jj = 1; jj + 1 < n; jj++) {
-            int j = pass == 0 ? jj : n - 2 - jj, from = pass == 0 ? j - 1 : j + 1;
-            double d = fabs(0.5 * (x[j] + x[j + 1]) - 0.5 * (x[from] + x[from + 1]));
-            H[j] = fmin(H[j], H[from] + (MF_REFINE_RATIO - 1.0) * d);
-        }
+    /* Graded: neighbouring spacings differ by at most the ratio refine.c grades by, on the
+     * grid (or, graded, on a sub-grid as fine as the spacing: mf_adapt_grade). */
+    int ns = mf_adapt_grade(x, H, n, MF_REFINE_RATIO, graded, 4 * MF_ADAPT_MAX_NODES + n, &xs,
+                            &Hs);
+    if (ns < 0) goto fail;
+    if (!xs) {
+        rc = MF_ADAPT_MAX_NODES + 1;
+        goto done;
+    }
     /* The nodes, gap by gap between the features; each segment keeps its fewest intervals. */
     int least = mf_model_min_intervals(b);
     double span = 0.0;
-    for (int j = 0; j + 1 < n; j++)
-        span += (x[j + 1] - x[j]) / H[j];
+    for (int j = 0; j + 1 < ns; j++)
+        span += (xs[j + 1] - xs[j]) / Hs[j];
     if (span > MF_ADAPT_MAX_NODES) {
         rc = MF_ADAPT_MAX_NODES + 1; /* past the cap: not worth placing */
         goto done;
@@ -457,7 +433,7 @@ static int next_nodes(const mf_solver *s, double ratio, double tol, int coarsen,
         double a = feat[g - 1], e = feat[g];
         const mf_segprops *pr = &b->prop[mf_model_segment_at(b, 0.5 * (a + e))];
         int lg = (int)ceil(least * (e - a) / (pr->s1 - pr->s0) - 1e-9);
-        fill_gap(x, H, n, a, e, lg, o, &count);
+        mf_adapt_fill_gap(xs, Hs, ns, a, e, lg, o, &count);
     }
     if (count > MF_ADAPT_MAX_NODES) {
         free(o);
@@ -476,6 +452,8 @@ done:
     free(Q);
     free(r);
     free(feat);
+    free(xs);
+    free(Hs);
     return rc;
 }
 
@@ -525,6 +503,36 @@ static int warm_from(const mf_solver *s, mf_solver *t)
     return rc;
 }
 
+/* Solves s's base model on the nodes at[0 .. n-1] (taken) into *tp: fresh, and when that does
+ * not converge, from s's static equilibrium (mf_estimate_carry: a clump's kink on fine nodes,
+ * which the initial shape has not). The solve's return code; *tp may be NULL (err filled). */
+static int try_nodes(const mf_solver *s, double *at, int n, mf_solver **tp, mf_error *scratch)
+{
+    double *again = malloc(sizeof(double) * (size_t)n);
+    if (again) memcpy(again, at, sizeof(double) * (size_t)n);
+    mf_solver *t = solver_on(s, at, n, scratch);
+    int trc = t ? mf_solver_steps(t, scratch) : scratch->code;
+    if (trc == MF_ENOCONVERGE && again) {
+        mf_error e2;
+        memset(&e2, 0, sizeof e2);
+        mf_solver *w = solver_on(s, again, n, &e2);
+        again = NULL;
+        int wrc = w ? warm_from(s, w) : MF_EINPUT;
+        if (wrc == MF_OK) wrc = mf_solver_steps(w, &e2);
+        if (wrc == MF_OK) {
+            mf_solver_free(t);
+            t = w;
+            trc = MF_OK;
+        } else {
+            mf_solver_free(w);
+            if (wrc == MF_ENOMEM) trc = MF_ENOMEM;
+        }
+    }
+    free(again);
+    *tp = t;
+    return trc;
+}
+
 int mf_adapt_solve(mf_solver **sp, mf_error *err)
 {
     mf_solver *s = *sp;
@@ -548,7 +556,8 @@ int mf_adapt_solve(mf_solver **sp, mf_error *err)
      * before it: the result is the best, not the last). */
     mf_solver *best = s;
     double best_est[3] = {NAN, NAN, NAN}, best_ratio = HUGE_VAL, last_ratio = HUGE_VAL;
-    int stalled = 0;
+    /* graded on pieces (mf_adapt_grade) from the first pass on a cable's kink */
+    int stalled = 0, graded = mf_estimate_kinks(s->base, NULL, 0) > 0;
     for (int pass = 1;; pass++) {
         /* Only what the check and the monitor read (the stepper completed every step before a
          * stage changed the problem; the kept pass's other parts are computed when read). */
@@ -606,7 +615,7 @@ int mf_adapt_solve(mf_solver **sp, mf_error *err)
             break;
         }
         double *at = NULL;
-        n = next_nodes(s, ratio, tol, pass == 1, &at);
+        n = next_nodes(s, ratio, tol, pass == 1, graded, &at);
         if (n < 0) {
             rc = mf_error_set(err, MF_ENOMEM, "out of memory");
             break;
@@ -620,29 +629,25 @@ int mf_adapt_solve(mf_solver **sp, mf_error *err)
         }
         mf_error scratch;
         memset(&scratch, 0, sizeof scratch);
-        double *again = malloc(sizeof(double) * (size_t)n);
-        if (again) memcpy(again, at, sizeof(double) * (size_t)n);
-        mf_solver *t = solver_on(s, at, n, &scratch);
-        int trc = t ? mf_solver_steps(t, &scratch) : scratch.code;
-        if (trc == MF_ENOCONVERGE && again) {
-            /* From the last pass's static equilibrium instead of the initial shape (a
-             * clump's kink on fine nodes: the initial shape has none). */
-            mf_error e2;
-            memset(&e2, 0, sizeof e2);
-            mf_solver *w = solver_on(s, again, n, &e2);
-            again = NULL;
-            int wrc = w ? warm_from(s, w) : MF_EINPUT;
-            if (wrc == MF_OK) wrc = mf_solver_steps(w, &e2);
-            if (wrc == MF_OK) {
+        mf_solver *t = NULL;
+        int trc = try_nodes(s, at, n, &t, &scratch);
+        if (trc != MF_OK && trc != MF_ENOMEM && !graded) {
+            /* Once more graded on pieces, and so every later pass (docs/accuracy.md: a snag's
+             * neighbouring spacings 4.2 apart, its first step diverged; graded, it converged). */
+            graded = 1;
+            double *g = NULL;
+            int ng = next_nodes(s, ratio, tol, pass == 1, 1, &g);
+            if (ng < 0) trc = MF_ENOMEM;
+            if (ng > 0 && ng <= MF_ADAPT_MAX_NODES) {
                 mf_solver_free(t);
-                t = w;
-                trc = MF_OK;
+                t = NULL;
+                memset(&scratch, 0, sizeof scratch);
+                n = ng;
+                trc = try_nodes(s, g, ng, &t, &scratch);
             } else {
-                mf_solver_free(w);
-                if (wrc == MF_ENOMEM) trc = MF_ENOMEM;
+                free(g);
             }
         }
-        free(again);
         if (trc == MF_ENOMEM) {
             mf_solver_free(t);
             rc = mf_error_set(err, MF_ENOMEM, "out of memory");
@@ -690,5 +695,5 @@ double mf_adapt_ratio(const mf_solver *s, double tol, double est[3], int *resolv
 
 int mf_adapt_next_nodes(const mf_solver *s, double ratio, double tol, int coarsen, double **out)
 {
-    return next_nodes(s, ratio, tol, coarsen, out);
+    return next_nodes(s, ratio, tol, coarsen, 0, out);
 }

@@ -32,4 +32,19 @@ double mf_adapt_ratio(const mf_solver *s, double tol, double est[3], int *resolv
  * cap (*out NULL), -1 out of memory. */
 int mf_adapt_next_nodes(const mf_solver *s, double ratio, double tol, int coarsen, double **out);
 
+/* The spacings H[j] wanted on the intervals of grid x[0 .. n-1], graded so that neighbouring
+ * spacings differ by at most `ratio`: on x itself (a spacing's steps are then the grid's), or
+ * with `graded` on a sub-grid of x whose every piece is no longer than its spacing (so that
+ * they are steps of the spacing). Into *xs (m points) and *Hs (m - 1 spacings), malloc'd,
+ * returning m; -1 out of memory; cap + 1 (both NULL) when the sub-grid would pass cap pieces
+ * (adapt_grade.c). */
+int mf_adapt_grade(const double *x, const double *H, int n, double ratio, int graded, int cap,
+                   double **xs, double **Hs);
+
+/* The nodes of gap [a, e] of the base line, where the wanted spacing on the intervals of grid
+ * x[0 .. nx-1] is H[j]: k intervals of equal integral of 1/H, at least `least`; into out at *n
+ * (adapt_grade.c). */
+void mf_adapt_fill_gap(const double *x, const double *H, int nx, double a, double e, int least,
+                       double *out, int *n);
+
 #endif
