@@ -7,7 +7,7 @@
  * reaction (the bed's layer), where the line leaves the contact band and T(s), x(s), z(s).
  * With an argument, the audit's wider matrix, printed, not asserted (not a ctest): "laid" (k =
  * 1e5 .. 1e9 planar, turned and moved, in mm; adapted to 1e-7, with the cost against one solve
- * on the final nodes), "even" (41 .. 241 even nodes: effectivities), "payout [DISC]",
+ * on the final nodes), "even" (41 .. 241 even nodes: effectivities), "one K N", "payout [DISC]",
  * "snag [DISC] [K] [STEPS]". */
 #include "support.h"
 
@@ -466,6 +466,15 @@ int main(int argc, char **argv)
                     laid_result r = laid_run(&c, "{nodes: 41, tolerance: 1.0e-7}", &ref);
                     print_laid("adapted 1e-7", &c, &r, &ref);
                 }
+        }
+        if (!strcmp(what, "one") && argc > 3) {
+            laid_model c = LAID(atof(argv[2]), 37.0, 0.0, 0);
+            ref_laid ref;
+            ref_laid_soft(c.L, c.w, c.EA, c.k, c.X, c.Z, &ref);
+            char d[64];
+            snprintf(d, sizeof d, "{nodes: %s}", argv[3]);
+            laid_result r = laid_run(&c, d, &ref);
+            print_laid(d, &c, &r, &ref);
         }
         if (!strcmp(what, "even")) {
             const double ks[] = {1e5, 1e7, 1e9};
