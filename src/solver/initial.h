@@ -63,6 +63,10 @@ int mf_initial_soft(struct mf_solver *s, double lf, int *iterations, double *res
 int mf_initial_soft_escape(struct mf_solver *s, double lf, const double *Ub, double *amp,
                            int *iterations, double *residual, char *why, size_t whylen);
 
+/* An escape's amplitude (start_soft.c; path.c's catenary escape and the one above): the largest
+ * distance of a node between the states U and Ub, over the rod's length L. */
+double mf_initial_escape_amplitude(const mf_problem *p, const double *U, const double *Ub);
+
 /* Which initial shape `auto` resolves to for this model. */
 mf_initial mf_initial_resolve(const mf_model *m);
 

@@ -246,15 +246,7 @@ static int escape_to_catenary(mf_solver *s, double lf, const double *Ub, mf_stab
         int rc = mf_solver_newton(s, lf, &it, resid, why, whylen);
         *iterations += it;
         if (rc == MF_OK && state_stability(s, st, full) == 1) {
-            double far = 0.0;
-            for (int j = 0; j < s->p.basis->nnodes; j++) {
-                const double *r = s->U + s->p.lay.vec_dof[2 * j], *rb = Ub + s->p.lay.vec_dof[2 * j];
-                double d2 = 0.0;
-                for (int c = 0; c < s->p.d; c++)
-                    d2 += (r[c] - rb[c]) * (r[c] - rb[c]);
-                far = fmax(far, sqrt(d2));
-            }
-            *amp = far / s->p.L;
+            *amp = mf_initial_escape_amplitude(&s->p, s->U, Ub);
             return MF_OK;
         }
     }

@@ -282,6 +282,19 @@ int mf_initial_soft(struct mf_solver *s, double lf, int *iterations, double *res
     return ok ? MF_OK : MF_RETRY;
 }
 
+double mf_initial_escape_amplitude(const mf_problem *p, const double *U, const double *Ub)
+{
+    double far = 0.0;
+    for (int j = 0; j < p->basis->nnodes; j++) {
+        const double *a = U + p->lay.vec_dof[2 * j], *b = Ub + p->lay.vec_dof[2 * j];
+        double d2 = 0.0;
+        for (int c = 0; c < p->d; c++)
+            d2 += (a[c] - b[c]) * (a[c] - b[c]);
+        far = fmax(far, sqrt(d2));
+    }
+    return far / p->L;
+}
+
 int mf_initial_soft_escape(struct mf_solver *s, double lf, const double *Ub, double *amp,
                            int *iterations, double *residual, char *why, size_t whylen)
 {
@@ -289,15 +302,7 @@ int mf_initial_soft_escape(struct mf_solver *s, double lf, const double *Ub, dou
     memcpy(s->U, s->nw->Usave, sizeof(double) * (size_t)n);
     int rc = mf_initial_soft(s, lf, iterations, residual, why, whylen);
     if (rc == MF_OK) {
-        double far = 0.0;
-        for (int j = 0; j < s->p.basis->nnodes; j++) {
-            const double *a = s->U + s->p.lay.vec_dof[2 * j], *b = Ub + s->p.lay.vec_dof[2 * j];
-            double d2 = 0.0;
-            for (int c = 0; c < s->p.d; c++)
-                d2 += (a[c] - b[c]) * (a[c] - b[c]);
-            far = fmax(far, sqrt(d2));
-        }
-        *amp = far / s->p.L;
+        *amp = mf_initial_escape_amplitude(&s->p, s->U, Ub);
         return MF_OK;
     }
     memcpy(s->U, Ub, sizeof(double) * (size_t)n);
