@@ -27,6 +27,7 @@ static mf_model *parse(const char *text)
     if (!m) {
         print_error("unexpected error: %s: error: %s\n", err.where, err.message);
         fail();
+        abort(); /* fail() does not return; the analyzer does not know it */
     }
     return m;
 }
@@ -118,7 +119,7 @@ static void assert_models_equal(const mf_model *a, const mf_model *b)
     assert_int_equal(da->method, db->method);
     assert_int_equal(da->nodes, db->nodes);
     assert_true((da->positions == NULL) == (db->positions == NULL));
-    for (int i = 0; da->positions && i < da->nodes; i++)
+    for (int i = 0; da->positions && db->positions && i < da->nodes; i++)
         assert_true(da->positions[i] == db->positions[i]);
     assert_true(da->support == db->support && da->alpha_c == db->alpha_c && da->q == db->q);
     assert_int_equal(da->rbf, db->rbf);
@@ -208,8 +209,11 @@ static void reader_should_read_the_contract_example(void **state)
     (void)state;
     mf_error err;
     mf_model *m = mf_model_read(mf_test_path("tests/data/model/contract.yaml"), 0, NULL, &err);
-    if (!m) print_error("%s: error: %s\n", err.where, err.message);
-    assert_non_null(m);
+    if (!m) {
+        print_error("%s: error: %s\n", err.where, err.message);
+        fail();
+        return; /* fail() does not return; the analyzer does not know it */
+    }
     assert_string_equal(m->title, "Catenary between two supports");
     assert_true(m->rod.length == 100 && m->rod.EI == 10 && m->rod.EA == 1e7 &&
                 m->rod.weight == 100);
@@ -241,8 +245,11 @@ static void reader_should_read_every_key(void **state)
     (void)state;
     mf_error err;
     mf_model *m = mf_model_read(mf_test_path("tests/data/model/every_key.yaml"), 0, NULL, &err);
-    if (!m) print_error("%s: error: %s\n", err.where, err.message);
-    assert_non_null(m);
+    if (!m) {
+        print_error("%s: error: %s\n", err.where, err.message);
+        fail();
+        return; /* fail() does not return; the analyzer does not know it */
+    }
     assert_string_equal(m->title, "Every key: \"quoted\", \xc3\xa9, tab\there");
     assert_true(m->rod.length == 120.5 && m->rod.EI == 2500 && isinf(m->rod.EA) && m->rod.EA > 0 &&
                 m->rod.weight == -3.25);
@@ -841,8 +848,11 @@ static void set_should_address_a_list_item_by_index(void **state)
     const char *sets[] = {"point_loads.1.force=[1, 2, 3]", "point_loads.0.s=15",
                           "point_loads.2={s: 30, force: [0, 0, -3]}", "point_loads.2.force.2=-4"};
     mf_model *m = parse_sets(text, 4, sets, &err);
-    if (!m) print_error("%s: error: %s\n", err.where, err.message);
-    assert_non_null(m);
+    if (!m) {
+        print_error("%s: error: %s\n", err.where, err.message);
+        fail();
+        return; /* fail() does not return; the analyzer does not know it */
+    }
     assert_int_equal(m->npoint, 3);
     assert_true(m->point[0].s == 15);
     assert_vector(m->point[1].force, 1, 2, 3);
@@ -1154,7 +1164,7 @@ static void first_item(const char *pattern, char *path, size_t size)
 {
     size_t k = 0;
     for (const char *c = pattern; *c && k + 1 < size; c++)
-        path[k++] = *c == '*' ? '0' : *c;
+        path[k++] = (char)(*c == '*' ? '0' : *c);
     path[k] = 0;
 }
 
@@ -1222,7 +1232,7 @@ static void every_table_key_should_be_accepted_by_set_and_appear_in_check_output
         size_t k = 0;
         pointer[k++] = '/';
         for (const char *c = path; *c && k + 1 < sizeof pointer; c++)
-            pointer[k++] = *c == '.' ? '/' : *c;
+            pointer[k++] = (char)(*c == '.' ? '/' : *c);
         pointer[k] = 0;
         struct fy_node *node = NULL;
         int f = 0;
