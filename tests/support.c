@@ -1,6 +1,7 @@
 /* Shared helpers for the cmocka tests (tests/support.h). */
 #include "support.h"
 
+#include "analytic/mooring.h"
 #include "io/result.h"
 #include "model/model.h"
 #include "physics/assemble.h"
@@ -195,36 +196,85 @@ int mf_test_touchdowns_in(mf_solver *s, double a, double b, double ds, double *t
     return ntd;
 }
 
+#define SPREAD_PI 3.14159265358979323846
+
+void mf_test_spread_text(char *buf, size_t n, const mf_test_spread_legs *c)
+{
+    static const double origin[6] = {0, 0, 0, 0, 0, 0};
+    const double *q = c->pose ? c->pose : origin;
+    int at = snprintf(buf, n, "points:\n");
+    for (int i = 0; i < 3; i++) {
+        double t = 2.0 * SPREAD_PI * i / 3.0;
+        double a[3] = {c->ra * cos(t), c->ra * sin(t), c->za};
+        if (c->anchor) memcpy(a, c->anchor[i], sizeof a);
+        at += snprintf(buf + at, n - (size_t)at,
+                       "  a%d: {position: [%.17g, %.17g, %.17g], fixed: xyz}\n", i + 1, a[0],
+                       a[1], a[2]);
+    }
+    at += snprintf(buf + at, n - (size_t)at,
+                   "bodies:\n  platform:\n"
+                   "    position: [%.17g, %.17g, %.17g, %.17g, %.17g, %.17g]\n"
+                   "%s%s%s"
+                   "    force: [%.17g, %.17g, %.17g, %.17g, %.17g, %.17g]\n"
+                   "%s%s%s%slines:\n",
+                   q[0], q[1], q[2], q[3], q[4], q[5], c->fixed ? "    fixed: " : "",
+                   c->fixed ? c->fixed : "", c->fixed ? "\n" : "", c->F[0], c->F[1], c->F[2],
+                   c->F[3], c->F[4], c->F[5], c->stiffness ? "    stiffness: " : "",
+                   c->stiffness ? c->stiffness : "", c->stiffness ? "\n" : "",
+                   c->top ? c->top : "");
+    for (int i = 0; i < 3; i++) {
+        double t = 2.0 * SPREAD_PI * i / 3.0;
+        at += snprintf(buf + at, n - (size_t)at,
+                       "  - name: leg%d\n"
+                       "    rod: {segments: [{length: %.17g, EA: %.17g, weight: %.17g}]}\n"
+                       "    ends: {start: {point: a%d}, end: {body: platform, offset: [%.17g, "
+                       "%.17g, %.17g]}}\n%s",
+                       i + 1, c->L, c->EA, c->w, i + 1, c->rf * cos(t), c->rf * sin(t), c->zf,
+                       c->leg ? c->leg : "");
+    }
+    at += snprintf(buf + at, n - (size_t)at, "%s", c->tail ? c->tail : "");
+    assert_true(at > 0 && (size_t)at < n);
+}
+
+void mf_test_spread_reference(const mf_test_spread_legs *c, int seabed, mf_ref_body_state *s)
+{
+    mf_ref_body b;
+    memset(&b, 0, sizeof b);
+    b.nline = 3;
+    for (int i = 0; i < 3; i++) {
+        double t = 2.0 * SPREAD_PI * i / 3.0;
+        b.line[i] = (mf_ref_line){c->L, c->w, c->EA, seabed};
+        b.anchor[i][0] = c->ra * cos(t);
+        b.anchor[i][1] = c->ra * sin(t);
+        b.anchor[i][2] = c->za;
+        if (c->anchor) memcpy(b.anchor[i], c->anchor[i], sizeof b.anchor[i]);
+        b.offset[i][0] = c->rf * cos(t);
+        b.offset[i][1] = c->rf * sin(t);
+        b.offset[i][2] = c->zf;
+    }
+    memcpy(b.force, c->F, sizeof b.force);
+    b.fixed = MF_DOF_Z | MF_DOF_ROLL | MF_DOF_PITCH;
+    const double q0[6] = {0, 0, 0, 0, 0, 0};
+    assert_int_equal(mf_ref_body_equilibrium(&b, q0, s), MF_OK);
+}
+
 void mf_test_spread(char *buf, size_t n, const double pose[6], const char *fixed,
                     const char *method, int nodes, int steps)
 {
-    int at = snprintf(buf, n,
-                      "points:\n"
-                      "  a1: {position: [800, 0, -200], fixed: xyz}\n"
-                      "  a2: {position: [-400, 692.8203230275509, -200], fixed: xyz}\n"
-                      "  a3: {position: [-400, -692.8203230275509, -200], fixed: xyz}\n"
-                      "bodies:\n"
-                      "  platform:\n"
-                      "    position: [%.17g, %.17g, %.17g, %.17g, %.17g, %.17g]\n"
-                      "%s%s%s"
-                      "    force: [1.5e6, 0.4e6, 0, 0, 0, 8.0e6]\n"
-                      "    stiffness: [[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,3.0e7,0,0,0],"
-                      "[0,0,0,4.0e9,0,0],[0,0,0,0,4.0e9,0],[0,0,0,0,0,0]]\n",
-                      pose[0], pose[1], pose[2], pose[3], pose[4], pose[5],
-                      fixed ? "    fixed: " : "", fixed ? fixed : "", fixed ? "\n" : "");
-    if (steps > 0) at += snprintf(buf + at, n - (size_t)at, "analysis: {steps: %d}\n", steps);
-    at += snprintf(buf + at, n - (size_t)at, "lines:\n");
-    for (int i = 0; i < 3; i++) {
-        double th = 2.0 * 3.14159265358979323846 * i / 3.0;
-        at += snprintf(buf + at, n - (size_t)at,
-                       "  - name: leg%d\n"
-                       "    rod: {segments: [{length: 850, EA: 7.5e8, weight: 1300}]}\n"
-                       "    ends: {start: {point: a%d}, end: {body: platform, offset: [%.17g, "
-                       "%.17g, -10]}}\n"
-                       "    seabed: {z: -200, stiffness: 1.0e5}\n"
-                       "    discretization: {%s%s%snodes: %d}\n",
-                       i + 1, i + 1, 20 * cos(th), 20 * sin(th), method ? "method: " : "",
-                       method ? method : "", method ? ", " : "", nodes);
-    }
-    assert_true(at > 0 && (size_t)at < n);
+    static const double anchor[3][3] = {{800, 0, -200},
+                                        {-400, 692.8203230275509, -200},
+                                        {-400, -692.8203230275509, -200}};
+    char top[64] = "", leg[160];
+    if (steps > 0) snprintf(top, sizeof top, "analysis: {steps: %d}\n", steps);
+    snprintf(leg, sizeof leg,
+             "    seabed: {z: -200, stiffness: 1.0e5}\n"
+             "    discretization: {%s%s%snodes: %d}\n",
+             method ? "method: " : "", method ? method : "", method ? ", " : "", nodes);
+    mf_test_spread_legs c = {
+        .L = 850, .w = 1300, .EA = 7.5e8, .rf = 20, .zf = -10, .F = {1.5e6, 0.4e6, 0, 0, 0, 8.0e6},
+        .anchor = anchor, .pose = pose, .fixed = fixed,
+        .stiffness = "[[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,3.0e7,0,0,0],"
+                     "[0,0,0,4.0e9,0,0],[0,0,0,0,4.0e9,0],[0,0,0,0,0,0]]",
+        .top = top, .leg = leg};
+    mf_test_spread_text(buf, n, &c);
 }

@@ -8,6 +8,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "analytic/mooring.h"
 #include "model/model.h"
 #include "solver/solver.h"
 
@@ -57,6 +58,25 @@ int mf_test_tangent_against_differences(mf_solver *s, double lf, int ends, doubl
  * caller frees it (mf_system_free). */
 struct mf_system;
 struct mf_system *mf_test_system(const char *yaml);
+
+/* A three-leg spread of the system tests (the legs leg1 .. leg3 from the points a1 .. a3 to the
+ * body `platform`): each leg of length L, weight w and axial stiffness EA, from its anchor (given
+ * in anchor, or NULL: at radius ra and height za, a1 on x and the others at 120 and 240 degrees)
+ * to its fairlead at radius rf and height zf on the body at pose (NULL: the origin), held in
+ * `fixed` (a YAML list, NULL for none), with the force F and the stiffness `stiffness` (a YAML
+ * 6x6, NULL for none). `top` (top-level YAML before the lines), `leg` (each leg's further keys,
+ * indented by 4) and `tail` (top-level YAML after the lines) may be NULL. */
+typedef struct {
+    double L, w, EA, ra, za, rf, zf, F[6];
+    const double (*anchor)[3], *pose;
+    const char *fixed, *stiffness, *top, *leg, *tail;
+} mf_test_spread_legs;
+void mf_test_spread_text(char *buf, size_t n, const mf_test_spread_legs *c);
+
+/* The closed-form reference (src/analytic/mooring.h) of that spread, its body held in z, roll and
+ * pitch, the legs laid on their anchors' level when seabed is set: its equilibrium from the
+ * origin into *s (the test fails unless it converges). */
+void mf_test_spread_reference(const mf_test_spread_legs *c, int seabed, mf_ref_body_state *s);
 
 /* The three-leg spread of the system tests into buf: anchors 800 m out at z = -200 (a1, a2, a3),
  * legs of chain (850 m, EA 7.5e8, 1300 N/m) on a seabed of 1e5 N/m/m to fairleads 20 m out and

@@ -23,7 +23,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
 #define TOL 1e-7
 
 /* The system of YAML text, adapted, each pass from the pass before (cold 0, the default) or
@@ -132,56 +131,37 @@ static void line_effectivity(mf_system *y, int l, double L, double w, double EA)
 #define SPREAD_W 1300.0
 #define SPREAD_EA 7.5e8
 
+/* Legs of L, w, EA from anchors at radius ra and height za to fairleads at radius rf, zf on the
+ * platform held in z, roll and pitch, with force F (tests/support.h). */
+static mf_test_spread_legs spread_legs(double L, double w, double EA, double ra, double za,
+                                       double rf, double zf, const double F[6])
+{
+    mf_test_spread_legs c = {.L = L, .w = w, .EA = EA, .ra = ra, .za = za, .rf = rf, .zf = zf,
+                             .fixed = "[z, roll, pitch]"};
+    memcpy(c.F, F, sizeof c.F);
+    return c;
+}
+
+/* The spread as YAML, the lines on `nodes` nodes (and the seabed's YAML, "" for none) in `steps`
+ * load steps. */
 static void spread_text(char *buf, size_t n, int nodes, int steps, const char *seabed, double L,
                         double w, double EA, double ra, double za, double rf, double zf,
                         const double F[6])
 {
-    int at = snprintf(buf, n, "points:\n");
-    for (int i = 0; i < 3; i++) {
-        double t = 2.0 * PI * i / 3.0;
-        at += snprintf(buf + at, n - (size_t)at,
-                       "  a%d: {position: [%.17g, %.17g, %.17g], fixed: xyz}\n", i + 1,
-                       ra * cos(t), ra * sin(t), za);
-    }
-    at += snprintf(buf + at, n - (size_t)at,
-                   "bodies:\n  platform:\n    position: [0, 0, 0, 0, 0, 0]\n"
-                   "    fixed: [z, roll, pitch]\n"
-                   "    force: [%.17g, %.17g, %.17g, %.17g, %.17g, %.17g]\nlines:\n",
-                   F[0], F[1], F[2], F[3], F[4], F[5]);
-    for (int i = 0; i < 3; i++) {
-        double t = 2.0 * PI * i / 3.0;
-        at += snprintf(buf + at, n - (size_t)at,
-                       "  - name: leg%d\n"
-                       "    rod: {segments: [{length: %.17g, EA: %.17g, weight: %.17g}]}\n"
-                       "    ends: {start: {point: a%d}, end: {body: platform, offset: [%.17g, "
-                       "%.17g, %.17g]}}\n",
-                       i + 1, L, EA, w, i + 1, rf * cos(t), rf * sin(t), zf);
-    }
-    snprintf(buf + at, n - (size_t)at,
+    char tail[256];
+    snprintf(tail, sizeof tail,
              "%sdiscretization: {nodes: %d, tolerance: %g}\nanalysis: {steps: %d}\n", seabed,
              nodes, TOL, steps);
+    mf_test_spread_legs c = spread_legs(L, w, EA, ra, za, rf, zf, F);
+    c.tail = tail;
+    mf_test_spread_text(buf, n, &c);
 }
 
 static void spread_reference(double L, double w, double EA, int seabed, double ra, double za,
                              double rf, double zf, const double F[6], mf_ref_body_state *s)
 {
-    mf_ref_body b;
-    memset(&b, 0, sizeof b);
-    b.nline = 3;
-    for (int i = 0; i < 3; i++) {
-        double t = 2.0 * PI * i / 3.0;
-        b.line[i] = (mf_ref_line){L, w, EA, seabed};
-        b.anchor[i][0] = ra * cos(t);
-        b.anchor[i][1] = ra * sin(t);
-        b.anchor[i][2] = za;
-        b.offset[i][0] = rf * cos(t);
-        b.offset[i][1] = rf * sin(t);
-        b.offset[i][2] = zf;
-    }
-    memcpy(b.force, F, sizeof b.force);
-    b.fixed = MF_DOF_Z | MF_DOF_ROLL | MF_DOF_PITCH;
-    const double q0[6] = {0, 0, 0, 0, 0, 0};
-    assert_int_equal(mf_ref_body_equilibrium(&b, q0, s), MF_OK);
+    mf_test_spread_legs c = spread_legs(L, w, EA, ra, za, rf, zf, F);
+    mf_test_spread_reference(&c, seabed, s);
 }
 
 /* The platform's pose (metres over the 20 m fairlead radius, radians) and the fairlead tensions

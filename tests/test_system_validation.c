@@ -14,65 +14,32 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
 
 /* Legs of L, w, EA from anchors at radius ra, depth za, to fairleads at radius rf, zf on a body
- * held in z, roll and pitch, with force F (6): as YAML and as the reference's body. */
+ * held in z, roll and pitch, with force F (6) (tests/support.h), on `nodes` nodes, on a seabed of
+ * stiffness k at the anchors' depth when seabed is set: as YAML and as the reference's body. */
 typedef struct {
-    double L, w, EA, ra, za, rf, zf, F[6];
+    mf_test_spread_legs legs;
     int seabed, nodes;
     double k; /* seabed stiffness */
 } spread_case;
 
 static void spread_text(const spread_case *c, char *buf, size_t n)
 {
-    int at = snprintf(buf, n, "points:\n");
-    for (int i = 0; i < 3; i++) {
-        double t = 2.0 * PI * i / 3.0;
-        at += snprintf(buf + at, n - (size_t)at,
-                       "  a%d: {position: [%.17g, %.17g, %.17g], fixed: xyz}\n", i + 1,
-                       c->ra * cos(t), c->ra * sin(t), c->za);
-    }
-    at += snprintf(buf + at, n - (size_t)at,
-                   "bodies:\n  platform:\n    position: [0, 0, 0, 0, 0, 0]\n"
-                   "    fixed: [z, roll, pitch]\n"
-                   "    force: [%.17g, %.17g, %.17g, %.17g, %.17g, %.17g]\nlines:\n",
-                   c->F[0], c->F[1], c->F[2], c->F[3], c->F[4], c->F[5]);
-    for (int i = 0; i < 3; i++) {
-        double t = 2.0 * PI * i / 3.0;
-        at += snprintf(buf + at, n - (size_t)at,
-                       "  - name: leg%d\n"
-                       "    rod: {segments: [{length: %.17g, EA: %.17g, weight: %.17g}]}\n"
-                       "    ends: {start: {point: a%d}, end: {body: platform, offset: [%.17g, "
-                       "%.17g, %.17g]}}\n"
-                       "    discretization: {nodes: %d}\n",
-                       i + 1, c->L, c->EA, c->w, i + 1, c->rf * cos(t), c->rf * sin(t), c->zf,
-                       c->nodes);
-        if (c->seabed)
-            at += snprintf(buf + at, n - (size_t)at, "    seabed: {z: %.17g, stiffness: %g}\n",
-                           c->za, c->k);
-    }
+    char leg[160];
+    int at = snprintf(leg, sizeof leg, "    discretization: {nodes: %d}\n", c->nodes);
+    if (c->seabed)
+        snprintf(leg + at, sizeof leg - (size_t)at, "    seabed: {z: %.17g, stiffness: %g}\n",
+                 c->legs.za, c->k);
+    mf_test_spread_legs legs = c->legs;
+    legs.fixed = "[z, roll, pitch]";
+    legs.leg = leg;
+    mf_test_spread_text(buf, n, &legs);
 }
 
 static void spread_reference(const spread_case *c, mf_ref_body_state *s)
 {
-    mf_ref_body b;
-    memset(&b, 0, sizeof b);
-    b.nline = 3;
-    for (int i = 0; i < 3; i++) {
-        double t = 2.0 * PI * i / 3.0;
-        b.line[i] = (mf_ref_line){c->L, c->w, c->EA, c->seabed};
-        b.anchor[i][0] = c->ra * cos(t);
-        b.anchor[i][1] = c->ra * sin(t);
-        b.anchor[i][2] = c->za;
-        b.offset[i][0] = c->rf * cos(t);
-        b.offset[i][1] = c->rf * sin(t);
-        b.offset[i][2] = c->zf;
-    }
-    memcpy(b.force, c->F, sizeof b.force);
-    b.fixed = MF_DOF_Z | MF_DOF_ROLL | MF_DOF_PITCH;
-    const double q0[6] = {0, 0, 0, 0, 0, 0};
-    assert_int_equal(mf_ref_body_equilibrium(&b, q0, s), MF_OK);
+    mf_test_spread_reference(&c->legs, c->seabed, s);
 }
 
 /* The solver's last step against the reference: pose (metres and radians), the fairlead
@@ -106,8 +73,10 @@ static void compare(const mf_system *y, const mf_ref_body_state *r, double tol_p
 static void test_suspended_spread_against_closed_form(void **state)
 {
     (void)state;
-    spread_case c = {.L = 700, .w = 1300, .EA = 7.5e8, .ra = 600, .za = -200, .rf = 20,
-                     .zf = -10, .F = {4.0e5, 1.5e5, 0, 0, 0, 3.0e6}, .seabed = 0, .nodes = 61};
+    spread_case c = {.legs = {.L = 700, .w = 1300, .EA = 7.5e8, .ra = 600, .za = -200, .rf = 20,
+                              .zf = -10, .F = {4.0e5, 1.5e5, 0, 0, 0, 3.0e6}},
+                     .seabed = 0,
+                     .nodes = 61};
     char yaml[8192];
     spread_text(&c, yaml, sizeof yaml);
     mf_ref_body_state r;
@@ -126,8 +95,11 @@ static void test_suspended_spread_against_closed_form(void **state)
 static void test_laid_spread_against_closed_form(void **state)
 {
     (void)state;
-    spread_case c = {.L = 850, .w = 1279, .EA = 7.5e8, .ra = 800, .za = -200, .rf = 20,
-                     .zf = -10, .F = {5.0e5, 0, 0, 0, 0, 0}, .seabed = 1, .nodes = 201, .k = 1e7};
+    spread_case c = {.legs = {.L = 850, .w = 1279, .EA = 7.5e8, .ra = 800, .za = -200, .rf = 20,
+                              .zf = -10, .F = {5.0e5, 0, 0, 0, 0, 0}},
+                     .seabed = 1,
+                     .nodes = 201,
+                     .k = 1e7};
     char yaml[8192];
     spread_text(&c, yaml, sizeof yaml);
     mf_ref_body_state r;
@@ -153,8 +125,9 @@ static void test_moordyn_round_trip(void **state)
     free(text);
     mf_system *y = mf_test_system(yaml);
     free(yaml);
-    spread_case c = {.L = 850, .w = 1279, .EA = 7.5e8, .ra = 800, .za = -200, .rf = 20,
-                     .zf = -10, .F = {5.0e5, 0, 0, 0, 0, 0}, .seabed = 1};
+    spread_case c = {.legs = {.L = 850, .w = 1279, .EA = 7.5e8, .ra = 800, .za = -200, .rf = 20,
+                              .zf = -10, .F = {5.0e5, 0, 0, 0, 0, 0}},
+                     .seabed = 1};
     mf_ref_body_state r;
     spread_reference(&c, &r);
     const mf_sys_step *st = &y->steps[y->nstep - 1];
