@@ -216,8 +216,9 @@ typedef struct {
     double s0, Ls, w;
     const double *A, *B;
     double *U;
-    double lf1; /* the load factor of the start */
-    double *td; /* a laid span's touchdown (arc length) goes here */
+    double lf1;             /* the load factor of the start */
+    double *td;             /* a laid span's touchdown (arc length) goes here */
+    mf_laid_rod_kept *kept; /* a laid rod solved before, or NULL */
 } span;
 
 static int in_span(const span *sp, double s)
@@ -230,6 +231,24 @@ static int in_span(const span *sp, double s)
 static void put_span_node(const span *sp, int j, const double r[3], const double r1[3])
 {
     put_node(sp->p, sp->U, j, r, r1);
+}
+
+/* The laid rod of a laid span to (X, Z) (seabed_rod.h) into *rod: sp->kept's when it was solved
+ * for the same, else solved into own (and kept); the solve's return. */
+static int span_rod(const span *sp, double X, double Z, mf_laid_rod *own, const mf_laid_rod **rod)
+{
+    const mf_model *m = sp->m;
+    mf_laid_rod_kept *k = sp->kept;
+    double EA = line_EA(m);
+    *rod = own;
+    if (k && k->solved && k->Ls == sp->Ls && k->w == sp->w && k->EA == EA && k->law == m->rod.law &&
+        k->EI == m->rod.EI && k->X == X && k->Z == Z) {
+        *rod = &k->rod;
+        return k->rc;
+    }
+    int rc = mf_laid_rod_solve(sp->Ls, sp->w, EA, m->rod.law, m->rod.EI, X, Z, own);
+    if (k) *k = (mf_laid_rod_kept){1, rc, sp->Ls, sp->w, EA, m->rod.EI, X, Z, m->rod.law, *own};
+    return rc;
 }
 
 static int laid_span(const span *sp)
@@ -253,11 +272,12 @@ static int laid_span(const span *sp)
         .L0 = sp->Ls - laid.LB, .w = w, .EA = line_EA(m), .law = MF_LAW_HOOKE, .H = H, .Va = 0};
     double pen = w / m->seabed.stiffness, dir = from_a ? 1.0 : -1.0;
     /* A bending rod: its own laid elastica where it solves (seabed_rod.c), else the layer. */
-    mf_laid_rod rod;
-    int bent = m->rod.EI > 0.0 &&
-               mf_laid_rod_solve(sp->Ls, w, line_EA(m), m->rod.law, m->rod.EI, X, Z, &rod) == 0;
-    double lift = bent ? rod.s0 : laid.LB - bl.lambda;
+    mf_laid_rod own;
+    const mf_laid_rod *rod = &own;
+    int bent = m->rod.EI > 0.0 && span_rod(sp, X, Z, &own, &rod) == 0;
+    double lift = bent ? rod->s0 : laid.LB - bl.lambda;
     *sp->td = from_a ? sp->s0 + lift : sp->s0 + sp->Ls - lift;
+    if (!sp->U) return 0; /* the touchdown alone (mf_initial_laid_touchdown) */
     const mf_basis *b = sp->p->basis;
     for (int j = 0; j < b->nnodes; j++) {
         double s = b->node_s[j];
@@ -266,13 +286,13 @@ static int laid_span(const span *sp)
         double r[3], r1[3], T, V, x, z;
         if (bent) {
             double th, k;
-            mf_laid_rod_at(&rod, sa, &x, &z, &th, &k, &T);
+            mf_laid_rod_at(rod, sa, &x, &z, &th, &k, &T);
             double nu = mf_law_stretch_of_tension(m->rod.law, line_EA(m), T);
             for (int c = 0; c < 3; c++) {
                 r[c] = A[c] + x * eh[c];
                 r1[c] = dir * nu * cos(th) * eh[c];
             }
-            r[2] = zb + z - (sa <= rod.s0 ? pen : 0.0);
+            r[2] = zb + z - (sa <= rod->s0 ? pen : 0.0);
             r1[2] = dir * nu * sin(th);
             put_span_node(sp, j, r, r1);
             continue;
@@ -306,7 +326,7 @@ static int laid_span(const span *sp)
         double T = sa <= laid.LB ? H : hypot(H, w * (sa - laid.LB)), bend = 0.0;
         if (bent) { /* the multiplier of a bending rod: T - EI kappa^2 (docs/formulation.md §2) */
             double x, z, th, kr;
-            mf_laid_rod_at(&rod, sa, &x, &z, &th, &kr, &T);
+            mf_laid_rod_at(rod, sa, &x, &z, &th, &kr, &T);
             bend = m->rod.EI * kr * kr;
         }
         sp->U[sp->p->lay.scal_dof[k]] =
@@ -594,9 +614,9 @@ static int segmented_span(const span *sp)
 
 /* The catenary start: one span between each pair of consecutive held points (the ends and the
  * attachments), each laid, hanging or straight. */
-static int catenary(const mf_problem *p, const mf_model *m, double lf1, double *U, mf_error *err)
+static int catenary(const mf_problem *p, const mf_model *m, double lf1, double *U, double *laid_td,
+                    mf_laid_rod_kept *kept)
 {
-    (void)err;
     double w = lf1 * mf_line_weight(m);
     int n = 2 + m->nattach;
     double s_at[2 + MF_MAX_ATTACHMENTS];
@@ -611,13 +631,14 @@ static int catenary(const mf_problem *p, const mf_model *m, double lf1, double *
     at[n - 1] = m->end.position;
     for (int k = 0; k + 1 < n; k++) {
         double td = NAN;
-        span sp = {p, m, s_at[k], s_at[k + 1] - s_at[k], w, at[k], at[k + 1], U, lf1, &td};
+        span sp = {p, m, s_at[k], s_at[k + 1] - s_at[k], w, at[k], at[k + 1], U, lf1, &td, kept};
         if (dragged_span(&sp) != 0 && segmented_span(&sp) != 0 && laid_span(&sp) != 0 &&
             hanging_span(&sp) != 0)
             straight_span(&sp);
         /* A laid span's touchdown as the nodes can carry it (seabed_profile.c). */
         int its = 0;
         if (td == td) mf_initial_seabed_profile(p, lf1, td, U, &its);
+        if (laid_td && td == td) *laid_td = td;
     }
     return MF_OK;
 }
@@ -638,7 +659,7 @@ int mf_initial_state(const mf_problem *p, const mf_model *m, double lf1, double 
         if (!m->start.has_position || !m->end.has_position)
             return mf_error_set(err, MF_EINPUT,
                                 "analysis.initial: catenary needs both ends' positions");
-        rc = catenary(p, m, lf1, U, err);
+        rc = catenary(p, m, lf1, U, NULL, NULL);
     } else {
         rc = straight(p, m, lf1, U, err);
     }
@@ -646,14 +667,29 @@ int mf_initial_state(const mf_problem *p, const mf_model *m, double lf1, double 
     return rc;
 }
 
-int mf_initial_catenary(const mf_problem *p, const mf_model *m, double lf1, double *U)
+int mf_initial_catenary_laid(const mf_problem *p, const mf_model *m, double lf1, double *U,
+                             double *td, mf_laid_rod_kept *kept)
 {
+    if (td) *td = NAN;
     if (!m->start.has_position || !m->end.has_position || !(mf_line_weight(m) != 0.0))
         return MF_RETRY;
     memset(U, 0, sizeof(double) * (size_t)p->lay.ndof);
-    int rc = catenary(p, m, lf1, U, NULL);
+    int rc = catenary(p, m, lf1, U, td, kept);
     copy_joint_slopes(p, U);
     return rc;
+}
+
+double mf_initial_laid_touchdown(const mf_model *m, double lf, mf_laid_rod_kept *kept)
+{
+    double td = NAN;
+    span sp = {NULL, m, 0.0, m->rod.length, lf * mf_line_weight(m), m->start.position,
+               m->end.position, NULL, lf, &td, kept};
+    return laid_span(&sp) == 0 ? td : NAN;
+}
+
+int mf_initial_catenary(const mf_problem *p, const mf_model *m, double lf1, double *U)
+{
+    return mf_initial_catenary_laid(p, m, lf1, U, NULL, NULL);
 }
 
 void mf_initial_seabed_scale(const mf_problem *p, double ratio, double *U)

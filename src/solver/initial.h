@@ -45,6 +45,16 @@ void mf_initial_bending_layer_at(const mf_bending_layer *bl, double sa, double *
 /* The catenary start whatever analysis.initial says (an unstable start's last escape, path.c):
  * MF_OK, or MF_RETRY when the model has no weight or an end without a position. */
 int mf_initial_catenary(const mf_problem *p, const mf_model *m, double lf1, double *U);
+/* The same, and *td the touchdown (arc length) of its last laid span as the start puts it (the
+ * cable's laid length, less a bending rod's layer, or the laid rod's own lift-off, seabed_rod.h),
+ * NAN when no span is laid: the laid line's predictor (seabed_start.c). A bending rod's laid
+ * span takes kept's rod when it was solved for the same, else solves it into kept (NULL: none). */
+int mf_initial_catenary_laid(const mf_problem *p, const mf_model *m, double lf1, double *U,
+                             double *td, mf_laid_rod_kept *kept);
+/* That touchdown of a line of one span between its ends under lf of its weight, without the
+ * start (NAN when it is not laid; the rod kept as there): whether a step moves it (the
+ * predictor). */
+double mf_initial_laid_touchdown(const mf_model *m, double lf, mf_laid_rod_kept *kept);
 
 /* The bending continuation of the first step of a soft rod (start_soft.c, docs/stability.md
  * "Soft starts"): from the start in s->U, Newton at load factor lf with every segment's EI raised

@@ -27,7 +27,7 @@ int mf_path_seabed_continuation(mf_solver *s, double lf, int *iterations, double
  * model has no seabed, has friction, or starts otherwise; and s->U moved by that start's change
  * from `before` (the start of the state s->U converged at) to the model in force at lf: MF_OK,
  * or MF_RETRY (s->U unchanged). */
-double *mf_path_seabed_shape(const mf_solver *s, double lf);
+double *mf_path_seabed_shape(mf_solver *s, double lf);
 int mf_path_seabed_predict(mf_solver *s, double lf, const double *before);
 
 /* Branch switching at a bifurcation: from the unstable state Ub (at load factor lf, the problem

@@ -192,8 +192,8 @@ static int guess(const mf_laid_rod *r, double w, double X, double Z, double *th,
     return 0;
 }
 
-static int rod_solve(double Ls, double w, double EA, mf_law law, double EI, double X, double Z,
-                     mf_laid_rod *r)
+int mf_laid_rod_solve(double Ls, double w, double EA, mf_law law, double EI, double X, double Z,
+                      mf_laid_rod *r)
 {
     memset(r, 0, sizeof *r);
     r->Ls = Ls;
@@ -262,45 +262,6 @@ static int rod_solve(double Ls, double w, double EA, mf_law law, double EI, doub
         pdz = dz;
     }
     return 0;
-}
-
-/* The last solves, by their arguments: a load step asks for the same rod up to four times (the
- * converged state's start and the step's, each by the predictor's touchdown and by initial.c's
- * laid span), and each solve takes about half a millisecond. */
-#define CACHED 2
-typedef struct {
-    double Ls, w, EA, EI, X, Z;
-    mf_law law;
-    int rc, used;
-    mf_laid_rod rod;
-} cached_rod;
-
-int mf_laid_rod_solve(double Ls, double w, double EA, mf_law law, double EI, double X, double Z,
-                      mf_laid_rod *r)
-{
-    static _Thread_local cached_rod cache[CACHED];
-    static _Thread_local int next;
-    for (int i = 0; i < CACHED; i++) {
-        const cached_rod *c = &cache[i];
-        if (c->used && c->Ls == Ls && c->w == w && c->EA == EA && c->law == law && c->EI == EI &&
-            c->X == X && c->Z == Z) {
-            *r = c->rod;
-            return c->rc;
-        }
-    }
-    cached_rod *c = &cache[next];
-    next = (next + 1) % CACHED;
-    c->rc = rod_solve(Ls, w, EA, law, EI, X, Z, r);
-    c->Ls = Ls;
-    c->w = w;
-    c->EA = EA;
-    c->law = law;
-    c->EI = EI;
-    c->X = X;
-    c->Z = Z;
-    c->used = 1;
-    c->rod = *r;
-    return c->rc;
 }
 
 /* Cubic Hermite on [0, 1] of values a, b and derivatives da, db (per unit t). */

@@ -23,6 +23,17 @@ typedef struct {
         z[MF_LAID_ROD_GRID + 1], T[MF_LAID_ROD_GRID + 1];
 } mf_laid_rod;
 
+/* A laid rod with what it was solved for (Ls, w, EA, law, EI, X, Z) and the solve's return: the
+ * laid line's predictor keeps its last in the solver (solver.h, seabed_start.c), so that a load
+ * step's two analytic starts, the converged state's and the step's, solve each rod once (the
+ * step's own is the next step's converged one). solved 0: none. */
+typedef struct {
+    int solved, rc;
+    double Ls, w, EA, EI, X, Z;
+    mf_law law;
+    mf_laid_rod rod;
+} mf_laid_rod_kept;
+
 /* Solves the laid rod of unstretched length Ls, weight w > 0, axial stiffness EA (law), EI > 0,
  * between the laid end and the pinned end (X, Z), Z > 0: 0, or -1 when it has no such state (the
  * rod lifts off at its laid end, or does not reach) or the bending length is too short for the

@@ -3,7 +3,6 @@
 #include "solver/path.h"
 #include "solver/initial.h"
 #include "solver/newton.h"
-#include "solver/seabed_rod.h"
 #include "physics/loads.h"
 
 #include <math.h>
@@ -165,38 +164,10 @@ static int plain_line(const mf_model *m)
  * converged state plus the change of that start between the two states of the step, which
  * carries along what the nodes add to the analytic shape. Newton failing from it, the stepper
  * tries the converged state again (path.c). */
-/* The laid touchdown (arc length) of a plain line at lf as the analytic start puts it (initial.c's
- * laid span: the cable's laid length, less a bending rod's layer), NAN when it hangs free. */
-static double laid_touchdown(const mf_model *m, double lf)
-{
-    const double *A = m->start.position, *B = m->end.position;
-    double zb = m->seabed.z, tol = 1e-6 * m->rod.length, Ls = m->rod.length;
-    int from_a = A[2] <= zb + tol && B[2] > zb + tol, from_b = B[2] <= zb + tol && A[2] > zb + tol;
-    if (!from_a && !from_b) return NAN;
-    if (from_b) {
-        const double *t = A;
-        A = B;
-        B = t;
-    }
-    double X = hypot(B[0] - A[0], B[1] - A[1]), w = lf * mf_line_weight(m);
-    mf_catenary_laid laid;
-    mf_bending_layer bl;
-    if (!(w > 0.0) || !(X > tol) ||
-        mf_initial_laid_bending(Ls, w, m->prop[0].EA, m->rod.EI, X, B[2] - zb, &laid, &bl) != 0 ||
-        !(laid.LB > 0))
-        return NAN;
-    double lift = laid.LB - bl.lambda;
-    mf_laid_rod rod; /* the bending rod's own lift-off where initial.c's laid span takes it */
-    if (m->rod.EI > 0.0 &&
-        mf_laid_rod_solve(Ls, w, m->prop[0].EA, m->rod.law, m->rod.EI, X, B[2] - zb, &rod) == 0)
-        lift = rod.s0;
-    return from_a ? lift : Ls - lift;
-}
-
 /* The analytic start of the model in force at lf (allocated), or NULL. A plain line's comes
  * without its touchdown's profile (the predictor solves that from the converged state's
  * pattern), and one value past the unknowns, its touchdown (NAN when it hangs free). */
-static double *analytic_start(const mf_solver *s, double lf)
+static double *analytic_start(mf_solver *s, double lf)
 {
     const mf_model *m = s->m;
     if (!m->seabed.present || s->p.friction > 0.0 || !(lf > 0.0) ||
@@ -204,18 +175,21 @@ static double *analytic_start(const mf_solver *s, double lf)
         return NULL;
     int n = s->p.lay.ndof, plain = plain_line(m);
     double *C = malloc(sizeof(double) * (size_t)(n + 1));
-    /* The catenary alone: on a problem whose seabed is soft the profile declines (initial.h). */
+    /* The catenary alone: on a problem whose seabed is soft the profile declines (initial.h).
+     * Its touchdown, a bending rod's from its laid rod (seabed_rod.h): the one kept from the
+     * last start when that solved the same (a step's converged state is the step before's). */
     mf_problem q = s->p;
     if (plain) q.seabed_k = 0.0;
-    if (C && mf_initial_catenary(&q, m, lf, C) != MF_OK) {
+    double td = NAN;
+    if (C && mf_initial_catenary_laid(&q, m, lf, C, &td, &s->laid_rod) != MF_OK) {
         free(C);
         return NULL;
     }
-    if (C) C[n] = plain ? laid_touchdown(m, lf) : NAN;
+    if (C) C[n] = plain ? td : NAN;
     return C;
 }
 
-double *mf_path_seabed_shape(const mf_solver *s, double lf)
+double *mf_path_seabed_shape(mf_solver *s, double lf)
 {
     return analytic_start(s, lf);
 }
@@ -244,7 +218,8 @@ int mf_path_seabed_predict(mf_solver *s, double lf, const double *before)
     /* Not the first step of a warm start: its `before` is the start of the model in force (the
      * state came from another model's solve), so its touchdown says nothing of the state's. */
     int from_own = !(s->warm && s->nstep == 0);
-    if (before && plain && from_own && touchdown_still(s, before[n], laid_touchdown(s->m, lf)))
+    if (before && plain && from_own &&
+        touchdown_still(s, before[n], mf_initial_laid_touchdown(s->m, lf, &s->laid_rod)))
         return MF_RETRY; /* from the converged state */
     double *fresh = before ? analytic_start(s, lf) : NULL;
     if (!fresh) return MF_RETRY;

@@ -6,6 +6,7 @@
 
 #include "physics/assemble.h"
 #include "linalg/band.h"
+#include "solver/seabed_rod.h"
 
 /* Fields along the rod at a set of points (nodes or samples), model axes. */
 typedef struct {
@@ -187,6 +188,7 @@ typedef struct mf_solver {
                                 touchdown layer the nodes do not resolve is estimated by
                                 mf_estimate_preview (solver/estimate.h) */
     mf_seabed_pattern seabed_pattern; /* the predictor's last touchdown profile */
+    mf_laid_rod_kept laid_rod;        /* the predictor's last laid rod (seabed_rod.h) */
 } mf_solver;
 
 /* Discretizes the model (copied) and sets the initial state. */
