@@ -152,7 +152,68 @@ static int initial_line(mf_system *y, int l, mf_error *err)
     return rc;
 }
 
+/* A cable held exactly its length apart (a buoy's riser written straight above its anchor, a
+ * span between two points L apart): straight, it has no tension and no bending stiffness, and its
+ * first tangent is singular. Started with its end a hair nearer (1e-4 of its length, slack: the
+ * sagging start every other line gets), it is then balanced where it is held by Newton from there,
+ * in four moves. */
+static int start_nudged(mf_system *y, int l, mf_error *err)
+{
+    mf_solver *s = y->line[l];
+    const mf_model *lm = s->m;
+    const double *a = lm->start.position, *b = lm->end.position;
+    double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double chord = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), L = lm->rod.length;
+    if (!(lm->rod.EI == 0.0) || !(fabs(chord - L) <= 1e-6 * L) || lm->nattach > 0)
+        return MF_ENOCONVERGE;
+    const double nudge = 1e-4;
+    mf_model *m = mf_model_copy(lm);
+    if (!m) return MF_ENOMEM;
+    for (int c = 0; c < 3; c++)
+        m->end.position[c] = b[c] - nudge * d[c];
+    mf_solver *t = mf_solver_alloc(m, err);
+    mf_model_free(m);
+    if (!t) return MF_ENOCONVERGE;
+    int rc = solve_retrying(&t, err);
+    s->total_iterations += t->total_iterations;
+    if (rc == MF_OK && t->p.lay.ndof == s->p.lay.ndof) {
+        memcpy(s->U, t->U, sizeof(double) * (size_t)s->p.lay.ndof);
+        mf_record_clear(s);
+        /* Back to where it is held: the end moved in quarters, a Newton each. */
+        mf_model *mm = s->m;
+        double held[3] = {b[0], b[1], b[2]};
+        s->warm = 1;
+        for (int k = 3; k >= 0 && rc == MF_OK; k--) {
+            for (int c = 0; c < 3; c++)
+                mm->end.position[c] = held[c] - nudge * 0.25 * k * d[c];
+            int it = 0;
+            double resid = 0.0;
+            char why[256];
+            rc = mf_solver_newton(s, 1.0, &it, &resid, why, sizeof why) == MF_OK ? MF_OK
+                                                                                   : MF_ENOCONVERGE;
+        }
+        for (int c = 0; c < 3; c++)
+            mm->end.position[c] = held[c];
+        s->warm = 0;
+    } else if (rc == MF_OK) {
+        rc = MF_ENOCONVERGE;
+    }
+    mf_solver_free(t);
+    return rc;
+}
+
 int mf_system_start_line(mf_system *y, int l, mf_error *err)
 {
-    return initial_line(y, l, err);
+    int rc = initial_line(y, l, err);
+    if (rc != MF_ENOCONVERGE) return rc;
+    mf_solver *s = y->line[l];
+    mf_failure keep = s->failure;
+    memcpy(s->U, s->U0, sizeof(double) * (size_t)s->p.lay.ndof);
+    if (start_nudged(y, l, err) == MF_OK) {
+        memset(&s->failure, 0, sizeof s->failure);
+        s->converged = 1;
+        return MF_OK;
+    }
+    s->failure = keep;
+    return rc;
 }
