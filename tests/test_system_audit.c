@@ -14,9 +14,17 @@
  *   stiffness with the other body re-balanced.
  * - A bridle (two ropes from a ship to a free yoke, a wire from the yoke to the anchor), and the
  *   same moved by (1e5, -2e5, 0) m and written in millimetres and kilonewtons: the answers
- *   agree by the unit factors to 1e-9. */
+ *   agree by the unit factors to 1e-9.
+ * - A span between two fixed points exactly its length apart (the same singular straight start),
+ *   against the elastic catenary of that chord.
+ * - A clump weight between a chain partly laid on a stiff seabed (1e9 N/m/m) and a rope up to a
+ *   fixed fairlead: the chain could not follow the clump's moves (its touchdown runs over several
+ *   nodes at once) and the first step was refused; now such a line is started afresh where it
+ *   goes. Against the rigid-bed catenaries: the laid chain's kink makes 61 nodes first-order
+ *   accurate only (seen 1.2e-4 m and 1.1e-4 of the tensions; 1e-6 at 161 nodes). */
 #include "support.h"
 
+#include "model/moordyn.h"
 #include "solver/system_impl.h"
 
 #include <math.h>
@@ -104,11 +112,86 @@ static void test_vertical_riser(void **state)
         mf_assert_close(q[1], 0.0, 1e-9, "buoy y");
         mf_assert_close(q[2], z, 1e-9, "buoy z (closed form)");
         mf_assert_rel(st->force[3 * b + 2], -B, 1e-10, 1.0, "the riser's pull on the buoy");
-        mf_assert_rel(st->end_force[0][0][2], B - w * L, 1e-10, 1.0, "the riser's pull on the anchor");
+        mf_assert_rel(st->end_force[0][0][2], B - w * L, 1e-10, 1.0,
+                      "the riser's pull on the anchor");
         mf_assert_rel(K[0], kx, 1e-9, 1.0, "buoy Kxx");
         mf_assert_rel(K[4], kx, 1e-9, 1.0, "buoy Kyy");
         mf_assert_rel(K[8], kz, 1e-9, 1.0, "buoy Kzz = EA/L");
         assert_true(st->balance <= 1e-9);
+        mf_system_free(y);
+    }
+}
+
+/* A span 100 m long between points 100 m apart, under 100 N/m: the elastic catenary of a
+ * horizontal chord equal to the length (H from the audit's reference, V = wL/2 by symmetry); a
+ * pendulum on a free point beside it. */
+static void test_span_exactly_its_length(void **state)
+{
+    (void)state;
+    static const char *yaml =
+        "points:\n"
+        "  A: {position: [0, 0, 0], fixed: xyz}\n"
+        "  B: {position: [100, 0, 0], fixed: xyz}\n"
+        "  P: {position: [0.5, 0, -30], mass: 500}\n"
+        "lines:\n"
+        "  - name: span\n"
+        "    rod: {segments: [{length: 100, EA: 1.0e7, EI: 0, weight: 100}]}\n"
+        "    ends: {start: {point: A}, end: {point: B}}\n"
+        "    discretization: {nodes: 41}\n"
+        "  - name: hang\n"
+        "    rod: {segments: [{length: 30, EA: 1.0e7, EI: 0, weight: 10}]}\n"
+        "    ends: {start: {point: A}, end: {point: P}}\n"
+        "    discretization: {nodes: 21}\n";
+    mf_system *y = mf_test_system(yaml);
+    const mf_sys_step *st = last(y);
+    const double *f = st->end_force[line_index(y, "span")][1];
+    mf_assert_rel(-f[0], 34560.220814544664, 1e-9, 1.0, "span H");
+    mf_assert_rel(-f[2], 5000.0, 1e-9, 1.0, "span V = wL/2");
+    const double *p = st->q + 3 * point_index(y, "P");
+    mf_assert_close(p[0], 0.0, 1e-9, "pendulum x");
+    /* Its rope stretches by (m g L + w L^2 / 2) / EA. */
+    mf_assert_close(p[2], -30.0 - (500 * 9.80665 * 30 + 10.0 * 450) / 1e7, 1e-9, "pendulum z");
+    mf_system_free(y);
+}
+
+/* ---- a clump weight over a stiff seabed ---------------------------------------------------- */
+
+/* The clump from the model file, and from the same system written as a MoorDyn v2 file
+ * (Fixed, Free and Vessel points, line types by mass and diameter that give the same submerged
+ * weights, kBot x Diam the same seabed) imported by mf_moordyn_translate. */
+static void test_clump_on_stiff_seabed(void **state)
+{
+    (void)state;
+    double first[3] = {0, 0, 0};
+    for (int v = 0; v < 2; v++) {
+        char *md = NULL;
+        if (v == 1) {
+            const char *dat = slurp("tests/data/system_audit/clump.dat");
+            mf_error err = {0};
+            assert_int_equal(mf_moordyn_translate(dat, strlen(dat), "clump.dat", &md, &err), MF_OK);
+        }
+        mf_system *y = mf_test_system(v == 0 ? slurp("tests/data/system_audit/clump.yaml") : md);
+        free(md);
+        const char *ck = v == 0 ? "ck" : "p2";
+        const mf_sys_step *st = last(y);
+        assert_true(st->stable == 1 && st->balance <= 1e-9);
+        int c = point_index(y, ck);
+        const double *q = st->q + 3 * c;
+        mf_assert_close(q[0], -190.1342615023723, 3e-4, "clump x");
+        mf_assert_close(q[1], 0.0, 1e-8, "clump y");
+        mf_assert_close(q[2], -97.55705399905804, 3e-4, "clump z");
+        mf_assert_rel(st->force[3 * c + 2], (3000.0 - 1025.0 * 0.4) * 9.80665, 1e-9, 1.0,
+                      "the lines hold the clump's weight in water");
+        mf_assert_rel(st->stiffness[9 * c + 4], 1231.025852255607, 5e-4, 1.0, "clump Kyy");
+        static const double T[2][2] = {{122803.03581798385, 125733.96398237038},
+                                       {133510.99308158844, 137007.36378868393}};
+        for (int l = 0; l < 2; l++)
+            for (int e = 0; e < 2; e++)
+                mf_assert_rel(norm3(st->end_force[l][e]), T[l][e], 3e-4, 1.0, "end tension");
+        for (int k = 0; k < 3; k++) {
+            if (v == 1) mf_assert_close(q[k], first[k], 1e-9, "imported from MoorDyn = the model");
+            first[k] = q[k];
+        }
         mf_system_free(y);
     }
 }
@@ -120,11 +203,10 @@ static void test_vertical_riser(void **state)
 static const double SH_POSE[2][3] = {
     {1.001557249458486, 1.653059555900812, 0.01271756101128659},
     {307.9280327789445, -0.3281728668624631, -0.005481822430500593}};
-static const double SH_KDIAG[2][6] = {
-    {30633.36792892369, 33215.000687283464, 5559.888100600801, 6823864.108290581,
-     6750190.088752423, 8030488.641326519},
-    {29192.015380038356, 132562.13650346035, 14087.037044548197, 11401654.472158406,
-     5985300.06862129, 9922110.973348754}};
+static const double SH_KDIAG[2][6] = {{30633.36792892369, 33215.000687283464, 5559.888100600801,
+                                       6823864.108290581, 6750190.088752423, 8030488.641326519},
+                                      {29192.015380038356, 132562.13650346035, 14087.037044548197,
+                                       11401654.472158406, 5985300.06862129, 9922110.973348754}};
 static const double SH_K05[2] = {1729.2653014010282, 488.71533144847484};
 static const double SH_K50[2] = {1729.2636995771318, 488.720844470663};
 static const double SH_N[3] = {47852.829802596716, -385052.47843883897, 18127.15161939054};
@@ -148,7 +230,8 @@ static void test_shared_anchors(void **state)
         /* Against differences of the reference: 1e-6 of sqrt(K_ii K_jj) (seen 1.6e-7). */
         for (int i = 0; i < 6; i++)
             mf_assert_rel(K[7 * i], SH_KDIAG[b][i], 1e-6, 1.0, "stiffness diagonal");
-        mf_assert_close(K[5], SH_K05[b], 1e-6 * sqrt(SH_KDIAG[b][0] * SH_KDIAG[b][5]), "K(Fx, yaw)");
+        mf_assert_close(K[5], SH_K05[b], 1e-6 * sqrt(SH_KDIAG[b][0] * SH_KDIAG[b][5]),
+                        "K(Fx, yaw)");
         mf_assert_close(K[30], SH_K50[b], 1e-6 * sqrt(SH_KDIAG[b][0] * SH_KDIAG[b][5]), "K(Mz, x)");
     }
     /* A shared anchor takes both its legs' pulls. */
@@ -248,8 +331,8 @@ static void test_bridle_and_units(void **state)
         for (int i = 0; i < 6; i++)
             mf_assert_rel(g[12 + 7 * i], BR_KDIAG[i], 1e-5, 1.0, "ship stiffness diagonal");
         for (int i = 0; i < 9; i++)
-            mf_assert_close(g[48 + i], BR_KP[i], 1e-6 * sqrt(BR_KP[4 * (i / 3)] * BR_KP[4 * (i % 3)]),
-                            "yoke stiffness");
+            mf_assert_close(g[48 + i], BR_KP[i],
+                            1e-6 * sqrt(BR_KP[4 * (i / 3)] * BR_KP[4 * (i % 3)]), "yoke stiffness");
         mf_system_free(y);
     }
     /* The far model in mm and kN is the near one in m and N. */
@@ -262,6 +345,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_vertical_riser),
+        cmocka_unit_test(test_span_exactly_its_length),
+        cmocka_unit_test(test_clump_on_stiff_seabed),
         cmocka_unit_test(test_shared_anchors),
         cmocka_unit_test(test_bridle_and_units),
     };

@@ -118,6 +118,9 @@ static int line_move(mf_system *y, int l, double from[2][3], double to[2][3], do
         memcpy(s->U, done > 0.0 ? Usave : U0, sizeof(double) * (size_t)n);
         inc *= 0.5;
         if (inc < MIN_MOVE) {
+            /* Last, the line started afresh where it goes (not a clamped one). */
+            set_targets(s, to);
+            if (!clamped && mf_system_restart_line(y, l, to) == MF_OK) return MF_OK;
             memcpy(s->U, U0, sizeof(double) * (size_t)n);
             set_targets(s, from);
             if (clamped) mf_system_clamp_hold(y, l, tf);

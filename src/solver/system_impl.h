@@ -89,6 +89,11 @@ int mf_system_arc_resume(mf_system *y, mf_error *err);
 /* Line l balanced where it is attached by the one-line stepper, as a line's start is
  * (system_start.c: in its vertical plane first when it lies in one, then in 3D). */
 int mf_system_start_line(mf_system *y, int l, mf_error *err);
+/* Line l balanced with its ends held at `to` by a start of its own (the one-line stepper on a
+ * copy of its model, its state taken over and confirmed by Newton): where a move cannot be
+ * followed even in small parts (a laid line on a stiff seabed whose touchdown runs over several
+ * nodes). The line's record is kept. MF_OK, else MF_ENOCONVERGE with s->U changed. */
+int mf_system_restart_line(mf_system *y, int l, double to[2][3]);
 
 /* After the static stage's first step failed from a start where a line attached to a free point
  * or body is longer than its way down to the seabed, along it and up (its laid part in

@@ -202,6 +202,35 @@ static int start_nudged(mf_system *y, int l, mf_error *err)
     return rc;
 }
 
+int mf_system_restart_line(mf_system *y, int l, double to[2][3])
+{
+    mf_solver *s = y->line[l];
+    mf_model *m = mf_model_copy(s->m);
+    if (!m) return MF_ENOMEM;
+    memcpy(m->start.position, to[0], sizeof m->start.position);
+    memcpy(m->end.position, to[1], sizeof m->end.position);
+    mf_error err = {0};
+    mf_solver *t = mf_solver_alloc(m, &err);
+    mf_model_free(m);
+    if (!t) return MF_ENOCONVERGE;
+    int rc = solve_retrying(&t, &err);
+    if (rc == MF_OK && t->p.lay.ndof == s->p.lay.ndof) {
+        memcpy(s->U, t->U, sizeof(double) * (size_t)s->p.lay.ndof);
+        int it = 0;
+        double resid = 0.0;
+        char why[256];
+        s->warm = 1;
+        rc = mf_solver_newton(s, y->lf, &it, &resid, why, sizeof why) == MF_OK ? MF_OK
+                                                                               : MF_ENOCONVERGE;
+        s->warm = 0;
+    } else {
+        rc = MF_ENOCONVERGE;
+    }
+    s->total_iterations += t->total_iterations;
+    mf_solver_free(t);
+    return rc;
+}
+
 int mf_system_start_line(mf_system *y, int l, mf_error *err)
 {
     int rc = initial_line(y, l, err);
