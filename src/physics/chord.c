@@ -33,28 +33,44 @@ static int held(const mf_problem *p, int j, int c)
     return 0;
 }
 
-/* The chord's axis as mf_chord_axis's when the supports allow the rotation about it; *lateral
- * the largest part of a load across it, over the load scale (a distributed one's times L). */
+/* The chord's axis as mf_chord_axis's when the supports allow the rotation about it: 1 between
+ * two held ends, 2 for a flagpole (the axis its clamp's tangent); 0 without. *lateral the
+ * largest part of a load across it, over the load scale (a distributed one's times L). */
 static int chord_axis(const mf_problem *p, const double *U, double a[3], double e[3],
                       double *lateral)
 {
     if (p->d != 3 || p->nsupport != 2 || p->m->seabed.present || p->drag || p->friction > 0.0)
         return 0;
     const mf_end_bc *b0 = &p->end[0], *b1 = &p->end[1];
-    if (b0->clamp || b1->clamp) return 0;
-    const double *ra = U + p->lay.vec_dof[2 * b0->node], *rb = U + p->lay.vec_dof[2 * b1->node];
+    int free0 = !b0->fixed && !b0->clamp, free1 = !b1->fixed && !b1->clamp, kind = 1;
     double len = 0.0;
-    for (int c = 0; c < 3; c++) {
-        a[c] = ra[c];
-        e[c] = rb[c] - ra[c];
-        len += e[c] * e[c];
+    if (free0 != free1) {
+        /* A flagpole: one end free, the other clamped; the axis is the clamp's tangent through
+         * its point (the free end moves round it with the shape). */
+        const mf_end_bc *c = free0 ? b1 : b0;
+        if (!c->clamp) return 0;
+        const double *rc = U + p->lay.vec_dof[2 * c->node];
+        for (int k = 0; k < 3; k++) {
+            a[k] = rc[k];
+            e[k] = c->t[k];
+            len += e[k] * e[k];
+        }
+        kind = 2;
+    } else {
+        if (b0->clamp || b1->clamp || free0) return 0;
+        const double *ra = U + p->lay.vec_dof[2 * b0->node], *rb = U + p->lay.vec_dof[2 * b1->node];
+        for (int c = 0; c < 3; c++) {
+            a[c] = ra[c];
+            e[c] = rb[c] - ra[c];
+            len += e[c] * e[c];
+        }
     }
     len = sqrt(len);
-    if (!(len > CHORD_SHORT * p->L)) return 0;
+    if (!(len > CHORD_SHORT * (kind == 1 ? p->L : 1.0))) return 0;
     for (int c = 0; c < 3; c++)
         e[c] /= len;
     for (int k = 0; k < 2; k++)
-        for (int c = 0; c < 3; c++)
+        for (int c = 0; p->end[k].fixed && c < 3; c++)
             if (!(p->end[k].fixed & (1u << c)) && fabs(fabs(e[c]) - 1.0) > CHORD_ALONG) return 0;
     double big = 0.0;
     for (int i = 0; i < p->npoint; i++)
@@ -63,7 +79,7 @@ static int chord_axis(const mf_problem *p, const double *U, double a[3], double 
     for (int iq = 0; p->qload && iq < p->table.nq; iq++)
         big = fmax(big, across(p->qload[iq], e) * p->L);
     *lateral = big / (p->load_scale > 0.0 ? p->load_scale : 1.0);
-    return 1;
+    return kind;
 }
 
 int mf_chord_axis(const mf_problem *p, const double *U, double a[3], double e[3])
@@ -75,7 +91,8 @@ int mf_chord_axis(const mf_problem *p, const double *U, double a[3], double e[3]
 int mf_chord_near(const mf_problem *p, const double *U, double a[3], double e[3])
 {
     double lateral;
-    return chord_axis(p, U, a, e, &lateral) && lateral > CHORD_LOAD && lateral <= CHORD_NEAR;
+    /* Not for a flagpole (its imperfections are followed as ordinary loads). */
+    return chord_axis(p, U, a, e, &lateral) == 1 && lateral > CHORD_LOAD && lateral <= CHORD_NEAR;
 }
 
 /* The largest distance of a node from the chord's line, over L, and the gauge unknown into

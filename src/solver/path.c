@@ -23,9 +23,7 @@
 #define WAYPOINT_BALANCE 1e-6 /* a sub-step short of the step's end: net force over load scale */
 #define CROSSING_LEVELS 8   /* halvings of a step that bracket a stable-to-unstable crossing */
 #define MAX_CROSSINGS 3     /* crossings handled in one step; past them the path goes on as is */
-#define BIFURCATION_RATIO 1e-3 /* |φ·∂R/∂τ| / (max|φ| Σ|∂R/∂τ|) below it: a bifurcation */
-#define SWITCH_AMPLITUDE 1e-3  /* the first perturbation along the critical mode, times L; */
-#define SWITCH_TRIES 10        /* doubled this many times (both signs) until a stable state */
+#define NEUTRAL_LOWEST 1e-6 /* |lowest eigenvalue| / its scale below it: a critical state */
 #define PRECISION_CUTS 1       /* cut-backs of a step whose Newton ends at the balance's floor */
 
 static double wall_seconds(void)
@@ -152,85 +150,6 @@ static void classify_failure(mf_solver *s, const mf_path *pa, double done)
     }
 }
 
-/* Stability of the state s->U on the problem in force: 1, 0, or -1 (not known). A taut rod is
- * decided by the sufficient condition (then *st has stable = 1 and no eigenvalue: full = 0). */
-static int state_stability(mf_solver *s, mf_stability *st, int *full)
-{
-    *full = 0;
-    if (mf_record_taut(&s->p, s->U)) {
-        st->stable = 1;
-        st->lowest = NAN;
-        return 1;
-    }
-    if (mf_stability_check(&s->p, s->U, st) != MF_OK) return -1;
-    *full = 1;
-    return st->stable;
-}
-
-/* The kind of the crossing between tau_a (stable) and tau_b (s->U, unstable, mode phi): at a
- * simple bifurcation the critical mode does no work with the change of the loads along the
- * path (φ·∂R/∂τ = 0: the load has no component on the buckling mode), at a limit point it does
- * (the path turns in the load). Uses work[2n]; leaves the problem at tau_b. */
-static int crossing_kind(mf_solver *s, const mf_path *pa, double tau_a, double tau_b,
-                         const double *phi, double *work)
-{
-    int n = s->p.lay.ndof;
-    double lf, lf_a = tau_a, lf_b = tau_b;
-    mf_error ignore;
-    if (pa->stage == 0 && !pa->warm) {
-        if (mf_newton_evaluate(s->nw, &s->p, s->U, lf_b, NULL) != MF_OK) return MF_CRITICAL_NONE;
-        memcpy(work, s->nw->R, sizeof(double) * (size_t)n);
-        if (mf_newton_evaluate(s->nw, &s->p, s->U, lf_a, NULL) != MF_OK) return MF_CRITICAL_NONE;
-    } else {
-        /* At the same unknowns on both models: a change of length remaps the state, which is
-         * put back after each (work + n holds it). */
-        double *U = work + n;
-        memcpy(U, s->U, sizeof(double) * (size_t)n);
-        if (mf_newton_evaluate(s->nw, &s->p, s->U, 1.0, NULL) != MF_OK) return MF_CRITICAL_NONE;
-        memcpy(work, s->nw->R, sizeof(double) * (size_t)n);
-        int rc = mf_path_apply(s, pa, tau_a, &lf, &ignore);
-        memcpy(s->U, U, sizeof(double) * (size_t)n);
-        if (rc == MF_OK) rc = mf_newton_evaluate(s->nw, &s->p, s->U, 1.0, NULL);
-        int rb = mf_path_apply(s, pa, tau_b, &lf, &ignore);
-        memcpy(s->U, U, sizeof(double) * (size_t)n);
-        if (rb != MF_OK || rc != MF_OK) return MF_CRITICAL_NONE;
-    }
-    /* The work of the mode (max |φ| = 1 over the positions) against the whole load change,
-     * Σ|q_i|: the same measure at any node count. */
-    double dot = 0.0, total = 0.0;
-    for (int i = 0; i < n; i++) {
-        double q = s->nw->R[i] - work[i];
-        dot += phi[i] * q;
-        total += fabs(q);
-    }
-    return fabs(dot) <= BIFURCATION_RATIO * total ? MF_CRITICAL_BIFURCATION
-                                                  : MF_CRITICAL_LIMIT_POINT;
-}
-
-/* Branch switching at a bifurcation (path.h). */
-int mf_path_switch_branch(mf_solver *s, double lf, const double *Ub, const double *phi,
-                          mf_stability *st, int *full, double *amp, int *iterations, double *resid,
-                          char *why, size_t whylen)
-{
-    int n = s->p.lay.ndof;
-    for (int k = 0; k < SWITCH_TRIES; k++) {
-        for (int sign = 1; sign >= -1; sign -= 2) {
-            double a = sign * SWITCH_AMPLITUDE * s->p.L * (double)(1 << k);
-            for (int i = 0; i < n; i++)
-                s->U[i] = Ub[i] + a * phi[i];
-            int it = 0;
-            int rc = mf_solver_newton(s, lf, &it, resid, why, whylen);
-            *iterations += it;
-            if (rc == MF_OK && state_stability(s, st, full) == 1) {
-                if (amp) *amp = a / s->p.L;
-                return MF_OK;
-            }
-        }
-    }
-    memcpy(s->U, Ub, sizeof(double) * (size_t)n);
-    return MF_RETRY;
-}
-
 /* The unstable start's last escape, when the perturbations along its least unstable mode did not
  * reach a stable state (a slack line compressed to a third of its length: Newton from the
  * perturbed line, whose tension unknowns are still the compression's, fails or falls back): the
@@ -245,7 +164,7 @@ static int escape_to_catenary(mf_solver *s, double lf, const double *Ub, mf_stab
     if (mf_initial_catenary(&s->p, s->m, lf, s->U) == MF_OK) {
         int rc = mf_solver_newton(s, lf, &it, resid, why, whylen);
         *iterations += it;
-        if (rc == MF_OK && state_stability(s, st, full) == 1) {
+        if (rc == MF_OK && mf_path_stability(s, st, full) == 1) {
             double far = 0.0;
             for (int j = 0; j < s->p.basis->nnodes; j++) {
                 const double *r = s->U + s->p.lay.vec_dof[2 * j], *rb = Ub + s->p.lay.vec_dof[2 * j];
@@ -297,7 +216,7 @@ static int escape_start(mf_solver *s, const mf_path *pa, double tau, double lf,
     if (from_stable) {
         mf_stability st0;
         int full0;
-        from_stable = state_stability(s, &st0, &full0) == 1;
+        from_stable = mf_path_stability(s, &st0, &full0) == 1;
         if (from_stable) *mu_start = full0 ? st0.lowest : INFINITY;
     }
     int rc = mf_path_apply(s, pa, tau, &lf0, &ignore), by = -1;
@@ -311,7 +230,7 @@ static int escape_start(mf_solver *s, const mf_path *pa, double tau, double lf,
                  MF_OK)
             by = MF_ESCAPE_CATENARY;
         else if (mf_initial_soft_escape(s, lf, Ub, &a, iterations, resid, why, whylen) == MF_OK &&
-                 state_stability(s, st, full) == 1)
+                 mf_path_stability(s, st, full) == 1)
             by = MF_ESCAPE_BENDING;
     }
     if (by >= 0) {
@@ -351,7 +270,7 @@ static int cross(mf_solver *s, const mf_path *pa, double done, double tau, doubl
     double mu_b = mode.lowest, f = isfinite(mu_a) && mu_a > mu_b ? mu_a / (mu_a - mu_b) : 1.0;
     crit->tau = done + f * (tau - done);
     crit->load_factor = pa->stage == 0 && !pa->warm ? crit->tau : 1.0;
-    crit->kind = crossing_kind(s, pa, done, tau, phi, work);
+    crit->kind = mf_path_crossing_kind(s, pa, done, tau, phi, work);
     crit->switched = 0;
     if (crit->kind == MF_CRITICAL_BIFURCATION) mf_chord_align_mode(&s->p, Ub, phi);
     if (crit->kind == MF_CRITICAL_BIFURCATION &&
@@ -425,7 +344,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
      * sub-step is checked, through a change of length too (its node set scales with it: a
      * cut-back goes back to the length of the state it restores). */
     int track = s->m->analysis.control == MF_CONTROL_AUTO && s->nstep > 0, crossings = 0;
-    int remaps = 0, floors = 0;
+    int remaps = 0, floors = 0, neutral_tried = 0;
     for (int k = 0; pa->stage > 0 && k < pa->st->nset; k++)
         if (mf_stage_key_changes_length(pa->st->set[k].path)) remaps = 1;
     if (track) track = mf_record_stable(s, s->nstep - 1) == 1;
@@ -507,7 +426,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
             start = 0;
             int checked = 0;
             mf_stability first;
-            if (state_stability(s, &first, &checked) == 0) {
+            if (mf_path_stability(s, &first, &checked) == 0) {
                 it = 0;
                 double mu_start = NAN;
                 rc = escape_start(s, pa, tau, lf, &first, &known, &checked, &escape, &mu_start,
@@ -542,7 +461,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
         }
         if (rc == MF_OK && track) {
             mf_stability now;
-            int checked = 0, stable = state_stability(s, &now, &checked);
+            int checked = 0, stable = mf_path_stability(s, &now, &checked);
             if (stable == 0 && inc > full / (double)(1 << CROSSING_LEVELS)) {
                 if (!(inc_landing > 0.0)) inc_landing = inc;
                 /* Landed on an unstable equilibrium from a stable one: a jump to another branch
@@ -604,6 +523,33 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
             continue;
         }
         if (rc == MF_ENOMEM) break;
+        if (track && !neutral_tried && !remaps && isfinite(mu_done) &&
+            fabs(mu_done) <= NEUTRAL_LOWEST) {
+            /* Newton failed from a stable state that is itself critical (a recorded step exactly
+             * at the critical load: its tangent is singular, and every smaller sub-step would
+             * fail too, ending as a limit point): the crossing is there, and at a bifurcation
+             * the switch starts from it. Tried once per step. */
+            mf_stability now;
+            int checked = 0;
+            neutral_tried = 1;
+            back_to(s, pa, done, Usave, remaps);
+            it = 0;
+            rc = mf_path_cross_neutral(s, pa, done, tau, lf, Usave, &crit, &now, &checked, &it,
+                                       &resid, why, sizeof why);
+            total_it += it;
+            s->total_iterations += it;
+            if (rc == MF_ENOMEM) break;
+            if (rc == MF_OK) {
+                inc_landing = 0.0;
+                if (++crossings >= MAX_CROSSINGS) track = 0;
+                known_ok = checked;
+                if (checked) known = now;
+                mu_done = checked ? now.lowest : NAN;
+                done = tau;
+                continue;
+            }
+            rc = MF_RETRY;
+        }
         if (inc_landing > 0.0 && inc > full / (double)(1 << CROSSING_LEVELS)) {
             /* Newton failed while the crossing is bracketed: a smaller sub-step from the stable
              * state (past a fold close ahead, Newton from it has nothing to converge to). */

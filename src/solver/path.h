@@ -41,6 +41,29 @@ int mf_path_switch_branch(mf_solver *s, double lf, const double *Ub, const doubl
                           mf_stability *st, int *full, double *amp, int *iterations, double *resid,
                           char *why, size_t whylen);
 
+/* The stability of the state s->U on the problem in force: 1, 0, or -1 (not known). A taut rod
+ * is decided by the sufficient condition (then *st has stable = 1 and no eigenvalue: full = 0);
+ * else *full = 1 and *st is mf_stability_check's. (branch.c) */
+int mf_path_stability(mf_solver *s, mf_stability *st, int *full);
+
+/* The kind of the crossing between tau_a (stable) and tau_b (s->U, its critical mode phi):
+ * MF_CRITICAL_BIFURCATION when |φ·q| <= 1e-3 Σ|q_i|, q the change of the residual at s->U from
+ * tau_a to tau_b, else MF_CRITICAL_LIMIT_POINT; MF_CRITICAL_NONE when a residual cannot be
+ * evaluated. Uses work[2n]; leaves the problem at tau_b. (branch.c) */
+int mf_path_crossing_kind(mf_solver *s, const mf_path *pa, double tau_a, double tau_b,
+                          const double *phi, double *work);
+
+/* A crossing whose stable end is the critical state itself: Ua, the converged state at tau_a
+ * with its lowest eigenvalue all but zero (a recorded step exactly at a critical load: its
+ * tangent is singular, so Newton fails from it toward tau, the problem in force at tau, load
+ * factor lf). Its lowest mode is the critical one: at a bifurcation (mf_path_crossing_kind) the
+ * switch perturbs Ua along it and converges at lf (mf_path_switch_branch). MF_OK when that
+ * reaches a stable state (s->U, *st, *full; *crit the bifurcation at tau_a, switched); MF_RETRY
+ * (s->U is Ua again) at a limit point or when no stable state is reached; MF_ENOMEM. (branch.c) */
+int mf_path_cross_neutral(mf_solver *s, const mf_path *pa, double tau_a, double tau, double lf,
+                          const double *Ua, mf_critical *crit, mf_stability *st, int *full,
+                          int *iterations, double *resid, char *why, size_t whylen);
+
 /* What mf_path_advance returns under analysis.control auto at a limit point. */
 #define MF_PATH_ARC 2
 

@@ -1,0 +1,262 @@
+/* The acceptance audit of issue 11's path following on configurations the other tests do not
+ * use (docs/stability.md "Path following on the stable branch"): other lengths, stiffnesses and
+ * units (L = 3 m, EI = 2.1e5 N m², EA = 1e8 N), clamped ends, 3D flagpoles, load steps that land
+ * exactly on the critical load. The references are the audit's own, computed outside mfrod: an
+ * RK4 multiple shooting of the same continuum (docs/formulation.md §2, F = λ r' − EI r''',
+ * |r'|² = g(λ), 30 segments of 200 steps, converged to 1e-12 in every quoted digit; the
+ * extensible one integrates λ' from the differentiated constraint), Euler's loads, and the
+ * limit load of the pushed column found by a golden-section search on the start angle. */
+#include "support.h"
+
+#include "mfrod.h"
+#include "solver/solver.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#define PI 3.14159265358979323846
+
+/* The perfect flagpole (clamped at the origin along +x, free tip) of length L and stiffness EI
+ * under P = ratio Pcr (Pcr = π² EI / (4 L²)) along -x at the tip, on `nodes` nodes, the default
+ * 10 load steps; in 3D when spatial (a point load of 1e-30 N along y at s = 0.3 L, as in
+ * tests/test_branch3d.c). */
+static mf_solver *flagpole(double L, double EI, double ratio, int nodes, int spatial, int *rc)
+{
+    char yaml[768];
+    double P = ratio * PI * PI * EI / (4.0 * L * L);
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: %.17g, EI: %.17g, EA: .inf}\n"
+             "ends:\n"
+             "  start: {position: [0, 0, 0], fixed: xyz, tangent: [1, 0, 0]}\n"
+             "  end: {force: [%.17g, 0, 0]}\n"
+             "%s"
+             "discretization: {nodes: %d}\n",
+             L, EI, -P, spatial ? "point_loads: [{s: 0.9, force: [0, 1.0e-30, 0]}]\n" : "", nodes);
+    return mf_test_run(yaml, 0, NULL, rc);
+}
+
+/* The step's critical record is a switched bifurcation at load factor lf (to tol). */
+static void assert_switched_at(const mf_solver *s, double lf, double tol)
+{
+    int found = 0;
+    for (int k = 0; k < s->nstep; k++) {
+        const mf_critical *c = &s->steps[k].critical;
+        if (c->kind == MF_CRITICAL_NONE) continue;
+        assert_int_equal(c->kind, MF_CRITICAL_BIFURCATION);
+        assert_int_equal(c->switched, 1);
+        mf_assert_close(c->load_factor, lf, tol, "bifurcation load factor");
+        found++;
+    }
+    assert_int_equal(found, 1);
+}
+
+/* A load step landing exactly on the critical load: the perfect flagpole (L = EI = 1, 41
+ * nodes) at 2.5, 2, 5 and 10/3 Pcr, whose default steps put Pcr on a step's end. That step is
+ * stable to rounding (lowest eigenvalue 2e-11 μ_ref) and its tangent singular, so every
+ * sub-step from it failed; the failure at the smallest was taken as a limit point, handed to arc
+ * length, which followed the straight, unstable path: exit 2 unstable_equilibrium, tip
+ * deflection 0 (the audit found it; 21 and 81 nodes passed by rounding). Now the bifurcation is
+ * recorded at that step and the switch starts from it: exit 0, every step stable, the tip on the
+ * elastica. Reference tips (x, z) by shooting with Q = 1e-12: 2.5 Pcr (−0.0960421757258,
+ * 0.754405391879), 2 Pcr (0.0708618164018, 0.79696141552), 5 Pcr (−0.418141237817,
+ * 0.56526814043); 10/3 Pcr only the switch. Tolerance 1e-6 L (the 41-node error is about 6e-10). */
+static void flagpole_stepping_onto_its_critical_load_should_switch(void **state)
+{
+    (void)state;
+    static const double ratio[4] = {2.5, 2.0, 5.0, 10.0 / 3.0};
+    static const double tip[3][2] = {{-0.0960421757258, 0.754405391879},
+                                     {0.0708618164018, 0.79696141552},
+                                     {-0.418141237817, 0.56526814043}};
+    for (int i = 0; i < 4; i++) {
+        int rc;
+        mf_solver *s = flagpole(1.0, 1.0, ratio[i], 41, 0, &rc);
+        assert_int_equal(rc, MF_OK);
+        assert_int_equal(s->nstep, 10);
+        for (int k = 0; k < s->nstep; k++)
+            assert_int_equal(s->steps[k].stable, 1);
+        assert_switched_at(s, 1.0 / ratio[i], 1e-9);
+        const mf_fields *f = &s->steps[s->nstep - 1].nodes;
+        print_message("flagpole %.4f Pcr on 41 nodes: tip (%.10f, %.10f)\n", ratio[i],
+                      f->x[f->n - 1], f->z[f->n - 1]);
+        if (i < 3) {
+            mf_assert_close(f->x[f->n - 1], tip[i][0], 1e-6, "tip x");
+            mf_assert_close(fabs(f->z[f->n - 1]), tip[i][1], 1e-6, "tip deflection");
+        }
+        mf_solver_free(s);
+    }
+}
+
+/* The perfect flagpole in 3D (L = 3 m, EI = 2.1e5 N m²): buckled, its shape turns freely about
+ * the clamp's axis (the end load along it), an exact symmetry like the pinned column's about its
+ * chord, which mf_chord_axis did not see for a clamped end. On 41 nodes the switch at the
+ * bifurcation found no state it could call stable (1.5 and 2.49 Pcr: "switched": false, exit 2
+ * unstable_equilibrium with the rod straight); on 81 and 161 it passed with a buckling plane
+ * and lowest eigenvalue (±5e-9 … 3.5e-8 μ_ref, the rotation) set by rounding. Now the rotation
+ * is gauged and left out: exit 0, every step stable, the shape planar in a coordinate plane,
+ * the tip's lateral deflection against the shooting (Q = 1e-12 EI/L²): 2.36572741708 m at
+ * 1.5 Pcr, 2.26321617564 m at 2.5 Pcr (tip x 1.09076467476 and −0.288126527177), to 1e-6 L;
+ * the lowest eigenvalue left that of the planar model's in-plane mode (0.0528 and 0.0780
+ * μ_ref, 1e-3). */
+static void perfect_flagpole_in_3d_should_switch_to_a_planar_elastica(void **state)
+{
+    (void)state;
+    static const double ratio[2] = {1.5, 2.5}, want_z[2] = {2.36572741708, 2.26321617564},
+                        want_x[2] = {1.09076467476, -0.288126527177},
+                        want_low[2] = {0.0528, 0.0780};
+    const double L = 3.0;
+    for (int i = 0; i < 2; i++) {
+        int rc;
+        mf_solver *s = flagpole(L, 2.1e5, ratio[i], 41, 1, &rc);
+        assert_int_equal(rc, MF_OK);
+        for (int k = 0; k < s->nstep; k++)
+            assert_int_equal(s->steps[k].stable, 1);
+        assert_switched_at(s, 1.0 / ratio[i], 1e-6);
+        const mf_step *st = &s->steps[s->nstep - 1];
+        const mf_fields *f = &st->nodes;
+        double y = f->y[f->n - 1], z = f->z[f->n - 1], lateral = hypot(y, z);
+        print_message("3D flagpole %.2f Pcr: tip (%.10f, %.3g, %.10f), lowest %.5f\n", ratio[i],
+                      f->x[f->n - 1], y, z, st->lowest);
+        mf_assert_close(lateral / L, want_z[i] / L, 1e-6, "tip lateral deflection");
+        mf_assert_close(f->x[f->n - 1] / L, want_x[i] / L, 1e-6, "tip x");
+        assert_true(fmin(fabs(y), fabs(z)) < 1e-9 * L); /* in a coordinate plane */
+        mf_assert_close(st->lowest, want_low[i], 1e-3, "lowest eigenvalue");
+        mf_solver_free(s);
+    }
+}
+
+/* The imperfect pinned column in SI units with a finite EA (L = 3 m, EI = 2.1e5 N m²,
+ * EA = 1e8 N), Q = 1e-3 EI/L² at mid-span, 1.5 Pcr, default steps, 161 nodes: every step
+ * stable, mid-span deflection against the extensible shooting 1.18551812103 m (the
+ * inextensible one is 1.18286788832, 2.7e-3 away: the test sees the stretch law) to 1e-8 L
+ * (measured 1.7e-11 m); the
+ * same model in millimetres and moved by 1e6 mm along x and −5e5 mm along z gives the same
+ * deflection to 1e-9 relative. */
+static void extensible_column_in_any_units_should_match_shooting(void **state)
+{
+    (void)state;
+    const double L = 3.0, EI = 2.1e5, P = 1.5 * PI * PI * EI / (L * L), Q = 1e-3 * EI / (L * L);
+    double z_si = NAN;
+    for (int k = 0; k < 2; k++) {
+        double u = k ? 1000.0 : 1.0, x0 = k ? 1e6 : 0.0, z0 = k ? -5e5 : 0.0;
+        char yaml[768];
+        snprintf(yaml, sizeof yaml,
+                 "rod: {length: %.17g, EI: %.17g, EA: 1.0e8}\n"
+                 "ends:\n"
+                 "  start: {position: [%.17g, 0, %.17g], fixed: xz}\n"
+                 "  end: {position: [%.17g, 0, %.17g], fixed: z, force: [%.17g, 0, 0]}\n"
+                 "point_loads: [{s: %.17g, force: [0, 0, %.17g]}]\n"
+                 "discretization: {nodes: 161}\n",
+                 L * u, EI * u * u, x0, z0, x0 + L * u, z0, -P, 0.5 * L * u, Q);
+        int rc;
+        mf_solver *s = mf_test_run(yaml, 0, NULL, &rc);
+        assert_int_equal(rc, MF_OK);
+        for (int j = 0; j < s->nstep; j++)
+            assert_int_equal(s->steps[j].stable, 1);
+        const mf_fields *f = &s->steps[s->nstep - 1].nodes;
+        double z = (f->z[80] - z0) / u;
+        print_message("extensible column (%s): mid-span %.12f m\n", k ? "mm, moved" : "SI", z);
+        if (k == 0) {
+            z_si = z;
+            mf_assert_close(z / L, 1.18551812103 / L, 1e-8, "mid-span deflection");
+        } else
+            mf_assert_rel(z, z_si, 1e-9, 0.0, "mid-span deflection in mm, moved");
+        mf_solver_free(s);
+    }
+}
+
+/* The straight column's critical load against Euler's for clamped ends, at 11 and 801 nodes:
+ * clamped-clamped (4π² EI/L²; the end clamped along x and sliding on it) and clamped-pinned
+ * (β² EI/L², β = 4.493409457909064, tan β = β), L = 3 m, EI = 2.1e5 N m²: stable at 0.999 Pcr,
+ * one negative eigenvalue at 1.001 Pcr (one load step, plain load control, unstable allowed).
+ * The audit measured lowest eigenvalues of ±1.07e-3 (clamped-clamped) and ±8.2e-4
+ * (clamped-pinned) μ_ref at every count from 11 to 2001. */
+static void clamped_columns_should_lose_stability_at_euler_load(void **state)
+{
+    (void)state;
+    static const double c[2] = {4.0 * PI * PI, 4.493409457909064 * 4.493409457909064};
+    static const char *const end_clamp[2] = {", tangent: [1, 0, 0]", ""};
+    static const int nodes[2] = {11, 801};
+    for (int b = 0; b < 2; b++)
+        for (int in = 0; in < 2; in++)
+            for (int side = 0; side < 2; side++) {
+                double r = side ? 1.001 : 0.999, P = r * c[b] * 2.1e5 / 9.0;
+                char yaml[640];
+                snprintf(yaml, sizeof yaml,
+                         "rod: {length: 3, EI: 2.1e5, EA: .inf}\n"
+                         "ends:\n"
+                         "  start: {position: [0, 0, 0], fixed: xz, tangent: [1, 0, 0]}\n"
+                         "  end: {position: [3, 0, 0], fixed: z%s, force: [%.17g, 0, 0]}\n"
+                         "discretization: {nodes: %d}\n"
+                         "analysis: {control: load, steps: 1, allow_unstable: true}\n",
+                         end_clamp[b], -P, nodes[in]);
+                int rc;
+                mf_solver *s = mf_test_run(yaml, 0, NULL, &rc);
+                assert_int_equal(rc, MF_OK);
+                const mf_step *st = &s->steps[s->nstep - 1];
+                print_message("%s, %d nodes, %.3f Pcr: stable %d, lowest %.3e, %d negative\n",
+                              b ? "clamped-pinned" : "clamped-clamped", nodes[in], r, st->stable,
+                              st->lowest, st->negative);
+                assert_int_equal(st->stable, side ? 0 : 1);
+                assert_int_equal(st->negative, side ? 1 : 0);
+                assert_true(side ? st->lowest < -5e-4 : st->lowest > 5e-4);
+                mf_solver_free(s);
+            }
+}
+
+/* The snap-through in SI units: the pinned column of L = 3 m, EI = 2.1e5 N m², inextensible,
+ * at 1.5 Pcr, buckled by 0.1 EI/L² at mid-span in the static steps, then pushed back at mid-span
+ * to 1.5 Q* in a stage of 10 steps under auto, 41 nodes. The limit load Q* = −191758.213428 N
+ * (the shooting's extreme of Q(θ₀), θ₀* = 1.3293159063; −8.2182091469 EI/L², the L = EI = 1
+ * value of tests/test_arclength.c, computed again): to 1e-4 relative (the audit measured
+ * 6.9e-7 on 41 nodes, 2.7e-9 on 161); the stage parameter falls and rises, one snap-through,
+ * the end stable. */
+static void snap_through_in_si_units_should_find_its_limit_load(void **state)
+{
+    (void)state;
+    const double L = 3.0, EI = 2.1e5, P = 1.5 * PI * PI * EI / (L * L), Qs = -191758.213428;
+    const double Q0 = 0.1 * EI / (L * L), Qe = 1.5 * Qs;
+    char yaml[768];
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: 3, EI: 2.1e5, EA: .inf}\n"
+             "ends:\n"
+             "  start: {position: [0, 0, 0], fixed: xz}\n"
+             "  end: {position: [3, 0, 0], fixed: z, force: [%.17g, 0, 0]}\n"
+             "point_loads: [{s: 1.5, force: [0, 0, %.17g]}]\n"
+             "discretization: {nodes: 41}\n"
+             "stages:\n  - {steps: 10, set: {point_loads.0.force: [0, 0, %.17g]}}\n",
+             -P, Q0, Qe);
+    int rc;
+    mf_solver *s = mf_test_run(yaml, 0, NULL, &rc);
+    assert_int_equal(rc, MF_OK);
+    int snaps = 0, falls = 0;
+    double prev = -INFINITY;
+    for (int k = 0; k < s->nstep; k++) {
+        const mf_step *st = &s->steps[k];
+        if (st->stage == 1 && st->stage_parameter < prev) falls++;
+        if (st->stage == 1) prev = st->stage_parameter;
+        if (!st->snap.present) continue;
+        snaps++;
+        double Ql = Q0 + st->snap.tau * (Qe - Q0);
+        print_message("snap-through at stage parameter %.10f: Q = %.6f N (reference %.6f)\n",
+                      st->snap.tau, Ql, Qs);
+        mf_assert_rel(Ql, Qs, 1e-4, 0.0, "limit load");
+    }
+    assert_int_equal(snaps, 1);
+    assert_true(falls >= 1);
+    assert_int_equal(s->steps[s->nstep - 1].stable, 1);
+    mf_assert_close(s->steps[s->nstep - 1].stage_parameter, 1.0, 1e-12, "end of the stage");
+    mf_solver_free(s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(flagpole_stepping_onto_its_critical_load_should_switch),
+        cmocka_unit_test(perfect_flagpole_in_3d_should_switch_to_a_planar_elastica),
+        cmocka_unit_test(extensible_column_in_any_units_should_match_shooting),
+        cmocka_unit_test(clamped_columns_should_lose_stability_at_euler_load),
+        cmocka_unit_test(snap_through_in_si_units_should_find_its_limit_load),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
