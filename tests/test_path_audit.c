@@ -204,49 +204,58 @@ static void clamped_columns_should_lose_stability_at_euler_load(void **state)
             }
 }
 
-/* The snap-through in SI units: the pinned column of L = 3 m, EI = 2.1e5 N m², inextensible,
- * at 1.5 Pcr, buckled by 0.1 EI/L² at mid-span in the static steps, then pushed back at mid-span
- * to 1.5 Q* in a stage of 10 steps under auto, 41 nodes. The limit load Q* = −191758.213428 N
- * (the shooting's extreme of Q(θ₀), θ₀* = 1.3293159063; −8.2182091469 EI/L², the L = EI = 1
- * value of tests/test_arclength.c, computed again): to 1e-4 relative (the audit measured
- * 6.9e-7 on 41 nodes, 2.7e-9 on 161); the stage parameter falls and rises, one snap-through,
- * the end stable. */
+/* The snap-through in SI units, pinned and clamped: the column of L = 3 m, EI = 2.1e5 N m²,
+ * inextensible, at 1.5 Pcr (pinned: π² EI/L²; clamped at both ends along x, the end sliding on
+ * x: 4π² EI/L²), buckled by 0.1 Pcr L²/π² at mid-span in the static steps, then pushed back at
+ * mid-span to 1.5 Q* in a stage of 10 steps under auto, 41 nodes. The limit loads by the
+ * shooting's extreme of Q over the start angle (pinned, θ₀* = 1.3293159063) or the start
+ * curvature (clamped, κ₀* = 2.5428231366 /m): Q* = −191758.213428 N and −767032.853713 N
+ * (−8.2182091469 EI/L², the L = EI = 1 value of tests/test_arclength.c computed again, and four
+ * times it: each quarter of the clamped strip is half the pinned column); to 1e-4 relative (the
+ * audit measured 6.9e-7 and 4.7e-6 on 41 nodes, 2.7e-9 and 3.3e-7 on 161 and 81); the stage
+ * parameter falls and rises, one snap-through, the end stable at τ = 1. */
 static void snap_through_in_si_units_should_find_its_limit_load(void **state)
 {
     (void)state;
-    const double L = 3.0, EI = 2.1e5, P = 1.5 * PI * PI * EI / (L * L), Qs = -191758.213428;
-    const double Q0 = 0.1 * EI / (L * L), Qe = 1.5 * Qs;
-    char yaml[768];
-    snprintf(yaml, sizeof yaml,
-             "rod: {length: 3, EI: 2.1e5, EA: .inf}\n"
-             "ends:\n"
-             "  start: {position: [0, 0, 0], fixed: xz}\n"
-             "  end: {position: [3, 0, 0], fixed: z, force: [%.17g, 0, 0]}\n"
-             "point_loads: [{s: 1.5, force: [0, 0, %.17g]}]\n"
-             "discretization: {nodes: 41}\n"
-             "stages:\n  - {steps: 10, set: {point_loads.0.force: [0, 0, %.17g]}}\n",
-             -P, Q0, Qe);
-    int rc;
-    mf_solver *s = mf_test_run(yaml, 0, NULL, &rc);
-    assert_int_equal(rc, MF_OK);
-    int snaps = 0, falls = 0;
-    double prev = -INFINITY;
-    for (int k = 0; k < s->nstep; k++) {
-        const mf_step *st = &s->steps[k];
-        if (st->stage == 1 && st->stage_parameter < prev) falls++;
-        if (st->stage == 1) prev = st->stage_parameter;
-        if (!st->snap.present) continue;
-        snaps++;
-        double Ql = Q0 + st->snap.tau * (Qe - Q0);
-        print_message("snap-through at stage parameter %.10f: Q = %.6f N (reference %.6f)\n",
-                      st->snap.tau, Ql, Qs);
-        mf_assert_rel(Ql, Qs, 1e-4, 0.0, "limit load");
+    const double L = 3.0, EI = 2.1e5;
+    static const double Qstar[2] = {-191758.213428, -767032.853713}, c[2] = {1.0, 4.0};
+    static const char *const clamp[2] = {"", ", tangent: [1, 0, 0]"};
+    for (int b = 0; b < 2; b++) {
+        const double P = 1.5 * c[b] * PI * PI * EI / (L * L), Q0 = 0.1 * c[b] * EI / (L * L);
+        const double Qs = Qstar[b], Qe = 1.5 * Qs;
+        char yaml[768];
+        snprintf(yaml, sizeof yaml,
+                 "rod: {length: 3, EI: 2.1e5, EA: .inf}\n"
+                 "ends:\n"
+                 "  start: {position: [0, 0, 0], fixed: xz%s}\n"
+                 "  end: {position: [3, 0, 0], fixed: z%s, force: [%.17g, 0, 0]}\n"
+                 "point_loads: [{s: 1.5, force: [0, 0, %.17g]}]\n"
+                 "discretization: {nodes: 41}\n"
+                 "stages:\n  - {steps: 10, set: {point_loads.0.force: [0, 0, %.17g]}}\n",
+                 clamp[b], clamp[b], -P, Q0, Qe);
+        int rc;
+        mf_solver *s = mf_test_run(yaml, 0, NULL, &rc);
+        assert_int_equal(rc, MF_OK);
+        int snaps = 0, falls = 0;
+        double prev = -INFINITY;
+        for (int k = 0; k < s->nstep; k++) {
+            const mf_step *st = &s->steps[k];
+            if (st->stage == 1 && st->stage_parameter < prev) falls++;
+            if (st->stage == 1) prev = st->stage_parameter;
+            if (!st->snap.present) continue;
+            snaps++;
+            double Ql = Q0 + st->snap.tau * (Qe - Q0);
+            print_message("%s: snap-through at stage parameter %.10f, Q = %.6f N (reference "
+                          "%.6f)\n",
+                          b ? "clamped" : "pinned", st->snap.tau, Ql, Qs);
+            mf_assert_rel(Ql, Qs, 1e-4, 0.0, "limit load");
+        }
+        assert_int_equal(snaps, 1);
+        assert_true(falls >= 1);
+        assert_int_equal(s->steps[s->nstep - 1].stable, 1);
+        mf_assert_close(s->steps[s->nstep - 1].stage_parameter, 1.0, 1e-12, "end of the stage");
+        mf_solver_free(s);
     }
-    assert_int_equal(snaps, 1);
-    assert_true(falls >= 1);
-    assert_int_equal(s->steps[s->nstep - 1].stable, 1);
-    mf_assert_close(s->steps[s->nstep - 1].stage_parameter, 1.0, 1e-12, "end of the stage");
-    mf_solver_free(s);
 }
 
 int main(void)
