@@ -258,6 +258,55 @@ static void snap_through_in_si_units_should_find_its_limit_load(void **state)
     }
 }
 
+/* A limit point in the static load steps: the clamped-pinned column (clamped at the origin along
+ * x, the end on a roller along x; L = 3 m, EI = 2.1e5 N m², inextensible; Pcr = β² EI/L²,
+ * β = 4.493409457909064) with Q = 0.01 EI/L² up at mid-span, under P = 1.5 Pcr in the default
+ * steps, 41 nodes. The branch deflected with Q has a largest load, P* = 1.1395370141 Pcr (the
+ * audit's shooting, P over the start curvature κ₀ maximized: κ₀* = 2.12665 /m, mid-span 0.95773
+ * m), load factor 0.7596913427; past it the column snaps to the branch deflected against Q, its
+ * mirror, stable (lowest eigenvalue 0.19 μ_ref) and at 1.5 Pcr with mid-span −0.6190647110 m
+ * (shooting from the mirrored start). Under auto: one snap-through record at the limit load to
+ * 1e-4 (measured 1.6e-5: the fold's location depends on the step, 3.3e-6 at 1.2 Pcr, 2.8e-5 at
+ * 2 Pcr, the same on 161 and 641 nodes), the end stable on the far branch, its mid-span to
+ * 1e-8 L (measured 5e-10). */
+static void clamped_pinned_column_should_snap_at_its_limit_load(void **state)
+{
+    (void)state;
+    const double L = 3.0, EI = 2.1e5, beta = 4.493409457909064;
+    const double P = 1.5 * beta * beta * EI / (L * L), Q = 0.01 * EI / (L * L);
+    char yaml[640];
+    snprintf(yaml, sizeof yaml,
+             "rod: {length: 3, EI: 2.1e5, EA: .inf}\n"
+             "ends:\n"
+             "  start: {position: [0, 0, 0], fixed: xz, tangent: [1, 0, 0]}\n"
+             "  end: {position: [3, 0, 0], fixed: z, force: [%.17g, 0, 0]}\n"
+             "point_loads: [{s: 1.5, force: [0, 0, %.17g]}]\n"
+             "discretization: {nodes: 41}\n",
+             -P, Q);
+    int rc;
+    mf_solver *s = mf_test_run(yaml, 0, NULL, &rc);
+    assert_int_equal(rc, MF_OK);
+    int snaps = 0;
+    for (int k = 0; k < s->nstep; k++) {
+        const mf_step *st = &s->steps[k];
+        if (!st->snap.present) continue;
+        snaps++;
+        print_message("clamped-pinned: snap-through at load factor %.10f (reference "
+                      "0.7596913427)\n",
+                      st->snap.load_factor);
+        mf_assert_rel(st->snap.load_factor, 0.7596913427, 1e-4, 0.0, "limit load factor");
+        assert_int_equal(s->steps[st->snap.from_step].stable, 1);
+        assert_true(s->steps[st->snap.from_step].nodes.z[20] > 0.5);
+    }
+    assert_int_equal(snaps, 1);
+    const mf_step *last = &s->steps[s->nstep - 1];
+    assert_int_equal(last->stable, 1);
+    mf_assert_close(last->load_factor, 1.0, 1e-12, "load factor");
+    print_message("clamped-pinned at 1.5 Pcr: mid-span %.10f m\n", last->nodes.z[20]);
+    mf_assert_close(last->nodes.z[20] / L, -0.6190647110 / L, 1e-8, "mid-span after the snap");
+    mf_solver_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -266,6 +315,7 @@ int main(void)
         cmocka_unit_test(extensible_column_in_any_units_should_match_shooting),
         cmocka_unit_test(clamped_columns_should_lose_stability_at_euler_load),
         cmocka_unit_test(snap_through_in_si_units_should_find_its_limit_load),
+        cmocka_unit_test(clamped_pinned_column_should_snap_at_its_limit_load),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
