@@ -307,6 +307,57 @@ static void clamped_pinned_column_should_snap_at_its_limit_load(void **state)
     mf_solver_free(s);
 }
 
+/* The perfect clamped-pinned column (as above, Q = 0), planar and in 3D (end `fixed: yz`, a
+ * point load of 1e-30 N along y at s = 0.9 m), default steps under auto. Its bifurcation at Pcr,
+ * its branch's limit at 1.1395 Pcr and the snap to the far branch are passed in the static
+ * steps; the end is stable there: mid-span |z| 0.619134772362 m at 1.5 Pcr and 0.502825055245
+ * m at 2.5 Pcr (the end then at x = −2.18533 m, behind the clamp), by shooting from the
+ * mirrored start, to 1e-7 L (measured 4e-12 L on 81 nodes; 41 nodes: 1e-10 L at 1.5 Pcr,
+ * 3.3e-8 L at 2.5 Pcr, its discretization error of that large loop). Before the audit's fixes the
+ * 3D column diverged (21, 41 nodes) or ended straight (`unstable_equilibrium`): its buckled shape
+ * turns freely about the chord, a symmetry mf_chord_axis did not see with a clamp along the chord;
+ * and the planar one at 2.5 Pcr on 81 nodes ended straight, exit 2: Pcr at a step's end, and the
+ * switch from there to the next step's load found no stable state (past the branch's fold), so
+ * sub-steps from the critical state are now halved for the switch too. */
+static void perfect_clamped_pinned_column_should_switch_and_snap(void **state)
+{
+    (void)state;
+    const double beta = 4.493409457909064, L = 3.0;
+    static const struct {
+        double ratio;
+        int nodes, spatial;
+        double mid;
+    } cases[3] = {
+        {1.5, 41, 1, 0.619134772362}, {2.5, 81, 0, 0.502825055245}, {2.5, 41, 1, 0.502825055245}};
+    for (int i = 0; i < 3; i++) {
+        double P = cases[i].ratio * beta * beta * 2.1e5 / (L * L);
+        char yaml[640];
+        snprintf(yaml, sizeof yaml,
+                 "rod: {length: 3, EI: 2.1e5, EA: .inf}\n"
+                 "ends:\n"
+                 "  start: {position: [0, 0, 0], fixed: xyz, tangent: [1, 0, 0]}\n"
+                 "  end: {position: [3, 0, 0], fixed: %s, force: [%.17g, 0, 0]}\n"
+                 "%s"
+                 "discretization: {nodes: %d}\n",
+                 cases[i].spatial ? "yz" : "z", -P,
+                 cases[i].spatial ? "point_loads: [{s: 0.9, force: [0, 1.0e-30, 0]}]\n" : "",
+                 cases[i].nodes);
+        int rc;
+        mf_solver *s = mf_test_run(yaml, 0, NULL, &rc);
+        assert_int_equal(rc, MF_OK);
+        const mf_step *last = &s->steps[s->nstep - 1];
+        int j = (cases[i].nodes - 1) / 2;
+        double mid = hypot(last->nodes.y[j], last->nodes.z[j]);
+        print_message("clamped-pinned %.1f Pcr, %d nodes%s: mid-span %.10f m, lowest %.4f\n",
+                      cases[i].ratio, cases[i].nodes, cases[i].spatial ? ", 3D" : "", mid,
+                      last->lowest);
+        assert_int_equal(last->stable, 1);
+        mf_assert_close(last->load_factor, 1.0, 1e-12, "load factor");
+        mf_assert_close(mid / L, cases[i].mid / L, 1e-7, "mid-span deflection");
+        mf_solver_free(s);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -316,6 +367,7 @@ int main(void)
         cmocka_unit_test(clamped_columns_should_lose_stability_at_euler_load),
         cmocka_unit_test(snap_through_in_si_units_should_find_its_limit_load),
         cmocka_unit_test(clamped_pinned_column_should_snap_at_its_limit_load),
+        cmocka_unit_test(perfect_clamped_pinned_column_should_switch_and_snap),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -34,7 +34,8 @@ static int held(const mf_problem *p, int j, int c)
 }
 
 /* The chord's axis as mf_chord_axis's when the supports allow the rotation about it: 1 between
- * two held ends, 2 for a flagpole (the axis its clamp's tangent); 0 without. *lateral the
+ * two held ends, 3 when either is clamped along the chord, 2 for a flagpole (the axis its
+ * clamp's tangent); 0 without. *lateral the
  * largest part of a load across it, over the load scale (a distributed one's times L). */
 static int chord_axis(const mf_problem *p, const double *U, double a[3], double e[3],
                       double *lateral)
@@ -57,12 +58,23 @@ static int chord_axis(const mf_problem *p, const double *U, double a[3], double 
         }
         kind = 2;
     } else {
-        if (b0->clamp || b1->clamp || free0) return 0;
+        if (free0) return 0;
         const double *ra = U + p->lay.vec_dof[2 * b0->node], *rb = U + p->lay.vec_dof[2 * b1->node];
         for (int c = 0; c < 3; c++) {
             a[c] = ra[c];
             e[c] = rb[c] - ra[c];
             len += e[c] * e[c];
+        }
+        /* A clamp keeps the symmetry when its tangent lies along the chord (a clamped-clamped or
+         * clamped-pinned column). */
+        for (int k = 0; k < 2; k++) {
+            if (!p->end[k].clamp) continue;
+            const double *t = p->end[k].t;
+            double te = fabs(t[0] * e[0] + t[1] * e[1] + t[2] * e[2]),
+                   tt = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+            if (!(len > 0.0 && tt > 0.0) || fabs(te / (tt * sqrt(len)) - 1.0) > CHORD_ALONG)
+                return 0;
+            kind = 3;
         }
     }
     len = sqrt(len);
@@ -91,7 +103,7 @@ int mf_chord_axis(const mf_problem *p, const double *U, double a[3], double e[3]
 int mf_chord_near(const mf_problem *p, const double *U, double a[3], double e[3])
 {
     double lateral;
-    /* Not for a flagpole (its imperfections are followed as ordinary loads). */
+    /* Not for a clamped rod (its imperfections are followed as ordinary loads). */
     return chord_axis(p, U, a, e, &lateral) == 1 && lateral > CHORD_LOAD && lateral <= CHORD_NEAR;
 }
 

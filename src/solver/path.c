@@ -344,7 +344,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
      * sub-step is checked, through a change of length too (its node set scales with it: a
      * cut-back goes back to the length of the state it restores). */
     int track = s->m->analysis.control == MF_CONTROL_AUTO && s->nstep > 0, crossings = 0;
-    int remaps = 0, floors = 0, neutral_tried = 0;
+    int remaps = 0, floors = 0;
     for (int k = 0; pa->stage > 0 && k < pa->st->nset; k++)
         if (mf_stage_key_changes_length(pa->st->set[k].path)) remaps = 1;
     if (track) track = mf_record_stable(s, s->nstep - 1) == 1;
@@ -523,15 +523,16 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
             continue;
         }
         if (rc == MF_ENOMEM) break;
-        if (track && !neutral_tried && !remaps && isfinite(mu_done) &&
-            fabs(mu_done) <= NEUTRAL_LOWEST) {
+        if (track && !remaps && isfinite(mu_done) && fabs(mu_done) <= NEUTRAL_LOWEST &&
+            inc >= full / (double)(1 << CROSSING_LEVELS)) {
             /* Newton failed from a stable state that is itself critical (a recorded step exactly
              * at the critical load: its tangent is singular, and every smaller sub-step would
              * fail too, ending as a limit point): the crossing is there, and at a bifurcation
-             * the switch starts from it. Tried once per step. */
+             * the switch starts from it, to the sub-step's load; when that finds no stable
+             * state (a branch that folds soon after it: the clamped-pinned column's, at
+             * 1.14 Pcr), again with each halved sub-step, down to the bracket's width. */
             mf_stability now;
             int checked = 0;
-            neutral_tried = 1;
             back_to(s, pa, done, Usave, remaps);
             it = 0;
             rc = mf_path_cross_neutral(s, pa, done, tau, lf, Usave, &crit, &now, &checked, &it,
