@@ -13,9 +13,9 @@
  * ends pinned or sliding along that line only, clamped only along it, no other support, seabed,
  * current or friction, every load along the line to rounding; or a flagpole, one end free and
  * the other clamped, the line through the clamp along its tangent) and the shape U lies off that
- * line (by more than 1e-6 L), the infinitesimal rotation of the shape about it, e x (r - r_start) for the
- * positions and e x r' for the slopes, into g[p->lay.ndof] (g may be NULL), and 1; else 0. Such a
- * state's tangent and Hessian are singular along g: the buckled shapes form a family. */
+ * line (by more than 1e-6 L), the infinitesimal rotation of the shape about it, e x (r - r_start)
+ * for the positions and e x r' for the slopes, into g[p->lay.ndof] (g may be NULL), and 1; else
+ * 0. Such a state's tangent and Hessian are singular along g: the buckled shapes form a family. */
 int mf_chord_rotation(const mf_problem *p, const double *U, double *g);
 
 /* The axis of that symmetry at state U: the chord's start a and unit direction e (component
