@@ -232,36 +232,52 @@ static int arc_failed(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int 
 }
 
 /* A point that landed unstable (s->U at tau, the problem in force there) from a stable one with
- * no fold between, after the guard's cuts, under a near symmetry (docs/stability.md "A near
- * symmetry"): the imperfect model's path has no crossing there; it turns from the all but
- * straight rod to the buckled one within about Q^(2/3) of τ (1e-6 at Q = 1e-9), far below the
- * cuts' reach, and the point is on the other, unstable branch. Back to the path as load control
- * switches at a bifurcation: the state perturbed along its critical mode and settled in the
- * loads' plane (mf_path_switch_branch). Found stable: the point is that state, *stable 1, *st
- * and *full its check, and (unless landed, at the stage's end) its tangent into a->tn,
- * *tn_tau, oriented toward τ increasing (the path's way there). Otherwise the point stays as it
- * landed. MF_OK or MF_ENOMEM. */
-static int near_switch(mf_solver *s, const mf_path *pa, mf_arc *a, double tau, double *lf,
-                       int landed, mf_stability *st, int *full, int *stable, int *have_tangent,
-                       double *tn_tau, int *total, double *resid, char *why, size_t whylen,
-                       mf_error *err)
+ * no fold between, after the guard's cuts: a crossing on the path, switched from as load control
+ * switches at a bifurcation (docs/stability.md "Arc length and snap-through"): the state
+ * perturbed along its critical mode (mf_path_switch_branch). Under a near symmetry
+ * (docs/stability.md "A near symmetry") the imperfect model's path has no crossing there; it
+ * turns from the all but straight rod to the buckled one within about Q^(2/3) of τ (1e-6 at
+ * Q = 1e-9), far below the cuts' reach, and the point is on the other, unstable branch: the
+ * switched state is settled in the loads' plane. Otherwise (a perfect model) only a crossing that
+ * mf_path_crossing_kind tells a bifurcation is switched from (*kind gets the kind, from the last
+ * point at a->tau0; MF_CRITICAL_BIFURCATION under a near symmetry), along the critical mode
+ * aligned to a coordinate plane (mf_chord_align_mode). Found stable: the point is that state,
+ * *stable 1, *st and *full its check, and (unless landed, at the stage's end) its tangent into
+ * a->tn, *tn_tau, oriented toward τ increasing (the path's way there, the buckled branch rising
+ * in τ from the bifurcation). Otherwise the point stays as it landed. MF_OK or MF_ENOMEM. */
+static int crossing_switch(mf_solver *s, const mf_path *pa, mf_arc *a, double tau, double *lf,
+                           int landed, mf_stability *st, int *full, int *stable, int *have_tangent,
+                           double *tn_tau, int *kind, int *total, double *resid, char *why,
+                           size_t whylen, mf_error *err)
 {
     int n = a->n;
     double ax[3], e[3];
     mf_stability mode, sw;
     int full_sw = 0;
-    if (!mf_chord_near(&s->p, s->U, ax, e)) return MF_OK;
-    double *buf = malloc(sizeof(double) * 2 * (size_t)n);
+    int near = mf_chord_near(&s->p, s->U, ax, e);
+    *kind = MF_CRITICAL_BIFURCATION;
+    double *buf = malloc(sizeof(double) * 4 * (size_t)(n > 0 ? n : 1));
     if (!buf) return MF_ENOMEM;
-    double *phi = buf, *Ub = buf + n;
+    double *phi = buf, *Ub = buf + n, *work = buf + 2 * n;
     memcpy(Ub, s->U, sizeof(double) * (size_t)n);
     double resid0 = *resid;
     int rc = mf_stability_mode(&s->p, s->U, &mode, phi) == MF_OK ? MF_OK : MF_RETRY;
+    if (rc == MF_OK && !near) {
+        /* The residual's change from the last point's τ to this one's against the mode; the
+         * problem is left at tau (s->U unchanged). */
+        int k = mf_path_crossing_kind(s, pa, a->tau0, tau, phi, work);
+        memcpy(s->U, Ub, sizeof(double) * (size_t)n);
+        if (k != MF_CRITICAL_NONE) *kind = k;
+        if (k == MF_CRITICAL_BIFURCATION)
+            mf_chord_align_mode(&s->p, Ub, phi);
+        else
+            rc = MF_RETRY;
+    }
     if (rc == MF_OK)
         rc = mf_path_switch_branch(s, *lf, Ub, phi, &sw, &full_sw, NULL, total, resid, why, whylen);
     double angle = 0.0;
     if (rc == MF_OK) memcpy(Ub, s->U, sizeof(double) * (size_t)n);
-    if (rc == MF_OK && mf_chord_turn(&s->p, Ub, &angle) && fabs(angle) > NEAR_TURN) {
+    if (rc == MF_OK && near && mf_chord_turn(&s->p, Ub, &angle) && fabs(angle) > NEAR_TURN) {
         /* Reached off the loads' plane (by Newton past the gauge: at Q = 1e-9 on 81 nodes,
          * deflected against the load, whose torque is below the check's resolution): turned to
          * it and settled there (mf_solver_newton), else kept. */
@@ -379,10 +395,10 @@ int mf_arc_advance(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int *do
     }
     int crossed = a->stable == 1 && stable == 0 && !(have_tangent && tn_tau * a->t_tau < 0.0);
     double mu_b = full ? st.lowest : NAN;
-    int switched = 0;
+    int switched = 0, kind = MF_CRITICAL_BIFURCATION;
     if (crossed && s->nstep > 0) {
-        rc = near_switch(s, pa, a, tau, &lf, landed, &st, &full, &stable, &have_tangent, &tn_tau,
-                         &total, &resid, why, sizeof why, err);
+        rc = crossing_switch(s, pa, a, tau, &lf, landed, &st, &full, &stable, &have_tangent,
+                             &tn_tau, &kind, &total, &resid, why, sizeof why, err);
         if (rc != MF_OK) return rc;
         switched = stable == 1;
     }
@@ -393,12 +409,12 @@ int mf_arc_advance(mf_solver *s, const mf_path *pa, mf_arc *a, int step, int *do
     if (full) mf_record_set_stability(s, k, &st);
     if (crossed && k > 0) {
         /* Stable to unstable with no fold between, after the guard's cuts: a crossing on the
-         * path, a bifurcation that arc length goes through (no branch switching here, but under
-         * a near symmetry: near_switch); its τ interpolated linearly in the lowest eigenvalue. */
+         * path (crossing_switch: a bifurcation switched from when a stable branch is found, else
+         * gone through); its τ interpolated linearly in the lowest eigenvalue. */
         double mu_a = s->steps[k - 1].lowest;
         double f = isfinite(mu_a) && isfinite(mu_b) && mu_a > mu_b ? mu_a / (mu_a - mu_b) : 1.0;
         mf_critical *c = &s->steps[k].critical;
-        c->kind = MF_CRITICAL_BIFURCATION;
+        c->kind = kind;
         c->tau = a->tau0 + f * (tau - a->tau0);
         c->load_factor = pa->stage == 0 && !pa->warm ? c->tau : 1.0;
         c->switched = switched;
