@@ -220,10 +220,19 @@ assert d["converged"] is True and "failure" not in d and d["summary"]["unstable_
 assert d["steps"][0]["stable"] is True and d["steps"][-1]["stable"] is False
 PY
 then ok; else bad "column: allow_unstable"; fi
-# Under arc length the straight column has no limit point to turn at: the path stays straight
-# through the bifurcation (docs/stability.md) and ends unstable, exit 2.
+# Under arc length the straight column switches at its bifurcation (Pcr/P = 0.3936) onto the
+# buckled branch, which loses stability where the ends cross (2.18 Pcr, docs/stability.md): it
+# ends unstable, exit 2, buckled.
 expect_exit 2 "$MFROD" solve "$TMP/column.yaml" -o "$TMP/arc" --set analysis.control=arc_length --quiet
-expect_grep 'stage 0 step [0-9]+ is unstable \(unstable_equilibrium\)' "$TMP/err" "arc length: straight path unstable"
+expect_grep 'stage 0 step [0-9]+ is unstable \(unstable_equilibrium\)' "$TMP/err" "arc length: buckled path unstable"
+if python3 - "$TMP/arc/result.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+c = [s["critical"] for s in d["steps"] if "critical" in s]
+assert any(x["kind"] == "bifurcation" and abs(x["stage_parameter"] - 0.39355) < 1e-3 for x in c), c
+assert max(abs(z) for z in d["steps"][-1]["nodes"]["z"]) > 0.3   # buckled, not straight
+PY
+then ok; else bad "arc length: switched at the bifurcation"; fi
 printf 'rod: {length: 1, EI: 1, EA: .inf}\nends: {start: {position: [0, 0, 0]}, end: {position: [1, 0, 0]}}\nanalysis:\n  control: arc_length\n' >"$TMP/arc.yaml"
 expect_exit 0 "$MFROD" solve "$TMP/arc.yaml" -o "$TMP/arc" --quiet
 # The same column with a small lateral imperfection follows the stable post-buckled branch (to
