@@ -444,6 +444,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
     while (done < tau1 - 1e-14) {
         double tau = done + inc > tau1 ? tau1 : done + inc;
         memcpy(Usave, s->U, sizeof(double) * (size_t)n);
+        double zb_done = s->p.zb; /* the converged state's seabed (a stage may move it) */
         /* The analytic start of the converged state, for the laid line's predictor. */
         double *laid = (done > 0.0 || pa->stage > 0) && !remaps
                            ? mf_path_seabed_shape(s, pa->stage == 0 && !pa->warm ? done : 1.0)
@@ -474,6 +475,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
         }
         int predicted = mf_path_seabed_predict(s, lf, laid) == MF_OK;
         free(laid);
+        if (!predicted && !remaps) mf_solver_follow_seabed(s, zb_done);
         int it = 0;
         double t0 = wall_seconds();
         /* A sub-step short of the step's end is a way point, not a result: near a critical
@@ -485,11 +487,13 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
         if (rc == MF_RETRY && predicted) { /* again from the converged state */
             int again = 0;
             memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+            mf_solver_follow_seabed(s, zb_done);
             rc = mf_solver_newton(s, lf, &again, &resid, why, sizeof why);
             it += again;
         }
         if (rc == MF_RETRY && s->m->seabed.present) {
             memcpy(s->U, Usave, sizeof(double) * (size_t)n);
+            if (!remaps) mf_solver_follow_seabed(s, zb_done);
             rc = mf_path_seabed_continuation(s, lf, &it, &resid, why, sizeof why);
         }
         if ((rc == MF_RETRY || rc == MF_ESINGULAR) && s->nstep == 0 && pa->stage == 0 &&

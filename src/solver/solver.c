@@ -5,6 +5,7 @@
 #include "solver/initial.h"
 #include "solver/newton.h"
 #include "solver/record.h"
+#include "physics/loads.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -158,6 +159,21 @@ void mf_solver_fail_at(mf_solver *s, int stage, int step, double lf, const char 
     s->failure.step = step;
     s->failure.load_factor = lf;
     if (kind) s->failure.kind = kind;
+}
+
+void mf_solver_follow_seabed(mf_solver *s, double zb_before)
+{
+    const mf_problem *p = &s->p;
+    double dz = p->zb - zb_before, k = p->seabed_k, w = fabs(mf_line_weight(s->m));
+    if (!s->m->seabed.present || !(dz != 0.0) || !isfinite(dz)) return;
+    /* Resting: below the old bed, or above it by less than the static penetration (a point at
+     * the touchdown, which the bed's move would otherwise leave on the wrong side of it). */
+    double margin = k > 0.0 && w > 0.0 ? w / k : p->seabed_band;
+    int zc = p->d - 1;
+    for (int j = 0; j < p->basis->nnodes; j++) {
+        double *z = &s->U[p->lay.vec_dof[2 * j] + zc];
+        if (*z < zb_before + margin) *z += dz;
+    }
 }
 
 mf_solver *mf_solver_alloc(const mf_model *m, mf_error *err)

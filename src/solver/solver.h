@@ -231,6 +231,14 @@ int mf_solver_slack(const mf_solver *s, char *why, size_t len);
  * kind is NULL: a Newton message's). The reason and s->converged are the caller's. */
 void mf_solver_fail_at(mf_solver *s, int stage, int step, double lf, const char *kind);
 
+/* The converged state s->U, found on a seabed at level zb_before (component space, p.zb's), made
+ * the start on the seabed now in force: its resting points moved with the bed, so that they
+ * keep their penetration (a stage's seabed lowered by more than the static penetration w/k
+ * otherwise leaves them hanging, their weight on a laid line with no lateral stiffness, and
+ * Newton's first correction tens of lengths long; raised, it buries them). Nothing changes
+ * while the bed stays put. */
+void mf_solver_follow_seabed(mf_solver *s, double zb_before);
+
 /* Newton at a fixed load factor from the current state. iterations and residual are returned. */
 int mf_solver_newton(mf_solver *s, double lf, int *iterations, double *residual, char *why,
                      size_t whylen);
