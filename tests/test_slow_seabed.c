@@ -15,8 +15,6 @@
 #include "support.h"
 
 #include <math.h>
-#include <stdio.h>
-#include <string.h>
 
 #define NODES 43
 
@@ -162,14 +160,7 @@ static double position_error(const mf_solver *s, int j, const double (*ref)[3])
 static void lowered_bed(void **state)
 {
     (void)state;
-    mf_model *m = mf_test_model(model, 0, NULL);
-    mf_error err;
-    memset(&err, 0, sizeof err);
-    mf_solver *s = mf_solver_alloc(m, &err);
-    mf_model_free(m);
-    assert_non_null(s);
-    if (mf_solver_steps(s, &err) != MF_OK) print_error("steps: %s\n", s->failure.reason);
-    assert_true(s->converged);
+    mf_solver *s = mf_test_solve(model);
     assert_int_equal(s->nstep, 15);
     int total = 0, worst = 0;
     for (int j = 0; j < s->nstep; j++) {
