@@ -165,7 +165,9 @@ void mf_solver_follow_seabed(mf_solver *s, double zb_before)
 {
     const mf_problem *p = &s->p;
     double dz = p->zb - zb_before, k = p->seabed_k, w = fabs(mf_line_weight(s->m));
-    if (!s->m->seabed.present || !(dz != 0.0) || !isfinite(dz)) return;
+    /* Not under friction: its answer depends on the path of sub-steps, which a start of
+     * another shape changes (soak 20261214 #12: its reactions by 8e-4, as yet unexplained). */
+    if (!s->m->seabed.present || p->friction > 0.0 || !(dz != 0.0) || !isfinite(dz)) return;
     /* Resting: below the old bed, or above it by less than the static penetration (a point at
      * the touchdown, which the bed's move would otherwise leave on the wrong side of it). */
     double margin = k > 0.0 && w > 0.0 ? w / k : p->seabed_band;

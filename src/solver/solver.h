@@ -236,7 +236,7 @@ void mf_solver_fail_at(mf_solver *s, int stage, int step, double lf, const char 
  * keep their penetration (a stage's seabed lowered by more than the static penetration w/k
  * otherwise leaves them hanging, their weight on a laid line with no lateral stiffness, and
  * Newton's first correction tens of lengths long; raised, it buries them). Nothing changes
- * while the bed stays put. */
+ * while the bed stays put, nor under seabed friction. */
 void mf_solver_follow_seabed(mf_solver *s, double zb_before);
 
 /* Newton at a fixed load factor from the current state. iterations and residual are returned. */
