@@ -188,6 +188,20 @@ int mf_assemble_lo(const mf_problem *p, const double *U, const double *lo, doubl
                 R[row + c] -= lf * p->point_force[i][c] * e->test[k][0];
         }
     }
+    /* The bed's reaction on a point load resting on it, at its own s (seabed.h). */
+    for (int i = 0; seabed && i < m->npoint; i++) {
+        double contact, normal = mf_seabed_point_reaction(p, i, U, lo, &contact);
+        if (!(contact > 0.0)) continue;
+        const mf_eval *e = &p->point_eval[i];
+        for (int k = 0; k < e->ntest; k++) {
+            int row = p->lay.vec_dof[e->test_slot[k]] + zc;
+            R[row] -= normal * e->test[k][0];
+            if (J)
+                for (int j = 0; j < e->ntrial; j++)
+                    mf_band_add(J, row, p->lay.vec_dof[e->trial_slot[j]] + zc,
+                                contact * e->trial[j][0] * e->test[k][0]);
+        }
+    }
     for (int i = 0; i < p->lay.ndof; i++)
         if (!isfinite(R[i])) return MF_RETRY;
     return MF_OK;

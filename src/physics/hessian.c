@@ -113,6 +113,20 @@ static int add_density(const mf_problem *p, const double *U, mf_symband *H, mf_s
             }
         }
     }
+    /* The bed's reaction on a point load resting on it (seabed.h): contact times N_a N_b at s_p. */
+    for (int i = 0; p->m->seabed.present && i < p->m->npoint; i++) {
+        double contact;
+        mf_seabed_point_reaction(p, i, U, NULL, &contact);
+        if (!(contact > 0.0)) continue;
+        const mf_eval *e = &p->point_eval[i];
+        for (int a = 0; a < e->ntrial; a++)
+            for (int b = 0; b < e->ntrial; b++) {
+                int ra = p->lay.vec_dof[e->trial_slot[a]] + zc,
+                    cb = p->lay.vec_dof[e->trial_slot[b]] + zc;
+                if (ra <= cb)
+                    *mf_symband_at(H, ra, cb) += contact * e->trial[a][0] * e->trial[b][0];
+            }
+    }
     return MF_OK;
 }
 

@@ -27,6 +27,32 @@ double mf_seabed_reaction(const mf_problem *p, double z, double *contact)
     return k * (pen - 0.5 * delta);
 }
 
+/* The bed length beneath a point load, relative to the local node spacing (seabed.h). */
+#define POINT_BED 0.25
+
+double mf_seabed_point_length(const mf_problem *p, double s)
+{
+    return POINT_BED * mf_basis_spacing(p->basis, s);
+}
+
+double mf_seabed_point_reaction(const mf_problem *p, int i, const double *U, const double *lo,
+                                double *contact)
+{
+    int zc = p->d - 1;
+    const mf_eval *e = &p->point_eval[i];
+    *contact = 0.0;
+    if (!p->m->seabed.present || i >= p->m->npoint || !(p->point_force[i][zc] < 0.0)) return 0.0;
+    double z = 0.0;
+    for (int j = 0; j < e->ntrial; j++) {
+        int dof = p->lay.vec_dof[e->trial_slot[j]] + zc;
+        z += e->trial[j][0] * (lo ? U[dof] + lo[dof] : U[dof]);
+    }
+    double len = mf_seabed_point_length(p, p->m->point[i].s), k;
+    double normal = mf_seabed_reaction(p, z, &k);
+    *contact = len * k;
+    return len * normal;
+}
+
 int mf_seabed_friction(const mf_problem *p, int iq, const double r[3], double normal,
                        double contact, double q[3], double dfric[3][3])
 {

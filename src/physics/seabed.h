@@ -13,6 +13,21 @@
  * stiffness in force (p->seabed_k). */
 double mf_seabed_reaction(const mf_problem *p, double z, double *contact);
 
+/* The bed's reaction on point load i (i < m->npoint) of state U (+ lo, NULL: none): a point
+ * load that presses the line into the bed (a clump resting on it) is held up at its own s, not
+ * only at the quadrature points, between which its node would otherwise poke through the bed
+ * (docs/validation-segments.md §8). The penalty of mf_seabed_reaction over the bed length
+ * mf_seabed_point_length beneath the point. Returns the upward force (0 when the load does not
+ * press down or the point is above the bed) and its stiffness -d(force)/dz into *contact. */
+double mf_seabed_point_reaction(const mf_problem *p, int i, const double *U, const double *lo,
+                                double *contact);
+
+/* The bed length beneath a point load at s: a quarter of the local node spacing h (about an end
+ * weight of a Lobatto rule on the interval). It vanishes with h, and its stiffness k h / 4 stays
+ * far above the line's own resistance to a spike at the point, tension over a fraction of h: the
+ * clump of docs/validation-segments.md §8 sinks 5e-5 m instead of 0.155 m. */
+double mf_seabed_point_length(const mf_problem *p, double s);
+
 /* Regularized Coulomb friction at quadrature point iq, position r (component space), against
  * the slip since the friction reference: adds the force per length to q[] and its derivative
  * d(force)/dr into dfric (rows and columns 0..d-1; the last column through the normal reaction

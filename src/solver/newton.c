@@ -239,6 +239,11 @@ int mf_newton_balance(mf_newton *w, const mf_problem *p, const double *U, double
         for (int c = 0; c < d; c++)
             F[c] += lf * p->point_force[i][c];
         add_moment(d, f.r[0], p->point_force[i], lf, M);
+        double contact, bed[3] = {0, 0, 0}; /* the bed's reaction on it (seabed.h) */
+        if (i >= p->m->npoint) continue;
+        bed[zc] = mf_seabed_point_reaction(p, i, U, lo, &contact);
+        F[zc] += bed[zc];
+        add_moment(d, f.r[0], bed, 1.0, M);
     }
     /* The distributed load at every quadrature point, with the friction the assembler adds. */
     int seabed = p->m->seabed.present;

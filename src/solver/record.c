@@ -266,6 +266,8 @@ static int recover_tension(const mf_problem *p, const double *U, double lf,
         pf[np].s = p->m->point[i].s;
         for (int c = 0; c < 3; c++)
             pf[np].f[c] = c < d ? lf * p->point_force[i][c] : 0.0;
+        double contact; /* with the bed's reaction on it (seabed.h) */
+        pf[np].f[d - 1] += mf_seabed_point_reaction(p, i, U, NULL, &contact);
     }
     for (int e = 2; e < p->nsupport; e++, np++) {
         pf[np].s = p->basis->node_s[p->end[e].node];

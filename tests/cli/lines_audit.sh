@@ -126,11 +126,10 @@ def laid(x, pl):
     return r[0] - 640, r[2] + 20
 for name, sets, pl, tol, meas in [
         ('bare', ['point_loads.0={s: 150, force: [0, 0, 0]}'], [(650, P[1])], 1e-6, 'measured 2.3e-7'),
-        # KNOWN DEFICIENCY, kept at its measured level: the 43 kN clump resting on the bed at a
-        # joint pokes through between the quadrature points where the penalty acts (the node sinks
-        # 0.155 m at 238 nodes, 0.039 m at 1001) and the spike takes up line: H 1.1e-3 of T
-        # (2.9e-4 at 1001). On a rigid frictionless bed the clump changes nothing (the reference).
-        ('clump', [], [(150, P[0]), (650, P[1])], 2e-3, 'measured 1.1e-3')]:
+        # The 43 kN clump resting on the bed at a joint: on a rigid frictionless bed it changes
+        # nothing (the reference). Once H 1.1e-3 of T, the node poking 0.155 m through the bed
+        # between the quadrature points; the bed now holds the point load at its own s too.
+        ('clump', [], [(150, P[0]), (650, P[1])], 1e-6, 'measured 2.3e-7')]:
     x = solve('leg.yaml', 'seabed={z: -200, stiffness: 1.0e9}', *sets)
     st = x['steps'][-1]
     H, td = ref.newton2(lambda v: laid(v, pl), [-st['reactions']['start'][0], st['touchdown'][0]])
@@ -138,6 +137,13 @@ for name, sets, pl, tol, meas in [
     dtd = st['touchdown'][0] - td
     print(f'  laid leg ({name}), {x["nodes"]} nodes: H {eH:.1e} of T, touchdown {dtd:+.2f} m of {td:.2f}')
     need(eH < tol and abs(dtd) < 3, f'laid leg ({name}) vs laid shooting (H {tol:g} of T, touchdown 3 m; {meas})')
+    dent = -200 - min(st['nodes']['z'])
+    need(dent < 1e-3, f'laid leg ({name}): no node below the bed by 1 mm ({dent:.1e} m; clump measured 5.4e-5)')
+    # the tension on the laid line (frictionless: H) more than 10 m (3 spacings) from the clump,
+    # recovered from the loads with the bed's reaction on the clump in them (4.2e-5 at s = 144)
+    dT = max(abs(t + st['reactions']['start'][0]) for s, t in zip(st['nodes']['s'], st['nodes']['tension'])
+             if s < 140 or 160 < s < 300) / 67000
+    need(dT < 2e-6, f'laid leg ({name}): tension on the bed = H to 2e-6 of T ({dT:.1e}; measured 7.2e-8, 6.1e-7)')
 
 # ---- 2. the riser in a 3D current: cable reference (EI = 0), drag integral, balance ----
 cur = ref.table([0, -100, -300], [[0.3, 0.6, 0], [0.2, 0.4, 0.05], [0.0, 0.1, 0]])
