@@ -224,6 +224,37 @@ static void laid_line_should_meet_1e7_turned_moved_and_in_mm(void **state)
     laid_adapted(&b, 1e-7);
 }
 
+/* The estimate on even nodes (no adaptation) of the laid line turned 37 degrees, k = 1e7, its
+ * touchdown layer sqrt(H / k) = 2.1 cm unresolved at 81 and 241 nodes (the layered estimate):
+ * honest, the effectivity estimate / true error in [0.5, 5] for the nodes' position, the tension
+ * and the reactions, the true errors against the soft bed's exact catenary (the audit's "even"
+ * mode). Before each coarse level's layer window was graded to its own spacing, level C failed
+ * its Newton and B's difference, its own touchdown's error, stood for the spans': 5.1 for the
+ * position at 81 nodes, 9.1 and 17.6 for the position and tension at 241. */
+static void laid_line_estimate_should_be_honest_on_even_nodes_at_1e7(void **state)
+{
+    (void)state;
+    const int ns[] = {81, 241};
+    static const char *what[] = {"position", "tension", "reactions"};
+    for (int j = 0; j < 2; j++) {
+        laid_model c = LAID(1e7, 37.0, 0.0, 0);
+        ref_laid ref = {0};
+        assert_int_equal(ref_laid_soft(c.L, c.w, c.EA, c.k, c.X, c.Z, &ref), 0);
+        char d[64];
+        snprintf(d, sizeof d, "{nodes: %d}", ns[j]);
+        laid_result r = laid_run(&c, d, &ref);
+        print_laid(d, &c, &r, &ref);
+        assert_int_equal(r.nodes, ns[j]);
+        for (int q = 0; q < 3; q++) {
+            double eff = r.est[q] / r.err[q];
+            if (!(eff >= 0.5 && eff <= 5.0))
+                fail_msg("%d nodes: the %s's effectivity %g (estimate %g, error %g) outside "
+                         "[0.5, 5]",
+                         ns[j], what[q], eff, r.est[q], r.err[q]);
+        }
+    }
+}
+
 /* ---- the clamped hanging riser -------------------------------------------------------------- */
 
 /* EI 3e5, EA 5e8, w 800, L 150, clamped at the hang-off along a tangent 20 degrees off the
@@ -495,6 +526,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(laid_line_should_meet_1e7_on_stiff_and_soft_beds),
         cmocka_unit_test(laid_line_should_meet_1e7_turned_moved_and_in_mm),
+        cmocka_unit_test(laid_line_estimate_should_be_honest_on_even_nodes_at_1e7),
         cmocka_unit_test(riser_top_tension_should_be_its_reaction_at_any_node_count),
         cmocka_unit_test(payout_should_follow_the_laid_line_at_every_step),
         cmocka_unit_test(snag_hook_force_should_meet_1e4_without_positions),

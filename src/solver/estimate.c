@@ -437,18 +437,26 @@ static int levels_estimate(mf_solver *s, const mf_step *st, const mf_problem *p,
 }
 
 /* The node set of the level below one of n nodes at s (next_level), with the layers of the
- * windows (c, l, h)[0 .. nw-1] resolved (layered); its count into *nc (0: none). MF_OK or
+ * windows (c, l)[0 .. nw-1] resolved (layered), each graded up to this level's own spacing there
+ * and spanning LAYERED_SPAN of it (the step's spacing h left an eightfold jump from the graded
+ * nodes to the plain ones on level C of the 241-node laid line on k = 1e7, 171 nodes, whose
+ * Newton then failed: the spans' part fell back to B's difference, which holds B's own layer
+ * error, and the position's effectivity was 9.1); its count into *nc (0: none). MF_OK or
  * MF_ENOMEM. */
 static int layered_level(const mf_model *m, int n, const double *s, const double *c,
-                         const double *l, const double *h, int nw, double **plain, int *np,
-                         double **at, int *nc)
+                         const double *l, int nw, double **plain, int *np, double **at, int *nc)
 {
     *at = NULL;
     *nc = 0;
     *np = next_level(m, n, s, LEVEL_RATIO, 0, plain);
     if (*np < 0) return MF_ENOMEM;
     if (*np == 0) return MF_OK;
-    *nc = layered(*plain, *np, c, l, h, nw, at);
+    double hl[16];
+    for (int w = 0; w < nw && w < 16; w++) {
+        int i = mf_interval(*np, *plain, c[w]);
+        hl[w] = (*plain)[i + 1] - (*plain)[i];
+    }
+    *nc = layered(*plain, *np, c, l, hl, nw, at);
     return *nc < 0 ? MF_ENOMEM : MF_OK;
 }
 
@@ -491,12 +499,12 @@ static int layered_estimate(mf_solver *s, const mf_step *st, const double *c, co
     if (na < 0) return MF_ENOMEM;
     rc = solve_level(s, st, pf, st->U, R, na, at, 1, &la);
     if (rc == MF_OK && la.ok)
-        rc = layered_level(s->m, n, pf->basis->node_s, c, l, h, nw, &p1, &n1, &bt, &nb);
+        rc = layered_level(s->m, n, pf->basis->node_s, c, l, nw, &p1, &n1, &bt, &nb);
     if (rc == MF_OK && nb > 0)
         rc = solve_level(s, st, &la.c.p, la.c.U, (const double(*)[3])la.reaction, nb, bt, 1, &lb);
     if (rc == MF_OK && nb > 0 && !lb.ok) rc = retry_level(s, st, &la, nb, bt, &lb);
     if (rc == MF_OK && lb.ok)
-        rc = layered_level(s->m, n1, p1, c, l, h, nw, &p2, &n2, &ct, &nc);
+        rc = layered_level(s->m, n1, p1, c, l, nw, &p2, &n2, &ct, &nc);
     if (rc == MF_OK && nc > 0)
         rc = solve_level(s, st, &lb.c.p, lb.c.U, (const double(*)[3])lb.reaction, nc, ct, 1, &lc);
     if (rc == MF_OK && nc > 0 && !lc.ok)
