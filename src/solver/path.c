@@ -545,7 +545,7 @@ int mf_path_advance(mf_solver *s, const mf_path *pa, int step, int nsteps, doubl
                 done = tau;
                 continue;
             }
-            rc = MF_RETRY;
+            /* Not switched there: the failed sub-step is cut back as any other (below). */
         }
         if (inc_landing > 0.0 && inc > full / (double)(1 << CROSSING_LEVELS)) {
             /* Newton failed while the crossing is bracketed: a smaller sub-step from the stable

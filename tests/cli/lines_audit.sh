@@ -1,6 +1,6 @@
-# Acceptance audit of "Lines as built" and "Sweeps" (CONTRACT.md) on models no other test uses,
-# against the independent RK4 shooting of tests/cli/lines_audit_ref.py (plain floats, no mfrod
-# code). Tolerances are stated beside each assertion with the level measured when written.
+# Acceptance audit of lines as built and sweeps (README, docs/model-format.md, docs/sweeps.md) on
+# models no other test uses, against the independent RK4 shooting of tests/cli/lines_audit_ref.py
+# (plain floats, no mfrod code). Tolerances are stated beside each assertion with the level measured when written.
 source "$(dirname "$0")/lib.sh"
 MFROD=$(realpath "$MFROD"); SRC=$(realpath "$SRC")
 command -v python3 >/dev/null || { echo "python3 is not installed: skipped" >&2; exit 0; }
