@@ -14,7 +14,10 @@
  *   stiffness with the other body re-balanced.
  * - A bridle (two ropes from a ship to a free yoke, a wire from the yoke to the anchor), and the
  *   same moved by (1e5, -2e5, 0) m and written in millimetres and kilonewtons: the answers
- *   agree by the unit factors to 1e-9.
+ *   agree by the unit factors to 1e-9. With the default 10 load steps (its first refused
+ *   before: no equilibrium near the start at a tenth of the force), the full load directly and
+ *   the lower loads from it: the one-step answers to 1e-8, step 5 the half force's; at half the
+ *   force from the same start on coarse lines, refused with what to do in the reason.
  * - A span between two fixed points exactly its length apart (the same singular straight start),
  *   against the elastic catenary of that chord.
  * - A clump weight between a chain partly laid on a stiff seabed (1e9 N/m/m) and a rope up to a
@@ -286,7 +289,7 @@ static double invariance_scale(const double *g, int i)
 
 /* The yoke's start is far from where the load puts it, and the load path from no force has no
  * equilibrium near the start (the ship would be pulled onto the anchor): the models take their
- * load in one step (analysis.steps: 1; with the default 10 the first step is refused, exit 2). */
+ * load in one step (analysis.steps: 1; the default 10 in test_bridle_default_steps). */
 static void test_bridle_and_units(void **state)
 {
     (void)state;
@@ -341,6 +344,67 @@ static void test_bridle_and_units(void **state)
                         "far, mm and kN = near, m and N");
 }
 
+/* The bridle with the default 10 load steps: raising the ship's force from zero passes through
+ * no equilibrium near the start (at a tenth of it the ship is pulled onto the anchor; a smaller
+ * increment moves the target further away), and the first step was refused, exit 2. Load
+ * control's failure is answered by the full load directly from the start (step 1 at load factor
+ * 1): the same equilibrium as analysis.steps: 1, to 1e-8 m and rad and 1e-8 of the tensions. */
+static void test_bridle_default_steps(void **state)
+{
+    (void)state;
+    char *text = strdup(slurp("tests/data/system_audit/bridle.yaml"));
+    assert_non_null(text);
+    char *at = strstr(text, "analysis: {steps: 1}");
+    assert_non_null(at);
+    memset(at, ' ', strlen("analysis: {steps: 1}"));
+    mf_system *one = mf_test_system(slurp("tests/data/system_audit/bridle.yaml"));
+    mf_system *ten = mf_test_system(text);
+    free(text);
+    const mf_sys_step *a = last(one), *b = last(ten);
+    assert_int_equal(b->stage, 0);
+    assert_true(b->load_factor == 1.0);
+    assert_true(b->stable == 1 && b->balance <= 1e-9);
+    for (int i = 0; i < one->nq; i++)
+        mf_assert_close(b->q[i], a->q[i], 1e-8, "ship pose and yoke (m, rad)");
+    mf_assert_close(b->q[3 * one->npt + 1], BR_POSE[1], 1e-8, "ship y (m)");
+    for (int l = 0; l < one->nline; l++)
+        for (int e = 0; e < 2; e++)
+            mf_assert_rel(norm3(b->end_force[l][e]), norm3(a->end_force[l][e]), 1e-8, 1.0,
+                          "end tension");
+    /* Every one of the 10 steps, in rising load; the middle one against the model at half the
+     * force solved in one step from a start near it (bridle_half_near.yaml; seen 5e-10 m). */
+    assert_int_equal(ten->nstep, 10);
+    for (int k = 0; k < 10; k++) {
+        assert_int_equal(ten->steps[k].step, k + 1);
+        mf_assert_close(ten->steps[k].load_factor, (k + 1) / 10.0, 1e-15, "load factor");
+    }
+    mf_system *half = mf_test_system(slurp("tests/data/system_audit/bridle_half_near.yaml"));
+    for (int i = 0; i < half->nq; i++)
+        mf_assert_close(ten->steps[4].q[i], last(half)->q[i], 1e-8, "half force (m, rad)");
+    mf_system_free(half);
+    mf_system_free(one);
+    mf_system_free(ten);
+}
+
+/* The bridle at half the force on coarse lines from the same start: neither the load steps nor
+ * the full load directly balance, and the reason says what to do. */
+static void test_bridle_refused_says_why(void **state)
+{
+    (void)state;
+    mf_model *m = mf_test_model(slurp("tests/data/system_audit/bridle_half_refused.yaml"), 0, NULL);
+    mf_error err = {0};
+    mf_system *y = mf_system_alloc(m, &err);
+    assert_non_null(y);
+    assert_int_equal(mf_system_run(y, &err), MF_ENOCONVERGE);
+    assert_int_equal(y->failure.stage, 0);
+    assert_int_equal(y->failure.step, 1);
+    assert_non_null(strstr(y->failure.reason, "nor did the full load balance directly from the "
+                                              "start: start the free points and bodies nearer"));
+    assert_non_null(strstr(y->failure.reason, "analysis.control: arc_length"));
+    mf_system_free(y);
+    mf_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -349,6 +413,8 @@ int main(void)
         cmocka_unit_test(test_clump_on_stiff_seabed),
         cmocka_unit_test(test_shared_anchors),
         cmocka_unit_test(test_bridle_and_units),
+        cmocka_unit_test(test_bridle_default_steps),
+        cmocka_unit_test(test_bridle_refused_says_why),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -563,6 +563,9 @@ int mf_system_run(mf_system *y, mf_error *err)
         }
     }
     if (rc == MF_ENOCONVERGE && control == MF_CONTROL_AUTO) rc = mf_system_arc_resume(y, err);
+    if (rc == MF_ENOCONVERGE && control != MF_CONTROL_ARC_LENGTH && y->failure.stage == 0 &&
+        y->failure.step >= 1)
+        rc = mf_system_full_load(y, err);
     for (int g = 0; g < y->base->nstage && rc == MF_OK; g++) {
         rc = mf_system_begin_stage(y, g + 1, err);
         y->skip_bordered = y->bordered_backoff = 0;

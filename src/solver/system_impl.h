@@ -104,6 +104,16 @@ int mf_system_restart_line(mf_system *y, int l, double to[2][3]);
  * last converged step (nothing to soften: no such line). */
 int mf_system_seabed_start(mf_system *y, double lf);
 
+/* After load control failed in the static stage (y->failure at step k; system_start.c): the full
+ * load balanced directly from the last converged state, then the load factors j / n from n - 1
+ * down (above the last recorded load), each from the one above, while they converge; recorded
+ * as steps k, k + 1, ... in rising load, the last at load factor 1, which ends the stage.
+ * Raising the forces from zero may pass through no equilibrium near the start (a bridle's ship
+ * at a tenth of its force is pulled onto the anchor; a smaller increment only moves the target
+ * further away) where the full load has one near it. MF_OK (the failure cleared),
+ * MF_ENOCONVERGE (the failure kept, what to do added to its reason), or another code. */
+int mf_system_full_load(mf_system *y, mf_error *err);
+
 /* The record and the stepper's pieces the arc-length stepper shares (system.c). */
 int mf_system_record(mf_system *y, int stage, int step, double lf, double tau, int its,
                      int line_its, double resid);

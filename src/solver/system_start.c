@@ -6,6 +6,8 @@
 #include "solver/system_impl.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* Whether v lies in the vertical plane of the horizontal unit e (its component across is 0). */
@@ -244,5 +246,107 @@ int mf_system_start_line(mf_system *y, int l, mf_error *err)
         return MF_OK;
     }
     s->failure = keep;
+    return rc;
+}
+
+/* ---- the full load directly (system_impl.h, mf_system_full_load) ----------------------------- */
+
+/* The converged state saved in (load) or put back from (!load) buf: q, then each line's U. */
+static void state_copy(mf_system *y, double *buf, int load)
+{
+    double *p = buf;
+    for (int l = -1; l < y->nline; l++) {
+        size_t n = (size_t)(l < 0 ? y->nq : y->line[l]->p.lay.ndof);
+        double *at = l < 0 ? y->q : y->line[l]->U, *to = l < 0 ? y->qstep : y->Ustep[l];
+        memcpy(load ? p : to, load ? at : p, sizeof(double) * n);
+        p += n;
+    }
+    if (!load) mf_system_restore_step(y);
+}
+
+/* The system balanced at lf from its state (the whole system's Newton, else the damped
+ * iteration from the same start): MF_OK, else the state back where it was. */
+static int balance_at(mf_system *y, double lf, int *its, double *resid, char *why, size_t len,
+                      const char **kind)
+{
+    memcpy(y->qstep, y->q, sizeof(double) * (size_t)y->nq);
+    for (int l = 0; l < y->nline; l++)
+        memcpy(y->Ustep[l], y->line[l]->U, sizeof(double) * (size_t)y->line[l]->p.lay.ndof);
+    int it = 0, line_its = 0;
+    int rc = mf_system_bordered(y, lf, NULL, &it, resid, why, len, kind);
+    *its = it;
+    y->total_iterations += it;
+    if (rc == MF_ENOCONVERGE) {
+        mf_system_restore_step(y);
+        it = 0;
+        y->damped_steps++;
+        rc = mf_system_newton(y, lf, &it, &line_its, resid, why, len, kind);
+        *its += it;
+        y->total_iterations += it;
+    }
+    if (rc != MF_OK) mf_system_restore_step(y);
+    return rc;
+}
+
+int mf_system_full_load(mf_system *y, mf_error *err)
+{
+    int k = y->failure.step, n = y->base->analysis.steps, rc = mf_system_apply(y, 0, 1.0, err);
+    if (rc != MF_OK) return rc;
+    mf_system_restore_step(y);
+    char why[400] = "";
+    const char *kind = "diverged";
+    int its0 = 0;
+    double resid = 0.0;
+    rc = balance_at(y, 1.0, &its0, &resid, why, sizeof why, &kind);
+    if (rc == MF_ENOCONVERGE) {
+        size_t len = strlen(y->failure.reason);
+        char from[40] = "the start";
+        if (k > 1) snprintf(from, sizeof from, "step %d", k - 1);
+        snprintf(y->failure.reason + len, sizeof y->failure.reason - len,
+                 " (nor did the full load balance directly from %s: start the free points and "
+                 "bodies nearer where the forces put them, or try analysis.control: arc_length)",
+                 from);
+        return MF_ENOCONVERGE;
+    }
+    if (rc != MF_OK) return rc;
+    memset(&y->failure, 0, sizeof y->failure);
+    y->converged = 1;
+    /* The states at load factors (n - 1) / n down to k / n (above the last step recorded: arc
+     * length's may be past it), each from the one above; saved in falling load, the full load's
+     * first. */
+    size_t size = (size_t)y->nq;
+    for (int l = 0; l < y->nline; l++)
+        size += (size_t)y->line[l]->p.lay.ndof;
+    double below = y->nstep > 0 ? y->steps[y->nstep - 1].load_factor : 0.0;
+    int most = n > 1 ? n : 1, got = 1;
+    double *buf = malloc(sizeof(double) * size * (size_t)most);
+    int *its = malloc(sizeof(int) * (size_t)most);
+    if (!buf || !its) {
+        free(buf);
+        free(its);
+        return mf_error_set(err, MF_ENOMEM, "out of memory");
+    }
+    its[0] = its0;
+    state_copy(y, buf, 1);
+    for (int j = n - 1; (double)j / n > below + 1e-12 && got < most; j--) {
+        int it = 0;
+        if (balance_at(y, (double)j / n, &it, &resid, why, sizeof why, &kind) != MF_OK) break;
+        its[got] = it;
+        state_copy(y, buf + size * (size_t)got++, 1);
+    }
+    /* Recorded in rising load: each put back and confirmed (converged: no iteration). */
+    for (int i = got - 1; i >= 0 && rc == MF_OK; i--) {
+        double lf = i == 0 ? 1.0 : (double)(n - i) / n;
+        int it = 0, line_its = 0;
+        state_copy(y, buf + size * (size_t)i, 0);
+        rc = mf_system_newton(y, lf, &it, &line_its, &resid, why, sizeof why, &kind);
+        if (rc == MF_ENOCONVERGE) mf_system_fail(y, 0, k + got - 1 - i, lf, kind, why);
+        if (rc != MF_OK) break;
+        int step = k + got - 1 - i;
+        if (y->progress) y->progress(y->progress_ctx, 0, step, 0, its[i], resid, 1);
+        rc = mf_system_record(y, 0, step, lf, lf, its[i] + it, (its[i] + it) * y->nline, resid);
+    }
+    free(buf);
+    free(its);
     return rc;
 }

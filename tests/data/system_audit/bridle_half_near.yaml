@@ -1,0 +1,22 @@
+# tests/test_system_audit.c: bridle.yaml at half the ship's force, its ship and yoke started near where that force puts them
+title: bridle
+environment: {water_density: 1025.0, gravity: 9.80665}
+analysis: {steps: 1}
+points:
+  anc: {position: [700.0, 30.0, -150.0], fixed: xyz}
+  yoke: {position: [135.0, 110.0, -47.0], mass: 200.0, volume: 0.05}
+bodies:
+  ship: {position: [75.0, 119.0, 0.0, 0, 0, -0.15], fixed: [z, roll, pitch], force: [-100000.0, 15000.0, 0.0, 0.0, 0.0, 0.0]}
+lines:
+  - name: main
+    rod: {segments: [{length: 645.0, EA: 600000000.0, EI: 0, weight: 300.0}]}
+    ends: {start: {point: anc}, end: {point: yoke}}
+    discretization: {nodes: 41}
+  - name: brp
+    rod: {segments: [{length: 55.0, EA: 50000000.0, EI: 0, weight: 30.0}]}
+    ends: {start: {point: yoke}, end: {body: ship, offset: [30.0, 8.0, -5.0]}}
+    discretization: {nodes: 41}
+  - name: brs
+    rod: {segments: [{length: 55.0, EA: 50000000.0, EI: 0, weight: 30.0}]}
+    ends: {start: {point: yoke}, end: {body: ship, offset: [30.0, -8.0, -5.0]}}
+    discretization: {nodes: 41}
