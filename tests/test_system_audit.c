@@ -382,6 +382,10 @@ static void test_bridle_default_steps(void **state)
     for (int i = 0; i < half->nq; i++)
         mf_assert_close(ten->steps[4].q[i], last(half)->q[i], 1e-8, "half force (m, rad)");
     mf_system_free(half);
+    /* The full load is tried once the first step is cut back to 1/16 (system.c, FIRST_CUT), not
+     * after the cut-backs to 1/1024: 276 Newton iterations measured (496 before, of which the
+     * 10 steps from the full load down took about 145). */
+    assert_true(ten->total_iterations > 0 && ten->total_iterations <= 300);
     mf_system_free(one);
     mf_system_free(ten);
 }

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#define FIRST_CUT (1.0 / 16.0) /* the first step's increment at which the full load is tried */
 #define MIN_MOVE (1.0 / 64.0) /* smallest piece of an attachment's move a line is cut to */
 #define BORDERED_BACKOFF 8    /* most increments skipped before the whole-system Newton again */
 
@@ -424,9 +425,10 @@ int mf_system_record(mf_system *y, int stage, int step, double lf, double tau, i
  */
 
 /* One recorded step from the converged state at (lf0, tau0) to (lf1, tau1): the outer Newton,
- * the increment halved on failure down to 1/1024 of the step. */
+ * the increment halved on failure down to 1/1024 of the step; full (the static stage's first
+ * step, from the start): at FIRST_CUT the full load directly, which records the whole stage. */
 static int advance(mf_system *y, int stage, int step, double lf0, double lf1, double tau0,
-                   double tau1, mf_error *err)
+                   double tau1, int full, mf_error *err)
 {
     double done = 0.0, inc = 1.0;
     int its = 0, line_its = 0, rc = MF_OK;
@@ -468,6 +470,12 @@ static int advance(mf_system *y, int stage, int step, double lf0, double lf1, do
         /* Back to the last converged state, and a smaller increment. */
         mf_system_restore_step(y);
         inc *= 0.5;
+        /* The ramp's first step cut back to FIRST_CUT from the start, every increment failed:
+         * the full load directly before cutting further (docs/systems.md, How it is solved). */
+        if (full && inc == FIRST_CUT && done == 0.0 && lf1 < 1.0) {
+            rc = mf_system_full_load_first(y, err);
+            if (rc != MF_ENOCONVERGE) return rc;
+        }
         if (inc < 1.0 / 1024.0) {
             char message[512];
             snprintf(message, sizeof message, "%s; the increment was cut down to %.3g of a step",
@@ -498,7 +506,7 @@ void mf_system_backoff(mf_system *y, int skipped, int rc)
 int mf_system_advance(mf_system *y, int stage, int step, double lf0, double lf1, double tau0,
                       double tau1, mf_error *err)
 {
-    return advance(y, stage, step, lf0, lf1, tau0, tau1, err);
+    return advance(y, stage, step, lf0, lf1, tau0, tau1, 0, err);
 }
 
 int mf_system_run(mf_system *y, mf_error *err)
@@ -551,15 +559,18 @@ int mf_system_run(mf_system *y, mf_error *err)
     int n = y->base->analysis.steps;
     int control = y->base->analysis.control;
     if (control == MF_CONTROL_ARC_LENGTH) rc = mf_system_arc_static(y, 0.0, err);
-    for (int k = 1; control != MF_CONTROL_ARC_LENGTH && k <= n && rc == MF_OK; k++) {
+    /* (the full load directly from the first step's cut-backs ends the stage: at load 1) */
+    for (int k = 1; control != MF_CONTROL_ARC_LENGTH && k <= n && rc == MF_OK &&
+                    !(y->nstep > 0 && y->steps[y->nstep - 1].load_factor >= 1.0);
+         k++) {
         rc = advance(y, 0, k, (double)(k - 1) / n, (double)k / n, (double)(k - 1) / n,
-                     (double)k / n, err);
+                     (double)k / n, k == 1, err);
         /* A slack line's start on the seabed: a soft seabed first, then the step again. */
         if (rc == MF_ENOCONVERGE && k == 1 &&
             mf_system_seabed_start(y, y->failure.load_factor) == MF_OK) {
             memset(&y->failure, 0, sizeof y->failure);
             y->converged = 1;
-            rc = advance(y, 0, k, 0.0, 1.0 / n, 0.0, 1.0 / n, err);
+            rc = advance(y, 0, k, 0.0, 1.0 / n, 0.0, 1.0 / n, 0, err);
         }
     }
     if (rc == MF_ENOCONVERGE && control == MF_CONTROL_AUTO) rc = mf_system_arc_resume(y, err);
@@ -575,7 +586,7 @@ int mf_system_run(mf_system *y, mf_error *err)
                   mf_system_stage_arc_ok(y, g + 1);
         if (arc) rc = mf_system_arc_stage(y, g + 1, err);
         for (int k = 1; !arc && k <= ns && rc == MF_OK; k++)
-            rc = advance(y, g + 1, k, 1.0, 1.0, (double)(k - 1) / ns, (double)k / ns, err);
+            rc = advance(y, g + 1, k, 1.0, 1.0, (double)(k - 1) / ns, (double)k / ns, 0, err);
         if (rc == MF_ENOCONVERGE && control == MF_CONTROL_AUTO) rc = mf_system_arc_resume(y, err);
     }
     if (rc == MF_OK && y->nstep > 0 && y->steps[y->nstep - 1].stable == 0 &&

@@ -113,6 +113,10 @@ int mf_system_seabed_start(mf_system *y, double lf);
  * further away) where the full load has one near it. MF_OK (the failure cleared),
  * MF_ENOCONVERGE (the failure kept, what to do added to its reason), or another code. */
 int mf_system_full_load(mf_system *y, mf_error *err);
+/* The same from the start, tried while the first load step's increment is cut back
+ * (FIRST_CUT, system.c): MF_OK with the static stage recorded, MF_ENOCONVERGE with the state
+ * and y->failure as they were (the cut-backs go on), or another code. */
+int mf_system_full_load_first(mf_system *y, mf_error *err);
 
 /* The record and the stepper's pieces the arc-length stepper shares (system.c). */
 int mf_system_record(mf_system *y, int stage, int step, double lf, double tau, int its,

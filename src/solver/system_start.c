@@ -288,9 +288,11 @@ static int balance_at(mf_system *y, double lf, int *its, double *resid, char *wh
     return rc;
 }
 
-int mf_system_full_load(mf_system *y, mf_error *err)
+/* The full load from the converged state, recorded from step k (mf_system_full_load): MF_OK,
+ * MF_ENOCONVERGE with the state and y->failure as they were, or another code. */
+static int full_load(mf_system *y, int k, mf_error *err)
 {
-    int k = y->failure.step, n = y->base->analysis.steps, rc = mf_system_apply(y, 0, 1.0, err);
+    int n = y->base->analysis.steps, rc = mf_system_apply(y, 0, 1.0, err);
     if (rc != MF_OK) return rc;
     mf_system_restore_step(y);
     char why[400] = "";
@@ -298,16 +300,6 @@ int mf_system_full_load(mf_system *y, mf_error *err)
     int its0 = 0;
     double resid = 0.0;
     rc = balance_at(y, 1.0, &its0, &resid, why, sizeof why, &kind);
-    if (rc == MF_ENOCONVERGE) {
-        size_t len = strlen(y->failure.reason);
-        char from[40] = "the start";
-        if (k > 1) snprintf(from, sizeof from, "step %d", k - 1);
-        snprintf(y->failure.reason + len, sizeof y->failure.reason - len,
-                 " (nor did the full load balance directly from %s: start the free points and "
-                 "bodies nearer where the forces put them, or try analysis.control: arc_length)",
-                 from);
-        return MF_ENOCONVERGE;
-    }
     if (rc != MF_OK) return rc;
     memset(&y->failure, 0, sizeof y->failure);
     y->converged = 1;
@@ -349,4 +341,24 @@ int mf_system_full_load(mf_system *y, mf_error *err)
     free(buf);
     free(its);
     return rc;
+}
+
+int mf_system_full_load(mf_system *y, mf_error *err)
+{
+    int k = y->failure.step, rc = full_load(y, k, err);
+    if (rc == MF_ENOCONVERGE) {
+        size_t len = strlen(y->failure.reason);
+        char from[40] = "the start";
+        if (k > 1) snprintf(from, sizeof from, "step %d", k - 1);
+        snprintf(y->failure.reason + len, sizeof y->failure.reason - len,
+                 " (nor did the full load balance directly from %s: start the free points and "
+                 "bodies nearer where the forces put them, or try analysis.control: arc_length)",
+                 from);
+    }
+    return rc;
+}
+
+int mf_system_full_load_first(mf_system *y, mf_error *err)
+{
+    return full_load(y, 1, err);
 }
