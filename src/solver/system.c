@@ -11,8 +11,8 @@
 #include <string.h>
 
 #define FIRST_CUT (1.0 / 16.0) /* the first step's increment at which the full load is tried */
-#define MIN_MOVE (1.0 / 64.0) /* smallest piece of an attachment's move a line is cut to */
-#define BORDERED_BACKOFF 8    /* most increments skipped before the whole-system Newton again */
+#define MIN_MOVE (1.0 / 64.0)  /* smallest piece of an attachment's move a line is cut to */
+#define BORDERED_BACKOFF 8     /* most increments skipped before the whole-system Newton again */
 
 /* ---- the lines ------------------------------------------------------------------------------
  */
