@@ -343,6 +343,7 @@ int mf_problem_refresh(mf_problem *p, mf_error *err)
         if (s <= 0.0) ref = 0.25 * (p->basis->node_s[1] - p->basis->node_s[0]);
         if (s >= p->L) ref = p->L - 0.25 * (p->L - p->basis->node_s[p->basis->nnodes - 2]);
         rc = p->basis->eval(p->basis, s, ref, &p->point_eval[i]);
+        p->point_bed[i] = i < m->npoint ? mf_seabed_point_length(p, s) : 0.0;
         if (rc != MF_OK)
             return mf_error_set(err, MF_EINPUT, "shape functions singular at s = %g", s);
     }
@@ -426,7 +427,8 @@ int mf_problem_init_dim(mf_problem *p, const mf_model *m, int d, mf_error *err)
     p->npoint = m->npoint + 2;
     p->point_eval = malloc(sizeof(mf_eval) * (size_t)p->npoint);
     p->point_force = malloc(sizeof(double[3]) * (size_t)p->npoint);
-    if (!p->point_eval || !p->point_force) {
+    p->point_bed = malloc(sizeof(double) * (size_t)p->npoint);
+    if (!p->point_eval || !p->point_force || !p->point_bed) {
         mf_problem_free(p);
         return mf_error_set(err, MF_ENOMEM, "out of memory");
     }
@@ -449,8 +451,10 @@ void mf_problem_free(mf_problem *p)
     free(p->qload);
     free(p->point_eval);
     free(p->point_force);
+    free(p->point_bed);
     p->basis = NULL;
     p->qload = NULL;
     p->point_eval = NULL;
     p->point_force = NULL;
+    p->point_bed = NULL;
 }

@@ -35,6 +35,8 @@ typedef struct {
     int npoint; /* point loads (their test functions at s_p) */
     mf_eval *point_eval;
     double (*point_force)[3];
+    double *point_bed; /* [npoint] the bed length beneath each (mf_seabed_point_length; 0 at
+                          the two end forces), set with point_eval */
     mf_end_bc end[MF_MAX_SUPPORTS]; /* [nsupport]: start, end, then each attachment */
     int nsupport;
     double origin[3]; /* component space: the unknowns hold positions relative to this point of

@@ -47,7 +47,7 @@ double mf_seabed_point_reaction(const mf_problem *p, int i, const double *U, con
         int dof = p->lay.vec_dof[e->trial_slot[j]] + zc;
         z += e->trial[j][0] * (lo ? U[dof] + lo[dof] : U[dof]);
     }
-    double len = mf_seabed_point_length(p, p->m->point[i].s), k;
+    double len = p->point_bed[i], k;
     double normal = mf_seabed_reaction(p, z, &k);
     *contact = len * k;
     return len * normal;

@@ -17,7 +17,7 @@ double mf_seabed_reaction(const mf_problem *p, double z, double *contact);
  * load that presses the line into the bed (a clump resting on it) is held up at its own s, not
  * only at the quadrature points, between which its node would otherwise poke through the bed
  * (docs/validation-segments.md §8). The penalty of mf_seabed_reaction over the bed length
- * mf_seabed_point_length beneath the point. Returns the upward force (0 when the load does not
+ * beneath the point (p->point_bed[i], from mf_seabed_point_length when the problem is built). Returns the upward force (0 when the load does not
  * press down or the point is above the bed) and its stiffness -d(force)/dz into *contact. */
 double mf_seabed_point_reaction(const mf_problem *p, int i, const double *U, const double *lo,
                                 double *contact);
